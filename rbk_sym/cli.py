@@ -1,0 +1,78 @@
+"""Command line: ``rbk-sym show``. User mistakes give one line on stderr and exit status 2."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import NoReturn
+
+from rbk_sym.show import CHAPTER_NU, CHAPTER_U, show_data, show_text
+from rbk_sym.vessel import load_vessel
+
+__all__ = ["main"]
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def _finite(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if x != x or x in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"must be finite: {text!r}")
+    return x
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    vessel = load_vessel(args.vessel)
+    data = show_data(vessel, args.nu, args.U)
+    print(json.dumps(data, indent=2) if args.json else show_text(data))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="rbk-sym", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser(
+        "show",
+        help="print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB",
+        description="Print the chapter's matrices for a vessel (default: the chapter's example).",
+    )
+    s.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
+    s.add_argument(
+        "--nu", nargs=6, type=_finite, default=list(CHAPTER_NU),
+        metavar=("u", "v", "w", "p", "q", "r"),
+        help="velocity in {b}, m/s and rad/s (default: the chapter's 8 0.5 0.1 0.2 -0.3 0.2)",
+    )  # fmt: skip
+    s.add_argument(
+        "--U", type=_finite, default=CHAPTER_U, metavar="SPEED",
+        help="forward speed of the linearization, m/s (default 1)",
+    )  # fmt: skip
+    s.add_argument("--json", action="store_true", help="print one JSON object")
+    s.set_defaults(func=_cmd_show)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``rbk-sym`` console script and ``python -m rbk_sym``."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ValueError as e:
+        print(f"rbk-sym {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"rbk-sym {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

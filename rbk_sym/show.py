@@ -1,0 +1,76 @@
+"""``rbk-sym show``: the chapter's matrices for one vessel, as text (MSS-like) or JSON."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.vessel import Vessel
+
+__all__ = ["CHAPTER_NU", "CHAPTER_U", "format_matrix", "show_data", "show_text"]
+
+#: The chapter's MATLAB example velocity and forward speed.
+CHAPTER_NU: tuple[float, ...] = (8.0, 0.5, 0.1, 0.2, -0.3, 0.2)
+CHAPTER_U = 1.0
+
+_TITLES = {
+    "M_RB": "rigid-body system inertia matrix about the CO, H^T M_RB^CG H (Property 3.1)",
+    "I_b": "inertia dyadic about the CO, I_g - m S^2(r_bg) (3.36)",
+    "C_RB_rbody": "C_RB = H^T C_RB^CG H, as MSS rbody returns it",
+    "C_RB_co": "C_RB, linear-velocity-independent parametrization with I_b (3.63)",
+    "C_RB_lagrangian": "C_RB, Lagrangian parametrization (Theorem 3.2), as MSS m2c",
+    "coriolis": "C_RB(nu) nu, the same from every parametrization [X Y Z K M N]",
+    "C_RB_lin": "linearized C*_RB = M_RB L U about nu_0 = [U 0 0 0 0 0] (3.67)",
+}
+
+
+def _clean(a: np.ndarray) -> Any:
+    """Nested lists of floats with -0.0 turned into 0.0 (stable text and JSON)."""
+    return (np.asarray(a, dtype=float) + 0.0).tolist()
+
+
+def show_data(vessel: Vessel, nu: Sequence[float], U: float) -> dict[str, Any]:
+    """Every quantity ``show`` prints, as plain lists (matrices as lists of rows)."""
+    b = vessel.body
+    nu_a = np.asarray(nu, dtype=float)
+    return {
+        "vessel": vessel.name,
+        "nu": _clean(nu_a),
+        "U": float(U),
+        "M_RB": _clean(b.M_RB()),
+        "I_b": _clean(b.I_b()),
+        "C_RB_rbody": _clean(b.C_RB_rbody(nu_a)),
+        "C_RB_co": _clean(b.C_RB_co(nu_a)),
+        "C_RB_lagrangian": _clean(b.C_RB_lagrangian(nu_a)),
+        "coriolis": _clean(b.coriolis(nu_a)),
+        "C_RB_lin": _clean(b.C_RB_lin(float(U))),
+    }
+
+
+def _fmt(x: float, integral: bool) -> str:
+    if integral:
+        return str(round(x))
+    return f"{x:.6g}"
+
+
+def format_matrix(name: str, a: Any) -> str:
+    """``name =`` and right-aligned columns, integers printed as integers (as MATLAB does)."""
+    arr = np.atleast_2d(np.asarray(a, dtype=float))
+    if np.asarray(a).ndim == 1:
+        arr = arr.T
+    integral = bool(np.all(np.abs(arr - np.round(arr)) <= 1e-9 * max(1.0, np.abs(arr).max())))
+    cells = [[_fmt(x + 0.0, integral) for x in row] for row in arr]
+    width = max(len(c) for row in cells for c in row) + 3
+    lines = [f"{name} ="] + ["".join(c.rjust(width) for c in row) for row in cells]
+    return "\n".join(lines)
+
+
+def show_text(data: dict[str, Any]) -> str:
+    """The human-readable form of :func:`show_data`."""
+    nu = " ".join(f"{x:g}" for x in data["nu"])
+    out = [f"vessel: {data['vessel']}    nu = [{nu}]    U = {data['U']:g} m/s", ""]
+    for key, title in _TITLES.items():
+        out += [f"% {title}", format_matrix(key, data[key]), ""]
+    return "\n".join(out)

@@ -1,0 +1,81 @@
+"""Checks on numeric mass properties. Each failure is a ``ValueError`` naming field and rule."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["check_inertia", "check_mass", "check_positive_vector", "check_vector"]
+
+#: Relative tolerance for symmetry and the triangle inequality (round-off, not physics).
+REL_TOL = 1e-9
+
+
+def _number(x: Any, field: str) -> float:
+    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{field}: must be a number (got {x!r})")
+    return float(x)
+
+
+def check_mass(m: Any, field: str = "mass") -> float:
+    """``m`` must be a finite number > 0 (kg)."""
+    v = _number(m, field)
+    if not math.isfinite(v) or v <= 0.0:
+        raise ValueError(f"{field}: must be finite and > 0 kg (got {v!r})")
+    return v
+
+
+def check_vector(x: Any, n: int, field: str) -> np.ndarray:
+    """``x`` must be a list of ``n`` finite numbers."""
+    if isinstance(x, (str, bytes)) or not hasattr(x, "__len__"):
+        raise ValueError(f"{field}: must be a list of {n} numbers (got {x!r})")
+    if len(x) != n:
+        raise ValueError(f"{field}: must have {n} entries (got {len(x)})")
+    v = np.array([_number(e, f"{field}[{i}]") for i, e in enumerate(x)])
+    bad = [i for i in range(n) if not math.isfinite(v[i])]
+    if bad:
+        raise ValueError(f"{field}[{bad[0]}]: must be finite (got {v[bad[0]]!r})")
+    return v
+
+
+def check_positive_vector(x: Any, n: int, field: str) -> np.ndarray:
+    """``x`` must be ``n`` finite numbers, each > 0."""
+    v = check_vector(x, n, field)
+    bad = [i for i in range(n) if v[i] <= 0.0]
+    if bad:
+        raise ValueError(f"{field}[{bad[0]}]: must be > 0 (got {v[bad[0]]!r})")
+    return v
+
+
+def check_inertia(tensor: Any, field: str = "inertia_cg", triangle: bool = True) -> np.ndarray:
+    """A 3x3 inertia dyadic: finite, symmetric, positive definite and, when ``triangle``,
+    its principal moments satisfy ``I1 + I2 >= I3`` (and the two cyclic twins).
+
+    The triangle inequality holds for every real mass distribution: ``I1 + I2 - I3 =
+    2 int z'^2 dm >= 0`` in principal axes.
+    """
+    if isinstance(tensor, (str, bytes)) or not hasattr(tensor, "__len__") or len(tensor) != 3:
+        raise ValueError(f"{field}: must be a 3x3 matrix (a list of 3 rows of 3 numbers)")
+    A = np.array([check_vector(row, 3, f"{field}[{i}]") for i, row in enumerate(tensor)])
+    scale = float(np.max(np.abs(A))) or 1.0
+    asym = float(np.max(np.abs(A - A.T)))
+    if asym > REL_TOL * scale:
+        i, j = np.unravel_index(int(np.argmax(np.abs(A - A.T))), A.shape)
+        raise ValueError(
+            f"{field}: must be symmetric ({field}[{i}][{j}] = {A[i, j]!r} but "
+            f"{field}[{j}][{i}] = {A[j, i]!r})"
+        )
+    A = (A + A.T) / 2
+    lam = np.linalg.eigvalsh(A)
+    if lam[0] <= REL_TOL * scale:
+        raise ValueError(
+            f"{field}: must be positive definite (smallest eigenvalue {lam[0]:.6g} kg m^2)"
+        )
+    if triangle and lam[0] + lam[1] < lam[2] * (1.0 - REL_TOL):
+        raise ValueError(
+            f"{field}: principal moments {lam[0]:.6g}, {lam[1]:.6g}, {lam[2]:.6g} kg m^2 break "
+            "the triangle inequality I1 + I2 >= I3 that every rigid body satisfies"
+        )
+    return A
