@@ -80,6 +80,10 @@ class Backend:
         """Matrix ``a b^T`` of two column vectors."""
         return a @ b.T
 
+    def cross(self, a: Expr, b: Expr) -> Expr:
+        """The library's own cross product (an independent reference for ``S(a) b``)."""
+        raise NotImplementedError
+
     def to_numpy(self, x: Expr) -> np.ndarray:
         """Numeric value as a float array (vectors 1-D, matrices 2-D)."""
         raise NotImplementedError
@@ -129,6 +133,9 @@ class NumpyBackend(Backend):
 
     def outer(self, a: Expr, b: Expr) -> Expr:
         return np.outer(a, b)
+
+    def cross(self, a: Expr, b: Expr) -> Expr:
+        return np.cross(a, b)
 
     def to_numpy(self, x: Expr) -> np.ndarray:
         return np.asarray(x, dtype=float)
@@ -180,6 +187,9 @@ class SympyBackend(Backend):
 
     def dot(self, a: Expr, b: Expr) -> Expr:
         return (a.T @ b)[0, 0]
+
+    def cross(self, a: Expr, b: Expr) -> Expr:
+        return a.cross(b)
 
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(sp.Matrix(x).evalf(), dtype=float)
@@ -235,6 +245,9 @@ class CasadiBackend(Backend):
 
     def dot(self, a: Expr, b: Expr) -> Expr:
         return ca.dot(a, b)
+
+    def cross(self, a: Expr, b: Expr) -> Expr:
+        return ca.cross(a, b)
 
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(ca.DM(x), dtype=float)

@@ -15,11 +15,11 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from rbk_sym import coriolis as _c
-from rbk_sym import dynamics as _d
-from rbk_sym import inertia as _i
-from rbk_sym import linear as _l
-from rbk_sym import mass as _m
+import rbk_sym.coriolis as _c
+import rbk_sym.dynamics as _d
+import rbk_sym.inertia as _i
+import rbk_sym.linear as _l
+import rbk_sym.mass as _m
 from rbk_sym.backend import Backend, Expr, NumpyBackend, backend_for
 from rbk_sym.validation import check_inertia, check_mass, check_positive_vector, check_vector
 

@@ -1,4 +1,7 @@
-"""Command line: ``rbk-sym show``. User mistakes give one line on stderr and exit status 2."""
+"""Command line: ``rbk-sym show`` and ``rbk-sym verify``.
+
+User mistakes give one line on stderr and exit status 2.
+"""
 
 from __future__ import annotations
 
@@ -38,6 +41,22 @@ def _cmd_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_verify(args: argparse.Namespace) -> int:
+    from rbk_sym.atomic import write_files_atomically
+    from rbk_sym.verify import report_json, report_markdown, report_text, run_verification
+
+    if args.samples < 1:
+        raise ValueError(f"--samples: must be >= 1 (got {args.samples})")
+    vessel = load_vessel(args.vessel) if args.vessel else None
+    rep = run_verification(vessel, samples=args.samples, timings=not args.reproducible)
+    written = write_files_atomically(
+        args.out, {"verification.md": report_markdown(rep), "verification.json": report_json(rep)}
+    )
+    print(report_text(rep))
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0 if rep.passed else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -58,6 +77,23 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=_cmd_show)
+
+    v = sub.add_parser(
+        "verify",
+        help="prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report",
+        description="Prove the chapter's identities for a fully symbolic body (default) or a "
+        "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
+        "Exit status 0: all passed, 1: a check failed, 2: bad input.",
+    )
+    v.add_argument("--vessel", metavar="FILE", help="verify for this vessel's numbers")
+    v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
+    v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")
+    v.add_argument(
+        "--reproducible",
+        action="store_true",
+        help="leave out timings and bound errors by a decade: byte-identical on every machine",
+    )
+    v.set_defaults(func=_cmd_verify)
     return p
 
 

@@ -1,49 +1,17 @@
-"""Shared references: the chapter's MATLAB outputs, transcribed once from the seed."""
+"""Shared fixtures; the chapter's MATLAB outputs live in :mod:`rbk_sym.seed_data`."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-# Chapter 3, "Matlab:" listings (Fossen 2021): r_g = [10 0 1]', R44 = 10, R55 = 20, R66 = 5,
-# m = 1000, nu = [8 0.5 0.1 0.2 -0.3 0.2]', U = 1.
-SEED_NU = np.array([8.0, 0.5, 0.1, 0.2, -0.3, 0.2])
-SEED_MRB = np.array(
-    [
-        [1000, 0, 0, 0, 1000, 0],
-        [0, 1000, 0, -1000, 0, 10000],
-        [0, 0, 1000, 0, -10000, 0],
-        [0, -1000, 0, 101000, 0, -10000],
-        [1000, 0, -10000, 0, 501000, 0],
-        [0, 10000, 0, -10000, 0, 125000],
-    ],
-    dtype=float,
+from rbk_sym.seed_data import (  # noqa: F401  (re-exported for the tests)
+    SEED_CRB_LIN,
+    SEED_CRB_M2C,
+    SEED_CRB_RBODY,
+    SEED_MRB,
+    SEED_NU,
 )
-SEED_CRB_RBODY = np.array(
-    [
-        [0, -200, -300, 200, 3000, -2000],
-        [200, 0, -200, 0, 2200, 0],
-        [300, 200, 0, -200, 300, 2000],
-        [-200, 0, 200, 0, 2800, 120000],
-        [-3000, -2200, -300, -2800, 0, -2000],
-        [2000, 0, -2000, -120000, 2000, 0],
-    ],
-    dtype=float,
-)
-SEED_CRB_M2C = np.array(
-    [
-        [0, 0, 0, 0, 3100, -2300],
-        [0, 0, 0, -3100, 0, 7700],
-        [0, 0, 0, 2300, -7700, 0],
-        [0, 3100, -2300, 0, 28000, 143300],
-        [-3100, 0, 7700, -28000, 0, 17700],
-        [2300, -7700, 0, -143300, -17700, 0],
-    ],
-    dtype=float,
-)
-SEED_CRB_LIN = np.zeros((6, 6))
-SEED_CRB_LIN[1, 5], SEED_CRB_LIN[2, 4] = 1000, -1000
-SEED_CRB_LIN[3, 5], SEED_CRB_LIN[4, 4], SEED_CRB_LIN[5, 5] = -1000, 10000, 10000
 
 
 @pytest.fixture
