@@ -26,6 +26,7 @@ def write_files_atomically(out_dir: str | Path, files: Mapping[str, str]) -> lis
             fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
             with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
                 fh.write(text)
+            os.chmod(name, 0o666 & ~_umask())  # mkstemp makes 0600; give what open() would
             staged.append((Path(name), target))
         for tmp, target in staged:
             os.replace(tmp, target)
@@ -34,3 +35,9 @@ def write_files_atomically(out_dir: str | Path, files: Mapping[str, str]) -> lis
             if tmp.exists():
                 tmp.unlink()
     return [t for _, t in staged]
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

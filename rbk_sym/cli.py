@@ -1,4 +1,4 @@
-"""Command line: ``rbk-sym show`` and ``rbk-sym verify``.
+"""Command line: ``rbk-sym show``, ``verify`` and ``generate``.
 
 User mistakes give one line on stderr and exit status 2.
 """
@@ -57,6 +57,33 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     return 0 if rep.passed else 1
 
 
+def _positive(text: str) -> float:
+    x = _finite(text)
+    if x <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0: {text!r}")
+    return x
+
+
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from codegen.project import default_prefix, generate_files, validate_prefix, write_tree
+    from rbk_sym.verify import report_json, report_markdown, run_verification
+
+    vessel = load_vessel(args.vessel)
+    prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
+    print(f"rbk-sym generate: verifying the model ...", file=sys.stderr)
+    rep = run_verification(timings=False, progress=None)
+    if not rep.passed:
+        raise RuntimeError("the model failed its own verification; nothing written")
+    report = {"verification.md": report_markdown(rep), "verification.json": report_json(rep)}
+    print(f"rbk-sym generate: emitting C for {prefix} ...", file=sys.stderr)
+    files, flops = generate_files(vessel, prefix, args.U, args.dt, report)
+    written = write_tree(args.out, files)
+    print(f"wrote {len(written)} files to {args.out}")
+    for name in sorted(flops):
+        print(f"  {name:28} {flops[name]:5d} flops")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -94,6 +121,20 @@ def build_parser() -> argparse.ArgumentParser:
         help="leave out timings and bound errors by a decade: byte-identical on every machine",
     )
     v.set_defaults(func=_cmd_verify)
+
+    g = sub.add_parser(
+        "generate",
+        help="emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report",
+        description="Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
+        "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
+        "verification report into DIR.",
+    )
+    g.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
+    g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
+    g.add_argument("--U", type=_finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
+    g.add_argument("--dt", type=_positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
+    g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
+    g.set_defaults(func=_cmd_generate)
     return p
 
 

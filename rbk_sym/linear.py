@@ -6,10 +6,12 @@ in the orders ``[u, v, w, p, q, r]`` and ``[X, Y, Z, K, M, N]``; ``U`` in m/s.
 
 from __future__ import annotations
 
+import numpy as np
+
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.mass import M_RB, M_RB_inv
 
-__all__ = ["C_RB_lin", "L_matrix", "linss"]
+__all__ = ["C_RB_lin", "L_matrix", "expm", "linss", "zoh"]
 
 
 def L_matrix(b: Backend) -> Expr:
@@ -33,3 +35,29 @@ def linss(m: Expr, r_bg: Expr, I_g: Expr, U: Expr) -> tuple[Expr, Expr]:
     """
     Minv = M_RB_inv(m, r_bg, I_g)
     return -Minv @ C_RB_lin(m, r_bg, I_g, U), Minv
+
+
+def expm(Z: np.ndarray) -> np.ndarray:
+    """Matrix exponential by scaling and squaring of a Taylor series (numpy, float64)."""
+    Z = np.asarray(Z, dtype=float)
+    norm = float(np.abs(Z).sum(axis=1).max()) if Z.size else 0.0
+    s = max(0, int(np.ceil(np.log2(norm))) + 1) if norm > 0 else 0
+    X = Z / 2.0**s
+    E, term = np.eye(len(Z)), np.eye(len(Z))
+    for k in range(1, 30):
+        term = term @ X / k
+        E = E + term
+        if np.abs(term).max() <= 1e-18 * np.abs(E).max():
+            break
+    for _ in range(s):
+        E = E @ E
+    return E
+
+
+def zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order-hold discretization: ``expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]``."""
+    n, m = B.shape
+    Z = np.zeros((n + m, n + m))
+    Z[:n, :n], Z[:n, n:] = A * dt, B * dt
+    E = expm(Z)
+    return E[:n, :n], E[:n, n:]

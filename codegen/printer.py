@@ -1,0 +1,91 @@
+"""Expression printing: SymPy CSE, then C99 with small integer powers as products.
+
+Separate from file assembly (:mod:`codegen.c_file`), as SymPy keeps its printers apart from
+``sympy.utilities.codegen``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+import re
+from dataclasses import dataclass
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+
+__all__ = ["Kernel", "RbkPrinter", "count_flops", "make_kernel"]
+
+
+class RbkPrinter(C99CodePrinter):
+    """C99 printer: ``x**2 -> x*x``, ``x**-1 -> 1.0/x``; doubles printed with 17 digits."""
+
+    def __init__(self) -> None:
+        super().__init__({"precision": 17})
+
+    def _print_Pow(self, expr: sp.Pow) -> str:
+        base, e = expr.base, expr.exp
+        if e.is_Integer and 1 < int(e) <= 4:
+            b = self.parenthesize(base, 60)
+            return "*".join([b] * int(e))
+        if e.is_Integer and int(e) == -1:
+            return f"1.0/{self.parenthesize(base, 60)}"
+        if e.is_Integer and -4 <= int(e) < -1:
+            b = self.parenthesize(base, 60)
+            return "1.0/(" + "*".join([b] * -int(e)) + ")"
+        return str(super()._print_Pow(expr))
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """C statements computing the outputs: temporaries, then ``out_k[i] = ...`` (column-major)."""
+
+    lines: tuple[str, ...]
+    flops: int
+
+
+_LITERAL = re.compile(r"\b\d+\.?\d*(?:[eE][-+]?\d+)?")
+
+
+def count_flops(c_lines: Sequence[str]) -> int:
+    """Adds, subtracts, multiplies, divides and negations in C statements, as printed.
+
+    Counted on the C text (right of each ``=``), so ``x*x`` is one multiply and a unary minus
+    one negation; the signs inside numeric literals are not operations.
+    """
+    n = 0
+    for line in c_lines:
+        rhs = _LITERAL.sub("0", line.split("=", 1)[1])
+        n += sum(rhs.count(op) for op in "+-*/")
+    return n
+
+
+def make_kernel(
+    outputs: Sequence[tuple[str, sp.Matrix]], inputs: Sequence[tuple[str, sp.Matrix]]
+) -> Kernel:
+    """CSE over all outputs; inputs are read into locals named after the symbols' arrays."""
+    printer = RbkPrinter()
+    flat = [e for _, M in outputs for e in (M.T.reshape(M.rows * M.cols, 1))]  # column-major
+    tmps = sp.numbered_symbols("t")
+    repl, reduced = sp.cse(flat, symbols=tmps, optimizations="basic", order="canonical")
+    lines = []
+    used = set().union(*(e.free_symbols for e in flat)) if flat else set()
+    for name, vec in inputs:
+        if not any(s in used for s in vec):
+            lines.append(f"(void){name};")  # an input the outputs do not depend on
+        for i, s in enumerate(vec):
+            if s in used:
+                lines.append(f"const casadi_real {printer.doprint(s)} = {name}[{i}];")
+    for t, e in repl:
+        lines.append(f"const casadi_real {t} = {printer.doprint(e)};")
+    k = 0
+    for name, M in outputs:
+        for i in range(M.rows * M.cols):
+            lines.append(f"{name}[{i}] = {printer.doprint(reduced[k])};")
+            k += 1
+    flops = count_flops([ln for ln in lines if "=" in ln and not _is_load(ln, inputs)])
+    return Kernel(tuple(lines), flops)
+
+
+def _is_load(line: str, inputs: Sequence[tuple[str, sp.Matrix]]) -> bool:
+    rhs = line.split("=", 1)[1].strip().rstrip(";")
+    return any(rhs.startswith(f"{name}[") and rhs.endswith("]") for name, _ in inputs)
