@@ -129,7 +129,7 @@ def _routine_source(r: Routine) -> tuple[list[str], int]:
         zero = max(a.size for a in r.inputs)
         out.append(f"static const casadi_real {n}_zero[{zero}] = {{0}};")
     out.append("")
-    args = ", ".join(
+    call = ", ".join(
         [f"arg[{j}] ? arg[{j}] : {n}_zero" for j in range(len(r.inputs))]
         + [f"res[{j}] ? res[{j}] : o{j}" for j in range(len(r.outputs))]
     )
@@ -140,7 +140,7 @@ def _routine_source(r: Routine) -> tuple[list[str], int]:
     out += [f"  casadi_real o{j}[{a.size}];" for j, a in enumerate(r.outputs)]
     if not r.inputs:
         out.append("  (void)arg;")
-    out += ["  (void)iw;", "  (void)w;", "  (void)mem;", f"  return {n}_eval({args});", "}", ""]
+    out += ["  (void)iw;", "  (void)w;", "  (void)mem;", f"  return {n}_eval({call});", "}", ""]
     out += [
         f"CASADI_SYMBOL_EXPORT int {n}_alloc_mem(void) {{ return 0; }}",
         f"CASADI_SYMBOL_EXPORT int {n}_init_mem(int mem) {{ (void)mem; return 0; }}",
@@ -178,7 +178,9 @@ def _routine_source(r: Routine) -> tuple[list[str], int]:
     return out, k.flops
 
 
-def render_source(header: str, what: str, command: str, routines: Sequence[Routine]) -> tuple[str, dict[str, int]]:
+def render_source(
+    header: str, what: str, command: str, routines: Sequence[Routine]
+) -> tuple[str, dict[str, int]]:
     """The C source and the flop count of each routine's kernel."""
     out = [_banner(what, command), f'#include "{header}"', ""]
     flops: dict[str, int] = {}

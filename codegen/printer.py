@@ -6,8 +6,8 @@ Separate from file assembly (:mod:`codegen.c_file`), as SymPy keeps its printers
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -43,6 +43,7 @@ class Kernel:
     flops: int
 
 
+_UNARY_MINUS_LITERAL = re.compile(r"(^|[=(,*/+-])\s*-\s*(?=\d)")
 _LITERAL = re.compile(r"\b\d+\.?\d*(?:[eE][-+]?\d+)?")
 
 
@@ -54,7 +55,8 @@ def count_flops(c_lines: Sequence[str]) -> int:
     """
     n = 0
     for line in c_lines:
-        rhs = _LITERAL.sub("0", line.split("=", 1)[1])
+        rhs = _UNARY_MINUS_LITERAL.sub(r"\1", line.split("=", 1)[1])  # -2.5 is a constant
+        rhs = _LITERAL.sub("0", rhs)
         n += sum(rhs.count(op) for op in "+-*/")
     return n
 

@@ -180,7 +180,10 @@ def generate_files(
     ves = vessel_routines(prefix, vessel.body, U)
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
-        "RBK_H", "Rigid-body kinetics, parametric in p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz].", cmd, par
+        "RBK_H",
+        "Rigid-body kinetics, parametric in p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz].",
+        cmd,
+        par,
     )
     src, flops = render_source("rbk.h", "Rigid-body kinetics, parametric in p.", cmd, par)
     files["src/rbk.c"] = src
@@ -215,7 +218,9 @@ def write_tree(out_dir: str | Path, files: dict[str, str]) -> list[str]:
         )
     manifest = "".join(f"{rel}\n" for rel in sorted(files))
     staged = dict(files)
-    staged[MANIFEST] = "# Files generated here by rbk-sym generate; the next run replaces only these.\n" + manifest
+    staged[MANIFEST] = (
+        "# Files generated here by rbk-sym generate; the next run replaces only these.\n" + manifest
+    )
     write_files_atomically(out, staged)
     for rel in sorted(set(old) - set(files)):
         p = out / rel
@@ -228,7 +233,11 @@ def _read_manifest(out: Path) -> set[str]:
     m = out / MANIFEST
     if not m.is_file():
         return set()
-    rels = {ln.strip() for ln in m.read_text("utf-8").splitlines() if ln.strip() and not ln.startswith("#")}
+    rels = {
+        ln.strip()
+        for ln in m.read_text("utf-8").splitlines()
+        if ln.strip() and not ln.startswith("#")
+    }
     # Only plain relative paths inside out_dir are honoured.
     return {r for r in rels if not Path(r).is_absolute() and ".." not in Path(r).parts}
 

@@ -15,12 +15,12 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-import rbk_sym.coriolis as _c
-import rbk_sym.dynamics as _d
-import rbk_sym.inertia as _i
-import rbk_sym.linear as _l
-import rbk_sym.mass as _m
 from rbk_sym.backend import Backend, Expr, NumpyBackend, backend_for
+from rbk_sym.coriolis import C_RB_co, C_RB_lagrangian, C_RB_rbody, coriolis
+from rbk_sym.dynamics import nudot, tau_RB
+from rbk_sym.inertia import I_b, I_g_from_components, I_g_from_radii
+from rbk_sym.linear import C_RB_lin, linss
+from rbk_sym.mass import M_RB, M_RB_CG, M_RB_inv
 from rbk_sym.validation import check_inertia, check_mass, check_positive_vector, check_vector
 
 __all__ = ["P_NAMES", "P_SYMBOLS", "RigidBody"]
@@ -80,7 +80,7 @@ class RigidBody:
         """Validated numeric body with ``I_g = m diag(R44^2, R55^2, R66^2)`` (radii in m)."""
         m = check_mass(mass, prefix + "mass")
         R = check_positive_vector(radii_of_gyration, 3, prefix + "radii_of_gyration")
-        I_g = np.asarray(_i.I_g_from_radii(m, *R), dtype=float)
+        I_g = np.asarray(I_g_from_radii(m, *R), dtype=float)
         try:
             check_inertia(I_g.tolist(), prefix + "radii_of_gyration", triangle=triangle)
         except ValueError as e:
@@ -99,9 +99,7 @@ class RigidBody:
             m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz = (float(x) for x in pv)
             I_g = [[Ix, -Ixy, -Ixz], [-Ixy, Iy, -Iyz], [-Ixz, -Iyz, Iz]]
             return cls.from_inertia(m, [xg, yg, zg], I_g, triangle=triangle, prefix="p.")
-        return cls(
-            pv[0], b.segment(pv, 1, 4), _i.I_g_from_components(*(pv[i] for i in range(4, 10)))
-        )
+        return cls(pv[0], b.segment(pv, 1, 4), I_g_from_components(*(pv[i] for i in range(4, 10))))
 
     @classmethod
     def symbolic(cls, kind: str = "sympy") -> tuple[RigidBody, Expr]:
@@ -138,44 +136,44 @@ class RigidBody:
     # --- the chapter's quantities -------------------------------------------------------
     def I_b(self) -> Expr:
         """Inertia about the CO, (3.36)."""
-        return _i.I_b(self.m, self.r_bg, self.I_g)
+        return I_b(self.m, self.r_bg, self.I_g)
 
     def M_RB_CG(self) -> Expr:
-        return _m.M_RB_CG(self.m, self.I_g)
+        return M_RB_CG(self.m, self.I_g)
 
     def M_RB(self) -> Expr:
         """``M_RB = H^T M_RB^CG H`` about the CO (Property 3.1)."""
-        return _m.M_RB(self.m, self.r_bg, self.I_g)
+        return M_RB(self.m, self.r_bg, self.I_g)
 
     def M_RB_inv(self) -> Expr:
-        return _m.M_RB_inv(self.m, self.r_bg, self.I_g)
+        return M_RB_inv(self.m, self.r_bg, self.I_g)
 
     def C_RB_rbody(self, nu: Expr) -> Expr:
         """``H^T C_RB^CG H`` (MSS ``rbody``)."""
-        return _c.C_RB_rbody(self.m, self.r_bg, self.I_g, nu)
+        return C_RB_rbody(self.m, self.r_bg, self.I_g, nu)
 
     def C_RB_co(self, nu: Expr) -> Expr:
         """Linear-velocity-independent form (3.63) with ``I_b``."""
-        return _c.C_RB_co(self.m, self.r_bg, self.I_g, nu)
+        return C_RB_co(self.m, self.r_bg, self.I_g, nu)
 
     def C_RB_lagrangian(self, nu: Expr) -> Expr:
         """Theorem 3.2 with ``M_RB`` (MSS ``m2c``)."""
-        return _c.C_RB_lagrangian(self.m, self.r_bg, self.I_g, nu)
+        return C_RB_lagrangian(self.m, self.r_bg, self.I_g, nu)
 
     def coriolis(self, nu: Expr) -> Expr:
         """``C_RB(nu) nu``, shared by every parametrization."""
-        return _c.coriolis(self.m, self.r_bg, self.I_g, nu)
+        return coriolis(self.m, self.r_bg, self.I_g, nu)
 
     def tau_RB(self, nu: Expr, nu_dot: Expr) -> Expr:
-        return _d.tau_RB(self.m, self.r_bg, self.I_g, nu, nu_dot)
+        return tau_RB(self.m, self.r_bg, self.I_g, nu, nu_dot)
 
     def nudot(self, nu: Expr, tau: Expr) -> Expr:
-        return _d.nudot(self.m, self.r_bg, self.I_g, nu, tau)
+        return nudot(self.m, self.r_bg, self.I_g, nu, tau)
 
     def C_RB_lin(self, U: Expr) -> Expr:
         """``C*_RB = M_RB L U`` (3.67)."""
-        return _l.C_RB_lin(self.m, self.r_bg, self.I_g, U)
+        return C_RB_lin(self.m, self.r_bg, self.I_g, U)
 
     def linss(self, U: Expr) -> tuple[Expr, Expr]:
         """``(A, B)`` of the linear model about ``[U, 0, 0, 0, 0, 0]``."""
-        return _l.linss(self.m, self.r_bg, self.I_g, U)
+        return linss(self.m, self.r_bg, self.I_g, U)

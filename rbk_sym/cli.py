@@ -70,10 +70,12 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
-    print(f"rbk-sym generate: verifying the model ...", file=sys.stderr)
+    print("rbk-sym generate: verifying the model ...", file=sys.stderr)
     rep = run_verification(timings=False, progress=None)
     if not rep.passed:
-        raise RuntimeError("the model failed its own verification; nothing written")
+        print("rbk-sym generate: the model failed its own verification; nothing written",
+              file=sys.stderr)  # fmt: skip
+        return 1
     report = {"verification.md": report_markdown(rep), "verification.json": report_json(rep)}
     print(f"rbk-sym generate: emitting C for {prefix} ...", file=sys.stderr)
     files, flops = generate_files(vessel, prefix, args.U, args.dt, report)

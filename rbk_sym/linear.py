@@ -55,7 +55,7 @@ def expm(Z: np.ndarray) -> np.ndarray:
 
 
 def zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact zero-order-hold discretization: ``expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]``."""
+    """Exact zero-order hold: ``expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]``."""
     n, m = B.shape
     Z = np.zeros((n + m, n + m))
     Z[:n, :n], Z[:n, n:] = A * dt, B * dt

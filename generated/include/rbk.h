@@ -28,8 +28,8 @@
 extern "C" {
 #endif
 
-/* rbk_M_RB: Rigid-body system inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
+/* rbk_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   out M_RB[36]: M_RB: kg, kg m, kg m^2 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_M_RB_eval(const casadi_real p[10], casadi_real M_RB[36]);
@@ -51,8 +51,8 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_M_RB_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_M_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_C_RB_rbody: C_RB = H^T C_RB^CG H, as MSS rbody returns it.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   out C_RB[36]: C_RB: kg/s, kg m/s, kg m^2/s (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_C_RB_rbody_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]);
@@ -74,9 +74,9 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_rbody_sparsity_out(casadi_int i)
 CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   out C_RB[36]: C_RB (6x6, column-major)
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   out C_RB[36]: C_RB: kg/s, kg m/s, kg m^2/s (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -97,9 +97,9 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_out(casadi_i
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_C_RB_co: C_RB, linear-velocity-independent parametrization (3.63) with I_b.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   out C_RB[36]: C_RB (6x6, column-major)
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   out C_RB[36]: C_RB: kg/s, kg m/s, kg m^2/s (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_C_RB_co_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_co(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -119,10 +119,10 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_co_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_co_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_co_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_coriolis: C_RB(nu) nu, the Coriolis-centripetal forces (same for every parametrization).
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   out C_RB_nu[6]: C_RB(nu) nu = [X, Y, Z, K, M, N]: N, N m
+/* rbk_coriolis: C_RB(nu) nu, the same for every parametrization.
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   out C_RB_nu[6]: [X, Y, Z, K, M, N]: N, N m
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_coriolis_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB_nu[6]);
 CASADI_SYMBOL_EXPORT int rbk_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -143,10 +143,10 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_coriolis_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_coriolis_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_tau_RB: Inverse dynamics tau_RB = M_RB nu_dot + C_RB(nu) nu.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  nu_dot[6]: nu_dot = d nu/dt in {b}: m/s^2, rad/s^2
- *   out tau[6]: tau: N, N m
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  nu_dot[6]: d nu/dt in {b}: m/s^2, rad/s^2
+ *   out tau[6]: tau_RB: N, N m
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_tau_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real tau[6]);
 CASADI_SYMBOL_EXPORT int rbk_tau_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -166,11 +166,11 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_tau_RB_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_tau_RB_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_tau_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu).
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  tau[6]: tau = [X, Y, Z, K, M, N] in {b}: N, N m
- *   out nu_dot[6]: nu_dot: m/s^2, rad/s^2
+/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out nu_dot[6]: m/s^2, rad/s^2
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_nudot_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
 CASADI_SYMBOL_EXPORT int rbk_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -190,12 +190,12 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_nudot_jac: Jacobians of the forward dynamics: d nu_dot/d nu and d nu_dot/d tau.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  tau[6]: tau = [X, Y, Z, K, M, N] in {b}: N, N m
- *   out dnudot_dnu[36]: d nu_dot / d nu: 1/s (6x6, column-major)
- *   out dnudot_dtau[36]: d nu_dot / d tau = M_RB^-1 (6x6, column-major)
+/* rbk_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out dnudot_dnu[36]: 1/s (6x6, column-major)
+ *   out dnudot_dtau[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_nudot_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
 CASADI_SYMBOL_EXPORT int rbk_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -216,7 +216,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_C_RB_lin: Linearized C*_RB = M_RB L U (3.67).
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  U[1]: forward speed of nu_0 = [U, 0, 0, 0, 0, 0]: m/s
  *   out C_RB_lin[36]: C*_RB: kg/s, kg m/s (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
@@ -238,11 +238,11 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lin_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lin_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_linss: Continuous linear model: A = -M_RB^-1 C*_RB, B = M_RB^-1.
- *   in  p[10]: p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2 (inertia about the CG)
+/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  U[1]: forward speed of nu_0 = [U, 0, 0, 0, 0, 0]: m/s
- *   out A[36]: A: 1/s (6x6, column-major)
- *   out B[36]: B = M_RB^-1 (6x6, column-major)
+ *   out A[36]: 1/s (6x6, column-major)
+ *   out B[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]);
 CASADI_SYMBOL_EXPORT int rbk_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);

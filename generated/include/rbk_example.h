@@ -28,7 +28,7 @@
 extern "C" {
 #endif
 
-/* rbk_example_M_RB: Rigid-body system inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).
+/* rbk_example_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).
  *   out M_RB[36]: M_RB: kg, kg m, kg m^2 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_example_M_RB_eval(casadi_real M_RB[36]);
@@ -49,9 +49,9 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_M_RB_sparsity_in(casadi_int i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_M_RB_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_M_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_coriolis: C_RB(nu) nu, the Coriolis-centripetal forces (same for every parametrization).
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   out C_RB_nu[6]: C_RB(nu) nu = [X, Y, Z, K, M, N]: N, N m
+/* rbk_example_coriolis: C_RB(nu) nu, the same for every parametrization.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   out C_RB_nu[6]: [X, Y, Z, K, M, N]: N, N m
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_example_coriolis_eval(const casadi_real nu[6], casadi_real C_RB_nu[6]);
 CASADI_SYMBOL_EXPORT int rbk_example_coriolis(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -71,10 +71,10 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_coriolis_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_coriolis_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_coriolis_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu).
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  tau[6]: tau = [X, Y, Z, K, M, N] in {b}: N, N m
- *   out nu_dot[6]: nu_dot: m/s^2, rad/s^2
+/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out nu_dot[6]: m/s^2, rad/s^2
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -94,11 +94,11 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_in(casadi_int 
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_nudot_jac: Jacobians of the forward dynamics: d nu_dot/d nu and d nu_dot/d tau.
- *   in  nu[6]: nu = [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  tau[6]: tau = [X, Y, Z, K, M, N] in {b}: N, N m
- *   out dnudot_dnu[36]: d nu_dot / d nu: 1/s (6x6, column-major)
- *   out dnudot_dtau[36]: d nu_dot / d tau = M_RB^-1 (6x6, column-major)
+/* rbk_example_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out dnudot_dnu[36]: 1/s (6x6, column-major)
+ *   out dnudot_dtau[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_example_nudot_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
@@ -118,9 +118,9 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_in(casadi_
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_linss: Continuous linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
- *   out A[36]: A: 1/s (6x6, column-major)
- *   out B[36]: B = M_RB^-1 (6x6, column-major)
+/* rbk_example_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
+ *   out A[36]: 1/s (6x6, column-major)
+ *   out B[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
 int rbk_example_linss_eval(casadi_real A[36], casadi_real B[36]);
 CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);

@@ -7,7 +7,7 @@
 
 #include "rbk.h"
 
-/* rbk_M_RB: Rigid-body system inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (27 flops) */
+/* rbk_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (27 flops) */
 int rbk_M_RB_eval(const casadi_real p[10], casadi_real M_RB[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
@@ -528,7 +528,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_co_work(casadi_int* sz_arg, casadi_int* sz_res
   return 0;
 }
 
-/* rbk_coriolis: C_RB(nu) nu, the Coriolis-centripetal forces (same for every parametrization). (79 flops) */
+/* rbk_coriolis: C_RB(nu) nu, the same for every parametrization. (79 flops) */
 int rbk_coriolis_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB_nu[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
@@ -734,7 +734,7 @@ CASADI_SYMBOL_EXPORT int rbk_tau_RB_work(casadi_int* sz_arg, casadi_int* sz_res,
   return 0;
 }
 
-/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu). (157 flops) */
+/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (157 flops) */
 int rbk_nudot_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
@@ -849,7 +849,7 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, 
   return 0;
 }
 
-/* rbk_nudot_jac: Jacobians of the forward dynamics: d nu_dot/d nu and d nu_dot/d tau. (419 flops) */
+/* rbk_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (417 flops) */
 int rbk_nudot_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
@@ -1229,7 +1229,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_linss: Continuous linear model: A = -M_RB^-1 C*_RB, B = M_RB^-1. (125 flops) */
+/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (124 flops) */
 int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];

@@ -7,7 +7,7 @@
 
 #include "rbk_example.h"
 
-/* rbk_example_M_RB: Rigid-body system inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (6 flops) */
+/* rbk_example_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (0 flops) */
 int rbk_example_M_RB_eval(casadi_real M_RB[36]) {
   M_RB[0] = 1000;
   M_RB[1] = 0;
@@ -100,7 +100,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_M_RB_work(casadi_int* sz_arg, casadi_int* s
   return 0;
 }
 
-/* rbk_example_coriolis: C_RB(nu) nu, the Coriolis-centripetal forces (same for every parametrization). (61 flops) */
+/* rbk_example_coriolis: C_RB(nu) nu, the same for every parametrization. (59 flops) */
 int rbk_example_coriolis_eval(const casadi_real nu[6], casadi_real C_RB_nu[6]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
@@ -180,7 +180,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_coriolis_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu). (64 flops) */
+/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (61 flops) */
 int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
@@ -267,7 +267,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* 
   return 0;
 }
 
-/* rbk_example_nudot_jac: Jacobians of the forward dynamics: d nu_dot/d nu and d nu_dot/d tau. (45 flops) */
+/* rbk_example_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (33 flops) */
 int rbk_example_nudot_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
@@ -413,7 +413,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_work(casadi_int* sz_arg, casadi_i
   return 0;
 }
 
-/* rbk_example_linss: Continuous linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (7 flops) */
+/* rbk_example_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (0 flops) */
 int rbk_example_linss_eval(casadi_real A[36], casadi_real B[36]) {
   A[0] = 0;
   A[1] = 0;
