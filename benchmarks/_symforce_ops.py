@@ -21,6 +21,39 @@ from symforce import codegen  # noqa: E402
 P_NAMES = "m x_g y_g z_g I_x I_y I_z I_xy I_xz I_yz".split()
 
 
+def make_function(entries: list[str], parametric: bool):  # type: ignore[no-untyped-def]
+    """A typed Python function SymForce's Codegen accepts, returning the given entries."""
+    n_out = len(entries)
+    out_t = sf.matrix_type_from_shape((n_out, 1))
+
+    def build(nu, tau, p):  # type: ignore[no-untyped-def]
+        subs = {f"nu_{i}": nu[i] for i in range(6)} | {f"tau_{i}": tau[i] for i in range(6)}
+        subs |= {n: p[i] for i, n in enumerate(P_NAMES)}
+        vals = [
+            sf.sympy.sympify(e).subs({sf.Symbol(k): v for k, v in subs.items()}) for e in entries
+        ]
+        return out_t(sf.Matrix(n_out, 1, vals))
+
+    if parametric:
+
+        def f(nu, tau, p):  # type: ignore[no-untyped-def]
+            return build(nu, tau, p)
+
+        f.__annotations__ = {
+            "nu": sf.V6,
+            "tau": sf.V6,
+            "p": sf.matrix_type_from_shape((10, 1)),
+            "return": out_t,
+        }
+    else:
+
+        def f(nu, tau):  # type: ignore[no-untyped-def]
+            return build(nu, tau, [0] * 10)
+
+        f.__annotations__ = {"nu": sf.V6, "tau": sf.V6, "return": out_t}
+    return f
+
+
 def main() -> int:
     spec = json.loads(Path(sys.argv[1]).read_text())
     out = Path(sys.argv[2])
@@ -28,29 +61,7 @@ def main() -> int:
     for name, entries in spec.items():
         text = " ".join(entries)
         parametric = any(re.search(rf"\b{n}\b", text) for n in P_NAMES)
-        n_out = len(entries)
-
-        def build(nu: sf.V6, tau: sf.V6, p: sf.Matrix) -> sf.Matrix:
-            subs = {f"nu_{i}": nu[i] for i in range(6)} | {f"tau_{i}": tau[i] for i in range(6)}
-            subs |= {n: p[i] for i, n in enumerate(P_NAMES)}
-            vals = [
-                sf.sympy.sympify(e).subs({sf.Symbol(k): v for k, v in subs.items()})
-                for e in entries
-            ]
-            return sf.Matrix(n_out, 1, vals)
-
-        out_t = sf.matrix_type_from_shape((n_out, 1))
-        p_t = sf.matrix_type_from_shape((10, 1))
-
-        def f_param(nu, tau, p):  # type: ignore[no-untyped-def]
-            return out_t(build(nu, tau, p))
-
-        def f_vessel(nu, tau):  # type: ignore[no-untyped-def]
-            return out_t(build(nu, tau, sf.Matrix(10, 1, [0] * 10)))
-
-        f_param.__annotations__ = {"nu": sf.V6, "tau": sf.V6, "p": p_t, "return": out_t}
-        f_vessel.__annotations__ = {"nu": sf.V6, "tau": sf.V6, "return": out_t}
-        fn = f_param if parametric else f_vessel
+        fn = make_function(entries, parametric)
         cg = codegen.Codegen.function(func=fn, config=codegen.CppConfig(), name=name)
         data = cg.generate_function(output_dir=out / name, skip_directory_nesting=True)
         src = "\n".join(Path(f).read_text() for f in data.generated_files if str(f).endswith(".h"))

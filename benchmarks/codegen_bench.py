@@ -159,7 +159,7 @@ def callgrind_per_call(exe: Path, name: str, calls: int = 2000) -> float | None:
 
 def symforce_flops(python: str, work: Path) -> dict[str, int]:
     """SymForce 0.12's C++ codegen of the same naive matrix-form expressions ("Total ops")."""
-    body, p = RigidBody.symbolic("sympy")
+    body, _ = RigidBody.symbolic("sympy")
     nu = sp.Matrix(sp.symbols("nu_0:6", real=True))
     tau = sp.Matrix(sp.symbols("tau_0:6", real=True))
     vb = load_vessel().body
