@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import json
 import keyword
+import os
 import re
+import shutil
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -18,7 +21,7 @@ import numpy as np
 
 from codegen.c_file import comment_safe, render_header, render_source
 from codegen.routines import parametric_routines, vessel_routines
-from rbk_sym.atomic import write_files_atomically
+from rbk_sym.atomic import umask, write_files_atomically
 from rbk_sym.linear import zoh
 from rbk_sym.vessel import Vessel
 
@@ -221,6 +224,17 @@ def write_tree(out_dir: str | Path, files: dict[str, str]) -> list[str]:
     staged[MANIFEST] = (
         "# Files generated here by rbk-sym generate; the next run replaces only these.\n" + manifest
     )
+    if not out.exists():  # a new DIR appears whole or not at all
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+        try:
+            write_files_atomically(tmp, staged)
+            tmp.chmod(0o777 & ~umask())
+            os.rename(tmp, out)
+        finally:
+            if tmp.exists():
+                shutil.rmtree(tmp)
+        return sorted(files)
     write_files_atomically(out, staged)
     for rel in sorted(set(old) - set(files)):
         p = out / rel

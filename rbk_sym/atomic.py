@@ -7,7 +7,7 @@ import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["write_files_atomically"]
+__all__ = ["umask", "write_files_atomically"]
 
 
 def write_files_atomically(out_dir: str | Path, files: Mapping[str, str]) -> list[Path]:
@@ -24,10 +24,15 @@ def write_files_atomically(out_dir: str | Path, files: Mapping[str, str]) -> lis
             target = out / rel
             target.parent.mkdir(parents=True, exist_ok=True)
             fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write(text)
-            os.chmod(name, 0o666 & ~_umask())  # mkstemp makes 0600; give what open() would
             staged.append((Path(name), target))
+            try:
+                fh = os.fdopen(fd, "w", encoding="utf-8", newline="\n")
+            except BaseException:
+                os.close(fd)
+                raise
+            with fh:
+                fh.write(text)
+            os.chmod(name, 0o666 & ~umask())  # mkstemp makes 0600; give what open() would
         for tmp, target in staged:
             os.replace(tmp, target)
     finally:
@@ -37,7 +42,8 @@ def write_files_atomically(out_dir: str | Path, files: Mapping[str, str]) -> lis
     return [t for _, t in staged]
 
 
-def _umask() -> int:
+def umask() -> int:
+    """The process umask (read by setting and restoring it)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask

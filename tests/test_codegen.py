@@ -355,3 +355,38 @@ def test_names_cannot_inject_code() -> None:
             ref = [ln for ln in clean[rel].splitlines() if not ln.lstrip().startswith(("/*", "*"))]
             assert code == ref, rel  # only comments differ
     assert json.loads(files["linear_model.json"])["vessel"] == evil  # JSON escapes it itself
+
+
+def test_no_dynamic_memory_no_mutable_globals(fresh: Path) -> None:
+    for rel in ("src/rbk.c", "src/rbk_example.c"):
+        src = (fresh / rel).read_text()
+        assert "malloc" not in src and "free(" not in src
+        for line in src.splitlines():
+            if line.startswith("static") and "(" not in line.split("=")[0]:
+                assert line.startswith("static const "), line  # file-scope data is read-only
+
+
+def test_interrupted_write_leaves_previous_output_whole(
+    fresh: Path, tmp_path: Path, monkeypatch
+) -> None:  # type: ignore[no-untyped-def]
+    import os
+
+    import rbk_sym.atomic as atomic
+    from codegen.project import write_tree
+
+    out = tmp_path / "g"
+    shutil.copytree(fresh, out)
+    before = _tree(out)
+    files, _ = generate_files(load_vessel(), "rbk_other", 2.0, 0.2)
+    real_fdopen, n = os.fdopen, {"k": 0}
+
+    def failing_fdopen(*a, **k):  # type: ignore[no-untyped-def]
+        n["k"] += 1
+        if n["k"] == 5:
+            raise KeyboardInterrupt  # as if the user pressed Ctrl-C while files were staged
+        return real_fdopen(*a, **k)
+
+    monkeypatch.setattr(atomic.os, "fdopen", failing_fdopen)
+    with pytest.raises(KeyboardInterrupt):
+        write_tree(out, files)
+    assert _tree(out) == before  # no file changed, no temporary left behind
