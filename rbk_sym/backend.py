@@ -80,6 +80,10 @@ class Backend:
         """Matrix ``a b^T`` of two column vectors."""
         return a @ b.T
 
+    def row(self, v: Expr) -> Expr:
+        """A column vector as a 1 x n matrix."""
+        return v.T
+
     def cross(self, a: Expr, b: Expr) -> Expr:
         """The library's own cross product (an independent reference for ``S(a) b``)."""
         raise NotImplementedError
@@ -87,6 +91,32 @@ class Backend:
     def to_numpy(self, x: Expr) -> np.ndarray:
         """Numeric value as a float array (vectors 1-D, matrices 2-D)."""
         raise NotImplementedError
+
+    # Elementary functions of a scalar (kinematics, quadratic damping).
+    def sin(self, x: Expr) -> Expr:
+        raise NotImplementedError
+
+    def cos(self, x: Expr) -> Expr:
+        raise NotImplementedError
+
+    def fabs(self, x: Expr) -> Expr:
+        raise NotImplementedError
+
+    def atan2(self, y: Expr, x: Expr) -> Expr:
+        raise NotImplementedError
+
+    def asin(self, x: Expr) -> Expr:
+        raise NotImplementedError
+
+    def elementwise(self, fn: str, v: Expr) -> Expr:
+        """``fn`` (``"sin"``, ``"cos"``, ``"fabs"``) of each entry of a column vector."""
+        f = getattr(self, fn)
+        return self.vector([f(v[i]) for i in range(int(np.prod(np.shape(v))))])
+
+    @property
+    def numeric(self) -> bool:
+        """True when values are plain numbers (numpy): numeric checks can run."""
+        return False
 
 
 class NumpyBackend(Backend):
@@ -134,11 +164,33 @@ class NumpyBackend(Backend):
     def outer(self, a: Expr, b: Expr) -> Expr:
         return np.outer(a, b)
 
+    def row(self, v: Expr) -> Expr:
+        return np.reshape(v, (1, -1))
+
     def cross(self, a: Expr, b: Expr) -> Expr:
         return np.cross(a, b)
 
     def to_numpy(self, x: Expr) -> np.ndarray:
         return np.asarray(x, dtype=float)
+
+    def sin(self, x: Expr) -> Expr:
+        return np.sin(x)
+
+    def cos(self, x: Expr) -> Expr:
+        return np.cos(x)
+
+    def fabs(self, x: Expr) -> Expr:
+        return np.abs(x)
+
+    def atan2(self, y: Expr, x: Expr) -> Expr:
+        return np.arctan2(y, x)
+
+    def asin(self, x: Expr) -> Expr:
+        return np.arcsin(np.clip(x, -1.0, 1.0))
+
+    @property
+    def numeric(self) -> bool:
+        return True
 
 
 class SympyBackend(Backend):
@@ -194,6 +246,21 @@ class SympyBackend(Backend):
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(sp.Matrix(x).evalf(), dtype=float)
         return a.reshape(-1) if a.shape[1] == 1 else a
+
+    def sin(self, x: Expr) -> Expr:
+        return sp.sin(x)
+
+    def cos(self, x: Expr) -> Expr:
+        return sp.cos(x)
+
+    def fabs(self, x: Expr) -> Expr:
+        return sp.Abs(x)
+
+    def atan2(self, y: Expr, x: Expr) -> Expr:
+        return sp.atan2(y, x)
+
+    def asin(self, x: Expr) -> Expr:
+        return sp.asin(x)
 
 
 class CasadiBackend(Backend):
@@ -252,6 +319,21 @@ class CasadiBackend(Backend):
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(ca.DM(x), dtype=float)
         return a.reshape(-1) if a.shape[1] == 1 else a
+
+    def sin(self, x: Expr) -> Expr:
+        return ca.sin(x)
+
+    def cos(self, x: Expr) -> Expr:
+        return ca.cos(x)
+
+    def fabs(self, x: Expr) -> Expr:
+        return ca.fabs(x)
+
+    def atan2(self, y: Expr, x: Expr) -> Expr:
+        return ca.atan2(y, x)
+
+    def asin(self, x: Expr) -> Expr:
+        return ca.asin(x)
 
 
 _NUMPY = NumpyBackend()

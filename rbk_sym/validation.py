@@ -7,7 +7,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["check_inertia", "check_mass", "check_positive_vector", "check_vector"]
+__all__ = [
+    "check_inertia",
+    "check_mass",
+    "check_matrix",
+    "check_positive_vector",
+    "check_psd",
+    "check_symmetric",
+    "check_vector",
+]
 
 #: Relative tolerance for symmetry and the triangle inequality (round-off, not physics).
 REL_TOL = 1e-9
@@ -79,3 +87,30 @@ def check_inertia(tensor: Any, field: str = "inertia_cg", triangle: bool = True)
             "the triangle inequality I1 + I2 >= I3 that every rigid body satisfies"
         )
     return A
+
+
+def check_matrix(x: Any, n: int, field: str) -> np.ndarray:
+    """An ``n x n`` matrix of finite numbers (a list of ``n`` rows)."""
+    if isinstance(x, (str, bytes)) or not hasattr(x, "__len__") or len(x) != n:
+        raise ValueError(f"{field}: must be a {n}x{n} matrix (a list of {n} rows of {n} numbers)")
+    return np.array([check_vector(row, n, f"{field}[{i}]") for i, row in enumerate(x)])
+
+
+def check_symmetric(A: np.ndarray, field: str) -> np.ndarray:
+    scale = float(np.max(np.abs(A))) or 1.0
+    if float(np.max(np.abs(A - A.T))) > REL_TOL * scale:
+        i, j = np.unravel_index(int(np.argmax(np.abs(A - A.T))), A.shape)
+        raise ValueError(
+            f"{field}: must be symmetric ({field}[{i}][{j}] = {A[i, j]!r} but "
+            f"{field}[{j}][{i}] = {A[j, i]!r})"
+        )
+    return (A + A.T) / 2
+
+
+def check_psd(A: np.ndarray, field: str, rule: str, strict: bool = False) -> None:
+    """Symmetric ``A`` positive semidefinite (or definite when ``strict``), up to round-off."""
+    lam = np.linalg.eigvalsh((A + A.T) / 2)
+    scale = float(np.max(np.abs(A))) or 1.0
+    bad = lam[0] <= REL_TOL * scale if strict else lam[0] < -REL_TOL * scale
+    if bad:
+        raise ValueError(f"{field}: {rule} (smallest eigenvalue {lam[0]:.6g})")
