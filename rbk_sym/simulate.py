@@ -61,7 +61,7 @@ def simulate(
         raise ValueError(f"x0: must have {ss.nx} entries for this model (got {x0.size})")
     if tau.shape != (ss.nu,):
         raise ValueError(f"tau: must have {ss.nu} entries for this model (got {tau.size})")
-    n = int(round(T / dt))
+    n = round(T / dt)
     grid = np.linspace(0.0, n * dt, n + 1)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.nu)
     dae = {"x": x, "p": u, "ode": ss.f(x, u)}
@@ -80,12 +80,17 @@ def simulate(
         out = np.array(F(x0=xk, p=tau)["xf"]).T
         X.extend(out)
         xk = out[-1]
-        if attitude == "euler" and dofs == "6dof" and np.any(np.abs(np.cos(out[:, 4])) < SINGULAR_COS * 1e3):
-            raise ValueError("theta reached +-90 deg: the Euler-angle model is singular there; use --attitude quaternion")
+        euler6 = attitude == "euler" and dofs == "6dof"
+        if euler6 and np.any(np.abs(np.cos(out[:, 4])) < SINGULAR_COS * 1e3):
+            raise ValueError(
+                "theta reached +-90 deg: the Euler-angle model is singular there; "
+                "use --attitude quaternion"
+            )
         if not np.all(np.isfinite(out)):
             raise ValueError(f"the integration diverged near t = {grid[stop]:.6g} s")
         if progress:
-            print(f"\rsimulating: t = {grid[stop]:.2f} / {grid[-1]:.2f} s", end="", file=progress, flush=True)
+            msg = f"\rsimulating: t = {grid[stop]:.2f} / {grid[-1]:.2f} s"
+            print(msg, end="", file=progress, flush=True)
     if progress:
         print(file=progress)
     return Trajectory(grid, np.array(X), ss, integrator)

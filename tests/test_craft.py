@@ -148,7 +148,9 @@ def test_restoring_matches_hand_values(phi: float, theta: float, psi: float) -> 
     r_g, r_b = np.array([0.1, -0.05, 0.3]), np.array([0.0, 0.02, -0.1])
     g = g_submerged(W, B, r_g, r_b, Rzyx(phi, theta, psi))
     np.testing.assert_allclose(g, _gvect(W, B, theta, phi, r_g, r_b), atol=1e-12)
-    if phi == theta == psi == 0:  # upright: net buoyancy B - W up (g on the left-hand side), moments of the CG-CB offset
+    if (
+        phi == theta == psi == 0
+    ):  # upright: net buoyancy B - W up (g on the left-hand side), moments of the CG-CB offset
         np.testing.assert_allclose(
             g, [0, 0, B - W, -(r_g[1] * W - r_b[1] * B), r_g[0] * W - r_b[0] * B, 0], atol=1e-12
         )
