@@ -1,4 +1,4 @@
-"""Command line: ``rbk-sym show``, ``verify`` and ``generate``.
+"""Command line: ``rbk-sym show``, ``verify``, ``generate`` and ``simulate``.
 
 User mistakes give one line on stderr and exit status 2.
 """
@@ -36,7 +36,7 @@ def _finite(text: str) -> float:
 
 def _cmd_show(args: argparse.Namespace) -> int:
     vessel = load_vessel(args.vessel)
-    data = show_data(vessel, args.nu, args.U)
+    data = show_data(vessel, args.nu, args.U, args.eta, args.tau)
     print(json.dumps(data, indent=2) if args.json else show_text(data))
     return 0
 
@@ -86,6 +86,59 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from rbk_sym.backend import NumpyBackend
+    from rbk_sym.kinematics import euler_to_quat
+    from rbk_sym.sim_report import summary, write_csv, write_plot
+    from rbk_sym.simulate import simulate
+
+    vessel = load_vessel(args.vessel)
+    craft = vessel.model
+    eta0, nu0 = np.asarray(args.eta0), np.asarray(args.nu0)
+    tau = np.asarray(args.tau)
+    if args.dofs != "6dof":
+        from rbk_sym.craft import DOF_SETS
+
+        ie, iv = DOF_SETS[args.dofs]
+        x0 = np.r_[eta0[list(ie)], nu0[list(iv)]]
+        tau = tau[list(iv)]
+    elif args.attitude == "quaternion":
+        x0 = np.r_[eta0[:3], euler_to_quat(NumpyBackend(), *eta0[3:]), nu0]
+    else:
+        x0 = np.r_[eta0, nu0]
+    progress = None if args.json else sys.stderr
+    traj = simulate(
+        craft, x0, tau, args.T, args.dt, attitude=args.attitude, dofs=args.dofs,
+        integrator=args.integrator, progress=progress,
+    )  # fmt: skip
+    info = summary(craft, traj)
+    if args.csv:
+        write_csv(args.csv, traj)
+    if args.plot:
+        write_plot(
+            args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {args.T:g} s"
+        )
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    fmt = lambda v: " ".join(f"{x:.6g}" for x in v)  # noqa: E731
+    print(f"vessel {vessel.name}: {args.dofs} {info['attitude']} model, {info['integrator']}, "
+          f"{len(traj.t) - 1} steps of {args.dt:g} s")  # fmt: skip
+    print(f"t = {info['t_final']:g} s")
+    print(f"eta = [{fmt(info['eta'])}]   (m, rad)")
+    print(f"nu  = [{fmt(info['nu'])}]   (m/s, rad/s)")
+    T0, T1 = info["kinetic_energy"]
+    print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; max relative drift of "
+          f"{'kinetic + potential' if craft.restoring is not None else 'kinetic'} energy "
+          f"{info['max_relative_energy_drift']:.3g}")  # fmt: skip
+    for what, path in (("csv", args.csv), ("plot", args.plot)):
+        if path:
+            print(f"wrote {what}: {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -103,6 +156,15 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--U", type=_finite, default=CHAPTER_U, metavar="SPEED",
         help="forward speed of the linearization, m/s (default 1)",
+    )  # fmt: skip
+    s.add_argument(
+        "--eta", nargs=6, type=_finite, default=[0.0] * 6,
+        metavar=("x", "y", "z", "phi", "theta", "psi"),
+        help="position (m) and zyx Euler angles (rad) in {n} (default 0)",
+    )  # fmt: skip
+    s.add_argument(
+        "--tau", nargs=6, type=_finite, default=[0.0] * 6, metavar=("X", "Y", "Z", "K", "M", "N"),
+        help="generalized force in {b}, N and N m (default 0)",
     )  # fmt: skip
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=_cmd_show)
@@ -137,6 +199,56 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--dt", type=_positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
     g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
     g.set_defaults(func=_cmd_generate)
+
+    m = sub.add_parser(
+        "simulate",
+        help="integrate the marine-craft model under a constant tau (CasADi CVODES)",
+        description="Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
+        "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot.",
+    )
+    m.add_argument(
+        "--vessel", metavar="FILE", help="vessel file or shipped name (default: example)"
+    )
+    m.add_argument(
+        "--eta0",
+        nargs=6,
+        type=_finite,
+        default=[0.0] * 6,
+        metavar=("x", "y", "z", "phi", "theta", "psi"),
+        help="m and rad (default 0)",
+    )
+    m.add_argument(
+        "--nu0",
+        nargs=6,
+        type=_finite,
+        default=list(CHAPTER_NU),
+        metavar=("u", "v", "w", "p", "q", "r"),
+        help="m/s, rad/s (default: the chapter's nu)",
+    )
+    m.add_argument(
+        "--tau",
+        nargs=6,
+        type=_finite,
+        default=[0.0] * 6,
+        metavar=("X", "Y", "Z", "K", "M", "N"),
+        help="N, N m (default 0)",
+    )
+    m.add_argument("--T", type=_positive, default=20.0, metavar="SECONDS", help="duration (20)")
+    m.add_argument(
+        "--dt", type=_positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
+    )
+    m.add_argument(
+        "--attitude",
+        choices=("quaternion", "euler"),
+        default="quaternion",
+        help="6-DOF attitude states (default quaternion: no singularity)",
+    )
+    m.add_argument("--dofs", choices=("6dof", "4dof", "3dof"), default="6dof")
+    m.add_argument("--integrator", choices=("cvodes", "rk"), default="cvodes")
+    m.add_argument("--csv", metavar="FILE", help="write t, eta, nu as CSV")
+    m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
+    m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.set_defaults(func=_cmd_simulate)
     return p
 
 

@@ -7,7 +7,12 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.backend import NumpyBackend
+from rbk_sym.hydrodynamics import C_A, damping
+from rbk_sym.kinematics import Rzyx
 from rbk_sym.vessel import Vessel
+
+NP = NumpyBackend()
 
 __all__ = ["CHAPTER_NU", "CHAPTER_U", "format_matrix", "show_data", "show_text"]
 
@@ -23,6 +28,12 @@ _TITLES = {
     "C_RB_lagrangian": "C_RB, Lagrangian parametrization (Theorem 3.2), as MSS m2c",
     "coriolis": "C_RB(nu) nu, the same from every parametrization [X Y Z K M N]",
     "C_RB_lin": "linearized C*_RB = M_RB L U about nu_0 = [U 0 0 0 0 0] (3.67)",
+    "M": "system inertia matrix M = M_RB + M_A",
+    "C_A": "added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A",
+    "D": "damping force D(nu_r) nu_r [X Y Z K M N]",
+    "g": "restoring force g(eta) [X Y Z K M N]",
+    "nudot": "nu_dot from the full model at eta, nu, tau",
+    "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu]",
 }
 
 
@@ -31,14 +42,37 @@ def _clean(a: np.ndarray) -> Any:
     return (np.asarray(a, dtype=float) + 0.0).tolist()
 
 
-def show_data(vessel: Vessel, nu: Sequence[float], U: float) -> dict[str, Any]:
-    """Every quantity ``show`` prints, as plain lists (matrices as lists of rows)."""
+def show_data(
+    vessel: Vessel,
+    nu: Sequence[float],
+    U: float,
+    eta: Sequence[float] = (0.0,) * 6,
+    tau: Sequence[float] = (0.0,) * 6,
+) -> dict[str, Any]:
+    """Every quantity ``show`` prints, as plain lists (matrices as lists of rows).
+
+    The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``.
+    """
     b = vessel.body
+    craft = vessel.model
     nu_a = np.asarray(nu, dtype=float)
+    eta_a = np.asarray(eta, dtype=float)
+    tau_a = np.asarray(tau, dtype=float)
+    R = np.asarray(Rzyx(*eta_a[3:]), dtype=float)
+    nu_r = nu_a - np.asarray(craft.nu_c(NP, R), dtype=float)
     return {
         "vessel": vessel.name,
         "nu": _clean(nu_a),
         "U": float(U),
+        "eta": _clean(eta_a),
+        "tau": _clean(tau_a),
+        "nu_r": _clean(nu_r),
+        "M": _clean(craft.M()),
+        "C_A": _clean(C_A(craft.M_A, nu_r)),
+        "D": _clean(damping(craft.D, craft.d_quad, nu_r)),
+        "g": _clean(craft.restoring_force(NP, eta_a[:3], R)),
+        "nudot": _clean(craft.nudot(NP, eta_a[:3], R, nu_a, tau_a)),
+        "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),
         "M_RB": _clean(b.M_RB()),
         "I_b": _clean(b.I_b()),
         "C_RB_rbody": _clean(b.C_RB_rbody(nu_a)),
@@ -70,7 +104,13 @@ def format_matrix(name: str, a: Any) -> str:
 def show_text(data: dict[str, Any]) -> str:
     """The human-readable form of :func:`show_data`."""
     nu = " ".join(f"{x:g}" for x in data["nu"])
-    out = [f"vessel: {data['vessel']}    nu = [{nu}]    U = {data['U']:g} m/s", ""]
+    eta = " ".join(f"{x:g}" for x in data["eta"])
+    tau = " ".join(f"{x:g}" for x in data["tau"])
+    out = [
+        f"vessel: {data['vessel']}    nu = [{nu}]    U = {data['U']:g} m/s",
+        f"eta = [{eta}]    tau = [{tau}]",
+        "",
+    ]
     for key, title in _TITLES.items():
         out += [f"% {title}", format_matrix(key, data[key]), ""]
     return "\n".join(out)

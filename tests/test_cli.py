@@ -55,3 +55,57 @@ def test_show_options_and_console_script(tmp_path: Path) -> None:
     # Hand value: nu2 x m nu1 = [0, 0, 1] x [6, 0, 0] = [0, 6, 0]; no moment for a CG at the CO.
     np.testing.assert_allclose(d["coriolis"], [0, 6, 0, 0, 0, 0], atol=1e-12)
     assert d["C_RB_lin"][1][5] == 12.0 and d["C_RB_lin"][2][4] == -12.0
+
+
+MODEL_KEYS = {"M", "C_A", "D", "g", "nudot", "xdot"}
+
+
+def test_show_json_has_the_model_terms(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["show", "--vessel", "remus100", "--json", "--eta", "0", "0", "5", "0.1", "0.2", "0",
+                 "--tau", "10", "0", "0", "0", "0", "1"]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    assert MODEL_KEYS <= set(d)
+    M = np.array(d["M"])
+    np.testing.assert_allclose(M, M.T)
+    # nu_dot solves the model: M nu_dot = tau - C_RB nu - C_A nu - D - g (no current here).
+    nu, tau = np.array(d["nu"]), np.array(d["tau"])
+    C_A = np.array(d["C_A"])
+    from rbk_sym import load_vessel
+
+    b = load_vessel("remus100").body
+    rhs = tau - b.coriolis(nu) - C_A @ nu - np.array(d["D"]) - np.array(d["g"])
+    np.testing.assert_allclose(M @ np.array(d["nudot"]), rhs, rtol=1e-9, atol=1e-9)
+    assert d["xdot"][6:] == d["nudot"]
+
+
+def test_simulate_json_csv_and_plot(tmp_path: Path) -> None:
+    csv, png = tmp_path / "run.csv", tmp_path / "run.png"
+    r = subprocess.run(
+        [sys.executable, "-m", "rbk_sym", "simulate", "--vessel", "otter", "--tau", "50", "0", "0", "0", "0", "5",
+         "--nu0", "0", "0", "0", "0", "0", "0", "--T", "10", "--dt", "0.1", "--csv", str(csv), "--plot", str(png), "--json"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    d = json.loads(r.stdout)
+    assert set(d) >= {"t_final", "eta", "nu", "kinetic_energy", "max_relative_energy_drift"}
+    assert d["t_final"] == 10.0 and d["nu"][0] > 0.1 and d["kinetic_energy"][0] == 0.0
+    rows = csv.read_text().splitlines()
+    assert rows[0] == "t,x,y,z,phi,theta,psi,u,v,w,p,q,r" and len(rows) == 102
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_simulate_free_body_conserves_energy(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["simulate", "--json", "--T", "30"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["max_relative_energy_drift"] < 1e-8
+    assert abs(d["kinetic_energy"][1] / d["kinetic_energy"][0] - 1) < 1e-8
+
+
+def test_simulate_bad_options() -> None:
+    for argv in (["--T", "-1"], ["--dt", "0"], ["--vessel", "nowhere.toml"], ["--attitude", "rpy"]):
+        r = subprocess.run(
+            [sys.executable, "-m", "rbk_sym", "simulate", *argv],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, (argv, r.stderr)
