@@ -182,10 +182,13 @@ def render_source(
     header: str, what: str, command: str, routines: Sequence[Routine]
 ) -> tuple[str, dict[str, int]]:
     """The C source and the flop count of each routine's kernel."""
-    out = [_banner(what, command), f'#include "{header}"', ""]
+    body: list[str] = []
     flops: dict[str, int] = {}
     for r in routines:
         lines, f = _routine_source(r)
-        out += lines
+        body += lines
         flops[r.name] = f
-    return "\n".join(out), flops
+    text = "\n".join(body)
+    libm = any(f"{fn}(" in text for fn in ("sin", "cos", "fabs", "sqrt"))
+    head = [_banner(what, command)] + (["#include <math.h>", ""] if libm else [])
+    return "\n".join([*head, f'#include "{header}"', "", text]), flops

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from codegen.c_file import comment_safe, render_header, render_source
-from codegen.routines import parametric_routines, vessel_routines
+from codegen.routines import craft_routines, parametric_routines, vessel_routines
 from rbk_sym.atomic import umask, write_files_atomically
 from rbk_sym.linear import zoh
 from rbk_sym.vessel import Vessel
@@ -120,6 +120,9 @@ cmake_minimum_required(VERSION 3.10)
 project({prefix} C)
 add_library({prefix} STATIC src/rbk.c src/{prefix}.c)
 target_include_directories({prefix} PUBLIC ${{CMAKE_CURRENT_SOURCE_DIR}}/include)
+if(UNIX)
+  target_link_libraries({prefix} PUBLIC m)  # sin, cos, fabs of the state-space model
+endif()
 set_target_properties({prefix} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   add_executable({prefix}_simulate examples/simulate.c)
@@ -180,7 +183,7 @@ def generate_files(
     cmd = _command(vessel, prefix, U, dt)
     name = comment_safe(vessel.name)
     par = parametric_routines()
-    ves = vessel_routines(prefix, vessel.body, U)
+    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model)
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
         "RBK_H",

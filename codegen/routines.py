@@ -12,8 +12,9 @@ from dataclasses import dataclass
 import sympy as sp
 
 from rbk_sym.body import RigidBody
+from rbk_sym.craft import MarineCraft
 
-__all__ = ["Arg", "Routine", "parametric_routines", "vessel_routines"]
+__all__ = ["Arg", "Routine", "craft_routines", "parametric_routines", "vessel_routines"]
 
 
 @dataclass(frozen=True)
@@ -61,7 +62,14 @@ SYMBOLS: dict[str, sp.Matrix] = {
     "nu_dot": sp.Matrix(sp.symbols("nud_0:6", real=True)),
     "tau": sp.Matrix(sp.symbols("tau_0:6", real=True)),
     "U": sp.Matrix([sp.Symbol("U0", real=True)]),
+    "x": sp.Matrix(sp.symbols("x_0:12", real=True)),
 }
+X_STATE = Arg(
+    "x",
+    12,
+    1,
+    "x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg",
+)
 
 _Build = Callable[[RigidBody, dict[str, sp.Expr]], tuple[sp.Matrix, ...]]
 
@@ -134,6 +142,20 @@ def parametric_routines() -> list[Routine]:
         Routine(f"rbk_{sp_.name}", sp_.doc, (P, *sp_.inputs), sp_.outputs,
                 (p, *(SYMBOLS[a.name] for a in sp_.inputs)), sp_.build(body, s))
         for sp_ in SPECS
+    ]  # fmt: skip
+
+
+def craft_routines(prefix: str, craft: MarineCraft) -> list[Routine]:
+    """``<prefix>_xdot(x, tau)`` and ``<prefix>_xdot_jac(x, tau)``: the vessel's full model."""
+    x, tau = SYMBOLS["x"], SYMBOLS["tau"]
+    f = craft.xdot(x, tau, "euler")
+    xdoc = "x_dot = [J(eta) nu; nu_dot]"
+    return [
+        Routine(f"{prefix}_xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).",
+                (X_STATE, TAU), (Arg("xdot", 12, 1, xdoc),), (x, tau), (f,)),
+        Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
+                (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
+                (x, tau), (f.jacobian(x), f.jacobian(tau))),
     ]  # fmt: skip
 
 

@@ -130,9 +130,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     print(f"eta = [{fmt(info['eta'])}]   (m, rad)")
     print(f"nu  = [{fmt(info['nu'])}]   (m/s, rad/s)")
     T0, T1 = info["kinetic_energy"]
-    print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; max relative drift of "
-          f"{'kinetic + potential' if craft.restoring is not None else 'kinetic'} energy "
-          f"{info['max_relative_energy_drift']:.3g}")  # fmt: skip
+    which = "kinetic + potential" if craft.restoring is not None else "kinetic"
+    drift = info["max_relative_energy_drift"]
+    print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; largest relative change of {which} "
+          f"energy {drift:.3g} (a drift when tau = 0 and undamped)")  # fmt: skip
     for what, path in (("csv", args.csv), ("plot", args.plot)):
         if path:
             print(f"wrote {what}: {path}")

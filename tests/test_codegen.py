@@ -76,7 +76,7 @@ def _build(src_dir: Path, out: Path, flags: list[str]) -> Path:
     lib = out / "librbk.so"
     subprocess.run(
         [GCC, *STRICT, "-O2", "-fPIC", "-shared", *flags, f"-I{src_dir / 'include'}",
-         str(src_dir / "src" / "rbk.c"), str(src_dir / "src" / "rbk_example.c"), "-o", str(lib)],
+         str(src_dir / "src" / "rbk.c"), str(src_dir / "src" / "rbk_example.c"), "-o", str(lib), "-lm"],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
     return lib
@@ -232,7 +232,7 @@ def test_sanitizers_and_null_pointers(fresh: Path, tmp_path: Path) -> None:
     subprocess.run(
         [GCC, *STRICT, "-O1", "-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
          f"-I{fresh / 'include'}", str(harness), str(fresh / "src" / "rbk.c"),
-         str(fresh / "src" / "rbk_example.c"), "-o", str(exe)],
+         str(fresh / "src" / "rbk_example.c"), "-o", str(exe), "-lm"],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
     r = subprocess.run([str(exe)], capture_output=True, text=True, check=False)
@@ -390,3 +390,49 @@ def test_interrupted_write_leaves_previous_output_whole(
     with pytest.raises(KeyboardInterrupt):
         write_tree(out, files)
     assert _tree(out) == before  # no file changed, no temporary left behind
+
+
+def _xdot_check(
+    lib_path: Path, prefix: str, vessel_name: str, rng: np.random.Generator, n: int
+) -> None:
+    L = ctypes.CDLL(str(lib_path))
+    ss = load_vessel(vessel_name).model.state_space("SX")
+    for _ in range(n):
+        x = np.r_[rng.normal(size=3), rng.uniform(-1.2, 1.2, 3), random_nu(rng, 2.0)]
+        tau = rng.normal(size=6) * 100
+        arrays = [np.ascontiguousarray(x), np.ascontiguousarray(tau), np.zeros(12)]
+        fn = getattr(L, f"{prefix}_xdot_eval")
+        assert fn(*[a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in arrays]) == 0
+        _close(arrays[2], np.array(ss.f(x, tau)).ravel(), f"{prefix}_xdot")
+        A, B = np.zeros(144), np.zeros(72)
+        arrays = [np.ascontiguousarray(x), np.ascontiguousarray(tau), A, B]
+        getattr(L, f"{prefix}_xdot_jac_eval")(
+            *[a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in arrays]
+        )
+        A_ref, B_ref = (np.array(J) for J in ss.jac(x, tau))
+        _close(A.reshape(12, 12, order="F"), A_ref, f"{prefix}_xdot_jac A")
+        _close(B.reshape(12, 6, order="F"), B_ref, f"{prefix}_xdot_jac B")
+
+
+@needs_gcc
+def test_state_space_xdot_matches_casadi(lib: Path, rng: np.random.Generator) -> None:
+    _xdot_check(lib, "rbk_example", "example", rng, 300)
+
+
+@needs_gcc
+def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) -> None:
+    """The Otter: added mass, damping with |nu_r|, surface restoring; warning-free and exact."""
+    files, _ = generate_files(load_vessel("otter"), "rbk_otter", 1.0, 0.1)
+    out = tmp_path / "otter"
+    for rel, text in files.items():
+        (out / rel).parent.mkdir(parents=True, exist_ok=True)
+        (out / rel).write_text(text)
+    lib = tmp_path / "libotter.so"
+    subprocess.run(
+        [GCC, *STRICT, "-O2", "-fPIC", "-shared", f"-I{out / 'include'}", str(out / "src" / "rbk_otter.c"), "-o", str(lib), "-lm"],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    _xdot_check(lib, "rbk_otter", "otter", rng, 300)
+    ext = ca.external("rbk_otter_xdot", str(lib))
+    x, tau = np.r_[0, 0, 0, 0.1, -0.05, 0.3, 1.0, 0.1, 0, 0, 0, 0.05], np.r_[50, 0, 0, 0, 0, 5.0]
+    _close(np.array(ext(x, tau)).ravel(), load_vessel("otter").model.xdot(x, tau), "external xdot")

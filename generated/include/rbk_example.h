@@ -140,6 +140,53 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_in(casadi_int 
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
+/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).
+ *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out xdot[12]: x_dot = [J(eta) nu; nu_dot]
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_xdot_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).
+ *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out A[144]: df/dx (12x12, column-major)
+ *   out B[72]: df/dtau (12x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_jac_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_jac_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_xdot_jac_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_jac_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_jac_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
 #ifdef __cplusplus
 }
 #endif

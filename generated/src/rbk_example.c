@@ -5,6 +5,8 @@
  * Dense matrices are column-major (CasADi's convention): M[i + 6*j] is row i, column j.
  */
 
+#include <math.h>
+
 #include "rbk_example.h"
 
 /* rbk_example_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (0 flops) */
@@ -540,6 +542,453 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int
 }
 CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 0;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles). (185 flops) */
+int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]) {
+  const casadi_real x_3 = x[3];
+  const casadi_real x_4 = x[4];
+  const casadi_real x_5 = x[5];
+  const casadi_real x_6 = x[6];
+  const casadi_real x_7 = x[7];
+  const casadi_real x_8 = x[8];
+  const casadi_real x_9 = x[9];
+  const casadi_real x_10 = x[10];
+  const casadi_real x_11 = x[11];
+  const casadi_real tau_0 = tau[0];
+  const casadi_real tau_1 = tau[1];
+  const casadi_real tau_2 = tau[2];
+  const casadi_real tau_3 = tau[3];
+  const casadi_real tau_4 = tau[4];
+  const casadi_real tau_5 = tau[5];
+  const casadi_real t0 = cos(x_5);
+  const casadi_real t1 = cos(x_4);
+  const casadi_real t2 = t1*x_6;
+  const casadi_real t3 = sin(x_3);
+  const casadi_real t4 = sin(x_5);
+  const casadi_real t5 = t3*t4;
+  const casadi_real t6 = sin(x_4);
+  const casadi_real t7 = cos(x_3);
+  const casadi_real t8 = t0*t7;
+  const casadi_real t9 = t4*t7;
+  const casadi_real t10 = t0*t3;
+  const casadi_real t11 = t3*x_10;
+  const casadi_real t12 = 1.0/t1;
+  const casadi_real t13 = t12*t6;
+  const casadi_real t14 = t7*x_11;
+  const casadi_real t15 = 10000.0*x_10 - 1000.0*x_8;
+  const casadi_real t16 = t15*x_10;
+  const casadi_real t17 = 10000.0*x_11 + 1000.0*x_7;
+  const casadi_real t18 = t17 - 1000.0*x_9;
+  const casadi_real t19 = t18*x_11;
+  const casadi_real t20 = x_10 + x_6;
+  const casadi_real t21 = t20*x_8;
+  const casadi_real t22 = t15*x_6;
+  const casadi_real t23 = t17 - 101000.0*x_9;
+  const casadi_real t24 = 125000.0*x_11 + 10000.0*x_7 - 10000.0*x_9;
+  const casadi_real t25 = 2.5000000000000001e-5*t18*x_9 - 0.025000000000000001*t20*x_10 + 0.0025000000000000001*t21 + 2.5000000000000002e-6*t22 - 2.5000000000000002e-6*t23*x_11 - 2.5000000000000002e-6*t24*x_9 - 2.5000000000000001e-5*tau_2 - 2.5000000000000002e-6*tau_4;
+  const casadi_real t26 = t23*x_10;
+  const casadi_real t27 = t18*x_6;
+  const casadi_real t28 = 501000.0*x_10 + 1000.0*x_6 - 10000.0*x_8;
+  const casadi_real t29 = t20*x_11;
+  const casadi_real t30 = 1.0000000000000001e-5*t15;
+  const casadi_real t31 = 1.0000000000000001e-5*t18*x_8 - 1.0000000000000001e-5*t24*x_10 + 1.0000000000000001e-5*t28*x_11 + t30*x_7 + 1.0000000000000001e-5*tau_3;
+  xdot[0] = t0*t2 + x_7*(t10*t6 - t9) + x_8*(t5 + t6*t8);
+  xdot[1] = t2*t4 + x_7*(t5*t6 + t8) - x_8*(t10 - t6*t9);
+  xdot[2] = t1*t3*x_7 + t1*t7*x_8 - t6*x_6;
+  xdot[3] = t11*t13 + t13*t14 + x_9;
+  xdot[4] = -t3*x_11 + t7*x_10;
+  xdot[5] = t12*(t11 + t14);
+  xdot[6] = 0.0010024999999999999*t16 + 0.0010024999999999999*t19 + t25 + 0.0010024999999999999*tau_0;
+  xdot[7] = -0.0050099999999999997*t15*x_9 - 0.40000000000000002*t20*x_7 + 0.00040000000000000002*t26 + 0.00040000000000000002*t27 + 0.00040000000000000002*t28*x_9 - 5.0099999999999998*t29 + t31 + 0.0050099999999999997*tau_1 - 0.00040000000000000002*tau_5;
+  xdot[8] = -2.5000000000000001e-5*t16 - 0.00125*t18*x_9 - 2.5000000000000001e-5*t19 + 1.25*t20*x_10 - 0.025000000000000001*t21 - 2.5000000000000001e-5*t22 + 2.5000000000000001e-5*t23*x_11 + 2.5000000000000001e-5*t24*x_9 - 2.5000000000000001e-5*tau_0 + 0.00125*tau_2 + 2.5000000000000001e-5*tau_4;
+  xdot[9] = -0.01*t29 - t30*x_9 + t31 + 1.0000000000000001e-5*tau_1;
+  xdot[10] = -2.5000000000000002e-6*t16 - 2.5000000000000002e-6*t19 - t25 - 2.5000000000000002e-6*tau_0;
+  xdot[11] = 0.00040000000000000002*t15*x_9 + 0.40000000000000002*t20*x_11 + 0.040000000000000001*t20*x_7 - 4.0000000000000003e-5*t26 - 4.0000000000000003e-5*t27 - 4.0000000000000003e-5*t28*x_9 - 0.00040000000000000002*tau_1 + 4.0000000000000003e-5*tau_5;
+  return 0;
+}
+
+static const casadi_int rbk_example_xdot_sin0[3] = {12, 1, 1};
+static const casadi_int rbk_example_xdot_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_xdot_sout0[3] = {12, 1, 1};
+static const casadi_real rbk_example_xdot_zero[12] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_example_xdot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[12];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_example_xdot_eval(arg[0] ? arg[0] : rbk_example_xdot_zero, arg[1] ? arg[1] : rbk_example_xdot_zero, res[0] ? res[0] : o0);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_xdot_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "tau";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "xdot";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_xdot_sin0;
+    case 1: return rbk_example_xdot_sin1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_xdot_sout0;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6). (123 flops) */
+int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]) {
+  const casadi_real x_3 = x[3];
+  const casadi_real x_4 = x[4];
+  const casadi_real x_5 = x[5];
+  const casadi_real x_6 = x[6];
+  const casadi_real x_7 = x[7];
+  const casadi_real x_8 = x[8];
+  const casadi_real x_9 = x[9];
+  const casadi_real x_10 = x[10];
+  const casadi_real x_11 = x[11];
+  (void)tau;
+  const casadi_real t0 = sin(x_3);
+  const casadi_real t1 = sin(x_5);
+  const casadi_real t2 = t0*t1;
+  const casadi_real t3 = sin(x_4);
+  const casadi_real t4 = cos(x_3);
+  const casadi_real t5 = cos(x_5);
+  const casadi_real t6 = t4*t5;
+  const casadi_real t7 = t2 + t3*t6;
+  const casadi_real t8 = t1*t4;
+  const casadi_real t9 = t0*t5;
+  const casadi_real t10 = t3*t9 - t8;
+  const casadi_real t11 = t2*t3 + t6;
+  const casadi_real t12 = -t3*t8 + t9;
+  const casadi_real t13 = cos(x_4);
+  const casadi_real t14 = 1.0/t13;
+  const casadi_real t15 = t14*(-t0*x_11 + t4*x_10);
+  const casadi_real t16 = t0*x_10;
+  const casadi_real t17 = t4*x_11;
+  const casadi_real t18 = t16 + t17;
+  const casadi_real t19 = t0*t13;
+  const casadi_real t20 = t13*t4;
+  const casadi_real t21 = t19*x_7 + t20*x_8 - t3*x_6;
+  const casadi_real t22 = t13*x_6;
+  const casadi_real t23 = 1.0/(t13*t13);
+  const casadi_real t24 = t23*t3*t3;
+  const casadi_real t25 = 1.0*x_11;
+  const casadi_real t26 = 1.0*x_10;
+  const casadi_real t27 = 1.0*x_8;
+  const casadi_real t28 = 1.0*x_7;
+  const casadi_real t29 = t0*t14;
+  const casadi_real t30 = 1.0*x_6;
+  const casadi_real t31 = t14*t4;
+  A[0] = 0;
+  A[1] = 0;
+  A[2] = 0;
+  A[3] = 0;
+  A[4] = 0;
+  A[5] = 0;
+  A[6] = 0;
+  A[7] = 0;
+  A[8] = 0;
+  A[9] = 0;
+  A[10] = 0;
+  A[11] = 0;
+  A[12] = 0;
+  A[13] = 0;
+  A[14] = 0;
+  A[15] = 0;
+  A[16] = 0;
+  A[17] = 0;
+  A[18] = 0;
+  A[19] = 0;
+  A[20] = 0;
+  A[21] = 0;
+  A[22] = 0;
+  A[23] = 0;
+  A[24] = 0;
+  A[25] = 0;
+  A[26] = 0;
+  A[27] = 0;
+  A[28] = 0;
+  A[29] = 0;
+  A[30] = 0;
+  A[31] = 0;
+  A[32] = 0;
+  A[33] = 0;
+  A[34] = 0;
+  A[35] = 0;
+  A[36] = -t10*x_8 + t7*x_7;
+  A[37] = -t11*x_8 - t12*x_7;
+  A[38] = t13*(-t0*x_8 + t4*x_7);
+  A[39] = t15*t3;
+  A[40] = -t18;
+  A[41] = t15;
+  A[42] = 0;
+  A[43] = 0;
+  A[44] = 0;
+  A[45] = 0;
+  A[46] = 0;
+  A[47] = 0;
+  A[48] = t21*t5;
+  A[49] = t1*t21;
+  A[50] = -t0*t3*x_7 - t22 - t3*t4*x_8;
+  A[51] = t16*t24 + t17*t24 + t18;
+  A[52] = 0;
+  A[53] = t18*t23*t3;
+  A[54] = 0;
+  A[55] = 0;
+  A[56] = 0;
+  A[57] = 0;
+  A[58] = 0;
+  A[59] = 0;
+  A[60] = -t1*t22 - t11*x_7 + t12*x_8;
+  A[61] = t10*x_7 + t22*t5 + t7*x_8;
+  A[62] = 0;
+  A[63] = 0;
+  A[64] = 0;
+  A[65] = 0;
+  A[66] = 0;
+  A[67] = 0;
+  A[68] = 0;
+  A[69] = 0;
+  A[70] = 0;
+  A[71] = 0;
+  A[72] = t13*t5;
+  A[73] = t1*t13;
+  A[74] = -t3;
+  A[75] = 0;
+  A[76] = 0;
+  A[77] = 0;
+  A[78] = 0;
+  A[79] = -t25;
+  A[80] = t26;
+  A[81] = 0;
+  A[82] = 0;
+  A[83] = 0;
+  A[84] = t10;
+  A[85] = t11;
+  A[86] = t19;
+  A[87] = 0;
+  A[88] = 0;
+  A[89] = 0;
+  A[90] = t25;
+  A[91] = 0;
+  A[92] = -1.0*x_9;
+  A[93] = 0;
+  A[94] = 0;
+  A[95] = 0;
+  A[96] = t7;
+  A[97] = -t12;
+  A[98] = t20;
+  A[99] = 0;
+  A[100] = 0;
+  A[101] = 0;
+  A[102] = -t26;
+  A[103] = 0.99999999999999978*x_9;
+  A[104] = 0;
+  A[105] = 0;
+  A[106] = 0;
+  A[107] = 0;
+  A[108] = 0;
+  A[109] = 0;
+  A[110] = 0;
+  A[111] = 1;
+  A[112] = 0;
+  A[113] = 0;
+  A[114] = -0.8125*x_11;
+  A[115] = t27 + 110.00000000000001*x_10;
+  A[116] = -t28 - 11.875*x_11 + 2.0*x_9;
+  A[117] = 0;
+  A[118] = -0.1875*x_11;
+  A[119] = -12.000000000000004*x_10;
+  A[120] = 0;
+  A[121] = 0;
+  A[122] = 0;
+  A[123] = t29*t3;
+  A[124] = t4;
+  A[125] = t29;
+  A[126] = -t27 + 19.999999999999996*x_10;
+  A[127] = 2.7500000000000009*x_11 + 110.0*x_9;
+  A[128] = t30 + 2.0*x_10;
+  A[129] = 3.7500000000000009*x_11;
+  A[130] = 0;
+  A[131] = -12.000000000000004*x_9;
+  A[132] = 0;
+  A[133] = 0;
+  A[134] = 0;
+  A[135] = t3*t31;
+  A[136] = -t0;
+  A[137] = t31;
+  A[138] = t28 + 19.999999999999996*x_11 - 0.8125*x_9;
+  A[139] = -t30 + 2.7500000000000009*x_10;
+  A[140] = -11.875*x_9;
+  A[141] = 3.7500000000000009*x_10;
+  A[142] = -0.1875*x_9;
+  A[143] = 0;
+  B[0] = 0;
+  B[1] = 0;
+  B[2] = 0;
+  B[3] = 0;
+  B[4] = 0;
+  B[5] = 0;
+  B[6] = 0.0010024999999999999;
+  B[7] = 0;
+  B[8] = -2.5000000000000001e-5;
+  B[9] = 0;
+  B[10] = -2.5000000000000002e-6;
+  B[11] = 0;
+  B[12] = 0;
+  B[13] = 0;
+  B[14] = 0;
+  B[15] = 0;
+  B[16] = 0;
+  B[17] = 0;
+  B[18] = 0;
+  B[19] = 0.0050099999999999997;
+  B[20] = 0;
+  B[21] = 1.0000000000000001e-5;
+  B[22] = 0;
+  B[23] = -0.00040000000000000002;
+  B[24] = 0;
+  B[25] = 0;
+  B[26] = 0;
+  B[27] = 0;
+  B[28] = 0;
+  B[29] = 0;
+  B[30] = -2.5000000000000001e-5;
+  B[31] = 0;
+  B[32] = 0.00125;
+  B[33] = 0;
+  B[34] = 2.5000000000000001e-5;
+  B[35] = 0;
+  B[36] = 0;
+  B[37] = 0;
+  B[38] = 0;
+  B[39] = 0;
+  B[40] = 0;
+  B[41] = 0;
+  B[42] = 0;
+  B[43] = 1.0000000000000001e-5;
+  B[44] = 0;
+  B[45] = 1.0000000000000001e-5;
+  B[46] = 0;
+  B[47] = 0;
+  B[48] = 0;
+  B[49] = 0;
+  B[50] = 0;
+  B[51] = 0;
+  B[52] = 0;
+  B[53] = 0;
+  B[54] = -2.5000000000000002e-6;
+  B[55] = 0;
+  B[56] = 2.5000000000000001e-5;
+  B[57] = 0;
+  B[58] = 2.5000000000000002e-6;
+  B[59] = 0;
+  B[60] = 0;
+  B[61] = 0;
+  B[62] = 0;
+  B[63] = 0;
+  B[64] = 0;
+  B[65] = 0;
+  B[66] = 0;
+  B[67] = -0.00040000000000000002;
+  B[68] = 0;
+  B[69] = 0;
+  B[70] = 0;
+  B[71] = 4.0000000000000003e-5;
+  return 0;
+}
+
+static const casadi_int rbk_example_xdot_jac_sin0[3] = {12, 1, 1};
+static const casadi_int rbk_example_xdot_jac_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_xdot_jac_sout0[3] = {12, 12, 1};
+static const casadi_int rbk_example_xdot_jac_sout1[3] = {12, 6, 1};
+static const casadi_real rbk_example_xdot_jac_zero[12] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[144];
+  casadi_real o1[72];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_example_xdot_jac_eval(arg[0] ? arg[0] : rbk_example_xdot_jac_zero, arg[1] ? arg[1] : rbk_example_xdot_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_xdot_jac_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_jac_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_xdot_jac_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_xdot_jac_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_jac_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "tau";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_example_xdot_jac_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "A";
+    case 1: return "B";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_xdot_jac_sin0;
+    case 1: return rbk_example_xdot_jac_sin1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_xdot_jac_sout0;
+    case 1: return rbk_example_xdot_jac_sout1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
