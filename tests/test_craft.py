@@ -332,3 +332,23 @@ def test_shipped_vessels_load_and_cite_their_source() -> None:
         assert np.linalg.eigvalsh(v.model.M())[0] > 0
     # The Otter's yaw inertia with added mass is otter.py's "m = 41.4" of its heading autopilot.
     assert load_vessel("otter").model.M()[5, 5] == pytest.approx(41.4, abs=0.05)
+
+
+def test_state_space_backends_agree(rng: np.random.Generator) -> None:
+    """numpy, CasADi SX and MX give the same x_dot and SX/MX the same Jacobians."""
+    for name in ("otter", "remus100", "example"):
+        v = load_vessel(name).model
+        for attitude, nx in (("euler", 12), ("quaternion", 13)):
+            sx, mx = v.state_space("SX", attitude), v.state_space("MX", attitude)  # type: ignore[arg-type]
+            for _ in range(5):
+                x = np.r_[rng.normal(size=3), rng.uniform(-1, 1, 3), random_nu(rng, 1.0)]
+                if nx == 13:
+                    x = np.r_[x[:3], euler_to_quat(NP, *x[3:6]), x[6:]]
+                tau = rng.normal(size=6) * 10
+                ref = v.xdot(x, tau, attitude)  # type: ignore[arg-type]
+                for f in (sx, mx):
+                    np.testing.assert_allclose(
+                        np.array(f.f(x, tau)).ravel(), ref, rtol=1e-12, atol=1e-12
+                    )
+                for Ja, Jb in zip(sx.jac(x, tau), mx.jac(x, tau), strict=True):
+                    np.testing.assert_allclose(np.array(Ja), np.array(Jb), rtol=1e-12, atol=1e-12)
