@@ -1,4 +1,4 @@
-"""Command line: ``rbk-sym show``, ``verify``, ``generate`` and ``simulate``.
+"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate`` and ``nmpc``.
 
 User mistakes give one line on stderr and exit status 2.
 """
@@ -140,6 +140,57 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_nmpc(args: argparse.Namespace) -> int:
+    from rbk_sym.closed_loop import run_closed_loop
+
+    vessel = load_vessel(args.vessel or "nmpc_benchmark")
+    print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
+    run = run_closed_loop(
+        vessel.model, args.solver, args.steps, progress=None if args.json else sys.stderr
+    )
+    fig = run.figures()
+    if args.plot:
+        from rbk_sym.nmpc_plot import plot_closed_loop
+
+        plot_closed_loop(args.plot, run, f"rbk-sym nmpc: {vessel.name}, {args.solver}")
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    k: fig[k]
+                    for k in (
+                        "solver",
+                        "steps",
+                        "solve_ms",
+                        "iterations",
+                        "closed_loop_cost",
+                        "final_position_error",
+                        "final_heading_error_deg",
+                        "max_bound_violation",
+                    )
+                },
+                indent=2,
+            )
+        )
+        return 0
+    t, it = fig["solve_ms"], fig["iterations"]
+    print(f"vessel {vessel.name}, solver {args.solver}, {fig['steps']} steps of 0.1 s")
+    print(
+        f"solve time per step: median {t['median']:.3f} ms, max {t['max']:.3f} ms "
+        f"(max after the first {t['max_after_first']:.3f} ms)"
+    )
+    print(f"iterations: median {it['median']:g}, max {it['max']}")
+    print(f"closed-loop cost {fig['closed_loop_cost']:.6g}")
+    print(
+        f"final position error {fig['final_position_error']:.4g} m, heading error "
+        f"{fig['final_heading_error_deg']:.4g} deg; max input-bound violation "
+        f"{fig['max_bound_violation']:.3g}"
+    )
+    if args.plot:
+        print(f"wrote plot: {args.plot}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -250,6 +301,19 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
     m.add_argument("--json", action="store_true", help="print one JSON object")
     m.set_defaults(func=_cmd_simulate)
+
+    n = sub.add_parser(
+        "nmpc",
+        help="run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)",
+        description="Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
+        "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps.",
+    )
+    n.add_argument("--vessel", metavar="FILE", help="vessel (default: the nmpc_benchmark body)")
+    n.add_argument("--solver", choices=("ipopt", "fatrop", "rti"), default="rti")
+    n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")
+    n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
+    n.add_argument("--json", action="store_true", help="print one JSON object")
+    n.set_defaults(func=_cmd_nmpc)
     return p
 
 

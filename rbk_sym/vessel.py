@@ -63,7 +63,7 @@ _TOP_KEYS = {
     "current": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
-SHIPPED_VESSELS = ("example", "otter", "remus100", "supply")
+SHIPPED_VESSELS = ("example", "otter", "remus100", "supply", "nmpc_benchmark")
 _RB_KEYS = {"mass", "r_bg", "radii_of_gyration", "inertia_cg", "enforce_triangle_inequality"}
 
 

@@ -1,0 +1,170 @@
+"""NMPC and linear MPC: bad settings, closed-loop quality for each solver, exports."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from rbk_sym import load_vessel
+from rbk_sym.closed_loop import BENCHMARK, U_MAX, benchmark_settings, run_closed_loop
+from rbk_sym.lmpc import LinearMPC
+from rbk_sym.mpc_export import acados_model, export_rti_c
+from rbk_sym.nmpc import NMPC, NMPCSettings
+
+CRAFT = load_vessel("nmpc_benchmark").model
+SS = CRAFT.state_space("SX")
+
+
+@pytest.mark.parametrize(
+    ("kw", "message"),
+    [
+        ({"N": 0}, "N: must be an integer >= 1"),
+        ({"dt": 0.0}, "dt: must be finite and > 0"),
+        ({"dt": -0.1}, "dt: must be finite and > 0"),
+        ({"Q": -np.ones(12)}, "Q: must be positive semidefinite"),
+        ({"R": np.ones(5)}, "R: must have 6 diagonal entries"),
+        ({"P": np.ones((12, 12)) - 2 * np.eye(12)}, "P: must be positive semidefinite"),
+        ({"u_min": np.ones(6), "u_max": -np.ones(6)}, "u_min[0] = 1.0 > u_max[0] = -1.0"),
+        ({"x_min": np.zeros(3)}, "x_min: must have 12 entries"),
+        ({"solver": "snopt"}, "solver: must be one of"),
+        ({"du_max": -np.ones(6)}, "du_max: must be 6 numbers >= 0"),
+    ],
+)
+def test_bad_settings_fail_before_any_solver_is_built(kw: dict, message: str, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    built = []
+    monkeypatch.setattr(ca, "nlpsol", lambda *a, **k: built.append(a))
+    monkeypatch.setattr(ca, "conic", lambda *a, **k: built.append(a))
+    with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        NMPC(SS, NMPCSettings(**kw))
+    assert built == []
+
+
+def test_reference_of_the_wrong_length() -> None:
+    ctrl = NMPC(SS, benchmark_settings("ipopt", N=3))
+    with pytest.raises(ValueError, match="reference: must have 12 entries"):
+        ctrl.solve(np.zeros(12), np.zeros(6))
+    with pytest.raises(ValueError, match="x0: must have 12 entries"):
+        ctrl.solve(np.zeros(13), np.zeros(12))
+
+
+@pytest.fixture(scope="module")
+def reference_runs() -> dict:
+    """The benchmark closed loop, 50 steps, with the converged NMPC and with RTI."""
+    return {s: run_closed_loop(CRAFT, s, 50) for s in ("ipopt", "rti")}
+
+
+def test_rti_cost_is_within_0_1_percent_of_converged_nmpc(reference_runs: dict) -> None:
+    ipopt, rti = reference_runs["ipopt"].figures(), reference_runs["rti"].figures()
+    rel = abs(rti["closed_loop_cost"] - ipopt["closed_loop_cost"]) / ipopt["closed_loop_cost"]
+    print(
+        f"\nclosed-loop cost: ipopt {ipopt['closed_loop_cost']:.6g}, rti {rti['closed_loop_cost']:.6g} ({rel:.2e})"
+    )
+    print(
+        f"median solve: ipopt {ipopt['solve_ms']['median']:.2f} ms, rti {rti['solve_ms']['median']:.3f} ms"
+    )
+    assert rel < 1e-3
+    for f in (ipopt, rti):
+        assert f["max_bound_violation"] <= 1e-6
+        assert f["steps"] == 50
+    assert rti["iterations"]["max"] >= 1
+
+
+def test_fatrop_matches_ipopt() -> None:
+    a = run_closed_loop(CRAFT, "ipopt", 8, benchmark_settings("ipopt", N=10))
+    b = run_closed_loop(CRAFT, "fatrop", 8, benchmark_settings("fatrop", N=10))
+    np.testing.assert_allclose(b.U, a.U, rtol=1e-5, atol=1e-3)
+    assert b.figures()["max_bound_violation"] <= 1e-6
+
+
+def test_rti_reaches_the_target() -> None:
+    """50 steps (5 s) are too few for any controller here (bang-bang minimum time is about
+    5 s for the 11.2 m move at 2000 N); at 100 steps the goals hold."""
+    f = run_closed_loop(CRAFT, "rti", 100).figures()
+    assert f["final_position_error"] < 0.05
+    assert f["final_heading_error_deg"] < 0.5
+    assert f["max_bound_violation"] <= 1e-6
+
+
+def test_rate_bounds_hold_in_closed_loop() -> None:
+    du = 4000.0 * np.ones(6)  # N/s and N m/s
+    for solver in ("ipopt", "rti"):
+        s = benchmark_settings(solver, N=10, du_max=du)
+        ctrl = NMPC(SS, s)
+        x, u_prev = np.zeros(12), np.zeros(6)
+        for _ in range(6):
+            u, _ = ctrl.solve(x, BENCHMARK["reference"], u_prev)
+            assert np.all(np.abs(u - u_prev) <= du * 0.1 * (1 + 1e-6) + 1e-6), solver
+            assert np.all(np.abs(u) <= U_MAX + 1e-6)
+            x = np.asarray(ctrl.F(x, u)).ravel()
+            u_prev = u
+
+
+def test_warm_start_pays_off() -> None:
+    ctrl = NMPC(SS, benchmark_settings("ipopt", N=10))
+    _, first = ctrl.solve(np.zeros(12), BENCHMARK["reference"])
+    _, again = ctrl.solve(np.zeros(12), BENCHMARK["reference"])
+    assert again.iterations < first.iterations
+
+
+def test_linear_mpc_agrees_with_nmpc_near_the_trim() -> None:
+    U = 1.0
+    lm = LinearMPC(
+        CRAFT, U, Q=(10, 1, 1, 1), R=(1e-4,) * 3, u_min=-2000 * np.ones(3), u_max=2000 * np.ones(3)
+    )
+    nm = NMPC(
+        CRAFT.state_space("SX", dofs="3dof"),
+        NMPCSettings(Q=[0, 0, 10, 1, 1, 1], R=[1e-4] * 3, P=[0, 0, 10, 1, 1, 1],
+                     u_min=-2000 * np.ones(3), u_max=2000 * np.ones(3), solver="ipopt"),
+    )  # fmt: skip
+    r = np.r_[0, 0, 0.0, U, 0, 0]
+    for dx in ([0, 0, 0.05, 0.1, 0.02, 0], [0, 0, -0.03, -0.05, 0, 0.01]):
+        x = r + np.asarray(dx)
+        u_l, _ = lm.solve(x, r)
+        u_n, _ = nm.solve(x, r, u_ref=lm.tau_trim)
+        nm.reset()
+        np.testing.assert_allclose(u_n, u_l, rtol=0, atol=1e-4 * np.abs(u_l).max())
+
+
+def test_acados_model_export() -> None:
+    m = acados_model(CRAFT, "bench")
+    assert (
+        m.name == "bench"
+        and m.x.shape == (12, 1)
+        and m.u.shape == (6, 1)
+        and m.xdot.shape == (12, 1)
+    )
+    f = ca.Function("f", [m.x, m.u, m.xdot], [m.f_expl_expr, m.f_impl_expr])
+    x, u = np.r_[0, 0, 0, 0.1, 0.2, 0.3, 1, 0, 0, 0, 0, 0.1], np.ones(6)
+    expl, _ = f(x, u, 0)
+    _, impl = f(x, u, expl)
+    np.testing.assert_allclose(np.array(expl).ravel(), SS.f(x, u).full().ravel())
+    np.testing.assert_allclose(np.array(impl), 0, atol=1e-12)
+    with pytest.raises(ValueError, match="valid identifier"):
+        acados_model(CRAFT, "bad name")
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
+def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
+    s = benchmark_settings("rti", N=10, jit=False)
+    ctrl = NMPC(SS, s)
+    export_rti_c(ctrl, tmp_path)
+    exe = tmp_path / "rti"
+    subprocess.run(
+        ["gcc", "-std=c99", "-O1", str(tmp_path / "rti_step.c"), str(tmp_path / "rti_driver.c"), "-o", str(exe), "-lm"],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    ref = BENCHMARK["reference"]
+    stdin = " ".join(f"{v:.17g}" for v in np.r_[np.zeros(12), ref]) + "\n3\n"
+    out = subprocess.run([str(exe)], input=stdin, capture_output=True, text=True, check=True).stdout
+    u_c = np.array([[float(v) for v in line.split()] for line in out.strip().splitlines()])
+    # Python: the same RTI steps, each from the predicted next state as the driver does.
+    x = np.zeros(12)
+    for k in range(3):
+        u_py, _ = ctrl.solve(x, ref)
+        np.testing.assert_allclose(u_c[k], u_py, rtol=1e-6, atol=1e-6 * 2000)
+        x = ctrl.last_plan[ctrl.nz + ctrl.nu : ctrl.nz + ctrl.nu + 12]
