@@ -1,0 +1,94 @@
+"""The closed-loop NMPC benchmark for every solver in one run, with ratios against ipopt.
+
+    python benchmarks/nmpc_bench.py [--steps 50] [--no-c]
+
+Problem: see ``rbk_sym/closed_loop.py`` (6-DOF, 12 states, 6 inputs, N = 20, dt = 0.1 s).
+Also times the RTI controller exported as C (qrqp QP, gcc -O2) per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from rbk_sym import load_vessel  # noqa: E402
+from rbk_sym.closed_loop import BENCHMARK, benchmark_settings, run_closed_loop  # noqa: E402
+from rbk_sym.mpc_export import export_rti_c  # noqa: E402
+from rbk_sym.nmpc import NMPC  # noqa: E402
+
+
+def c_rti_ms(steps: int) -> float | None:
+    if shutil.which("gcc") is None:
+        return None
+    craft = load_vessel("nmpc_benchmark").model
+    ctrl = NMPC(craft.state_space("SX"), benchmark_settings("rti", jit=False))
+    with tempfile.TemporaryDirectory() as tmp:
+        export_rti_c(ctrl, tmp)
+        exe = Path(tmp) / "rti"
+        subprocess.run(
+            [
+                "gcc",
+                "-std=c99",
+                "-O2",
+                f"{tmp}/rti_step.c",
+                f"{tmp}/rti_driver.c",
+                "-o",
+                str(exe),
+                "-lm",
+            ],
+            check=True,
+        )
+        stdin = " ".join(f"{v:.17g}" for v in np.r_[BENCHMARK["x0"], BENCHMARK["reference"]])
+        t0 = time.perf_counter()
+        subprocess.run(
+            [str(exe)], input=f"{stdin}\n{steps}\n", capture_output=True, text=True, check=True
+        )
+        return 1e3 * (time.perf_counter() - t0) / steps
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--steps", type=int, default=50)
+    ap.add_argument("--no-c", action="store_true", help="skip the exported C controller")
+    args = ap.parse_args()
+    craft = load_vessel("nmpc_benchmark").model
+    figs = {}
+    for solver in ("ipopt", "fatrop", "rti"):
+        print(f"running {solver} ...", file=sys.stderr)
+        figs[solver] = run_closed_loop(craft, solver, args.steps).figures()
+    long = run_closed_loop(craft, "rti", 2 * args.steps).figures()
+    ref = figs["ipopt"]
+    print(
+        f"{'solver':8} {'median ms':>10} {'max ms':>9} {'max>1st':>9} {'iters':>6} {'cost':>10} {'cost/ipopt':>10} {'pos err m':>10} {'head deg':>9} {'viol':>8} {'ipopt/this':>10}"
+    )
+    for s, f in figs.items():
+        t = f["solve_ms"]
+        print(f"{s:8} {t['median']:10.3f} {t['max']:9.2f} {t['max_after_first']:9.2f} {f['iterations']['median']:6g} "
+              f"{f['closed_loop_cost']:10.6g} {f['closed_loop_cost'] / ref['closed_loop_cost']:10.6f} "
+              f"{f['final_position_error']:10.4f} {f['final_heading_error_deg']:9.4f} {f['max_bound_violation']:8.1e} "
+              f"{ref['solve_ms']['median'] / t['median']:10.1f}")  # fmt: skip
+    print(f"rti, {2 * args.steps} steps: final position error {long['final_position_error']:.4f} m, heading "
+          f"{long['final_heading_error_deg']:.4f} deg")  # fmt: skip
+    if not args.no_c:
+        ms = c_rti_ms(200)
+        if ms is not None:
+            print(
+                f"exported C RTI (qrqp, gcc -O2): {ms:.3f} ms per step incl. process start, over 200 steps"
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
