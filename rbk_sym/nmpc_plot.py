@@ -2,25 +2,18 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from rbk_sym.closed_loop import ClosedLoop
+from rbk_sym.plotting import pyplot, save_png
 
 __all__ = ["plot_closed_loop"]
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        raise ValueError("--plot: needs matplotlib (pip install 'rbk-sym[plot]')") from None
+    plt = pyplot()
     t, X, U, r = run.t, run.X, run.U, run.reference
     fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
     ax[0, 0].plot(X[:, 1], X[:, 0], label="track")
@@ -58,14 +51,4 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     for a in ax.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(title)
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".png", dir=p.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=90)
-        os.replace(tmp, p)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    save_png(fig, path)

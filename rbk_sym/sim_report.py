@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +10,7 @@ import numpy as np
 from rbk_sym.atomic import write_files_atomically
 from rbk_sym.craft import DOF_SETS, ETA_NAMES, NU_NAMES, MarineCraft
 from rbk_sym.kinematics import Rquat
+from rbk_sym.plotting import pyplot, save_png
 from rbk_sym.simulate import Trajectory, energies
 
 __all__ = ["eta_nu", "summary", "write_csv", "write_plot"]
@@ -73,13 +72,7 @@ def write_csv(path: str | Path, traj: Trajectory) -> None:
 
 def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: str) -> None:
     """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG."""
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:  # an optional dependency: say how to get it
-        raise ValueError("--plot: needs matplotlib (pip install 'rbk-sym[plot]')") from None
+    plt = pyplot()
     eta, nu = eta_nu(traj)
     t = traj.t
     T, V = energies(craft, traj)
@@ -113,14 +106,4 @@ def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: st
     for a in ax.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(title)
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".png", dir=p.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=90)
-        os.replace(tmp, p)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    save_png(fig, path)
