@@ -14,7 +14,6 @@ import os
 import re
 import shutil
 import tempfile
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -257,7 +256,3 @@ def _read_manifest(out: Path) -> set[str]:
     }
     # Only plain relative paths inside out_dir are honoured.
     return {r for r in rels if not Path(r).is_absolute() and ".." not in Path(r).parts}
-
-
-def flop_table(flops: dict[str, int], names: Sequence[str]) -> str:
-    return "\n".join(f"{n:28} {flops[n]:5d}" for n in names if n in flops)

@@ -9,7 +9,6 @@ the same model integrated with RK4 and 10 substeps per step.
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -117,7 +116,3 @@ def run_closed_loop(
         print(file=progress)
     return ClosedLoop(solver, np.arange(steps + 1) * s.dt, np.array(X), np.array(U), np.array(T),
                       np.array(It), r, ctrl.u_lo, ctrl.u_hi, ctrl.Q, ctrl.R)  # fmt: skip
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit("use: rbk-sym nmpc")

@@ -25,7 +25,7 @@ from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.body import RigidBody
 from rbk_sym.coriolis import coriolis
 from rbk_sym.hydrodynamics import C_A, damping
-from rbk_sym.kinematics import Rquat, Rzyx, Tquat, Tzyx
+from rbk_sym.kinematics import Rquat, Rzyx, Tquat, Tzyx, euler_from_R
 from rbk_sym.mass import M_RB_inv_apply
 from rbk_sym.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.skew import S
@@ -87,9 +87,7 @@ class MarineCraft:
 
     def _eta_small(self, b: Backend, pos: Expr, R: Expr) -> Expr:
         """``[x, y, z, phi, theta, psi]`` from position and R, for the linear spring G."""
-        phi = b.atan2(R[2, 1], R[2, 2])
-        theta = -b.asin(R[2, 0])
-        psi = b.atan2(R[1, 0], R[0, 0])
+        phi, theta, psi = euler_from_R(R)
         p = b.as_vector(pos, 3)
         return b.vector([p[0], p[1], p[2], phi, theta, psi])
 

@@ -19,6 +19,7 @@ __all__ = [
     "Tquat",
     "Tzyx",
     "check_euler_regular",
+    "euler_from_R",
     "euler_to_quat",
 ]
 
@@ -91,6 +92,12 @@ def J_quat(eta7: Expr) -> Expr:
     e = b.as_vector(eta7, 7)
     q = b.segment(e, 3, 7)
     return b.block([[Rquat(q), b.zeros(3, 3)], [b.zeros(4, 3), Tquat(q)]])
+
+
+def euler_from_R(R: Expr) -> tuple[Expr, Expr, Expr]:
+    """zyx Euler angles ``(phi, theta, psi)`` of a rotation matrix (inverse of :func:`Rzyx`)."""
+    b = backend_for(R)
+    return b.atan2(R[2, 1], R[2, 2]), -b.asin(R[2, 0]), b.atan2(R[1, 0], R[0, 0])
 
 
 def euler_to_quat(b: Backend, phi: Expr, theta: Expr, psi: Expr) -> Expr:

@@ -19,7 +19,7 @@ import numpy as np
 from rbk_sym.backend import NumpyBackend
 from rbk_sym.craft import MarineCraft
 from rbk_sym.linear import zoh
-from rbk_sym.nmpc import SolveInfo
+from rbk_sym.nmpc import SolveInfo, bound_vectors, weight_matrix
 
 __all__ = ["LinearMPC", "trim"]
 
@@ -72,12 +72,10 @@ class LinearMPC:
         B = B3[_IDX, :]
         Ad, Bd = zoh(A, B, dt)
         self.lin = _Lin(A, B, Ad, Bd)
-        from rbk_sym.nmpc import _bounds, _weight
-
         ns, nu = 4, 3
-        self.Q = _weight(np.asarray(Q, dtype=float), ns, "Q", np.eye(ns))
-        self.R = _weight(np.asarray(R, dtype=float), nu, "R", np.eye(nu))
-        lo, hi = _bounds(u_min, u_max, nu, "u")
+        self.Q = weight_matrix(np.asarray(Q, dtype=float), ns, "Q", np.eye(ns))
+        self.R = weight_matrix(np.asarray(R, dtype=float), nu, "R", np.eye(nu))
+        lo, hi = bound_vectors(u_min, u_max, nu, "u")
         self.N, self.dt = N, dt
         # Condensed prediction: S = Phi s0 + Gamma dU.
         Phi = np.vstack([np.linalg.matrix_power(Ad, k + 1) for k in range(N)])

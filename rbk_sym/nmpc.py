@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 
 from rbk_sym.craft import StateSpace
 
-__all__ = ["NMPC", "NMPCSettings", "SolveInfo", "rk4_stage"]
+__all__ = ["NMPC", "NMPCSettings", "SolveInfo", "bound_vectors", "rk4_stage", "weight_matrix"]
 
 SOLVERS = ("ipopt", "fatrop", "rti")
 JIT: dict[str, Any] = {
@@ -57,7 +57,8 @@ class NMPCSettings:
     jit: bool = True
 
 
-def _weight(W: Any, n: int, name: str, default: np.ndarray) -> np.ndarray:
+def weight_matrix(W: Any, n: int, name: str, default: np.ndarray) -> np.ndarray:
+    """A weight as a symmetric positive semidefinite ``n x n`` matrix (a vector is its diagonal)."""
     if W is None:
         return default
     A = np.asarray(W, dtype=float)
@@ -76,7 +77,8 @@ def _weight(W: Any, n: int, name: str, default: np.ndarray) -> np.ndarray:
     return A
 
 
-def _bounds(lo: Any, hi: Any, n: int, name: str) -> tuple[np.ndarray, np.ndarray]:
+def bound_vectors(lo: Any, hi: Any, n: int, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds of length ``n`` (None is unbounded); lower <= upper."""
     lo_a = -np.inf * np.ones(n) if lo is None else np.asarray(lo, dtype=float).reshape(-1)
     hi_a = np.inf * np.ones(n) if hi is None else np.asarray(hi, dtype=float).reshape(-1)
     for a, nm in ((lo_a, f"{name}_min"), (hi_a, f"{name}_max")):
@@ -137,11 +139,11 @@ class NMPC:
         self.ss = ss
         nx, nu = ss.nx, ss.nu
         self.nx, self.nu = nx, nu
-        self.Q = _weight(s.Q, nx, "Q", np.eye(nx))
-        self.R = _weight(s.R, nu, "R", 1e-6 * np.eye(nu))
-        self.P = _weight(s.P, nx, "P", 10 * self.Q)
-        self.u_lo, self.u_hi = _bounds(s.u_min, s.u_max, nu, "u")
-        self.x_lo, self.x_hi = _bounds(s.x_min, s.x_max, nx, "x")
+        self.Q = weight_matrix(s.Q, nx, "Q", np.eye(nx))
+        self.R = weight_matrix(s.R, nu, "R", 1e-6 * np.eye(nu))
+        self.P = weight_matrix(s.P, nx, "P", 10 * self.Q)
+        self.u_lo, self.u_hi = bound_vectors(s.u_min, s.u_max, nu, "u")
+        self.x_lo, self.x_hi = bound_vectors(s.x_min, s.x_max, nx, "x")
         self.rate = s.du_max is not None
         if self.rate:
             du = np.asarray(s.du_max, dtype=float).reshape(-1)

@@ -9,7 +9,7 @@ import numpy as np
 
 from rbk_sym.atomic import write_files_atomically
 from rbk_sym.craft import DOF_SETS, ETA_NAMES, NU_NAMES, MarineCraft
-from rbk_sym.kinematics import Rquat
+from rbk_sym.kinematics import Rquat, euler_from_R
 from rbk_sym.plotting import pyplot, save_png
 from rbk_sym.simulate import Trajectory, energies
 
@@ -33,12 +33,7 @@ def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
     eta = np.zeros((len(X), 6))
     eta[:, :3] = X[:, :3]
     for k, q in enumerate(X[:, 3:7]):
-        R = np.asarray(Rquat(q / np.linalg.norm(q)))
-        eta[k, 3:] = [
-            np.arctan2(R[2, 1], R[2, 2]),
-            -np.arcsin(np.clip(R[2, 0], -1, 1)),
-            np.arctan2(R[1, 0], R[0, 0]),
-        ]
+        eta[k, 3:] = euler_from_R(np.asarray(Rquat(q / np.linalg.norm(q))))
     return eta, X[:, 7:13]
 
 

@@ -8,7 +8,6 @@ Stiff restoring and damping terms are handled without a step-size search by hand
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from typing import TextIO
 
@@ -131,7 +130,3 @@ def momentum_ned(craft: MarineCraft, traj: Trajectory) -> np.ndarray:
         _, R, nu = _pos_R(traj, k)
         out.append(R @ (M[:3, :] @ nu))
     return np.array(out)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit("use: rbk-sym simulate")
