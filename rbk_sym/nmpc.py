@@ -278,7 +278,7 @@ class NMPC:
             "nx": [nz] * (N + 1),
             "nu": [nu] * N + [0],
             "ng": [ng] * N + [0],
-            "hpipm": {"iter_max": 100},
+            "hpipm": {"mode": "speed"},  # same solutions here, far fewer cold-start iterations
             "print_problem": False,
             "error_on_fail": False,
         }
