@@ -191,6 +191,22 @@ def _cmd_nmpc(args: argparse.Namespace) -> int:
     return 0
 
 
+ETA = ("x", "y", "z", "phi", "theta", "psi")
+NU = ("u", "v", "w", "p", "q", "r")
+TAU = ("X", "Y", "Z", "K", "M", "N")
+
+
+def _six(
+    p: argparse.ArgumentParser,
+    flag: str,
+    names: tuple[str, ...],
+    default: Sequence[float],
+    help: str,
+) -> None:
+    """A six-number option (eta, nu or tau) of finite floats."""
+    p.add_argument(flag, nargs=6, type=_finite, default=list(default), metavar=names, help=help)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -200,24 +216,19 @@ def build_parser() -> argparse.ArgumentParser:
         description="Print the chapter's matrices for a vessel (default: the chapter's example).",
     )
     s.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
-    s.add_argument(
-        "--nu", nargs=6, type=_finite, default=list(CHAPTER_NU),
-        metavar=("u", "v", "w", "p", "q", "r"),
-        help="velocity in {b}, m/s and rad/s (default: the chapter's 8 0.5 0.1 0.2 -0.3 0.2)",
-    )  # fmt: skip
+    _six(
+        s,
+        "--nu",
+        NU,
+        CHAPTER_NU,
+        "velocity in {b}, m/s and rad/s (default: the chapter's 8 0.5 0.1 0.2 -0.3 0.2)",
+    )
     s.add_argument(
         "--U", type=_finite, default=CHAPTER_U, metavar="SPEED",
         help="forward speed of the linearization, m/s (default 1)",
     )  # fmt: skip
-    s.add_argument(
-        "--eta", nargs=6, type=_finite, default=[0.0] * 6,
-        metavar=("x", "y", "z", "phi", "theta", "psi"),
-        help="position (m) and zyx Euler angles (rad) in {n} (default 0)",
-    )  # fmt: skip
-    s.add_argument(
-        "--tau", nargs=6, type=_finite, default=[0.0] * 6, metavar=("X", "Y", "Z", "K", "M", "N"),
-        help="generalized force in {b}, N and N m (default 0)",
-    )  # fmt: skip
+    _six(s, "--eta", ETA, [0.0] * 6, "position (m) and zyx Euler angles (rad) in {n} (default 0)")
+    _six(s, "--tau", TAU, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.set_defaults(func=_cmd_show)
 
@@ -261,30 +272,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--vessel", metavar="FILE", help="vessel file or shipped name (default: example)"
     )
-    m.add_argument(
-        "--eta0",
-        nargs=6,
-        type=_finite,
-        default=[0.0] * 6,
-        metavar=("x", "y", "z", "phi", "theta", "psi"),
-        help="m and rad (default 0)",
-    )
-    m.add_argument(
-        "--nu0",
-        nargs=6,
-        type=_finite,
-        default=list(CHAPTER_NU),
-        metavar=("u", "v", "w", "p", "q", "r"),
-        help="m/s, rad/s (default: the chapter's nu)",
-    )
-    m.add_argument(
-        "--tau",
-        nargs=6,
-        type=_finite,
-        default=[0.0] * 6,
-        metavar=("X", "Y", "Z", "K", "M", "N"),
-        help="N, N m (default 0)",
-    )
+    _six(m, "--eta0", ETA, [0.0] * 6, "m and rad (default 0)")
+    _six(m, "--nu0", NU, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
+    _six(m, "--tau", TAU, [0.0] * 6, "N, N m (default 0)")
     m.add_argument("--T", type=_positive, default=20.0, metavar="SECONDS", help="duration (20)")
     m.add_argument(
         "--dt", type=_positive, default=0.05, metavar="SECONDS", help="output step (0.05)"

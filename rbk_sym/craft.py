@@ -30,7 +30,7 @@ from rbk_sym.mass import M_RB_inv_apply
 from rbk_sym.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.skew import S
 
-__all__ = ["DOF_SETS", "MarineCraft", "StateSpace"]
+__all__ = ["DOF_SETS", "MarineCraft", "StateSpace", "embed_reduced"]
 
 Attitude = Literal["euler", "quaternion"]
 #: Reduced models: (eta indices in [x, y, z, phi, theta, psi], nu indices in [u, v, w, p, q, r]).
@@ -118,10 +118,7 @@ class MarineCraft:
     def nudot(self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr) -> Expr:
         """``nu_dot`` from the full model, at position ``pos`` and attitude ``R``."""
         rhs, nu_c = self.forces(b, pos, R, nu, tau)
-        nu = b.as_vector(nu, 6)
-        w = b.segment(nu, 3, 6)
-        nu_c_dot = b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
-        return self.M_inv_apply(b, rhs) + nu_c_dot
+        return self.M_inv_apply(b, rhs) + _nu_c_dot(b, nu, nu_c)
 
     # --- state-space models -----------------------------------------------------------
     def xdot(self, x: Expr, tau: Expr, attitude: Attitude = "euler") -> Expr:
@@ -164,7 +161,7 @@ class MarineCraft:
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6)
         M_red = self.M()[np.ix_(iv, iv)]
         w = b.segment(nu6, 3, 6)
-        nu_c_dot = b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
+        nu_c_dot = _nu_c_dot(b, nu6, nu_c)
         nud_r = self._const(b, np.linalg.inv(M_red)) @ b.vector([rhs[k] for k in iv])
         nud = b.vector([nud_r[j] + nu_c_dot[k] for j, k in enumerate(iv)])
         J_nu = b.vcat([R @ b.segment(nu6, 0, 3), Tzyx(eta6[3], eta6[4]) @ w])
@@ -219,6 +216,23 @@ class MarineCraft:
 
             return sp.Matrix(np.asarray(a, dtype=float)) if np.ndim(a) else sp.Float(float(a))
         return np.asarray(a, dtype=float) if np.ndim(a) else float(a)
+
+
+def _nu_c_dot(b: Backend, nu: Expr, nu_c: Expr) -> Expr:
+    """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}."""
+    w = b.segment(b.as_vector(nu, 6), 3, 6)
+    return b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
+
+
+def embed_reduced(X: np.ndarray, dofs: str) -> tuple[np.ndarray, np.ndarray]:
+    """6-DOF ``eta`` and ``nu`` (rows, or one vector) of states of a reduced model; others 0."""
+    ie, iv = DOF_SETS[dofs]
+    X = np.asarray(X, dtype=float)
+    n = len(iv)
+    eta = np.zeros((*X.shape[:-1], 6))
+    nu = np.zeros((*X.shape[:-1], 6))
+    eta[..., list(ie)], nu[..., list(iv)] = X[..., :n], X[..., n:]
+    return eta, nu
 
 
 def state_names(attitude: Attitude = "euler", dofs: str = "6dof") -> tuple[str, ...]:

@@ -14,10 +14,8 @@ from __future__ import annotations
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import casadi as ca
-import numpy as np
 
 from rbk_sym.atomic import write_files_atomically
 from rbk_sym.craft import MarineCraft
@@ -52,60 +50,21 @@ def acados_model(
 
 
 def rti_step_function(ctrl: NMPC) -> ca.Function:
-    """One RTI step as an MX Function with a qrqp QP, ready for code generation."""
+    """The controller's own RTI step with a qrqp QP (plain C), ``(w, x0, r, u_ref) -> (w_next, u0)``."""
     if ctrl.settings.solver != "rti":
         raise ValueError("export_rti_c: the controller must use solver='rti'")
-    N, nz, nu, nx = ctrl.settings.N, ctrl.nz, ctrl.nu, ctrl.nx
-    step = nz + nu
+    nz, nu, nx = ctrl.nz, ctrl.nu, ctrl.nx
+    qp = ca.conic("rti_qp", "qrqp", {"h": ctrl.H.sparsity(), "a": ctrl.A_sp},
+                  {"print_iter": False, "print_header": False, "error_on_fail": False, "max_iter": 1000})  # fmt: skip
     w = ca.MX.sym("w", ctrl.nw)
     x0, r, ur = ca.MX.sym("x0", nx), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
-    stages = ca.reshape(w[: N * step], step, N)
-    Zn, Az, Bu = ctrl.lin(stages[:nz, :], stages[nz:, :])
-    # A's nonzeros in the fixed pattern: stage Jacobians, then the constant -I and rate entries.
-    const = ca.DM(ctrl._a_vals)
-    nnz = ctrl.A_sp.nnz()
-    src = ca.vertcat(ca.vec(Az), ca.vec(Bu), const)
-    index = np.zeros(nnz, dtype=int)
-    nAz = N * nz * nz
-    nBu = N * nz * nu
-    index[:] = nAz + nBu + np.arange(nnz)  # default: the constant entry
-    index[ctrl._a_dst[0]] = ctrl._a_src[0]
-    index[ctrl._a_dst[1]] = nAz + ctrl._a_src[1]
-    A = ca.MX(ctrl.A_sp, src[index.tolist()])
-    znext = ca.vertcat(*[w[(k + 1) * step : (k + 1) * step + nz] for k in range(N)])
-    gap = ca.vec(Zn) - znext
-    lba: list[Any] = []
-    uba: list[Any] = []
-    for k in range(N):
-        g_k = gap[k * nz : (k + 1) * nz]
-        lba.append(-g_k)
-        uba.append(-g_k)
-        if ctrl.rate:
-            c0 = k * step
-            d = w[c0 + nz : c0 + step] - w[c0 + nx : c0 + nz]
-            lba.append(-ctrl.du - d)
-            uba.append(ctrl.du - d)
-    wref = ca.vertcat(
-        *([ca.vertcat(r, ca.DM.zeros(nz - nx), ur)] * N + [ca.vertcat(r, ca.DM.zeros(nz - nx))])
-    )
-    mask = ca.DM(ctrl._mask)
-    H = ca.DM(ctrl._H_np)
-    g = ca.mtimes(H, (w - wref) * mask)
-    lbw = ca.DM(ctrl.lbw)
-    ubw = ca.DM(ctrl.ubw)
-    z0 = ca.vertcat(x0, w[nx:nz]) if ctrl.rate else x0
-    lbx = ca.vertcat(z0, lbw[nz:]) - w
-    ubx = ca.vertcat(z0, ubw[nz:]) - w
-    qp = ca.conic("rti_qp", "qrqp", {"h": ca.sparsify(H).sparsity(), "a": ctrl.A_sp},
-                  {"print_iter": False, "print_header": False, "error_on_fail": False, "max_iter": 1000})  # fmt: skip
-    sol = qp(
-        h=ca.sparsify(H), g=g, a=A, lba=ca.vertcat(*lba), uba=ca.vertcat(*uba), lbx=lbx, ubx=ubx
-    )
-    w_new = w + sol["x"]
+    z0 = ca.vertcat(x0, w[nx:nz]) if ctrl.rate else x0  # the previous input is in the plan
+    g, a, lba, uba, lbx, ubx, _ = ctrl.qp_data(w, z0, r, ur)
+    w_new = w + qp(h=ctrl.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]
     return ca.Function(
         "rti_step",
         [w, x0, r, ur],
-        [w_new, w_new[nz:step]],
+        [w_new, w_new[nz : nz + nu]],
         ["w", "x0", "r", "u_ref"],
         ["w_next", "u0"],
     )

@@ -253,7 +253,6 @@ class NMPC:
         A = np.zeros((nrow, self.nw))
         pat_z = np.array(ca.DM(lin.sparsity_out(1), 1))  # structural nonzeros of dF/dz
         pat_u = np.array(ca.DM(lin.sparsity_out(2), 1))
-        self._rows = []
         for k in range(N):
             r0 = k * (nz + ng)
             c0 = k * (nz + nu)
@@ -263,16 +262,12 @@ class NMPC:
             if self.rate:
                 A[r0 + nz : r0 + nz + nu, c0 + nz : c0 + nz + nu] = np.eye(nu)
                 A[r0 + nz : r0 + nz + nu, c0 + nx : c0 + nz] = np.eye(nu)
-            self._rows.append((r0, c0))
         self.A_sp = ca.sparsify(ca.DM(A)).sparsity()
         self._a_map(pat_z, pat_u)
-        self._H_np = np.array(self.H)
         wref_mask = [np.r_[np.ones(nx), np.zeros(nz - nx), np.ones(nu)]] * N
         self._mask = np.concatenate([*wref_mask, np.r_[np.ones(nx), np.zeros(nz - nx)]])
         step = nz + nu
         self._znext = np.array([[(k + 1) * step + i for i in range(nz)] for k in range(N)])
-        self._xidx = np.concatenate([k * step + np.arange(nx) for k in range(N + 1)])
-        self._uidx = np.concatenate([k * step + nz + np.arange(nu) for k in range(N)])
         qp_opts: dict[str, Any] = {
             "N": N,
             "nx": [nz] * (N + 1),
@@ -285,11 +280,55 @@ class NMPC:
         qp_opts.update(s.solver_options)
         self.solver = ca.conic("rti_qp", "hpipm", {"h": self.H.sparsity(), "a": self.A_sp}, qp_opts)
         self._nrow = nrow
+        self.qp_data = self._qp_data_function()
+
+    def _qp_data_function(self) -> ca.Function:
+        """The RTI QP in the increment ``dw``: ``(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)``.
+
+        One MX Function (the Hessian ``H`` is constant) that the Python controller feeds to
+        hpipm and :mod:`rbk_sym.mpc_export` to qrqp for C. ``z0`` is the measured shooting
+        state (``x0``, or ``[x0; u_prev]`` with rate bounds); ``a`` has the sparsity ``A_sp``.
+        """
+        N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
+        step = nz + nu
+        w = ca.MX.sym("w", self.nw)
+        z0, r, ur = ca.MX.sym("z0", nz), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
+        stages = ca.reshape(w[: N * step], step, N)
+        Zn, Az, Bu = self.lin(stages[:nz, :], stages[nz:, :])
+        # A's nonzeros in its fixed pattern: stage Jacobians, or the constant -I and rate entries.
+        nnz, nAz = self.A_sp.nnz(), N * nz * nz
+        index = nAz + N * nz * nu + np.arange(nnz)
+        index[self._a_dst[0]] = self._a_src[0]
+        index[self._a_dst[1]] = nAz + self._a_src[1]
+        src = ca.vertcat(ca.vec(Az), ca.vec(Bu), ca.DM(self._a_vals))
+        A = ca.MX(self.A_sp, src[index.tolist()])
+        # Dynamics rows: A_k dz_k + B_k du_k - dz_{k+1} = -(F(z_k, u_k) - z_{k+1}).
+        gap = ca.vec(Zn) - w[self._znext.ravel().tolist()]
+        lba: list[Any] = []
+        uba: list[Any] = []
+        for k in range(N):
+            lba.append(-gap[k * nz : (k + 1) * nz])
+            uba.append(-gap[k * nz : (k + 1) * nz])
+            if self.rate:
+                c0 = k * step
+                d = w[c0 + nz : c0 + step] - w[c0 + nx : c0 + nz]
+                lba.append(-self.du - d)
+                uba.append(self.du - d)
+        zpad = ca.DM.zeros(nz - nx)
+        wref = ca.vertcat(*([ca.vertcat(r, zpad, ur)] * N), r, zpad)
+        mask = ca.DM(self._mask)
+        g = ca.mtimes(self.H, (w - wref) * mask)
+        lbx = ca.vertcat(z0, ca.DM(self.lbw[nz:])) - w
+        ubx = ca.vertcat(z0, ca.DM(self.ubw[nz:])) - w
+        return ca.Function(
+            "rti_qp_data", [w, z0, r, ur], [g, A, ca.vertcat(*lba), ca.vertcat(*uba), lbx, ubx, (w - wref) * mask],
+            ["w", "z0", "r", "u_ref"], ["g", "a", "lba", "uba", "lbx", "ubx", "e"],
+        )  # fmt: skip
 
     def _a_map(self, pat_z: np.ndarray, pat_u: np.ndarray) -> None:
         """Where each nonzero of the QP's A comes from: dF/dz, dF/du, -I or the rate rows.
 
-        Filled once, so a step writes A's nonzeros with three vectorized copies.
+        Filled once; :meth:`_qp_data_function` gathers A's nonzeros with these indices.
         """
         N, nz, nu, nx, ng = self.settings.N, self.nz, self.nu, self.nx, self._ng_rows
         rows, cols = (np.array(v) for v in self.A_sp.get_triplet())
@@ -362,7 +401,7 @@ class NMPC:
         ubw[: self.nz] = z0
         t0 = time.perf_counter()
         if self.settings.solver == "rti":
-            w_new, info = self._rti_step(w, ra, ura, lbw, ubw)
+            w_new, info = self._rti_step(w, z0, ra, ura)
         else:
             args: dict[str, Any] = {
                 "x0": w, "p": np.r_[ra, ura], "lbx": lbw, "ubx": ubw, "lbg": self.lbg, "ubg": self.ubg,
@@ -388,40 +427,14 @@ class NMPC:
         return u0, info
 
     def _rti_step(
-        self, w: np.ndarray, r: np.ndarray, ur: np.ndarray, lbw: np.ndarray, ubw: np.ndarray
+        self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
-        N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
-        step = nz + nu
-        stages = w[: N * step].reshape(N, step)
-        Zn, Az, Bu = self.lin(stages[:, :nz].T, stages[:, nz:].T)
-        vals = self._a_vals
-        vals[self._a_dst[0]] = np.asarray(Az).ravel(order="F")[self._a_src[0]]
-        vals[self._a_dst[1]] = np.asarray(Bu).ravel(order="F")[self._a_src[1]]
-        # Dynamics rows: A_k dz_k + B_k du_k - dz_{k+1} = -(F(z_k, u_k) - z_{k+1}).
-        gap = np.asarray(Zn).T - w[self._znext]
-        ng = self._ng_rows
-        lba = np.zeros(self._nrow)
-        uba = np.zeros(self._nrow)
-        blk = lba.reshape(N, nz + ng)
-        blk[:, :nz] = -gap
-        ublk = uba.reshape(N, nz + ng)
-        ublk[:, :nz] = -gap
-        if self.rate:
-            d = stages[:, nz:] - stages[:, nx:nz]
-            blk[:, nz:] = -self.du - d
-            ublk[:, nz:] = self.du - d
-        wref = np.zeros(self.nw)
-        wref[self._xidx] = np.tile(r, N + 1)
-        wref[self._uidx] = np.tile(ur, N)
-        e = (w - wref) * self._mask
-        gvec = self._H_np @ e
-        sol = self.solver(
-            h=self.H, g=gvec, a=ca.DM(self.A_sp, vals), lba=lba, uba=uba, lbx=lbw - w, ubx=ubw - w
-        )
+        g, a, lba, uba, lbx, ubx, _ = self.qp_data(w, z0, r, ur)
+        sol = self.solver(h=self.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         st = self.solver.stats()
         w_new = w + np.asarray(sol["x"]).ravel()
-        e = (w_new - wref) * self._mask
-        cost = float(0.5 * e @ (self._H_np @ e))
+        e = np.asarray(self.qp_data(w_new, z0, r, ur)[6]).ravel()
+        cost = float(0.5 * e @ np.asarray(self.H @ e).ravel())
         return w_new, SolveInfo(
             0.0,
             int(st.get("iter_count", 1) or 1),

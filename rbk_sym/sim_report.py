@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.atomic import write_files_atomically
-from rbk_sym.craft import DOF_SETS, ETA_NAMES, NU_NAMES, MarineCraft
+from rbk_sym.craft import ETA_NAMES, NU_NAMES, MarineCraft, embed_reduced
 from rbk_sym.kinematics import Rquat, euler_from_R
 from rbk_sym.plotting import pyplot, save_png
 from rbk_sym.simulate import Trajectory, energies
@@ -23,11 +23,7 @@ def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
     """
     X = traj.X
     if traj.model.dofs != "6dof":
-        ie, iv = DOF_SETS[traj.model.dofs]
-        n = len(iv)
-        eta, nu = np.zeros((len(X), 6)), np.zeros((len(X), 6))
-        eta[:, list(ie)], nu[:, list(iv)] = X[:, :n], X[:, n:]
-        return eta, nu
+        return embed_reduced(X, traj.model.dofs)
     if traj.model.attitude == "euler":
         return X[:, :6], X[:, 6:12]
     eta = np.zeros((len(X), 6))

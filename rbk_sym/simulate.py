@@ -14,7 +14,7 @@ from typing import TextIO
 import casadi as ca
 import numpy as np
 
-from rbk_sym.craft import MarineCraft, StateSpace
+from rbk_sym.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.kinematics import SINGULAR_COS, Rquat, Rzyx
 
 __all__ = ["Trajectory", "energies", "momentum_ned", "simulate"]
@@ -98,13 +98,7 @@ def simulate(
 def _pos_R(traj: Trajectory, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     x = traj.X[k]
     if traj.model.dofs != "6dof":
-        from rbk_sym.craft import DOF_SETS
-
-        ie, iv = DOF_SETS[traj.model.dofs]
-        n = len(iv)
-        eta = np.zeros(6)
-        nu = np.zeros(6)
-        eta[list(ie)], nu[list(iv)] = x[:n], x[n:]
+        eta, nu = embed_reduced(x, traj.model.dofs)
         return eta[:3], np.asarray(Rzyx(eta[3], eta[4], eta[5])), nu
     if traj.model.attitude == "quaternion":
         q = x[3:7] / np.linalg.norm(x[3:7])
