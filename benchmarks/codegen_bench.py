@@ -8,7 +8,10 @@ The chapter's example vessel (products of inertia zero). Functions compared:
 - ``C_RB(nu) nu`` parametric in p: ``rbk_coriolis`` vs ``(H^T C_RB^CG H)(p, nu) nu``;
 - ``nu_dot`` vessel-specialized: ``rbk_example_nudot`` vs ``solve(M_RB, tau - C_RB(nu) nu)``;
 - ``d nu_dot / d nu`` vessel-specialized: ``rbk_example_nudot_jac`` vs CasADi's jacobian;
-- ``nu_dot`` parametric: ``rbk_nudot`` vs ``solve(M_RB(p), tau - C_RB(p, nu) nu)``.
+- ``nu_dot`` parametric: ``rbk_nudot`` vs ``solve(M_RB(p), tau - C_RB(p, nu) nu)``;
+- the regressor ``Y(nu, nu_dot)``: ``rbk_regressor`` vs CasADi's ``jacobian`` of the same
+  ``M_RB(pi) nu_dot + C_RB(nu) nu`` with respect to ``pi`` (the harness passes its
+  ``tau`` array as ``nu_dot``).
 
 Flops are adds, subtracts, multiplies, divides and negations in the emitted C, counted the same
 way for every generator (:func:`codegen.printer.count_flops`). Timings go through CasADi's
@@ -35,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 from codegen.printer import count_flops  # noqa: E402
 from codegen.project import generate_files  # noqa: E402
 from rbk_sym import RigidBody, load_vessel  # noqa: E402
+from rbk_sym.regressor import regressor, tau_RB_pi  # noqa: E402
 
 #: (label, ours, casadi name, hand-derived floor, issue's SymForce figure, issue's CasADi figure)
 ROWS = [
@@ -42,6 +46,7 @@ ROWS = [
     ("nu_dot, vessel-specialized", "rbk_example_nudot", "cas_nudot_v", 58, 96, 109),
     ("d nu_dot/d nu, vessel-specialized", "rbk_example_nudot_jac", "cas_nudot_jac_v", 30, 33, 197),
     ("nu_dot, parametric (goal < 170)", "rbk_nudot", "cas_nudot_p", None, None, None),
+    ("regressor Y(nu, nu_dot), 6x10", "rbk_regressor", "cas_regressor", None, None, None),
 ]
 
 
@@ -53,11 +58,13 @@ def naive_casadi() -> list[ca.Function]:
     num = RigidBody(ca.SX(vb.m), ca.SX(ca.DM(vb.r_bg)), ca.SX(ca.DM(vb.I_g)))
     nd_v = ca.solve(num.M_RB(), tau - num.C_RB_rbody(nu) @ nu)
     nd_p = ca.solve(body.M_RB(), tau - body.C_RB_rbody(nu) @ nu)
+    pi = ca.SX.sym("pi", 10)
     return [
         ca.Function("cas_coriolis", [p, nu], [body.C_RB_rbody(nu) @ nu]),
         ca.Function("cas_nudot_v", [nu, tau], [nd_v]),
         ca.Function("cas_nudot_jac_v", [nu, tau], [ca.jacobian(nd_v, nu)]),
         ca.Function("cas_nudot_p", [p, nu, tau], [nd_p]),
+        ca.Function("cas_regressor", [nu, tau], [ca.jacobian(tau_RB_pi(pi, nu, tau), pi)]),
     ]
 
 
@@ -169,6 +176,7 @@ def symforce_flops(python: str, work: Path) -> dict[str, int]:
         "sf_coriolis": [str(e) for e in body.C_RB_rbody(nu) @ nu],
         "sf_nudot_v": [str(e) for e in nd_v],
         "sf_nudot_jac_v": [str(e) for e in nd_v.jacobian(nu)],
+        "sf_regressor": [str(e) for e in regressor(nu, tau)],
     }
     spec = work / "sf_in.json"
     spec.write_text(json.dumps(exprs))

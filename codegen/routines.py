@@ -13,6 +13,7 @@ import sympy as sp
 
 from rbk_sym.body import RigidBody
 from rbk_sym.craft import MarineCraft
+from rbk_sym.regressor import PI_NAMES, Structure, regressor, regressor_full
 
 __all__ = ["Arg", "Routine", "craft_routines", "parametric_routines", "vessel_routines"]
 
@@ -63,7 +64,9 @@ SYMBOLS: dict[str, sp.Matrix] = {
     "tau": sp.Matrix(sp.symbols("tau_0:6", real=True)),
     "U": sp.Matrix([sp.Symbol("U0", real=True)]),
     "x": sp.Matrix(sp.symbols("x_0:12", real=True)),
+    "eta": sp.Matrix(sp.symbols("eta_0:6", real=True)),
 }
+ETA = _vec("eta", "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)")
 X_STATE = Arg(
     "x",
     12,
@@ -134,20 +137,43 @@ def _fold(M: sp.Matrix) -> sp.Matrix:
     return M.applyfunc(one)
 
 
+def _regressor_routine() -> Routine:
+    nu, nud = SYMBOLS["nu"], SYMBOLS["nu_dot"]
+    cols = ", ".join(PI_NAMES)
+    return Routine(
+        "rbk_regressor",
+        "Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [" + cols + "] about the CO "
+        "(kg, kg m, kg m^2; I_b with the book's sign convention).",
+        (NU, NU_DOT), (Arg("Y", 6, 10, "rows [X, Y, Z, K, M, N], columns in the order of pi (6x10, column-major)"),),
+        (nu, nud), (regressor(nu, nud).applyfunc(sp.expand),),
+    )  # fmt: skip
+
+
 def parametric_routines() -> list[Routine]:
-    """``rbk_*(p, ...)``: the model for any body, every function of the ABI."""
+    """``rbk_*(p, ...)``: the model for any body, every function of the ABI; ``rbk_regressor``."""
     body, p = RigidBody.symbolic("sympy")
     s = {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
     return [
         Routine(f"rbk_{sp_.name}", sp_.doc, (P, *sp_.inputs), sp_.outputs,
                 (p, *(SYMBOLS[a.name] for a in sp_.inputs)), sp_.build(body, s))
         for sp_ in SPECS
-    ]  # fmt: skip
+    ] + [_regressor_routine()]  # fmt: skip
 
 
 def craft_routines(prefix: str, craft: MarineCraft) -> list[Routine]:
-    """``<prefix>_xdot(x, tau)`` and ``<prefix>_xdot_jac(x, tau)``: the vessel's full model."""
+    """``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)`` and
+    ``<prefix>_regressor_full(nu, nu_dot, eta)``: the vessel's full model."""
     x, tau = SYMBOLS["x"], SYMBOLS["tau"]
+    nu, nud, eta = SYMBOLS["nu"], SYMBOLS["nu_dot"], SYMBOLS["eta"]
+    st = Structure.of_craft(craft)
+    Yf = regressor_full(st, nu, nud, eta if st.needs_eta else None).applyfunc(sp.expand)
+    n = st.n_params
+    ydoc = (
+        f"Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), "
+        f"structure (added mass {st.added_mass}, linear damping {st.linear_damping}, quadratic "
+        f"{'yes' if st.quadratic_damping else 'no'}, restoring {st.restoring}), theta = [{', '.join(st.names())}]; "
+        f"eta is {'used' if st.needs_eta else 'not used (no restoring forces)'}."
+    )
     f = craft.xdot(x, tau, "euler")
     xdoc = "x_dot = [J(eta) nu; nu_dot]"
     return [
@@ -156,6 +182,9 @@ def craft_routines(prefix: str, craft: MarineCraft) -> list[Routine]:
         Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
                 (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
                 (x, tau), (f.jacobian(x), f.jacobian(tau))),
+        Routine(f"{prefix}_regressor_full", ydoc, (NU, NU_DOT, ETA),
+                (Arg("Y_full", 6, n, f"rows [X, Y, Z, K, M, N], columns in the order of theta (6x{n}, column-major)"),),
+                (nu, nud, eta), (Yf,)),
     ]  # fmt: skip
 
 

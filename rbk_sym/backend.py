@@ -108,6 +108,14 @@ class Backend:
     def asin(self, x: Expr) -> Expr:
         raise NotImplementedError
 
+    def symbols(self, name: str, n: int) -> Expr:
+        """A column of ``n`` fresh symbols (symbolic backends only)."""
+        raise TypeError(f"{self.name}: no symbols in a numeric backend")
+
+    def jacobian(self, f: Expr, x: Expr) -> Expr:
+        """``d f / d x`` of a column ``f`` with respect to a column of symbols ``x``."""
+        raise TypeError(f"{self.name}: no differentiation in a numeric backend")
+
     def elementwise(self, fn: str, v: Expr) -> Expr:
         """``fn`` (``"sin"``, ``"cos"``, ``"fabs"``) of each entry of a column vector."""
         f = getattr(self, fn)
@@ -262,6 +270,12 @@ class SympyBackend(Backend):
     def asin(self, x: Expr) -> Expr:
         return sp.asin(x)
 
+    def symbols(self, name: str, n: int) -> Expr:
+        return sp.Matrix(sp.symbols(f"{name}_0:{n}", real=True))
+
+    def jacobian(self, f: Expr, x: Expr) -> Expr:
+        return sp.Matrix(f).jacobian(x)
+
 
 class CasadiBackend(Backend):
     """CasADi SX, MX or DM, whichever the arguments carry (``kind``)."""
@@ -334,6 +348,14 @@ class CasadiBackend(Backend):
 
     def asin(self, x: Expr) -> Expr:
         return ca.asin(x)
+
+    def symbols(self, name: str, n: int) -> Expr:
+        if self.kind is ca.DM:
+            raise TypeError(f"{self.name}: no symbols in a numeric backend")
+        return self.kind.sym(name, n)
+
+    def jacobian(self, f: Expr, x: Expr) -> Expr:
+        return ca.jacobian(f, x)
 
 
 _NUMPY = NumpyBackend()

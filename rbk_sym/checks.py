@@ -22,9 +22,13 @@ from rbk_sym.coriolis import (
     C_RB_rbody,
     coriolis,
 )
+from rbk_sym.hydrodynamics import C_A, damping
 from rbk_sym.inertia import I_b, I_b_expanded, I_b_outer
+from rbk_sym.kinematics import Rzyx
 from rbk_sym.linear import C_RB_lin, L_matrix
 from rbk_sym.mass import M_RB, M_RB_CG, M_RB_property31
+from rbk_sym.regressor import Structure, pi_from_body, regressor, regressor_full
+from rbk_sym.restoring import g_submerged
 from rbk_sym.skew import H, S
 
 __all__ = ["CHECKS", "Check", "Claim", "Ctx", "Model"]
@@ -51,12 +55,15 @@ class Model:
     L_matrix: Callable[..., Expr] = L_matrix
     C_RB_lin: Callable[..., Expr] = C_RB_lin
     sname_book: dict[str, str] = field(default_factory=lambda: dict(_s.BOOK_SNAME))
+    regressor: Callable[..., Expr] = regressor
+    regressor_full: Callable[..., Expr] = regressor_full
 
 
 @dataclass
 class Ctx:
     """Symbols of one backend: a body (``m, r, I_g``), velocities, two free 3-vectors ``a, c``,
-    a speed ``U`` and a current ``v_c`` (linear, in {b})."""
+    a speed ``U``, a current ``v_c`` (linear, in {b}), a pose ``eta`` and free hydrodynamic
+    coefficients ``theta_h`` (:data:`N_THETA_H`)."""
 
     b: Backend
     body: RigidBody
@@ -67,6 +74,8 @@ class Ctx:
     U: Expr
     v_c: Expr
     model: Model
+    eta: Expr = None
+    theta_h: Expr = None
 
     @property
     def mri(self) -> tuple[Expr, Expr, Expr]:
@@ -327,6 +336,69 @@ def _jac_at(x: Ctx, f: Callable[[Expr], Expr]) -> Expr:
     return ca.substitute(J, x.nu, _nu0(x))
 
 
+#: Free coefficients of the extended-regressor claims: symmetric M_A (21), full D (36), Dq (6),
+#: W, B and r_bb (5).
+N_THETA_H = 68
+
+
+def _sym6(b: Backend, vals: list[Expr], ij: list[tuple[int, int]], symmetric: bool) -> Expr:
+    rows: list[list[Expr]] = [[0] * 6 for _ in range(6)]
+    for v, (i, j) in zip(vals, ij, strict=True):
+        rows[i][j] = v
+        if symmetric:
+            rows[j][i] = v
+    return b.matrix(rows)
+
+
+def _regressor(x: Ctx) -> list[Claim]:
+    md, b = x.model, x.b
+    m, r, I_g = x.mri
+    rigid = md.M_RB(*x.mri) @ x.nu_dot + md.C_RB_rbody(*x.mri, x.nu) @ x.nu
+    pi = pi_from_body(m, r, I_g)
+    claims = [
+        _eq("Y(nu, nu') pi = M_RB nu' + H^T C^CG H nu", md.regressor(x.nu, x.nu_dot) @ pi, rigid)
+    ]
+    t = [x.theta_h[i] for i in range(N_THETA_H)]
+    sym_ij = [(i, j) for i in range(6) for j in range(i, 6)]
+    full_ij = [(i, j) for i in range(6) for j in range(6)]
+    # (a) symmetric M_A, full D, quadratic damping, submerged restoring (W, B at r_bg, r_bb)
+    M_A, D, dq = (
+        _sym6(b, t[:21], sym_ij, True),
+        _sym6(b, t[21:57], full_ij, False),
+        b.vector(t[57:63]),
+    )
+    W, B, r_bb = t[63], t[64], b.vector(t[65:68])
+    R = Rzyx(x.eta[3], x.eta[4], x.eta[5])
+    hydro = M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, dq, x.nu)
+    g = g_submerged(W, B, r, r_bb, R)
+    theta = b.vcat([pi, b.vector(t[:63]), b.vector([W - B]), W * r - B * r_bb])
+    st_a = Structure("symmetric", "full", True, "submerged")
+    claims.append(
+        _eq(
+            "Y_full theta = tau: symmetric M_A, C_A (Theorem 3.2), full D, |nu| nu, g(eta) submerged",
+            md.regressor_full(st_a, x.nu, x.nu_dot, x.eta) @ theta,
+            rigid + hydro + g,
+        )
+    )
+    # (b) diagonal M_A and D, surface springs g = G eta over heave, roll and pitch
+    diag = [(i, i) for i in range(6)]
+    surf = [(2, 2), (3, 3), (4, 4), (2, 3), (2, 4), (3, 4)]
+    M_A, D = _sym6(b, t[:6], diag, False), _sym6(b, t[6:12], diag, False)
+    G = _sym6(b, t[18:24], surf, True)
+    hydro = (
+        M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, b.vector(t[12:18]), x.nu) + G @ x.eta
+    )
+    st_b = Structure("diagonal", "diagonal", True, "surface")
+    claims.append(
+        _eq(
+            "Y_full theta = tau: diagonal M_A and D, |nu| nu, g = G eta (surface)",
+            md.regressor_full(st_b, x.nu, x.nu_dot, x.eta) @ b.vcat([pi, b.vector(t[:24])]),
+            rigid + hydro,
+        )
+    )
+    return claims  # fmt: skip
+
+
 def _not_skew(x: Ctx) -> list[Claim]:
     C = x.model.C_RB_lin(*x.mri, x.U)
     return [Claim("C*_RB + C*_RB^T != 0", "differ", C, -C.T)]
@@ -370,6 +442,9 @@ CHECKS: tuple[Check, ...] = (
     Check("linearization", "Jacobian of C_RB(nu) nu at nu_0 is M_RB L U", "(3.67)",
           r"\left.\frac{\partial\, \mathbf{C}_{RB}(\boldsymbol{\nu})\boldsymbol{\nu}}{\partial \boldsymbol{\nu}}\right|_{\boldsymbol{\nu}_0} = \mathbf{C}_{RB}^* = \mathbf{M}_{RB}\mathbf{L}U",
           _linearization),
+    Check("regressor", "Regressor form, rigid body and marine craft", "Section 3.3, Theorem 3.2; Fossen (2021) Ch. 6",
+          r"\mathbf{M}_{RB}\dot{\boldsymbol{\nu}} + \mathbf{C}_{RB}(\boldsymbol{\nu})\boldsymbol{\nu} = \mathbf{Y}(\boldsymbol{\nu}, \dot{\boldsymbol{\nu}})\boldsymbol{\pi}, \quad \boldsymbol{\pi} = [m, m\mathbf{r}_{bg}^\top, I_{xx}, I_{yy}, I_{zz}, I_{xy}, I_{xz}, I_{yz}]^\top_{CO}",
+          _regressor),
     Check("linearization_not_skew", "Linearization destroys skew symmetry", "Section 3.3",
           r"\mathbf{C}_{RB}^* \neq -(\mathbf{C}_{RB}^*)^\top", _not_skew),
 )  # fmt: skip

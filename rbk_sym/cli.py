@@ -1,4 +1,4 @@
-"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate`` and ``nmpc``.
+"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc``, ``identify``.
 
 User mistakes give one line on stderr and exit status 2.
 """
@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from rbk_sym.show import CHAPTER_NU, CHAPTER_U, show_data, show_text
-from rbk_sym.vessel import load_vessel
+from rbk_sym.vessel import Vessel, load_vessel
 
 __all__ = ["main"]
 
@@ -96,6 +96,12 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     vessel = load_vessel(args.vessel)
     craft = vessel.model
+    if args.excite:
+        return _excite(args, vessel)
+    if args.log or args.noise:
+        raise ValueError("--log and --noise: need --excite")
+    if args.T is None:
+        args.T = 20.0
     eta0, nu0 = np.asarray(args.eta0), np.asarray(args.nu0)
     tau = np.asarray(args.tau)
     if args.dofs != "6dof":
@@ -137,6 +143,39 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     for what, path in (("csv", args.csv), ("plot", args.plot)):
         if path:
             print(f"wrote {what}: {path}")
+    return 0
+
+
+def _excite(args: argparse.Namespace, vessel: Vessel) -> int:
+    """``simulate --excite``: a multi-sine log for ``rbk-sym identify``."""
+    import numpy as np
+
+    from rbk_sym.excitation import excitation_log
+    from rbk_sym.logdata import write_log
+
+    if not args.log:
+        raise ValueError("--excite: give --log FILE.csv")
+    if not (0 <= args.noise < 1):
+        raise ValueError(f"--noise: must be in [0, 1) (got {args.noise!r})")
+    T = 120.0 if args.T is None else args.T
+    log = excitation_log(vessel.model, T, args.dt, seed=args.seed, with_accel=args.accel,
+                         progress=None if args.json else sys.stderr)  # fmt: skip
+    if args.noise:
+        from dataclasses import replace
+
+        rng = np.random.default_rng(args.seed + 1)
+        noisy = lambda a: a + args.noise * np.sqrt(np.mean(a**2, axis=0)) * rng.normal(size=a.shape)  # noqa: E731
+        log = replace(log, nu=noisy(log.nu), tau=noisy(log.tau), eta=noisy(log.eta))
+    write_log(args.log, log)
+    info = {"vessel": vessel.name, "log": args.log, "samples": len(log.t), "T": float(log.t[-1]),
+            "noise": args.noise, "accel_columns": args.accel}  # fmt: skip
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        noise = f", noise {args.noise:g} x RMS" if args.noise else ""
+        print(f"vessel {vessel.name}: multi-sine excitation, {len(log.t)} samples "
+              f"over {log.t[-1]:g} s{noise}")  # fmt: skip
+        print(f"wrote log: {args.log}")
     return 0
 
 
@@ -275,7 +314,9 @@ def build_parser() -> argparse.ArgumentParser:
     _six(m, "--eta0", ETA, [0.0] * 6, "m and rad (default 0)")
     _six(m, "--nu0", NU, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
     _six(m, "--tau", TAU, [0.0] * 6, "N, N m (default 0)")
-    m.add_argument("--T", type=_positive, default=20.0, metavar="SECONDS", help="duration (20)")
+    m.add_argument(
+        "--T", type=_positive, metavar="SECONDS", help="duration (20; 120 with --excite)"
+    )
     m.add_argument(
         "--dt", type=_positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
     )
@@ -290,6 +331,17 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--csv", metavar="FILE", help="write t, eta, nu as CSV")
     m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
     m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.add_argument("--excite", action="store_true", help="drive the model from rest by a "
+                   "multi-sine tau(t) in every DOF; write a log for identify")  # fmt: skip
+    m.add_argument("--log", metavar="FILE.csv", help="with --excite: t, eta, nu, tau as CSV")
+    m.add_argument("--noise", type=_finite, default=0.0, metavar="REL",
+                   help="with --excite: Gaussian noise, REL x each channel's RMS")  # fmt: skip
+    m.add_argument(
+        "--accel", action="store_true", help="with --excite: add the exact u_dot ... r_dot"
+    )
+    m.add_argument(
+        "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
+    )
     m.set_defaults(func=_cmd_simulate)
 
     n = sub.add_parser(
@@ -304,6 +356,10 @@ def build_parser() -> argparse.ArgumentParser:
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
     n.set_defaults(func=_cmd_nmpc)
+
+    from rbk_sym.identify_cli import add_parser as add_identify
+
+    add_identify(sub)
     return p
 
 

@@ -10,7 +10,7 @@ from rbk_sym.inertia import I_b
 from rbk_sym.linalg import inv3
 from rbk_sym.skew import H, S
 
-__all__ = ["M_RB", "M_RB_CG", "M_RB_inv", "M_RB_inv_apply", "M_RB_property31"]
+__all__ = ["M_RB", "M_RB_CG", "M_RB_inv", "M_RB_inv_apply", "M_RB_moments", "M_RB_property31"]
 
 
 def M_RB_CG(m: Expr, I_g: Expr) -> Expr:
@@ -25,11 +25,21 @@ def M_RB(m: Expr, r_bg: Expr, I_g: Expr) -> Expr:
     return Hr.T @ M_RB_CG(m, I_g) @ Hr
 
 
+def M_RB_moments(m: Expr, h: Expr, I_o: Expr) -> Expr:
+    """Property 3.1 in the inertial parameters about the CO: ``[[m I3, -S(h)], [S(h), I_o]]``.
+
+    ``h = m r_bg`` is the first moment of mass (kg m) and ``I_o = I_b`` the inertia about the
+    CO (kg m^2): ``M_RB`` is linear in ``(m, h, I_o)``, which the regressor form builds on.
+    """
+    b = backend_for(m, h, I_o)
+    Sh = S(h)
+    return b.block([[m * b.eye(3), -Sh], [Sh, b.as_matrix(I_o, 3, 3)]])
+
+
 def M_RB_property31(m: Expr, r_bg: Expr, I_g: Expr) -> Expr:
     """The expanded block form of Property 3.1, ``[[m I3, -m S(r_bg)], [m S(r_bg), I_b]]``."""
     b = backend_for(m, r_bg, I_g)
-    Sr = S(r_bg)
-    return b.block([[m * b.eye(3), -m * Sr], [m * Sr, I_b(m, r_bg, I_g)]])
+    return M_RB_moments(m, m * b.as_vector(r_bg, 3), I_b(m, r_bg, I_g))
 
 
 def M_RB_inv_apply(m: Expr, r_bg: Expr, I_g: Expr, x: Expr) -> Expr:

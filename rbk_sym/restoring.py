@@ -15,7 +15,14 @@ import numpy as np
 from rbk_sym.backend import Expr, backend_for
 from rbk_sym.skew import H, S
 
-__all__ = ["G_surface", "Submerged", "Surface", "g_submerged", "potential_submerged"]
+__all__ = [
+    "G_surface",
+    "Submerged",
+    "Surface",
+    "g_submerged",
+    "g_submerged_moments",
+    "potential_submerged",
+]
 
 GRAVITY = 9.81  # m/s^2
 
@@ -29,6 +36,18 @@ def g_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, R: Expr) -> Expr:
     f_b = -(R.T @ ez) * B
     rg, rb = b.as_vector(r_bg, 3), b.as_vector(r_bb, 3)
     return -b.vcat([f_g + f_b, S(rg) @ f_g + S(rb) @ f_b])
+
+
+def g_submerged_moments(W_net: Expr, moment: Expr, R: Expr) -> Expr:
+    """:func:`g_submerged` in the net weight ``W - B`` (N) and ``W r_bg - B r_bb`` (N m):
+    ``g = -[R^T e_z (W - B); S(W r_bg - B r_bb) R^T e_z]``, linear in both (regressor form).
+
+    Equal to :func:`g_submerged` since ``r_bg x (R^T e_z W) - r_bb x (R^T e_z B)`` collects to
+    ``(W r_bg - B r_bb) x R^T e_z``; ``rbk-sym verify`` checks it.
+    """
+    b = backend_for(W_net, moment, R)
+    down = R.T @ b.vector([0, 0, 1])
+    return -b.vcat([down * W_net, S(b.as_vector(moment, 3)) @ down])
 
 
 def potential_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, pos: Expr, R: Expr) -> Expr:

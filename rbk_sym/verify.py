@@ -27,7 +27,7 @@ import sympy as sp
 
 from rbk_sym.backend import backend_for
 from rbk_sym.body import P_SYMBOLS, RigidBody
-from rbk_sym.checks import CHECKS, Check, Claim, Ctx, Model
+from rbk_sym.checks import CHECKS, N_THETA_H, Check, Claim, Ctx, Model
 from rbk_sym.random_bodies import random_body, random_nu
 from rbk_sym.seed_data import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 from rbk_sym.sname import derive_sname
@@ -119,23 +119,45 @@ def _sympy_ctx(model: Model, body: RigidBody | None) -> Ctx:
     a, c = sp.Matrix(sy("a1:4", real=True)), sp.Matrix(sy("b1:4", real=True))
     U = sp.Symbol("U", positive=True)
     v_c = sp.Matrix(sy("u_c v_c w_c", real=True))
-    return Ctx(backend_for(nu), body, nu, nud, a, c, U, v_c, model)
+    eta = sp.Matrix(sy("x y z phi theta psi", real=True))
+    theta_h = sp.Matrix(sy(f"h_0:{N_THETA_H}", real=True))
+    return Ctx(backend_for(nu), body, nu, nud, a, c, U, v_c, model, eta, theta_h)
 
 
-_SIZES = {"p": 10, "nu": 6, "nu_dot": 6, "a": 3, "c": 3, "U": 1, "v_c": 3}
+_SIZES = {
+    "p": 10,
+    "nu": 6,
+    "nu_dot": 6,
+    "a": 3,
+    "c": 3,
+    "U": 1,
+    "v_c": 3,
+    "eta": 6,
+    "theta_h": N_THETA_H,
+}
 
 
 def _casadi_ctx(model: Model) -> tuple[Ctx, ca.SX]:
     z = {k: ca.SX.sym(k, n) for k, n in _SIZES.items()}
     body = RigidBody.from_p(z["p"])
     ctx = Ctx(
-        backend_for(z["p"]), body, z["nu"], z["nu_dot"], z["a"], z["c"], z["U"], z["v_c"], model
+        backend_for(z["p"]),
+        body,
+        z["nu"],
+        z["nu_dot"],
+        z["a"],
+        z["c"],
+        z["U"],
+        z["v_c"],
+        model,
+        z["eta"],
+        z["theta_h"],
     )
     return ctx, ca.vertcat(*z.values())
 
 
 def _samples(body: RigidBody | None, n: int) -> np.ndarray:
-    """``n`` columns ``[p; nu; nu_dot; a; c; U; v_c]``: random valid bodies, or the given one."""
+    """``n`` columns ``[p; nu; nu_dot; a; c; U; v_c; eta; theta_h]``: random valid bodies, or the given one."""
     rng = np.random.default_rng(SEED)
     cols = []
     for _ in range(n):
@@ -145,6 +167,7 @@ def _samples(body: RigidBody | None, n: int) -> np.ndarray:
                 [
                     bd.to_p(), random_nu(rng), random_nu(rng), rng.normal(size=3),
                     rng.normal(size=3), [rng.uniform(0.1, 10.0)], rng.normal(size=3),
+                    rng.normal(size=6), rng.normal(size=N_THETA_H),
                 ]
             )
         )  # fmt: skip

@@ -18,6 +18,7 @@ Optional sections (absent means zero), validated like the rigid body::
     [restoring]           # kind = "submerged": weight, buoyancy (N), r_bb (m)
                           # kind = "surface": displaced_volume (m^3), waterplane_area (m^2),
                           #   GM_T, GM_L (m), r_bf (m, centre of flotation [x, y]), rho (kg/m^3)
+                          # kind = "linear": G (6x6, symmetric; g = G eta about the CO)
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
 
 ``M_RB + M_A`` must be symmetric positive definite, ``D + D^T`` positive semidefinite (damping
@@ -76,6 +77,8 @@ class Vessel:
     source: str
     description: str = ""
     craft: MarineCraft | None = None
+    #: ``rigid_body.enforce_triangle_inequality`` of the file.
+    triangle: bool = True
 
     @property
     def model(self) -> MarineCraft:
@@ -211,7 +214,10 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
             rho, g, vals["displaced_volume"], vals["waterplane_area"], vals["GM_T"], vals["GM_L"], r
         )
         return Surface(G)
-    raise ValueError(f'restoring.kind: must be "submerged" or "surface" (got {kind!r})')
+    if kind == "linear":
+        _require_keys(t, {"kind", "G"}, {"G"}, "restoring.")
+        return Surface(check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G"))
+    raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
@@ -247,7 +253,9 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
-    return Vessel(name=name, body=body, source=source, description=description, craft=craft)
+    rb = data["rigid_body"]
+    triangle = bool(rb.get("enforce_triangle_inequality", True))
+    return Vessel(name, body, source, description, craft, triangle)
 
 
 def load_vessel(path: str | Path | None = None) -> Vessel:

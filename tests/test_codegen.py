@@ -16,9 +16,12 @@ from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_
 
 from codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
 from rbk_sym import load_vessel, parse_vessel
+from rbk_sym.backend import NumpyBackend
 from rbk_sym.casadi_model import functions
+from rbk_sym.kinematics import Rzyx
 from rbk_sym.linear import zoh
 from rbk_sym.random_bodies import random_body, random_nu
+from rbk_sym.regressor import Structure, pi_from_body, theta_from_craft
 
 ROOT = Path(__file__).resolve().parent.parent
 GCC = shutil.which("gcc")
@@ -135,6 +138,11 @@ def test_plain_wrappers_match_numpy_and_casadi(lib: Path, rng: np.random.Generat
         A_ref, B_ref = b.linss(U[0])
         _close(A, A_ref, f"{w} A")
         _close(B, B_ref, f"{w} B")
+        Y = _c(L, "rbk_regressor", nu, nud, outs=(60,))[0].reshape(6, 10, order="F")
+        pi = np.asarray(pi_from_body(b.m, b.r_bg, b.I_g), dtype=float)
+        _close(Y @ pi, b.tau_RB(nu, nud), f"{w} Y pi = tau_RB")
+        Yv = _c(L, "rbk_example_regressor_full", nu, nud, np.zeros(6), outs=(60,))[0]
+        _close(Yv.reshape(6, 10, order="F"), Y, f"{w} example_regressor_full = regressor")
 
 
 @needs_gcc
@@ -433,6 +441,20 @@ def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) 
         check=True, capture_output=True, text=True,
     )  # fmt: skip
     _xdot_check(lib, "rbk_otter", "otter", rng, 300)
+    craft = load_vessel("otter").model
+    st = Structure.of_craft(craft)
+    theta = theta_from_craft(craft, st)
+    L = ctypes.CDLL(str(lib))
+    for _ in range(300):
+        nu, nud = random_nu(rng, 2.0), random_nu(rng, 2.0)
+        eta = np.r_[rng.normal(size=3), rng.uniform(-1.0, 1.0, 3)]
+        Y = _c(L, "rbk_otter_regressor_full", nu, nud, eta, outs=(6 * st.n_params,))[0]
+        rhs, _ = craft.forces(NumpyBackend(), eta[:3], np.asarray(Rzyx(*eta[3:])), nu, np.zeros(6))
+        _close(
+            Y.reshape(6, st.n_params, order="F") @ theta,
+            craft.M() @ nud - rhs,
+            "otter regressor_full",
+        )
     ext = ca.external("rbk_otter_xdot", str(lib))
     x, tau = np.r_[0, 0, 0, 0.1, -0.05, 0.3, 1.0, 0.1, 0, 0, 0, 0.05], np.r_[50, 0, 0, 0, 0, 5.0]
     _close(np.array(ext(x, tau)).ravel(), load_vessel("otter").model.xdot(x, tau), "external xdot")

@@ -16,6 +16,7 @@ from rbk_sym.backend import Backend, backend_for
 from rbk_sym.checks import CHECKS, Model
 from rbk_sym.coriolis import split_nu
 from rbk_sym.linear import L_matrix
+from rbk_sym.regressor import Structure, regressor, regressor_full
 from rbk_sym.sname import BOOK_SNAME, book_sname, derive_sname
 from rbk_sym.verify import report_json, report_markdown, run_verification
 
@@ -97,6 +98,36 @@ def _wrong_rbody() -> Model:
     return replace(Model(), C_RB_rbody=lambda m, r, I_g, nu: -C_RB_rbody(m, r, I_g, nu))
 
 
+def _wrong_regressor() -> Model:
+    """The product-of-inertia sign convention lost: I_xy enters with the tensor's sign."""
+
+    def Y(nu, nu_dot):  # type: ignore[no-untyped-def]
+        Y0 = regressor(nu, nu_dot)
+        return backend_for(Y0).hcat([Y0[:, j] * (-1 if j == 7 else 1) for j in range(10)])
+
+    return replace(Model(), regressor=Y)
+
+
+def _regressor_without_C_A() -> Model:
+    """The extended regressor forgets the added-mass Coriolis term (Theorem 3.2 on M_A)."""
+
+    def Yf(st, nu, nu_dot, eta=None):  # type: ignore[no-untyped-def]
+        b = backend_for(nu, nu_dot)
+        st0 = Structure("none", st.linear_damping, st.quadratic_damping, st.restoring)
+        Y0 = regressor_full(st0, nu, nu_dot, eta)
+        nA = st.sizes[0]
+        M_cols = b.hcat([
+            (lambda E: E @ b.as_vector(nu_dot, 6))(
+                b.matrix([[1 if (i, j) in ((a, c), (c, a)) else 0 for j in range(6)] for i in range(6)])
+            )
+            for a, c in st._A_ij()
+        ])  # fmt: skip
+        assert nA == M_cols.shape[1]
+        return b.hcat([Y0[:, :10], M_cols, Y0[:, 10:]])
+
+    return replace(Model(), regressor_full=Yf)
+
+
 @pytest.mark.parametrize(
     ("make", "caught_by"),
     [
@@ -106,6 +137,8 @@ def _wrong_rbody() -> Model:
         (_wrong_L, "linearization"),
         (_wrong_parallel_axis, "parallel_axis"),
         (_wrong_rbody, "C_RB_transform"),
+        (_wrong_regressor, "regressor"),
+        (_regressor_without_C_A, "regressor"),
     ],
     ids=[
         "flipped-SNAME-sign",
@@ -114,6 +147,8 @@ def _wrong_rbody() -> Model:
         "wrong-L",
         "parallel-axis-sign",
         "negated-rbody",
+        "regressor-I_xy-sign",
+        "regressor-without-C_A",
     ],
 )
 def test_wrong_formula_is_caught_by_both_methods(make, caught_by: str) -> None:  # type: ignore[no-untyped-def]
@@ -136,9 +171,9 @@ def test_cli_writes_report_and_exit_codes(tmp_path: Path) -> None:
         capture_output=True, text=True, check=False,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr
-    assert "15/15 checks passed" in r.stdout and "[15/15] seed_example" in r.stderr
+    assert "16/16 checks passed" in r.stdout and "[16/16] seed_example" in r.stderr
     d = json.loads((out / "verification.json").read_text())
-    assert d["passed"] and len(d["checks"]) == 15
+    assert d["passed"] and len(d["checks"]) == 16
     md = (out / "verification.md").read_text()
     assert "| check | reference | sympy-exact | casadi-numeric |" in md and "$$" in md
     bad = tmp_path / "bad.toml"

@@ -262,6 +262,29 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
+/* rbk_regressor: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention).
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  nu_dot[6]: d nu/dt in {b}: m/s^2, rad/s^2
+ *   out Y[60]: rows [X, Y, Z, K, M, N], columns in the order of pi (6x10, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_regressor_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]);
+CASADI_SYMBOL_EXPORT int rbk_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_regressor_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_regressor_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_regressor_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_regressor_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_regressor_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_regressor_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_regressor_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_regressor_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
 #ifdef __cplusplus
 }
 #endif

@@ -187,6 +187,30 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
+/* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces).
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  nu_dot[6]: d nu/dt in {b}: m/s^2, rad/s^2
+ *   in  eta[6]: [x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)
+ *   out Y_full[60]: rows [X, Y, Z, K, M, N], columns in the order of theta (6x10, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]);
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_regressor_full_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_regressor_full_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_regressor_full_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_regressor_full_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_regressor_full_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
 #ifdef __cplusplus
 }
 #endif

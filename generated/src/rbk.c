@@ -1419,3 +1419,154 @@ CASADI_SYMBOL_EXPORT int rbk_linss_work(casadi_int* sz_arg, casadi_int* sz_res, 
   if (sz_w) *sz_w = 0;
   return 0;
 }
+
+/* rbk_regressor: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention). (50 flops) */
+int rbk_regressor_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) {
+  const casadi_real nu_0 = nu[0];
+  const casadi_real nu_1 = nu[1];
+  const casadi_real nu_2 = nu[2];
+  const casadi_real nu_3 = nu[3];
+  const casadi_real nu_4 = nu[4];
+  const casadi_real nu_5 = nu[5];
+  const casadi_real nud_0 = nu_dot[0];
+  const casadi_real nud_1 = nu_dot[1];
+  const casadi_real nud_2 = nu_dot[2];
+  const casadi_real nud_3 = nu_dot[3];
+  const casadi_real nud_4 = nu_dot[4];
+  const casadi_real nud_5 = nu_dot[5];
+  const casadi_real t0 = -nu_1*nu_5 + nu_2*nu_4 + nud_0;
+  const casadi_real t1 = nu_0*nu_5 - nu_2*nu_3 + nud_1;
+  const casadi_real t2 = -nu_0*nu_4 + nu_1*nu_3 + nud_2;
+  const casadi_real t3 = nu_4*nu_4;
+  const casadi_real t4 = nu_5*nu_5;
+  const casadi_real t5 = nu_3*nu_4;
+  const casadi_real t6 = nud_5 + t5;
+  const casadi_real t7 = nu_3*nu_5;
+  const casadi_real t8 = -nud_4 + t7;
+  const casadi_real t9 = -nud_5 + t5;
+  const casadi_real t10 = nu_3*nu_3;
+  const casadi_real t11 = nu_4*nu_5;
+  const casadi_real t12 = nud_3 + t11;
+  const casadi_real t13 = nud_4 + t7;
+  const casadi_real t14 = -nud_3 + t11;
+  const casadi_real t15 = -t4;
+  Y[0] = t0;
+  Y[1] = t1;
+  Y[2] = t2;
+  Y[3] = 0;
+  Y[4] = 0;
+  Y[5] = 0;
+  Y[6] = -t3 - t4;
+  Y[7] = t6;
+  Y[8] = t8;
+  Y[9] = 0;
+  Y[10] = -t2;
+  Y[11] = t1;
+  Y[12] = t9;
+  Y[13] = -t10 - t4;
+  Y[14] = t12;
+  Y[15] = t2;
+  Y[16] = 0;
+  Y[17] = -t0;
+  Y[18] = t13;
+  Y[19] = t14;
+  Y[20] = -t10 - t3;
+  Y[21] = -t1;
+  Y[22] = t0;
+  Y[23] = 0;
+  Y[24] = 0;
+  Y[25] = 0;
+  Y[26] = 0;
+  Y[27] = nud_3;
+  Y[28] = t7;
+  Y[29] = -t5;
+  Y[30] = 0;
+  Y[31] = 0;
+  Y[32] = 0;
+  Y[33] = -t11;
+  Y[34] = nud_4;
+  Y[35] = t5;
+  Y[36] = 0;
+  Y[37] = 0;
+  Y[38] = 0;
+  Y[39] = t11;
+  Y[40] = -t7;
+  Y[41] = nud_5;
+  Y[42] = 0;
+  Y[43] = 0;
+  Y[44] = 0;
+  Y[45] = t8;
+  Y[46] = -t12;
+  Y[47] = -t10 + t3;
+  Y[48] = 0;
+  Y[49] = 0;
+  Y[50] = 0;
+  Y[51] = -t6;
+  Y[52] = t10 + t15;
+  Y[53] = t14;
+  Y[54] = 0;
+  Y[55] = 0;
+  Y[56] = 0;
+  Y[57] = -t15 - t3;
+  Y[58] = t9;
+  Y[59] = -t13;
+  return 0;
+}
+
+static const casadi_int rbk_regressor_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_regressor_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_regressor_sout0[3] = {6, 10, 1};
+static const casadi_real rbk_regressor_zero[6] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[60];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_regressor_eval(arg[0] ? arg[0] : rbk_regressor_zero, arg[1] ? arg[1] : rbk_regressor_zero, res[0] ? res[0] : o0);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_regressor_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_regressor_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_regressor_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_regressor_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "nu";
+    case 1: return "nu_dot";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Y";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_regressor_sin0;
+    case 1: return rbk_regressor_sin1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_regressor_sout0;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_regressor_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}

@@ -994,3 +994,158 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_in
   if (sz_w) *sz_w = 0;
   return 0;
 }
+
+/* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces). (50 flops) */
+int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]) {
+  const casadi_real nu_0 = nu[0];
+  const casadi_real nu_1 = nu[1];
+  const casadi_real nu_2 = nu[2];
+  const casadi_real nu_3 = nu[3];
+  const casadi_real nu_4 = nu[4];
+  const casadi_real nu_5 = nu[5];
+  const casadi_real nud_0 = nu_dot[0];
+  const casadi_real nud_1 = nu_dot[1];
+  const casadi_real nud_2 = nu_dot[2];
+  const casadi_real nud_3 = nu_dot[3];
+  const casadi_real nud_4 = nu_dot[4];
+  const casadi_real nud_5 = nu_dot[5];
+  (void)eta;
+  const casadi_real t0 = -nu_1*nu_5 + nu_2*nu_4 + nud_0;
+  const casadi_real t1 = nu_0*nu_5 - nu_2*nu_3 + nud_1;
+  const casadi_real t2 = -nu_0*nu_4 + nu_1*nu_3 + nud_2;
+  const casadi_real t3 = nu_4*nu_4;
+  const casadi_real t4 = nu_5*nu_5;
+  const casadi_real t5 = nu_3*nu_4;
+  const casadi_real t6 = nud_5 + t5;
+  const casadi_real t7 = nu_3*nu_5;
+  const casadi_real t8 = -nud_4 + t7;
+  const casadi_real t9 = -nud_5 + t5;
+  const casadi_real t10 = nu_3*nu_3;
+  const casadi_real t11 = nu_4*nu_5;
+  const casadi_real t12 = nud_3 + t11;
+  const casadi_real t13 = nud_4 + t7;
+  const casadi_real t14 = -nud_3 + t11;
+  const casadi_real t15 = -t4;
+  Y_full[0] = t0;
+  Y_full[1] = t1;
+  Y_full[2] = t2;
+  Y_full[3] = 0;
+  Y_full[4] = 0;
+  Y_full[5] = 0;
+  Y_full[6] = -t3 - t4;
+  Y_full[7] = t6;
+  Y_full[8] = t8;
+  Y_full[9] = 0;
+  Y_full[10] = -t2;
+  Y_full[11] = t1;
+  Y_full[12] = t9;
+  Y_full[13] = -t10 - t4;
+  Y_full[14] = t12;
+  Y_full[15] = t2;
+  Y_full[16] = 0;
+  Y_full[17] = -t0;
+  Y_full[18] = t13;
+  Y_full[19] = t14;
+  Y_full[20] = -t10 - t3;
+  Y_full[21] = -t1;
+  Y_full[22] = t0;
+  Y_full[23] = 0;
+  Y_full[24] = 0;
+  Y_full[25] = 0;
+  Y_full[26] = 0;
+  Y_full[27] = nud_3;
+  Y_full[28] = t7;
+  Y_full[29] = -t5;
+  Y_full[30] = 0;
+  Y_full[31] = 0;
+  Y_full[32] = 0;
+  Y_full[33] = -t11;
+  Y_full[34] = nud_4;
+  Y_full[35] = t5;
+  Y_full[36] = 0;
+  Y_full[37] = 0;
+  Y_full[38] = 0;
+  Y_full[39] = t11;
+  Y_full[40] = -t7;
+  Y_full[41] = nud_5;
+  Y_full[42] = 0;
+  Y_full[43] = 0;
+  Y_full[44] = 0;
+  Y_full[45] = t8;
+  Y_full[46] = -t12;
+  Y_full[47] = -t10 + t3;
+  Y_full[48] = 0;
+  Y_full[49] = 0;
+  Y_full[50] = 0;
+  Y_full[51] = -t6;
+  Y_full[52] = t10 + t15;
+  Y_full[53] = t14;
+  Y_full[54] = 0;
+  Y_full[55] = 0;
+  Y_full[56] = 0;
+  Y_full[57] = -t15 - t3;
+  Y_full[58] = t9;
+  Y_full[59] = -t13;
+  return 0;
+}
+
+static const casadi_int rbk_example_regressor_full_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_example_regressor_full_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_regressor_full_sin2[3] = {6, 1, 1};
+static const casadi_int rbk_example_regressor_full_sout0[3] = {6, 10, 1};
+static const casadi_real rbk_example_regressor_full_zero[6] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[60];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_example_regressor_full_eval(arg[0] ? arg[0] : rbk_example_regressor_full_zero, arg[1] ? arg[1] : rbk_example_regressor_full_zero, arg[2] ? arg[2] : rbk_example_regressor_full_zero, res[0] ? res[0] : o0);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_regressor_full_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_regressor_full_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_regressor_full_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_regressor_full_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_example_regressor_full_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "nu";
+    case 1: return "nu_dot";
+    case 2: return "eta";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_example_regressor_full_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Y_full";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_regressor_full_sin0;
+    case 1: return rbk_example_regressor_full_sin1;
+    case 2: return rbk_example_regressor_full_sin2;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_regressor_full_sout0;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}

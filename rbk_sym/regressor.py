@@ -1,0 +1,369 @@
+"""Regressor form: ``M_RB nu_dot + C_RB(nu) nu = Y(nu, nu_dot) pi`` and its marine-craft extension.
+
+The rigid-body equations about the CO are linear in ten inertial parameters (kg, kg m, kg m^2)
+
+    pi = [m, m x_g, m y_g, m z_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]
+
+where the ``I_..`` are the entries of ``I_b``, the inertia about the **CO** (3.36), with the
+book's sign convention ``I_b = [[I_xx, -I_xy, -I_xz], [-I_xy, I_yy, -I_yz], [-I_xz, -I_yz, I_zz]]``.
+(Not linear about the CG: ``I_g = I_b + m S^2(r_bg)`` is not linear in ``m`` and ``r_bg``.)
+
+``Y`` (6x10, rows ``[X, Y, Z, K, M, N]``, columns in the order of ``pi``) is derived, not typed
+in: ``M_RB`` is Property 3.1 in ``(m, m r_bg, I_b)`` (:func:`rbk_sym.mass.M_RB_moments`), ``C_RB``
+is Theorem 3.2 applied to it (linear in ``M_RB``), and ``Y = d tau / d pi`` by the backend's own
+differentiation (SymPy, CasADi); numerically, by superposition over unit vectors.
+
+The extension adds the marine-craft terms (Fossen 2021, Ch. 6 and 4) with the parameters a
+:class:`Structure` selects: added mass (``M_A nu_dot + C_A(nu) nu``, Theorem 3.2), linear and
+quadratic damping, and restoring forces. Identification takes ``nu`` as the velocity relative to
+the water (no current).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.backend import Backend, CasadiBackend, Expr, SympyBackend, backend_for
+from rbk_sym.body import RigidBody
+from rbk_sym.coriolis import C_lagrangian
+from rbk_sym.craft import MarineCraft
+from rbk_sym.hydrodynamics import C_A, damping
+from rbk_sym.inertia import I_b, I_g_from_components
+from rbk_sym.kinematics import Rzyx
+from rbk_sym.mass import M_RB_moments
+from rbk_sym.restoring import Submerged, Surface, g_submerged_moments
+from rbk_sym.skew import S
+
+__all__ = [
+    "PI_NAMES",
+    "Structure",
+    "body_from_pi",
+    "craft_from_theta",
+    "hydro_forces",
+    "moments_from_pi",
+    "pi_from_body",
+    "pi_from_moments",
+    "regressor",
+    "regressor_full",
+    "tau_RB_pi",
+    "theta_from_craft",
+]
+
+#: The inertial parameters about the CO, in the order of the columns of ``Y``.
+PI_NAMES: tuple[str, ...] = (
+    "m",
+    "mx_g",
+    "my_g",
+    "mz_g",
+    "I_xx",
+    "I_yy",
+    "I_zz",
+    "I_xy",
+    "I_xz",
+    "I_yz",
+)
+
+_SURFACE_IJ = ((2, 2), (3, 3), (4, 4), (2, 3), (2, 4), (3, 4))  # heave, roll, pitch springs
+_SYM_IJ = tuple((i, j) for i in range(6) for j in range(i, 6))
+_FULL_IJ = tuple((i, j) for i in range(6) for j in range(6))
+
+
+# --- the rigid body in its inertial parameters ----------------------------------------------
+def pi_from_moments(m: Expr, h: Expr, I_o: Expr) -> Expr:
+    """``pi`` from the mass, the first moment ``h = m r_bg`` and the tensor ``I_o = I_b``."""
+    b = backend_for(m, h, I_o)
+    hv = b.as_vector(h, 3)
+    return b.vector(
+        [
+            m,
+            hv[0],
+            hv[1],
+            hv[2],
+            I_o[0, 0],
+            I_o[1, 1],
+            I_o[2, 2],
+            -I_o[0, 1],
+            -I_o[0, 2],
+            -I_o[1, 2],
+        ]
+    )
+
+
+def pi_from_body(m: Expr, r_bg: Expr, I_g: Expr) -> Expr:
+    """``pi`` of a body given by ``m``, ``r_bg`` (CG from CO, m) and ``I_g`` (about the CG)."""
+    b = backend_for(m, r_bg, I_g)
+    r = b.as_vector(r_bg, 3)
+    return pi_from_moments(m, m * r, I_b(m, r, I_g))
+
+
+def moments_from_pi(pi: Expr) -> tuple[Expr, Expr, Expr]:
+    """``(m, h, I_o)``: mass, first moment ``h = m r_bg`` and the tensor ``I_b`` from ``pi``."""
+    b = backend_for(pi)
+    pv = b.as_vector(pi, 10)
+    return pv[0], b.segment(pv, 1, 4), I_g_from_components(*(pv[i] for i in range(4, 10)))
+
+
+def body_from_pi(pi: Any, *, triangle: bool = True) -> RigidBody:
+    """The validated numeric body of ``pi``: ``r_bg = h / m``, ``I_g = I_b + S(h) S(h) / m``."""
+    m, h, I_o = (np.asarray(x, dtype=float) for x in moments_from_pi(np.asarray(pi, dtype=float)))
+    Sh = np.asarray(S(h), dtype=float)
+    I_g = I_o + Sh @ Sh / float(m)
+    return RigidBody.from_inertia(float(m), (h / m).tolist(), I_g.tolist(), triangle=triangle)
+
+
+def tau_RB_pi(pi: Expr, nu: Expr, nu_dot: Expr) -> Expr:
+    """``M_RB(pi) nu_dot + C_RB(nu) nu`` with ``C_RB`` from Theorem 3.2: linear in ``pi``."""
+    b = backend_for(pi, nu, nu_dot)
+    M = M_RB_moments(*moments_from_pi(pi))
+    nu = b.as_vector(nu, 6)
+    return M @ b.as_vector(nu_dot, 6) + C_lagrangian(M, nu) @ nu
+
+
+def _symbolic(b: Backend) -> bool:
+    return isinstance(b, SympyBackend) or (isinstance(b, CasadiBackend) and b.kind is not ca.DM)
+
+
+def _linear_jacobian(f: Callable[[Expr], Expr], n: int, b: Backend) -> Expr:
+    """``d f / d theta`` of a map ``f`` linear in ``theta`` (n entries), in backend ``b``."""
+    if _symbolic(b):
+        th = b.symbols("theta", n)
+        return b.jacobian(f(th), th)
+    E = np.eye(n) if not isinstance(b, CasadiBackend) else ca.DM.eye(n)
+    return b.hcat([b.as_vector(f(E[:, j]), 6) for j in range(n)])
+
+
+def regressor(nu: Expr, nu_dot: Expr) -> Expr:
+    """``Y(nu, nu_dot)`` (6x10), ``Y pi = M_RB nu_dot + C_RB(nu) nu``; ``nu``, ``nu_dot`` in {b}."""
+    b = backend_for(nu, nu_dot)
+    return _linear_jacobian(lambda th: tau_RB_pi(th, nu, nu_dot), 10, b)
+
+
+# --- the marine-craft extension -------------------------------------------------------------
+@dataclass(frozen=True)
+class Structure:
+    """Which hydrodynamic parameters the extended regressor carries, after the ten of ``pi``.
+
+    ``added_mass``: ``"none"``, ``"diagonal"`` (6) or ``"symmetric"`` (21, upper triangle by
+    rows); ``linear_damping``: ``"none"``, ``"diagonal"`` (6) or ``"full"`` (36, by rows);
+    ``quadratic_damping``: the six ``d_i |nu_i| nu_i`` coefficients; ``restoring``: ``"none"``,
+    ``"submerged"`` (``W - B`` and ``W r_bg - B r_bb``, 4, which need the Euler angles) or
+    ``"surface"`` (the symmetric heave-roll-pitch springs of ``g = G eta``, 6).
+    """
+
+    added_mass: str = "diagonal"
+    linear_damping: str = "diagonal"
+    quadratic_damping: bool = True
+    restoring: str = "none"
+
+    def __post_init__(self) -> None:
+        for field_, allowed in (
+            ("added_mass", ("none", "diagonal", "symmetric")),
+            ("linear_damping", ("none", "diagonal", "full")),
+            ("restoring", ("none", "submerged", "surface")),
+        ):
+            if getattr(self, field_) not in allowed:
+                raise ValueError(f"{field_}: must be one of {', '.join(allowed)}")
+
+    @property
+    def sizes(self) -> tuple[int, int, int, int]:
+        """Parameter counts: added mass, linear damping, quadratic damping, restoring."""
+        nA = {"none": 0, "diagonal": 6, "symmetric": 21}[self.added_mass]
+        nD = {"none": 0, "diagonal": 6, "full": 36}[self.linear_damping]
+        return (
+            nA,
+            nD,
+            6 if self.quadratic_damping else 0,
+            {"none": 0, "submerged": 4, "surface": 6}[self.restoring],
+        )
+
+    @property
+    def n_hydro(self) -> int:
+        return sum(self.sizes)
+
+    @property
+    def n_params(self) -> int:
+        return 10 + self.n_hydro
+
+    @property
+    def needs_eta(self) -> bool:
+        return self.restoring != "none"
+
+    def names(self) -> tuple[str, ...]:
+        """All parameter names: ``pi``, then ``M_Aij``, ``Dij``, ``Dq_i``, restoring (1-based)."""
+        out = list(PI_NAMES)
+        out += [f"M_A{i + 1}{j + 1}" for i, j in self._A_ij()]
+        out += [f"D{i + 1}{j + 1}" for i, j in self._D_ij()]
+        out += [f"Dq{i + 1}" for i in range(6)] if self.quadratic_damping else []
+        if self.restoring == "submerged":
+            out += ["W-B", "Wx_g-Bx_b", "Wy_g-By_b", "Wz_g-Bz_b"]
+        elif self.restoring == "surface":
+            out += [f"G{i + 1}{j + 1}" for i, j in _SURFACE_IJ]
+        return tuple(out)
+
+    def _A_ij(self) -> tuple[tuple[int, int], ...]:
+        return {"none": (), "diagonal": tuple((i, i) for i in range(6)), "symmetric": _SYM_IJ}[
+            self.added_mass
+        ]
+
+    def _D_ij(self) -> tuple[tuple[int, int], ...]:
+        return {"none": (), "diagonal": tuple((i, i) for i in range(6)), "full": _FULL_IJ}[
+            self.linear_damping
+        ]
+
+    @classmethod
+    def of_craft(cls, craft: MarineCraft) -> Structure:
+        """The smallest structure that holds ``craft``'s hydrodynamic terms exactly."""
+
+        def kind(A: np.ndarray, full: str) -> str:
+            if not np.any(A):
+                return "none"
+            return "diagonal" if not np.any(A - np.diag(np.diag(A))) else full
+
+        rs = craft.restoring
+        restoring = (
+            "submerged"
+            if isinstance(rs, Submerged)
+            else "surface"
+            if isinstance(rs, Surface)
+            else "none"
+        )
+        return cls(
+            kind(craft.M_A, "symmetric"),
+            kind(craft.D, "full"),
+            bool(np.any(craft.d_quad)),
+            restoring,
+        )
+
+
+def _matrix_from(b: Backend, ij: tuple[tuple[int, int], ...], vals: Expr, symmetric: bool) -> Expr:
+    rows: list[list[Expr]] = [[0] * 6 for _ in range(6)]
+    for k, (i, j) in enumerate(ij):
+        rows[i][j] = vals[k]
+        if symmetric:
+            rows[j][i] = vals[k]
+    return b.matrix(rows)
+
+
+def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr | None) -> Expr:
+    """``M_A nu_dot + C_A(nu) nu + D nu + diag(Dq |nu|) nu + g(eta)``, linear in ``theta_h``.
+
+    ``eta = [x, y, z, phi, theta, psi]`` (m, rad, zyx Euler) is needed for restoring forces only.
+    """
+    b = backend_for(theta_h, nu, nu_dot, eta if eta is not None else 0)
+    nu, nu_dot = b.as_vector(nu, 6), b.as_vector(nu_dot, 6)
+    nA, nD, nq, ng = st.sizes
+    th = b.as_vector(theta_h, st.n_hydro) if st.n_hydro else None
+    out = b.vector([0] * 6)
+    k = 0
+    if nA:
+        M_A = _matrix_from(b, st._A_ij(), b.segment(th, k, k + nA), True)
+        out = out + M_A @ nu_dot + C_A(M_A, nu) @ nu
+        k += nA
+    if nD or nq:
+        D = _matrix_from(b, st._D_ij(), b.segment(th, k, k + nD), False) if nD else b.zeros(6, 6)
+        dq = b.segment(th, k + nD, k + nD + nq) if nq else b.vector([0] * 6)
+        out = out + damping(D, dq, nu)
+        k += nD + nq
+    if ng:
+        if eta is None:
+            raise ValueError("eta: the restoring forces need [x, y, z, phi, theta, psi]")
+        e = b.as_vector(eta, 6)
+        g_th = b.segment(th, k, k + ng)
+        if st.restoring == "submerged":
+            out = out + g_submerged_moments(g_th[0], b.segment(g_th, 1, 4), Rzyx(e[3], e[4], e[5]))
+        else:
+            out = out + _matrix_from(b, _SURFACE_IJ, g_th, True) @ e
+    return out
+
+
+def regressor_full(st: Structure, nu: Expr, nu_dot: Expr, eta: Expr | None = None) -> Expr:
+    """``Y_full`` (6 x ``st.n_params``): ``Y_full theta = tau`` of the model with structure ``st``.
+
+    ``theta = [pi; theta_h]`` in the order of :meth:`Structure.names`.
+    """
+    b = backend_for(nu, nu_dot, eta if eta is not None else 0)
+
+    def f(th: Expr) -> Expr:
+        bb = backend_for(th, nu)
+        tv = bb.as_vector(th, st.n_params)
+        rigid = tau_RB_pi(bb.segment(tv, 0, 10), nu, nu_dot)
+        if not st.n_hydro:
+            return rigid
+        return rigid + hydro_forces(st, bb.segment(tv, 10, st.n_params), nu, nu_dot, eta)
+
+    return _linear_jacobian(f, st.n_params, b)
+
+
+def theta_from_craft(craft: MarineCraft, st: Structure) -> np.ndarray:
+    """The parameters of ``craft`` in structure ``st`` (``ValueError`` if it cannot hold them)."""
+    body = craft.body
+    out = list(np.asarray(pi_from_body(body.m, body.r_bg, body.I_g), dtype=float))
+    A_ij, D_ij = st._A_ij(), st._D_ij()
+    for name, M, ij, sym in (
+        ("added_mass", craft.M_A, A_ij, True),
+        ("damping", craft.D, D_ij, False),
+    ):
+        keep = np.zeros((6, 6), dtype=bool)
+        for i, j in ij:
+            keep[i, j] = True
+            if sym:
+                keep[j, i] = True
+        if np.any(M[~keep]):
+            raise ValueError(f"{name}: the vessel has entries the structure does not carry")
+        out += [float(M[i, j]) for i, j in ij]
+    if st.quadratic_damping:
+        out += [float(x) for x in craft.d_quad]
+    elif np.any(craft.d_quad):
+        raise ValueError("damping.quadratic_diagonal: the structure carries no quadratic damping")
+    rs = craft.restoring
+    if st.restoring == "submerged" and isinstance(rs, Submerged):
+        W, B = rs.weight, rs.buoyancy
+        out += [W - B, *(W * np.asarray(body.r_bg, dtype=float) - B * rs.r_bb)]
+    elif st.restoring == "surface" and isinstance(rs, Surface):
+        out += [float(rs.G[i, j]) for i, j in _SURFACE_IJ]
+    elif st.restoring != "none" or rs is not None:
+        raise ValueError(f"restoring: the vessel's and the structure's ({st.restoring}) differ")
+    return np.array(out)
+
+
+def craft_from_theta(
+    st: Structure, theta: np.ndarray, prior: MarineCraft | None = None, *, triangle: bool = True
+) -> MarineCraft:
+    """The marine craft of ``theta``; the current and, for submerged restoring, the split of
+    ``W - B`` into weight and buoyancy come from ``prior`` (``W = m g`` without one)."""
+    from rbk_sym.restoring import GRAVITY
+
+    theta = np.asarray(theta, dtype=float)
+    body = body_from_pi(theta[:10], triangle=triangle)
+    nA, nD, nq, _ = st.sizes
+    k = 10
+    M_A = np.asarray(_matrix_from(_NP, st._A_ij(), theta[k : k + nA], True), dtype=float)
+    k += nA
+    D = np.asarray(_matrix_from(_NP, st._D_ij(), theta[k : k + nD], False), dtype=float)
+    k += nD
+    d_quad = theta[k : k + nq] if nq else np.zeros(6)
+    k += nq
+    restoring: Submerged | Surface | None = None
+    if st.restoring == "submerged":
+        W = body.m * GRAVITY
+        if prior is not None and isinstance(prior.restoring, Submerged):
+            W = prior.restoring.weight * body.m / prior.body.m
+        B = W - theta[k]
+        r_bb = (W * np.asarray(body.r_bg, dtype=float) - theta[k + 1 : k + 4]) / B
+        restoring = Submerged(float(W), float(B), r_bb)
+    elif st.restoring == "surface":
+        restoring = Surface(
+            np.asarray(_matrix_from(_NP, _SURFACE_IJ, theta[k : k + 6], True), dtype=float)
+        )
+    v_c = prior.v_c_ned if prior is not None else np.zeros(3)
+    return MarineCraft(
+        body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring, v_c_ned=v_c
+    )
+
+
+_NP = backend_for(np.zeros(1))
