@@ -3,6 +3,9 @@
     python benchmarks/nmpc_bench.py [--steps 50] [--no-c]
 
 Problem: see ``rbk_sym/closed_loop.py`` (6-DOF, 12 states, 6 inputs, N = 20, dt = 0.1 s).
+Solvers: ipopt, fatrop, ``rti`` (HPIPM's OCP-QP API called directly, the linearization compiled
+and written into HPIPM's buffers) and ``rti-conic`` (the same HPIPM through CasADi's conic
+interface and CasADi's JIT), so the gain of the direct path is a ratio from the same run.
 Also times the RTI controller exported as C (qrqp QP, gcc -O2) per step.
 """
 
@@ -65,20 +68,24 @@ def main() -> int:
     args = ap.parse_args()
     craft = load_vessel("nmpc_benchmark").model
     figs = {}
-    for solver in ("ipopt", "fatrop", "rti"):
+    for solver in ("ipopt", "fatrop", "rti", "rti-conic"):
         print(f"running {solver} ...", file=sys.stderr)
-        figs[solver] = run_closed_loop(craft, solver, args.steps).figures()
+        base = solver.split("-")[0]
+        s = benchmark_settings(base, rti_qp="conic") if solver == "rti-conic" else None
+        figs[solver] = run_closed_loop(craft, base, args.steps, settings=s).figures()
     long = run_closed_loop(craft, "rti", 2 * args.steps).figures()
     ref = figs["ipopt"]
     print(
-        f"{'solver':8} {'median ms':>10} {'max ms':>9} {'max>1st':>9} {'iters':>6} {'cost':>10} {'cost/ipopt':>10} {'pos err m':>10} {'head deg':>9} {'viol':>8} {'ipopt/this':>10}"
+        f"{'solver':9} {'median ms':>10} {'max ms':>9} {'max>1st':>9} {'iters':>6} {'cost':>10} {'cost/ipopt':>10} {'pos err m':>10} {'head deg':>9} {'viol':>8} {'ipopt/this':>10}"
     )
     for s, f in figs.items():
         t = f["solve_ms"]
-        print(f"{s:8} {t['median']:10.3f} {t['max']:9.2f} {t['max_after_first']:9.2f} {f['iterations']['median']:6g} "
+        print(f"{s:9} {t['median']:10.3f} {t['max']:9.2f} {t['max_after_first']:9.2f} {f['iterations']['median']:6g} "
               f"{f['closed_loop_cost']:10.6g} {f['closed_loop_cost'] / ref['closed_loop_cost']:10.6f} "
               f"{f['final_position_error']:10.4f} {f['final_heading_error_deg']:9.4f} {f['max_bound_violation']:8.1e} "
               f"{ref['solve_ms']['median'] / t['median']:10.1f}")  # fmt: skip
+    conic, direct = figs["rti-conic"]["solve_ms"]["median"], figs["rti"]["solve_ms"]["median"]
+    print(f"rti direct HPIPM vs CasADi conic: {conic / direct:.2f}x faster (median)")
     print(f"rti, {2 * args.steps} steps: final position error {long['final_position_error']:.4f} m, heading "
           f"{long['final_heading_error_deg']:.4f} deg")  # fmt: skip
     if not args.no_c:

@@ -11,8 +11,11 @@ SX stage function ``F`` from an MX graph (no inlining), which is the structure f
 detect. With rate bounds the state is augmented by the previous input.
 
 Solvers: ``ipopt`` (exact Hessian, the reference), ``fatrop`` (structure-exploiting interior
-point) and ``rti`` (SQP real-time iteration: one Gauss-Newton QP per step, solved by hpipm,
-the linearization JIT-compiled).
+point) and ``rti`` (SQP real-time iteration: one Gauss-Newton QP per step). RTI's QP goes to
+HPIPM's OCP-QP API directly (:mod:`rbk_sym.hpipm_ocp`), stage by stage, with the
+linearization compiled to C and writing the stage matrices into HPIPM's buffers
+(:mod:`rbk_sym.cfunction`); ``rti_qp="conic"`` sends the same QP, as one sparse matrix,
+through CasADi's ``conic`` interface to the same HPIPM.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from rbk_sym.cfunction import CompiledFunction, have_compiler
 from rbk_sym.craft import StateSpace
 
 __all__ = ["NMPC", "NMPCSettings", "SolveInfo", "bound_vectors", "rk4_stage", "weight_matrix"]
@@ -55,6 +59,9 @@ class NMPCSettings:
     solver: str = "rti"
     solver_options: dict[str, Any] = field(default_factory=dict)
     jit: bool = True
+    #: RTI's QP: ``"hpipm"`` (HPIPM's OCP-QP API called directly, stage-wise data) or
+    #: ``"conic"`` (the same HPIPM through CasADi's ``conic`` interface, sparse data)
+    rti_qp: str = "hpipm"
 
 
 def weight_matrix(W: Any, n: int, name: str, default: np.ndarray) -> np.ndarray:
@@ -122,8 +129,11 @@ class NMPC:
     """An NMPC controller: ``solve(x0, reference) -> (u0, info)``, warm-started.
 
     ``problem`` holds the CasADi NLP (``x``, ``p``, ``f``, ``g`` and the bounds) for users who
-    want to extend it; ``solver`` is the CasADi solver (``nlpsol`` or, for RTI, the conic QP).
+    want to extend it; ``solver`` is the CasADi solver (``nlpsol``) or, for RTI, the QP: a
+    :class:`~rbk_sym.hpipm_ocp.HpipmOcpQp` (``rti_qp="hpipm"``) or CasADi's conic QP.
     """
+
+    solver: Any
 
     def __init__(self, ss: StateSpace, settings: NMPCSettings | None = None) -> None:
         s = settings or NMPCSettings()
@@ -136,6 +146,8 @@ class NMPC:
             raise ValueError(f"substeps: must be an integer >= 1 (got {s.substeps!r})")
         if s.solver not in SOLVERS:
             raise ValueError(f"solver: must be one of {', '.join(SOLVERS)} (got {s.solver!r})")
+        if s.rti_qp not in ("hpipm", "conic"):
+            raise ValueError(f"rti_qp: must be 'hpipm' or 'conic' (got {s.rti_qp!r})")
         self.ss = ss
         nx, nu = ss.nx, ss.nu
         self.nx, self.nu = nx, nu
@@ -234,9 +246,10 @@ class NMPC:
         s, N, nz, nu, nx = self.settings, self.settings.N, self.nz, self.nu, self.nx
         z, u = ca.SX.sym("z", nz), ca.SX.sym("u", nu)
         nxt = self.Fz(z, u)
-        opts: dict[str, Any] = dict(JIT) if s.jit else {}
+        # CasADi's JIT for the conic path; the direct path compiles its own copy (cfunction)
+        opts: dict[str, Any] = dict(JIT) if s.jit and s.rti_qp == "conic" else {}
         lin = ca.Function("lin", [z, u], [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, u)], opts)
-        self.lin = lin.map(N, "serial")  # one call, N compiled stage evaluations
+        self.lin = lin.map(N, "serial")  # one call, N stage evaluations
         # The previous-input states carry no cost; a tiny weight keeps hpipm's Riccati
         # recursion well conditioned without changing the solution measurably.
         reg = 1e-9 * max(1.0, float(np.abs(self.R).max()))
@@ -277,10 +290,56 @@ class NMPC:
             "print_problem": False,
             "error_on_fail": False,
         }
-        qp_opts.update(s.solver_options)
-        self.solver = ca.conic("rti_qp", "hpipm", {"h": self.H.sparsity(), "a": self.A_sp}, qp_opts)
         self._nrow = nrow
         self.qp_data = self._qp_data_function()
+        self._Qz, self._Pz = Qz, Pz
+        if s.rti_qp == "conic":
+            qp_opts.update(s.solver_options)
+            sp = {"h": self.H.sparsity(), "a": self.A_sp}
+            self.solver = ca.conic("rti_qp", "hpipm", sp, qp_opts)
+        else:
+            self._build_ocp_qp()
+
+    def _build_ocp_qp(self) -> None:
+        """HPIPM's OCP QP in the increments: stage k has ``dz_k``, ``du_k`` (k < N).
+
+        Constant data (the Gauss-Newton Hessian blocks, the rate rows' C and D) are set here;
+        :meth:`_rti_step_ocp` fills the linearization, gradients and bounds.
+        """
+        from rbk_sym.hpipm_ocp import HpipmOcpQp
+
+        s, N, nz, nu, nx = self.settings, self.settings.N, self.nz, self.nu, self.nx
+        ng = nu if self.rate else 0
+        self._ix = np.flatnonzero(np.isfinite(self.x_lo) | np.isfinite(self.x_hi))
+        self._iu = np.flatnonzero(np.isfinite(self.u_lo) | np.isfinite(self.u_hi))
+        # speed_abs: the same solutions here as "speed" in fewer flops per iteration. The
+        # tolerances are absolute: with R = 1e-6 the input gradients are ~1e-3, so 1e-10.
+        opts = {"mode": "speed_abs", "tol": 1e-10, **s.solver_options}
+        qp = HpipmOcpQp(
+            [nz] * (N + 1), [nu] * N + [0], [ng] * N + [0],
+            [list(range(nz))] + [self._ix.tolist()] * N, [self._iu.tolist()] * N + [[]],
+            **opts,
+        )  # fmt: skip
+        for k in range(N):
+            qp.data["Q"][k][:] = (2 * self._Qz).ravel(order="F")
+            qp.data["R"][k][:] = (2 * self.R).ravel(order="F")
+            if self.rate:
+                C = np.zeros((nu, nz))
+                C[:, nx:] = -np.eye(nu)
+                qp.data["C"][k][:] = C.ravel(order="F")
+                qp.data["D"][k][:] = np.eye(nu).ravel(order="F")
+        qp.data["Q"][N][:] = (2 * self._Pz).ravel(order="F")
+        self.solver = qp
+        # The linearization writes A_k and B_k straight into HPIPM's buffers: the mapped
+        # Jacobians, column-major, are the stage matrices one after the other.
+        self._Zbuf, self._Ubuf, self._Zn = np.zeros((N, nz)), np.zeros((N, nu)), np.zeros((N, nz))
+        self._clin = None
+        if s.jit and have_compiler():
+            Zs, Us = ca.MX.sym("Z", nz, N), ca.MX.sym("U", nu, N)
+            dense = ca.Function("rti_lin", [Zs, Us], [ca.densify(o) for o in self.lin(Zs, Us)])
+            outs = [self._Zn.reshape(-1), qp.flat["A"][: N * nz * nz], qp.flat["B"][: N * nz * nu]]
+            ins = [self._Zbuf.reshape(-1), self._Ubuf.reshape(-1)]
+            self._clin = CompiledFunction(dense, ins, outs)
 
     def _qp_data_function(self) -> ca.Function:
         """The RTI QP in the increment ``dw``: ``(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)``.
@@ -396,13 +455,13 @@ class NMPC:
             raise ValueError(f"u_ref: must have {self.nu} entries (got {ura.size})")
         z0 = np.r_[x0a, up] if self.rate else x0a
         w = self.initial_guess(x0a, up) if self._w is None else self._w
-        lbw, ubw = self.lbw.copy(), self.ubw.copy()
-        lbw[: self.nz] = z0
-        ubw[: self.nz] = z0
         t0 = time.perf_counter()
         if self.settings.solver == "rti":
             w_new, info = self._rti_step(w, z0, ra, ura)
         else:
+            lbw, ubw = self.lbw.copy(), self.ubw.copy()
+            lbw[: self.nz] = z0
+            ubw[: self.nz] = z0
             args: dict[str, Any] = {
                 "x0": w, "p": np.r_[ra, ura], "lbx": lbw, "ubx": ubw, "lbg": self.lbg, "ubg": self.ubg,
             }  # fmt: skip
@@ -426,15 +485,73 @@ class NMPC:
         u0 = np.clip(w_new[self.nz : self.nz + self.nu], self.u_lo, self.u_hi)
         return u0, info
 
+    def _cost(self, w: np.ndarray, r: np.ndarray, ur: np.ndarray) -> float:
+        """The OCP's cost at ``w`` (the QP's constant Hessian: Q, R, P blocks)."""
+        N, nz, nx = self.settings.N, self.nz, self.nx
+        W = w[: N * (nz + self.nu)].reshape(N, nz + self.nu)
+        ez = W[:, :nx] - r
+        eu = W[:, nz:] - ur
+        eN = w[N * (nz + self.nu) :][:nx] - r
+        Q, P = self._Qz[:nx, :nx], self._Pz[:nx, :nx]
+        return float(np.sum((ez @ Q) * ez) + np.sum((eu @ self.R) * eu) + eN @ P @ eN)
+
+    def _rti_step_ocp(
+        self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
+    ) -> tuple[np.ndarray, SolveInfo]:
+        N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
+        step = nz + nu
+        W = w[: N * step].reshape(N, step)
+        Zk, Uk = W[:, :nz], W[:, nz:]
+        qp, fl = self.solver, self.solver.flat
+        if self._clin is not None:
+            self._Zbuf[:], self._Ubuf[:] = Zk, Uk
+            self._clin()
+            Zn = self._Zn
+        else:
+            Znt, Az, Bu = (np.asarray(v) for v in self.lin(Zk.T, Uk.T))
+            Zn = Znt.T
+            fl["A"][: N * nz * nz] = Az.reshape(nz, N, nz).transpose(1, 2, 0).ravel()
+            fl["B"][: N * nz * nu] = Bu.reshape(nz, N, nu).transpose(1, 2, 0).ravel()
+        Znext = np.vstack([Zk[1:], w[N * step :]])
+        fl["b"][: N * nz] = (Zn - Znext).ravel()
+        ez = np.zeros((N + 1, nz))
+        ez[:N, :nx] = Zk[:, :nx] - r
+        ez[N, :nx] = w[N * step :][:nx] - r
+        fl["q"][: N * nz] = (2 * ez[:N] @ self._Qz.T).ravel()
+        fl["q"][N * nz : (N + 1) * nz] = 2 * self._Pz @ ez[N]
+        fl["r"][: N * nu] = (2 * (Uk - ur) @ self.R.T).ravel()
+        d = qp.data
+        d["lbx"][0][:] = d["ubx"][0][:] = z0 - Zk[0]
+        ix, iu = self._ix, self._iu
+        if ix.size:
+            lo, hi = self.x_lo[ix], self.x_hi[ix]
+            for k in range(1, N + 1):
+                zk = Znext[k - 1]
+                d["lbx"][k][:], d["ubx"][k][:] = lo - zk[ix], hi - zk[ix]
+        if iu.size:
+            n = iu.size
+            fl["lbu"][: N * n] = (self.u_lo[iu] - Uk[:, iu]).ravel()
+            fl["ubu"][: N * n] = (self.u_hi[iu] - Uk[:, iu]).ravel()
+        if self.rate:
+            dd = Uk - Zk[:, nx:]
+            fl["lg"][: N * nu] = (-self.du - dd).ravel()
+            fl["ug"][: N * nu] = (self.du - dd).ravel()
+        sol = qp.solve()
+        dw = np.concatenate([np.hstack([sol.x[:N], sol.u]).ravel(), sol.x[N]])
+        w_new = w + dw
+        ok = sol.status in ("SUCCESS", "MAX_ITER")
+        return w_new, SolveInfo(0.0, sol.iterations, sol.status, self._cost(w_new, r, ur), ok)
+
     def _rti_step(
         self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
+        if self.settings.rti_qp == "hpipm":
+            return self._rti_step_ocp(w, z0, r, ur)
         g, a, lba, uba, lbx, ubx, _ = self.qp_data(w, z0, r, ur)
         sol = self.solver(h=self.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         st = self.solver.stats()
         w_new = w + np.asarray(sol["x"]).ravel()
-        e = np.asarray(self.qp_data(w_new, z0, r, ur)[6]).ravel()
-        cost = float(0.5 * e @ np.asarray(self.H @ e).ravel())
+        cost = self._cost(w_new, r, ur)
         return w_new, SolveInfo(
             0.0,
             int(st.get("iter_count", 1) or 1),

@@ -168,3 +168,106 @@ def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
         u_py, _ = ctrl.solve(x, ref)
         np.testing.assert_allclose(u_c[k], u_py, rtol=1e-6, atol=1e-6 * 2000)
         x = ctrl.last_plan[ctrl.nz + ctrl.nu : ctrl.nz + ctrl.nu + 12]
+
+
+# --- RTI's QP: HPIPM's OCP-QP API called directly, against CasADi's conic interface ---------
+def _rti_pair(**kw):  # type: ignore[no-untyped-def]
+    return [NMPC(SS, benchmark_settings("rti", N=10, rti_qp=q, **kw)) for q in ("hpipm", "conic")]
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [{}, {"du_max": 4000.0 * np.ones(6)}, {"x_min": np.r_[-np.inf * np.ones(6), -0.5 * np.ones(6)],
+                                          "x_max": np.r_[np.inf * np.ones(6), 0.5 * np.ones(6)]},
+     {"jit": False}],
+    ids=["input-bounds", "rate-bounds", "state-bounds", "no-jit"],
+)  # fmt: skip
+def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
+    """The same RTI iterates, closed loop, whichever way HPIPM is called."""
+    direct, conic = _rti_pair(**kw)
+    x, u_prev = np.zeros(12), np.zeros(6)
+    for _ in range(8):
+        u_d, info_d = direct.solve(x, BENCHMARK["reference"], u_prev)
+        u_c, info_c = conic.solve(x, BENCHMARK["reference"], u_prev)
+        np.testing.assert_allclose(u_d, u_c, rtol=0, atol=1e-5 * 2000)
+        assert info_d.success and abs(info_d.cost - info_c.cost) <= 1e-6 * abs(info_c.cost)
+        x = np.asarray(direct.F(x, u_d)).ravel()
+        u_prev = u_d
+    if "x_min" in kw:
+        plan = direct.last_plan[: 10 * 18].reshape(10, 18)
+        assert np.all(np.abs(plan[1:, 6:12]) <= 0.5 + 1e-6)
+
+
+def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
+    from rbk_sym.hpipm_ocp import HpipmOcpQp
+
+    rng = np.random.default_rng(3)
+    N, nx, nu = 8, 4, 2
+    A = [np.eye(nx) + 0.1 * rng.normal(size=(nx, nx)) for _ in range(N)]
+    B = [rng.normal(size=(nx, nu)) for _ in range(N)]
+    b = [0.1 * rng.normal(size=nx) for _ in range(N)]
+    x0 = rng.normal(size=nx)
+    qp = HpipmOcpQp([nx] * (N + 1), [nu] * N + [0], [1] * N + [0],
+                    [list(range(nx))] + [[0, 2]] * N, [[0, 1]] * N + [[]])  # fmt: skip
+    d = qp.data
+    C, D = np.array([[1.0, 0, 0, 0]]), np.array([[1.0, -1.0]])  # one general row per stage
+    for k in range(N):
+        d["A"][k][:], d["B"][k][:], d["b"][k][:] = A[k].ravel("F"), B[k].ravel("F"), b[k]
+        d["R"][k][:] = np.eye(nu).ravel()
+        d["lbu"][k][:], d["ubu"][k][:] = -0.4, 0.4
+        d["C"][k][:], d["D"][k][:], d["lg"][k][:], d["ug"][k][:] = (
+            C.ravel("F"),
+            D.ravel("F"),
+            -1.0,
+            1.0,
+        )
+    for k in range(N + 1):
+        d["Q"][k][:], d["q"][k][:] = (2 * np.eye(nx)).ravel(), 0.3
+        if k:
+            d["lbx"][k][:], d["ubx"][k][:] = -2.0, 2.0
+    d["lbx"][0][:] = d["ubx"][0][:] = x0
+    sol = qp.solve()
+    assert sol.status == "SUCCESS"
+    opti = ca.Opti("conic")
+    X = [opti.variable(nx) for _ in range(N + 1)]
+    U = [opti.variable(nu) for _ in range(N)]
+    J = ca.sumsqr(X[N]) + 0.3 * ca.sum1(X[N])
+    for k in range(N):
+        J += 0.5 * ca.sumsqr(U[k]) + ca.sumsqr(X[k]) + 0.3 * ca.sum1(X[k])
+        opti.subject_to(X[k + 1] == A[k] @ X[k] + B[k] @ U[k] + b[k])
+        opti.subject_to(opti.bounded(-0.4, U[k], 0.4))
+        opti.subject_to(opti.bounded(-1.0, C @ X[k] + D @ U[k], 1.0))
+        opti.subject_to(opti.bounded(-2.0, X[k + 1][[0, 2]], 2.0))
+    opti.subject_to(X[0] == x0)
+    opti.minimize(J)
+    opti.solver("qpoases", {"printLevel": "none"})
+    ref = opti.solve()
+    np.testing.assert_allclose(sol.u, np.array([ref.value(U[k]) for k in range(N)]), atol=1e-6)
+    np.testing.assert_allclose(sol.x, np.array([ref.value(X[k]) for k in range(N + 1)]), atol=1e-6)
+    with pytest.raises(ValueError, match="mode"):
+        HpipmOcpQp([1, 1], [1, 0], [0, 0], [[0], []], [[0], []], mode="fast")
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
+def test_compiled_function_writes_into_its_buffers() -> None:
+    from rbk_sym.cfunction import CompiledFunction
+
+    x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
+    f = ca.Function(
+        "f",
+        [x, y],
+        [
+            ca.densify(ca.vertcat(ca.sin(x) * y[0], y[1] ** 2)),
+            ca.densify(ca.jacobian(ca.sin(x), x)),
+        ],
+    )
+    xs, ys, o1, o2 = np.array([0.1, 0.2, 0.3]), np.array([2.0, 3.0]), np.zeros(4), np.zeros(9)
+    cf = CompiledFunction(f, [xs, ys], [o1, o2])
+    for _ in range(3):
+        cf()
+        r1, r2 = f(xs, ys)
+        np.testing.assert_allclose(o1, np.array(r1).ravel(), rtol=1e-15)
+        np.testing.assert_allclose(o2, np.array(r2).ravel(order="F"), rtol=1e-15)
+        xs += 0.5  # the bound input buffer is read at every call
+    with pytest.raises(ValueError, match="output 1 must be 9"):
+        CompiledFunction(f, [xs, ys], [o1, np.zeros(8)])

@@ -1,0 +1,82 @@
+"""A CasADi Function compiled to a shared library and called on numpy buffers, no copies.
+
+CasADi's own call path converts every argument and result to ``DM`` (a few hundred
+microseconds for the RTI linearization's 5000 numbers). Here the Function's C
+(``CodeGenerator``) is compiled once with the system C compiler and called through its
+external-function ABI with pointers into numpy arrays that the caller keeps: inputs are read
+from, and outputs written into, those arrays in CasADi's column-major layout.
+"""
+
+from __future__ import annotations
+
+import atexit
+import ctypes
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+__all__ = ["CompiledFunction", "have_compiler"]
+
+
+def have_compiler() -> bool:
+    return shutil.which("gcc") is not None or shutil.which("cc") is not None
+
+
+class CompiledFunction:
+    """``f`` compiled (``-O2``), with inputs and outputs bound to fixed numpy buffers.
+
+    ``inputs[i]`` and ``outputs[j]`` must be float64, C-contiguous and hold
+    ``f.nnz_in(i)`` / ``f.nnz_out(j)`` numbers (dense, column-major); calling writes the
+    outputs in place. The buffers must outlive this object.
+    """
+
+    def __init__(self, f: ca.Function, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> None:
+        cc = shutil.which("gcc") or shutil.which("cc")
+        if cc is None:
+            raise RuntimeError("no C compiler (gcc or cc) to compile the linearization")
+        for what, bufs, n_io, nnz in (
+            ("input", inputs, f.n_in(), f.nnz_in), ("output", outputs, f.n_out(), f.nnz_out),
+        ):  # fmt: skip
+            if len(bufs) != n_io:
+                raise ValueError(f"{f.name()}: {n_io} {what}s expected, got {len(bufs)}")
+            for i, b in enumerate(bufs):
+                if b.dtype != np.float64 or not b.flags.c_contiguous or b.size != nnz(i):
+                    raise ValueError(f"{f.name()}: {what} {i} must be {nnz(i)} contiguous float64")
+        self._dir = Path(tempfile.mkdtemp(prefix="rbk_cf_"))
+        atexit.register(shutil.rmtree, self._dir, True)
+        name = f"{f.name()}_cf"
+        g = ca.CodeGenerator(
+            f"{name}.c",
+            {"with_header": False, "casadi_real": "double", "casadi_int": "long long int"},
+        )
+        g.add(f)
+        src = Path(g.generate(str(self._dir) + "/"))
+        lib = self._dir / f"lib{name}.so"
+        subprocess.run(
+            [cc, "-O2", "-fPIC", "-shared", str(src), "-o", str(lib), "-lm"],
+            check=True,
+            capture_output=True,
+        )
+        self._lib = ctypes.CDLL(str(lib))
+        self._fn = getattr(self._lib, f.name())
+        self._fn.restype = ctypes.c_int
+        self._keep = (inputs, outputs)
+        self._arg = (ctypes.c_void_p * max(f.sz_arg(), 1))(*[b.ctypes.data for b in inputs])
+        self._res = (ctypes.c_void_p * max(f.sz_res(), 1))(*[b.ctypes.data for b in outputs])
+        self._iw = np.zeros(max(f.sz_iw(), 1), dtype=np.int64)
+        self._w = np.zeros(max(f.sz_w(), 1))
+        self._args = (
+            self._arg,
+            self._res,
+            self._iw.ctypes.data_as(ctypes.c_void_p),
+            self._w.ctypes.data_as(ctypes.c_void_p),
+            0,
+        )
+
+    def __call__(self) -> None:
+        if self._fn(*self._args) != 0:
+            raise RuntimeError("the compiled function reported an error")
