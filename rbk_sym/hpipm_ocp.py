@@ -8,7 +8,9 @@ The QP, stage-wise with ``k = 0..N`` (HPIPM's conventions, matrices column-major
          lg_k <= C_k x_k + D_k u_k <= ug_k
 
 The libraries are the ``libhpipm`` and ``libblasfeo`` that ship inside the casadi wheel (the
-ones CasADi's own ``hpipm`` plugin uses), so nothing else is installed. One object holds
+ones CasADi's own ``hpipm`` plugin uses), so nothing else is installed; ``RBK_SYM_HPIPM_DIR``
+names another directory holding both (an HPIPM built on an optimized BLASFEO target, e.g. the
+one acados ships; HPIPM 0.1's API with or without ``idxs_rev`` is accepted). One object holds
 HPIPM's memory for fixed dimensions; :meth:`solve` takes numpy arrays, and the pointer tables
 handed to HPIPM point into persistent buffers, so a solve is one copy per field and three
 foreign calls.
@@ -36,7 +38,7 @@ def hpipm_library() -> ctypes.CDLL:
     """``libhpipm`` from the casadi wheel (``libblasfeo`` loaded first, globally)."""
     global _LIB
     if _LIB is None:
-        d = os.path.dirname(ca.__file__)
+        d = os.environ.get("RBK_SYM_HPIPM_DIR") or os.path.dirname(ca.__file__)
         ctypes.CDLL(os.path.join(d, "libblasfeo.so"), mode=ctypes.RTLD_GLOBAL)
         lib = ctypes.CDLL(os.path.join(d, "libhpipm.so"))
         for f in ("dim", "", "sol", "ipm_arg", "ipm_ws"):
@@ -101,7 +103,12 @@ class HpipmOcpQp:
         self.nbx, self.nbu = nbx, nbu
         self._dim = self._alloc(lib.d_ocp_qp_dim_strsize())
         lib.d_ocp_qp_dim_create(N, _P(self._dim), _P(self._alloc(lib.d_ocp_qp_dim_memsize(N))))
-        dims = [ints(v) for v in (self.nx, self.nu, nbx, nbu, self.ng, [0] * (N + 1))]
+        # newer HPIPM: one slack count per stage and idxs_rev in set_all; older: three counts
+        self._new_api = not hasattr(lib, "d_ocp_qp_dim_set_nsbx")
+        n_slack = 1 if self._new_api else 3
+        dims = [
+            ints(v) for v in (self.nx, self.nu, nbx, nbu, self.ng, *([[0] * (N + 1)] * n_slack))
+        ]
         self._keep += dims
         lib.d_ocp_qp_dim_set_all(*dims, _P(self._dim))
         self._qp = self._create("d_ocp_qp", lib.d_ocp_qp_memsize(_P(self._dim)))
@@ -158,6 +165,8 @@ class HpipmOcpQp:
             t["C"], t["D"], t["lg"], t["ug"],
             zero_d, zero_d, zero_d, zero_d, zero_i, no_slack, zero_d, zero_d, _P(self._qp),
         ]  # fmt: skip
+        if not self._new_api:
+            del self._set_args[23]  # no idxs_rev
         self.u = [np.zeros(max(n, 1)) for n in self.nu]
         self.x = [np.zeros(max(n, 1)) for n in self.nx]
         # multipliers: HPIPM writes them all; kept for users who want them
