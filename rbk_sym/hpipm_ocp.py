@@ -95,6 +95,10 @@ class HpipmOcpQp:
             raise ValueError("nx, nu, ng, idxbx, idxbu: need N + 1 entries each, N >= 1")
         if mode not in _MODES:
             raise ValueError(f"mode: must be one of {', '.join(_MODES)} (got {mode!r})")
+        for name, idx, n in (("idxbx", idxbx, nx), ("idxbu", idxbu, nu)):
+            for k, ik in enumerate(idx):  # HPIPM does not check: out of range would corrupt memory
+                if any(not 0 <= int(i) < n[k] for i in ik) or len(set(ik)) != len(ik):
+                    raise ValueError(f"{name}[{k}]: indices must be distinct and in 0..{n[k] - 1}")
         lib = hpipm_library()
         self.N, self.nx, self.nu, self.ng = N, list(nx), list(nu), list(ng)
         self._keep: list[object] = []
@@ -152,12 +156,12 @@ class HpipmOcpQp:
             self.flat[name] = buf
             self.data[name] = [buf[off[k] : off[k + 1]] for k in range(N + 1)]
         self._tables = {name: self._table(arrs) for name, arrs in self.data.items()}
-        self._idxbx = self._itable([np.asarray(i, dtype=np.int32) for i in idxbx])
-        self._idxbu = self._itable([np.asarray(i, dtype=np.int32) for i in idxbu])
+        self._idxbx = self._table([np.asarray(i, dtype=np.int32) for i in idxbx])
+        self._idxbu = self._table([np.asarray(i, dtype=np.int32) for i in idxbu])
         zero_d = self._table([np.zeros(1) for _ in range(N + 1)])  # no slacks (ns = 0)
-        zero_i = self._itable([np.zeros(1, dtype=np.int32) for _ in range(N + 1)])
+        zero_i = self._table([np.zeros(1, dtype=np.int32) for _ in range(N + 1)])
         nc = [nbx[k] + nbu[k] + self.ng[k] for k in range(N + 1)]
-        no_slack = self._itable([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
+        no_slack = self._table([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
         t = self._tables
         self._set_args = [
             t["A"], t["B"], t["b"], t["Q"], t["S"], t["R"], t["q"], t["r"],
@@ -198,9 +202,6 @@ class HpipmOcpQp:
         tab = (ctypes.c_void_p * len(arrays))(*[a.ctypes.data for a in arrays])
         self._keep += [tab, arrays]
         return tab
-
-    def _itable(self, arrays: list[np.ndarray]) -> ctypes.Array[ctypes.c_void_p]:
-        return self._table(arrays)  # int32 buffers: HPIPM reads them as int*
 
     # --- solving --------------------------------------------------------------------------
     def solve(self) -> OcpQpSolution:

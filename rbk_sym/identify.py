@@ -119,7 +119,7 @@ def _centre_gain(k: int, order: int) -> float:
 
 
 def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
-    """``(nu, nu_dot, eta, tau, noise, sl)``: the samples used and the noise of each nu channel."""
+    """``(nu, nu_dot, eta, tau, noise)``: the samples used and the noise of each nu channel."""
     nu_s, nud_f = savitzky_golay(log.t, log.nu, half_width, SG_ORDER)
     res = log.nu - nu_s
     gain = _centre_gain(half_width, SG_ORDER)
@@ -129,17 +129,17 @@ def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
     else:
         nu, nud, sl = nu_s, nud_f, slice(half_width, len(log.t) - half_width)
     eta = log.eta if log.eta is not None else np.zeros_like(log.nu)
-    return nu[sl], nud[sl], eta[sl], log.tau[sl], noise, np.arange(len(log.t))[sl]
+    return nu[sl], nud[sl], eta[sl], log.tau[sl], noise
 
 
 def _bounds(st: Structure) -> tuple[np.ndarray, np.ndarray]:
     lb, ub = np.full(st.n_params, -np.inf), np.full(st.n_params, np.inf)
     k = 10
-    for ij in st._A_ij():
+    for ij in st.added_mass_entries():
         if ij[0] == ij[1]:
             lb[k] = 0.0
         k += 1
-    for ij in st._D_ij():
+    for ij in st.damping_entries():
         if ij[0] == ij[1]:
             lb[k] = 0.0
         k += 1
@@ -180,7 +180,7 @@ def identify(
             )
     if len(log.t) < 2 * half_width + 1 + 10:
         raise ValueError(f"{log.source}: too few rows for --half-width {half_width}")
-    nu, nud, eta, tau, noise, _ = _prepare(log, half_width)
+    nu, nud, eta, tau, noise = _prepare(log, half_width)
     # channels below the noise floor carry only noise: leave them out of the regressor
     rms = np.sqrt(np.mean(nu**2, axis=0))
     quiet = rms <= SNR_MIN * np.maximum(noise, ZERO_REL * rms.max())

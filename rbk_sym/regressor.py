@@ -196,8 +196,8 @@ class Structure:
     def names(self) -> tuple[str, ...]:
         """All parameter names: ``pi``, then ``M_Aij``, ``Dij``, ``Dq_i``, restoring (1-based)."""
         out = list(PI_NAMES)
-        out += [f"M_A{i + 1}{j + 1}" for i, j in self._A_ij()]
-        out += [f"D{i + 1}{j + 1}" for i, j in self._D_ij()]
+        out += [f"M_A{i + 1}{j + 1}" for i, j in self.added_mass_entries()]
+        out += [f"D{i + 1}{j + 1}" for i, j in self.damping_entries()]
         out += [f"Dq{i + 1}" for i in range(6)] if self.quadratic_damping else []
         if self.restoring == "submerged":
             out += ["W-B", "Wx_g-Bx_b", "Wy_g-By_b", "Wz_g-Bz_b"]
@@ -205,12 +205,14 @@ class Structure:
             out += [f"G{i + 1}{j + 1}" for i, j in _SURFACE_IJ]
         return tuple(out)
 
-    def _A_ij(self) -> tuple[tuple[int, int], ...]:
+    def added_mass_entries(self) -> tuple[tuple[int, int], ...]:
+        """``(i, j)`` (0-based) of the added-mass parameters, in their order in ``theta``."""
         return {"none": (), "diagonal": tuple((i, i) for i in range(6)), "symmetric": _SYM_IJ}[
             self.added_mass
         ]
 
-    def _D_ij(self) -> tuple[tuple[int, int], ...]:
+    def damping_entries(self) -> tuple[tuple[int, int], ...]:
+        """``(i, j)`` (0-based) of the linear-damping parameters, in their order in ``theta``."""
         return {"none": (), "diagonal": tuple((i, i) for i in range(6)), "full": _FULL_IJ}[
             self.linear_damping
         ]
@@ -224,14 +226,7 @@ class Structure:
                 return "none"
             return "diagonal" if not np.any(A - np.diag(np.diag(A))) else full
 
-        rs = craft.restoring
-        restoring = (
-            "submerged"
-            if isinstance(rs, Submerged)
-            else "surface"
-            if isinstance(rs, Surface)
-            else "none"
-        )
+        restoring = {Submerged: "submerged", Surface: "surface"}.get(type(craft.restoring), "none")
         return cls(
             kind(craft.M_A, "symmetric"),
             kind(craft.D, "full"),
@@ -261,11 +256,15 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
     out = b.vector([0] * 6)
     k = 0
     if nA:
-        M_A = _matrix_from(b, st._A_ij(), b.segment(th, k, k + nA), True)
+        M_A = _matrix_from(b, st.added_mass_entries(), b.segment(th, k, k + nA), True)
         out = out + M_A @ nu_dot + C_A(M_A, nu) @ nu
         k += nA
     if nD or nq:
-        D = _matrix_from(b, st._D_ij(), b.segment(th, k, k + nD), False) if nD else b.zeros(6, 6)
+        D = (
+            _matrix_from(b, st.damping_entries(), b.segment(th, k, k + nD), False)
+            if nD
+            else b.zeros(6, 6)
+        )
         dq = b.segment(th, k + nD, k + nD + nq) if nq else b.vector([0] * 6)
         out = out + damping(D, dq, nu)
         k += nD + nq
@@ -303,7 +302,7 @@ def theta_from_craft(craft: MarineCraft, st: Structure) -> np.ndarray:
     """The parameters of ``craft`` in structure ``st`` (``ValueError`` if it cannot hold them)."""
     body = craft.body
     out = list(np.asarray(pi_from_body(body.m, body.r_bg, body.I_g), dtype=float))
-    A_ij, D_ij = st._A_ij(), st._D_ij()
+    A_ij, D_ij = st.added_mass_entries(), st.damping_entries()
     for name, M, ij, sym in (
         ("added_mass", craft.M_A, A_ij, True),
         ("damping", craft.D, D_ij, False),
@@ -342,9 +341,11 @@ def craft_from_theta(
     body = body_from_pi(theta[:10], triangle=triangle)
     nA, nD, nq, _ = st.sizes
     k = 10
-    M_A = np.asarray(_matrix_from(_NP, st._A_ij(), theta[k : k + nA], True), dtype=float)
+    M_A = np.asarray(
+        _matrix_from(_NP, st.added_mass_entries(), theta[k : k + nA], True), dtype=float
+    )
     k += nA
-    D = np.asarray(_matrix_from(_NP, st._D_ij(), theta[k : k + nD], False), dtype=float)
+    D = np.asarray(_matrix_from(_NP, st.damping_entries(), theta[k : k + nD], False), dtype=float)
     k += nD
     d_quad = theta[k : k + nq] if nq else np.zeros(6)
     k += nq

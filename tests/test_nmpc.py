@@ -246,6 +246,8 @@ def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
     np.testing.assert_allclose(sol.x, np.array([ref.value(X[k]) for k in range(N + 1)]), atol=1e-6)
     with pytest.raises(ValueError, match="mode"):
         HpipmOcpQp([1, 1], [1, 0], [0, 0], [[0], []], [[0], []], mode="fast")
+    with pytest.raises(ValueError, match=r"idxbu\[0\]: indices must be distinct and in 0..0"):
+        HpipmOcpQp([1, 1], [1, 0], [0, 0], [[0], []], [[1], []])
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")

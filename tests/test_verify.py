@@ -120,7 +120,7 @@ def _regressor_without_C_A() -> Model:
             (lambda E: E @ b.as_vector(nu_dot, 6))(
                 b.matrix([[1 if (i, j) in ((a, c), (c, a)) else 0 for j in range(6)] for i in range(6)])
             )
-            for a, c in st._A_ij()
+            for a, c in st.added_mass_entries()
         ])  # fmt: skip
         assert nA == M_cols.shape[1]
         return b.hcat([Y0[:, :10], M_cols, Y0[:, 10:]])
