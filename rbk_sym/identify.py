@@ -214,6 +214,10 @@ def identify(
     s2 = float(np.sum((yw - Aw @ x_ls) ** 2)) / dof
     cov_z = (Vt[keep].T / sv[keep] ** 2) @ Vt[keep]
     std = np.sqrt(np.maximum(np.diag(cov_z), 0.0) * s2) / c
+    # a coefficient whose bound (>= 0) is active comes out a rounding or noise below it: put it
+    # on the bound (an interior-point solve would leave it only near the bound)
+    slack = 3 * std + 1e-12 * float(np.abs(x_ls).max())
+    x_ls = np.where((x_ls < lb) & (x_ls >= lb - slack), lb, x_ls)
     ls_ok = is_consistent(x_ls[:10], constraint) and bool(np.all(x_ls >= lb))
     if progress:
         print(

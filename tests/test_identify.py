@@ -259,3 +259,31 @@ def test_cli_bad_options(tmp_path: Path) -> None:
     assert r.returncode == 2 and "--half-width" in r.stderr
     r = _cli("simulate", "--log", str(log))
     assert r.returncode == 2 and "--excite" in r.stderr
+
+
+def test_cli_full_model_writes_a_vessel_that_reads_back(tmp_path: Path) -> None:
+    log, fit = tmp_path / "otter.csv", tmp_path / "otter_fit.toml"
+    assert (
+        _cli(
+            "simulate", "--vessel", "otter", "--excite", "--log", str(log), "--T", "40", "--accel"
+        ).returncode
+        == 0
+    )
+    r = _cli(
+        "identify", "--data", str(log), "--vessel", "otter", "--model", "full", "--out", str(fit)
+    )
+    assert r.returncode == 0, r.stderr
+    assert "warning: the data do not excite" in r.stderr and "D11" in r.stdout
+    fitted, prior = load_vessel(fit).model, load_vessel("otter").model
+    np.testing.assert_allclose(fitted.D, prior.D, rtol=1e-5, atol=1e-6 * np.abs(prior.D).max())
+    np.testing.assert_allclose(
+        fitted.d_quad, prior.d_quad, rtol=1e-5, atol=1e-6 * prior.d_quad.max()
+    )
+    assert fitted.restoring is not None
+    np.testing.assert_allclose(
+        fitted.restoring.G,
+        prior.restoring.G,
+        rtol=1e-6,
+        atol=1e-6 * np.abs(prior.restoring.G).max(),
+    )  # type: ignore[union-attr]
+    assert "rbk-sym identify --data otter.csv --model full --vessel otter" in fit.read_text()
