@@ -44,7 +44,7 @@ def vessel_toml(
 ) -> str:
     """The TOML text of a vessel file for ``craft`` (with ``#`` comment lines first)."""
     b = craft.body
-    out = [f"# {c}" for c in comments]
+    out = [f"# {' '.join(c.splitlines())}" for c in comments]  # a line break must not end a comment
     out += [f"name = {json.dumps(name)}"]
     if description:
         out.append(f"description = {json.dumps(description)}")
