@@ -19,7 +19,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["CompiledFunction", "have_compiler"]
+__all__ = ["CompiledFunction", "bind", "have_compiler"]
 
 
 def have_compiler() -> bool:
@@ -80,3 +80,27 @@ class CompiledFunction:
     def __call__(self) -> None:
         if self._fn(*self._args) != 0:
             raise RuntimeError("the compiled function reported an error")
+
+
+class _Evaluated:
+    """:class:`CompiledFunction`'s interface through CasADi's own call (no compiler)."""
+
+    def __init__(self, f: ca.Function, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> None:
+        self._f, self._inputs, self._outputs = f, inputs, outputs
+
+    def __call__(self) -> None:
+        res = self._f(*self._inputs)
+        for buf, val in zip(
+            self._outputs, res if isinstance(res, (list, tuple)) else [res], strict=True
+        ):
+            buf[:] = np.asarray(ca.DM(val)).ravel(order="F")
+
+
+def bind(
+    f: ca.Function, inputs: list[np.ndarray], outputs: list[np.ndarray], *, compile: bool = True
+) -> CompiledFunction | _Evaluated:
+    """``f`` bound to buffers: compiled when ``compile`` and a C compiler is there, else
+    evaluated by CasADi; either way, calling it writes the outputs in place."""
+    if compile and have_compiler():
+        return CompiledFunction(f, inputs, outputs)
+    return _Evaluated(f, inputs, outputs)

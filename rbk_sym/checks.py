@@ -27,7 +27,14 @@ from rbk_sym.inertia import I_b, I_b_expanded, I_b_outer
 from rbk_sym.kinematics import Rzyx
 from rbk_sym.linear import C_RB_lin, L_matrix
 from rbk_sym.mass import M_RB, M_RB_CG, M_RB_property31
-from rbk_sym.regressor import Structure, pi_from_body, regressor, regressor_full
+from rbk_sym.regressor import (
+    SURFACE_ENTRIES,
+    Structure,
+    matrix_from_entries,
+    pi_from_body,
+    regressor,
+    regressor_full,
+)
 from rbk_sym.restoring import g_submerged
 from rbk_sym.skew import H, S
 
@@ -341,15 +348,6 @@ def _jac_at(x: Ctx, f: Callable[[Expr], Expr]) -> Expr:
 N_THETA_H = 68
 
 
-def _sym6(b: Backend, vals: list[Expr], ij: list[tuple[int, int]], symmetric: bool) -> Expr:
-    rows: list[list[Expr]] = [[0] * 6 for _ in range(6)]
-    for v, (i, j) in zip(vals, ij, strict=True):
-        rows[i][j] = v
-        if symmetric:
-            rows[j][i] = v
-    return b.matrix(rows)
-
-
 def _regressor(x: Ctx) -> list[Claim]:
     md, b = x.model, x.b
     m, r, I_g = x.mri
@@ -359,20 +357,17 @@ def _regressor(x: Ctx) -> list[Claim]:
         _eq("Y(nu, nu') pi = M_RB nu' + H^T C^CG H nu", md.regressor(x.nu, x.nu_dot) @ pi, rigid)
     ]
     t = [x.theta_h[i] for i in range(N_THETA_H)]
-    sym_ij = [(i, j) for i in range(6) for j in range(i, 6)]
-    full_ij = [(i, j) for i in range(6) for j in range(6)]
+    st_a = Structure("symmetric", "full", True, "submerged")
+    st_b = Structure("diagonal", "diagonal", True, "surface")
     # (a) symmetric M_A, full D, quadratic damping, submerged restoring (W, B at r_bg, r_bb)
-    M_A, D, dq = (
-        _sym6(b, t[:21], sym_ij, True),
-        _sym6(b, t[21:57], full_ij, False),
-        b.vector(t[57:63]),
-    )
+    M_A = matrix_from_entries(b, st_a.added_mass_entries(), t[:21], True)
+    D = matrix_from_entries(b, st_a.damping_entries(), t[21:57], False)
+    dq = b.vector(t[57:63])
     W, B, r_bb = t[63], t[64], b.vector(t[65:68])
     R = Rzyx(x.eta[3], x.eta[4], x.eta[5])
     hydro = M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, dq, x.nu)
     g = g_submerged(W, B, r, r_bb, R)
     theta = b.vcat([pi, b.vector(t[:63]), b.vector([W - B]), W * r - B * r_bb])
-    st_a = Structure("symmetric", "full", True, "submerged")
     claims.append(
         _eq(
             "Y_full theta = tau: symmetric M_A, C_A (Theorem 3.2), full D, |nu| nu, g(eta) submerged",
@@ -381,14 +376,12 @@ def _regressor(x: Ctx) -> list[Claim]:
         )
     )
     # (b) diagonal M_A and D, surface springs g = G eta over heave, roll and pitch
-    diag = [(i, i) for i in range(6)]
-    surf = [(2, 2), (3, 3), (4, 4), (2, 3), (2, 4), (3, 4)]
-    M_A, D = _sym6(b, t[:6], diag, False), _sym6(b, t[6:12], diag, False)
-    G = _sym6(b, t[18:24], surf, True)
+    M_A = matrix_from_entries(b, st_b.added_mass_entries(), t[:6], True)
+    D = matrix_from_entries(b, st_b.damping_entries(), t[6:12], False)
+    G = matrix_from_entries(b, SURFACE_ENTRIES, t[18:24], True)
     hydro = (
         M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, b.vector(t[12:18]), x.nu) + G @ x.eta
     )
-    st_b = Structure("diagonal", "diagonal", True, "surface")
     claims.append(
         _eq(
             "Y_full theta = tau: diagonal M_A and D, |nu| nu, g = G eta (surface)",

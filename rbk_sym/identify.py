@@ -34,6 +34,7 @@ quadratic damping, no restoring). ``nu`` is taken relative to the water (no curr
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -97,7 +98,9 @@ class Estimate:
         return out
 
 
+@functools.cache
 def _regressor_fn(st: Structure) -> ca.Function:
+    """``Y_full`` as a CasADi Function, built once per structure."""
     nu, nud, eta = ca.SX.sym("nu", 6), ca.SX.sym("nu_dot", 6), ca.SX.sym("eta", 6)
     Y = regressor_full(st, nu, nud, eta if st.needs_eta else None)
     return ca.Function("Y", [nu, nud, eta], [Y])

@@ -59,7 +59,7 @@ def rti_step_function(ctrl: NMPC) -> ca.Function:
     w = ca.MX.sym("w", ctrl.nw)
     x0, r, ur = ca.MX.sym("x0", nx), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
     z0 = ca.vertcat(x0, w[nx:nz]) if ctrl.rate else x0  # the previous input is in the plan
-    g, a, lba, uba, lbx, ubx, _ = ctrl.qp_data(w, z0, r, ur)
+    g, a, lba, uba, lbx, ubx = ctrl.qp_data(w, z0, r, ur)
     w_new = w + qp(h=ctrl.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]
     return ca.Function(
         "rti_step",

@@ -20,6 +20,8 @@ through CasADi's ``conic`` interface to the same HPIPM.
 
 from __future__ import annotations
 
+import os
+import tempfile
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -28,16 +30,23 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-from rbk_sym.cfunction import CompiledFunction, have_compiler
+from rbk_sym.cfunction import bind
 from rbk_sym.craft import StateSpace
 
 __all__ = ["NMPC", "NMPCSettings", "SolveInfo", "bound_vectors", "rk4_stage", "weight_matrix"]
 
 SOLVERS = ("ipopt", "fatrop", "rti")
+#: CasADi's JIT (the conic path), its temporary files in the system's temp directory, not
+#: the working directory.
 JIT: dict[str, Any] = {
     "jit": True,
     "compiler": "shell",
-    "jit_options": {"compiler": "gcc", "flags": ["-O2"]},
+    "jit_name": "rbk_rti_jit",
+    "jit_options": {
+        "compiler": "gcc",
+        "flags": ["-O2"],
+        "directory": tempfile.gettempdir() + os.sep,
+    },
 }
 
 
@@ -277,10 +286,6 @@ class NMPC:
                 A[r0 + nz : r0 + nz + nu, c0 + nx : c0 + nz] = np.eye(nu)
         self.A_sp = ca.sparsify(ca.DM(A)).sparsity()
         self._a_map(pat_z, pat_u)
-        wref_mask = [np.r_[np.ones(nx), np.zeros(nz - nx), np.ones(nu)]] * N
-        self._mask = np.concatenate([*wref_mask, np.r_[np.ones(nx), np.zeros(nz - nx)]])
-        step = nz + nu
-        self._znext = np.array([[(k + 1) * step + i for i in range(nz)] for k in range(N)])
         qp_opts: dict[str, Any] = {
             "N": N,
             "nx": [nz] * (N + 1),
@@ -291,8 +296,12 @@ class NMPC:
             "error_on_fail": False,
         }
         self._nrow = nrow
-        self.qp_data = self._qp_data_function()
         self._Qz, self._Pz = Qz, Pz
+        self.qp_data = self._qp_data_function()
+        # the OCP's own objective at the new plan, for the reported cost
+        self._w_new, self._p, self._J = np.zeros(self.nw), np.zeros(nx + nu), np.zeros(1)
+        J = ca.Function("J", [self.problem["x"], self.problem["p"]], [self.problem["f"]])
+        self._cost_eval = bind(J, [self._w_new, self._p], [self._J], compile=s.jit)
         if s.rti_qp == "conic":
             qp_opts.update(s.solver_options)
             sp = {"h": self.H.sparsity(), "a": self.A_sp}
@@ -330,58 +339,107 @@ class NMPC:
                 qp.data["D"][k][:] = np.eye(nu).ravel(order="F")
         qp.data["Q"][N][:] = (2 * self._Pz).ravel(order="F")
         self.solver = qp
-        # The linearization writes A_k and B_k straight into HPIPM's buffers: the mapped
-        # Jacobians, column-major, are the stage matrices one after the other.
-        self._Zbuf, self._Ubuf, self._Zn = np.zeros((N, nz)), np.zeros((N, nu)), np.zeros((N, nz))
-        self._clin = None
-        if s.jit and have_compiler():
-            Zs, Us = ca.MX.sym("Z", nz, N), ca.MX.sym("U", nu, N)
-            dense = ca.Function("rti_lin", [Zs, Us], [ca.densify(o) for o in self.lin(Zs, Us)])
-            outs = [self._Zn.reshape(-1), qp.flat["A"][: N * nz * nz], qp.flat["B"][: N * nz * nu]]
-            ins = [self._Zbuf.reshape(-1), self._Ubuf.reshape(-1)]
-            self._clin = CompiledFunction(dense, ins, outs)
+        # The stage terms, evaluated (compiled C when a compiler is there) straight into
+        # HPIPM's buffers: column-major stage columns are HPIPM's stage layout.
+        fl, ix, iu = qp.flat, self._ix.tolist(), self._iu.tolist()
+        w, z0 = ca.MX.sym("w", self.nw), ca.MX.sym("z0", nz)
+        r, ur = ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
+        t = self._stage_qp(w, z0, r, ur)
+        outs = [
+            (t["Az"], fl["A"][: N * nz * nz]), (t["Bu"], fl["B"][: N * nz * nu]),
+            (t["b"], fl["b"][: N * nz]), (t["q"], fl["q"][: (N + 1) * nz]), (t["r"], fl["r"][: N * nu]),
+            (t["lbz"][:, 0], qp.data["lbx"][0]), (t["ubz"][:, 0], qp.data["ubx"][0]),
+        ]  # fmt: skip
+        if ix:
+            n = len(ix)
+            outs += [
+                (t["lbz"][ix, 1:], fl["lbx"][nz : nz + N * n]),
+                (t["ubz"][ix, 1:], fl["ubx"][nz : nz + N * n]),
+            ]
+        if iu:
+            outs += [
+                (t["lbu"][iu, :], fl["lbu"][: N * len(iu)]),
+                (t["ubu"][iu, :], fl["ubu"][: N * len(iu)]),
+            ]
+        if self.rate:
+            outs += [(t["lg"], fl["lg"][: N * nu]), (t["ug"], fl["ug"][: N * nu])]
+        self._in = {
+            "w": np.zeros(self.nw),
+            "z0": np.zeros(nz),
+            "r": np.zeros(nx),
+            "u_ref": np.zeros(nu),
+        }
+        f = ca.Function("rti_stage_qp", [w, z0, r, ur], [ca.densify(e) for e, _ in outs])
+        self._fill = bind(f, list(self._in.values()), [buf for _, buf in outs], compile=s.jit)
+
+    def _stage_qp(self, w: ca.MX, z0: ca.MX, r: ca.MX, ur: ca.MX) -> dict[str, ca.MX]:
+        """The RTI QP in the increments, stage by stage (column k is stage k): the one
+        definition that both QP layouts (:meth:`_qp_data_function`, :meth:`_build_ocp_qp`)
+        are assembled from.
+
+        ``dz_{k+1} = Az_k dz_k + Bu_k du_k + b_k``, ``b_k = F(z_k, u_k) - z_{k+1}``; gradients
+        ``q`` (of dz, N + 1 columns) and ``r`` (of du) of the Gauss-Newton cost; bounds of
+        ``dz`` (the first column fixes ``dz_0 = z0 - z_0``) and ``du``; rate rows
+        ``lg <= du_k - dz_k[nx:] <= ug``.
+        """
+        N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
+        step = nz + nu
+        stages = ca.reshape(w[: N * step], step, N)
+        Z, U = stages[:nz, :], stages[nz:, :]
+        Zall = ca.horzcat(Z, w[N * step :])
+        Zn, Az, Bu = self.lin(Z, U)
+        mask = ca.DM(np.r_[np.ones(nx), np.zeros(nz - nx)])
+        E = (Zall - ca.repmat(ca.vertcat(r, ca.DM.zeros(nz - nx)), 1, N + 1)) * ca.repmat(
+            mask, 1, N + 1
+        )
+        lbz, ubz = ca.DM(self.lbw[:nz]), ca.DM(self.ubw[:nz])
+        t = {
+            "Az": Az, "Bu": Bu, "b": Zn - Zall[:, 1:],
+            "q": ca.horzcat(ca.mtimes(ca.DM(2 * self._Qz), E[:, :N]), ca.mtimes(ca.DM(2 * self._Pz), E[:, N])),
+            "r": ca.mtimes(ca.DM(2 * self.R), U - ca.repmat(ur, 1, N)),
+            "lbz": ca.horzcat(z0 - Zall[:, 0], ca.repmat(lbz, 1, N) - Zall[:, 1:]),
+            "ubz": ca.horzcat(z0 - Zall[:, 0], ca.repmat(ubz, 1, N) - Zall[:, 1:]),
+            "lbu": ca.repmat(ca.DM(self.u_lo), 1, N) - U,
+            "ubu": ca.repmat(ca.DM(self.u_hi), 1, N) - U,
+        }  # fmt: skip
+        if self.rate:
+            d = U - Z[nx:, :]
+            t["lg"] = ca.repmat(ca.DM(-self.du), 1, N) - d
+            t["ug"] = ca.repmat(ca.DM(self.du), 1, N) - d
+        return t
 
     def _qp_data_function(self) -> ca.Function:
         """The RTI QP in the increment ``dw``: ``(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)``.
 
-        One MX Function (the Hessian ``H`` is constant) that the Python controller feeds to
-        hpipm and :mod:`rbk_sym.mpc_export` to qrqp for C. ``z0`` is the measured shooting
-        state (``x0``, or ``[x0; u_prev]`` with rate bounds); ``a`` has the sparsity ``A_sp``.
+        One MX Function (the Hessian ``H`` is constant) in the sparse layout of the whole
+        ``dw`` (CasADi's conic interface, and :mod:`rbk_sym.mpc_export`'s qrqp for C).
+        ``z0`` is the measured shooting state (``x0``, or ``[x0; u_prev]`` with rate bounds);
+        ``a`` has the sparsity ``A_sp``.
         """
         N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
-        step = nz + nu
         w = ca.MX.sym("w", self.nw)
         z0, r, ur = ca.MX.sym("z0", nz), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
-        stages = ca.reshape(w[: N * step], step, N)
-        Zn, Az, Bu = self.lin(stages[:nz, :], stages[nz:, :])
+        t = self._stage_qp(w, z0, r, ur)
         # A's nonzeros in its fixed pattern: stage Jacobians, or the constant -I and rate entries.
         nnz, nAz = self.A_sp.nnz(), N * nz * nz
         index = nAz + N * nz * nu + np.arange(nnz)
         index[self._a_dst[0]] = self._a_src[0]
         index[self._a_dst[1]] = nAz + self._a_src[1]
-        src = ca.vertcat(ca.vec(Az), ca.vec(Bu), ca.DM(self._a_vals))
+        src = ca.vertcat(ca.vec(t["Az"]), ca.vec(t["Bu"]), ca.DM(self._a_vals))
         A = ca.MX(self.A_sp, src[index.tolist()])
-        # Dynamics rows: A_k dz_k + B_k du_k - dz_{k+1} = -(F(z_k, u_k) - z_{k+1}).
-        gap = ca.vec(Zn) - w[self._znext.ravel().tolist()]
-        lba: list[Any] = []
-        uba: list[Any] = []
-        for k in range(N):
-            lba.append(-gap[k * nz : (k + 1) * nz])
-            uba.append(-gap[k * nz : (k + 1) * nz])
-            if self.rate:
-                c0 = k * step
-                d = w[c0 + nz : c0 + step] - w[c0 + nx : c0 + nz]
-                lba.append(-self.du - d)
-                uba.append(self.du - d)
-        zpad = ca.DM.zeros(nz - nx)
-        wref = ca.vertcat(*([ca.vertcat(r, zpad, ur)] * N), r, zpad)
-        mask = ca.DM(self._mask)
-        g = ca.mtimes(self.H, (w - wref) * mask)
-        lbx = ca.vertcat(z0, ca.DM(self.lbw[nz:])) - w
-        ubx = ca.vertcat(z0, ca.DM(self.ubw[nz:])) - w
+
+        def interleave(zs: ca.MX, us: ca.MX) -> ca.MX:  # stage columns -> [z0, u0, ..., zN]
+            return ca.vertcat(*[ca.vertcat(zs[:, k], us[:, k]) for k in range(N)], zs[:, N])
+
+        # Dynamics rows A_k dz_k + B_k du_k - dz_{k+1} = -b_k, then the rate rows.
+        lo = [t["lg"]] if self.rate else []
+        hi = [t["ug"]] if self.rate else []
+        lba = ca.vec(ca.vertcat(-t["b"], *lo))
+        uba = ca.vec(ca.vertcat(-t["b"], *hi))
         return ca.Function(
-            "rti_qp_data", [w, z0, r, ur], [g, A, ca.vertcat(*lba), ca.vertcat(*uba), lbx, ubx, (w - wref) * mask],
-            ["w", "z0", "r", "u_ref"], ["g", "a", "lba", "uba", "lbx", "ubx", "e"],
+            "rti_qp_data", [w, z0, r, ur],
+            [interleave(t["q"], t["r"]), A, lba, uba, interleave(t["lbz"], t["lbu"]), interleave(t["ubz"], t["ubu"])],
+            ["w", "z0", "r", "u_ref"], ["g", "a", "lba", "uba", "lbx", "ubx"],
         )  # fmt: skip
 
     def _a_map(self, pat_z: np.ndarray, pat_u: np.ndarray) -> None:
@@ -486,57 +544,19 @@ class NMPC:
         return u0, info
 
     def _cost(self, w: np.ndarray, r: np.ndarray, ur: np.ndarray) -> float:
-        """The OCP's cost at ``w`` (the QP's constant Hessian: Q, R, P blocks)."""
-        N, nz, nx = self.settings.N, self.nz, self.nx
-        W = w[: N * (nz + self.nu)].reshape(N, nz + self.nu)
-        ez = W[:, :nx] - r
-        eu = W[:, nz:] - ur
-        eN = w[N * (nz + self.nu) :][:nx] - r
-        Q, P = self._Qz[:nx, :nx], self._Pz[:nx, :nx]
-        return float(np.sum((ez @ Q) * ez) + np.sum((eu @ self.R) * eu) + eN @ P @ eN)
+        """The OCP's objective (``problem["f"]``) at the plan ``w``."""
+        self._w_new[:] = w
+        self._p[:] = np.r_[r, ur]
+        self._cost_eval()
+        return float(self._J[0])
 
     def _rti_step_ocp(
         self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
-        N, nz, nu, nx = self.settings.N, self.nz, self.nu, self.nx
-        step = nz + nu
-        W = w[: N * step].reshape(N, step)
-        Zk, Uk = W[:, :nz], W[:, nz:]
-        qp, fl = self.solver, self.solver.flat
-        if self._clin is not None:
-            self._Zbuf[:], self._Ubuf[:] = Zk, Uk
-            self._clin()
-            Zn = self._Zn
-        else:
-            Znt, Az, Bu = (np.asarray(v) for v in self.lin(Zk.T, Uk.T))
-            Zn = Znt.T
-            fl["A"][: N * nz * nz] = Az.reshape(nz, N, nz).transpose(1, 2, 0).ravel()
-            fl["B"][: N * nz * nu] = Bu.reshape(nz, N, nu).transpose(1, 2, 0).ravel()
-        Znext = np.vstack([Zk[1:], w[N * step :]])
-        fl["b"][: N * nz] = (Zn - Znext).ravel()
-        ez = np.zeros((N + 1, nz))
-        ez[:N, :nx] = Zk[:, :nx] - r
-        ez[N, :nx] = w[N * step :][:nx] - r
-        fl["q"][: N * nz] = (2 * ez[:N] @ self._Qz.T).ravel()
-        fl["q"][N * nz : (N + 1) * nz] = 2 * self._Pz @ ez[N]
-        fl["r"][: N * nu] = (2 * (Uk - ur) @ self.R.T).ravel()
-        d = qp.data
-        d["lbx"][0][:] = d["ubx"][0][:] = z0 - Zk[0]
-        ix, iu = self._ix, self._iu
-        if ix.size:
-            lo, hi = self.x_lo[ix], self.x_hi[ix]
-            for k in range(1, N + 1):
-                zk = Znext[k - 1]
-                d["lbx"][k][:], d["ubx"][k][:] = lo - zk[ix], hi - zk[ix]
-        if iu.size:
-            n = iu.size
-            fl["lbu"][: N * n] = (self.u_lo[iu] - Uk[:, iu]).ravel()
-            fl["ubu"][: N * n] = (self.u_hi[iu] - Uk[:, iu]).ravel()
-        if self.rate:
-            dd = Uk - Zk[:, nx:]
-            fl["lg"][: N * nu] = (-self.du - dd).ravel()
-            fl["ug"][: N * nu] = (self.du - dd).ravel()
-        sol = qp.solve()
+        N = self.settings.N
+        self._in["w"][:], self._in["z0"][:], self._in["r"][:], self._in["u_ref"][:] = w, z0, r, ur
+        self._fill()
+        sol = self.solver.solve()
         dw = np.concatenate([np.hstack([sol.x[:N], sol.u]).ravel(), sol.x[N]])
         w_new = w + dw
         ok = sol.status in ("SUCCESS", "MAX_ITER")
@@ -547,16 +567,15 @@ class NMPC:
     ) -> tuple[np.ndarray, SolveInfo]:
         if self.settings.rti_qp == "hpipm":
             return self._rti_step_ocp(w, z0, r, ur)
-        g, a, lba, uba, lbx, ubx, _ = self.qp_data(w, z0, r, ur)
+        g, a, lba, uba, lbx, ubx = self.qp_data(w, z0, r, ur)
         sol = self.solver(h=self.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         st = self.solver.stats()
         w_new = w + np.asarray(sol["x"]).ravel()
-        cost = self._cost(w_new, r, ur)
         return w_new, SolveInfo(
             0.0,
             int(st.get("iter_count", 1) or 1),
             str(st.get("return_status", "")),
-            cost,
+            self._cost(w_new, r, ur),
             bool(st.get("success", True)),
         )
 

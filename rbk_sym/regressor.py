@@ -41,10 +41,12 @@ from rbk_sym.skew import S
 
 __all__ = [
     "PI_NAMES",
+    "SURFACE_ENTRIES",
     "Structure",
     "body_from_pi",
     "craft_from_theta",
     "hydro_forces",
+    "matrix_from_entries",
     "moments_from_pi",
     "pi_from_body",
     "pi_from_moments",
@@ -68,7 +70,8 @@ PI_NAMES: tuple[str, ...] = (
     "I_yz",
 )
 
-_SURFACE_IJ = ((2, 2), (3, 3), (4, 4), (2, 3), (2, 4), (3, 4))  # heave, roll, pitch springs
+#: ``(i, j)`` of the surface spring ``G`` the regressor carries: heave, roll, pitch couplings.
+SURFACE_ENTRIES = ((2, 2), (3, 3), (4, 4), (2, 3), (2, 4), (3, 4))
 _SYM_IJ = tuple((i, j) for i in range(6) for j in range(i, 6))
 _FULL_IJ = tuple((i, j) for i in range(6) for j in range(6))
 
@@ -202,7 +205,7 @@ class Structure:
         if self.restoring == "submerged":
             out += ["W-B", "Wx_g-Bx_b", "Wy_g-By_b", "Wz_g-Bz_b"]
         elif self.restoring == "surface":
-            out += [f"G{i + 1}{j + 1}" for i, j in _SURFACE_IJ]
+            out += [f"G{i + 1}{j + 1}" for i, j in SURFACE_ENTRIES]
         return tuple(out)
 
     def added_mass_entries(self) -> tuple[tuple[int, int], ...]:
@@ -235,7 +238,10 @@ class Structure:
         )
 
 
-def _matrix_from(b: Backend, ij: tuple[tuple[int, int], ...], vals: Expr, symmetric: bool) -> Expr:
+def matrix_from_entries(
+    b: Backend, ij: tuple[tuple[int, int], ...], vals: Expr, symmetric: bool
+) -> Expr:
+    """The 6x6 matrix with ``vals[k]`` at ``ij[k]`` (and its mirror when ``symmetric``), else 0."""
     rows: list[list[Expr]] = [[0] * 6 for _ in range(6)]
     for k, (i, j) in enumerate(ij):
         rows[i][j] = vals[k]
@@ -256,12 +262,12 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
     out = b.vector([0] * 6)
     k = 0
     if nA:
-        M_A = _matrix_from(b, st.added_mass_entries(), b.segment(th, k, k + nA), True)
+        M_A = matrix_from_entries(b, st.added_mass_entries(), b.segment(th, k, k + nA), True)
         out = out + M_A @ nu_dot + C_A(M_A, nu) @ nu
         k += nA
     if nD or nq:
         D = (
-            _matrix_from(b, st.damping_entries(), b.segment(th, k, k + nD), False)
+            matrix_from_entries(b, st.damping_entries(), b.segment(th, k, k + nD), False)
             if nD
             else b.zeros(6, 6)
         )
@@ -276,7 +282,7 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
         if st.restoring == "submerged":
             out = out + g_submerged_moments(g_th[0], b.segment(g_th, 1, 4), Rzyx(e[3], e[4], e[5]))
         else:
-            out = out + _matrix_from(b, _SURFACE_IJ, g_th, True) @ e
+            out = out + matrix_from_entries(b, SURFACE_ENTRIES, g_th, True) @ e
     return out
 
 
@@ -324,7 +330,7 @@ def theta_from_craft(craft: MarineCraft, st: Structure) -> np.ndarray:
         W, B = rs.weight, rs.buoyancy
         out += [W - B, *(W * np.asarray(body.r_bg, dtype=float) - B * rs.r_bb)]
     elif st.restoring == "surface" and isinstance(rs, Surface):
-        out += [float(rs.G[i, j]) for i, j in _SURFACE_IJ]
+        out += [float(rs.G[i, j]) for i, j in SURFACE_ENTRIES]
     elif st.restoring != "none" or rs is not None:
         raise ValueError(f"restoring: the vessel's and the structure's ({st.restoring}) differ")
     return np.array(out)
@@ -342,10 +348,12 @@ def craft_from_theta(
     nA, nD, nq, _ = st.sizes
     k = 10
     M_A = np.asarray(
-        _matrix_from(_NP, st.added_mass_entries(), theta[k : k + nA], True), dtype=float
+        matrix_from_entries(_NP, st.added_mass_entries(), theta[k : k + nA], True), dtype=float
     )
     k += nA
-    D = np.asarray(_matrix_from(_NP, st.damping_entries(), theta[k : k + nD], False), dtype=float)
+    D = np.asarray(
+        matrix_from_entries(_NP, st.damping_entries(), theta[k : k + nD], False), dtype=float
+    )
     k += nD
     d_quad = theta[k : k + nq] if nq else np.zeros(6)
     k += nq
@@ -359,7 +367,9 @@ def craft_from_theta(
         restoring = Submerged(float(W), float(B), r_bb)
     elif st.restoring == "surface":
         restoring = Surface(
-            np.asarray(_matrix_from(_NP, _SURFACE_IJ, theta[k : k + 6], True), dtype=float)
+            np.asarray(
+                matrix_from_entries(_NP, SURFACE_ENTRIES, theta[k : k + 6], True), dtype=float
+            )
         )
     v_c = prior.v_c_ned if prior is not None else np.zeros(3)
     return MarineCraft(

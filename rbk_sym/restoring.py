@@ -29,22 +29,18 @@ GRAVITY = 9.81  # m/s^2
 
 def g_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, R: Expr) -> Expr:
     """``g = -[f_g + f_b; r_bg x f_g + r_bb x f_b]`` with ``f_g = R^T [0,0,W]``,
-    ``f_b = -R^T [0,0,B]`` (4.6); ``R`` is the rotation {b} -> {n}."""
+    ``f_b = -R^T [0,0,B]`` (4.6); ``R`` is the rotation {b} -> {n}.
+
+    Both forces lie along ``R^T e_z``, so they collect to the net weight ``W - B`` acting with
+    the moment arm ``W r_bg - B r_bb``: :func:`g_submerged_moments`, the form linear in those.
+    """
     b = backend_for(W, B, r_bg, r_bb, R)
-    ez = b.vector([0, 0, 1])
-    f_g = R.T @ ez * W
-    f_b = -(R.T @ ez) * B
-    rg, rb = b.as_vector(r_bg, 3), b.as_vector(r_bb, 3)
-    return -b.vcat([f_g + f_b, S(rg) @ f_g + S(rb) @ f_b])
+    return g_submerged_moments(W - B, W * b.as_vector(r_bg, 3) - B * b.as_vector(r_bb, 3), R)
 
 
 def g_submerged_moments(W_net: Expr, moment: Expr, R: Expr) -> Expr:
     """:func:`g_submerged` in the net weight ``W - B`` (N) and ``W r_bg - B r_bb`` (N m):
-    ``g = -[R^T e_z (W - B); S(W r_bg - B r_bb) R^T e_z]``, linear in both (regressor form).
-
-    Equal to :func:`g_submerged` since ``r_bg x (R^T e_z W) - r_bb x (R^T e_z B)`` collects to
-    ``(W r_bg - B r_bb) x R^T e_z``; ``rbk-sym verify`` checks it.
-    """
+    ``g = -[R^T e_z (W - B); S(W r_bg - B r_bb) R^T e_z]``, linear in both (regressor form)."""
     b = backend_for(W_net, moment, R)
     down = R.T @ b.vector([0, 0, 1])
     return -b.vcat([down * W_net, S(b.as_vector(moment, 3)) @ down])
