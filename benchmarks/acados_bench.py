@@ -9,7 +9,7 @@ a virtual environment of its own, with rbk-sym installed there without dependenc
     /tmp/acados-venv/bin/pip install --no-deps -e .
     /tmp/acados-venv/bin/python benchmarks/acados_bench.py [--steps 50]
 
-Both controllers get the model from rbk-sym (acados through ``rbk_sym.mpc_export.acados_model``),
+Both controllers get the model from rbk-sym (acados through ``rbk_sym.mpc.export.acados_model``),
 the same cost, bounds, horizon and RK4 (one step per interval), and the same plant (RK4 with
 10 substeps). acados: SQP_RTI, Gauss-Newton, ERK, PARTIAL_CONDENSING_HPIPM.
 """
@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from rbk_sym import load_vessel  # noqa: E402
-from rbk_sym.closed_loop import BENCHMARK, Q_DIAG, U_MAX, run_closed_loop  # noqa: E402
-from rbk_sym.mpc_export import acados_model  # noqa: E402
-from rbk_sym.nmpc import rk4_stage  # noqa: E402
+from rbk_sym.mpc.closed_loop import BENCHMARK, Q_DIAG, U_MAX, run_closed_loop  # noqa: E402
+from rbk_sym.mpc.export import acados_model  # noqa: E402
+from rbk_sym.mpc.nmpc import rk4_stage  # noqa: E402
 
 HPIPM_MODE = "SPEED_ABS"
 

@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT))
 from codegen.printer import count_flops  # noqa: E402
 from codegen.project import generate_files  # noqa: E402
 from rbk_sym import RigidBody, load_vessel  # noqa: E402
-from rbk_sym.regressor import regressor, tau_RB_pi  # noqa: E402
+from rbk_sym.rigid.regressor import regressor, tau_RB_pi  # noqa: E402
 
 #: (label, ours, casadi name, hand-derived floor, issue's SymForce figure, issue's CasADi figure)
 ROWS = [

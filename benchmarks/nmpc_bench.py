@@ -25,9 +25,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from rbk_sym import load_vessel  # noqa: E402
-from rbk_sym.closed_loop import BENCHMARK, benchmark_settings, run_closed_loop  # noqa: E402
-from rbk_sym.mpc_export import export_rti_c  # noqa: E402
-from rbk_sym.nmpc import NMPC  # noqa: E402
+from rbk_sym.mpc.closed_loop import BENCHMARK, benchmark_settings, run_closed_loop  # noqa: E402
+from rbk_sym.mpc.export import export_rti_c  # noqa: E402
+from rbk_sym.mpc.nmpc import NMPC  # noqa: E402
 
 
 def c_rti_ms(steps: int) -> float | None:
@@ -36,7 +36,7 @@ def c_rti_ms(steps: int) -> float | None:
     craft = load_vessel("nmpc_benchmark").model
     ctrl = NMPC(craft.state_space("SX"), benchmark_settings("rti", jit=False))
     with tempfile.TemporaryDirectory() as tmp:
-        export_rti_c(ctrl, tmp)
+        export_rti_c(ctrl.ocp, tmp)
         exe = Path(tmp) / "rti"
         subprocess.run(
             [

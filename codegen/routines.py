@@ -1,35 +1,25 @@
 """What is generated: each C function as a :class:`Routine` of SymPy matrices from ``rbk_sym``.
 
+The rigid-body functions are the catalogue's (:mod:`rbk_sym.functions`); the vessel's
+state-space model and regressor are added here.
+
 Two families: parametric in ``p`` (``rbk_*``) and specialized to one vessel (``<prefix>_*``,
 numbers folded in as exact rationals, then expanded). Matrices are column-major in C.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import sympy as sp
 
-from rbk_sym.body import RigidBody
-from rbk_sym.craft import MarineCraft
-from rbk_sym.regressor import PI_NAMES, Structure, regressor, regressor_full
+from rbk_sym.functions import ARGS, QUANTITIES, Arg, Quantity
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.regressor import Structure, regressor_full
+from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.regressor import PI_NAMES, regressor
 
 __all__ = ["Arg", "Routine", "craft_routines", "parametric_routines", "vessel_routines"]
-
-
-@dataclass(frozen=True)
-class Arg:
-    """One input or output array: ``rows x cols`` (stored column-major), with its doc line."""
-
-    name: str
-    rows: int
-    cols: int
-    doc: str
-
-    @property
-    def size(self) -> int:
-        return self.rows * self.cols
 
 
 @dataclass(frozen=True)
@@ -44,20 +34,7 @@ class Routine:
     exprs: tuple[sp.Matrix, ...]
 
 
-def _vec(name: str, doc: str, n: int = 6) -> Arg:
-    return Arg(name, n, 1, doc)
-
-
-def _mat(name: str, doc: str) -> Arg:
-    return Arg(name, 6, 6, doc + " (6x6, column-major)")
-
-
-P = _vec("p", "[m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG", 10)
-NU = _vec("nu", "[u, v, w, p, q, r] in {b}: m/s, rad/s")
-NU_DOT = _vec("nu_dot", "d nu/dt in {b}: m/s^2, rad/s^2")
-TAU = _vec("tau", "[X, Y, Z, K, M, N] in {b}: N, N m")
-U = _vec("U", "forward speed of nu_0 = [U, 0, 0, 0, 0, 0]: m/s", 1)
-
+#: The SymPy symbols of each input array.
 SYMBOLS: dict[str, sp.Matrix] = {
     "nu": sp.Matrix(sp.symbols("nu_0:6", real=True)),
     "nu_dot": sp.Matrix(sp.symbols("nud_0:6", real=True)),
@@ -66,7 +43,8 @@ SYMBOLS: dict[str, sp.Matrix] = {
     "x": sp.Matrix(sp.symbols("x_0:12", real=True)),
     "eta": sp.Matrix(sp.symbols("eta_0:6", real=True)),
 }
-ETA = _vec("eta", "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)")
+P, NU, NU_DOT, TAU = ARGS["p"], ARGS["nu"], ARGS["nu_dot"], ARGS["tau"]
+ETA = Arg("eta", 6, 1, "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)")
 X_STATE = Arg(
     "x",
     12,
@@ -74,57 +52,14 @@ X_STATE = Arg(
     "x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg",
 )
 
-_Build = Callable[[RigidBody, dict[str, sp.Expr]], tuple[sp.Matrix, ...]]
+
+def _emitted() -> tuple[Quantity, ...]:
+    return tuple(q for q in QUANTITIES if q.emit_c)
 
 
-@dataclass(frozen=True)
-class _Spec:
-    name: str
-    doc: str
-    inputs: tuple[Arg, ...]
-    outputs: tuple[Arg, ...]
-    build: _Build
-    parametric_only: bool = False
-
-
-def _nudot(b: RigidBody, s: dict[str, sp.Expr]) -> sp.Matrix:
-    return b.nudot(s["nu"], s["tau"])
-
-
-def _jac(b: RigidBody, s: dict[str, sp.Expr]) -> tuple[sp.Matrix, ...]:
-    nd = _nudot(b, s)
-    return nd.jacobian(s["nu"]), nd.jacobian(s["tau"])
-
-
-def _linss(b: RigidBody, s: dict[str, sp.Expr]) -> tuple[sp.Matrix, ...]:
-    A, B = b.linss(s["U"])
-    return A.applyfunc(sp.cancel), B
-
-
-C_DOC = "C_RB: kg/s, kg m/s, kg m^2/s"
-SPECS: tuple[_Spec, ...] = (
-    _Spec("M_RB", "Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).",
-          (), (_mat("M_RB", "M_RB: kg, kg m, kg m^2"),), lambda b, s: (b.M_RB(),)),
-    _Spec("C_RB_rbody", "C_RB = H^T C_RB^CG H, as MSS rbody returns it.",
-          (NU,), (_mat("C_RB", C_DOC),), lambda b, s: (b.C_RB_rbody(s["nu"]),), True),
-    _Spec("C_RB_lagrangian", "C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it.",
-          (NU,), (_mat("C_RB", C_DOC),), lambda b, s: (b.C_RB_lagrangian(s["nu"]),), True),
-    _Spec("C_RB_co", "C_RB, linear-velocity-independent parametrization (3.63) with I_b.",
-          (NU,), (_mat("C_RB", C_DOC),), lambda b, s: (b.C_RB_co(s["nu"]),), True),
-    _Spec("coriolis", "C_RB(nu) nu, the same for every parametrization.",
-          (NU,), (_vec("C_RB_nu", "[X, Y, Z, K, M, N]: N, N m"),), lambda b, s: (b.coriolis(s["nu"]),)),
-    _Spec("tau_RB", "Inverse dynamics tau_RB = M_RB nu_dot + C_RB(nu) nu.",
-          (NU, NU_DOT), (_vec("tau", "tau_RB: N, N m"),),
-          lambda b, s: (b.tau_RB(s["nu"], s["nu_dot"]),), True),
-    _Spec("nudot", "Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.",
-          (NU, TAU), (_vec("nu_dot", "m/s^2, rad/s^2"),), lambda b, s: (_nudot(b, s),)),
-    _Spec("nudot_jac", "Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.",
-          (NU, TAU), (_mat("dnudot_dnu", "1/s"), _mat("dnudot_dtau", "M_RB^-1")), _jac),
-    _Spec("C_RB_lin", "Linearized C*_RB = M_RB L U (3.67).",
-          (U,), (_mat("C_RB_lin", "C*_RB: kg/s, kg m/s"),), lambda b, s: (b.C_RB_lin(s["U"]),), True),
-    _Spec("linss", "Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.",
-          (U,), (_mat("A", "1/s"), _mat("B", "M_RB^-1")), _linss),
-)  # fmt: skip
+def _outputs(q: Quantity, body: RigidBody, s: dict[str, sp.Expr]) -> tuple[sp.Matrix, ...]:
+    out = tuple(sp.Matrix(e) for e in q.build(body, s))
+    return tuple(e.applyfunc(sp.cancel) for e in out) if q.rational else out
 
 
 def _fold(M: sp.Matrix) -> sp.Matrix:
@@ -154,9 +89,9 @@ def parametric_routines() -> list[Routine]:
     body, p = RigidBody.symbolic("sympy")
     s = {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
     return [
-        Routine(f"rbk_{sp_.name}", sp_.doc, (P, *sp_.inputs), sp_.outputs,
-                (p, *(SYMBOLS[a.name] for a in sp_.inputs)), sp_.build(body, s))
-        for sp_ in SPECS
+        Routine(f"rbk_{q.name}", q.doc, (P, *q.input_args), q.outputs,
+                (p, *(SYMBOLS[a] for a in q.inputs)), _outputs(q, body, s))
+        for q in _emitted()
     ] + [_regressor_routine()]  # fmt: skip
 
 
@@ -194,13 +129,13 @@ def vessel_routines(prefix: str, body: RigidBody, U_value: float) -> list[Routin
     s = {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
     s["U"] = sp.Rational(repr(float(U_value)))
     out = []
-    for sp_ in SPECS:
-        if sp_.parametric_only:
+    for q in _emitted():
+        if q.parametric_only:
             continue
-        ins = tuple(a for a in sp_.inputs if a.name != "U")
-        exprs = tuple(_fold(e) for e in sp_.build(exact, s))
+        ins = tuple(a for a in q.input_args if a.name != "U")
+        exprs = tuple(_fold(e) for e in _outputs(q, exact, s))
         out.append(
-            Routine(f"{prefix}_{sp_.name}", sp_.doc, ins, sp_.outputs,
+            Routine(f"{prefix}_{q.name}", q.doc, ins, q.outputs,
                     tuple(SYMBOLS[a.name] for a in ins), exprs)
         )  # fmt: skip
     return out

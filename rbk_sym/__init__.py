@@ -1,16 +1,18 @@
 """rbk-sym: Fossen's rigid-body kinetics (Chapter 3) as one symbolic model.
 
 SymPy for exact algebra and proofs, CasADi SX/MX for derivatives, code generation and NMPC,
-numpy for quick numbers: every formula is written once, in :mod:`rbk_sym.skew`,
-:mod:`rbk_sym.inertia`, :mod:`rbk_sym.mass`, :mod:`rbk_sym.coriolis`, :mod:`rbk_sym.dynamics`
-and :mod:`rbk_sym.linear`, against the thin layer :mod:`rbk_sym.backend`.
+numpy for quick numbers: every formula is written once, in :mod:`rbk_sym.rigid` (the chapter)
+and :mod:`rbk_sym.marine` (the marine craft around it), against the thin layer
+:mod:`rbk_sym.backend`. ``docs/architecture.md`` shows the layers.
 
 Conventions: ``nu = [u, v, w, p, q, r]``, ``tau = [X, Y, Z, K, M, N]`` in {b}, SI units;
 ``p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]`` with the inertia about the CG.
 """
 
-from rbk_sym.body import P_NAMES, RigidBody
-from rbk_sym.coriolis import (
+from rbk_sym.io.vessel import Vessel, load_vessel, parse_vessel
+from rbk_sym.names import P_NAMES
+from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.coriolis import (
     C_RB_CG,
     C_lagrangian,
     C_lagrangian_3dof,
@@ -20,12 +22,11 @@ from rbk_sym.coriolis import (
     C_RB_rbody,
     coriolis,
 )
-from rbk_sym.dynamics import nudot, tau_RB
-from rbk_sym.inertia import I_b, I_b_expanded, I_b_outer, I_g_from_components, I_g_from_radii
-from rbk_sym.linear import C_RB_lin, L_matrix, linss
-from rbk_sym.mass import M_RB, M_RB_CG, M_RB_inv, M_RB_inv_apply, M_RB_property31
-from rbk_sym.skew import H, H_inv, S
-from rbk_sym.vessel import Vessel, load_vessel, parse_vessel
+from rbk_sym.rigid.dynamics import nudot, tau_RB
+from rbk_sym.rigid.inertia import I_b, I_b_expanded, I_b_outer, I_g_from_components, I_g_from_radii
+from rbk_sym.rigid.linear import C_RB_lin, L_matrix, linss
+from rbk_sym.rigid.mass import M_RB, M_RB_CG, M_RB_inv, M_RB_inv_apply, M_RB_property31
+from rbk_sym.rigid.skew import H, H_inv, S
 
 __version__ = "0.1.0"
 

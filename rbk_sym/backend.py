@@ -22,7 +22,15 @@ import sympy as sp
 #: An expression or array of any backend (SymPy, CasADi, numpy).
 Expr = Any
 
-__all__ = ["Backend", "CasadiBackend", "Expr", "NumpyBackend", "SympyBackend", "backend_for"]
+__all__ = [
+    "NUMPY",
+    "Backend",
+    "CasadiBackend",
+    "Expr",
+    "NumpyBackend",
+    "SympyBackend",
+    "backend_for",
+]
 
 
 class Backend:
@@ -116,6 +124,14 @@ class Backend:
         """``d f / d x`` of a column ``f`` with respect to a column of symbols ``x``."""
         raise TypeError(f"{self.name}: no differentiation in a numeric backend")
 
+    def substitute(self, f: Expr, x: Expr, value: Expr) -> Expr:
+        """``f`` with the column of symbols ``x`` replaced by the column ``value``."""
+        raise TypeError(f"{self.name}: no symbols to substitute in a numeric backend")
+
+    def const(self, a: Expr) -> Expr:
+        """A numeric constant (scalar or array) as this backend's number or matrix."""
+        raise NotImplementedError
+
     def elementwise(self, fn: str, v: Expr) -> Expr:
         """``fn`` (``"sin"``, ``"cos"``, ``"fabs"``) of each entry of a column vector."""
         f = getattr(self, fn)
@@ -124,6 +140,11 @@ class Backend:
     @property
     def numeric(self) -> bool:
         """True when values are plain numbers (numpy): numeric checks can run."""
+        return False
+
+    @property
+    def symbolic(self) -> bool:
+        """True when the backend has symbols to differentiate (SymPy, CasADi SX and MX)."""
         return False
 
 
@@ -180,6 +201,9 @@ class NumpyBackend(Backend):
 
     def to_numpy(self, x: Expr) -> np.ndarray:
         return np.asarray(x, dtype=float)
+
+    def const(self, a: Expr) -> Expr:
+        return np.asarray(a, dtype=float) if np.ndim(a) else float(a)
 
     def sin(self, x: Expr) -> Expr:
         return np.sin(x)
@@ -276,6 +300,16 @@ class SympyBackend(Backend):
     def jacobian(self, f: Expr, x: Expr) -> Expr:
         return sp.Matrix(f).jacobian(x)
 
+    @property
+    def symbolic(self) -> bool:
+        return True
+
+    def substitute(self, f: Expr, x: Expr, value: Expr) -> Expr:
+        return f.subs(dict(zip(list(x), list(value), strict=True)))
+
+    def const(self, a: Expr) -> Expr:
+        return sp.Matrix(np.asarray(a, dtype=float)) if np.ndim(a) else sp.Float(float(a))
+
 
 class CasadiBackend(Backend):
     """CasADi SX, MX or DM, whichever the arguments carry (``kind``)."""
@@ -357,8 +391,19 @@ class CasadiBackend(Backend):
     def jacobian(self, f: Expr, x: Expr) -> Expr:
         return ca.jacobian(f, x)
 
+    @property
+    def symbolic(self) -> bool:
+        return self.kind is not ca.DM
 
-_NUMPY = NumpyBackend()
+    def substitute(self, f: Expr, x: Expr, value: Expr) -> Expr:
+        return ca.substitute(f, x, value)
+
+    def const(self, a: Expr) -> Expr:
+        return ca.DM(np.asarray(a, dtype=float)) if np.ndim(a) else float(a)
+
+
+#: The numpy backend (one instance: backends hold no state).
+NUMPY = NumpyBackend()
 _SYMPY = SympyBackend()
 _CASADI = {k: CasadiBackend(k) for k in (ca.SX, ca.MX, ca.DM)}
 
@@ -392,4 +437,4 @@ def backend_for(*args: Expr) -> Backend:
     for k in (ca.SX, ca.MX, ca.DM):
         if k in kinds:
             return _CASADI[k]
-    return _SYMPY if symbolic else _NUMPY
+    return _SYMPY if symbolic else NUMPY

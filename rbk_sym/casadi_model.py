@@ -1,53 +1,28 @@
-"""The chapter's model as CasADi Functions of ``p`` (SX or MX), for derivatives and codegen.
+"""The catalogue's quantities as CasADi Functions of ``p`` (SX or MX), for derivatives and codegen.
 
-Inputs: ``p`` (10), ``nu`` (6), ``nu_dot`` (6), ``tau`` (6), ``U`` (1); orders as in
-:mod:`rbk_sym.body`. Matrix outputs are 6x6 (CasADi stores them column-major).
+Inputs and outputs are named as in :mod:`rbk_sym.functions` (``p``, ``nu``, ``nu_dot``, ``tau``,
+``U``); matrix outputs are stored column-major, as CasADi does.
 """
 
 from __future__ import annotations
 
 import casadi as ca
 
-from rbk_sym.body import RigidBody
+from rbk_sym.functions import ARGS, QUANTITIES
+from rbk_sym.rigid.body import RigidBody
 
-__all__ = ["FUNCTION_NAMES", "functions"]
-
-FUNCTION_NAMES: tuple[str, ...] = (
-    "M_RB", "I_b", "C_RB_rbody", "C_RB_co", "C_RB_lagrangian", "coriolis",
-    "tau_RB", "nudot", "nudot_jac", "C_RB_lin", "linss",
-)  # fmt: skip
+__all__ = ["functions"]
 
 
 def functions(kind: str = "SX") -> dict[str, ca.Function]:
-    """One ``casadi.Function`` per quantity, all built from the same symbolic body."""
+    """One ``casadi.Function`` per catalogue entry, all built from the same symbolic body."""
     body, p = RigidBody.symbolic(kind)
     sym = getattr(ca, kind).sym
-    nu, nu_dot, tau, U = sym("nu", 6), sym("nu_dot", 6), sym("tau", 6), sym("U")
-    nd = body.nudot(nu, tau)
-    A, B = body.linss(U)
-    f = {
-        "M_RB": ca.Function("M_RB", [p], [body.M_RB()], ["p"], ["M_RB"]),
-        "I_b": ca.Function("I_b", [p], [body.I_b()], ["p"], ["I_b"]),
-        "C_RB_rbody": ca.Function(
-            "C_RB_rbody", [p, nu], [body.C_RB_rbody(nu)], ["p", "nu"], ["C_RB"]
-        ),
-        "C_RB_co": ca.Function("C_RB_co", [p, nu], [body.C_RB_co(nu)], ["p", "nu"], ["C_RB"]),
-        "C_RB_lagrangian": ca.Function(
-            "C_RB_lagrangian", [p, nu], [body.C_RB_lagrangian(nu)], ["p", "nu"], ["C_RB"]
-        ),
-        "coriolis": ca.Function("coriolis", [p, nu], [body.coriolis(nu)], ["p", "nu"], ["C_RB_nu"]),
-        "tau_RB": ca.Function(
-            "tau_RB", [p, nu, nu_dot], [body.tau_RB(nu, nu_dot)], ["p", "nu", "nu_dot"], ["tau"]
-        ),
-        "nudot": ca.Function("nudot", [p, nu, tau], [nd], ["p", "nu", "tau"], ["nu_dot"]),
-        "nudot_jac": ca.Function(
-            "nudot_jac",
-            [p, nu, tau],
-            [ca.jacobian(nd, nu), ca.jacobian(nd, tau)],
-            ["p", "nu", "tau"],
-            ["dnudot_dnu", "dnudot_dtau"],
-        ),
-        "C_RB_lin": ca.Function("C_RB_lin", [p, U], [body.C_RB_lin(U)], ["p", "U"], ["C_RB_lin"]),
-        "linss": ca.Function("linss", [p, U], [A, B], ["p", "U"], ["A", "B"]),
-    }
-    return f
+    s = {name: sym(name, a.rows) for name, a in ARGS.items() if name != "p"}
+    out = {}
+    for q in QUANTITIES:
+        ins = [p, *(s[a] for a in q.inputs)]
+        out[q.name] = ca.Function(
+            q.name, ins, list(q.build(body, s)), ["p", *q.inputs], [o.name for o in q.outputs]
+        )
+    return out

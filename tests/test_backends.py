@@ -15,7 +15,7 @@ import sympy as sp
 
 from rbk_sym import RigidBody
 from rbk_sym.casadi_model import functions
-from rbk_sym.random_bodies import random_body, random_nu
+from rbk_sym.rigid.random_bodies import random_body, random_nu
 
 N_BODIES = 200
 RTOL = 1e-12

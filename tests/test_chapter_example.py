@@ -7,7 +7,7 @@ import sympy as sp
 from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 
 from rbk_sym import RigidBody, load_vessel
-from rbk_sym.compat import Hmtrx, Smtrx, m2c, rbody
+from rbk_sym.rigid.mss import Hmtrx, Smtrx, m2c, rbody
 
 
 def test_default_vessel_is_the_chapter_example() -> None:

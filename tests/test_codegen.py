@@ -13,15 +13,17 @@ import casadi as ca
 import numpy as np
 import pytest
 from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
+from golden import compare_or_update_directory
 
 from codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
 from rbk_sym import load_vessel, parse_vessel
-from rbk_sym.backend import NumpyBackend
+from rbk_sym.backend import NUMPY
 from rbk_sym.casadi_model import functions
-from rbk_sym.kinematics import Rzyx
-from rbk_sym.linear import zoh
-from rbk_sym.random_bodies import random_body, random_nu
-from rbk_sym.regressor import Structure, pi_from_body, theta_from_craft
+from rbk_sym.marine.kinematics import Rzyx
+from rbk_sym.marine.regressor import Structure, theta_from_craft
+from rbk_sym.rigid.linear import zoh
+from rbk_sym.rigid.random_bodies import random_body, random_nu
+from rbk_sym.rigid.regressor import pi_from_body
 
 ROOT = Path(__file__).resolve().parent.parent
 GCC = shutil.which("gcc")
@@ -50,15 +52,28 @@ def _tree(d: Path) -> dict[str, bytes]:
     return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
 
 
-def test_generated_is_in_sync_and_deterministic(fresh: Path, tmp_path: Path) -> None:
-    committed = _tree(ROOT / "generated")
-    new = _tree(fresh)
-    assert sorted(new) == sorted(committed), "file lists differ: run rbk-sym generate"
-    for rel in new:
-        assert new[rel] == committed[rel], f"generated/{rel} is stale: run rbk-sym generate"
+def test_generated_is_in_sync_and_deterministic(
+    fresh: Path, tmp_path: Path, update_goldens: bool
+) -> None:
+    compare_or_update_directory(fresh, ROOT / "generated", update_goldens)
     r = _generate(tmp_path / "again")
     assert r.returncode == 0, r.stderr
-    assert _tree(tmp_path / "again") == new, "a rerun is not byte-identical"
+    assert _tree(tmp_path / "again") == _tree(fresh), "a rerun is not byte-identical"
+
+
+def test_golden_mismatch_shows_a_diff_and_how_to_update(tmp_path: Path) -> None:
+    golden, rendered = tmp_path / "golden", tmp_path / "rendered"
+    for d, line in ((golden, "M[0] = 1;\n"), (rendered, "M[0] = 2;\n")):
+        d.mkdir()
+        (d / "a.c").write_text("/* same */\n" + line)
+    (rendered / "new.h").write_text("x\n")
+    with pytest.raises(AssertionError) as err:
+        compare_or_update_directory(rendered, golden, update=False)
+    msg = str(err.value)
+    assert "-M[0] = 1;" in msg and "+M[0] = 2;" in msg and "new.h: rendered, but not in" in msg
+    assert "rbk-sym generate" in msg and "--update-goldens" in msg
+    compare_or_update_directory(rendered, golden, update=True)
+    assert _tree(golden) == _tree(rendered)
 
 
 def test_every_file_says_what_it_is(fresh: Path) -> None:
@@ -379,7 +394,7 @@ def test_interrupted_write_leaves_previous_output_whole(
 ) -> None:  # type: ignore[no-untyped-def]
     import os
 
-    import rbk_sym.atomic as atomic
+    import rbk_sym.io.atomic as atomic
     from codegen.project import write_tree
 
     out = tmp_path / "g"
@@ -449,7 +464,7 @@ def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) 
         nu, nud = random_nu(rng, 2.0), random_nu(rng, 2.0)
         eta = np.r_[rng.normal(size=3), rng.uniform(-1.0, 1.0, 3)]
         Y = _c(L, "rbk_otter_regressor_full", nu, nud, eta, outs=(6 * st.n_params,))[0]
-        rhs, _ = craft.forces(NumpyBackend(), eta[:3], np.asarray(Rzyx(*eta[3:])), nu, np.zeros(6))
+        rhs, _ = craft.forces(NUMPY, eta[:3], np.asarray(Rzyx(*eta[3:])), nu, np.zeros(6))
         _close(
             Y.reshape(6, st.n_params, order="F") @ theta,
             craft.M() @ nud - rhs,

@@ -8,16 +8,16 @@ import numpy as np
 import pytest
 
 from rbk_sym import C_lagrangian_3dof, load_vessel, parse_vessel
-from rbk_sym.backend import NumpyBackend
-from rbk_sym.craft import DOF_SETS, MarineCraft
-from rbk_sym.hydrodynamics import C_A, damping
-from rbk_sym.kinematics import Rzyx, Tzyx, euler_to_quat
-from rbk_sym.random_bodies import random_body, random_nu
-from rbk_sym.restoring import Submerged, g_submerged
-from rbk_sym.simulate import energies, momentum_ned, simulate
-from rbk_sym.vessel import SHIPPED_VESSELS
+from rbk_sym.backend import NUMPY
+from rbk_sym.io.vessel import SHIPPED_VESSELS
+from rbk_sym.marine.craft import DOF_SETS, MarineCraft
+from rbk_sym.marine.hydrodynamics import C_A, damping
+from rbk_sym.marine.kinematics import Rzyx, Tzyx, euler_to_quat
+from rbk_sym.marine.restoring import Submerged, g_submerged
+from rbk_sym.marine.simulate import energies, momentum_ned, simulate
+from rbk_sym.rigid.random_bodies import random_body, random_nu
 
-NP = NumpyBackend()
+NP = NUMPY
 TIGHT = {"rtol": 1e-12, "atol": 1e-14}
 
 
@@ -179,7 +179,7 @@ def test_quaternion_model_matches_euler_model(rng: np.random.Generator) -> None:
         tq = simulate(v, xq, tau, 20.0, 0.5, attitude="quaternion", **TIGHT)
         for k in range(len(te.t)):
             Re = np.asarray(Rzyx(*te.X[k, 3:6]))
-            from rbk_sym.kinematics import Rquat
+            from rbk_sym.marine.kinematics import Rquat
 
             Rq = np.asarray(Rquat(tq.X[k, 3:7]))
             np.testing.assert_allclose(Re, Rq, atol=1e-7)

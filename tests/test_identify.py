@@ -12,14 +12,15 @@ import numpy as np
 import pytest
 
 from rbk_sym import load_vessel
-from rbk_sym.body import RigidBody
-from rbk_sym.craft import MarineCraft
-from rbk_sym.excitation import excitation_log
-from rbk_sym.identify import identify
-from rbk_sym.logdata import LogData, read_log, savitzky_golay, write_log
-from rbk_sym.physical import is_consistent
-from rbk_sym.random_bodies import random_body
-from rbk_sym.regressor import pi_from_body, theta_from_craft
+from rbk_sym.identify.estimate import identify
+from rbk_sym.identify.excitation import excitation_log
+from rbk_sym.identify.physical import is_consistent
+from rbk_sym.io.logs import LogData, read_log, savitzky_golay, write_log
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.regressor import theta_from_craft
+from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.random_bodies import random_body
+from rbk_sym.rigid.regressor import pi_from_body
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess[str]:

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from rbk_sym import load_vessel
-from rbk_sym.closed_loop import BENCHMARK, U_MAX, benchmark_settings, run_closed_loop
-from rbk_sym.lmpc import LinearMPC
-from rbk_sym.mpc_export import acados_model, export_rti_c
-from rbk_sym.nmpc import NMPC, NMPCSettings
+from rbk_sym.mpc.closed_loop import BENCHMARK, U_MAX, benchmark_settings, run_closed_loop
+from rbk_sym.mpc.export import acados_model, export_rti_c
+from rbk_sym.mpc.lmpc import LinearMPC
+from rbk_sym.mpc.nmpc import NMPC, NMPCSettings
 
 CRAFT = load_vessel("nmpc_benchmark").model
 SS = CRAFT.state_space("SX")
@@ -100,7 +100,7 @@ def test_rate_bounds_hold_in_closed_loop() -> None:
             u, _ = ctrl.solve(x, BENCHMARK["reference"], u_prev)
             assert np.all(np.abs(u - u_prev) <= du * 0.1 * (1 + 1e-6) + 1e-6), solver
             assert np.all(np.abs(u) <= U_MAX + 1e-6)
-            x = np.asarray(ctrl.F(x, u)).ravel()
+            x = np.asarray(ctrl.ocp.F(x, u)).ravel()
             u_prev = u
 
 
@@ -152,7 +152,7 @@ def test_acados_model_export() -> None:
 def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
     s = benchmark_settings("rti", N=10, jit=False)
     ctrl = NMPC(SS, s)
-    export_rti_c(ctrl, tmp_path)
+    export_rti_c(ctrl.ocp, tmp_path)
     exe = tmp_path / "rti"
     subprocess.run(
         ["gcc", "-std=c99", "-O1", str(tmp_path / "rti_step.c"), str(tmp_path / "rti_driver.c"), "-o", str(exe), "-lm"],
@@ -167,7 +167,7 @@ def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
     for k in range(3):
         u_py, _ = ctrl.solve(x, ref)
         np.testing.assert_allclose(u_c[k], u_py, rtol=1e-6, atol=1e-6 * 2000)
-        x = ctrl.last_plan[ctrl.nz + ctrl.nu : ctrl.nz + ctrl.nu + 12]
+        x = ctrl.last_plan[ctrl.ocp.nz + ctrl.ocp.n_u : ctrl.ocp.nz + ctrl.ocp.n_u + 12]
 
 
 # --- RTI's QP: HPIPM's OCP-QP API called directly, against CasADi's conic interface ---------
@@ -191,7 +191,7 @@ def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
         u_c, info_c = conic.solve(x, BENCHMARK["reference"], u_prev)
         np.testing.assert_allclose(u_d, u_c, rtol=0, atol=1e-5 * 2000)
         assert info_d.success and abs(info_d.cost - info_c.cost) <= 1e-6 * abs(info_c.cost)
-        x = np.asarray(direct.F(x, u_d)).ravel()
+        x = np.asarray(direct.ocp.F(x, u_d)).ravel()
         u_prev = u_d
     if "x_min" in kw:
         plan = direct.last_plan[: 10 * 18].reshape(10, 18)
@@ -199,7 +199,7 @@ def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
 
 
 def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
-    from rbk_sym.hpipm_ocp import HpipmOcpQp
+    from rbk_sym.mpc.hpipm import HpipmOcpQp
 
     rng = np.random.default_rng(3)
     N, nx, nu = 8, 4, 2
@@ -252,7 +252,7 @@ def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
 def test_compiled_function_writes_into_its_buffers() -> None:
-    from rbk_sym.cfunction import CompiledFunction
+    from rbk_sym.mpc.cfunction import CompiledFunction
 
     x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
     f = ca.Function(

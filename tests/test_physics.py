@@ -16,9 +16,9 @@ from rbk_sym import (
     M_RB_property31,
     S,
 )
-from rbk_sym.backend import NumpyBackend
-from rbk_sym.compat import m2c
-from rbk_sym.random_bodies import random_body, random_nu
+from rbk_sym.backend import NUMPY
+from rbk_sym.rigid.mss import m2c
+from rbk_sym.rigid.random_bodies import random_body, random_nu
 
 pin = pytest.importorskip("pinocchio")
 
@@ -101,7 +101,7 @@ def test_forward_dynamics_inverts_inverse_dynamics(rng: np.random.Generator) -> 
 
 def test_linear_model_is_minus_LU(rng: np.random.Generator) -> None:
     """Hand derivation: A = -M^-1 M L U = -L U for the bare rigid body."""
-    L = L_matrix(NumpyBackend())
+    L = L_matrix(NUMPY)
     for _ in range(50):
         body = random_body(rng)
         U = float(rng.uniform(0.0, 10.0))

@@ -8,21 +8,13 @@ import pytest
 import sympy as sp
 
 from rbk_sym import load_vessel
-from rbk_sym.backend import NumpyBackend
-from rbk_sym.body import RigidBody
-from rbk_sym.kinematics import Rzyx
-from rbk_sym.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
-from rbk_sym.random_bodies import random_body, random_nu
-from rbk_sym.regressor import (
-    PI_NAMES,
-    Structure,
-    body_from_pi,
-    craft_from_theta,
-    pi_from_body,
-    regressor,
-    regressor_full,
-    theta_from_craft,
-)
+from rbk_sym.backend import NUMPY
+from rbk_sym.identify.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
+from rbk_sym.marine.kinematics import Rzyx
+from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
+from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.random_bodies import random_body, random_nu
+from rbk_sym.rigid.regressor import PI_NAMES, body_from_pi, pi_from_body, regressor
 
 pin = pytest.importorskip("pinocchio")
 
@@ -134,7 +126,7 @@ def test_extended_regressor_equals_the_simulated_model(name: str, rng: np.random
     st = Structure.of_craft(craft)
     theta = theta_from_craft(craft, st)
     assert len(theta) == st.n_params == len(st.names())
-    nb = NumpyBackend()
+    nb = NUMPY
     for _ in range(100):
         nu, nud = random_nu(rng, 2.0), random_nu(rng, 2.0)
         eta = np.r_[rng.normal(size=3), rng.uniform(-1.0, 1.0, 3)]

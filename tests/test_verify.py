@@ -10,15 +10,18 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
+from golden import compare_or_update_text
 
 from rbk_sym import C_RB_co, C_RB_rbody, I_b, S, load_vessel
 from rbk_sym.backend import Backend, backend_for
-from rbk_sym.checks import CHECKS, Model
-from rbk_sym.coriolis import split_nu
-from rbk_sym.linear import L_matrix
-from rbk_sym.regressor import Structure, regressor, regressor_full
-from rbk_sym.sname import BOOK_SNAME, book_sname, derive_sname
+from rbk_sym.marine.regressor import Structure, regressor_full
+from rbk_sym.rigid.coriolis import split_nu
+from rbk_sym.rigid.linear import L_matrix
+from rbk_sym.rigid.regressor import regressor
+from rbk_sym.rigid.sname import BOOK_SNAME, book_sname, derive_sname
 from rbk_sym.verify import report_json, report_markdown, run_verification
+from rbk_sym.verify.checks import CHECKS
+from rbk_sym.verify.claims import Model
 
 ROOT = Path(__file__).resolve().parent.parent
 IDS = [c.id for c in CHECKS] + ["seed_example"]
@@ -187,7 +190,7 @@ def test_cli_writes_report_and_exit_codes(tmp_path: Path) -> None:
 
 
 def test_cli_exit_1_when_a_check_fails(monkeypatch, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    import rbk_sym.verify as v
+    import rbk_sym.verify.engine as v
     from rbk_sym.cli import main
 
     real = v.run_verification
@@ -201,7 +204,8 @@ def test_cli_exit_1_when_a_check_fails(monkeypatch, tmp_path: Path, capsys) -> N
     assert json.loads((tmp_path / "verification.json").read_text())["passed"] is False
 
 
-def test_committed_report_is_in_sync() -> None:
+def test_committed_report_is_in_sync(update_goldens: bool) -> None:
     rep = run_verification(timings=False, progress=None)
-    assert (ROOT / "generated" / "verification.md").read_text() == report_markdown(rep)
-    assert (ROOT / "generated" / "verification.json").read_text() == report_json(rep)
+    gen = ROOT / "generated"
+    compare_or_update_text(report_markdown(rep), gen / "verification.md", update_goldens)
+    compare_or_update_text(report_json(rep), gen / "verification.json", update_goldens)

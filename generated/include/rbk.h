@@ -73,29 +73,6 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_rbody_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_rbody_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it.
- *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
- *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   out C_RB[36]: C_RB: kg/s, kg m/s, kg m^2/s (6x6, column-major)
- * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]);
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_C_RB_lagrangian_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
-
 /* rbk_C_RB_co: C_RB, linear-velocity-independent parametrization (3.63) with I_b.
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
@@ -118,6 +95,29 @@ CASADI_SYMBOL_EXPORT const char* rbk_C_RB_co_name_out(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_co_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_co_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_co_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it.
+ *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   out C_RB[36]: C_RB: kg/s, kg m/s, kg m^2/s (6x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]);
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_C_RB_lagrangian_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_coriolis: C_RB(nu) nu, the same for every parametrization.
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG

@@ -255,142 +255,6 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody_work(casadi_int* sz_arg, casadi_int* sz_
   return 0;
 }
 
-/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it. (74 flops) */
-int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
-  const casadi_real m = p[0];
-  const casadi_real x_g = p[1];
-  const casadi_real y_g = p[2];
-  const casadi_real z_g = p[3];
-  const casadi_real I_x = p[4];
-  const casadi_real I_y = p[5];
-  const casadi_real I_z = p[6];
-  const casadi_real I_xy = p[7];
-  const casadi_real I_xz = p[8];
-  const casadi_real I_yz = p[9];
-  const casadi_real nu_0 = nu[0];
-  const casadi_real nu_1 = nu[1];
-  const casadi_real nu_2 = nu[2];
-  const casadi_real nu_3 = nu[3];
-  const casadi_real nu_4 = nu[4];
-  const casadi_real nu_5 = nu[5];
-  const casadi_real t0 = nu_2 + nu_3*y_g - nu_4*x_g;
-  const casadi_real t1 = -m*t0;
-  const casadi_real t2 = nu_1 - nu_3*z_g + nu_5*x_g;
-  const casadi_real t3 = m*t2;
-  const casadi_real t4 = m*t0;
-  const casadi_real t5 = nu_0 + nu_4*z_g - nu_5*y_g;
-  const casadi_real t6 = -m*t5;
-  const casadi_real t7 = -m*t2;
-  const casadi_real t8 = m*t5;
-  const casadi_real t9 = m*y_g;
-  const casadi_real t10 = m*x_g;
-  const casadi_real t11 = m*z_g;
-  const casadi_real t12 = I_xz + t11*x_g;
-  const casadi_real t13 = I_yz + t11*y_g;
-  const casadi_real t14 = m*x_g*x_g;
-  const casadi_real t15 = m*y_g*y_g;
-  const casadi_real t16 = nu_0*t9 - nu_1*t10 + nu_3*t12 + nu_4*t13 - nu_5*(I_z + t14 + t15);
-  const casadi_real t17 = I_xy + t9*x_g;
-  const casadi_real t18 = m*z_g*z_g;
-  const casadi_real t19 = -m*nu_0*z_g + nu_2*t10 + nu_3*t17 - nu_4*(I_y + t14 + t18) + nu_5*t13;
-  const casadi_real t20 = nu_1*t11 - nu_2*t9 - nu_3*(I_x + t15 + t18) + nu_4*t17 + nu_5*t12;
-  C_RB[0] = 0;
-  C_RB[1] = 0;
-  C_RB[2] = 0;
-  C_RB[3] = 0;
-  C_RB[4] = t1;
-  C_RB[5] = t3;
-  C_RB[6] = 0;
-  C_RB[7] = 0;
-  C_RB[8] = 0;
-  C_RB[9] = t4;
-  C_RB[10] = 0;
-  C_RB[11] = t6;
-  C_RB[12] = 0;
-  C_RB[13] = 0;
-  C_RB[14] = 0;
-  C_RB[15] = t7;
-  C_RB[16] = t8;
-  C_RB[17] = 0;
-  C_RB[18] = 0;
-  C_RB[19] = t1;
-  C_RB[20] = t3;
-  C_RB[21] = 0;
-  C_RB[22] = t16;
-  C_RB[23] = -t19;
-  C_RB[24] = t4;
-  C_RB[25] = 0;
-  C_RB[26] = t6;
-  C_RB[27] = -t16;
-  C_RB[28] = 0;
-  C_RB[29] = t20;
-  C_RB[30] = t7;
-  C_RB[31] = t8;
-  C_RB[32] = 0;
-  C_RB[33] = t19;
-  C_RB[34] = -t20;
-  C_RB[35] = 0;
-  return 0;
-}
-
-static const casadi_int rbk_C_RB_lagrangian_sin0[3] = {10, 1, 1};
-static const casadi_int rbk_C_RB_lagrangian_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_C_RB_lagrangian_sout0[3] = {6, 6, 1};
-static const casadi_real rbk_C_RB_lagrangian_zero[10] = {0};
-
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
-  casadi_real o0[36];
-  (void)iw;
-  (void)w;
-  (void)mem;
-  return rbk_C_RB_lagrangian_eval(arg[0] ? arg[0] : rbk_C_RB_lagrangian_zero, arg[1] ? arg[1] : rbk_C_RB_lagrangian_zero, res[0] ? res[0] : o0);
-}
-
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_in(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_out(void) { return 1; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_C_RB_lagrangian_default_in(casadi_int i) { (void)i; return 0; }
-
-CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_in(casadi_int i) {
-  switch (i) {
-    case 0: return "p";
-    case 1: return "nu";
-    default: return 0;
-  }
-}
-CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_out(casadi_int i) {
-  switch (i) {
-    case 0: return "C_RB";
-    default: return 0;
-  }
-}
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_in(casadi_int i) {
-  switch (i) {
-    case 0: return rbk_C_RB_lagrangian_sin0;
-    case 1: return rbk_C_RB_lagrangian_sin1;
-    default: return 0;
-  }
-}
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_out(casadi_int i) {
-  switch (i) {
-    case 0: return rbk_C_RB_lagrangian_sout0;
-    default: return 0;
-  }
-}
-CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
-  if (sz_arg) *sz_arg = 2;
-  if (sz_res) *sz_res = 1;
-  if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 0;
-  return 0;
-}
-
 /* rbk_C_RB_co: C_RB, linear-velocity-independent parametrization (3.63) with I_b. (69 flops) */
 int rbk_C_RB_co_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
   const casadi_real m = p[0];
@@ -521,6 +385,142 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_co_sparsity_out(casadi_int i) {
   }
 }
 CASADI_SYMBOL_EXPORT int rbk_C_RB_co_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 2;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it. (74 flops) */
+int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
+  const casadi_real m = p[0];
+  const casadi_real x_g = p[1];
+  const casadi_real y_g = p[2];
+  const casadi_real z_g = p[3];
+  const casadi_real I_x = p[4];
+  const casadi_real I_y = p[5];
+  const casadi_real I_z = p[6];
+  const casadi_real I_xy = p[7];
+  const casadi_real I_xz = p[8];
+  const casadi_real I_yz = p[9];
+  const casadi_real nu_0 = nu[0];
+  const casadi_real nu_1 = nu[1];
+  const casadi_real nu_2 = nu[2];
+  const casadi_real nu_3 = nu[3];
+  const casadi_real nu_4 = nu[4];
+  const casadi_real nu_5 = nu[5];
+  const casadi_real t0 = nu_2 + nu_3*y_g - nu_4*x_g;
+  const casadi_real t1 = -m*t0;
+  const casadi_real t2 = nu_1 - nu_3*z_g + nu_5*x_g;
+  const casadi_real t3 = m*t2;
+  const casadi_real t4 = m*t0;
+  const casadi_real t5 = nu_0 + nu_4*z_g - nu_5*y_g;
+  const casadi_real t6 = -m*t5;
+  const casadi_real t7 = -m*t2;
+  const casadi_real t8 = m*t5;
+  const casadi_real t9 = m*y_g;
+  const casadi_real t10 = m*x_g;
+  const casadi_real t11 = m*z_g;
+  const casadi_real t12 = I_xz + t11*x_g;
+  const casadi_real t13 = I_yz + t11*y_g;
+  const casadi_real t14 = m*x_g*x_g;
+  const casadi_real t15 = m*y_g*y_g;
+  const casadi_real t16 = nu_0*t9 - nu_1*t10 + nu_3*t12 + nu_4*t13 - nu_5*(I_z + t14 + t15);
+  const casadi_real t17 = I_xy + t9*x_g;
+  const casadi_real t18 = m*z_g*z_g;
+  const casadi_real t19 = -m*nu_0*z_g + nu_2*t10 + nu_3*t17 - nu_4*(I_y + t14 + t18) + nu_5*t13;
+  const casadi_real t20 = nu_1*t11 - nu_2*t9 - nu_3*(I_x + t15 + t18) + nu_4*t17 + nu_5*t12;
+  C_RB[0] = 0;
+  C_RB[1] = 0;
+  C_RB[2] = 0;
+  C_RB[3] = 0;
+  C_RB[4] = t1;
+  C_RB[5] = t3;
+  C_RB[6] = 0;
+  C_RB[7] = 0;
+  C_RB[8] = 0;
+  C_RB[9] = t4;
+  C_RB[10] = 0;
+  C_RB[11] = t6;
+  C_RB[12] = 0;
+  C_RB[13] = 0;
+  C_RB[14] = 0;
+  C_RB[15] = t7;
+  C_RB[16] = t8;
+  C_RB[17] = 0;
+  C_RB[18] = 0;
+  C_RB[19] = t1;
+  C_RB[20] = t3;
+  C_RB[21] = 0;
+  C_RB[22] = t16;
+  C_RB[23] = -t19;
+  C_RB[24] = t4;
+  C_RB[25] = 0;
+  C_RB[26] = t6;
+  C_RB[27] = -t16;
+  C_RB[28] = 0;
+  C_RB[29] = t20;
+  C_RB[30] = t7;
+  C_RB[31] = t8;
+  C_RB[32] = 0;
+  C_RB[33] = t19;
+  C_RB[34] = -t20;
+  C_RB[35] = 0;
+  return 0;
+}
+
+static const casadi_int rbk_C_RB_lagrangian_sin0[3] = {10, 1, 1};
+static const casadi_int rbk_C_RB_lagrangian_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_C_RB_lagrangian_sout0[3] = {6, 6, 1};
+static const casadi_real rbk_C_RB_lagrangian_zero[10] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[36];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_C_RB_lagrangian_eval(arg[0] ? arg[0] : rbk_C_RB_lagrangian_zero, arg[1] ? arg[1] : rbk_C_RB_lagrangian_zero, res[0] ? res[0] : o0);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_C_RB_lagrangian_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_C_RB_lagrangian_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_C_RB_lagrangian_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "p";
+    case 1: return "nu";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_C_RB_lagrangian_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "C_RB";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_C_RB_lagrangian_sin0;
+    case 1: return rbk_C_RB_lagrangian_sin1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lagrangian_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_C_RB_lagrangian_sout0;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
@@ -1229,7 +1229,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (124 flops) */
+/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (220 flops) */
 int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
@@ -1242,47 +1242,66 @@ int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real 
   const casadi_real I_xz = p[8];
   const casadi_real I_yz = p[9];
   const casadi_real U0 = U[0];
-  const casadi_real t0 = 1.0/m;
-  const casadi_real t1 = I_x*I_yz + I_xy*I_xz;
-  const casadi_real t2 = I_x*I_z - I_xz*I_xz;
-  const casadi_real t3 = t1*y_g - t2*z_g;
-  const casadi_real t4 = I_xy*I_z + I_xz*I_yz;
-  const casadi_real t5 = I_xy*I_yz + I_xz*I_y;
-  const casadi_real t6 = I_y*I_z - I_yz*I_yz;
-  const casadi_real t7 = -I_x*t6 + I_xy*t4 + I_xz*t5;
-  const casadi_real t8 = 1.0/t7;
-  const casadi_real t9 = t8*z_g;
-  const casadi_real t10 = I_x*I_y - I_xy*I_xy;
-  const casadi_real t11 = -t1*z_g + t10*y_g;
-  const casadi_real t12 = t8*y_g;
-  const casadi_real t13 = t5*y_g;
-  const casadi_real t14 = -t4*z_g;
-  const casadi_real t15 = t13 + t14;
-  const casadi_real t16 = -t15;
-  const casadi_real t17 = -t11;
-  const casadi_real t18 = t16*t8;
-  const casadi_real t19 = -t3*t8;
-  const casadi_real t20 = t17*t8;
-  const casadi_real t21 = -1/t7;
-  const casadi_real t22 = t1*x_g;
-  const casadi_real t23 = t14 + t22;
-  const casadi_real t24 = t10*x_g - t5*z_g;
-  const casadi_real t25 = t8*x_g;
-  const casadi_real t26 = t5*x_g - t6*z_g;
-  const casadi_real t27 = t26*t8;
-  const casadi_real t28 = t23*t8;
-  const casadi_real t29 = t24*t8;
-  const casadi_real t30 = -t13 + t22;
-  const casadi_real t31 = t2*x_g - t4*y_g;
-  const casadi_real t32 = -t30;
-  const casadi_real t33 = t4*x_g - t6*y_g;
-  const casadi_real t34 = -t33;
-  const casadi_real t35 = t34*t8;
-  const casadi_real t36 = -t31*t8;
-  const casadi_real t37 = t32*t8;
-  const casadi_real t38 = -t4*t8;
-  const casadi_real t39 = -t5*t8;
-  const casadi_real t40 = -t1*t8;
+  const casadi_real t0 = y_g*y_g;
+  const casadi_real t1 = I_xy*I_xy;
+  const casadi_real t2 = m*t1;
+  const casadi_real t3 = I_xz*I_xz;
+  const casadi_real t4 = z_g*z_g;
+  const casadi_real t5 = m*t4;
+  const casadi_real t6 = I_x*I_y;
+  const casadi_real t7 = m*t0;
+  const casadi_real t8 = I_x*I_z;
+  const casadi_real t9 = I_xy*I_xz;
+  const casadi_real t10 = t9*y_g;
+  const casadi_real t11 = 2*m;
+  const casadi_real t12 = t11*z_g;
+  const casadi_real t13 = I_x*I_yz;
+  const casadi_real t14 = t13*y_g;
+  const casadi_real t15 = I_yz*I_yz;
+  const casadi_real t16 = I_y*I_z;
+  const casadi_real t17 = I_xz*I_yz;
+  const casadi_real t18 = I_x*t15 - I_x*t16 + 2*I_xy*t17 + I_y*t3 + I_z*t1;
+  const casadi_real t19 = 1.0/t18;
+  const casadi_real t20 = t19/m;
+  const casadi_real t21 = t13*z_g;
+  const casadi_real t22 = t9*z_g;
+  const casadi_real t23 = I_xy*I_yz;
+  const casadi_real t24 = t23*y_g;
+  const casadi_real t25 = I_xz*I_y;
+  const casadi_real t26 = t25*y_g;
+  const casadi_real t27 = t1*y_g;
+  const casadi_real t28 = t6*y_g;
+  const casadi_real t29 = I_xy*I_z;
+  const casadi_real t30 = -t19*(-t17*t4 + t21*x_g + t22*x_g + t24*z_g + t26*z_g + t27*x_g - t28*x_g - t29*t4);
+  const casadi_real t31 = t29*z_g;
+  const casadi_real t32 = t17*z_g;
+  const casadi_real t33 = t3*z_g;
+  const casadi_real t34 = t8*z_g;
+  const casadi_real t35 = -t19*(-t0*t23 - t0*t25 + t10*x_g + t14*x_g + t31*y_g + t32*y_g + t33*x_g - t34*x_g);
+  const casadi_real t36 = -t31 - t32;
+  const casadi_real t37 = -t19*(t24 + t26 + t36);
+  const casadi_real t38 = -t19*(t10 + t14 + t33 - t34);
+  const casadi_real t39 = t19*(t21 + t22 + t27 - t28);
+  const casadi_real t40 = x_g*x_g;
+  const casadi_real t41 = m*t40;
+  const casadi_real t42 = t23*x_g;
+  const casadi_real t43 = t25*x_g;
+  const casadi_real t44 = t15*z_g;
+  const casadi_real t45 = t16*z_g;
+  const casadi_real t46 = -t19*(-t13*t40 + t24*x_g + t26*x_g + t31*x_g + t32*x_g - t40*t9 + t44*y_g - t45*y_g);
+  const casadi_real t47 = t19*(t42 + t43 + t44 - t45);
+  const casadi_real t48 = t13*x_g + t9*x_g;
+  const casadi_real t49 = t19*(t36 + t48);
+  const casadi_real t50 = -t19*(t1*x_g + t23*z_g + t25*z_g - t6*x_g);
+  const casadi_real t51 = t29*x_g;
+  const casadi_real t52 = t11*y_g;
+  const casadi_real t53 = t17*x_g;
+  const casadi_real t54 = -t19*(t15*y_g - t16*y_g + t51 + t53);
+  const casadi_real t55 = t19*(t17*y_g + t29*y_g + t3*x_g - t8*x_g);
+  const casadi_real t56 = -t19*(-t24 - t26 + t48);
+  const casadi_real t57 = -t19*(t17 + t29);
+  const casadi_real t58 = -t19*(t23 + t25);
+  const casadi_real t59 = -t19*(t13 + t9);
   A[0] = 0;
   A[1] = 0;
   A[2] = 0;
@@ -1319,42 +1338,42 @@ int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real 
   A[33] = 0;
   A[34] = 0;
   A[35] = 0;
-  B[0] = t0 - t11*t12 + t3*t9;
-  B[1] = t8*(t16*z_g - t17*x_g);
-  B[2] = t8*(t15*y_g - t3*x_g);
-  B[3] = t18;
-  B[4] = t19;
-  B[5] = t20;
-  B[6] = t21*(t23*z_g - t24*y_g);
-  B[7] = t0 - t24*t25 + t26*t9;
-  B[8] = t21*(-t23*x_g + t26*y_g);
-  B[9] = t27;
-  B[10] = t28;
-  B[11] = t29;
-  B[12] = t8*(-t30*y_g + t31*z_g);
-  B[13] = t8*(-t32*x_g + t34*z_g);
-  B[14] = t0 + t12*t33 - t25*t31;
-  B[15] = t35;
-  B[16] = t36;
-  B[17] = t37;
-  B[18] = t18;
-  B[19] = t27;
-  B[20] = t35;
-  B[21] = -t6*t8;
-  B[22] = t38;
-  B[23] = t39;
-  B[24] = t19;
-  B[25] = t28;
-  B[26] = t36;
-  B[27] = t38;
-  B[28] = -t2*t8;
-  B[29] = t40;
-  B[30] = t20;
-  B[31] = t29;
-  B[32] = t37;
-  B[33] = t39;
-  B[34] = t40;
-  B[35] = -t10*t8;
+  B[0] = t20*(t0*t2 + t10*t12 + t12*t14 + t18 + t3*t5 - t5*t8 - t6*t7);
+  B[1] = t30;
+  B[2] = t35;
+  B[3] = t37;
+  B[4] = t38;
+  B[5] = t39;
+  B[6] = t30;
+  B[7] = t20*(t12*t42 + t12*t43 + t15*t5 - t16*t5 + t18 + t2*t40 - t41*t6);
+  B[8] = t46;
+  B[9] = t47;
+  B[10] = t49;
+  B[11] = t50;
+  B[12] = t35;
+  B[13] = t46;
+  B[14] = t20*(t15*t7 - t16*t7 + t18 + t3*t41 - t41*t8 + t51*t52 + t52*t53);
+  B[15] = t54;
+  B[16] = t55;
+  B[17] = t56;
+  B[18] = t37;
+  B[19] = t47;
+  B[20] = t54;
+  B[21] = -t19*(-t15 + t16);
+  B[22] = t57;
+  B[23] = t58;
+  B[24] = t38;
+  B[25] = t49;
+  B[26] = t55;
+  B[27] = t57;
+  B[28] = -t19*(-t3 + t8);
+  B[29] = t59;
+  B[30] = t39;
+  B[31] = t50;
+  B[32] = t56;
+  B[33] = t58;
+  B[34] = t59;
+  B[35] = -t19*(-t1 + t6);
   return 0;
 }
 

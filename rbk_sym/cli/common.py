@@ -1,0 +1,80 @@
+"""What every subcommand shares: the parser that exits 2, number types, six-number options.
+
+Library functions name their parameters in errors (``steps: must be >= 1``); each subcommand
+registers which flag a parameter came from (:func:`flag_names`), and :func:`rbk_sym.cli.main`
+rewrites the message to name the flag the user typed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn, TextIO
+
+__all__ = [
+    "EXIT_USAGE",
+    "Parser",
+    "finite",
+    "flag_names",
+    "positive",
+    "progress_stream",
+    "six",
+]
+
+EXIT_USAGE = 2
+
+
+class Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors exit with :data:`EXIT_USAGE`."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def finite(text: str) -> float:
+    """A finite float (argparse type)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if x != x or x in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"must be finite: {text!r}")
+    return x
+
+
+def positive(text: str) -> float:
+    """A finite float > 0 (argparse type)."""
+    x = finite(text)
+    if x <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0: {text!r}")
+    return x
+
+
+def six(
+    p: argparse.ArgumentParser,
+    flag: str,
+    names: tuple[str, ...],
+    default: Sequence[float],
+    help: str,
+) -> None:
+    """A six-number option (eta, nu or tau) of finite floats."""
+    p.add_argument(flag, nargs=6, type=finite, default=list(default), metavar=names, help=help)
+
+
+def flag_names(p: argparse.ArgumentParser, **flags: str) -> None:
+    """Record which command-line flag each library parameter comes from (``steps="--steps"``)."""
+    p.set_defaults(flags=flags)
+
+
+def progress_stream(args: argparse.Namespace) -> TextIO | None:
+    """Where progress goes: stderr, or nowhere when stdout carries JSON."""
+    return None if getattr(args, "json", False) else sys.stderr
+
+
+def cli_message(message: str, flags: dict[str, Any]) -> str:
+    """``message`` with a leading ``param:`` replaced by the flag it came from."""
+    head, sep, rest = message.partition(":")
+    if sep and head in flags:
+        return f"{flags[head]}:{rest}"
+    return message

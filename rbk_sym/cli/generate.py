@@ -1,0 +1,52 @@
+"""``rbk-sym generate``: the C tree, the linear model and the report for one vessel."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from rbk_sym.cli.common import finite, flag_names, positive
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``generate``."""
+    g = sub.add_parser(
+        "generate",
+        help="emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report",
+        description="Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
+        "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
+        "verification report into DIR.",
+    )
+    g.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
+    g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
+    g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
+    g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
+    g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
+    g.set_defaults(func=run)
+    flag_names(g, prefix="--prefix", out_dir="--out")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Verify the model, then write the tree; exit 1 if the model fails its verification."""
+    from codegen.project import default_prefix, generate_files, validate_prefix, write_tree
+    from rbk_sym.verify import report_files, run_verification
+
+    vessel = load_vessel(args.vessel)
+    prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
+    print("rbk-sym generate: verifying the model ...", file=sys.stderr)
+    rep = run_verification(timings=False, progress=None)
+    if not rep.passed:
+        print("rbk-sym generate: the model failed its own verification; nothing written",
+              file=sys.stderr)  # fmt: skip
+        return 1
+    print(f"rbk-sym generate: emitting C for {prefix} ...", file=sys.stderr)
+    files, flops = generate_files(vessel, prefix, args.U, args.dt, report_files(rep))
+    written = write_tree(args.out, files)
+    print(f"wrote {len(written)} files to {args.out}")
+    for name in sorted(flops):
+        print(f"  {name:28} {flops[name]:5d} flops")
+    return 0

@@ -1,0 +1,148 @@
+"""``rbk-sym identify``: mass properties (and hydrodynamic coefficients) from a logged CSV."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.cli.common import flag_names, progress_stream
+from rbk_sym.names import TAU_NAMES
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``identify``."""
+    i = sub.add_parser(
+        "identify",
+        help="estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion",
+        description="Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) "
+        "= Y theta, physically consistent by construction. The CSV needs a header with t, "
+        "u v w p q r, X Y Z K M N; optionally x y z phi theta psi and u_dot ... r_dot "
+        "(else nu is differentiated by a Savitzky-Golay filter).",
+    )
+    i.add_argument("--data", metavar="FILE.csv", required=True, help="the log")
+    i.add_argument(
+        "--vessel",
+        metavar="PRIOR.toml",
+        help="prior vessel: its hydrodynamic terms "
+        "(subtracted for --model rigid, their structure for --model full) and the "
+        "values kept for parameters the data do not excite",
+    )
+    i.add_argument("--model", choices=("rigid", "full"), default="rigid")
+    i.add_argument(
+        "--constraint",
+        choices=("triangle", "positive"),
+        help="physical consistency: "
+        "pseudo-inertia > 0 incl. the triangle inequality (default), or only m > 0 and "
+        "I_g > 0 (default when the prior sets enforce_triangle_inequality = false)",
+    )
+    i.add_argument(
+        "--half-width",
+        type=int,
+        default=5,
+        metavar="K",
+        help="Savitzky-Golay window 2K + 1 samples, degree 4 (default 5)",
+    )
+    i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
+    i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
+    i.add_argument("--json", action="store_true", help="print one JSON object")
+    i.set_defaults(func=run)
+    flag_names(i, model="--model", constraint="--constraint", half_width="--half-width")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Fit, report, and write the estimate as a vessel file when asked."""
+    from rbk_sym.identify.estimate import identify
+    from rbk_sym.io.atomic import write_files_atomically
+    from rbk_sym.io.logs import read_log
+    from rbk_sym.io.vessel import load_vessel, parse_vessel
+    from rbk_sym.io.writer import vessel_toml
+
+    if args.half_width < 2:
+        raise ValueError(f"half_width: must be >= 2 (got {args.half_width})")
+    prior = load_vessel(args.vessel) if args.vessel else None
+    log = read_log(args.data)
+    constraint = args.constraint or (
+        "positive" if prior is not None and not prior.triangle else "triangle"
+    )
+    est = identify(
+        log,
+        args.model,
+        prior.model if prior else None,
+        constraint=constraint,
+        half_width=args.half_width,
+        progress=progress_stream(args),
+    )
+    if args.out:
+        name = args.name or f"{prior.name if prior else Path(args.data).stem}_identified"
+        text = vessel_toml(
+            name,
+            est.craft,
+            triangle=est.constraint == "triangle",
+            description=f"identified from {Path(args.data).name} ({args.model} model)",
+            comments=(
+                f"Identified by: rbk-sym identify --data {Path(args.data).name} "
+                f"--model {args.model}"
+                + (f" --vessel {Path(args.vessel).name}" if args.vessel else ""),
+                f"{est.n_samples} samples, {est.derivative}; "
+                f"condition number {est.condition_number:.3g}.",
+                "Unexcited (kept from the prior or the consistent projection): "
+                + (", ".join(est.unexcited) or "none"),
+            ),
+        )
+        parse_vessel(text, args.out)  # the estimate must read back as a valid vessel
+        p = Path(args.out)
+        write_files_atomically(p.parent, {p.name: text})
+    if est.unexcited:
+        print(
+            "rbk-sym identify: warning: the data do not excite "
+            + ", ".join(est.unexcited)
+            + (
+                " (kept at the prior's values)"
+                if prior
+                else " (kept at the nearest consistent values; "
+                "give --vessel PRIOR.toml to hold them)"
+            ),
+            file=sys.stderr,
+        )
+    if not est.least_squares_consistent:
+        print(
+            "rbk-sym identify: note: the unconstrained least-squares fit is not physically "
+            f"consistent ({est.constraint}); the estimate is the constrained fit",
+            file=sys.stderr,
+        )
+    if args.json:
+        print(json.dumps(est.to_json(), indent=2))
+        return 0
+    print(_text(est))
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0
+
+
+def _text(est: Any) -> str:
+    b = est.craft.body
+    fmt = lambda v: " ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float).ravel())  # noqa: E731
+    lines = [
+        f"{est.n_samples} samples, {est.structure.n_params} parameters; {est.derivative}",
+        f"condition number {est.condition_number:.4g} (equilibrated, weighted regressor)",
+        f"mass        {float(b.m):.6g} kg",
+        f"r_bg        [{fmt(b.r_bg)}] m",
+        "inertia_cg  [" + "; ".join(fmt(r) for r in np.asarray(b.I_g, dtype=float)) + "] kg m^2",
+        "",
+        f"{'parameter':12} {'estimate':>14} {'std error':>12}",
+    ]
+    for n, v, s in zip(est.names, est.theta, est.std_errors, strict=True):
+        lines.append(f"{n:12} {v:14.6g} {('unexcited' if s is None else f'{s:.3g}'):>12}")
+    lines.append(
+        "residual RMS  "
+        + "  ".join(f"{k} {v:.3g}" for k, v in zip(TAU_NAMES, est.residual_rms, strict=True))
+        + "  (N, N m)"
+    )
+    return "\n".join(lines)

@@ -1,0 +1,77 @@
+"""``rbk-sym nmpc``: the closed-loop NMPC benchmark with one of the solvers."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from rbk_sym.cli.common import flag_names, progress_stream
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["add_parser", "run"]
+
+#: The figures ``--json`` prints, in order.
+JSON_KEYS = (
+    "solver",
+    "steps",
+    "solve_ms",
+    "iterations",
+    "closed_loop_cost",
+    "final_position_error",
+    "final_heading_error_deg",
+    "max_bound_violation",
+)
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``nmpc``."""
+    from rbk_sym.mpc.nmpc import SOLVERS
+
+    n = sub.add_parser(
+        "nmpc",
+        help="run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)",
+        description="Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
+        "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps.",
+    )
+    n.add_argument("--vessel", metavar="FILE", help="vessel (default: the nmpc_benchmark body)")
+    n.add_argument("--solver", choices=SOLVERS, default="rti")
+    n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")
+    n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
+    n.add_argument("--json", action="store_true", help="print one JSON object")
+    n.set_defaults(func=run)
+    flag_names(n, steps="--steps", plot="--plot")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the closed loop; print its figures."""
+    from rbk_sym.mpc.closed_loop import run_closed_loop
+
+    vessel = load_vessel(args.vessel or "nmpc_benchmark")
+    print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
+    loop = run_closed_loop(vessel.model, args.solver, args.steps, progress=progress_stream(args))
+    fig = loop.figures()
+    if args.plot:
+        from rbk_sym.mpc.plot import plot_closed_loop
+
+        plot_closed_loop(args.plot, loop, f"rbk-sym nmpc: {vessel.name}, {args.solver}")
+    if args.json:
+        print(json.dumps({k: fig[k] for k in JSON_KEYS}, indent=2))
+        return 0
+    t, it = fig["solve_ms"], fig["iterations"]
+    print(f"vessel {vessel.name}, solver {args.solver}, {fig['steps']} steps of 0.1 s")
+    print(
+        f"solve time per step: median {t['median']:.3f} ms, max {t['max']:.3f} ms "
+        f"(max after the first {t['max_after_first']:.3f} ms)"
+    )
+    print(f"iterations: median {it['median']:g}, max {it['max']}")
+    print(f"closed-loop cost {fig['closed_loop_cost']:.6g}")
+    print(
+        f"final position error {fig['final_position_error']:.4g} m, heading error "
+        f"{fig['final_heading_error_deg']:.4g} deg; max input-bound violation "
+        f"{fig['max_bound_violation']:.3g}"
+    )
+    if args.plot:
+        print(f"wrote plot: {args.plot}")
+    return 0

@@ -1,0 +1,147 @@
+"""``rbk-sym simulate``: integrate the marine-craft model, or write an excitation log."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.cli.common import finite, flag_names, positive, progress_stream, six
+from rbk_sym.io.vessel import Vessel, load_vessel
+from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``simulate``."""
+    m = sub.add_parser(
+        "simulate",
+        help="integrate the marine-craft model under a constant tau (CasADi CVODES)",
+        description="Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
+        "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot.",
+    )
+    m.add_argument(
+        "--vessel", metavar="FILE", help="vessel file or shipped name (default: example)"
+    )
+    six(m, "--eta0", ETA_NAMES, [0.0] * 6, "m and rad (default 0)")
+    six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
+    six(m, "--tau", TAU_NAMES, [0.0] * 6, "N, N m (default 0)")
+    m.add_argument("--T", type=positive, metavar="SECONDS", help="duration (20; 120 with --excite)")
+    m.add_argument(
+        "--dt", type=positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
+    )
+    m.add_argument(
+        "--attitude",
+        choices=("quaternion", "euler"),
+        default="quaternion",
+        help="6-DOF attitude states (default quaternion: no singularity)",
+    )
+    m.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof")
+    m.add_argument("--integrator", choices=("cvodes", "rk"), default="cvodes")
+    m.add_argument("--csv", metavar="FILE", help="write t, eta, nu as CSV")
+    m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
+    m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.add_argument("--excite", action="store_true", help="drive the model from rest by a "
+                   "multi-sine tau(t) in every DOF; write a log for identify")  # fmt: skip
+    m.add_argument("--log", metavar="FILE.csv", help="with --excite: t, eta, nu, tau as CSV")
+    m.add_argument("--noise", type=finite, default=0.0, metavar="REL",
+                   help="with --excite: Gaussian noise, REL x each channel's RMS")  # fmt: skip
+    m.add_argument(
+        "--accel", action="store_true", help="with --excite: add the exact u_dot ... r_dot"
+    )
+    m.add_argument(
+        "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
+    )
+    m.set_defaults(func=run)
+    flag_names(m, plot="--plot")
+
+
+def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
+    """``x0`` in the chosen model's states and ``tau`` in its inputs."""
+    from rbk_sym.backend import NUMPY
+    from rbk_sym.marine.kinematics import euler_to_quat
+
+    eta0, nu0 = np.asarray(args.eta0), np.asarray(args.nu0)
+    tau = np.asarray(args.tau)
+    if args.dofs != "6dof":
+        ie, iv = DOF_SETS[args.dofs]
+        return np.r_[eta0[list(ie)], nu0[list(iv)]], tau[list(iv)]
+    if args.attitude == "quaternion":
+        return np.r_[eta0[:3], euler_to_quat(NUMPY, *eta0[3:]), nu0], tau
+    return np.r_[eta0, nu0], tau
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate (or, with ``--excite``, write a log); print the summary."""
+    from rbk_sym.io.trajectory import summary, write_csv, write_plot
+    from rbk_sym.marine.simulate import simulate
+
+    vessel = load_vessel(args.vessel)
+    craft = vessel.model
+    if args.excite:
+        return _excite(args, vessel)
+    if args.log or args.noise:
+        raise ValueError("--log and --noise: need --excite")
+    T = 20.0 if args.T is None else args.T
+    x0, tau = _initial_state(args)
+    traj = simulate(
+        craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
+        integrator=args.integrator, progress=progress_stream(args),
+    )  # fmt: skip
+    info = summary(craft, traj)
+    if args.csv:
+        write_csv(args.csv, traj)
+    if args.plot:
+        write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s")
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    fmt = lambda v: " ".join(f"{x:.6g}" for x in v)  # noqa: E731
+    print(f"vessel {vessel.name}: {args.dofs} {info['attitude']} model, {info['integrator']}, "
+          f"{len(traj.t) - 1} steps of {args.dt:g} s")  # fmt: skip
+    print(f"t = {info['t_final']:g} s")
+    print(f"eta = [{fmt(info['eta'])}]   (m, rad)")
+    print(f"nu  = [{fmt(info['nu'])}]   (m/s, rad/s)")
+    T0, T1 = info["kinetic_energy"]
+    which = "kinetic + potential" if craft.restoring is not None else "kinetic"
+    drift = info["max_relative_energy_drift"]
+    print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; largest relative change of {which} "
+          f"energy {drift:.3g} (a drift when tau = 0 and undamped)")  # fmt: skip
+    for what, path in (("csv", args.csv), ("plot", args.plot)):
+        if path:
+            print(f"wrote {what}: {path}")
+    return 0
+
+
+def _excite(args: argparse.Namespace, vessel: Vessel) -> int:
+    """``simulate --excite``: a multi-sine log for ``rbk-sym identify``."""
+    from dataclasses import replace
+
+    from rbk_sym.identify.excitation import excitation_log
+    from rbk_sym.io.logs import write_log
+
+    if not args.log:
+        raise ValueError("--excite: give --log FILE.csv")
+    if not (0 <= args.noise < 1):
+        raise ValueError(f"--noise: must be in [0, 1) (got {args.noise!r})")
+    T = 120.0 if args.T is None else args.T
+    log = excitation_log(vessel.model, T, args.dt, seed=args.seed, with_accel=args.accel,
+                         progress=progress_stream(args))  # fmt: skip
+    if args.noise:
+        rng = np.random.default_rng(args.seed + 1)
+        noisy = lambda a: a + args.noise * np.sqrt(np.mean(a**2, axis=0)) * rng.normal(size=a.shape)  # noqa: E731
+        log = replace(log, nu=noisy(log.nu), tau=noisy(log.tau), eta=noisy(log.eta))
+    write_log(args.log, log)
+    info = {"vessel": vessel.name, "log": args.log, "samples": len(log.t), "T": float(log.t[-1]),
+            "noise": args.noise, "accel_columns": args.accel}  # fmt: skip
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        noise = f", noise {args.noise:g} x RMS" if args.noise else ""
+        print(f"vessel {vessel.name}: multi-sine excitation, {len(log.t)} samples "
+              f"over {log.t[-1]:g} s{noise}")  # fmt: skip
+        print(f"wrote log: {args.log}")
+    return 0

@@ -1,0 +1,47 @@
+"""``rbk-sym verify``: prove the chapter's identities and write the report."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from rbk_sym.cli.common import flag_names
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``verify``."""
+    v = sub.add_parser(
+        "verify",
+        help="prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report",
+        description="Prove the chapter's identities for a fully symbolic body (default) or a "
+        "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
+        "Exit status 0: all passed, 1: a check failed, 2: bad input.",
+    )
+    v.add_argument("--vessel", metavar="FILE", help="verify for this vessel's numbers")
+    v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
+    v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")
+    v.add_argument(
+        "--reproducible",
+        action="store_true",
+        help="leave out timings and bound errors by a decade: byte-identical on every machine",
+    )
+    v.set_defaults(func=run)
+    flag_names(v, samples="--samples", out_dir="--out")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the checks, write the report; exit 0 when every check passed, else 1."""
+    from rbk_sym.io.atomic import write_files_atomically
+    from rbk_sym.verify import report_files, report_text, run_verification
+
+    if args.samples < 1:
+        raise ValueError(f"samples: must be >= 1 (got {args.samples})")
+    vessel = load_vessel(args.vessel) if args.vessel else None
+    rep = run_verification(vessel, samples=args.samples, timings=not args.reproducible)
+    written = write_files_atomically(args.out, report_files(rep))
+    print(report_text(rep))
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0 if rep.passed else 1

@@ -1,0 +1,346 @@
+"""Identification of mass properties (and hydrodynamic coefficients) from logged motion.
+
+The model is linear in its parameters, ``tau = Y(nu, nu_dot, eta) theta``
+(:mod:`rbk_sym.rigid.regressor`), so the log gives a stacked least-squares problem. The steps:
+
+1. ``nu_dot``: the logged one, or a Savitzky-Golay fit (local quartic over ``2k + 1`` samples,
+   ``k = 5`` by default; ``nu`` is smoothed by the same fit and ``k`` samples are dropped at
+   each end).
+2. Rows are weighted per DOF by ``1 / (residual RMS)`` of a first unweighted fit (N and N m
+   are not comparable); columns are equilibrated (unit norm).
+3. Excitation: the noise of each ``nu`` channel is estimated from the residual of the smoothing
+   fit; channels whose RMS is below 10 times their noise (or 1e-8 times the largest channel's)
+   are treated as not excited and left out (set to zero), and the
+   regressor built from the rest is analysed by SVD. A parameter is *unexcited* when more
+   than 1 % of it lies in the directions whose singular value is below ``1e-6`` of the largest.
+   ``condition_number`` is that regressor's (equilibrated; ~1e16 when rank deficient).
+4. Estimate: the weighted least-squares fit in the excited directions, with the weak
+   directions held at a target (the prior's values or, without a prior, the consistent
+   projection of the minimum-norm fit), when that is physically consistent; else the
+   constrained fit over a parametrization that is consistent by construction
+   (:mod:`rbk_sym.identify.physical`, solved with CasADi and IPOPT) with a small penalty that
+   pulls the unexcited parameters to the target. Damping coefficients (linear diagonal,
+   quadratic) and added-mass diagonal entries are kept >= 0.
+5. Standard errors from the weighted fit, ``s^2 (A^T A)^+`` over the excited directions with
+   ``s^2`` the weighted residual variance (so, given the held values); ``None`` for unexcited
+   parameters. They do not include the bias that noise on ``nu`` causes (errors in variables,
+   growing as the noise squared).
+
+``model="rigid"`` fits the ten inertial parameters; the prior's hydrodynamic and restoring
+terms (if a prior is given) are subtracted from ``tau`` first. ``model="full"`` fits those
+terms too, with the prior's structure (default: diagonal added mass, diagonal linear and
+quadratic damping, no restoring). ``nu`` is taken relative to the water (no current).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any, TextIO
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.identify.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
+from rbk_sym.io.logs import LogData, savitzky_golay
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
+from rbk_sym.names import TAU_NAMES
+from rbk_sym.rigid.regressor import pi_from_body
+
+__all__ = ["Estimate", "identify"]
+
+SNR_MIN = 10.0
+SG_ORDER = 4
+ZERO_REL = 1e-8  # a channel this far below the largest is numerically zero
+SV_REL = 1e-6
+NULL_SHARE = 0.01
+RIGID = Structure("none", "none", False, "none")
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The result of :func:`identify`; ``theta`` in the order of ``names``."""
+
+    structure: Structure
+    names: tuple[str, ...]
+    theta: np.ndarray
+    std_errors: list[float | None]
+    condition_number: float
+    residual_rms: np.ndarray
+    unexcited: tuple[str, ...]
+    craft: MarineCraft
+    constraint: str
+    least_squares_consistent: bool
+    n_samples: int
+    derivative: str
+
+    def to_json(self) -> dict[str, Any]:
+        b = self.craft.body
+        out: dict[str, Any] = {
+            "mass": float(b.m),
+            "r_bg": [float(x) + 0.0 for x in b.r_bg],
+            "inertia_cg": (np.asarray(b.I_g, dtype=float) + 0.0).tolist(),
+            "std_errors": dict(zip(self.names, self.std_errors, strict=True)),
+            "condition_number": float(self.condition_number),
+            "residual_rms": dict(
+                zip(TAU_NAMES, (float(x) for x in self.residual_rms), strict=True)
+            ),
+            "unexcited": list(self.unexcited),
+            "parameters": dict(zip(self.names, (float(x) for x in self.theta), strict=True)),
+            "constraint": self.constraint,
+            "least_squares_consistent": self.least_squares_consistent,
+            "samples": self.n_samples,
+            "derivative": self.derivative,
+        }
+        return out
+
+
+@functools.cache
+def _regressor_fn(st: Structure) -> ca.Function:
+    """``Y_full`` as a CasADi Function, built once per structure."""
+    nu, nud, eta = ca.SX.sym("nu", 6), ca.SX.sym("nu_dot", 6), ca.SX.sym("eta", 6)
+    Y = regressor_full(st, nu, nud, eta if st.needs_eta else None)
+    return ca.Function("Y", [nu, nud, eta], [Y])
+
+
+def _stack(st: Structure, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """Rows ``6 k + i``: DOF ``i`` of sample ``k``."""
+    n = len(nu)
+    Y = np.array(_regressor_fn(st).map(n)(nu.T, nud.T, eta.T))  # 6 x (n * n_params)
+    return Y.reshape(6, n, st.n_params).transpose(1, 0, 2).reshape(6 * n, st.n_params)
+
+
+def _centre_gain(k: int, order: int) -> float:
+    """The weight of the sample itself in its smoothed value (uniform grid): noise left in the
+    residual ``y - smooth`` has variance ``(1 - gain) s^2``."""
+    j = np.arange(-k, k + 1, dtype=float)
+    V = j[:, None] ** np.arange(order + 1)
+    return float(np.linalg.pinv(V)[0, k])
+
+
+def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
+    """``(nu, nu_dot, eta, tau, noise)``: the samples used and the noise of each nu channel."""
+    nu_s, nud_f = savitzky_golay(log.t, log.nu, half_width, SG_ORDER)
+    res = log.nu - nu_s
+    gain = _centre_gain(half_width, SG_ORDER)
+    noise = np.sqrt(np.mean(res[half_width:-half_width] ** 2, axis=0) / (1 - gain))
+    if log.nu_dot is not None:
+        nu, nud, sl = log.nu, log.nu_dot, slice(0, len(log.t))
+    else:
+        nu, nud, sl = nu_s, nud_f, slice(half_width, len(log.t) - half_width)
+    eta = log.eta if log.eta is not None else np.zeros_like(log.nu)
+    return nu[sl], nud[sl], eta[sl], log.tau[sl], noise
+
+
+def _bounds(st: Structure) -> tuple[np.ndarray, np.ndarray]:
+    lb, ub = np.full(st.n_params, -np.inf), np.full(st.n_params, np.inf)
+    k = 10
+    for ij in st.added_mass_entries():
+        if ij[0] == ij[1]:
+            lb[k] = 0.0
+        k += 1
+    for ij in st.damping_entries():
+        if ij[0] == ij[1]:
+            lb[k] = 0.0
+        k += 1
+    if st.quadratic_damping:
+        lb[k : k + 6] = 0.0
+    return lb, ub
+
+
+def identify(
+    log: LogData,
+    model: str = "rigid",
+    prior: MarineCraft | None = None,
+    *,
+    constraint: str | None = None,
+    half_width: int = 5,
+    progress: TextIO | None = None,
+) -> Estimate:
+    """Estimate the parameters of ``model`` (``"rigid"`` or ``"full"``) from ``log``.
+
+    ``constraint``: ``"triangle"`` (default) or ``"positive"`` (:mod:`rbk_sym.identify.physical`).
+    """
+    if model not in ("rigid", "full"):
+        raise ValueError(f"model: must be 'rigid' or 'full' (got {model!r})")
+    if constraint is None:
+        constraint = "triangle"
+    if constraint not in CONSTRAINTS:
+        raise ValueError(
+            f"constraint: must be one of {', '.join(CONSTRAINTS)} (got {constraint!r})"
+        )
+    prior_st = Structure.of_craft(prior) if prior is not None else RIGID
+    st = RIGID if model == "rigid" else (prior_st if prior_st.n_hydro else Structure())
+    known = prior_st if model == "rigid" and prior_st.n_hydro else None
+    for s_ in (st, known):
+        if s_ is not None and s_.needs_eta and log.eta is None:
+            raise ValueError(
+                f"{log.source}: column x: missing (the {s_.restoring} restoring forces "
+                "need x y z phi theta psi)"
+            )
+    if len(log.t) < 2 * half_width + 1 + 10:
+        raise ValueError(
+            f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
+        )
+    nu, nud, eta, tau, noise = _prepare(log, half_width)
+    # channels below the noise floor carry only noise: leave them out of the regressor
+    rms = np.sqrt(np.mean(nu**2, axis=0))
+    quiet = rms <= SNR_MIN * np.maximum(noise, ZERO_REL * rms.max())
+    nu, nud = np.where(quiet, 0.0, nu), np.where(quiet, 0.0, nud)
+    if progress:
+        print(f"identify: {len(nu)} samples, {st.n_params} parameters ({model})", file=progress)
+    y = tau.reshape(-1).copy()
+    if known is not None and prior is not None:
+        y -= _stack(known, nu, nud, eta)[:, 10:] @ theta_from_craft(prior, known)[10:]
+    A = _stack(st, nu, nud, eta)
+    names = st.names()
+
+    # weights per DOF (N and N m are not comparable) from a first unweighted fit
+    x0, _, _ = _lsq(A, y)
+    rms0 = np.sqrt(np.mean((y - A @ x0).reshape(-1, 6) ** 2, axis=0))
+    scale = np.sqrt(np.mean(tau**2, axis=0))
+    scale = np.where(scale > 0, scale, max(float(scale.max()), 1e-300))
+    rms0 = np.maximum(rms0, 1e-6 * scale)  # an exact fit of a DOF must not swamp the others
+    w = np.tile(1.0 / rms0, len(nu))
+    Aw, yw = A * w[:, None], y * w
+    x_mn, (sv, Vt, c), keep = _lsq(Aw, yw)
+    dead = np.linalg.norm(A, axis=0) == 0  # only sub-noise channels would move it
+    share = (Vt[~keep] ** 2).sum(axis=0)
+    unexcited_mask = dead | (share > NULL_SHARE)
+    cond = float(sv[0] / max(sv[-1], np.finfo(float).eps * sv[0]))
+    lb, ub = _bounds(st)
+    target = _target(st, x_mn, lb, ub, constraint, prior)
+    # least squares in the excited directions, the target in the others (exactly)
+    x_ls = target + _lsq(Aw, yw - Aw @ target)[0] if (~keep).any() else x_mn
+    dof = max(len(yw) - int(keep.sum()), 1)
+    s2 = float(np.sum((yw - Aw @ x_ls) ** 2)) / dof
+    cov_z = (Vt[keep].T / sv[keep] ** 2) @ Vt[keep]
+    std = np.sqrt(np.maximum(np.diag(cov_z), 0.0) * s2) / c
+    # a coefficient whose bound (>= 0) is active comes out a rounding or noise below it: put it
+    # on the bound (an interior-point solve would leave it only near the bound)
+    slack = 3 * std + 1e-12 * float(np.abs(x_ls).max())
+    x_ls = np.where((x_ls < lb) & (x_ls >= lb - slack), lb, x_ls)
+    ls_ok = is_consistent(x_ls[:10], constraint) and bool(np.all(x_ls >= lb))
+    if progress:
+        print(
+            f"identify: condition number {cond:.3g}, {int(unexcited_mask.sum())} unexcited, "
+            f"least squares {'consistent' if ls_ok else 'not consistent'}",
+            file=progress,
+        )
+    theta = (
+        x_ls
+        if ls_ok
+        else _constrained(st, Aw / c, yw, c, x_ls, target, lb, ub, constraint, unexcited_mask)
+    )
+    resid = (y - A @ theta).reshape(-1, 6)
+    craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
+    if known is not None and prior is not None:
+        from dataclasses import replace
+
+        craft = replace(prior, body=craft.body)
+    return Estimate(
+        structure=st,
+        names=names,
+        theta=theta,
+        std_errors=[None if unexcited_mask[j] else float(std[j]) for j in range(st.n_params)],
+        condition_number=cond,
+        residual_rms=np.sqrt(np.mean(resid**2, axis=0)),
+        unexcited=tuple(n for n, u in zip(names, unexcited_mask, strict=True) if u),
+        craft=craft,
+        constraint=constraint,
+        least_squares_consistent=ls_ok,
+        n_samples=len(nu),
+        derivative="logged nu_dot"
+        if log.nu_dot is not None
+        else f"Savitzky-Golay, degree {SG_ORDER}, {2 * half_width + 1} samples",
+    )
+
+
+def _lsq(
+    A: np.ndarray, y: np.ndarray
+) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
+    """Minimum-norm least squares in equilibrated columns, directions below ``SV_REL`` dropped.
+
+    Returns ``x``, the SVD ``(sv, Vt, c)`` of ``A / c`` and the mask of the kept directions.
+    """
+    c = np.linalg.norm(A, axis=0)
+    c[c == 0] = 1.0
+    U, sv, Vt = np.linalg.svd(A / c, full_matrices=False)
+    keep = sv > SV_REL * sv[0]
+    z = Vt[keep].T @ ((U[:, keep].T @ y) / sv[keep])
+    return z / c, (sv, Vt, c), keep
+
+
+def _natural_scale(st: Structure, m0: float, L0: float, target: np.ndarray) -> np.ndarray:
+    """kg, kg m, kg m^2 for ``pi``; the prior's magnitudes for the hydrodynamic entries."""
+    sc = np.r_[m0, np.full(3, m0 * L0), np.full(6, m0 * L0**2), np.abs(target[10:])]
+    hyd = sc[10:]
+    if hyd.size:
+        sc[10:] = np.maximum(hyd, 1e-3 * max(float(hyd.max()), 1e-12))
+    return sc
+
+
+def _target(
+    st: Structure,
+    x_mn: np.ndarray,
+    lb: np.ndarray,
+    ub: np.ndarray,
+    constraint: str,
+    prior: MarineCraft | None,
+) -> np.ndarray:
+    """Values for the directions the data do not determine: the prior's, else the consistent
+    projection of the minimum-norm fit."""
+    target = np.clip(x_mn, lb, ub)
+    target[:10] = project(x_mn[:10], constraint)
+    if prior is not None:
+        b = prior.body
+        target[:10] = np.asarray(pi_from_body(b.m, b.r_bg, b.I_g), dtype=float)
+        try:
+            target[10:] = theta_from_craft(prior, st)[10:]
+        except ValueError:  # the prior's hydrodynamic terms have another structure
+            pass
+    return target
+
+
+def _constrained(
+    st: Structure,
+    As: np.ndarray,
+    yw: np.ndarray,
+    c: np.ndarray,
+    x_ls: np.ndarray,
+    target: np.ndarray,
+    lb: np.ndarray,
+    ub: np.ndarray,
+    constraint: str,
+    unexcited: np.ndarray,
+) -> np.ndarray:
+    """Minimize ``|As (c theta) - yw|^2`` over consistent ``theta``; unexcited ones to target."""
+    m0 = float(target[0])
+    L0 = float(np.sqrt(max(target[4] + target[5] + target[6], 1e-300) / (2 * m0)))
+    phi, hyd = ca.SX.sym("phi", 10), ca.SX.sym("h", st.n_hydro)
+    theta = ca.vertcat(pi_from_phi(phi, constraint, m0, L0), hyd)
+    z = theta * ca.DM(c)
+    G, g, y2 = As.T @ As, As.T @ yw, max(float(yw @ yw), 1e-300)
+    f = (ca.dot(z, ca.mtimes(ca.DM(G), z)) - 2 * ca.dot(ca.DM(g), z) + y2) / y2
+    sc = _natural_scale(st, m0, L0, target)
+    dz = (theta - ca.DM(target)) / ca.DM(sc)
+    f = f + 1e-6 * ca.sumsqr(dz * ca.DM(unexcited.astype(float)))
+    x = ca.vertcat(phi, hyd)
+    opts: dict[str, Any] = {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.tol": 1e-14,
+        "ipopt.max_iter": 1000,
+    }
+    solver = ca.nlpsol("fit", "ipopt", {"x": x, "f": f}, opts)
+    start_pi = project(x_ls[:10], constraint, floor=1e-6)
+    h0 = np.clip(np.where(unexcited[10:], target[10:], x_ls[10:]), lb[10:], ub[10:])
+    x0 = np.r_[phi_from_pi(start_pi, constraint, m0, L0), h0]
+    # keep the factor's diagonal above 1e-3 (scaled): the estimate stays strictly inside the set
+    lphi = np.full(10, -np.inf)
+    lphi[slice(0, 4) if constraint == "triangle" else slice(4, 7)] = np.log(1e-3)
+    x0[:10] = np.maximum(x0[:10], lphi + 1e-9)
+    sol = solver(x0=x0, lbx=np.r_[lphi, lb[10:]], ubx=np.r_[np.full(10, np.inf), ub[10:]])
+    return np.array(ca.Function("th", [x], [theta])(np.array(sol["x"]).ravel())).ravel()

@@ -1,0 +1,170 @@
+"""Logged motion for identification: reading and writing the CSV, and differentiating ``nu``.
+
+CSV format: a header row naming the columns (any order; unknown columns are ignored):
+
+- required: ``t`` (s, strictly increasing), ``u v w p q r`` (m/s, rad/s, in {b}),
+  ``X Y Z K M N`` (N, N m, the applied forces and moments in {b});
+- optional, all six or none: ``x y z phi theta psi`` (m, rad; zyx Euler angles, needed for
+  restoring forces), ``u_dot v_dot w_dot p_dot q_dot r_dot`` (m/s^2, rad/s^2).
+
+Rows are numbered as in the file (the header is row 1). Every cell must be a finite number.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
+
+__all__ = [
+    "DOT_COLUMNS",
+    "ETA_COLUMNS",
+    "NU_COLUMNS",
+    "TAU_COLUMNS",
+    "LogData",
+    "read_log",
+    "savitzky_golay",
+    "write_log",
+]
+
+NU_COLUMNS = NU_NAMES
+TAU_COLUMNS = TAU_NAMES
+ETA_COLUMNS = ETA_NAMES
+DOT_COLUMNS = tuple(f"{c}_dot" for c in NU_COLUMNS)
+_MIN_ROWS = 20
+
+
+@dataclass(frozen=True)
+class LogData:
+    """Samples as rows: ``t`` (n,), ``nu`` and ``tau`` (n, 6), optional ``eta`` and ``nu_dot``."""
+
+    t: np.ndarray
+    nu: np.ndarray
+    tau: np.ndarray
+    eta: np.ndarray | None = None
+    nu_dot: np.ndarray | None = None
+    source: str = "<memory>"
+
+
+def _group(header: list[str], names: tuple[str, ...], what: str, src: str) -> list[int] | None:
+    present = [c for c in names if c in header]
+    if not present:
+        return None
+    if len(present) != len(names):
+        missing = next(c for c in names if c not in header)
+        raise ValueError(
+            f"{src}: column {missing}: missing ({what} needs all of {' '.join(names)})"
+        )
+    return [header.index(c) for c in names]
+
+
+def read_log(path: str | Path) -> LogData:
+    """Read and validate a log; a ``ValueError`` names the file, the row and the column."""
+    src = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise ValueError(f"{src}: cannot read the log ({e.__class__.__name__}: {e})") from None
+    if not rows:
+        raise ValueError(f"{src}: empty file (expected a header row)")
+    header = [h.strip() for h in rows[0]]
+    dup = sorted({h for h in header if header.count(h) > 1})
+    if dup:
+        raise ValueError(f"{src}: column {dup[0]}: appears more than once in the header")
+    for c in ("t", *NU_COLUMNS, *TAU_COLUMNS):
+        if c not in header:
+            raise ValueError(
+                f"{src}: column {c}: missing (required: t, "
+                f"{' '.join(NU_COLUMNS)}, {' '.join(TAU_COLUMNS)})"
+            )
+    eta_idx = _group(header, ETA_COLUMNS, "the pose", src)
+    dot_idx = _group(header, DOT_COLUMNS, "the acceleration", src)
+    used = [header.index("t")] + [header.index(c) for c in (*NU_COLUMNS, *TAU_COLUMNS)]
+    used += (eta_idx or []) + (dot_idx or [])
+    data = np.empty((len(rows) - 1, len(header)))
+    n = 0
+    for k, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue  # blank line
+        if len(row) != len(header):
+            raise ValueError(f"{src}: row {k}: {len(row)} cells, the header has {len(header)}")
+        for j in used:
+            cell = row[j].strip()
+            try:
+                val = float(cell)
+            except ValueError:
+                raise ValueError(
+                    f"{src}: row {k}, column {header[j]}: not a number ({cell!r})"
+                ) from None
+            if not math.isfinite(val):
+                raise ValueError(
+                    f"{src}: row {k}, column {header[j]}: must be finite (got {cell!r})"
+                )
+            data[n, j] = val
+        if n > 0 and data[n, used[0]] <= data[n - 1, used[0]]:
+            raise ValueError(
+                f"{src}: row {k}, column t: time must increase (got {data[n, used[0]]!r} "
+                f"after {data[n - 1, used[0]]!r})"
+            )
+        n += 1
+    if n < _MIN_ROWS:
+        raise ValueError(f"{src}: {n} data rows; identification needs at least {_MIN_ROWS}")
+    data = data[:n]
+    cols = lambda names: data[:, [header.index(c) for c in names]]  # noqa: E731
+    return LogData(
+        t=data[:, header.index("t")],
+        nu=cols(NU_COLUMNS),
+        tau=cols(TAU_COLUMNS),
+        eta=cols(ETA_COLUMNS) if eta_idx else None,
+        nu_dot=cols(DOT_COLUMNS) if dot_idx else None,
+        source=src,
+    )
+
+
+def write_log(path: str | Path, log: LogData) -> None:
+    """Write ``log`` as CSV (17 significant digits), atomically."""
+    from rbk_sym.io.atomic import write_files_atomically
+
+    names = ["t", *(ETA_COLUMNS if log.eta is not None else ()), *NU_COLUMNS, *TAU_COLUMNS]
+    names += list(DOT_COLUMNS) if log.nu_dot is not None else []
+    parts = [log.t[:, None]] + ([log.eta] if log.eta is not None else []) + [log.nu, log.tau]
+    parts += [log.nu_dot] if log.nu_dot is not None else []
+    table = np.hstack(parts)
+    lines = [",".join(names)] + [",".join(f"{x:.17g}" for x in row) for row in table]
+    p = Path(path)
+    write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
+
+
+def savitzky_golay(
+    t: np.ndarray, y: np.ndarray, half_width: int, order: int = 4
+) -> tuple[np.ndarray, np.ndarray]:
+    """Smoothed ``y`` and ``dy/dt`` by a local polynomial least-squares fit (Savitzky-Golay).
+
+    Each sample gets the polynomial of degree ``order`` fitted to the ``2 half_width + 1``
+    samples around it (in its own time, so the grid need not be uniform); near the ends the
+    window is shifted inwards. Exact for polynomials up to ``order``; zero phase lag inside.
+    For ``y = sin(w t)`` on a grid of step ``h`` the derivative's relative error is
+    ``O((w h half_width)^order)`` (order 4 by default: 3e-6 at ``w h half_width = 0.2``); white
+    noise is amplified by ``1 / (h sqrt(sum j^2))`` or more. ``y`` is (n,) or (n, k).
+    """
+    n = len(t)
+    w = 2 * half_width + 1
+    if order < 2 or half_width < 1 or w > n or w <= order:
+        raise ValueError(
+            f"half_width: need 2 half_width + 1 > order = {order} and <= {n} samples "
+            f"(got {half_width})"
+        )
+    y2 = y.reshape(n, -1)
+    start = np.clip(np.arange(n) - half_width, 0, n - w)
+    idx = start[:, None] + np.arange(w)[None, :]  # (n, w) window indices
+    dt = t[idx] - t[:, None]  # local time, centred on the sample
+    scale = np.abs(dt).max(axis=1, keepdims=True)
+    V = (dt / scale)[:, :, None] ** np.arange(order + 1)[None, None, :]  # (n, w, order + 1)
+    coef = np.linalg.solve(np.einsum("nwi,nwj->nij", V, V), np.einsum("nwi,nwk->nik", V, y2[idx]))
+    return coef[:, 0, :].reshape(y.shape), (coef[:, 1, :] / scale).reshape(y.shape)

@@ -1,0 +1,101 @@
+"""What ``rbk-sym simulate`` reports: a summary, a CSV of t, eta, nu and a plot of the states."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.io.atomic import write_files_atomically
+from rbk_sym.io.plotting import pyplot, save_png
+from rbk_sym.marine.craft import MarineCraft, embed_reduced
+from rbk_sym.marine.kinematics import Rquat, euler_from_R
+from rbk_sym.marine.simulate import Trajectory, energies
+from rbk_sym.names import ETA_NAMES, NU_NAMES
+
+__all__ = ["eta_nu", "summary", "write_csv", "write_plot"]
+
+
+def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
+    """``eta = [x, y, z, phi, theta, psi]`` and ``nu`` at every sample (rows), any model.
+
+    Quaternion states are turned into zyx Euler angles; a reduced model's missing DOFs are 0.
+    """
+    X = traj.X
+    if traj.model.dofs != "6dof":
+        return embed_reduced(X, traj.model.dofs)
+    if traj.model.attitude == "euler":
+        return X[:, :6], X[:, 6:12]
+    eta = np.zeros((len(X), 6))
+    eta[:, :3] = X[:, :3]
+    for k, q in enumerate(X[:, 3:7]):
+        eta[k, 3:] = euler_from_R(np.asarray(Rquat(q / np.linalg.norm(q))))
+    return eta, X[:, 7:13]
+
+
+def summary(craft: MarineCraft, traj: Trajectory) -> dict[str, Any]:
+    """The JSON of ``simulate --json``."""
+    eta, nu = eta_nu(traj)
+    T, V = energies(craft, traj)
+    E = T + V if craft.restoring is not None else T
+    scale = max(abs(E[0]), float(np.abs(T).max()), 1e-300)
+    return {
+        "t_final": float(traj.t[-1]),
+        "eta": (eta[-1] + 0.0).tolist(),
+        "nu": (nu[-1] + 0.0).tolist(),
+        "kinetic_energy": [float(T[0]), float(T[-1])],
+        "max_relative_energy_drift": float(np.abs(E - E[0]).max() / scale),
+        "attitude": traj.model.attitude,
+        "dofs": traj.model.dofs,
+        "integrator": traj.integrator,
+    }
+
+
+def write_csv(path: str | Path, traj: Trajectory) -> None:
+    """Columns ``t, x, y, z, phi, theta, psi, u, v, w, p, q, r`` (s, m, rad, m/s, rad/s)."""
+    eta, nu = eta_nu(traj)
+    lines = [",".join(("t", *ETA_NAMES, *NU_NAMES))]
+    for k in range(len(traj.t)):
+        lines.append(",".join(f"{v:.12g}" for v in (traj.t[k], *eta[k], *nu[k])))
+    p = Path(path)
+    write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
+
+
+def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: str) -> None:
+    """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG."""
+    plt = pyplot()
+    eta, nu = eta_nu(traj)
+    t = traj.t
+    T, V = energies(craft, traj)
+    fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
+    ax[0, 0].plot(eta[:, 1], eta[:, 0])
+    ax[0, 0].plot(eta[0, 1], eta[0, 0], "o", label="start")
+    ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="track in {n}")
+    ax[0, 0].axis("equal")
+    ax[0, 0].legend()
+    ax[0, 1].plot(t, eta[:, 2])
+    ax[0, 1].invert_yaxis()
+    ax[0, 1].set(xlabel="t (s)", ylabel="z, down (m)", title="depth")
+    for i, n in enumerate(("phi", "theta", "psi")):
+        ax[0, 2].plot(t, np.degrees(eta[:, 3 + i]), label=n)
+    ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude (zyx Euler)")
+    ax[0, 2].legend()
+    for i, n in enumerate(NU_NAMES[:3]):
+        ax[1, 0].plot(t, nu[:, i], label=n)
+    ax[1, 0].set(xlabel="t (s)", ylabel="m/s", title="linear velocity in {b}")
+    ax[1, 0].legend()
+    for i, n in enumerate(NU_NAMES[3:]):
+        ax[1, 1].plot(t, np.degrees(nu[:, 3 + i]), label=n)
+    ax[1, 1].set(xlabel="t (s)", ylabel="deg/s", title="angular velocity in {b}")
+    ax[1, 1].legend()
+    ax[1, 2].plot(t, T, label="kinetic")
+    if craft.restoring is not None:
+        ax[1, 2].plot(t, V - V[0], label="potential - V(0)")
+        ax[1, 2].plot(t, T + V - V[0], label="total")
+    ax[1, 2].set(xlabel="t (s)", ylabel="J", title="energy")
+    ax[1, 2].legend()
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    save_png(fig, path)

@@ -1,0 +1,272 @@
+"""Vessel files (TOML) and the built-in default vessel.
+
+Format::
+
+    name = "example"
+    [rigid_body]
+    mass = 1000.0                          # kg
+    r_bg = [10.0, 0.0, 1.0]                # m, CG relative to the CO, in {b}
+    radii_of_gyration = [10.0, 20.0, 5.0]  # R44, R55, R66 about the CG, m
+    # or: inertia_cg = [[Ix, -Ixy, -Ixz], [-Ixy, Iy, -Iyz], [-Ixz, -Iyz, Iz]]  # kg m^2
+    # optional: enforce_triangle_inequality = true (default)
+
+Optional sections (absent means zero), validated like the rigid body::
+
+    [added_mass]          # one of: matrix (6x6 M_A), diagonal (6), derivatives (6x6,
+                          # M_A = -it), derivatives_diagonal (X_udot, ..., N_rdot)
+    [damping]             # linear (6x6 D) or linear_diagonal (6); quadratic_diagonal (6, >= 0)
+    [restoring]           # kind = "submerged": weight, buoyancy (N), r_bb (m)
+                          # kind = "surface": displaced_volume (m^3), waterplane_area (m^2),
+                          #   GM_T, GM_L (m), r_bf (m, centre of flotation [x, y]), rho (kg/m^3)
+                          # kind = "linear": G (6x6, symmetric; g = G eta about the CO)
+    [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
+
+``M_RB + M_A`` must be symmetric positive definite, ``D + D^T`` positive semidefinite (damping
+never injects energy) and the quadratic coefficients >= 0.
+
+Every key is checked: a missing, unknown or ill-typed key is a ``ValueError`` that names the
+file and the field.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
+from rbk_sym.rigid.body import RigidBody
+from rbk_sym.validation import (
+    check_mass,
+    check_matrix,
+    check_psd,
+    check_symmetric,
+    check_vector,
+)
+
+__all__ = ["DEFAULT_VESSEL", "SHIPPED_VESSELS", "Vessel", "load_vessel", "parse_vessel"]
+
+#: Package-data name of the built-in default vessel (the chapter's example).
+DEFAULT_VESSEL = "example.toml"
+
+_TOP_KEYS = {
+    "name": True,
+    "description": False,
+    "rigid_body": True,
+    "added_mass": False,
+    "damping": False,
+    "restoring": False,
+    "current": False,
+}
+#: The vessels that ship in the package (``load_vessel("otter")`` or a path).
+SHIPPED_VESSELS = ("example", "otter", "remus100", "supply", "nmpc_benchmark")
+_RB_KEYS = {"mass", "r_bg", "radii_of_gyration", "inertia_cg", "enforce_triangle_inequality"}
+
+
+@dataclass(frozen=True, eq=False)
+class Vessel:
+    """A named vessel: its rigid body and where it was read from."""
+
+    name: str
+    body: RigidBody
+    source: str
+    description: str = ""
+    craft: MarineCraft | None = None
+    #: ``rigid_body.enforce_triangle_inequality`` of the file.
+    triangle: bool = True
+
+    @property
+    def model(self) -> MarineCraft:
+        """The marine-craft model (the bare rigid body when the file has no other section)."""
+        return self.craft if self.craft is not None else MarineCraft(self.body)
+
+
+def _require_keys(table: dict[str, Any], allowed: set[str], required: set[str], where: str) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise ValueError(
+            f"{where}{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})"
+        )
+    missing = sorted(required - set(table))
+    if missing:
+        raise ValueError(f"{where}{missing[0]}: missing required key")
+
+
+def _parse_rigid_body(rb: Any) -> RigidBody:
+    if not isinstance(rb, dict):
+        raise ValueError("rigid_body: must be a table ([rigid_body])")
+    _require_keys(rb, _RB_KEYS, {"mass", "r_bg"}, "rigid_body.")
+    has_r, has_i = "radii_of_gyration" in rb, "inertia_cg" in rb
+    if has_r == has_i:
+        raise ValueError(
+            "rigid_body: give exactly one of radii_of_gyration and inertia_cg "
+            f"(got {'both' if has_r else 'neither'})"
+        )
+    triangle = rb.get("enforce_triangle_inequality", True)
+    if not isinstance(triangle, bool):
+        raise ValueError("rigid_body.enforce_triangle_inequality: must be true or false")
+    if has_r:
+        return RigidBody.from_radii(
+            rb["mass"], rb["r_bg"], rb["radii_of_gyration"], triangle=triangle, prefix="rigid_body."
+        )
+    return RigidBody.from_inertia(
+        rb["mass"], rb["r_bg"], rb["inertia_cg"], triangle=triangle, prefix="rigid_body."
+    )
+
+
+def _one_of(table: dict[str, Any], keys: tuple[str, ...], where: str) -> str | None:
+    given = [k for k in keys if k in table]
+    if len(given) > 1:
+        raise ValueError(f"{where}: give at most one of {', '.join(keys)} (got {', '.join(given)})")
+    return given[0] if given else None
+
+
+def _table(data: dict[str, Any], name: str) -> dict[str, Any] | None:
+    t = data.get(name)
+    if t is not None and not isinstance(t, dict):
+        raise ValueError(f"{name}: must be a table ([{name}])")
+    return t
+
+
+def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
+    keys = ("matrix", "diagonal", "derivatives", "derivatives_diagonal")
+    _require_keys(t, set(keys), set(), "added_mass.")
+    k = _one_of(t, keys, "added_mass")
+    if k is None:
+        raise ValueError(f"added_mass: give one of {', '.join(keys)}")
+    f = f"added_mass.{k}"
+    if k in ("matrix", "derivatives"):
+        A = check_symmetric(check_matrix(t[k], 6, f), f)
+    else:
+        A = np.diag(check_vector(t[k], 6, f))
+    M_A = -A if k.startswith("derivatives") else A
+    check_psd(
+        np.asarray(body.M_RB(), dtype=float) + M_A, f,
+        "M = M_RB + M_A must be symmetric positive definite", strict=True,
+    )  # fmt: skip
+    return M_A
+
+
+def _parse_damping(t: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    keys = ("linear", "linear_diagonal", "quadratic_diagonal")
+    _require_keys(t, set(keys), set(), "damping.")
+    k = _one_of(t, ("linear", "linear_diagonal"), "damping")
+    D = np.zeros((6, 6))
+    if k == "linear":
+        D = check_matrix(t[k], 6, "damping.linear")
+    elif k == "linear_diagonal":
+        D = np.diag(check_vector(t[k], 6, "damping.linear_diagonal"))
+    if k is not None:
+        check_psd(
+            D + D.T,
+            f"damping.{k}",
+            "D + D^T must be positive semidefinite (damping must not inject energy)",
+        )
+    dq = np.zeros(6)
+    if "quadratic_diagonal" in t:
+        dq = check_vector(t["quadratic_diagonal"], 6, "damping.quadratic_diagonal")
+        bad = [i for i in range(6) if dq[i] < 0]
+        if bad:
+            raise ValueError(
+                f"damping.quadratic_diagonal[{bad[0]}]: must be >= 0 (got {dq[bad[0]]!r})"
+            )
+    return D, dq
+
+
+def _positive(t: dict[str, Any], key: str, where: str) -> float:
+    return check_mass(t[key], f"{where}.{key}") if key in t else _missing(f"{where}.{key}")
+
+
+def _missing(field: str) -> float:
+    raise ValueError(f"{field}: missing required key")
+
+
+def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
+    kind = t.get("kind")
+    if kind == "submerged":
+        _require_keys(
+            t, {"kind", "weight", "buoyancy", "r_bb"}, {"weight", "buoyancy", "r_bb"}, "restoring."
+        )
+        W = _positive(t, "weight", "restoring")
+        B = _positive(t, "buoyancy", "restoring")
+        return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
+    if kind == "surface":
+        need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
+        _require_keys(t, need | {"kind", "rho", "g"}, need, "restoring.")
+        vals = {
+            k: _positive(t, k, "restoring")
+            for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
+        }
+        rho = _positive(t, "rho", "restoring") if "rho" in t else 1025.0
+        g = _positive(t, "g", "restoring") if "g" in t else GRAVITY
+        r_bf = t["r_bf"]
+        r = check_vector(
+            r_bf,
+            len(r_bf) if isinstance(r_bf, list) and len(r_bf) in (2, 3) else 2,
+            "restoring.r_bf",
+        )
+        G = G_surface(
+            rho, g, vals["displaced_volume"], vals["waterplane_area"], vals["GM_T"], vals["GM_L"], r
+        )
+        return Surface(G)
+    if kind == "linear":
+        _require_keys(t, {"kind", "G"}, {"G"}, "restoring.")
+        return Surface(check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G"))
+    raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
+
+
+def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
+    if not any(k in data for k in ("added_mass", "damping", "restoring", "current")):
+        return None
+    kw: dict[str, Any] = {}
+    if (t := _table(data, "added_mass")) is not None:
+        kw["M_A"] = _parse_added_mass(t, body)
+    if (t := _table(data, "damping")) is not None:
+        kw["D"], kw["d_quad"] = _parse_damping(t)
+    if (t := _table(data, "restoring")) is not None:
+        kw["restoring"] = _parse_restoring(t)
+    if (t := _table(data, "current")) is not None:
+        _require_keys(t, {"velocity_ned"}, {"velocity_ned"}, "current.")
+        kw["v_c_ned"] = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
+    return MarineCraft(body, **kw)
+
+
+def parse_vessel(text: str, source: str = "<string>") -> Vessel:
+    """Parse and validate a vessel from TOML text; errors are prefixed with ``source``."""
+    try:
+        data = tomllib.loads(text)
+        _require_keys(data, set(_TOP_KEYS), {k for k, req in _TOP_KEYS.items() if req}, "")
+        name = data["name"]
+        if not isinstance(name, str) or not name.strip():
+            raise ValueError("name: must be a non-empty string")
+        description = data.get("description", "")
+        if not isinstance(description, str):
+            raise ValueError("description: must be a string")
+        body = _parse_rigid_body(data["rigid_body"])
+        craft = _parse_craft(data, body)
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{source}: not valid TOML ({e})") from None
+    except ValueError as e:
+        raise ValueError(f"{source}: {e}") from None
+    rb = data["rigid_body"]
+    triangle = bool(rb.get("enforce_triangle_inequality", True))
+    return Vessel(name, body, source, description, craft, triangle)
+
+
+def load_vessel(path: str | Path | None = None) -> Vessel:
+    """Load a vessel file, a shipped vessel by name (:data:`SHIPPED_VESSELS`), or the default."""
+    if path is None or str(path) in SHIPPED_VESSELS:
+        fname = DEFAULT_VESSEL if path is None else f"{path}.toml"
+        text = resources.files("rbk_sym").joinpath("vessels").joinpath(fname).read_text("utf-8")
+        return parse_vessel(text, f"<built-in {fname}>")
+    p = Path(path)
+    try:
+        text = p.read_text("utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise ValueError(f"{p}: cannot read vessel file ({e.__class__.__name__}: {e})") from None
+    return parse_vessel(text, str(p))

@@ -1,0 +1,92 @@
+"""Vessel files out: a :class:`~rbk_sym.marine.craft.MarineCraft` as TOML that
+:func:`rbk_sym.io.vessel.parse_vessel` reads back.
+
+Numbers are written with 17 significant digits (they read back bit for bit); the surface
+spring is written as ``kind = "linear"`` with its 6x6 ``G``.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.restoring import Submerged, Surface
+
+__all__ = ["vessel_toml"]
+
+
+def _num(x: float) -> str:
+    return f"{float(x) + 0.0:.17g}"
+
+
+def _vec(v: np.ndarray) -> str:
+    return "[" + ", ".join(_num(x) for x in np.asarray(v, dtype=float).ravel()) + "]"
+
+
+def _mat(A: np.ndarray) -> str:
+    rows = [_vec(r) for r in np.asarray(A, dtype=float)]
+    return "[" + (",\n" + " " * 4).join(rows) + "]"
+
+
+def _diag_only(A: np.ndarray) -> bool:
+    return not np.any(A - np.diag(np.diag(A)))
+
+
+def vessel_toml(
+    name: str,
+    craft: MarineCraft,
+    *,
+    description: str = "",
+    triangle: bool = True,
+    comments: tuple[str, ...] = (),
+) -> str:
+    """The TOML text of a vessel file for ``craft`` (with ``#`` comment lines first)."""
+    b = craft.body
+    out = [f"# {' '.join(c.splitlines())}" for c in comments]  # a line break must not end a comment
+    out += [f"name = {json.dumps(name)}"]
+    if description:
+        out.append(f"description = {json.dumps(description)}")
+    out += [
+        "",
+        "[rigid_body]",
+        f"mass = {_num(b.m)}                  # kg",
+        f"r_bg = {_vec(b.r_bg)}   # m",
+        f"inertia_cg = {_mat(b.I_g)}   # kg m^2, about the CG",
+    ]
+    if not triangle:
+        out.append("enforce_triangle_inequality = false")
+    if np.any(craft.M_A):
+        key, val = (
+            ("diagonal", _vec(np.diag(craft.M_A)))
+            if _diag_only(craft.M_A)
+            else ("matrix", _mat(craft.M_A))
+        )
+        out += ["", "[added_mass]", f"{key} = {val}"]
+    if np.any(craft.D) or np.any(craft.d_quad):
+        out += ["", "[damping]"]
+        if np.any(craft.D):
+            key, val = (
+                ("linear_diagonal", _vec(np.diag(craft.D)))
+                if _diag_only(craft.D)
+                else ("linear", _mat(craft.D))
+            )
+            out.append(f"{key} = {val}")
+        if np.any(craft.d_quad):
+            out.append(f"quadratic_diagonal = {_vec(craft.d_quad)}")
+    rs = craft.restoring
+    if isinstance(rs, Submerged):
+        out += [
+            "",
+            "[restoring]",
+            'kind = "submerged"',
+            f"weight = {_num(rs.weight)}",
+            f"buoyancy = {_num(rs.buoyancy)}",
+            f"r_bb = {_vec(rs.r_bb)}",
+        ]
+    elif isinstance(rs, Surface):
+        out += ["", "[restoring]", 'kind = "linear"', f"G = {_mat(rs.G)}"]
+    if np.any(craft.v_c_ned):
+        out += ["", "[current]", f"velocity_ned = {_vec(craft.v_c_ned)}"]
+    return "\n".join(out) + "\n"

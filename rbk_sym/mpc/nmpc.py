@@ -1,0 +1,100 @@
+"""NMPC from the marine-craft model: ``solve(x0, reference) -> (u0, info)``, warm-started.
+
+The problem is :class:`~rbk_sym.mpc.ocp.Ocp` (validated once, solver-independent); the solver
+one of :mod:`rbk_sym.mpc.solvers`: ``ipopt`` (the reference), ``fatrop``, or ``rti`` (one
+Gauss-Newton QP per step, HPIPM).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from rbk_sym.marine.craft import StateSpace
+from rbk_sym.mpc.ocp import SOLVERS, NMPCSettings, Ocp, bound_vectors, rk4_stage, weight_matrix
+from rbk_sym.mpc.solvers import SolveInfo, make_solver
+
+__all__ = [
+    "NMPC",
+    "SOLVERS",
+    "NMPCSettings",
+    "SolveInfo",
+    "bound_vectors",
+    "rk4_stage",
+    "weight_matrix",
+]
+
+
+class NMPC:
+    """An NMPC controller on a state-space model.
+
+    ``ocp`` is the problem (its ``nlp`` is the CasADi NLP for users who extend it), ``solver``
+    the :mod:`~rbk_sym.mpc.solvers` object; ``last_plan`` the plan of the last solve.
+    """
+
+    def __init__(self, ss: StateSpace, settings: NMPCSettings | None = None) -> None:
+        self.ocp = Ocp.build(ss, settings)
+        self.solver = make_solver(self.ocp)
+        self._w: np.ndarray | None = None
+        self.last_plan: np.ndarray | None = None
+
+    @property
+    def settings(self) -> NMPCSettings:
+        """The settings the problem was built from."""
+        return self.ocp.settings
+
+    @staticmethod
+    def _vector(v: ArrayLike | None, n: int, name: str, optional: bool = False) -> np.ndarray:
+        if v is None and not optional:
+            raise ValueError(f"{name}: must be given ({n} entries)")
+        a = np.zeros(n) if v is None else np.asarray(v, dtype=float).reshape(-1)
+        if a.shape != (n,):
+            raise ValueError(f"{name}: must have {n} entries (got {a.size})")
+        return a
+
+    def initial_guess(self, x0: np.ndarray, u_prev: np.ndarray) -> np.ndarray:
+        """Hold ``x0`` and zero input over the horizon (clipped into the bounds)."""
+        o = self.ocp
+        z0 = np.r_[x0, u_prev] if o.rate else x0
+        u0 = np.clip(np.zeros(o.n_u), o.u_lo, o.u_hi)
+        return np.concatenate([np.r_[z0, u0]] * o.N + [z0])
+
+    def _shift(self, w: np.ndarray) -> np.ndarray:
+        """Warm start: drop the first interval, repeat the last input and state."""
+        step = self.ocp.nz + self.ocp.n_u
+        return np.r_[w[step:], w[-step:]]
+
+    def solve(
+        self,
+        x0: ArrayLike,
+        reference: ArrayLike,
+        u_prev: ArrayLike | None = None,
+        u_ref: ArrayLike | None = None,
+    ) -> tuple[np.ndarray, SolveInfo]:
+        """First input of the optimal plan for state ``x0`` and state reference ``reference``.
+
+        ``u_prev`` is the input applied last (for rate bounds), ``u_ref`` the input the
+        ``R`` weight pulls towards (default 0, e.g. a trim thrust).
+        """
+        o = self.ocp
+        x0a = self._vector(x0, o.nx, "x0")
+        ra = self._vector(reference, o.nx, "reference")
+        up = self._vector(u_prev, o.n_u, "u_prev", optional=True)
+        ura = self._vector(u_ref, o.n_u, "u_ref", optional=True)
+        z0 = np.r_[x0a, up] if o.rate else x0a
+        w = self.initial_guess(x0a, up) if self._w is None else self._w
+        t0 = time.perf_counter()
+        w_new, info = self.solver.step(w, z0, ra, ura)
+        info.solve_ms = 1e3 * (time.perf_counter() - t0)
+        self._w = self._shift(w_new)
+        self.last_plan = w_new
+        # Interior-point solvers stop within their tolerance of a bound: never command past it.
+        u0 = np.clip(w_new[o.nz : o.nz + o.n_u], o.u_lo, o.u_hi)
+        return u0, info
+
+    def reset(self) -> None:
+        """Forget the warm start."""
+        self._w = None
+        self.solver.reset()

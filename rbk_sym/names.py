@@ -1,0 +1,57 @@
+"""Names and orderings of the documented contract, kept once for every consumer.
+
+Frames and units (Fossen 2021, Chapter 3): ``eta = [x, y, z, phi, theta, psi]`` in {n} (NED;
+m, rad, zyx Euler angles), ``nu = [u, v, w, p, q, r]`` in {b} (m/s, rad/s),
+``tau = [X, Y, Z, K, M, N]`` in {b} (N, N m); the state is ``x = [eta; nu]``.
+``p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]``: mass (kg), ``r_bg`` = CG relative to the
+CO (m), inertia about the **CG** (kg m^2) with the book's sign convention.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "CHAPTER_NU",
+    "CHAPTER_U",
+    "DOF_SETS",
+    "ETA_NAMES",
+    "ETA_UNITS",
+    "NU_NAMES",
+    "NU_UNITS",
+    "P_NAMES",
+    "P_SYMBOLS",
+    "P_UNITS",
+    "QUAT_NAMES",
+    "TAU_NAMES",
+    "TAU_UNITS",
+]
+
+#: Pose in {n}: position (m) and zyx Euler angles (rad).
+ETA_NAMES: tuple[str, ...] = ("x", "y", "z", "phi", "theta", "psi")
+ETA_UNITS: tuple[str, ...] = ("m", "m", "m", "rad", "rad", "rad")
+#: Generalized velocity in {b}: linear (m/s), then angular (rad/s).
+NU_NAMES: tuple[str, ...] = ("u", "v", "w", "p", "q", "r")
+NU_UNITS: tuple[str, ...] = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+#: Generalized force in {b}: forces (N), then moments (N m).
+TAU_NAMES: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
+TAU_UNITS: tuple[str, ...] = ("N", "N", "N", "N m", "N m", "N m")
+#: Pose with a unit quaternion ``q = [eta_q, eps1, eps2, eps3]`` (Section 2.2.2).
+QUAT_NAMES: tuple[str, ...] = ("x", "y", "z", "eta_q", "eps1", "eps2", "eps3")
+
+#: Names of the entries of ``p``, in order.
+P_NAMES: tuple[str, ...] = ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz")
+#: The book's symbols for the entries of ``p`` (SymPy and LaTeX names).
+P_SYMBOLS: tuple[str, ...] = (
+    "m", "x_g", "y_g", "z_g", "I_x", "I_y", "I_z", "I_xy", "I_xz", "I_yz",
+)  # fmt: skip
+P_UNITS: tuple[str, ...] = ("kg", "m", "m", "m", *(("kg m^2",) * 6))
+
+#: Reduced models: (eta indices in ``ETA_NAMES``, nu indices in ``NU_NAMES``).
+DOF_SETS: dict[str, tuple[tuple[int, ...], tuple[int, ...]]] = {
+    "6dof": ((0, 1, 2, 3, 4, 5), (0, 1, 2, 3, 4, 5)),
+    "4dof": ((0, 1, 3, 5), (0, 1, 3, 5)),
+    "3dof": ((0, 1, 5), (0, 1, 5)),
+}
+
+#: The chapter's MATLAB example velocity ``nu`` and forward speed ``U`` (m/s).
+CHAPTER_NU: tuple[float, ...] = (8.0, 0.5, 0.1, 0.2, -0.3, 0.2)
+CHAPTER_U = 1.0
