@@ -190,7 +190,7 @@ def test_cli_writes_report_and_exit_codes(tmp_path: Path) -> None:
 
 
 def test_cli_exit_1_when_a_check_fails(monkeypatch, tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    import rbk_sym.verify.engine as v
+    import rbk_sym.verify as v
     from rbk_sym.cli import main
 
     real = v.run_verification

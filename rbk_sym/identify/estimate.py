@@ -149,23 +149,13 @@ def _bounds(st: Structure) -> tuple[np.ndarray, np.ndarray]:
     return lb, ub
 
 
-def identify(
-    log: LogData,
-    model: str = "rigid",
-    prior: MarineCraft | None = None,
-    *,
-    constraint: str | None = None,
-    half_width: int = 5,
-    progress: TextIO | None = None,
-) -> Estimate:
-    """Estimate the parameters of ``model`` (``"rigid"`` or ``"full"``) from ``log``.
-
-    ``constraint``: ``"triangle"`` (default) or ``"positive"`` (:mod:`rbk_sym.identify.physical`).
-    """
+def _structures(
+    log: LogData, model: str, prior: MarineCraft | None, constraint: str | None, half_width: int
+) -> tuple[Structure, Structure | None, str]:
+    """The fitted structure, the prior's known terms (or None) and the constraint, checked."""
     if model not in ("rigid", "full"):
         raise ValueError(f"model: must be 'rigid' or 'full' (got {model!r})")
-    if constraint is None:
-        constraint = "triangle"
+    constraint = "triangle" if constraint is None else constraint
     if constraint not in CONSTRAINTS:
         raise ValueError(
             f"constraint: must be one of {', '.join(CONSTRAINTS)} (got {constraint!r})"
@@ -183,6 +173,33 @@ def identify(
         raise ValueError(
             f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
         )
+    return st, known, constraint
+
+
+def _dof_weights(A: np.ndarray, y: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Weights per DOF (N and N m are not comparable) from a first unweighted fit."""
+    x0, _, _ = _lsq(A, y)
+    rms0 = np.sqrt(np.mean((y - A @ x0).reshape(-1, 6) ** 2, axis=0))
+    scale = np.sqrt(np.mean(tau**2, axis=0))
+    scale = np.where(scale > 0, scale, max(float(scale.max()), 1e-300))
+    rms0 = np.maximum(rms0, 1e-6 * scale)  # an exact fit of a DOF must not swamp the others
+    return np.tile(1.0 / rms0, len(tau))
+
+
+def identify(
+    log: LogData,
+    model: str = "rigid",
+    prior: MarineCraft | None = None,
+    *,
+    constraint: str | None = None,
+    half_width: int = 5,
+    progress: TextIO | None = None,
+) -> Estimate:
+    """Estimate the parameters of ``model`` (``"rigid"`` or ``"full"``) from ``log``.
+
+    ``constraint``: ``"triangle"`` (default) or ``"positive"`` (:mod:`rbk_sym.identify.physical`).
+    """
+    st, known, constraint = _structures(log, model, prior, constraint, half_width)
     nu, nud, eta, tau, noise = _prepare(log, half_width)
     # channels below the noise floor carry only noise: leave them out of the regressor
     rms = np.sqrt(np.mean(nu**2, axis=0))
@@ -194,15 +211,38 @@ def identify(
     if known is not None and prior is not None:
         y -= _stack(known, nu, nud, eta)[:, 10:] @ theta_from_craft(prior, known)[10:]
     A = _stack(st, nu, nud, eta)
-    names = st.names()
+    theta, fit = _fit(st, A, y, _dof_weights(A, y, tau), constraint, prior, progress)
+    resid = (y - A @ theta).reshape(-1, 6)
+    craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
+    if known is not None and prior is not None:
+        from dataclasses import replace
 
-    # weights per DOF (N and N m are not comparable) from a first unweighted fit
-    x0, _, _ = _lsq(A, y)
-    rms0 = np.sqrt(np.mean((y - A @ x0).reshape(-1, 6) ** 2, axis=0))
-    scale = np.sqrt(np.mean(tau**2, axis=0))
-    scale = np.where(scale > 0, scale, max(float(scale.max()), 1e-300))
-    rms0 = np.maximum(rms0, 1e-6 * scale)  # an exact fit of a DOF must not swamp the others
-    w = np.tile(1.0 / rms0, len(nu))
+        craft = replace(prior, body=craft.body)
+    names, unexcited_mask, std = st.names(), fit["unexcited"], fit["std"]
+    return Estimate(
+        structure=st,
+        names=names,
+        theta=theta,
+        std_errors=[None if unexcited_mask[j] else float(std[j]) for j in range(st.n_params)],
+        condition_number=fit["cond"],
+        residual_rms=np.sqrt(np.mean(resid**2, axis=0)),
+        unexcited=tuple(n for n, u in zip(names, unexcited_mask, strict=True) if u),
+        craft=craft,
+        constraint=constraint,
+        least_squares_consistent=fit["ls_ok"],
+        n_samples=len(nu),
+        derivative="logged nu_dot"
+        if log.nu_dot is not None
+        else f"Savitzky-Golay, degree {SG_ORDER}, {2 * half_width + 1} samples",
+    )
+
+
+def _fit(
+    st: Structure, A: np.ndarray, y: np.ndarray, w: np.ndarray, constraint: str,
+    prior: MarineCraft | None, progress: TextIO | None,
+) -> tuple[np.ndarray, dict[str, Any]]:  # fmt: skip
+    """The weighted fit: least squares in the excited directions, the target in the others,
+    and the constrained fit when that is not physically consistent (steps 3 to 5 above)."""
     Aw, yw = A * w[:, None], y * w
     x_mn, (sv, Vt, c), keep = _lsq(Aw, yw)
     dead = np.linalg.norm(A, axis=0) == 0  # only sub-noise channels would move it
@@ -211,7 +251,6 @@ def identify(
     cond = float(sv[0] / max(sv[-1], np.finfo(float).eps * sv[0]))
     lb, ub = _bounds(st)
     target = _target(st, x_mn, lb, ub, constraint, prior)
-    # least squares in the excited directions, the target in the others (exactly)
     x_ls = target + _lsq(Aw, yw - Aw @ target)[0] if (~keep).any() else x_mn
     dof = max(len(yw) - int(keep.sum()), 1)
     s2 = float(np.sum((yw - Aw @ x_ls) ** 2)) / dof
@@ -233,28 +272,7 @@ def identify(
         if ls_ok
         else _constrained(st, Aw / c, yw, c, x_ls, target, lb, ub, constraint, unexcited_mask)
     )
-    resid = (y - A @ theta).reshape(-1, 6)
-    craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
-    if known is not None and prior is not None:
-        from dataclasses import replace
-
-        craft = replace(prior, body=craft.body)
-    return Estimate(
-        structure=st,
-        names=names,
-        theta=theta,
-        std_errors=[None if unexcited_mask[j] else float(std[j]) for j in range(st.n_params)],
-        condition_number=cond,
-        residual_rms=np.sqrt(np.mean(resid**2, axis=0)),
-        unexcited=tuple(n for n, u in zip(names, unexcited_mask, strict=True) if u),
-        craft=craft,
-        constraint=constraint,
-        least_squares_consistent=ls_ok,
-        n_samples=len(nu),
-        derivative="logged nu_dot"
-        if log.nu_dot is not None
-        else f"Savitzky-Golay, degree {SG_ORDER}, {2 * half_width + 1} samples",
-    )
+    return theta, {"unexcited": unexcited_mask, "std": std, "cond": cond, "ls_ok": ls_ok}
 
 
 def _lsq(

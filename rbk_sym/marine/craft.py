@@ -1,4 +1,4 @@
-"""The marine-craft model around the rigid body (Fossen 2021, (6.x) and Section 10.3):
+"""The marine-craft model around the rigid body (Fossen 2021, Chapter 6 and Section 10.3):
 
     M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau
 
@@ -23,7 +23,7 @@ import numpy as np
 
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.marine.hydrodynamics import C_A, damping
-from rbk_sym.marine.kinematics import Rquat, Rzyx, Tquat, Tzyx, euler_from_R
+from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES
 from rbk_sym.rigid.body import RigidBody
@@ -114,18 +114,17 @@ class MarineCraft:
         b = backend_for(x, tau)
         if attitude == "euler":
             x = b.as_vector(x, 12)
-            pos, nu = b.segment(x, 0, 3), b.segment(x, 6, 12)
-            phi, theta, psi = x[3], x[4], x[5]
-            R = Rzyx(phi, theta, psi)
-            ang = Tzyx(phi, theta) @ b.segment(nu, 3, 6)
+            eta, nu = b.segment(x, 0, 6), b.segment(x, 6, 12)
+            R = Rzyx(x[3], x[4], x[5])
+            J = J_euler(eta, R)
         elif attitude == "quaternion":
             x = b.as_vector(x, 13)
-            pos, q, nu = b.segment(x, 0, 3), b.segment(x, 3, 7), b.segment(x, 7, 13)
-            R = Rquat(q)
-            ang = Tquat(q) @ b.segment(nu, 3, 6)
+            eta, nu = b.segment(x, 0, 7), b.segment(x, 7, 13)
+            R = Rquat(b.segment(x, 3, 7))
+            J = J_quat(eta, R)
         else:
             raise ValueError(f"attitude: must be 'euler' or 'quaternion' (got {attitude!r})")
-        return b.vcat([R @ b.segment(nu, 0, 3), ang, self.nudot(b, pos, R, nu, tau)])
+        return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau)])
 
     def xdot_reduced(self, x: Expr, tau: Expr, dofs: str) -> Expr:
         """3-DOF or 4-DOF model derived from the 6-DOF one (Euler angles).
@@ -148,11 +147,10 @@ class MarineCraft:
         pos = b.vector(eta6[0:3])
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6)
         M_red = self.M()[np.ix_(iv, iv)]
-        w = b.segment(nu6, 3, 6)
         nu_c_dot = _nu_c_dot(b, nu6, nu_c)
         nud_r = b.const(np.linalg.inv(M_red)) @ b.vector([rhs[k] for k in iv])
         nud = b.vector([nud_r[j] + nu_c_dot[k] for j, k in enumerate(iv)])
-        J_nu = b.vcat([R @ b.segment(nu6, 0, 3), Tzyx(eta6[3], eta6[4]) @ w])
+        J_nu = J_euler(b.vector(eta6), R) @ nu6
         return b.vcat([b.vector([J_nu[k] for k in ie]), nud])
 
     def state_space(

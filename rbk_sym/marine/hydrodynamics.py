@@ -8,12 +8,7 @@ from __future__ import annotations
 from rbk_sym.backend import Expr, backend_for
 from rbk_sym.rigid.coriolis import C_lagrangian
 
-__all__ = ["C_A", "M_A_from_derivatives", "damping"]
-
-
-def M_A_from_derivatives(derivatives: Expr) -> Expr:
-    """``M_A = -[[X_udot, ..., X_rdot], ..., [N_udot, ..., N_rdot]]`` (SNAME notation)."""
-    return -derivatives
+__all__ = ["C_A", "damping"]
 
 
 def C_A(M_A: Expr, nu_r: Expr) -> Expr:

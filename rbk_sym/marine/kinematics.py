@@ -61,12 +61,16 @@ def Tzyx(phi: Expr, theta: Expr) -> Expr:
     return b.matrix([[1, sf_ * st / ct, cf * st / ct], [0, cf, -sf_], [0, sf_ / ct, cf / ct]])
 
 
-def J_euler(eta: Expr) -> Expr:
-    """``J(eta) = blkdiag(Rzyx, Tzyx)`` for ``eta = [x, y, z, phi, theta, psi]``."""
+def J_euler(eta: Expr, R: Expr | None = None) -> Expr:
+    """``J(eta) = blkdiag(Rzyx, Tzyx)`` (Fossen 2021, Ch. 2), ``eta = [x, y, z, phi, theta, psi]``.
+
+    ``R``: ``Rzyx`` of these angles when the caller has it already (it is not formed twice).
+    """
     b = backend_for(eta)
     e = b.as_vector(eta, 6)
     Z = b.zeros(3, 3)
-    return b.block([[Rzyx(e[3], e[4], e[5]), Z], [Z, Tzyx(e[3], e[4])]])
+    R = Rzyx(e[3], e[4], e[5]) if R is None else R
+    return b.block([[R, Z], [Z, Tzyx(e[3], e[4])]])
 
 
 def Rquat(q: Expr) -> Expr:
@@ -86,12 +90,16 @@ def Tquat(q: Expr) -> Expr:
     return b.block([[-b.row(eps)], [lower]]) / 2
 
 
-def J_quat(eta7: Expr) -> Expr:
-    """``J(q) = blkdiag(R(q), T(q))`` (7x6) for ``eta = [x, y, z, eta_q, eps1, eps2, eps3]``."""
+def J_quat(eta7: Expr, R: Expr | None = None) -> Expr:
+    """``J(q) = blkdiag(R(q), T(q))`` (7x6, Ch. 2) for ``eta = [x, y, z, eta_q, eps1, eps2, eps3]``.
+
+    ``R``: ``Rquat`` of this quaternion when the caller has it already.
+    """
     b = backend_for(eta7)
     e = b.as_vector(eta7, 7)
     q = b.segment(e, 3, 7)
-    return b.block([[Rquat(q), b.zeros(3, 3)], [b.zeros(4, 3), Tquat(q)]])
+    R = Rquat(q) if R is None else R
+    return b.block([[R, b.zeros(3, 3)], [b.zeros(4, 3), Tquat(q)]])
 
 
 def euler_from_R(R: Expr) -> tuple[Expr, Expr, Expr]:

@@ -59,7 +59,8 @@ def G_surface(
     rho: float, g: float, volume: float, A_wp: float, GM_T: float, GM_L: float, r_bf: np.ndarray
 ) -> np.ndarray:
     """Spring stiffness about the CO: ``H^T(r_bf) diag(0, 0, rho g A_wp, rho g V GM_T,
-    rho g V GM_L, 0) H(r_bf)``, the diagonal one at the centre of flotation (4.8x)."""
+    rho g V GM_L, 0) H(r_bf)``, the diagonal one at the centre of flotation (Fossen 2021,
+    Chapter 4)."""
     G_cf = np.diag(
         [0.0, 0.0, rho * g * A_wp, rho * g * volume * GM_T, rho * g * volume * GM_L, 0.0]
     )

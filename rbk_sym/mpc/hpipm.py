@@ -99,24 +99,32 @@ class HpipmOcpQp:
             for k, ik in enumerate(idx):  # HPIPM does not check: out of range would corrupt memory
                 if any(not 0 <= int(i) < n[k] for i in ik) or len(set(ik)) != len(ik):
                     raise ValueError(f"{name}[{k}]: indices must be distinct and in 0..{n[k] - 1}")
-        lib = hpipm_library()
         self.N, self.nx, self.nu, self.ng = N, list(nx), list(nu), list(ng)
+        self.nbx, self.nbu = [len(i) for i in idxbx], [len(i) for i in idxbu]
         self._keep: list[object] = []
-        ints = lambda v: (ctypes.c_int * (N + 1))(*v)  # noqa: E731
-        nbx, nbu = [len(i) for i in idxbx], [len(i) for i in idxbu]
-        self.nbx, self.nbu = nbx, nbu
+        self._create_dims()
+        self._create_solver(mode, iter_max, tol)
+        self._create_buffers(idxbx, idxbu)
+        self._status, self._iter = ctypes.c_int(0), ctypes.c_int(0)
+
+    def _create_dims(self) -> None:
+        """HPIPM's dimension object, and the QP and solution objects of those dimensions."""
+        lib, N = hpipm_library(), self.N
         self._dim = self._alloc(lib.d_ocp_qp_dim_strsize())
         lib.d_ocp_qp_dim_create(N, _P(self._dim), _P(self._alloc(lib.d_ocp_qp_dim_memsize(N))))
         # newer HPIPM: one slack count per stage and idxs_rev in set_all; older: three counts
         self._new_api = not hasattr(lib, "d_ocp_qp_dim_set_nsbx")
         n_slack = 1 if self._new_api else 3
-        dims = [
-            ints(v) for v in (self.nx, self.nu, nbx, nbu, self.ng, *([[0] * (N + 1)] * n_slack))
-        ]
+        counts = (self.nx, self.nu, self.nbx, self.nbu, self.ng, *([[0] * (N + 1)] * n_slack))
+        dims = [(ctypes.c_int * (N + 1))(*v) for v in counts]
         self._keep += dims
         lib.d_ocp_qp_dim_set_all(*dims, _P(self._dim))
         self._qp = self._create("d_ocp_qp", lib.d_ocp_qp_memsize(_P(self._dim)))
         self._sol = self._create("d_ocp_qp_sol", lib.d_ocp_qp_sol_memsize(_P(self._dim)))
+
+    def _create_solver(self, mode: str, iter_max: int, tol: float) -> None:
+        """The interior-point arguments (mode, iterations, tolerances) and workspace."""
+        lib = hpipm_library()
         self._arg = self._create("d_ocp_qp_ipm_arg", lib.d_ocp_qp_ipm_arg_memsize(_P(self._dim)))
         lib.d_ocp_qp_ipm_arg_set_default(_MODES[mode], _P(self._arg))
         it = ctypes.c_int(iter_max)
@@ -130,7 +138,11 @@ class HpipmOcpQp:
             _P(self._dim), _P(self._arg), _P(self._ws), _P(self._alloc(ws_size))
         )
 
-        # persistent buffers, one per field and stage, and the pointer tables into them
+    def _create_buffers(
+        self, idxbx: Sequence[Sequence[int]], idxbu: Sequence[Sequence[int]]
+    ) -> None:
+        """Persistent buffers, one per field and stage, and the pointer tables into them."""
+        N, nbx, nbu = self.N, self.nbx, self.nbu
         x1 = [*self.nx[1:], 0]
         f = {
             "A": [x1[k] * self.nx[k] for k in range(N + 1)],
@@ -155,22 +167,13 @@ class HpipmOcpQp:
             off = np.cumsum([0, *n])
             self.flat[name] = buf
             self.data[name] = [buf[off[k] : off[k + 1]] for k in range(N + 1)]
-        self._tables = {name: self._table(arrs) for name, arrs in self.data.items()}
-        self._idxbx = self._table([np.asarray(i, dtype=np.int32) for i in idxbx])
-        self._idxbu = self._table([np.asarray(i, dtype=np.int32) for i in idxbu])
-        zero_d = self._table([np.zeros(1) for _ in range(N + 1)])  # no slacks (ns = 0)
-        zero_i = self._table([np.zeros(1, dtype=np.int32) for _ in range(N + 1)])
-        nc = [nbx[k] + nbu[k] + self.ng[k] for k in range(N + 1)]
-        no_slack = self._table([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
-        t = self._tables
+        t = {name: self._table(arrs) for name, arrs in self.data.items()}
         self._set_args = [
             t["A"], t["B"], t["b"], t["Q"], t["S"], t["R"], t["q"], t["r"],
-            self._idxbx, t["lbx"], t["ubx"], self._idxbu, t["lbu"], t["ubu"],
-            t["C"], t["D"], t["lg"], t["ug"],
-            zero_d, zero_d, zero_d, zero_d, zero_i, no_slack, zero_d, zero_d, _P(self._qp),
+            self._table([np.asarray(i, dtype=np.int32) for i in idxbx]), t["lbx"], t["ubx"],
+            self._table([np.asarray(i, dtype=np.int32) for i in idxbu]), t["lbu"], t["ubu"],
+            t["C"], t["D"], t["lg"], t["ug"], *self._no_slacks(), _P(self._qp),
         ]  # fmt: skip
-        if not self._new_api:
-            del self._set_args[23]  # no idxs_rev
         self.u = [np.zeros(max(n, 1)) for n in self.nu]
         self.x = [np.zeros(max(n, 1)) for n in self.nx]
         # multipliers: HPIPM writes them all; kept for users who want them
@@ -184,7 +187,16 @@ class HpipmOcpQp:
             self._table(lam_g), self._table([a.copy() for a in lam_g]),
             self._table(none), self._table(none),
         ]  # fmt: skip
-        self._status, self._iter = ctypes.c_int(0), ctypes.c_int(0)
+
+    def _no_slacks(self) -> list[ctypes.Array[ctypes.c_void_p]]:
+        """``Zl, Zu, zl, zu, idxs[, idxs_rev], lls, lus`` of ``set_all`` for a QP without
+        slacks (``idxs_rev`` only in the newer API: -1, no constraint has a slack)."""
+        N = self.N
+        zero_d = self._table([np.zeros(1) for _ in range(N + 1)])
+        zero_i = self._table([np.zeros(1, dtype=np.int32) for _ in range(N + 1)])
+        nc = [self.nbx[k] + self.nbu[k] + self.ng[k] for k in range(N + 1)]
+        idxs_rev = self._table([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
+        return [zero_d] * 4 + [zero_i] + ([idxs_rev] if self._new_api else []) + [zero_d] * 2
 
     # --- memory ---------------------------------------------------------------------------
     def _alloc(self, nbytes: int) -> int:

@@ -1,0 +1,88 @@
+"""numpy: quick numbers; vectors are 1-D arrays."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from rbk_sym.backend.base import Backend, Expr
+
+__all__ = ["NumpyBackend"]
+
+
+class NumpyBackend(Backend):
+    name = "numpy"
+
+    def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
+        return np.array(rows, dtype=float)
+
+    def vector(self, items: Sequence[Expr]) -> Expr:
+        return np.array(items, dtype=float).reshape(-1)
+
+    def as_vector(self, x: Expr, n: int) -> Expr:
+        v = np.asarray(x, dtype=float).reshape(-1)
+        if v.shape != (n,):
+            raise ValueError(f"expected a vector of length {n}, got {v.size} entries")
+        return v
+
+    def as_matrix(self, x: Expr, n: int, m: int) -> Expr:
+        a = np.asarray(x, dtype=float)
+        if a.shape != (n, m):
+            raise ValueError(f"expected a {n}x{m} matrix, got shape {a.shape}")
+        return a
+
+    def zeros(self, n: int, m: int) -> Expr:
+        return np.zeros((n, m))
+
+    def eye(self, n: int) -> Expr:
+        return np.eye(n)
+
+    def block(self, blocks: Sequence[Sequence[Expr]]) -> Expr:
+        return np.block([list(r) for r in blocks])
+
+    def vcat(self, parts: Sequence[Expr]) -> Expr:
+        return np.concatenate([np.reshape(p, -1) for p in parts])
+
+    def hcat(self, columns: Sequence[Expr]) -> Expr:
+        return np.column_stack(columns)
+
+    def solve(self, A: Expr, b: Expr) -> Expr:
+        return np.linalg.solve(A, b)
+
+    def dot(self, a: Expr, b: Expr) -> Expr:
+        return float(np.dot(a, b))
+
+    def outer(self, a: Expr, b: Expr) -> Expr:
+        return np.outer(a, b)
+
+    def row(self, v: Expr) -> Expr:
+        return np.reshape(v, (1, -1))
+
+    def cross(self, a: Expr, b: Expr) -> Expr:
+        return np.cross(a, b)
+
+    def to_numpy(self, x: Expr) -> np.ndarray:
+        return np.asarray(x, dtype=float)
+
+    def const(self, a: Expr) -> Expr:
+        return np.asarray(a, dtype=float) if np.ndim(a) else float(a)
+
+    def sin(self, x: Expr) -> Expr:
+        return np.sin(x)
+
+    def cos(self, x: Expr) -> Expr:
+        return np.cos(x)
+
+    def fabs(self, x: Expr) -> Expr:
+        return np.abs(x)
+
+    def atan2(self, y: Expr, x: Expr) -> Expr:
+        return np.arctan2(y, x)
+
+    def asin(self, x: Expr) -> Expr:
+        return np.arcsin(np.clip(x, -1.0, 1.0))
+
+    @property
+    def numeric(self) -> bool:
+        return True
