@@ -1,4 +1,6 @@
-"""File assembly: a header and a source per function family, CasADi's external ABI and plain
+"""File assembly: a C header and source per function family.
+
+File assembly: a header and a source per function family, CasADi's external ABI and plain
 fixed-size wrappers around one kernel per routine.
 
 The CasADi ABI (``NAME``, ``NAME_work``, ``NAME_n_in``, ``NAME_sparsity_in``, ...) uses
@@ -37,7 +39,7 @@ _PRELUDE = """#ifndef casadi_real
 
 
 def comment_safe(text: str) -> str:
-    """Text that cannot leave a C comment or string: printable ASCII, no ``*/``, quotes or ``\\``."""
+    """Text that cannot leave a C comment or string: printable ASCII, no comment end or quotes."""
     t = re.sub(r"[^A-Za-z0-9 _.,:;=+()\[\]<>-]", "_", text)
     return t.replace("*/", "_/")[:120]
 
@@ -53,6 +55,7 @@ def _eval_sig(r: Routine) -> str:
 
 
 def render_header(guard: str, what: str, command: str, routines: Sequence[Routine]) -> str:
+    """The C header of ``routines``: declarations with each array's size, units and layout."""
     out = [_banner(what, command), f"#ifndef {guard}", f"#define {guard}", "", _PRELUDE]
     out += ["#ifdef __cplusplus", 'extern "C" {', "#endif", ""]
     for r in routines:

@@ -45,6 +45,7 @@ def default_prefix(vessel_name: str) -> str:
 
 
 def validate_prefix(prefix: str) -> str:
+    """``prefix`` if it is a valid C prefix for the generated names, else ``ValueError``."""
     if not _IDENT.match(prefix) or prefix in _C_KEYWORDS or keyword.iskeyword(prefix):
         raise ValueError(f"prefix: must be a valid C identifier (got {prefix!r})")
     if prefix == "rbk":

@@ -96,8 +96,11 @@ def parametric_routines() -> list[Routine]:
 
 
 def craft_routines(prefix: str, craft: MarineCraft) -> list[Routine]:
-    """``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)`` and
-    ``<prefix>_regressor_full(nu, nu_dot, eta)``: the vessel's full model."""
+    """The vessel's full model as C routines.
+
+    ``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)`` and
+    ``<prefix>_regressor_full(nu, nu_dot, eta)``: the vessel's full model.
+    """
     x, tau = SYMBOLS["x"], SYMBOLS["tau"]
     nu, nud, eta = SYMBOLS["nu"], SYMBOLS["nu_dot"], SYMBOLS["eta"]
     st = Structure.of_craft(craft)

@@ -58,7 +58,9 @@ def check_positive_vector(x: Any, n: int, field: str) -> np.ndarray:
 
 
 def check_inertia(tensor: Any, field: str = "inertia_cg", triangle: bool = True) -> np.ndarray:
-    """A 3x3 inertia dyadic: finite, symmetric, positive definite and, when ``triangle``,
+    """A validated 3x3 inertia dyadic (kg m^2).
+
+    A 3x3 inertia dyadic: finite, symmetric, positive definite and, when ``triangle``,
     its principal moments satisfy ``I1 + I2 >= I3`` (and the two cyclic twins).
 
     The triangle inequality holds for every real mass distribution: ``I1 + I2 - I3 =
@@ -97,6 +99,7 @@ def check_matrix(x: Any, n: int, field: str) -> np.ndarray:
 
 
 def check_symmetric(A: np.ndarray, field: str) -> np.ndarray:
+    """Symmetric ``A`` up to round-off (symmetrized), else ``ValueError`` naming the entry."""
     scale = float(np.max(np.abs(A))) or 1.0
     if float(np.max(np.abs(A - A.T))) > REL_TOL * scale:
         i, j = np.unravel_index(int(np.argmax(np.abs(A - A.T))), A.shape)

@@ -15,7 +15,8 @@ from rbk_sym import load_vessel
 from rbk_sym.identify.estimate import identify
 from rbk_sym.identify.excitation import excitation_log
 from rbk_sym.identify.physical import is_consistent
-from rbk_sym.io.logs import LogData, read_log, savitzky_golay, write_log
+from rbk_sym.identify.smoothing import savitzky_golay
+from rbk_sym.io.logs import LogData, read_log, write_log
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import theta_from_craft
 from rbk_sym.rigid.body import RigidBody

@@ -39,9 +39,11 @@ class Backend:
         return x[start:stop]
 
     def zeros(self, n: int, m: int) -> Expr:
+        """An ``n x m`` matrix of zeros."""
         raise NotImplementedError
 
     def eye(self, n: int) -> Expr:
+        """The ``n x n`` identity."""
         raise NotImplementedError
 
     def block(self, blocks: Sequence[Sequence[Expr]]) -> Expr:
@@ -82,18 +84,23 @@ class Backend:
 
     # Elementary functions of a scalar (kinematics, quadratic damping).
     def sin(self, x: Expr) -> Expr:
+        """``sin(x)`` of a scalar."""
         raise NotImplementedError
 
     def cos(self, x: Expr) -> Expr:
+        """``cos(x)`` of a scalar."""
         raise NotImplementedError
 
     def fabs(self, x: Expr) -> Expr:
+        """``|x|`` of a scalar."""
         raise NotImplementedError
 
     def atan2(self, y: Expr, x: Expr) -> Expr:
+        """``atan2(y, x)`` of two scalars (rad)."""
         raise NotImplementedError
 
     def asin(self, x: Expr) -> Expr:
+        """``asin(x)`` of a scalar (rad)."""
         raise NotImplementedError
 
     def symbols(self, name: str, n: int) -> Expr:

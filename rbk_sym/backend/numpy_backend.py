@@ -12,6 +12,8 @@ __all__ = ["NumpyBackend"]
 
 
 class NumpyBackend(Backend):
+    """numpy arrays and floats."""
+
     name = "numpy"
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:

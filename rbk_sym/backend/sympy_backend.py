@@ -13,6 +13,8 @@ __all__ = ["SympyBackend"]
 
 
 class SympyBackend(Backend):
+    """SymPy matrices and expressions, exact."""
+
     name = "sympy"
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:

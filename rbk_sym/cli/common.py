@@ -29,6 +29,7 @@ class Parser(argparse.ArgumentParser):
     """An ``ArgumentParser`` whose usage errors exit with :data:`EXIT_USAGE`."""
 
     def error(self, message: str) -> NoReturn:
+        """Print the usage error and exit with status 2."""
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
 

@@ -42,7 +42,8 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.identify.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
-from rbk_sym.io.logs import LogData, savitzky_golay
+from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
+from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
 from rbk_sym.names import TAU_NAMES
@@ -76,6 +77,7 @@ class Estimate:
     derivative: str
 
     def to_json(self) -> dict[str, Any]:
+        """The estimate as plain JSON types (what ``identify --json`` prints)."""
         b = self.craft.body
         out: dict[str, Any] = {
             "mass": float(b.m),
@@ -111,19 +113,11 @@ def _stack(st: Structure, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> n
     return Y.reshape(6, n, st.n_params).transpose(1, 0, 2).reshape(6 * n, st.n_params)
 
 
-def _centre_gain(k: int, order: int) -> float:
-    """The weight of the sample itself in its smoothed value (uniform grid): noise left in the
-    residual ``y - smooth`` has variance ``(1 - gain) s^2``."""
-    j = np.arange(-k, k + 1, dtype=float)
-    V = j[:, None] ** np.arange(order + 1)
-    return float(np.linalg.pinv(V)[0, k])
-
-
 def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
     """``(nu, nu_dot, eta, tau, noise)``: the samples used and the noise of each nu channel."""
     nu_s, nud_f = savitzky_golay(log.t, log.nu, half_width, SG_ORDER)
     res = log.nu - nu_s
-    gain = _centre_gain(half_width, SG_ORDER)
+    gain = centre_gain(half_width, SG_ORDER)
     noise = np.sqrt(np.mean(res[half_width:-half_width] ** 2, axis=0) / (1 - gain))
     if log.nu_dot is not None:
         nu, nud, sl = log.nu, log.nu_dot, slice(0, len(log.t))
@@ -241,8 +235,11 @@ def _fit(
     st: Structure, A: np.ndarray, y: np.ndarray, w: np.ndarray, constraint: str,
     prior: MarineCraft | None, progress: TextIO | None,
 ) -> tuple[np.ndarray, dict[str, Any]]:  # fmt: skip
-    """The weighted fit: least squares in the excited directions, the target in the others,
-    and the constrained fit when that is not physically consistent (steps 3 to 5 above)."""
+    """The weighted, physically consistent fit (steps 3 to 5 above).
+
+    The weighted fit: least squares in the excited directions, the target in the others,
+    and the constrained fit when that is not physically consistent (steps 3 to 5 above).
+    """
     Aw, yw = A * w[:, None], y * w
     x_mn, (sv, Vt, c), keep = _lsq(Aw, yw)
     dead = np.linalg.norm(A, axis=0) == 0  # only sub-noise channels would move it
@@ -307,8 +304,11 @@ def _target(
     constraint: str,
     prior: MarineCraft | None,
 ) -> np.ndarray:
-    """Values for the directions the data do not determine: the prior's, else the consistent
-    projection of the minimum-norm fit."""
+    """Target values of the parameters the data do not excite.
+
+    Values for the directions the data do not determine: the prior's, else the consistent
+    projection of the minimum-norm fit.
+    """
     target = np.clip(x_mn, lb, ub)
     target[:10] = project(x_mn[:10], constraint)
     if prior is not None:

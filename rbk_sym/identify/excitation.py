@@ -23,6 +23,7 @@ from rbk_sym.backend import NUMPY
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
+from rbk_sym.progress import Progress
 
 __all__ = ["MultiSine", "excitation_log"]
 
@@ -55,6 +56,7 @@ class MultiSine:
             self.amps[i] = M[i, i] * _ACCEL[i] * amplitude / np.sqrt(n_sines)
 
     def __call__(self, t: ca.SX | np.ndarray) -> ca.SX | np.ndarray:
+        """``tau(t)`` (N, N m): a 6-entry SX column for a symbolic ``t``, else ``(len(t), 6)``."""
         if isinstance(t, ca.SX):
             w = 2 * np.pi * self.freqs
             return ca.vertcat(
@@ -101,6 +103,7 @@ def excitation_log(
     X = [x0]
     chunk = max(1, n // 10)
     opts = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 200000}
+    bar = Progress(progress)
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         F = ca.integrator(
@@ -115,15 +118,8 @@ def excitation_log(
         if not np.all(np.isfinite(out)):
             raise ValueError(f"the excitation run diverged near t = {grid[stop]:.6g} s")
         X.extend(out)
-        if progress:
-            print(
-                f"\rexciting: t = {grid[stop]:.1f} / {grid[-1]:.1f} s",
-                end="",
-                file=progress,
-                flush=True,
-            )
-    if progress:
-        print(file=progress)
+        bar.update(f"exciting: t = {grid[stop]:.1f} / {grid[-1]:.1f} s")
+    bar.done()
     Xa = np.array(X)
     nb = NUMPY
     eta = np.zeros((n + 1, 6))

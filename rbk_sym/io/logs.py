@@ -1,4 +1,4 @@
-"""Logged motion for identification: reading and writing the CSV, and differentiating ``nu``.
+"""Logged motion for identification: reading and writing the CSV.
 
 CSV format: a header row naming the columns (any order; unknown columns are ignored):
 
@@ -28,7 +28,6 @@ __all__ = [
     "TAU_COLUMNS",
     "LogData",
     "read_log",
-    "savitzky_golay",
     "write_log",
 ]
 
@@ -139,32 +138,3 @@ def write_log(path: str | Path, log: LogData) -> None:
     lines = [",".join(names)] + [",".join(f"{x:.17g}" for x in row) for row in table]
     p = Path(path)
     write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
-
-
-def savitzky_golay(
-    t: np.ndarray, y: np.ndarray, half_width: int, order: int = 4
-) -> tuple[np.ndarray, np.ndarray]:
-    """Smoothed ``y`` and ``dy/dt`` by a local polynomial least-squares fit (Savitzky-Golay).
-
-    Each sample gets the polynomial of degree ``order`` fitted to the ``2 half_width + 1``
-    samples around it (in its own time, so the grid need not be uniform); near the ends the
-    window is shifted inwards. Exact for polynomials up to ``order``; zero phase lag inside.
-    For ``y = sin(w t)`` on a grid of step ``h`` the derivative's relative error is
-    ``O((w h half_width)^order)`` (order 4 by default: 3e-6 at ``w h half_width = 0.2``); white
-    noise is amplified by ``1 / (h sqrt(sum j^2))`` or more. ``y`` is (n,) or (n, k).
-    """
-    n = len(t)
-    w = 2 * half_width + 1
-    if order < 2 or half_width < 1 or w > n or w <= order:
-        raise ValueError(
-            f"half_width: need 2 half_width + 1 > order = {order} and <= {n} samples "
-            f"(got {half_width})"
-        )
-    y2 = y.reshape(n, -1)
-    start = np.clip(np.arange(n) - half_width, 0, n - w)
-    idx = start[:, None] + np.arange(w)[None, :]  # (n, w) window indices
-    dt = t[idx] - t[:, None]  # local time, centred on the sample
-    scale = np.abs(dt).max(axis=1, keepdims=True)
-    V = (dt / scale)[:, :, None] ** np.arange(order + 1)[None, None, :]  # (n, w, order + 1)
-    coef = np.linalg.solve(np.einsum("nwi,nwj->nij", V, V), np.einsum("nwi,nwk->nik", V, y2[idx]))
-    return coef[:, 0, :].reshape(y.shape), (coef[:, 1, :] / scale).reshape(y.shape)

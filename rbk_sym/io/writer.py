@@ -1,4 +1,6 @@
-"""Vessel files out: a :class:`~rbk_sym.marine.craft.MarineCraft` as TOML that
+"""Vessel files out, as TOML that reads back.
+
+Vessel files out: a :class:`~rbk_sym.marine.craft.MarineCraft` as TOML that
 :func:`rbk_sym.io.vessel.parse_vessel` reads back.
 
 Numbers are written with 17 significant digits (they read back bit for bit); the surface

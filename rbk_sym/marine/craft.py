@@ -1,4 +1,6 @@
-"""The marine-craft model around the rigid body (Fossen 2021, Chapter 6 and Section 10.3):
+"""The marine-craft model around the rigid body (Fossen 2021, Chapter 6 and Section 10.3).
+
+In {b}, with the current in the relative velocity:
 
     M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau
 
@@ -58,6 +60,7 @@ class MarineCraft:
 
     @property
     def has_added_mass(self) -> bool:
+        """True when ``M_A`` has a nonzero entry."""
         return bool(np.any(self.M_A != 0))
 
     # --- the terms of the model, in any backend --------------------------------------
@@ -179,8 +182,11 @@ class MarineCraft:
         return float(0.5 * nu @ self.M() @ nu)
 
     def potential_energy(self, pos: np.ndarray, R: np.ndarray) -> float:
-        """Potential of the restoring forces (J): exact for a submerged body,
-        ``1/2 eta^T G eta`` for the linear spring of a surface vessel, 0 without restoring."""
+        """Potential of the restoring forces (J).
+
+        Potential of the restoring forces (J): exact for a submerged body,
+        ``1/2 eta^T G eta`` for the linear spring of a surface vessel, 0 without restoring.
+        """
         rs = self.restoring
         b = backend_for(pos)
         if isinstance(rs, Submerged):
@@ -231,6 +237,7 @@ class StateSpace:
 
     @property
     def nx(self) -> int:
+        """Number of states."""
         return int(self.f.size1_in(0))
 
     @property

@@ -103,7 +103,7 @@ def J_quat(eta7: Expr, R: Expr | None = None) -> Expr:
 
 
 def euler_from_R(R: Expr) -> tuple[Expr, Expr, Expr]:
-    """zyx Euler angles ``(phi, theta, psi)`` of a rotation matrix (inverse of :func:`Rzyx`)."""
+    """Zyx Euler angles ``(phi, theta, psi)`` of a rotation matrix (inverse of :func:`Rzyx`)."""
     b = backend_for(R)
     return b.atan2(R[2, 1], R[2, 2]), -b.asin(R[2, 0]), b.atan2(R[1, 0], R[0, 0])
 

@@ -52,6 +52,7 @@ class Structure:
     restoring: str = "none"
 
     def __post_init__(self) -> None:
+        """Refuse unknown structure names."""
         for field_, allowed in (
             ("added_mass", ("none", "diagonal", "symmetric")),
             ("linear_damping", ("none", "diagonal", "full")),
@@ -74,14 +75,17 @@ class Structure:
 
     @property
     def n_hydro(self) -> int:
+        """Number of hydrodynamic parameters."""
         return sum(self.sizes)
 
     @property
     def n_params(self) -> int:
+        """Number of parameters: the ten of ``pi`` and the hydrodynamic ones."""
         return 10 + self.n_hydro
 
     @property
     def needs_eta(self) -> bool:
+        """True when the restoring forces need the pose ``eta``."""
         return self.restoring != "none"
 
     def names(self) -> tuple[str, ...]:
@@ -227,8 +231,11 @@ def theta_from_craft(craft: MarineCraft, st: Structure) -> np.ndarray:
 def craft_from_theta(
     st: Structure, theta: np.ndarray, prior: MarineCraft | None = None, *, triangle: bool = True
 ) -> MarineCraft:
-    """The marine craft of ``theta``; the current and, for submerged restoring, the split of
-    ``W - B`` into weight and buoyancy come from ``prior`` (``W = m g`` without one)."""
+    """The marine craft of the parameters ``theta``.
+
+    The marine craft of ``theta``; the current and, for submerged restoring, the split of
+    ``W - B`` into weight and buoyancy come from ``prior`` (``W = m g`` without one).
+    """
     theta = np.asarray(theta, dtype=float)
     body = body_from_pi(theta[:10], triangle=triangle)
     nA, nD, nq, _ = st.sizes

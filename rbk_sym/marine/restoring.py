@@ -1,4 +1,6 @@
-"""Restoring forces g(eta) (Fossen 2021, Chapter 4), on the left-hand side of the model:
+"""Restoring forces g(eta) (Fossen 2021, Chapter 4).
+
+Restoring forces g(eta) (Fossen 2021, Chapter 4), on the left-hand side of the model:
 ``M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau``.
 
 Submerged body: weight ``W`` at ``r_bg`` and buoyancy ``B`` at ``r_bb``, both in {b}; derived
@@ -28,7 +30,9 @@ GRAVITY = 9.81  # m/s^2
 
 
 def g_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, R: Expr) -> Expr:
-    """``g = -[f_g + f_b; r_bg x f_g + r_bb x f_b]`` with ``f_g = R^T [0,0,W]``,
+    """Restoring forces of a submerged body (4.6), in {b}.
+
+    ``g = -[f_g + f_b; r_bg x f_g + r_bb x f_b]`` with ``f_g = R^T [0,0,W]``,
     ``f_b = -R^T [0,0,B]`` (4.6); ``R`` is the rotation {b} -> {n}.
 
     Both forces lie along ``R^T e_z``, so they collect to the net weight ``W - B`` acting with
@@ -39,8 +43,11 @@ def g_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, R: Expr) -> Expr:
 
 
 def g_submerged_moments(W_net: Expr, moment: Expr, R: Expr) -> Expr:
-    """:func:`g_submerged` in the net weight ``W - B`` (N) and ``W r_bg - B r_bb`` (N m):
-    ``g = -[R^T e_z (W - B); S(W r_bg - B r_bb) R^T e_z]``, linear in both (regressor form)."""
+    """Restoring forces of a submerged body, linear in its net weight and moment.
+
+    :func:`g_submerged` in the net weight ``W - B`` (N) and ``W r_bg - B r_bb`` (N m):
+    ``g = -[R^T e_z (W - B); S(W r_bg - B r_bb) R^T e_z]``, linear in both (regressor form).
+    """
     b = backend_for(W_net, moment, R)
     down = R.T @ b.vector([0, 0, 1])
     return -b.vcat([down * W_net, S(b.as_vector(moment, 3)) @ down])
@@ -58,9 +65,12 @@ def potential_submerged(W: Expr, B: Expr, r_bg: Expr, r_bb: Expr, pos: Expr, R: 
 def G_surface(
     rho: float, g: float, volume: float, A_wp: float, GM_T: float, GM_L: float, r_bf: np.ndarray
 ) -> np.ndarray:
-    """Spring stiffness about the CO: ``H^T(r_bf) diag(0, 0, rho g A_wp, rho g V GM_T,
+    """Linear restoring-spring matrix of a surface vessel about the CO.
+
+    Spring stiffness about the CO: ``H^T(r_bf) diag(0, 0, rho g A_wp, rho g V GM_T,
     rho g V GM_L, 0) H(r_bf)``, the diagonal one at the centre of flotation (Fossen 2021,
-    Chapter 4)."""
+    Chapter 4).
+    """
     G_cf = np.diag(
         [0.0, 0.0, rho * g * A_wp, rho * g * volume * GM_T, rho * g * volume * GM_L, 0.0]
     )

@@ -16,6 +16,7 @@ import numpy as np
 
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import SINGULAR_COS, Rquat, Rzyx
+from rbk_sym.progress import Progress
 
 __all__ = ["Trajectory", "energies", "momentum_ned", "simulate"]
 
@@ -31,6 +32,7 @@ class Trajectory:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """Names of the states, in order."""
         return self.model.state_names
 
 
@@ -73,6 +75,7 @@ def simulate(
     chunk = max(1, n // 20)
     X = [x0]
     xk = x0
+    bar = Progress(progress)
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         F = ca.integrator("F", integrator, dae, grid[start], grid[start + 1 : stop + 1], opts)
@@ -87,11 +90,8 @@ def simulate(
             )
         if not np.all(np.isfinite(out)):
             raise ValueError(f"the integration diverged near t = {grid[stop]:.6g} s")
-        if progress:
-            msg = f"\rsimulating: t = {grid[stop]:.2f} / {grid[-1]:.2f} s"
-            print(msg, end="", file=progress, flush=True)
-    if progress:
-        print(file=progress)
+        bar.update(f"simulating: t = {grid[stop]:.2f} / {grid[-1]:.2f} s")
+    bar.done()
     return Trajectory(grid, np.array(X), ss, integrator)
 
 

@@ -23,6 +23,7 @@ __all__ = ["CompiledFunction", "bind", "have_compiler"]
 
 
 def have_compiler() -> bool:
+    """True when ``gcc`` or ``cc`` is on the PATH."""
     return shutil.which("gcc") is not None or shutil.which("cc") is not None
 
 
@@ -78,6 +79,7 @@ class CompiledFunction:
         )
 
     def __call__(self) -> None:
+        """Evaluate: read the input buffers, write the output buffers."""
         if self._fn(*self._args) != 0:
             raise RuntimeError("the compiled function reported an error")
 
@@ -99,8 +101,11 @@ class _Evaluated:
 def bind(
     f: ca.Function, inputs: list[np.ndarray], outputs: list[np.ndarray], *, compile: bool = True
 ) -> CompiledFunction | _Evaluated:
-    """``f`` bound to buffers: compiled when ``compile`` and a C compiler is there, else
-    evaluated by CasADi; either way, calling it writes the outputs in place."""
+    """A CasADi Function bound to fixed input and output buffers.
+
+    ``f`` bound to buffers: compiled when ``compile`` and a C compiler is there, else
+    evaluated by CasADi; either way, calling it writes the outputs in place.
+    """
     if compile and have_compiler():
         return CompiledFunction(f, inputs, outputs)
     return _Evaluated(f, inputs, outputs)

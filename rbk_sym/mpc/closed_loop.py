@@ -16,6 +16,7 @@ import numpy as np
 
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
+from rbk_sym.progress import Progress
 
 __all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop"]
 
@@ -64,6 +65,7 @@ class ClosedLoop:
         )
 
     def figures(self) -> dict[str, Any]:
+        """The run's figures: solve times, iterations, cost, final errors, bound violation."""
         after_first = self.solve_ms[1:] if len(self.solve_ms) > 1 else self.solve_ms
         viol = np.maximum(self.U - self.u_max, self.u_min - self.U).max(initial=0.0)
         xf = self.X[-1]
@@ -97,6 +99,7 @@ def run_closed_loop(
     x = np.array(BENCHMARK["x0"], dtype=float)
     r = BENCHMARK["reference"]
     X, U, T, It = [x], [], [], []
+    bar = Progress(progress)
     for k in range(steps):
         u, info = ctrl.solve(x, r)
         for _ in range(BENCHMARK["plant_substeps"]):
@@ -105,15 +108,8 @@ def run_closed_loop(
         U.append(u)
         T.append(info.solve_ms)
         It.append(info.iterations)
-        if progress:
-            print(
-                f"\r{solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms",
-                end="",
-                file=progress,
-                flush=True,
-            )
-    if progress:
-        print(file=progress)
+        bar.update(f"{solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
+    bar.done()
     o = ctrl.ocp
     return ClosedLoop(solver, np.arange(steps + 1) * s.dt, np.array(X), np.array(U), np.array(T),
                       np.array(It), r, o.u_lo, o.u_hi, o.Q, o.R)  # fmt: skip

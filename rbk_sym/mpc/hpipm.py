@@ -189,8 +189,11 @@ class HpipmOcpQp:
         ]  # fmt: skip
 
     def _no_slacks(self) -> list[ctypes.Array[ctypes.c_void_p]]:
-        """``Zl, Zu, zl, zu, idxs[, idxs_rev], lls, lus`` of ``set_all`` for a QP without
-        slacks (``idxs_rev`` only in the newer API: -1, no constraint has a slack)."""
+        """The slack arguments of ``d_ocp_qp_set_all`` for a QP without slacks.
+
+        ``Zl, Zu, zl, zu, idxs[, idxs_rev], lls, lus`` of ``set_all`` for a QP without
+        slacks (``idxs_rev`` only in the newer API: -1, no constraint has a slack).
+        """
         N = self.N
         zero_d = self._table([np.zeros(1) for _ in range(N + 1)])
         zero_i = self._table([np.zeros(1, dtype=np.int32) for _ in range(N + 1)])

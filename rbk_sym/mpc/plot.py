@@ -14,6 +14,7 @@ __all__ = ["plot_closed_loop"]
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
+    """Plot the closed loop's states, references, inputs and bounds to a PNG at ``path``."""
     plt = pyplot()
     t, X, U, r = run.t, run.X, run.U, run.reference
     fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)

@@ -76,8 +76,11 @@ def stage_qp(
 
 @dataclass(frozen=True, eq=False)
 class SparseQp:
-    """The RTI QP over the whole ``dw``: constant Hessian ``H``, constraint pattern ``A_sp``,
-    and ``data(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)`` (``a`` has pattern ``A_sp``)."""
+    """The RTI QP in the sparse layout of the whole increment ``dw``.
+
+    The RTI QP over the whole ``dw``: constant Hessian ``H``, constraint pattern ``A_sp``,
+    and ``data(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)`` (``a`` has pattern ``A_sp``).
+    """
 
     H: ca.DM
     A_sp: ca.Sparsity
@@ -103,8 +106,11 @@ def _a_pattern(ocp: Ocp, pat_z: np.ndarray, pat_u: np.ndarray) -> ca.Sparsity:
 def _a_gather(
     ocp: Ocp, A_sp: ca.Sparsity, pat_z: np.ndarray, pat_u: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Where each nonzero of ``A`` comes from, as indices into ``[vec(Az); vec(Bu); consts]``,
-    and the constants (the ``-I`` of ``dz_{k+1}`` and the rate rows' ``+-1``)."""
+    """Gather indices of the nonzeros of the QP's constraint matrix ``A``.
+
+    Where each nonzero of ``A`` comes from, as indices into ``[vec(Az); vec(Bu); consts]``,
+    and the constants (the ``-I`` of ``dz_{k+1}`` and the rate rows' ``+-1``).
+    """
     N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
     ng = nu if ocp.rate else 0
     rows, cols = (np.array(v) for v in A_sp.get_triplet())

@@ -192,8 +192,11 @@ class RtiHpipm(_Rti):
         self._fill = self._compile_fill(ix, iu)
 
     def _compile_fill(self, ix: list[int], iu: list[int]) -> Any:
-        """The stage terms, evaluated (compiled C when a compiler is there) straight into
-        HPIPM's buffers: column-major stage columns are HPIPM's stage layout."""
+        """The compiled function that fills HPIPM's stage buffers.
+
+        The stage terms, evaluated (compiled C when a compiler is there) straight into
+        HPIPM's buffers: column-major stage columns are HPIPM's stage layout.
+        """
         ocp, qp = self.ocp, self.solver
         N, nz, nu = ocp.N, ocp.nz, ocp.n_u
         fl = qp.flat

@@ -116,6 +116,7 @@ class RigidBody:
     # --- conversion ---------------------------------------------------------------------
     @property
     def backend(self) -> Backend:
+        """The backend of the body's entries."""
         return backend_for(self.m, self.r_bg, self.I_g)
 
     def to_p(self) -> Expr:
@@ -133,6 +134,7 @@ class RigidBody:
         return I_b(self.m, self.r_bg, self.I_g)
 
     def M_RB_CG(self) -> Expr:
+        """Inertia matrix about the CG, ``diag(m I3, I_g)``."""
         return M_RB_CG(self.m, self.I_g)
 
     def M_RB(self) -> Expr:
@@ -140,6 +142,7 @@ class RigidBody:
         return M_RB(self.m, self.r_bg, self.I_g)
 
     def M_RB_inv(self) -> Expr:
+        """``M_RB^-1`` by ``H(-r_bg)`` and ``I_g^-1``, no 6x6 inverse."""
         return M_RB_inv(self.m, self.r_bg, self.I_g)
 
     def C_RB_rbody(self, nu: Expr) -> Expr:
@@ -159,9 +162,11 @@ class RigidBody:
         return coriolis(self.m, self.r_bg, self.I_g, nu)
 
     def tau_RB(self, nu: Expr, nu_dot: Expr) -> Expr:
+        """Inverse dynamics ``tau_RB = M_RB nu_dot + C_RB(nu) nu`` (N, N m)."""
         return tau_RB(self.m, self.r_bg, self.I_g, nu, nu_dot)
 
     def nudot(self, nu: Expr, tau: Expr) -> Expr:
+        """Forward dynamics ``nu_dot = M_RB^-1 (tau - C_RB(nu) nu)`` in {b}."""
         return nudot(self.m, self.r_bg, self.I_g, nu, tau)
 
     def C_RB_lin(self, U: Expr) -> Expr:

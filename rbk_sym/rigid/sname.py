@@ -65,6 +65,7 @@ class SnameForm:
     lhs: dict[str, sp.Expr]
 
     def as_matrix(self) -> sp.Matrix:
+        """The left-hand sides as a column, rows ``[X, Y, Z, K, M, N]``."""
         return sp.Matrix([self.lhs[k] for k in TAU_NAMES])
 
     def latex(self) -> str:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numpy as np
+
 from rbk_sym.backend import Backend, Expr
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx
@@ -241,9 +243,18 @@ def _jac_at(x: Ctx, f: Callable[[Expr], Expr]) -> Expr:
     return b.substitute(b.jacobian(f(x.nu), x.nu), x.nu, _nu0(x))
 
 
-#: Free coefficients of the extended-regressor claims: symmetric M_A (21), full D (36), Dq (6),
-#: W, B and r_bb (5).
-N_THETA_H = 68
+#: The two structures the extended-regressor claims check: (a) symmetric M_A, full D,
+#: quadratic damping, submerged restoring; (b) diagonal M_A and D, surface springs.
+_ST_A = Structure("symmetric", "full", True, "submerged")
+_ST_B = Structure("diagonal", "diagonal", True, "surface")
+#: Free coefficients of those claims: (a) uses W, B and r_bb (5) for its restoring forces.
+N_THETA_H = max(sum(_ST_A.sizes[:3]) + 5, _ST_B.n_hydro)
+
+
+def _take(t: list[Expr], *sizes: int) -> list[list[Expr]]:
+    """Consecutive pieces of ``t`` of the given sizes."""
+    ends = np.cumsum(sizes)
+    return [t[e - n : e] for n, e in zip(sizes, ends, strict=True)]
 
 
 def _regressor(x: Ctx) -> list[Claim]:
@@ -255,17 +266,16 @@ def _regressor(x: Ctx) -> list[Claim]:
         eq("Y(nu, nu') pi = M_RB nu' + H^T C^CG H nu", md.regressor(x.nu, x.nu_dot) @ pi, rigid)
     ]
     t = [x.theta_h[i] for i in range(N_THETA_H)]
-    st_a = Structure("symmetric", "full", True, "submerged")
-    st_b = Structure("diagonal", "diagonal", True, "surface")
+    st_a, st_b = _ST_A, _ST_B
     # (a) symmetric M_A, full D, quadratic damping, submerged restoring (W, B at r_bg, r_bb)
-    M_A = matrix_from_entries(b, st_a.added_mass_entries(), t[:21], True)
-    D = matrix_from_entries(b, st_a.damping_entries(), t[21:57], False)
-    dq = b.vector(t[57:63])
-    W, B, r_bb = t[63], t[64], b.vector(t[65:68])
+    t_A, t_D, t_q, (W, B, *t_rbb) = _take(t, *st_a.sizes[:3], 5)
+    M_A = matrix_from_entries(b, st_a.added_mass_entries(), t_A, True)
+    D = matrix_from_entries(b, st_a.damping_entries(), t_D, False)
+    dq, r_bb = b.vector(t_q), b.vector(t_rbb)
     R = Rzyx(x.eta[3], x.eta[4], x.eta[5])
     hydro = M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, dq, x.nu)
     g = g_submerged(W, B, r, r_bb, R)
-    theta = b.vcat([pi, b.vector(t[:63]), b.vector([W - B]), W * r - B * r_bb])
+    theta = b.vcat([pi, b.vector(t_A + t_D + t_q), b.vector([W - B]), W * r - B * r_bb])
     claims.append(
         eq(
             "Y_full theta = tau: symmetric M_A, C_A (Theorem 3.2), full D, |nu| nu, g(eta) submerged",
@@ -274,16 +284,16 @@ def _regressor(x: Ctx) -> list[Claim]:
         )
     )
     # (b) diagonal M_A and D, surface springs g = G eta over heave, roll and pitch
-    M_A = matrix_from_entries(b, st_b.added_mass_entries(), t[:6], True)
-    D = matrix_from_entries(b, st_b.damping_entries(), t[6:12], False)
-    G = matrix_from_entries(b, SURFACE_ENTRIES, t[18:24], True)
-    hydro = (
-        M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, b.vector(t[12:18]), x.nu) + G @ x.eta
-    )
+    t_A, t_D, t_q, t_G = _take(t, *st_b.sizes)
+    M_A = matrix_from_entries(b, st_b.added_mass_entries(), t_A, True)
+    D = matrix_from_entries(b, st_b.damping_entries(), t_D, False)
+    G = matrix_from_entries(b, SURFACE_ENTRIES, t_G, True)
+    hydro = M_A @ x.nu_dot + C_A(M_A, x.nu) @ x.nu + damping(D, b.vector(t_q), x.nu) + G @ x.eta
     claims.append(
         eq(
             "Y_full theta = tau: diagonal M_A and D, |nu| nu, g = G eta (surface)",
-            md.regressor_full(st_b, x.nu, x.nu_dot, x.eta) @ b.vcat([pi, b.vector(t[:24])]),
+            md.regressor_full(st_b, x.nu, x.nu_dot, x.eta)
+            @ b.vcat([pi, b.vector(t_A + t_D + t_q + t_G)]),
             rigid + hydro,
         )
     )

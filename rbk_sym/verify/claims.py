@@ -58,9 +58,12 @@ class Model:
 
 @dataclass
 class Ctx:
-    """Symbols of one backend: a body (``m, r, I_g``), velocities, two free 3-vectors ``a, c``,
+    """The symbols of one backend that claims are built from.
+
+    Symbols of one backend: a body (``m, r, I_g``), velocities, two free 3-vectors ``a, c``,
     a speed ``U``, a current ``v_c`` (linear, in {b}), a pose ``eta`` and free hydrodynamic
-    coefficients ``theta_h`` (:data:`N_THETA_H`)."""
+    coefficients ``theta_h`` (:data:`N_THETA_H`).
+    """
 
     b: Backend
     body: RigidBody
@@ -76,16 +79,21 @@ class Ctx:
 
     @property
     def mri(self) -> tuple[Expr, Expr, Expr]:
+        """``(m, r_bg, I_g)`` of the body."""
         return self.body.m, self.body.r_bg, self.body.I_g
 
     def seg(self, x: Expr, i: int, j: int) -> Expr:
+        """Entries ``i:j`` of a column vector."""
         return self.b.segment(x, i, j)
 
 
 @dataclass
 class Claim:
-    """``kind``: ``equal`` (lhs = rhs), ``differ`` (lhs != rhs somewhere; ``rhs`` sets the scale)
-    or ``congruent`` (lhs = T^T D T with ``T = extra['T']`` invertible: lhs > 0 iff D > 0)."""
+    """One claim of a check, proven by each method.
+
+    ``kind``: ``equal`` (lhs = rhs), ``differ`` (lhs != rhs somewhere; ``rhs`` sets the scale)
+    or ``congruent`` (lhs = T^T D T with ``T = extra['T']`` invertible: lhs > 0 iff D > 0).
+    """
 
     label: str
     kind: str
@@ -96,6 +104,8 @@ class Claim:
 
 @dataclass(frozen=True)
 class Check:
+    """One identity of the chapter: its id, title, reference, LaTeX statement and claims."""
+
     id: str
     title: str
     reference: str

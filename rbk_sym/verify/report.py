@@ -29,6 +29,8 @@ NUMERIC_RTOL = 1e-9
 
 @dataclass
 class MethodResult:
+    """One method's result for one check."""
+
     method: str
     passed: bool
     detail: str
@@ -37,6 +39,8 @@ class MethodResult:
 
 @dataclass
 class CheckResult:
+    """A check's results, by method, and what it exhibits."""
+
     id: str
     title: str
     reference: str
@@ -48,20 +52,25 @@ class CheckResult:
 
     @property
     def passed(self) -> bool:
+        """True when every method passed."""
         return all(m.passed for m in self.methods)
 
 
 @dataclass
 class Report:
+    """A verification run: the body, each check, the time taken."""
+
     body: dict[str, Any]
     checks: list[CheckResult]
     seconds: float | None
 
     @property
     def passed(self) -> bool:
+        """True when every check passed."""
         return all(c.passed for c in self.checks)
 
     def to_json(self) -> dict[str, Any]:
+        """The report as plain JSON types."""
         return {
             "passed": self.passed,
             "body": self.body,
@@ -154,6 +163,7 @@ def report_markdown(rep: Report) -> str:
 
 
 def report_json(rep: Report) -> str:
+    """The report as JSON text (``verification.json``)."""
     return json.dumps(rep.to_json(), indent=2) + "\n"
 
 
