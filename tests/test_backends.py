@@ -15,6 +15,7 @@ import sympy as sp
 
 from rbk_sym import RigidBody
 from rbk_sym.casadi_model import functions
+from rbk_sym.functions import QUANTITIES, Quantity
 from rbk_sym.rigid.random_bodies import random_body, random_nu
 
 N_BODIES = 200
@@ -26,28 +27,16 @@ _tau_s = sp.Matrix(sp.symbols("X Y Z K M N", real=True))
 _U_s = sp.Symbol("U", real=True)
 
 
-def _sympy_functions() -> dict[str, Callable[..., np.ndarray]]:
+def _sympy_functions() -> dict[str, Callable[..., list[np.ndarray]]]:
+    """Each catalogue entry lambdified from the fully symbolic SymPy body."""
     body, p = RigidBody.symbolic("sympy")
+    s = {"nu": _nu_s, "nu_dot": _nud_s, "tau": _tau_s, "U": _U_s}
     args = [list(p), list(_nu_s), list(_nud_s), list(_tau_s), _U_s]
-    A, B = body.linss(_U_s)
-    exprs = {
-        "M_RB": body.M_RB(),
-        "I_b": body.I_b(),
-        "C_RB_rbody": body.C_RB_rbody(_nu_s),
-        "C_RB_co": body.C_RB_co(_nu_s),
-        "C_RB_lagrangian": body.C_RB_lagrangian(_nu_s),
-        "coriolis": body.coriolis(_nu_s),
-        "tau_RB": body.tau_RB(_nu_s, _nud_s),
-        "nudot": body.nudot(_nu_s, _tau_s),
-        "C_RB_lin": body.C_RB_lin(_U_s),
-        "A": A,
-        "B": B,
-    }
-    return {k: sp.lambdify(args, e, "numpy") for k, e in exprs.items()}
+    return {q.name: sp.lambdify(args, list(q.build(body, s)), "numpy") for q in QUANTITIES}
 
 
 @pytest.fixture(scope="module")
-def sym_f() -> dict[str, Callable[..., np.ndarray]]:
+def sym_f() -> dict[str, Callable[..., list[np.ndarray]]]:
     return _sympy_functions()
 
 
@@ -68,36 +57,33 @@ def _close(a: object, b: object, what: str) -> None:
     assert err <= RTOL, f"{what}: relative error {err:.3e}"
 
 
-def test_four_backends_agree(rng: np.random.Generator, sym_f: dict, sx_f: dict, mx_f: dict) -> None:
-    for k in range(N_BODIES):
+@pytest.mark.parametrize("q", QUANTITIES, ids=lambda q: q.name)
+def test_every_catalogue_entry_agrees_on_four_backends(
+    q: Quantity, rng: np.random.Generator, sym_f: dict, sx_f: dict, mx_f: dict
+) -> None:
+    """numpy, SymPy (lambdified), CasADi SX and MX give the same values at random bodies;
+    derivatives, which numpy has not, are compared with SX's."""
+    for k in range(N_BODIES // 4):
         body = random_body(rng)
         p = body.to_p()
-        nu, nud, tau = random_nu(rng), random_nu(rng), rng.normal(size=6) * body.m
-        U = float(rng.uniform(0.1, 10.0))
-        args = (list(p), list(nu), list(nud), list(tau), U)
-        numpy_vals = {
-            "M_RB": body.M_RB(),
-            "I_b": body.I_b(),
-            "C_RB_rbody": body.C_RB_rbody(nu),
-            "C_RB_co": body.C_RB_co(nu),
-            "C_RB_lagrangian": body.C_RB_lagrangian(nu),
-            "coriolis": body.coriolis(nu),
-            "tau_RB": body.tau_RB(nu, nud),
-            "nudot": body.nudot(nu, tau),
-            "C_RB_lin": body.C_RB_lin(U),
-        }
-        numpy_vals["A"], numpy_vals["B"] = body.linss(U)
-        for name, ref in numpy_vals.items():
-            _close(sym_f[name](*args), ref, f"body {k} sympy {name}")
-        for f, label in ((sx_f, "SX"), (mx_f, "MX")):
-            ins = {"M_RB": (p,), "I_b": (p,), "coriolis": (p, nu), "tau_RB": (p, nu, nud)}
-            ins |= {n: (p, nu) for n in ("C_RB_rbody", "C_RB_co", "C_RB_lagrangian")}
-            ins |= {"nudot": (p, nu, tau), "C_RB_lin": (p, U)}
-            for name, a in ins.items():
-                _close(f[name](*a), numpy_vals[name], f"body {k} {label} {name}")
-            A, B = f["linss"](p, U)
-            _close(A, numpy_vals["A"], f"body {k} {label} A")
-            _close(B, numpy_vals["B"], f"body {k} {label} B")
+        vals = {"nu": random_nu(rng), "nu_dot": random_nu(rng), "U": float(rng.uniform(0.1, 10.0))}
+        vals["tau"] = rng.normal(size=6) * body.m
+        ins = [vals[a] for a in q.inputs]
+        sx = [
+            np.array(v)
+            for v in (sx_f[q.name](p, *ins) if len(q.outputs) > 1 else [sx_f[q.name](p, *ins)])
+        ]
+        mx = mx_f[q.name](p, *ins)
+        mx = [np.array(v) for v in (mx if len(q.outputs) > 1 else [mx])]
+        ref = sx if q.derivative else [np.asarray(v) for v in q.build(body, vals)]
+        sym = sym_f[q.name](
+            list(p), *(list(vals[a]) if a != "U" else vals[a] for a in ("nu", "nu_dot", "tau", "U"))
+        )
+        for i, out in enumerate(q.outputs):
+            w = f"body {k} {q.name}.{out.name}"
+            _close(sym[i], ref[i], f"{w} sympy")
+            _close(sx[i], ref[i], f"{w} SX")
+            _close(mx[i], ref[i], f"{w} MX")
 
 
 def test_parameter_vector_round_trip(rng: np.random.Generator) -> None:

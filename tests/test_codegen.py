@@ -19,6 +19,7 @@ from codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
 from rbk_sym import load_vessel, parse_vessel
 from rbk_sym.backend import NUMPY
 from rbk_sym.casadi_model import functions
+from rbk_sym.functions import QUANTITIES
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.regressor import Structure, theta_from_craft
 from rbk_sym.rigid.linear import zoh
@@ -193,21 +194,10 @@ def test_specialized_functions_and_the_chapter_digits(lib: Path, rng: np.random.
 @needs_gcc
 def test_casadi_external_loads_the_abi(lib: Path, rng: np.random.Generator) -> None:
     f = functions("SX")
-    for name in (
-        "M_RB",
-        "C_RB_rbody",
-        "C_RB_lagrangian",
-        "C_RB_co",
-        "coriolis",
-        "tau_RB",
-        "nudot",
-        "nudot_jac",
-        "C_RB_lin",
-        "linss",
-    ):
+    for name in (q.name for q in QUANTITIES if q.emit_c):
         ext = ca.external(f"rbk_{name}", str(lib))
         assert ext.n_in() == f[name].n_in() and ext.n_out() == f[name].n_out()
-        assert ext.name_in() == f[name].name_in() or name in ("C_RB_lin", "linss")
+        assert ext.name_in() == f[name].name_in() and ext.name_out() == f[name].name_out()
         for _ in range(20):
             b = random_body(rng)
             args = {

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -82,26 +82,28 @@ class Backend:
         """Numeric value as a float array (vectors 1-D, matrices 2-D)."""
         raise NotImplementedError
 
-    # Elementary functions of a scalar (kinematics, quadratic damping).
+    #: The library's elementary functions of a scalar (kinematics, damping), by name.
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {}
+
     def sin(self, x: Expr) -> Expr:
         """``sin(x)`` of a scalar."""
-        raise NotImplementedError
+        return self.elementary["sin"](x)
 
     def cos(self, x: Expr) -> Expr:
         """``cos(x)`` of a scalar."""
-        raise NotImplementedError
+        return self.elementary["cos"](x)
 
     def fabs(self, x: Expr) -> Expr:
         """``|x|`` of a scalar."""
-        raise NotImplementedError
+        return self.elementary["fabs"](x)
 
     def atan2(self, y: Expr, x: Expr) -> Expr:
         """``atan2(y, x)`` of two scalars (rad)."""
-        raise NotImplementedError
+        return self.elementary["atan2"](y, x)
 
     def asin(self, x: Expr) -> Expr:
         """``asin(x)`` of a scalar (rad)."""
-        raise NotImplementedError
+        return self.elementary["asin"](x)
 
     def symbols(self, name: str, n: int) -> Expr:
         """A column of ``n`` fresh symbols (symbolic backends only)."""

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -15,6 +15,14 @@ __all__ = ["CasadiBackend"]
 
 class CasadiBackend(Backend):
     """CasADi SX, MX or DM, whichever the arguments carry (``kind``)."""
+
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
+        "sin": ca.sin,
+        "cos": ca.cos,
+        "fabs": ca.fabs,
+        "atan2": ca.atan2,
+        "asin": ca.asin,
+    }
 
     def __init__(self, kind: Any = ca.SX) -> None:
         self.kind: Any = kind
@@ -69,21 +77,6 @@ class CasadiBackend(Backend):
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(ca.DM(x), dtype=float)
         return a.reshape(-1) if a.shape[1] == 1 else a
-
-    def sin(self, x: Expr) -> Expr:
-        return ca.sin(x)
-
-    def cos(self, x: Expr) -> Expr:
-        return ca.cos(x)
-
-    def fabs(self, x: Expr) -> Expr:
-        return ca.fabs(x)
-
-    def atan2(self, y: Expr, x: Expr) -> Expr:
-        return ca.atan2(y, x)
-
-    def asin(self, x: Expr) -> Expr:
-        return ca.asin(x)
 
     def symbols(self, name: str, n: int) -> Expr:
         if self.kind is ca.DM:

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import ClassVar
 
 import numpy as np
 
@@ -15,6 +16,13 @@ class NumpyBackend(Backend):
     """numpy arrays and floats."""
 
     name = "numpy"
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
+        "sin": np.sin,
+        "cos": np.cos,
+        "fabs": np.abs,
+        "atan2": np.arctan2,
+        "asin": lambda x: np.arcsin(np.clip(x, -1.0, 1.0)),  # round-off past +-1 is not NaN
+    }
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
         return np.array(rows, dtype=float)
@@ -69,21 +77,6 @@ class NumpyBackend(Backend):
 
     def const(self, a: Expr) -> Expr:
         return np.asarray(a, dtype=float) if np.ndim(a) else float(a)
-
-    def sin(self, x: Expr) -> Expr:
-        return np.sin(x)
-
-    def cos(self, x: Expr) -> Expr:
-        return np.cos(x)
-
-    def fabs(self, x: Expr) -> Expr:
-        return np.abs(x)
-
-    def atan2(self, y: Expr, x: Expr) -> Expr:
-        return np.arctan2(y, x)
-
-    def asin(self, x: Expr) -> Expr:
-        return np.arcsin(np.clip(x, -1.0, 1.0))
 
     @property
     def numeric(self) -> bool:

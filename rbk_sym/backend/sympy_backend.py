@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import ClassVar
 
 import numpy as np
 import sympy as sp
@@ -16,6 +17,13 @@ class SympyBackend(Backend):
     """SymPy matrices and expressions, exact."""
 
     name = "sympy"
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
+        "sin": sp.sin,
+        "cos": sp.cos,
+        "fabs": sp.Abs,
+        "atan2": sp.atan2,
+        "asin": sp.asin,
+    }
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
         return sp.Matrix([list(r) for r in rows])
@@ -67,21 +75,6 @@ class SympyBackend(Backend):
     def to_numpy(self, x: Expr) -> np.ndarray:
         a = np.array(sp.Matrix(x).evalf(), dtype=float)
         return a.reshape(-1) if a.shape[1] == 1 else a
-
-    def sin(self, x: Expr) -> Expr:
-        return sp.sin(x)
-
-    def cos(self, x: Expr) -> Expr:
-        return sp.cos(x)
-
-    def fabs(self, x: Expr) -> Expr:
-        return sp.Abs(x)
-
-    def atan2(self, y: Expr, x: Expr) -> Expr:
-        return sp.atan2(y, x)
-
-    def asin(self, x: Expr) -> Expr:
-        return sp.asin(x)
 
     def symbols(self, name: str, n: int) -> Expr:
         return sp.Matrix(sp.symbols(f"{name}_0:{n}", real=True))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, NoReturn, TextIO
 
 __all__ = [
@@ -20,6 +20,8 @@ __all__ = [
     "positive",
     "progress_stream",
     "six",
+    "subcommand",
+    "vessel_option",
 ]
 
 EXIT_USAGE = 2
@@ -61,6 +63,20 @@ def six(
 ) -> None:
     """A six-number option (eta, nu or tau) of finite floats."""
     p.add_argument(flag, nargs=6, type=finite, default=list(default), metavar=names, help=help)
+
+
+def subcommand(
+    sub: Any, name: str, run: Callable[[argparse.Namespace], int], help: str, description: str
+) -> argparse.ArgumentParser:
+    """The parser of subcommand ``name``, which ``run`` carries out."""
+    p: argparse.ArgumentParser = sub.add_parser(name, help=help, description=description)
+    p.set_defaults(func=run)
+    return p
+
+
+def vessel_option(p: argparse.ArgumentParser, help: str) -> None:
+    """``--vessel FILE``: a vessel file or the name of a shipped vessel."""
+    p.add_argument("--vessel", metavar="FILE", help=help)
 
 
 def flag_names(p: argparse.ArgumentParser, **flags: str) -> None:

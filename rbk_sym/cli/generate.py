@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import Any
 
-from rbk_sym.cli.common import finite, flag_names, positive
+from rbk_sym.cli.common import finite, flag_names, positive, subcommand, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -14,19 +14,20 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: Any) -> None:
     """Register ``generate``."""
-    g = sub.add_parser(
+    g = subcommand(
+        sub,
         "generate",
+        run,
         help="emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report",
         description="Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
         "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
         "verification report into DIR.",
     )
-    g.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
+    vessel_option(g, "vessel TOML file (default: built-in example)")
     g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
     g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
-    g.set_defaults(func=run)
     flag_names(g, prefix="--prefix", out_dir="--out")
 
 

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import flag_names, progress_stream
+from rbk_sym.cli.common import flag_names, progress_stream, subcommand
 from rbk_sym.names import TAU_NAMES
 
 __all__ = ["add_parser", "run"]
@@ -18,8 +18,10 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: Any) -> None:
     """Register ``identify``."""
-    i = sub.add_parser(
+    i = subcommand(
+        sub,
         "identify",
+        run,
         help="estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion",
         description="Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) "
         "= Y theta, physically consistent by construction. The CSV needs a header with t, "
@@ -52,7 +54,6 @@ def add_parser(sub: Any) -> None:
     i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
     i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
     i.add_argument("--json", action="store_true", help="print one JSON object")
-    i.set_defaults(func=run)
     flag_names(i, model="--model", constraint="--constraint", half_width="--half-width")
 
 

@@ -7,7 +7,7 @@ import json
 import sys
 from typing import Any
 
-from rbk_sym.cli.common import flag_names, progress_stream
+from rbk_sym.cli.common import flag_names, progress_stream, subcommand, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -29,18 +29,19 @@ def add_parser(sub: Any) -> None:
     """Register ``nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
 
-    n = sub.add_parser(
+    n = subcommand(
+        sub,
         "nmpc",
+        run,
         help="run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)",
         description="Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
         "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps.",
     )
-    n.add_argument("--vessel", metavar="FILE", help="vessel (default: the nmpc_benchmark body)")
+    vessel_option(n, "vessel (default: the nmpc_benchmark body)")
     n.add_argument("--solver", choices=SOLVERS, default="rti")
     n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
-    n.set_defaults(func=run)
     flag_names(n, steps="--steps", plot="--plot")
 
 

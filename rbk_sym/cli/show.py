@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, six
+from rbk_sym.cli.common import finite, six, subcommand, vessel_option
+from rbk_sym.functions import QUANTITIES
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx
@@ -21,14 +22,8 @@ NP = NUMPY
 __all__ = ["add_parser", "format_matrix", "run", "show_data", "show_text"]
 
 
-_TITLES = {
-    "M_RB": "rigid-body system inertia matrix about the CO, H^T M_RB^CG H (Property 3.1)",
-    "I_b": "inertia dyadic about the CO, I_g - m S^2(r_bg) (3.36)",
-    "C_RB_rbody": "C_RB = H^T C_RB^CG H, as MSS rbody returns it",
-    "C_RB_co": "C_RB, linear-velocity-independent parametrization with I_b (3.63)",
-    "C_RB_lagrangian": "C_RB, Lagrangian parametrization (Theorem 3.2), as MSS m2c",
-    "coriolis": "C_RB(nu) nu, the same from every parametrization [X Y Z K M N]",
-    "C_RB_lin": "linearized C*_RB = M_RB L U about nu_0 = [U 0 0 0 0 0] (3.67)",
+#: What ``show`` prints below the catalogue's quantities: the marine-craft terms.
+_CRAFT_TITLES = {
     "M": "system inertia matrix M = M_RB + M_A",
     "C_A": "added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A",
     "D": "damping force D(nu_r) nu_r [X Y Z K M N]",
@@ -36,6 +31,8 @@ _TITLES = {
     "nudot": "nu_dot from the full model at eta, nu, tau",
     "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu]",
 }
+#: The catalogue's quantities ``show`` prints (those with a title), in catalogue order.
+_SHOWN = tuple(q for q in QUANTITIES if q.title)
 
 
 def _clean(a: np.ndarray) -> Any:
@@ -61,6 +58,7 @@ def show_data(
     tau_a = np.asarray(tau, dtype=float)
     R = np.asarray(Rzyx(*eta_a[3:]), dtype=float)
     nu_r = nu_a - np.asarray(craft.nu_c(NP, R), dtype=float)
+    inputs = {"nu": nu_a, "U": float(U), "tau": tau_a}
     return {
         "vessel": vessel.name,
         "nu": _clean(nu_a),
@@ -74,13 +72,7 @@ def show_data(
         "g": _clean(craft.restoring_force(NP, eta_a[:3], R)),
         "nudot": _clean(craft.nudot(NP, eta_a[:3], R, nu_a, tau_a)),
         "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),
-        "M_RB": _clean(b.M_RB()),
-        "I_b": _clean(b.I_b()),
-        "C_RB_rbody": _clean(b.C_RB_rbody(nu_a)),
-        "C_RB_co": _clean(b.C_RB_co(nu_a)),
-        "C_RB_lagrangian": _clean(b.C_RB_lagrangian(nu_a)),
-        "coriolis": _clean(b.coriolis(nu_a)),
-        "C_RB_lin": _clean(b.C_RB_lin(float(U))),
+        **{q.name: _clean(q.build(b, inputs)[0]) for q in _SHOWN},
     }
 
 
@@ -112,19 +104,22 @@ def show_text(data: dict[str, Any]) -> str:
         f"eta = [{eta}]    tau = [{tau}]",
         "",
     ]
-    for key, title in _TITLES.items():
+    titles = {q.name: q.title for q in _SHOWN} | _CRAFT_TITLES
+    for key, title in titles.items():
         out += [f"% {title}", format_matrix(key, data[key]), ""]
     return "\n".join(out)
 
 
 def add_parser(sub: Any) -> None:
     """Register ``show``."""
-    s = sub.add_parser(
+    s = subcommand(
+        sub,
         "show",
+        run,
         help="print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB",
         description="Print the chapter's matrices for a vessel (default: the chapter's example).",
     )
-    s.add_argument("--vessel", metavar="FILE", help="vessel TOML file (default: built-in example)")
+    vessel_option(s, "vessel TOML file (default: built-in example)")
     six(
         s,
         "--nu",
@@ -145,7 +140,6 @@ def add_parser(sub: Any) -> None:
     )
     six(s, "--tau", TAU_NAMES, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
-    s.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -8,7 +8,15 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import finite, flag_names, positive, progress_stream, six
+from rbk_sym.cli.common import (
+    finite,
+    flag_names,
+    positive,
+    progress_stream,
+    six,
+    subcommand,
+    vessel_option,
+)
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -17,15 +25,15 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: Any) -> None:
     """Register ``simulate``."""
-    m = sub.add_parser(
+    m = subcommand(
+        sub,
         "simulate",
+        run,
         help="integrate the marine-craft model under a constant tau (CasADi CVODES)",
         description="Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
         "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot.",
     )
-    m.add_argument(
-        "--vessel", metavar="FILE", help="vessel file or shipped name (default: example)"
-    )
+    vessel_option(m, "vessel file or shipped name (default: example)")
     six(m, "--eta0", ETA_NAMES, [0.0] * 6, "m and rad (default 0)")
     six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
     six(m, "--tau", TAU_NAMES, [0.0] * 6, "N, N m (default 0)")
@@ -55,7 +63,6 @@ def add_parser(sub: Any) -> None:
     m.add_argument(
         "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
     )
-    m.set_defaults(func=run)
     flag_names(m, plot="--plot")
 
 

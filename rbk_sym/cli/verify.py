@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from rbk_sym.cli.common import flag_names
+from rbk_sym.cli.common import flag_names, subcommand, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -13,14 +13,16 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: Any) -> None:
     """Register ``verify``."""
-    v = sub.add_parser(
+    v = subcommand(
+        sub,
         "verify",
+        run,
         help="prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report",
         description="Prove the chapter's identities for a fully symbolic body (default) or a "
         "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
         "Exit status 0: all passed, 1: a check failed, 2: bad input.",
     )
-    v.add_argument("--vessel", metavar="FILE", help="verify for this vessel's numbers")
+    vessel_option(v, "verify for this vessel's numbers")
     v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
     v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")
     v.add_argument(
@@ -28,7 +30,6 @@ def add_parser(sub: Any) -> None:
         action="store_true",
         help="leave out timings and bound errors by a decade: byte-identical on every machine",
     )
-    v.set_defaults(func=run)
     flag_names(v, samples="--samples", out_dir="--out")
 
 

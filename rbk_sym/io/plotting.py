@@ -7,7 +7,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["pyplot", "save_png"]
+__all__ = ["finish", "pyplot", "save_png"]
 
 
 def pyplot() -> Any:
@@ -20,6 +20,14 @@ def pyplot() -> Any:
     except ImportError:  # an optional dependency: say how to get it
         raise ValueError("plot: needs matplotlib (pip install 'rbk-sym[plot]')") from None
     return plt
+
+
+def finish(fig: Any, axes: Any, title: str, path: str | Path) -> None:
+    """Grid every axis, title the figure and save it (:func:`save_png`)."""
+    for a in axes.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    save_png(fig, path)
 
 
 def save_png(fig: Any, path: str | Path) -> None:

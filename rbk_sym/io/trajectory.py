@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.io.atomic import write_files_atomically
-from rbk_sym.io.plotting import pyplot, save_png
+from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.marine.craft import MarineCraft, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
 from rbk_sym.marine.simulate import Trajectory, energies
@@ -95,7 +95,4 @@ def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: st
         ax[1, 2].plot(t, T + V - V[0], label="total")
     ax[1, 2].set(xlabel="t (s)", ylabel="J", title="energy")
     ax[1, 2].legend()
-    for a in ax.flat:
-        a.grid(True, alpha=0.3)
-    fig.suptitle(title)
-    save_png(fig, path)
+    finish(fig, ax, title, path)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rbk_sym.io.plotting import pyplot, save_png
+from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.mpc.closed_loop import ClosedLoop
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 
@@ -50,7 +50,4 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     ax[1, 2].axhline(run.u_min[3], color="k", ls="--", lw=0.8)
     ax[1, 2].set(xlabel="t (s)", ylabel="N m", title="moments")
     ax[1, 2].legend()
-    for a in ax.flat:
-        a.grid(True, alpha=0.3)
-    fig.suptitle(title)
-    save_png(fig, path)
+    finish(fig, ax, title, path)

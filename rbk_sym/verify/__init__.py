@@ -5,24 +5,14 @@
 the result.
 """
 
+from rbk_sym.verify import report
 from rbk_sym.verify.engine import run_verification
-from rbk_sym.verify.report import (
-    CheckResult,
-    MethodResult,
-    Report,
-    report_files,
-    report_json,
-    report_markdown,
-    report_text,
-)
+from rbk_sym.verify.report import CheckResult as CheckResult
+from rbk_sym.verify.report import MethodResult as MethodResult
+from rbk_sym.verify.report import Report as Report
+from rbk_sym.verify.report import report_files as report_files
+from rbk_sym.verify.report import report_json as report_json
+from rbk_sym.verify.report import report_markdown as report_markdown
+from rbk_sym.verify.report import report_text as report_text
 
-__all__ = [
-    "CheckResult",
-    "MethodResult",
-    "Report",
-    "report_files",
-    "report_json",
-    "report_markdown",
-    "report_text",
-    "run_verification",
-]
+__all__ = ["run_verification", *report.__all__]
