@@ -8,7 +8,6 @@ and ``.rbk-sym-manifest`` (the files a run generated, so the next run replaces o
 
 from __future__ import annotations
 
-import json
 import keyword
 import os
 import re
@@ -21,6 +20,7 @@ import numpy as np
 from codegen.c_file import comment_safe, render_header, render_source
 from codegen.routines import craft_routines, parametric_routines, vessel_routines
 from rbk_sym.io.atomic import umask, write_files_atomically
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
@@ -104,7 +104,7 @@ def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -
         arrays="\n".join(_c_array(n, a) for n, a in arrays),
     )  # fmt: skip
     return {
-        "linear_model.json": json.dumps(data, indent=2) + "\n",
+        "linear_model.json": json_dumps(data) + "\n",
         f"include/{prefix}_linear_model.h": header,
     }
 

@@ -24,7 +24,10 @@ REL_TOL = 1e-9
 def _number(x: Any, field: str) -> float:
     if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
         raise ValueError(f"{field}: must be a number (got {x!r})")
-    return float(x)
+    try:
+        return float(x)
+    except OverflowError:  # an integer of hundreds of digits
+        raise ValueError(f"{field}: {str(x)[:20]}... is beyond double precision") from None
 
 
 def check_mass(m: Any, field: str = "mass") -> float:
@@ -77,8 +80,8 @@ def check_inertia(tensor: Any, field: str = "inertia_cg", triangle: bool = True)
             f"{field}: must be symmetric ({field}[{i}][{j}] = {A[i, j]!r} but "
             f"{field}[{j}][{i}] = {A[j, i]!r})"
         )
-    A = (A + A.T) / 2
-    lam = np.linalg.eigvalsh(A)
+    A = 0.5 * A + 0.5 * A.T  # halves first: no overflow near the double range
+    lam = np.linalg.eigvalsh(A / scale) * scale  # scaled: entries near the double range
     if lam[0] <= REL_TOL * scale:
         raise ValueError(
             f"{field}: must be positive definite (smallest eigenvalue {lam[0]:.6g} kg m^2)"
@@ -107,13 +110,13 @@ def check_symmetric(A: np.ndarray, field: str) -> np.ndarray:
             f"{field}: must be symmetric ({field}[{i}][{j}] = {A[i, j]!r} but "
             f"{field}[{j}][{i}] = {A[j, i]!r})"
         )
-    return (A + A.T) / 2
+    return 0.5 * A + 0.5 * A.T
 
 
 def check_psd(A: np.ndarray, field: str, rule: str, strict: bool = False) -> None:
     """Symmetric ``A`` positive semidefinite (or definite when ``strict``), up to round-off."""
-    lam = np.linalg.eigvalsh((A + A.T) / 2)
     scale = float(np.max(np.abs(A))) or 1.0
+    lam = np.linalg.eigvalsh(0.5 * A / scale + 0.5 * A.T / scale) * scale
     bad = lam[0] <= REL_TOL * scale if strict else lam[0] < -REL_TOL * scale
     if bad:
         raise ValueError(f"{field}: {rule} (smallest eigenvalue {lam[0]:.6g})")

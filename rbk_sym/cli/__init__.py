@@ -1,22 +1,27 @@
-"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc``, ``identify``.
+"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc`` and more.
 
-One module per subcommand, each with ``add_parser(sub)``; user mistakes give one line on
-stderr and exit status 2.
+One module per subcommand (also ``identify`` and ``vessels``), each with ``add_parser(sub)``;
+user mistakes give one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from rbk_sym.cli import generate, identify, nmpc, show, simulate, verify
-from rbk_sym.cli.common import EXIT_USAGE, Parser, cli_message
+import numpy as np
+
+from rbk_sym.cli import generate, identify, nmpc, show, simulate, verify, vessels
+from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message
+from rbk_sym.errors import NumericalError
 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, nmpc, identify)
+SUBCOMMANDS = (show, verify, generate, simulate, nmpc, identify, vessels)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,15 +33,46 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _one_line(e: BaseException) -> str:
+    """The first line of an exception's message (CasADi's span many)."""
+    text = str(e).strip() or e.__class__.__name__
+    return text.splitlines()[0]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``rbk-sym`` console script and ``python -m rbk_sym``."""
+    """Entry point of the ``rbk-sym`` console script and ``python -m rbk_sym``.
+
+    Exit status: 0 success, 1 a check failed or the run failed numerically, 2 bad input
+    (including files that cannot be read or written), 130 interrupted. Every error is one line
+    on stderr, never a traceback.
+    """
     args = build_parser().parse_args(argv)
+    flags = getattr(args, "flags", {})
+    err = lambda msg: print(f"rbk-sym {args.command}: error: {msg}", file=sys.stderr)  # noqa: E731
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            # finiteness is checked where it matters; warnings would precede the one line
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.func(args))
     except ValueError as e:
-        msg = cli_message(str(e), getattr(args, "flags", {}))
-        print(f"rbk-sym {args.command}: error: {msg}", file=sys.stderr)
+        err(cli_message(_one_line(e), flags))
         return EXIT_USAGE
+    except NumericalError as e:
+        err(cli_message(_one_line(e), flags))
+        return EXIT_FAILED
+    except BrokenPipeError:  # the reader went away (`rbk-sym show --json | head`)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_FAILED
+    except OSError as e:
+        where = f"{e.filename}: " if e.filename else ""
+        err(f"{where}{e.strerror or _one_line(e)}")
+        return EXIT_USAGE
+    except (MemoryError, OverflowError, RecursionError) as e:
+        err(f"the input is too large to handle ({e.__class__.__name__}: {_one_line(e)})")
+        return EXIT_USAGE
+    except RuntimeError as e:  # CasADi's integrators and solvers raise these
+        err(f"numerical failure: {_one_line(e)}")
+        return EXIT_FAILED
     except KeyboardInterrupt:
         print(f"rbk-sym {args.command}: interrupted", file=sys.stderr)
         return 130

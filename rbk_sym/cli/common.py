@@ -8,11 +8,13 @@ rewrites the message to name the flag the user typed.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn, TextIO
 
 __all__ = [
+    "EXIT_FAILED",
     "EXIT_USAGE",
     "Parser",
     "finite",
@@ -24,11 +26,26 @@ __all__ = [
     "vessel_option",
 ]
 
+EXIT_FAILED = 1
 EXIT_USAGE = 2
 
 
+#: Every negative float Python's ``repr`` prints (``-5.2e-06``, ``-1e+300``, ``-inf``), which
+#: argparse would otherwise take for an option (it knows only ``-12`` and ``-1.5``).
+NEGATIVE_NUMBER = re.compile(
+    r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$|^-(?:inf|infinity|nan)$", re.I
+)
+
+
 class Parser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose usage errors exit with :data:`EXIT_USAGE`."""
+    """An ``ArgumentParser`` that exits with :data:`EXIT_USAGE` and reads negative numbers.
+
+    Every float Python's ``repr`` prints, negative ones included, is taken as a value.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         """Print the usage error and exit with status 2."""

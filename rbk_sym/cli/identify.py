@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -11,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.cli.common import flag_names, progress_stream, subcommand
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.names import TAU_NAMES
 
 __all__ = ["add_parser", "run"]
@@ -119,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     if args.json:
-        print(json.dumps(est.to_json(), indent=2))
+        print(json_dumps(est.to_json()))
         return 0
     print(_text(est))
     if args.out:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
 from rbk_sym.cli.common import flag_names, progress_stream, subcommand, vessel_option
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
 
         plot_closed_loop(args.plot, loop, f"rbk-sym nmpc: {vessel.name}, {args.solver}")
     if args.json:
-        print(json.dumps({k: fig[k] for k in JSON_KEYS}, indent=2))
+        print(json_dumps({k: fig[k] for k in JSON_KEYS}))
         return 0
     t, it = fig["solve_ms"], fig["iterations"]
     print(f"vessel {vessel.name}, solver {args.solver}, {fig['steps']} steps of 0.1 s")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from collections.abc import Sequence
 from typing import Any
 
@@ -12,6 +11,7 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli.common import finite, six, subcommand, vessel_option
 from rbk_sym.functions import QUANTITIES
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx
@@ -146,5 +146,5 @@ def run(args: argparse.Namespace) -> int:
     """Print the quantities of :func:`show_data`, as text or JSON."""
     vessel = load_vessel(args.vessel)
     data = show_data(vessel, args.nu, args.U, args.eta, args.tau)
-    print(json.dumps(data, indent=2) if args.json else show_text(data))
+    print(json_dumps(data) if args.json else show_text(data))
     return 0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 import numpy as np
@@ -17,6 +16,7 @@ from rbk_sym.cli.common import (
     subcommand,
     vessel_option,
 )
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -104,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s")
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(json_dumps(info))
         return 0
     fmt = lambda v: " ".join(f"{x:.6g}" for x in v)  # noqa: E731
     print(f"vessel {vessel.name}: {args.dofs} {info['attitude']} model, {info['integrator']}, "
@@ -145,7 +145,7 @@ def _excite(args: argparse.Namespace, vessel: Vessel) -> int:
     info = {"vessel": vessel.name, "log": args.log, "samples": len(log.t), "T": float(log.t[-1]),
             "noise": args.noise, "accel_columns": args.accel}  # fmt: skip
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(json_dumps(info))
     else:
         noise = f", noise {args.noise:g} x RMS" if args.noise else ""
         print(f"vessel {vessel.name}: multi-sine excitation, {len(log.t)} samples "

@@ -31,13 +31,14 @@ file and the field.
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
 from rbk_sym.rigid.body import RigidBody
@@ -64,7 +65,14 @@ _TOP_KEYS = {
     "current": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
-SHIPPED_VESSELS = ("example", "otter", "remus100", "supply", "nmpc_benchmark")
+#: The shipped vessels by name: the ``vessels/*.toml`` of the package.
+SHIPPED_VESSELS: tuple[str, ...] = tuple(
+    sorted(
+        f.name.removesuffix(".toml")
+        for f in resources.files("rbk_sym").joinpath("vessels").iterdir()
+        if f.name.endswith(".toml")
+    )
+)
 _RB_KEYS = {"mass", "r_bg", "radii_of_gyration", "inertia_cg", "enforce_triangle_inequality"}
 
 
@@ -79,6 +87,8 @@ class Vessel:
     craft: MarineCraft | None = None
     #: ``rigid_body.enforce_triangle_inequality`` of the file.
     triangle: bool = True
+    #: The name it was loaded by when it is a shipped vessel, else "".
+    shipped: str = ""
 
     @property
     def model(self) -> MarineCraft:
@@ -239,7 +249,10 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
 def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     """Parse and validate a vessel from TOML text; errors are prefixed with ``source``."""
     try:
-        data = tomllib.loads(text)
+        try:
+            data = tomllib.loads(text)
+        except RecursionError:
+            raise ValueError("tables or arrays are nested too deeply") from None
         _require_keys(data, set(_TOP_KEYS), {k for k, req in _TOP_KEYS.items() if req}, "")
         name = data["name"]
         if not isinstance(name, str) or not name.strip():
@@ -249,6 +262,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
             raise ValueError("description: must be a string")
         body = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
+        _check_derived(craft if craft is not None else MarineCraft(body))
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
@@ -258,15 +272,66 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     return Vessel(name, body, source, description, craft, triangle)
 
 
+def _check_derived(craft: MarineCraft) -> None:
+    """The matrices the model is built from fit in double precision (``ValueError`` if not)."""
+    with np.errstate(all="ignore"):
+        M_RB = np.asarray(craft.body.M_RB(), dtype=float)
+        M = np.asarray(craft.M(), dtype=float)
+        mats = {"damping": craft.D, "damping.quadratic_diagonal": craft.d_quad}
+        if isinstance(craft.restoring, Surface):
+            mats["restoring"] = craft.restoring.G
+    if not np.all(np.isfinite(M_RB)):
+        raise ValueError(
+            "rigid_body: M_RB overflows double precision (mass, r_bg or the inertia is too "
+            "large; use SI units)"
+        )
+    if not np.all(np.isfinite(M)):
+        raise ValueError("added_mass: M = M_RB + M_A overflows double precision")
+    cond = float(np.linalg.cond(M))
+    if not np.isfinite(cond) or cond > 1e14:
+        raise ValueError(
+            f"rigid_body: M = M_RB + M_A is singular to double precision (condition number "
+            f"{cond:.3g}); mass and inertia must be of physical size, in SI units"
+        )
+    for field, a in mats.items():
+        if not np.all(np.isfinite(np.asarray(a, dtype=float))):
+            raise ValueError(f"{field}: overflows double precision")
+    with np.errstate(all="ignore"):  # the model's own inverse (adjugates) and one evaluation
+        M_inv = np.asarray(craft.body.M_RB_inv(), dtype=float)
+        xdot = np.asarray(craft.xdot(np.r_[np.zeros(6), np.ones(6)], np.ones(6)), dtype=float)
+    if not (np.all(np.isfinite(M_inv)) and np.all(np.isfinite(xdot))):
+        raise ValueError(
+            "rigid_body: M_RB^-1 or the model is not finite in double precision (mass or "
+            "inertia too small or too large; use SI units)"
+        )
+
+
 def load_vessel(path: str | Path | None = None) -> Vessel:
-    """Load a vessel file, a shipped vessel by name (:data:`SHIPPED_VESSELS`), or the default."""
-    if path is None or str(path) in SHIPPED_VESSELS:
-        fname = DEFAULT_VESSEL if path is None else f"{path}.toml"
-        text = resources.files("rbk_sym").joinpath("vessels").joinpath(fname).read_text("utf-8")
-        return parse_vessel(text, f"<built-in {fname}>")
-    p = Path(path)
-    try:
-        text = p.read_text("utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise ValueError(f"{p}: cannot read vessel file ({e.__class__.__name__}: {e})") from None
-    return parse_vessel(text, str(p))
+    """Load a vessel file, a shipped vessel by name (:data:`SHIPPED_VESSELS`), or the default.
+
+    A path that exists wins over a shipped vessel of the same name.
+    """
+    if path is None:
+        return _shipped(DEFAULT_VESSEL.removesuffix(".toml"))
+    name = str(path)
+    if not name:
+        raise ValueError(f"vessel: must not be empty ({_SHIPPED_HINT})")
+    p = Path(name)
+    if not p.exists() and not p.is_symlink():
+        if name in SHIPPED_VESSELS:
+            return _shipped(name)
+        raise ValueError(
+            f"vessel: {name}: no such file, and not a shipped vessel ({_SHIPPED_HINT})"
+        )
+    return parse_vessel(read_input_text(p, "vessel", MAX_VESSEL_BYTES), str(p))
+
+
+#: Largest vessel file read (a vessel file is a few kB).
+MAX_VESSEL_BYTES = 1 << 20
+_SHIPPED_HINT = f"shipped: {', '.join(SHIPPED_VESSELS)}; `rbk-sym vessels` lists them"
+
+
+def _shipped(name: str) -> Vessel:
+    text = resources.files("rbk_sym").joinpath("vessels", f"{name}.toml").read_text("utf-8")
+    v = parse_vessel(text, f"<built-in {name}.toml>")
+    return replace(v, shipped=name)

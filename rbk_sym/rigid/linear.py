@@ -55,9 +55,22 @@ def expm(Z: np.ndarray) -> np.ndarray:
 
 
 def zoh(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact zero-order hold: ``expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]``."""
+    """Exact zero-order hold: ``expm([[A, B], [0, 0]] dt) = [[A_d, B_d], [0, I]]``.
+
+    ``ValueError`` naming ``dt`` when the discretized model does not fit in double precision.
+    """
     n, m = B.shape
     Z = np.zeros((n + m, n + m))
-    Z[:n, :n], Z[:n, n:] = A * dt, B * dt
-    E = expm(Z)
+    with np.errstate(all="ignore"):
+        Z[:n, :n], Z[:n, n:] = A * dt, B * dt
+    norm = float(np.abs(Z).sum(axis=1).max()) if Z.size else 0.0
+    if not np.isfinite(norm) or norm > 2.0**1000:  # scaling by 2^-s itself would overflow
+        raise ValueError(
+            f"dt: {dt!r} s is too long for this model (|[A, B] dt| = {norm:.3g}; the "
+            "zero-order hold would overflow)"
+        )
+    with np.errstate(all="ignore"):
+        E = expm(Z)
+    if not np.all(np.isfinite(E)):
+        raise ValueError(f"dt: {dt!r} s is too long for this model (A_d, B_d overflow)")
     return E[:n, :n], E[:n, n:]

@@ -6,10 +6,10 @@ The Markdown and JSON are what ``rbk-sym verify`` and ``rbk-sym generate`` write
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from typing import Any
 
+from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import preamble
 from rbk_sym.rigid.sname import derive_sname
 
@@ -164,7 +164,7 @@ def report_markdown(rep: Report) -> str:
 
 def report_json(rep: Report) -> str:
     """The report as JSON text (``verification.json``)."""
-    return json.dumps(rep.to_json(), indent=2) + "\n"
+    return json_dumps(rep.to_json()) + "\n"
 
 
 def report_text(rep: Report) -> str:

@@ -1,0 +1,131 @@
+"""Checks on the paths a run reads and writes, before any work is done.
+
+Each failure is a ``ValueError`` that names the parameter (``out_dir``, ``csv``, ...) and the
+rule, so a bad path is reported before a long computation, never as a traceback after it.
+Inputs are read whole, as text, from regular files of bounded size.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+__all__ = [
+    "MAX_INPUT_BYTES",
+    "check_distinct",
+    "check_output_dir",
+    "check_output_file",
+    "read_input_text",
+]
+
+#: Largest input file read (vessel files and logs): 1 GiB.
+MAX_INPUT_BYTES = 1 << 30
+
+
+def _name(param: str, path: str | Path) -> Path:
+    if not str(path):
+        raise ValueError(f"{param}: must not be empty")
+    if "\0" in str(path):
+        raise ValueError(f"{param}: must not contain a NUL character")
+    return Path(path)
+
+
+def _check_length(param: str, p: Path) -> None:
+    """Each component within NAME_MAX, the whole within PATH_MAX, of the nearest existing dir."""
+    base = _existing_ancestor(p)
+    name_max = _pathconf(base, "PC_NAME_MAX", 255)
+    path_max = _pathconf(base, "PC_PATH_MAX", 4096)
+    for part in p.parts:
+        if len(os.fsencode(part)) > name_max:
+            raise ValueError(f"{param}: the name {part[:40]!r}... is longer than {name_max} bytes")
+    if len(os.fsencode(str(p.absolute()))) >= path_max:
+        raise ValueError(f"{param}: the path is longer than {path_max} bytes")
+
+
+def _pathconf(p: Path, name: str, default: int) -> int:
+    try:
+        return int(os.pathconf(p, name))
+    except (OSError, ValueError, AttributeError):
+        return default
+
+
+def _existing_ancestor(p: Path) -> Path:
+    q = p.absolute()
+    while not q.exists() and q != q.parent:
+        q = q.parent
+    return q
+
+
+def _check_creatable(param: str, p: Path) -> None:
+    """The nearest existing ancestor is a writable directory (so ``p`` can be made)."""
+    if p.is_symlink() and not p.exists():
+        raise ValueError(f"{param}: {p} is a dangling symbolic link")
+    base = _existing_ancestor(p.parent if not p.exists() else p)
+    if not base.is_dir():
+        raise ValueError(f"{param}: {base} exists and is not a directory")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise ValueError(f"{param}: {base} is not writable")
+
+
+def check_output_dir(path: str | Path, param: str) -> Path:
+    """A directory that exists or can be made, with a usable name."""
+    p = _name(param, path)
+    _check_length(param, p)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{param}: {p} exists and is not a directory")
+    _check_creatable(param, p)
+    return p
+
+
+def check_output_file(path: str | Path, param: str) -> Path:
+    """A file that can be written (its directory exists or can be made); not a directory."""
+    p = _name(param, path)
+    _check_length(param, p)
+    if p.is_dir():
+        raise ValueError(f"{param}: {p} is a directory")
+    if p.exists() and not p.is_file():
+        raise ValueError(f"{param}: {p} exists and is not a regular file")
+    _check_creatable(param, p)
+    return p
+
+
+def check_distinct(
+    inputs: Mapping[str, str | Path | None], outputs: Mapping[str, str | Path | None]
+) -> None:
+    """No output is one of the inputs, nor another output (an input is never overwritten)."""
+    seen: dict[str, str] = {}
+    for param, path in inputs.items():
+        if path:
+            seen[os.path.realpath(path)] = param
+    for param, path in outputs.items():
+        if not path:
+            continue
+        real = os.path.realpath(path)
+        if real in seen:
+            raise ValueError(f"{param}: {path} is also {seen[real]}; refusing to overwrite it")
+        seen[real] = param
+
+
+def read_input_text(path: str | Path, param: str, limit: int = MAX_INPUT_BYTES) -> str:
+    """The UTF-8 text of a regular file (a UTF-8 byte-order mark is accepted and dropped)."""
+    p = _name(param, path)
+    try:
+        st = p.stat()
+    except OSError as e:
+        raise ValueError(f"{param}: cannot read {p} ({e.strerror})") from None
+    if not os.path.isfile(p):
+        raise ValueError(f"{param}: {p} is not a regular file")
+    if st.st_size > limit:
+        raise ValueError(f"{param}: {p} is {st.st_size} bytes; the limit is {limit}")
+    try:
+        with open(p, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as e:
+        raise ValueError(f"{param}: cannot read {p} ({e.strerror})") from None
+    if len(data) > limit:
+        raise ValueError(f"{param}: {p} is larger than {limit} bytes")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{param}: {p} is not UTF-8 text (byte {e.start})") from None
