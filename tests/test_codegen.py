@@ -338,7 +338,7 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
     with (out / ".rbk-sym-manifest").open("a") as fh:
         fh.write("src/old_generated.c\n")
     files, _ = generate_files(load_vessel(), "rbk_example", 1.0, 0.1)
-    from codegen.project import write_tree
+    from codegen.tree import write_tree
 
     write_tree(out, files)
     assert (out / "notes.txt").read_text() == "mine"
@@ -347,8 +347,10 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
     clash = tmp_path / "clash"
     (clash / "src").mkdir(parents=True)
     (clash / "src" / "rbk.c").write_text("a user's own file")
-    with pytest.raises(ValueError, match="refusing to overwrite"):
+    with pytest.raises(ValueError, match="not empty and no rbk-sym run wrote it"):
         write_tree(clash, files)
+    with pytest.raises(ValueError, match="refusing to overwrite"):
+        write_tree(clash, files, force=True)  # even when asked, a user's file is not replaced
     assert (clash / "src" / "rbk.c").read_text() == "a user's own file"
     assert sorted(p.name for p in clash.rglob("*")) == ["rbk.c", "src"]
 
@@ -385,7 +387,7 @@ def test_interrupted_write_leaves_previous_output_whole(
     import os
 
     import rbk_sym.io.atomic as atomic
-    from codegen.project import write_tree
+    from codegen.tree import write_tree
 
     out = tmp_path / "g"
     shutil.copytree(fresh, out)

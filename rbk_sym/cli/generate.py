@@ -28,14 +28,22 @@ def add_parser(sub: Any) -> None:
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
     g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
-    flag_names(g, prefix="--prefix", out_dir="--out")
+    g.add_argument(
+        "--force", action="store_true",
+        help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
+    )  # fmt: skip
+    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel")
 
 
 def run(args: argparse.Namespace) -> int:
     """Verify the model, then write the tree; exit 1 if the model fails its verification."""
-    from codegen.project import default_prefix, generate_files, validate_prefix, write_tree
+    from codegen.project import default_prefix, generate_files, validate_prefix
+    from codegen.tree import check_tree, write_tree
     from rbk_sym.verify import report_files, run_verification
 
+    if args.prefix is not None:
+        validate_prefix(args.prefix)
+    check_tree(args.out, force=args.force)
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
     print("rbk-sym generate: verifying the model ...", file=sys.stderr)
@@ -46,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         return 1
     print(f"rbk-sym generate: emitting C for {prefix} ...", file=sys.stderr)
     files, flops = generate_files(vessel, prefix, args.U, args.dt, report_files(rep))
-    written = write_tree(args.out, files)
+    written = write_tree(args.out, files, force=args.force)
     print(f"wrote {len(written)} files to {args.out}")
     for name in sorted(flops):
         print(f"  {name:28} {flops[name]:5d} flops")

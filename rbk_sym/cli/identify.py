@@ -11,6 +11,7 @@ import numpy as np
 
 from rbk_sym.cli.common import flag_names, progress_stream, subcommand
 from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.names import TAU_NAMES
 
 __all__ = ["add_parser", "run"]
@@ -54,7 +55,16 @@ def add_parser(sub: Any) -> None:
     i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
     i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
     i.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(i, model="--model", constraint="--constraint", half_width="--half-width")
+    flag_names(
+        i,
+        model="--model",
+        constraint="--constraint",
+        half_width="--half-width",
+        out="--out",
+        name="--name",
+        data="--data",
+        vessel="--vessel",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -67,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.half_width < 2:
         raise ValueError(f"half_width: must be >= 2 (got {args.half_width})")
+    if args.name is not None and not args.name.strip():
+        raise ValueError("name: must not be empty")
+    if args.out is not None:
+        check_output_file(args.out, "out")
+    check_distinct({"data": args.data, "vessel": args.vessel}, {"out": args.out})
     prior = load_vessel(args.vessel) if args.vessel else None
     log = read_log(args.data)
     constraint = args.constraint or (

@@ -8,6 +8,7 @@ from typing import Any
 
 from rbk_sym.cli.common import flag_names, progress_stream, subcommand, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -42,13 +43,15 @@ def add_parser(sub: Any) -> None:
     n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(n, steps="--steps", plot="--plot")
+    flag_names(n, steps="--steps", plot="--plot", vessel="--vessel")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the closed loop; print its figures."""
     from rbk_sym.mpc.closed_loop import run_closed_loop
 
+    if args.plot is not None:
+        check_output_file(args.plot, "plot")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
     loop = run_closed_loop(vessel.model, args.solver, args.steps, progress=progress_stream(args))

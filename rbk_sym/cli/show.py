@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, six, subcommand, vessel_option
+from rbk_sym.cli.common import finite, flag_names, six, subcommand, vessel_option
 from rbk_sym.functions import QUANTITIES
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
@@ -140,6 +140,7 @@ def add_parser(sub: Any) -> None:
     )
     six(s, "--tau", TAU_NAMES, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
+    flag_names(s, vessel="--vessel")
 
 
 def run(args: argparse.Namespace) -> int:

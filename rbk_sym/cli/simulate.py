@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,7 @@ from rbk_sym.cli.common import (
     vessel_option,
 )
 from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -63,7 +65,7 @@ def add_parser(sub: Any) -> None:
     m.add_argument(
         "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
     )
-    flag_names(m, plot="--plot")
+    flag_names(m, plot="--plot", csv="--csv", log="--log", vessel="--vessel")
 
 
 def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
@@ -86,6 +88,13 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.trajectory import summary, write_csv, write_plot
     from rbk_sym.marine.simulate import simulate
 
+    outputs = {"csv": args.csv, "plot": args.plot, "log": args.log}
+    for param, path in outputs.items():
+        if path is not None:
+            check_output_file(path, param)
+    check_distinct(
+        {"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None}, outputs
+    )
     vessel = load_vessel(args.vessel)
     craft = vessel.model
     if args.excite:

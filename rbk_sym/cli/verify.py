@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from rbk_sym.cli.common import flag_names, subcommand, vessel_option
+from rbk_sym.io.paths import check_output_dir
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["add_parser", "run"]
@@ -30,7 +31,7 @@ def add_parser(sub: Any) -> None:
         action="store_true",
         help="leave out timings and bound errors by a decade: byte-identical on every machine",
     )
-    flag_names(v, samples="--samples", out_dir="--out")
+    flag_names(v, samples="--samples", out_dir="--out", vessel="--vessel")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -40,6 +41,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.samples < 1:
         raise ValueError(f"samples: must be >= 1 (got {args.samples})")
+    check_output_dir(args.out, "out_dir")
     vessel = load_vessel(args.vessel) if args.vessel else None
     rep = run_verification(vessel, samples=args.samples, timings=not args.reproducible)
     written = write_files_atomically(args.out, report_files(rep))

@@ -57,11 +57,14 @@ def _existing_ancestor(p: Path) -> Path:
     return q
 
 
-def _check_creatable(param: str, p: Path) -> None:
-    """The nearest existing ancestor is a writable directory (so ``p`` can be made)."""
+def _check_creatable(param: str, p: Path, is_dir: bool) -> None:
+    """The directory that will hold ``p`` exists, or can be made, in a writable directory.
+
+    For an existing directory ``p`` that is ``p`` itself.
+    """
     if p.is_symlink() and not p.exists():
         raise ValueError(f"{param}: {p} is a dangling symbolic link")
-    base = _existing_ancestor(p.parent if not p.exists() else p)
+    base = _existing_ancestor(p if is_dir and p.exists() else p.parent)
     if not base.is_dir():
         raise ValueError(f"{param}: {base} exists and is not a directory")
     if not os.access(base, os.W_OK | os.X_OK):
@@ -74,7 +77,7 @@ def check_output_dir(path: str | Path, param: str) -> Path:
     _check_length(param, p)
     if p.exists() and not p.is_dir():
         raise ValueError(f"{param}: {p} exists and is not a directory")
-    _check_creatable(param, p)
+    _check_creatable(param, p, is_dir=True)
     return p
 
 
@@ -86,7 +89,7 @@ def check_output_file(path: str | Path, param: str) -> Path:
         raise ValueError(f"{param}: {p} is a directory")
     if p.exists() and not p.is_file():
         raise ValueError(f"{param}: {p} exists and is not a regular file")
-    _check_creatable(param, p)
+    _check_creatable(param, p, is_dir=False)
     return p
 
 

@@ -7,6 +7,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from rbk_sym.io.atomic import umask
+
 __all__ = ["finish", "pyplot", "save_png"]
 
 
@@ -39,6 +41,7 @@ def save_png(fig: Any, path: str | Path) -> None:
     os.close(fd)
     try:
         fig.savefig(tmp, dpi=90)
+        os.chmod(tmp, 0o666 & ~umask())  # mkstemp makes 0600; give what open() would
         os.replace(tmp, p)
     finally:
         plt.close(fig)

@@ -1,0 +1,205 @@
+"""Nothing lost, nothing written outside the output: links, interruptions, races, inputs."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+import codegen.tree as tree
+from codegen.project import generate_files
+from codegen.tree import MANIFEST, write_tree
+from rbk_sym import load_vessel
+
+
+def _tree(d: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def two_vessels() -> tuple[dict[str, str], dict[str, str]]:
+    """The generated files of two vessels under one prefix (the same file names)."""
+    a, _ = generate_files(load_vessel("example"), "rbk_v", 1.0, 0.1)
+    b, _ = generate_files(load_vessel("otter"), "rbk_v", 1.0, 0.1)
+    return a, b
+
+
+def _as_tree(files: dict[str, str]) -> dict[str, bytes]:
+    return {k: v.encode() for k, v in files.items()}
+
+
+def _is_one_whole_run(out: Path, *runs: dict[str, str]) -> bool:
+    got = {k: v for k, v in _tree(out).items() if k != MANIFEST and not k.startswith("mine")}
+    return any(got == _as_tree(r) for r in runs)
+
+
+def _no_leftovers(out: Path) -> bool:
+    return not [
+        p
+        for p in out.parent.iterdir()
+        if p.name.startswith(f".{out.name}.rbk-") and "lock" not in p.name
+    ]
+
+
+def test_links_in_the_tree_are_never_followed(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
+    a, b = two_vessels
+    out, victim, elsewhere = tmp_path / "gen", tmp_path / "victim", tmp_path / "elsewhere"
+    victim.mkdir()
+    elsewhere.mkdir()
+    (victim / "precious.txt").write_text("keep me")
+    write_tree(out, a)
+    os.symlink(victim, out / "link")
+    with (out / MANIFEST).open("a") as fh:
+        fh.write("link/precious.txt\n")
+    shutil.rmtree(out / "include")
+    os.symlink(elsewhere, out / "include")  # headers must not land in `elsewhere`
+    write_tree(out, b)
+    assert (victim / "precious.txt").read_text() == "keep me"
+    assert list(elsewhere.iterdir()) == []
+    assert not (out / "include").is_symlink() and _is_one_whole_run(out, b)
+
+
+def test_user_files_are_carried_over(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
+    a, b = two_vessels
+    out = tmp_path / "gen"
+    write_tree(out, a)
+    (out / "mine.txt").write_text("notes")
+    (out / "include" / "mine.h").write_text("/* mine */")
+    (out / "build").mkdir()
+    (out / "build" / "x.o").write_text("obj")
+    write_tree(out, b)
+    assert (out / "mine.txt").read_text() == "notes"
+    assert (out / "include" / "mine.h").read_text() == "/* mine */"
+    assert (out / "build" / "x.o").read_text() == "obj"
+    assert _no_leftovers(out)
+
+
+@pytest.mark.parametrize("step", range(6))
+def test_an_interrupted_replace_leaves_one_whole_tree(
+    tmp_path: Path, two_vessels, monkeypatch, step: int
+) -> None:  # type: ignore[no-untyped-def]
+    """Stop the replacement at each rename or removal: DIR holds the old tree or the new one,
+    and the next run finishes the job with no leftovers."""
+    a, b = two_vessels
+    out = tmp_path / "gen"
+    write_tree(out, a)
+    (out / "mine.txt").write_text("notes")
+    calls = {"n": 0}
+    real_rename, real_rmtree = os.rename, shutil.rmtree
+
+    def stop(real):  # type: ignore[no-untyped-def]
+        def f(*args, **kw):  # type: ignore[no-untyped-def]
+            calls["n"] += 1
+            if calls["n"] == step + 1:
+                raise KeyboardInterrupt  # as if killed here
+            return real(*args, **kw)
+
+        return f
+
+    monkeypatch.setattr(tree.os, "rename", stop(real_rename))
+    monkeypatch.setattr(tree.shutil, "rmtree", stop(real_rmtree))
+    try:
+        write_tree(out, b)
+    except KeyboardInterrupt:
+        pass
+    monkeypatch.undo()
+    assert _is_one_whole_run(out, a, b) or (
+        not out.exists() and list(tmp_path.glob(".gen.rbk-old-*"))
+    )
+    write_tree(out, b)  # the next run recovers, and replaces
+    assert _is_one_whole_run(out, b) and (out / "mine.txt").read_text() == "notes"
+    assert _no_leftovers(out)
+
+
+def test_concurrent_runs_are_serialized(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
+    a, b = two_vessels
+    out = tmp_path / "gen"
+    errors: list[str] = []
+
+    def run(files: dict[str, str]) -> None:
+        for _ in range(20):
+            try:
+                write_tree(out, files)
+            except ValueError as e:
+                errors.append(str(e))
+
+    threads = [threading.Thread(target=run, args=(f,)) for f in (a, b)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert _is_one_whole_run(out, a, b) and _no_leftovers(out)
+    assert all("another rbk-sym run is writing" in e for e in errors)
+
+
+def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbk_sym", *args], capture_output=True,
+                          text=True, check=False, cwd=cwd)  # fmt: skip
+
+
+def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
+    out = tmp_path / "gen"
+    cmd = [sys.executable, "-m", "rbk_sym", "generate", "--prefix", "rbk_v", "--out", str(out)]
+    pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True}
+    procs = [subprocess.Popen([*cmd, "--vessel", v], **pipes) for v in ("example", "otter")]
+    results = [(p.wait(), p.communicate()[1]) for p in procs]
+    for code, err in results:
+        assert code == 0 or (code == 2 and "another rbk-sym run" in err), err
+    runs = [generate_files(load_vessel(v), "rbk_v", 1.0, 0.1)[0] for v in ("example", "otter")]
+    got = {
+        k: v
+        for k, v in _tree(out).items()
+        if k not in (MANIFEST, "verification.md", "verification.json")
+    }
+    assert any(got == {k: v.encode() for k, v in r.items()} for r in runs)
+
+
+def test_outputs_never_overwrite_inputs(tmp_path: Path) -> None:
+    v = tmp_path / "v.toml"
+    v.write_text((Path(__file__).parent.parent / "rbk_sym" / "vessels" / "otter.toml").read_text())
+    before = v.read_bytes()
+    for args in (
+        ["simulate", "--vessel", str(v), "--csv", str(v), "--T", "1"],
+        ["simulate", "--vessel", str(v), "--plot", str(v), "--T", "1"],
+        ["simulate", "--excite", "--vessel", str(v), "--log", str(v), "--T", "5"],
+    ):
+        r = _cli(*args)
+        assert r.returncode == 2 and "refusing to overwrite" in r.stderr, (args, r.stderr)
+        assert len(r.stderr.strip().splitlines()) == 1
+    log = tmp_path / "log.csv"
+    assert (
+        _cli("simulate", "--excite", "--log", str(log), "--T", "10", "--dt", "0.1").returncode == 0
+    )
+    data = log.read_bytes()
+    for out in (log, tmp_path / "." / "log.csv"):
+        r = _cli("identify", "--data", str(log), "--out", str(out))
+        assert r.returncode == 2 and "refusing to overwrite" in r.stderr, r.stderr
+    assert log.read_bytes() == data and v.read_bytes() == before
+
+
+def test_foreign_directories_are_refused(tmp_path: Path) -> None:
+    foreign = tmp_path / "home"
+    foreign.mkdir()
+    (foreign / "thesis.tex").write_text("years of work")
+    r = _cli("generate", "--out", str(foreign))
+    assert r.returncode == 2 and "not empty and no rbk-sym run wrote it" in r.stderr
+    assert [p.name for p in foreign.iterdir()] == ["thesis.tex"]
+    assert "rbk-sym generate: verifying" not in r.stderr  # refused before the work
+    r = _cli("generate", "--out", "/")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_files_keep_the_umask(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    plot, csv = tmp_path / "s.png", tmp_path / "s.csv"
+    r = _cli("simulate", "--T", "1", "--plot", str(plot), "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+    mask = os.umask(0)
+    os.umask(mask)
+    for p in (plot, csv):
+        assert p.stat().st_mode & 0o777 == 0o666 & ~mask, p
