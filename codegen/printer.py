@@ -6,6 +6,7 @@ Separate from file assembly (:mod:`codegen.c_file`), as SymPy keeps its printers
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -13,14 +14,39 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-__all__ = ["Kernel", "RbkPrinter", "count_flops", "make_kernel"]
+__all__ = ["EXACT_INT", "Kernel", "RbkPrinter", "count_flops", "float_literal", "make_kernel"]
+
+
+#: Integers up to this magnitude are exact as C ``int``/``long`` literals and as doubles.
+EXACT_INT = 2**53
+
+
+def float_literal(x: float) -> str:
+    """The shortest C double literal that reads back as ``x`` exactly (``repr``).
+
+    It always has a decimal point or an exponent, so C never takes it for an integer.
+    """
+    if not math.isfinite(x):
+        raise ValueError(f"{x!r}: not a finite number, cannot be a C constant")
+    s = repr(float(x))
+    return s if ("." in s or "e" in s) else s + ".0"
 
 
 class RbkPrinter(C99CodePrinter):
-    """C99 printer: ``x**2 -> x*x``, ``x**-1 -> 1.0/x``; doubles printed with 17 digits."""
+    """C99 printer: ``x**2 -> x*x``, ``x**-1 -> 1.0/x``; doubles printed with 17 digits.
+
+    Integers beyond ``2^53`` are printed as double literals: as C integer literals they would
+    be truncated (at ``2^63``) or rounded differently.
+    """
 
     def __init__(self) -> None:
         super().__init__({"precision": 17})
+
+    def _print_Integer(self, expr: sp.Integer) -> str:
+        n = int(expr)
+        if abs(n) <= EXACT_INT:
+            return str(super()._print_Integer(expr))
+        return float_literal(float(n))
 
     def _print_Pow(self, expr: sp.Pow) -> str:
         base, e = expr.base, expr.exp

@@ -25,26 +25,50 @@ from rbk_sym.rigid.linear import zoh
 
 __all__ = ["default_prefix", "generate_files", "validate_prefix"]
 
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-_C_KEYWORDS = set(
+_IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)
+_C_KEYWORDS = frozenset(
     "auto break case char const continue default do double else enum extern float for goto if "
     "inline int long register restrict return short signed sizeof static struct switch typedef "
-    "union unsigned void volatile while _Bool _Complex _Imaginary".split()
+    "union unsigned void volatile while".split()
 )
+#: Names that would clash, compared case-insensitively (case-insensitive file systems):
+#: ``rbk`` (``rbk.h``, ``RBK_H``), the C standard headers (``<prefix>.h`` is on the include
+#: path) and CMake's reserved targets (the library target is named ``<prefix>``).
+_RESERVED = frozenset(
+    "rbk assert complex ctype errno fenv float inttypes iso646 limits locale math setjmp signal "
+    "stdalign stdarg stdatomic stdbool stddef stdint stdio stdlib stdnoreturn string tgmath "
+    "threads time uchar wchar wctype casadi all clean help install test package package_source "
+    "edit_cache rebuild_cache depend list_install_components all_build zero_check run_tests".split()
+)
+#: Longest prefix: file names (``<prefix>_linear_model.h``) and identifiers stay portable.
+MAX_PREFIX = 64
 
 
 def default_prefix(vessel_name: str) -> str:
     """``rbk_<vessel name>`` made a valid C identifier (lower case, ``_`` for the rest)."""
     s = re.sub(r"[^a-z0-9_]", "_", vessel_name.lower())
-    return f"rbk_{s}"
+    return f"rbk_{s}"[:MAX_PREFIX]
 
 
 def validate_prefix(prefix: str) -> str:
-    """``prefix`` if it is a valid C prefix for the generated names, else ``ValueError``."""
-    if not _IDENT.match(prefix) or prefix in _C_KEYWORDS or keyword.iskeyword(prefix):
-        raise ValueError(f"prefix: must be a valid C identifier (got {prefix!r})")
-    if prefix == "rbk":
-        raise ValueError("prefix: 'rbk' is reserved for the parametric functions")
+    """``prefix`` if it is a valid C prefix for the generated names, else ``ValueError``.
+
+    A letter, then letters, digits and ``_`` (a leading underscore is reserved in C), at most
+    :data:`MAX_PREFIX` characters, not a C keyword and not one of the reserved names.
+    """
+    if not isinstance(prefix, str) or not _IDENT.fullmatch(prefix):
+        raise ValueError(
+            f"prefix: must be a letter followed by letters, digits or _ (got {prefix!r})"
+        )
+    if len(prefix) > MAX_PREFIX:
+        raise ValueError(f"prefix: at most {MAX_PREFIX} characters (got {len(prefix)})")
+    if prefix in _C_KEYWORDS or keyword.iskeyword(prefix):
+        raise ValueError(f"prefix: {prefix!r} is a keyword")
+    if prefix.lower() in _RESERVED:
+        raise ValueError(
+            f"prefix: {prefix!r} is reserved (it clashes with rbk.h, a C standard header or a "
+            "CMake target, also on case-insensitive file systems)"
+        )
     return prefix
 
 

@@ -23,6 +23,8 @@ JSON_KEYS = (
     "final_position_error",
     "final_heading_error_deg",
     "max_bound_violation",
+    "status_counts",
+    "failed_steps",
 )
 
 
@@ -62,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         plot_closed_loop(args.plot, loop, f"rbk-sym nmpc: {vessel.name}, {args.solver}")
     if args.json:
         print(json_dumps({k: fig[k] for k in JSON_KEYS}))
-        return 0
+        return _failures(loop)
     t, it = fig["solve_ms"], fig["iterations"]
     print(f"vessel {vessel.name}, solver {args.solver}, {fig['steps']} steps of 0.1 s")
     print(
@@ -78,4 +80,19 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.plot:
         print(f"wrote plot: {args.plot}")
-    return 0
+    return _failures(loop)
+
+
+def _failures(loop: Any) -> int:
+    """0, or 1 with one line on stderr when a solve failed."""
+    bad = loop.failed_steps
+    if not bad:
+        return 0
+    k = bad[0]
+    print(
+        f"rbk-sym nmpc: error: the {loop.solver} solve failed at {len(bad)} of {len(loop.U)} "
+        f"steps, first at step {k + 1} (status {loop.statuses[k]!r}); no NaN was commanded "
+        "(a non-finite plan falls back to the previous one)",
+        file=sys.stderr,
+    )
+    return 1

@@ -9,11 +9,13 @@ the same model integrated with RK4 and 10 substeps per step.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from typing import Any, TextIO
 
 import numpy as np
 
+from rbk_sym.errors import NumericalError
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
 from rbk_sym.progress import Progress
@@ -55,6 +57,14 @@ class ClosedLoop:
     u_max: np.ndarray
     Q: np.ndarray
     R: np.ndarray
+    #: The solver's status at each step, and whether it succeeded.
+    statuses: tuple[str, ...] = ()
+    successes: tuple[bool, ...] = ()
+
+    @property
+    def failed_steps(self) -> list[int]:
+        """The steps (from 0) whose solve failed."""
+        return [k for k, ok in enumerate(self.successes) if not ok]
 
     @property
     def closed_loop_cost(self) -> float:
@@ -79,6 +89,8 @@ class ClosedLoop:
             "final_position_error": float(np.linalg.norm(xf[:3] - self.reference[:3])),
             "final_heading_error_deg": float(np.degrees(abs(xf[5] - self.reference[5]))),
             "max_bound_violation": float(max(viol, 0.0)),
+            "status_counts": dict(Counter(self.statuses)),
+            "failed_steps": len(self.failed_steps),
         }  # fmt: skip
 
 
@@ -98,18 +110,27 @@ def run_closed_loop(
     plant = rk4_stage(ss, s.dt / BENCHMARK["plant_substeps"])
     x = np.array(BENCHMARK["x0"], dtype=float)
     r = BENCHMARK["reference"]
-    X, U, T, It = [x], [], [], []
+    X, U, T, It, St, Ok = [x], [], [], [], [], []
     bar = Progress(progress)
     for k in range(steps):
         u, info = ctrl.solve(x, r)
         for _ in range(BENCHMARK["plant_substeps"]):
             x = np.asarray(plant(x, u)).ravel()
+        if not np.all(np.isfinite(x)):
+            bar.done()
+            raise NumericalError(
+                f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not "
+                f"finite ({solver} status {info.status!r}); the benchmark's bounds and "
+                "weights do not suit this vessel"
+            )
         X.append(x)
         U.append(u)
         T.append(info.solve_ms)
         It.append(info.iterations)
+        St.append(info.status)
+        Ok.append(info.success)
         bar.update(f"{solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
     bar.done()
     o = ctrl.ocp
     return ClosedLoop(solver, np.arange(steps + 1) * s.dt, np.array(X), np.array(U), np.array(T),
-                      np.array(It), r, o.u_lo, o.u_hi, o.Q, o.R)  # fmt: skip
+                      np.array(It), r, o.u_lo, o.u_hi, o.Q, o.R, tuple(St), tuple(Ok))  # fmt: skip

@@ -83,16 +83,35 @@ class NMPC:
         ra = self._vector(reference, o.nx, "reference")
         up = self._vector(u_prev, o.n_u, "u_prev", optional=True)
         ura = self._vector(u_ref, o.n_u, "u_ref", optional=True)
+        for name, v in (("x0", x0a), ("reference", ra), ("u_prev", up), ("u_ref", ura)):
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"{name}: must be finite (got {v.tolist()})")
         z0 = np.r_[x0a, up] if o.rate else x0a
         w = self.initial_guess(x0a, up) if self._w is None else self._w
         t0 = time.perf_counter()
         w_new, info = self.solver.step(w, z0, ra, ura)
         info.solve_ms = 1e3 * (time.perf_counter() - t0)
+        if not (np.all(np.isfinite(w_new)) and np.isfinite(info.cost)):
+            return self._fallback(w, info), info
         self._w = self._shift(w_new)
         self.last_plan = w_new
         # Interior-point solvers stop within their tolerance of a bound: never command past it.
         u0 = np.clip(w_new[o.nz : o.nz + o.n_u], o.u_lo, o.u_hi)
         return u0, info
+
+    def _fallback(self, w: np.ndarray, info: SolveInfo) -> np.ndarray:
+        """The command after a non-finite solve, which is reported as failed.
+
+        It is the first input of the plan the solve started from (the previous plan, shifted),
+        within the bounds; never NaN.
+        """
+        o = self.ocp
+        info.success = False
+        info.status = f"{info.status or 'failed'} (non-finite plan)"
+        info.cost = float("nan")
+        u = np.clip(np.nan_to_num(w[o.nz : o.nz + o.n_u]), o.u_lo, o.u_hi)
+        self.reset()  # the next solve starts cold: the warm start led here
+        return u
 
     def reset(self) -> None:
         """Forget the warm start."""
