@@ -107,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
         craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
         integrator=args.integrator, progress=progress_stream(args),
     )  # fmt: skip
-    info = summary(craft, traj)
+    info = summary(craft, traj, tau)
     if args.csv:
         write_csv(args.csv, traj)
     if args.plot:
@@ -122,10 +122,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"eta = [{fmt(info['eta'])}]   (m, rad)")
     print(f"nu  = [{fmt(info['nu'])}]   (m/s, rad/s)")
     T0, T1 = info["kinetic_energy"]
-    which = "kinetic + potential" if craft.restoring is not None else "kinetic"
     drift = info["max_relative_energy_drift"]
-    print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; largest relative change of {which} "
-          f"energy {drift:.3g} (a drift when tau = 0 and undamped)")  # fmt: skip
+    if drift is None:  # forced, damped or in a current: energy is not conserved
+        print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J")
+    else:
+        which = "kinetic + potential" if craft.restoring is not None else "kinetic"
+        print(f"kinetic energy {T0:.6g} J -> {T1:.6g} J; largest relative drift of the "
+              f"conserved {which} energy {drift:.3g}")  # fmt: skip
     for what, path in (("csv", args.csv), ("plot", args.plot)):
         if path:
             print(f"wrote {what}: {path}")

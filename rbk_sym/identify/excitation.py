@@ -23,7 +23,7 @@ from rbk_sym.backend import NUMPY
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
-from rbk_sym.progress import Progress
+from rbk_sym.marine.simulate import QUIET, integrate_on_grid
 
 __all__ = ["MultiSine", "excitation_log"]
 
@@ -100,27 +100,9 @@ def excitation_log(
     n = round(T / dt)
     grid = np.linspace(0.0, n * dt, n + 1)
     x0 = np.r_[np.zeros(3), 1.0, np.zeros(9)]
-    X = [x0]
-    chunk = max(1, n // 10)
-    opts = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 200000}
-    bar = Progress(progress)
-    for start in range(0, n, chunk):
-        stop = min(n, start + chunk)
-        F = ca.integrator(
-            "F",
-            "cvodes",
-            {"t": t, "x": x, "ode": ode},
-            grid[start],
-            grid[start + 1 : stop + 1],
-            opts,
-        )
-        out = np.array(F(x0=X[-1])["xf"]).T
-        if not np.all(np.isfinite(out)):
-            raise ValueError(f"the excitation run diverged near t = {grid[stop]:.6g} s")
-        X.extend(out)
-        bar.update(f"exciting: t = {grid[stop]:.1f} / {grid[-1]:.1f} s")
-    bar.done()
-    Xa = np.array(X)
+    opts = {"abstol": 1e-10, "reltol": 1e-10, "max_num_steps": 200000, **QUIET}
+    Xa = integrate_on_grid({"t": t, "x": x, "ode": ode}, grid, x0, opts, progress=progress,
+                           label="exciting")  # fmt: skip
     nb = NUMPY
     eta = np.zeros((n + 1, 6))
     for k, xk in enumerate(Xa):

@@ -14,7 +14,7 @@ from rbk_sym.marine.kinematics import Rquat, euler_from_R
 from rbk_sym.marine.simulate import Trajectory, energies
 from rbk_sym.names import ETA_NAMES, NU_NAMES
 
-__all__ = ["eta_nu", "summary", "write_csv", "write_plot"]
+__all__ = ["conservative", "eta_nu", "summary", "write_csv", "write_plot"]
 
 
 def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
@@ -34,18 +34,28 @@ def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
     return eta, X[:, 7:13]
 
 
-def summary(craft: MarineCraft, traj: Trajectory) -> dict[str, Any]:
-    """The JSON of ``simulate --json``."""
+def conservative(craft: MarineCraft, tau: np.ndarray) -> bool:
+    """True when the run conserves its energy: no force, no damping, no current."""
+    return not (np.any(tau) or np.any(craft.D) or np.any(craft.d_quad) or np.any(craft.v_c_ned))
+
+
+def summary(craft: MarineCraft, traj: Trajectory, tau: np.ndarray) -> dict[str, Any]:
+    """The JSON of ``simulate --json``.
+
+    ``max_relative_energy_drift`` (of the kinetic plus potential energy) is a check of the
+    integration only when :func:`conservative`; else it is null.
+    """
     eta, nu = eta_nu(traj)
     T, V = energies(craft, traj)
     E = T + V if craft.restoring is not None else T
     scale = max(abs(E[0]), float(np.abs(T).max()), 1e-300)
+    drift = float(np.abs(E - E[0]).max() / scale) if conservative(craft, tau) else None
     return {
         "t_final": float(traj.t[-1]),
         "eta": (eta[-1] + 0.0).tolist(),
         "nu": (nu[-1] + 0.0).tolist(),
         "kinetic_energy": [float(T[0]), float(T[-1])],
-        "max_relative_energy_drift": float(np.abs(E - E[0]).max() / scale),
+        "max_relative_energy_drift": drift,
         "attitude": traj.model.attitude,
         "dofs": traj.model.dofs,
         "integrator": traj.integrator,

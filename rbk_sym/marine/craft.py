@@ -173,7 +173,9 @@ class MarineCraft:
         Jf = ca.Function(
             "xdot_jac", [x, tau], [ca.jacobian(f, x), ca.jacobian(f, tau)], ["x", "tau"], ["A", "B"]
         )
-        return StateSpace(F, Jf, attitude, dofs, state_names(attitude, dofs))
+        # the reduced models are in Euler angles whatever was asked (no quaternion there)
+        att = attitude if dofs == "6dof" else "euler"
+        return StateSpace(F, Jf, att, dofs, state_names(att, dofs))
 
     # --- energy -----------------------------------------------------------------------
     def kinetic_energy(self, nu: np.ndarray) -> float:

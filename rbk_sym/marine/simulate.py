@@ -8,17 +8,19 @@ Stiff restoring and damping terms are handled without a step-size search by hand
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TextIO
+from typing import Any, TextIO
 
 import casadi as ca
 import numpy as np
 
+from rbk_sym.errors import NumericalError
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
-from rbk_sym.marine.kinematics import SINGULAR_COS, Rquat, Rzyx
+from rbk_sym.marine.kinematics import Rquat, Rzyx
 from rbk_sym.progress import Progress
 
-__all__ = ["Trajectory", "energies", "momentum_ned", "simulate"]
+__all__ = ["QUIET", "Trajectory", "energies", "integrate_on_grid", "momentum_ned", "simulate"]
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,85 @@ class Trajectory:
     def names(self) -> tuple[str, ...]:
         """Names of the states, in order."""
         return self.model.state_names
+
+
+#: SUNDIALS and CasADi print their own warnings on stderr; a failure is reported once, here.
+QUIET: dict[str, bool] = {"disable_internal_warnings": True, "show_eval_warnings": False}
+#: Most output samples a simulation keeps (a row is 13 doubles: 1 GB at this count).
+MAX_SAMPLES = 10_000_000
+#: ``cos(theta)`` at or below this, at any output sample, means theta reached +-90 deg: the
+#: angle cannot cross it without ``cos(theta)`` changing sign, so crossing between two
+#: samples is caught too.
+_EULER_COS = 1e-6
+
+
+def _check_euler(x: np.ndarray, t: float) -> None:
+    if np.cos(x[4]) <= _EULER_COS:
+        raise NumericalError(
+            f"theta reached +-90 deg at t = {t:.6g} s (theta = {x[4]:.6g} rad): the Euler-angle "
+            "model is singular there; use --attitude quaternion"
+        )
+
+
+#: CVODES's return flags (in CasADi's message) and what they mean here.
+_REASONS = {
+    "TOO_MUCH_WORK": "too many steps: the motion is too violent or stiff",
+    "CONV_FAIL": "the corrector did not converge: the model is too stiff here",
+    "ERR_FAIL": "the error test failed repeatedly: the motion is too violent",
+    "TOO_CLOSE": "the interval is too short",
+    "RHSFUNC": "the model gave Inf or NaN: the motion is too violent",
+}
+
+
+def _integrator_reason(e: RuntimeError) -> str:
+    """CasADi's integrator error in a few words (its message is many lines)."""
+    text = str(e)
+    for flag, why in _REASONS.items():
+        if flag in text:
+            return why
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    return lines[-1][:200] if lines else "no reason given"
+
+
+def integrate_on_grid(
+    dae: dict[str, ca.SX],
+    grid: np.ndarray,
+    x0: np.ndarray,
+    opts: dict[str, Any],
+    integrator: str = "cvodes",
+    progress: TextIO | None = None,
+    label: str = "integrating",
+    check: Callable[[np.ndarray, float], None] | None = None,
+    **args: Any,
+) -> np.ndarray:
+    """The states of ``dae`` at every time of ``grid`` (rows), from ``x0``.
+
+    Integrated in chunks (progress after each); ``check(x, t)`` sees each output sample. A
+    failure of the integrator, or a non-finite state, is a :class:`NumericalError` naming the
+    interval.
+    """
+    n = len(grid) - 1
+    chunk = max(1, n // 20)
+    X, xk = [np.asarray(x0, dtype=float)], np.asarray(x0, dtype=float)
+    with Progress(progress) as bar:
+        for start in range(0, n, chunk):
+            stop = min(n, start + chunk)
+            F = ca.integrator("F", integrator, dae, grid[start], grid[start + 1 : stop + 1], opts)
+            where = f"between t = {grid[start]:.6g} and {grid[stop]:.6g} s"
+            try:
+                out = np.array(F(x0=xk, **args)["xf"]).T
+            except RuntimeError as e:
+                raise NumericalError(
+                    f"the {integrator} integration failed {where}: {_integrator_reason(e)}"
+                ) from None
+            if not np.all(np.isfinite(out)):
+                raise NumericalError(f"the integration diverged {where}")
+            for k, row in enumerate(out if check else ()):
+                check(row, grid[start + 1 + k])  # type: ignore[misc]
+            X.extend(out)
+            xk = out[-1]
+            bar.update(f"{label}: t = {grid[stop]:.2f} / {grid[-1]:.2f} s")
+    return np.array(X)
 
 
 def simulate(
@@ -63,36 +144,25 @@ def simulate(
     if tau.shape != (ss.n_u,):
         raise ValueError(f"tau: must have {ss.n_u} entries for this model (got {tau.size})")
     n = round(T / dt)
+    if n > MAX_SAMPLES:
+        raise ValueError(
+            f"dt: T / dt = {T / dt:.3g} output samples; at most {MAX_SAMPLES} (raise dt or lower T)"
+        )
+    euler6 = attitude == "euler" and dofs == "6dof"
+    if euler6:
+        _check_euler(x0, 0.0)
     grid = np.linspace(0.0, n * dt, n + 1)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
     dae = {"x": x, "p": u, "ode": ss.f(x, u)}
     if integrator == "cvodes":
-        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000}
+        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000, **QUIET}
     elif integrator == "rk":
-        opts = {"number_of_finite_elements": 10}
+        opts = {"number_of_finite_elements": 10, "show_eval_warnings": False}
     else:
         raise ValueError(f"integrator: must be 'cvodes' or 'rk' (got {integrator!r})")
-    chunk = max(1, n // 20)
-    X = [x0]
-    xk = x0
-    bar = Progress(progress)
-    for start in range(0, n, chunk):
-        stop = min(n, start + chunk)
-        F = ca.integrator("F", integrator, dae, grid[start], grid[start + 1 : stop + 1], opts)
-        out = np.array(F(x0=xk, p=tau)["xf"]).T
-        X.extend(out)
-        xk = out[-1]
-        euler6 = attitude == "euler" and dofs == "6dof"
-        if euler6 and np.any(np.abs(np.cos(out[:, 4])) < SINGULAR_COS * 1e3):
-            raise ValueError(
-                "theta reached +-90 deg: the Euler-angle model is singular there; "
-                "use --attitude quaternion"
-            )
-        if not np.all(np.isfinite(out)):
-            raise ValueError(f"the integration diverged near t = {grid[stop]:.6g} s")
-        bar.update(f"simulating: t = {grid[stop]:.2f} / {grid[-1]:.2f} s")
-    bar.done()
-    return Trajectory(grid, np.array(X), ss, integrator)
+    check = _check_euler if euler6 else None
+    X = integrate_on_grid(dae, grid, x0, opts, integrator, progress, "simulating", check, p=tau)
+    return Trajectory(grid, X, ss, integrator)
 
 
 def _pos_R(traj: Trajectory, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

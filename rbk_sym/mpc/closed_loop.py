@@ -117,7 +117,7 @@ def run_closed_loop(
         for _ in range(BENCHMARK["plant_substeps"]):
             x = np.asarray(plant(x, u)).ravel()
         if not np.all(np.isfinite(x)):
-            bar.done()
+            bar.done()  # the error starts a line of its own
             raise NumericalError(
                 f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not "
                 f"finite ({solver} status {info.status!r}); the benchmark's bounds and "
