@@ -252,7 +252,7 @@ def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
 def test_compiled_function_writes_into_its_buffers() -> None:
-    from rbk_sym.mpc.cfunction import CompiledFunction
+    from rbk_sym.backend.compiled import CompiledFunction
 
     x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
     f = ca.Function(

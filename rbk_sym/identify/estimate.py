@@ -41,6 +41,9 @@ from typing import Any, TextIO
 import casadi as ca
 import numpy as np
 
+from rbk_sym.backend.compiled import bind
+from rbk_sym.errors import NumericalError
+from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chunked
 from rbk_sym.identify.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
 from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
 from rbk_sym.io.logs import LogData
@@ -98,19 +101,40 @@ class Estimate:
         return out
 
 
+class _Regressor:
+    """``Y_full`` of a structure at up to ``CHUNK`` samples per call, into fixed buffers.
+
+    Compiled once (CasADi's own evaluation when there is no C compiler).
+    """
+
+    def __init__(self, st: Structure) -> None:
+        nu, nud, eta = ca.SX.sym("nu", 6), ca.SX.sym("nu_dot", 6), ca.SX.sym("eta", 6)
+        Y = ca.densify(regressor_full(st, nu, nud, eta if st.needs_eta else None))
+        f = ca.Function("Y", [nu, nud, eta], [Y]).map(CHUNK)
+        self.n_params = st.n_params
+        self.ins = [np.zeros(6 * CHUNK) for _ in range(3)]
+        self.out = np.zeros(6 * CHUNK * st.n_params)
+        self._eval = bind(f, self.ins, [self.out])
+
+    def __call__(self, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> np.ndarray:
+        """``Y_full`` at each of at most ``CHUNK`` samples: ``(k, 6, n_params)``."""
+        k = len(nu)
+        for buf, x in zip(self.ins, (nu, nud, eta), strict=True):
+            buf[: 6 * k] = x.ravel()  # sample after sample: CasADi's column-major 6 x CHUNK
+            buf[6 * k :] = 0.0
+        self._eval()
+        Y = self.out.reshape(6, CHUNK * self.n_params, order="F")[:, : k * self.n_params]
+        return Y.reshape(6, k, self.n_params).transpose(1, 0, 2)  # column s * n_params + j
+
+
 @functools.cache
-def _regressor_fn(st: Structure) -> ca.Function:
-    """``Y_full`` as a CasADi Function, built once per structure."""
-    nu, nud, eta = ca.SX.sym("nu", 6), ca.SX.sym("nu_dot", 6), ca.SX.sym("eta", 6)
-    Y = regressor_full(st, nu, nud, eta if st.needs_eta else None)
-    return ca.Function("Y", [nu, nud, eta], [Y])
+def _regressor(st: Structure) -> _Regressor:
+    return _Regressor(st)
 
 
-def _stack(st: Structure, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> np.ndarray:
-    """Rows ``6 k + i``: DOF ``i`` of sample ``k``."""
-    n = len(nu)
-    Y = np.array(_regressor_fn(st).map(n)(nu.T, nud.T, eta.T))  # 6 x (n * n_params)
-    return Y.reshape(6, n, st.n_params).transpose(1, 0, 2).reshape(6 * n, st.n_params)
+def _block(st: Structure, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """``Y_full`` at each sample: ``(k, 6, n_params)`` (``k`` at most ``CHUNK``)."""
+    return _regressor(st)(nu, nud, eta)
 
 
 def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
@@ -167,17 +191,46 @@ def _structures(
         raise ValueError(
             f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
         )
+    _check_identifiable(log)
     return st, known, constraint
 
 
-def _dof_weights(A: np.ndarray, y: np.ndarray, tau: np.ndarray) -> np.ndarray:
+#: Sample steps a log of vessel motion can have, in seconds.
+STEP_RANGE = (1e-6, 1e4)
+
+
+def _check_identifiable(log: LogData) -> None:
+    """``ValueError`` for a log that cannot identify anything, with the reason."""
+    dts = np.diff(log.t)
+    med = float(np.median(dts))
+    lo, hi = STEP_RANGE
+    if not lo <= med <= hi:
+        raise ValueError(
+            f"{log.source}: column t: the median step is {med:.3g} s; a log of vessel motion "
+            f"needs time in seconds with steps from {lo:g} to {hi:g} s"
+        )
+    t_max = float(np.abs(log.t).max())
+    if float(dts.min()) < 1e-9 * t_max:
+        raise ValueError(
+            f"{log.source}: column t: steps of {dts.min():.3g} s at times near {t_max:.3g} s "
+            "lose precision in double; give the time from the start of the log"
+        )
+    span = log.nu.max(axis=0) - log.nu.min(axis=0)
+    if np.all(span <= 1e-12 * max(1.0, float(np.abs(log.nu).max()))):
+        raise ValueError(
+            f"{log.source}: columns u v w p q r: constant over the whole log; without "
+            "acceleration no inertial parameter can be identified"
+        )
+
+
+def _dof_weights(F: Factors, tau: np.ndarray) -> np.ndarray:
     """Weights per DOF (N and N m are not comparable) from a first unweighted fit."""
-    x0, _, _ = _lsq(A, y)
-    rms0 = np.sqrt(np.mean((y - A @ x0).reshape(-1, 6) ** 2, axis=0))
+    x0, _, _ = _lsq(F.weighted(np.ones(6)))
+    rms0 = F.residual_rms(x0)
     scale = np.sqrt(np.mean(tau**2, axis=0))
     scale = np.where(scale > 0, scale, max(float(scale.max()), 1e-300))
     rms0 = np.maximum(rms0, 1e-6 * scale)  # an exact fit of a DOF must not swamp the others
-    return np.tile(1.0 / rms0, len(tau))
+    return 1.0 / rms0
 
 
 def identify(
@@ -201,12 +254,21 @@ def identify(
     nu, nud = np.where(quiet, 0.0, nu), np.where(quiet, 0.0, nud)
     if progress:
         print(f"identify: {len(nu)} samples, {st.n_params} parameters ({model})", file=progress)
-    y = tau.reshape(-1).copy()
-    if known is not None and prior is not None:
-        y -= _stack(known, nu, nud, eta)[:, 10:] @ theta_from_craft(prior, known)[10:]
-    A = _stack(st, nu, nud, eta)
-    theta, fit = _fit(st, A, y, _dof_weights(A, y, tau), constraint, prior, progress)
-    resid = (y - A @ theta).reshape(-1, 6)
+    th_known = theta_from_craft(prior, known)[10:] if known and prior else None
+
+    def block(rows: slice) -> tuple[np.ndarray, np.ndarray]:
+        Y, y = _block(st, nu[rows], nud[rows], eta[rows]), tau[rows].copy()
+        if known is not None and th_known is not None:  # the prior's terms, subtracted
+            y -= _block(known, nu[rows], nud[rows], eta[rows])[:, :, 10:] @ th_known
+        return Y, y
+
+    F = accumulate(chunked(len(nu), block), st.n_params)
+    if not np.any(F.column_norms()[:10]):
+        raise ValueError(
+            f"{log.source}: the log excites none of the inertial parameters (every nu channel "
+            "is below its noise)"
+        )
+    theta, fit = _fit(st, F, _dof_weights(F, tau), constraint, prior, progress)
     craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
     if known is not None and prior is not None:
         from dataclasses import replace
@@ -219,7 +281,7 @@ def identify(
         theta=theta,
         std_errors=[None if unexcited_mask[j] else float(std[j]) for j in range(st.n_params)],
         condition_number=fit["cond"],
-        residual_rms=np.sqrt(np.mean(resid**2, axis=0)),
+        residual_rms=F.residual_rms(theta),
         unexcited=tuple(n for n, u in zip(names, unexcited_mask, strict=True) if u),
         craft=craft,
         constraint=constraint,
@@ -232,7 +294,7 @@ def identify(
 
 
 def _fit(
-    st: Structure, A: np.ndarray, y: np.ndarray, w: np.ndarray, constraint: str,
+    st: Structure, F: Factors, w: np.ndarray, constraint: str,
     prior: MarineCraft | None, progress: TextIO | None,
 ) -> tuple[np.ndarray, dict[str, Any]]:  # fmt: skip
     """The weighted, physically consistent fit (steps 3 to 5 above).
@@ -240,17 +302,17 @@ def _fit(
     The weighted fit: least squares in the excited directions, the target in the others,
     and the constrained fit when that is not physically consistent (steps 3 to 5 above).
     """
-    Aw, yw = A * w[:, None], y * w
-    x_mn, (sv, Vt, c), keep = _lsq(Aw, yw)
-    dead = np.linalg.norm(A, axis=0) == 0  # only sub-noise channels would move it
+    S = F.weighted(w)
+    x_mn, (sv, Vt, c), keep = _lsq(S)
+    dead = F.column_norms() == 0  # only sub-noise channels would move it
     share = (Vt[~keep] ** 2).sum(axis=0)
     unexcited_mask = dead | (share > NULL_SHARE)
     cond = float(sv[0] / max(sv[-1], np.finfo(float).eps * sv[0]))
     lb, ub = _bounds(st)
     target = _target(st, x_mn, lb, ub, constraint, prior)
-    x_ls = target + _lsq(Aw, yw - Aw @ target)[0] if (~keep).any() else x_mn
-    dof = max(len(yw) - int(keep.sum()), 1)
-    s2 = float(np.sum((yw - Aw @ x_ls) ** 2)) / dof
+    x_ls = target + _lsq(S, shift=target)[0] if (~keep).any() else x_mn
+    dof = max(S.rows - int(keep.sum()), 1)
+    s2 = S.residual_ss(x_ls) / dof
     cov_z = (Vt[keep].T / sv[keep] ** 2) @ Vt[keep]
     std = np.sqrt(np.maximum(np.diag(cov_z), 0.0) * s2) / c
     # a coefficient whose bound (>= 0) is active comes out a rounding or noise below it: put it
@@ -265,25 +327,25 @@ def _fit(
             file=progress,
         )
     theta = (
-        x_ls
-        if ls_ok
-        else _constrained(st, Aw / c, yw, c, x_ls, target, lb, ub, constraint, unexcited_mask)
+        x_ls if ls_ok else _constrained(st, S, c, x_ls, target, lb, ub, constraint, unexcited_mask)
     )
     return theta, {"unexcited": unexcited_mask, "std": std, "cond": cond, "ls_ok": ls_ok}
 
 
 def _lsq(
-    A: np.ndarray, y: np.ndarray
+    S: WeightedSystem, shift: np.ndarray | None = None
 ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """Minimum-norm least squares in equilibrated columns, directions below ``SV_REL`` dropped.
 
-    Returns ``x``, the SVD ``(sv, Vt, c)`` of ``A / c`` and the mask of the kept directions.
+    Solves ``A_w x = y_w`` (or ``A_w x = y_w - A_w shift``) from the factor ``S``; returns
+    ``x``, the SVD ``(sv, Vt, c)`` of ``A_w / c`` and the mask of the kept directions.
     """
-    c = np.linalg.norm(A, axis=0)
+    c = S.column_norms()
     c[c == 0] = 1.0
-    U, sv, Vt = np.linalg.svd(A / c, full_matrices=False)
+    rhs = S.r_y if shift is None else S.r_y - S.R_A @ shift
+    U, sv, Vt = np.linalg.svd(S.R_A / c)
     keep = sv > SV_REL * sv[0]
-    z = Vt[keep].T @ ((U[:, keep].T @ y) / sv[keep])
+    z = Vt[keep].T @ ((U[:, keep].T @ rhs) / sv[keep])
     return z / c, (sv, Vt, c), keep
 
 
@@ -323,8 +385,7 @@ def _target(
 
 def _constrained(
     st: Structure,
-    As: np.ndarray,
-    yw: np.ndarray,
+    S: WeightedSystem,
     c: np.ndarray,
     x_ls: np.ndarray,
     target: np.ndarray,
@@ -333,13 +394,14 @@ def _constrained(
     constraint: str,
     unexcited: np.ndarray,
 ) -> np.ndarray:
-    """Minimize ``|As (c theta) - yw|^2`` over consistent ``theta``; unexcited ones to target."""
+    """Minimize ``|A_w theta - y_w|^2`` over consistent ``theta``; unexcited ones to target."""
     m0 = float(target[0])
     L0 = float(np.sqrt(max(target[4] + target[5] + target[6], 1e-300) / (2 * m0)))
     phi, hyd = ca.SX.sym("phi", 10), ca.SX.sym("h", st.n_hydro)
     theta = ca.vertcat(pi_from_phi(phi, constraint, m0, L0), hyd)
     z = theta * ca.DM(c)
-    G, g, y2 = As.T @ As, As.T @ yw, max(float(yw @ yw), 1e-300)
+    G, g, y2 = S.gram()
+    G, g, y2 = G / np.outer(c, c), g / c, max(y2, 1e-300)  # in the equilibrated columns
     f = (ca.dot(z, ca.mtimes(ca.DM(G), z)) - 2 * ca.dot(ca.DM(g), z) + y2) / y2
     sc = _natural_scale(st, m0, L0, target)
     dz = (theta - ca.DM(target)) / ca.DM(sc)
@@ -351,6 +413,7 @@ def _constrained(
         "ipopt.sb": "yes",
         "ipopt.tol": 1e-14,
         "ipopt.max_iter": 1000,
+        "show_eval_warnings": False,
     }
     solver = ca.nlpsol("fit", "ipopt", {"x": x, "f": f}, opts)
     start_pi = project(x_ls[:10], constraint, floor=1e-6)
@@ -361,4 +424,8 @@ def _constrained(
     lphi[slice(0, 4) if constraint == "triangle" else slice(4, 7)] = np.log(1e-3)
     x0[:10] = np.maximum(x0[:10], lphi + 1e-9)
     sol = solver(x0=x0, lbx=np.r_[lphi, lb[10:]], ubx=np.r_[np.full(10, np.inf), ub[10:]])
-    return np.array(ca.Function("th", [x], [theta])(np.array(sol["x"]).ravel())).ravel()
+    out = np.array(ca.Function("th", [x], [theta])(np.array(sol["x"]).ravel())).ravel()
+    if not np.all(np.isfinite(out)):
+        status = solver.stats().get("return_status", "?")
+        raise NumericalError(f"the physically consistent fit failed (IPOPT: {status})")
+    return out

@@ -27,6 +27,10 @@ def savitzky_golay(
             f"(got {half_width})"
         )
     y2 = y.reshape(n, -1)
+    h = np.diff(t)
+    if np.ptp(h) <= 1e-9 * float(np.median(h)):  # a uniform grid: one filter for all inside
+        s, d = _uniform(y2, float(np.median(h)), half_width, order)
+        return s.reshape(y.shape), d.reshape(y.shape)
     start = np.clip(np.arange(n) - half_width, 0, n - w)
     idx = start[:, None] + np.arange(w)[None, :]  # (n, w) window indices
     dt = t[idx] - t[:, None]  # local time, centred on the sample
@@ -45,3 +49,31 @@ def centre_gain(k: int, order: int) -> float:
     j = np.arange(-k, k + 1, dtype=float)
     V = j[:, None] ** np.arange(order + 1)
     return float(np.linalg.pinv(V)[0, k])
+
+
+def _weights(offsets: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Value and derivative weights of the least-squares polynomial.
+
+    ``offsets`` are the window's local times (the sample itself at 0) in sample steps.
+    """
+    scale = float(np.abs(offsets).max())
+    P = np.linalg.pinv((offsets / scale)[:, None] ** np.arange(order + 1))
+    return P[0], P[1] / scale
+
+
+def _uniform(y: np.ndarray, h: float, k: int, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`savitzky_golay` on a grid of step ``h``.
+
+    A sliding window inside; the shifted windows of the first and last ``k`` samples one by one.
+    """
+    n, w = len(y), 2 * k + 1
+    c0, c1 = _weights(np.arange(-k, k + 1, dtype=float), order)
+    win = np.lib.stride_tricks.sliding_window_view(y, w, axis=0)  # (n - w + 1, cols, w), a view
+    smooth, deriv = np.empty_like(y), np.empty_like(y)
+    smooth[k : n - k], deriv[k : n - k] = win @ c0, win @ c1 / h
+    j = np.arange(w, dtype=float)
+    for i in (*range(k), *range(n - k, n)):
+        start = 0 if i < k else n - w
+        a, b = _weights(j - (i - start), order)
+        smooth[i], deriv[i] = a @ y[start : start + w], b @ y[start : start + w] / h
+    return smooth, deriv

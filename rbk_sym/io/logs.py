@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import csv
 import math
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from rbk_sym.io.paths import check_input_file
 from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
 
 __all__ = [
@@ -63,32 +65,79 @@ def _group(header: list[str], names: tuple[str, ...], what: str, src: str) -> li
 
 
 def read_log(path: str | Path) -> LogData:
-    """Read and validate a log; a ``ValueError`` names the file, the row and the column."""
+    """Read and validate a log; a ``ValueError`` names the file, the row and the column.
+
+    The numbers are parsed by numpy in one pass; a log that breaks a rule is read again, row
+    by row, to say which row and column.
+    """
     src = str(path)
+    p = check_input_file(path, "data")
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        with open(p, encoding="utf-8-sig", newline="") as fh:  # a byte-order mark is dropped
+            header = [h.strip() for h in next(csv.reader([fh.readline()]), [])]
+    except (OSError, UnicodeDecodeError) as e:
         raise ValueError(f"{src}: cannot read the log ({e.__class__.__name__}: {e})") from None
-    if not rows:
+    if not header or header == [""]:
         raise ValueError(f"{src}: empty file (expected a header row)")
-    header = [h.strip() for h in rows[0]]
-    dup = sorted({h for h in header if header.count(h) > 1})
+    counts = Counter(header)
+    dup = sorted(h for h, c in counts.items() if c > 1)
     if dup:
         raise ValueError(f"{src}: column {dup[0]}: appears more than once in the header")
     for c in ("t", *NU_COLUMNS, *TAU_COLUMNS):
-        if c not in header:
+        if c not in counts:
             raise ValueError(
                 f"{src}: column {c}: missing (required: t, "
                 f"{' '.join(NU_COLUMNS)}, {' '.join(TAU_COLUMNS)})"
             )
     eta_idx = _group(header, ETA_COLUMNS, "the pose", src)
     dot_idx = _group(header, DOT_COLUMNS, "the acceleration", src)
-    used = [header.index("t")] + [header.index(c) for c in (*NU_COLUMNS, *TAU_COLUMNS)]
+    col = {h: k for k, h in enumerate(header)}
+    used = [col["t"]] + [col[c] for c in (*NU_COLUMNS, *TAU_COLUMNS)]
     used += (eta_idx or []) + (dot_idx or [])
-    data = np.empty((len(rows) - 1, len(header)))
+    data = _parse_fast(p, len(header), used)
+    if data is None:
+        data = _parse_rows(p, header, used)
+    n = len(data)
+    if n < _MIN_ROWS:
+        raise ValueError(f"{src}: {n} data rows; identification needs at least {_MIN_ROWS}")
+    cols = lambda names: data[:, [col[c] for c in names]]  # noqa: E731
+    return LogData(
+        t=data[:, col["t"]],
+        nu=cols(NU_COLUMNS),
+        tau=cols(TAU_COLUMNS),
+        eta=cols(ETA_COLUMNS) if eta_idx else None,
+        nu_dot=cols(DOT_COLUMNS) if dot_idx else None,
+        source=src,
+    )
+
+
+def _parse_fast(p: Path, ncols: int, used: list[int]) -> np.ndarray | None:
+    """Every row at once (numpy's parser, from the file), or None when a rule is broken."""
+    try:
+        data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2, quotechar='"', dtype=float,
+                          encoding="utf-8-sig")  # fmt: skip
+    except ValueError:  # also a UnicodeDecodeError
+        return None
+    if data.size == 0:
+        return np.empty((0, ncols))
+    if data.shape[1] != ncols or not np.all(np.isfinite(data[:, used])):
+        return None
+    if np.any(np.diff(data[:, used[0]]) <= 0):
+        return None
+    return data
+
+
+def _parse_rows(p: Path, header: list[str], used: list[int]) -> np.ndarray:
+    """Row by row, stopping at the first row or cell that breaks a rule (``ValueError``)."""
+    src = str(p)
+    try:
+        with open(p, encoding="utf-8-sig", newline="") as fh:
+            rows = list(csv.reader(fh))[1:]
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise ValueError(f"{src}: cannot read the log ({e.__class__.__name__}: {e})") from None
+    data = np.empty((len(rows), len(header)))
     n = 0
-    for k, row in enumerate(rows[1:], start=2):
+    for k, row in enumerate(rows, start=2):
         if not any(cell.strip() for cell in row):
             continue  # blank line
         if len(row) != len(header):
@@ -112,18 +161,7 @@ def read_log(path: str | Path) -> LogData:
                 f"after {data[n - 1, used[0]]!r})"
             )
         n += 1
-    if n < _MIN_ROWS:
-        raise ValueError(f"{src}: {n} data rows; identification needs at least {_MIN_ROWS}")
-    data = data[:n]
-    cols = lambda names: data[:, [header.index(c) for c in names]]  # noqa: E731
-    return LogData(
-        t=data[:, header.index("t")],
-        nu=cols(NU_COLUMNS),
-        tau=cols(TAU_COLUMNS),
-        eta=cols(ETA_COLUMNS) if eta_idx else None,
-        nu_dot=cols(DOT_COLUMNS) if dot_idx else None,
-        source=src,
-    )
+    return data[:n]
 
 
 def write_log(path: str | Path, log: LogData) -> None:

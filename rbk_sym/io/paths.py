@@ -14,6 +14,7 @@ from pathlib import Path
 __all__ = [
     "MAX_INPUT_BYTES",
     "check_distinct",
+    "check_input_file",
     "check_output_dir",
     "check_output_file",
     "read_input_text",
@@ -110,8 +111,8 @@ def check_distinct(
         seen[real] = param
 
 
-def read_input_text(path: str | Path, param: str, limit: int = MAX_INPUT_BYTES) -> str:
-    """The UTF-8 text of a regular file (a UTF-8 byte-order mark is accepted and dropped)."""
+def check_input_file(path: str | Path, param: str, limit: int = MAX_INPUT_BYTES) -> Path:
+    """A regular file of at most ``limit`` bytes that can be read."""
     p = _name(param, path)
     try:
         st = p.stat()
@@ -121,6 +122,14 @@ def read_input_text(path: str | Path, param: str, limit: int = MAX_INPUT_BYTES) 
         raise ValueError(f"{param}: {p} is not a regular file")
     if st.st_size > limit:
         raise ValueError(f"{param}: {p} is {st.st_size} bytes; the limit is {limit}")
+    if not os.access(p, os.R_OK):
+        raise ValueError(f"{param}: cannot read {p} (permission denied)")
+    return p
+
+
+def read_input_text(path: str | Path, param: str, limit: int = MAX_INPUT_BYTES) -> str:
+    """The UTF-8 text of a regular file (a UTF-8 byte-order mark is accepted and dropped)."""
+    p = check_input_file(path, param, limit)
     try:
         with open(p, "rb") as fh:
             data = fh.read(limit + 1)

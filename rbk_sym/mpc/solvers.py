@@ -7,7 +7,7 @@ shooting state ``z0``, the state reference and the input reference:
   interior point), through CasADi's ``nlpsol``, warm-started with the last multipliers;
 - :class:`RtiHpipm`: SQP real-time iteration, one Gauss-Newton QP per step given to HPIPM's
   OCP-QP API directly (:mod:`rbk_sym.mpc.hpipm`), its stage data compiled to C and written
-  into HPIPM's buffers (:mod:`rbk_sym.mpc.cfunction`);
+  into HPIPM's buffers (:mod:`rbk_sym.backend.compiled`);
 - :class:`RtiConic`: the same QP, as one sparse matrix, through CasADi's ``conic`` to HPIPM.
 """
 
@@ -21,7 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.mpc.cfunction import bind
+from rbk_sym.backend.compiled import bind
 from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import gauss_newton_weights, linearization, sparse_qp, stage_qp
 
