@@ -39,9 +39,12 @@ _PRELUDE = """#ifndef casadi_real
 
 
 def comment_safe(text: str) -> str:
-    """Text that cannot leave a C comment or string: printable ASCII, no comment end or quotes."""
-    t = re.sub(r"[^A-Za-z0-9 _.,:;=+()\[\]<>-]", "_", text)
-    return t.replace("*/", "_/")[:120]
+    """Text that cannot leave a C comment or string.
+
+    Printable ASCII without quotes, ``/*`` or ``*/`` (gcc's -Wcomment); at most 120 characters.
+    """
+    t = re.sub(r"[^A-Za-z0-9 _.,:;=+()\[\]<>/~-]", "_", text)
+    return t.replace("*/", "_/").replace("/*", "/_")[:120]
 
 
 def _banner(what: str, command: str) -> str:

@@ -10,16 +10,22 @@ from __future__ import annotations
 
 import keyword
 import re
-from pathlib import Path
+import shlex
 
 import numpy as np
 
 from codegen.c_file import comment_safe, render_header, render_source
-from codegen.routines import craft_routines, parametric_routines, vessel_routines
+from codegen.routines import (
+    DIFFERENTIABLE,
+    craft_routines,
+    jacobian_routine,
+    parametric_routines,
+    vessel_routines,
+)
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
@@ -72,11 +78,21 @@ def validate_prefix(prefix: str) -> str:
     return prefix
 
 
+def _number(x: float) -> str:
+    """The shortest text that reads back as ``x`` (``1`` for 1.0)."""
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
 def _command(vessel: Vessel, prefix: str, U: float, dt: float) -> str:
+    """The command that writes these files again (into its ``--out DIR``)."""
     parts = ["rbk-sym generate"]
-    if not vessel.source.startswith("<built-in"):
-        parts.append(f"--vessel {comment_safe(Path(vessel.source).name)}")
-    parts += [f"--prefix {prefix}", f"--U {U:g}", f"--dt {dt:g}"]
+    if vessel.shipped and vessel.shipped != DEFAULT_VESSEL.removesuffix(".toml"):
+        parts.append(f"--vessel {vessel.shipped}")
+    elif not vessel.shipped:
+        arg = shlex.quote(vessel.source)
+        parts.append(f"--vessel {arg if comment_safe(arg) == arg else '<the vessel file>'}")
+    parts += [f"--prefix {prefix}", f"--U {_number(U)}", f"--dt {_number(dt)}"]
     return " ".join(parts)
 
 
@@ -129,7 +145,7 @@ def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -
 
 
 def _cmake(prefix: str, cmd: str) -> str:
-    what = f"CMake build of {prefix}: a static library and, as the top project, the example."
+    what = f"CMake build of {prefix}: static and shared libraries and, as the top project, the example."
     return render(
         "codegen", "CMakeLists.txt.in", preamble=preamble(what, cmd, "hash"), prefix=prefix
     )
@@ -158,6 +174,7 @@ def generate_files(
     name = comment_safe(vessel.name)
     par = parametric_routines()
     ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model)
+    ves += [jacobian_routine(r) for r in ves if r.name in {f"{prefix}_{n}" for n in DIFFERENTIABLE}]
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
         "RBK_H",

@@ -126,6 +126,40 @@ def craft_routines(prefix: str, craft: MarineCraft) -> list[Routine]:
     ]  # fmt: skip
 
 
+def _vec(M: sp.Matrix) -> sp.Matrix:
+    """``M``'s entries as a column, column-major (CasADi's order)."""
+    return M.T.reshape(M.rows * M.cols, 1)
+
+
+def jacobian_routine(r: Routine) -> Routine:
+    """``jac_<name>``: CasADi's derivative of an external function ``<name>``.
+
+    Inputs: ``r``'s inputs, then its outputs (``out_<name>``, nominal values, not read);
+    outputs: ``jac_<out>_<in>`` = d vec(out) / d vec(in) for every output and input, in
+    CasADi's order, so ``casadi.external(name, lib)`` is differentiable.
+    """
+    outs_in = tuple(
+        Arg(f"out_{o.name}", o.rows, o.cols, f"nominal {o.name} (not read)") for o in r.outputs
+    )
+    out_syms = tuple(
+        sp.Matrix(o.rows, o.cols, sp.symbols(f"out_{o.name}_0:{o.size}", real=True))
+        for o in r.outputs
+    )
+    args, exprs = [], []
+    for o, e in zip(r.outputs, r.exprs, strict=True):
+        for a, x in zip(r.inputs, r.in_syms, strict=True):
+            args.append(Arg(f"jac_{o.name}_{a.name}", o.size, a.size,
+                            f"d {o.name}/d {a.name} ({o.size}x{a.size}, column-major)"))  # fmt: skip
+            exprs.append(_vec(sp.Matrix(e)).jacobian(_vec(sp.Matrix(x))))
+    doc = f"Jacobian of {r.name} for casadi.external: d outputs / d inputs."
+    return Routine(f"jac_{r.name}", doc, r.inputs + outs_in, tuple(args),
+                   r.in_syms + out_syms, tuple(exprs))  # fmt: skip
+
+
+#: The vessel functions that are differentiable through ``casadi.external`` (``jac_<name>``).
+DIFFERENTIABLE = ("nudot", "xdot")
+
+
 def vessel_routines(prefix: str, body: RigidBody, U_value: float) -> list[Routine]:
     """``<prefix>_*``: specialized to a numeric body at speed ``U_value`` (linss)."""
     exact = RigidBody.from_p(sp.Matrix([sp.Rational(repr(float(x))) for x in body.to_p()]))

@@ -142,6 +142,13 @@ def _check_replaceable(out: Path, files: Mapping[str, str], force: bool) -> set[
             "new or empty directory, or --force to add the generated files to it"
         )
     old = old or set()
+    for d in sorted(_generated_dirs(set(files))):  # never write through, or over, these
+        q = out / d
+        if q.is_symlink() or (q.exists() and not q.is_dir()):
+            raise ValueError(
+                f"out_dir: {q} is {'a symbolic link' if q.is_symlink() else 'a file'} where "
+                "the generated directory goes; refusing to replace it"
+            )
     clash = sorted(r for r in files if os.path.lexists(out / r) and r not in old)
     if clash:
         raise ValueError(

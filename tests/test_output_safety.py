@@ -56,12 +56,19 @@ def test_links_in_the_tree_are_never_followed(tmp_path: Path, two_vessels) -> No
     os.symlink(victim, out / "link")
     with (out / MANIFEST).open("a") as fh:
         fh.write("link/precious.txt\n")
+    write_tree(out, b)  # the manifest's link/precious.txt: the link goes, the victim stays
+    assert (victim / "precious.txt").read_text() == "keep me"
+    assert not (out / "link").exists() and _is_one_whole_run(out, b)
     shutil.rmtree(out / "include")
     os.symlink(elsewhere, out / "include")  # headers must not land in `elsewhere`
-    write_tree(out, b)
-    assert (victim / "precious.txt").read_text() == "keep me"
-    assert list(elsewhere.iterdir()) == []
-    assert not (out / "include").is_symlink() and _is_one_whole_run(out, b)
+    with pytest.raises(ValueError, match="include is a symbolic link where the generated"):
+        write_tree(out, a)
+    assert list(elsewhere.iterdir()) == [] and (out / "include").is_symlink()
+    os.unlink(out / "include")
+    (out / "include").write_text("a file of the user's")
+    with pytest.raises(ValueError, match="include is a file where the generated directory"):
+        write_tree(out, a)
+    assert (out / "include").read_text() == "a file of the user's"
 
 
 def test_user_files_are_carried_over(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]

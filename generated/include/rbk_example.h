@@ -211,6 +211,56 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_in(ca
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
+/* jac_rbk_example_nudot: Jacobian of rbk_example_nudot for casadi.external: d outputs / d inputs.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   in  out_nu_dot[6]: nominal nu_dot (not read)
+ *   out jac_nu_dot_nu[36]: d nu_dot/d nu (6x6, column-major)
+ *   out jac_nu_dot_tau[36]: d nu_dot/d tau (6x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int jac_rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_checkout(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_release(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_incref(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* jac_rbk_example_xdot: Jacobian of rbk_example_xdot for casadi.external: d outputs / d inputs.
+ *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   in  out_xdot[12]: nominal xdot (not read)
+ *   out jac_xdot_x[144]: d xdot/d x (12x12, column-major)
+ *   out jac_xdot_tau[72]: d xdot/d tau (12x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], const casadi_real out_xdot[12], casadi_real jac_xdot_x[144], casadi_real jac_xdot_tau[72]);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_checkout(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_release(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_incref(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_xdot_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_xdot_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_xdot_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_xdot_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_xdot_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_xdot_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_xdot_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
 #ifdef __cplusplus
 }
 #endif

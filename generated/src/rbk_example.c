@@ -1149,3 +1149,482 @@ CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, cas
   if (sz_w) *sz_w = 0;
   return 0;
 }
+
+/* jac_rbk_example_nudot: Jacobian of rbk_example_nudot for casadi.external: d outputs / d inputs. (33 flops) */
+int jac_rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) {
+  const casadi_real nu_0 = nu[0];
+  const casadi_real nu_1 = nu[1];
+  const casadi_real nu_2 = nu[2];
+  const casadi_real nu_3 = nu[3];
+  const casadi_real nu_4 = nu[4];
+  const casadi_real nu_5 = nu[5];
+  (void)tau;
+  (void)out_nu_dot;
+  jac_nu_dot_nu[0] = 0;
+  jac_nu_dot_nu[1] = -nu_5;
+  jac_nu_dot_nu[2] = nu_4;
+  jac_nu_dot_nu[3] = 0;
+  jac_nu_dot_nu[4] = 0;
+  jac_nu_dot_nu[5] = 0;
+  jac_nu_dot_nu[6] = nu_5;
+  jac_nu_dot_nu[7] = 0;
+  jac_nu_dot_nu[8] = -nu_3;
+  jac_nu_dot_nu[9] = 0;
+  jac_nu_dot_nu[10] = 0;
+  jac_nu_dot_nu[11] = 0;
+  jac_nu_dot_nu[12] = -nu_4;
+  jac_nu_dot_nu[13] = nu_3;
+  jac_nu_dot_nu[14] = 0;
+  jac_nu_dot_nu[15] = 0;
+  jac_nu_dot_nu[16] = 0;
+  jac_nu_dot_nu[17] = 0;
+  jac_nu_dot_nu[18] = -0.8125*nu_5;
+  jac_nu_dot_nu[19] = nu_2 + 110*nu_4;
+  jac_nu_dot_nu[20] = -nu_1 + 2*nu_3 - 11.875*nu_5;
+  jac_nu_dot_nu[21] = 0;
+  jac_nu_dot_nu[22] = -0.1875*nu_5;
+  jac_nu_dot_nu[23] = -12*nu_4;
+  jac_nu_dot_nu[24] = -nu_2 + 20*nu_4;
+  jac_nu_dot_nu[25] = 110*nu_3 + 2.75*nu_5;
+  jac_nu_dot_nu[26] = nu_0 + 2*nu_4;
+  jac_nu_dot_nu[27] = 3.75*nu_5;
+  jac_nu_dot_nu[28] = 0;
+  jac_nu_dot_nu[29] = -12*nu_3;
+  jac_nu_dot_nu[30] = nu_1 - 0.8125*nu_3 + 20*nu_5;
+  jac_nu_dot_nu[31] = -nu_0 + 2.75*nu_4;
+  jac_nu_dot_nu[32] = -11.875*nu_3;
+  jac_nu_dot_nu[33] = 3.75*nu_4;
+  jac_nu_dot_nu[34] = -0.1875*nu_3;
+  jac_nu_dot_nu[35] = 0;
+  jac_nu_dot_tau[0] = 0.0010025;
+  jac_nu_dot_tau[1] = 0;
+  jac_nu_dot_tau[2] = -2.5e-5;
+  jac_nu_dot_tau[3] = 0;
+  jac_nu_dot_tau[4] = -2.5e-6;
+  jac_nu_dot_tau[5] = 0;
+  jac_nu_dot_tau[6] = 0;
+  jac_nu_dot_tau[7] = 0.00501;
+  jac_nu_dot_tau[8] = 0;
+  jac_nu_dot_tau[9] = 1.0e-5;
+  jac_nu_dot_tau[10] = 0;
+  jac_nu_dot_tau[11] = -0.0004;
+  jac_nu_dot_tau[12] = -2.5e-5;
+  jac_nu_dot_tau[13] = 0;
+  jac_nu_dot_tau[14] = 0.00125;
+  jac_nu_dot_tau[15] = 0;
+  jac_nu_dot_tau[16] = 2.5e-5;
+  jac_nu_dot_tau[17] = 0;
+  jac_nu_dot_tau[18] = 0;
+  jac_nu_dot_tau[19] = 1.0e-5;
+  jac_nu_dot_tau[20] = 0;
+  jac_nu_dot_tau[21] = 1.0e-5;
+  jac_nu_dot_tau[22] = 0;
+  jac_nu_dot_tau[23] = 0;
+  jac_nu_dot_tau[24] = -2.5e-6;
+  jac_nu_dot_tau[25] = 0;
+  jac_nu_dot_tau[26] = 2.5e-5;
+  jac_nu_dot_tau[27] = 0;
+  jac_nu_dot_tau[28] = 2.5e-6;
+  jac_nu_dot_tau[29] = 0;
+  jac_nu_dot_tau[30] = 0;
+  jac_nu_dot_tau[31] = -0.0004;
+  jac_nu_dot_tau[32] = 0;
+  jac_nu_dot_tau[33] = 0;
+  jac_nu_dot_tau[34] = 0;
+  jac_nu_dot_tau[35] = 4.0e-5;
+  return 0;
+}
+
+static const casadi_int jac_rbk_example_nudot_sin0[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_sin1[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_sin2[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_sout0[3] = {6, 6, 1};
+static const casadi_int jac_rbk_example_nudot_sout1[3] = {6, 6, 1};
+static const casadi_real jac_rbk_example_nudot_zero[6] = {0};
+
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[36];
+  casadi_real o1[36];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return jac_rbk_example_nudot_eval(arg[0] ? arg[0] : jac_rbk_example_nudot_zero, arg[1] ? arg[1] : jac_rbk_example_nudot_zero, arg[2] ? arg[2] : jac_rbk_example_nudot_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+}
+
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_incref(void) {}
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "nu";
+    case 1: return "tau";
+    case 2: return "out_nu_dot";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac_nu_dot_nu";
+    case 1: return "jac_nu_dot_tau";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return jac_rbk_example_nudot_sin0;
+    case 1: return jac_rbk_example_nudot_sin1;
+    case 2: return jac_rbk_example_nudot_sin2;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return jac_rbk_example_nudot_sout0;
+    case 1: return jac_rbk_example_nudot_sout1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+/* jac_rbk_example_xdot: Jacobian of rbk_example_xdot for casadi.external: d outputs / d inputs. (123 flops) */
+int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], const casadi_real out_xdot[12], casadi_real jac_xdot_x[144], casadi_real jac_xdot_tau[72]) {
+  const casadi_real x_3 = x[3];
+  const casadi_real x_4 = x[4];
+  const casadi_real x_5 = x[5];
+  const casadi_real x_6 = x[6];
+  const casadi_real x_7 = x[7];
+  const casadi_real x_8 = x[8];
+  const casadi_real x_9 = x[9];
+  const casadi_real x_10 = x[10];
+  const casadi_real x_11 = x[11];
+  (void)tau;
+  (void)out_xdot;
+  const casadi_real t0 = sin(x_3);
+  const casadi_real t1 = sin(x_5);
+  const casadi_real t2 = t0*t1;
+  const casadi_real t3 = sin(x_4);
+  const casadi_real t4 = cos(x_3);
+  const casadi_real t5 = cos(x_5);
+  const casadi_real t6 = t4*t5;
+  const casadi_real t7 = t2 + t3*t6;
+  const casadi_real t8 = t1*t4;
+  const casadi_real t9 = t0*t5;
+  const casadi_real t10 = t3*t9 - t8;
+  const casadi_real t11 = t2*t3 + t6;
+  const casadi_real t12 = -t3*t8 + t9;
+  const casadi_real t13 = cos(x_4);
+  const casadi_real t14 = 1.0/t13;
+  const casadi_real t15 = t14*(-t0*x_11 + t4*x_10);
+  const casadi_real t16 = t0*x_10;
+  const casadi_real t17 = t4*x_11;
+  const casadi_real t18 = t16 + t17;
+  const casadi_real t19 = t0*t13;
+  const casadi_real t20 = t13*t4;
+  const casadi_real t21 = t19*x_7 + t20*x_8 - t3*x_6;
+  const casadi_real t22 = t13*x_6;
+  const casadi_real t23 = 1.0/(t13*t13);
+  const casadi_real t24 = t23*t3*t3;
+  const casadi_real t25 = 1.0*x_11;
+  const casadi_real t26 = 1.0*x_10;
+  const casadi_real t27 = 1.0*x_8;
+  const casadi_real t28 = 1.0*x_7;
+  const casadi_real t29 = t0*t14;
+  const casadi_real t30 = 1.0*x_6;
+  const casadi_real t31 = t14*t4;
+  jac_xdot_x[0] = 0;
+  jac_xdot_x[1] = 0;
+  jac_xdot_x[2] = 0;
+  jac_xdot_x[3] = 0;
+  jac_xdot_x[4] = 0;
+  jac_xdot_x[5] = 0;
+  jac_xdot_x[6] = 0;
+  jac_xdot_x[7] = 0;
+  jac_xdot_x[8] = 0;
+  jac_xdot_x[9] = 0;
+  jac_xdot_x[10] = 0;
+  jac_xdot_x[11] = 0;
+  jac_xdot_x[12] = 0;
+  jac_xdot_x[13] = 0;
+  jac_xdot_x[14] = 0;
+  jac_xdot_x[15] = 0;
+  jac_xdot_x[16] = 0;
+  jac_xdot_x[17] = 0;
+  jac_xdot_x[18] = 0;
+  jac_xdot_x[19] = 0;
+  jac_xdot_x[20] = 0;
+  jac_xdot_x[21] = 0;
+  jac_xdot_x[22] = 0;
+  jac_xdot_x[23] = 0;
+  jac_xdot_x[24] = 0;
+  jac_xdot_x[25] = 0;
+  jac_xdot_x[26] = 0;
+  jac_xdot_x[27] = 0;
+  jac_xdot_x[28] = 0;
+  jac_xdot_x[29] = 0;
+  jac_xdot_x[30] = 0;
+  jac_xdot_x[31] = 0;
+  jac_xdot_x[32] = 0;
+  jac_xdot_x[33] = 0;
+  jac_xdot_x[34] = 0;
+  jac_xdot_x[35] = 0;
+  jac_xdot_x[36] = -t10*x_8 + t7*x_7;
+  jac_xdot_x[37] = -t11*x_8 - t12*x_7;
+  jac_xdot_x[38] = t13*(-t0*x_8 + t4*x_7);
+  jac_xdot_x[39] = t15*t3;
+  jac_xdot_x[40] = -t18;
+  jac_xdot_x[41] = t15;
+  jac_xdot_x[42] = 0;
+  jac_xdot_x[43] = 0;
+  jac_xdot_x[44] = 0;
+  jac_xdot_x[45] = 0;
+  jac_xdot_x[46] = 0;
+  jac_xdot_x[47] = 0;
+  jac_xdot_x[48] = t21*t5;
+  jac_xdot_x[49] = t1*t21;
+  jac_xdot_x[50] = -t0*t3*x_7 - t22 - t3*t4*x_8;
+  jac_xdot_x[51] = t16*t24 + t17*t24 + t18;
+  jac_xdot_x[52] = 0;
+  jac_xdot_x[53] = t18*t23*t3;
+  jac_xdot_x[54] = 0;
+  jac_xdot_x[55] = 0;
+  jac_xdot_x[56] = 0;
+  jac_xdot_x[57] = 0;
+  jac_xdot_x[58] = 0;
+  jac_xdot_x[59] = 0;
+  jac_xdot_x[60] = -t1*t22 - t11*x_7 + t12*x_8;
+  jac_xdot_x[61] = t10*x_7 + t22*t5 + t7*x_8;
+  jac_xdot_x[62] = 0;
+  jac_xdot_x[63] = 0;
+  jac_xdot_x[64] = 0;
+  jac_xdot_x[65] = 0;
+  jac_xdot_x[66] = 0;
+  jac_xdot_x[67] = 0;
+  jac_xdot_x[68] = 0;
+  jac_xdot_x[69] = 0;
+  jac_xdot_x[70] = 0;
+  jac_xdot_x[71] = 0;
+  jac_xdot_x[72] = t13*t5;
+  jac_xdot_x[73] = t1*t13;
+  jac_xdot_x[74] = -t3;
+  jac_xdot_x[75] = 0;
+  jac_xdot_x[76] = 0;
+  jac_xdot_x[77] = 0;
+  jac_xdot_x[78] = 0;
+  jac_xdot_x[79] = -t25;
+  jac_xdot_x[80] = t26;
+  jac_xdot_x[81] = 0;
+  jac_xdot_x[82] = 0;
+  jac_xdot_x[83] = 0;
+  jac_xdot_x[84] = t10;
+  jac_xdot_x[85] = t11;
+  jac_xdot_x[86] = t19;
+  jac_xdot_x[87] = 0;
+  jac_xdot_x[88] = 0;
+  jac_xdot_x[89] = 0;
+  jac_xdot_x[90] = t25;
+  jac_xdot_x[91] = 0;
+  jac_xdot_x[92] = -1.0*x_9;
+  jac_xdot_x[93] = 0;
+  jac_xdot_x[94] = 0;
+  jac_xdot_x[95] = 0;
+  jac_xdot_x[96] = t7;
+  jac_xdot_x[97] = -t12;
+  jac_xdot_x[98] = t20;
+  jac_xdot_x[99] = 0;
+  jac_xdot_x[100] = 0;
+  jac_xdot_x[101] = 0;
+  jac_xdot_x[102] = -t26;
+  jac_xdot_x[103] = 0.99999999999999978*x_9;
+  jac_xdot_x[104] = 0;
+  jac_xdot_x[105] = 0;
+  jac_xdot_x[106] = 0;
+  jac_xdot_x[107] = 0;
+  jac_xdot_x[108] = 0;
+  jac_xdot_x[109] = 0;
+  jac_xdot_x[110] = 0;
+  jac_xdot_x[111] = 1;
+  jac_xdot_x[112] = 0;
+  jac_xdot_x[113] = 0;
+  jac_xdot_x[114] = -0.8125*x_11;
+  jac_xdot_x[115] = t27 + 110.00000000000001*x_10;
+  jac_xdot_x[116] = -t28 - 11.875*x_11 + 2.0*x_9;
+  jac_xdot_x[117] = 0;
+  jac_xdot_x[118] = -0.1875*x_11;
+  jac_xdot_x[119] = -12.000000000000004*x_10;
+  jac_xdot_x[120] = 0;
+  jac_xdot_x[121] = 0;
+  jac_xdot_x[122] = 0;
+  jac_xdot_x[123] = t29*t3;
+  jac_xdot_x[124] = t4;
+  jac_xdot_x[125] = t29;
+  jac_xdot_x[126] = -t27 + 19.999999999999996*x_10;
+  jac_xdot_x[127] = 2.7500000000000009*x_11 + 110.0*x_9;
+  jac_xdot_x[128] = t30 + 2.0*x_10;
+  jac_xdot_x[129] = 3.7500000000000009*x_11;
+  jac_xdot_x[130] = 0;
+  jac_xdot_x[131] = -12.000000000000004*x_9;
+  jac_xdot_x[132] = 0;
+  jac_xdot_x[133] = 0;
+  jac_xdot_x[134] = 0;
+  jac_xdot_x[135] = t3*t31;
+  jac_xdot_x[136] = -t0;
+  jac_xdot_x[137] = t31;
+  jac_xdot_x[138] = t28 + 19.999999999999996*x_11 - 0.8125*x_9;
+  jac_xdot_x[139] = -t30 + 2.7500000000000009*x_10;
+  jac_xdot_x[140] = -11.875*x_9;
+  jac_xdot_x[141] = 3.7500000000000009*x_10;
+  jac_xdot_x[142] = -0.1875*x_9;
+  jac_xdot_x[143] = 0;
+  jac_xdot_tau[0] = 0;
+  jac_xdot_tau[1] = 0;
+  jac_xdot_tau[2] = 0;
+  jac_xdot_tau[3] = 0;
+  jac_xdot_tau[4] = 0;
+  jac_xdot_tau[5] = 0;
+  jac_xdot_tau[6] = 0.0010024999999999999;
+  jac_xdot_tau[7] = 0;
+  jac_xdot_tau[8] = -2.5000000000000001e-5;
+  jac_xdot_tau[9] = 0;
+  jac_xdot_tau[10] = -2.5000000000000002e-6;
+  jac_xdot_tau[11] = 0;
+  jac_xdot_tau[12] = 0;
+  jac_xdot_tau[13] = 0;
+  jac_xdot_tau[14] = 0;
+  jac_xdot_tau[15] = 0;
+  jac_xdot_tau[16] = 0;
+  jac_xdot_tau[17] = 0;
+  jac_xdot_tau[18] = 0;
+  jac_xdot_tau[19] = 0.0050099999999999997;
+  jac_xdot_tau[20] = 0;
+  jac_xdot_tau[21] = 1.0000000000000001e-5;
+  jac_xdot_tau[22] = 0;
+  jac_xdot_tau[23] = -0.00040000000000000002;
+  jac_xdot_tau[24] = 0;
+  jac_xdot_tau[25] = 0;
+  jac_xdot_tau[26] = 0;
+  jac_xdot_tau[27] = 0;
+  jac_xdot_tau[28] = 0;
+  jac_xdot_tau[29] = 0;
+  jac_xdot_tau[30] = -2.5000000000000001e-5;
+  jac_xdot_tau[31] = 0;
+  jac_xdot_tau[32] = 0.00125;
+  jac_xdot_tau[33] = 0;
+  jac_xdot_tau[34] = 2.5000000000000001e-5;
+  jac_xdot_tau[35] = 0;
+  jac_xdot_tau[36] = 0;
+  jac_xdot_tau[37] = 0;
+  jac_xdot_tau[38] = 0;
+  jac_xdot_tau[39] = 0;
+  jac_xdot_tau[40] = 0;
+  jac_xdot_tau[41] = 0;
+  jac_xdot_tau[42] = 0;
+  jac_xdot_tau[43] = 1.0000000000000001e-5;
+  jac_xdot_tau[44] = 0;
+  jac_xdot_tau[45] = 1.0000000000000001e-5;
+  jac_xdot_tau[46] = 0;
+  jac_xdot_tau[47] = 0;
+  jac_xdot_tau[48] = 0;
+  jac_xdot_tau[49] = 0;
+  jac_xdot_tau[50] = 0;
+  jac_xdot_tau[51] = 0;
+  jac_xdot_tau[52] = 0;
+  jac_xdot_tau[53] = 0;
+  jac_xdot_tau[54] = -2.5000000000000002e-6;
+  jac_xdot_tau[55] = 0;
+  jac_xdot_tau[56] = 2.5000000000000001e-5;
+  jac_xdot_tau[57] = 0;
+  jac_xdot_tau[58] = 2.5000000000000002e-6;
+  jac_xdot_tau[59] = 0;
+  jac_xdot_tau[60] = 0;
+  jac_xdot_tau[61] = 0;
+  jac_xdot_tau[62] = 0;
+  jac_xdot_tau[63] = 0;
+  jac_xdot_tau[64] = 0;
+  jac_xdot_tau[65] = 0;
+  jac_xdot_tau[66] = 0;
+  jac_xdot_tau[67] = -0.00040000000000000002;
+  jac_xdot_tau[68] = 0;
+  jac_xdot_tau[69] = 0;
+  jac_xdot_tau[70] = 0;
+  jac_xdot_tau[71] = 4.0000000000000003e-5;
+  return 0;
+}
+
+static const casadi_int jac_rbk_example_xdot_sin0[3] = {12, 1, 1};
+static const casadi_int jac_rbk_example_xdot_sin1[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_xdot_sin2[3] = {12, 1, 1};
+static const casadi_int jac_rbk_example_xdot_sout0[3] = {12, 12, 1};
+static const casadi_int jac_rbk_example_xdot_sout1[3] = {12, 6, 1};
+static const casadi_real jac_rbk_example_xdot_zero[12] = {0};
+
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[144];
+  casadi_real o1[72];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return jac_rbk_example_xdot_eval(arg[0] ? arg[0] : jac_rbk_example_xdot_zero, arg[1] ? arg[1] : jac_rbk_example_xdot_zero, arg[2] ? arg[2] : jac_rbk_example_xdot_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+}
+
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_incref(void) {}
+CASADI_SYMBOL_EXPORT void jac_rbk_example_xdot_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_xdot_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_xdot_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_xdot_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_xdot_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "x";
+    case 1: return "tau";
+    case 2: return "out_xdot";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_xdot_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "jac_xdot_x";
+    case 1: return "jac_xdot_tau";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_xdot_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return jac_rbk_example_xdot_sin0;
+    case 1: return jac_rbk_example_xdot_sin1;
+    case 2: return jac_rbk_example_xdot_sin2;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_xdot_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return jac_rbk_example_xdot_sout0;
+    case 1: return jac_rbk_example_xdot_sout1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
