@@ -7,6 +7,7 @@ user mistakes give one line on stderr and exit status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import warnings
@@ -61,7 +62,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         err(cli_message(_one_line(e), flags))
         return EXIT_FAILED
     except BrokenPipeError:  # the reader went away (`rbk-sym show --json | head`)
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        with contextlib.suppress(OSError, ValueError):  # no flush error at exit either
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FAILED
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""

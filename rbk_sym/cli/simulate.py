@@ -65,7 +65,17 @@ def add_parser(sub: Any) -> None:
     m.add_argument(
         "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
     )
-    flag_names(m, plot="--plot", csv="--csv", log="--log", vessel="--vessel")
+    flag_names(
+        m,
+        plot="--plot",
+        csv="--csv",
+        log="--log",
+        vessel="--vessel",
+        dt="--dt",
+        T="--T",
+        x0="--eta0/--nu0",
+        tau="--tau",
+    )
 
 
 def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
