@@ -108,10 +108,10 @@ def test_any_vessel_file_runs_or_is_refused_in_one_line(
 
 
 @pytest.fixture(scope="module")
-def good_log(tmp_path_factory: pytest.TempPathFactory) -> str:
+def good_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
     p = tmp_path_factory.mktemp("log") / "l.csv"
     assert main(["simulate", "--excite", "--log", str(p), "--T", "30", "--seed", "3"]) == 0
-    return p.read_text()
+    return p
 
 
 MUTATIONS = ("none", "drop_column", "duplicate_column", "bad_cell", "nan_cell", "short_row",
@@ -150,11 +150,11 @@ def _mutate(text: str, how: str, k: int) -> str:
 @SETTINGS
 @given(how=st.sampled_from(MUTATIONS), k=st.integers(0, 10**6))
 def test_any_log_identifies_or_is_refused_without_partial_output(
-    how: str, k: int, good_log: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    how: str, k: int, good_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     d = Path(tempfile.mkdtemp(prefix=f"run_{how}_", dir=tmp_path))
     log, out = d / "l.csv", d / "fit.toml"
-    log.write_text(_mutate(good_log, how, k))
+    log.write_text(_mutate(good_log.read_text(), how, k))
     before = log.read_bytes()
     code = main(["identify", "--data", str(log), "--out", str(out), "--json"])
     stdout, err = capsys.readouterr()
