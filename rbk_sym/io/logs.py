@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
+import warnings
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -114,8 +115,10 @@ def read_log(path: str | Path) -> LogData:
 def _parse_fast(p: Path, ncols: int, used: list[int]) -> np.ndarray | None:
     """Every row at once (numpy's parser, from the file), or None when a rule is broken."""
     try:
-        data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2, quotechar='"', dtype=float,
-                          encoding="utf-8-sig")  # fmt: skip
+        with warnings.catch_warnings():  # "input contained no data": the row count says so
+            warnings.simplefilter("ignore", UserWarning)
+            data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2, quotechar='"',
+                              dtype=float, encoding="utf-8-sig")  # fmt: skip
     except ValueError:  # also a UnicodeDecodeError
         return None
     if data.size == 0:
