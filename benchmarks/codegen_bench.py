@@ -40,13 +40,15 @@ from codegen.project import generate_files  # noqa: E402
 from rbk_sym import RigidBody, load_vessel  # noqa: E402
 from rbk_sym.rigid.regressor import regressor, tau_RB_pi  # noqa: E402
 
-#: (label, ours, casadi name, hand-derived floor, issue's SymForce figure, issue's CasADi figure)
+#: (label, ours, casadi name, hand-derived floor, SymForce 0.12 flops, CasADi flops), the last
+#: two as counted with this script's counter in an earlier run with --symforce-python (SymForce
+#: 0.12 in a venv of its own); shown in parentheses when SymForce is not measured in this run.
 ROWS = [
-    ("C_RB(nu) nu, parametric", "rbk_coriolis", "cas_coriolis", 72, 121, 156),
-    ("nu_dot, vessel-specialized", "rbk_example_nudot", "cas_nudot_v", 58, 96, 109),
-    ("d nu_dot/d nu, vessel-specialized", "rbk_example_nudot_jac", "cas_nudot_jac_v", 30, 33, 197),
+    ("C_RB(nu) nu, parametric", "rbk_coriolis", "cas_coriolis", 72, 126, 144),
+    ("nu_dot, vessel-specialized", "rbk_example_nudot", "cas_nudot_v", 58, 116, 126),
+    ("d nu_dot/d nu, vessel-specialized", "rbk_example_nudot_jac", "cas_nudot_jac_v", 30, 46, 317),
     ("nu_dot, parametric (goal < 170)", "rbk_nudot", "cas_nudot_p", None, None, None),
-    ("regressor Y(nu, nu_dot), 6x10", "rbk_regressor", "cas_regressor", None, None, None),
+    ("regressor Y(nu, nu_dot), 6x10", "rbk_regressor", "cas_regressor", None, 48, None),
 ]
 
 
@@ -232,7 +234,8 @@ def main() -> int:
             f"{label:36} {fl:>5} {flops[mine]:7d} {cflops[cas]:6d} {sf_s:>8} {cflops[cas] / flops[mine]:10.2f}"
         )
     print(
-        "(SymForce in parentheses: the issue's quoted figure; run with --symforce-python to measure)"
+        "(SymForce in parentheses: counted for SymForce 0.12 in an earlier run, not measured now; "
+        "pass --symforce-python PY, a python with symforce==0.12, to measure it in this run)"
     )
     for label, mine, _, floor, *_ in ROWS:
         if floor:
