@@ -29,7 +29,7 @@ from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
-__all__ = ["default_prefix", "generate_files", "validate_prefix"]
+__all__ = ["default_prefix", "generate_files", "linear_model", "validate_prefix"]
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)
 _C_KEYWORDS = frozenset(
@@ -101,11 +101,24 @@ def _c_array(name: str, a: np.ndarray) -> str:
     return f"static const double {name}[{a.size}] = {{{vals}}};"
 
 
-def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -> dict[str, str]:
+def linear_model(vessel: Vessel, U: float, dt: float) -> tuple[np.ndarray, ...]:
+    """``C*_RB``, ``A``, ``B``, ``A_d``, ``B_d`` of the rigid body at ``U`` and ``dt``.
+
+    ``ValueError`` naming ``U`` or ``dt`` when they do not fit in double precision; cheap, so
+    ``generate`` checks it before its work.
+    """
     b = vessel.body
-    C_lin = np.asarray(b.C_RB_lin(U), dtype=float)
-    A, B = (np.asarray(x, dtype=float) for x in b.linss(U))
+    with np.errstate(all="ignore"):
+        C_lin = np.asarray(b.C_RB_lin(U), dtype=float)
+        A, B = (np.asarray(x, dtype=float) for x in b.linss(U))
+    if not (np.all(np.isfinite(C_lin)) and np.all(np.isfinite(A))):
+        raise ValueError(f"U: {U!r} m/s: the linearized model C*_RB = M_RB L U overflows")
     Ad, Bd = zoh(A, B, dt)
+    return C_lin, A, B, Ad, Bd
+
+
+def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -> dict[str, str]:
+    C_lin, A, B, Ad, Bd = linear_model(vessel, U, dt)
     data = {
         "generated_by": f"rbk-sym: {banner_cmd}",
         "vessel": vessel.name,

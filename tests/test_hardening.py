@@ -32,7 +32,10 @@ def _strict_json(text: str) -> Any:
 
 
 def _run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
+    try:
+        code = main(list(argv))
+    except SystemExit as e:  # argparse's own usage errors
+        code = int(e.code or 0)
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -364,3 +367,21 @@ def test_regenerate_lines_reproduce_the_files(
                 assert p.read_bytes() == (Path("b") / p.relative_to("a")).read_bytes(), p
         shutil.rmtree("a")
         shutil.rmtree("b")
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (["simulate", "--excite", "--log", "s.csv", "--seed", "-1"], "--seed: must be >= 0"),
+        (["generate", "--U", "1e308", "--out", "g"], "--U: 1e+308 m/s: the linearized model"),
+        (["generate", "--dt", "1e308", "--out", "g"], "--dt: 1e+308 s is too long"),
+        (["show", "--U", "1e308", "--json"], "C_RB_lin is not finite"),
+        (["verify", "--samples", "100000000", "--out", "v"], "--samples: must be from 1 to"),
+        (["nmpc", "--steps", "100000000"], "--steps: must be from 1 to"),
+    ],
+)
+def test_absurd_values_are_refused_up_front(argv: list[str], says: str, capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and says in _one_line_error(err) and out == ""
+    assert "verifying" not in err and list(tmp_path.iterdir()) == []

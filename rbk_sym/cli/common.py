@@ -19,6 +19,7 @@ __all__ = [
     "Parser",
     "finite",
     "flag_names",
+    "natural",
     "positive",
     "progress_stream",
     "six",
@@ -69,6 +70,17 @@ def positive(text: str) -> float:
     if x <= 0:
         raise argparse.ArgumentTypeError(f"must be > 0: {text!r}")
     return x
+
+
+def natural(text: str) -> int:
+    """An integer >= 0 (argparse type)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0: {text!r}")
+    return n
 
 
 def six(

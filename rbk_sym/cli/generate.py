@@ -32,12 +32,12 @@ def add_parser(sub: Any) -> None:
         "--force", action="store_true",
         help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
     )  # fmt: skip
-    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel")
+    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", U="--U", dt="--dt")
 
 
 def run(args: argparse.Namespace) -> int:
     """Verify the model, then write the tree; exit 1 if the model fails its verification."""
-    from codegen.project import default_prefix, generate_files, validate_prefix
+    from codegen.project import default_prefix, generate_files, linear_model, validate_prefix
     from codegen.tree import check_tree, write_tree
     from rbk_sym.verify import report_files, run_verification
 
@@ -46,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
     check_tree(args.out, force=args.force)
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
+    linear_model(vessel, args.U, args.dt)  # U and dt checked before the work
     print("rbk-sym generate: verifying the model ...", file=sys.stderr)
     rep = run_verification(timings=False, progress=None)
     if not rep.passed:

@@ -147,5 +147,11 @@ def run(args: argparse.Namespace) -> int:
     """Print the quantities of :func:`show_data`, as text or JSON."""
     vessel = load_vessel(args.vessel)
     data = show_data(vessel, args.nu, args.U, args.eta, args.tau)
+    bad = [k for k, v in data.items() if not isinstance(v, str) and not np.all(np.isfinite(v))]
+    if bad:
+        raise ValueError(
+            f"nu, U, eta, tau: {bad[0]} is not finite at these values (too large for double "
+            "precision for this vessel)"
+        )
     print(json_dumps(data) if args.json else show_text(data))
     return 0

@@ -11,6 +11,7 @@ import numpy as np
 from rbk_sym.cli.common import (
     finite,
     flag_names,
+    natural,
     positive,
     progress_stream,
     six,
@@ -63,7 +64,7 @@ def add_parser(sub: Any) -> None:
         "--accel", action="store_true", help="with --excite: add the exact u_dot ... r_dot"
     )
     m.add_argument(
-        "--seed", type=int, default=0, help="with --excite: phases and noise (default 0)"
+        "--seed", type=natural, default=0, help="with --excite: phases and noise (default 0)"
     )
     flag_names(
         m,

@@ -9,7 +9,10 @@ from rbk_sym.cli.common import flag_names, subcommand, vessel_option
 from rbk_sym.io.paths import check_output_dir
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["add_parser", "run"]
+__all__ = ["MAX_SAMPLES", "add_parser", "run"]
+
+#: Most random samples per numeric check (each holds a body, velocities and free terms).
+MAX_SAMPLES = 100_000
 
 
 def add_parser(sub: Any) -> None:
@@ -39,8 +42,8 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.atomic import write_files_atomically
     from rbk_sym.verify import report_files, report_text, run_verification
 
-    if args.samples < 1:
-        raise ValueError(f"samples: must be >= 1 (got {args.samples})")
+    if not 1 <= args.samples <= MAX_SAMPLES:
+        raise ValueError(f"samples: must be from 1 to {MAX_SAMPLES} (got {args.samples})")
     check_output_dir(args.out, "out_dir")
     vessel = load_vessel(args.vessel) if args.vessel else None
     rep = run_verification(vessel, samples=args.samples, timings=not args.reproducible)

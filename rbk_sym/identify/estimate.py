@@ -44,7 +44,8 @@ import numpy as np
 from rbk_sym.backend.compiled import bind
 from rbk_sym.errors import NumericalError
 from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chunked
-from rbk_sym.identify.physical import CONSTRAINTS, is_consistent, phi_from_pi, pi_from_phi, project
+from rbk_sym.identify.physical import is_consistent, phi_from_pi, pi_from_phi, project
+from rbk_sym.identify.preflight import structures
 from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
@@ -59,7 +60,6 @@ SG_ORDER = 4
 ZERO_REL = 1e-8  # a channel this far below the largest is numerically zero
 SV_REL = 1e-6
 NULL_SHARE = 0.01
-RIGID = Structure("none", "none", False, "none")
 
 
 @dataclass(frozen=True)
@@ -167,62 +167,6 @@ def _bounds(st: Structure) -> tuple[np.ndarray, np.ndarray]:
     return lb, ub
 
 
-def _structures(
-    log: LogData, model: str, prior: MarineCraft | None, constraint: str | None, half_width: int
-) -> tuple[Structure, Structure | None, str]:
-    """The fitted structure, the prior's known terms (or None) and the constraint, checked."""
-    if model not in ("rigid", "full"):
-        raise ValueError(f"model: must be 'rigid' or 'full' (got {model!r})")
-    constraint = "triangle" if constraint is None else constraint
-    if constraint not in CONSTRAINTS:
-        raise ValueError(
-            f"constraint: must be one of {', '.join(CONSTRAINTS)} (got {constraint!r})"
-        )
-    prior_st = Structure.of_craft(prior) if prior is not None else RIGID
-    st = RIGID if model == "rigid" else (prior_st if prior_st.n_hydro else Structure())
-    known = prior_st if model == "rigid" and prior_st.n_hydro else None
-    for s_ in (st, known):
-        if s_ is not None and s_.needs_eta and log.eta is None:
-            raise ValueError(
-                f"{log.source}: column x: missing (the {s_.restoring} restoring forces "
-                "need x y z phi theta psi)"
-            )
-    if len(log.t) < 2 * half_width + 1 + 10:
-        raise ValueError(
-            f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
-        )
-    _check_identifiable(log)
-    return st, known, constraint
-
-
-#: Sample steps a log of vessel motion can have, in seconds.
-STEP_RANGE = (1e-6, 1e4)
-
-
-def _check_identifiable(log: LogData) -> None:
-    """``ValueError`` for a log that cannot identify anything, with the reason."""
-    dts = np.diff(log.t)
-    med = float(np.median(dts))
-    lo, hi = STEP_RANGE
-    if not lo <= med <= hi:
-        raise ValueError(
-            f"{log.source}: column t: the median step is {med:.3g} s; a log of vessel motion "
-            f"needs time in seconds with steps from {lo:g} to {hi:g} s"
-        )
-    t_max = float(np.abs(log.t).max())
-    if float(dts.min()) < 1e-9 * t_max:
-        raise ValueError(
-            f"{log.source}: column t: steps of {dts.min():.3g} s at times near {t_max:.3g} s "
-            "lose precision in double; give the time from the start of the log"
-        )
-    span = log.nu.max(axis=0) - log.nu.min(axis=0)
-    if np.all(span <= 1e-12 * max(1.0, float(np.abs(log.nu).max()))):
-        raise ValueError(
-            f"{log.source}: columns u v w p q r: constant over the whole log; without "
-            "acceleration no inertial parameter can be identified"
-        )
-
-
 def _dof_weights(F: Factors, tau: np.ndarray) -> np.ndarray:
     """Weights per DOF (N and N m are not comparable) from a first unweighted fit."""
     x0, _, _ = _lsq(F.weighted(np.ones(6)))
@@ -246,7 +190,7 @@ def identify(
 
     ``constraint``: ``"triangle"`` (default) or ``"positive"`` (:mod:`rbk_sym.identify.physical`).
     """
-    st, known, constraint = _structures(log, model, prior, constraint, half_width)
+    st, known, constraint = structures(log, model, prior, constraint, half_width)
     nu, nud, eta, tau, noise = _prepare(log, half_width)
     # channels below the noise floor carry only noise: leave them out of the regressor
     rms = np.sqrt(np.mean(nu**2, axis=0))

@@ -22,6 +22,8 @@ from rbk_sym.progress import Progress
 
 __all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop"]
 
+#: Most closed-loop steps a run takes (ipopt needs about 0.1 s a step).
+MAX_STEPS = 100_000
 U_MAX = np.r_[2000.0, 2000.0, 2000.0, 5000.0, 5000.0, 5000.0]
 Q_DIAG = np.r_[1.0, 1, 1, 10, 10, 10, 1, 1, 1, 1, 1, 1]
 BENCHMARK: dict[str, Any] = {
@@ -102,8 +104,8 @@ def run_closed_loop(
     progress: TextIO | None = None,
 ) -> ClosedLoop:
     """Run the benchmark closed loop with ``solver`` for ``steps`` steps."""
-    if steps < 1:
-        raise ValueError(f"steps: must be >= 1 (got {steps})")
+    if not 1 <= steps <= MAX_STEPS:
+        raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
     s = settings or benchmark_settings(solver)
     ss = craft.state_space("SX")
     ctrl = NMPC(ss, s)

@@ -1,0 +1,75 @@
+"""What ``identify`` checks before it fits: the model, the constraint, and the log itself.
+
+A log that cannot identify anything (constant velocities, time stamps that are not seconds
+or have lost their precision, too few rows for the filter) is refused with the reason.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rbk_sym.identify.physical import CONSTRAINTS
+from rbk_sym.io.logs import LogData
+from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.regressor import Structure
+
+__all__ = ["RIGID", "STEP_RANGE", "structures"]
+
+#: The rigid body alone: the ten inertial parameters.
+RIGID = Structure("none", "none", False, "none")
+
+
+def structures(
+    log: LogData, model: str, prior: MarineCraft | None, constraint: str | None, half_width: int
+) -> tuple[Structure, Structure | None, str]:
+    """The fitted structure, the prior's known terms (or None) and the constraint, checked."""
+    if model not in ("rigid", "full"):
+        raise ValueError(f"model: must be 'rigid' or 'full' (got {model!r})")
+    constraint = "triangle" if constraint is None else constraint
+    if constraint not in CONSTRAINTS:
+        raise ValueError(
+            f"constraint: must be one of {', '.join(CONSTRAINTS)} (got {constraint!r})"
+        )
+    prior_st = Structure.of_craft(prior) if prior is not None else RIGID
+    st = RIGID if model == "rigid" else (prior_st if prior_st.n_hydro else Structure())
+    known = prior_st if model == "rigid" and prior_st.n_hydro else None
+    for s_ in (st, known):
+        if s_ is not None and s_.needs_eta and log.eta is None:
+            raise ValueError(
+                f"{log.source}: column x: missing (the {s_.restoring} restoring forces "
+                "need x y z phi theta psi)"
+            )
+    if len(log.t) < 2 * half_width + 1 + 10:
+        raise ValueError(
+            f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
+        )
+    _check_identifiable(log)
+    return st, known, constraint
+
+
+#: Sample steps a log of vessel motion can have, in seconds.
+STEP_RANGE = (1e-6, 1e4)
+
+
+def _check_identifiable(log: LogData) -> None:
+    """``ValueError`` for a log that cannot identify anything, with the reason."""
+    dts = np.diff(log.t)
+    med = float(np.median(dts))
+    lo, hi = STEP_RANGE
+    if not lo <= med <= hi:
+        raise ValueError(
+            f"{log.source}: column t: the median step is {med:.3g} s; a log of vessel motion "
+            f"needs time in seconds with steps from {lo:g} to {hi:g} s"
+        )
+    t_max = float(np.abs(log.t).max())
+    if float(dts.min()) < 1e-9 * t_max:
+        raise ValueError(
+            f"{log.source}: column t: steps of {dts.min():.3g} s at times near {t_max:.3g} s "
+            "lose precision in double; give the time from the start of the log"
+        )
+    span = log.nu.max(axis=0) - log.nu.min(axis=0)
+    if np.all(span <= 1e-12 * max(1.0, float(np.abs(log.nu).max()))):
+        raise ValueError(
+            f"{log.source}: columns u v w p q r: constant over the whole log; without "
+            "acceleration no inertial parameter can be identified"
+        )
