@@ -34,3 +34,11 @@ def test_sizes(path: Path) -> None:
         limit = MAX_CLASS if isinstance(node, ast.ClassDef) else MAX_FUNCTION
         key = f"{_rel(path)}:{node.name}"
         assert size <= limit or key in EXCEPTIONS, f"{key}: {size} lines (limit {limit})"
+
+
+def test_every_public_name_imports_from_the_root() -> None:
+    import rbk_sym
+
+    missing = [n for n in rbk_sym.__all__ if getattr(rbk_sym, n, None) is None]
+    assert not missing
+    assert set(rbk_sym._LAZY) <= set(rbk_sym.__all__)
