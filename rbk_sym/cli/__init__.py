@@ -1,6 +1,7 @@
 """Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc`` and more.
 
-One module per subcommand (also ``identify`` and ``vessels``), each with ``add_parser(sub)``;
+One module per subcommand (also ``identify`` and ``vessels``), each with its ``NAME``, ``HELP``,
+``DESCRIPTION``, ``add_arguments`` and ``run``;
 user mistakes give one line on stderr and exit status 2.
 """
 
@@ -16,7 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rbk_sym.cli import generate, identify, nmpc, show, simulate, verify, vessels
-from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message
+from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message, subcommand
 from rbk_sym.errors import NumericalError
 
 __all__ = ["build_parser", "main"]
@@ -30,7 +31,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = Parser(prog="rbk-sym", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in SUBCOMMANDS:
-        command.add_parser(sub)
+        command.add_arguments(
+            subcommand(sub, command.NAME, command.run, command.HELP, command.DESCRIPTION)
+        )
     return p
 
 

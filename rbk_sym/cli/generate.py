@@ -4,25 +4,24 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Any
 
-from rbk_sym.cli.common import finite, flag_names, positive, subcommand, vessel_option
+from rbk_sym.cli.common import finite, flag_names, positive, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``generate``."""
-    g = subcommand(
-        sub,
-        "generate",
-        run,
-        help="emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report",
-        description="Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
-        "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
-        "verification report into DIR.",
-    )
+NAME = "generate"
+HELP = "emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report"
+DESCRIPTION = (
+    "Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
+    "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
+    "verification report into DIR."
+)
+
+
+def add_arguments(g: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym generate``."""
     vessel_option(g, "vessel TOML file (default: built-in example)")
     g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")

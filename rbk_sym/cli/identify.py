@@ -9,26 +9,26 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import flag_names, progress_stream, subcommand
+from rbk_sym.cli.common import flag_names, progress_stream
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.names import TAU_NAMES
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``identify``."""
-    i = subcommand(
-        sub,
-        "identify",
-        run,
-        help="estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion",
-        description="Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) "
-        "= Y theta, physically consistent by construction. The CSV needs a header with t, "
-        "u v w p q r, X Y Z K M N; optionally x y z phi theta psi and u_dot ... r_dot "
-        "(else nu is differentiated by a Savitzky-Golay filter).",
-    )
+NAME = "identify"
+HELP = "estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion"
+DESCRIPTION = (
+    "Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) "
+    "= Y theta, physically consistent by construction. The CSV needs a header with t, "
+    "u v w p q r, X Y Z K M N; optionally x y z phi theta psi and u_dot ... r_dot "
+    "(else nu is differentiated by a Savitzky-Golay filter)."
+)
+
+
+def add_arguments(i: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym identify``."""
     i.add_argument("--data", metavar="FILE.csv", required=True, help="the log")
     i.add_argument(
         "--vessel",

@@ -6,12 +6,12 @@ import argparse
 import sys
 from typing import Any
 
-from rbk_sym.cli.common import flag_names, progress_stream, subcommand, vessel_option
+from rbk_sym.cli.common import flag_names, progress_stream, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 #: The figures ``--json`` prints, in order.
 JSON_KEYS = (
@@ -28,18 +28,18 @@ JSON_KEYS = (
 )
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``nmpc``."""
+NAME = "nmpc"
+HELP = "run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)"
+DESCRIPTION = (
+    "Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
+    "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps."
+)
+
+
+def add_arguments(n: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
 
-    n = subcommand(
-        sub,
-        "nmpc",
-        run,
-        help="run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)",
-        description="Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
-        "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps.",
-    )
     vessel_option(n, "vessel (default: the nmpc_benchmark body)")
     n.add_argument("--solver", choices=SOLVERS, default="rti")
     n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, flag_names, six, subcommand, vessel_option
+from rbk_sym.cli.common import finite, flag_names, six, vessel_option
 from rbk_sym.functions import QUANTITIES
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
@@ -19,7 +19,16 @@ from rbk_sym.names import CHAPTER_NU, CHAPTER_U, ETA_NAMES, NU_NAMES, TAU_NAMES
 
 NP = NUMPY
 
-__all__ = ["add_parser", "format_matrix", "run", "show_data", "show_text"]
+__all__ = [
+    "DESCRIPTION",
+    "HELP",
+    "NAME",
+    "add_arguments",
+    "format_matrix",
+    "run",
+    "show_data",
+    "show_text",
+]
 
 
 #: What ``show`` prints below the catalogue's quantities: the marine-craft terms.
@@ -110,15 +119,13 @@ def show_text(data: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``show``."""
-    s = subcommand(
-        sub,
-        "show",
-        run,
-        help="print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB",
-        description="Print the chapter's matrices for a vessel (default: the chapter's example).",
-    )
+NAME = "show"
+HELP = "print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB"
+DESCRIPTION = "Print the chapter's matrices for a vessel (default: the chapter's example)."
+
+
+def add_arguments(s: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym show``."""
     vessel_option(s, "vessel TOML file (default: built-in example)")
     six(
         s,

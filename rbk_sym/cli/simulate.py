@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -15,7 +14,6 @@ from rbk_sym.cli.common import (
     positive,
     progress_stream,
     six,
-    subcommand,
     vessel_option,
 )
 from rbk_sym.io.jsonout import dumps as json_dumps
@@ -23,19 +21,19 @@ from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``simulate``."""
-    m = subcommand(
-        sub,
-        "simulate",
-        run,
-        help="integrate the marine-craft model under a constant tau (CasADi CVODES)",
-        description="Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
-        "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot.",
-    )
+NAME = "simulate"
+HELP = "integrate the marine-craft model under a constant tau (CasADi CVODES)"
+DESCRIPTION = (
+    "Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
+    "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot."
+)
+
+
+def add_arguments(m: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym simulate``."""
     vessel_option(m, "vessel file or shipped name (default: example)")
     six(m, "--eta0", ETA_NAMES, [0.0] * 6, "m and rad (default 0)")
     six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")

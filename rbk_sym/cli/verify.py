@@ -3,29 +3,28 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
-from rbk_sym.cli.common import flag_names, subcommand, vessel_option
+from rbk_sym.cli.common import flag_names, vessel_option
 from rbk_sym.io.paths import check_output_dir
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["MAX_SAMPLES", "add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "MAX_SAMPLES", "NAME", "add_arguments", "run"]
 
 #: Most random samples per numeric check (each holds a body, velocities and free terms).
 MAX_SAMPLES = 100_000
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``verify``."""
-    v = subcommand(
-        sub,
-        "verify",
-        run,
-        help="prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report",
-        description="Prove the chapter's identities for a fully symbolic body (default) or a "
-        "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
-        "Exit status 0: all passed, 1: a check failed, 2: bad input.",
-    )
+NAME = "verify"
+HELP = "prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report"
+DESCRIPTION = (
+    "Prove the chapter's identities for a fully symbolic body (default) or a "
+    "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
+    "Exit status 0: all passed, 1: a check failed, 2: bad input."
+)
+
+
+def add_arguments(v: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym verify``."""
     vessel_option(v, "verify for this vessel's numbers")
     v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
     v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")

@@ -5,23 +5,22 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from rbk_sym.cli.common import subcommand
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import DEFAULT_VESSEL, SHIPPED_VESSELS, load_vessel
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 
-def add_parser(sub: Any) -> None:
-    """Register ``vessels``."""
-    v = subcommand(
-        sub,
-        "vessels",
-        run,
-        help="list the shipped vessels (names for --vessel)",
-        description="List the vessels shipped with rbk-sym; --vessel NAME takes them, and a file "
-        "path of the same name wins over a shipped one.",
-    )
+NAME = "vessels"
+HELP = "list the shipped vessels (names for --vessel)"
+DESCRIPTION = (
+    "List the vessels shipped with rbk-sym; --vessel NAME takes them, and a file "
+    "path of the same name wins over a shipped one."
+)
+
+
+def add_arguments(v: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym vessels``."""
     v.add_argument("--json", action="store_true", help="print one JSON object")
 
 
