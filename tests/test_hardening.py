@@ -385,3 +385,40 @@ def test_absurd_values_are_refused_up_front(argv: list[str], says: str, capsys: 
     code, out, err = _run(capsys, *argv)
     assert code == 2 and says in _one_line_error(err) and out == ""
     assert "verifying" not in err and list(tmp_path.iterdir()) == []
+
+
+def test_toml_with_a_bom_and_overlong_names(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    v = tmp_path / "bom.toml"
+    v.write_bytes(b"\xef\xbb\xbf" + (ROOT / "rbk_sym" / "vessels" / "otter.toml").read_bytes())
+    assert _run(capsys, "show", "--vessel", str(v))[0] == 0
+    code, _, err = _run(capsys, "verify", "--samples", "2", "--out", str(tmp_path / ("x" * 300)))
+    assert code == 2 and "longer than" in _one_line_error(err)
+
+
+def test_a_negative_definite_restoring_spring_fails_in_one_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
+    G = (-1e3 * np.eye(6)).tolist()
+    v = tmp_path / "neg.toml"
+    v.write_text('name = "neg"\n[rigid_body]\nmass = 10.0\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]\n'
+                 f'[restoring]\nkind = "linear"\nG = {G}\n')  # fmt: skip
+    code, _, err = _run(
+        capsys,
+        "simulate",
+        "--vessel",
+        str(v),
+        "--T",
+        "60",
+        "--eta0",
+        "0",
+        "0",
+        "1",
+        "0.1",
+        "0",
+        "0",
+    )
+    assert "Traceback" not in err
+    if code == 2:
+        assert "restoring" in _one_line_error(err)
+    else:
+        assert code in (0, 1) and (code == 0 or "integration" in _one_line_error(err))

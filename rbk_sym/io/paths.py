@@ -34,6 +34,9 @@ def _name(param: str, path: str | Path) -> Path:
 
 def _check_length(param: str, p: Path) -> None:
     """Each component within NAME_MAX, the whole within PATH_MAX, of the nearest existing dir."""
+    for part in p.parts:  # first: a too-long name makes even exists() fail
+        if len(os.fsencode(part)) > _NAME_MAX:
+            raise ValueError(f"{param}: the name {part[:40]!r}... is longer than {_NAME_MAX} bytes")
     base = _existing_ancestor(p)
     name_max = _pathconf(base, "PC_NAME_MAX", 255)
     path_max = _pathconf(base, "PC_PATH_MAX", 4096)
@@ -42,6 +45,10 @@ def _check_length(param: str, p: Path) -> None:
             raise ValueError(f"{param}: the name {part[:40]!r}... is longer than {name_max} bytes")
     if len(os.fsencode(str(p.absolute()))) >= path_max:
         raise ValueError(f"{param}: the path is longer than {path_max} bytes")
+
+
+#: The common limit of one path component (bytes), before the file system is asked.
+_NAME_MAX = 255
 
 
 def _pathconf(p: Path, name: str, default: int) -> int:
