@@ -26,6 +26,7 @@ from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
+from rbk_sym.marine.linearize import linearize
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
@@ -133,6 +134,7 @@ def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -
         "B": (B + 0.0).tolist(),
         "A_d": (Ad + 0.0).tolist(),
         "B_d": (Bd + 0.0).tolist(),
+        "craft": linearize(vessel.model, U).to_json(dt),
     }
     guard = f"{prefix.upper()}_LINEAR_MODEL_H"
     what = (
@@ -186,7 +188,7 @@ def generate_files(
     cmd = _command(vessel, prefix, U, dt)
     name = comment_safe(vessel.name)
     par = parametric_routines()
-    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model)
+    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model, U)
     ves += [jacobian_routine(r) for r in ves if r.name in {f"{prefix}_{n}" for n in DIFFERENTIABLE}]
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(

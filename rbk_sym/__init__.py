@@ -41,6 +41,8 @@ _LAZY = {
     "Structure": "rbk_sym.marine.regressor",
     "regressor_full": "rbk_sym.marine.regressor",
     "simulate": "rbk_sym.marine.simulate",
+    "linearize": "rbk_sym.marine.linearize",
+    "CraftLinearModel": "rbk_sym.marine.linearize",
     "regressor": "rbk_sym.rigid.regressor",
     "pi_from_body": "rbk_sym.rigid.regressor",
     "body_from_pi": "rbk_sym.rigid.regressor",
@@ -83,6 +85,7 @@ if TYPE_CHECKING:
     from rbk_sym.identify.estimate import identify
     from rbk_sym.io.vessel import SHIPPED_VESSELS
     from rbk_sym.marine.craft import MarineCraft, StateSpace
+    from rbk_sym.marine.linearize import CraftLinearModel, linearize
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
     from rbk_sym.mpc.export import acados_model, export_rti_c
@@ -109,6 +112,7 @@ __all__ = [
     "C_RB_rbody",
     "C_lagrangian",
     "C_lagrangian_3dof",
+    "CraftLinearModel",
     "H",
     "H_inv",
     "Hmtrx",
@@ -139,6 +143,7 @@ __all__ = [
     "derive_sname",
     "export_rti_c",
     "identify",
+    "linearize",
     "linss",
     "load_vessel",
     "m2c",

@@ -465,3 +465,19 @@ def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) 
     ext = ca.external("rbk_otter_xdot", str(lib))
     x, tau = np.r_[0, 0, 0, 0.1, -0.05, 0.3, 1.0, 0.1, 0, 0, 0, 0.05], np.r_[50, 0, 0, 0, 0, 5.0]
     _close(np.array(ext(x, tau)).ravel(), load_vessel("otter").model.xdot(x, tau), "external xdot")
+
+
+@needs_gcc
+def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
+    from rbk_sym.marine.linearize import linearize
+
+    L = ctypes.CDLL(str(lib))
+    A, B = (np.zeros(144), np.zeros(72))
+    fn = L.rbk_example_craft_linss_eval
+    assert fn(*[a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in (A, B)]) == 0
+    ref = linearize(load_vessel().model, 1.0)
+    np.testing.assert_array_equal(A.reshape(12, 12, order="F"), ref.A)
+    np.testing.assert_array_equal(B.reshape(12, 6, order="F"), ref.B)
+    craft = json.loads((fresh / "linear_model.json").read_text())["craft"]
+    np.testing.assert_array_equal(np.array(craft["A"]), ref.A)
+    assert craft["states"][:6] == ["x", "y", "z", "phi", "theta", "psi"] and craft["U"] == 1.0

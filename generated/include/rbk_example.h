@@ -187,6 +187,28 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
+/* rbk_example_craft_linss: The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = 1 m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).
+ *   out A[144]: df/dx at the trim (12x12, column-major)
+ *   out B[72]: df/dtau at the trim (12x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_craft_linss_eval(casadi_real A[144], casadi_real B[72]);
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_craft_linss_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
 /* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces).
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  nu_dot[6]: d nu/dt in {b}: m/s^2, rad/s^2

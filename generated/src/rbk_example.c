@@ -995,6 +995,283 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
+/* rbk_example_craft_linss: The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = 1 m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0). (0 flops) */
+int rbk_example_craft_linss_eval(casadi_real A[144], casadi_real B[72]) {
+  A[0] = 0.0;
+  A[1] = 0.0;
+  A[2] = 0.0;
+  A[3] = 0.0;
+  A[4] = 0.0;
+  A[5] = 0.0;
+  A[6] = 0.0;
+  A[7] = 0.0;
+  A[8] = 0.0;
+  A[9] = 0.0;
+  A[10] = 0.0;
+  A[11] = 0.0;
+  A[12] = 0.0;
+  A[13] = 0.0;
+  A[14] = 0.0;
+  A[15] = 0.0;
+  A[16] = 0.0;
+  A[17] = 0.0;
+  A[18] = 0.0;
+  A[19] = 0.0;
+  A[20] = 0.0;
+  A[21] = 0.0;
+  A[22] = 0.0;
+  A[23] = 0.0;
+  A[24] = 0.0;
+  A[25] = 0.0;
+  A[26] = 0.0;
+  A[27] = 0.0;
+  A[28] = 0.0;
+  A[29] = 0.0;
+  A[30] = 0.0;
+  A[31] = 0.0;
+  A[32] = 0.0;
+  A[33] = 0.0;
+  A[34] = 0.0;
+  A[35] = 0.0;
+  A[36] = 0.0;
+  A[37] = 0.0;
+  A[38] = 0.0;
+  A[39] = 0.0;
+  A[40] = 0.0;
+  A[41] = 0.0;
+  A[42] = 0.0;
+  A[43] = 0.0;
+  A[44] = 0.0;
+  A[45] = 0.0;
+  A[46] = 0.0;
+  A[47] = 0.0;
+  A[48] = 0.0;
+  A[49] = 0.0;
+  A[50] = -1.0;
+  A[51] = 0.0;
+  A[52] = 0.0;
+  A[53] = 0.0;
+  A[54] = 0.0;
+  A[55] = 0.0;
+  A[56] = 0.0;
+  A[57] = 0.0;
+  A[58] = 0.0;
+  A[59] = 0.0;
+  A[60] = 0.0;
+  A[61] = 1.0;
+  A[62] = 0.0;
+  A[63] = 0.0;
+  A[64] = 0.0;
+  A[65] = 0.0;
+  A[66] = 0.0;
+  A[67] = 0.0;
+  A[68] = 0.0;
+  A[69] = 0.0;
+  A[70] = 0.0;
+  A[71] = 0.0;
+  A[72] = 1.0;
+  A[73] = 0.0;
+  A[74] = 0.0;
+  A[75] = 0.0;
+  A[76] = 0.0;
+  A[77] = 0.0;
+  A[78] = 0.0;
+  A[79] = 0.0;
+  A[80] = 0.0;
+  A[81] = 0.0;
+  A[82] = 0.0;
+  A[83] = 0.0;
+  A[84] = 0.0;
+  A[85] = 1.0;
+  A[86] = 0.0;
+  A[87] = 0.0;
+  A[88] = 0.0;
+  A[89] = 0.0;
+  A[90] = 0.0;
+  A[91] = 0.0;
+  A[92] = 0.0;
+  A[93] = 0.0;
+  A[94] = 0.0;
+  A[95] = 0.0;
+  A[96] = 0.0;
+  A[97] = 0.0;
+  A[98] = 1.0;
+  A[99] = 0.0;
+  A[100] = 0.0;
+  A[101] = 0.0;
+  A[102] = 0.0;
+  A[103] = 0.0;
+  A[104] = 0.0;
+  A[105] = 0.0;
+  A[106] = 0.0;
+  A[107] = 0.0;
+  A[108] = 0.0;
+  A[109] = 0.0;
+  A[110] = 0.0;
+  A[111] = 1.0;
+  A[112] = 0.0;
+  A[113] = 0.0;
+  A[114] = 0.0;
+  A[115] = 0.0;
+  A[116] = 0.0;
+  A[117] = 0.0;
+  A[118] = 0.0;
+  A[119] = 0.0;
+  A[120] = 0.0;
+  A[121] = 0.0;
+  A[122] = 0.0;
+  A[123] = 0.0;
+  A[124] = 1.0;
+  A[125] = 0.0;
+  A[126] = 0.0;
+  A[127] = 0.0;
+  A[128] = 1.0;
+  A[129] = 0.0;
+  A[130] = 0.0;
+  A[131] = 0.0;
+  A[132] = 0.0;
+  A[133] = 0.0;
+  A[134] = 0.0;
+  A[135] = 0.0;
+  A[136] = 0.0;
+  A[137] = 1.0;
+  A[138] = 0.0;
+  A[139] = -1.0;
+  A[140] = 0.0;
+  A[141] = 0.0;
+  A[142] = 0.0;
+  A[143] = 0.0;
+  B[0] = 0.0;
+  B[1] = 0.0;
+  B[2] = 0.0;
+  B[3] = 0.0;
+  B[4] = 0.0;
+  B[5] = 0.0;
+  B[6] = 0.0010025;
+  B[7] = 0.0;
+  B[8] = -2.5e-5;
+  B[9] = 0.0;
+  B[10] = -2.5e-6;
+  B[11] = 0.0;
+  B[12] = 0.0;
+  B[13] = 0.0;
+  B[14] = 0.0;
+  B[15] = 0.0;
+  B[16] = 0.0;
+  B[17] = 0.0;
+  B[18] = 0.0;
+  B[19] = 0.00501;
+  B[20] = 0.0;
+  B[21] = 1.0e-5;
+  B[22] = 0.0;
+  B[23] = -0.0004;
+  B[24] = 0.0;
+  B[25] = 0.0;
+  B[26] = 0.0;
+  B[27] = 0.0;
+  B[28] = 0.0;
+  B[29] = 0.0;
+  B[30] = -2.5e-5;
+  B[31] = 0.0;
+  B[32] = 0.00125;
+  B[33] = 0.0;
+  B[34] = 2.5e-5;
+  B[35] = 0.0;
+  B[36] = 0.0;
+  B[37] = 0.0;
+  B[38] = 0.0;
+  B[39] = 0.0;
+  B[40] = 0.0;
+  B[41] = 0.0;
+  B[42] = 0.0;
+  B[43] = 1.0e-5;
+  B[44] = 0.0;
+  B[45] = 1.0e-5;
+  B[46] = 0.0;
+  B[47] = 0.0;
+  B[48] = 0.0;
+  B[49] = 0.0;
+  B[50] = 0.0;
+  B[51] = 0.0;
+  B[52] = 0.0;
+  B[53] = 0.0;
+  B[54] = -2.5e-6;
+  B[55] = 0.0;
+  B[56] = 2.5e-5;
+  B[57] = 0.0;
+  B[58] = 2.5e-6;
+  B[59] = 0.0;
+  B[60] = 0.0;
+  B[61] = 0.0;
+  B[62] = 0.0;
+  B[63] = 0.0;
+  B[64] = 0.0;
+  B[65] = 0.0;
+  B[66] = 0.0;
+  B[67] = -0.0004;
+  B[68] = 0.0;
+  B[69] = 0.0;
+  B[70] = 0.0;
+  B[71] = 4.0e-5;
+  return 0;
+}
+
+static const casadi_int rbk_example_craft_linss_sout0[3] = {12, 12, 1};
+static const casadi_int rbk_example_craft_linss_sout1[3] = {12, 6, 1};
+
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[144];
+  casadi_real o1[72];
+  (void)arg;
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_example_craft_linss_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_in(void) { return 0; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_craft_linss_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "A";
+    case 1: return "B";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_craft_linss_sout0;
+    case 1: return rbk_example_craft_linss_sout1;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 0;
+  if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
 /* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces). (50 flops) */
 int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]) {
   const casadi_real nu_0 = nu[0];

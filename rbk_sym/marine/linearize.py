@@ -1,0 +1,143 @@
+"""The vessel's linearized model about a trim: the full craft, not only the rigid body.
+
+About ``x0 = [eta = 0, nu = (U, 0, 0, 0, 0, 0)]`` with the force ``tau0`` that holds it
+(``nu_dot = 0``), the Euler-angle model ``x_dot = f(x, tau)`` of :mod:`rbk_sym.marine.craft`
+(12 states, or the 3-DOF / 4-DOF reductions) gives, by exact (symbolic) derivatives,
+
+    x_dot = A (x - x0) + B (tau - tau0),   A = df/dx,   B = df/dtau
+
+and the structured form of Fossen's linear maneuvering and DP models (Fossen 2021, Ch. 6
+and 7), in the deviations of ``eta`` and ``nu``:
+
+    eta_dot = K eta + J0 nu,     M nu_dot + N(U) nu + G eta = tau
+
+with ``M = M_RB + M_A``, ``N(U) = C*_RB + C*_A + D`` (the derivative of all velocity
+terms, current included) and ``G`` (of the restoring forces and of the current's dependence
+on the attitude). ``K`` is the kinematics' own derivative (``y_dot = U psi``, ``z_dot = -U
+theta``). ``N`` and ``G`` are derived from the force terms, independently of ``A``: that they
+reassemble ``A`` and ``B`` is a check (tests/test_linearize.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.backend import backend_for
+from rbk_sym.marine.craft import MarineCraft, state_names
+from rbk_sym.marine.kinematics import J_euler, Rzyx
+from rbk_sym.names import DOF_SETS, TAU_NAMES
+from rbk_sym.rigid.linear import zoh
+
+__all__ = ["CraftLinearModel", "linearize"]
+
+
+@dataclass(frozen=True, eq=False)
+class CraftLinearModel:
+    """The linearized craft about its trim: ``x_dot = A dx + B du`` and ``M, N, G, K, J0``.
+
+    ``states`` and ``inputs`` name the entries of ``x`` and ``tau`` (3, 4 or 6 DOF); ``x0`` and
+    ``u0`` are the trim (m, rad, m/s, rad/s; N, N m). Matrices are numpy arrays, row-major.
+    """
+
+    U: float
+    dofs: str
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    x0: np.ndarray
+    u0: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    M: np.ndarray
+    N: np.ndarray
+    G: np.ndarray
+    K: np.ndarray
+    J0: np.ndarray
+
+    def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """``A_d, B_d``: the exact zero-order hold at step ``dt`` (s)."""
+        return zoh(self.A, self.B, dt)
+
+    def to_json(self, dt: float) -> dict[str, Any]:
+        """The ``"craft"`` entry of ``linear_model.json`` (matrices as lists of rows)."""
+        Ad, Bd = self.discretize(dt)
+        rows = lambda a: (np.asarray(a, dtype=float) + 0.0).tolist()  # noqa: E731
+        return {
+            "U": self.U, "dofs": self.dofs, "dt": dt, "states": list(self.states),
+            "inputs": list(self.inputs), "x0": rows(self.x0), "u0": rows(self.u0),
+            "A": rows(self.A), "B": rows(self.B), "A_d": rows(Ad), "B_d": rows(Bd),
+            "M": rows(self.M), "N": rows(self.N), "G": rows(self.G),
+            "model": "x_dot = A (x - x0) + B (tau - u0); eta_dot = K eta + J0 nu, "
+                     "M nu_dot + N nu + G eta = tau (deviations from the trim)",
+        }  # fmt: skip
+
+    def to_control(self) -> Any:
+        """A python-control ``StateSpace`` (when python-control is installed)."""
+        try:
+            import control
+        except ImportError:  # optional: say how to get it
+            raise ValueError("python-control: not installed (pip install control)") from None
+        return control.ss(self.A, self.B, np.eye(len(self.A)), np.zeros(self.B.shape))
+
+
+def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
+    """The derivatives at the trim, 6-DOF, and the trim force (CasADi SX).
+
+    Of the force terms ``rhs``, of the current's ``nu_c_dot`` and of the kinematics.
+    """
+    eta, nu, tau = ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("tau", 6)
+    b = backend_for(eta)
+    R = Rzyx(eta[3], eta[4], eta[5])
+    rhs, nu_c = craft.forces(b, eta[:3], R, nu, tau)
+    w = nu[3:6]
+    nu_c_dot = ca.vertcat(-ca.mtimes(ca.skew(w), nu_c[:3]), ca.SX.zeros(3))
+    M = craft.M()
+    kin = J_euler(eta, R) @ nu
+    f = ca.Function("f", [eta, nu, tau], [
+        ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(nu_c_dot, nu),
+        ca.jacobian(nu_c_dot, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, nu_c_dot,
+    ])  # fmt: skip
+    d_nu, d_eta, c_nu, c_eta, K, J0, rhs0, ncd0 = (
+        np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6))
+    )
+    return {
+        "M": M, "d_nu": d_nu, "d_eta": d_eta, "c_nu": c_nu, "c_eta": c_eta, "K": K, "J0": J0,
+        # nu_dot = M^-1 rhs + nu_c_dot = 0 with rhs = tau - F(x): tau0 = F(x0) - M nu_c_dot
+        "u0": -rhs0.ravel() - M @ ncd0.ravel(),
+    }  # fmt: skip
+
+
+def linearize(craft: MarineCraft, U: float, dofs: str = "6dof") -> CraftLinearModel:
+    """The craft's linear model about ``eta = 0``, ``nu = (U, 0, 0, 0, 0, 0)`` (m/s).
+
+    ``dofs``: ``"6dof"`` (12 states), ``"4dof"`` (surge, sway, roll, yaw) or ``"3dof"``
+    (surge, sway, yaw); the current is the vessel's. ``A`` and ``B`` are CasADi's exact
+    Jacobians of the state-space model at the trim.
+    """
+    if not np.isfinite(U):
+        raise ValueError(f"U: must be finite (got {U!r})")
+    if dofs not in DOF_SETS:
+        raise ValueError(f"dofs: must be one of {', '.join(DOF_SETS)} (got {dofs!r})")
+    ie, iv = (list(i) for i in DOF_SETS[dofs])
+    x06 = np.r_[np.zeros(6), U, np.zeros(5)]
+    s = _structured(craft, x06)
+    ss = craft.state_space("SX", dofs=dofs)
+    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv]], s["u0"][iv]
+    A, B = (np.array(v) for v in ss.jac(x0, u0))
+    xdot0 = np.array(ss.f(x0, u0)).ravel()
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
+        raise ValueError(f"U: {U!r} m/s: the linearized model is not finite")
+    if np.abs(xdot0[len(ie) :]).max(initial=0.0) > 1e-9 * max(1.0, abs(U)):
+        raise ValueError(f"U: {U!r} m/s: no trim holds nu = (U, 0, ...) in this reduced model")
+    sub = lambda a, r, c: a[np.ix_(r, c)]  # noqa: E731
+    # the kept rows of M nu_dot = rhs + M nu_c_dot, as the reduced model has them
+    M = sub(s["M"], iv, iv)
+    N = -sub(s["d_nu"], iv, iv) - M @ sub(s["c_nu"], iv, iv)
+    G = -sub(s["d_eta"], iv, ie) - M @ sub(s["c_eta"], iv, ie)
+    return CraftLinearModel(
+        float(U), dofs, state_names("euler", dofs), tuple(TAU_NAMES[i] for i in iv), x0, u0,
+        A, B, M, N, G, sub(s["K"], ie, ie), sub(s["J0"], ie, iv),
+    )  # fmt: skip
