@@ -16,21 +16,14 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend import NUMPY
 from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.linearize import linearize
 from rbk_sym.mpc.nmpc import SolveInfo, bound_vectors, weight_matrix
 from rbk_sym.rigid.linear import zoh
 
-__all__ = ["LinearMPC", "trim"]
+__all__ = ["LinearMPC"]
 
 _IDX = [2, 3, 4, 5]  # psi, u, v, r in the 3-DOF state [x, y, psi, u, v, r]
-
-
-def trim(craft: MarineCraft, U: float) -> tuple[np.ndarray, np.ndarray]:
-    """3-DOF trim at forward speed ``U``: state ``[0, 0, 0, U, 0, 0]`` and thrust ``[X, Y, N]``."""
-    nu6 = np.r_[U, 0.0, 0.0, 0.0, 0.0, 0.0]
-    rhs, _ = craft.forces(NUMPY, np.zeros(3), np.eye(3), nu6, np.zeros(6))
-    return np.r_[0.0, 0.0, 0.0, U, 0.0, 0.0], -np.asarray(rhs)[[0, 1, 5]]
 
 
 @dataclass(frozen=True)
@@ -65,11 +58,10 @@ class LinearMPC:
             raise ValueError(f"N: must be an integer >= 1 (got {N!r})")
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt: must be finite and > 0 (got {dt!r})")
-        self.x_trim, self.tau_trim = trim(craft, U)
-        ss = craft.state_space("SX", dofs="3dof")
-        A3, B3 = (np.array(J) for J in ss.jac(self.x_trim, self.tau_trim))
-        A = A3[np.ix_(_IDX, _IDX)]
-        B = B3[_IDX, :]
+        lin = linearize(craft, U, "3dof")  # the full craft's 3-DOF model about its trim
+        self.x_trim, self.tau_trim = lin.x0, lin.u0
+        A = lin.A[np.ix_(_IDX, _IDX)]
+        B = lin.B[_IDX, :]
         Ad, Bd = zoh(A, B, dt)
         self.lin = _Lin(A, B, Ad, Bd)
         ns, nu = 4, 3
