@@ -17,8 +17,6 @@ from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.names import CHAPTER_NU, CHAPTER_U, ETA_NAMES, NU_NAMES, TAU_NAMES
 
-NP = NUMPY
-
 __all__ = [
     "DESCRIPTION",
     "HELP",
@@ -66,7 +64,7 @@ def show_data(
     eta_a = np.asarray(eta, dtype=float)
     tau_a = np.asarray(tau, dtype=float)
     R = np.asarray(Rzyx(*eta_a[3:]), dtype=float)
-    nu_r = nu_a - np.asarray(craft.nu_c(NP, R), dtype=float)
+    nu_r = nu_a - np.asarray(craft.nu_c(NUMPY, R), dtype=float)
     inputs = {"nu": nu_a, "U": float(U), "tau": tau_a}
     return {
         "vessel": vessel.name,
@@ -78,8 +76,8 @@ def show_data(
         "M": _clean(craft.M()),
         "C_A": _clean(C_A(craft.M_A, nu_r)),
         "D": _clean(damping(craft.D, craft.d_quad, nu_r)),
-        "g": _clean(craft.restoring_force(NP, eta_a[:3], R)),
-        "nudot": _clean(craft.nudot(NP, eta_a[:3], R, nu_a, tau_a)),
+        "g": _clean(craft.restoring_force(NUMPY, eta_a[:3], R)),
+        "nudot": _clean(craft.nudot(NUMPY, eta_a[:3], R, nu_a, tau_a)),
         "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),
         **{q.name: _clean(q.build(b, inputs)[0]) for q in _SHOWN},
     }
