@@ -14,7 +14,7 @@ from rbk_sym import load_vessel
 from rbk_sym.mpc.closed_loop import BENCHMARK, U_MAX, benchmark_settings, run_closed_loop
 from rbk_sym.mpc.export import acados_model, export_rti_c
 from rbk_sym.mpc.lmpc import LinearMPC
-from rbk_sym.mpc.nmpc import NMPC, NMPCSettings
+from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
 
 CRAFT = load_vessel("nmpc_benchmark").model
 SS = CRAFT.state_space("SX")
@@ -273,3 +273,20 @@ def test_compiled_function_writes_into_its_buffers() -> None:
         xs += 0.5  # the bound input buffer is read at every call
     with pytest.raises(ValueError, match="output 1 must be 9"):
         CompiledFunction(f, [xs, ys], [o1, np.zeros(8)])
+
+
+def test_a_heading_change_goes_the_short_way() -> None:
+    """From psi = 3.0 to -3.0 rad: 0.28 rad the short way round, not 6 rad the long way."""
+    ctrl = NMPC(SS, benchmark_settings("rti"))
+    plant = rk4_stage(SS, 0.01)
+    x, r = np.zeros(12), np.zeros(12)
+    x[5], r[5] = 3.0, -3.0
+    psi = [x[5]]
+    for _ in range(60):
+        u, info = ctrl.solve(x, r)
+        assert info.success
+        for _ in range(10):
+            x = np.asarray(plant(x, u)).ravel()
+        psi.append(x[5])
+    assert max(psi) - min(psi) < 0.4  # the short turn is 2 pi - 6 = 0.283 rad
+    assert abs((psi[-1] - r[5] + np.pi) % (2 * np.pi) - np.pi) < 0.05

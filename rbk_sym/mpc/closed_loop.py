@@ -18,6 +18,7 @@ import numpy as np
 from rbk_sym.errors import NumericalError
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
+from rbk_sym.mpc.ocp import wrap_angle
 from rbk_sym.progress import Progress
 
 __all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop"]
@@ -89,7 +90,7 @@ class ClosedLoop:
             "iterations": {"median": float(np.median(self.iterations)), "max": int(self.iterations.max())},
             "closed_loop_cost": self.closed_loop_cost,
             "final_position_error": float(np.linalg.norm(xf[:3] - self.reference[:3])),
-            "final_heading_error_deg": float(np.degrees(abs(xf[5] - self.reference[5]))),
+            "final_heading_error_deg": float(np.degrees(abs(wrap_angle(float(xf[5] - self.reference[5]))))),
             "max_bound_violation": float(max(viol, 0.0)),
             "status_counts": dict(Counter(self.statuses)),
             "failed_steps": len(self.failed_steps),

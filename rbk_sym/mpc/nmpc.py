@@ -13,7 +13,15 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rbk_sym.marine.craft import StateSpace
-from rbk_sym.mpc.ocp import SOLVERS, NMPCSettings, Ocp, bound_vectors, rk4_stage, weight_matrix
+from rbk_sym.mpc.ocp import (
+    SOLVERS,
+    NMPCSettings,
+    Ocp,
+    bound_vectors,
+    rk4_stage,
+    weight_matrix,
+    wrap_angle,
+)
 from rbk_sym.mpc.solvers import SolveInfo, make_solver
 
 __all__ = [
@@ -76,7 +84,8 @@ class NMPC:
         """First input of the optimal plan for state ``x0`` and state reference ``reference``.
 
         ``u_prev`` is the input applied last (for rate bounds), ``u_ref`` the input the
-        ``R`` weight pulls towards (default 0, e.g. a trim thrust).
+        ``R`` weight pulls towards (default 0, e.g. a trim thrust). A heading reference is
+        taken modulo ``2 pi`` nearest the measured heading, so a turn goes the short way.
         """
         o = self.ocp
         x0a = self._vector(x0, o.nx, "x0")
@@ -86,6 +95,9 @@ class NMPC:
         for name, v in (("x0", x0a), ("reference", ra), ("u_prev", up), ("u_ref", ura)):
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"{name}: must be finite (got {v.tolist()})")
+        if o.heading is not None:  # the same heading nearest the measured one: the short way round
+            k = o.heading
+            ra[k] = x0a[k] + wrap_angle(float(ra[k] - x0a[k]))
         z0 = np.r_[x0a, up] if o.rate else x0a
         w = self.initial_guess(x0a, up) if self._w is None else self._w
         t0 = time.perf_counter()

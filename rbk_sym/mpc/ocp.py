@@ -23,7 +23,21 @@ import numpy as np
 
 from rbk_sym.marine.craft import StateSpace
 
-__all__ = ["SOLVERS", "NMPCSettings", "Ocp", "bound_vectors", "rk4_stage", "weight_matrix"]
+__all__ = [
+    "SOLVERS",
+    "NMPCSettings",
+    "Ocp",
+    "bound_vectors",
+    "rk4_stage",
+    "weight_matrix",
+    "wrap_angle",
+]
+
+
+def wrap_angle(a: float) -> float:
+    """The angle in ``[-pi, pi)`` equal to ``a`` modulo ``2 pi`` (rad)."""
+    return float((a + np.pi) % (2 * np.pi) - np.pi)
+
 
 SOLVERS = ("ipopt", "fatrop", "rti")
 RTI_QPS = ("hpipm", "conic")
@@ -157,6 +171,12 @@ class Ocp:
     def nw(self) -> int:
         """Decision variables ``N (nz + n_u) + nz``."""
         return int(self.lbw.size)
+
+    @property
+    def heading(self) -> int | None:
+        """Index of the heading ``psi`` in the state (None for quaternion states)."""
+        names = self.ss.state_names
+        return names.index("psi") if "psi" in names else None
 
     @property
     def rate(self) -> bool:
