@@ -26,7 +26,7 @@ from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
-from rbk_sym.marine.linearize import linearize
+from rbk_sym.marine.linearize import CraftLinearModel, linearize
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
@@ -118,7 +118,9 @@ def linear_model(vessel: Vessel, U: float, dt: float) -> tuple[np.ndarray, ...]:
     return C_lin, A, B, Ad, Bd
 
 
-def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -> dict[str, str]:
+def _linear(
+    vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str, craft: CraftLinearModel
+) -> dict[str, str]:
     C_lin, A, B, Ad, Bd = linear_model(vessel, U, dt)
     data = {
         "generated_by": f"rbk-sym: {banner_cmd}",
@@ -134,7 +136,7 @@ def _linear(vessel: Vessel, prefix: str, U: float, dt: float, banner_cmd: str) -
         "B": (B + 0.0).tolist(),
         "A_d": (Ad + 0.0).tolist(),
         "B_d": (Bd + 0.0).tolist(),
-        "craft": linearize(vessel.model, U).to_json(dt),
+        "craft": craft.to_json(dt),
     }
     guard = f"{prefix.upper()}_LINEAR_MODEL_H"
     what = (
@@ -188,7 +190,8 @@ def generate_files(
     cmd = _command(vessel, prefix, U, dt)
     name = comment_safe(vessel.name)
     par = parametric_routines()
-    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model, U)
+    lin = linearize(vessel.model, U)
+    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model, lin)
     ves += [jacobian_routine(r) for r in ves if r.name in {f"{prefix}_{n}" for n in DIFFERENTIABLE}]
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
@@ -204,7 +207,7 @@ def generate_files(
     src, f2 = render_source(f"{prefix}.h", what, cmd, ves)
     files[f"src/{prefix}.c"] = src
     flops |= f2
-    files |= _linear(vessel, prefix, U, dt, cmd)
+    files |= _linear(vessel, prefix, U, dt, cmd, lin)
     files["CMakeLists.txt"] = _cmake(prefix, cmd)
     files["examples/simulate.c"] = _simulate(prefix, name, cmd)
     files |= report or {}

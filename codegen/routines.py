@@ -16,7 +16,7 @@ import sympy as sp
 
 from rbk_sym.functions import ARGS, QUANTITIES, Arg, Quantity
 from rbk_sym.marine.craft import MarineCraft
-from rbk_sym.marine.linearize import linearize
+from rbk_sym.marine.linearize import CraftLinearModel
 from rbk_sym.marine.regressor import Structure, regressor_full
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.regressor import PI_NAMES, regressor
@@ -97,11 +97,11 @@ def parametric_routines() -> list[Routine]:
     ] + [_regressor_routine()]  # fmt: skip
 
 
-def craft_routines(prefix: str, craft: MarineCraft, U: float) -> list[Routine]:
+def craft_routines(prefix: str, craft: MarineCraft, lin: CraftLinearModel) -> list[Routine]:
     """The vessel's full model as C routines.
 
     ``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)``, ``<prefix>_craft_linss()`` (the
-    full model linearized about ``nu = (U, 0, ...)``, :mod:`rbk_sym.marine.linearize`) and
+    full model ``lin`` linearized about ``nu = (U, 0, ...)``, :mod:`rbk_sym.marine.linearize`) and
     ``<prefix>_regressor_full(nu, nu_dot, eta)``.
     """
     x, tau = SYMBOLS["x"], SYMBOLS["tau"]
@@ -117,14 +117,13 @@ def craft_routines(prefix: str, craft: MarineCraft, U: float) -> list[Routine]:
     )
     f = craft.xdot(x, tau, "euler")
     xdoc = "x_dot = [J(eta) nu; nu_dot]"
-    lin = linearize(craft, U)
     return [
         Routine(f"{prefix}_xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).",
                 (X_STATE, TAU), (Arg("xdot", 12, 1, xdoc),), (x, tau), (f,)),
         Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
                 (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
                 (x, tau), (f.jacobian(x), f.jacobian(tau))),
-        Routine(f"{prefix}_craft_linss", f"The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = {U:g} m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
+        Routine(f"{prefix}_craft_linss", f"The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = {lin.U:g} m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
                 (), (Arg("A", 12, 12, "df/dx at the trim (12x12, column-major)"), Arg("B", 12, 6, "df/dtau at the trim (12x6, column-major)")),
                 (), tuple(_constants(M) for M in (lin.A, lin.B))),
         Routine(f"{prefix}_regressor_full", ydoc, (NU, NU_DOT, ETA),

@@ -33,7 +33,7 @@ from rbk_sym.rigid.coriolis import coriolis
 from rbk_sym.rigid.mass import M_RB_inv_apply
 from rbk_sym.rigid.skew import S
 
-__all__ = ["DOF_SETS", "MarineCraft", "StateSpace", "embed_reduced"]
+__all__ = ["DOF_SETS", "MarineCraft", "StateSpace", "embed_reduced", "nu_c_dot"]
 
 Attitude = Literal["euler", "quaternion"]
 
@@ -109,7 +109,7 @@ class MarineCraft:
     def nudot(self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr) -> Expr:
         """``nu_dot`` from the full model, at position ``pos`` and attitude ``R``."""
         rhs, nu_c = self.forces(b, pos, R, nu, tau)
-        return self.M_inv_apply(b, rhs) + _nu_c_dot(b, nu, nu_c)
+        return self.M_inv_apply(b, rhs) + nu_c_dot(b, nu, nu_c)
 
     # --- state-space models -----------------------------------------------------------
     def xdot(self, x: Expr, tau: Expr, attitude: Attitude = "euler") -> Expr:
@@ -150,9 +150,9 @@ class MarineCraft:
         pos = b.vector(eta6[0:3])
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6)
         M_red = self.M()[np.ix_(iv, iv)]
-        nu_c_dot = _nu_c_dot(b, nu6, nu_c)
+        ncd = nu_c_dot(b, nu6, nu_c)
         nud_r = b.const(np.linalg.inv(M_red)) @ b.vector([rhs[k] for k in iv])
-        nud = b.vector([nud_r[j] + nu_c_dot[k] for j, k in enumerate(iv)])
+        nud = b.vector([nud_r[j] + ncd[k] for j, k in enumerate(iv)])
         J_nu = J_euler(b.vector(eta6), R) @ nu6
         return b.vcat([b.vector([J_nu[k] for k in ie]), nud])
 
@@ -201,7 +201,7 @@ class MarineCraft:
         return 0.0
 
 
-def _nu_c_dot(b: Backend, nu: Expr, nu_c: Expr) -> Expr:
+def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr) -> Expr:
     """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}."""
     w = b.segment(b.as_vector(nu, 6), 3, 6)
     return b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])

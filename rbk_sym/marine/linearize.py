@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import backend_for
-from rbk_sym.marine.craft import MarineCraft, state_names
+from rbk_sym.marine.craft import MarineCraft, nu_c_dot, state_names
 from rbk_sym.marine.kinematics import J_euler, Rzyx
 from rbk_sym.names import DOF_SETS, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
@@ -92,13 +92,12 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     b = backend_for(eta)
     R = Rzyx(eta[3], eta[4], eta[5])
     rhs, nu_c = craft.forces(b, eta[:3], R, nu, tau)
-    w = nu[3:6]
-    nu_c_dot = ca.vertcat(-ca.mtimes(ca.skew(w), nu_c[:3]), ca.SX.zeros(3))
+    ncd = nu_c_dot(b, nu, nu_c)
     M = craft.M()
     kin = J_euler(eta, R) @ nu
     f = ca.Function("f", [eta, nu, tau], [
-        ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(nu_c_dot, nu),
-        ca.jacobian(nu_c_dot, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, nu_c_dot,
+        ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(ncd, nu),
+        ca.jacobian(ncd, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, ncd,
     ])  # fmt: skip
     d_nu, d_eta, c_nu, c_eta, K, J0, rhs0, ncd0 = (
         np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6))
