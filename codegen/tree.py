@@ -99,10 +99,16 @@ def check_tree(out_dir: str | Path, *, force: bool = False) -> Path:
     A usable directory name, not the current directory, not a link, not a foreign
     non-empty directory (unless ``force``).
     """
+    out = _checked_path(out_dir)
+    _check_replaceable(out, {}, force)
+    return out
+
+
+def _checked_path(out_dir: str | Path) -> Path:
+    """``out_dir`` as an absolute path: a usable name that does not hold the current directory."""
     out = check_output_dir(out_dir, "out_dir").absolute()
     if Path.cwd() == out or out in Path.cwd().parents:
         raise ValueError(f"out_dir: {out} holds the current directory; run from outside it")
-    _check_replaceable(out, {}, force)
     return out
 
 
@@ -113,7 +119,7 @@ def write_tree(out_dir: str | Path, files: Mapping[str, str], *, force: bool = F
     ``out_dir`` without the earlier run's manifest listing it, a non-empty directory that no
     rbk-sym run wrote unless ``force``, and a concurrent run into the same directory.
     """
-    out = check_tree(out_dir, force=force)
+    out = _checked_path(out_dir)  # what is in it is checked under the lock
     out.parent.mkdir(parents=True, exist_ok=True)
     lock = FileLock(out.parent / f".{out.name}.rbk-sym.lock")
     try:

@@ -141,7 +141,7 @@ def test_concurrent_runs_are_serialized(tmp_path: Path, two_vessels) -> None:  #
     for t in threads:
         t.join()
     assert _is_one_whole_run(out, a, b) and _no_leftovers(out)
-    assert all("another rbk-sym run is writing" in e for e in errors)
+    assert all("another rbk-sym run is writing" in e for e in errors), errors
 
 
 def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
