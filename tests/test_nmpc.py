@@ -46,7 +46,7 @@ def test_bad_settings_fail_before_any_solver_is_built(kw: dict, message: str, mo
 
 def test_reference_of_the_wrong_length() -> None:
     ctrl = NMPC(SS, benchmark_settings("ipopt", N=3))
-    with pytest.raises(ValueError, match="reference: must have 12 entries"):
+    with pytest.raises(ValueError, match="reference: must be 12 states or 4 rows"):
         ctrl.solve(np.zeros(12), np.zeros(6))
     with pytest.raises(ValueError, match="x0: must have 12 entries"):
         ctrl.solve(np.zeros(13), np.zeros(12))
@@ -100,7 +100,7 @@ def test_rate_bounds_hold_in_closed_loop() -> None:
             u, _ = ctrl.solve(x, BENCHMARK["reference"], u_prev)
             assert np.all(np.abs(u - u_prev) <= du * 0.1 * (1 + 1e-6) + 1e-6), solver
             assert np.all(np.abs(u) <= U_MAX + 1e-6)
-            x = np.asarray(ctrl.ocp.F(x, u)).ravel()
+            x = np.asarray(ctrl.ocp.F(x, u, ctrl.ocp.theta0)).ravel()
             u_prev = u
 
 
@@ -167,7 +167,7 @@ def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
     for k in range(3):
         u_py, _ = ctrl.solve(x, ref)
         np.testing.assert_allclose(u_c[k], u_py, rtol=1e-6, atol=1e-6 * 2000)
-        x = ctrl.last_plan[ctrl.ocp.nz + ctrl.ocp.n_u : ctrl.ocp.nz + ctrl.ocp.n_u + 12]
+        x = ctrl.last_plan[ctrl.ocp.nz + ctrl.ocp.nv : ctrl.ocp.nz + ctrl.ocp.nv + 12]
 
 
 # --- RTI's QP: HPIPM's OCP-QP API called directly, against CasADi's conic interface ---------
@@ -191,7 +191,7 @@ def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
         u_c, info_c = conic.solve(x, BENCHMARK["reference"], u_prev)
         np.testing.assert_allclose(u_d, u_c, rtol=0, atol=1e-5 * 2000)
         assert info_d.success and abs(info_d.cost - info_c.cost) <= 1e-6 * abs(info_c.cost)
-        x = np.asarray(direct.ocp.F(x, u_d)).ravel()
+        x = np.asarray(direct.ocp.F(x, u_d, direct.ocp.theta0)).ravel()
         u_prev = u_d
     if "x_min" in kw:
         plan = direct.last_plan[: 10 * 18].reshape(10, 18)
@@ -286,7 +286,7 @@ def test_a_heading_change_goes_the_short_way() -> None:
         u, info = ctrl.solve(x, r)
         assert info.success
         for _ in range(10):
-            x = np.asarray(plant(x, u)).ravel()
+            x = np.asarray(plant(x, u, [])).ravel()
         psi.append(x[5])
     assert max(psi) - min(psi) < 0.4  # the short turn is 2 pi - 6 = 0.283 rad
     assert abs((psi[-1] - r[5] + np.pi) % (2 * np.pi) - np.pi) < 0.05

@@ -20,6 +20,8 @@ Optional sections (absent means zero), validated like the rigid body::
                           #   GM_T, GM_L (m), r_bf (m, centre of flotation [x, y]), rho (kg/m^3)
                           # kind = "linear": G (6x6, symmetric; g = G eta about the CO)
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
+    [[actuators]]         # thrusters and propellers, one table each; see
+                          # rbk_sym.io.actuator_section
 
 ``M_RB + M_A`` must be symmetric positive definite, ``D + D^T`` positive semidefinite (damping
 never injects energy) and the quadratic coefficients >= 0.
@@ -38,7 +40,9 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.paths import read_input_text
+from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
 from rbk_sym.rigid.body import RigidBody
@@ -63,6 +67,7 @@ _TOP_KEYS = {
     "damping": False,
     "restoring": False,
     "current": False,
+    "actuators": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
 #: The shipped vessels by name: the ``vessels/*.toml`` of the package.
@@ -89,6 +94,8 @@ class Vessel:
     triangle: bool = True
     #: The name it was loaded by when it is a shipped vessel, else "".
     shipped: str = ""
+    #: The ``[[actuators]]`` of the file (None without that section).
+    actuators: Actuators | None = None
 
     @property
     def model(self) -> MarineCraft:
@@ -263,13 +270,14 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         body = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
         _check_derived(craft if craft is not None else MarineCraft(body))
+        actuators = parse_actuators(data["actuators"]) if "actuators" in data else None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
-    return Vessel(name, body, source, description, craft, triangle)
+    return Vessel(name, body, source, description, craft, triangle, actuators=actuators)
 
 
 def _check_derived(craft: MarineCraft) -> None:

@@ -12,34 +12,58 @@ linear-velocity-independent form, checked by ``rbk-sym verify``), the model is s
 
 States: Euler ``x = [eta(6); nu(6)]``, quaternion ``x = [p(3); q(4); nu(6)]``, 3-DOF
 ``x = [x, y, psi, u, v, r]``, 4-DOF ``x = [x, y, phi, psi, u, v, p, r]``; input ``tau``
-(6, or the matching 3 or 4 entries). SI units, {b} and {n} (NED) as in the chapter.
+(6, or the matching 3 or 4 entries), or the actuators' thrusts and angles with
+``tau = T(alpha) f`` (:mod:`rbk_sym.marine.actuators`). SI units, {b} and {n} (NED) as in the
+chapter.
+
+Online parameters (:data:`PARAMS`) replace the vessel file's numbers by symbols, so one
+compiled model serves many values: ``current = [V_c, beta_c]`` (m/s; rad, the direction the
+current goes in {n}: ``v_c^n = V_c [cos beta_c, sin beta_c, 0]``) and ``rigid_body = p``
+(``[m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]``, a payload; the weight of a submerged body
+scales with ``m``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import Backend, Expr, backend_for
+from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
-from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES
+from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES, TAU_NAMES
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.coriolis import coriolis
-from rbk_sym.rigid.mass import M_RB_inv_apply
+from rbk_sym.rigid.mass import M_RB, M_RB_inv_apply
 from rbk_sym.rigid.skew import S
 
-__all__ = ["DOF_SETS", "MarineCraft", "StateSpace", "embed_reduced", "nu_c_dot"]
+__all__ = ["DOF_SETS", "PARAMS", "MarineCraft", "Online", "StateSpace", "embed_reduced", "nu_c_dot"]
+
+#: Online parameters a state-space model can take, with their entries.
+PARAMS: dict[str, tuple[str, ...]] = {
+    "current": ("V_c", "beta_c"),
+    "rigid_body": ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"),
+}
 
 Attitude = Literal["euler", "quaternion"]
 
 
 def _zeros6() -> np.ndarray:
     return np.zeros((6, 6))
+
+
+@dataclass(frozen=True)
+class Online:
+    """Expressions in place of the vessel file's current and rigid body (None: the file's)."""
+
+    v_c_ned: Expr | None = None
+    #: ``(m, r_bg, I_g)``
+    rigid: tuple[Expr, Expr, Expr] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,16 +88,29 @@ class MarineCraft:
         return bool(np.any(self.M_A != 0))
 
     # --- the terms of the model, in any backend --------------------------------------
-    def nu_c(self, b: Backend, R: Expr) -> Expr:
+    def rigid(self, b: Backend, online: Online | None = None) -> tuple[Expr, Expr, Expr]:
+        """``(m, r_bg, I_g)``: the online ones, or the vessel file's as constants."""
+        if online is not None and online.rigid is not None:
+            return online.rigid
+        body = self.body
+        return b.const(body.m), b.const(body.r_bg), b.const(body.I_g)
+
+    def nu_c(self, b: Backend, R: Expr, online: Online | None = None) -> Expr:
         """Current velocity in {b}: ``[R^T v_c^n; 0, 0, 0]``."""
-        vc = R.T @ b.as_vector(b.const(self.v_c_ned), 3)
+        if online is not None and online.v_c_ned is not None:
+            v = online.v_c_ned
+        else:
+            v = b.const(self.v_c_ned)
+        vc = R.T @ b.as_vector(v, 3)
         return b.vcat([vc, b.vector([0, 0, 0])])
 
-    def restoring_force(self, b: Backend, pos: Expr, R: Expr) -> Expr:
+    def restoring_force(self, b: Backend, pos: Expr, R: Expr, online: Online | None = None) -> Expr:
         """``g(eta)`` (N, N m); zero when the vessel file has no [restoring] section."""
         rs = self.restoring
         if isinstance(rs, Submerged):
-            return g_submerged(rs.weight, rs.buoyancy, b.const(self.body.r_bg), b.const(rs.r_bb), R)
+            m, r, _ = self.rigid(b, online)
+            W = rs.weight * m / self.body.m if online is not None and online.rigid else rs.weight
+            return g_submerged(W, rs.buoyancy, r, b.const(rs.r_bb), R)
         if isinstance(rs, Surface):
             return b.const(rs.G) @ self._eta_small(b, pos, R)
         return b.vector([0] * 6)
@@ -84,11 +121,12 @@ class MarineCraft:
         p = b.as_vector(pos, 3)
         return b.vector([p[0], p[1], p[2], phi, theta, psi])
 
-    def forces(self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr) -> tuple[Expr, Expr]:
+    def forces(
+        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr, online: Online | None = None
+    ) -> tuple[Expr, Expr]:
         """``(rhs, nu_c)``: ``rhs = tau - C_RB(nu_r) nu_r - C_A(nu_r) nu_r - D(nu_r) nu_r - g``."""
-        body = self.body
-        m, r, I_g = b.const(body.m), b.const(body.r_bg), b.const(body.I_g)
-        nu_c = self.nu_c(b, R)
+        m, r, I_g = self.rigid(b, online)
+        nu_c = self.nu_c(b, R, online)
         nu_r = b.as_vector(nu, 6) - nu_c
         rhs = b.as_vector(tau, 6) - coriolis(m, r, I_g, nu_r)
         if self.has_added_mass:
@@ -96,23 +134,35 @@ class MarineCraft:
         if np.any(self.D != 0) or np.any(self.d_quad != 0):
             rhs = rhs - damping(b.const(self.D), b.const(self.d_quad), nu_r)
         if self.restoring is not None:
-            rhs = rhs - self.restoring_force(b, pos, R)
+            rhs = rhs - self.restoring_force(b, pos, R, online)
         return rhs, nu_c
 
-    def M_inv_apply(self, b: Backend, x: Expr) -> Expr:
-        """``M^-1 x``: the structured rigid-body inverse, or the numeric inverse of M_RB + M_A."""
+    def M_inv_apply(self, b: Backend, x: Expr, online: Online | None = None) -> Expr:
+        """``M^-1 x``: the structured rigid-body inverse, or the inverse of M_RB + M_A.
+
+        Numeric when the rigid body is the file's; a linear solve with an online body.
+        """
         if not self.has_added_mass:
-            body = self.body
-            return M_RB_inv_apply(b.const(body.m), b.const(body.r_bg), b.const(body.I_g), x)
+            return M_RB_inv_apply(*self.rigid(b, online), x)
+        if online is not None and online.rigid is not None:
+            return b.solve(self.M_sym(b, online), x)
         return b.const(np.linalg.inv(self.M())) @ x
 
-    def nudot(self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr) -> Expr:
+    def M_sym(self, b: Backend, online: Online | None = None) -> Expr:
+        """``M = M_RB + M_A`` as an expression (the online rigid body's, or the file's)."""
+        return M_RB(*self.rigid(b, online)) + b.const(self.M_A)
+
+    def nudot(
+        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr, online: Online | None = None
+    ) -> Expr:
         """``nu_dot`` from the full model, at position ``pos`` and attitude ``R``."""
-        rhs, nu_c = self.forces(b, pos, R, nu, tau)
-        return self.M_inv_apply(b, rhs) + nu_c_dot(b, nu, nu_c)
+        rhs, nu_c = self.forces(b, pos, R, nu, tau, online)
+        return self.M_inv_apply(b, rhs, online) + nu_c_dot(b, nu, nu_c)
 
     # --- state-space models -----------------------------------------------------------
-    def xdot(self, x: Expr, tau: Expr, attitude: Attitude = "euler") -> Expr:
+    def xdot(
+        self, x: Expr, tau: Expr, attitude: Attitude = "euler", online: Online | None = None
+    ) -> Expr:
         """``x_dot = f(x, tau)`` for the 6-DOF model, Euler (12 states) or quaternion (13)."""
         b = backend_for(x, tau)
         if attitude == "euler":
@@ -127,9 +177,9 @@ class MarineCraft:
             J = J_quat(eta, R)
         else:
             raise ValueError(f"attitude: must be 'euler' or 'quaternion' (got {attitude!r})")
-        return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau)])
+        return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau, online)])
 
-    def xdot_reduced(self, x: Expr, tau: Expr, dofs: str) -> Expr:
+    def xdot_reduced(self, x: Expr, tau: Expr, dofs: str, online: Online | None = None) -> Expr:
         """3-DOF or 4-DOF model derived from the 6-DOF one (Euler angles).
 
         The removed states are held at zero by constraint forces: ``eta`` and ``nu`` are
@@ -148,34 +198,93 @@ class MarineCraft:
         tau6 = b.vector([tau[iv.index(k)] if k in iv else 0 for k in range(6)])
         R = Rzyx(eta6[3], eta6[4], eta6[5])
         pos = b.vector(eta6[0:3])
-        rhs, nu_c = self.forces(b, pos, R, nu6, tau6)
-        M_red = self.M()[np.ix_(iv, iv)]
+        rhs, nu_c = self.forces(b, pos, R, nu6, tau6, online)
         ncd = nu_c_dot(b, nu6, nu_c)
-        nud_r = b.const(np.linalg.inv(M_red)) @ b.vector([rhs[k] for k in iv])
+        rhs_red = b.vector([rhs[k] for k in iv])
+        if online is not None and online.rigid is not None:
+            M = self.M_sym(b, online)
+            nud_r = b.solve(b.matrix([[M[i, j] for j in iv] for i in iv]), rhs_red)
+        else:
+            nud_r = b.const(np.linalg.inv(self.M()[np.ix_(iv, iv)])) @ rhs_red
         nud = b.vector([nud_r[j] + ncd[k] for j, k in enumerate(iv)])
         J_nu = J_euler(b.vector(eta6), R) @ nu6
         return b.vcat([b.vector([J_nu[k] for k in ie]), nud])
 
     def state_space(
-        self, kind: str = "SX", attitude: Attitude = "euler", dofs: str = "6dof"
+        self,
+        kind: str = "SX",
+        attitude: Attitude = "euler",
+        dofs: str = "6dof",
+        params: tuple[str, ...] = (),
+        actuators: Actuators | None = None,
     ) -> StateSpace:
-        """``x_dot = f(x, tau)`` and its Jacobians as CasADi Functions (``kind`` SX or MX)."""
+        """``x_dot = f(x, u[, theta])`` and its Jacobians as CasADi Functions (``kind`` SX or MX).
+
+        ``u`` is ``tau`` in the model's DOFs, or the inputs of ``actuators`` (then
+        ``tau = T(alpha) f`` in 6 DOF, and a reduced model keeps its DOFs' entries). ``params``
+        are names of :data:`PARAMS`: with any, ``f`` takes their entries as a third input
+        ``theta``, in the order given; ``StateSpace.param_values`` are the file's values.
+        """
+        if dofs != "6dof" and dofs not in DOF_SETS:
+            raise ValueError(f"dofs: must be one of {', '.join(DOF_SETS)} (got {dofs!r})")
         sym = getattr(ca, kind).sym
+        theta, online, values = self._online(sym, params)
+        n_dof = 6 if dofs == "6dof" else len(DOF_SETS[dofs][1])
+        u = sym("u", actuators.n_u if actuators is not None else n_dof)
+        b = backend_for(u)
+        tau = u
+        if actuators is not None:
+            tau6 = actuators.tau(b, u)
+            tau = tau6 if dofs == "6dof" else b.vector([tau6[k] for k in DOF_SETS[dofs][1]])
         if dofs == "6dof":
-            nx = 12 if attitude == "euler" else 13
-            x, tau = sym("x", nx), sym("tau", 6)
-            f = self.xdot(x, tau, attitude)
+            x = sym("x", 12 if attitude == "euler" else 13)
+            f = self.xdot(x, tau, attitude, online)
         else:
-            n = len(DOF_SETS[dofs][1])
-            x, tau = sym("x", 2 * n), sym("tau", n)
-            f = self.xdot_reduced(x, tau, dofs)
-        F = ca.Function("xdot", [x, tau], [f], ["x", "tau"], ["xdot"])
-        Jf = ca.Function(
-            "xdot_jac", [x, tau], [ca.jacobian(f, x), ca.jacobian(f, tau)], ["x", "tau"], ["A", "B"]
+            x = sym("x", 2 * n_dof)
+            f = self.xdot_reduced(x, tau, dofs, online)
+        ins, names = (
+            [x, u, *([theta] if params else [])],
+            ["x", "tau", *(["theta"] if params else [])],
         )
+        F = ca.Function("xdot", ins, [f], names, ["xdot"])
+        Jf = ca.Function("xdot_jac", ins, [ca.jacobian(f, x), ca.jacobian(f, u)], names, ["A", "B"])
         # the reduced models are in Euler angles whatever was asked (no quaternion there)
         att = attitude if dofs == "6dof" else "euler"
-        return StateSpace(F, Jf, att, dofs, state_names(att, dofs))
+        inputs = (
+            actuators.input_names
+            if actuators is not None
+            else tuple(TAU_NAMES[k] for k in (range(6) if dofs == "6dof" else DOF_SETS[dofs][1]))
+        )
+        pnames = tuple(f"{g}.{e}" for g in params for e in PARAMS[g])
+        return StateSpace(
+            F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators
+        )
+
+    def _online(self, sym: Any, params: tuple[str, ...]) -> tuple[Any, Online | None, np.ndarray]:
+        """The symbol ``theta``, the :class:`Online` built from it and the file's values."""
+        unknown = [g for g in params if g not in PARAMS]
+        if unknown or len(set(params)) != len(params):
+            raise ValueError(
+                f"params: each one of {', '.join(PARAMS)}, at most once (got {list(params)})"
+            )
+        n = sum(len(PARAMS[g]) for g in params)
+        theta = sym("theta", n)
+        kw: dict[str, Any] = {}
+        values: list[float] = []
+        j = 0
+        for g in params:
+            if g == "current":
+                V, beta = theta[j], theta[j + 1]
+                b = backend_for(theta)
+                kw["v_c_ned"] = b.vector([V * b.cos(beta), V * b.sin(beta), 0])
+                vc = np.asarray(self.v_c_ned, dtype=float)
+                values += [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))]
+            else:
+                body = RigidBody.from_p(theta[j : j + 10])
+                kw["rigid"] = (body.m, body.r_bg, body.I_g)
+                values += [float(v) for v in np.asarray(self.body.to_p(), dtype=float).ravel()]
+            j += len(PARAMS[g])
+        return theta, (Online(**kw) if kw else None), np.array(values)
 
     # --- energy -----------------------------------------------------------------------
     def kinetic_energy(self, nu: np.ndarray) -> float:
@@ -229,13 +338,26 @@ def state_names(attitude: Attitude = "euler", dofs: str = "6dof") -> tuple[str, 
 
 @dataclass(frozen=True)
 class StateSpace:
-    """``f(x, tau) -> xdot`` and ``jac(x, tau) -> (df/dx, df/dtau)`` as CasADi Functions."""
+    """``f(x, u[, theta]) -> xdot`` and ``jac -> (df/dx, df/du)`` as CasADi Functions.
+
+    ``u`` is ``tau`` or the actuators' inputs (``input_names``); ``theta`` the online
+    parameters (``param_names``, with the vessel file's ``param_values``), when there are any.
+    """
 
     f: ca.Function
     jac: ca.Function
     attitude: str
     dofs: str
     state_names: tuple[str, ...]
+    input_names: tuple[str, ...] = ()
+    param_names: tuple[str, ...] = ()
+    param_values: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    actuators: Actuators | None = None
+
+    @property
+    def n_p(self) -> int:
+        """Number of online parameters (0: ``f`` takes ``x`` and ``u`` only)."""
+        return len(self.param_names)
 
     @property
     def nx(self) -> int:

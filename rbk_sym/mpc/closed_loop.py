@@ -118,7 +118,7 @@ def run_closed_loop(
     for k in range(steps):
         u, info = ctrl.solve(x, r)
         for _ in range(BENCHMARK["plant_substeps"]):
-            x = np.asarray(plant(x, u)).ravel()
+            x = np.asarray(plant(x, u, ctrl.ocp.theta0)).ravel()
         if not np.all(np.isfinite(x)):
             bar.done()  # the error starts a line of its own
             raise NumericalError(

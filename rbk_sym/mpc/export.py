@@ -5,8 +5,9 @@
 
 ``export_rti_c`` writes one RTI step of an :class:`~rbk_sym.mpc.ocp.Ocp` as C: the
 stage linearizations and a Gauss-Newton QP solved by CasADi's qrqp (plain C, only libm), with
-CasADi's function ABI (``rti_step(w, x0, r, u_ref) -> (w_next, u0)``) and a small driver that
-applies it in a loop.
+CasADi's function ABI (``rti_step(w, x0, r, u_ref, theta) -> (w_next, u0)``, ``r`` the
+``N + 1`` stage references one after the other, heading unwrapped by the caller) and a small
+driver that applies it in a loop.
 """
 
 from __future__ import annotations
@@ -53,23 +54,27 @@ def acados_model(
 
 
 def rti_step_function(ocp: Ocp) -> ca.Function:
-    """The RTI step of ``ocp`` with a qrqp QP (plain C), ``(w, x0, r, u_ref) -> (w_next, u0)``."""
+    """The RTI step of ``ocp`` with a qrqp QP (plain C).
+
+    ``(w, x0, r, u_ref, theta) -> (w_next, u0)``; ``r`` holds the ``N + 1`` stage references.
+    """
     if ocp.settings.solver != "rti":
         raise ValueError("solver: the exported controller must use 'rti'")
-    nz, nu, nx = ocp.nz, ocp.n_u, ocp.nx
+    N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
     sqp = sparse_qp(ocp, linearization(ocp))
-    qp = ca.conic("rti_qp", "qrqp", {"h": sqp.H.sparsity(), "a": sqp.A_sp},
+    qp = ca.conic("rti_qp", "qrqp", {"h": sqp.H_sp, "a": sqp.A_sp},
                   {"print_iter": False, "print_header": False, "error_on_fail": False, "max_iter": 1000})  # fmt: skip
     w = ca.MX.sym("w", ocp.nw)
-    x0, r, ur = ca.MX.sym("x0", nx), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
+    x0, r = ca.MX.sym("x0", nx), ca.MX.sym("r", nx * (N + 1))
+    ur, th = ca.MX.sym("u_ref", nu), ca.MX.sym("theta", ocp.n_p)
     z0 = ca.vertcat(x0, w[nx:nz]) if ocp.rate else x0  # the previous input is in the plan
-    g, a, lba, uba, lbx, ubx = sqp.data(w, z0, r, ur)
-    w_new = w + qp(h=sqp.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]
+    h, g, a, lba, uba, lbx, ubx = sqp.data(w, z0, ca.reshape(r, nx, N + 1), ur, th)
+    w_new = w + qp(h=h, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]
     return ca.Function(
         "rti_step",
-        [w, x0, r, ur],
+        [w, x0, r, ur, th],
         [w_new, w_new[nz : nz + nu]],
-        ["w", "x0", "r", "u_ref"],
+        ["w", "x0", "r", "u_ref", "theta"],
         ["w_next", "u0"],
     )
 
@@ -87,7 +92,8 @@ def export_rti_c(ocp: Ocp, out_dir: str | Path) -> list[Path]:
     what = "Applies the exported RTI controller in a loop: reads x0 and the reference\nfrom stdin, prints u0 of each step."
     driver = render(
         "rbk_sym.mpc", "rti_driver.c.in", preamble=preamble(what, "rbk_sym.mpc.export.export_rti_c(ocp, out_dir)"),
-        nw=ocp.nw, nx=ocp.nx, nu=ocp.n_u, step=ocp.nz + ocp.n_u, N=ocp.N,
+        nw=ocp.nw, nx=ocp.nx, nu=ocp.n_u, step=ocp.nz + ocp.nv, N=ocp.N,
+        n_p=max(1, ocp.n_p), theta=", ".join(f"{v:.17g}" for v in ocp.theta0) or "0",
         iw=max(1, sz[0]), ww=max(1, sz[1]), sz_arg=f.sz_arg(), sz_res=f.sz_res(),
     )  # fmt: skip
     return write_files_atomically(

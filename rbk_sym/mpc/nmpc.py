@@ -1,5 +1,9 @@
 """NMPC from the marine-craft model: ``solve(x0, reference) -> (u0, info)``, warm-started.
 
+A solve takes the measured state, a reference (one state, or one per stage: ``N + 1`` rows),
+the online parameters (``params``, e.g. the current) and never returns NaN: a failed or
+non-finite solve reports its status and commands the previous plan's next input.
+
 The problem is :class:`~rbk_sym.mpc.ocp.Ocp` (validated once, solver-independent); the solver
 one of :mod:`rbk_sym.mpc.solvers`: ``ipopt`` (the reference), ``fatrop``, or ``rti`` (one
 Gauss-Newton QP per step, HPIPM).
@@ -17,6 +21,7 @@ from rbk_sym.mpc.ocp import (
     SOLVERS,
     NMPCSettings,
     Ocp,
+    PathConstraint,
     bound_vectors,
     rk4_stage,
     weight_matrix,
@@ -28,6 +33,7 @@ __all__ = [
     "NMPC",
     "SOLVERS",
     "NMPCSettings",
+    "PathConstraint",
     "SolveInfo",
     "bound_vectors",
     "rk4_stage",
@@ -63,16 +69,42 @@ class NMPC:
         return a
 
     def initial_guess(self, x0: np.ndarray, u_prev: np.ndarray) -> np.ndarray:
-        """Hold ``x0`` and zero input over the horizon (clipped into the bounds)."""
+        """Hold ``x0`` and zero input (clipped into the bounds), zero slacks, over the horizon."""
         o = self.ocp
         z0 = np.r_[x0, u_prev] if o.rate else x0
-        u0 = np.clip(np.zeros(o.n_u), o.u_lo, o.u_hi)
-        return np.concatenate([np.r_[z0, u0]] * o.N + [z0])
+        v0 = np.r_[np.clip(np.zeros(o.n_u), o.u_lo, o.u_hi), np.zeros(o.n_s)]
+        return np.concatenate([np.r_[z0, v0]] * o.N + [z0])
 
     def _shift(self, w: np.ndarray) -> np.ndarray:
         """Warm start: drop the first interval, repeat the last input and state."""
-        step = self.ocp.nz + self.ocp.n_u
+        step = self.ocp.nz + self.ocp.nv
         return np.r_[w[step:], w[-step:]]
+
+    def reference_trajectory(self, x0: np.ndarray, reference: ArrayLike) -> np.ndarray:
+        """The reference as ``nx x (N + 1)`` columns, the heading unwrapped from ``x0``'s.
+
+        One state is held over the horizon. A heading reference is taken modulo ``2 pi``
+        nearest the measured heading, and each stage's nearest the stage before, so a turn
+        goes the short way and a trajectory through +-pi has no jump.
+        """
+        o = self.ocp
+        r = np.asarray(reference, dtype=float)
+        if r.shape == (o.nx,):
+            r = np.tile(r, (o.N + 1, 1))
+        if r.shape != (o.N + 1, o.nx):
+            raise ValueError(
+                f"reference: must be {o.nx} states or {o.N + 1} rows of them (one per stage, "
+                f"N + 1) (got shape {r.shape})"
+            )
+        if not np.all(np.isfinite(r)):
+            raise ValueError("reference: must be finite")
+        r = r.copy()
+        if o.heading is not None:
+            k, prev = o.heading, float(x0[o.heading])
+            for j in range(o.N + 1):
+                r[j, k] = prev + wrap_angle(float(r[j, k] - prev))
+                prev = float(r[j, k])
+        return r.T
 
     def solve(
         self,
@@ -80,28 +112,28 @@ class NMPC:
         reference: ArrayLike,
         u_prev: ArrayLike | None = None,
         u_ref: ArrayLike | None = None,
+        params: ArrayLike | None = None,
     ) -> tuple[np.ndarray, SolveInfo]:
-        """First input of the optimal plan for state ``x0`` and state reference ``reference``.
+        """First input of the optimal plan for state ``x0`` and ``reference``.
 
-        ``u_prev`` is the input applied last (for rate bounds), ``u_ref`` the input the
-        ``R`` weight pulls towards (default 0, e.g. a trim thrust). A heading reference is
-        taken modulo ``2 pi`` nearest the measured heading, so a turn goes the short way.
+        ``reference`` is one state or ``N + 1`` rows (:meth:`reference_trajectory`);
+        ``u_prev`` the input applied last (rate bounds and the ``S`` weight), ``u_ref`` the
+        input the ``R`` weight pulls towards (default 0, e.g. a trim thrust); ``params`` the
+        online parameters in ``ocp.ss.param_names`` order (default: the vessel file's).
         """
         o = self.ocp
         x0a = self._vector(x0, o.nx, "x0")
-        ra = self._vector(reference, o.nx, "reference")
         up = self._vector(u_prev, o.n_u, "u_prev", optional=True)
         ura = self._vector(u_ref, o.n_u, "u_ref", optional=True)
-        for name, v in (("x0", x0a), ("reference", ra), ("u_prev", up), ("u_ref", ura)):
+        th = o.theta0 if params is None else self._vector(params, o.n_p, "params")
+        for name, v in (("x0", x0a), ("u_prev", up), ("u_ref", ura), ("params", th)):
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"{name}: must be finite (got {v.tolist()})")
-        if o.heading is not None:  # the same heading nearest the measured one: the short way round
-            k = o.heading
-            ra[k] = x0a[k] + wrap_angle(float(ra[k] - x0a[k]))
+        R = self.reference_trajectory(x0a, reference)
         z0 = np.r_[x0a, up] if o.rate else x0a
         w = self.initial_guess(x0a, up) if self._w is None else self._w
         t0 = time.perf_counter()
-        w_new, info = self.solver.step(w, z0, ra, ura)
+        w_new, info = self.solver.step(w, z0, R, ura, th)
         info.solve_ms = 1e3 * (time.perf_counter() - t0)
         if not (np.all(np.isfinite(w_new)) and np.isfinite(info.cost)):
             return self._fallback(w, info), info

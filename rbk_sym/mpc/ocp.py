@@ -1,20 +1,28 @@
 """The optimal control problem of the NMPC, validated once and frozen, apart from any solver.
 
-Multiple shooting over ``N`` intervals of ``dt`` with RK4::
+Multiple shooting over ``N`` intervals of ``dt`` with RK4, on a model ``x_dot = f(x, u, theta)``
+(``u`` is ``tau`` or the actuators' inputs, ``theta`` the online parameters)::
 
-    min  sum_k (x_k - r)' Q (x_k - r) + (u_k - u_ref)' R (u_k - u_ref)  +  (x_N - r)' P (x_N - r)
-    s.t. x_{k+1} = F(x_k, u_k),  x_0 = measured state,
-         u_min <= u_k <= u_max,  |u_k - u_{k-1}| <= du_max dt,  x_min <= x_k <= x_max
+    min  sum_{k<N} [ y_k' W y_k + l1' s_k ]  +  (x_N - r_N)' P (x_N - r_N)
+    y_k = [x_k - r_k;  u_k - u_ref;  u_k - u_{k-1} (with S);  s_k;  e(x_k, u_k)]
+    W   = blkdiag(Q, R, S, soft_l2 I, I)
+    s.t. x_{k+1} = F(x_k, u_k, theta),  x_0 = measured state,
+         u_min <= u_k <= u_max,  |u_k - u_{k-1}| <= du_max dt,  x_min <= x_k <= x_max (k >= 1),
+         xs_min - s <= x_k <= xs_max + s,  h_j(x_k, u_k) <= upper_j + s  (k = 1..N-1),  s >= 0
 
-The decision vector is ``w = [z_0, u_0, z_1, u_1, ..., z_N]`` with the shooting state
-``z = x``, or ``z = [x; u_prev]`` with rate bounds. Every interval calls one SX stage function
-``F`` from an MX graph (no inlining): the structure fatrop and HPIPM detect. Solvers
-(:mod:`rbk_sym.mpc.solvers`) and exports (:mod:`rbk_sym.mpc.export`) read only the public
-fields of :class:`Ocp`.
+``r_k`` is one reference per stage (``N + 1``, set per solve), ``e`` the user's extra
+least-squares residual (``stage_cost``); the slacks ``s`` make the soft state bounds and the
+path constraints ``h`` never infeasible (L1 weight ``soft_l1``, L2 weight ``soft_l2``). The
+decision vector is ``w = [z_0, v_0, z_1, v_1, ..., z_N]`` with the shooting state ``z = x``,
+or ``z = [x; u_prev]`` with rate bounds or an ``S`` weight, and the stage input
+``v = [u; s]``. Every interval calls one SX stage function from an MX graph (no inlining): the
+structure fatrop and HPIPM detect. Solvers (:mod:`rbk_sym.mpc.solvers`) and exports
+(:mod:`rbk_sym.mpc.export`) read only the public fields of :class:`Ocp`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,12 +30,16 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.marine.craft import StateSpace
+from rbk_sym.mpc.bounds import OPEN, bound_vectors, closed, weight_matrix
 
 __all__ = [
+    "OPEN",
     "SOLVERS",
     "NMPCSettings",
     "Ocp",
+    "PathConstraint",
     "bound_vectors",
+    "closed",
     "rk4_stage",
     "weight_matrix",
     "wrap_angle",
@@ -44,6 +56,19 @@ RTI_QPS = ("hpipm", "conic")
 
 
 @dataclass(frozen=True)
+class PathConstraint:
+    """``h(x, u) <= upper`` on stages 1..N-1, soft (a slack with the L1 and L2 penalties).
+
+    ``h`` maps CasADi ``x`` and ``u`` symbols to an expression of ``len(upper)`` rows, e.g. a
+    keep-out circle ``R^2 - (x[0] - xo)^2 - (x[1] - yo)^2 <= 0``.
+    """
+
+    h: Callable[[ca.SX, ca.SX], ca.SX]
+    upper: Any = 0.0
+    name: str = "path"
+
+
+@dataclass(frozen=True)
 class NMPCSettings:
     """Horizon, weights and bounds. Vectors may be diagonals; ``None`` means unbounded."""
 
@@ -52,11 +77,19 @@ class NMPCSettings:
     Q: Any = None  # (nx,) or (nx, nx); default identity
     R: Any = None  # (n_u,) or (n_u, n_u); default 1e-6 identity
     P: Any = None  # terminal weight; default 10 Q
+    S: Any = None  # weight of the input change u_k - u_{k-1}; default none
     u_min: Any = None
     u_max: Any = None
-    du_max: Any = None  # input rate bound, per second
+    du_max: Any = None  # input rate bound, per second (inf: none for that input)
     x_min: Any = None
     x_max: Any = None
+    xs_min: Any = None  # soft state bounds (inf: none for that state)
+    xs_max: Any = None
+    soft_l1: float = 1e2  # slack penalty, linear
+    soft_l2: float = 1e2  # slack penalty, quadratic (> 0)
+    path: tuple[PathConstraint, ...] = ()
+    #: ``e(x, u)``, CasADi symbols to a residual: ``e' e`` is added to every stage's cost.
+    stage_cost: Callable[[ca.SX, ca.SX], ca.SX] | None = None
     substeps: int = 1  # RK4 steps per interval
     solver: str = "rti"
     solver_options: dict[str, Any] = field(default_factory=dict)
@@ -77,90 +110,79 @@ class NMPCSettings:
             raise ValueError(f"solver: must be one of {', '.join(SOLVERS)} (got {self.solver!r})")
         if self.rti_qp not in RTI_QPS:
             raise ValueError(f"rti_qp: must be 'hpipm' or 'conic' (got {self.rti_qp!r})")
-
-
-def weight_matrix(W: Any, n: int, name: str, default: np.ndarray) -> np.ndarray:
-    """A weight as a symmetric positive semidefinite ``n x n`` matrix (a vector is its diagonal)."""
-    if W is None:
-        return default
-    A = np.asarray(W, dtype=float)
-    if A.ndim == 1:
-        if A.shape != (n,):
-            raise ValueError(
-                f"{name}: must have {n} diagonal entries or be {n}x{n} (got {A.shape})"
-            )
-        A = np.diag(A)
-    if A.shape != (n, n) or not np.all(np.isfinite(A)):
-        raise ValueError(f"{name}: must be a finite {n}x{n} matrix (got shape {A.shape})")
-    if np.abs(A - A.T).max() > 1e-12 * max(1.0, np.abs(A).max()):
-        raise ValueError(f"{name}: must be symmetric")
-    if np.linalg.eigvalsh(A)[0] < -1e-12 * max(1.0, np.abs(A).max()):
-        raise ValueError(f"{name}: must be positive semidefinite")
-    return A
-
-
-def bound_vectors(lo: Any, hi: Any, n: int, name: str) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bounds of length ``n`` (None is unbounded); lower <= upper."""
-    lo_a = -np.inf * np.ones(n) if lo is None else np.asarray(lo, dtype=float).reshape(-1)
-    hi_a = np.inf * np.ones(n) if hi is None else np.asarray(hi, dtype=float).reshape(-1)
-    for a, nm in ((lo_a, f"{name}_min"), (hi_a, f"{name}_max")):
-        if a.shape != (n,) or np.any(np.isnan(a)):
-            raise ValueError(f"{nm}: must have {n} entries (got {a.size})")
-    bad = np.flatnonzero(lo_a > hi_a)
-    if bad.size:
-        i = int(bad[0])
-        raise ValueError(
-            f"{name}_min[{i}] = {lo_a[i]} > {name}_max[{i}] = {hi_a[i]}: lower bound above upper"
-        )
-    return lo_a, hi_a
+        if not (np.isfinite(self.soft_l1) and self.soft_l1 >= 0):
+            raise ValueError(f"soft_l1: must be finite and >= 0 (got {self.soft_l1!r})")
+        if not (np.isfinite(self.soft_l2) and self.soft_l2 > 0):
+            raise ValueError(f"soft_l2: must be finite and > 0 (got {self.soft_l2!r})")
+        if not isinstance(self.path, tuple) or not all(
+            isinstance(c, PathConstraint) for c in self.path
+        ):
+            raise ValueError("path: must be a tuple of PathConstraint")
+        if self.stage_cost is not None and not callable(self.stage_cost):
+            raise ValueError("stage_cost: must be a function of (x, u) giving a residual")
 
 
 def rk4_stage(ss: StateSpace, dt: float, substeps: int = 1) -> ca.Function:
-    """``x_next = F(x, u)``: ``substeps`` RK4 steps of ``ss.f`` over ``dt``, as one SX Function."""
-    x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
+    """``x_next = F(x, u, theta)``: ``substeps`` RK4 steps of ``ss.f`` over ``dt``, one SX Function."""
+    x, u, th = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("theta", ss.n_p)
+    f = (lambda a, b: ss.f(a, b, th)) if ss.n_p else ss.f
     h = dt / substeps
     xk = x
     for _ in range(substeps):
-        k1 = ss.f(xk, u)
-        k2 = ss.f(xk + h / 2 * k1, u)
-        k3 = ss.f(xk + h / 2 * k2, u)
-        k4 = ss.f(xk + h * k3, u)
+        k1 = f(xk, u)
+        k2 = f(xk + h / 2 * k1, u)
+        k3 = f(xk + h / 2 * k2, u)
+        k4 = f(xk + h * k3, u)
         xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("F", [x, u], [xk], ["x", "u"], ["x_next"]).expand()
+    return ca.Function("F", [x, u, th], [xk], ["x", "u", "theta"], ["x_next"]).expand()
 
 
 @dataclass(frozen=True, eq=False)
 class Ocp:
     """The problem of :class:`NMPCSettings` on a state-space model, in its solver-ready form.
 
-    Sizes: ``nx`` states, ``n_u`` inputs, ``nz`` shooting states, ``nw`` decision variables.
-    ``F`` is one RK4 interval, ``Fz`` the same on ``z``; ``nlp`` the CasADi NLP
-    (``x = w``, ``p = [r; u_ref]``, ``f``, ``g``) with bounds ``lbw``, ``ubw`` (of ``w``) and
-    ``lbg``, ``ubg`` (of ``g``, ``equality`` marks its equality rows). ``du`` is the rate
-    bound per interval (``None`` without rate bounds).
+    Sizes: ``nx`` states, ``n_u`` inputs, ``n_s`` slacks, ``nv = n_u + n_s`` stage inputs,
+    ``nz`` shooting states, ``n_p`` online parameters, ``nw`` decision variables.
+    Functions (SX): ``F(x, u, theta)`` one RK4 interval; ``Fz(z, v, theta)`` the same on the
+    shooting state; ``res(z, v, r, u_ref)`` the stage residual ``y`` (weight ``W``);
+    ``h(z, v)`` the stage's constraint rows (rate rows first, ``n_rate`` of them; the rows
+    after them are not imposed on stage 0), bounds ``h_lo``, ``h_hi``. ``l1`` is the linear
+    cost of ``v``. ``nlp`` is the CasADi NLP (``x = w``, ``p = [vec(r_0..r_N); u_ref; theta]``)
+    with bounds ``lbw``, ``ubw`` and ``lbg``, ``ubg`` (``equality`` marks its equality rows).
+    Bounds here are finite: an open side is :data:`OPEN` away (see :func:`closed`).
     """
 
     settings: NMPCSettings
     ss: StateSpace
     nx: int
     n_u: int
+    n_s: int
     nz: int
+    n_p: int
     Q: np.ndarray
     R: np.ndarray
     P: np.ndarray
+    W: np.ndarray
+    l1: np.ndarray
     u_lo: np.ndarray
     u_hi: np.ndarray
     x_lo: np.ndarray
     x_hi: np.ndarray
     du: np.ndarray | None
+    rate_rows: np.ndarray
+    h_lo: np.ndarray
+    h_hi: np.ndarray
     F: ca.Function
     Fz: ca.Function
+    res: ca.Function
+    h: ca.Function
     nlp: dict[str, Any]
     lbw: np.ndarray
     ubw: np.ndarray
     lbg: np.ndarray
     ubg: np.ndarray
     equality: list[bool]
+    theta0: np.ndarray
 
     @property
     def N(self) -> int:
@@ -168,9 +190,29 @@ class Ocp:
         return self.settings.N
 
     @property
+    def nv(self) -> int:
+        """Stage inputs ``[u; s]``."""
+        return self.n_u + self.n_s
+
+    @property
     def nw(self) -> int:
-        """Decision variables ``N (nz + n_u) + nz``."""
+        """Decision variables ``N (nz + nv) + nz``."""
         return int(self.lbw.size)
+
+    @property
+    def ng(self) -> int:
+        """Constraint rows of a stage ``k >= 1`` (``n_rate`` of them on stage 0)."""
+        return int(self.h_lo.size)
+
+    @property
+    def n_rate(self) -> int:
+        """Rate rows (inputs with a finite rate bound)."""
+        return int(self.rate_rows.size)
+
+    @property
+    def n_ref(self) -> int:
+        """Entries of the parameter vector that are references: ``nx (N + 1) + n_u``."""
+        return self.nx * (self.N + 1) + self.n_u
 
     @property
     def heading(self) -> int | None:
@@ -180,70 +222,12 @@ class Ocp:
 
     @property
     def rate(self) -> bool:
-        """True with input-rate bounds (the shooting state carries the previous input)."""
-        return self.du is not None
+        """True when the shooting state carries the previous input (rate bounds or ``S``)."""
+        return self.nz > self.nx
 
     @classmethod
     def build(cls, ss: StateSpace, settings: NMPCSettings | None = None) -> Ocp:
         """Validate ``settings`` against ``ss`` and build the problem (``ValueError`` first)."""
-        s = settings or NMPCSettings()
-        s.validate()
-        nx, nu = ss.nx, ss.n_u
-        Q = weight_matrix(s.Q, nx, "Q", np.eye(nx))
-        R = weight_matrix(s.R, nu, "R", 1e-6 * np.eye(nu))
-        P = weight_matrix(s.P, nx, "P", 10 * Q)
-        u_lo, u_hi = bound_vectors(s.u_min, s.u_max, nu, "u")
-        x_lo, x_hi = bound_vectors(s.x_min, s.x_max, nx, "x")
-        du = None
-        if s.du_max is not None:
-            d = np.asarray(s.du_max, dtype=float).reshape(-1)
-            if d.shape != (nu,) or np.any(d < 0) or np.any(np.isnan(d)):
-                raise ValueError(f"du_max: must be {nu} numbers >= 0")
-            du = d * s.dt
-        nz = nx + (nu if du is not None else 0)
-        F = rk4_stage(ss, s.dt, s.substeps)
-        Fz = _shooting_stage(F, nx, nu, nz)
-        lbz = np.r_[x_lo, -np.inf * np.ones(nz - nx)]
-        ubz = np.r_[x_hi, np.inf * np.ones(nz - nx)]
-        lbw = np.concatenate([np.r_[lbz, u_lo]] * s.N + [lbz])
-        ubw = np.concatenate([np.r_[ubz, u_hi]] * s.N + [ubz])
-        nlp, lbg, ubg, eq = _nlp(Fz, s.N, nx, nu, nz, Q, R, P, du)
-        return cls(s, ss, nx, nu, nz, Q, R, P, u_lo, u_hi, x_lo, x_hi, du, F, Fz, nlp,
-                   lbw, ubw, lbg, ubg, eq)  # fmt: skip
+        from rbk_sym.mpc.ocp_build import build
 
-
-def _shooting_stage(F: ca.Function, nx: int, nu: int, nz: int) -> ca.Function:
-    """Shooting dynamics on ``z = x`` or ``[x; u_prev]``."""
-    z, u = ca.SX.sym("z", nz), ca.SX.sym("u", nu)
-    nxt = F(z[:nx], u)
-    if nz > nx:
-        nxt = ca.vertcat(nxt, u)
-    return ca.Function("Fz", [z, u], [nxt], ["z", "u"], ["z_next"])
-
-
-def _nlp(
-    Fz: ca.Function, N: int, nx: int, nu: int, nz: int, Q: np.ndarray, R: np.ndarray,
-    P: np.ndarray, du: np.ndarray | None,
-) -> tuple[dict[str, Any], np.ndarray, np.ndarray, list[bool]]:  # fmt: skip
-    """The NLP dict, the bounds of ``g`` and which rows of ``g`` are equalities."""
-    Z = [ca.MX.sym(f"z{k}", nz) for k in range(N + 1)]
-    U = [ca.MX.sym(f"u{k}", nu) for k in range(N)]
-    r, ur = ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
-    w, g, lbg, ubg, eq = [], [], [], [], []
-    J: Any = 0
-    for k in range(N):
-        w += [Z[k], U[k]]
-        J += ca.bilin(ca.DM(Q), Z[k][:nx] - r) + ca.bilin(ca.DM(R), U[k] - ur)
-        g.append(Z[k + 1] - Fz(Z[k], U[k]))  # fatrop's gap x_{k+1} - F(x_k, u_k)
-        lbg.append(np.zeros(nz))
-        ubg.append(np.zeros(nz))
-        eq += [True] * nz
-        if du is not None:
-            g.append(U[k] - Z[k][nx:])
-            lbg.append(-du)
-            ubg.append(du)
-            eq += [False] * nu
-    w.append(Z[N])
-    J += ca.bilin(ca.DM(P), Z[N][:nx] - r)
-    nlp = {"x": ca.vertcat(*w), "p": ca.vertcat(r, ur), "f": J, "g": ca.vertcat(*g)}
-    return nlp, np.concatenate(lbg), np.concatenate(ubg), eq
+        return cls(*build(ss, settings or NMPCSettings()))

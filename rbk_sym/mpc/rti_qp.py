@@ -3,6 +3,12 @@
 :func:`stage_qp` is the one definition; :func:`sparse_qp` lays it out as one sparse QP over the
 whole ``dw`` (CasADi's ``conic`` interface, and :mod:`rbk_sym.mpc.export`'s qrqp for C), and
 :mod:`rbk_sym.mpc.solvers` writes it stage-wise into HPIPM's OCP-QP buffers.
+
+Stage ``k`` (``dz_k``, ``dv_k``), with the residual ``y`` of :class:`~rbk_sym.mpc.ocp.Ocp`
+and its Jacobians ``Jz``, ``Jv``: Hessian blocks ``Hzz = 2 Jz' W Jz``, ``Hvz = 2 Jv' W Jz``,
+``Hvv = 2 Jv' W Jv`` and gradients ``gz = 2 Jz' W y``, ``gv = 2 Jv' W y + l1``; dynamics
+``dz_{k+1} = A_k dz_k + B_k dv_k + b_k``; constraint rows ``C_k dz_k + D_k dv_k`` within
+``[h_lo - h, h_hi - h]``.
 """
 
 from __future__ import annotations
@@ -13,64 +19,80 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.ocp import Ocp
 
-__all__ = ["SparseQp", "gauss_newton_weights", "linearization", "sparse_qp", "stage_qp"]
+__all__ = ["SparseQp", "linearization", "sparse_qp", "stage_qp"]
+
+#: The outputs of one stage of :func:`linearization`, in order.
+STAGE_OUT = ("z_next", "A", "B", "Hzz", "Hvz", "Hvv", "gz", "gv", "h", "C", "D")
 
 
 def linearization(ocp: Ocp, opts: dict[str, Any] | None = None) -> ca.Function:
-    """``(Z, U) -> (Z_next, dF/dz, dF/du)`` for all ``N`` stages in one mapped call."""
-    z, u = ca.SX.sym("z", ocp.nz), ca.SX.sym("u", ocp.n_u)
-    nxt = ocp.Fz(z, u)
-    lin = ca.Function("lin", [z, u], [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, u)], opts or {})
-    return lin.map(ocp.N, "serial")
+    """``(Z, V, R, u_ref, theta) -> STAGE_OUT`` for all ``N`` stages in one mapped call.
 
-
-def gauss_newton_weights(ocp: Ocp) -> tuple[np.ndarray, np.ndarray]:
-    """Stage and terminal weights of the shooting state, ``Qz`` and ``Pz`` (``nz x nz``).
-
-    The previous-input states carry no cost; a tiny weight keeps HPIPM's Riccati recursion
-    well conditioned without changing the solution measurably.
+    ``R`` holds the references of stages ``0..N-1`` as columns; ``u_ref`` and ``theta`` are
+    repeated. The previous-input states carry no cost of their own; a tiny weight there keeps
+    HPIPM's Riccati recursion well conditioned without changing the solution measurably.
     """
+    nz, nv, nx = ocp.nz, ocp.nv, ocp.nx
+    z, v = ca.SX.sym("z", nz), ca.SX.sym("v", nv)
+    r, ur, th = ca.SX.sym("r", nx), ca.SX.sym("u_ref", ocp.n_u), ca.SX.sym("theta", ocp.n_p)
+    nxt = ocp.Fz(z, v, th)
+    y = ocp.res(z, v, r, ur)
+    W = ca.DM(ocp.W)
+    Jz, Jv = ca.jacobian(y, z), ca.jacobian(y, v)
     reg = 1e-9 * max(1.0, float(np.abs(ocp.R).max()))
-    Qz, Pz = reg * np.eye(ocp.nz), reg * np.eye(ocp.nz)
-    Qz[: ocp.nx, : ocp.nx] = ocp.Q
+    Hzz = 2 * ca.mtimes([Jz.T, W, Jz]) + ca.diag(ca.DM(np.r_[np.zeros(nx), reg * np.ones(nz - nx)]))
+    h = ocp.h(z, v)
+    outs = [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, v), Hzz, 2 * ca.mtimes([Jv.T, W, Jz]),
+            2 * ca.mtimes([Jv.T, W, Jv]), 2 * ca.mtimes([Jz.T, W, y]),
+            2 * ca.mtimes([Jv.T, W, y]) + ca.DM(ocp.l1), h, ca.jacobian(h, z), ca.jacobian(h, v)]  # fmt: skip
+    f = ca.Function("qp_stage", [z, v, r, ur, th], outs, ["z", "v", "r", "u_ref", "theta"],
+                    list(STAGE_OUT), opts or {})  # fmt: skip
+    return f.map(ocp.N, [False, False, False, True, True], [False] * len(outs), {})
+
+
+def terminal(ocp: Ocp) -> tuple[np.ndarray, np.ndarray]:
+    """``(Hzz_N, Pz)``: the terminal Hessian on ``z_N`` and the weight of ``x_N - r_N``."""
+    reg = 1e-9 * max(1.0, float(np.abs(ocp.R).max()))
+    Pz = reg * np.eye(ocp.nz)
     Pz[: ocp.nx, : ocp.nx] = ocp.P
-    return Qz, Pz
+    return 2 * Pz, Pz
 
 
 def stage_qp(
-    ocp: Ocp, lin: ca.Function, w: ca.MX, z0: ca.MX, r: ca.MX, ur: ca.MX
+    ocp: Ocp, lin: ca.Function, w: ca.MX, z0: ca.MX, R: ca.MX, ur: ca.MX, th: ca.MX
 ) -> dict[str, ca.MX]:
-    """The RTI QP in the increments, stage by stage (column k is stage k).
+    """The RTI QP in the increments, stage by stage (column block k is stage k).
 
-    ``dz_{k+1} = Az_k dz_k + Bu_k du_k + b_k``, ``b_k = F(z_k, u_k) - z_{k+1}``; gradients
-    ``q`` (of dz, N + 1 columns) and ``r`` (of du) of the Gauss-Newton cost; bounds of
-    ``dz`` (the first column fixes ``dz_0 = z0 - z_0``) and ``du``; rate rows
-    ``lg <= du_k - dz_k[nx:] <= ug``.
+    ``R`` is ``nx x (N + 1)``, the reference of each stage. Keys: :data:`STAGE_OUT`'s matrices
+    as ``A``, ``B``, ``Hzz``/``Hvz``/``Hvv`` (N + 1 blocks of ``Hzz``, the last terminal),
+    ``b``, ``gz`` (N + 1 columns), ``gv``; the bounds of ``dz`` (``lbz``, ``ubz``: the first
+    column fixes ``dz_0 = z0 - z_0``), of ``dv`` (``lbv``, ``ubv``) and of the rows (``lg``,
+    ``ug``; stage 0 keeps only its first ``n_rate`` rows).
     """
-    N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
-    Qz, Pz = gauss_newton_weights(ocp)
-    stages = ca.reshape(w[: N * (nz + nu)], nz + nu, N)
-    Z, U = stages[:nz, :], stages[nz:, :]
-    Zall = ca.horzcat(Z, w[N * (nz + nu) :])
-    Zn, Az, Bu = lin(Z, U)
-    mask = ca.repmat(ca.DM(np.r_[np.ones(nx), np.zeros(nz - nx)]), 1, N + 1)
-    E = (Zall - ca.repmat(ca.vertcat(r, ca.DM.zeros(nz - nx)), 1, N + 1)) * mask
-    lbz, ubz = ca.DM(ocp.lbw[:nz]), ca.DM(ocp.ubw[:nz])
+    N, nz, nv = ocp.N, ocp.nz, ocp.nv
+    stages = ca.reshape(w[: N * (nz + nv)], nz + nv, N)
+    Z, V = stages[:nz, :], stages[nz:, :]
+    Zall = ca.horzcat(Z, w[N * (nz + nv) :])
+    o = dict(zip(STAGE_OUT, lin(Z, V, R[:, :N], ur, th), strict=True))
+    H_N, Pz = terminal(ocp)
+    eN = Zall[:, N] - ca.vertcat(R[:, N], ca.DM.zeros(nz - ocp.nx))
+    lbw, ubw = closed(ocp.lbw, ocp.ubw)
+    lbz, ubz = ca.DM(lbw[:nz]), ca.DM(ubw[:nz])
+    lbv, ubv = ca.DM(lbw[nz : nz + nv]), ca.DM(ubw[nz : nz + nv])
     t = {
-        "Az": Az, "Bu": Bu, "b": Zn - Zall[:, 1:],
-        "q": ca.horzcat(ca.mtimes(ca.DM(2 * Qz), E[:, :N]), ca.mtimes(ca.DM(2 * Pz), E[:, N])),
-        "r": ca.mtimes(ca.DM(2 * ocp.R), U - ca.repmat(ur, 1, N)),
+        "A": o["A"], "B": o["B"], "b": o["z_next"] - Zall[:, 1:],
+        "Hzz": ca.horzcat(o["Hzz"], ca.DM(H_N)), "Hvz": o["Hvz"], "Hvv": o["Hvv"],
+        "gz": ca.horzcat(o["gz"], ca.mtimes(ca.DM(2 * Pz), eN)), "gv": o["gv"],
         "lbz": ca.horzcat(z0 - Zall[:, 0], ca.repmat(lbz, 1, N) - Zall[:, 1:]),
         "ubz": ca.horzcat(z0 - Zall[:, 0], ca.repmat(ubz, 1, N) - Zall[:, 1:]),
-        "lbu": ca.repmat(ca.DM(ocp.u_lo), 1, N) - U,
-        "ubu": ca.repmat(ca.DM(ocp.u_hi), 1, N) - U,
+        "lbv": ca.repmat(lbv, 1, N) - V, "ubv": ca.repmat(ubv, 1, N) - V,
+        "C": o["C"], "D": o["D"],
+        "lg": ca.repmat(ca.DM(ocp.h_lo), 1, N) - o["h"],
+        "ug": ca.repmat(ca.DM(ocp.h_hi), 1, N) - o["h"],
     }  # fmt: skip
-    if ocp.du is not None:
-        d = U - Z[nx:, :]
-        t["lg"] = ca.repmat(ca.DM(-ocp.du), 1, N) - d
-        t["ug"] = ca.repmat(ca.DM(ocp.du), 1, N) - d
     return t
 
 
@@ -78,87 +100,132 @@ def stage_qp(
 class SparseQp:
     """The RTI QP in the sparse layout of the whole increment ``dw``.
 
-    The RTI QP over the whole ``dw``: constant Hessian ``H``, constraint pattern ``A_sp``,
-    and ``data(w, z0, r, u_ref) -> (g, a, lba, uba, lbx, ubx)`` (``a`` has pattern ``A_sp``).
+    ``data(w, z0, R, u_ref, theta) -> (h, g, a, lba, uba, lbx, ubx)``; ``h`` has the pattern
+    ``H_sp``, ``a`` the pattern ``A_sp``.
     """
 
-    H: ca.DM
+    H_sp: ca.Sparsity
     A_sp: ca.Sparsity
     data: ca.Function
 
 
-def _a_pattern(ocp: Ocp, pat_z: np.ndarray, pat_u: np.ndarray) -> ca.Sparsity:
-    """Rows per stage: dynamics ``A_k dz_k + B_k du_k - dz_{k+1}``, then the rate rows."""
-    N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
-    ng = nu if ocp.rate else 0
-    A = np.zeros((N * (nz + ng), ocp.nw))
-    for k in range(N):
-        r0, c0 = k * (nz + ng), k * (nz + nu)
-        A[r0 : r0 + nz, c0 : c0 + nz] = pat_z
-        A[r0 : r0 + nz, c0 + nz : c0 + nz + nu] = pat_u
-        A[r0 : r0 + nz, c0 + nz + nu : c0 + 2 * nz + nu] += np.eye(nz)
-        if ocp.rate:
-            A[r0 + nz : r0 + nz + nu, c0 + nz : c0 + nz + nu] = np.eye(nu)
-            A[r0 + nz : r0 + nz + nu, c0 + nx : c0 + nz] = np.eye(nu)
-    return ca.sparsify(ca.DM(A)).sparsity()
+class _Layout:
+    """A sparse matrix assembled from blocks of mapped outputs, as gather indices.
 
-
-def _a_gather(
-    ocp: Ocp, A_sp: ca.Sparsity, pat_z: np.ndarray, pat_u: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Gather indices of the nonzeros of the QP's constraint matrix ``A``.
-
-    Where each nonzero of ``A`` comes from, as indices into ``[vec(Az); vec(Bu); consts]``,
-    and the constants (the ``-I`` of ``dz_{k+1}`` and the rate rows' ``+-1``).
+    ``place(src, k, r0, c0)`` puts stage ``k``'s block of the source ``src`` (a mapped output
+    of pattern ``pattern``) at row ``r0``, column ``c0``; ``const`` puts a number. ``build``
+    gives the pattern and, per nonzero in its order, the index into ``[src_0; src_1; ...;
+    consts]``.
     """
-    N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
-    ng = nu if ocp.rate else 0
-    rows, cols = (np.array(v) for v in A_sp.get_triplet())
-    pos = {(int(r), int(c)): i for i, (r, c) in enumerate(zip(rows, cols, strict=True))}
-    nnz, nAz = A_sp.nnz(), N * nz * nz
-    index = nAz + N * nz * nu + np.arange(nnz)  # default: the constant at the same place
-    consts = np.zeros(nnz)
-    for k in range(N):
-        r0, c0 = k * (nz + ng), k * (nz + nu)
-        for i, j in zip(*np.nonzero(pat_z), strict=True):  # column-major in the mapped output
-            index[pos[(r0 + i, c0 + j)]] = k * nz * nz + j * nz + i
-        for i, j in zip(*np.nonzero(pat_u), strict=True):
-            index[pos[(r0 + i, c0 + nz + j)]] = nAz + k * nz * nu + j * nz + i
-        for i in range(nz):
-            consts[pos[(r0 + i, c0 + nz + nu + i)]] = -1.0
-        for i in range(ng):
-            consts[pos[(r0 + nz + i, c0 + nz + i)]] = 1.0
-            consts[pos[(r0 + nz + i, c0 + nx + i)]] = -1.0
-    return index, consts
+
+    def __init__(self, shape: tuple[int, int], sources: list[tuple[str, ca.Sparsity, int]]) -> None:
+        self.shape = shape
+        self.offset: dict[str, int] = {}
+        self.pattern: dict[str, ca.Sparsity] = {}
+        n = 0
+        for name, sp, stages in sources:
+            self.offset[name], self.pattern[name] = n, sp
+            n += sp.nnz() * stages
+        self.n_src = n
+        self.entries: dict[tuple[int, int], float] = {}
+        self.consts: list[float] = []
+
+    def place(self, name: str, k: int, r0: int, c0: int, transpose: bool = False) -> None:
+        sp = self.pattern[name]
+        rows, cols = sp.get_triplet()
+        base = self.offset[name] + k * sp.nnz()
+        for j, (i, c) in enumerate(zip(rows, cols, strict=True)):
+            rc = (r0 + c, c0 + i) if transpose else (r0 + i, c0 + c)
+            self.entries[rc] = base + j
+
+    def const(self, r: int, c: int, value: float) -> None:
+        self.entries[(r, c)] = -1 - len(self.consts)
+        self.consts.append(value)
+
+    def build(self) -> tuple[ca.Sparsity, np.ndarray, np.ndarray]:
+        keys = sorted(self.entries, key=lambda rc: (rc[1], rc[0]))  # column-major
+        sp = ca.Sparsity.triplet(*self.shape, [r for r, _ in keys], [c for _, c in keys])
+        idx = np.array([self.entries[k] for k in keys])
+        idx = np.where(idx < 0, self.n_src + (-1 - idx), idx)
+        return sp, idx, np.array(self.consts)
 
 
 def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
     """The QP of :func:`stage_qp` in the sparse layout of the whole ``dw``."""
-    N, nz, nu, nx = ocp.N, ocp.nz, ocp.n_u, ocp.nx
-    Qz, Pz = gauss_newton_weights(ocp)
-    blocks = [m for _ in range(N) for m in (2 * Qz, 2 * ocp.R)] + [2 * Pz]
-    H = ca.DM(ca.diagcat(*[ca.DM(b) for b in blocks]))
-    # structural nonzeros of dF/dz and dF/du (stage 0 of the mapped Jacobians)
-    pat_z = np.array(ca.DM(lin.sparsity_out(1), 1))[:, :nz]
-    pat_u = np.array(ca.DM(lin.sparsity_out(2), 1))[:, :nu]
-    A_sp = _a_pattern(ocp, pat_z, pat_u)
-    index, consts = _a_gather(ocp, A_sp, pat_z, pat_u)
-    w = ca.MX.sym("w", ocp.nw)
-    z0, r, ur = ca.MX.sym("z0", nz), ca.MX.sym("r", nx), ca.MX.sym("u_ref", nu)
-    t = stage_qp(ocp, lin, w, z0, r, ur)
-    src = ca.vertcat(ca.vec(t["Az"]), ca.vec(t["Bu"]), ca.DM(consts))
-    A = ca.MX(A_sp, src[index.tolist()])
+    N, nz, nv, ng, nr = ocp.N, ocp.nz, ocp.nv, ocp.ng, ocp.n_rate
+    stage = lin.sparsity_out
+    pat = {n: stage(i) for i, n in enumerate(STAGE_OUT)}
+    one = {n: ca.Sparsity(p.size1(), p.size2() // N, *_first_block(p, N)) for n, p in pat.items()}
+    Hn = ca.Sparsity.dense(nz, nz)
+    H = _Layout((ocp.nw, ocp.nw), [("Hzz", one["Hzz"], N), ("HzzN", Hn, 1),
+                                   ("Hvz", one["Hvz"], N), ("Hvv", one["Hvv"], N)])  # fmt: skip
+    for k in range(N):
+        c = k * (nz + nv)
+        H.place("Hzz", k, c, c)
+        H.place("Hvz", k, c + nz, c)
+        H.place("Hvz", k, c, c + nz, transpose=True)
+        H.place("Hvv", k, c + nz, c + nz)
+    H.place("HzzN", 0, N * (nz + nv), N * (nz + nv))
+    H_sp, H_idx, H_c = H.build()
+    n_rows = N * nz + nr + (N - 1) * ng
+    A = _Layout((n_rows, ocp.nw), [("A", one["A"], N), ("B", one["B"], N), ("C", one["C"], N),
+                                   ("D", one["D"], N)])  # fmt: skip
+    row = 0
+    for k in range(N):
+        c = k * (nz + nv)
+        A.place("A", k, row, c)
+        A.place("B", k, row, c + nz)
+        for i in range(nz):
+            A.const(row + i, c + nz + nv + i, -1.0)
+        row += nz
+        m = nr if k == 0 else ng
+        if m:
+            _place_rows(A, k, row, c, nz, m)
+            row += m
+    A_sp, A_idx, A_c = A.build()
 
-    def interleave(zs: ca.MX, us: ca.MX) -> ca.MX:  # stage columns -> [z0, u0, ..., zN]
-        return ca.vertcat(*[ca.vertcat(zs[:, k], us[:, k]) for k in range(N)], zs[:, N])
+    w, z0 = ca.MX.sym("w", ocp.nw), ca.MX.sym("z0", nz)
+    R, ur = ca.MX.sym("r", ocp.nx, N + 1), ca.MX.sym("u_ref", ocp.n_u)
+    th = ca.MX.sym("theta", ocp.n_p)
+    t = stage_qp(ocp, lin, w, z0, R, ur, th)
+    srcH = ca.vertcat(t["Hzz"].nz[:], t["Hvz"].nz[:], t["Hvv"].nz[:], ca.DM(H_c))
+    srcA = ca.vertcat(t["A"].nz[:], t["B"].nz[:], t["C"].nz[:], t["D"].nz[:], ca.DM(A_c))
+    Hm = ca.MX(H_sp, srcH[H_idx.tolist()])
+    Am = ca.MX(A_sp, srcA[A_idx.tolist()])
 
-    # Dynamics rows A_k dz_k + B_k du_k - dz_{k+1} = -b_k, then the rate rows.
-    lo, hi = ([t["lg"]], [t["ug"]]) if ocp.rate else ([], [])
-    lba = ca.vec(ca.vertcat(-t["b"], *lo))
-    uba = ca.vec(ca.vertcat(-t["b"], *hi))
+    def interleave(zs: ca.MX, vs: ca.MX) -> ca.MX:  # stage columns -> [z0, v0, ..., zN]
+        return ca.vertcat(*[ca.vertcat(zs[:, k], vs[:, k]) for k in range(N)], zs[:, N])
+
+    lo, hi = [], []  # per stage: the dynamics rows, then its constraint rows
+    for k in range(N):
+        lo.append(-t["b"][:, k])
+        hi.append(-t["b"][:, k])
+        m = nr if k == 0 else ng
+        if m:
+            lo.append(t["lg"][:m, k])
+            hi.append(t["ug"][:m, k])
     data = ca.Function(
-        "rti_qp_data", [w, z0, r, ur],
-        [interleave(t["q"], t["r"]), A, lba, uba, interleave(t["lbz"], t["lbu"]), interleave(t["ubz"], t["ubu"])],
-        ["w", "z0", "r", "u_ref"], ["g", "a", "lba", "uba", "lbx", "ubx"],
+        "rti_qp_data", [w, z0, R, ur, th],
+        [Hm, interleave(t["gz"], t["gv"]), Am, ca.vertcat(*lo), ca.vertcat(*hi),
+         interleave(t["lbz"], t["lbv"]), interleave(t["ubz"], t["ubv"])],
+        ["w", "z0", "r", "u_ref", "theta"], ["h", "g", "a", "lba", "uba", "lbx", "ubx"],
     )  # fmt: skip
-    return SparseQp(H, A_sp, data)
+    return SparseQp(H_sp, A_sp, data)
+
+
+def _first_block(p: ca.Sparsity, N: int) -> tuple[list[int], list[int]]:
+    """Column pointers and rows of the first of ``N`` equal horizontal blocks of ``p``."""
+    n = p.size2() // N
+    colind = list(p.colind())[: n + 1]
+    return colind, list(p.row())[: colind[-1]]
+
+
+def _place_rows(A: _Layout, k: int, row: int, c: int, nz: int, m: int) -> None:
+    """Stage ``k``'s constraint rows (the first ``m``) of ``C`` and ``D``."""
+    for name, c0 in (("C", c), ("D", c + nz)):
+        sp = A.pattern[name]
+        rows, cols = sp.get_triplet()
+        base = A.offset[name] + k * sp.nnz()
+        for j, (i, cc) in enumerate(zip(rows, cols, strict=True)):
+            if i < m:
+                A.entries[(row + i, c0 + cc)] = base + j

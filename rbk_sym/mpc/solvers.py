@@ -1,7 +1,8 @@
 """The NMPC's solvers, each built from an :class:`~rbk_sym.mpc.ocp.Ocp`.
 
-``step(w, z0, r, u_ref) -> (w_new, info)`` takes a guess of the plan ``w``, the measured
-shooting state ``z0``, the state reference and the input reference:
+``step(w, z0, R, u_ref, theta) -> (w_new, info)`` takes a guess of the plan ``w``, the
+measured shooting state ``z0``, the state reference of each stage (``nx x (N + 1)``), the input
+reference and the online parameters:
 
 - :class:`NlpSolver`: ipopt (exact Hessian, the reference) or fatrop (structure-exploiting
   interior point), through CasADi's ``nlpsol``, warm-started with the last multipliers;
@@ -23,7 +24,7 @@ import numpy as np
 
 from rbk_sym.backend.compiled import bind
 from rbk_sym.mpc.ocp import Ocp
-from rbk_sym.mpc.rti_qp import gauss_newton_weights, linearization, sparse_qp, stage_qp
+from rbk_sym.mpc.rti_qp import linearization, sparse_qp, stage_qp
 
 __all__ = ["NlpSolver", "RtiConic", "RtiHpipm", "SolveInfo", "make_solver"]
 
@@ -76,7 +77,7 @@ class NlpSolver:
         self._lam: np.ndarray | None = None
 
     def step(
-        self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
+        self, w: np.ndarray, z0: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
         """Solve the NLP from the guess ``w`` with ``z_0`` fixed to ``z0``."""
         o = self.ocp
@@ -84,7 +85,7 @@ class NlpSolver:
         lbw[: o.nz] = z0
         ubw[: o.nz] = z0
         args: dict[str, Any] = {
-            "x0": w, "p": np.r_[r, ur], "lbx": lbw, "ubx": ubw, "lbg": o.lbg, "ubg": o.ubg,
+            "x0": w, "p": _params(R, ur, th), "lbx": lbw, "ubx": ubw, "lbg": o.lbg, "ubg": o.ubg,
         }  # fmt: skip
         if self._lam is not None:
             args["lam_g0"] = self._lam
@@ -100,19 +101,25 @@ class NlpSolver:
         self._lam = None
 
 
+def _params(R: np.ndarray, ur: np.ndarray, th: np.ndarray) -> np.ndarray:
+    """The NLP's parameter vector ``[vec(R); u_ref; theta]`` (``R`` column-major)."""
+    return np.r_[np.asarray(R).ravel(order="F"), ur, th]
+
+
 class _Rti:
     """What both RTI solvers share: the OCP's own objective at the new plan, compiled."""
 
     def __init__(self, ocp: Ocp) -> None:
         self.ocp = ocp
-        self._w_new, self._p, self._J = np.zeros(ocp.nw), np.zeros(ocp.nx + ocp.n_u), np.zeros(1)
+        n_par = ocp.n_ref + ocp.n_p
+        self._w_new, self._p, self._J = np.zeros(ocp.nw), np.zeros(n_par), np.zeros(1)
         J = ca.Function("J", [ocp.nlp["x"], ocp.nlp["p"]], [ocp.nlp["f"]])
         self._cost_eval = bind(J, [self._w_new, self._p], [self._J], compile=ocp.settings.jit)
 
-    def cost(self, w: np.ndarray, r: np.ndarray, ur: np.ndarray) -> float:
+    def cost(self, w: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray) -> float:
         """The OCP's objective (``nlp["f"]``) at the plan ``w``."""
         self._w_new[:] = w
-        self._p[:] = np.r_[r, ur]
+        self._p[:] = _params(R, ur, th)
         self._cost_eval()
         return float(self._J[0])
 
@@ -128,109 +135,115 @@ class RtiConic(_Rti):
         s = ocp.settings
         lin = linearization(ocp, dict(JIT) if s.jit else {})
         self.qp = sparse_qp(ocp, lin)
-        N, nz, nu = ocp.N, ocp.nz, ocp.n_u
-        ng = nu if ocp.rate else 0
+        N, nz, nv = ocp.N, ocp.nz, ocp.nv
         qp_opts: dict[str, Any] = {
-            "N": N, "nx": [nz] * (N + 1), "nu": [nu] * N + [0], "ng": [ng] * N + [0],
+            "N": N, "nx": [nz] * (N + 1), "nu": [nv] * N + [0],
+            "ng": [ocp.n_rate] + [ocp.ng] * (N - 1) + [0],
             "hpipm": {"mode": "speed"},  # same solutions here, far fewer cold-start iterations
             "print_problem": False, "error_on_fail": False, **s.solver_options,
         }  # fmt: skip
-        self.solver = ca.conic(
-            "rti_qp", "hpipm", {"h": self.qp.H.sparsity(), "a": self.qp.A_sp}, qp_opts
-        )
+        self.solver = ca.conic("rti_qp", "hpipm", {"h": self.qp.H_sp, "a": self.qp.A_sp}, qp_opts)
 
     def step(
-        self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
+        self, w: np.ndarray, z0: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
         """One QP about ``w``; the new plan is ``w + dw``."""
-        g, a, lba, uba, lbx, ubx = self.qp.data(w, z0, r, ur)
-        sol = self.solver(h=self.qp.H, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
+        h, g, a, lba, uba, lbx, ubx = self.qp.data(w, z0, R, ur, th)
+        sol = self.solver(h=h, g=g, a=a, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         st = self.solver.stats()
         w_new = w + np.asarray(sol["x"]).ravel()
         info = SolveInfo(0.0, int(st.get("iter_count", 1) or 1), str(st.get("return_status", "")),
-                         self.cost(w_new, r, ur), bool(st.get("success", True)))  # fmt: skip
+                         self.cost(w_new, R, ur, th), bool(st.get("success", True)))  # fmt: skip
         return w_new, info
 
 
 class RtiHpipm(_Rti):
-    """One Gauss-Newton QP per step in HPIPM's OCP-QP form: stage ``k`` has ``dz_k``, ``du_k``.
+    """One Gauss-Newton QP per step in HPIPM's OCP-QP form: stage ``k`` has ``dz_k``, ``dv_k``.
 
-    The constant data (Hessian blocks, the rate rows' ``C`` and ``D``) are set once; a step
-    fills the linearization, gradients and bounds through one compiled function.
+    A step fills the linearization, the Gauss-Newton Hessian blocks, gradients, bounds and
+    constraint rows through one compiled function, straight into HPIPM's buffers.
     """
 
     def __init__(self, ocp: Ocp) -> None:
         from rbk_sym.mpc.hpipm import HpipmOcpQp
 
         super().__init__(ocp)
-        s, N, nz, nu, nx = ocp.settings, ocp.N, ocp.nz, ocp.n_u, ocp.nx
-        ng = nu if ocp.rate else 0
-        ix = np.flatnonzero(np.isfinite(ocp.x_lo) | np.isfinite(ocp.x_hi)).tolist()
-        iu = np.flatnonzero(np.isfinite(ocp.u_lo) | np.isfinite(ocp.u_hi)).tolist()
+        s, N, nz, nv = ocp.settings, ocp.N, ocp.nz, ocp.nv
+        lbw, ubw = ocp.lbw, ocp.ubw
+        ix = np.flatnonzero(np.isfinite(lbw[:nz]) | np.isfinite(ubw[:nz])).tolist()
+        iv = np.flatnonzero(
+            np.isfinite(lbw[nz : nz + nv]) | np.isfinite(ubw[nz : nz + nv])
+        ).tolist()
+        ng = [ocp.n_rate] + [ocp.ng] * (N - 1) + [0]
         # speed_abs: the same solutions here as "speed" in fewer flops per iteration. The
         # tolerances are absolute: with R = 1e-6 the input gradients are ~1e-3, so 1e-10.
         opts = {"mode": "speed_abs", "tol": 1e-10, **s.solver_options}
-        qp = HpipmOcpQp([nz] * (N + 1), [nu] * N + [0], [ng] * N + [0],
-                        [list(range(nz))] + [ix] * N, [iu] * N + [[]], **opts)  # fmt: skip
-        Qz, Pz = gauss_newton_weights(ocp)
-        for k in range(N):
-            qp.data["Q"][k][:] = (2 * Qz).ravel(order="F")
-            qp.data["R"][k][:] = (2 * ocp.R).ravel(order="F")
-            if ocp.rate:
-                C = np.zeros((nu, nz))
-                C[:, nx:] = -np.eye(nu)
-                qp.data["C"][k][:] = C.ravel(order="F")
-                qp.data["D"][k][:] = np.eye(nu).ravel(order="F")
-        qp.data["Q"][N][:] = (2 * Pz).ravel(order="F")
-        self.solver = qp
+        self.solver = HpipmOcpQp([nz] * (N + 1), [nv] * N + [0], ng,
+                                 [list(range(nz))] + [ix] * N, [iv] * N + [[]], **opts)  # fmt: skip
         self._in = {
-            "w": np.zeros(ocp.nw),
-            "z0": np.zeros(nz),
-            "r": np.zeros(nx),
-            "u_ref": np.zeros(nu),
-        }
-        self._fill = self._compile_fill(ix, iu)
+            "w": np.zeros(ocp.nw), "z0": np.zeros(nz), "r": np.zeros(ocp.nx * (N + 1)),
+            "u_ref": np.zeros(ocp.n_u), "theta": np.zeros(ocp.n_p),
+        }  # fmt: skip
+        self._fill = self._compile_fill(ix, iv)
 
-    def _compile_fill(self, ix: list[int], iu: list[int]) -> Any:
+    def _compile_fill(self, ix: list[int], iv: list[int]) -> Any:
         """The compiled function that fills HPIPM's stage buffers.
 
-        The stage terms, evaluated (compiled C when a compiler is there) straight into
-        HPIPM's buffers: column-major stage columns are HPIPM's stage layout.
+        Column-major stage blocks are HPIPM's stage layout, so each field of stages
+        ``k0..k1`` is one contiguous slice of its flat buffer.
         """
         ocp, qp = self.ocp, self.solver
-        N, nz, nu = ocp.N, ocp.nz, ocp.n_u
-        fl = qp.flat
+        N, nz, nv, ng, nr = ocp.N, ocp.nz, ocp.nv, ocp.ng, ocp.n_rate
         w, z0 = ca.MX.sym("w", ocp.nw), ca.MX.sym("z0", nz)
-        r, ur = ca.MX.sym("r", ocp.nx), ca.MX.sym("u_ref", nu)
-        t = stage_qp(ocp, linearization(ocp), w, z0, r, ur)
+        r = ca.MX.sym("r", ocp.nx * (N + 1))
+        R = ca.reshape(r, ocp.nx, N + 1)
+        ur, th = ca.MX.sym("u_ref", ocp.n_u), ca.MX.sym("theta", ocp.n_p)
+        t = stage_qp(ocp, linearization(ocp), w, z0, R, ur, th)
+
+        def seg(name: str, k0: int, k1: int) -> np.ndarray:
+            views = qp.data[name][k0:k1]
+            start = views[0].ctypes.data - qp.flat[name].ctypes.data
+            n = sum(v.size for v in views)
+            return qp.flat[name][start // 8 : start // 8 + n]
+
         outs = [
-            (t["Az"], fl["A"][: N * nz * nz]), (t["Bu"], fl["B"][: N * nz * nu]),
-            (t["b"], fl["b"][: N * nz]), (t["q"], fl["q"][: (N + 1) * nz]), (t["r"], fl["r"][: N * nu]),
+            (t["A"], seg("A", 0, N)), (t["B"], seg("B", 0, N)), (t["b"], seg("b", 0, N)),
+            (t["Hzz"], seg("Q", 0, N + 1)), (t["Hvz"], seg("S", 0, N)), (t["Hvv"], seg("R", 0, N)),
+            (t["gz"], seg("q", 0, N + 1)), (t["gv"], seg("r", 0, N)),
             (t["lbz"][:, 0], qp.data["lbx"][0]), (t["ubz"][:, 0], qp.data["ubx"][0]),
         ]  # fmt: skip
         if ix:
-            n = len(ix)
-            outs += [(t["lbz"][ix, 1:], fl["lbx"][nz : nz + N * n]),
-                     (t["ubz"][ix, 1:], fl["ubx"][nz : nz + N * n])]  # fmt: skip
-        if iu:
-            outs += [(t["lbu"][iu, :], fl["lbu"][: N * len(iu)]),
-                     (t["ubu"][iu, :], fl["ubu"][: N * len(iu)])]  # fmt: skip
-        if ocp.rate:
-            outs += [(t["lg"], fl["lg"][: N * nu]), (t["ug"], fl["ug"][: N * nu])]
-        f = ca.Function("rti_stage_qp", [w, z0, r, ur], [ca.densify(e) for e, _ in outs])
+            outs += [
+                (t["lbz"][ix, 1:], seg("lbx", 1, N + 1)),
+                (t["ubz"][ix, 1:], seg("ubx", 1, N + 1)),
+            ]
+        if iv:
+            outs += [(t["lbv"][iv, :], seg("lbu", 0, N)), (t["ubv"][iv, :], seg("ubu", 0, N))]
+        if nr:  # stage 0: the rate rows only
+            outs += [(t["C"][:nr, :nz], qp.data["C"][0]), (t["D"][:nr, :nv], qp.data["D"][0]),
+                     (t["lg"][:nr, 0], qp.data["lg"][0]), (t["ug"][:nr, 0], qp.data["ug"][0])]  # fmt: skip
+        if ng and N > 1:
+            outs += [(t["C"][:, nz:], seg("C", 1, N)), (t["D"][:, nv:], seg("D", 1, N)),
+                     (t["lg"][:, 1:], seg("lg", 1, N)), (t["ug"][:, 1:], seg("ug", 1, N))]  # fmt: skip
+        for e, buf in outs:
+            if e.numel() != buf.size:
+                raise RuntimeError(f"internal: a QP field of {e.numel()} entries into {buf.size}")
+        f = ca.Function("rti_stage_qp", [w, z0, r, ur, th], [ca.densify(e) for e, _ in outs])
         return bind(f, list(self._in.values()), [buf for _, buf in outs], compile=ocp.settings.jit)
 
     def step(
-        self, w: np.ndarray, z0: np.ndarray, r: np.ndarray, ur: np.ndarray
+        self, w: np.ndarray, z0: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
         """One QP about ``w``; the new plan is ``w + dw``."""
         N = self.ocp.N
-        self._in["w"][:], self._in["z0"][:], self._in["r"][:], self._in["u_ref"][:] = w, z0, r, ur
+        i = self._in
+        i["w"][:], i["z0"][:], i["u_ref"][:], i["theta"][:] = w, z0, ur, th
+        i["r"][:] = np.asarray(R).ravel(order="F")
         self._fill()
         sol = self.solver.solve()
         w_new = w + np.concatenate([np.hstack([sol.x[:N], sol.u]).ravel(), sol.x[N]])
         ok = sol.status in ("SUCCESS", "MAX_ITER")
-        return w_new, SolveInfo(0.0, sol.iterations, sol.status, self.cost(w_new, r, ur), ok)
+        return w_new, SolveInfo(0.0, sol.iterations, sol.status, self.cost(w_new, R, ur, th), ok)
 
 
 def make_solver(ocp: Ocp) -> NlpSolver | RtiHpipm | RtiConic:

@@ -1,0 +1,134 @@
+"""The ``[[actuators]]`` section of a vessel file (:mod:`rbk_sym.marine.actuators`).
+
+One table per thruster::
+
+    [[actuators]]
+    name = "port"                  # unique, letters, digits and _
+    kind = "propeller"             # propeller | tunnel | azimuth
+    position = [-1.0, -0.395, 0.0] # m, in {b} from the CO
+    angle_deg = 0.0                # thrust direction from x towards y (default 0, tunnel 90;
+                                   # not for an azimuth)
+    # the thrust limits, either directly (N) ...
+    thrust_min = -66.7
+    thrust_max = 119.7
+    # ... or from the shaft speed: thrust = k n|n| (k_pos forward, k_neg astern, default k_pos)
+    k_pos = 0.01108
+    k_neg = 0.006445
+    n_max = 103.9                  # shaft speed, in the unit k is given for
+    n_min = -101.7                 # default -n_max
+    thrust_rate = 50.0             # N/s, optional
+    # azimuth only: angle limits and rate
+    alpha_min_deg = -180.0
+    alpha_max_deg = 180.0
+    alpha_rate_deg = 10.0          # deg/s, optional
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.marine.actuators import KINDS, Actuator, Actuators
+from rbk_sym.validation import check_vector
+
+__all__ = ["parse_actuators"]
+
+_KEYS = {
+    "name", "kind", "position", "angle_deg", "thrust_min", "thrust_max", "k_pos", "k_neg",
+    "n_max", "n_min", "thrust_rate", "alpha_min_deg", "alpha_max_deg", "alpha_rate_deg",
+}  # fmt: skip
+
+
+def _number(t: dict[str, Any], key: str, where: str, default: float | None = None) -> float:
+    if key not in t:
+        if default is None:
+            raise ValueError(f"{where}.{key}: missing required key")
+        return default
+    v = t[key]
+    if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
+        raise ValueError(f"{where}.{key}: must be a finite number (got {v!r})")
+    return float(v)
+
+
+def _positive(t: dict[str, Any], key: str, where: str, default: float | None = None) -> float:
+    v = _number(t, key, where, default)
+    if not v > 0:
+        raise ValueError(f"{where}.{key}: must be > 0 (got {v!r})")
+    return v
+
+
+def _thrust_limits(t: dict[str, Any], where: str) -> tuple[float, float, float, float]:
+    """``(thrust_min, thrust_max, k_pos, k_neg)`` from thrusts or from shaft speeds."""
+    direct, shaft = "thrust_max" in t or "thrust_min" in t, "k_pos" in t or "n_max" in t
+    if direct == shaft:
+        raise ValueError(
+            f"{where}: give thrust_min and thrust_max, or k_pos and n_max (got "
+            f"{'both' if direct else 'neither'})"
+        )
+    if direct:
+        for k in ("k_neg", "n_min"):
+            if k in t:
+                raise ValueError(f"{where}.{k}: only with k_pos and n_max")
+        lo, hi = _number(t, "thrust_min", where), _number(t, "thrust_max", where)
+        k_pos = k_neg = 0.0
+    else:
+        k_pos = _positive(t, "k_pos", where)
+        k_neg = _positive(t, "k_neg", where, k_pos)
+        n_max = _number(t, "n_max", where)
+        n_min = _number(t, "n_min", where, -n_max)
+        if n_min >= n_max:
+            raise ValueError(f"{where}.n_min: must be below n_max (got {n_min} >= {n_max})")
+        f = [(k_pos if n >= 0 else k_neg) * n * abs(n) for n in (n_min, n_max)]
+        lo, hi = f
+    if lo >= hi:
+        raise ValueError(f"{where}.thrust_min: must be below thrust_max (got {lo} >= {hi})")
+    return lo, hi, k_pos, k_neg
+
+
+def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
+    where = f"actuators[{i}]"
+    if not isinstance(t, dict):
+        raise ValueError(f"{where}: must be a table ([[actuators]])")
+    unknown = sorted(set(t) - _KEYS)
+    if unknown:
+        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(_KEYS))})")
+    name = t.get("name")
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ValueError(f"{where}.name: must be a name of letters, digits and _ (got {name!r})")
+    if name in seen:
+        raise ValueError(f"{where}.name: {name!r} is given twice")
+    seen.add(name)
+    where = f"actuators.{name}"
+    kind = t.get("kind")
+    if kind not in KINDS:
+        raise ValueError(f"{where}.kind: must be one of {', '.join(KINDS)} (got {kind!r})")
+    if "position" not in t:
+        raise ValueError(f"{where}.position: missing required key")
+    pos = check_vector(t["position"], 3, f"{where}.position")
+    lo, hi, k_pos, k_neg = _thrust_limits(t, where)
+    rate = _positive(t, "thrust_rate", where, np.inf) if "thrust_rate" in t else np.inf
+    if kind == "azimuth":
+        if "angle_deg" in t:
+            raise ValueError(f"{where}.angle_deg: an azimuth's angle is an input (give alpha_*)")
+        a_lo = np.radians(_number(t, "alpha_min_deg", where, -180.0))
+        a_hi = np.radians(_number(t, "alpha_max_deg", where, 180.0))
+        if a_lo >= a_hi:
+            raise ValueError(f"{where}.alpha_min_deg: must be below alpha_max_deg")
+        a_rate = (
+            np.radians(_positive(t, "alpha_rate_deg", where)) if "alpha_rate_deg" in t else np.inf
+        )
+        return Actuator(name, kind, pos, 0.0, lo, hi, k_pos, k_neg, rate, a_lo, a_hi, a_rate)
+    for k in ("alpha_min_deg", "alpha_max_deg", "alpha_rate_deg"):
+        if k in t:
+            raise ValueError(f"{where}.{k}: only for an azimuth thruster")
+    angle = np.radians(_number(t, "angle_deg", where, 90.0 if kind == "tunnel" else 0.0))
+    return Actuator(name, kind, pos, float(angle), lo, hi, k_pos, k_neg, rate)
+
+
+def parse_actuators(section: Any) -> Actuators:
+    """The ``[[actuators]]`` array of tables, validated (``ValueError`` naming the field)."""
+    if not isinstance(section, list) or not section:
+        raise ValueError("actuators: must be a non-empty array of tables ([[actuators]])")
+    seen: set[str] = set()
+    return Actuators(tuple(_actuator(t, i, seen) for i, t in enumerate(section)))

@@ -1,0 +1,190 @@
+"""Thrusters and propellers: the allocation ``tau = T(alpha) f`` (Fossen 2021, Section 11.2).
+
+Each actuator ``i`` sits at ``r_i`` (m, in {b}, from the CO) and pushes along the unit vector
+``d_i = [cos a_i, sin a_i, 0]`` of the body's x-y plane (``a_i`` from x towards y, rad) with
+the thrust ``f_i`` (N); its generalized force is ``[d_i f_i; r_i x d_i f_i]``, so
+``tau = sum_i [d_i; S(r_i) d_i] f_i``. Kinds:
+
+- ``propeller``: a fixed direction (a main propeller, ``a = 0``);
+- ``tunnel``: a fixed direction across the hull (``a = pi/2``), thrust of both signs;
+- ``azimuth``: the angle ``alpha_i`` is an input, within limits and a rate limit.
+
+A propeller given by its shaft speed ``n`` makes ``f = k n|n|`` (``k_pos`` forward, ``k_neg``
+astern). The controllers command the thrust ``f`` and convert it with :meth:`Actuator.shaft_speed`:
+``k n|n|`` has zero slope at ``n = 0``, so a Gauss-Newton step at rest would see no control
+authority in ``n``. Inputs, in order: per actuator its thrust, then its angle for an azimuth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.backend import NUMPY, Backend, Expr
+
+__all__ = ["KINDS", "Actuator", "Actuators"]
+
+KINDS = ("propeller", "tunnel", "azimuth")
+Kind = Literal["propeller", "tunnel", "azimuth"]
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """One thruster: where it is, how it pushes and its limits (SI; angles in rad)."""
+
+    name: str
+    kind: Kind
+    position: np.ndarray
+    #: Thrust direction in the x-y plane of {b} (fixed kinds), rad from x towards y.
+    angle: float
+    thrust_min: float
+    thrust_max: float
+    #: ``f = k n|n|``: thrust coefficients forward (n > 0) and astern; 0 when not given.
+    k_pos: float = 0.0
+    k_neg: float = 0.0
+    #: Thrust rate limit (N/s); inf for none.
+    thrust_rate: float = np.inf
+    alpha_min: float = -np.pi
+    alpha_max: float = np.pi
+    #: Angle rate limit (rad/s) of an azimuth; inf for none.
+    alpha_rate: float = np.inf
+
+    @property
+    def n_inputs(self) -> int:
+        """1 (thrust), or 2 (thrust and angle) for an azimuth thruster."""
+        return 2 if self.kind == "azimuth" else 1
+
+    def shaft_speed(self, f: float) -> float:
+        """The shaft speed that makes thrust ``f``: ``n = sign(f) sqrt(|f| / k)``."""
+        k = self.k_pos if f >= 0 else self.k_neg
+        if k <= 0:
+            raise ValueError(f"actuators.{self.name}: no thrust coefficient for this direction")
+        return float(np.sign(f) * np.sqrt(abs(f) / k))
+
+
+@dataclass(frozen=True)
+class Actuators:
+    """The vessel's actuators and what the controllers need from them."""
+
+    items: tuple[Actuator, ...]
+
+    @property
+    def n_u(self) -> int:
+        """Number of inputs (thrusts, and the angles of azimuths)."""
+        return sum(a.n_inputs for a in self.items)
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        """``<name>.thrust`` (N) and ``<name>.alpha`` (rad), in input order."""
+        out: list[str] = []
+        for a in self.items:
+            out += [f"{a.name}.thrust"] + ([f"{a.name}.alpha"] if a.kind == "azimuth" else [])
+        return tuple(out)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Lower and upper input bounds and the rate bounds (per second, inf for none)."""
+        lo, hi, rate = [], [], []
+        for a in self.items:
+            lo.append(a.thrust_min)
+            hi.append(a.thrust_max)
+            rate.append(a.thrust_rate)
+            if a.kind == "azimuth":
+                lo.append(a.alpha_min)
+                hi.append(a.alpha_max)
+                rate.append(a.alpha_rate)
+        return np.array(lo), np.array(hi), np.array(rate)
+
+    def tau(self, b: Backend, u: Expr) -> Expr:
+        """``tau = T(alpha) f`` (6, N and N m in {b}) for the inputs ``u``."""
+        u = b.as_vector(u, self.n_u)
+        terms, j = [], 0
+        for a in self.items:
+            f = u[j]
+            ang = u[j + 1] if a.kind == "azimuth" else a.angle
+            j += a.n_inputs
+            c, s = (b.cos(ang), b.sin(ang)) if a.kind == "azimuth" else (np.cos(ang), np.sin(ang))
+            d = b.vector([c, s, 0])
+            r = b.const(a.position)
+            terms.append(b.vcat([d * f, b.cross(r, d) * f]))
+        total = terms[0]
+        for t in terms[1:]:
+            total = total + t
+        return total
+
+    def T(self, alpha: np.ndarray | None = None) -> np.ndarray:
+        """The 6 x (number of actuators) configuration matrix at the azimuth angles ``alpha``."""
+        az = [a for a in self.items if a.kind == "azimuth"]
+        al = np.zeros(len(az)) if alpha is None else np.asarray(alpha, dtype=float).reshape(-1)
+        if al.shape != (len(az),):
+            raise ValueError(f"alpha: must have {len(az)} entries (one per azimuth thruster)")
+        cols, k = [], 0
+        for i, a in enumerate(self.items):
+            u = np.zeros(self.n_u)
+            j = sum(x.n_inputs for x in self.items[:i])
+            u[j] = 1.0
+            if a.kind == "azimuth":
+                u[j + 1] = al[k]
+                k += 1
+            cols.append(np.asarray(self.tau(NUMPY, u), dtype=float).reshape(6))
+        return np.array(cols).T
+
+    def allocate(
+        self, tau: np.ndarray, dofs: tuple[int, ...] = (0, 1, 5), weight: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Static allocation: the inputs whose ``tau`` is nearest ``tau`` in the DOFs ``dofs``.
+
+        Constrained least squares (Fossen 2021, Section 11.2.2) in the extended thrust of
+        each azimuth (its force components ``f cos alpha``, ``f sin alpha``)::
+
+            min ||W (T_e f_e - tau)||^2 + 1e-9 ||f_e||^2   s.t. thrust limits
+
+        Fixed thrusters keep their box; an azimuth's components lie in the square of its
+        largest thrust and its angle is ``atan2``, clipped into its limits (a sector's chord is
+        not modelled). Returns ``(u, residual)``: the inputs (thrusts and angles, as the
+        controllers order them) and ``T u - tau`` in ``dofs``.
+        """
+        tau = np.asarray(tau, dtype=float).reshape(-1)
+        if tau.shape != (6,) or not np.all(np.isfinite(tau)):
+            raise ValueError("tau: must be 6 finite numbers [X, Y, Z, K, M, N]")
+        dofs = tuple(dofs)
+        W = np.ones(len(dofs)) if weight is None else np.asarray(weight, dtype=float).reshape(-1)
+        if W.shape != (len(dofs),) or np.any(W <= 0):
+            raise ValueError(f"weight: must be {len(dofs)} numbers > 0")
+        cols, lo, hi = [], [], []
+        for a in self.items:
+            r = np.asarray(a.position, dtype=float)
+            dirs = (
+                [(1.0, 0.0), (0.0, 1.0)]
+                if a.kind == "azimuth"
+                else [(np.cos(a.angle), np.sin(a.angle))]
+            )
+            for c, s in dirs:
+                d = np.array([c, s, 0.0])
+                cols.append(np.r_[d, np.cross(r, d)])
+                fmax = max(abs(a.thrust_min), abs(a.thrust_max))
+                lo.append(-fmax if a.kind == "azimuth" else a.thrust_min)
+                hi.append(fmax if a.kind == "azimuth" else a.thrust_max)
+        Te = np.array(cols).T[list(dofs), :]
+        n = Te.shape[1]
+        H = 2 * (Te.T @ np.diag(W**2) @ Te) + 2e-9 * np.eye(n)
+        g = -2 * Te.T @ np.diag(W**2) @ tau[list(dofs)]
+        qp = ca.conic("allocation", "qrqp", {"h": ca.Sparsity.dense(n, n)},
+                      {"print_iter": False, "print_header": False, "error_on_fail": False})  # fmt: skip
+        fe = np.asarray(qp(h=H, g=g, lbx=np.array(lo), ubx=np.array(hi))["x"]).ravel()
+        u, k = [], 0
+        for a in self.items:
+            if a.kind == "azimuth":
+                fx, fy = fe[k], fe[k + 1]
+                f = float(np.hypot(fx, fy))
+                alpha = float(np.clip(np.arctan2(fy, fx), a.alpha_min, a.alpha_max))
+                u += [min(f, a.thrust_max), alpha]
+                k += 2
+            else:
+                u.append(float(fe[k]))
+                k += 1
+        ua = np.array(u)
+        res = np.asarray(self.tau(NUMPY, ua), dtype=float).reshape(6)[list(dofs)] - tau[list(dofs)]
+        return ua, res
