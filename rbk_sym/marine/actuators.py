@@ -171,8 +171,8 @@ class Actuators:
         n = Te.shape[1]
         H = 2 * (Te.T @ np.diag(W**2) @ Te) + 2e-9 * np.eye(n)
         g = -2 * Te.T @ np.diag(W**2) @ tau[list(dofs)]
-        qp = ca.conic("allocation", "qrqp", {"h": ca.Sparsity.dense(n, n)},
-                      {"print_iter": False, "print_header": False, "error_on_fail": False})  # fmt: skip
+        opts = {"print_iter": False, "print_header": False, "error_on_fail": False}
+        qp = ca.conic("allocation", "qrqp", {"h": ca.Sparsity.dense(n, n)}, opts)
         fe = np.asarray(qp(h=H, g=g, lbx=np.array(lo), ubx=np.array(hi))["x"]).ravel()
         u, k = [], 0
         for a in self.items:

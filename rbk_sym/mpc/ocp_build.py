@@ -1,5 +1,6 @@
-"""Building an :class:`~rbk_sym.mpc.ocp.Ocp`: every setting checked, then the stage functions
-and the NLP (the problem stated in :mod:`rbk_sym.mpc.ocp`).
+"""Building an :class:`~rbk_sym.mpc.ocp.Ocp`: every setting checked, then its functions.
+
+The stage functions and the NLP of the problem stated in :mod:`rbk_sym.mpc.ocp`.
 """
 
 from __future__ import annotations
