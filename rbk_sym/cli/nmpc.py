@@ -1,4 +1,4 @@
-"""``rbk-sym nmpc``: the closed-loop NMPC benchmark with one of the solvers."""
+"""``rbk-sym nmpc``: a closed-loop NMPC scenario with one of the solvers."""
 
 from __future__ import annotations
 
@@ -25,14 +25,18 @@ JSON_KEYS = (
     "max_bound_violation",
     "status_counts",
     "failed_steps",
+    "final_errors",
+    "reached",
 )
 
 
 NAME = "nmpc"
-HELP = "run the closed-loop NMPC benchmark (ipopt, fatrop or RTI with hpipm)"
+HELP = "run a closed-loop NMPC scenario (ipopt, fatrop or RTI with hpipm)"
 DESCRIPTION = (
-    "Closed loop on the 6-DOF benchmark: from rest to eta_ref = [10, 5, 0, 0, 0, "
-    "pi/4], N = 20, dt = 0.1 s, |tau| <= 2000 N / 5000 N m, plant RK4 with 10 substeps."
+    "Closed loop of a scenario (TOML: reference, horizon, weights, bounds, current; see "
+    "rbk_sym.mpc.scenario) on a vessel; every shipped vessel has a default scenario sized to "
+    "it (the nmpc_benchmark vessel's: the 6-DOF benchmark from rest to eta_ref = [10, 5, 0, "
+    "0, 0, pi/4]). The plant is the model itself, RK4 with the scenario's substeps."
 )
 
 
@@ -41,32 +45,39 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     from rbk_sym.mpc.nmpc import SOLVERS
 
     vessel_option(n, "vessel (default: the nmpc_benchmark body)")
+    n.add_argument("--scenario", metavar="FILE.toml",
+                   help="scenario file or shipped scenario name (default: the vessel's own)")  # fmt: skip
     n.add_argument("--solver", choices=SOLVERS, default="rti")
-    n.add_argument("--steps", type=int, default=50, help="closed-loop steps (default 50)")
+    n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(n, steps="--steps", plot="--plot", vessel="--vessel")
+    flag_names(n, steps="--steps", plot="--plot", vessel="--vessel", scenario="--scenario")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the closed loop; print its figures."""
-    from rbk_sym.mpc.closed_loop import run_closed_loop
+    from rbk_sym.mpc.closed_loop import run_scenario
+    from rbk_sym.mpc.scenario import default_scenario, load_scenario
 
     if args.plot is not None:
         check_output_file(args.plot, "plot")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
+    scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
-    loop = run_closed_loop(vessel.model, args.solver, args.steps, progress=progress_stream(args))
+    loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args))
     fig = loop.figures()
     if args.plot:
         from rbk_sym.mpc.plot import plot_closed_loop
 
-        plot_closed_loop(args.plot, loop, f"rbk-sym nmpc: {vessel.name}, {args.solver}")
+        title = f"rbk-sym nmpc: {vessel.name}, scenario {scenario.name}, {args.solver}"
+        plot_closed_loop(args.plot, loop, title)
     if args.json:
         print(json_dumps({k: fig[k] for k in JSON_KEYS}))
         return _failures(loop)
     t, it = fig["solve_ms"], fig["iterations"]
-    print(f"vessel {vessel.name}, solver {args.solver}, {fig['steps']} steps of 0.1 s")
+    dt = float(loop.t[1] - loop.t[0]) if len(loop.t) > 1 else 0.0
+    print(f"vessel {vessel.name}, scenario {scenario.name}, solver {args.solver}, "
+          f"{fig['steps']} steps of {dt:g} s")  # fmt: skip
     print(
         f"solve time per step: median {t['median']:.3f} ms, max {t['max']:.3f} ms "
         f"(max after the first {t['max_after_first']:.3f} ms)"
@@ -78,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
         f"{fig['final_heading_error_deg']:.4g} deg; max input-bound violation "
         f"{fig['max_bound_violation']:.3g}"
     )
+    fin = ", ".join(f"{k} {v:.4g}" for k, v in fig["final_errors"].items())
+    print(f"final errors: {fin}; reached: {'yes' if fig['reached'] else 'no'}")
     if args.plot:
         print(f"wrote plot: {args.plot}")
     return _failures(loop)

@@ -1,10 +1,11 @@
-"""The closed-loop NMPC benchmark: one problem for every solver, so figures compare.
+"""Closed-loop runs of an NMPC scenario (:mod:`rbk_sym.mpc.scenario`), and the benchmark.
 
-6-DOF, Euler kinematics, ``x = [eta; nu]`` (12), ``u = tau`` (6), the ``nmpc_benchmark``
-vessel; ``|tau| <= 2000 N`` (forces) and ``5000 N m`` (moments); from rest at the origin to
+The plant is the controller's own model (with the scenario's current) integrated with RK4 and
+``plant_substeps`` substeps per step. The benchmark is the ``nmpc_benchmark`` scenario:
+6-DOF, Euler kinematics, ``x = [eta; nu]`` (12), ``u = tau`` (6); ``|tau| <= 2000 N``
+(forces) and ``5000 N m`` (moments); from rest at the origin to
 ``eta_ref = [10, 5, 0, 0, 0, pi/4]``; ``N = 20``, ``dt = 0.1 s``;
-``Q = diag(1, 1, 1, 10, 10, 10, 1, 1, 1, 1, 1, 1)``, ``R = 1e-6 I``, ``P = 10 Q``; the plant is
-the same model integrated with RK4 and 10 substeps per step.
+``Q = diag(1, 1, 1, 10, 10, 10, 1, 1, 1, 1, 1, 1)``, ``R = 1e-6 I``, ``P = 10 Q``.
 """
 
 from __future__ import annotations
@@ -16,12 +17,13 @@ from typing import Any, TextIO
 import numpy as np
 
 from rbk_sym.errors import NumericalError
+from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
-from rbk_sym.mpc.ocp import wrap_angle
+from rbk_sym.mpc.scenario import Scenario, load_scenario
 from rbk_sym.progress import Progress
 
-__all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop"]
+__all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop", "run_scenario"]
 
 #: Most closed-loop steps a run takes (ipopt needs about 0.1 s a step).
 MAX_STEPS = 100_000
@@ -47,7 +49,11 @@ def benchmark_settings(solver: str = "rti", **kw: Any) -> NMPCSettings:
 
 @dataclass
 class ClosedLoop:
-    """What a closed-loop run did, step by step, and its figures."""
+    """What a closed-loop run did, step by step, and its figures.
+
+    ``reference`` holds the reference of each step (rows, ``steps + 1``); ``tolerance`` the
+    scenario's (``reached`` checks them at the end).
+    """
 
     solver: str
     t: np.ndarray
@@ -63,6 +69,9 @@ class ClosedLoop:
     #: The solver's status at each step, and whether it succeeded.
     statuses: tuple[str, ...] = ()
     successes: tuple[bool, ...] = ()
+    state_names: tuple[str, ...] = ()
+    input_names: tuple[str, ...] = ()
+    tolerance: dict[str, float] | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -71,17 +80,44 @@ class ClosedLoop:
 
     @property
     def closed_loop_cost(self) -> float:
-        """``sum_k (x_k - r)' Q (x_k - r) + u_k' R u_k`` over the applied steps."""
-        e = self.X[:-1] - self.reference
+        """``sum_k (x_k - r_k)' Q (x_k - r_k) + u_k' R u_k`` over the applied steps (heading wrapped)."""
+        e = self.errors()[:-1]
         return float(
             np.einsum("ki,ij,kj->", e, self.Q, e) + np.einsum("ki,ij,kj->", self.U, self.R, self.U)
         )
 
+    def errors(self) -> np.ndarray:
+        """``x_k - r_k`` per step, the heading error as the smallest signed angle."""
+        e = self.X - self.reference
+        if "psi" in self.state_names:
+            k = self.state_names.index("psi")
+            e[:, k] = (e[:, k] + np.pi) % (2 * np.pi) - np.pi
+        return e
+
+    def final_errors(self) -> dict[str, float]:
+        """Position (m), heading (deg), speed (m/s) and depth (m) errors at the end."""
+        e, n = self.errors()[-1], self.state_names
+        pos = [n.index(k) for k in ("x", "y", "z") if k in n]
+        out = {"position": float(np.linalg.norm(e[pos]))}
+        for key, name, scale in (("heading_deg", "psi", 180 / np.pi), ("speed", "u", 1.0),
+                                 ("depth", "z", 1.0)):  # fmt: skip
+            if name in n:
+                out[key] = float(abs(e[n.index(name)]) * scale)
+        return out
+
+    @property
+    def reached(self) -> bool:
+        """Every tolerance of the scenario holds at the end (no tolerance: position <= 0.1 m)."""
+        tol = self.tolerance or {"position": 0.1}
+        fin = self.final_errors()
+        return all(fin.get(k, 0.0) <= v for k, v in tol.items()) and not self.failed_steps
+
     def figures(self) -> dict[str, Any]:
         """The run's figures: solve times, iterations, cost, final errors, bound violation."""
         after_first = self.solve_ms[1:] if len(self.solve_ms) > 1 else self.solve_ms
-        viol = np.maximum(self.U - self.u_max, self.u_min - self.U).max(initial=0.0)
-        xf = self.X[-1]
+        with np.errstate(invalid="ignore"):
+            viol = np.maximum(self.U - self.u_max, self.u_min - self.U).max(initial=0.0)
+        fin = self.final_errors()
         return {
             "solver": self.solver,
             "steps": len(self.U),
@@ -89,51 +125,91 @@ class ClosedLoop:
                          "max_after_first": float(after_first.max())},
             "iterations": {"median": float(np.median(self.iterations)), "max": int(self.iterations.max())},
             "closed_loop_cost": self.closed_loop_cost,
-            "final_position_error": float(np.linalg.norm(xf[:3] - self.reference[:3])),
-            "final_heading_error_deg": float(np.degrees(abs(wrap_angle(float(xf[5] - self.reference[5]))))),
+            "final_position_error": fin["position"],
+            "final_heading_error_deg": fin.get("heading_deg", 0.0),
             "max_bound_violation": float(max(viol, 0.0)),
             "status_counts": dict(Counter(self.statuses)),
             "failed_steps": len(self.failed_steps),
+            "final_errors": fin,
+            "reached": self.reached,
         }  # fmt: skip
 
 
+def run_scenario(
+    vessel: Vessel,
+    scenario: Scenario,
+    solver: str = "rti",
+    steps: int | None = None,
+    progress: TextIO | None = None,
+    *,
+    current: tuple[float, float] | None = None,
+    controller: NMPC | None = None,
+    settings: NMPCSettings | None = None,
+) -> ClosedLoop:
+    """Run ``scenario`` on ``vessel`` with ``solver`` (``steps`` overrides the scenario's).
+
+    ``current`` (speed m/s, direction rad) replaces the scenario's, for the plant and the
+    controller's parameter; ``controller`` reuses an NMPC built for this scenario (no rebuild).
+    """
+    steps = scenario.steps if steps is None else steps
+    if not 1 <= steps <= MAX_STEPS:
+        raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
+    ss = scenario.state_space(vessel)
+    ctrl = controller or NMPC(ss, settings or scenario.settings(ss, solver))
+    ctrl.reset()
+    o = ctrl.ocp
+    theta = scenario.params(current)
+    dt, N, sub = o.settings.dt, o.N, scenario.plant_substeps
+    plant = rk4_stage(ss, dt / sub)
+    x = scenario.initial_state(ss)
+    times = dt * np.arange(steps + 1 + N)
+    Rall = scenario.reference_at(ss, times)
+    X, U, T, It, St, Ok = [x], [], [], [], [], []
+    u_prev = np.zeros(o.n_u)
+    bar = Progress(progress)
+    for k in range(steps):
+        u, info = ctrl.solve(x, Rall[k : k + N + 1], u_prev=u_prev, params=theta)
+        for _ in range(sub):
+            x = np.asarray(plant(x, u, theta)).ravel()
+        if not np.all(np.isfinite(x)):
+            bar.done()  # the error starts a line of its own
+            raise NumericalError(
+                f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not "
+                f"finite ({ctrl.settings.solver} status {info.status!r}); the scenario's "
+                "bounds and weights do not suit this vessel"
+            )
+        X.append(x)
+        U.append(u)
+        u_prev = u
+        T.append(info.solve_ms)
+        It.append(info.iterations)
+        St.append(info.status)
+        Ok.append(info.success)
+        bar.update(f"{ctrl.settings.solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
+    bar.done()
+    Xa = np.array(X)
+    ref = Rall[: steps + 1].copy()
+    if o.heading is not None:  # the reference the controller saw: nearest the heading
+        h = o.heading
+        ref[:, h] = Xa[:, h] + (ref[:, h] - Xa[:, h] + np.pi) % (2 * np.pi) - np.pi
+    return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
+                      np.array(T), np.array(It), ref, o.u_lo, o.u_hi, o.Q, o.R, tuple(St),
+                      tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance)  # fmt: skip
+
+
 def run_closed_loop(
-    craft: MarineCraft,
+    craft: MarineCraft | None = None,
     solver: str = "rti",
     steps: int = BENCHMARK["steps"],
     settings: NMPCSettings | None = None,
     progress: TextIO | None = None,
 ) -> ClosedLoop:
-    """Run the benchmark closed loop with ``solver`` for ``steps`` steps."""
-    if not 1 <= steps <= MAX_STEPS:
-        raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
-    s = settings or benchmark_settings(solver)
-    ss = craft.state_space("SX")
-    ctrl = NMPC(ss, s)
-    plant = rk4_stage(ss, s.dt / BENCHMARK["plant_substeps"])
-    x = np.array(BENCHMARK["x0"], dtype=float)
-    r = BENCHMARK["reference"]
-    X, U, T, It, St, Ok = [x], [], [], [], [], []
-    bar = Progress(progress)
-    for k in range(steps):
-        u, info = ctrl.solve(x, r)
-        for _ in range(BENCHMARK["plant_substeps"]):
-            x = np.asarray(plant(x, u, ctrl.ocp.theta0)).ravel()
-        if not np.all(np.isfinite(x)):
-            bar.done()  # the error starts a line of its own
-            raise NumericalError(
-                f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not "
-                f"finite ({solver} status {info.status!r}); the benchmark's bounds and "
-                "weights do not suit this vessel"
-            )
-        X.append(x)
-        U.append(u)
-        T.append(info.solve_ms)
-        It.append(info.iterations)
-        St.append(info.status)
-        Ok.append(info.success)
-        bar.update(f"{solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
-    bar.done()
-    o = ctrl.ocp
-    return ClosedLoop(solver, np.arange(steps + 1) * s.dt, np.array(X), np.array(U), np.array(T),
-                      np.array(It), r, o.u_lo, o.u_hi, o.Q, o.R, tuple(St), tuple(Ok))  # fmt: skip
+    """The benchmark closed loop with ``solver`` for ``steps`` steps (on ``craft`` if given)."""
+    vessel = load_vessel("nmpc_benchmark")
+    if craft is not None:
+        from dataclasses import replace
+
+        vessel = replace(vessel, craft=craft, body=craft.body)
+    scenario = load_scenario("nmpc_benchmark")
+    s = settings or scenario.settings(scenario.state_space(vessel), solver)
+    return run_scenario(vessel, scenario, s.solver, steps, progress, settings=s)

@@ -1,4 +1,8 @@
-"""Plot of a closed-loop NMPC run: position, attitude, velocities and inputs with bounds."""
+"""Plot of a closed-loop NMPC run: track, position, attitude, velocities and inputs with bounds.
+
+Works for every model (3-, 4- or 6-DOF, tau or actuator inputs): states are found by name.
+Angles in degrees, the heading unwrapped (a turn through +-180 deg is drawn as one curve).
+"""
 
 from __future__ import annotations
 
@@ -8,46 +12,63 @@ import numpy as np
 
 from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.mpc.closed_loop import ClosedLoop
-from rbk_sym.names import NU_NAMES, TAU_NAMES
 
 __all__ = ["plot_closed_loop"]
+
+_ANGLES = ("phi", "theta", "psi")
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     """Plot the closed loop's states, references, inputs and bounds to a PNG at ``path``."""
     plt = pyplot()
-    t, X, U, r = run.t, run.X, run.U, run.reference
+    t, X, U, Rf, n = run.t, run.X, run.U, run.reference, run.state_names
     fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
-    ax[0, 0].plot(X[:, 1], X[:, 0], label="track")
-    ax[0, 0].plot(r[1], r[0], "x", ms=10, label="target")
+    ix, iy = n.index("x"), n.index("y")
+    ax[0, 0].plot(X[:, iy], X[:, ix], label="track")
+    ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()
-    for i, n in enumerate(("x", "y", "z")):
-        ax[0, 1].plot(t, X[:, i], label=n)
-        ax[0, 1].axhline(r[i], ls=":", color=f"C{i}")
-    ax[0, 1].set(xlabel="t (s)", ylabel="m", title="position vs reference (dotted)")
+    for j, name in enumerate(k for k in ("x", "y", "z") if k in n):
+        i = n.index(name)
+        ax[0, 1].plot(t, X[:, i], label=name, color=f"C{j}")
+        ax[0, 1].plot(t, Rf[:, i], ":", color=f"C{j}")
+    ax[0, 1].set(xlabel="t (s)", ylabel="m", title="position, reference dotted")
     ax[0, 1].legend()
-    for i, n in enumerate(("phi", "theta", "psi")):
-        ax[0, 2].plot(t, np.degrees(X[:, 3 + i]), label=n)
-        ax[0, 2].axhline(np.degrees(r[3 + i]), ls=":", color=f"C{i}")
-    ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude")
+    for j, name in enumerate(k for k in _ANGLES if k in n):
+        i = n.index(name)
+        ax[0, 2].plot(t, np.degrees(np.unwrap(X[:, i])), label=name, color=f"C{j}")
+        ax[0, 2].plot(t, np.degrees(np.unwrap(Rf[:, i])), ":", color=f"C{j}")
+    ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude (unwrapped), reference dotted")
     ax[0, 2].legend()
-    for i, n in enumerate(NU_NAMES):
-        ax[1, 0].plot(t, X[:, 6 + i], label=n)
-    ax[1, 0].set(xlabel="t (s)", ylabel="m/s, rad/s", title="velocities")
+    vel = [k for k in ("u", "v", "w", "p", "q", "r") if k in n]
+    for name in vel:
+        ax[1, 0].plot(t, X[:, n.index(name)], label=name)
+    ax[1, 0].set(xlabel="t (s)", ylabel="m/s (u, v, w), rad/s (p, q, r)", title="velocities")
     ax[1, 0].legend(ncol=2)
     tu = t[:-1]
-    for i, n in enumerate(TAU_NAMES[:3]):
-        ax[1, 1].step(tu, U[:, i], where="post", label=n)
-    ax[1, 1].axhline(run.u_max[0], color="k", ls="--", lw=0.8, label="bounds")
-    ax[1, 1].axhline(run.u_min[0], color="k", ls="--", lw=0.8)
-    ax[1, 1].set(xlabel="t (s)", ylabel="N", title="forces")
-    ax[1, 1].legend()
-    for i, n in enumerate(("K", "M", "N")):
-        ax[1, 2].step(tu, U[:, 3 + i], where="post", label=n)
-    ax[1, 2].axhline(run.u_max[3], color="k", ls="--", lw=0.8, label="bounds")
-    ax[1, 2].axhline(run.u_min[3], color="k", ls="--", lw=0.8)
-    ax[1, 2].set(xlabel="t (s)", ylabel="N m", title="moments")
-    ax[1, 2].legend()
+    names = run.input_names or tuple(f"u{i}" for i in range(U.shape[1]))
+    groups = _input_groups(names)
+    for a, (label, unit, idx) in zip((ax[1, 1], ax[1, 2]), groups, strict=False):
+        for j, i in enumerate(idx):
+            scale = np.degrees(1.0) if unit == "deg" else 1.0
+            a.step(tu, U[:, i] * scale, where="post", label=names[i], color=f"C{j}")
+            for b in (run.u_min[i], run.u_max[i]):
+                if np.isfinite(b):
+                    a.axhline(b * scale, color=f"C{j}", ls="--", lw=0.7)
+        a.set(xlabel="t (s)", ylabel=unit, title=f"{label}, bounds dashed")
+        a.legend(fontsize="small", ncol=2)
+    for a in (ax[1, 1], ax[1, 2])[len(groups) :]:
+        a.axis("off")
     finish(fig, ax, title, path)
+
+
+def _input_groups(names: tuple[str, ...]) -> list[tuple[str, str, list[int]]]:
+    """Inputs by unit: forces (N), moments (N m), thrusts (N), azimuth angles (deg)."""
+    forces = [i for i, k in enumerate(names) if k in ("X", "Y", "Z")]
+    moments = [i for i, k in enumerate(names) if k in ("K", "M", "N")]
+    thrusts = [i for i, k in enumerate(names) if k.endswith(".thrust")]
+    angles = [i for i, k in enumerate(names) if k.endswith(".alpha")]
+    out = [("forces", "N", forces), ("moments", "N m", moments), ("thrusts", "N", thrusts),
+           ("azimuth angles", "deg", angles)]  # fmt: skip
+    return [g for g in out if g[2]]

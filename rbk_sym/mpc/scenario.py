@@ -1,0 +1,322 @@
+"""NMPC scenarios (TOML): a vessel's model, a reference, horizon, weights, bounds, current.
+
+Format (every key but ``name`` and ``[reference]`` optional; states and inputs by name, an
+angle as ``<name>_deg``; a name left out of a table is 0)::
+
+    name = "otter_turn"
+    dofs = "3dof"                     # 3dof | 4dof | 6dof (Euler)
+    inputs = "actuators"              # the vessel's [[actuators]] (thrusts, azimuth angles),
+                                      # or "tau" (generalized forces in the model's DOFs)
+    N = 20                            # horizon (intervals)
+    dt = 0.1                          # s
+    steps = 150                       # closed-loop steps
+    plant_substeps = 10               # RK4 substeps of the simulated plant per step
+    solver_options = {}               # passed to the solver
+
+    [x0]                              # initial state (default: rest at the origin)
+    psi_deg = 0.0
+    [reference]
+    kind = "setpoint"                 # setpoint: one state (its values below)
+    u = 1.5                           #   by name, e.g. psi_deg = 90.0
+    # kind = "trajectory": t = [0, 10, 20] and a list per state, linear in between
+    # kind = "waypoints": points = [[x, y], ...] (m, {n}), speed = 1.0 (m/s): the path at
+    #   that speed, heading along each leg
+    [weights]
+    Q = {psi = 10.0, u = 1.0}         # per state (default 0); P = terminal (default 10 Q)
+    R = 1e-4                          # a number for every input, or a table by input name
+    S = 1e-3                          # input-change weight (optional)
+    [bounds]                          # default: the actuators' limits and rates
+    u_min = {X = -100.0}  u_max = {X = 100.0}  du_max = {X = 50.0}   # per second
+    xs_min = {z = -0.2}   xs_max = {z = 0.2}   # soft state bounds
+    [current]                         # an online parameter: the controller is told it
+    speed = 0.5                       # m/s
+    direction_deg = 45.0              # where the current goes, in {n}
+    [tolerance]                       # "reached" at the end: every one given holds
+    position = 0.5                    # m, over the position states of the model
+    heading_deg = 3.0
+    speed = 0.05                      # m/s, |u - u_ref|
+    depth = 0.2                       # m, |z - z_ref| (6dof)
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.io.paths import read_input_text
+from rbk_sym.io.vessel import Vessel
+from rbk_sym.marine.craft import StateSpace
+from rbk_sym.mpc.ocp import NMPCSettings
+
+__all__ = ["SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario", "parse_scenario"]
+
+SHIPPED_SCENARIOS: tuple[str, ...] = tuple(
+    sorted(
+        f.name.removesuffix(".toml")
+        for f in resources.files("rbk_sym").joinpath("scenarios").iterdir()
+        if f.name.endswith(".toml")
+    )
+)
+_TOP = {"name", "description", "dofs", "inputs", "N", "dt", "steps", "plant_substeps",
+        "solver_options", "x0", "reference", "weights", "bounds", "current", "tolerance"}  # fmt: skip
+_TOL = ("position", "heading_deg", "speed", "depth")
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A parsed scenario (see the module's format); tables keep their raw, checked values."""
+
+    name: str
+    description: str
+    dofs: str
+    inputs: str
+    N: int
+    dt: float
+    steps: int
+    plant_substeps: int
+    x0: dict[str, float]
+    reference: dict[str, Any]
+    weights: dict[str, Any]
+    bounds: dict[str, Any]
+    current: tuple[float, float] | None
+    tolerance: dict[str, float]
+    solver_options: dict[str, Any] = field(default_factory=dict)
+
+    # --- the model and the controller ---------------------------------------------------
+    def state_space(self, vessel: Vessel) -> StateSpace:
+        """The controller's (and the plant's) model of ``vessel`` for this scenario."""
+        if self.inputs == "actuators" and vessel.actuators is None:
+            raise ValueError(
+                f"inputs: scenario {self.name!r} commands actuators, and vessel "
+                f"{vessel.name!r} has no [[actuators]] section"
+            )
+        acts = vessel.actuators if self.inputs == "actuators" else None
+        params = ("current",) if self.current is not None else ()
+        return vessel.model.state_space("SX", dofs=self.dofs, params=params, actuators=acts)
+
+    def params(self, current: tuple[float, float] | None = None) -> np.ndarray:
+        """The online parameters: ``[V_c, beta_c]`` (m/s, rad), or none."""
+        c = current if current is not None else self.current
+        return np.zeros(0) if c is None else np.array([c[0], c[1]], dtype=float)
+
+    def settings(self, ss: StateSpace, solver: str) -> NMPCSettings:
+        """The NMPC settings: weights and bounds by name, defaults from the actuators."""
+        nx_names, u_names = ss.state_names, ss.input_names
+        w, b = self.weights, self.bounds
+        Q = _by_name(w.get("Q", {}), nx_names, "weights.Q", 0.0)
+        P = _by_name(w["P"], nx_names, "weights.P", 0.0) if "P" in w else 10 * Q
+        R = _by_name(w.get("R", 1e-6), u_names, "weights.R", 0.0)
+        S = _by_name(w["S"], u_names, "weights.S", 0.0) if "S" in w else None
+        lo, hi, rate = (None, None, None)
+        if ss.actuators is not None:
+            lo, hi, rate = ss.actuators.bounds()
+        u_lo = _by_name(b["u_min"], u_names, "bounds.u_min", -np.inf) if "u_min" in b else lo
+        u_hi = _by_name(b["u_max"], u_names, "bounds.u_max", np.inf) if "u_max" in b else hi
+        du = _by_name(b["du_max"], u_names, "bounds.du_max", np.inf) if "du_max" in b else rate
+        if du is not None and not np.any(np.isfinite(du)):
+            du = None
+        if u_lo is None or u_hi is None:
+            raise ValueError('bounds: u_min and u_max are needed with inputs = "tau"')
+        xs = {k: _by_name(b[k], nx_names, f"bounds.{k}", np.inf if k == "xs_max" else -np.inf)
+              for k in ("xs_min", "xs_max") if k in b}  # fmt: skip
+        return NMPCSettings(N=self.N, dt=self.dt, Q=Q, R=R, P=P, S=S, u_min=u_lo, u_max=u_hi,
+                            du_max=du, xs_min=xs.get("xs_min"), xs_max=xs.get("xs_max"),
+                            solver=solver, solver_options=dict(self.solver_options))  # fmt: skip
+
+    # --- states ---------------------------------------------------------------------------
+    def initial_state(self, ss: StateSpace) -> np.ndarray:
+        """``x0`` from the ``[x0]`` table (rest at the origin by default)."""
+        return _by_name(self.x0, ss.state_names, "x0", 0.0)
+
+    def reference_at(self, ss: StateSpace, t: np.ndarray) -> np.ndarray:
+        """The reference state at the times ``t`` (rows), from ``[reference]``."""
+        return _reference(self.reference, ss.state_names, np.atleast_1d(t))
+
+
+def _by_name(v: Any, names: tuple[str, ...], where: str, default: float) -> np.ndarray:
+    """A vector over ``names`` from a number (every entry) or a table by name (``_deg``: deg)."""
+    if isinstance(v, int | float) and not isinstance(v, bool):
+        return np.full(len(names), float(v))
+    if not isinstance(v, dict):
+        raise ValueError(f"{where}: must be a number or a table by name ({', '.join(names)})")
+    out = np.full(len(names), default)
+    for k, val in v.items():
+        name, deg = (k[:-4], True) if k.endswith("_deg") else (k, False)
+        if name not in names:
+            raise ValueError(f"{where}.{k}: unknown name (the model has {', '.join(names)})")
+        if isinstance(val, bool) or not isinstance(val, int | float) or np.isnan(val):
+            raise ValueError(f"{where}.{k}: must be a number (got {val!r})")
+        out[names.index(name)] = np.radians(val) if deg else float(val)
+    return out
+
+
+def _reference(ref: dict[str, Any], names: tuple[str, ...], t: np.ndarray) -> np.ndarray:
+    kind = ref["kind"]
+    body = {k: v for k, v in ref.items() if k not in ("kind", "t", "points", "speed")}
+    if kind == "setpoint":
+        return np.tile(_by_name(body, names, "reference", 0.0), (t.size, 1))
+    if kind == "trajectory":
+        ts = np.asarray(ref["t"], dtype=float)
+        cols = np.zeros((ts.size, len(names)))
+        for k, vals in body.items():
+            arr = np.asarray(vals, dtype=float)
+            if arr.shape != ts.shape:
+                raise ValueError(f"reference.{k}: must have one value per time in reference.t")
+            cols[:, _index(k, names)] = np.radians(arr) if k.endswith("_deg") else arr
+        return np.array([np.interp(t, ts, cols[:, j]) for j in range(len(names))]).T
+    # waypoints: the path at a constant speed, heading along each leg
+    pts = np.asarray(ref["points"], dtype=float)
+    U = float(ref["speed"])
+    legs = np.diff(pts, axis=0)
+    dist = np.linalg.norm(legs, axis=1)
+    tk = np.r_[0.0, np.cumsum(dist / U)]
+    psi = np.unwrap(np.arctan2(legs[:, 1], legs[:, 0]))
+    out = np.zeros((t.size, len(names)))
+    out[:, names.index("x")] = np.interp(t, tk, pts[:, 0])
+    out[:, names.index("y")] = np.interp(t, tk, pts[:, 1])
+    leg = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, len(dist) - 1)
+    out[:, names.index("psi")] = psi[leg]
+    out[:, names.index("u")] = np.where(t < tk[-1], U, 0.0)
+    return out
+
+
+def _index(k: str, names: tuple[str, ...]) -> int:
+    name = k[:-4] if k.endswith("_deg") else k
+    if name not in names:
+        raise ValueError(f"reference.{k}: unknown state (the model has {', '.join(names)})")
+    return names.index(name)
+
+
+def _int(d: dict[str, Any], key: str, default: int, lo: int, hi: int) -> int:
+    v = d.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ValueError(f"{key}: must be an integer from {lo} to {hi} (got {v!r})")
+    return v
+
+
+def _table(d: dict[str, Any], key: str) -> dict[str, Any]:
+    v = d.get(key, {})
+    if not isinstance(v, dict):
+        raise ValueError(f"{key}: must be a table ([{key}])")
+    return v
+
+
+def _check_reference(ref: dict[str, Any]) -> None:
+    kind = ref.get("kind")
+    if kind not in ("setpoint", "trajectory", "waypoints"):
+        raise ValueError(
+            f"reference.kind: must be setpoint, trajectory or waypoints (got {kind!r})"
+        )
+    if kind == "trajectory":
+        ts = ref.get("t")
+        if not isinstance(ts, list) or len(ts) < 2 or np.any(np.diff(np.asarray(ts, float)) <= 0):
+            raise ValueError("reference.t: must be two or more increasing times (s)")
+    if kind == "waypoints":
+        pts = ref.get("points")
+        ok = (
+            isinstance(pts, list)
+            and len(pts) >= 2
+            and all(isinstance(p, list) and len(p) == 2 for p in pts)
+        )
+        if not ok:
+            raise ValueError("reference.points: must be two or more [x, y] points (m)")
+        if np.any(np.linalg.norm(np.diff(np.asarray(pts, float), axis=0), axis=1) <= 0):
+            raise ValueError("reference.points: consecutive points must differ")
+        sp = ref.get("speed")
+        if isinstance(sp, bool) or not isinstance(sp, int | float) or not sp > 0:
+            raise ValueError(f"reference.speed: must be a number > 0 (m/s) (got {sp!r})")
+        extra = sorted(set(ref) - {"kind", "points", "speed"})
+        if extra:
+            raise ValueError(f'reference.{extra[0]}: not used with kind = "waypoints"')
+
+
+def parse_scenario(text: str, source: str = "<string>") -> Scenario:
+    """Parse and check a scenario; errors name ``source`` and the field."""
+    try:
+        try:
+            d = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as e:
+            raise ValueError(f"not valid TOML ({e})") from None
+        unknown = sorted(set(d) - _TOP)
+        if unknown:
+            raise ValueError(f"{unknown[0]}: unknown key (allowed: {', '.join(sorted(_TOP))})")
+        name = d.get("name")
+        if not isinstance(name, str) or not name.strip():
+            raise ValueError("name: must be a non-empty string")
+        dofs, inputs = d.get("dofs", "6dof"), d.get("inputs", "tau")
+        if dofs not in ("3dof", "4dof", "6dof"):
+            raise ValueError(f"dofs: must be 3dof, 4dof or 6dof (got {dofs!r})")
+        if inputs not in ("tau", "actuators"):
+            raise ValueError(f'inputs: must be "tau" or "actuators" (got {inputs!r})')
+        dt = d.get("dt", 0.1)
+        if isinstance(dt, bool) or not isinstance(dt, int | float) or not 0 < dt <= 60:
+            raise ValueError(f"dt: must be a number in (0, 60] s (got {dt!r})")
+        ref = _table(d, "reference")
+        _check_reference(ref)
+        cur = _table(d, "current")
+        current = None
+        if cur:
+            extra = sorted(set(cur) - {"speed", "direction_deg"})
+            if extra:
+                raise ValueError(f"current.{extra[0]}: unknown key (speed, direction_deg)")
+            sp, di = cur.get("speed", 0.0), cur.get("direction_deg", 0.0)
+            if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in (sp, di)):
+                raise ValueError("current: speed (m/s) and direction_deg must be numbers")
+            if not 0 <= sp <= 10:
+                raise ValueError(f"current.speed: must be from 0 to 10 m/s (got {sp})")
+            current = (float(sp), float(np.radians(di)))
+        tol = _table(d, "tolerance")
+        for k, v in tol.items():
+            if k not in _TOL:
+                raise ValueError(f"tolerance.{k}: unknown key (allowed: {', '.join(_TOL)})")
+            if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
+                raise ValueError(f"tolerance.{k}: must be a number > 0 (got {v!r})")
+        opts = d.get("solver_options", {})
+        if not isinstance(opts, dict):
+            raise ValueError("solver_options: must be a table")
+        for t in ("weights", "bounds", "x0"):
+            _table(d, t)
+        bad_w = sorted(set(_table(d, "weights")) - {"Q", "R", "P", "S"})
+        if bad_w:
+            raise ValueError(f"weights.{bad_w[0]}: unknown key (Q, R, P, S)")
+        bad_b = sorted(set(_table(d, "bounds")) - {"u_min", "u_max", "du_max", "xs_min", "xs_max"})
+        if bad_b:
+            raise ValueError(
+                f"bounds.{bad_b[0]}: unknown key (u_min, u_max, du_max, xs_min, xs_max)"
+            )
+        return Scenario(
+            name, str(d.get("description", "")), dofs, inputs, _int(d, "N", 20, 1, 500),
+            float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
+            _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
+            {k: float(v) for k, v in tol.items()}, opts,
+        )  # fmt: skip
+    except ValueError as e:
+        raise ValueError(f"{source}: {e}") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """A scenario file, or a shipped scenario by name (:data:`SHIPPED_SCENARIOS`)."""
+    p = Path(path)
+    if not p.exists() and str(path) in SHIPPED_SCENARIOS:
+        return _shipped(str(path))
+    return parse_scenario(read_input_text(p, "scenario", 1 << 20), str(p))
+
+
+def _shipped(name: str) -> Scenario:
+    text = resources.files("rbk_sym").joinpath("scenarios", f"{name}.toml").read_text("utf-8")
+    return parse_scenario(text, f"<built-in scenario {name}.toml>")
+
+
+def default_scenario(vessel: Vessel) -> Scenario:
+    """The shipped scenario sized to a shipped vessel (``ValueError`` for other vessels)."""
+    if vessel.shipped and vessel.shipped in SHIPPED_SCENARIOS:
+        return _shipped(vessel.shipped)
+    raise ValueError(
+        f"scenario: vessel {vessel.name!r} has no default scenario; give --scenario FILE.toml "
+        f"(shipped: {', '.join(SHIPPED_SCENARIOS)})"
+    )
