@@ -45,8 +45,8 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     from rbk_sym.mpc.nmpc import SOLVERS
 
     vessel_option(n, "vessel (default: the nmpc_benchmark body)")
-    n.add_argument("--scenario", metavar="FILE.toml",
-                   help="scenario file or shipped scenario name (default: the vessel's own)")  # fmt: skip
+    hint = "scenario file or shipped scenario name (default: the vessel's own)"
+    n.add_argument("--scenario", metavar="FILE.toml", help=hint)
     n.add_argument("--solver", choices=SOLVERS, default="rti")
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")

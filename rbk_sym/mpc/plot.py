@@ -29,21 +29,21 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()
-    for j, name in enumerate(k for k in ("x", "y", "z") if k in n):
-        i = n.index(name)
-        ax[0, 1].plot(t, X[:, i], label=name, color=f"C{j}")
+    for j, pname in enumerate(k for k in ("x", "y", "z") if k in n):
+        i = n.index(pname)
+        ax[0, 1].plot(t, X[:, i], label=pname, color=f"C{j}")
         ax[0, 1].plot(t, Rf[:, i], ":", color=f"C{j}")
     ax[0, 1].set(xlabel="t (s)", ylabel="m", title="position, reference dotted")
     ax[0, 1].legend()
-    for j, name in enumerate(k for k in _ANGLES if k in n):
-        i = n.index(name)
-        ax[0, 2].plot(t, np.degrees(np.unwrap(X[:, i])), label=name, color=f"C{j}")
+    for j, aname in enumerate(k for k in _ANGLES if k in n):
+        i = n.index(aname)
+        ax[0, 2].plot(t, np.degrees(np.unwrap(X[:, i])), label=aname, color=f"C{j}")
         ax[0, 2].plot(t, np.degrees(np.unwrap(Rf[:, i])), ":", color=f"C{j}")
     ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude (unwrapped), reference dotted")
     ax[0, 2].legend()
     vel = [k for k in ("u", "v", "w", "p", "q", "r") if k in n]
-    for name in vel:
-        ax[1, 0].plot(t, X[:, n.index(name)], label=name)
+    for vname in vel:
+        ax[1, 0].plot(t, X[:, n.index(vname)], label=vname)
     ax[1, 0].set(xlabel="t (s)", ylabel="m/s (u, v, w), rad/s (p, q, r)", title="velocities")
     ax[1, 0].legend(ncol=2)
     tu = t[:-1]
