@@ -167,13 +167,17 @@ class Actuators:
                 fmax = max(abs(a.thrust_min), abs(a.thrust_max))
                 lo.append(-fmax if a.kind == "azimuth" else a.thrust_min)
                 hi.append(fmax if a.kind == "azimuth" else a.thrust_max)
-        Te = np.array(cols).T[list(dofs), :]
+        # in units of each thrust's limit and of the largest force: a QP of order one
+        fs = np.maximum(np.abs(lo), np.abs(hi))
+        ts = max(1.0, float(np.abs(tau[list(dofs)]).max()))
+        Te = np.array(cols).T[list(dofs), :] * fs / ts
         n = Te.shape[1]
         H = 2 * (Te.T @ np.diag(W**2) @ Te) + 2e-9 * np.eye(n)
-        g = -2 * Te.T @ np.diag(W**2) @ tau[list(dofs)]
+        g = -2 * Te.T @ np.diag(W**2) @ tau[list(dofs)] / ts
         opts = {"print_iter": False, "print_header": False, "error_on_fail": False}
         qp = ca.conic("allocation", "qrqp", {"h": ca.Sparsity.dense(n, n)}, opts)
-        fe = np.asarray(qp(h=H, g=g, lbx=np.array(lo), ubx=np.array(hi))["x"]).ravel()
+        sol = qp(h=H, g=g, lbx=np.array(lo) / fs, ubx=np.array(hi) / fs)
+        fe = np.clip(np.asarray(sol["x"]).ravel(), np.array(lo) / fs, np.array(hi) / fs) * fs
         u, k = [], 0
         for a in self.items:
             if a.kind == "azimuth":

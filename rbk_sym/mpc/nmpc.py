@@ -131,9 +131,18 @@ class NMPC:
                 raise ValueError(f"{name}: must be finite (got {v.tolist()})")
         R = self.reference_trajectory(x0a, reference)
         z0 = np.r_[x0a, up] if o.rate else x0a
+        cold = self._w is None
         w = self.initial_guess(x0a, up) if self._w is None else self._w
         t0 = time.perf_counter()
         w_new, info = self.solver.step(w, z0, R, ura, th)
+        if cold and o.settings.solver == "rti":  # iterate the first plan to convergence
+            for _ in range(o.settings.rti_warmup - 1):
+                if not (np.all(np.isfinite(w_new)) and info.success):
+                    break
+                w_prev = w_new
+                w_new, info = self.solver.step(w_new, z0, R, ura, th)
+                if np.abs(w_new - w_prev).max() <= 1e-9 * max(1.0, np.abs(w_new).max()):
+                    break
         info.solve_ms = 1e3 * (time.perf_counter() - t0)
         if not (np.all(np.isfinite(w_new)) and np.isfinite(info.cost)):
             return self._fallback(w, info), info

@@ -97,6 +97,9 @@ class NMPCSettings:
     #: RTI's QP: ``"hpipm"`` (HPIPM's OCP-QP API called directly, stage-wise data) or
     #: ``"conic"`` (the same HPIPM through CasADi's ``conic`` interface, sparse data)
     rti_qp: str = "hpipm"
+    #: RTI on a cold start (the first solve, or after a reset): up to this many Gauss-Newton
+    #: iterations on the first plan, as a converged warm start; later solves take one each.
+    rti_warmup: int = 20
 
     def validate(self) -> None:
         """``ValueError`` naming the first setting that is out of range."""
@@ -108,6 +111,8 @@ class NMPCSettings:
             raise ValueError(f"substeps: must be an integer >= 1 (got {self.substeps!r})")
         if self.solver not in SOLVERS:
             raise ValueError(f"solver: must be one of {', '.join(SOLVERS)} (got {self.solver!r})")
+        if not (isinstance(self.rti_warmup, int) and self.rti_warmup >= 1):
+            raise ValueError(f"rti_warmup: must be an integer >= 1 (got {self.rti_warmup!r})")
         if self.rti_qp not in RTI_QPS:
             raise ValueError(f"rti_qp: must be 'hpipm' or 'conic' (got {self.rti_qp!r})")
         if not (np.isfinite(self.soft_l1) and self.soft_l1 >= 0):
