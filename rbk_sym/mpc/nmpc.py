@@ -137,7 +137,7 @@ class NMPC:
         w_new, info = self.solver.step(w, z0, R, ura, th)
         if cold and o.settings.solver == "rti":  # iterate the first plan to convergence
             for _ in range(o.settings.rti_warmup - 1):
-                if not (np.all(np.isfinite(w_new)) and info.success):
+                if not np.all(np.isfinite(w_new)):
                     break
                 w_prev = w_new
                 w_new, info = self.solver.step(w_new, z0, R, ura, th)
