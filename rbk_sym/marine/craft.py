@@ -26,9 +26,8 @@ scales with ``m``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Literal
 
-import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import Backend, Expr, backend_for
@@ -36,7 +35,13 @@ from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
-from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES, TAU_NAMES
+from rbk_sym.marine.state_space import (
+    PARAMS,
+    StateSpace,
+    build_state_space,
+    embed_reduced,
+)
+from rbk_sym.names import DOF_SETS
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.coriolis import coriolis
 from rbk_sym.rigid.mass import M_RB, M_RB_inv_apply
@@ -44,11 +49,6 @@ from rbk_sym.rigid.skew import S
 
 __all__ = ["DOF_SETS", "PARAMS", "MarineCraft", "Online", "StateSpace", "embed_reduced", "nu_c_dot"]
 
-#: Online parameters a state-space model can take, with their entries.
-PARAMS: dict[str, tuple[str, ...]] = {
-    "current": ("V_c", "beta_c"),
-    "rigid_body": ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"),
-}
 
 Attitude = Literal["euler", "quaternion"]
 
@@ -218,73 +218,8 @@ class MarineCraft:
         params: tuple[str, ...] = (),
         actuators: Actuators | None = None,
     ) -> StateSpace:
-        """``x_dot = f(x, u[, theta])`` and its Jacobians as CasADi Functions (``kind`` SX or MX).
-
-        ``u`` is ``tau`` in the model's DOFs, or the inputs of ``actuators`` (then
-        ``tau = T(alpha) f`` in 6 DOF, and a reduced model keeps its DOFs' entries). ``params``
-        are names of :data:`PARAMS`: with any, ``f`` takes their entries as a third input
-        ``theta``, in the order given; ``StateSpace.param_values`` are the file's values.
-        """
-        if dofs != "6dof" and dofs not in DOF_SETS:
-            raise ValueError(f"dofs: must be one of {', '.join(DOF_SETS)} (got {dofs!r})")
-        sym = getattr(ca, kind).sym
-        theta, online, values = self._online(sym, params)
-        n_dof = 6 if dofs == "6dof" else len(DOF_SETS[dofs][1])
-        u = sym("u", actuators.n_u if actuators is not None else n_dof)
-        b = backend_for(u)
-        tau = u
-        if actuators is not None:
-            tau6 = actuators.tau(b, u)
-            tau = tau6 if dofs == "6dof" else b.vector([tau6[k] for k in DOF_SETS[dofs][1]])
-        if dofs == "6dof":
-            x = sym("x", 12 if attitude == "euler" else 13)
-            f = self.xdot(x, tau, attitude, online)
-        else:
-            x = sym("x", 2 * n_dof)
-            f = self.xdot_reduced(x, tau, dofs, online)
-        ins, names = (
-            [x, u, *([theta] if params else [])],
-            ["x", "tau", *(["theta"] if params else [])],
-        )
-        F = ca.Function("xdot", ins, [f], names, ["xdot"])
-        Jf = ca.Function("xdot_jac", ins, [ca.jacobian(f, x), ca.jacobian(f, u)], names, ["A", "B"])
-        # the reduced models are in Euler angles whatever was asked (no quaternion there)
-        att = attitude if dofs == "6dof" else "euler"
-        inputs = (
-            actuators.input_names
-            if actuators is not None
-            else tuple(TAU_NAMES[k] for k in (range(6) if dofs == "6dof" else DOF_SETS[dofs][1]))
-        )
-        pnames = tuple(f"{g}.{e}" for g in params for e in PARAMS[g])
-        return StateSpace(
-            F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators
-        )
-
-    def _online(self, sym: Any, params: tuple[str, ...]) -> tuple[Any, Online | None, np.ndarray]:
-        """The symbol ``theta``, the :class:`Online` built from it and the file's values."""
-        unknown = [g for g in params if g not in PARAMS]
-        if unknown or len(set(params)) != len(params):
-            raise ValueError(
-                f"params: each one of {', '.join(PARAMS)}, at most once (got {list(params)})"
-            )
-        n = sum(len(PARAMS[g]) for g in params)
-        theta = sym("theta", n)
-        kw: dict[str, Any] = {}
-        values: list[float] = []
-        j = 0
-        for g in params:
-            if g == "current":
-                V, beta = theta[j], theta[j + 1]
-                b = backend_for(theta)
-                kw["v_c_ned"] = b.vector([V * b.cos(beta), V * b.sin(beta), 0])
-                vc = np.asarray(self.v_c_ned, dtype=float)
-                values += [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))]
-            else:
-                body = RigidBody.from_p(theta[j : j + 10])
-                kw["rigid"] = (body.m, body.r_bg, body.I_g)
-                values += [float(v) for v in np.asarray(self.body.to_p(), dtype=float).ravel()]
-            j += len(PARAMS[g])
-        return theta, (Online(**kw) if kw else None), np.array(values)
+        """``x_dot = f(x, u[, theta])`` and its Jacobians: see :func:`build_state_space`."""
+        return build_state_space(self, kind, attitude, dofs, params, actuators)
 
     # --- energy -----------------------------------------------------------------------
     def kinetic_energy(self, nu: np.ndarray) -> float:
@@ -314,57 +249,3 @@ def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr) -> Expr:
     """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}."""
     w = b.segment(b.as_vector(nu, 6), 3, 6)
     return b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
-
-
-def embed_reduced(X: np.ndarray, dofs: str) -> tuple[np.ndarray, np.ndarray]:
-    """6-DOF ``eta`` and ``nu`` (rows, or one vector) of states of a reduced model; others 0."""
-    ie, iv = DOF_SETS[dofs]
-    X = np.asarray(X, dtype=float)
-    n = len(iv)
-    eta = np.zeros((*X.shape[:-1], 6))
-    nu = np.zeros((*X.shape[:-1], 6))
-    eta[..., list(ie)], nu[..., list(iv)] = X[..., :n], X[..., n:]
-    return eta, nu
-
-
-def state_names(attitude: Attitude = "euler", dofs: str = "6dof") -> tuple[str, ...]:
-    if dofs != "6dof":
-        ie, iv = DOF_SETS[dofs]
-        return tuple(ETA_NAMES[i] for i in ie) + tuple(NU_NAMES[i] for i in iv)
-    if attitude == "quaternion":
-        return QUAT_NAMES + NU_NAMES
-    return ETA_NAMES + NU_NAMES
-
-
-@dataclass(frozen=True)
-class StateSpace:
-    """``f(x, u[, theta]) -> xdot`` and ``jac -> (df/dx, df/du)`` as CasADi Functions.
-
-    ``u`` is ``tau`` or the actuators' inputs (``input_names``); ``theta`` the online
-    parameters (``param_names``, with the vessel file's ``param_values``), when there are any.
-    """
-
-    f: ca.Function
-    jac: ca.Function
-    attitude: str
-    dofs: str
-    state_names: tuple[str, ...]
-    input_names: tuple[str, ...] = ()
-    param_names: tuple[str, ...] = ()
-    param_values: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    actuators: Actuators | None = None
-
-    @property
-    def n_p(self) -> int:
-        """Number of online parameters (0: ``f`` takes ``x`` and ``u`` only)."""
-        return len(self.param_names)
-
-    @property
-    def nx(self) -> int:
-        """Number of states."""
-        return int(self.f.size1_in(0))
-
-    @property
-    def n_u(self) -> int:
-        """Number of inputs (entries of ``tau`` in the model's DOF)."""
-        return int(self.f.size1_in(1))

@@ -27,8 +27,9 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import backend_for
-from rbk_sym.marine.craft import MarineCraft, nu_c_dot, state_names
+from rbk_sym.marine.craft import MarineCraft, nu_c_dot
 from rbk_sym.marine.kinematics import J_euler, Rzyx
+from rbk_sym.marine.state_space import state_names
 from rbk_sym.names import DOF_SETS, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
