@@ -150,7 +150,7 @@ def test_acados_model_export() -> None:
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
 def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
-    s = benchmark_settings("rti", N=10, jit=False)
+    s = benchmark_settings("rti", N=10, jit=False, rti_warmup=1)  # the C step is one QP
     ctrl = NMPC(SS, s)
     export_rti_c(ctrl.ocp, tmp_path)
     exe = tmp_path / "rti"
