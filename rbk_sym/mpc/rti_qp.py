@@ -130,11 +130,15 @@ class _Layout:
         self.entries: dict[tuple[int, int], float] = {}
         self.consts: list[float] = []
 
-    def place(self, name: str, k: int, r0: int, c0: int, transpose: bool = False) -> None:
+    def place(
+        self, name: str, k: int, r0: int, c0: int, transpose: bool = False, rows_below: int = -1
+    ) -> None:
         sp = self.pattern[name]
         rows, cols = sp.get_triplet()
         base = self.offset[name] + k * sp.nnz()
         for j, (i, c) in enumerate(zip(rows, cols, strict=True)):
+            if 0 <= rows_below <= i:  # only the block's first rows_below rows
+                continue
             rc = (r0 + c, c0 + i) if transpose else (r0 + i, c0 + c)
             self.entries[rc] = base + j
 
@@ -180,7 +184,8 @@ def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
         row += nz
         m = nr if k == 0 else ng
         if m:
-            _place_rows(A, k, row, c, nz, m)
+            A.place("C", k, row, c, rows_below=m)
+            A.place("D", k, row, c + nz, rows_below=m)
             row += m
     A_sp, A_idx, A_c = A.build()
 
@@ -218,14 +223,3 @@ def _first_block(p: ca.Sparsity, N: int) -> tuple[list[int], list[int]]:
     n = p.size2() // N
     colind = list(p.colind())[: n + 1]
     return colind, list(p.row())[: colind[-1]]
-
-
-def _place_rows(A: _Layout, k: int, row: int, c: int, nz: int, m: int) -> None:
-    """Stage ``k``'s constraint rows (the first ``m``) of ``C`` and ``D``."""
-    for name, c0 in (("C", c), ("D", c + nz)):
-        sp = A.pattern[name]
-        rows, cols = sp.get_triplet()
-        base = A.offset[name] + k * sp.nnz()
-        for j, (i, cc) in enumerate(zip(rows, cols, strict=True)):
-            if i < m:
-                A.entries[(row + i, c0 + cc)] = base + j
