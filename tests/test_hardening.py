@@ -77,17 +77,19 @@ def test_edge_bodies_pass_verify(name: str) -> None:
 
 
 # --- NaN never passes as a result -------------------------------------------------------------
-@pytest.mark.xfail(reason="needs a scenario the NMPC fails on: the Otter now has one it reaches")
-def test_a_diverging_nmpc_exits_1_with_valid_json(capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+def test_a_failed_nmpc_exits_1_with_valid_json(capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     monkeypatch.chdir(tmp_path)  # no local file named like the vessel
-    (tmp_path / "s.toml").write_text(  # the 6-DOF benchmark's 2000 N on an 80 kg boat
-        'name = "too_strong"\n[reference]\nkind = "setpoint"\nx = 10.0\n'
-        "[bounds]\nu_min = -2000.0\nu_max = 2000.0\n"
+    (tmp_path / "s.toml").write_text(  # ipopt stopped after 3 iterations: every solve fails
+        'name = "three_iterations"\ninputs = "actuators"\ndofs = "3dof"\nsteps = 8\n'
+        "solver_options = {ipopt = {max_iter = 3}}\n"
+        '[reference]\nkind = "setpoint"\nx = 10.0\n'
     )
-    code, out, err = _run(capsys, "nmpc", "--vessel", "otter", "--scenario", "s.toml", "--json")
+    code, out, err = _run(capsys, "nmpc", "--vessel", "otter", "--scenario", "s.toml",
+                          "--solver", "ipopt", "--json")  # fmt: skip
     assert code == 1
     d = _strict_json(out)
-    assert d["failed_steps"] >= 1 and sum(d["status_counts"].values()) == 8
+    assert d["failed_steps"] == 8 and d["status_counts"] == {"Maximum_Iterations_Exceeded": 8}
+    assert np.all(np.isfinite(list(d["final_state"].values())))
     assert "solve failed" in _one_line_error(err)
 
 

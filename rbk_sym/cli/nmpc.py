@@ -27,6 +27,7 @@ JSON_KEYS = (
     "failed_steps",
     "final_errors",
     "reached",
+    "final_state",
 )
 
 

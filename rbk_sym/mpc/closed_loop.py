@@ -132,6 +132,7 @@ class ClosedLoop:
             "failed_steps": len(self.failed_steps),
             "final_errors": fin,
             "reached": self.reached,
+            "final_state": dict(zip(self.state_names, map(float, self.X[-1]), strict=True)),
         }  # fmt: skip
 
 
