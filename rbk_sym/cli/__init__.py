@@ -1,4 +1,4 @@
-"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc`` and more.
+"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc``, ``mpc-c``, ...
 
 One module per subcommand (also ``identify`` and ``vessels``), each with its ``NAME``, ``HELP``,
 ``DESCRIPTION``, ``add_arguments`` and ``run``;
@@ -16,14 +16,14 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rbk_sym.cli import generate, identify, nmpc, show, simulate, verify, vessels
+from rbk_sym.cli import generate, identify, mpc_c, nmpc, show, simulate, verify, vessels
 from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message, subcommand
 from rbk_sym.errors import NumericalError
 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, nmpc, identify, vessels)
+SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, identify, vessels)
 
 
 def build_parser() -> argparse.ArgumentParser:

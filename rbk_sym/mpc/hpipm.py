@@ -26,9 +26,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-__all__ = ["HpipmOcpQp", "OcpQpSolution", "hpipm_library"]
+__all__ = ["MODES", "HpipmOcpQp", "OcpQpSolution", "hpipm_library"]
 
-_MODES = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
+#: HPIPM's modes (``enum hpipm_mode``).
+MODES = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
 _STATUS = {0: "SUCCESS", 1: "MAX_ITER", 2: "MIN_STEP", 3: "NAN_SOL", 4: "INCONS_EQ"}
 _P = ctypes.c_void_p
 _LIB: ctypes.CDLL | None = None
@@ -93,8 +94,8 @@ class HpipmOcpQp:
         N = len(nx) - 1
         if N < 1 or not (len(nu) == len(ng) == len(idxbx) == len(idxbu) == N + 1):
             raise ValueError("nx, nu, ng, idxbx, idxbu: need N + 1 entries each, N >= 1")
-        if mode not in _MODES:
-            raise ValueError(f"mode: must be one of {', '.join(_MODES)} (got {mode!r})")
+        if mode not in MODES:
+            raise ValueError(f"mode: must be one of {', '.join(MODES)} (got {mode!r})")
         for name, idx, n in (("idxbx", idxbx, nx), ("idxbu", idxbu, nu)):
             for k, ik in enumerate(idx):  # HPIPM does not check: out of range would corrupt memory
                 if any(not 0 <= int(i) < n[k] for i in ik) or len(set(ik)) != len(ik):
@@ -126,7 +127,7 @@ class HpipmOcpQp:
         """The interior-point arguments (mode, iterations, tolerances) and workspace."""
         lib = hpipm_library()
         self._arg = self._create("d_ocp_qp_ipm_arg", lib.d_ocp_qp_ipm_arg_memsize(_P(self._dim)))
-        lib.d_ocp_qp_ipm_arg_set_default(_MODES[mode], _P(self._arg))
+        lib.d_ocp_qp_ipm_arg_set_default(MODES[mode], _P(self._arg))
         it = ctypes.c_int(iter_max)
         lib.d_ocp_qp_ipm_arg_set_iter_max(ctypes.byref(it), _P(self._arg))
         for setter in ("tol_stat", "tol_eq", "tol_ineq", "tol_comp"):
@@ -200,6 +201,17 @@ class HpipmOcpQp:
         nc = [self.nbx[k] + self.nbu[k] + self.ng[k] for k in range(N + 1)]
         idxs_rev = self._table([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
         return [zero_d] * 4 + [zero_i] + ([idxs_rev] if self._new_api else []) + [zero_d] * 2
+
+    def memory_bytes(self) -> dict[str, tuple[int, int]]:
+        """``(struct bytes, memory bytes)`` of HPIPM's five objects for these dimensions."""
+        lib, d = hpipm_library(), _P(self._dim)
+        return {
+            "dim": (lib.d_ocp_qp_dim_strsize(), lib.d_ocp_qp_dim_memsize(self.N)),
+            "qp": (lib.d_ocp_qp_strsize(), lib.d_ocp_qp_memsize(d)),
+            "sol": (lib.d_ocp_qp_sol_strsize(), lib.d_ocp_qp_sol_memsize(d)),
+            "arg": (lib.d_ocp_qp_ipm_arg_strsize(), lib.d_ocp_qp_ipm_arg_memsize(d)),
+            "ws": (lib.d_ocp_qp_ipm_ws_strsize(), lib.d_ocp_qp_ipm_ws_memsize(d, _P(self._arg))),
+        }
 
     # --- memory ---------------------------------------------------------------------------
     def _alloc(self, nbytes: int) -> int:

@@ -22,32 +22,56 @@ import numpy as np
 from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.ocp import Ocp
 
-__all__ = ["SparseQp", "linearization", "sparse_qp", "stage_qp"]
+__all__ = [
+    "COST_OUT",
+    "STAGE_OUT",
+    "SparseQp",
+    "linearization",
+    "sparse_qp",
+    "stage_cost",
+    "stage_qp",
+    "terminal",
+]
 
 #: The outputs of one stage of :func:`linearization`, in order.
 STAGE_OUT = ("z_next", "A", "B", "Hzz", "Hvz", "Hvv", "gz", "gv", "h", "C", "D")
 
 
-def linearization(ocp: Ocp, opts: dict[str, Any] | None = None) -> ca.Function:
-    """``(Z, V, R, u_ref, theta) -> STAGE_OUT`` for all ``N`` stages in one mapped call.
+#: The outputs of :func:`stage_cost`, in order (the last ones of :data:`STAGE_OUT`).
+COST_OUT = STAGE_OUT[3:]
 
-    ``R`` holds the references of stages ``0..N-1`` as columns; ``u_ref`` and ``theta`` are
-    repeated. The previous-input states carry no cost of their own; a tiny weight there keeps
-    HPIPM's Riccati recursion well conditioned without changing the solution measurably.
+
+def stage_cost(ocp: Ocp) -> ca.Function:
+    """``(z, v, r, u_ref) -> COST_OUT``: one stage's Gauss-Newton cost and constraint rows.
+
+    The previous-input states carry no cost of their own; a tiny weight there keeps HPIPM's
+    Riccati recursion well conditioned without changing the solution measurably.
     """
     nz, nv, nx = ocp.nz, ocp.nv, ocp.nx
     z, v = ca.SX.sym("z", nz), ca.SX.sym("v", nv)
-    r, ur, th = ca.SX.sym("r", nx), ca.SX.sym("u_ref", ocp.n_u), ca.SX.sym("theta", ocp.n_p)
-    nxt = ocp.Fz(z, v, th)
+    r, ur = ca.SX.sym("r", nx), ca.SX.sym("u_ref", ocp.n_u)
     y = ocp.res(z, v, r, ur)
     W = ca.DM(ocp.W)
     Jz, Jv = ca.jacobian(y, z), ca.jacobian(y, v)
     reg = 1e-9 * max(1.0, float(np.abs(ocp.R).max()))
     Hzz = 2 * ca.mtimes([Jz.T, W, Jz]) + ca.diag(ca.DM(np.r_[np.zeros(nx), reg * np.ones(nz - nx)]))
     h = ocp.h(z, v)
-    outs = [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, v), Hzz, 2 * ca.mtimes([Jv.T, W, Jz]),
-            2 * ca.mtimes([Jv.T, W, Jv]), 2 * ca.mtimes([Jz.T, W, y]),
-            2 * ca.mtimes([Jv.T, W, y]) + ca.DM(ocp.l1), h, ca.jacobian(h, z), ca.jacobian(h, v)]  # fmt: skip
+    outs = [Hzz, 2 * ca.mtimes([Jv.T, W, Jz]), 2 * ca.mtimes([Jv.T, W, Jv]),
+            2 * ca.mtimes([Jz.T, W, y]), 2 * ca.mtimes([Jv.T, W, y]) + ca.DM(ocp.l1), h,
+            ca.jacobian(h, z), ca.jacobian(h, v)]  # fmt: skip
+    return ca.Function("qp_cost", [z, v, r, ur], outs, ["z", "v", "r", "u_ref"], list(COST_OUT))
+
+
+def linearization(ocp: Ocp, opts: dict[str, Any] | None = None) -> ca.Function:
+    """``(Z, V, R, u_ref, theta) -> STAGE_OUT`` for all ``N`` stages in one mapped call.
+
+    ``R`` holds the references of stages ``0..N-1`` as columns; ``u_ref`` and ``theta`` are
+    repeated. The dynamics and their Jacobians, then :func:`stage_cost`.
+    """
+    z, v = ca.SX.sym("z", ocp.nz), ca.SX.sym("v", ocp.nv)
+    r, ur, th = ca.SX.sym("r", ocp.nx), ca.SX.sym("u_ref", ocp.n_u), ca.SX.sym("theta", ocp.n_p)
+    nxt = ocp.Fz(z, v, th)
+    outs = [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, v), *stage_cost(ocp)(z, v, r, ur)]
     f = ca.Function("qp_stage", [z, v, r, ur, th], outs, ["z", "v", "r", "u_ref", "theta"],
                     list(STAGE_OUT), opts or {})  # fmt: skip
     return f.map(ocp.N, [False, False, False, True, True], [False] * len(outs), {})

@@ -177,7 +177,7 @@ class RtiHpipm(_Rti):
         ng = [ocp.n_rate] + [ocp.ng] * (N - 1) + [0]
         # speed_abs: the same solutions here as "speed" in fewer flops per iteration. The
         # tolerances are absolute: with R = 1e-6 the input gradients are ~1e-3, so 1e-10.
-        opts = {"mode": "speed_abs", "tol": 1e-10, **s.solver_options}
+        opts = hpipm_options(s.solver_options)
         self.solver = HpipmOcpQp([nz] * (N + 1), [nv] * N + [0], ng,
                                  [list(range(nz))] + [ix] * N, [iv] * N + [[]], **opts)  # fmt: skip
         self._in = {
@@ -244,6 +244,33 @@ class RtiHpipm(_Rti):
         w_new = w + np.concatenate([np.hstack([sol.x[:N], sol.u]).ravel(), sol.x[N]])
         ok = sol.status in ("SUCCESS", "MAX_ITER")
         return w_new, SolveInfo(0.0, sol.iterations, sol.status, self.cost(w_new, R, ur, th), ok)
+
+
+#: What :class:`RtiHpipm` passes to HPIPM, and the options it takes.
+HPIPM_DEFAULTS: dict[str, Any] = {"mode": "speed_abs", "tol": 1e-10, "iter_max": 50}
+
+
+def hpipm_options(solver_options: dict[str, Any]) -> dict[str, Any]:
+    """HPIPM's ``mode``, ``tol`` and ``iter_max`` for RTI, checked (``ValueError`` names the key)."""
+    from rbk_sym.mpc.hpipm import MODES
+
+    bad = sorted(set(solver_options) - set(HPIPM_DEFAULTS))
+    if bad:
+        raise ValueError(
+            f"solver_options.{bad[0]}: RTI with HPIPM takes {', '.join(HPIPM_DEFAULTS)}"
+        )
+    o = {**HPIPM_DEFAULTS, **solver_options}
+    if o["mode"] not in MODES:
+        raise ValueError(
+            f"solver_options.mode: must be one of {', '.join(MODES)} (got {o['mode']!r})"
+        )
+    if not (isinstance(o["iter_max"], int) and o["iter_max"] >= 1):
+        raise ValueError(
+            f"solver_options.iter_max: must be an integer >= 1 (got {o['iter_max']!r})"
+        )
+    if not (isinstance(o["tol"], (int, float)) and np.isfinite(o["tol"]) and o["tol"] > 0):
+        raise ValueError(f"solver_options.tol: must be a number > 0 (got {o['tol']!r})")
+    return o
 
 
 def make_solver(ocp: Ocp) -> NlpSolver | RtiHpipm | RtiConic:

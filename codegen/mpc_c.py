@@ -1,0 +1,220 @@
+"""``rbk-sym mpc-c``: the RTI controller of an :class:`~rbk_sym.mpc.ocp.Ocp` as standalone C.
+
+The files, for a prefix ``P``:
+
+- ``P.h``, ``P.c``: the controller and its API (``codegen/templates/mpc.*.in``): RK4 with
+  forward sensitivities, the Gauss-Newton QP stage by stage, HPIPM's OCP-QP solver; static or
+  caller-provided memory, no allocation;
+- ``P_model.h``, ``P_model.c``: the model ``f(x, u, theta)``, its sparse Jacobians and the
+  stage's cost and constraint rows, printed from CasADi's SX graphs by :mod:`codegen.sx_kernel`;
+- ``closed_loop.c``: the scenario in closed loop, the plant simulated in C with the same model;
+- ``CMakeLists.txt``: the library and the example, HPIPM from the casadi wheel by default.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from codegen.c_file import comment_safe
+from codegen.printer import float_literal
+from codegen.sx_kernel import sx_kernel
+from rbk_sym.io.preamble import preamble
+from rbk_sym.io.templates import render
+from rbk_sym.io.vessel import Vessel
+from rbk_sym.mpc.bounds import closed
+from rbk_sym.mpc.hpipm import MODES
+from rbk_sym.mpc.nmpc import NMPC
+from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost, terminal
+from rbk_sym.mpc.scenario import Scenario
+from rbk_sym.mpc.solvers import hpipm_options
+
+__all__ = ["ClosedLoopSetup", "controller_files", "scenario_controller"]
+
+_NOTE = "Dense matrices are column-major (CasADi's and HPIPM's convention): M[i + rows*j]."
+
+
+@dataclass(frozen=True)
+class ClosedLoopSetup:
+    """What ``closed_loop.c`` runs: a scenario's initial state, references and plant."""
+
+    name: str
+    steps: int
+    plant_substeps: int
+    x0: np.ndarray
+    references: np.ndarray  # (steps + N + 1, nx): the reference at each step's time
+    theta: np.ndarray
+
+
+def _doubles(a: Sequence[float] | np.ndarray) -> str:
+    vals = [float(v) for v in np.asarray(a, dtype=float).ravel(order="F")]
+    if not vals:
+        return "0.0"
+    return ", ".join(
+        float_literal(v) if math.isfinite(v) else ("HUGE_VAL" if v > 0 else "-HUGE_VAL")
+        for v in vals
+    )
+
+
+def _ints(a: Sequence[int] | np.ndarray) -> str:
+    return ", ".join(str(int(v)) for v in a) or "0"
+
+
+def _up64(n: int) -> int:
+    return (n + 63) // 64 * 64
+
+
+def _model_files(ctrl: NMPC, P: str, command: str) -> dict[str, str]:
+    o = ctrl.ocp
+    ss = o.ss
+    x, u, th = ca.SX.sym("x", o.nx), ca.SX.sym("u", o.n_u), ca.SX.sym("theta", o.n_p)
+    f = ss.f(x, u, th) if o.n_p else ss.f(x, u)
+    Jx, Ju = ca.jacobian(f, x), ca.jacobian(f, u)
+    fun_f = ca.Function("f", [x, u, th], [f])
+    fun_j = ca.Function("f_jac", [x, u, th], [f, Jx, Ju])
+    cost = stage_cost(o)
+    k_f = sx_kernel(fun_f, ["x", "u", "theta"], ["f"])
+    k_j = sx_kernel(fun_j, ["x", "u", "theta"], ["f", "jx", "ju"], sparse=("jx", "ju"))
+    k_c = sx_kernel(cost, ["z", "v", "r", "u_ref"], list(COST_OUT))
+    PU = P.upper()
+    xs, us = ", ".join(ss.state_names), ", ".join(ss.input_names)
+    doc = f"The model of {P}.c: x = [{xs}], u = [{us}]."
+    sig_x = "const double *x, const double *u, const double *theta"
+    cost_args = ", ".join(f"double *{n}" for n in COST_OUT)
+    h = "\n".join([
+        preamble(doc, command, notes=(_NOTE,)).rstrip("\n"),
+        f"#ifndef {PU}_MODEL_H", f"#define {PU}_MODEL_H", "",
+        f"#define {PU}_NNZ_JX {Jx.nnz()} /* nonzeros of d f/d x */",
+        f"#define {PU}_NNZ_JU {Ju.nnz()} /* nonzeros of d f/d u */",
+        f"/* Row and column of each nonzero of d f/d x and d f/d u, in the order {P}_f_jac writes them. */",
+        f"extern const int {P}_jx_row[{max(1, Jx.nnz())}], {P}_jx_col[{max(1, Jx.nnz())}];",
+        f"extern const int {P}_ju_row[{max(1, Ju.nnz())}], {P}_ju_col[{max(1, Ju.nnz())}];",
+        f"/* x_dot = f(x, u, theta) ({k_f.flops} flops). */",
+        f"void {P}_f({sig_x}, double *f);",
+        f"/* f and the nonzeros of its Jacobians ({k_j.flops} flops). */",
+        f"void {P}_f_jac({sig_x}, double *f, double *jx, double *ju);",
+        f"/* A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v) ({k_c.flops} flops). */",
+        f"void {P}_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, {cost_args});",
+        "", "#endif", "",
+    ])  # fmt: skip
+
+    def body(k: tuple[str, ...]) -> str:
+        return "\n".join("    " + ln for ln in k)
+
+    def pattern(sp: ca.Sparsity) -> tuple[str, str]:
+        return _ints(sp.row()), _ints(sp.get_col())
+
+    (jr, jc), (ur, uc) = pattern(Jx.sparsity()), pattern(Ju.sparsity())
+    c = "\n".join([
+        preamble(doc, command, notes=(_NOTE,)).rstrip("\n"),
+        f'#include "{P}_model.h"', "", "#include <math.h>", "",
+        f"const int {P}_jx_row[{max(1, Jx.nnz())}] = {{{jr}}};",
+        f"const int {P}_jx_col[{max(1, Jx.nnz())}] = {{{jc}}};",
+        f"const int {P}_ju_row[{max(1, Ju.nnz())}] = {{{ur}}};",
+        f"const int {P}_ju_col[{max(1, Ju.nnz())}] = {{{uc}}};", "",
+        f"void {P}_f({sig_x}, double *f) {{", body(k_f.lines), "}", "",
+        f"void {P}_f_jac({sig_x}, double *f, double *jx, double *ju) {{", body(k_j.lines), "}", "",
+        f"void {P}_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, {cost_args}) {{",
+        body(k_c.lines), "}", "",
+    ])  # fmt: skip
+    return {f"{P}_model.h": h, f"{P}_model.c": c}
+
+
+def _controller_values(ctrl: NMPC, P: str) -> dict[str, object]:
+    """The template values of ``P.h`` and ``P.c``."""
+    o, s = ctrl.ocp, ctrl.ocp.settings
+    if s.solver != "rti" or s.rti_qp != "hpipm":
+        raise ValueError(
+            "solver: the C controller is RTI with HPIPM (solver='rti', rti_qp='hpipm')"
+        )
+    nz, nv = o.nz, o.nv
+    lbw, ubw = closed(o.lbw, o.ubw)
+    ix = np.flatnonzero(np.isfinite(o.lbw[:nz]) | np.isfinite(o.ubw[:nz]))
+    iv = np.flatnonzero(np.isfinite(o.lbw[nz : nz + nv]) | np.isfinite(o.ubw[nz : nz + nv]))
+    opts = hpipm_options(dict(s.solver_options))
+    mem = ctrl.solver.solver.memory_bytes()  # type: ignore[union-attr]
+    hpipm_bytes = sum(_up64(a) + _up64(b) for a, b in mem.values())
+    scratch = 2 * (64 + _up64(mem["dim"][1]) + _up64(mem["arg"][1]))
+    ss = o.ss
+    return {
+        "P": P, "PU": P.upper(), "nx": o.nx, "nu": o.n_u, "n_p": o.n_p, "n_p1": max(1, o.n_p),
+        "N": o.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": o.ng, "ng1": max(1, o.ng),
+        "nw": o.nw, "nix": ix.size, "niv": iv.size, "hpipm_bytes": hpipm_bytes,
+        "hpipm_bytes_margin": _up64(hpipm_bytes * 5 // 4),
+        "state_names": ", ".join(ss.state_names), "input_names": ", ".join(ss.input_names),
+        "param_names": ", ".join(ss.param_names) or "none",
+        "heading": -1 if o.heading is None else o.heading, "rate": int(o.rate),
+        "n_rate": o.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
+        "lbz": _doubles(lbw[:nz]), "ubz": _doubles(ubw[:nz]),
+        "lbv": _doubles(lbw[nz : nz + nv]), "ubv": _doubles(ubw[nz : nz + nv]),
+        "ix": _ints(ix), "iv": _ints(iv), "u_lo": _doubles(o.u_lo), "u_hi": _doubles(o.u_hi),
+        "h_lo": _doubles(o.h_lo), "h_hi": _doubles(o.h_hi),
+        "theta0": _doubles(o.theta0), "H_N": _doubles(terminal(o)[0]),
+        "mode": MODES[opts["mode"]], "iter_max": opts["iter_max"], "tol": float_literal(float(opts["tol"])),
+        "scratch_doubles": scratch // 8 + 8,
+    }  # fmt: skip
+
+
+def controller_files(
+    ctrl: NMPC, prefix: str, command: str, setup: ClosedLoopSetup | None = None
+) -> dict[str, str]:
+    """The files of the C controller of ``ctrl`` (an RTI controller), by name."""
+    P = prefix
+    v = _controller_values(ctrl, P)
+    what = f"RTI controller {P}: one Gauss-Newton QP per step (HPIPM), static memory."
+    pre = preamble(what, command, notes=(_NOTE,)).rstrip("\n")
+    files = {
+        f"{P}.h": render("codegen", "mpc.h.in", preamble=pre, **v),
+        f"{P}.c": render("codegen", "mpc.c.in", preamble=pre, **v),
+        **_model_files(ctrl, P, command),
+    }
+    files["CMakeLists.txt"] = render(
+        "codegen", "mpc_cmake.txt.in", P=P,
+        preamble=preamble(f"Builds the controller {P} (a library) and closed_loop.", command, style="hash").rstrip("\n"),
+    )  # fmt: skip
+    if setup is not None:
+        files["closed_loop.c"] = _closed_loop(ctrl, P, command, setup)
+    return files
+
+
+def _closed_loop(ctrl: NMPC, P: str, command: str, setup: ClosedLoopSetup) -> str:
+    o = ctrl.ocp
+    what = (
+        f"The scenario {comment_safe(setup.name)} in closed loop with {P}: prints one JSON object."
+    )
+    return render(
+        "codegen", "mpc_closed_loop.c.in", P=P, PU=P.upper(),
+        preamble=preamble(what, command, notes=(_NOTE,)).rstrip("\n"),
+        steps=setup.steps, substeps=setup.plant_substeps, n_ref=setup.references.shape[0],
+        x0=_doubles(setup.x0), theta=_doubles(setup.theta if o.n_p else [0.0]),
+        references=_doubles(setup.references.T), Q=_doubles(o.Q), R=_doubles(o.R),
+        state_names=", ".join(f'"{n}"' for n in o.ss.state_names),
+        heading=-1 if o.heading is None else o.heading,
+    )  # fmt: skip
+
+
+def scenario_controller(
+    vessel: Vessel, scenario: Scenario, prefix: str, command: str
+) -> tuple[NMPC, dict[str, str]]:
+    """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
+
+    The example runs what :func:`rbk_sym.mpc.closed_loop.run_scenario` runs: the same initial
+    state, references, parameters (the scenario's current) and plant substeps.
+    """
+    ss = scenario.state_space(vessel)
+    ctrl = NMPC(ss, scenario.settings(ss, "rti"))
+    o = ctrl.ocp
+    times = o.settings.dt * np.arange(scenario.steps + 1 + o.N)
+    setup = ClosedLoopSetup(
+        scenario.name,
+        scenario.steps,
+        scenario.plant_substeps,
+        scenario.initial_state(ss),
+        scenario.reference_at(ss, times),
+        np.asarray(scenario.params(None), dtype=float),
+    )
+    return ctrl, controller_files(ctrl, prefix, command, setup)

@@ -1,0 +1,87 @@
+"""``rbk-sym mpc-c``: the RTI controller of a scenario as standalone C (HPIPM, static memory)."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+
+from rbk_sym.cli.common import flag_names, vessel_option
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
+
+NAME = "mpc-c"
+HELP = "write the NMPC (RTI) controller of a scenario as standalone C, with CMake and closed_loop"
+DESCRIPTION = (
+    "Write the RTI controller of a scenario (the defaults of `rbk-sym nmpc`: the 6-DOF "
+    "benchmark) as C99: RK4 with forward sensitivities of the emitted model, the Gauss-Newton "
+    "QP stage by stage and HPIPM's OCP-QP solver, static or caller-provided memory, a C API, "
+    "a CMakeLists.txt and an example closed_loop that runs the scenario with the plant in C."
+)
+DEFAULT_PREFIX = "rbk_mpc"
+
+
+def add_arguments(g: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym mpc-c``."""
+    vessel_option(g, "vessel (default: the nmpc_benchmark body)")
+    g.add_argument(
+        "--scenario",
+        metavar="FILE.toml",
+        help="scenario file or shipped name (default: the vessel's own)",
+    )
+    g.add_argument("--prefix", metavar="NAME", help=f"C prefix (default: {DEFAULT_PREFIX})")
+    g.add_argument("--out", metavar="DIR", default="mpc_c", help="default: mpc_c/")
+    g.add_argument(
+        "--force", action="store_true",
+        help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
+    )  # fmt: skip
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", scenario="--scenario")
+
+
+def _command(args: argparse.Namespace, prefix: str) -> str:
+    """The command that writes these files again (into its ``--out DIR``)."""
+    parts = ["rbk-sym mpc-c"]
+    for flag, value in (("--vessel", args.vessel), ("--scenario", args.scenario)):
+        if value:
+            q = shlex.quote(str(value))
+            parts.append(f"{flag} {q if q.isprintable() and '*/' not in q else '<the file>'}")
+    if prefix != DEFAULT_PREFIX:
+        parts.append(f"--prefix {prefix}")
+    return " ".join(parts) + " --out DIR"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the controller, write the tree, print what was written."""
+    from codegen.mpc_c import scenario_controller
+    from codegen.project import validate_prefix
+    from codegen.tree import check_tree, write_tree
+    from rbk_sym.mpc.scenario import default_scenario, load_scenario
+
+    prefix = validate_prefix(args.prefix or DEFAULT_PREFIX)
+    check_tree(args.out, force=args.force)
+    vessel = load_vessel(args.vessel or "nmpc_benchmark")
+    scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
+    print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
+          file=sys.stderr)  # fmt: skip
+    ctrl, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix))
+    written = write_tree(args.out, files, force=args.force)
+    o = ctrl.ocp
+    sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
+    fig = {
+        "out": str(args.out), "prefix": prefix, "vessel": vessel.name, "scenario": scenario.name,
+        "nx": o.nx, "nu": o.n_u, "N": o.N, "files": sizes, "c_bytes": sum(sizes.values()),
+    }  # fmt: skip
+    if args.json:
+        print(json_dumps(fig))
+        return 0
+    print(f"wrote {len(written)} files to {args.out}: the controller {prefix} of "
+          f"{scenario.name} on {vessel.name} (nx = {o.nx}, nu = {o.n_u}, N = {o.N}), "
+          f"{fig['c_bytes']} bytes")  # fmt: skip
+    for name, n in sizes.items():
+        print(f"  {name:28} {n:7d} bytes")
+    print(f"build: cmake -S {args.out} -B {args.out}/build && cmake --build {args.out}/build "
+          f"&& {args.out}/build/closed_loop")  # fmt: skip
+    return 0
