@@ -88,34 +88,63 @@ def acados_solver(work: Path):  # type: ignore[no-untyped-def]
     return AcadosOcpSolver(ocp, json_file=str(work / "ocp.json"), verbose=False)
 
 
-def run_acados(steps: int) -> dict[str, float]:
-    craft = load_vessel("nmpc_benchmark").model
-    ss = craft.state_space("SX")
+def closed_loop(solver, steps: int) -> dict[str, float]:  # type: ignore[no-untyped-def]
+    """One closed loop of ``steps`` from rest (the solver reset first)."""
+    ss = load_vessel("nmpc_benchmark").model.state_space("SX")
     plant = rk4_stage(ss, 0.1 / BENCHMARK["plant_substeps"])
-    with tempfile.TemporaryDirectory() as tmp:
-        solver = acados_solver(Path(tmp))
-        x = np.asarray(BENCHMARK["x0"], dtype=float)
-        r = np.asarray(BENCHMARK["reference"], dtype=float)
-        Q, R = np.diag(Q_DIAG), 1e-6 * np.eye(6)
-        ms, internal, cost, U = [], [], 0.0, []
-        for _ in range(steps):
-            t0 = time.perf_counter()
-            solver.set(0, "lbx", x)
-            solver.set(0, "ubx", x)
-            solver.solve()
-            u = solver.get(0, "u")
-            ms.append(1e3 * (time.perf_counter() - t0))
-            internal.append(1e3 * float(np.ravel(solver.get_stats("time_tot"))[0]))
-            cost += float((x - r) @ Q @ (x - r) + u @ R @ u)
-            U.append(u)
-            for _ in range(BENCHMARK["plant_substeps"]):
-                x = np.asarray(plant(x, u)).ravel()
-        Ua = np.array(U)
+    solver.reset()
+    x = np.asarray(BENCHMARK["x0"], dtype=float)
+    r = np.asarray(BENCHMARK["reference"], dtype=float)
+    Q, R = np.diag(Q_DIAG), 1e-6 * np.eye(6)
+    ms, internal, cost, U = [], [], 0.0, []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        solver.set(0, "lbx", x)
+        solver.set(0, "ubx", x)
+        solver.solve()
+        u = solver.get(0, "u")
+        ms.append(1e3 * (time.perf_counter() - t0))
+        internal.append(1e3 * float(np.ravel(solver.get_stats("time_tot"))[0]))
+        cost += float((x - r) @ Q @ (x - r) + u @ R @ u)
+        U.append(u)
+        for _ in range(BENCHMARK["plant_substeps"]):
+            x = np.asarray(plant(x, u, [])).ravel()
+    Ua = np.array(U)
     return {
         "median": float(np.median(ms)), "max_after_first": float(np.max(ms[1:])), "cost": cost,
         "internal_median": float(np.median(internal)), "internal_max": float(np.max(internal[1:])),
         "pos": float(np.linalg.norm(x[:3] - r[:3])), "viol": float(max(0.0, (np.abs(Ua) - U_MAX).max())),
+        "internal_each": internal,
     }  # fmt: skip
+
+
+def run_acados(steps: int, repeats: int = 1) -> dict[str, float]:
+    """``repeats`` closed loops of ``steps``; the medians of their figures."""
+    with tempfile.TemporaryDirectory() as tmp:
+        solver = acados_solver(Path(tmp))
+        runs = [closed_loop(solver, steps) for _ in range(repeats)]
+    return {k: float(np.median([run[k] for run in runs])) for k in runs[0] if k != "internal_each"}
+
+
+def serve(steps: int) -> int:
+    """One closed loop per line ``run`` on stdin, its figures as a JSON line on stdout.
+
+    ``benchmarks/mpc_c_bench.py`` interleaves these with its own runs, so both see the same
+    machine.
+    """
+    import json
+    import os
+
+    out = os.fdopen(os.dup(1), "w")  # acados' build and solver print to fd 1: send that to stderr
+    os.dup2(2, 1)
+    with tempfile.TemporaryDirectory() as tmp:
+        solver = acados_solver(Path(tmp))
+        print(json.dumps({"ready": True}), file=out, flush=True)
+        for line in sys.stdin:
+            if line.strip() != "run":
+                break
+            print(json.dumps(closed_loop(solver, steps)), file=out, flush=True)
+    return 0
 
 
 def main() -> int:
@@ -126,12 +155,24 @@ def main() -> int:
     ap.add_argument(
         "--hpipm-mode", default="SPEED_ABS", help="acados' HPIPM mode (BALANCE is its default)"
     )
+    ap.add_argument("--repeats", type=int, default=1, help="closed loops; medians over them")
+    ap.add_argument("--json", action="store_true", help="acados only: its figures as JSON")
+    ap.add_argument(
+        "--serve", action="store_true", help="acados only: a closed loop per 'run' line on stdin"
+    )
     args = ap.parse_args()
     global HPIPM_MODE
     HPIPM_MODE = args.hpipm_mode
+    if args.serve:
+        return serve(args.steps)
     craft = load_vessel("nmpc_benchmark").model
     print("acados: generating and compiling ...", file=sys.stderr)
-    ac = run_acados(args.steps)
+    ac = run_acados(args.steps, args.repeats)
+    if args.json:
+        import json
+
+        print(json.dumps(ac))
+        return 0
     print("rbk-sym rti ...", file=sys.stderr)
     import os
 

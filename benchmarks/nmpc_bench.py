@@ -6,57 +6,37 @@ Problem: see ``rbk_sym/closed_loop.py`` (6-DOF, 12 states, 6 inputs, N = 20, dt 
 Solvers: ipopt, fatrop, ``rti`` (HPIPM's OCP-QP API called directly, the linearization compiled
 and written into HPIPM's buffers) and ``rti-conic`` (the same HPIPM through CasADi's conic
 interface and CasADi's JIT), so the gain of the direct path is a ratio from the same run.
-Also times the RTI controller exported as C (qrqp QP, gcc -O2) per step.
+Also runs the C controller of ``rbk-sym mpc-c`` (HPIPM, gcc -O2) on the same closed loop.
 """
 
 from __future__ import annotations
 
 import argparse
 import shutil
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from rbk_sym import load_vessel  # noqa: E402
-from rbk_sym.mpc.closed_loop import BENCHMARK, benchmark_settings, run_closed_loop  # noqa: E402
-from rbk_sym.mpc.export import export_rti_c  # noqa: E402
-from rbk_sym.mpc.nmpc import NMPC  # noqa: E402
+from rbk_sym.mpc.closed_loop import benchmark_settings, run_closed_loop  # noqa: E402
 
 
-def c_rti_ms(steps: int) -> float | None:
+def c_rti(steps: int) -> dict | None:
+    """The closed loop of ``rbk-sym mpc-c``'s controller (casadi wheel's HPIPM, gcc -O2)."""
     if shutil.which("gcc") is None:
         return None
-    craft = load_vessel("nmpc_benchmark").model
-    ctrl = NMPC(craft.state_space("SX"), benchmark_settings("rti", jit=False))
+    import casadi as ca
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from mpc_c_bench import build, run_c
+
+    lib = str(Path(ca.__file__).parent)
     with tempfile.TemporaryDirectory() as tmp:
-        export_rti_c(ctrl.ocp, tmp)
-        exe = Path(tmp) / "rti"
-        subprocess.run(
-            [
-                "gcc",
-                "-std=c99",
-                "-O2",
-                f"{tmp}/rti_step.c",
-                f"{tmp}/rti_driver.c",
-                "-o",
-                str(exe),
-                "-lm",
-            ],
-            check=True,
-        )
-        stdin = " ".join(f"{v:.17g}" for v in np.r_[BENCHMARK["x0"], BENCHMARK["reference"]])
-        t0 = time.perf_counter()
-        subprocess.run(
-            [str(exe)], input=f"{stdin}\n{steps}\n", capture_output=True, text=True, check=True
-        )
-        return 1e3 * (time.perf_counter() - t0) / steps
+        exe = build("nmpc_benchmark", Path(tmp), [f"{lib}/include"], lib)
+        return run_c(exe, steps, lib)
 
 
 def main() -> int:
@@ -89,11 +69,12 @@ def main() -> int:
     print(f"rti, {2 * args.steps} steps: final position error {long['final_position_error']:.4f} m, heading "
           f"{long['final_heading_error_deg']:.4f} deg")  # fmt: skip
     if not args.no_c:
-        ms = c_rti_ms(200)
-        if ms is not None:
-            print(
-                f"exported C RTI (qrqp, gcc -O2): {ms:.3f} ms per step incl. process start, over 200 steps"
-            )
+        c = c_rti(args.steps)
+        if c is not None:
+            t = c["step_us"]
+            print(f"C controller (rbk-sym mpc-c, gcc -O2): median {t['median'] / 1e3:.3f} ms, max after "
+                  f"the first {t['max_after_first'] / 1e3:.3f} ms, cost {c['closed_loop_cost']:.6g}, "
+                  f"{figs['rti']['solve_ms']['median'] / (t['median'] / 1e3):.2f}x faster than Python rti")  # fmt: skip
     return 0
 
 

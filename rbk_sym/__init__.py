@@ -58,7 +58,6 @@ _LAZY = {
     "Ocp": "rbk_sym.mpc.ocp",
     "LinearMPC": "rbk_sym.mpc.lmpc",
     "acados_model": "rbk_sym.mpc.export",
-    "export_rti_c": "rbk_sym.mpc.export",
     "identify": "rbk_sym.identify.estimate",
     "run_verification": "rbk_sym.verify",
     "NumericalError": "rbk_sym.errors",
@@ -88,7 +87,7 @@ if TYPE_CHECKING:
     from rbk_sym.marine.linearize import CraftLinearModel, linearize
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
-    from rbk_sym.mpc.export import acados_model, export_rti_c
+    from rbk_sym.mpc.export import acados_model
     from rbk_sym.mpc.lmpc import LinearMPC
     from rbk_sym.mpc.nmpc import NMPC
     from rbk_sym.mpc.ocp import NMPCSettings, Ocp
@@ -141,7 +140,6 @@ __all__ = [
     "casadi_functions",
     "coriolis",
     "derive_sname",
-    "export_rti_c",
     "identify",
     "linearize",
     "linss",

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import shutil
-import subprocess
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -12,7 +10,7 @@ import pytest
 
 from rbk_sym import load_vessel
 from rbk_sym.mpc.closed_loop import BENCHMARK, U_MAX, benchmark_settings, run_closed_loop
-from rbk_sym.mpc.export import acados_model, export_rti_c
+from rbk_sym.mpc.export import acados_model
 from rbk_sym.mpc.lmpc import LinearMPC
 from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
 
@@ -146,28 +144,6 @@ def test_acados_model_export() -> None:
     np.testing.assert_allclose(np.array(impl), 0, atol=1e-12)
     with pytest.raises(ValueError, match="valid identifier"):
         acados_model(CRAFT, "bad name")
-
-
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
-def test_exported_c_controller_matches_python(tmp_path: Path) -> None:
-    s = benchmark_settings("rti", N=10, jit=False, rti_warmup=1)  # the C step is one QP
-    ctrl = NMPC(SS, s)
-    export_rti_c(ctrl.ocp, tmp_path)
-    exe = tmp_path / "rti"
-    subprocess.run(
-        ["gcc", "-std=c99", "-O1", str(tmp_path / "rti_step.c"), str(tmp_path / "rti_driver.c"), "-o", str(exe), "-lm"],
-        check=True, capture_output=True, text=True,
-    )  # fmt: skip
-    ref = BENCHMARK["reference"]
-    stdin = " ".join(f"{v:.17g}" for v in np.r_[np.zeros(12), ref]) + "\n3\n"
-    out = subprocess.run([str(exe)], input=stdin, capture_output=True, text=True, check=True).stdout
-    u_c = np.array([[float(v) for v in line.split()] for line in out.strip().splitlines()])
-    # Python: the same RTI steps, each from the predicted next state as the driver does.
-    x = np.zeros(12)
-    for k in range(3):
-        u_py, _ = ctrl.solve(x, ref)
-        np.testing.assert_allclose(u_c[k], u_py, rtol=1e-6, atol=1e-6 * 2000)
-        x = ctrl.last_plan[ctrl.ocp.nz + ctrl.ocp.nv : ctrl.ocp.nz + ctrl.ocp.nv + 12]
 
 
 # --- RTI's QP: HPIPM's OCP-QP API called directly, against CasADi's conic interface ---------

@@ -5,7 +5,8 @@
  * Dense matrices are column-major (CasADi's and HPIPM's convention): M[i + rows*j].
  */
 /* Usage: closed_loop [STEPS] [--trajectory]. The plant is the controller's model, RK4 with
- * 10 substeps a step; --trajectory adds the states, inputs and statuses. */
+ * 10 substeps a step; --trajectory adds the states, inputs, each step's time, QP
+ * iterations and status. */
 #define _POSIX_C_SOURCE 199309L
 #include "rbk_mpc.h"
 #include "rbk_mpc_model.h"
@@ -31,6 +32,10 @@ static const double R[NU * NU] = {1e-06, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-06, 0.
 static const char *const state_names[NX] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"};
 static const char *const status_names[] = {"SUCCESS", "MAX_ITER", "MIN_STEP", "NAN_SOL", "INCONS_EQ",
                                            "NONFINITE_PLAN", "NONFINITE_INPUT"};
+
+#ifdef CLOSED_LOOP_HOOK
+void closed_loop_hook(const rbk_mpc_solver *s, int step); /* a benchmark's: called after each step */
+#endif
 
 static rbk_mpc_solver solver;
 static union { double align; unsigned char bytes[RBK_MPC_WORK_SIZE]; } work;
@@ -160,7 +165,9 @@ static void report(int steps, int trajectory) {
             if (k) printf(", ");
             vector(U[k], NU);
         }
-        printf("], \"qp_iter\": ");
+        printf("], \"step_us_each\": ");
+        vector(step_us, steps);
+        printf(", \"qp_iter\": ");
         vector(qp_iter, steps);
         printf(", \"statuses\": [");
         for (k = 0; k < steps; k++) printf("%s\"%s\"", k ? ", " : "", status_names[status_of[k]]);
@@ -204,6 +211,9 @@ int main(int argc, char **argv) {
             fprintf(stderr, "closed_loop: error: step %d returned %d\n", k + 1, rc);
             return 1;
         }
+#ifdef CLOSED_LOOP_HOOK
+        closed_loop_hook(&solver, k);
+#endif
         rbk_mpc_get_info(&solver, &info);
         rbk_mpc_get_u0(&solver, U[k], NU);
         status_of[k] = rc >= RBK_MPC_NONFINITE_PLAN ? 2 + rc : (info.qp_status >= 0 ? info.qp_status : 3);
