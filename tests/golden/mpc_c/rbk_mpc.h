@@ -14,7 +14,8 @@ extern "C" {
 #endif
 
 /* Sizes. State x = [x, y, z, phi, theta, psi, u, v, w, p, q, r], input u = [X, Y, Z, K, M, N],
- * online parameters theta = [none]. */
+ * online parameters theta = [none]. SI units: m, rad, m/s, rad/s; N, N m (a thrust
+ * in N, an azimuth angle in rad); a current as speed m/s and direction rad. */
 #define RBK_MPC_NX 12
 #define RBK_MPC_NU 6
 #define RBK_MPC_NP 0
