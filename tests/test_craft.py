@@ -330,8 +330,9 @@ def test_shipped_vessels_load_and_cite_their_source() -> None:
         text = resources.files("rbk_sym").joinpath("vessels").joinpath(f"{name}.toml").read_text()
         assert "Source" in text or "Fossen" in text
         assert np.linalg.eigvalsh(v.model.M())[0] > 0
-    # The Otter's yaw inertia with added mass is otter.py's "m = 41.4" of its heading autopilot.
-    assert load_vessel("otter").model.M()[5, 5] == pytest.approx(41.4, abs=0.05)
+    # The Otter's yaw inertia with added mass: MSS otter.m's M(6,6) since its 2026 correction
+    # (PythonVehicleSimulator's heading autopilot still uses the old 41.4).
+    assert load_vessel("otter").model.M()[5, 5] == pytest.approx(40.044921875, rel=1e-12)
 
 
 def test_state_space_backends_agree(rng: np.random.Generator) -> None:

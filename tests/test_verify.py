@@ -174,9 +174,10 @@ def test_cli_writes_report_and_exit_codes(tmp_path: Path) -> None:
         capture_output=True, text=True, check=False,
     )  # fmt: skip
     assert r.returncode == 0, r.stderr
-    assert "16/16 checks passed" in r.stdout and "[16/16] seed_example" in r.stderr
+    n = len(CHECKS) + 1  # and the seed example
+    assert f"{n}/{n} checks passed" in r.stdout and f"[{n}/{n}] seed_example" in r.stderr
     d = json.loads((out / "verification.json").read_text())
-    assert d["passed"] and len(d["checks"]) == 16
+    assert d["passed"] and len(d["checks"]) == n
     md = (out / "verification.md").read_text()
     assert "| check | reference | sympy-exact | casadi-numeric |" in md and "$$" in md
     bad = tmp_path / "bad.toml"

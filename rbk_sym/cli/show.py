@@ -144,6 +144,10 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
         "position (m) and zyx Euler angles (rad) in {n} (default 0)",
     )
     six(s, "--tau", TAU_NAMES, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
+    s.add_argument(
+        "--mass-budget", action="store_true",
+        help="print the rigid body's components (mass, share, CG, inertia) and their sum",
+    )  # fmt: skip
     s.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(s, vessel="--vessel")
 
@@ -151,6 +155,13 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print the quantities of :func:`show_data`, as text or JSON."""
     vessel = load_vessel(args.vessel)
+    if args.mass_budget:
+        from rbk_sym.io.components_section import budget_text, mass_budget
+
+        budget = mass_budget(vessel.components, vessel.body)
+        print(json_dumps({"vessel": vessel.name, **budget}) if args.json
+              else budget_text(vessel.name, budget, vessel.components is None))  # fmt: skip
+        return 0
     data = show_data(vessel, args.nu, args.U, args.eta, args.tau)
     bad = [k for k, v in data.items() if not isinstance(v, str) and not np.all(np.isfinite(v))]
     if bad:

@@ -9,6 +9,8 @@ Format::
     radii_of_gyration = [10.0, 20.0, 5.0]  # R44, R55, R66 about the CG, m
     # or: inertia_cg = [[Ix, -Ixy, -Ixz], [-Ixy, Iy, -Iyz], [-Ixz, -Iyz, Iz]]  # kg m^2
     # optional: enforce_triangle_inequality = true (default)
+    # or instead of mass, r_bg and the inertia: [[rigid_body.components]] (hull, payload,
+    # ballast ...: solids or given mass properties; see rbk_sym.io.components_section)
 
 Optional sections (absent means zero), validated like the rigid body::
 
@@ -41,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.io.actuator_section import parse_actuators
+from rbk_sym.io.components_section import Component, body_from_components, parse_components
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
@@ -78,7 +81,14 @@ SHIPPED_VESSELS: tuple[str, ...] = tuple(
         if f.name.endswith(".toml")
     )
 )
-_RB_KEYS = {"mass", "r_bg", "radii_of_gyration", "inertia_cg", "enforce_triangle_inequality"}
+_RB_KEYS = {
+    "mass",
+    "r_bg",
+    "radii_of_gyration",
+    "inertia_cg",
+    "enforce_triangle_inequality",
+    "components",
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,6 +106,8 @@ class Vessel:
     shipped: str = ""
     #: The ``[[actuators]]`` of the file (None without that section).
     actuators: Actuators | None = None
+    #: The ``[[rigid_body.components]]`` the body was combined from (None: given directly).
+    components: tuple[Component, ...] | None = None
 
     @property
     def model(self) -> MarineCraft:
@@ -114,9 +126,25 @@ def _require_keys(table: dict[str, Any], allowed: set[str], required: set[str], 
         raise ValueError(f"{where}{missing[0]}: missing required key")
 
 
-def _parse_rigid_body(rb: Any) -> RigidBody:
+def _parse_rigid_body(rb: Any) -> tuple[RigidBody, tuple[Component, ...] | None]:
     if not isinstance(rb, dict):
         raise ValueError("rigid_body: must be a table ([rigid_body])")
+    if "components" in rb:
+        direct = sorted(set(rb) & {"mass", "r_bg", "radii_of_gyration", "inertia_cg"})
+        if direct:
+            raise ValueError(
+                f"rigid_body.{direct[0]}: not with components (the body follows from them)"
+            )
+        _require_keys(rb, _RB_KEYS, set(), "rigid_body.")
+        triangle = rb.get("enforce_triangle_inequality", True)
+        if not isinstance(triangle, bool):
+            raise ValueError("rigid_body.enforce_triangle_inequality: must be true or false")
+        parts = parse_components(rb["components"])
+        return body_from_components(parts, triangle), parts
+    return _direct_body(rb), None
+
+
+def _direct_body(rb: dict[str, Any]) -> RigidBody:
     _require_keys(rb, _RB_KEYS, {"mass", "r_bg"}, "rigid_body.")
     has_r, has_i = "radii_of_gyration" in rb, "inertia_cg" in rb
     if has_r == has_i:
@@ -267,7 +295,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         description = data.get("description", "")
         if not isinstance(description, str):
             raise ValueError("description: must be a string")
-        body = _parse_rigid_body(data["rigid_body"])
+        body, parts = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
         _check_derived(craft if craft is not None else MarineCraft(body))
         actuators = parse_actuators(data["actuators"]) if "actuators" in data else None
@@ -277,7 +305,9 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         raise ValueError(f"{source}: {e}") from None
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
-    return Vessel(name, body, source, description, craft, triangle, actuators=actuators)
+    return Vessel(
+        name, body, source, description, craft, triangle, actuators=actuators, components=parts
+    )
 
 
 def _check_derived(craft: MarineCraft) -> None:

@@ -33,6 +33,22 @@ def _parallel_axis(x: Ctx) -> list[Claim]:
     ]
 
 
+def _composite(x: Ctx) -> list[Claim]:
+    """Two parts: the chapter's body and a second of free mass, CG and symmetric inertia."""
+    md, b = x.model, x.b
+    m1, r1, I1 = x.mri
+    h = [x.theta_h[i] for i in range(7)]
+    m2, r2 = h[0] * h[0], x.c  # a mass >= 0, so the total never vanishes in the samples
+    I2 = b.matrix([[h[1], h[4], h[5]], [h[4], h[2], h[6]], [h[5], h[6], h[3]]])
+    m, r, I_g = md.combine([m1, m2], [r1, r2], [I1, I2])
+    return [
+        eq("I_b of the whole = I_b of part 1 + I_b of part 2 (about the CO)",
+           md.I_b(m, r, I_g), md.I_b(m1, r1, I1) + md.I_b(m2, r2, I2)),
+        eq("M_RB of the whole = M_RB of part 1 + M_RB of part 2",
+           md.M_RB(m, r, I_g), md.M_RB(m1, r1, I1) + md.M_RB(m2, r2, I2)),
+    ]  # fmt: skip
+
+
 def _M_RB_transform(x: Ctx) -> list[Claim]:
     md = x.model
     return [eq("H^T M_RB^CG H = Property 3.1", md.M_RB(*x.mri), md.M_RB_property31(*x.mri))]
@@ -309,6 +325,9 @@ CHECKS: tuple[Check, ...] = (
     Check("parallel_axis", "Parallel-axis theorem", "Theorem 3.1, (3.36) = (3.37)",
           r"\mathbf{I}_b = \mathbf{I}_g - m\mathbf{S}^2(\mathbf{r}_{bg}) = \mathbf{I}_g + m(\mathbf{r}_{bg}^\top\mathbf{r}_{bg}\mathbf{I}_3 - \mathbf{r}_{bg}\mathbf{r}_{bg}^\top) = (3.37)",
           _parallel_axis),
+    Check("composite_body", "A body from its parts: inertias about the CO add", "Theorem 3.1 on a sum of parts",
+          r"m = \sum m_i, \; \mathbf{r}_{bg} = \tfrac{1}{m}\sum m_i\mathbf{r}_i, \; \mathbf{I}_g = \sum \left(\mathbf{I}_i - m_i\mathbf{S}^2(\mathbf{r}_i - \mathbf{r}_{bg})\right) \Rightarrow \mathbf{M}_{RB} = \sum \mathbf{M}_{RB,i}",
+          _composite),
     Check("M_RB_transform", "M_RB about the CO", "Section 3.2, Property 3.1",
           r"\mathbf{H}^\top\mathbf{M}_{RB}^{CG}\mathbf{H} = \begin{bmatrix} m\mathbf{I}_3 & -m\mathbf{S}(\mathbf{r}_{bg}) \\ m\mathbf{S}(\mathbf{r}_{bg}) & \mathbf{I}_b \end{bmatrix}",
           _M_RB_transform),

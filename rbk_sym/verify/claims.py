@@ -14,6 +14,7 @@ from rbk_sym.backend import Backend, Expr
 from rbk_sym.marine.regressor import regressor_full
 from rbk_sym.rigid import sname as _s
 from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.composite import combine
 from rbk_sym.rigid.coriolis import (
     C_RB_CG,
     C_RB_block_form,
@@ -43,6 +44,7 @@ class Model:
     M_RB_CG: Callable[..., Expr] = M_RB_CG
     M_RB: Callable[..., Expr] = M_RB
     M_RB_property31: Callable[..., Expr] = M_RB_property31
+    combine: Callable[..., Expr] = combine
     C_RB_CG: Callable[..., Expr] = C_RB_CG
     C_RB_rbody: Callable[..., Expr] = C_RB_rbody
     C_RB_block_form: Callable[..., Expr] = C_RB_block_form

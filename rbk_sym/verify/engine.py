@@ -124,7 +124,7 @@ def _entries(x: Any) -> list[sp.Expr]:
 
 def _zero(e: sp.Expr) -> bool:
     e = sp.expand(e)
-    return e == 0 or sp.simplify(e) == 0
+    return e == 0 or sp.cancel(e) == 0 or sp.simplify(e) == 0  # cancel: rational functions
 
 
 def _sympy_claim(cl: Claim, vessel: bool) -> tuple[bool, str]:
