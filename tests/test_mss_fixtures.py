@@ -10,7 +10,10 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
+from rbk_sym.backend import NUMPY
+from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "mss"
@@ -31,3 +34,40 @@ def test_the_otters_inertia_is_otter_m_s() -> None:
     np.testing.assert_allclose(v.body.M_RB(), M_ref - M_A, rtol=0, atol=1e-12 * np.abs(M_ref).max())
     assert [c.name for c in v.components or ()] == ["hull", "payload"]
     assert abs(v.body.I_g[0, 0] - 10.65103875) < 1e-9  # about the CG of hull and payload
+
+
+def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
+    """otter.m's x_dot = [nu_dot; eta_dot] (x = [nu; eta], shaft speeds n), no current.
+
+    Thrust k n|n| from the shaft speed; nu_dot to 1e-9 relative. eta_dot is not compared:
+    otter.m's kinematics use the attitude less its trim (the Otter file says so).
+    """
+    ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
+    v = load_vessel("otter")
+    assert v.model.crossflow is not None
+    assert v.model.crossflow.draft == ref["draft"] and v.model.crossflow.cd == ref["cd_hoerner"]
+    acts = v.actuators
+    assert acts is not None
+    scale = np.abs(np.asarray(ref["xdot"])[:, :6]).max(axis=0)
+    worst = 0.0
+    for x_mss, n, xdot in zip(ref["x"], ref["n"], ref["xdot"], strict=True):
+        nu, eta = np.asarray(x_mss[:6]), np.asarray(x_mss[6:])
+        thrust = [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]
+        tau = np.asarray(acts.tau(NUMPY, thrust), dtype=float).ravel()
+        ours = np.asarray(v.model.xdot(np.r_[eta, nu], tau), dtype=float).ravel()[6:]
+        worst = max(worst, float(np.max(np.abs(ours - np.asarray(xdot[:6])) / scale)))
+    assert worst < 1e-9, worst
+
+
+def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str]) -> None:
+    ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
+    acts = load_vessel("otter").actuators
+    assert acts is not None
+    for k in range(0, 500, 125):
+        x_mss, n, xdot = ref["x"][k], ref["n"][k], ref["xdot"][k]
+        tau = np.asarray(acts.tau(NUMPY, [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]), dtype=float).ravel()
+        argv = ["show", "--vessel", "otter", "--json", "--nu", *map(repr, x_mss[:6]),
+                "--eta", *map(repr, x_mss[6:]), "--tau", *map(repr, tau.tolist())]  # fmt: skip
+        assert main(argv) == 0
+        got = np.asarray(json.loads(capsys.readouterr().out)["nudot"])
+        np.testing.assert_allclose(got, xdot[:6], rtol=1e-9, atol=1e-9 * np.abs(xdot[:6]).max())

@@ -21,6 +21,9 @@ Optional sections (absent means zero), validated like the rigid body::
                           # kind = "surface": displaced_volume (m^3), waterplane_area (m^2),
                           #   GM_T, GM_L (m), r_bf (m, centre of flotation [x, y]), rho (kg/m^3)
                           # kind = "linear": G (6x6, symmetric; g = G eta about the CO)
+                          # surface, linear: payload_mass, payload_position (its weight on
+                          #   the springs as MSS otter.m applies it; rbk_sym.marine.restoring)
+    [crossflow_drag]      # strip theory; see rbk_sym.io.crossflow_section
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
     [[actuators]]         # thrusters and propellers, one table each; see
                           # rbk_sym.io.actuator_section
@@ -44,6 +47,7 @@ import numpy as np
 
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import Component, body_from_components, parse_components
+from rbk_sym.io.crossflow_section import parse_crossflow
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
@@ -71,6 +75,7 @@ _TOP_KEYS = {
     "restoring": False,
     "current": False,
     "actuators": False,
+    "crossflow_drag": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
 #: The shipped vessels by name: the ``vessels/*.toml`` of the package.
@@ -231,6 +236,20 @@ def _missing(field: str) -> float:
     raise ValueError(f"{field}: missing required key")
 
 
+_PAYLOAD = ("payload_mass", "payload_position")
+
+
+def _payload(t: dict[str, Any]) -> tuple[float, np.ndarray] | None:
+    """A payload's weight on the springs (MSS otter.m's trim), or None."""
+    given = [k for k in _PAYLOAD if k in t]
+    if not given:
+        return None
+    if len(given) == 1:
+        raise ValueError(f"restoring.{given[0]}: give payload_mass and payload_position together")
+    m = check_mass(t["payload_mass"], "restoring.payload_mass")
+    return m, check_vector(t["payload_position"], 3, "restoring.payload_position")
+
+
 def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     kind = t.get("kind")
     if kind == "submerged":
@@ -242,7 +261,7 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
     if kind == "surface":
         need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
-        _require_keys(t, need | {"kind", "rho", "g"}, need, "restoring.")
+        _require_keys(t, need | {"kind", "rho", "g", *_PAYLOAD}, need, "restoring.")
         vals = {
             k: _positive(t, k, "restoring")
             for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
@@ -258,15 +277,18 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         G = G_surface(
             rho, g, vals["displaced_volume"], vals["waterplane_area"], vals["GM_T"], vals["GM_L"], r
         )
-        return Surface(G)
+        return Surface(G, _payload(t), g)
     if kind == "linear":
-        _require_keys(t, {"kind", "G"}, {"G"}, "restoring.")
-        return Surface(check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G"))
+        _require_keys(t, {"kind", "G", *_PAYLOAD}, {"G"}, "restoring.")
+        G = check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G")
+        return Surface(G, _payload(t))
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
-    if not any(k in data for k in ("added_mass", "damping", "restoring", "current")):
+    if not any(
+        k in data for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag")
+    ):
         return None
     kw: dict[str, Any] = {}
     if (t := _table(data, "added_mass")) is not None:
@@ -278,6 +300,8 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if (t := _table(data, "current")) is not None:
         _require_keys(t, {"velocity_ned"}, {"velocity_ned"}, "current.")
         kw["v_c_ned"] = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
+    if "crossflow_drag" in data:
+        kw["crossflow"] = parse_crossflow(data["crossflow_drag"])
     return MarineCraft(body, **kw)
 
 

@@ -89,6 +89,16 @@ def vessel_toml(
         ]
     elif isinstance(rs, Surface):
         out += ["", "[restoring]", 'kind = "linear"', f"G = {_mat(rs.G)}"]
+        if rs.payload is not None:
+            out += [
+                f"payload_mass = {_num(rs.payload[0])}",
+                f"payload_position = {_vec(rs.payload[1])}",
+            ]
     if np.any(craft.v_c_ned):
         out += ["", "[current]", f"velocity_ned = {_vec(craft.v_c_ned)}"]
+    cf = craft.crossflow
+    if cf is not None:
+        out += ["", "[crossflow_drag]", f"length = {_num(cf.length)}", f"draft = {_num(cf.draft)}",
+                f"cd = {_num(cf.cd)}", f"strips = {cf.strips}", f"rho = {_num(cf.rho)}",
+                f"heave_pitch = {'true' if cf.heave_pitch else 'false'}"]  # fmt: skip
     return "\n".join(out) + "\n"

@@ -64,6 +64,17 @@ class Actuator:
             raise ValueError(f"actuators.{self.name}: no thrust coefficient for this direction")
         return float(np.sign(f) * np.sqrt(abs(f) / k))
 
+    def thrust(self, n: float) -> float:
+        """The thrust at shaft speed ``n``: ``k n|n|`` within the thrust limits (N).
+
+        ``k_pos`` forward, ``k_neg`` astern; beyond the limits it saturates, as MSS ``otter.m``
+        saturates the shaft speed.
+        """
+        k = self.k_pos if n > 0 else self.k_neg
+        if self.k_pos <= 0 or self.k_neg <= 0:
+            raise ValueError(f"actuators.{self.name}: no thrust coefficients (k_pos, k_neg)")
+        return float(np.clip(k * n * abs(n), self.thrust_min, self.thrust_max))
+
 
 @dataclass(frozen=True)
 class Actuators:

@@ -32,6 +32,7 @@ import numpy as np
 
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
+from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
@@ -76,6 +77,7 @@ class MarineCraft:
     d_quad: np.ndarray = field(default_factory=lambda: np.zeros(6))
     restoring: Submerged | Surface | None = None
     v_c_ned: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    crossflow: CrossFlow | None = None
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -112,7 +114,7 @@ class MarineCraft:
             W = rs.weight * m / self.body.m if online is not None and online.rigid else rs.weight
             return g_submerged(W, rs.buoyancy, r, b.const(rs.r_bb), R)
         if isinstance(rs, Surface):
-            return b.const(rs.G) @ self._eta_small(b, pos, R)
+            return rs.force(b, self._eta_small(b, pos, R), R)
         return b.vector([0] * 6)
 
     def _eta_small(self, b: Backend, pos: Expr, R: Expr) -> Expr:
@@ -124,7 +126,10 @@ class MarineCraft:
     def forces(
         self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr, online: Online | None = None
     ) -> tuple[Expr, Expr]:
-        """``(rhs, nu_c)``: ``rhs = tau - C_RB(nu_r) nu_r - C_A(nu_r) nu_r - D(nu_r) nu_r - g``."""
+        """``(rhs, nu_c)``: ``rhs = tau - (C_RB + C_A)(nu_r) nu_r - D(nu_r) nu_r + f_cf - g``.
+
+        ``f_cf`` is the strip-theory cross-flow drag (:mod:`rbk_sym.marine.crossflow`), if any.
+        """
         m, r, I_g = self.rigid(b, online)
         nu_c = self.nu_c(b, R, online)
         nu_r = b.as_vector(nu, 6) - nu_c
@@ -133,6 +138,8 @@ class MarineCraft:
             rhs = rhs - C_A(b.const(self.M_A), nu_r) @ nu_r
         if np.any(self.D != 0) or np.any(self.d_quad != 0):
             rhs = rhs - damping(b.const(self.D), b.const(self.d_quad), nu_r)
+        if self.crossflow is not None:
+            rhs = rhs + self.crossflow.force(b, nu_r)
         if self.restoring is not None:
             rhs = rhs - self.restoring_force(b, pos, R, online)
         return rhs, nu_c

@@ -3,20 +3,29 @@
 ``theta = [pi; theta_h]``: the ten inertial parameters of :mod:`rbk_sym.rigid.regressor`, then
 the hydrodynamic ones a :class:`Structure` selects (Fossen 2021, Ch. 6 and 4): added mass
 (``M_A nu_dot + C_A(nu) nu``, Theorem 3.2), linear and quadratic damping, and restoring
-forces. Identification takes ``nu`` as the velocity relative to the water (no current).
+forces; then, where the craft has them, the strip-theory cross-flow drag (linear in its
+``C_d``) and a payload's weight on the springs (linear in its mass). Identification takes ``nu``
+as the velocity relative to the water (no current).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rbk_sym.backend import NUMPY, Backend, Expr, backend_for
 from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx
-from rbk_sym.marine.restoring import GRAVITY, Submerged, Surface, g_submerged_moments
+from rbk_sym.marine.restoring import (
+    GRAVITY,
+    Submerged,
+    Surface,
+    g_submerged_moments,
+    payload_weight,
+)
 from rbk_sym.rigid.regressor import PI_NAMES, body_from_pi, linear_jacobian, pi_from_body, tau_RB_pi
 
 __all__ = [
@@ -50,6 +59,10 @@ class Structure:
     linear_damping: str = "diagonal"
     quadratic_damping: bool = True
     restoring: str = "none"
+    #: the cross-flow drag's geometry (its ``C_d`` is a parameter), or none
+    crossflow: CrossFlow | None = None
+    #: where a payload's weight acts on the springs (its mass is a parameter), or none
+    payload_position: tuple[float, float, float] | None = None
 
     def __post_init__(self) -> None:
         """Refuse unknown structure names."""
@@ -74,9 +87,14 @@ class Structure:
         )
 
     @property
+    def n_extra(self) -> int:
+        """``C_d`` of the cross-flow drag and the payload mass, where the structure has them."""
+        return int(self.crossflow is not None) + int(self.payload_position is not None)
+
+    @property
     def n_hydro(self) -> int:
         """Number of hydrodynamic parameters."""
-        return sum(self.sizes)
+        return sum(self.sizes) + self.n_extra
 
     @property
     def n_params(self) -> int:
@@ -86,7 +104,7 @@ class Structure:
     @property
     def needs_eta(self) -> bool:
         """True when the restoring forces need the pose ``eta``."""
-        return self.restoring != "none"
+        return self.restoring != "none" or self.payload_position is not None
 
     def names(self) -> tuple[str, ...]:
         """All parameter names: ``pi``, then ``M_Aij``, ``Dij``, ``Dq_i``, restoring (1-based)."""
@@ -98,6 +116,8 @@ class Structure:
             out += ["W-B", "Wx_g-Bx_b", "Wy_g-By_b", "Wz_g-Bz_b"]
         elif self.restoring == "surface":
             out += [f"G{i + 1}{j + 1}" for i, j in SURFACE_ENTRIES]
+        out += ["C_d"] if self.crossflow is not None else []
+        out += ["m_payload"] if self.payload_position is not None else []
         return tuple(out)
 
     def added_mass_entries(self) -> tuple[tuple[int, int], ...]:
@@ -121,12 +141,16 @@ class Structure:
                 return "none"
             return "diagonal" if not np.any(A - np.diag(np.diag(A))) else full
 
-        restoring = {Submerged: "submerged", Surface: "surface"}.get(type(craft.restoring), "none")
+        rs = craft.restoring
+        restoring = {Submerged: "submerged", Surface: "surface"}.get(type(rs), "none")
+        payload = rs.payload if isinstance(rs, Surface) else None
         return cls(
             kind(craft.M_A, "symmetric"),
             kind(craft.D, "full"),
             bool(np.any(craft.d_quad)),
             restoring,
+            craft.crossflow,
+            None if payload is None else tuple(float(x) for x in payload[1]),  # type: ignore[arg-type]
         )
 
 
@@ -175,6 +199,18 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
             out = out + g_submerged_moments(g_th[0], b.segment(g_th, 1, 4), Rzyx(e[3], e[4], e[5]))
         else:
             out = out + matrix_from_entries(b, SURFACE_ENTRIES, g_th, True) @ e
+        k += ng
+    if st.crossflow is not None:  # a force on the right-hand side: minus here
+        assert th is not None
+        out = out - th[k] * replace(st.crossflow, cd=1.0).force(b, nu)
+        k += 1
+    if st.payload_position is not None:
+        if eta is None:
+            raise ValueError("eta: the payload's weight needs [x, y, z, phi, theta, psi]")
+        e = b.as_vector(eta, 6)
+        R = Rzyx(e[3], e[4], e[5])
+        assert th is not None
+        out = out - th[k] * payload_weight(b, np.asarray(st.payload_position), R)
     return out
 
 
@@ -225,6 +261,15 @@ def theta_from_craft(craft: MarineCraft, st: Structure) -> np.ndarray:
         out += [float(rs.G[i, j]) for i, j in SURFACE_ENTRIES]
     elif st.restoring != "none" or rs is not None:
         raise ValueError(f"restoring: the vessel's and the structure's ({st.restoring}) differ")
+    if (st.crossflow is None) != (craft.crossflow is None):
+        raise ValueError("crossflow_drag: the vessel's and the structure's differ")
+    if craft.crossflow is not None:
+        out.append(craft.crossflow.cd)
+    payload = rs.payload if isinstance(rs, Surface) else None
+    if (st.payload_position is None) != (payload is None):
+        raise ValueError("restoring.payload_mass: the vessel's and the structure's differ")
+    if payload is not None:
+        out.append(payload[0])
     return np.array(out)
 
 
@@ -258,13 +303,20 @@ def craft_from_theta(
         B = W - theta[k]
         r_bb = (W * np.asarray(body.r_bg, dtype=float) - theta[k + 1 : k + 4]) / B
         restoring = Submerged(float(W), float(B), r_bb)
-    elif st.restoring == "surface":
-        restoring = Surface(
-            np.asarray(
-                matrix_from_entries(NUMPY, SURFACE_ENTRIES, theta[k : k + 6], True), dtype=float
-            )
-        )
+    kg = k  # the restoring parameters
+    k += st.sizes[3]
+    crossflow = None
+    if st.crossflow is not None:
+        crossflow = replace(st.crossflow, cd=float(theta[k]))
+        k += 1
+    if st.restoring == "surface":
+        G = matrix_from_entries(NUMPY, SURFACE_ENTRIES, theta[kg : kg + 6], True)
+        payload = None
+        if st.payload_position is not None:
+            payload = (float(theta[k]), np.asarray(st.payload_position, dtype=float))
+        restoring = Surface(np.asarray(G, dtype=float), payload)
     v_c = prior.v_c_ned if prior is not None else np.zeros(3)
     return MarineCraft(
-        body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring, v_c_ned=v_c
-    )
+        body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
+        v_c_ned=v_c, crossflow=crossflow,
+    )  # fmt: skip

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rbk_sym.backend import Expr, backend_for
+from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.rigid.skew import H, S
 
 __all__ = [
@@ -89,6 +89,32 @@ class Submerged:
 
 @dataclass(frozen=True)
 class Surface:
-    """A floating surface vessel: ``g = G eta`` with the 6x6 ``G`` of :func:`G_surface`."""
+    """A floating surface vessel: ``g = G eta`` with the 6x6 ``G`` of :func:`G_surface`.
+
+    ``payload`` (mass kg, position m in {b}): a weight the springs were not set for, applied as
+    MSS ``otter.m`` applies its payload (the trim ``G eta_0 = g_0``): ``g`` less its heave
+    force and roll and pitch moments, ``R^T [0, 0, m g]`` and ``S(r_p) R^T [0, 0, m g]``.
+    """
 
     G: np.ndarray
+    payload: tuple[float, np.ndarray] | None = None
+    g: float = GRAVITY
+
+    def force(self, b: Backend, eta: Expr, R: Expr) -> Expr:
+        """``g(eta)`` (N, N m) from the pose ``eta`` (Euler angles) and its rotation ``R``."""
+        spring = b.const(self.G) @ eta
+        if self.payload is None:
+            return spring
+        m, r_p = self.payload
+        return spring - m * payload_weight(b, r_p, R, self.g)
+
+
+def payload_weight(b: Backend, r_p: np.ndarray, R: Expr, g: float = GRAVITY) -> Expr:
+    """Per kg of payload at ``r_p``: heave force, roll and pitch moments of ``R^T [0, 0, g]``.
+
+    ``[0, 0, f_z, (S(r_p) f)_x, (S(r_p) f)_y, 0]`` with ``f = R^T [0, 0, g]`` (MSS ``otter.m``'s
+    trim ``G eta_0 = g_0``, rows 3 to 5).
+    """
+    f = R.T @ b.vector([0, 0, g])
+    moment = S(b.const(r_p)) @ f
+    return b.vector([0, 0, f[2], moment[0], moment[1], 0])

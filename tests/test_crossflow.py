@@ -1,0 +1,76 @@
+"""Strip-theory cross-flow drag and a payload's weight on the springs (the Otter's, MSS otter.m)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rbk_sym.backend import NUMPY
+from rbk_sym.io.vessel import load_vessel, parse_vessel
+from rbk_sym.io.writer import vessel_toml
+from rbk_sym.marine.crossflow import CrossFlow
+from rbk_sym.marine.kinematics import Rzyx
+
+CF = CrossFlow(length=2.0, draft=0.2, cd=1.1, rho=1000.0, strips=20)
+
+
+def test_pure_sway_and_pure_heave_by_hand() -> None:
+    k = 0.5 * 1000.0 * 0.2 * 1.1 * 0.1  # per station: rho T C_d dx / 2
+    f = np.asarray(CF.force(NUMPY, [0, 0.7, 0, 0, 0, 0]), dtype=float).ravel()
+    np.testing.assert_allclose(f, [0, -21 * k * 0.49, 0, 0, 0, 0], atol=1e-12)  # 21 stations
+    f = np.asarray(CF.force(NUMPY, [0, 0, -0.3, 0, 0, 0]), dtype=float).ravel()
+    np.testing.assert_allclose(f, [0, 0, 21 * k * 0.09, 0, 0, 0], atol=1e-12)
+
+
+def test_a_yaw_rate_gives_a_yaw_moment_and_no_sway_force() -> None:
+    r = 0.4
+    xs = np.linspace(-1.0, 1.0, 21)
+    k = 0.5 * 1000.0 * 0.2 * 1.1 * 0.1
+    f = np.asarray(CF.force(NUMPY, [0, 0, 0, 0, 0, r]), dtype=float).ravel()
+    assert abs(f[1]) < 1e-12
+    assert f[5] == pytest.approx(-k * np.sum(xs * np.abs(xs * r) * xs * r), rel=1e-12)
+    assert f[5] < 0  # it damps the turn
+
+
+def test_heave_and_pitch_damp_a_pitch_rate_as_mss_sums_them() -> None:
+    """q > 0 lifts the bow: the drag pitches it back (M < 0). MSS's written form, w + x q with
+    +x dZ, gives the same sums over its symmetric stations."""
+    q, w = 0.5, 0.3
+    f = np.asarray(CF.force(NUMPY, [0, 0, 0, 0, q, 0]), dtype=float).ravel()
+    assert f[4] < 0
+    xs = -1.0 + 0.1 * np.arange(21)
+    k = 0.5 * 1000.0 * 0.2 * 1.1 * 0.1
+    U = np.abs(w + xs * q) * (w + xs * q)
+    f = np.asarray(CF.force(NUMPY, [0, 0, w, 0, q, 0]), dtype=float).ravel()
+    assert f[2] == pytest.approx(-k * U.sum(), rel=1e-12)
+    assert f[4] == pytest.approx(-k * (xs * U).sum(), rel=1e-12)
+
+
+def test_the_otters_payload_weight_and_drag_survive_a_round_trip_through_a_file() -> None:
+    otter = load_vessel("otter")
+    again = parse_vessel(vessel_toml(otter.name, otter.model))
+    eta = np.r_[0.1, -0.2, 0.03, 0.05, -0.04, 0.3]
+    nu = np.r_[1.0, 0.2, -0.1, 0.05, 0.02, 0.1]
+    R = np.asarray(Rzyx(*eta[3:]), dtype=float)
+    a, _ = otter.model.forces(NUMPY, eta[:3], R, nu, np.zeros(6))
+    b, _ = again.model.forces(NUMPY, eta[:3], R, nu, np.zeros(6))
+    np.testing.assert_allclose(np.asarray(b, float), np.asarray(a, float), rtol=1e-12, atol=1e-12)
+
+
+BASE = 'name = "v"\n[rigid_body]\nmass = 80.0\nr_bg = [0.0, 0.0, 0.0]\nradii_of_gyration = [0.4, 0.5, 0.5]\n'
+
+
+@pytest.mark.parametrize(
+    ("section", "message"),
+    [
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\n", "crossflow_drag.cd: missing"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = -0.2\ncd = 1.0\n", "crossflow_drag.draft: must be finite and > 0"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nstrips = 0\n", "crossflow_drag.strips: must be an integer"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nbeam = 1\n", "crossflow_drag.beam: unknown key"),
+        ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = 25.0\n", "restoring.payload_mass: give payload_mass and payload_position"),
+        ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = -1.0\npayload_position = [0, 0, 0]\n", "restoring.payload_mass: must be finite and > 0"),
+    ],
+)  # fmt: skip
+def test_bad_sections_name_the_field(section: str, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        parse_vessel(BASE + section, "v.toml")
