@@ -65,7 +65,9 @@ def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str]) -> None
     assert acts is not None
     for k in range(0, 500, 125):
         x_mss, n, xdot = ref["x"][k], ref["n"][k], ref["xdot"][k]
-        tau = np.asarray(acts.tau(NUMPY, [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]), dtype=float).ravel()
+        tau = np.asarray(
+            acts.tau(NUMPY, [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]), dtype=float
+        ).ravel()
         argv = ["show", "--vessel", "otter", "--json", "--nu", *map(repr, x_mss[:6]),
                 "--eta", *map(repr, x_mss[6:]), "--tau", *map(repr, tau.tolist())]  # fmt: skip
         assert main(argv) == 0
