@@ -73,3 +73,32 @@ def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str]) -> None
         assert main(argv) == 0
         got = np.asarray(json.loads(capsys.readouterr().out)["nudot"])
         np.testing.assert_allclose(got, xdot[:6], rtol=1e-9, atol=1e-9 * np.abs(xdot[:6]).max())
+
+
+def test_the_supply_vessel_is_supply_m() -> None:
+    """MSS supply.m (the linear DP model): x_dot at 500 random states, and 60 s from rest."""
+    ref = json.loads((FIXTURES / "supply_xdot.json").read_text())
+    craft = load_vessel("supply").model
+    assert not craft.coriolis
+    X = np.asarray(ref["xdot"])
+    scale = np.abs(X).max(axis=0)
+    for x, tau, xdot in zip(ref["x"], ref["tau"], ref["xdot"], strict=True):
+        t6 = np.array([tau[0], tau[1], 0, 0, 0, tau[2]])
+        ours = np.asarray(
+            craft.xdot_reduced(np.asarray(x), t6[[0, 1, 5]], "3dof"), dtype=float
+        ).ravel()
+        assert np.all(np.abs(ours - np.asarray(xdot)) <= 1e-9 * scale), (x, ours, xdot)
+
+
+def test_a_60_s_manoeuvre_of_the_supply_vessel_ends_where_supply_m_s_does(capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    ref = json.loads((FIXTURES / "supply_xdot.json").read_text())
+    X, Y, N = ref["tau_60s"]
+    argv = ["simulate", "--vessel", "supply", "--T", "60", "--json", "--nu0", *["0"] * 6,
+            "--tau", repr(X), repr(Y), "0", "0", "0", repr(N)]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    x, y, psi = d["eta"][0], d["eta"][1], d["eta"][5]
+    u, v, r = d["nu"][0], d["nu"][1], d["nu"][5]
+    x_ref = ref["x_60s"]
+    assert abs(x - x_ref[0]) < 1e-6 and abs(y - x_ref[1]) < 1e-6, (x, y, x_ref)
+    np.testing.assert_allclose([psi, u, v, r], [x_ref[2], *x_ref[3:]], rtol=1e-8, atol=1e-10)

@@ -23,7 +23,8 @@ Optional sections (absent means zero), validated like the rigid body::
                           # kind = "linear": G (6x6, symmetric; g = G eta about the CO)
                           # surface, linear: payload_mass, payload_position (its weight on
                           #   the springs as MSS otter.m applies it; rbk_sym.marine.restoring)
-    [crossflow_drag]      # strip theory; see rbk_sym.io.crossflow_section
+    [crossflow_drag]      # strip theory; see rbk_sym.io.model_sections
+    [model]               # coriolis = false: the linear DP model (rbk_sym.io.model_sections)
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
     [[actuators]]         # thrusters and propellers, one table each; see
                           # rbk_sym.io.actuator_section
@@ -47,7 +48,7 @@ import numpy as np
 
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import Component, body_from_components, parse_components
-from rbk_sym.io.crossflow_section import parse_crossflow
+from rbk_sym.io.model_sections import PAYLOAD_KEYS, parse_crossflow, parse_model, parse_payload
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
@@ -76,6 +77,7 @@ _TOP_KEYS = {
     "current": False,
     "actuators": False,
     "crossflow_drag": False,
+    "model": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
 #: The shipped vessels by name: the ``vessels/*.toml`` of the package.
@@ -236,20 +238,6 @@ def _missing(field: str) -> float:
     raise ValueError(f"{field}: missing required key")
 
 
-_PAYLOAD = ("payload_mass", "payload_position")
-
-
-def _payload(t: dict[str, Any]) -> tuple[float, np.ndarray] | None:
-    """A payload's weight on the springs (MSS otter.m's trim), or None."""
-    given = [k for k in _PAYLOAD if k in t]
-    if not given:
-        return None
-    if len(given) == 1:
-        raise ValueError(f"restoring.{given[0]}: give payload_mass and payload_position together")
-    m = check_mass(t["payload_mass"], "restoring.payload_mass")
-    return m, check_vector(t["payload_position"], 3, "restoring.payload_position")
-
-
 def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     kind = t.get("kind")
     if kind == "submerged":
@@ -261,7 +249,7 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
     if kind == "surface":
         need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
-        _require_keys(t, need | {"kind", "rho", "g", *_PAYLOAD}, need, "restoring.")
+        _require_keys(t, need | {"kind", "rho", "g", *PAYLOAD_KEYS}, need, "restoring.")
         vals = {
             k: _positive(t, k, "restoring")
             for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
@@ -277,17 +265,18 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         G = G_surface(
             rho, g, vals["displaced_volume"], vals["waterplane_area"], vals["GM_T"], vals["GM_L"], r
         )
-        return Surface(G, _payload(t), g)
+        return Surface(G, parse_payload(t), g)
     if kind == "linear":
-        _require_keys(t, {"kind", "G", *_PAYLOAD}, {"G"}, "restoring.")
+        _require_keys(t, {"kind", "G", *PAYLOAD_KEYS}, {"G"}, "restoring.")
         G = check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G")
-        return Surface(G, _payload(t))
+        return Surface(G, parse_payload(t))
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if not any(
-        k in data for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag")
+        k in data
+        for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag", "model")
     ):
         return None
     kw: dict[str, Any] = {}
@@ -302,6 +291,8 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
         kw["v_c_ned"] = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
     if "crossflow_drag" in data:
         kw["crossflow"] = parse_crossflow(data["crossflow_drag"])
+    if "model" in data:
+        kw.update(parse_model(data["model"]))
     return MarineCraft(body, **kw)
 
 

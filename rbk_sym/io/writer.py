@@ -96,6 +96,8 @@ def vessel_toml(
             ]
     if np.any(craft.v_c_ned):
         out += ["", "[current]", f"velocity_ned = {_vec(craft.v_c_ned)}"]
+    if not craft.coriolis:
+        out += ["", "[model]", "coriolis = false"]
     cf = craft.crossflow
     if cf is not None:
         out += ["", "[crossflow_drag]", f"length = {_num(cf.length)}", f"draft = {_num(cf.draft)}",

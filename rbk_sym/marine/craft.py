@@ -78,6 +78,8 @@ class MarineCraft:
     restoring: Submerged | Surface | None = None
     v_c_ned: np.ndarray = field(default_factory=lambda: np.zeros(3))
     crossflow: CrossFlow | None = None
+    #: False: no ``C_RB(nu_r) nu_r`` and ``C_A(nu_r) nu_r``, the linear model of DP (low speed)
+    coriolis: bool = True
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -133,8 +135,10 @@ class MarineCraft:
         m, r, I_g = self.rigid(b, online)
         nu_c = self.nu_c(b, R, online)
         nu_r = b.as_vector(nu, 6) - nu_c
-        rhs = b.as_vector(tau, 6) - coriolis(m, r, I_g, nu_r)
-        if self.has_added_mass:
+        rhs = b.as_vector(tau, 6)
+        if self.coriolis:
+            rhs = rhs - coriolis(m, r, I_g, nu_r)
+        if self.has_added_mass and self.coriolis:
             rhs = rhs - C_A(b.const(self.M_A), nu_r) @ nu_r
         if np.any(self.D != 0) or np.any(self.d_quad != 0):
             rhs = rhs - damping(b.const(self.D), b.const(self.d_quad), nu_r)

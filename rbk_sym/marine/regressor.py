@@ -63,6 +63,8 @@ class Structure:
     crossflow: CrossFlow | None = None
     #: where a payload's weight acts on the springs (its mass is a parameter), or none
     payload_position: tuple[float, float, float] | None = None
+    #: False: the model has no Coriolis terms (C_RB, C_A), as the linear DP model
+    coriolis: bool = True
 
     def __post_init__(self) -> None:
         """Refuse unknown structure names."""
@@ -151,6 +153,7 @@ class Structure:
             restoring,
             craft.crossflow,
             None if payload is None else tuple(float(x) for x in payload[1]),  # type: ignore[arg-type]
+            craft.coriolis,
         )
 
 
@@ -179,7 +182,9 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
     k = 0
     if nA:
         M_A = matrix_from_entries(b, st.added_mass_entries(), b.segment(th, k, k + nA), True)
-        out = out + M_A @ nu_dot + C_A(M_A, nu) @ nu
+        out = out + M_A @ nu_dot
+        if st.coriolis:
+            out = out + C_A(M_A, nu) @ nu
         k += nA
     if nD or nq:
         D = (
@@ -224,7 +229,8 @@ def regressor_full(st: Structure, nu: Expr, nu_dot: Expr, eta: Expr | None = Non
     def f(th: Expr) -> Expr:
         bb = backend_for(th, nu)
         tv = bb.as_vector(th, st.n_params)
-        rigid = tau_RB_pi(bb.segment(tv, 0, 10), nu, nu_dot)
+        # without Coriolis terms the rigid body is M_RB nu_dot: tau_RB at nu = 0
+        rigid = tau_RB_pi(bb.segment(tv, 0, 10), nu if st.coriolis else bb.vector([0] * 6), nu_dot)
         if not st.n_hydro:
             return rigid
         return rigid + hydro_forces(st, bb.segment(tv, 10, st.n_params), nu, nu_dot, eta)
@@ -318,5 +324,5 @@ def craft_from_theta(
     v_c = prior.v_c_ned if prior is not None else np.zeros(3)
     return MarineCraft(
         body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
-        v_c_ned=v_c, crossflow=crossflow,
+        v_c_ned=v_c, crossflow=crossflow, coriolis=st.coriolis,
     )  # fmt: skip
