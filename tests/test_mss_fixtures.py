@@ -15,6 +15,7 @@ import pytest
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
+from rbk_sym.marine.craft import Online
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "mss"
 
@@ -37,10 +38,11 @@ def test_the_otters_inertia_is_otter_m_s() -> None:
 
 
 def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
-    """otter.m's x_dot = [nu_dot; eta_dot] (x = [nu; eta], shaft speeds n), no current.
+    """otter.m's x_dot = [nu_dot; eta_dot] (x = [nu; eta], shaft speeds n, a current).
 
-    Thrust k n|n| from the shaft speed; nu_dot to 1e-9 relative. eta_dot is not compared:
-    otter.m's kinematics use the attitude less its trim (the Otter file says so).
+    Thrust k n|n| from the shaft speed, the current as an online parameter in otter.m's planar
+    form; nu_dot to 1e-9 of each component's range. eta_dot is not compared: otter.m's
+    kinematics use the attitude less its trim (the Otter file says so).
     """
     ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
     v = load_vessel("otter")
@@ -50,25 +52,35 @@ def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
     assert acts is not None
     scale = np.abs(np.asarray(ref["xdot"])[:, :6]).max(axis=0)
     worst = 0.0
-    for x_mss, n, xdot in zip(ref["x"], ref["n"], ref["xdot"], strict=True):
+    assert v.model.current_form == "planar"
+    for x_mss, n, V, beta, xdot in zip(ref["x"], ref["n"], ref["V_c"], ref["beta_c"], ref["xdot"], strict=True):  # fmt: skip
+        online = Online(v_c_ned=np.array([V * np.cos(beta), V * np.sin(beta), 0.0]))
         nu, eta = np.asarray(x_mss[:6]), np.asarray(x_mss[6:])
         thrust = [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]
         tau = np.asarray(acts.tau(NUMPY, thrust), dtype=float).ravel()
-        ours = np.asarray(v.model.xdot(np.r_[eta, nu], tau), dtype=float).ravel()[6:]
+        ours = np.asarray(v.model.xdot(np.r_[eta, nu], tau, online=online), dtype=float).ravel()[6:]
         worst = max(worst, float(np.max(np.abs(ours - np.asarray(xdot[:6])) / scale)))
     assert worst < 1e-9, worst
 
 
-def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str]) -> None:
+def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Through the command line, the sample's current written into a copy of the Otter's file."""
+    from importlib import resources
+
     ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
+    text = resources.files("rbk_sym").joinpath("vessels", "otter.toml").read_text()
     acts = load_vessel("otter").actuators
-    assert acts is not None
+    assert acts is not None and text.count("velocity_ned = [0.0, 0.0, 0.0]") == 1
     for k in range(0, 500, 125):
         x_mss, n, xdot = ref["x"][k], ref["n"][k], ref["xdot"][k]
+        V, beta = ref["V_c"][k], ref["beta_c"][k]
+        f = tmp_path / f"otter_{k}.toml"
+        f.write_text(text.replace("velocity_ned = [0.0, 0.0, 0.0]",
+                                  f"velocity_ned = [{float(V * np.cos(beta))!r}, {float(V * np.sin(beta))!r}, 0.0]"))  # fmt: skip
         tau = np.asarray(
             acts.tau(NUMPY, [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]), dtype=float
         ).ravel()
-        argv = ["show", "--vessel", "otter", "--json", "--nu", *map(repr, x_mss[:6]),
+        argv = ["show", "--vessel", str(f), "--json", "--nu", *map(repr, x_mss[:6]),
                 "--eta", *map(repr, x_mss[6:]), "--tau", *map(repr, tau.tolist())]  # fmt: skip
         assert main(argv) == 0
         got = np.asarray(json.loads(capsys.readouterr().out)["nudot"])

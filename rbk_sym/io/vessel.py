@@ -25,7 +25,8 @@ Optional sections (absent means zero), validated like the rigid body::
                           #   the springs as MSS otter.m applies it; rbk_sym.marine.restoring)
     [crossflow_drag]      # strip theory; see rbk_sym.io.model_sections
     [model]               # coriolis = false: the linear DP model (rbk_sym.io.model_sections)
-    [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n})
+    [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n}); form = "exact"
+                          # (R^T v_c, default) or "planar" (MSS otter.m's, psi only)
     [[actuators]]         # thrusters and propellers, one table each; see
                           # rbk_sym.io.actuator_section
 
@@ -287,8 +288,11 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if (t := _table(data, "restoring")) is not None:
         kw["restoring"] = _parse_restoring(t)
     if (t := _table(data, "current")) is not None:
-        _require_keys(t, {"velocity_ned"}, {"velocity_ned"}, "current.")
+        _require_keys(t, {"velocity_ned", "form"}, {"velocity_ned"}, "current.")
         kw["v_c_ned"] = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
+        kw["current_form"] = t.get("form", "exact")
+        if kw["current_form"] not in ("exact", "planar"):
+            raise ValueError(f"current.form: must be 'exact' or 'planar' (got {t['form']!r})")
     if "crossflow_drag" in data:
         kw["crossflow"] = parse_crossflow(data["crossflow_drag"])
     if "model" in data:

@@ -94,8 +94,9 @@ def vessel_toml(
                 f"payload_mass = {_num(rs.payload[0])}",
                 f"payload_position = {_vec(rs.payload[1])}",
             ]
-    if np.any(craft.v_c_ned):
+    if np.any(craft.v_c_ned) or craft.current_form != "exact":
         out += ["", "[current]", f"velocity_ned = {_vec(craft.v_c_ned)}"]
+        out += [f'form = "{craft.current_form}"'] if craft.current_form != "exact" else []
     if not craft.coriolis:
         out += ["", "[model]", "coriolis = false"]
     cf = craft.crossflow

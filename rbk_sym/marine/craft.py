@@ -80,6 +80,9 @@ class MarineCraft:
     crossflow: CrossFlow | None = None
     #: False: no ``C_RB(nu_r) nu_r`` and ``C_A(nu_r) nu_r``, the linear model of DP (low speed)
     coriolis: bool = True
+    #: ``"exact"``: the current in {b} is ``R^T v_c^n``; ``"planar"``: ``Rz(psi)^T [v_N, v_E, 0]``,
+    #: MSS ``otter.m``'s ``V cos(beta - psi), V sin(beta - psi)`` (the same at level attitude)
+    current_form: str = "exact"
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -100,12 +103,17 @@ class MarineCraft:
         return b.const(body.m), b.const(body.r_bg), b.const(body.I_g)
 
     def nu_c(self, b: Backend, R: Expr, online: Online | None = None) -> Expr:
-        """Current velocity in {b}: ``[R^T v_c^n; 0, 0, 0]``."""
+        """Current velocity in {b}: ``[R^T v_c^n; 0, 0, 0]`` (or its planar form, see above)."""
         if online is not None and online.v_c_ned is not None:
             v = online.v_c_ned
         else:
             v = b.const(self.v_c_ned)
-        vc = R.T @ b.as_vector(v, 3)
+        v = b.as_vector(v, 3)
+        if self.current_form == "planar":  # cos psi, sin psi from R = Rz(psi) Ry(theta) Rx(phi)
+            h = (R[0, 0] ** 2 + R[1, 0] ** 2) ** 0.5
+            c, s = R[0, 0] / h, R[1, 0] / h
+            return b.vector([c * v[0] + s * v[1], -s * v[0] + c * v[1], 0, 0, 0, 0])
+        vc = R.T @ v
         return b.vcat([vc, b.vector([0, 0, 0])])
 
     def restoring_force(self, b: Backend, pos: Expr, R: Expr, online: Online | None = None) -> Expr:
