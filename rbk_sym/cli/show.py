@@ -34,6 +34,7 @@ _CRAFT_TITLES = {
     "M": "system inertia matrix M = M_RB + M_A",
     "C_A": "added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A",
     "D": "damping force D(nu_r) nu_r [X Y Z K M N]",
+    "crossflow": "cross-flow drag by strip theory at nu_r [X Y Z K M N] (zero without it)",
     "g": "restoring force g(eta) [X Y Z K M N]",
     "nudot": "nu_dot from the full model at eta, nu, tau",
     "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu]",
@@ -76,6 +77,9 @@ def show_data(
         "M": _clean(craft.M()),
         "C_A": _clean(C_A(craft.M_A, nu_r)),
         "D": _clean(damping(craft.D, craft.d_quad, nu_r)),
+        "crossflow": _clean(
+            craft.crossflow.force(NUMPY, nu_r) if craft.crossflow is not None else np.zeros(6)
+        ),
         "g": _clean(craft.restoring_force(NUMPY, eta_a[:3], R)),
         "nudot": _clean(craft.nudot(NUMPY, eta_a[:3], R, nu_a, tau_a)),
         "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),

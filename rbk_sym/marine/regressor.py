@@ -65,6 +65,8 @@ class Structure:
     payload_position: tuple[float, float, float] | None = None
     #: False: the model has no Coriolis terms (C_RB, C_A), as the linear DP model
     coriolis: bool = True
+    #: the gravity the payload's weight is taken with (m/s^2)
+    payload_g: float = GRAVITY
 
     def __post_init__(self) -> None:
         """Refuse unknown structure names."""
@@ -154,6 +156,7 @@ class Structure:
             craft.crossflow,
             None if payload is None else tuple(float(x) for x in payload[1]),  # type: ignore[arg-type]
             craft.coriolis,
+            rs.g if isinstance(rs, Surface) else GRAVITY,
         )
 
 
@@ -215,7 +218,7 @@ def hydro_forces(st: Structure, theta_h: Expr, nu: Expr, nu_dot: Expr, eta: Expr
         e = b.as_vector(eta, 6)
         R = Rzyx(e[3], e[4], e[5])
         assert th is not None
-        out = out - th[k] * payload_weight(b, np.asarray(st.payload_position), R)
+        out = out - th[k] * payload_weight(b, np.asarray(st.payload_position), R, st.payload_g)
     return out
 
 
@@ -320,7 +323,7 @@ def craft_from_theta(
         payload = None
         if st.payload_position is not None:
             payload = (float(theta[k]), np.asarray(st.payload_position, dtype=float))
-        restoring = Surface(np.asarray(G, dtype=float), payload)
+        restoring = Surface(np.asarray(G, dtype=float), payload, st.payload_g)
     v_c = prior.v_c_ned if prior is not None else np.zeros(3)
     return MarineCraft(
         body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
