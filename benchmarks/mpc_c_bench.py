@@ -57,9 +57,14 @@ def run_c(exe: Path, steps: int, lib: str, *extra: str) -> dict:
     return json.loads(r.stdout)
 
 
-def acados_server(venv: Path, steps: int) -> subprocess.Popen[str]:
-    site = subprocess.run([str(venv / "bin" / "python"), "-c", "import acados; print(acados.DIR)"],
+def acados_dir(venv: Path) -> str:
+    """The install tree (lib, include) of ``comma-deps-acados`` in ``venv``."""
+    return subprocess.run([str(venv / "bin" / "python"), "-c", "import acados; print(acados.DIR)"],
                           capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
+
+
+def acados_server(venv: Path, steps: int) -> subprocess.Popen[str]:
+    site = acados_dir(venv)
     env = {**os.environ, "LD_LIBRARY_PATH": f"{site}/lib"}
     p = subprocess.Popen([str(venv / "bin" / "python"), str(ROOT / "benchmarks" / "acados_bench.py"),
                           "--serve", "--steps", str(steps)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
@@ -116,8 +121,7 @@ def main() -> int:
         )
         server = None
         if args.acados_venv:
-            site = subprocess.run([str(args.acados_venv / "bin" / "python"), "-c", "import acados; print(acados.DIR)"],
-                                  capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
+            site = acados_dir(args.acados_venv)
             inc = [f"{site}/include/hpipm/include", f"{site}/include/blasfeo/include"]
             print("building the C controller (acados' HPIPM, AVX2 BLASFEO) ...", file=sys.stderr)
             builds["C, acados' HPIPM (AVX2 BLASFEO)"] = (

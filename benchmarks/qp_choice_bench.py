@@ -27,6 +27,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from codegen.mpc_c import scenario_controller  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from mpc_c_bench import acados_dir  # noqa: E402
+
 from rbk_sym.io.vessel import load_vessel  # noqa: E402
 from rbk_sym.mpc.scenario import default_scenario  # noqa: E402
 
@@ -59,8 +63,7 @@ def main() -> int:
     ca_dir = Path(ca.__file__).parent
     libs = {"casadi wheel's HPIPM (generic BLASFEO)": ([str(ca_dir / "include")], str(ca_dir))}
     if args.acados_venv:
-        site = subprocess.run([str(args.acados_venv / "bin" / "python"), "-c", "import acados; print(acados.DIR)"],
-                              capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
+        site = acados_dir(args.acados_venv)
         libs["acados' HPIPM (AVX2 BLASFEO)"] = (
             [f"{site}/include/hpipm/include", f"{site}/include/blasfeo/include"],
             f"{site}/lib",

@@ -208,13 +208,12 @@ def scenario_controller(
     ss = scenario.state_space(vessel)
     ctrl = NMPC(ss, scenario.settings(ss, "rti"))
     o = ctrl.ocp
-    times = o.settings.dt * np.arange(scenario.steps + 1 + o.N)
     setup = ClosedLoopSetup(
         scenario.name,
         scenario.steps,
         scenario.plant_substeps,
         scenario.initial_state(ss),
-        scenario.reference_at(ss, times),
+        scenario.step_references(ss, o.settings.dt, o.N, scenario.steps),
         np.asarray(scenario.params(None), dtype=float),
     )
     return ctrl, controller_files(ctrl, prefix, command, setup)

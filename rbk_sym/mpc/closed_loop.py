@@ -163,8 +163,7 @@ def run_scenario(
     dt, N, sub = o.settings.dt, o.N, scenario.plant_substeps
     plant = rk4_stage(ss, dt / sub)
     x = scenario.initial_state(ss)
-    times = dt * np.arange(steps + 1 + N)
-    Rall = scenario.reference_at(ss, times)
+    Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []
     u_prev = np.zeros(o.n_u)
     bar = Progress(progress)

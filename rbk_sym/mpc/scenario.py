@@ -137,6 +137,13 @@ class Scenario:
         """The reference state at the times ``t`` (rows), from ``[reference]``."""
         return _reference(self.reference, ss.state_names, np.atleast_1d(t))
 
+    def step_references(self, ss: StateSpace, dt: float, N: int, steps: int) -> np.ndarray:
+        """The reference at each step's time ``k dt``: ``steps + N + 1`` rows.
+
+        Step ``k``'s horizon is rows ``k .. k + N``.
+        """
+        return self.reference_at(ss, dt * np.arange(steps + 1 + N))
+
 
 def _by_name(v: Any, names: tuple[str, ...], where: str, default: float) -> np.ndarray:
     """A vector over ``names`` from a number (every entry) or a table by name (``_deg``: deg)."""
