@@ -48,6 +48,12 @@ class RbkPrinter(C99CodePrinter):
             return str(super()._print_Integer(expr))
         return float_literal(float(n))
 
+    def _print_BooleanTrue(self, expr: sp.logic.boolalg.BooleanTrue) -> str:
+        return "1"  # a Piecewise's last condition: C99 has no true without <stdbool.h>
+
+    def _print_BooleanFalse(self, expr: sp.logic.boolalg.BooleanFalse) -> str:
+        return "0"
+
     def _print_Pow(self, expr: sp.Pow) -> str:
         base, e = expr.base, expr.exp
         if e.is_Integer and 1 < int(e) <= 4:
@@ -94,7 +100,11 @@ def make_kernel(
     printer = RbkPrinter()
     flat = [e for _, M in outputs for e in (M.T.reshape(M.rows * M.cols, 1))]  # column-major
     tmps = sp.numbered_symbols("t")
-    repl, reduced = sp.cse(flat, symbols=tmps, optimizations="basic", order="canonical")
+    # SymPy's "basic" pre-pass (factor_terms) takes minutes on the branches of a non-smooth
+    # model (a drag table, a lift curve), where it finds little to factor
+    smooth = not any(e.has(sp.Piecewise, sp.Min, sp.Max) for e in flat)
+    opt = "basic" if smooth else None
+    repl, reduced = sp.cse(flat, symbols=tmps, optimizations=opt, order="canonical")
     lines = []
     used = set().union(*(e.free_symbols for e in flat)) if flat else set()
     for name, vec in inputs:

@@ -102,9 +102,31 @@ def craft_routines(prefix: str, craft: MarineCraft, lin: CraftLinearModel) -> li
 
     ``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)``, ``<prefix>_craft_linss()`` (the
     full model ``lin`` linearized about ``nu = (U, 0, ...)``, :mod:`rbk_sym.marine.linearize`) and
-    ``<prefix>_regressor_full(nu, nu_dot, eta)``.
+    ``<prefix>_regressor_full(nu, nu_dot, eta)`` when the vessel's terms are linear in its
+    parameters (not with hull lift and drag, a damping fade or zeroed C_A entries).
     """
     x, tau = SYMBOLS["x"], SYMBOLS["tau"]
+    f = craft.xdot(x, tau, "euler")
+    xdoc = "x_dot = [J(eta) nu; nu_dot]"
+    try:
+        regressor = [_regressor_full_routine(prefix, craft)]
+    except ValueError:  # a term the regressor does not hold: no regressor for this vessel
+        regressor = []
+    return [
+        Routine(f"{prefix}_xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).",
+                (X_STATE, TAU), (Arg("xdot", 12, 1, xdoc),), (x, tau), (f,)),
+        Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
+                (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
+                (x, tau), (f.jacobian(x), f.jacobian(tau))),
+        Routine(f"{prefix}_craft_linss", f"The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = {lin.U:g} m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
+                (), (Arg("A", 12, 12, "df/dx at the trim (12x12, column-major)"), Arg("B", 12, 6, "df/dtau at the trim (12x6, column-major)")),
+                (), tuple(_constants(M) for M in (lin.A, lin.B))),
+        *regressor,
+    ]  # fmt: skip
+
+
+def _regressor_full_routine(prefix: str, craft: MarineCraft) -> Routine:
+    """``<prefix>_regressor_full``; ``ValueError`` if the craft has a term it does not hold."""
     nu, nud, eta = SYMBOLS["nu"], SYMBOLS["nu_dot"], SYMBOLS["eta"]
     st = Structure.of_craft(craft)
     Yf = regressor_full(st, nu, nud, eta if st.needs_eta else None).applyfunc(sp.expand)
@@ -115,21 +137,9 @@ def craft_routines(prefix: str, craft: MarineCraft, lin: CraftLinearModel) -> li
         f"{'yes' if st.quadratic_damping else 'no'}, restoring {st.restoring}), theta = [{', '.join(st.names())}]; "
         f"eta is {'used' if st.needs_eta else 'not used (no restoring forces)'}."
     )
-    f = craft.xdot(x, tau, "euler")
-    xdoc = "x_dot = [J(eta) nu; nu_dot]"
-    return [
-        Routine(f"{prefix}_xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).",
-                (X_STATE, TAU), (Arg("xdot", 12, 1, xdoc),), (x, tau), (f,)),
-        Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
-                (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
-                (x, tau), (f.jacobian(x), f.jacobian(tau))),
-        Routine(f"{prefix}_craft_linss", f"The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = {lin.U:g} m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
-                (), (Arg("A", 12, 12, "df/dx at the trim (12x12, column-major)"), Arg("B", 12, 6, "df/dtau at the trim (12x6, column-major)")),
-                (), tuple(_constants(M) for M in (lin.A, lin.B))),
-        Routine(f"{prefix}_regressor_full", ydoc, (NU, NU_DOT, ETA),
-                (Arg("Y_full", 6, n, f"rows [X, Y, Z, K, M, N], columns in the order of theta (6x{n}, column-major)"),),
-                (nu, nud, eta), (Yf,)),
-    ]  # fmt: skip
+    return Routine(f"{prefix}_regressor_full", ydoc, (NU, NU_DOT, ETA),
+                   (Arg("Y_full", 6, n, f"rows [X, Y, Z, K, M, N], columns in the order of theta (6x{n}, column-major)"),),
+                   (nu, nud, eta), (Yf,))  # fmt: skip
 
 
 def _constants(a: np.ndarray) -> sp.Matrix:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -12,6 +15,16 @@ from rbk_sym.verify.seed_data import (  # noqa: F401  (re-exported for the tests
     SEED_MRB,
     SEED_NU,
 )
+
+
+def with_current(name: str, V: float, beta: float, path: Path) -> Path:
+    """A copy of shipped vessel ``name`` at ``path`` with the current ``V`` (m/s) going ``beta``."""
+    text = resources.files("rbk_sym").joinpath("vessels", f"{name}.toml").read_text()
+    zero = "velocity_ned = [0.0, 0.0, 0.0]"
+    assert text.count(zero) == 1, name
+    vc = f"velocity_ned = [{float(V * np.cos(beta))!r}, {float(V * np.sin(beta))!r}, 0.0]"
+    path.write_text(text.replace(zero, vc))
+    return path
 
 
 @pytest.fixture

@@ -481,3 +481,34 @@ def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
     craft = json.loads((fresh / "linear_model.json").read_text())["craft"]
     np.testing.assert_array_equal(np.array(craft["A"]), ref.A)
     assert craft["states"][:6] == ["x", "y", "z", "phi", "theta", "psi"] and craft["U"] == 1.0
+
+
+@needs_gcc
+def test_a_non_smooth_vessel_s_c_equals_its_model(tmp_path: Path, rng: np.random.Generator) -> None:
+    """REMUS 100 (drag table, lift, fade, |.|): its emitted xdot and Jacobians, compiled with
+    -Werror and sanitizers, equal the CasADi SX model on both sides of every branch."""
+    v = load_vessel("remus100")
+    files, _ = generate_files(v, "rbk_remus100", 1.0, 0.1)
+    for rel, text in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text)
+    so = tmp_path / "libremus.so"
+    subprocess.run(
+        [GCC, *STRICT, "-O1", "-fPIC", "-shared", "-fsanitize=undefined", "-fno-sanitize-recover",
+         f"-I{tmp_path / 'include'}", str(tmp_path / "src" / "rbk_remus100.c"), "-o", str(so), "-lm"],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    assert "rbk_remus100_regressor_full" not in files["include/rbk_remus100.h"]
+    f = ca.external("rbk_remus100_xdot", str(so))
+    J = ca.external("rbk_remus100_xdot_jac", str(so))
+    ss = v.model.state_space("SX")
+    for k in range(200):
+        # forward and astern, cross-flow below and above the critical Reynolds number, at rest
+        x = np.r_[rng.uniform(-5, 5, 6), rng.uniform(-2.5, 2.5), rng.uniform(-0.4, 0.4, 5)]
+        x[6:] *= k % 4 != 0  # every fourth state at rest
+        tau = rng.uniform(-20, 20, 6)
+        _close(np.asarray(f(x, tau)), np.asarray(ss.f(x, tau)), f"xdot at {x}")
+        for a, b in zip(J(x, tau), ss.jac(x, tau), strict=True):
+            a, b = np.asarray(a), np.asarray(b)
+            assert np.all(np.isfinite(a)), x
+            assert np.abs(a - b).max() <= 1e-12 * max(1.0, np.abs(b).max()), x

@@ -359,8 +359,8 @@ def test_regenerate_lines_reproduce_the_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    shutil.copy(ROOT / "rbk_sym" / "vessels" / "remus100.toml", "my.toml")
-    for argv in (["--vessel", "otter", "--U", "1.25"], ["--vessel", "my.toml", "--dt", "0.05"]):
+    shutil.copy(ROOT / "rbk_sym" / "vessels" / "otter.toml", "my.toml")
+    for argv in (["--vessel", "supply", "--U", "1.25"], ["--vessel", "my.toml", "--dt", "0.05"]):
         assert main(["generate", "--out", "a", *argv]) == 0
         cmd = next(
             ln

@@ -149,7 +149,11 @@ def test_a_noisy_thin_body_is_pulled_inside() -> None:
 
 
 def test_full_model_recovers_damping_and_flags_what_added_mass_hides() -> None:
-    craft = load_vessel("remus100").model
+    # REMUS 100's rigid body, added mass, linear damping and restoring; without its lift and
+    # drag, cross-flow drag, damping fade and zeroed C_A entries, which the regressor does
+    # not hold (identify refuses them by name)
+    craft = replace(load_vessel("remus100").model, lift_drag=None, crossflow=None,
+                    damping_fade=None, c_a_zero=())  # fmt: skip
     log = excitation_log(craft, 120.0, 0.05, with_accel=True)
     est = identify(log, "full", craft)
     truth = theta_from_craft(craft, est.structure)

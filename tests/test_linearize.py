@@ -32,7 +32,10 @@ def test_M_N_G_reassemble_A_and_B(name: str, dofs: str) -> None:
 @pytest.mark.parametrize("name", SHIPPED_VESSELS)
 def test_A_B_match_finite_differences_of_x_dot_and_hold_the_trim(name: str, rng: np.random.Generator) -> None:  # fmt: skip
     craft = load_vessel(name).model
-    for U in rng.uniform(-2.0, 4.0, 3):
+    # remus100.m's lift holds for forward speed: astern, its angle of attack wraps at +-pi
+    # across w = 0 and x_dot is discontinuous there (finite differences see the jump)
+    lo = 0.2 if craft.lift_drag is not None else -2.0
+    for U in rng.uniform(lo, 4.0, 3):
         L = linearize(craft, float(U))
         f = lambda x, u: np.asarray(craft.xdot(x, u), dtype=float)  # noqa: E731
         assert np.abs(f(L.x0, L.u0)[6:]).max() <= 1e-9 * max(1.0, abs(U))  # nu_dot = 0 at trim

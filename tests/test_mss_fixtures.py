@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import with_current
 
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli import main
@@ -65,18 +66,12 @@ def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
 
 def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     """Through the command line, the sample's current written into a copy of the Otter's file."""
-    from importlib import resources
-
     ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
-    text = resources.files("rbk_sym").joinpath("vessels", "otter.toml").read_text()
     acts = load_vessel("otter").actuators
-    assert acts is not None and text.count("velocity_ned = [0.0, 0.0, 0.0]") == 1
+    assert acts is not None
     for k in range(0, 500, 125):
         x_mss, n, xdot = ref["x"][k], ref["n"][k], ref["xdot"][k]
-        V, beta = ref["V_c"][k], ref["beta_c"][k]
-        f = tmp_path / f"otter_{k}.toml"
-        f.write_text(text.replace("velocity_ned = [0.0, 0.0, 0.0]",
-                                  f"velocity_ned = [{float(V * np.cos(beta))!r}, {float(V * np.sin(beta))!r}, 0.0]"))  # fmt: skip
+        f = with_current("otter", ref["V_c"][k], ref["beta_c"][k], tmp_path / f"otter_{k}.toml")
         tau = np.asarray(
             acts.tau(NUMPY, [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]), dtype=float
         ).ravel()
@@ -114,3 +109,70 @@ def test_a_60_s_manoeuvre_of_the_supply_vessel_ends_where_supply_m_s_does(capsys
     x_ref = ref["x_60s"]
     assert abs(x - x_ref[0]) < 1e-6 and abs(y - x_ref[1]) < 1e-6, (x, y, x_ref)
     np.testing.assert_allclose([psi, u, v, r], [x_ref[2], *x_ref[3:]], rtol=1e-8, atol=1e-10)
+
+
+def _remus() -> tuple[dict, object]:  # type: ignore[type-arg]
+    return json.loads((FIXTURES / "remus100_xdot.json").read_text()), load_vessel("remus100")
+
+
+def test_remus100_s_inertia_is_remus100_m_s() -> None:
+    """M = M_RB + M_A: the spheroid of MSS spheroid.m and Imlay's added mass (imlay61.m)."""
+    ref, v = _remus()
+    np.testing.assert_allclose(v.model.M(), ref["M"], rtol=0, atol=1e-12)  # type: ignore[attr-defined]
+    assert [c.name for c in v.components or ()] == ["hull"]  # type: ignore[attr-defined]
+
+
+def test_remus100_s_x_dot_is_remus100_m_s_at_500_random_states() -> None:
+    """remus100.m's x_dot = [nu_dot; eta_dot] at random states, fin angles, shaft speeds, currents.
+
+    Lift and drag, cylinder cross-flow drag, fins, propeller, damping fade and Munk-moment
+    zeroing all take part; the inputs are the actuators' (n in rev/s = rpm / 60), the current
+    an online parameter. nu_dot to 1e-9 of each component's range, eta_dot to 1e-12.
+    """
+    ref, v = _remus()
+    ss = v.model.state_space("SX", actuators=v.actuators, params=("current",))  # type: ignore[attr-defined]
+    assert ss.input_names == ("rudder.delta", "stern_plane.delta", "propeller.n")
+    X = np.asarray(ref["xdot"])
+    scale = np.abs(X[:, :6]).max(axis=0)
+    worst = 0.0
+    for x, ui, V, beta, xdot in zip(ref["x"], ref["ui"], ref["V_c"], ref["beta_c"], X, strict=True):  # fmt: skip
+        x = np.asarray(x)
+        ours = np.asarray(ss.f(np.r_[x[6:], x[:6]], [ui[0], ui[1], ui[2] / 60], [V, beta])).ravel()
+        worst = max(worst, float(np.max(np.abs(ours[6:] - xdot[:6]) / scale)))
+        np.testing.assert_allclose(ours[:6], xdot[6:], rtol=0, atol=1e-12)
+    assert worst < 1e-9, worst
+
+
+def test_show_gives_remus100_m_s_nu_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Through ``show --u``, the sample's current written into a copy of the vessel file."""
+    ref, _ = _remus()
+    for k in range(0, 500, 100):
+        x, ui, xdot = ref["x"][k], ref["ui"][k], ref["xdot"][k]
+        f = with_current("remus100", ref["V_c"][k], ref["beta_c"][k], tmp_path / f"remus_{k}.toml")
+        argv = ["show", "--vessel", str(f), "--json", "--nu", *map(repr, x[:6]),
+                "--eta", *map(repr, x[6:]), "--u", repr(ui[0]), repr(ui[1]), repr(ui[2] / 60)]  # fmt: skip
+        assert main(argv) == 0
+        d = json.loads(capsys.readouterr().out)
+        assert list(d["u"]) == ["rudder.delta", "stern_plane.delta", "propeller.n"]
+        np.testing.assert_allclose(
+            d["nudot"], xdot[:6], rtol=1e-9, atol=1e-9 * np.abs(xdot[:6]).max()
+        )
+
+
+def test_a_60_s_run_of_remus100_ends_where_mss_s_does(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
+    """60 s of MSS rk4.m (SIMremus100.m's integrator) and of ``simulate --integrator rk``.
+
+    Both take classic RK4 steps of 5 ms under constant fin angles, shaft speed and current.
+    """
+    ref, _ = _remus()
+    f = with_current("remus100", ref["V_c_60s"], ref["beta_c_60s"], tmp_path / "remus.toml")
+    x0, ui = ref["x0_60s"], ref["ui_60s"]
+    argv = ["simulate", "--vessel", str(f), "--T", "60", "--dt", repr(ref["h_60s"]), "--json",
+            "--integrator", "rk", "--attitude", "euler", "--nu0", *map(repr, x0[:6]),
+            "--eta0", *map(repr, x0[6:]), "--u", repr(ui[0]), repr(ui[1]), repr(ui[2] / 60)]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    x_ref = np.asarray(ref["x_60s"])
+    assert np.abs(np.asarray(d["eta"][:3]) - x_ref[6:9]).max() < 1e-6, (d["eta"], x_ref)
+    np.testing.assert_allclose(d["nu"], x_ref[:6], rtol=0, atol=1e-9)
+    assert np.linalg.norm(x_ref[6:8]) > 50  # it went somewhere: 90 m in 60 s

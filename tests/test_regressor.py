@@ -119,7 +119,12 @@ def test_consistent_parametrizations_are_onto_and_exact(rng: np.random.Generator
     assert is_consistent(project(pi, "triangle"), "triangle")
 
 
-@pytest.mark.parametrize("name", ["otter", "remus100", "supply", "nmpc_benchmark"])
+def test_terms_not_linear_in_parameters_are_refused_by_name() -> None:
+    with pytest.raises(ValueError, match="hull_lift_drag: the regressor does not model"):
+        Structure.of_craft(load_vessel("remus100").model)
+
+
+@pytest.mark.parametrize("name", ["otter", "supply", "nmpc_benchmark"])
 def test_extended_regressor_equals_the_simulated_model(name: str, rng: np.random.Generator) -> None:
     """Y_full theta = M nu_dot + C(nu) nu + D(nu) nu + g(eta), as the simulator computes it."""
     craft = load_vessel(name).model

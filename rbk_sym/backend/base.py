@@ -105,6 +105,34 @@ class Backend:
         """``asin(x)`` of a scalar (rad)."""
         return self.elementary["asin"](x)
 
+    def sqrt(self, x: Expr) -> Expr:
+        """``sqrt(x)`` of a scalar ``x >= 0``."""
+        return self.elementary["sqrt"](x)
+
+    def exp(self, x: Expr) -> Expr:
+        """``exp(x)`` of a scalar."""
+        return self.elementary["exp"](x)
+
+    def fmin(self, x: Expr, y: Expr) -> Expr:
+        """``min(x, y)`` of two scalars."""
+        return self.elementary["fmin"](x, y)
+
+    def fmax(self, x: Expr, y: Expr) -> Expr:
+        """``max(x, y)`` of two scalars."""
+        return self.elementary["fmax"](x, y)
+
+    def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
+        """``a`` where ``x > 0``, else ``c`` (scalars).
+
+        A derivative is taken of the branch that is chosen only, so ``a`` may be singular where
+        ``x <= 0`` (``sqrt(s)`` at ``s = 0``, say) without a NaN in a Jacobian.
+        """
+        raise NotImplementedError
+
+    def norm(self, sq: Expr) -> Expr:
+        """``sqrt(sq)`` of a sum of squares, with the zero slope at ``sq = 0`` (a subgradient)."""
+        return self.if_positive(sq, self.sqrt(sq), 0)
+
     def symbols(self, name: str, n: int) -> Expr:
         """A column of ``n`` fresh symbols (symbolic backends only)."""
         raise TypeError(f"{self.name}: no symbols in a numeric backend")

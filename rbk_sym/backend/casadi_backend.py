@@ -22,7 +22,14 @@ class CasadiBackend(Backend):
         "fabs": ca.fabs,
         "atan2": ca.atan2,
         "asin": ca.asin,
+        "sqrt": ca.sqrt,
+        "exp": ca.exp,
+        "fmin": ca.fmin,
+        "fmax": ca.fmax,
     }
+
+    def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
+        return ca.if_else(x > 0, a, c)
 
     def __init__(self, kind: Any = ca.SX) -> None:
         self.kind: Any = kind

@@ -22,7 +22,14 @@ class NumpyBackend(Backend):
         "fabs": np.abs,
         "atan2": np.arctan2,
         "asin": lambda x: np.arcsin(np.clip(x, -1.0, 1.0)),  # round-off past +-1 is not NaN
+        "sqrt": np.sqrt,
+        "exp": np.exp,
+        "fmin": np.fmin,
+        "fmax": np.fmax,
     }
+
+    def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
+        return a if float(x) > 0 else c
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
         return np.array(rows, dtype=float)

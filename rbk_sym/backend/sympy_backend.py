@@ -23,7 +23,14 @@ class SympyBackend(Backend):
         "fabs": sp.Abs,
         "atan2": sp.atan2,
         "asin": sp.asin,
+        "sqrt": sp.sqrt,
+        "exp": sp.exp,
+        "fmin": sp.Min,
+        "fmax": sp.Max,
     }
+
+    def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
+        return sp.Piecewise((a, x > 0), (c, True))
 
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
         return sp.Matrix([list(r) for r in rows])

@@ -16,14 +16,25 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rbk_sym.cli import generate, identify, mpc_c, nmpc, show, simulate, verify, vessels
+from rbk_sym.cli import (
+    fmu,
+    generate,
+    identify,
+    mex,
+    mpc_c,
+    nmpc,
+    show,
+    simulate,
+    verify,
+    vessels,
+)
 from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message, subcommand
 from rbk_sym.errors import NumericalError
 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, identify, vessels)
+SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, fmu, mex, identify, vessels)
 
 
 def build_parser() -> argparse.ArgumentParser:

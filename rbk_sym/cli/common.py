@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import shlex
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn, TextIO
@@ -19,9 +20,12 @@ __all__ = [
     "Parser",
     "finite",
     "flag_names",
+    "inputs_option",
     "natural",
+    "out_dir_options",
     "positive",
     "progress_stream",
+    "regenerate_command",
     "six",
     "subcommand",
     "vessel_option",
@@ -92,6 +96,38 @@ def six(
 ) -> None:
     """A six-number option (eta, nu or tau) of finite floats."""
     p.add_argument(flag, nargs=6, type=finite, default=list(default), metavar=names, help=help)
+
+
+def out_dir_options(p: argparse.ArgumentParser, default: str) -> None:
+    """``--out DIR`` (default ``default``) and ``--force`` of the commands that write a tree."""
+    p.add_argument("--out", metavar="DIR", default=default, help=f"default: {default}/")
+    p.add_argument(
+        "--force", action="store_true",
+        help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
+    )  # fmt: skip
+
+
+def regenerate_command(command: str, options: dict[str, str | None], out: str) -> str:
+    """``rbk-sym <command> --flag value ... --out <out>``: what a generated file says to run.
+
+    A value that could not be printed inside a C comment (not printable, or ``*/``) is
+    written ``<the file>``.
+    """
+    parts = [f"rbk-sym {command}"]
+    for flag, value in options.items():
+        if value:
+            q = shlex.quote(str(value))
+            parts.append(f"{flag} {q if q.isprintable() and '*/' not in q else '<the file>'}")
+    return " ".join([*parts, f"--out {out}"])
+
+
+def inputs_option(p: argparse.ArgumentParser) -> None:
+    """``--u VALUE ...``: the inputs of the vessel's actuators, in its file's order."""
+    p.add_argument(
+        "--u", nargs="+", type=finite, metavar="U",
+        help="the actuators' inputs in the vessel file's order instead of --tau (thrust N, "
+        "azimuth angle rad, fin angle rad, screw shaft speed rev/s; names: rbk-sym show --json)",
+    )  # fmt: skip
 
 
 def subcommand(

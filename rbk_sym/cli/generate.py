@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rbk_sym.cli.common import finite, flag_names, positive, vessel_option
+from rbk_sym.cli.common import finite, flag_names, out_dir_options, positive, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
 __all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
@@ -26,11 +26,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
-    g.add_argument("--out", metavar="DIR", default="generated", help="default: generated/")
-    g.add_argument(
-        "--force", action="store_true",
-        help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
-    )  # fmt: skip
+    out_dir_options(g, "generated")
     flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", U="--U", dt="--dt")
 
 

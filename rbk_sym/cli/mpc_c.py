@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
 
-from rbk_sym.cli.common import flag_names, vessel_option
+from rbk_sym.cli.common import flag_names, out_dir_options, regenerate_command, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
 
@@ -32,25 +31,16 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
         help="scenario file or shipped name (default: the vessel's own)",
     )
     g.add_argument("--prefix", metavar="NAME", help=f"C prefix (default: {DEFAULT_PREFIX})")
-    g.add_argument("--out", metavar="DIR", default="mpc_c", help="default: mpc_c/")
-    g.add_argument(
-        "--force", action="store_true",
-        help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
-    )  # fmt: skip
+    out_dir_options(g, "mpc_c")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", scenario="--scenario")
 
 
 def _command(args: argparse.Namespace, prefix: str) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
-    parts = ["rbk-sym mpc-c"]
-    for flag, value in (("--vessel", args.vessel), ("--scenario", args.scenario)):
-        if value:
-            q = shlex.quote(str(value))
-            parts.append(f"{flag} {q if q.isprintable() and '*/' not in q else '<the file>'}")
-    if prefix != DEFAULT_PREFIX:
-        parts.append(f"--prefix {prefix}")
-    return " ".join(parts) + " --out DIR"
+    opts = {"--vessel": args.vessel, "--scenario": args.scenario}
+    opts["--prefix"] = prefix if prefix != DEFAULT_PREFIX else None
+    return regenerate_command("mpc-c", opts, "DIR")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -9,11 +9,11 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, flag_names, six, vessel_option
+from rbk_sym.cli.common import finite, flag_names, inputs_option, six, vessel_option
 from rbk_sym.functions import QUANTITIES
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
-from rbk_sym.marine.hydrodynamics import C_A, damping
+from rbk_sym.marine.craft import C_A_of, damping_of
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.names import CHAPTER_NU, CHAPTER_U, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -35,6 +35,7 @@ _CRAFT_TITLES = {
     "C_A": "added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A",
     "D": "damping force D(nu_r) nu_r [X Y Z K M N]",
     "crossflow": "cross-flow drag by strip theory at nu_r [X Y Z K M N] (zero without it)",
+    "lift_drag": "the hull's lift and drag at nu_r [X Y Z K M N] (zero without it)",
     "g": "restoring force g(eta) [X Y Z K M N]",
     "nudot": "nu_dot from the full model at eta, nu, tau",
     "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu]",
@@ -54,20 +55,33 @@ def show_data(
     U: float,
     eta: Sequence[float] = (0.0,) * 6,
     tau: Sequence[float] = (0.0,) * 6,
+    u: Sequence[float] | None = None,
 ) -> dict[str, Any]:
     """Every quantity ``show`` prints, as plain lists (matrices as lists of rows).
 
-    The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``.
+    The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``;
+    ``tau`` is given, or (``u``, the inputs of the vessel's actuators) the actuators' force.
     """
     b = vessel.body
     craft = vessel.model
     nu_a = np.asarray(nu, dtype=float)
     eta_a = np.asarray(eta, dtype=float)
-    tau_a = np.asarray(tau, dtype=float)
     R = np.asarray(Rzyx(*eta_a[3:]), dtype=float)
     nu_r = nu_a - np.asarray(craft.nu_c(NUMPY, R), dtype=float)
+    extra: dict[str, Any] = {}
+    if u is not None:
+        acts = vessel.actuators
+        if acts is None:
+            raise ValueError(f"--u: vessel {vessel.name!r} has no [[actuators]] section")
+        if len(u) != acts.n_u:
+            raise ValueError(f"--u: must be {acts.n_u} numbers ({', '.join(acts.input_names)})")
+        tau = acts.tau(NUMPY, np.asarray(u, dtype=float), nu_a, nu_r).tolist()
+        extra["u"] = dict(zip(acts.input_names, map(float, u), strict=True))
+    tau_a = np.asarray(tau, dtype=float).reshape(6)
     inputs = {"nu": nu_a, "U": float(U), "tau": tau_a}
+    lift = craft.lift_drag
     return {
+        **extra,
         "vessel": vessel.name,
         "nu": _clean(nu_a),
         "U": float(U),
@@ -75,11 +89,12 @@ def show_data(
         "tau": _clean(tau_a),
         "nu_r": _clean(nu_r),
         "M": _clean(craft.M()),
-        "C_A": _clean(C_A(craft.M_A, nu_r)),
-        "D": _clean(damping(craft.D, craft.d_quad, nu_r)),
+        "C_A": _clean(C_A_of(craft, NUMPY, nu_r)),
+        "D": _clean(damping_of(craft, NUMPY, nu_a, nu_r)),
         "crossflow": _clean(
             craft.crossflow.force(NUMPY, nu_r) if craft.crossflow is not None else np.zeros(6)
         ),
+        "lift_drag": _clean(lift.force(NUMPY, nu_r) if lift is not None else np.zeros(6)),
         "g": _clean(craft.restoring_force(NUMPY, eta_a[:3], R)),
         "nudot": _clean(craft.nudot(NUMPY, eta_a[:3], R, nu_a, tau_a)),
         "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),
@@ -148,12 +163,13 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
         "position (m) and zyx Euler angles (rad) in {n} (default 0)",
     )
     six(s, "--tau", TAU_NAMES, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
+    inputs_option(s)
     s.add_argument(
         "--mass-budget", action="store_true",
         help="print the rigid body's components (mass, share, CG, inertia) and their sum",
     )  # fmt: skip
     s.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(s, vessel="--vessel")
+    flag_names(s, vessel="--vessel", u="--u")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -166,8 +182,11 @@ def run(args: argparse.Namespace) -> int:
         print(json_dumps({"vessel": vessel.name, **budget}) if args.json
               else budget_text(vessel.name, budget, vessel.components is None))  # fmt: skip
         return 0
-    data = show_data(vessel, args.nu, args.U, args.eta, args.tau)
-    bad = [k for k, v in data.items() if not isinstance(v, str) and not np.all(np.isfinite(v))]
+    if args.u is not None and any(args.tau):
+        raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
+    data = show_data(vessel, args.nu, args.U, args.eta, args.tau, args.u)
+    bad = [k for k, v in data.items()
+           if not isinstance(v, str | dict) and not np.all(np.isfinite(v))]  # fmt: skip
     if bad:
         raise ValueError(
             f"nu, U, eta, tau: {bad[0]} is not finite at these values (too large for double "

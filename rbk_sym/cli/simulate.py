@@ -10,6 +10,7 @@ import numpy as np
 from rbk_sym.cli.common import (
     finite,
     flag_names,
+    inputs_option,
     natural,
     positive,
     progress_stream,
@@ -38,6 +39,7 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     six(m, "--eta0", ETA_NAMES, [0.0] * 6, "m and rad (default 0)")
     six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
     six(m, "--tau", TAU_NAMES, [0.0] * 6, "N, N m (default 0)")
+    inputs_option(m)
     m.add_argument("--T", type=positive, metavar="SECONDS", help="duration (20; 120 with --excite)")
     m.add_argument(
         "--dt", type=positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
@@ -49,7 +51,10 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
         help="6-DOF attitude states (default quaternion: no singularity)",
     )
     m.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof")
-    m.add_argument("--integrator", choices=("cvodes", "rk"), default="cvodes")
+    m.add_argument(
+        "--integrator", choices=("cvodes", "rk"), default="cvodes",
+        help="cvodes (adaptive, default) or rk: classic RK4, one step of --dt per sample",
+    )  # fmt: skip
     m.add_argument("--csv", metavar="FILE", help="write t, eta, nu as CSV")
     m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
     m.add_argument("--json", action="store_true", help="print one JSON object")
@@ -74,6 +79,7 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
         T="--T",
         x0="--eta0/--nu0",
         tau="--tau",
+        u="--u",
     )
 
 
@@ -112,9 +118,16 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("--log and --noise: need --excite")
     T = 20.0 if args.T is None else args.T
     x0, tau = _initial_state(args)
+    if args.u is not None:
+        if any(args.tau):
+            raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
+        if vessel.actuators is None:
+            raise ValueError(f"--u: vessel {vessel.name!r} has no [[actuators]] section")
+        tau = np.asarray(args.u, dtype=float)
     traj = simulate(
         craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
         integrator=args.integrator, progress=progress_stream(args),
+        actuators=vessel.actuators if args.u is not None else None,
     )  # fmt: skip
     info = summary(craft, traj, tau)
     if args.csv:

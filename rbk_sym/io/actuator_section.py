@@ -21,6 +21,36 @@ One table per thruster::
     alpha_min_deg = -180.0
     alpha_max_deg = 180.0
     alpha_rate_deg = 10.0          # deg/s, optional
+
+A control surface (:class:`~rbk_sym.marine.control_surfaces.Fin`; its input is the angle, rad)::
+
+    [[actuators]]
+    name = "rudder"
+    kind = "fin"
+    position = [-0.81, 0.0, 0.0]   # m
+    plane = "vertical"             # vertical (a rudder, lift along y) | horizontal (lift along z)
+    area = 0.0133                  # m^2
+    cl_delta = 0.5                 # lift coefficient per rad
+    delta_max_deg = 20.0
+    delta_rate_deg = 30.0          # deg/s, optional
+    rho = 1026.0                   # optional, kg/m^3
+
+A screw propeller along x (:class:`~rbk_sym.marine.control_surfaces.Screw`; its input is the
+shaft speed, rev/s)::
+
+    [[actuators]]
+    name = "propeller"
+    kind = "screw"
+    position = [-0.81, 0.0, 0.0]
+    diameter = 0.14                # m
+    kt = [0.4566, 0.1798]          # K_T at J_a = 0 and at j_max
+    kq = [0.0700, 0.0312]          # K_Q the same way
+    j_max = 0.6632
+    wake_fraction = 0.056          # optional (0): V_a = (1 - w) U
+    thrust_deduction = 0.1         # optional (0)
+    torque_scale = 1.0             # optional (1): the roll moment is torque_scale Q
+    n_max = 25.4                   # rev/s; n_min default -n_max; n_rate (rev/s^2) optional
+    rho = 1026.0                   # optional, kg/m^3
 """
 
 from __future__ import annotations
@@ -30,6 +60,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.marine.actuators import KINDS, Actuator, Actuators
+from rbk_sym.marine.control_surfaces import Fin, Screw
 from rbk_sym.validation import check_vector
 
 __all__ = ["parse_actuators"]
@@ -38,6 +69,10 @@ _KEYS = {
     "name", "kind", "position", "angle_deg", "thrust_min", "thrust_max", "k_pos", "k_neg",
     "n_max", "n_min", "thrust_rate", "alpha_min_deg", "alpha_max_deg", "alpha_rate_deg",
 }  # fmt: skip
+_FIN_KEYS = {"name", "kind", "position", "plane", "area", "cl_delta", "delta_max_deg",
+             "delta_rate_deg", "rho"}  # fmt: skip
+_SCREW_KEYS = {"name", "kind", "position", "diameter", "kt", "kq", "j_max", "wake_fraction",
+               "thrust_deduction", "torque_scale", "n_max", "n_min", "n_rate", "rho"}  # fmt: skip
 
 
 def _number(t: dict[str, Any], key: str, where: str, default: float | None = None) -> float:
@@ -90,9 +125,10 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     where = f"actuators[{i}]"
     if not isinstance(t, dict):
         raise ValueError(f"{where}: must be a table ([[actuators]])")
-    unknown = sorted(set(t) - _KEYS)
+    keys = {"fin": _FIN_KEYS, "screw": _SCREW_KEYS}.get(t.get("kind"), _KEYS)  # type: ignore[arg-type]
+    unknown = sorted(set(t) - keys)
     if unknown:
-        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(_KEYS))})")
+        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(keys))})")
     name = t.get("name")
     if not isinstance(name, str) or not name.isidentifier():
         raise ValueError(f"{where}.name: must be a name of letters, digits and _ (got {name!r})")
@@ -106,6 +142,8 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     if "position" not in t:
         raise ValueError(f"{where}.position: missing required key")
     pos = check_vector(t["position"], 3, f"{where}.position")
+    if kind in ("fin", "screw"):
+        return _flow_actuator(t, name, kind, pos, where)
     lo, hi, k_pos, k_neg = _thrust_limits(t, where)
     rate = _positive(t, "thrust_rate", where, np.inf) if "thrust_rate" in t else np.inf
     if kind == "azimuth":
@@ -124,6 +162,47 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
             raise ValueError(f"{where}.{k}: only for an azimuth thruster")
     angle = np.radians(_number(t, "angle_deg", where, 90.0 if kind == "tunnel" else 0.0))
     return Actuator(name, kind, pos, float(angle), lo, hi, k_pos, k_neg, rate)
+
+
+def _flow_actuator(
+    t: dict[str, Any], name: str, kind: Any, pos: np.ndarray, where: str
+) -> Actuator:
+    """A fin or a screw: the force law and the bounds of its input."""
+    rho = _positive(t, "rho", where, 1026.0)
+    if kind == "fin":
+        plane = t.get("plane")
+        if plane not in ("vertical", "horizontal"):
+            raise ValueError(f'{where}.plane: must be "vertical" or "horizontal" (got {plane!r})')
+        law: Fin | Screw = Fin(
+            _positive(t, "area", where), _number(t, "cl_delta", where), plane, rho
+        )
+        hi = float(np.radians(_positive(t, "delta_max_deg", where)))
+        lo = -hi
+        rate = (
+            float(np.radians(_positive(t, "delta_rate_deg", where)))
+            if "delta_rate_deg" in t
+            else np.inf
+        )
+    else:
+        for k in ("kt", "kq"):
+            if k not in t:
+                raise ValueError(f"{where}.{k}: missing required key")
+        kt, kq = (check_vector(t[k], 2, f"{where}.{k}") for k in ("kt", "kq"))
+        frac = {k: _number(t, k, where, 0.0) for k in ("wake_fraction", "thrust_deduction")}
+        for k, f in frac.items():
+            if not 0 <= f < 1:
+                raise ValueError(f"{where}.{k}: must be in [0, 1) (got {f!r})")
+        law = Screw(
+            _positive(t, "diameter", where), (float(kt[0]), float(kt[1])),
+            (float(kq[0]), float(kq[1])), _positive(t, "j_max", where), frac["wake_fraction"],
+            frac["thrust_deduction"], _number(t, "torque_scale", where, 1.0), rho,
+        )  # fmt: skip
+        hi = _positive(t, "n_max", where)
+        lo = _number(t, "n_min", where, -hi)
+        if lo >= hi:
+            raise ValueError(f"{where}.n_min: must be below n_max (got {lo} >= {hi})")
+        rate = _positive(t, "n_rate", where) if "n_rate" in t else np.inf
+    return Actuator(name, kind, pos, 0.0, lo, hi, thrust_rate=rate, law=law)
 
 
 def parse_actuators(section: Any) -> Actuators:

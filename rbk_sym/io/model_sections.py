@@ -9,6 +9,25 @@
     strips = 20           # optional (default 20): strips, evaluated at strips + 1 stations
     rho = 1025.0          # optional, kg/m^3
     heave_pitch = true    # optional (default true): also heave and pitch from w - x q
+    diameter = 0.19       # optional, m: a cylinder hull, C_d from its curve at the cross-flow
+                          # speed (MSS's 'cylinder' model); cd is then a factor (default 1)
+
+``[hull_lift_drag]`` (:class:`~rbk_sym.marine.hull.LiftDrag`)::
+
+    span = 0.19           # m, the hull's diameter
+    area = 0.2128         # m^2, planform area
+    cd0 = 0.0559          # parasitic drag coefficient
+    oswald = 0.3          # optional (default 0.3): Oswald's efficiency
+    rho = 1026.0          # optional, kg/m^3
+
+In ``[damping]``: ``fade_surge_rate`` (s/m) and ``fade_speed`` (``"horizontal"``, default, or
+``"mss_remus100"``), :class:`~rbk_sym.marine.hull.DampingFade`. In ``[added_mass]``:
+``coriolis_zero = [[5, 3], [3, 5]]``, entries (1-based, as the book's ``C_A`` entries) of
+``C_A(nu_r)`` taken as zero (MSS ``remus100.m``'s Munk moments).
+
+``[current]``: ``velocity_ned = [vx, vy, vz]`` (m/s, constant in {n}); ``form`` ``"exact"``
+(``R^T v_c``, default), ``"planar"`` (the heading only, MSS ``otter.m``) or ``"planar_yaw"``
+(also its derivative from the yaw rate only, MSS ``remus100.m``).
 
 ``[model]``::
 
@@ -27,11 +46,34 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.marine.crossflow import CrossFlow
+from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
 from rbk_sym.validation import check_mass, check_vector
 
-__all__ = ["PAYLOAD_KEYS", "parse_crossflow", "parse_model", "parse_payload"]
+__all__ = [
+    "ADDED_MASS_OPTIONS",
+    "CURRENT_FORMS",
+    "DAMPING_OPTIONS",
+    "PAYLOAD_KEYS",
+    "parse_c_a_zero",
+    "parse_crossflow",
+    "parse_current",
+    "parse_fade",
+    "parse_lift_drag",
+    "parse_model",
+    "parse_payload",
+]
 
-_KEYS = {"length", "draft", "cd", "strips", "rho", "heave_pitch"}
+_KEYS = {"length", "draft", "cd", "strips", "rho", "heave_pitch", "diameter"}
+_LIFT_KEYS = {"span", "area", "cd0", "oswald", "rho"}
+DAMPING_OPTIONS = ("fade_surge_rate", "fade_speed")
+ADDED_MASS_OPTIONS = ("coriolis_zero",)
+CURRENT_FORMS = ("exact", "planar", "planar_yaw")
+
+
+def _unknown(t: dict[str, Any], keys: set[str], where: str) -> None:
+    unknown = sorted(set(t) - keys)
+    if unknown:
+        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(keys))})")
 
 
 def parse_crossflow(t: Any) -> CrossFlow:
@@ -44,7 +86,12 @@ def parse_crossflow(t: Any) -> CrossFlow:
             f"crossflow_drag.{unknown[0]}: unknown key (allowed: {', '.join(sorted(_KEYS))})"
         )
     vals = {}
+    diameter = check_mass(t["diameter"], "crossflow_drag.diameter") if "diameter" in t else None
+    if diameter is not None:
+        vals["cd"] = check_mass(t.get("cd", 1.0), "crossflow_drag.cd")
     for key in ("length", "draft", "cd"):
+        if key in vals:
+            continue
         if key not in t:
             raise ValueError(f"crossflow_drag.{key}: missing required key")
         vals[key] = check_mass(t[key], f"crossflow_drag.{key}")  # finite and > 0
@@ -64,7 +111,67 @@ def parse_crossflow(t: Any) -> CrossFlow:
         rho,
         strips,
         hp,
+        diameter,
     )
+
+
+def parse_lift_drag(t: Any) -> LiftDrag:
+    """The ``[hull_lift_drag]`` section, checked."""
+    if not isinstance(t, dict):
+        raise ValueError("hull_lift_drag: must be a table ([hull_lift_drag])")
+    _unknown(t, _LIFT_KEYS, "hull_lift_drag")
+    vals = {}
+    for key in ("span", "area", "cd0"):
+        if key not in t:
+            raise ValueError(f"hull_lift_drag.{key}: missing required key")
+        vals[key] = check_mass(t[key], f"hull_lift_drag.{key}")
+    e = check_mass(t.get("oswald", 0.3), "hull_lift_drag.oswald")
+    if e > 1:
+        raise ValueError(f"hull_lift_drag.oswald: must be in (0, 1] (got {e!r})")
+    rho = check_mass(t.get("rho", 1026.0), "hull_lift_drag.rho")
+    return LiftDrag(vals["span"], vals["area"], vals["cd0"], e, rho)
+
+
+def parse_fade(t: dict[str, Any]) -> DampingFade | None:
+    """``fade_surge_rate`` and ``fade_speed`` of ``[damping]``, or None."""
+    if "fade_surge_rate" not in t:
+        if "fade_speed" in t:
+            raise ValueError("damping.fade_speed: only with fade_surge_rate")
+        return None
+    rate = check_mass(t["fade_surge_rate"], "damping.fade_surge_rate")
+    speed = t.get("fade_speed", "horizontal")
+    if speed not in FADE_SPEEDS:
+        raise ValueError(f"damping.fade_speed: must be one of {', '.join(FADE_SPEEDS)}")
+    return DampingFade(rate, speed)
+
+
+def parse_c_a_zero(t: dict[str, Any]) -> tuple[tuple[int, int], ...]:
+    """``coriolis_zero`` of ``[added_mass]``: 1-based pairs, returned 0-based."""
+    z = t.get("coriolis_zero", [])
+    ok = isinstance(z, list) and all(
+        isinstance(e, list) and len(e) == 2
+        and all(isinstance(i, int) and not isinstance(i, bool) and 1 <= i <= 6 for i in e)
+        for e in z
+    )  # fmt: skip
+    if not ok:
+        raise ValueError(
+            "added_mass.coriolis_zero: must be a list of [i, j] pairs of integers 1 to 6"
+        )
+    return tuple((i - 1, j - 1) for i, j in z)
+
+
+def parse_current(t: dict[str, Any]) -> dict[str, Any]:
+    """The ``[current]`` section as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
+    _unknown(t, {"velocity_ned", "form"}, "current")
+    if "velocity_ned" not in t:
+        raise ValueError("current.velocity_ned: missing required key")
+    form = t.get("form", "exact")
+    if form not in CURRENT_FORMS:
+        raise ValueError(f"current.form: must be one of {', '.join(CURRENT_FORMS)} (got {form!r})")
+    return {
+        "v_c_ned": check_vector(t["velocity_ned"], 3, "current.velocity_ned"),
+        "current_form": form,
+    }
 
 
 def parse_model(t: Any) -> dict[str, Any]:

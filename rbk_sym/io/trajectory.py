@@ -36,7 +36,11 @@ def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
 
 def conservative(craft: MarineCraft, tau: np.ndarray) -> bool:
     """True when the run conserves its energy: no force, no damping, no current."""
-    return not (np.any(tau) or np.any(craft.D) or np.any(craft.d_quad) or np.any(craft.v_c_ned))
+    dissipative = craft.crossflow is not None or craft.lift_drag is not None
+    return not (
+        np.any(tau) or np.any(craft.D) or np.any(craft.d_quad) or np.any(craft.v_c_ned)
+        or dissipative
+    )  # fmt: skip
 
 
 def summary(craft: MarineCraft, traj: Trajectory, tau: np.ndarray) -> dict[str, Any]:

@@ -25,8 +25,9 @@ Optional sections (absent means zero), validated like the rigid body::
                           #   the springs as MSS otter.m applies it; rbk_sym.marine.restoring)
     [crossflow_drag]      # strip theory; see rbk_sym.io.model_sections
     [model]               # coriolis = false: the linear DP model (rbk_sym.io.model_sections)
+    [hull_lift_drag]      # a slender hull's lift and drag (rbk_sym.io.model_sections)
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n}); form = "exact"
-                          # (R^T v_c, default) or "planar" (MSS otter.m's, psi only)
+                          # (R^T v_c, default), "planar" or "planar_yaw" (model_sections)
     [[actuators]]         # thrusters and propellers, one table each; see
                           # rbk_sym.io.actuator_section
 
@@ -47,9 +48,9 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import Component, body_from_components, parse_components
-from rbk_sym.io.model_sections import PAYLOAD_KEYS, parse_crossflow, parse_model, parse_payload
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
@@ -78,6 +79,7 @@ _TOP_KEYS = {
     "current": False,
     "actuators": False,
     "crossflow_drag": False,
+    "hull_lift_drag": False,
     "model": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
@@ -188,7 +190,7 @@ def _table(data: dict[str, Any], name: str) -> dict[str, Any] | None:
 
 def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
     keys = ("matrix", "diagonal", "derivatives", "derivatives_diagonal")
-    _require_keys(t, set(keys), set(), "added_mass.")
+    _require_keys(t, {*keys, *ms.ADDED_MASS_OPTIONS}, set(), "added_mass.")
     k = _one_of(t, keys, "added_mass")
     if k is None:
         raise ValueError(f"added_mass: give one of {', '.join(keys)}")
@@ -207,7 +209,7 @@ def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
 
 def _parse_damping(t: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     keys = ("linear", "linear_diagonal", "quadratic_diagonal")
-    _require_keys(t, set(keys), set(), "damping.")
+    _require_keys(t, {*keys, *ms.DAMPING_OPTIONS}, set(), "damping.")
     k = _one_of(t, ("linear", "linear_diagonal"), "damping")
     D = np.zeros((6, 6))
     if k == "linear":
@@ -250,7 +252,7 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
     if kind == "surface":
         need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
-        _require_keys(t, need | {"kind", "rho", "g", *PAYLOAD_KEYS}, need, "restoring.")
+        _require_keys(t, need | {"kind", "rho", "g", *ms.PAYLOAD_KEYS}, need, "restoring.")
         vals = {
             k: _positive(t, k, "restoring")
             for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
@@ -266,37 +268,37 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         G = G_surface(
             rho, g, vals["displaced_volume"], vals["waterplane_area"], vals["GM_T"], vals["GM_L"], r
         )
-        return Surface(G, parse_payload(t), g)
+        return Surface(G, ms.parse_payload(t), g)
     if kind == "linear":
-        _require_keys(t, {"kind", "G", *PAYLOAD_KEYS}, {"G"}, "restoring.")
+        _require_keys(t, {"kind", "G", *ms.PAYLOAD_KEYS}, {"G"}, "restoring.")
         G = check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G")
-        return Surface(G, parse_payload(t))
+        return Surface(G, ms.parse_payload(t))
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if not any(
         k in data
-        for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag", "model")
-    ):
+        for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag", "model",
+                  "hull_lift_drag")
+    ):  # fmt: skip
         return None
     kw: dict[str, Any] = {}
     if (t := _table(data, "added_mass")) is not None:
-        kw["M_A"] = _parse_added_mass(t, body)
+        kw["M_A"], kw["c_a_zero"] = _parse_added_mass(t, body), ms.parse_c_a_zero(t)
     if (t := _table(data, "damping")) is not None:
         kw["D"], kw["d_quad"] = _parse_damping(t)
+        kw["damping_fade"] = ms.parse_fade(t)
     if (t := _table(data, "restoring")) is not None:
         kw["restoring"] = _parse_restoring(t)
     if (t := _table(data, "current")) is not None:
-        _require_keys(t, {"velocity_ned", "form"}, {"velocity_ned"}, "current.")
-        kw["v_c_ned"] = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
-        kw["current_form"] = t.get("form", "exact")
-        if kw["current_form"] not in ("exact", "planar"):
-            raise ValueError(f"current.form: must be 'exact' or 'planar' (got {t['form']!r})")
+        kw.update(ms.parse_current(t))
     if "crossflow_drag" in data:
-        kw["crossflow"] = parse_crossflow(data["crossflow_drag"])
+        kw["crossflow"] = ms.parse_crossflow(data["crossflow_drag"])
+    if "hull_lift_drag" in data:
+        kw["lift_drag"] = ms.parse_lift_drag(data["hull_lift_drag"])
     if "model" in data:
-        kw.update(parse_model(data["model"]))
+        kw.update(ms.parse_model(data["model"]))
     return MarineCraft(body, **kw)
 
 

@@ -7,12 +7,19 @@ the thrust ``f_i`` (N); its generalized force is ``[d_i f_i; r_i x d_i f_i]``, s
 
 - ``propeller``: a fixed direction (a main propeller, ``a = 0``);
 - ``tunnel``: a fixed direction across the hull (``a = pi/2``), thrust of both signs;
-- ``azimuth``: the angle ``alpha_i`` is an input, within limits and a rate limit.
+- ``azimuth``: the angle ``alpha_i`` is an input, within limits and a rate limit;
+- ``fin``: a control surface whose angle ``delta`` (rad) is the input, its force from the flow
+  (:class:`~rbk_sym.marine.control_surfaces.Fin`);
+- ``screw``: a propeller whose shaft speed ``n`` (rev/s) is the input, its thrust from the
+  advance speed too (:class:`~rbk_sym.marine.control_surfaces.Screw`).
+
+Fins and screws make ``tau`` depend on the motion: :meth:`Actuators.tau` then needs ``nu``.
 
 A propeller given by its shaft speed ``n`` makes ``f = k n|n|`` (``k_pos`` forward, ``k_neg``
 astern). The controllers command the thrust ``f`` and convert it with :meth:`Actuator.shaft_speed`:
 ``k n|n|`` has zero slope at ``n = 0``, so a Gauss-Newton step at rest would see no control
-authority in ``n``. Inputs, in order: per actuator its thrust, then its angle for an azimuth.
+authority in ``n``. Inputs, in order: per actuator its thrust (a fin's angle, a screw's
+shaft speed), then its angle for an azimuth.
 """
 
 from __future__ import annotations
@@ -24,11 +31,14 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import NUMPY, Backend, Expr
+from rbk_sym.marine.control_surfaces import Fin, Screw
 
 __all__ = ["KINDS", "Actuator", "Actuators"]
 
-KINDS = ("propeller", "tunnel", "azimuth")
-Kind = Literal["propeller", "tunnel", "azimuth"]
+KINDS = ("propeller", "tunnel", "azimuth", "fin", "screw")
+Kind = Literal["propeller", "tunnel", "azimuth", "fin", "screw"]
+#: The unit and name of each kind's first input
+_FIRST_INPUT = {"fin": "delta", "screw": "n"}
 
 
 @dataclass(frozen=True)
@@ -40,6 +50,7 @@ class Actuator:
     position: np.ndarray
     #: Thrust direction in the x-y plane of {b} (fixed kinds), rad from x towards y.
     angle: float
+    #: Bounds of the first input: the thrust (N), a fin's angle (rad), a screw's speed (rev/s)
     thrust_min: float
     thrust_max: float
     #: ``f = k n|n|``: thrust coefficients forward (n > 0) and astern; 0 when not given.
@@ -51,6 +62,8 @@ class Actuator:
     alpha_max: float = np.pi
     #: Angle rate limit (rad/s) of an azimuth; inf for none.
     alpha_rate: float = np.inf
+    #: The force law of a fin or a screw
+    law: Fin | Screw | None = None
 
     @property
     def n_inputs(self) -> int:
@@ -92,7 +105,8 @@ class Actuators:
         """``<name>.thrust`` (N) and ``<name>.alpha`` (rad), in input order."""
         out: list[str] = []
         for a in self.items:
-            out += [f"{a.name}.thrust"] + ([f"{a.name}.alpha"] if a.kind == "azimuth" else [])
+            first = _FIRST_INPUT.get(a.kind, "thrust")
+            out += [f"{a.name}.{first}"] + ([f"{a.name}.alpha"] if a.kind == "azimuth" else [])
         return tuple(out)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -108,12 +122,27 @@ class Actuators:
                 rate.append(a.alpha_rate)
         return np.array(lo), np.array(hi), np.array(rate)
 
-    def tau(self, b: Backend, u: Expr) -> Expr:
-        """``tau = T(alpha) f`` (6, N and N m in {b}) for the inputs ``u``."""
+    @property
+    def state_dependent(self) -> bool:
+        """True with a fin or a screw: ``tau`` depends on ``nu`` too."""
+        return any(a.law is not None for a in self.items)
+
+    def tau(self, b: Backend, u: Expr, nu: Expr | None = None, nu_r: Expr | None = None) -> Expr:
+        """``tau`` (6, N and N m in {b}) for the inputs ``u``: ``T(alpha) f`` of the thrusters.
+
+        With fins and screws, at the velocity ``nu`` and the velocity relative to the water
+        ``nu_r`` (default ``nu``), both in {b}.
+        """
         u = b.as_vector(u, self.n_u)
+        if self.state_dependent and nu is None:
+            raise ValueError("nu: the fins' and screws' forces depend on the velocity")
         terms, j = [], 0
         for a in self.items:
             f = u[j]
+            if a.law is not None:
+                j += 1
+                terms.append(_law_tau(b, a, f, b.as_vector(nu, 6), nu_r))
+                continue
             ang = u[j + 1] if a.kind == "azimuth" else a.angle
             j += a.n_inputs
             c, s = (b.cos(ang), b.sin(ang)) if a.kind == "azimuth" else (np.cos(ang), np.sin(ang))
@@ -127,6 +156,7 @@ class Actuators:
 
     def T(self, alpha: np.ndarray | None = None) -> np.ndarray:
         """The 6 x (number of actuators) configuration matrix at the azimuth angles ``alpha``."""
+        self._thrusters_only("T")
         az = [a for a in self.items if a.kind == "azimuth"]
         al = np.zeros(len(az)) if alpha is None else np.asarray(alpha, dtype=float).reshape(-1)
         if al.shape != (len(az),):
@@ -157,6 +187,7 @@ class Actuators:
         not modelled). Returns ``(u, residual)``: the inputs (thrusts and angles, as the
         controllers order them) and ``T u - tau`` in ``dofs``.
         """
+        self._thrusters_only("allocate")
         tau = np.asarray(tau, dtype=float).reshape(-1)
         if tau.shape != (6,) or not np.all(np.isfinite(tau)):
             raise ValueError("tau: must be 6 finite numbers [X, Y, Z, K, M, N]")
@@ -203,3 +234,21 @@ class Actuators:
         ua = np.array(u)
         res = np.asarray(self.tau(NUMPY, ua), dtype=float).reshape(6)[list(dofs)] - tau[list(dofs)]
         return ua, res
+
+    def _thrusters_only(self, what: str) -> None:
+        if self.state_dependent:
+            raise ValueError(
+                f"actuators: {what} needs thrusters only (fins and screws act through the flow)"
+            )
+
+
+def _law_tau(b: Backend, a: Actuator, x: Expr, nu: Expr, nu_r: Expr | None) -> Expr:
+    """``[F; r x F]`` of a fin at angle ``x`` or a screw at shaft speed ``x``."""
+    r = b.const(a.position)
+    if isinstance(a.law, Fin):
+        F = a.law.force(b, x, nu if nu_r is None else b.as_vector(nu_r, 6))
+        return b.vcat([F, b.cross(r, F)])
+    assert isinstance(a.law, Screw)
+    X, K = a.law.force(b, x, nu)
+    d = b.const(np.array([np.cos(a.angle), np.sin(a.angle), 0.0]))
+    return b.vcat([d * X, b.cross(r, d) * X + d * K])

@@ -25,6 +25,7 @@ scales with ``m``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -33,6 +34,7 @@ import numpy as np
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.crossflow import CrossFlow
+from rbk_sym.marine.hull import DampingFade, LiftDrag
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
@@ -48,10 +50,22 @@ from rbk_sym.rigid.coriolis import coriolis
 from rbk_sym.rigid.mass import M_RB, M_RB_inv_apply
 from rbk_sym.rigid.skew import S
 
-__all__ = ["DOF_SETS", "PARAMS", "MarineCraft", "Online", "StateSpace", "embed_reduced", "nu_c_dot"]
+__all__ = [
+    "DOF_SETS",
+    "PARAMS",
+    "C_A_of",
+    "MarineCraft",
+    "Online",
+    "StateSpace",
+    "damping_of",
+    "embed_reduced",
+    "nu_c_dot",
+]
 
 
 Attitude = Literal["euler", "quaternion"]
+#: ``tau``, or the function ``tau(nu, nu_r)`` of actuators that act through the flow
+Tau = Expr | Callable[[Expr, Expr], Expr]
 
 
 def _zeros6() -> np.ndarray:
@@ -83,6 +97,12 @@ class MarineCraft:
     #: ``"exact"``: the current in {b} is ``R^T v_c^n``; ``"planar"``: ``Rz(psi)^T [v_N, v_E, 0]``,
     #: MSS ``otter.m``'s ``V cos(beta - psi), V sin(beta - psi)`` (the same at level attitude)
     current_form: str = "exact"
+    #: Hull lift and drag (:mod:`rbk_sym.marine.hull`)
+    lift_drag: LiftDrag | None = None
+    #: The fade of ``D_11`` with speed (:mod:`rbk_sym.marine.hull`)
+    damping_fade: DampingFade | None = None
+    #: Entries ``(i, j)`` (0-based) of ``C_A`` taken as zero (MSS ``remus100.m``'s Munk moments)
+    c_a_zero: tuple[tuple[int, int], ...] = ()
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -109,7 +129,7 @@ class MarineCraft:
         else:
             v = b.const(self.v_c_ned)
         v = b.as_vector(v, 3)
-        if self.current_form == "planar":  # cos psi, sin psi from R = Rz(psi) Ry(theta) Rx(phi)
+        if self.current_form != "exact":  # cos psi, sin psi from R = Rz(psi) Ry(theta) Rx(phi)
             h = (R[0, 0] ** 2 + R[1, 0] ** 2) ** 0.5
             c, s = R[0, 0] / h, R[1, 0] / h
             return b.vector([c * v[0] + s * v[1], -s * v[0] + c * v[1], 0, 0, 0, 0])
@@ -134,24 +154,21 @@ class MarineCraft:
         return b.vector([p[0], p[1], p[2], phi, theta, psi])
 
     def forces(
-        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr, online: Online | None = None
+        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Tau, online: Online | None = None
     ) -> tuple[Expr, Expr]:
-        """``(rhs, nu_c)``: ``rhs = tau - (C_RB + C_A)(nu_r) nu_r - D(nu_r) nu_r + f_cf - g``.
+        """``(rhs, nu_c)``: ``rhs = tau - (C_RB + C_A)(nu_r) nu_r - D(nu_r) nu_r + f - g``.
 
-        ``f_cf`` is the strip-theory cross-flow drag (:mod:`rbk_sym.marine.crossflow`), if any.
+        ``f`` holds the strip-theory cross-flow drag (:mod:`rbk_sym.marine.crossflow`) and the
+        hull's lift and drag (:mod:`rbk_sym.marine.hull`), if the vessel has them.
         """
         m, r, I_g = self.rigid(b, online)
+        nu = b.as_vector(nu, 6)
         nu_c = self.nu_c(b, R, online)
-        nu_r = b.as_vector(nu, 6) - nu_c
-        rhs = b.as_vector(tau, 6)
+        nu_r = nu - nu_c
+        rhs = b.as_vector(tau(nu, nu_r) if callable(tau) else tau, 6)
         if self.coriolis:
             rhs = rhs - coriolis(m, r, I_g, nu_r)
-        if self.has_added_mass and self.coriolis:
-            rhs = rhs - C_A(b.const(self.M_A), nu_r) @ nu_r
-        if np.any(self.D != 0) or np.any(self.d_quad != 0):
-            rhs = rhs - damping(b.const(self.D), b.const(self.d_quad), nu_r)
-        if self.crossflow is not None:
-            rhs = rhs + self.crossflow.force(b, nu_r)
+        rhs = _hydrodynamic(self, b, nu, nu_r, rhs)
         if self.restoring is not None:
             rhs = rhs - self.restoring_force(b, pos, R, online)
         return rhs, nu_c
@@ -172,18 +189,18 @@ class MarineCraft:
         return M_RB(*self.rigid(b, online)) + b.const(self.M_A)
 
     def nudot(
-        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Expr, online: Online | None = None
+        self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Tau, online: Online | None = None
     ) -> Expr:
         """``nu_dot`` from the full model, at position ``pos`` and attitude ``R``."""
         rhs, nu_c = self.forces(b, pos, R, nu, tau, online)
-        return self.M_inv_apply(b, rhs, online) + nu_c_dot(b, nu, nu_c)
+        return self.M_inv_apply(b, rhs, online) + nu_c_dot(b, nu, nu_c, self.current_form)
 
     # --- state-space models -----------------------------------------------------------
     def xdot(
-        self, x: Expr, tau: Expr, attitude: Attitude = "euler", online: Online | None = None
+        self, x: Expr, tau: Tau, attitude: Attitude = "euler", online: Online | None = None
     ) -> Expr:
         """``x_dot = f(x, tau)`` for the 6-DOF model, Euler (12 states) or quaternion (13)."""
-        b = backend_for(x, tau)
+        b = backend_for(x) if callable(tau) else backend_for(x, tau)
         if attitude == "euler":
             x = b.as_vector(x, 12)
             eta, nu = b.segment(x, 0, 6), b.segment(x, 6, 12)
@@ -198,7 +215,7 @@ class MarineCraft:
             raise ValueError(f"attitude: must be 'euler' or 'quaternion' (got {attitude!r})")
         return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau, online)])
 
-    def xdot_reduced(self, x: Expr, tau: Expr, dofs: str, online: Online | None = None) -> Expr:
+    def xdot_reduced(self, x: Expr, tau: Tau, dofs: str, online: Online | None = None) -> Expr:
         """3-DOF or 4-DOF model derived from the 6-DOF one (Euler angles).
 
         The removed states are held at zero by constraint forces: ``eta`` and ``nu`` are
@@ -208,17 +225,20 @@ class MarineCraft:
         if dofs not in DOF_SETS:
             raise ValueError(f"dofs: must be one of {', '.join(DOF_SETS)} (got {dofs!r})")
         ie, iv = DOF_SETS[dofs]
-        b = backend_for(x, tau)
+        b = backend_for(x) if callable(tau) else backend_for(x, tau)
         n = len(iv)
         x = b.as_vector(x, 2 * n)
-        tau = b.as_vector(tau, n)
         eta6 = [x[ie.index(k)] if k in ie else 0 for k in range(6)]
         nu6 = b.vector([x[n + iv.index(k)] if k in iv else 0 for k in range(6)])
-        tau6 = b.vector([tau[iv.index(k)] if k in iv else 0 for k in range(6)])
+        if callable(tau):  # the 6 entries; the rows of the removed DOFs are dropped below
+            tau6: Tau = tau
+        else:
+            tau = b.as_vector(tau, n)
+            tau6 = b.vector([tau[iv.index(k)] if k in iv else 0 for k in range(6)])
         R = Rzyx(eta6[3], eta6[4], eta6[5])
         pos = b.vector(eta6[0:3])
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6, online)
-        ncd = nu_c_dot(b, nu6, nu_c)
+        ncd = nu_c_dot(b, nu6, nu_c, self.current_form)
         rhs_red = b.vector([rhs[k] for k in iv])
         if online is not None and online.rigid is not None:
             M = self.M_sym(b, online)
@@ -264,7 +284,50 @@ class MarineCraft:
         return 0.0
 
 
-def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr) -> Expr:
-    """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}."""
-    w = b.segment(b.as_vector(nu, 6), 3, 6)
+def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: str = "exact") -> Expr:
+    """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}.
+
+    ``form = "planar_yaw"``: ``[r v_c, -r u_c, 0, 0, 0, 0]``, the yaw rate's part only, as MSS
+    ``remus100.m`` takes it (the same at level attitude and ``p = q = 0``).
+    """
+    nu = b.as_vector(nu, 6)
+    if form == "planar_yaw":
+        return b.vector([nu[5] * nu_c[1], -nu[5] * nu_c[0], 0, 0, 0, 0])
+    w = b.segment(nu, 3, 6)
     return b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
+
+
+def C_A_of(craft: MarineCraft, b: Backend, nu_r: Expr) -> Expr:
+    """``C_A(nu_r)`` of the craft, with the entries its file takes as zero (``coriolis_zero``)."""
+    CA = C_A(b.const(craft.M_A), nu_r)
+    if not craft.c_a_zero:
+        return CA
+    return b.matrix([[0 if (i, j) in craft.c_a_zero else CA[i, j] for j in range(6)]
+                     for i in range(6)])  # fmt: skip
+
+
+def damping_of(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr) -> Expr:
+    """``D(nu_r) nu_r`` of the craft (N, N m), its surge term faded with the speed if so."""
+    return -_damp(craft, b, nu, nu_r, b.vector([0] * 6))
+
+
+def _damp(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Expr:
+    """``rhs - D(nu_r) nu_r`` (with the fade of ``D_11``)."""
+    if np.any(craft.D != 0) or np.any(craft.d_quad != 0):
+        rhs = rhs - damping(b.const(craft.D), b.const(craft.d_quad), nu_r)
+    if craft.damping_fade is not None:  # D_11 u_r times the fade: give (1 - fade) of it back
+        fade = craft.damping_fade.factor(b, nu)
+        rhs = rhs + b.vector([(1 - fade) * craft.D[0, 0] * nu_r[0], 0, 0, 0, 0, 0])
+    return rhs
+
+
+def _hydrodynamic(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Expr:
+    """``rhs - C_A(nu_r) nu_r - D(nu_r) nu_r`` plus the cross-flow drag and the lift and drag."""
+    if craft.has_added_mass and craft.coriolis:
+        rhs = rhs - C_A_of(craft, b, nu_r) @ nu_r
+    rhs = _damp(craft, b, nu, nu_r, rhs)
+    if craft.crossflow is not None:
+        rhs = rhs + craft.crossflow.force(b, nu_r)
+    if craft.lift_drag is not None:
+        rhs = rhs + craft.lift_drag.force(b, nu_r)
+    return rhs

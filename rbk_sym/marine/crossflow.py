@@ -13,6 +13,10 @@ drag coefficient ``C_d`` (Hoerner's curve at ``B / 2T``)::
 at ``x`` pitches by ``-x dZ``). MSS writes ``w_r + x q`` and ``+x dZ``: over its stations,
 symmetric about the CO, the same sums. Relative velocities ``nu_r`` (m/s, rad/s) in {b}; the
 force in N and N m, ``[0, Y, Z, 0, M, N]``.
+
+``C_d`` is a constant, or (``diameter`` given) a cylinder's coefficient at the cross-flow speed
+``sqrt(v_r^2 + w_r^2)`` (:func:`rbk_sym.marine.curves.cylinder_cd`, MSS's ``'cylinder'`` model
+of ``crossFlowDrag.m``, used by ``remus100.m``).
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rbk_sym.backend import Backend, Expr
+from rbk_sym.marine.curves import cylinder_cd
 
 __all__ = ["CrossFlow"]
 
@@ -34,6 +39,8 @@ class CrossFlow:
     rho: float = 1025.0
     strips: int = 20
     heave_pitch: bool = True
+    #: A cylinder hull's diameter (m): ``C_d`` from its curve (``cd`` is then a factor on it)
+    diameter: float | None = None
 
     def force(self, b: Backend, nu_r: Expr) -> Expr:
         """``[0, Y, Z, 0, M, N]`` at the relative velocity ``nu_r``."""
@@ -41,7 +48,9 @@ class CrossFlow:
         v, w, q, r = nu_r[1], nu_r[2], nu_r[4], nu_r[5]
         L, n = self.length, self.strips
         dx = L / n
-        k = 0.5 * self.rho * self.draft * self.cd * dx
+        k: Expr = 0.5 * self.rho * self.draft * self.cd * dx
+        if self.diameter is not None:
+            k = k * cylinder_cd(b, b.norm(v * v + w * w), L, self.diameter)
         Y: Expr = 0
         Z: Expr = 0
         M: Expr = 0

@@ -93,7 +93,7 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     b = backend_for(eta)
     R = Rzyx(eta[3], eta[4], eta[5])
     rhs, nu_c = craft.forces(b, eta[:3], R, nu, tau)
-    ncd = nu_c_dot(b, nu, nu_c)
+    ncd = nu_c_dot(b, nu, nu_c, craft.current_form)
     M = craft.M()
     kin = J_euler(eta, R) @ nu
     f = ca.Function("f", [eta, nu, tau], [

@@ -138,7 +138,18 @@ class Structure:
 
     @classmethod
     def of_craft(cls, craft: MarineCraft) -> Structure:
-        """The smallest structure that holds ``craft``'s hydrodynamic terms exactly."""
+        """The smallest structure that holds ``craft``'s hydrodynamic terms exactly.
+
+        A ``ValueError`` names a term it cannot hold (not linear in a parameter here).
+        """
+        beyond = {
+            "hull_lift_drag": craft.lift_drag is not None,
+            "damping.fade_surge_rate": craft.damping_fade is not None,
+            "added_mass.coriolis_zero": bool(craft.c_a_zero),
+        }
+        for name, present in beyond.items():
+            if present:
+                raise ValueError(f"{name}: the regressor does not model this term")
 
         def kind(A: np.ndarray, full: str) -> str:
             if not np.any(A):

@@ -3,7 +3,8 @@
 Default: CVODES (variable-order, variable-step BDF with Newton iterations, from SUNDIALS) with
 relative tolerance 1e-10 and absolute tolerance 1e-12, output on a fixed grid of step ``dt``.
 Stiff restoring and damping terms are handled without a step-size search by hand; ``"rk"``
-(CasADi's fixed-step RK4 between grid points) is available for comparison.
+(CasADi's classic RK4, one step of ``dt`` per output sample, MSS ``rk4.m``'s method) is
+available for comparison, and for models with discontinuous coefficients.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.errors import NumericalError
+from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, Rzyx
 from rbk_sym.progress import Progress
@@ -130,19 +132,24 @@ def simulate(
     rtol: float = 1e-10,
     atol: float = 1e-12,
     progress: TextIO | None = None,
+    actuators: Actuators | None = None,
 ) -> Trajectory:
-    """Integrate ``x_dot = f(x, tau)`` from ``x0`` under a constant ``tau`` for ``T`` seconds."""
+    """Integrate ``x_dot = f(x, tau)`` from ``x0`` under a constant ``tau`` for ``T`` seconds.
+
+    With ``actuators``, ``tau`` holds their inputs (constant) instead of the force.
+    """
     if not (np.isfinite(T) and T > 0):
         raise ValueError(f"T: must be finite and > 0 s (got {T!r})")
     if not (np.isfinite(dt) and 0 < dt <= T):
         raise ValueError(f"dt: must be > 0 and <= T (got {dt!r})")
-    ss = craft.state_space("SX", attitude=attitude, dofs=dofs)  # type: ignore[arg-type]
+    ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators)  # type: ignore[arg-type]
     x0 = np.asarray(x0, dtype=float)
     tau = np.asarray(tau, dtype=float)
     if x0.shape != (ss.nx,):
         raise ValueError(f"x0: must have {ss.nx} entries for this model (got {x0.size})")
     if tau.shape != (ss.n_u,):
-        raise ValueError(f"tau: must have {ss.n_u} entries for this model (got {tau.size})")
+        what = "u" if actuators is not None else "tau"
+        raise ValueError(f"{what}: must have {ss.n_u} entries for this model (got {tau.size})")
     n = round(T / dt)
     if n > MAX_SAMPLES:
         raise ValueError(
@@ -157,7 +164,8 @@ def simulate(
     if integrator == "cvodes":
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000, **QUIET}
     elif integrator == "rk":
-        opts = {"number_of_finite_elements": 10, "show_eval_warnings": False}
+        # fewer elements than output times: CasADi takes one per output interval
+        opts = {"number_of_finite_elements": 1, "show_eval_warnings": False}
     else:
         raise ValueError(f"integrator: must be 'cvodes' or 'rk' (got {integrator!r})")
     check = _check_euler if euler6 else None

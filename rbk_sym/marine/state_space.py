@@ -103,7 +103,13 @@ def build_state_space(
     u = sym("u", actuators.n_u if actuators is not None else n_dof)
     b = backend_for(u)
     tau = u
-    if actuators is not None:
+    if actuators is not None and actuators.state_dependent:
+        acts = actuators
+
+        def tau(nu: Any, nu_r: Any) -> Any:  # the fins' and screws' forces need the flow
+            return acts.tau(b, u, nu, nu_r)
+
+    elif actuators is not None:
         tau6 = actuators.tau(b, u)
         tau = tau6 if dofs == "6dof" else b.vector([tau6[k] for k in DOF_SETS[dofs][1]])
     if dofs == "6dof":

@@ -27,7 +27,8 @@ def m2c(M: Expr, nu: Expr) -> Expr:
     ``M12`` and ``M13`` couplings; :func:`rbk_sym.rigid.coriolis.C_lagrangian_3dof` keeps them.
     """
     b = backend_for(M, nu)
-    n = 3 if getattr(M, "shape", (len(M),))[0] == 3 else 6
+    shape = getattr(M, "shape", None)
+    n = 3 if (shape[0] if shape is not None else len(M)) == 3 else 6
     if n == 6:
         return C_lagrangian(M, nu)
     M = symmetrize(b.as_matrix(M, 3, 3))

@@ -1,0 +1,93 @@
+"""``rbk-sym fmu``: the vessel as an FMI 2.0 FMU (Model Exchange and Co-Simulation)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from rbk_sym.cli.common import flag_names, regenerate_command, vessel_option
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
+
+NAME = "fmu"
+HELP = "write the vessel as an FMU (FMI 2.0, Model Exchange and Co-Simulation, sources and binary)"
+DESCRIPTION = (
+    "Write an FMI 2.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation (RK4 "
+    "with substeps of the parameter rk4_step), its C sources and a binary for this platform "
+    "(built with the system's C compiler). Inputs: the actuators' commands, or tau; "
+    "parameters: the current and the initial state; outputs: eta, nu and nu_dot."
+)
+CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+
+
+def add_arguments(g: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym fmu``."""
+    vessel_option(g, "vessel TOML file or shipped name (default: built-in example)")
+    g.add_argument("--fmi", choices=("2",), default="2", help="FMI version (2; 3 is not built yet)")
+    g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu")
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+    flag_names(g, out="--out", vessel="--vessel")
+
+
+def _compile(files: dict[str, str], ident: str) -> bytes:
+    """The shared library of the FMU's sources, by the system's C compiler."""
+    cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        raise ValueError("fmu: no C compiler (cc or gcc, or set CC) to build the binary")
+    with tempfile.TemporaryDirectory() as d:
+        src = Path(d)
+        for name, text in files.items():
+            if name.startswith("sources/"):
+                (src / name.removeprefix("sources/")).write_text(text)
+        lib = src / f"{ident}.so"
+        cmd = [cc, *CFLAGS, f"-I{src}", str(src / f"{ident}.c"), str(src / f"{ident}_model.c"),
+               "-o", str(lib), "-lm"]  # fmt: skip
+        r = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if r.returncode != 0:
+            first = (r.stderr.strip().splitlines() or ["(no message)"])[0]
+            raise ValueError(f"fmu: the C compiler failed: {first}")
+        return lib.read_bytes()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build and write the FMU; print what was written."""
+    try:
+        import fmpy  # noqa: F401  (the FMI headers come from FMPy's copy)
+    except ImportError:
+        raise ValueError(
+            "fmpy: not installed (pip install fmpy); it supplies the FMI headers"
+        ) from None
+    from codegen.fmu import fmu_files, platform_dir, write_fmu
+    from codegen.project import default_prefix
+
+    vessel = load_vessel(args.vessel)
+    ident = default_prefix(vessel.name)
+    out = Path(args.out or f"{vessel.name}.fmu")
+    check_output_file(out, "out")
+    check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
+                   {"out": str(out)})  # fmt: skip
+    print(f"rbk-sym fmu: building {ident} from {vessel.name} ...", file=sys.stderr)
+    files = fmu_files(
+        vessel, ident, regenerate_command("fmu", {"--vessel": args.vessel}, "FILE.fmu")
+    )
+    binary = _compile(files, ident)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
+    try:
+        write_fmu(files, binary, ident, tmp)
+        os.replace(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
+    info = {"out": str(out), "model_identifier": ident, "vessel": vessel.name, "fmi": "2.0",
+            "platform": platform_dir(), "bytes": out.stat().st_size}  # fmt: skip
+    print(json_dumps(info) if args.json else
+          f"wrote {out}: FMI 2.0 ME + CS, {ident}, binary for {platform_dir()}")  # fmt: skip
+    return 0

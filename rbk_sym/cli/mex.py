@@ -1,0 +1,55 @@
+"""``rbk-sym mex``: C MEX functions for MATLAB and GNU Octave, with build.m and help files."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rbk_sym.cli.common import flag_names, out_dir_options, regenerate_command, vessel_option
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.vessel import load_vessel
+
+__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
+
+NAME = "mex"
+HELP = "write C MEX functions (MATLAB and GNU Octave) of the vessel, M_RB, C_RB, m2c and rbody"
+DESCRIPTION = (
+    "Write C MEX sources for MATLAB and GNU Octave: <prefix>_nudot(nu, tau[, eta]), "
+    "<prefix>_xdot(x, u), [A, B, tau0] = <prefix>_linss(U), <prefix>_M_RB(p), "
+    "<prefix>_C_RB(p, nu), and in mss/ MSS's m2c(M, nu) and rbody(m, R44, R55, R66, nu2, r_bg); "
+    "a build.m that compiles them in either (mex / mkoctfile --mex) and their help texts."
+)
+
+
+def add_arguments(g: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym mex``."""
+    vessel_option(g, "vessel TOML file or shipped name (default: built-in example)")
+    g.add_argument("--prefix", metavar="NAME", help="function prefix (default: rbk_<vessel name>)")
+    out_dir_options(g, "mex")
+    g.add_argument("--json", action="store_true", help="print one JSON object")
+    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Write the MEX sources; print what was written."""
+    from codegen.mex import mex_files
+    from codegen.project import default_prefix, validate_prefix
+    from codegen.tree import check_tree, write_tree
+
+    vessel = load_vessel(args.vessel)
+    default = default_prefix(vessel.name)
+    prefix = validate_prefix(args.prefix or default)
+    check_tree(args.out, force=args.force)
+    print(f"rbk-sym mex: writing the MEX sources of {vessel.name} ...", file=sys.stderr)
+    opts = {"--vessel": args.vessel, "--prefix": prefix if prefix != default else None}
+    files = mex_files(vessel, prefix, regenerate_command("mex", opts, "DIR"))
+    written = write_tree(args.out, files, force=args.force)
+    mex = sorted(n.removesuffix(".c").rsplit("/", 1)[-1] for n in files
+                 if n.endswith(".c") and not n.endswith("_core.c"))  # fmt: skip
+    if args.json:
+        print(json_dumps({"out": str(args.out), "prefix": prefix, "vessel": vessel.name,
+                          "functions": mex, "files": sorted(files)}))  # fmt: skip
+        return 0
+    print(f"wrote {len(written)} files to {args.out}: {', '.join(mex)}")
+    print(f"build: in MATLAB or GNU Octave, run('{args.out}/build.m')")
+    return 0
