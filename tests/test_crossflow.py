@@ -46,9 +46,17 @@ def test_heave_and_pitch_damp_a_pitch_rate_as_mss_sums_them() -> None:
     assert f[4] == pytest.approx(-k * (xs * U).sum(), rel=1e-12)
 
 
-def test_the_otters_payload_weight_and_drag_survive_a_round_trip_through_a_file() -> None:
+@pytest.mark.parametrize("variant", [{}, {"integral": "exact", "diameter": 0.3}])
+def test_the_otters_payload_weight_and_drag_survive_a_round_trip_through_a_file(variant: dict) -> None:  # type: ignore[type-arg]  # fmt: skip
+    from dataclasses import replace
+
     otter = load_vessel("otter")
+    assert otter.model.crossflow is not None
+    otter = replace(
+        otter, craft=replace(otter.model, crossflow=replace(otter.model.crossflow, **variant))
+    )
     again = parse_vessel(vessel_toml(otter.name, otter.model))
+    assert again.model.crossflow == otter.model.crossflow
     eta = np.r_[0.1, -0.2, 0.03, 0.05, -0.04, 0.3]
     nu = np.r_[1.0, 0.2, -0.1, 0.05, 0.02, 0.1]
     R = np.asarray(Rzyx(*eta[3:]), dtype=float)
@@ -66,7 +74,10 @@ BASE = 'name = "v"\n[rigid_body]\nmass = 80.0\nr_bg = [0.0, 0.0, 0.0]\nradii_of_
         ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\n", "crossflow_drag.cd: missing"),
         ("[crossflow_drag]\nlength = 2.0\ndraft = -0.2\ncd = 1.0\n", "crossflow_drag.draft: must be finite and > 0"),
         ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nstrips = 0\n", "crossflow_drag.strips: must be an integer"),
-        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nbeam = 1\n", "crossflow_drag.beam: unknown key"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nbeam = 1\n", "crossflow_drag.beam: not with cd"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nspan = 1\n", "crossflow_drag.span: unknown key"),
+        ("[crossflow_drag]\nlength = 2.0\nbeam = 0.25\n", "crossflow_drag.draft: missing required key"),
+        ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nintegral = \"simpson\"\n", "crossflow_drag.integral: must be"),
         ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = 25.0\n", "restoring.payload_mass: give payload_mass and payload_position"),
         ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = -1.0\npayload_position = [0, 0, 0]\n", "restoring.payload_mass: must be finite and > 0"),
     ],
@@ -74,3 +85,40 @@ BASE = 'name = "v"\n[rigid_body]\nmass = 80.0\nr_bg = [0.0, 0.0, 0.0]\nradii_of_
 def test_bad_sections_name_the_field(section: str, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         parse_vessel(BASE + section, "v.toml")
+
+
+@pytest.mark.parametrize("heave_pitch", [True, False])
+def test_the_exact_integral_is_the_limit_of_the_strip_sum(heave_pitch: bool, rng: np.random.Generator) -> None:  # fmt: skip
+    """Against numpy's trapezoid rule on 200001 points of the same integrands, with and
+    without a sign change of the cross-flow along the hull."""
+    ex = CrossFlow(2.0, 0.2, 1.1, 1000.0, integral="exact", heave_pitch=heave_pitch)
+    xs = np.linspace(-1.0, 1.0, 200001)
+    k = 0.5 * 1000.0 * 0.2 * 1.1
+    for j in range(60):
+        nu = rng.uniform(-1, 1, 6) * [0, 1, 1, 0, 1, 1]
+        nu[1] *= 0.01 if j % 3 == 0 else 1.0  # the sway flow changes sign along the hull
+        a, c = nu[1] + xs * nu[5], nu[2] - xs * nu[4]
+        Y, N = -k * np.trapezoid(a * np.abs(a), xs), -k * np.trapezoid(xs * a * np.abs(a), xs)
+        Z, M = -k * np.trapezoid(c * np.abs(c), xs), k * np.trapezoid(xs * c * np.abs(c), xs)
+        want = np.array([0, Y, Z, 0, M, N]) * (
+            [1, 1, 1, 1, 1, 1] if heave_pitch else [1, 1, 0, 1, 0, 1]
+        )
+        got = np.asarray(ex.force(NUMPY, nu), dtype=float).ravel()
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-9 * max(1.0, np.abs(want).max()))
+
+
+def test_the_exact_integral_has_finite_jacobians_everywhere() -> None:
+    import casadi as ca
+
+    from rbk_sym.backend import backend_for
+
+    ex = CrossFlow(2.0, 0.2, 1.1, integral="exact")
+    x = ca.SX.sym("x", 6)
+    J = ca.Function("J", [x], [ca.jacobian(ex.force(backend_for(x), x), x)])
+    for nu in (
+        [0, 0, 0, 0, 0, 0],
+        [0, 0.5, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 0.3],
+        [0, 0.1, 0.2, 0, 0.1, 0.1],
+    ):
+        assert np.all(np.isfinite(np.asarray(J(nu)))), nu

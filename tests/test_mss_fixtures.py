@@ -176,3 +176,60 @@ def test_a_60_s_run_of_remus100_ends_where_mss_s_does(capsys: pytest.CaptureFixt
     assert np.abs(np.asarray(d["eta"][:3]) - x_ref[6:9]).max() < 1e-6, (d["eta"], x_ref)
     np.testing.assert_allclose(d["nu"], x_ref[:6], rtol=0, atol=1e-9)
     assert np.linalg.norm(x_ref[6:8]) > 50  # it went somewhere: 90 m in 60 s
+
+
+def test_the_nps_auv_ii_is_npsauv_m_at_500_random_states() -> None:
+    """npsauv.m's x_dot (its 17 states less the 5 actuator lags: the actual fin angles and
+    shaft speed are the inputs here, rpm / 60), with products of inertia and a current."""
+    ref = json.loads((FIXTURES / "npsauv_xdot.json").read_text())
+    v = load_vessel("npsauv")
+    np.testing.assert_allclose(v.model.M(), ref["M"], rtol=0, atol=1e-12 * np.abs(ref["M"]).max())
+    assert v.body.I_g[0, 1] != 0 and v.body.r_bg[2] == 0.061
+    ss = v.model.state_space("SX", actuators=v.actuators, params=("current",))
+    X = np.asarray(ref["xdot"])
+    scale = np.abs(X[:, :6]).max(axis=0)
+    worst = 0.0
+    for x, V, beta, xdot in zip(ref["x"], ref["V_c"], ref["beta_c"], X, strict=True):
+        x = np.asarray(x)
+        ours = np.asarray(
+            ss.f(np.r_[x[6:12], x[:6]], np.r_[x[12:16], x[16] / 60], [V, beta])
+        ).ravel()
+        worst = max(worst, float(np.max(np.abs(ours[6:] - xdot[:6]) / scale)))
+        np.testing.assert_allclose(ours[:6], xdot[6:12], rtol=0, atol=1e-12)
+    assert worst < 1e-9, worst
+
+
+def test_a_60_s_run_of_the_nps_auv_ii_ends_where_mss_s_does(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
+    """rk4.m at 5 ms with the commands equal to the actual inputs (npsauv.m's lags then rest)."""
+    ref = json.loads((FIXTURES / "npsauv_xdot.json").read_text())
+    f = with_current("npsauv", ref["V_c_60s"], ref["beta_c_60s"], tmp_path / "nps.toml")
+    x0 = ref["x0_60s"]
+    u = [*x0[12:16], x0[16] / 60]
+    argv = ["simulate", "--vessel", str(f), "--T", "60", "--dt", repr(ref["h_60s"]), "--json",
+            "--integrator", "rk", "--attitude", "euler", "--nu0", *map(repr, x0[:6]),
+            "--eta0", *map(repr, x0[6:12]), "--u", *map(repr, u)]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    x_ref = np.asarray(ref["x_60s"])
+    assert np.abs(np.asarray(d["eta"][:3]) - x_ref[6:9]).max() < 1e-6, (d["eta"], x_ref)
+    np.testing.assert_allclose(d["nu"], x_ref[:6], rtol=0, atol=1e-9)
+    assert np.linalg.norm(x_ref[6:8]) > 50
+
+
+def test_npsauv_m_s_rigid_body_terms_differ_from_the_chapter_s_in_heave_and_pitch(tmp_path: Path) -> None:  # fmt: skip
+    """rigid_body = "chapter" swaps in C_RB(nu_r) nu_r: the same in surge, sway, roll, yaw."""
+    from importlib import resources
+
+    from rbk_sym.io.vessel import parse_vessel
+
+    text = resources.files("rbk_sym").joinpath("vessels", "npsauv.toml").read_text()
+    nps = load_vessel("npsauv").model
+    chapter = parse_vessel(
+        text.replace('form = "npsauv"', 'form = "npsauv"\nrigid_body = "chapter"')
+    ).model
+    nu = np.array([1.5, 0.1, 0.05, 0.02, 0.03, 0.04])
+    a, _ = nps.forces(NUMPY, np.zeros(3), np.eye(3), nu, np.zeros(6))
+    b, _ = chapter.forces(NUMPY, np.zeros(3), np.eye(3), nu, np.zeros(6))
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    assert np.abs(d[[0, 1, 3, 5]]).max() < 1e-9 * np.abs(a).max()
+    assert abs(d[2]) > 100 and abs(d[4]) > 10  # N and N m

@@ -31,6 +31,9 @@ class NumpyBackend(Backend):
     def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
         return a if float(x) > 0 else c
 
+    def norm(self, sq: Expr) -> Expr:
+        return float(np.sqrt(sq)) if float(sq) > 0 else 0.0  # no sqrt of a negative
+
     def matrix(self, rows: Sequence[Sequence[Expr]]) -> Expr:
         return np.array(rows, dtype=float)
 

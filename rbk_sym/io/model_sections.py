@@ -5,12 +5,14 @@
     [crossflow_drag]
     length = 2.0          # m, the hull's length
     draft = 0.195         # m
-    cd = 1.2              # 2-D cross-flow drag coefficient (e.g. Hoerner's curve at B / 2T)
+    cd = 1.2              # 2-D cross-flow drag coefficient; or instead beam = 0.25 (m): C_d
+                          # from Hoerner's curve at B / 2T (rbk_sym.marine.curves.hoerner)
     strips = 20           # optional (default 20): strips, evaluated at strips + 1 stations
     rho = 1025.0          # optional, kg/m^3
     heave_pitch = true    # optional (default true): also heave and pitch from w - x q
     diameter = 0.19       # optional, m: a cylinder hull, C_d from its curve at the cross-flow
                           # speed (MSS's 'cylinder' model); cd is then a factor (default 1)
+    integral = "strips"   # optional: "strips" (MSS's sum) or "exact" (the integrals)
 
 ``[hull_lift_drag]`` (:class:`~rbk_sym.marine.hull.LiftDrag`)::
 
@@ -45,7 +47,10 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.marine.actuators import Actuator, Actuators
+from rbk_sym.marine.coefficients import INPUTS, Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
+from rbk_sym.marine.curves import hoerner
 from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
 from rbk_sym.validation import check_mass, check_vector
 
@@ -54,6 +59,8 @@ __all__ = [
     "CURRENT_FORMS",
     "DAMPING_OPTIONS",
     "PAYLOAD_KEYS",
+    "coefficient_inputs",
+    "parse_c_a",
     "parse_c_a_zero",
     "parse_crossflow",
     "parse_current",
@@ -63,10 +70,10 @@ __all__ = [
     "parse_payload",
 ]
 
-_KEYS = {"length", "draft", "cd", "strips", "rho", "heave_pitch", "diameter"}
+_KEYS = {"length", "draft", "cd", "strips", "rho", "heave_pitch", "diameter", "beam", "integral"}
 _LIFT_KEYS = {"span", "area", "cd0", "oswald", "rho"}
 DAMPING_OPTIONS = ("fade_surge_rate", "fade_speed")
-ADDED_MASS_OPTIONS = ("coriolis_zero",)
+ADDED_MASS_OPTIONS = ("coriolis_zero", "coriolis")
 CURRENT_FORMS = ("exact", "planar", "planar_yaw")
 
 
@@ -89,12 +96,19 @@ def parse_crossflow(t: Any) -> CrossFlow:
     diameter = check_mass(t["diameter"], "crossflow_drag.diameter") if "diameter" in t else None
     if diameter is not None:
         vals["cd"] = check_mass(t.get("cd", 1.0), "crossflow_drag.cd")
+    if "beam" in t and ("cd" in t or diameter is not None):
+        raise ValueError("crossflow_drag.beam: not with cd or diameter (it gives C_d)")
+    integral = t.get("integral", "strips")
+    if integral not in ("strips", "exact"):
+        raise ValueError(f'crossflow_drag.integral: must be "strips" or "exact" (got {integral!r})')
     for key in ("length", "draft", "cd"):
-        if key in vals:
+        if key in vals or (key == "cd" and "beam" in t):
             continue
         if key not in t:
             raise ValueError(f"crossflow_drag.{key}: missing required key")
         vals[key] = check_mass(t[key], f"crossflow_drag.{key}")  # finite and > 0
+    if "beam" in t:
+        vals["cd"] = hoerner(check_mass(t["beam"], "crossflow_drag.beam"), vals["draft"])
     strips = t.get("strips", 20)
     if isinstance(strips, bool) or not isinstance(strips, int) or not 1 <= strips <= 1000:
         raise ValueError(
@@ -112,6 +126,7 @@ def parse_crossflow(t: Any) -> CrossFlow:
         strips,
         hp,
         diameter,
+        integral,
     )
 
 
@@ -143,6 +158,27 @@ def parse_fade(t: dict[str, Any]) -> DampingFade | None:
     if speed not in FADE_SPEEDS:
         raise ValueError(f"damping.fade_speed: must be one of {', '.join(FADE_SPEEDS)}")
     return DampingFade(rate, speed)
+
+
+def parse_c_a(t: dict[str, Any]) -> dict[str, Any]:
+    """``coriolis_zero`` and ``coriolis`` (false: no ``C_A(nu_r) nu_r``) of ``[added_mass]``."""
+    c = t.get("coriolis", True)
+    if not isinstance(c, bool):
+        raise ValueError("added_mass.coriolis: must be true or false")
+    return {"c_a_zero": parse_c_a_zero(t), "added_mass_coriolis": c}
+
+
+def coefficient_inputs(co: Coefficients, given: Actuators | None) -> Actuators:
+    """The inputs of a ``[coefficients]`` model as actuators whose forces are its own."""
+    if given is not None:
+        raise ValueError("actuators: not with [coefficients] (its form defines the inputs)")
+    d, n = float(np.radians(co.delta_max_deg)), co.n_max
+    items = tuple(
+        Actuator(name.split(".")[0], "screw" if name.endswith(".n") else "fin", np.zeros(3), 0.0,
+                 -n if name.endswith(".n") else -d, n if name.endswith(".n") else d)
+        for name in INPUTS
+    )  # fmt: skip
+    return Actuators(items, joint=co)
 
 
 def parse_c_a_zero(t: dict[str, Any]) -> tuple[tuple[int, int], ...]:

@@ -26,6 +26,8 @@ Optional sections (absent means zero), validated like the rigid body::
     [crossflow_drag]      # strip theory; see rbk_sym.io.model_sections
     [model]               # coriolis = false: the linear DP model (rbk_sym.io.model_sections)
     [hull_lift_drag]      # a slender hull's lift and drag (rbk_sym.io.model_sections)
+    [coefficients]        # a derivative model (rbk_sym.marine.coefficients); its inputs
+                          # replace [[actuators]]
     [current]             # velocity_ned = [vx, vy, vz] (m/s, constant in {n}); form = "exact"
                           # (R^T v_c, default), "planar" or "planar_yaw" (model_sections)
     [[actuators]]         # thrusters and propellers, one table each; see
@@ -51,8 +53,10 @@ import numpy as np
 from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import Component, body_from_components, parse_components
+from rbk_sym.io.derived import check_derived
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.marine.actuators import Actuators
+from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
 from rbk_sym.rigid.body import RigidBody
@@ -80,6 +84,7 @@ _TOP_KEYS = {
     "actuators": False,
     "crossflow_drag": False,
     "hull_lift_drag": False,
+    "coefficients": False,
     "model": False,
 }
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
@@ -280,12 +285,13 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if not any(
         k in data
         for k in ("added_mass", "damping", "restoring", "current", "crossflow_drag", "model",
-                  "hull_lift_drag")
+                  "hull_lift_drag", "coefficients")
     ):  # fmt: skip
         return None
     kw: dict[str, Any] = {}
     if (t := _table(data, "added_mass")) is not None:
-        kw["M_A"], kw["c_a_zero"] = _parse_added_mass(t, body), ms.parse_c_a_zero(t)
+        kw["M_A"] = _parse_added_mass(t, body)
+        kw.update(ms.parse_c_a(t))
     if (t := _table(data, "damping")) is not None:
         kw["D"], kw["d_quad"] = _parse_damping(t)
         kw["damping_fade"] = ms.parse_fade(t)
@@ -297,6 +303,12 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
         kw["crossflow"] = ms.parse_crossflow(data["crossflow_drag"])
     if "hull_lift_drag" in data:
         kw["lift_drag"] = ms.parse_lift_drag(data["hull_lift_drag"])
+    if "coefficients" in data:  # its *dot derivatives give M_A, its derivatives the Munk terms
+        if "added_mass" in data:
+            raise ValueError("added_mass: not with [coefficients] (its *dot derivatives give M_A)")
+        co = kw["coefficients"] = parse_coefficients(data["coefficients"])
+        kw["M_A"], kw["added_mass_coriolis"] = co.added_mass(), False
+        kw["coriolis"] = co.rigid_body == "chapter"  # npsauv.m's own C_RB terms otherwise
     if "model" in data:
         kw.update(ms.parse_model(data["model"]))
     return MarineCraft(body, **kw)
@@ -318,8 +330,10 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
             raise ValueError("description: must be a string")
         body, parts = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
-        _check_derived(craft if craft is not None else MarineCraft(body))
+        check_derived(craft if craft is not None else MarineCraft(body))
         actuators = parse_actuators(data["actuators"]) if "actuators" in data else None
+        if craft is not None and craft.coefficients is not None:
+            actuators = ms.coefficient_inputs(craft.coefficients, actuators)
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
@@ -329,40 +343,6 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     return Vessel(
         name, body, source, description, craft, triangle, actuators=actuators, components=parts
     )
-
-
-def _check_derived(craft: MarineCraft) -> None:
-    """The matrices the model is built from fit in double precision (``ValueError`` if not)."""
-    with np.errstate(all="ignore"):
-        M_RB = np.asarray(craft.body.M_RB(), dtype=float)
-        M = np.asarray(craft.M(), dtype=float)
-        mats = {"damping": craft.D, "damping.quadratic_diagonal": craft.d_quad}
-        if isinstance(craft.restoring, Surface):
-            mats["restoring"] = craft.restoring.G
-    if not np.all(np.isfinite(M_RB)):
-        raise ValueError(
-            "rigid_body: M_RB overflows double precision (mass, r_bg or the inertia is too "
-            "large; use SI units)"
-        )
-    if not np.all(np.isfinite(M)):
-        raise ValueError("added_mass: M = M_RB + M_A overflows double precision")
-    cond = float(np.linalg.cond(M))
-    if not np.isfinite(cond) or cond > 1e14:
-        raise ValueError(
-            f"rigid_body: M = M_RB + M_A is singular to double precision (condition number "
-            f"{cond:.3g}); mass and inertia must be of physical size, in SI units"
-        )
-    for field, a in mats.items():
-        if not np.all(np.isfinite(np.asarray(a, dtype=float))):
-            raise ValueError(f"{field}: overflows double precision")
-    with np.errstate(all="ignore"):  # the model's own inverse (adjugates) and one evaluation
-        M_inv = np.asarray(craft.body.M_RB_inv(), dtype=float)
-        xdot = np.asarray(craft.xdot(np.r_[np.zeros(6), np.ones(6)], np.ones(6)), dtype=float)
-    if not (np.all(np.isfinite(M_inv)) and np.all(np.isfinite(xdot))):
-        raise ValueError(
-            "rigid_body: M_RB^-1 or the model is not finite in double precision (mass or "
-            "inertia too small or too large; use SI units)"
-        )
 
 
 def load_vessel(path: str | Path | None = None) -> Vessel:

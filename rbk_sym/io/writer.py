@@ -104,4 +104,6 @@ def vessel_toml(
         out += ["", "[crossflow_drag]", f"length = {_num(cf.length)}", f"draft = {_num(cf.draft)}",
                 f"cd = {_num(cf.cd)}", f"strips = {cf.strips}", f"rho = {_num(cf.rho)}",
                 f"heave_pitch = {'true' if cf.heave_pitch else 'false'}"]  # fmt: skip
+        out += [f"diameter = {_num(cf.diameter)}"] if cf.diameter is not None else []
+        out += [f'integral = "{cf.integral}"'] if cf.integral != "strips" else []
     return "\n".join(out) + "\n"

@@ -25,7 +25,7 @@ shaft speed), then its angle for an azimuth.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
@@ -94,6 +94,9 @@ class Actuators:
     """The vessel's actuators and what the controllers need from them."""
 
     items: tuple[Actuator, ...]
+    #: A model whose ``control(b, u, nu, nu_r)`` gives ``tau`` from all inputs at once (a
+    #: derivative model's control terms, :mod:`rbk_sym.marine.coefficients`)
+    joint: Any = None
 
     @property
     def n_u(self) -> int:
@@ -125,7 +128,7 @@ class Actuators:
     @property
     def state_dependent(self) -> bool:
         """True with a fin or a screw: ``tau`` depends on ``nu`` too."""
-        return any(a.law is not None for a in self.items)
+        return self.joint is not None or any(a.law is not None for a in self.items)
 
     def tau(self, b: Backend, u: Expr, nu: Expr | None = None, nu_r: Expr | None = None) -> Expr:
         """``tau`` (6, N and N m in {b}) for the inputs ``u``: ``T(alpha) f`` of the thrusters.
@@ -136,6 +139,9 @@ class Actuators:
         u = b.as_vector(u, self.n_u)
         if self.state_dependent and nu is None:
             raise ValueError("nu: the fins' and screws' forces depend on the velocity")
+        if self.joint is not None:
+            nu = b.as_vector(nu, 6)
+            return self.joint.control(b, u, nu, nu if nu_r is None else b.as_vector(nu_r, 6))
         terms, j = [], 0
         for a in self.items:
             f = u[j]

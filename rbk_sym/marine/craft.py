@@ -33,6 +33,7 @@ import numpy as np
 
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
+from rbk_sym.marine.coefficients import Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.hull import DampingFade, LiftDrag
 from rbk_sym.marine.hydrodynamics import C_A, damping
@@ -103,6 +104,10 @@ class MarineCraft:
     damping_fade: DampingFade | None = None
     #: Entries ``(i, j)`` (0-based) of ``C_A`` taken as zero (MSS ``remus100.m``'s Munk moments)
     c_a_zero: tuple[tuple[int, int], ...] = ()
+    #: False: no ``C_A(nu_r) nu_r`` (a derivative model holds the Munk moments itself)
+    added_mass_coriolis: bool = True
+    #: A derivative (coefficient) model's forces of the motion (:mod:`rbk_sym.marine.coefficients`)
+    coefficients: Coefficients | None = None
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -323,11 +328,13 @@ def _damp(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Ex
 
 def _hydrodynamic(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Expr:
     """``rhs - C_A(nu_r) nu_r - D(nu_r) nu_r`` plus the cross-flow drag and the lift and drag."""
-    if craft.has_added_mass and craft.coriolis:
+    if craft.has_added_mass and craft.coriolis and craft.added_mass_coriolis:
         rhs = rhs - C_A_of(craft, b, nu_r) @ nu_r
     rhs = _damp(craft, b, nu, nu_r, rhs)
     if craft.crossflow is not None:
         rhs = rhs + craft.crossflow.force(b, nu_r)
     if craft.lift_drag is not None:
         rhs = rhs + craft.lift_drag.force(b, nu_r)
+    if craft.coefficients is not None:
+        rhs = rhs + craft.coefficients.hydrodynamic(b, nu_r, np.asarray(craft.body.M_RB(), float))
     return rhs

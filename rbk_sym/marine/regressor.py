@@ -146,6 +146,7 @@ class Structure:
             "hull_lift_drag": craft.lift_drag is not None,
             "damping.fade_surge_rate": craft.damping_fade is not None,
             "added_mass.coriolis_zero": bool(craft.c_a_zero),
+            "coefficients": craft.coefficients is not None,
         }
         for name, present in beyond.items():
             if present:
