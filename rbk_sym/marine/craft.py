@@ -149,14 +149,8 @@ class MarineCraft:
             W = rs.weight * m / self.body.m if online is not None and online.rigid else rs.weight
             return g_submerged(W, rs.buoyancy, r, b.const(rs.r_bb), R)
         if isinstance(rs, Surface):
-            return rs.force(b, self._eta_small(b, pos, R), R)
+            return rs.force(b, _eta_small(b, pos, R), R)
         return b.vector([0] * 6)
-
-    def _eta_small(self, b: Backend, pos: Expr, R: Expr) -> Expr:
-        """``[x, y, z, phi, theta, psi]`` from position and R, for the linear spring G."""
-        phi, theta, psi = euler_from_R(R)
-        p = b.as_vector(pos, 3)
-        return b.vector([p[0], p[1], p[2], phi, theta, psi])
 
     def forces(
         self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Tau, online: Online | None = None
@@ -272,11 +266,7 @@ class MarineCraft:
         return float(0.5 * nu @ self.M() @ nu)
 
     def potential_energy(self, pos: np.ndarray, R: np.ndarray) -> float:
-        """Potential of the restoring forces (J).
-
-        Potential of the restoring forces (J): exact for a submerged body,
-        ``1/2 eta^T G eta`` for the linear spring of a surface vessel, 0 without restoring.
-        """
+        """Potential of the restoring forces (J): exact submerged, ``1/2 eta^T G eta`` else."""
         rs = self.restoring
         b = backend_for(pos)
         if isinstance(rs, Submerged):
@@ -284,9 +274,16 @@ class MarineCraft:
                 potential_submerged(rs.weight, rs.buoyancy, self.body.r_bg, rs.r_bb, pos, R)
             )
         if isinstance(rs, Surface):
-            e = self._eta_small(b, pos, R)
+            e = _eta_small(b, pos, R)
             return float(0.5 * e @ rs.G @ e)
         return 0.0
+
+
+def _eta_small(b: Backend, pos: Expr, R: Expr) -> Expr:
+    """``[x, y, z, phi, theta, psi]`` from position and R, for the linear spring G."""
+    phi, theta, psi = euler_from_R(R)
+    p = b.as_vector(pos, 3)
+    return b.vector([p[0], p[1], p[2], phi, theta, psi])
 
 
 def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: str = "exact") -> Expr:
