@@ -30,7 +30,15 @@ from codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
-from rbk_sym.names import ETA_NAMES, ETA_UNITS, NU_NAMES, NU_UNITS, TAU_NAMES, TAU_UNITS
+from rbk_sym.names import (
+    DESCRIPTIONS,
+    ETA_NAMES,
+    ETA_UNITS,
+    NU_NAMES,
+    NU_UNITS,
+    TAU_NAMES,
+    TAU_UNITS,
+)
 
 __all__ = ["FMI_HEADERS", "fmu_files", "platform_dir", "write_fmu"]
 
@@ -41,14 +49,6 @@ _UNITS = {
     "m": {"m": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1}, "rad/s": {"rad": 1, "s": -1},
     "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2},
     "N.m": {"kg": 1, "m": 2, "s": -2}, "s": {"s": 1}, "1/s": {"s": -1},
-}  # fmt: skip
-_DESCRIBE = {
-    "x": "North position of the CO in {n}", "y": "East position", "z": "Down position (depth)",
-    "phi": "roll angle (zyx Euler)", "theta": "pitch angle", "psi": "yaw angle (heading)",
-    "u": "surge velocity in {b}", "v": "sway velocity", "w": "heave velocity",
-    "p": "roll rate", "q": "pitch rate", "r": "yaw rate",
-    "X": "surge force in {b}", "Y": "sway force", "Z": "heave force",
-    "K": "roll moment", "M": "pitch moment", "N": "yaw moment",
 }  # fmt: skip
 
 
@@ -68,7 +68,7 @@ def _inputs(vessel: Vessel) -> list[tuple[str, str, str, float, float]]:
     """``(name, unit, description, min, max)`` of each input."""
     acts = vessel.actuators
     if acts is None:
-        return [(f"tau.{n}", u.replace(" ", "."), _DESCRIBE[n], -np.inf, np.inf)
+        return [(f"tau.{n}", u.replace(" ", "."), DESCRIPTIONS[n], -np.inf, np.inf)
                 for n, u in zip(TAU_NAMES, TAU_UNITS, strict=True)]  # fmt: skip
     lo, hi, _ = acts.bounds()
     unit = {"thrust": "N", "alpha": "rad", "delta": "rad", "n": "1/s"}
@@ -125,8 +125,8 @@ Input = tuple[str, str, str, float, float]
 
 def _variables(inputs: list[Input], p_start: list[float]) -> list[str]:
     """The ScalarVariables in value-reference order (see the module's docstring)."""
-    states = [(f"eta.{n}", u, _DESCRIBE[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
-    states += [(f"nu.{n}", u, _DESCRIBE[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
+    states = [(f"eta.{n}", u, DESCRIPTIONS[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
+    states += [(f"nu.{n}", u, DESCRIPTIONS[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
     dunit = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2"}
     var: list[str] = []
     for i, (n, u, d) in enumerate(states):
@@ -153,11 +153,11 @@ def _variables(inputs: list[Input], p_start: list[float]) -> list[str]:
         ("current.direction", "rad", "direction the current goes in {n}, from North", ""),
     ]
     params += [
-        (f"eta0.{n}", u, f"initial {_DESCRIBE[n]}", "")
+        (f"eta0.{n}", u, f"initial {DESCRIPTIONS[n]}", "")
         for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)
     ]
     params += [
-        (f"nu0.{n}", u, f"initial {_DESCRIBE[n]}", "")
+        (f"nu0.{n}", u, f"initial {DESCRIPTIONS[n]}", "")
         for n, u in zip(NU_NAMES, NU_UNITS, strict=True)
     ]
     params += [

@@ -12,6 +12,7 @@ from __future__ import annotations
 __all__ = [
     "CHAPTER_NU",
     "CHAPTER_U",
+    "DESCRIPTIONS",
     "DOF_SETS",
     "ETA_NAMES",
     "ETA_UNITS",
@@ -36,6 +37,16 @@ TAU_NAMES: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
 TAU_UNITS: tuple[str, ...] = ("N", "N", "N", "N m", "N m", "N m")
 #: Pose with a unit quaternion ``q = [eta_q, eps1, eps2, eps3]`` (Section 2.2.2).
 QUAT_NAMES: tuple[str, ...] = ("x", "y", "z", "eta_q", "eps1", "eps2", "eps3")
+
+#: What each entry of eta, nu and tau is (for exported models: FMU variables, help texts).
+DESCRIPTIONS: dict[str, str] = {
+    "x": "North position of the CO in {n}", "y": "East position", "z": "Down position (depth)",
+    "phi": "roll angle (zyx Euler)", "theta": "pitch angle", "psi": "yaw angle (heading)",
+    "u": "surge velocity in {b}", "v": "sway velocity", "w": "heave velocity",
+    "p": "roll rate", "q": "pitch rate", "r": "yaw rate",
+    "X": "surge force in {b}", "Y": "sway force", "Z": "heave force",
+    "K": "roll moment", "M": "pitch moment", "N": "yaw moment",
+}  # fmt: skip
 
 #: Names of the entries of ``p``, in order.
 P_NAMES: tuple[str, ...] = ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz")
