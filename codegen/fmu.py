@@ -64,7 +64,11 @@ def platform_dir() -> str:
     return f"{system}{bits}"
 
 
-def _inputs(vessel: Vessel) -> list[tuple[str, str, str, float, float]]:
+#: An input: name, unit, description, lower and upper limit
+Input = tuple[str, str, str, float, float]
+
+
+def _inputs(vessel: Vessel) -> list[Input]:
     """``(name, unit, description, min, max)`` of each input."""
     acts = vessel.actuators
     if acts is None:
@@ -118,9 +122,6 @@ def _variable(vr: int, name: str, causality: str, description: str, unit: str,
     attrs = f'name={quoteattr(name)} valueReference="{vr}" description={quoteattr(description)}'
     real = child.replace("<Real", f'<Real unit="{unit}"', 1) if unit else child
     return f'    <ScalarVariable {attrs} causality="{causality}"{extra}>\n      {real}\n    </ScalarVariable>'
-
-
-Input = tuple[str, str, str, float, float]
 
 
 def _variables(inputs: list[Input], p_start: list[float]) -> list[str]:

@@ -25,12 +25,13 @@ shaft speed), then its angle for an azimuth.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import NUMPY, Backend, Expr
+from rbk_sym.marine.coefficients import Coefficients
 from rbk_sym.marine.control_surfaces import Fin, Screw
 
 __all__ = ["KINDS", "Actuator", "Actuators"]
@@ -96,7 +97,7 @@ class Actuators:
     items: tuple[Actuator, ...]
     #: A model whose ``control(b, u, nu, nu_r)`` gives ``tau`` from all inputs at once (a
     #: derivative model's control terms, :mod:`rbk_sym.marine.coefficients`)
-    joint: Any = None
+    joint: Coefficients | None = None
 
     @property
     def n_u(self) -> int:

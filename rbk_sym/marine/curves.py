@@ -29,6 +29,7 @@ __all__ = [
     "cylinder_cd",
     "hoerner",
     "interp1",
+    "kappa",
 ]
 
 #: ``(B / 2T, C_d)``
