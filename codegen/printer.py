@@ -41,6 +41,7 @@ class RbkPrinter(C99CodePrinter):
 
     def __init__(self) -> None:
         super().__init__({"precision": 17})
+        self._factors: frozenset[sp.Basic] = frozenset()
 
     def _print_Integer(self, expr: sp.Integer) -> str:
         n = int(expr)
@@ -53,6 +54,27 @@ class RbkPrinter(C99CodePrinter):
 
     def _print_BooleanFalse(self, expr: sp.logic.boolalg.BooleanFalse) -> str:
         return "0"
+
+    def _print_Mul(self, expr: sp.Mul) -> str:
+        outer, self._factors = self._factors, frozenset(expr.args)
+        try:
+            return str(super()._print_Mul(expr))
+        finally:
+            self._factors = outer
+
+    def parenthesize(self, item: sp.Basic, level: int, strict: bool = False) -> str:
+        """``item`` printed for an operator of precedence ``level``.
+
+        SymPy's ``_print_Mul`` divides by ``Pow(b, n)`` that it builds from the factors
+        ``Pow(b, -n)``: printed as the product ``b*b``, such a divisor needs parentheses
+        (``a/(b*b)``, not ``a/b*b``).
+        """
+        if (
+            isinstance(item, sp.Pow) and item.exp.is_Integer and 1 < int(item.exp) <= 4
+            and item not in self._factors
+        ):  # fmt: skip
+            return f"({self._print(item)})"
+        return str(super().parenthesize(item, level, strict))
 
     def _print_Pow(self, expr: sp.Pow) -> str:
         base, e = expr.base, expr.exp

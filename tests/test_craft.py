@@ -13,7 +13,7 @@ from rbk_sym.io.vessel import SHIPPED_VESSELS
 from rbk_sym.marine.craft import DOF_SETS, MarineCraft
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import Rzyx, Tzyx, euler_to_quat
-from rbk_sym.marine.restoring import Submerged, g_submerged
+from rbk_sym.marine.restoring import Submerged, Surface, g_submerged
 from rbk_sym.marine.simulate import energies, momentum_ned, simulate
 from rbk_sym.rigid.random_bodies import random_body, random_nu
 
@@ -221,7 +221,11 @@ def test_reduced_models_are_the_6dof_model_in_their_plane(
             np.testing.assert_allclose(
                 (M @ nud6)[list(iv)], rhs[list(iv)], rtol=1e-10, atol=1e-10 * np.abs(rhs).max()
             )
-            Jnu = np.r_[R @ nu6[:3], np.asarray(Tzyx(*eta6[3:5])) @ nu6[3:]]
+            th = eta6[3:].copy()  # the Otter's (otter.m's) kinematics: less the trim eta_0
+            if v.kinematics == "trim_shifted":
+                assert isinstance(v.restoring, Surface)
+                th[:2] -= np.asarray(v.restoring.trim(NP, R), dtype=float).ravel()[3:5]
+            Jnu = np.r_[np.asarray(Rzyx(*th)) @ nu6[:3], np.asarray(Tzyx(*th[:2])) @ nu6[3:]]
             np.testing.assert_allclose(xd[:n], Jnu[list(ie)], atol=1e-12)
 
 

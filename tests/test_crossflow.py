@@ -57,6 +57,7 @@ def test_the_otters_payload_weight_and_drag_survive_a_round_trip_through_a_file(
     )
     again = parse_vessel(vessel_toml(otter.name, otter.model))
     assert again.model.crossflow == otter.model.crossflow
+    assert again.model.kinematics == otter.model.kinematics == "trim_shifted"
     eta = np.r_[0.1, -0.2, 0.03, 0.05, -0.04, 0.3]
     nu = np.r_[1.0, 0.2, -0.1, 0.05, 0.02, 0.1]
     R = np.asarray(Rzyx(*eta[3:]), dtype=float)
@@ -80,6 +81,9 @@ BASE = 'name = "v"\n[rigid_body]\nmass = 80.0\nr_bg = [0.0, 0.0, 0.0]\nradii_of_
         ("[crossflow_drag]\nlength = 2.0\ndraft = 0.2\ncd = 1.0\nintegral = \"simpson\"\n", "crossflow_drag.integral: must be"),
         ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = 25.0\n", "restoring.payload_mass: give payload_mass and payload_position"),
         ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + "\npayload_mass = -1.0\npayload_position = [0, 0, 0]\n", "restoring.payload_mass: must be finite and > 0"),
+        ('[model]\nkinematics = "shifted"\n', 'model.kinematics: must be "exact" or "trim_shifted"'),
+        ('[model]\nkinematics = "trim_shifted"\n', 'model.kinematics: "trim_shifted" needs \\[restoring\\] with payload_mass'),
+        ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + '\n[model]\nkinematics = "trim_shifted"\n', "model.kinematics: .trim_shifted. needs"),
     ],
 )  # fmt: skip
 def test_bad_sections_name_the_field(section: str, message: str) -> None:

@@ -42,8 +42,8 @@ def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
     """otter.m's x_dot = [nu_dot; eta_dot] (x = [nu; eta], shaft speeds n, a current).
 
     Thrust k n|n| from the shaft speed, the current as an online parameter in otter.m's planar
-    form; nu_dot to 1e-9 of each component's range. eta_dot is not compared: otter.m's
-    kinematics use the attitude less its trim (the Otter file says so).
+    form; nu_dot to 1e-9 of each component's range, eta_dot (otter.m's J(eta - eta_0) nu, the
+    file's ``kinematics = "trim_shifted"``) to 1e-12 m/s, rad/s.
     """
     ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
     v = load_vessel("otter")
@@ -59,9 +59,34 @@ def test_the_otters_nu_dot_is_otter_m_s_at_500_random_states() -> None:
         nu, eta = np.asarray(x_mss[:6]), np.asarray(x_mss[6:])
         thrust = [a.thrust(w) for a, w in zip(acts.items, n, strict=True)]
         tau = np.asarray(acts.tau(NUMPY, thrust), dtype=float).ravel()
-        ours = np.asarray(v.model.xdot(np.r_[eta, nu], tau, online=online), dtype=float).ravel()[6:]
-        worst = max(worst, float(np.max(np.abs(ours - np.asarray(xdot[:6])) / scale)))
+        ours = np.asarray(v.model.xdot(np.r_[eta, nu], tau, online=online), dtype=float).ravel()
+        worst = max(worst, float(np.max(np.abs(ours[6:] - np.asarray(xdot[:6])) / scale)))
+        np.testing.assert_allclose(ours[:6], xdot[6:], rtol=0, atol=1e-12)
     assert worst < 1e-9, worst
+
+
+def test_a_60_s_run_of_the_otter_ends_where_otter_m_s_does(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
+    """exOtter.m's open-loop run (n = [80, 60] rad/s held, rk4.m at 20 ms) in a current.
+
+    The thrusts k n|n| of the shaft speeds are the inputs; the run turns, heels and pitches
+    with the payload, so the trim-shifted kinematics and the current's planar form both act.
+    """
+    ref = json.loads((FIXTURES / "otter_xdot.json").read_text())
+    acts = load_vessel("otter").actuators
+    assert acts is not None
+    f = with_current("otter", ref["V_c_60s"], ref["beta_c_60s"], tmp_path / "otter.toml")
+    x0 = ref["x0_60s"]
+    thrust = [a.thrust(w) for a, w in zip(acts.items, ref["n_60s"], strict=True)]
+    argv = ["simulate", "--vessel", str(f), "--T", "60", "--dt", repr(ref["h_60s"]), "--json",
+            "--integrator", "rk", "--attitude", "euler", "--nu0", *map(repr, x0[:6]),
+            "--eta0", *map(repr, x0[6:]), "--u", *map(repr, thrust)]  # fmt: skip
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    x_ref = np.asarray(ref["x_60s"])
+    assert np.abs(np.asarray(d["eta"][:3]) - x_ref[6:9]).max() < 1e-6, (d["eta"], x_ref)
+    np.testing.assert_allclose(d["eta"][3:], x_ref[9:], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(d["nu"], x_ref[:6], rtol=0, atol=1e-9)
+    assert np.linalg.norm(x_ref[6:8]) > 20 and abs(x_ref[11]) > 1  # it went and turned
 
 
 def test_show_gives_otter_m_s_nu_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -1,4 +1,4 @@
-"""``rbk-sym fmu``: the vessel as an FMI 2.0 FMU (Model Exchange and Co-Simulation)."""
+"""``rbk-sym fmu``: the vessel as an FMI 2.0 or 3.0 FMU (Model Exchange and Co-Simulation)."""
 
 from __future__ import annotations
 
@@ -18,10 +18,10 @@ from rbk_sym.io.vessel import load_vessel
 __all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 NAME = "fmu"
-HELP = "write the vessel as an FMU (FMI 2.0, Model Exchange and Co-Simulation, sources and binary)"
+HELP = "write the vessel as an FMU (FMI 2.0 or 3.0, Model Exchange and Co-Simulation, binary)"
 DESCRIPTION = (
-    "Write an FMI 2.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation (RK4 "
-    "with substeps of the parameter rk4_step), its C sources and a binary for this platform "
+    "Write an FMI 2.0 or 3.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation "
+    "(RK4 with substeps of the parameter rk4_step), its C sources and a binary for this platform "
     "(built with the system's C compiler). Inputs: the actuators' commands, or tau; "
     "parameters: the current and the initial state; outputs: eta, nu and nu_dot."
 )
@@ -31,7 +31,7 @@ CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym fmu``."""
     vessel_option(g, "vessel TOML file or shipped name (default: built-in example)")
-    g.add_argument("--fmi", choices=("2",), default="2", help="FMI version (2; 3 is not built yet)")
+    g.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2)")
     g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(g, out="--out", vessel="--vessel")
@@ -75,19 +75,20 @@ def run(args: argparse.Namespace) -> int:
     check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
                    {"out": str(out)})  # fmt: skip
     print(f"rbk-sym fmu: building {ident} from {vessel.name} ...", file=sys.stderr)
-    files = fmu_files(
-        vessel, ident, regenerate_command("fmu", {"--vessel": args.vessel}, "FILE.fmu")
-    )
+    fmi_flag = args.fmi if args.fmi != "2" else None  # the default is not repeated
+    command = regenerate_command("fmu", {"--vessel": args.vessel, "--fmi": fmi_flag}, "FILE.fmu")
+    files = fmu_files(vessel, ident, command, args.fmi)
     binary = _compile(files, ident)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
     try:
-        write_fmu(files, binary, ident, tmp)
+        write_fmu(files, binary, ident, tmp, args.fmi)
         os.replace(tmp, out)
     finally:
         tmp.unlink(missing_ok=True)
-    info = {"out": str(out), "model_identifier": ident, "vessel": vessel.name, "fmi": "2.0",
-            "platform": platform_dir(), "bytes": out.stat().st_size}  # fmt: skip
+    fmi, where = f"{args.fmi}.0", platform_dir(args.fmi)
+    info = {"out": str(out), "model_identifier": ident, "vessel": vessel.name, "fmi": fmi,
+            "platform": where, "bytes": out.stat().st_size}  # fmt: skip
     print(json_dumps(info) if args.json else
-          f"wrote {out}: FMI 2.0 ME + CS, {ident}, binary for {platform_dir()}")  # fmt: skip
+          f"wrote {out}: FMI {fmi} ME + CS, {ident}, binary for {where}")  # fmt: skip
     return 0

@@ -35,6 +35,9 @@ In ``[damping]``: ``fade_surge_rate`` (s/m) and ``fade_speed`` (``"horizontal"``
 
     coriolis = false      # optional (default true): no C_RB(nu) nu and C_A(nu_r) nu_r, as the
                           # linear DP model of Fossen, Sagatun and Sorensen (1996) (MSS supply.m)
+    kinematics = "trim_shifted"   # optional (default "exact", J(eta) nu): MSS otter.m's
+                          # J(eta - eta_0) nu, roll and pitch less the payload's trim
+                          # (rbk_sym.marine.craft.kinematic_J; needs a surface payload)
 
 and in ``[restoring]`` (``surface`` or ``linear``): ``payload_mass``, ``payload_position``, a
 payload's weight on the springs as MSS ``otter.m`` applies it
@@ -49,6 +52,7 @@ import numpy as np
 
 from rbk_sym.marine.actuators import Actuator, Actuators
 from rbk_sym.marine.coefficients import INPUTS, Coefficients
+from rbk_sym.marine.craft import KINEMATICS
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.curves import hoerner
 from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
@@ -214,13 +218,16 @@ def parse_model(t: Any) -> dict[str, Any]:
     """The ``[model]`` options as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
     if not isinstance(t, dict):
         raise ValueError("model: must be a table ([model])")
-    unknown = sorted(set(t) - {"coriolis"})
+    unknown = sorted(set(t) - {"coriolis", "kinematics"})
     if unknown:
-        raise ValueError(f"model.{unknown[0]}: unknown key (allowed: coriolis)")
+        raise ValueError(f"model.{unknown[0]}: unknown key (allowed: coriolis, kinematics)")
     c = t.get("coriolis", True)
     if not isinstance(c, bool):
         raise ValueError("model.coriolis: must be true or false")
-    return {"coriolis": c}
+    k = t.get("kinematics", "exact")
+    if k not in KINEMATICS:
+        raise ValueError(f'model.kinematics: must be "exact" or "trim_shifted" (got {k!r})')
+    return {"coriolis": c, "kinematics": k}
 
 
 PAYLOAD_KEYS = ("payload_mass", "payload_position")

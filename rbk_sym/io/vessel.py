@@ -311,6 +311,11 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
         kw["coriolis"] = co.rigid_body == "chapter"  # npsauv.m's own C_RB terms otherwise
     if "model" in data:
         kw.update(ms.parse_model(data["model"]))
+        rs = kw.get("restoring")
+        if kw["kinematics"] != "exact" and (not isinstance(rs, Surface) or rs.payload is None):
+            raise ValueError(
+                'model.kinematics: "trim_shifted" needs [restoring] with payload_mass (the trim)'
+            )
     return MarineCraft(body, **kw)
 
 

@@ -97,8 +97,9 @@ def vessel_toml(
     if np.any(craft.v_c_ned) or craft.current_form != "exact":
         out += ["", "[current]", f"velocity_ned = {_vec(craft.v_c_ned)}"]
         out += [f'form = "{craft.current_form}"'] if craft.current_form != "exact" else []
-    if not craft.coriolis:
-        out += ["", "[model]", "coriolis = false"]
+    if not craft.coriolis or craft.kinematics != "exact":
+        out += ["", "[model]"] + (["coriolis = false"] if not craft.coriolis else [])
+        out += [f'kinematics = "{craft.kinematics}"'] if craft.kinematics != "exact" else []
     cf = craft.crossflow
     if cf is not None:
         out += ["", "[crossflow_drag]", f"length = {_num(cf.length)}", f"draft = {_num(cf.draft)}",

@@ -14,7 +14,8 @@ States: Euler ``x = [eta(6); nu(6)]``, quaternion ``x = [p(3); q(4); nu(6)]``, 3
 ``x = [x, y, psi, u, v, r]``, 4-DOF ``x = [x, y, phi, psi, u, v, p, r]``; input ``tau``
 (6, or the matching 3 or 4 entries), or the actuators' thrusts and angles with
 ``tau = T(alpha) f`` (:mod:`rbk_sym.marine.actuators`). SI units, {b} and {n} (NED) as in the
-chapter.
+chapter. ``eta_dot = J(eta) nu``, or MSS ``otter.m``'s ``J(eta - eta_0) nu`` where a vessel
+reproduces it (:func:`kinematic_J`).
 
 Online parameters (:data:`PARAMS`) replace the vessel file's numbers by symbols, so one
 compiled model serves many values: ``current = [V_c, beta_c]`` (m/s; rad, the direction the
@@ -37,7 +38,16 @@ from rbk_sym.marine.coefficients import Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.hull import DampingFade, LiftDrag
 from rbk_sym.marine.hydrodynamics import C_A, damping
-from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
+from rbk_sym.marine.kinematics import (
+    J_euler,
+    J_quat,
+    Rquat,
+    Rzyx,
+    Tquat,
+    Tzyx,
+    Tzyx_inv,
+    euler_from_R,
+)
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.marine.state_space import (
     PARAMS,
@@ -53,6 +63,7 @@ from rbk_sym.rigid.skew import S
 
 __all__ = [
     "DOF_SETS",
+    "KINEMATICS",
     "PARAMS",
     "C_A_of",
     "MarineCraft",
@@ -60,8 +71,12 @@ __all__ = [
     "StateSpace",
     "damping_of",
     "embed_reduced",
+    "kinematic_J",
     "nu_c_dot",
 ]
+
+#: ``"exact"``: ``eta_dot = J(eta) nu``; ``"trim_shifted"``: ``J(eta - eta_0) nu``, MSS ``otter.m``
+KINEMATICS = ("exact", "trim_shifted")
 
 
 Attitude = Literal["euler", "quaternion"]
@@ -108,6 +123,8 @@ class MarineCraft:
     added_mass_coriolis: bool = True
     #: A derivative (coefficient) model's forces of the motion (:mod:`rbk_sym.marine.coefficients`)
     coefficients: Coefficients | None = None
+    #: One of :data:`KINEMATICS`, see :func:`kinematic_J`
+    kinematics: str = "exact"
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -204,14 +221,13 @@ class MarineCraft:
             x = b.as_vector(x, 12)
             eta, nu = b.segment(x, 0, 6), b.segment(x, 6, 12)
             R = Rzyx(x[3], x[4], x[5])
-            J = J_euler(eta, R)
         elif attitude == "quaternion":
             x = b.as_vector(x, 13)
             eta, nu = b.segment(x, 0, 7), b.segment(x, 7, 13)
             R = Rquat(b.segment(x, 3, 7))
-            J = J_quat(eta, R)
         else:
             raise ValueError(f"attitude: must be 'euler' or 'quaternion' (got {attitude!r})")
+        J = kinematic_J(self, b, eta, R, attitude)
         return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau, online)])
 
     def xdot_reduced(self, x: Expr, tau: Tau, dofs: str, online: Online | None = None) -> Expr:
@@ -245,7 +261,7 @@ class MarineCraft:
         else:
             nud_r = b.const(np.linalg.inv(self.M()[np.ix_(iv, iv)])) @ rhs_red
         nud = b.vector([nud_r[j] + ncd[k] for j, k in enumerate(iv)])
-        J_nu = J_euler(b.vector(eta6), R) @ nu6
+        J_nu = kinematic_J(self, b, b.vector(eta6), R) @ nu6
         return b.vcat([b.vector([J_nu[k] for k in ie]), nud])
 
     def state_space(
@@ -277,6 +293,32 @@ class MarineCraft:
             e = _eta_small(b, pos, R)
             return float(0.5 * e @ rs.G @ e)
         return 0.0
+
+
+def kinematic_J(
+    craft: MarineCraft, b: Backend, eta: Expr, R: Expr, attitude: Attitude = "euler"
+) -> Expr:
+    """``J`` of ``eta_dot = J nu`` at the pose ``eta`` (6 or 7 entries), ``R`` its rotation.
+
+    ``craft.kinematics == "exact"``: ``J(eta)`` (Chapter 2). ``"trim_shifted"``: MSS
+    ``otter.m``'s ``J(eta - eta_0)``, roll and pitch less the trim ``eta_0`` that the payload's
+    weight holds the springs at (:meth:`~rbk_sym.marine.restoring.Surface.trim`, at the attitude
+    itself). With a quaternion the same motion: ``p_dot = R(Theta_s) nu1``, ``q_dot = T(q)
+    T^-1(Theta) T(Theta_s) nu2``, where ``Theta_s`` are the shifted angles (singular, as
+    ``otter.m`` is, where ``theta_s = +-90 deg``).
+    """
+    if craft.kinematics == "exact":
+        return J_quat(eta, R) if attitude == "quaternion" else J_euler(eta, R)
+    rs = craft.restoring
+    if not isinstance(rs, Surface) or rs.payload is None:
+        raise ValueError('model.kinematics: "trim_shifted" needs a surface [restoring] payload')
+    e0 = rs.trim(b, R)
+    if attitude == "euler":
+        return J_euler(b.vector([eta[0], eta[1], eta[2], eta[3] - e0[3], eta[4] - e0[4], eta[5]]))
+    phi, theta, psi = euler_from_R(R)
+    phi_s, theta_s = phi - e0[3], theta - e0[4]
+    rates = Tquat(b.segment(eta, 3, 7)) @ Tzyx_inv(phi, theta) @ Tzyx(phi_s, theta_s)
+    return b.block([[Rzyx(phi_s, theta_s, psi), b.zeros(3, 3)], [b.zeros(4, 3), rates]])
 
 
 def _eta_small(b: Backend, pos: Expr, R: Expr) -> Expr:

@@ -18,6 +18,7 @@ __all__ = [
     "Rzyx",
     "Tquat",
     "Tzyx",
+    "Tzyx_inv",
     "check_euler_regular",
     "euler_from_R",
     "euler_to_quat",
@@ -79,6 +80,17 @@ def Rquat(q: Expr) -> Expr:
     q = b.as_vector(q, 4)
     Se = S(b.segment(q, 1, 4))
     return b.eye(3) + 2 * q[0] * Se + 2 * Se @ Se
+
+
+def Tzyx_inv(phi: Expr, theta: Expr) -> Expr:
+    """``[p, q, r] = T^-1(phi, theta) [phi, theta, psi]_dot``, the inverse of (2.41).
+
+    Regular at every attitude (only ``Tzyx`` itself is singular at ``theta = +-90 deg``).
+    """
+    b = backend_for(phi, theta)
+    cf, sf_ = b.cos(phi), b.sin(phi)
+    ct, st = b.cos(theta), b.sin(theta)
+    return b.matrix([[1, 0, -st], [0, cf, ct * sf_], [0, -sf_, ct * cf]])
 
 
 def Tquat(q: Expr) -> Expr:

@@ -27,8 +27,8 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import backend_for
-from rbk_sym.marine.craft import MarineCraft, nu_c_dot
-from rbk_sym.marine.kinematics import J_euler, Rzyx
+from rbk_sym.marine.craft import MarineCraft, kinematic_J, nu_c_dot
+from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.state_space import state_names
 from rbk_sym.names import DOF_SETS, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
@@ -95,7 +95,7 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     rhs, nu_c = craft.forces(b, eta[:3], R, nu, tau)
     ncd = nu_c_dot(b, nu, nu_c, craft.current_form)
     M = craft.M()
-    kin = J_euler(eta, R) @ nu
+    kin = kinematic_J(craft, b, eta, R) @ nu
     f = ca.Function("f", [eta, nu, tau], [
         ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(ncd, nu),
         ca.jacobian(ncd, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, ncd,

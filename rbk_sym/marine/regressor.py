@@ -341,4 +341,5 @@ def craft_from_theta(
         body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
         v_c_ned=v_c, crossflow=crossflow, coriolis=st.coriolis,
         current_form=prior.current_form if prior is not None else "exact",
+        kinematics=prior.kinematics if prior is not None else "exact",
     )  # fmt: skip

@@ -108,6 +108,19 @@ class Surface:
         m, r_p = self.payload
         return spring - m * payload_weight(b, r_p, R, self.g)
 
+    def trim(self, b: Backend, R: Expr) -> Expr:
+        """``eta_0 = [0, 0, G_35^-1 g_0(3:5), 0]`` (m, rad), MSS ``otter.m``'s ``G eta_0 = g_0``.
+
+        The pose where the springs hold the payload's weight ``g_0`` at the attitude ``R``, with
+        ``G_35`` the heave, roll and pitch rows and columns of ``G``; zero without a payload.
+        """
+        if self.payload is None:
+            return b.vector([0] * 6)
+        m, r_p = self.payload
+        g_0 = m * payload_weight(b, r_p, R, self.g)
+        e = b.const(np.linalg.inv(self.G[2:5, 2:5])) @ b.vector([g_0[2], g_0[3], g_0[4]])
+        return b.vector([0, 0, e[0], e[1], e[2], 0])
+
 
 def payload_weight(b: Backend, r_p: np.ndarray, R: Expr, g: float = GRAVITY) -> Expr:
     """Per kg of payload at ``r_p``: heave force, roll and pitch moments of ``R^T [0, 0, g]``.

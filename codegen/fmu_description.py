@@ -1,0 +1,203 @@
+"""``modelDescription.xml`` of the vessel FMU, FMI 2.0 or 3.0, from one list of variables.
+
+Value references (the same in both versions and in ``templates/fmu_core.h.in``): the 12
+states ``x = [eta; nu]`` (outputs), their derivatives, ``nu_dot`` (outputs), the inputs, then
+the parameters ``current.speed`` (m/s, 0 to 20), ``current.direction`` (rad, where the
+current goes in {n}), ``eta0``, ``nu0`` (the initial state) and ``rk4_step`` (s); FMI 3.0's
+independent variable ``time`` is the last. Names, units and descriptions come from
+:mod:`rbk_sym.names` and the vessel's actuators.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from codegen.printer import float_literal
+from rbk_sym.names import DESCRIPTIONS, ETA_NAMES, ETA_UNITS, NU_NAMES, NU_UNITS
+
+__all__ = [
+    "NX",
+    "VR_DER",
+    "VR_NUDOT",
+    "VR_U",
+    "Input",
+    "Variable",
+    "model_description",
+    "variables",
+]
+
+#: The states; the first value references of their derivatives, of nu_dot and of the inputs
+#: (the C core, ``templates/fmu_core.h.in``, is rendered with these)
+NX, VR_DER, VR_NUDOT, VR_U = 12, 12, 24, 30
+
+#: Units in modelDescription.xml: name -> SI base-unit exponents
+_UNITS = {
+    "m": {"m": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1}, "rad/s": {"rad": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2}, "s": {"s": 1}, "1/s": {"s": -1},
+}  # fmt: skip
+_DER_UNIT = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2"}
+
+#: An input: name, unit, description, lower and upper limit
+Input = tuple[str, str, str, float, float]
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One real variable of the FMU, in both versions' terms."""
+
+    vr: int
+    name: str
+    causality: str
+    variability: str
+    description: str
+    unit: str
+    initial: str = ""
+    start: float | None = None
+    lo: float = -np.inf
+    hi: float = np.inf
+    #: the value reference of the state this is the derivative of
+    derivative_of: int | None = None
+
+    def attributes(self) -> str:
+        """The attributes FMI 2.0's ``<Real>`` and FMI 3.0's ``<Float64>`` share."""
+        out = f' unit="{self.unit}"' if self.unit else ""
+        out += f' start="{float_literal(self.start)}"' if self.start is not None else ""
+        out += f' min="{float_literal(self.lo)}"' if np.isfinite(self.lo) else ""
+        out += f' max="{float_literal(self.hi)}"' if np.isfinite(self.hi) else ""
+        return out
+
+
+def variables(inputs: list[Input], p_start: list[float]) -> list[Variable]:
+    """The variables in value-reference order (see the module's docstring)."""
+    states = [(f"eta.{n}", u, DESCRIPTIONS[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
+    states += [(f"nu.{n}", u, DESCRIPTIONS[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
+    out = [Variable(i, n, "output", "continuous", d, u, "calculated")
+           for i, (n, u, d) in enumerate(states)]  # fmt: skip
+    out += [Variable(VR_DER + i, f"der({n})", "local", "continuous", f"time derivative of {n}",
+                     _DER_UNIT[u], "calculated", derivative_of=i)
+            for i, (n, u, _) in enumerate(states)]  # fmt: skip
+    out += [Variable(VR_NUDOT + i, f"nu_dot.{n}", "output", "continuous",
+                     f"acceleration d{n}/dt in {{b}}", _DER_UNIT[u], "calculated")
+            for i, (n, u) in enumerate(zip(NU_NAMES, NU_UNITS, strict=True))]  # fmt: skip
+    out += [Variable(VR_U + i, n, "input", "continuous", d, u, start=0.0, lo=lo, hi=hi)
+            for i, (n, u, d, lo, hi) in enumerate(inputs)]  # fmt: skip
+    params: list[tuple[str, str, str, float, float]] = [
+        ("current.speed", "m/s", "current speed (constant in {n})", 0.0, 20.0),
+        ("current.direction", "rad", "direction the current goes in {n}, from North", -np.inf,
+         np.inf),
+        *[(f"eta0.{n}", u, f"initial {DESCRIPTIONS[n]}", -np.inf, np.inf)
+          for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)],
+        *[(f"nu0.{n}", u, f"initial {DESCRIPTIONS[n]}", -np.inf, np.inf)
+          for n, u in zip(NU_NAMES, NU_UNITS, strict=True)],
+        ("rk4_step", "s", "co-simulation: the largest RK4 substep", 1e-9, 10.0),
+    ]  # fmt: skip
+    vr = VR_U + len(inputs)
+    out += [Variable(vr + i, n, "parameter", "fixed", d, u, "exact", start, lo, hi)
+            for i, ((n, u, d, lo, hi), start) in enumerate(zip(params, p_start, strict=True))]  # fmt: skip
+    return out
+
+
+def _fmi2_variable(v: Variable) -> str:
+    attrs = (
+        f'name={quoteattr(v.name)} valueReference="{v.vr}" description={quoteattr(v.description)}'
+    )
+    attrs += f' causality="{v.causality}" variability="{v.variability}"'
+    attrs += f' initial="{v.initial}"' if v.initial else ""
+    der = f' derivative="{v.derivative_of + 1}"' if v.derivative_of is not None else ""  # index
+    return (
+        f"    <ScalarVariable {attrs}>\n      <Real{v.attributes()}{der}/>\n    </ScalarVariable>"
+    )
+
+
+def _fmi3_variable(v: Variable) -> str:
+    attrs = (
+        f'name={quoteattr(v.name)} valueReference="{v.vr}" description={quoteattr(v.description)}'
+    )
+    attrs += f' causality="{v.causality}" variability="{v.variability}"'
+    attrs += f' initial="{v.initial}"' if v.initial else ""
+    der = f' derivative="{v.derivative_of}"' if v.derivative_of is not None else ""  # a vr
+    return f"    <Float64 {attrs}{v.attributes()}{der}/>"
+
+
+def _units() -> str:
+    return "\n".join(
+        f'    <Unit name="{k}"><BaseUnit {" ".join(f"{a}={chr(34)}{e}{chr(34)}" for a, e in v.items())}/></Unit>'
+        for k, v in _UNITS.items())  # fmt: skip
+
+
+_HEAD = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="{version}" modelName={ident} {token}
+  description={desc}
+  generationTool="rbk-sym" variableNamingConvention="structured"{extra}>"""
+_COMMON = """  <UnitDefinitions>
+{units}
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="errors: out-of-range values, a diverged state"/>
+    <Category name="logAll" description="everything"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.01"/>"""
+
+
+def model_description(
+    fmi: str, ident: str, token: str, description: str, var: list[Variable]
+) -> str:
+    """The XML text for FMI ``fmi`` (``"2"`` or ``"3"``)."""
+    desc = quoteattr(f"{description}: M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau in 6 DOF (rbk-sym)")  # fmt: skip
+    common = _COMMON.format(units=_units())
+    calculated = [v for v in var if v.initial == "calculated"]
+    outputs = [v for v in var if v.causality == "output"]
+    ders = [v for v in var if v.derivative_of is not None]
+    if fmi == "2":
+        head = _HEAD.format(version="2.0", ident=quoteattr(ident), token=f'guid="{token}"',
+                            desc=desc, extra=' numberOfEventIndicators="0"')  # fmt: skip
+        src = (f'      <SourceFiles>\n        <File name="{ident}.c"/>\n'
+               f'        <File name="{ident}_model.c"/>\n      </SourceFiles>')  # fmt: skip
+        idx = lambda vs: "\n".join(f'      <Unknown index="{v.vr + 1}"/>' for v in vs)  # noqa: E731
+        return f"""{head}
+  <ModelExchange modelIdentifier="{ident}" providesDirectionalDerivative="true">
+{src}
+  </ModelExchange>
+  <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true" providesDirectionalDerivative="true">
+{src}
+  </CoSimulation>
+{common}
+  <ModelVariables>
+{chr(10).join(_fmi2_variable(v) for v in var)}
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+{idx(outputs)}
+    </Outputs>
+    <Derivatives>
+{idx(ders)}
+    </Derivatives>
+    <InitialUnknowns>
+{idx(calculated)}
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"""
+    head = _HEAD.format(version="3.0", ident=quoteattr(ident),
+                        token=f'instantiationToken="{token}"', desc=desc, extra="")  # fmt: skip
+    time = '    <Float64 name="time" valueReference="{}" causality="independent" variability="continuous" description="simulation time" unit="s"/>'
+    rows = lambda tag, vs: "\n".join(f'    <{tag} valueReference="{v.vr}"/>' for v in vs)  # noqa: E731
+    return f"""{head}
+  <ModelExchange modelIdentifier="{ident}" providesDirectionalDerivatives="true"/>
+  <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true" providesDirectionalDerivatives="true"/>
+{common}
+  <ModelVariables>
+{time.format(len(var))}
+{chr(10).join(_fmi3_variable(v) for v in var)}
+  </ModelVariables>
+  <ModelStructure>
+{rows("Output", outputs)}
+{rows("ContinuousStateDerivative", ders)}
+{rows("InitialUnknown", calculated)}
+  </ModelStructure>
+</fmiModelDescription>
+"""
