@@ -84,6 +84,7 @@ BASE = 'name = "v"\n[rigid_body]\nmass = 80.0\nr_bg = [0.0, 0.0, 0.0]\nradii_of_
         ('[model]\nkinematics = "shifted"\n', 'model.kinematics: must be "exact" or "trim_shifted"'),
         ('[model]\nkinematics = "trim_shifted"\n', 'model.kinematics: "trim_shifted" needs \\[restoring\\] with payload_mass'),
         ('[restoring]\nkind = "linear"\nG = ' + str(np.eye(6).tolist()) + '\n[model]\nkinematics = "trim_shifted"\n', "model.kinematics: .trim_shifted. needs"),
+        ('[restoring]\nkind = "linear"\nG = ' + str(np.diag([0, 0, 1.0, 0, 1, 0]).tolist()) + '\npayload_mass = 1.0\npayload_position = [0, 0, 0]\n[model]\nkinematics = "trim_shifted"\n', "model.kinematics: .trim_shifted. needs heave, roll and pitch springs"),
     ],
 )  # fmt: skip
 def test_bad_sections_name_the_field(section: str, message: str) -> None:

@@ -81,3 +81,16 @@ def test_tzyx_inv_inverts_tzyx(rng: np.random.Generator) -> None:
         phi, theta = rng.uniform(-1.5, 1.5, 2)
         T = np.asarray(Tzyx(phi, theta), dtype=float) @ np.asarray(Tzyx_inv(phi, theta), float)
         np.testing.assert_allclose(T, np.eye(3), atol=1e-12)
+
+
+def test_an_unknown_kinematics_or_one_without_a_trim_is_refused() -> None:
+    import pytest
+
+    from rbk_sym.marine.craft import MarineCraft
+
+    craft = _otter()
+    x = np.r_[np.zeros(6), 1.0, np.zeros(5)]
+    with pytest.raises(ValueError, match="kinematics: must be exact or trim_shifted"):
+        replace(craft, kinematics="shifted").xdot(x, np.zeros(6))
+    with pytest.raises(ValueError, match=r"trim_shifted.* needs a surface"):
+        MarineCraft(craft.body, kinematics="trim_shifted").xdot(x, np.zeros(6))

@@ -281,6 +281,21 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
+def _check_kinematics(kinematics: str, rs: Submerged | Surface | None) -> None:
+    """``trim_shifted`` needs a trim: a surface payload and invertible heave-roll-pitch springs."""
+    if kinematics == "exact":
+        return
+    if not isinstance(rs, Surface) or rs.payload is None:
+        raise ValueError(
+            'model.kinematics: "trim_shifted" needs [restoring] with payload_mass (the trim)'
+        )
+    if not np.linalg.cond(rs.G[2:5, 2:5]) < 1e12:
+        raise ValueError(
+            'model.kinematics: "trim_shifted" needs heave, roll and pitch springs '
+            "(rows and columns 3 to 5 of G invertible)"
+        )
+
+
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if not any(
         k in data
@@ -311,11 +326,7 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
         kw["coriolis"] = co.rigid_body == "chapter"  # npsauv.m's own C_RB terms otherwise
     if "model" in data:
         kw.update(ms.parse_model(data["model"]))
-        rs = kw.get("restoring")
-        if kw["kinematics"] != "exact" and (not isinstance(rs, Surface) or rs.payload is None):
-            raise ValueError(
-                'model.kinematics: "trim_shifted" needs [restoring] with payload_mass (the trim)'
-            )
+        _check_kinematics(kw["kinematics"], kw.get("restoring"))
     return MarineCraft(body, **kw)
 
 

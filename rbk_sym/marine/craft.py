@@ -309,6 +309,10 @@ def kinematic_J(
     """
     if craft.kinematics == "exact":
         return J_quat(eta, R) if attitude == "quaternion" else J_euler(eta, R)
+    if craft.kinematics != "trim_shifted":
+        raise ValueError(
+            f"kinematics: must be {' or '.join(KINEMATICS)} (got {craft.kinematics!r})"
+        )
     rs = craft.restoring
     if not isinstance(rs, Surface) or rs.payload is None:
         raise ValueError('model.kinematics: "trim_shifted" needs a surface [restoring] payload')
