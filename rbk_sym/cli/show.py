@@ -38,7 +38,8 @@ _CRAFT_TITLES = {
     "lift_drag": "the hull's lift and drag at nu_r [X Y Z K M N] (zero without it)",
     "g": "restoring force g(eta) [X Y Z K M N]",
     "nudot": "nu_dot from the full model at eta, nu, tau",
-    "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu]",
+    "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu] (J(eta - eta_0) nu where the vessel "
+    'file says [model] kinematics = "trim_shifted")',
 }
 #: The catalogue's quantities ``show`` prints (those with a title), in catalogue order.
 _SHOWN = tuple(q for q in QUANTITIES if q.title)
