@@ -289,7 +289,8 @@ def _check_kinematics(kinematics: str, rs: Submerged | Surface | None) -> None:
         raise ValueError(
             'model.kinematics: "trim_shifted" needs [restoring] with payload_mass (the trim)'
         )
-    if not np.linalg.cond(rs.G[2:5, 2:5]) < 1e12:
+    G_35 = rs.G[2:5, 2:5]  # a non-finite G is refused later, by check_derived
+    if np.all(np.isfinite(G_35)) and not np.linalg.cond(G_35) < 1e12:
         raise ValueError(
             'model.kinematics: "trim_shifted" needs heave, roll and pitch springs '
             "(rows and columns 3 to 5 of G invertible)"
