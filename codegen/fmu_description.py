@@ -62,6 +62,13 @@ class Variable:
     #: the value reference of the state this is the derivative of
     derivative_of: int | None = None
 
+    def identity(self) -> str:
+        """Name, value reference, description, causality, variability, initial (both versions)."""
+        out = f'name={quoteattr(self.name)} valueReference="{self.vr}"'
+        out += f' description={quoteattr(self.description)} causality="{self.causality}"'
+        out += f' variability="{self.variability}"'
+        return out + (f' initial="{self.initial}"' if self.initial else "")
+
     def attributes(self) -> str:
         """The attributes FMI 2.0's ``<Real>`` and FMI 3.0's ``<Float64>`` share."""
         out = f' unit="{self.unit}"' if self.unit else ""
@@ -102,11 +109,7 @@ def variables(inputs: list[Input], p_start: list[float]) -> list[Variable]:
 
 
 def _fmi2_variable(v: Variable) -> str:
-    attrs = (
-        f'name={quoteattr(v.name)} valueReference="{v.vr}" description={quoteattr(v.description)}'
-    )
-    attrs += f' causality="{v.causality}" variability="{v.variability}"'
-    attrs += f' initial="{v.initial}"' if v.initial else ""
+    attrs = v.identity()
     der = f' derivative="{v.derivative_of + 1}"' if v.derivative_of is not None else ""  # index
     return (
         f"    <ScalarVariable {attrs}>\n      <Real{v.attributes()}{der}/>\n    </ScalarVariable>"
@@ -114,11 +117,7 @@ def _fmi2_variable(v: Variable) -> str:
 
 
 def _fmi3_variable(v: Variable) -> str:
-    attrs = (
-        f'name={quoteattr(v.name)} valueReference="{v.vr}" description={quoteattr(v.description)}'
-    )
-    attrs += f' causality="{v.causality}" variability="{v.variability}"'
-    attrs += f' initial="{v.initial}"' if v.initial else ""
+    attrs = v.identity()
     der = f' derivative="{v.derivative_of}"' if v.derivative_of is not None else ""  # a vr
     return f"    <Float64 {attrs}{v.attributes()}{der}/>"
 

@@ -108,7 +108,7 @@ def craft_routines(prefix: str, craft: MarineCraft, lin: CraftLinearModel) -> li
     x, tau = SYMBOLS["x"], SYMBOLS["tau"]
     f = craft.xdot(x, tau, "euler")
     xdoc = "x_dot = [J(eta) nu; nu_dot]"
-    if craft.kinematics != "exact":  # MSS otter.m's, rbk_sym.marine.craft.kinematic_J
+    if craft.kinematics != "exact":  # MSS otter.m's, rbk_sym.marine.trim
         xdoc = "x_dot = [J(eta - eta_0) nu; nu_dot], eta_0 the payload's trim (MSS otter.m)"
     try:
         regressor = [_regressor_full_routine(prefix, craft)]

@@ -37,7 +37,7 @@ In ``[damping]``: ``fade_surge_rate`` (s/m) and ``fade_speed`` (``"horizontal"``
                           # linear DP model of Fossen, Sagatun and Sorensen (1996) (MSS supply.m)
     kinematics = "trim_shifted"   # optional (default "exact", J(eta) nu): MSS otter.m's
                           # J(eta - eta_0) nu, roll and pitch less the payload's trim
-                          # (rbk_sym.marine.craft.kinematic_J; needs a surface payload)
+                          # (rbk_sym.marine.trim; needs a surface payload)
 
 and in ``[restoring]`` (``surface`` or ``linear``): ``payload_mass``, ``payload_position``, a
 payload's weight on the springs as MSS ``otter.m`` applies it
@@ -52,10 +52,10 @@ import numpy as np
 
 from rbk_sym.marine.actuators import Actuator, Actuators
 from rbk_sym.marine.coefficients import INPUTS, Coefficients
-from rbk_sym.marine.craft import KINEMATICS
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.curves import hoerner
 from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
+from rbk_sym.marine.trim import KINEMATICS
 from rbk_sym.validation import check_mass, check_vector
 
 __all__ = [

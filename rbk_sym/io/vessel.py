@@ -59,6 +59,7 @@ from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
+from rbk_sym.marine.trim import check_kinematics
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.validation import (
     check_mass,
@@ -281,22 +282,6 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
 
 
-def _check_kinematics(kinematics: str, rs: Submerged | Surface | None) -> None:
-    """``trim_shifted`` needs a trim: a surface payload and invertible heave-roll-pitch springs."""
-    if kinematics == "exact":
-        return
-    if not isinstance(rs, Surface) or rs.payload is None:
-        raise ValueError(
-            'model.kinematics: "trim_shifted" needs [restoring] with payload_mass (the trim)'
-        )
-    G_35 = rs.G[2:5, 2:5]  # a non-finite G is refused later, by check_derived
-    if np.all(np.isfinite(G_35)) and not np.linalg.cond(G_35) < 1e12:
-        raise ValueError(
-            'model.kinematics: "trim_shifted" needs heave, roll and pitch springs '
-            "(rows and columns 3 to 5 of G invertible)"
-        )
-
-
 def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if not any(
         k in data
@@ -327,7 +312,7 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
         kw["coriolis"] = co.rigid_body == "chapter"  # npsauv.m's own C_RB terms otherwise
     if "model" in data:
         kw.update(ms.parse_model(data["model"]))
-        _check_kinematics(kw["kinematics"], kw.get("restoring"))
+        check_kinematics(kw["kinematics"], kw.get("restoring"))
     return MarineCraft(body, **kw)
 
 

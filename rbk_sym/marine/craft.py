@@ -38,16 +38,7 @@ from rbk_sym.marine.coefficients import Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.hull import DampingFade, LiftDrag
 from rbk_sym.marine.hydrodynamics import C_A, damping
-from rbk_sym.marine.kinematics import (
-    J_euler,
-    J_quat,
-    Rquat,
-    Rzyx,
-    Tquat,
-    Tzyx,
-    Tzyx_inv,
-    euler_from_R,
-)
+from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.marine.state_space import (
     PARAMS,
@@ -55,6 +46,7 @@ from rbk_sym.marine.state_space import (
     build_state_space,
     embed_reduced,
 )
+from rbk_sym.marine.trim import KINEMATICS, J_trim_shifted, check_kinematics
 from rbk_sym.names import DOF_SETS
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.coriolis import coriolis
@@ -69,14 +61,12 @@ __all__ = [
     "MarineCraft",
     "Online",
     "StateSpace",
+    "check_kinematics",
     "damping_of",
     "embed_reduced",
     "kinematic_J",
     "nu_c_dot",
 ]
-
-#: ``"exact"``: ``eta_dot = J(eta) nu``; ``"trim_shifted"``: ``J(eta - eta_0) nu``, MSS ``otter.m``
-KINEMATICS = ("exact", "trim_shifted")
 
 
 Attitude = Literal["euler", "quaternion"]
@@ -300,29 +290,14 @@ def kinematic_J(
 ) -> Expr:
     """``J`` of ``eta_dot = J nu`` at the pose ``eta`` (6 or 7 entries), ``R`` its rotation.
 
-    ``craft.kinematics == "exact"``: ``J(eta)`` (Chapter 2). ``"trim_shifted"``: MSS
-    ``otter.m``'s ``J(eta - eta_0)``, roll and pitch less the trim ``eta_0`` that the payload's
-    weight holds the springs at (:meth:`~rbk_sym.marine.restoring.Surface.trim`, at the attitude
-    itself). With a quaternion the same motion: ``p_dot = R(Theta_s) nu1``, ``q_dot = T(q)
-    T^-1(Theta) T(Theta_s) nu2``, where ``Theta_s`` are the shifted angles (singular, as
-    ``otter.m`` is, where ``theta_s = +-90 deg``).
+    ``craft.kinematics == "exact"``: ``J(eta)`` (Chapter 2); ``"trim_shifted"``: MSS
+    ``otter.m``'s ``J(eta - eta_0)`` (:mod:`rbk_sym.marine.trim`).
     """
+    check_kinematics(craft.kinematics, craft.restoring)
     if craft.kinematics == "exact":
         return J_quat(eta, R) if attitude == "quaternion" else J_euler(eta, R)
-    if craft.kinematics != "trim_shifted":
-        raise ValueError(
-            f"kinematics: must be {' or '.join(KINEMATICS)} (got {craft.kinematics!r})"
-        )
-    rs = craft.restoring
-    if not isinstance(rs, Surface) or rs.payload is None:
-        raise ValueError('model.kinematics: "trim_shifted" needs a surface [restoring] payload')
-    e0 = rs.trim(b, R)
-    if attitude == "euler":
-        return J_euler(b.vector([eta[0], eta[1], eta[2], eta[3] - e0[3], eta[4] - e0[4], eta[5]]))
-    phi, theta, psi = euler_from_R(R)
-    phi_s, theta_s = phi - e0[3], theta - e0[4]
-    rates = Tquat(b.segment(eta, 3, 7)) @ Tzyx_inv(phi, theta) @ Tzyx(phi_s, theta_s)
-    return b.block([[Rzyx(phi_s, theta_s, psi), b.zeros(3, 3)], [b.zeros(4, 3), rates]])
+    assert isinstance(craft.restoring, Surface)  # check_kinematics
+    return J_trim_shifted(b, eta, R, craft.restoring, attitude == "quaternion")
 
 
 def _eta_small(b: Backend, pos: Expr, R: Expr) -> Expr:
