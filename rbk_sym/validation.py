@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 from typing import Any
 
 import numpy as np
@@ -14,11 +15,42 @@ __all__ = [
     "check_positive_vector",
     "check_psd",
     "check_symmetric",
+    "check_table",
     "check_vector",
 ]
 
 #: Relative tolerance for symmetry and the triangle inequality (round-off, not physics).
 REL_TOL = 1e-9
+
+
+def check_table(
+    t: Any,
+    field: str,
+    allowed: Collection[str] | None = None,
+    *,
+    required: Collection[str] = (),
+    header: str = "",
+    kind: str = "",
+) -> dict[str, Any]:
+    """``t`` as a table (a TOML section) of keys from ``allowed`` (None: any) with the ``required``.
+
+    ``field`` names it in the errors ("" for the file's top level), ``header`` is the TOML
+    header they quote (default ``[field]``), ``kind`` what ``allowed`` belongs to ("a sphere").
+    """
+    if not isinstance(t, dict):
+        raise ValueError(f"{field}: must be a table ({header or f'[{field}]'})")
+    where = f"{field}." if field else ""
+    keys = set(t) if allowed is None else set(allowed)
+    unknown = sorted(set(t) - keys)
+    if unknown:
+        of = f" for {kind}" if kind else ""
+        raise ValueError(
+            f"{where}{unknown[0]}: unknown key{of} (allowed: {', '.join(sorted(keys))})"
+        )
+    missing = sorted(k for k in required if k not in t)
+    if missing:
+        raise ValueError(f"{where}{missing[0]}: missing required key")
+    return t
 
 
 def _number(x: Any, field: str) -> float:

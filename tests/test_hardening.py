@@ -292,6 +292,28 @@ def test_bad_names_are_refused_before_any_work(argv: list[str], capsys: pytest.C
     assert list(tmp_path.iterdir()) == []  # nothing written
 
 
+def _value_options() -> list[tuple[str, str]]:
+    """Every (subcommand, option) that takes one value, from the parser itself."""
+    from rbk_sym.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    return [(name, max(a.option_strings, key=len)) for name, p in sub.choices.items()
+            for a in p._actions if a.option_strings and a.nargs is None and a.dest != "help"]  # fmt: skip
+
+
+@pytest.mark.parametrize(("command", "option"), _value_options())
+def test_an_empty_value_of_any_option_is_refused_and_named(command: str, option: str, capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    argv = [command, option, ""]
+    if command == "identify" and option != "--data":
+        Path("log.csv").write_text("t,u,v,w,p,q,r,X,Y,Z,K,M,N\n")
+        argv += ["--data", "log.csv"]
+    before = sorted(tmp_path.iterdir())
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and option in _one_line_error(err) and out == "", err
+    assert sorted(tmp_path.iterdir()) == before  # nothing written
+
+
 def test_a_path_wins_over_a_shipped_name_and_nosuch_lists_them(capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     monkeypatch.chdir(tmp_path)
     Path("otter").write_text(

@@ -10,7 +10,15 @@ import numpy as np
 #: An expression or array of any backend (SymPy, CasADi, numpy).
 Expr = Any
 
-__all__ = ["Backend", "Expr"]
+__all__ = ["ELEMENTARY", "Backend", "Expr", "elementary_of"]
+
+#: The elementary functions of a scalar the library uses (kinematics, damping), by C's names.
+ELEMENTARY = ("sin", "cos", "fabs", "atan2", "asin", "sqrt", "exp", "fmin", "fmax")
+
+
+def elementary_of(module: Any, **named: Callable[..., Expr]) -> dict[str, Callable[..., Expr]]:
+    """:data:`ELEMENTARY` from ``module`` by the same names, except those ``named`` otherwise."""
+    return {f: named[f] if f in named else getattr(module, f) for f in ELEMENTARY}
 
 
 class Backend:
@@ -82,7 +90,7 @@ class Backend:
         """Numeric value as a float array (vectors 1-D, matrices 2-D)."""
         raise NotImplementedError
 
-    #: The library's elementary functions of a scalar (kinematics, damping), by name.
+    #: The backend's :data:`ELEMENTARY` functions, by name.
     elementary: ClassVar[dict[str, Callable[..., Expr]]] = {}
 
     def sin(self, x: Expr) -> Expr:

@@ -8,7 +8,7 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend.base import Backend, Expr
+from rbk_sym.backend.base import Backend, Expr, elementary_of
 
 __all__ = ["CasadiBackend"]
 
@@ -16,17 +16,7 @@ __all__ = ["CasadiBackend"]
 class CasadiBackend(Backend):
     """CasADi SX, MX or DM, whichever the arguments carry (``kind``)."""
 
-    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
-        "sin": ca.sin,
-        "cos": ca.cos,
-        "fabs": ca.fabs,
-        "atan2": ca.atan2,
-        "asin": ca.asin,
-        "sqrt": ca.sqrt,
-        "exp": ca.exp,
-        "fmin": ca.fmin,
-        "fmax": ca.fmax,
-    }
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = elementary_of(ca)
 
     def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
         return ca.if_else(x > 0, a, c)

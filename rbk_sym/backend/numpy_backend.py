@@ -7,7 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from rbk_sym.backend.base import Backend, Expr
+from rbk_sym.backend.base import Backend, Expr, elementary_of
 
 __all__ = ["NumpyBackend"]
 
@@ -16,17 +16,12 @@ class NumpyBackend(Backend):
     """numpy arrays and floats."""
 
     name = "numpy"
-    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
-        "sin": np.sin,
-        "cos": np.cos,
-        "fabs": np.abs,
-        "atan2": np.arctan2,
-        "asin": lambda x: np.arcsin(np.clip(x, -1.0, 1.0)),  # round-off past +-1 is not NaN
-        "sqrt": np.sqrt,
-        "exp": np.exp,
-        "fmin": np.fmin,
-        "fmax": np.fmax,
-    }
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = elementary_of(
+        np,
+        fabs=np.abs,
+        atan2=np.arctan2,
+        asin=lambda x: np.arcsin(np.clip(x, -1.0, 1.0)),  # round-off past +-1 is not NaN
+    )
 
     def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
         return a if float(x) > 0 else c

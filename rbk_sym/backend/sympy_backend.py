@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 import sympy as sp
 
-from rbk_sym.backend.base import Backend, Expr
+from rbk_sym.backend.base import Backend, Expr, elementary_of
 
 __all__ = ["SympyBackend"]
 
@@ -17,17 +17,9 @@ class SympyBackend(Backend):
     """SymPy matrices and expressions, exact."""
 
     name = "sympy"
-    elementary: ClassVar[dict[str, Callable[..., Expr]]] = {
-        "sin": sp.sin,
-        "cos": sp.cos,
-        "fabs": sp.Abs,
-        "atan2": sp.atan2,
-        "asin": sp.asin,
-        "sqrt": sp.sqrt,
-        "exp": sp.exp,
-        "fmin": sp.Min,
-        "fmax": sp.Max,
-    }
+    elementary: ClassVar[dict[str, Callable[..., Expr]]] = elementary_of(
+        sp, fabs=sp.Abs, fmin=sp.Min, fmax=sp.Max
+    )
 
     def if_positive(self, x: Expr, a: Expr, c: Expr) -> Expr:
         return sp.Piecewise((a, x > 0), (c, True))

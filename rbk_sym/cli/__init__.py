@@ -1,8 +1,9 @@
 """Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc``, ``mpc-c``, ...
 
-One module per subcommand (also ``identify`` and ``vessels``), each with its ``NAME``, ``HELP``,
-``DESCRIPTION``, ``add_arguments`` and ``run``;
-user mistakes give one line on stderr and exit status 2.
+User mistakes give one line on stderr and exit status 2.
+
+One module per subcommand (also ``identify`` and ``vessels``), each with ``add_arguments`` and
+``run``; its docstring (````rbk-sym NAME``: help.`` and a description) is its ``--help``.
 """
 
 from __future__ import annotations
@@ -28,7 +29,14 @@ from rbk_sym.cli import (
     verify,
     vessels,
 )
-from rbk_sym.cli.common import EXIT_FAILED, EXIT_USAGE, Parser, cli_message, subcommand
+from rbk_sym.cli.common import (
+    EXIT_FAILED,
+    EXIT_USAGE,
+    Parser,
+    cli_message,
+    record_flags,
+    subcommand,
+)
 from rbk_sym.errors import NumericalError
 
 __all__ = ["build_parser", "main"]
@@ -39,12 +47,12 @@ SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, fmu, mex, identify
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``rbk-sym`` parser with every subcommand."""
-    p = Parser(prog="rbk-sym", description=__doc__)
+    p = Parser(prog="rbk-sym", description=" ".join((__doc__ or "").split("\n\n")[:2]))
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in SUBCOMMANDS:
-        command.add_arguments(
-            subcommand(sub, command.NAME, command.run, command.HELP, command.DESCRIPTION)
-        )
+        parser = subcommand(sub, command)
+        command.add_arguments(parser)
+        record_flags(parser)
     return p
 
 
@@ -64,6 +72,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     flags = getattr(args, "flags", {})
     err = lambda msg: print(f"rbk-sym {args.command}: error: {msg}", file=sys.stderr)  # noqa: E731
+    empty = [flag for dest, flag in flags.items() if getattr(args, dest, None) == ""]
+    if empty:  # no option falls back to its default on an empty value
+        err(f"{empty[0]}: must not be empty")
+        return EXIT_USAGE
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             # finiteness is checked where it matters; warnings would precede the one line

@@ -11,7 +11,8 @@ import argparse
 import re
 import shlex
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
+from types import ModuleType
 from typing import Any, NoReturn, TextIO
 
 __all__ = [
@@ -25,6 +26,7 @@ __all__ = [
     "out_dir_options",
     "positive",
     "progress_stream",
+    "record_flags",
     "regenerate_command",
     "six",
     "subcommand",
@@ -130,12 +132,22 @@ def inputs_option(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-def subcommand(
-    sub: Any, name: str, run: Callable[[argparse.Namespace], int], help: str, description: str
-) -> argparse.ArgumentParser:
-    """The parser of subcommand ``name``, which ``run`` carries out."""
-    p: argparse.ArgumentParser = sub.add_parser(name, help=help, description=description)
-    p.set_defaults(func=run)
+_SUMMARY = re.compile(r"``rbk-sym ([a-z0-9-]+)``: (.+)\.")
+
+
+def subcommand(sub: Any, command: ModuleType) -> argparse.ArgumentParser:
+    """The parser of a subcommand's module, which its ``run`` carries out.
+
+    The module's docstring gives the name and the help (````rbk-sym NAME``: help.``, its
+    first line) and the description (the rest).
+    """
+    summary, _, description = (command.__doc__ or "").partition("\n")
+    match = _SUMMARY.fullmatch(summary)
+    assert match, f"{command.__name__}: the docstring's first line names no subcommand"
+    p: argparse.ArgumentParser = sub.add_parser(
+        match[1], help=match[2], description=" ".join(description.split())
+    )
+    p.set_defaults(func=command.run)
     return p
 
 
@@ -145,8 +157,25 @@ def vessel_option(p: argparse.ArgumentParser, help: str) -> None:
 
 
 def flag_names(p: argparse.ArgumentParser, **flags: str) -> None:
-    """Record which command-line flag each library parameter comes from (``steps="--steps"``)."""
+    """Name the flag of each library parameter not named as an option's dest (``out_dir="--out"``).
+
+    :func:`record_flags` adds every option's own dest.
+    """
     p.set_defaults(flags=flags)
+
+
+def record_flags(p: argparse.ArgumentParser) -> None:
+    """Record, for each library parameter, the flag it comes from, for :func:`cli_message`.
+
+    Each option's dest names its longest option string (``half_width`` names ``--half-width``);
+    :func:`flag_names` adds the parameters named otherwise.
+    """
+    flags = {
+        a.dest: max(a.option_strings, key=len)
+        for a in p._actions  # argparse keeps no public list of a parser's options
+        if a.option_strings and a.dest != "help"
+    }
+    p.set_defaults(flags=flags | (p.get_default("flags") or {}))
 
 
 def progress_stream(args: argparse.Namespace) -> TextIO | None:

@@ -1,4 +1,10 @@
-"""``rbk-sym fmu``: the vessel as an FMI 2.0 or 3.0 FMU (Model Exchange and Co-Simulation)."""
+"""``rbk-sym fmu``: write the vessel as an FMU (FMI 2.0 or 3.0, Model Exchange and Co-Simulation, binary).
+
+Write an FMI 2.0 or 3.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation (RK4
+with substeps of the parameter rk4_step), its C sources and a binary for this platform (built
+with the system's C compiler). Inputs: the actuators' commands, or tau; parameters: the current
+and the initial state; outputs: eta, nu and nu_dot.
+"""
 
 from __future__ import annotations
 
@@ -10,21 +16,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from rbk_sym.cli.common import flag_names, regenerate_command, vessel_option
+from rbk_sym.cli.common import regenerate_command, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-NAME = "fmu"
-HELP = "write the vessel as an FMU (FMI 2.0 or 3.0, Model Exchange and Co-Simulation, binary)"
-DESCRIPTION = (
-    "Write an FMI 2.0 or 3.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation "
-    "(RK4 with substeps of the parameter rk4_step), its C sources and a binary for this platform "
-    "(built with the system's C compiler). Inputs: the actuators' commands, or tau; "
-    "parameters: the current and the initial state; outputs: eta, nu and nu_dot."
-)
 CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 
 
@@ -34,7 +30,6 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2)")
     g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu")
     g.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(g, out="--out", vessel="--vessel")
 
 
 def _compile(files: dict[str, str], ident: str) -> bytes:
@@ -70,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
 
     vessel = load_vessel(args.vessel)
     ident = default_prefix(vessel.name)
-    out = Path(args.out or f"{vessel.name}.fmu")
+    out = Path(args.out if args.out is not None else f"{vessel.name}.fmu")
     check_output_file(out, "out")
     check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
                    {"out": str(out)})  # fmt: skip

@@ -1,4 +1,8 @@
-"""``rbk-sym generate``: the C tree, the linear model and the report for one vessel."""
+"""``rbk-sym generate``: emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report.
+
+Write C99 sources for the parametric model (rbk_*) and the vessel-specialized one (<prefix>_*),
+a CMake library, an RK4 example, the linear model and the verification report into DIR.
+"""
 
 from __future__ import annotations
 
@@ -8,17 +12,6 @@ import sys
 from rbk_sym.cli.common import finite, flag_names, out_dir_options, positive, vessel_option
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-
-NAME = "generate"
-HELP = "emit C sources (CasADi ABI and plain wrappers), CMake, the linear model, the report"
-DESCRIPTION = (
-    "Write C99 sources for the parametric model (rbk_*) and the vessel-specialized "
-    "one (<prefix>_*), a CMake library, an RK4 example, the linear model and the "
-    "verification report into DIR."
-)
-
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym generate``."""
@@ -27,7 +20,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
     out_dir_options(g, "generated")
-    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", U="--U", dt="--dt")
+    flag_names(g, out_dir="--out")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,9 @@
-"""``rbk-sym identify``: mass properties (and hydrodynamic coefficients) from a logged CSV."""
+"""``rbk-sym identify``: estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion.
+
+Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) = Y theta, physically
+consistent by construction. The CSV needs a header with t, u v w p q r, X Y Z K M N; optionally
+x y z phi theta psi and u_dot ... r_dot (else nu is differentiated by a Savitzky-Golay filter).
+"""
 
 from __future__ import annotations
 
@@ -9,22 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import flag_names, progress_stream
+from rbk_sym.cli.common import progress_stream
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.names import TAU_NAMES
-
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-
-NAME = "identify"
-HELP = "estimate m, r_bg, I_g (and hydrodynamic coefficients) from logged motion"
-DESCRIPTION = (
-    "Least squares on the regressor form M nu_dot + C(nu) nu (+ hydrodynamics) "
-    "= Y theta, physically consistent by construction. The CSV needs a header with t, "
-    "u v w p q r, X Y Z K M N; optionally x y z phi theta psi and u_dot ... r_dot "
-    "(else nu is differentiated by a Savitzky-Golay filter)."
-)
 
 
 def add_arguments(i: argparse.ArgumentParser) -> None:
@@ -55,16 +48,6 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
     i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
     i.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(
-        i,
-        model="--model",
-        constraint="--constraint",
-        half_width="--half-width",
-        out="--out",
-        name="--name",
-        data="--data",
-        vessel="--vessel",
-    )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,10 @@
-"""``rbk-sym mex``: C MEX functions for MATLAB and GNU Octave, with build.m and help files."""
+"""``rbk-sym mex``: write C MEX functions (MATLAB and GNU Octave) of the vessel, M_RB, C_RB, m2c and rbody.
+
+Write C MEX sources for MATLAB and GNU Octave: <prefix>_nudot(nu, tau[, eta]), <prefix>_xdot(x,
+u), [A, B, tau0] = <prefix>_linss(U), <prefix>_M_RB(p), <prefix>_C_RB(p, nu), and in mss/ MSS's
+m2c(M, nu) and rbody(m, R44, R55, R66, nu2, r_bg); a build.m that compiles them in either (mex /
+mkoctfile --mex) and their help texts.
+"""
 
 from __future__ import annotations
 
@@ -9,17 +15,6 @@ from rbk_sym.cli.common import flag_names, out_dir_options, regenerate_command, 
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-NAME = "mex"
-HELP = "write C MEX functions (MATLAB and GNU Octave) of the vessel, M_RB, C_RB, m2c and rbody"
-DESCRIPTION = (
-    "Write C MEX sources for MATLAB and GNU Octave: <prefix>_nudot(nu, tau[, eta]), "
-    "<prefix>_xdot(x, u), [A, B, tau0] = <prefix>_linss(U), <prefix>_M_RB(p), "
-    "<prefix>_C_RB(p, nu), and in mss/ MSS's m2c(M, nu) and rbody(m, R44, R55, R66, nu2, r_bg); "
-    "a build.m that compiles them in either (mex / mkoctfile --mex) and their help texts."
-)
-
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym mex``."""
@@ -27,7 +22,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--prefix", metavar="NAME", help="function prefix (default: rbk_<vessel name>)")
     out_dir_options(g, "mex")
     g.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel")
+    flag_names(g, out_dir="--out")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,10 @@
-"""``rbk-sym mpc-c``: the RTI controller of a scenario as standalone C (HPIPM, static memory)."""
+"""``rbk-sym mpc-c``: write the NMPC (RTI) controller of a scenario as standalone C, with CMake and closed_loop.
+
+Write the RTI controller of a scenario (the defaults of `rbk-sym nmpc`: the 6-DOF benchmark) as
+C99: RK4 with forward sensitivities of the emitted model, the Gauss-Newton QP stage by stage and
+HPIPM's OCP-QP solver, static or caller-provided memory, a C API, a CMakeLists.txt and an
+example closed_loop that runs the scenario with the plant in C.
+"""
 
 from __future__ import annotations
 
@@ -9,16 +15,6 @@ from rbk_sym.cli.common import flag_names, out_dir_options, regenerate_command, 
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-NAME = "mpc-c"
-HELP = "write the NMPC (RTI) controller of a scenario as standalone C, with CMake and closed_loop"
-DESCRIPTION = (
-    "Write the RTI controller of a scenario (the defaults of `rbk-sym nmpc`: the 6-DOF "
-    "benchmark) as C99: RK4 with forward sensitivities of the emitted model, the Gauss-Newton "
-    "QP stage by stage and HPIPM's OCP-QP solver, static or caller-provided memory, a C API, "
-    "a CMakeLists.txt and an example closed_loop that runs the scenario with the plant in C."
-)
 DEFAULT_PREFIX = "rbk_mpc"
 
 
@@ -33,7 +29,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--prefix", metavar="NAME", help=f"C prefix (default: {DEFAULT_PREFIX})")
     out_dir_options(g, "mpc_c")
     g.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(g, prefix="--prefix", out_dir="--out", vessel="--vessel", scenario="--scenario")
+    flag_names(g, out_dir="--out")
 
 
 def _command(args: argparse.Namespace, prefix: str) -> str:

@@ -1,4 +1,10 @@
-"""``rbk-sym nmpc``: a closed-loop NMPC scenario with one of the solvers."""
+"""``rbk-sym nmpc``: run a closed-loop NMPC scenario (ipopt, fatrop or RTI with hpipm).
+
+Closed loop of a scenario (TOML: reference, horizon, weights, bounds, current; see
+rbk_sym.mpc.scenario) on a vessel; every shipped vessel has a default scenario sized to it (the
+nmpc_benchmark vessel's: the 6-DOF benchmark from rest to eta_ref = [10, 5, 0, 0, 0, pi/4]). The
+plant is the model itself, RK4 with the scenario's substeps.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +12,10 @@ import argparse
 import sys
 from typing import Any
 
-from rbk_sym.cli.common import flag_names, progress_stream, vessel_option
+from rbk_sym.cli.common import progress_stream, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.vessel import load_vessel
-
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
 
 #: The figures ``--json`` prints, in order.
 JSON_KEYS = (
@@ -31,16 +35,6 @@ JSON_KEYS = (
 )
 
 
-NAME = "nmpc"
-HELP = "run a closed-loop NMPC scenario (ipopt, fatrop or RTI with hpipm)"
-DESCRIPTION = (
-    "Closed loop of a scenario (TOML: reference, horizon, weights, bounds, current; see "
-    "rbk_sym.mpc.scenario) on a vessel; every shipped vessel has a default scenario sized to "
-    "it (the nmpc_benchmark vessel's: the 6-DOF benchmark from rest to eta_ref = [10, 5, 0, "
-    "0, 0, pi/4]). The plant is the model itself, RK4 with the scenario's substeps."
-)
-
-
 def add_arguments(n: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
@@ -52,7 +46,6 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(n, steps="--steps", plot="--plot", vessel="--vessel", scenario="--scenario")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,7 @@
-"""``rbk-sym show``: the chapter's matrices for one vessel, as text (MSS-like) or JSON."""
+"""``rbk-sym show``: print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB.
+
+Print the chapter's matrices for a vessel (default: the chapter's example).
+"""
 
 from __future__ import annotations
 
@@ -9,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, flag_names, inputs_option, six, vessel_option
+from rbk_sym.cli.common import finite, inputs_option, six, vessel_option
 from rbk_sym.functions import QUANTITIES
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
@@ -18,9 +21,6 @@ from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.names import CHAPTER_NU, CHAPTER_U, ETA_NAMES, NU_NAMES, TAU_NAMES
 
 __all__ = [
-    "DESCRIPTION",
-    "HELP",
-    "NAME",
     "add_arguments",
     "format_matrix",
     "run",
@@ -137,11 +137,6 @@ def show_text(data: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
-NAME = "show"
-HELP = "print M_RB, I_b, C_RB in each parametrization, C_RB(nu) nu and C*_RB"
-DESCRIPTION = "Print the chapter's matrices for a vessel (default: the chapter's example)."
-
-
 def add_arguments(s: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym show``."""
     vessel_option(s, "vessel TOML file (default: built-in example)")
@@ -170,7 +165,6 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
         help="print the rigid body's components (mass, share, CG, inertia) and their sum",
     )  # fmt: skip
     s.add_argument("--json", action="store_true", help="print one JSON object")
-    flag_names(s, vessel="--vessel", u="--u")
 
 
 def run(args: argparse.Namespace) -> int:

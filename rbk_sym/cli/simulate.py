@@ -1,4 +1,8 @@
-"""``rbk-sym simulate``: integrate the marine-craft model, or write an excitation log."""
+"""``rbk-sym simulate``: integrate the marine-craft model under a constant tau (CasADi CVODES).
+
+Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES (rtol 1e-10, atol 1e-12); print
+a summary, optionally write a CSV and a plot.
+"""
 
 from __future__ import annotations
 
@@ -21,16 +25,6 @@ from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
-
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-
-NAME = "simulate"
-HELP = "integrate the marine-craft model under a constant tau (CasADi CVODES)"
-DESCRIPTION = (
-    "Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES "
-    "(rtol 1e-10, atol 1e-12); print a summary, optionally write a CSV and a plot."
-)
 
 
 def add_arguments(m: argparse.ArgumentParser) -> None:
@@ -69,18 +63,7 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     m.add_argument(
         "--seed", type=natural, default=0, help="with --excite: phases and noise (default 0)"
     )
-    flag_names(
-        m,
-        plot="--plot",
-        csv="--csv",
-        log="--log",
-        vessel="--vessel",
-        dt="--dt",
-        T="--T",
-        x0="--eta0/--nu0",
-        tau="--tau",
-        u="--u",
-    )
+    flag_names(m, x0="--eta0/--nu0")
 
 
 def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:

@@ -1,4 +1,9 @@
-"""``rbk-sym verify``: prove the chapter's identities and write the report."""
+"""``rbk-sym verify``: prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report.
+
+Prove the chapter's identities for a fully symbolic body (default) or a vessel's numbers; write
+DIR/verification.md and DIR/verification.json. Exit status 0: all passed, 1: a check failed, 2:
+bad input.
+"""
 
 from __future__ import annotations
 
@@ -8,19 +13,10 @@ from rbk_sym.cli.common import flag_names, vessel_option
 from rbk_sym.io.paths import check_output_dir
 from rbk_sym.io.vessel import load_vessel
 
-__all__ = ["DESCRIPTION", "HELP", "MAX_SAMPLES", "NAME", "add_arguments", "run"]
+__all__ = ["MAX_SAMPLES", "add_arguments", "run"]
 
 #: Most random samples per numeric check (each holds a body, velocities and free terms).
 MAX_SAMPLES = 100_000
-
-
-NAME = "verify"
-HELP = "prove every identity of Chapter 3 (SymPy exact, CasADi numeric) and write a report"
-DESCRIPTION = (
-    "Prove the chapter's identities for a fully symbolic body (default) or a "
-    "vessel's numbers; write DIR/verification.md and DIR/verification.json. "
-    "Exit status 0: all passed, 1: a check failed, 2: bad input."
-)
 
 
 def add_arguments(v: argparse.ArgumentParser) -> None:
@@ -33,7 +29,7 @@ def add_arguments(v: argparse.ArgumentParser) -> None:
         action="store_true",
         help="leave out timings and bound errors by a decade: byte-identical on every machine",
     )
-    flag_names(v, samples="--samples", out_dir="--out", vessel="--vessel")
+    flag_names(v, out_dir="--out")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,8 @@
-"""``rbk-sym vessels``: the shipped vessels, by the name ``--vessel`` takes."""
+"""``rbk-sym vessels``: list the shipped vessels (names for --vessel).
+
+List the vessels shipped with rbk-sym; --vessel NAME takes them, and a file path of the same
+name wins over a shipped one.
+"""
 
 from __future__ import annotations
 
@@ -7,16 +11,6 @@ from typing import Any
 
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import DEFAULT_VESSEL, SHIPPED_VESSELS, load_vessel
-
-__all__ = ["DESCRIPTION", "HELP", "NAME", "add_arguments", "run"]
-
-
-NAME = "vessels"
-HELP = "list the shipped vessels (names for --vessel)"
-DESCRIPTION = (
-    "List the vessels shipped with rbk-sym; --vessel NAME takes them, and a file "
-    "path of the same name wins over a shipped one."
-)
 
 
 def add_arguments(v: argparse.ArgumentParser) -> None:

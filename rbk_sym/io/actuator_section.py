@@ -61,7 +61,7 @@ import numpy as np
 
 from rbk_sym.marine.actuators import KINDS, Actuator, Actuators
 from rbk_sym.marine.control_surfaces import Fin, Screw
-from rbk_sym.validation import check_vector
+from rbk_sym.validation import check_table, check_vector
 
 __all__ = ["parse_actuators"]
 
@@ -123,12 +123,8 @@ def _thrust_limits(t: dict[str, Any], where: str) -> tuple[float, float, float, 
 
 def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     where = f"actuators[{i}]"
-    if not isinstance(t, dict):
-        raise ValueError(f"{where}: must be a table ([[actuators]])")
-    keys = {"fin": _FIN_KEYS, "screw": _SCREW_KEYS}.get(t.get("kind"), _KEYS)  # type: ignore[arg-type]
-    unknown = sorted(set(t) - keys)
-    if unknown:
-        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(keys))})")
+    t = check_table(t, where, header="[[actuators]]")
+    check_table(t, where, {"fin": _FIN_KEYS, "screw": _SCREW_KEYS}.get(t.get("kind"), _KEYS))
     name = t.get("name")
     if not isinstance(name, str) or not name.isidentifier():
         raise ValueError(f"{where}.name: must be a name of letters, digits and _ (got {name!r})")

@@ -33,7 +33,13 @@ import numpy as np
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.composite import SHAPES, combine, shape_inertia
-from rbk_sym.validation import check_inertia, check_mass, check_positive_vector, check_vector
+from rbk_sym.validation import (
+    check_inertia,
+    check_mass,
+    check_positive_vector,
+    check_table,
+    check_vector,
+)
 
 __all__ = ["Component", "body_from_components", "budget_text", "mass_budget", "parse_components"]
 
@@ -65,8 +71,7 @@ def _dims(c: dict[str, Any], shape: str, where: str) -> dict[str, Any]:
 
 def _component(c: Any, k: int, names: set[str]) -> Component:
     where = f"rigid_body.components[{k}]"
-    if not isinstance(c, dict):
-        raise ValueError(f"{where}: must be a table ([[rigid_body.components]])")
+    check_table(c, where, header="[[rigid_body.components]]")
     name = c.get("name")
     if not isinstance(name, str) or not name.strip():
         raise ValueError(f"{where}.name: must be a non-empty string")
@@ -80,13 +85,7 @@ def _component(c: Any, k: int, names: set[str]) -> Component:
         )
     where = f"rigid_body.components.{name}"
     allowed = _COMMON | (set(_GIVEN) if shape == "given" else set(SHAPES[shape]))
-    unknown = sorted(set(c) - allowed)
-    if unknown:
-        keys = ", ".join(sorted(allowed))
-        raise ValueError(f"{where}.{unknown[0]}: unknown key for a {shape} (allowed: {keys})")
-    for key in ("mass", "position"):
-        if key not in c:
-            raise ValueError(f"{where}.{key}: missing required key")
+    check_table(c, where, allowed, required=("mass", "position"), kind=f"a {shape}")
     m = check_mass(c["mass"], f"{where}.mass")
     r = check_vector(c["position"], 3, f"{where}.position")
     if shape == "given":

@@ -56,7 +56,7 @@ from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.curves import hoerner
 from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
 from rbk_sym.marine.trim import KINEMATICS
-from rbk_sym.validation import check_mass, check_vector
+from rbk_sym.validation import check_mass, check_table, check_vector
 
 __all__ = [
     "ADDED_MASS_OPTIONS",
@@ -81,21 +81,9 @@ ADDED_MASS_OPTIONS = ("coriolis_zero", "coriolis")
 CURRENT_FORMS = ("exact", "planar", "planar_yaw")
 
 
-def _unknown(t: dict[str, Any], keys: set[str], where: str) -> None:
-    unknown = sorted(set(t) - keys)
-    if unknown:
-        raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(keys))})")
-
-
 def parse_crossflow(t: Any) -> CrossFlow:
     """The checked section (``ValueError`` naming the field)."""
-    if not isinstance(t, dict):
-        raise ValueError("crossflow_drag: must be a table ([crossflow_drag])")
-    unknown = sorted(set(t) - _KEYS)
-    if unknown:
-        raise ValueError(
-            f"crossflow_drag.{unknown[0]}: unknown key (allowed: {', '.join(sorted(_KEYS))})"
-        )
+    check_table(t, "crossflow_drag", _KEYS)
     vals = {}
     diameter = check_mass(t["diameter"], "crossflow_drag.diameter") if "diameter" in t else None
     if diameter is not None:
@@ -136,14 +124,8 @@ def parse_crossflow(t: Any) -> CrossFlow:
 
 def parse_lift_drag(t: Any) -> LiftDrag:
     """The ``[hull_lift_drag]`` section, checked."""
-    if not isinstance(t, dict):
-        raise ValueError("hull_lift_drag: must be a table ([hull_lift_drag])")
-    _unknown(t, _LIFT_KEYS, "hull_lift_drag")
-    vals = {}
-    for key in ("span", "area", "cd0"):
-        if key not in t:
-            raise ValueError(f"hull_lift_drag.{key}: missing required key")
-        vals[key] = check_mass(t[key], f"hull_lift_drag.{key}")
+    check_table(t, "hull_lift_drag", _LIFT_KEYS, required=("span", "area", "cd0"))
+    vals = {key: check_mass(t[key], f"hull_lift_drag.{key}") for key in ("span", "area", "cd0")}
     e = check_mass(t.get("oswald", 0.3), "hull_lift_drag.oswald")
     if e > 1:
         raise ValueError(f"hull_lift_drag.oswald: must be in (0, 1] (got {e!r})")
@@ -202,9 +184,7 @@ def parse_c_a_zero(t: dict[str, Any]) -> tuple[tuple[int, int], ...]:
 
 def parse_current(t: dict[str, Any]) -> dict[str, Any]:
     """The ``[current]`` section as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
-    _unknown(t, {"velocity_ned", "form"}, "current")
-    if "velocity_ned" not in t:
-        raise ValueError("current.velocity_ned: missing required key")
+    check_table(t, "current", {"velocity_ned", "form"}, required=("velocity_ned",))
     form = t.get("form", "exact")
     if form not in CURRENT_FORMS:
         raise ValueError(f"current.form: must be one of {', '.join(CURRENT_FORMS)} (got {form!r})")
@@ -216,11 +196,7 @@ def parse_current(t: dict[str, Any]) -> dict[str, Any]:
 
 def parse_model(t: Any) -> dict[str, Any]:
     """The ``[model]`` options as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
-    if not isinstance(t, dict):
-        raise ValueError("model: must be a table ([model])")
-    unknown = sorted(set(t) - {"coriolis", "kinematics"})
-    if unknown:
-        raise ValueError(f"model.{unknown[0]}: unknown key (allowed: coriolis, kinematics)")
+    check_table(t, "model", {"coriolis", "kinematics"})
     c = t.get("coriolis", True)
     if not isinstance(c, bool):
         raise ValueError("model.coriolis: must be true or false")

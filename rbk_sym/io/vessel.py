@@ -66,6 +66,7 @@ from rbk_sym.validation import (
     check_matrix,
     check_psd,
     check_symmetric,
+    check_table,
     check_vector,
 )
 
@@ -131,27 +132,14 @@ class Vessel:
         return self.craft if self.craft is not None else MarineCraft(self.body)
 
 
-def _require_keys(table: dict[str, Any], allowed: set[str], required: set[str], where: str) -> None:
-    unknown = sorted(set(table) - allowed)
-    if unknown:
-        raise ValueError(
-            f"{where}{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})"
-        )
-    missing = sorted(required - set(table))
-    if missing:
-        raise ValueError(f"{where}{missing[0]}: missing required key")
-
-
 def _parse_rigid_body(rb: Any) -> tuple[RigidBody, tuple[Component, ...] | None]:
-    if not isinstance(rb, dict):
-        raise ValueError("rigid_body: must be a table ([rigid_body])")
+    rb = check_table(rb, "rigid_body", _RB_KEYS)
     if "components" in rb:
         direct = sorted(set(rb) & {"mass", "r_bg", "radii_of_gyration", "inertia_cg"})
         if direct:
             raise ValueError(
                 f"rigid_body.{direct[0]}: not with components (the body follows from them)"
             )
-        _require_keys(rb, _RB_KEYS, set(), "rigid_body.")
         triangle = rb.get("enforce_triangle_inequality", True)
         if not isinstance(triangle, bool):
             raise ValueError("rigid_body.enforce_triangle_inequality: must be true or false")
@@ -161,7 +149,7 @@ def _parse_rigid_body(rb: Any) -> tuple[RigidBody, tuple[Component, ...] | None]
 
 
 def _direct_body(rb: dict[str, Any]) -> RigidBody:
-    _require_keys(rb, _RB_KEYS, {"mass", "r_bg"}, "rigid_body.")
+    check_table(rb, "rigid_body", _RB_KEYS, required=("mass", "r_bg"))
     has_r, has_i = "radii_of_gyration" in rb, "inertia_cg" in rb
     if has_r == has_i:
         raise ValueError(
@@ -196,7 +184,7 @@ def _table(data: dict[str, Any], name: str) -> dict[str, Any] | None:
 
 def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
     keys = ("matrix", "diagonal", "derivatives", "derivatives_diagonal")
-    _require_keys(t, {*keys, *ms.ADDED_MASS_OPTIONS}, set(), "added_mass.")
+    check_table(t, "added_mass", {*keys, *ms.ADDED_MASS_OPTIONS})
     k = _one_of(t, keys, "added_mass")
     if k is None:
         raise ValueError(f"added_mass: give one of {', '.join(keys)}")
@@ -215,7 +203,7 @@ def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
 
 def _parse_damping(t: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     keys = ("linear", "linear_diagonal", "quadratic_diagonal")
-    _require_keys(t, {*keys, *ms.DAMPING_OPTIONS}, set(), "damping.")
+    check_table(t, "damping", {*keys, *ms.DAMPING_OPTIONS})
     k = _one_of(t, ("linear", "linear_diagonal"), "damping")
     D = np.zeros((6, 6))
     if k == "linear":
@@ -250,15 +238,14 @@ def _missing(field: str) -> float:
 def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     kind = t.get("kind")
     if kind == "submerged":
-        _require_keys(
-            t, {"kind", "weight", "buoyancy", "r_bb"}, {"weight", "buoyancy", "r_bb"}, "restoring."
-        )
+        need = {"weight", "buoyancy", "r_bb"}
+        check_table(t, "restoring", {"kind", *need}, required=need)
         W = _positive(t, "weight", "restoring")
         B = _positive(t, "buoyancy", "restoring")
         return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
     if kind == "surface":
         need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
-        _require_keys(t, need | {"kind", "rho", "g", *ms.PAYLOAD_KEYS}, need, "restoring.")
+        check_table(t, "restoring", need | {"kind", "rho", "g", *ms.PAYLOAD_KEYS}, required=need)
         vals = {
             k: _positive(t, k, "restoring")
             for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
@@ -276,7 +263,7 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         )
         return Surface(G, ms.parse_payload(t), g)
     if kind == "linear":
-        _require_keys(t, {"kind", "G", *ms.PAYLOAD_KEYS}, {"G"}, "restoring.")
+        check_table(t, "restoring", {"kind", "G", *ms.PAYLOAD_KEYS}, required=("G",))
         G = check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G")
         return Surface(G, ms.parse_payload(t))
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
@@ -323,7 +310,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
             data = tomllib.loads(text)
         except RecursionError:
             raise ValueError("tables or arrays are nested too deeply") from None
-        _require_keys(data, set(_TOP_KEYS), {k for k, req in _TOP_KEYS.items() if req}, "")
+        check_table(data, "", _TOP_KEYS, required=[k for k, req in _TOP_KEYS.items() if req])
         name = data["name"]
         if not isinstance(name, str) or not name.strip():
             raise ValueError("name: must be a non-empty string")

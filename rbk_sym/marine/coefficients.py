@@ -50,6 +50,19 @@ NAMES = (
 INPUTS = ("rudder.delta", "stern_plane.delta", "bow_plane_port.delta",
           "bow_plane_starboard.delta", "propeller.n")  # fmt: skip
 
+_NU = "uvwpqr"
+#: npsauv.m's forces of the motion, X to N: groups ``(k, terms)`` scaled by ``r_k``, each term
+#: ``name:ab``, the derivative ``name`` times the velocities ``a b`` in the order npsauv.m
+#: multiplies them
+_MOTION = {
+    "X": ((2, "Xvv:vv Xww:ww"), (3, "Xvr:vr Xwq:wq Xvp:vp"), (4, "Xqq:qq Xrr:rr Xpr:pr Xpp:pp")),
+    "Y": ((2, "Yv:uv Yvw:vw"), (3, "Yp:up Yr:ur Yvq:vq Ywp:wp Ywr:wr"), (4, "Ypq:pq Yqr:qr")),
+    "Z": ((2, "Zw:wu Zvv:vv"), (3, "Zq:uq Zvp:vp Zvr:vr"), (4, "Zpp:pp Zpr:pr Zrr:rr")),
+    "K": ((3, "Kv:uv Kvw:vw"), (4, "Kp:up Kr:ur Kvq:vq Kwp:wp Kwr:wr"), (5, "Kpq:pq Kqr:qr")),
+    "M": ((3, "Muw:uw Mvv:vv"), (4, "Muq:uq Mvp:vp Mvr:vr"), (5, "Mpp:pp Mpr:pr Mrr:rr")),
+    "N": ((3, "Nv:uv Nvw:vw"), (4, "Np:up Nr:ur Nvq:vq Nwp:wp Nwr:wr"), (5, "Npq:pq Nqr:qr")),
+}
+
 
 @dataclass(frozen=True)
 class Coefficients:
@@ -80,52 +93,18 @@ class Coefficients:
 
         With ``rigid_body = "npsauv"``, npsauv.m's rigid-body terms too, from ``M_RB``.
         """
-        c, r2, r3, r4, r5 = self.c, self._r(2), self._r(3), self._r(4), self._r(5)
-        u, v, w, p, q, r = (nu_r[i] for i in range(6))
-        X = (
-            r2 * (c["Xvv"] * v * v + c["Xww"] * w * w)
-            + r3 * (c["Xvr"] * v * r + c["Xwq"] * w * q + c["Xvp"] * v * p)
-            + r4 * (c["Xqq"] * q * q + c["Xrr"] * r * r + c["Xpr"] * p * r + c["Xpp"] * p * p)
-        )
-        Y = (
-            r2 * (c["Yv"] * u * v + c["Yvw"] * v * w)
-            + r3
-            * (
-                c["Yp"] * u * p
-                + c["Yr"] * u * r
-                + c["Yvq"] * v * q
-                + c["Ywp"] * w * p
-                + c["Ywr"] * w * r
-            )
-            + r4 * (c["Ypq"] * p * q + c["Yqr"] * q * r)
-        )
-        Z = (
-            r2 * (c["Zw"] * w * u + c["Zvv"] * v * v)
-            + r3 * (c["Zq"] * u * q + c["Zvp"] * v * p + c["Zvr"] * v * r)
-            + r4 * (c["Zpp"] * p * p + c["Zpr"] * p * r + c["Zrr"] * r * r)
-        )
-        K = (
-            r3 * (c["Kv"] * u * v + c["Kvw"] * v * w)
-            + r4
-            * (
-                c["Kp"] * u * p
-                + c["Kr"] * u * r
-                + c["Kvq"] * v * q
-                + c["Kwp"] * w * p
-                + c["Kwr"] * w * r
-            )
-            + r5 * (c["Kpq"] * p * q + c["Kqr"] * q * r)
-        )
-        M = (
-            r3 * (c["Muw"] * u * w + c["Mvv"] * v * v)
-            + r4 * (c["Muq"] * u * q + c["Mvp"] * v * p + c["Mvr"] * v * r)
-            + r5 * (c["Mpp"] * p * p + c["Mpr"] * p * r + c["Mrr"] * r * r)
-        )
-        N = (r3 * (c["Nv"] * u * v + c["Nvw"] * v * w)
-             + r4 * (c["Np"] * u * p + c["Nr"] * u * r + c["Nvq"] * v * q + c["Nwp"] * w * p
-                     + c["Nwr"] * w * r)
-             + r5 * (c["Npq"] * p * q + c["Nqr"] * q * r))  # fmt: skip
-        out = b.vector([X, Y, Z, K, M, N]) + self._crossflow(b, v, w, q, r)
+        nu = [nu_r[i] for i in range(6)]
+        forces = []
+        for groups in _MOTION.values():
+            total: Expr = 0
+            for k, terms in groups:
+                group: Expr = 0
+                for term in terms.split():
+                    name, _, ab = term.partition(":")
+                    group = group + self.c[name] * nu[_NU.index(ab[0])] * nu[_NU.index(ab[1])]
+                total = total + self._r(k) * group
+            forces.append(total)
+        out = b.vector(forces) + self._crossflow(b, nu[1], nu[2], nu[4], nu[5])
         if self.rigid_body == "npsauv":
             assert M_RB is not None
             out = out + _rigid_npsauv(b, nu_r, M_RB)
@@ -138,10 +117,7 @@ class Coefficients:
         """
         L, n = self.length, self.sections
         dx = L / n
-        Cy: Expr = 0
-        Cz: Expr = 0
-        Cm: Expr = 0
-        Cn: Expr = 0
+        Cy, Cz, Cm, Cn = 0, 0, 0, 0  # the sums over the stations
         for i in range(n + 1):
             x = -L / 2 + i * dx
             a, e = v + x * r, w - x * q

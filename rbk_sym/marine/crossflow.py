@@ -67,10 +67,7 @@ class CrossFlow:
             iY, iN = _integrals(b, v, r, L)
             iZ, iM = _integrals(b, w, -q, L) if self.heave_pitch else (0, 0)
             return b.vector([0, -k * iY, -k * iZ, 0, k * iM, -k * iN])
-        Y: Expr = 0
-        Z: Expr = 0
-        M: Expr = 0
-        N: Expr = 0
+        Y, Z, M, N = 0, 0, 0, 0  # the sums over the stations
         for i in range(n + 1):
             x = -L / 2 + i * dx
             a = v + x * r

@@ -12,10 +12,11 @@ import numpy as np
 
 from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.mpc.closed_loop import ClosedLoop
+from rbk_sym.names import ETA_NAMES, NU_NAMES
 
 __all__ = ["plot_closed_loop"]
 
-_ANGLES = ("phi", "theta", "psi")
+_ANGLES = ETA_NAMES[3:]
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
@@ -41,7 +42,7 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
         ax[0, 2].plot(t, np.degrees(np.unwrap(Rf[:, i])), ":", color=f"C{j}")
     ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude (unwrapped), reference dotted")
     ax[0, 2].legend()
-    vel = [k for k in ("u", "v", "w", "p", "q", "r") if k in n]
+    vel = [k for k in NU_NAMES if k in n]
     for vname in vel:
         ax[1, 0].plot(t, X[:, n.index(vname)], label=vname)
     ax[1, 0].set(xlabel="t (s)", ylabel="m/s (u, v, w), rad/s (p, q, r)", title="velocities")

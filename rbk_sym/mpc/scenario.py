@@ -324,6 +324,7 @@ def default_scenario(vessel: Vessel) -> Scenario:
     if vessel.shipped and vessel.shipped in SHIPPED_SCENARIOS:
         return _shipped(vessel.shipped)
     raise ValueError(
-        f"scenario: vessel {vessel.name!r} has no default scenario; give --scenario FILE.toml "
-        f"(shipped: {', '.join(SHIPPED_SCENARIOS)})"
+        f"scenario: none given, and only shipped vessels have a default (vessel {vessel.name!r} "
+        f"is not one); give a scenario file or a shipped scenario's name "
+        f"({', '.join(SHIPPED_SCENARIOS)})"
     )
