@@ -255,6 +255,25 @@ def test_cli_identifies_the_default_vessel_from_its_own_log(tmp_path: Path) -> N
     assert r.returncode == 0 and "not physically consistent" in r.stderr and "mass" in r.stdout
 
 
+def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> None:
+    """1 % noise on the undamped example, differentiated over 11 samples: the fit is 21 % low
+    (errors in variables) while the standard error of m is 0.5 %. Doubling the noise moves the
+    estimate by about that bias, and the CLI says so; the noise-free log moves by < 2 %."""
+    moves, mass = {}, {}
+    for level in ("0.01", "0"):
+        log = tmp_path / f"log{level}.csv"
+        r = _cli("simulate", "--excite", "--log", str(log), "--noise", level)
+        assert r.returncode == 0, r.stderr
+        r = _cli("identify", "--data", str(log), "--json")
+        assert r.returncode == 0, r.stderr
+        d = json.loads(r.stdout)
+        moves[level], mass[level] = d["noise_bias"], d["mass"]
+        warned = "noise on nu biases the estimate" in r.stderr
+        assert warned == (level != "0"), r.stderr
+    assert mass["0.01"] < 900.0 and abs(mass["0"] - 1000.0) < 10.0  # the bias is real
+    assert moves["0"] < 0.02 and 0.1 < moves["0.01"] < 0.4
+
+
 def test_cli_bad_options(tmp_path: Path) -> None:
     assert _cli("identify", "--data", str(tmp_path / "none.csv")).returncode == 2
     log = tmp_path / "l.csv"

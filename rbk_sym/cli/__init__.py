@@ -1,6 +1,7 @@
-"""Command line: ``rbk-sym show``, ``verify``, ``generate``, ``simulate``, ``nmpc``, ``mpc-c``, ...
+"""The rigid-body model of Fossen's Chapter 3 and the marine craft around it, one subcommand a job.
 
-User mistakes give one line on stderr and exit status 2.
+Exit status: 0 success, 1 a check failed or the run failed numerically, 2 bad input (one line
+on stderr naming the option or field).
 
 One module per subcommand (also ``identify`` and ``vessels``), each with ``add_arguments`` and
 ``run``; its docstring (````rbk-sym NAME``: help.`` and a description) is its ``--help``.

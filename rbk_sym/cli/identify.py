@@ -50,9 +50,14 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument("--json", action="store_true", help="print one JSON object")
 
 
+#: A move of the estimate, when the noise on nu is doubled, above which it is warned of
+NOISE_BIAS_MAX = 0.02
+
+
 def run(args: argparse.Namespace) -> int:
     """Fit, report, and write the estimate as a vessel file when asked."""
     from rbk_sym.identify.estimate import identify
+    from rbk_sym.identify.noise_bias import noise_bias
     from rbk_sym.io.atomic import write_files_atomically
     from rbk_sym.io.logs import read_log
     from rbk_sym.io.vessel import load_vessel, parse_vessel
@@ -70,14 +75,10 @@ def run(args: argparse.Namespace) -> int:
     constraint = args.constraint or (
         "positive" if prior is not None and not prior.triangle else "triangle"
     )
-    est = identify(
-        log,
-        args.model,
-        prior.model if prior else None,
-        constraint=constraint,
-        half_width=args.half_width,
-        progress=progress_stream(args),
-    )
+    options = {"model": args.model, "prior": prior.model if prior else None,
+               "constraint": constraint, "half_width": args.half_width}  # fmt: skip
+    est = identify(log, **options, progress=progress_stream(args))
+    bias = noise_bias(log, est, **options)
     if args.out:
         name = args.name or f"{prior.name if prior else Path(args.data).stem}_identified"
         text = vessel_toml(
@@ -110,6 +111,13 @@ def run(args: argparse.Namespace) -> int:
             ),
             file=sys.stderr,
         )
+    if bias > NOISE_BIAS_MAX:
+        print(
+            f"rbk-sym identify: warning: noise on nu biases the estimate: doubling it moves the "
+            f"inertial parameters by {bias:.0%} (errors in variables, not in the standard "
+            f"errors); widen --half-width (now {args.half_width}) or log u_dot ... r_dot",
+            file=sys.stderr,
+        )
     if not est.least_squares_consistent:
         print(
             "rbk-sym identify: note: the unconstrained least-squares fit is not physically "
@@ -117,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     if args.json:
-        print(json_dumps(est.to_json()))
+        print(json_dumps({**est.to_json(), "noise_bias": bias}))
         return 0
     print(_text(est))
     if args.out:

@@ -1,0 +1,51 @@
+"""The bias that noise on ``nu`` leaves in an estimate, measured by doubling that noise.
+
+With ``nu_dot`` differentiated from a noisy ``nu``, the regressor itself is noisy (errors in
+variables) and least squares shrinks the estimate by an amount that grows as the noise
+variance; the standard errors do not show it. Adding white noise of the estimated level to
+``nu`` doubles that variance, so the fit moves by about the bias already in it (the first step
+of SIMEX, Cook and Stefanski 1994).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.identify.estimate import Estimate, identify
+from rbk_sym.io.logs import LogData
+
+__all__ = ["MAX_SAMPLES", "noise_bias"]
+
+#: The bias does not depend on the log's length: the check takes at most its first this many
+#: samples (both fits), so it costs at most about a second.
+MAX_SAMPLES = 100_000
+#: The inertial parameters by kind: kg, kg m, kg m^2 (relative moves are to the largest).
+_GROUPS = (slice(0, 1), slice(1, 4), slice(4, 10))
+
+
+def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> float:
+    """Largest relative move of the inertial parameters when the noise on ``nu`` is doubled.
+
+    ``options`` are those ``est`` was fitted with (:func:`~rbk_sym.identify.estimate.identify`).
+    Each move is relative to the largest parameter of its kind; 0 for a logged ``nu_dot``.
+    """
+    if log.nu_dot is not None:
+        return 0.0
+    if len(log.t) > MAX_SAMPLES:
+        head = slice(0, MAX_SAMPLES)
+        cut = lambda a: None if a is None else a[head]  # noqa: E731
+        log = replace(log, t=log.t[head], nu=log.nu[head], tau=log.tau[head],
+                      eta=cut(log.eta))  # fmt: skip
+        base = identify(log, **options).theta
+    else:
+        base = est.theta
+    rng = np.random.default_rng(seed)
+    more = replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * np.asarray(est.nu_noise))
+    theta = identify(more, **options).theta
+    return max(
+        float(np.abs(theta[g] - base[g]).max() / max(np.abs(base[g]).max(), 1e-300))
+        for g in _GROUPS
+    )
