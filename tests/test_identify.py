@@ -14,6 +14,7 @@ import pytest
 from rbk_sym import load_vessel
 from rbk_sym.identify.estimate import identify
 from rbk_sym.identify.excitation import excitation_log
+from rbk_sym.identify.noise_bias import noise_bias
 from rbk_sym.identify.physical import is_consistent
 from rbk_sym.identify.smoothing import savitzky_golay
 from rbk_sym.io.logs import LogData, read_log, write_log
@@ -272,6 +273,17 @@ def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> No
         assert warned == (level != "0"), r.stderr
     assert mass["0.01"] < 900.0 and abs(mass["0"] - 1000.0) < 10.0  # the bias is real
     assert moves["0"] < 0.02 and 0.1 < moves["0.01"] < 0.4
+
+
+@pytest.mark.parametrize("name", ["supply", "otter"])
+def test_the_noise_check_stays_quiet_on_low_noise_logs_also_with_the_cg_at_the_co(name: str) -> None:  # fmt: skip
+    """0.1 % noise: the mass is within 2 % and doubling the noise moves it < 2 % (the
+    supply vessel's CG is at the CO: its m r_bg is measured against m times its size)."""
+    craft = load_vessel(name).model
+    log = _noisy(excitation_log(craft, 60.0, 0.05), 1e-3, 0)
+    est = identify(log, "rigid", craft)
+    assert abs(est.theta[0] / float(craft.body.m) - 1) < 0.02
+    assert noise_bias(log, est, model="rigid", prior=craft) < 0.02
 
 
 def test_cli_bad_options(tmp_path: Path) -> None:

@@ -22,15 +22,25 @@ __all__ = ["MAX_SAMPLES", "noise_bias"]
 #: The bias does not depend on the log's length: the check takes at most its first this many
 #: samples (both fits), so it costs at most about a second.
 MAX_SAMPLES = 100_000
-#: The inertial parameters by kind: kg, kg m, kg m^2 (relative moves are to the largest).
+#: The inertial parameters by kind: kg, kg m, kg m^2
 _GROUPS = (slice(0, 1), slice(1, 4), slice(4, 10))
+
+
+def _scales(theta: np.ndarray) -> tuple[float, float, float]:
+    """The size of each kind: kg, kg m and kg m^2.
+
+    ``m``; ``m`` times the largest radius of gyration about the CO (so that a CG at the CO
+    does not make ``m r_bg`` tiny); the largest moment of inertia about the CO.
+    """
+    m, I_max = abs(float(theta[0])), float(np.abs(theta[4:7]).max())
+    return m, float(np.sqrt(m * I_max)), I_max
 
 
 def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> float:
     """Largest relative move of the inertial parameters when the noise on ``nu`` is doubled.
 
     ``options`` are those ``est`` was fitted with (:func:`~rbk_sym.identify.estimate.identify`).
-    Each move is relative to the largest parameter of its kind; 0 for a logged ``nu_dot``.
+    Each move is relative to the size of its kind (:func:`_scales`); 0 for a logged ``nu_dot``.
     """
     if log.nu_dot is not None:
         return 0.0
@@ -46,6 +56,6 @@ def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> fl
     more = replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * np.asarray(est.nu_noise))
     theta = identify(more, **options).theta
     return max(
-        float(np.abs(theta[g] - base[g]).max() / max(np.abs(base[g]).max(), 1e-300))
-        for g in _GROUPS
+        float(np.abs(theta[g] - base[g]).max()) / max(s, 1e-300)
+        for g, s in zip(_GROUPS, _scales(base), strict=True)
     )
