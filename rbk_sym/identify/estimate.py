@@ -46,7 +46,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chunked
 from rbk_sym.identify.physical import is_consistent, phi_from_pi, pi_from_phi, project
 from rbk_sym.identify.preflight import structures
-from rbk_sym.identify.smoothing import centre_gain, derivative_noise_gain, savitzky_golay
+from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
@@ -78,9 +78,6 @@ class Estimate:
     least_squares_consistent: bool
     n_samples: int
     derivative: str
-    #: Per nu channel: the filter's derivative noise over the RMS of nu_dot (0 for a logged
-    #: nu_dot or a channel left out); errors in variables shrink the fit by about its square.
-    nu_dot_noise: tuple[float, ...] = (0.0,) * 6
     #: Per nu channel: the RMS of its noise, from the smoothing residual (m/s, rad/s)
     nu_noise: tuple[float, ...] = (0.0,) * 6
 
@@ -102,7 +99,6 @@ class Estimate:
             "least_squares_consistent": self.least_squares_consistent,
             "samples": self.n_samples,
             "derivative": self.derivative,
-            "nu_dot_noise_ratio": list(self.nu_dot_noise),
         }
         return out
 
@@ -202,10 +198,6 @@ def identify(
     rms = np.sqrt(np.mean(nu**2, axis=0))
     quiet = rms <= SNR_MIN * np.maximum(noise, ZERO_REL * rms.max())
     nu, nud = np.where(quiet, 0.0, nu), np.where(quiet, 0.0, nud)
-    nud_noise = noise * derivative_noise_gain(log.t, half_width, SG_ORDER)
-    signal = np.sqrt(np.maximum(np.mean(nud**2, axis=0) - nud_noise**2, 0.0))  # noise removed
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(quiet | (log.nu_dot is not None), 0.0, nud_noise / signal)
     if progress:
         print(f"identify: {len(nu)} samples, {st.n_params} parameters ({model})", file=progress)
     th_known = theta_from_craft(prior, known)[10:] if known and prior else None
@@ -244,7 +236,6 @@ def identify(
         derivative="logged nu_dot"
         if log.nu_dot is not None
         else f"Savitzky-Golay, degree {SG_ORDER}, {2 * half_width + 1} samples",
-        nu_dot_noise=tuple(float(r) for r in ratio),
         nu_noise=tuple(float(s) for s in noise),
     )
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["centre_gain", "derivative_noise_gain", "savitzky_golay"]
+__all__ = ["centre_gain", "savitzky_golay"]
 
 
 def savitzky_golay(
@@ -49,15 +49,6 @@ def centre_gain(k: int, order: int) -> float:
     j = np.arange(-k, k + 1, dtype=float)
     V = j[:, None] ** np.arange(order + 1)
     return float(np.linalg.pinv(V)[0, k])
-
-
-def derivative_noise_gain(t: np.ndarray, half_width: int, order: int) -> float:
-    """RMS of :func:`savitzky_golay`'s ``dy/dt`` per unit RMS of white noise on ``y`` (1/s).
-
-    ``||c_1|| / h`` of the centred filter on the median step ``h`` (the grid's, if uniform).
-    """
-    _, c1 = _weights(np.arange(-half_width, half_width + 1, dtype=float), order)
-    return float(np.linalg.norm(c1)) / float(np.median(np.diff(t)))
 
 
 def _weights(offsets: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
