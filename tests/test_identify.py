@@ -286,6 +286,20 @@ def test_the_noise_check_stays_quiet_on_low_noise_logs_also_with_the_cg_at_the_c
     assert noise_bias(log, est, model="rigid", prior=craft) < 0.02
 
 
+def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path: Path) -> None:
+    rms = {}
+    for a in ("1", "0.25"):
+        log = tmp_path / f"log{a}.csv"
+        r = _cli("simulate", "--excite", "--T", "30", "--amplitude", a, "--log", str(log))
+        assert r.returncode == 0, r.stderr
+        rms[a] = np.sqrt(np.mean(read_log(log).tau ** 2, axis=0))
+    np.testing.assert_allclose(rms["0.25"], 0.25 * rms["1"], rtol=0.05)
+    # MSS remus100.m's lift flips sign with w when the AUV moves backwards: CVODES gives up
+    r = _cli("simulate", "--excite", "--vessel", "remus100", "--T", "60", "--log", str(tmp_path / "r.csv"))
+    assert r.returncode == 1 and "try a smaller --amplitude (now 1)" in r.stderr
+    assert r.stderr.count("error") == 1 and not (tmp_path / "r.csv").exists()
+
+
 def test_cli_bad_options(tmp_path: Path) -> None:
     assert _cli("identify", "--data", str(tmp_path / "none.csv")).returncode == 2
     log = tmp_path / "l.csv"

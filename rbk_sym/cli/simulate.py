@@ -21,6 +21,7 @@ from rbk_sym.cli.common import (
     six,
     vessel_option,
 )
+from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel
@@ -63,6 +64,9 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     m.add_argument(
         "--seed", type=natural, default=0, help="with --excite: phases and noise (default 0)"
     )
+    m.add_argument("--amplitude", type=positive, default=1.0, metavar="SCALE",
+                   help="with --excite: scale of the multi-sine (default 1: forces of M_ii x "
+                   "0.3 m/s^2 per translation and M_ii x 0.1 rad/s^2 per rotation)")  # fmt: skip
     flag_names(m, x0="--eta0/--nu0")
 
 
@@ -152,8 +156,11 @@ def _excite(args: argparse.Namespace, vessel: Vessel) -> int:
     if not (0 <= args.noise < 1):
         raise ValueError(f"--noise: must be in [0, 1) (got {args.noise!r})")
     T = 120.0 if args.T is None else args.T
-    log = excitation_log(vessel.model, T, args.dt, seed=args.seed, with_accel=args.accel,
-                         progress=progress_stream(args))  # fmt: skip
+    try:
+        log = excitation_log(vessel.model, T, args.dt, seed=args.seed, with_accel=args.accel,
+                             amplitude=args.amplitude, progress=progress_stream(args))  # fmt: skip
+    except NumericalError as e:  # a model valid for gentle motion only
+        raise NumericalError(f"{e}; try a smaller --amplitude (now {args.amplitude:g})") from None
     if args.noise:
         rng = np.random.default_rng(args.seed + 1)
         noisy = lambda a: a + args.noise * np.sqrt(np.mean(a**2, axis=0)) * rng.normal(size=a.shape)  # noqa: E731
