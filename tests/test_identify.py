@@ -295,7 +295,16 @@ def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path
         rms[a] = np.sqrt(np.mean(read_log(log).tau ** 2, axis=0))
     np.testing.assert_allclose(rms["0.25"], 0.25 * rms["1"], rtol=0.05)
     # MSS remus100.m's lift flips sign with w when the AUV moves backwards: CVODES gives up
-    r = _cli("simulate", "--excite", "--vessel", "remus100", "--T", "60", "--log", str(tmp_path / "r.csv"))
+    r = _cli(
+        "simulate",
+        "--excite",
+        "--vessel",
+        "remus100",
+        "--T",
+        "60",
+        "--log",
+        str(tmp_path / "r.csv"),
+    )
     assert r.returncode == 1 and "try a smaller --amplitude (now 1)" in r.stderr
     assert r.stderr.count("error") == 1 and not (tmp_path / "r.csv").exists()
 
