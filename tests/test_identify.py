@@ -294,7 +294,7 @@ def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path
         assert r.returncode == 0, r.stderr
         rms[a] = np.sqrt(np.mean(read_log(log).tau ** 2, axis=0))
     np.testing.assert_allclose(rms["0.25"], 0.25 * rms["1"], rtol=0.05)
-    # MSS remus100.m's lift flips sign with w when the AUV moves backwards: CVODES gives up
+    # MSS remus100.m's lift and drag (alpha = atan2(w, u)) change abruptly at low speed
     r = _cli(
         "simulate",
         "--excite",
