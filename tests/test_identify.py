@@ -309,6 +309,20 @@ def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path
     assert r.stderr.count("error") == 1 and not (tmp_path / "r.csv").exists()
 
 
+def test_a_fit_that_ends_at_an_unphysical_body_is_a_numerical_failure(tmp_path: Path) -> None:
+    """1 % noise on nu at 0.01 s shrinks the fit onto the edge of I_g > 0: exit 1 with one
+    line (it is not the user's inertia_cg that is wrong), and no vessel file written."""
+    log, fit = tmp_path / "log.csv", tmp_path / "fit.toml"
+    r = _cli(
+        "simulate", "--excite", "--T", "1000", "--dt", "0.01", "--noise", "0.01", "--log", str(log)
+    )
+    assert r.returncode == 0, r.stderr
+    r = _cli("identify", "--data", str(log), "--vessel", "example", "--out", str(fit))
+    errors = [ln for ln in r.stderr.splitlines() if ": error: " in ln]
+    assert r.returncode == 1 and len(errors) == 1 and "does not determine one" in errors[0]
+    assert "Traceback" not in r.stderr and not fit.exists()
+
+
 def test_cli_bad_options(tmp_path: Path) -> None:
     assert _cli("identify", "--data", str(tmp_path / "none.csv")).returncode == 2
     log = tmp_path / "l.csv"

@@ -115,7 +115,8 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"rbk-sym identify: warning: noise on nu biases the estimate: doubling it moves the "
             f"inertial parameters by {bias:.0%} (errors in variables, not in the standard "
-            f"errors); widen --half-width (now {args.half_width}) or log u_dot ... r_dot",
+            f"errors); log u_dot ... r_dot, or widen --half-width (now {args.half_width}) while "
+            "the window stays short against the motion (a wide one smooths the motion too)",
             file=sys.stderr,
         )
     if not est.least_squares_consistent:

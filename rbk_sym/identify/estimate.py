@@ -215,7 +215,13 @@ def identify(
             "is below its noise)"
         )
     theta, fit = _fit(st, F, _dof_weights(F, tau), constraint, prior, progress)
-    craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
+    try:
+        craft = craft_from_theta(st, theta, prior, triangle=(constraint == "triangle"))
+    except ValueError as e:  # the constrained fit stopped on the edge of consistency
+        raise NumericalError(
+            f"{log.source}: the fit ends at a body that is not physical ({e}): the log does not "
+            "determine one (much noise on nu? a logged nu_dot or a wider half_width may help)"
+        ) from None
     if known is not None and prior is not None:
         from dataclasses import replace
 

@@ -22,6 +22,8 @@ __all__ = ["MAX_SAMPLES", "noise_bias"]
 #: The bias does not depend on the log's length: the check takes at most its first this many
 #: samples (both fits), so it costs at most about a second.
 MAX_SAMPLES = 100_000
+#: Standard errors of a parameter within which its move may be chance, not bias
+SPREAD = 3.0
 #: The inertial parameters by kind: kg, kg m, kg m^2
 _GROUPS = (slice(0, 1), slice(1, 4), slice(4, 10))
 
@@ -40,7 +42,9 @@ def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> fl
     """Largest relative move of the inertial parameters when the noise on ``nu`` is doubled.
 
     ``options`` are those ``est`` was fitted with (:func:`~rbk_sym.identify.estimate.identify`).
-    Each move is relative to the size of its kind (:func:`_scales`); 0 for a logged ``nu_dot``.
+    A parameter's move counts beyond :data:`SPREAD` of its standard errors (a new noise
+    realization also moves a poorly determined parameter at random; unexcited ones do not
+    count), relative to the size of its kind (:func:`_scales`). 0 for a logged ``nu_dot``.
     """
     if log.nu_dot is not None:
         return 0.0
@@ -49,13 +53,12 @@ def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> fl
         cut = lambda a: None if a is None else a[head]  # noqa: E731
         log = replace(log, t=log.t[head], nu=log.nu[head], tau=log.tau[head],
                       eta=cut(log.eta))  # fmt: skip
-        base = identify(log, **options).theta
-    else:
-        base = est.theta
+        est = replace(identify(log, **options), nu_noise=est.nu_noise)
     rng = np.random.default_rng(seed)
     more = replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * np.asarray(est.nu_noise))
-    theta = identify(more, **options).theta
+    theta, base = identify(more, **options).theta[:10], est.theta[:10]
+    se = np.array([np.inf if s is None else s for s in est.std_errors[:10]])
+    move = np.maximum(np.abs(theta - base) - SPREAD * se, 0.0)
     return max(
-        float(np.abs(theta[g] - base[g]).max()) / max(s, 1e-300)
-        for g, s in zip(_GROUPS, _scales(base), strict=True)
+        float(move[g].max()) / max(s, 1e-300) for g, s in zip(_GROUPS, _scales(base), strict=True)
     )
