@@ -309,6 +309,22 @@ def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path
     assert r.stderr.count("error") == 1 and not (tmp_path / "r.csv").exists()
 
 
+def test_a_doubled_noise_refit_that_fails_counts_as_the_whole_estimate(monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    import rbk_sym.identify.noise_bias as nb
+    from rbk_sym.errors import NumericalError
+
+    craft = load_vessel("example").model
+    log = _noisy(excitation_log(craft, 30.0, 0.05), 1e-3, 0)
+    est = identify(log, "rigid", craft)
+    assert noise_bias(log, est, model="rigid", prior=craft) < 0.05
+
+    def fails(*args: object, **kwargs: object) -> None:
+        raise NumericalError("the fit ends at a body that is not physical")
+
+    monkeypatch.setattr(nb, "identify", fails)
+    assert noise_bias(log, est, model="rigid", prior=craft) == 1.0
+
+
 def test_a_fit_that_ends_at_an_unphysical_body_is_a_numerical_failure(tmp_path: Path) -> None:
     """1 % noise on nu at 0.01 s shrinks the fit onto the edge of I_g > 0: exit 1 with one
     line (it is not the user's inertia_cg that is wrong), and no vessel file written."""

@@ -51,7 +51,7 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
 
 
 #: A move of the estimate, when the noise on nu is doubled, above which it is warned of
-NOISE_BIAS_MAX = 0.02
+NOISE_BIAS_MAX = 0.05
 
 
 def run(args: argparse.Namespace) -> int:

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.errors import NumericalError
 from rbk_sym.identify.estimate import Estimate, identify
 from rbk_sym.io.logs import LogData
 
@@ -22,7 +23,9 @@ __all__ = ["MAX_SAMPLES", "noise_bias"]
 #: The bias does not depend on the log's length: the check takes at most its first this many
 #: samples (both fits), so it costs at most about a second.
 MAX_SAMPLES = 100_000
-#: Standard errors of a parameter within which its move may be chance, not bias
+#: Refits, each with its own noise, averaged: the bias is their mean move, the rest is chance
+REFITS = 3
+#: Standard deviations of a parameter's move within which it may be chance, not bias
 SPREAD = 3.0
 #: The inertial parameters by kind: kg, kg m, kg m^2
 _GROUPS = (slice(0, 1), slice(1, 4), slice(4, 10))
@@ -39,26 +42,34 @@ def _scales(theta: np.ndarray) -> tuple[float, float, float]:
 
 
 def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> float:
-    """Largest relative move of the inertial parameters when the noise on ``nu`` is doubled.
+    """Largest relative mean move of the inertial parameters when the noise on ``nu`` is doubled.
 
     ``options`` are those ``est`` was fitted with (:func:`~rbk_sym.identify.estimate.identify`).
-    A parameter's move counts beyond :data:`SPREAD` of its standard errors (a new noise
-    realization also moves a poorly determined parameter at random; unexcited ones do not
-    count), relative to the size of its kind (:func:`_scales`). 0 for a logged ``nu_dot``.
+    The mean of :data:`REFITS` refits, each with fresh noise, is compared with ``est``; a
+    parameter's move counts beyond :data:`SPREAD` times its standard error plus the scatter of
+    that mean (each new noise also moves it at random; unexcited ones do not count), relative
+    to the size of its kind (:func:`_scales`). 0 for a logged ``nu_dot``;
+    1 when a refit ends at a body that is not physical (the noise alone would undo the fit).
     """
     if log.nu_dot is not None:
         return 0.0
-    if len(log.t) > MAX_SAMPLES:
-        head = slice(0, MAX_SAMPLES)
-        cut = lambda a: None if a is None else a[head]  # noqa: E731
-        log = replace(log, t=log.t[head], nu=log.nu[head], tau=log.tau[head],
-                      eta=cut(log.eta))  # fmt: skip
-        est = replace(identify(log, **options), nu_noise=est.nu_noise)
     rng = np.random.default_rng(seed)
-    more = replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * np.asarray(est.nu_noise))
-    theta, base = identify(more, **options).theta[:10], est.theta[:10]
+    try:
+        if len(log.t) > MAX_SAMPLES:
+            head = slice(0, MAX_SAMPLES)
+            cut = lambda a: None if a is None else a[head]  # noqa: E731
+            log = replace(log, t=log.t[head], nu=log.nu[head], tau=log.tau[head],
+                          eta=cut(log.eta))  # fmt: skip
+            est = replace(identify(log, **options), nu_noise=est.nu_noise)
+        sigma = np.asarray(est.nu_noise)
+        refits = np.array([identify(replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * sigma),
+                                    **options).theta[:10] for _ in range(REFITS)])  # fmt: skip
+        base = est.theta[:10]
+    except NumericalError:
+        return 1.0
     se = np.array([np.inf if s is None else s for s in est.std_errors[:10]])
-    move = np.maximum(np.abs(theta - base) - SPREAD * se, 0.0)
+    chance = se + refits.std(axis=0, ddof=1) / np.sqrt(REFITS)  # the mean refit's own scatter
+    move = np.maximum(np.abs(refits.mean(axis=0) - base) - SPREAD * chance, 0.0)
     return max(
         float(move[g].max()) / max(s, 1e-300) for g, s in zip(_GROUPS, _scales(base), strict=True)
     )
