@@ -21,8 +21,8 @@ from rbk_sym.io.logs import LogData
 __all__ = ["MAX_SAMPLES", "noise_bias"]
 
 #: The bias does not depend on the log's length: the check takes at most its first this many
-#: samples (both fits), so it costs at most about a second.
-MAX_SAMPLES = 100_000
+#: samples (the fit and each refit), so a long log costs it a few seconds at most.
+MAX_SAMPLES = 50_000
 #: Refits, each with its own noise, averaged: the bias is their mean move, the rest is chance
 REFITS = 3
 #: Standard deviations of a parameter's move within which it may be chance, not bias
