@@ -56,10 +56,9 @@ def noise_bias(log: LogData, est: Estimate, seed: int = 0, **options: Any) -> fl
     rng = np.random.default_rng(seed)
     try:
         if len(log.t) > MAX_SAMPLES:
-            head = slice(0, MAX_SAMPLES)
-            cut = lambda a: None if a is None else a[head]  # noqa: E731
-            log = replace(log, t=log.t[head], nu=log.nu[head], tau=log.tau[head],
-                          eta=cut(log.eta))  # fmt: skip
+            h = slice(0, MAX_SAMPLES)  # nu_dot is None here
+            log = replace(log, t=log.t[h], nu=log.nu[h], tau=log.tau[h],
+                          eta=None if log.eta is None else log.eta[h])  # fmt: skip
             est = replace(identify(log, **options), nu_noise=est.nu_noise)
         sigma = np.asarray(est.nu_noise)
         refits = np.array([identify(replace(log, nu=log.nu + rng.normal(size=log.nu.shape) * sigma),
