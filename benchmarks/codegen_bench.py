@@ -14,7 +14,7 @@ The chapter's example vessel (products of inertia zero). Functions compared:
   ``tau`` array as ``nu_dot``).
 
 Flops are adds, subtracts, multiplies, divides and negations in the emitted C, counted the same
-way for every generator (:func:`codegen.printer.count_flops`). Timings go through CasADi's
+way for every generator (:func:`rbk_sym.codegen.printer.count_flops`). Timings go through CasADi's
 external-function ABI for both, compiled with gcc -O2.
 """
 
@@ -35,9 +35,9 @@ import sympy as sp
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from codegen.printer import count_flops  # noqa: E402
-from codegen.project import generate_files  # noqa: E402
 from rbk_sym import RigidBody, load_vessel  # noqa: E402
+from rbk_sym.codegen.printer import count_flops  # noqa: E402
+from rbk_sym.codegen.project import generate_files  # noqa: E402
 from rbk_sym.rigid.regressor import regressor, tau_RB_pi  # noqa: E402
 
 #: (label, ours, casadi name, hand-derived floor, SymForce 0.12 flops, CasADi flops), the last

@@ -14,8 +14,8 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from codegen.printer import Kernel, make_kernel
-from codegen.routines import Routine
+from rbk_sym.codegen.printer import Kernel, make_kernel
+from rbk_sym.codegen.routines import Routine
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 
 __all__ = ["comment_safe", "render_header", "render_source"]

@@ -2,11 +2,11 @@
 
 The model is the vessel's ``x_dot = f(x, u, theta)`` (Euler angles, ``x = [eta; nu]``;
 ``u`` its actuators' inputs, or ``tau``; ``theta`` the current ``[V_c, beta_c]``), printed
-from CasADi SX by :mod:`codegen.sx_kernel` with its dense Jacobians (the FMU's directional
+from CasADi SX by :mod:`rbk_sym.codegen.sx_kernel` with its dense Jacobians (the FMU's directional
 derivatives). ``templates/fmu_core.h.in`` holds what both versions share (value references,
 limits, the RK4 step, the partial derivatives); ``fmu2.c.in`` and ``fmu3.c.in`` the FMI
 functions. Co-Simulation steps by classic RK4 in ``ceil(h / rk4_step)`` equal substeps, with
-no allocation after instantiation. The variables: :mod:`codegen.fmu_description`.
+no allocation after instantiation. The variables: :mod:`rbk_sym.codegen.fmu_description`.
 """
 
 from __future__ import annotations
@@ -20,9 +20,17 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from codegen.fmu_description import NX, VR_DER, VR_NUDOT, VR_U, Input, model_description, variables
-from codegen.printer import float_literal
-from codegen.sx_kernel import sx_kernel
+from rbk_sym.codegen.fmu_description import (
+    NX,
+    VR_DER,
+    VR_NUDOT,
+    VR_U,
+    Input,
+    model_description,
+    variables,
+)
+from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
@@ -137,11 +145,11 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
                 "(shared by FMI 2.0 and 3.0).")  # fmt: skip
     files = {f"sources/{k}": v for k, v in model.items()}
     files[f"sources/{ident}_core.h"] = render(
-        "codegen", "fmu_core.h.in", preamble=preamble(core_doc, command).rstrip("\n"),
+        "rbk_sym.codegen", "fmu_core.h.in", preamble=preamble(core_doc, command).rstrip("\n"),
         guid=token, **values,
     )  # fmt: skip
     files[f"sources/{ident}.c"] = render(
-        "codegen", f"fmu{fmi}.c.in", preamble=preamble(doc, command).rstrip("\n"), **values
+        "rbk_sym.codegen", f"fmu{fmi}.c.in", preamble=preamble(doc, command).rstrip("\n"), **values
     )
     headers = resources.files("fmpy").joinpath("c-code")
     for h in FMI_HEADERS[fmi]:

@@ -15,7 +15,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from codegen.printer import float_literal
+from rbk_sym.codegen.printer import float_literal
 from rbk_sym.names import DESCRIPTIONS, ETA_NAMES, ETA_UNITS, NU_NAMES, NU_UNITS
 
 __all__ = [

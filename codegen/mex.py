@@ -1,6 +1,6 @@
 """C MEX functions for MATLAB and GNU Octave (one MEX API), with a ``build.m`` and m-file help.
 
-Each function is a CasADi SX function printed by :mod:`codegen.sx_kernel` into
+Each function is a CasADi SX function printed by :mod:`rbk_sym.codegen.sx_kernel` into
 ``<prefix>_core.c`` (plain C99, callable without MATLAB), and a MEX gateway that checks its
 arguments (real, non-sparse double arrays of the right size, MATLAB-style error identifiers
 ``rbk:<function>:<argument>``) and returns column vectors and matrices, column-major as MATLAB
@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from codegen.sx_kernel import sx_kernel
 from rbk_sym.backend import backend_for
+from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.vessel import Vessel
 from rbk_sym.marine.kinematics import Rzyx

@@ -6,7 +6,7 @@ The files, for a prefix ``P``:
   forward sensitivities, the Gauss-Newton QP stage by stage, HPIPM's OCP-QP solver; static or
   caller-provided memory, no allocation;
 - ``P_model.h``, ``P_model.c``: the model ``f(x, u, theta)``, its sparse Jacobians and the
-  stage's cost and constraint rows, printed from CasADi's SX graphs by :mod:`codegen.sx_kernel`;
+  stage's cost and constraint rows, printed from CasADi's SX graphs by :mod:`rbk_sym.codegen.sx_kernel`;
 - ``closed_loop.c``: the scenario in closed loop, the plant simulated in C with the same model;
 - ``CMakeLists.txt``: the library and the example, HPIPM from the casadi wheel by default.
 """
@@ -20,15 +20,15 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from codegen.c_file import comment_safe
-from codegen.printer import float_literal
-from codegen.sx_kernel import sx_kernel
+from rbk_sym.codegen.c_file import comment_safe
+from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
-from rbk_sym.mpc.hpipm import MODES
-from rbk_sym.mpc.nmpc import NMPC
+from rbk_sym.mpc.hpipm import MODES, memory_bytes
+from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost, terminal
 from rbk_sym.mpc.scenario import Scenario
 from rbk_sym.mpc.solvers import hpipm_options
@@ -68,11 +68,10 @@ def _up64(n: int) -> int:
     return (n + 63) // 64 * 64
 
 
-def _model_files(ctrl: NMPC, P: str, command: str) -> dict[str, str]:
-    o = ctrl.ocp
-    ss = o.ss
-    x, u, th = ca.SX.sym("x", o.nx), ca.SX.sym("u", o.n_u), ca.SX.sym("theta", o.n_p)
-    f = ss.f(x, u, th) if o.n_p else ss.f(x, u)
+def _model_files(o: Ocp, P: str, command: str) -> dict[str, str]:
+    ss = o.model.ss
+    x, u, th = ca.SX.sym("x", o.dims.nx), ca.SX.sym("u", o.dims.n_u), ca.SX.sym("theta", o.dims.n_p)
+    f = ss.f(x, u, th) if o.dims.n_p else ss.f(x, u)
     Jx, Ju = ca.jacobian(f, x), ca.jacobian(f, u)
     fun_f = ca.Function("f", [x, u, th], [f])
     fun_j = ca.Function("f_jac", [x, u, th], [f, Jx, Ju])
@@ -124,96 +123,98 @@ def _model_files(ctrl: NMPC, P: str, command: str) -> dict[str, str]:
     return {f"{P}_model.h": h, f"{P}_model.c": c}
 
 
-def _controller_values(ctrl: NMPC, P: str) -> dict[str, object]:
+def _controller_values(o: Ocp, P: str) -> dict[str, object]:
     """The template values of ``P.h`` and ``P.c``."""
-    o, s = ctrl.ocp, ctrl.ocp.settings
+    s = o.settings
     if s.solver != "rti" or s.rti_qp != "hpipm":
         raise ValueError(
             "solver: the C controller is RTI with HPIPM (solver='rti', rti_qp='hpipm')"
         )
-    nz, nv = o.nz, o.nv
-    lbw, ubw = closed(o.lbw, o.ubw)
-    ix = np.flatnonzero(np.isfinite(o.lbw[:nz]) | np.isfinite(o.ubw[:nz]))
-    iv = np.flatnonzero(np.isfinite(o.lbw[nz : nz + nv]) | np.isfinite(o.ubw[nz : nz + nv]))
+    d = o.dims
+    nz, nv = d.nz, d.nv
+    lbw, ubw = closed(o.constraints.lbw, o.constraints.ubw)
+    ix, iv = np.array(d.idxbz, dtype=int), np.array(d.idxbv, dtype=int)
     opts = hpipm_options(dict(s.solver_options))
-    mem = ctrl.solver.solver.memory_bytes()  # type: ignore[union-attr]
+    nbz, nbv = [len(i) for i in d.stage_idxbz], [len(i) for i in d.stage_idxbv]
+    mem = memory_bytes(d.stage_nz, d.stage_nv, d.stage_ng, nbz, nbv, **opts)
     hpipm_bytes = sum(_up64(a) + _up64(b) for a, b in mem.values())
     scratch = 2 * (64 + _up64(mem["dim"][1]) + _up64(mem["arg"][1]))
-    ss = o.ss
+    ss = o.model.ss
     return {
-        "P": P, "PU": P.upper(), "nx": o.nx, "nu": o.n_u, "n_p": o.n_p, "n_p1": max(1, o.n_p),
-        "N": o.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": o.ng, "ng1": max(1, o.ng),
-        "nw": o.nw, "nix": ix.size, "niv": iv.size, "hpipm_bytes": hpipm_bytes,
+        "P": P, "PU": P.upper(), "nx": o.dims.nx, "nu": o.dims.n_u, "n_p": o.dims.n_p, "n_p1": max(1, o.dims.n_p),
+        "N": o.dims.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": o.dims.ng, "ng1": max(1, o.dims.ng),
+        "nw": o.dims.nw, "nix": ix.size, "niv": iv.size, "hpipm_bytes": hpipm_bytes,
         "hpipm_bytes_margin": _up64(hpipm_bytes * 5 // 4),
         "state_names": ", ".join(ss.state_names), "input_names": ", ".join(ss.input_names),
         "param_names": ", ".join(ss.param_names) or "none",
-        "heading": -1 if o.heading is None else o.heading, "rate": int(o.rate),
-        "n_rate": o.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
+        "heading": -1 if o.model.heading is None else o.model.heading, "rate": int(o.dims.rate),
+        "n_rate": o.dims.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
         "lbz": _doubles(lbw[:nz]), "ubz": _doubles(ubw[:nz]),
         "lbv": _doubles(lbw[nz : nz + nv]), "ubv": _doubles(ubw[nz : nz + nv]),
-        "ix": _ints(ix), "iv": _ints(iv), "u_lo": _doubles(o.u_lo), "u_hi": _doubles(o.u_hi),
-        "h_lo": _doubles(o.h_lo), "h_hi": _doubles(o.h_hi),
-        "theta0": _doubles(o.theta0), "H_N": _doubles(terminal(o)[0]),
+        "ix": _ints(ix), "iv": _ints(iv), "u_lo": _doubles(o.constraints.u_lo), "u_hi": _doubles(o.constraints.u_hi),
+        "h_lo": _doubles(o.constraints.h_lo), "h_hi": _doubles(o.constraints.h_hi),
+        "theta0": _doubles(o.model.theta0), "H_N": _doubles(terminal(o)[0]),
         "mode": MODES[opts["mode"]], "iter_max": opts["iter_max"], "tol": float_literal(float(opts["tol"])),
         "scratch_doubles": scratch // 8 + 8,
     }  # fmt: skip
 
 
 def controller_files(
-    ctrl: NMPC, prefix: str, command: str, setup: ClosedLoopSetup | None = None
+    ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None
 ) -> dict[str, str]:
-    """The files of the C controller of ``ctrl`` (an RTI controller), by name."""
+    """The files of the C controller of ``ocp`` (an RTI problem), by name.
+
+    Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here.
+    """
     P = prefix
-    v = _controller_values(ctrl, P)
+    v = _controller_values(ocp, P)
     what = f"RTI controller {P}: one Gauss-Newton QP per step (HPIPM), static memory."
     pre = preamble(what, command, notes=(_NOTE,)).rstrip("\n")
     files = {
-        f"{P}.h": render("codegen", "mpc.h.in", preamble=pre, **v),
-        f"{P}.c": render("codegen", "mpc.c.in", preamble=pre, **v),
-        **_model_files(ctrl, P, command),
+        f"{P}.h": render("rbk_sym.codegen", "mpc.h.in", preamble=pre, **v),
+        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v),
+        **_model_files(ocp, P, command),
     }
     files["CMakeLists.txt"] = render(
-        "codegen", "mpc_cmake.txt.in", P=P,
+        "rbk_sym.codegen", "mpc_cmake.txt.in", P=P,
         preamble=preamble(f"Builds the controller {P} (a library) and closed_loop.", command, style="hash").rstrip("\n"),
     )  # fmt: skip
     if setup is not None:
-        files["closed_loop.c"] = _closed_loop(ctrl, P, command, setup)
+        files["closed_loop.c"] = _closed_loop(ocp, P, command, setup)
     return files
 
 
-def _closed_loop(ctrl: NMPC, P: str, command: str, setup: ClosedLoopSetup) -> str:
-    o = ctrl.ocp
+def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
     what = (
         f"The scenario {comment_safe(setup.name)} in closed loop with {P}: prints one JSON object."
     )
     return render(
-        "codegen", "mpc_closed_loop.c.in", P=P, PU=P.upper(),
+        "rbk_sym.codegen", "mpc_closed_loop.c.in", P=P, PU=P.upper(),
         preamble=preamble(what, command, notes=(_NOTE,)).rstrip("\n"),
         steps=setup.steps, substeps=setup.plant_substeps, n_ref=setup.references.shape[0],
-        x0=_doubles(setup.x0), theta=_doubles(setup.theta if o.n_p else [0.0]),
-        references=_doubles(setup.references.T), Q=_doubles(o.Q), R=_doubles(o.R),
-        state_names=", ".join(f'"{n}"' for n in o.ss.state_names),
-        heading=-1 if o.heading is None else o.heading,
+        x0=_doubles(setup.x0), theta=_doubles(setup.theta if o.dims.n_p else [0.0]),
+        references=_doubles(setup.references.T), Q=_doubles(o.cost.Q), R=_doubles(o.cost.R),
+        state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
+        heading=-1 if o.model.heading is None else o.model.heading,
     )  # fmt: skip
 
 
 def scenario_controller(
     vessel: Vessel, scenario: Scenario, prefix: str, command: str
-) -> tuple[NMPC, dict[str, str]]:
+) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
 
     The example runs what :func:`rbk_sym.mpc.closed_loop.run_scenario` runs: the same initial
     state, references, parameters (the scenario's current) and plant substeps.
     """
     ss = scenario.state_space(vessel)
-    ctrl = NMPC(ss, scenario.settings(ss, "rti"))
-    o = ctrl.ocp
+    o = Ocp.build(ss, scenario.settings(ss, "rti"))
     setup = ClosedLoopSetup(
         scenario.name,
         scenario.steps,
         scenario.plant_substeps,
         scenario.initial_state(ss),
-        scenario.step_references(ss, o.settings.dt, o.N, scenario.steps),
+        scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps),
         np.asarray(scenario.params(None), dtype=float),
     )
-    return ctrl, controller_files(ctrl, prefix, command, setup)
+    return o, controller_files(o, prefix, command, setup)

@@ -1,6 +1,6 @@
 """Expression printing: SymPy CSE, then C99 with small integer powers as products.
 
-Separate from file assembly (:mod:`codegen.c_file`), as SymPy keeps its printers apart from
+Separate from file assembly (:mod:`rbk_sym.codegen.c_file`), as SymPy keeps its printers apart from
 ``sympy.utilities.codegen``.
 """
 

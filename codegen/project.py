@@ -14,8 +14,8 @@ import shlex
 
 import numpy as np
 
-from codegen.c_file import comment_safe, render_header, render_source
-from codegen.routines import (
+from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
+from rbk_sym.codegen.routines import (
     DIFFERENTIABLE,
     craft_routines,
     jacobian_routine,
@@ -151,7 +151,7 @@ def _linear(
     arrays = [(f"{prefix}_C_RB_lin", C_lin), (f"{prefix}_A", A), (f"{prefix}_B", B),
               (f"{prefix}_A_d", Ad), (f"{prefix}_B_d", Bd)]  # fmt: skip
     header = render(
-        "codegen", "linear_model.h.in", preamble=preamble(what, banner_cmd, notes=notes),
+        "rbk_sym.codegen", "linear_model.h.in", preamble=preamble(what, banner_cmd, notes=notes),
         guard=guard, PREFIX=prefix.upper(), U=repr(U), dt=repr(dt),
         arrays="\n".join(_c_array(n, a) for n, a in arrays),
     )  # fmt: skip
@@ -164,7 +164,7 @@ def _linear(
 def _cmake(prefix: str, cmd: str) -> str:
     what = f"CMake build of {prefix}: static and shared libraries and, as the top project, the example."
     return render(
-        "codegen", "CMakeLists.txt.in", preamble=preamble(what, cmd, "hash"), prefix=prefix
+        "rbk_sym.codegen", "CMakeLists.txt.in", preamble=preamble(what, cmd, "hash"), prefix=prefix
     )
 
 
@@ -176,7 +176,7 @@ SIM_T, SIM_DT = 10.0, 0.01
 def _simulate(prefix: str, name: str, cmd: str) -> str:
     what = f"Integrates vessel {name} from rest with RK4 for {SIM_T:g} s under a constant tau and prints nu."
     return render(
-        "codegen", "simulate.c.in", preamble=preamble(what, cmd, notes=(COLUMN_MAJOR,)),
+        "rbk_sym.codegen", "simulate.c.in", preamble=preamble(what, cmd, notes=(COLUMN_MAJOR,)),
         prefix=prefix, tau=", ".join(f"{x:.1f}" for x in SIM_TAU), dt=repr(SIM_DT),
         steps=round(SIM_T / SIM_DT),
     )  # fmt: skip

@@ -2,7 +2,7 @@
 
 CasADi builds the expression graph (the model with the vessel's constants folded, RK4, and
 its sparse Jacobians by algorithmic differentiation); this module prints that graph, one
-``const double`` per operation, with :func:`~codegen.printer.float_literal` constants inlined
+``const double`` per operation, with :func:`~rbk_sym.codegen.printer.float_literal` constants inlined
 and each output written densely, column-major. No CasADi code generator, no work vector.
 """
 
@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import casadi as ca
 
-from codegen.printer import Kernel, count_flops, float_literal
+from rbk_sym.codegen.printer import Kernel, count_flops, float_literal
 
 __all__ = ["sx_kernel"]
 

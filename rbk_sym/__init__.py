@@ -11,63 +11,51 @@ Conventions: ``nu = [u, v, w, p, q, r]``, ``tau = [X, Y, Z, K, M, N]`` in {b}, S
 
 from typing import TYPE_CHECKING, Any
 
-from rbk_sym.io.vessel import Vessel, load_vessel, parse_vessel
-from rbk_sym.names import P_NAMES
-from rbk_sym.rigid.body import RigidBody
-from rbk_sym.rigid.coriolis import (
-    C_RB_CG,
-    C_lagrangian,
-    C_lagrangian_3dof,
-    C_RB_block_form,
-    C_RB_co,
-    C_RB_lagrangian,
-    C_RB_rbody,
-    coriolis,
-)
-from rbk_sym.rigid.dynamics import nudot, tau_RB
-from rbk_sym.rigid.inertia import I_b, I_b_expanded, I_b_outer, I_g_from_components, I_g_from_radii
-from rbk_sym.rigid.linear import C_RB_lin, L_matrix, linss
-from rbk_sym.rigid.mass import M_RB, M_RB_CG, M_RB_inv, M_RB_inv_apply, M_RB_property31
-from rbk_sym.rigid.skew import H, H_inv, S
-
 __version__ = "0.1.0"
 
-#: The rest of the public API, by the module that defines it; imported on first use, so that
-#: ``import rbk_sym`` stays light (the controllers, identification and proofs load CasADi's
-#: solvers and SymPy's report machinery).
-_LAZY = {
-    "MarineCraft": "rbk_sym.marine.craft",
-    "StateSpace": "rbk_sym.marine.craft",
-    "Structure": "rbk_sym.marine.regressor",
-    "regressor_full": "rbk_sym.marine.regressor",
-    "simulate": "rbk_sym.marine.simulate",
-    "linearize": "rbk_sym.marine.linearize",
-    "CraftLinearModel": "rbk_sym.marine.linearize",
-    "regressor": "rbk_sym.rigid.regressor",
-    "pi_from_body": "rbk_sym.rigid.regressor",
-    "body_from_pi": "rbk_sym.rigid.regressor",
-    "derive_sname": "rbk_sym.rigid.sname",
-    "Smtrx": "rbk_sym.rigid.mss",
-    "Hmtrx": "rbk_sym.rigid.mss",
-    "m2c": "rbk_sym.rigid.mss",
-    "rbody": "rbk_sym.rigid.mss",
-    "QUANTITIES": "rbk_sym.functions",
-    "casadi_functions": "rbk_sym.casadi_model",
-    "NMPC": "rbk_sym.mpc.nmpc",
-    "NMPCSettings": "rbk_sym.mpc.ocp",
-    "Ocp": "rbk_sym.mpc.ocp",
-    "LinearMPC": "rbk_sym.mpc.lmpc",
-    "acados_model": "rbk_sym.mpc.export",
-    "identify": "rbk_sym.identify.estimate",
-    "run_verification": "rbk_sym.verify",
-    "NumericalError": "rbk_sym.errors",
-    "SHIPPED_VESSELS": "rbk_sym.io.vessel",
-}
+#: The public API, by the module that defines it. Every name is imported on first use (PEP
+#: 562), so ``import rbk_sym.rigid`` loads only the rigid body and its backend, and the
+#: controllers, identification and proofs load CasADi's solvers and SymPy's report machinery
+#: only when asked for.
+_EXPORTS: dict[str, tuple[str, ...]] = {
+    "rbk_sym.names": ("P_NAMES",),
+    "rbk_sym.rigid.body": ("RigidBody",),
+    "rbk_sym.rigid.coriolis": (
+        "C_RB_CG", "C_lagrangian", "C_lagrangian_3dof", "C_RB_block_form", "C_RB_co",
+        "C_RB_lagrangian", "C_RB_rbody", "coriolis",
+    ),
+    "rbk_sym.rigid.dynamics": ("nudot", "tau_RB"),
+    "rbk_sym.rigid.inertia": (
+        "I_b", "I_b_expanded", "I_b_outer", "I_g_from_components", "I_g_from_radii",
+    ),
+    "rbk_sym.rigid.linear": ("C_RB_lin", "L_matrix", "linss"),
+    "rbk_sym.rigid.mass": ("M_RB", "M_RB_CG", "M_RB_inv", "M_RB_inv_apply", "M_RB_property31"),
+    "rbk_sym.rigid.skew": ("H", "H_inv", "S"),
+    "rbk_sym.rigid.regressor": ("regressor", "pi_from_body", "body_from_pi"),
+    "rbk_sym.rigid.sname": ("derive_sname",),
+    "rbk_sym.rigid.mss": ("Smtrx", "Hmtrx", "m2c", "rbody"),
+    "rbk_sym.marine.craft": ("MarineCraft", "StateSpace"),
+    "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
+    "rbk_sym.marine.simulate": ("simulate",),
+    "rbk_sym.marine.linearize": ("linearize", "CraftLinearModel"),
+    "rbk_sym.functions": ("QUANTITIES",),
+    "rbk_sym.casadi_model": ("casadi_functions",),
+    "rbk_sym.io.vessel": ("Vessel", "load_vessel", "parse_vessel", "SHIPPED_VESSELS"),
+    "rbk_sym.mpc.nmpc": ("NMPC",),
+    "rbk_sym.mpc.ocp": ("NMPCSettings", "Ocp"),
+    "rbk_sym.mpc.lmpc": ("LinearMPC",),
+    "rbk_sym.mpc.export": ("acados_model",),
+    "rbk_sym.identify.estimate": ("identify",),
+    "rbk_sym.verify": ("run_verification",),
+    "rbk_sym.errors": ("NumericalError",),
+}  # fmt: skip
+_LAZY = {name: module for module, names in _EXPORTS.items() for name in names}
+#: Exported names that differ from the name in their module.
 _RENAMED = {"casadi_functions": "functions"}
 
 
 def __getattr__(name: str) -> Any:
-    """The lazily exported names of :data:`_LAZY` (PEP 562)."""
+    """The lazily exported names of :data:`_EXPORTS` (PEP 562)."""
     if name not in _LAZY:
         raise AttributeError(f"module 'rbk_sym' has no attribute {name!r}")
     import importlib
@@ -77,12 +65,17 @@ def __getattr__(name: str) -> Any:
     return value
 
 
+def __dir__() -> list[str]:
+    """The module's attributes with the lazily exported names."""
+    return sorted({*globals(), *__all__})
+
+
 if TYPE_CHECKING:
     from rbk_sym.casadi_model import functions as casadi_functions
     from rbk_sym.errors import NumericalError
     from rbk_sym.functions import QUANTITIES
     from rbk_sym.identify.estimate import identify
-    from rbk_sym.io.vessel import SHIPPED_VESSELS
+    from rbk_sym.io.vessel import SHIPPED_VESSELS, Vessel, load_vessel, parse_vessel
     from rbk_sym.marine.craft import MarineCraft, StateSpace
     from rbk_sym.marine.linearize import CraftLinearModel, linearize
     from rbk_sym.marine.regressor import Structure, regressor_full
@@ -91,11 +84,35 @@ if TYPE_CHECKING:
     from rbk_sym.mpc.lmpc import LinearMPC
     from rbk_sym.mpc.nmpc import NMPC
     from rbk_sym.mpc.ocp import NMPCSettings, Ocp
+    from rbk_sym.names import P_NAMES
+    from rbk_sym.rigid.body import RigidBody
+    from rbk_sym.rigid.coriolis import (
+        C_RB_CG,
+        C_lagrangian,
+        C_lagrangian_3dof,
+        C_RB_block_form,
+        C_RB_co,
+        C_RB_lagrangian,
+        C_RB_rbody,
+        coriolis,
+    )
+    from rbk_sym.rigid.dynamics import nudot, tau_RB
+    from rbk_sym.rigid.inertia import (
+        I_b,
+        I_b_expanded,
+        I_b_outer,
+        I_g_from_components,
+        I_g_from_radii,
+    )
+    from rbk_sym.rigid.linear import C_RB_lin, L_matrix, linss
+    from rbk_sym.rigid.mass import M_RB, M_RB_CG, M_RB_inv, M_RB_inv_apply, M_RB_property31
     from rbk_sym.rigid.mss import Hmtrx, Smtrx, m2c, rbody
     from rbk_sym.rigid.regressor import body_from_pi, pi_from_body, regressor
+    from rbk_sym.rigid.skew import H, H_inv, S
     from rbk_sym.rigid.sname import derive_sname
     from rbk_sym.verify import run_verification
 
+#: The same names as :data:`_EXPORTS` (a test keeps them equal).
 __all__ = [
     "C_RB_CG",
     "M_RB",

@@ -1,30 +1,69 @@
-"""Shared fixtures; the chapter's MATLAB outputs live in :mod:`rbk_sym.verify.seed_data`."""
+"""Shared fixtures, the test markers and the one probe of each tool a marker needs.
+
+Markers (``pytest --markers`` lists them): ``slow`` (left out of the everyday lane,
+``pytest -m "not slow"``), ``needs_cc`` (gcc; ``tools=(...)`` names more, e.g. cmake),
+``needs_octave`` (GNU Octave with mkoctfile) and ``needs_fmpy`` (FMPy). A missing tool skips
+the test, except under ``CI=true``, where it fails: CI never passes with an export untested.
+"""
 
 from __future__ import annotations
 
-from importlib import resources
-from pathlib import Path
+import importlib.util
+import os
+import shutil
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 
-from rbk_sym.verify.seed_data import (  # noqa: F401  (re-exported for the tests)
-    SEED_CRB_LIN,
-    SEED_CRB_M2C,
-    SEED_CRB_RBODY,
-    SEED_MRB,
-    SEED_NU,
+#: Each ``needs_*`` marker: its probe (None when the tools are there, else what is missing)
+#: and its line in ``pytest --markers``.
+PROBES: dict[str, tuple[Callable[[tuple[str, ...]], str | None], str]] = {}
+
+
+def _tools(*names: str) -> Callable[[tuple[str, ...]], str | None]:
+    def probe(extra: tuple[str, ...]) -> str | None:
+        missing = [t for t in (*names, *extra) if shutil.which(t) is None]
+        return f"needs {', '.join(missing)} on PATH" if missing else None
+
+    return probe
+
+
+def _module(name: str) -> Callable[[tuple[str, ...]], str | None]:
+    def probe(extra: tuple[str, ...]) -> str | None:
+        missing = [m for m in (name, *extra) if importlib.util.find_spec(m) is None]
+        return f"needs the Python package {', '.join(missing)}" if missing else None
+
+    return probe
+
+
+PROBES["needs_cc"] = (_tools("gcc"), "gcc (tools=(...): more programs, e.g. cmake, valgrind)")
+PROBES["needs_octave"] = (
+    _tools("octave", "mkoctfile"),
+    "GNU Octave with mkoctfile (apt-get install octave liboctave-dev)",
 )
+PROBES["needs_fmpy"] = (_module("fmpy"), "FMPy (modules=(...): more Python packages)")
 
 
-def with_current(name: str, V: float, beta: float, path: Path) -> Path:
-    """A copy of shipped vessel ``name`` at ``path`` with the current ``V`` (m/s) going ``beta``."""
-    text = resources.files("rbk_sym").joinpath("vessels", f"{name}.toml").read_text()
-    zero = "velocity_ned = [0.0, 0.0, 0.0]"
-    assert text.count(zero) == 1, name
-    vc = f"velocity_ned = [{float(V * np.cos(beta))!r}, {float(V * np.sin(beta))!r}, 0.0]"
-    path.write_text(text.replace(zero, vc))
-    return path
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line("markers", "slow: takes seconds; left out of the everyday lane")
+    for name, (_, doc) in PROBES.items():
+        config.addinivalue_line(
+            "markers", f"{name}: {doc}; skipped without it, an error under CI=true"
+        )
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    for name, (probe, _) in PROBES.items():
+        for mark in item.iter_markers(name):
+            extra = tuple(mark.kwargs.get("tools", ())) + tuple(mark.kwargs.get("modules", ()))
+            missing = probe(extra)
+            if missing is None:
+                continue
+            if os.environ.get("CI") == "true":
+                pytest.fail(f"{name}: {missing}, and CI=true forbids skipping it", pytrace=False)
+            pytest.skip(f"{name}: {missing}")
 
 
 @pytest.fixture

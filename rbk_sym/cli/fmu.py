@@ -60,8 +60,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(
             "fmpy: not installed (pip install fmpy); it supplies the FMI headers"
         ) from None
-    from codegen.fmu import fmu_files, platform_dir, write_fmu
-    from codegen.project import default_prefix
+    from rbk_sym.codegen.fmu import fmu_files, platform_dir, write_fmu
+    from rbk_sym.codegen.project import default_prefix
 
     vessel = load_vessel(args.vessel)
     ident = default_prefix(vessel.name)

@@ -25,8 +25,13 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Verify the model, then write the tree; exit 1 if the model fails its verification."""
-    from codegen.project import default_prefix, generate_files, linear_model, validate_prefix
-    from codegen.tree import check_tree, write_tree
+    from rbk_sym.codegen.project import (
+        default_prefix,
+        generate_files,
+        linear_model,
+        validate_prefix,
+    )
+    from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.verify import report_files, run_verification
 
     if args.prefix is not None:

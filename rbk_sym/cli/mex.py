@@ -27,9 +27,9 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Write the MEX sources; print what was written."""
-    from codegen.mex import mex_files
-    from codegen.project import default_prefix, validate_prefix
-    from codegen.tree import check_tree, write_tree
+    from rbk_sym.codegen.mex import mex_files
+    from rbk_sym.codegen.project import default_prefix, validate_prefix
+    from rbk_sym.codegen.tree import check_tree, write_tree
 
     vessel = load_vessel(args.vessel)
     default = default_prefix(vessel.name)

@@ -41,9 +41,9 @@ def _command(args: argparse.Namespace, prefix: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Build the controller, write the tree, print what was written."""
-    from codegen.mpc_c import scenario_controller
-    from codegen.project import validate_prefix
-    from codegen.tree import check_tree, write_tree
+    from rbk_sym.codegen.mpc_c import scenario_controller
+    from rbk_sym.codegen.project import validate_prefix
+    from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
 
     prefix = validate_prefix(args.prefix or DEFAULT_PREFIX)
@@ -52,19 +52,18 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
           file=sys.stderr)  # fmt: skip
-    ctrl, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix))
+    o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix))
     written = write_tree(args.out, files, force=args.force)
-    o = ctrl.ocp
     sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
     fig = {
         "out": str(args.out), "prefix": prefix, "vessel": vessel.name, "scenario": scenario.name,
-        "nx": o.nx, "nu": o.n_u, "N": o.N, "files": sizes, "c_bytes": sum(sizes.values()),
+        "nx": o.dims.nx, "nu": o.dims.n_u, "N": o.dims.N, "files": sizes, "c_bytes": sum(sizes.values()),
     }  # fmt: skip
     if args.json:
         print(json_dumps(fig))
         return 0
     print(f"wrote {len(written)} files to {args.out}: the controller {prefix} of "
-          f"{scenario.name} on {vessel.name} (nx = {o.nx}, nu = {o.n_u}, N = {o.N}), "
+          f"{scenario.name} on {vessel.name} (nx = {o.dims.nx}, nu = {o.dims.n_u}, N = {o.dims.N}), "
           f"{fig['c_bytes']} bytes")  # fmt: skip
     for name, n in sizes.items():
         print(f"  {name:28} {n:7d} bytes")

@@ -42,6 +42,7 @@ from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
 from rbk_sym.marine.state_space import (
     PARAMS,
+    Online,
     StateSpace,
     build_state_space,
     embed_reduced,
@@ -76,15 +77,6 @@ Tau = Expr | Callable[[Expr, Expr], Expr]
 
 def _zeros6() -> np.ndarray:
     return np.zeros((6, 6))
-
-
-@dataclass(frozen=True)
-class Online:
-    """Expressions in place of the vessel file's current and rigid body (None: the file's)."""
-
-    v_c_ned: Expr | None = None
-    #: ``(m, r_bg, I_g)``
-    rigid: tuple[Expr, Expr, Expr] | None = None
 
 
 @dataclass(frozen=True, eq=False)

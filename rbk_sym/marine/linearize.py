@@ -15,7 +15,7 @@ with ``M = M_RB + M_A``, ``N(U) = C*_RB + C*_A + D`` (the derivative of all velo
 terms, current included) and ``G`` (of the restoring forces and of the current's dependence
 on the attitude). ``K`` is the kinematics' own derivative (``y_dot = U psi``, ``z_dot = -U
 theta``). ``N`` and ``G`` are derived from the force terms, independently of ``A``: that they
-reassemble ``A`` and ``B`` is a check (tests/test_linearize.py).
+reassemble ``A`` and ``B`` is a check (tests/marine/test_linearize.py).
 """
 
 from __future__ import annotations

@@ -3,26 +3,62 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend import backend_for
+from rbk_sym.backend import Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES, TAU_NAMES
 from rbk_sym.rigid.body import RigidBody
 
-if TYPE_CHECKING:
-    from rbk_sym.marine.craft import MarineCraft
-
-__all__ = ["PARAMS", "StateSpace", "build_state_space", "embed_reduced", "state_names"]
+__all__ = [
+    "PARAMS",
+    "CraftModel",
+    "Online",
+    "StateSpace",
+    "build_state_space",
+    "embed_reduced",
+    "state_names",
+]
 
 #: Online parameters a state-space model can take, with their entries.
 PARAMS: dict[str, tuple[str, ...]] = {
     "current": ("V_c", "beta_c"),
     "rigid_body": ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"),
 }
+
+
+@dataclass(frozen=True)
+class Online:
+    """Expressions in place of the vessel file's current and rigid body (None: the file's)."""
+
+    v_c_ned: Expr | None = None
+    #: ``(m, r_bg, I_g)``
+    rigid: tuple[Expr, Expr, Expr] | None = None
+
+
+class CraftModel(Protocol):
+    """What a state-space model is built from: :class:`rbk_sym.marine.craft.MarineCraft`."""
+
+    @property
+    def body(self) -> RigidBody:
+        """The rigid body."""
+        ...
+
+    @property
+    def v_c_ned(self) -> np.ndarray:
+        """The current's velocity in {n} (m/s)."""
+        ...
+
+    def xdot(self, x: Expr, tau: Any, attitude: Any = ..., online: Online | None = ...) -> Expr:
+        """``x_dot = f(x, tau)`` in 6 DOF."""
+        ...
+
+    def xdot_reduced(self, x: Expr, tau: Any, dofs: str, online: Online | None = ...) -> Expr:
+        """``x_dot`` of a reduced DOF set."""
+        ...
 
 
 def embed_reduced(X: np.ndarray, dofs: str) -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +117,7 @@ class StateSpace:
 
 
 def build_state_space(
-    craft: MarineCraft,
+    craft: CraftModel,
     kind: str = "SX",
     attitude: str = "euler",
     dofs: str = "6dof",
@@ -114,7 +150,7 @@ def build_state_space(
         tau = tau6 if dofs == "6dof" else b.vector([tau6[k] for k in DOF_SETS[dofs][1]])
     if dofs == "6dof":
         x = sym("x", 12 if attitude == "euler" else 13)
-        f = craft.xdot(x, tau, attitude, online)  # type: ignore[arg-type]
+        f = craft.xdot(x, tau, attitude, online)
     else:
         x = sym("x", 2 * n_dof)
         f = craft.xdot_reduced(x, tau, dofs, online)
@@ -135,7 +171,7 @@ def build_state_space(
     return StateSpace(F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators)
 
 
-def _online(craft: MarineCraft, sym: Any, params: tuple[str, ...]) -> tuple[Any, Any, np.ndarray]:
+def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, Any, np.ndarray]:
     """The symbol ``theta``, the :class:`Online` built from it and the file's values."""
     unknown = [g for g in params if g not in PARAMS]
     if unknown or len(set(params)) != len(params):
@@ -159,6 +195,4 @@ def _online(craft: MarineCraft, sym: Any, params: tuple[str, ...]) -> tuple[Any,
             kw["rigid"] = (body.m, body.r_bg, body.I_g)
             values += [float(v) for v in np.asarray(craft.body.to_p(), dtype=float).ravel()]
         j += len(PARAMS[g])
-    from rbk_sym.marine.craft import Online
-
     return theta, (Online(**kw) if kw else None), np.array(values)

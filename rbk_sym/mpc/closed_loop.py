@@ -19,8 +19,10 @@ import numpy as np
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.craft import MarineCraft
-from rbk_sym.mpc.nmpc import NMPC, NMPCSettings, rk4_stage
+from rbk_sym.mpc.nmpc import NMPC
+from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.scenario import Scenario, load_scenario
+from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.progress import Progress
 
 __all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop", "run_scenario"]
@@ -40,7 +42,8 @@ BENCHMARK: dict[str, Any] = {
 def benchmark_settings(solver: str = "rti", **kw: Any) -> NMPCSettings:
     """The benchmark's horizon, weights and bounds for ``solver``."""
     base: dict[str, Any] = {
-        "N": 20, "dt": 0.1, "Q": Q_DIAG, "R": 1e-6 * np.ones(6), "P": 10 * Q_DIAG,
+        "N": DEFAULTS.N, "dt": DEFAULTS.dt, "Q": Q_DIAG, "R": DEFAULTS.R(6),
+        "P": DEFAULTS.P(Q_DIAG),
         "u_min": -U_MAX, "u_max": U_MAX, "solver": solver,
     }  # fmt: skip
     base.update(kw)
@@ -160,12 +163,12 @@ def run_scenario(
     ctrl.reset()
     o = ctrl.ocp
     theta = scenario.params(current)
-    dt, N, sub = o.settings.dt, o.N, scenario.plant_substeps
+    dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
     plant = rk4_stage(ss, dt / sub)
     x = scenario.initial_state(ss)
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []
-    u_prev = np.zeros(o.n_u)
+    u_prev = np.zeros(o.dims.n_u)
     bar = Progress(progress)
     for k in range(steps):
         u, info = ctrl.solve(x, Rall[k : k + N + 1], u_prev=u_prev, params=theta)
@@ -189,11 +192,11 @@ def run_scenario(
     bar.done()
     Xa = np.array(X)
     ref = Rall[: steps + 1].copy()
-    if o.heading is not None:  # the reference the controller saw: nearest the heading
-        h = o.heading
+    if o.model.heading is not None:  # the reference the controller saw: nearest the heading
+        h = o.model.heading
         ref[:, h] = Xa[:, h] + (ref[:, h] - Xa[:, h] + np.pi) % (2 * np.pi) - np.pi
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
-                      np.array(T), np.array(It), ref, o.u_lo, o.u_hi, o.Q, o.R, tuple(St),
+                      np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
                       tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance)  # fmt: skip
 
 

@@ -2,7 +2,7 @@
 
 ``acados_model`` returns the CasADi symbols and expressions an ``AcadosModel`` takes
 (``x``, ``u``, ``xdot``, ``f_expl_expr``, ``f_impl_expr``, ``name``), without importing acados.
-The controller as standalone C is ``rbk-sym mpc-c`` (:mod:`codegen.mpc_c`).
+The controller as standalone C is ``rbk-sym mpc-c`` (:mod:`rbk_sym.codegen.mpc_c`).
 """
 
 from __future__ import annotations

@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import ctypes
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-__all__ = ["MODES", "HpipmOcpQp", "OcpQpSolution", "hpipm_library"]
+__all__ = ["MODES", "HpipmOcpQp", "OcpQpSolution", "hpipm_library", "memory_bytes"]
 
 #: HPIPM's modes (``enum hpipm_mode``).
 MODES = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
@@ -54,6 +54,66 @@ def hpipm_library() -> ctypes.CDLL:
         lib.d_ocp_qp_ipm_ws_memsize.argtypes = [_P, _P]
         _LIB = lib
     return _LIB
+
+
+def _make_dim(
+    nx: Sequence[int], nu: Sequence[int], ng: Sequence[int], nbx: Sequence[int],
+    nbu: Sequence[int], alloc: Callable[[int], int], keep: list[object],
+) -> int:  # fmt: skip
+    """HPIPM's dimension object of these stage sizes, in memory from ``alloc``."""
+    lib, N = hpipm_library(), len(nx) - 1
+    dim = alloc(lib.d_ocp_qp_dim_strsize())
+    lib.d_ocp_qp_dim_create(N, _P(dim), _P(alloc(lib.d_ocp_qp_dim_memsize(N))))
+    # newer HPIPM: one slack count per stage and idxs_rev in set_all; older: three counts
+    n_slack = 3 if hasattr(lib, "d_ocp_qp_dim_set_nsbx") else 1
+    counts = (nx, nu, nbx, nbu, ng, *([[0] * (N + 1)] * n_slack))
+    tables = [(ctypes.c_int * (N + 1))(*v) for v in counts]
+    keep += tables
+    lib.d_ocp_qp_dim_set_all(*tables, _P(dim))
+    return dim
+
+
+def _make_arg(dim: int, mode: str, iter_max: int, tol: float, alloc: Callable[[int], int]) -> int:
+    """HPIPM's interior-point arguments (mode, iterations, tolerances) for ``dim``."""
+    lib = hpipm_library()
+    arg = alloc(lib.d_ocp_qp_ipm_arg_strsize())
+    lib.d_ocp_qp_ipm_arg_create(_P(dim), _P(arg), _P(alloc(lib.d_ocp_qp_ipm_arg_memsize(_P(dim)))))
+    lib.d_ocp_qp_ipm_arg_set_default(MODES[mode], _P(arg))
+    it = ctypes.c_int(iter_max)
+    lib.d_ocp_qp_ipm_arg_set_iter_max(ctypes.byref(it), _P(arg))
+    for setter in ("tol_stat", "tol_eq", "tol_ineq", "tol_comp"):
+        v = ctypes.c_double(tol)
+        getattr(lib, f"d_ocp_qp_ipm_arg_set_{setter}")(ctypes.byref(v), _P(arg))
+    return arg
+
+
+def memory_bytes(
+    nx: Sequence[int], nu: Sequence[int], ng: Sequence[int], nbx: Sequence[int],
+    nbu: Sequence[int], *, mode: str = "speed", iter_max: int = 50, tol: float = 1e-8,
+) -> dict[str, tuple[int, int]]:  # fmt: skip
+    """``(struct bytes, memory bytes)`` of HPIPM's five objects for these stage sizes.
+
+    From HPIPM's own size functions, with only its dimension and argument objects made (in
+    temporary memory): what the C controller's static work memory is sized by.
+    """
+    lib = hpipm_library()
+    keep: list[object] = []
+
+    def alloc(nbytes: int) -> int:
+        buf, addr = _aligned(nbytes)
+        keep.append(buf)
+        return addr
+
+    dim = _make_dim(nx, nu, ng, nbx, nbu, alloc, keep)
+    arg = _make_arg(dim, mode, iter_max, tol, alloc)
+    d = _P(dim)
+    return {
+        "dim": (lib.d_ocp_qp_dim_strsize(), lib.d_ocp_qp_dim_memsize(len(nx) - 1)),
+        "qp": (lib.d_ocp_qp_strsize(), lib.d_ocp_qp_memsize(d)),
+        "sol": (lib.d_ocp_qp_sol_strsize(), lib.d_ocp_qp_sol_memsize(d)),
+        "arg": (lib.d_ocp_qp_ipm_arg_strsize(), lib.d_ocp_qp_ipm_arg_memsize(d)),
+        "ws": (lib.d_ocp_qp_ipm_ws_strsize(), lib.d_ocp_qp_ipm_ws_memsize(d, _P(arg))),
+    }
 
 
 @dataclass(frozen=True)
@@ -110,29 +170,18 @@ class HpipmOcpQp:
 
     def _create_dims(self) -> None:
         """HPIPM's dimension object, and the QP and solution objects of those dimensions."""
-        lib, N = hpipm_library(), self.N
-        self._dim = self._alloc(lib.d_ocp_qp_dim_strsize())
-        lib.d_ocp_qp_dim_create(N, _P(self._dim), _P(self._alloc(lib.d_ocp_qp_dim_memsize(N))))
-        # newer HPIPM: one slack count per stage and idxs_rev in set_all; older: three counts
+        lib = hpipm_library()
         self._new_api = not hasattr(lib, "d_ocp_qp_dim_set_nsbx")
-        n_slack = 1 if self._new_api else 3
-        counts = (self.nx, self.nu, self.nbx, self.nbu, self.ng, *([[0] * (N + 1)] * n_slack))
-        dims = [(ctypes.c_int * (N + 1))(*v) for v in counts]
-        self._keep += dims
-        lib.d_ocp_qp_dim_set_all(*dims, _P(self._dim))
+        self._dim = _make_dim(
+            self.nx, self.nu, self.ng, self.nbx, self.nbu, self._alloc, self._keep
+        )
         self._qp = self._create("d_ocp_qp", lib.d_ocp_qp_memsize(_P(self._dim)))
         self._sol = self._create("d_ocp_qp_sol", lib.d_ocp_qp_sol_memsize(_P(self._dim)))
 
     def _create_solver(self, mode: str, iter_max: int, tol: float) -> None:
         """The interior-point arguments (mode, iterations, tolerances) and workspace."""
         lib = hpipm_library()
-        self._arg = self._create("d_ocp_qp_ipm_arg", lib.d_ocp_qp_ipm_arg_memsize(_P(self._dim)))
-        lib.d_ocp_qp_ipm_arg_set_default(MODES[mode], _P(self._arg))
-        it = ctypes.c_int(iter_max)
-        lib.d_ocp_qp_ipm_arg_set_iter_max(ctypes.byref(it), _P(self._arg))
-        for setter in ("tol_stat", "tol_eq", "tol_ineq", "tol_comp"):
-            v = ctypes.c_double(tol)
-            getattr(lib, f"d_ocp_qp_ipm_arg_set_{setter}")(ctypes.byref(v), _P(self._arg))
+        self._arg = _make_arg(self._dim, mode, iter_max, tol, self._alloc)
         ws_size = lib.d_ocp_qp_ipm_ws_memsize(_P(self._dim), _P(self._arg))
         self._ws = self._alloc(lib.d_ocp_qp_ipm_ws_strsize())
         lib.d_ocp_qp_ipm_ws_create(
@@ -201,17 +250,6 @@ class HpipmOcpQp:
         nc = [self.nbx[k] + self.nbu[k] + self.ng[k] for k in range(N + 1)]
         idxs_rev = self._table([np.full(max(n, 1), -1, dtype=np.int32) for n in nc])
         return [zero_d] * 4 + [zero_i] + ([idxs_rev] if self._new_api else []) + [zero_d] * 2
-
-    def memory_bytes(self) -> dict[str, tuple[int, int]]:
-        """``(struct bytes, memory bytes)`` of HPIPM's five objects for these dimensions."""
-        lib, d = hpipm_library(), _P(self._dim)
-        return {
-            "dim": (lib.d_ocp_qp_dim_strsize(), lib.d_ocp_qp_dim_memsize(self.N)),
-            "qp": (lib.d_ocp_qp_strsize(), lib.d_ocp_qp_memsize(d)),
-            "sol": (lib.d_ocp_qp_sol_strsize(), lib.d_ocp_qp_sol_memsize(d)),
-            "arg": (lib.d_ocp_qp_ipm_arg_strsize(), lib.d_ocp_qp_ipm_arg_memsize(d)),
-            "ws": (lib.d_ocp_qp_ipm_ws_strsize(), lib.d_ocp_qp_ipm_ws_memsize(d, _P(self._arg))),
-        }
 
     # --- memory ---------------------------------------------------------------------------
     def _alloc(self, nbytes: int) -> int:

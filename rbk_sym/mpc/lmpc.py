@@ -18,7 +18,9 @@ import numpy as np
 
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.linearize import linearize
-from rbk_sym.mpc.nmpc import SolveInfo, bound_vectors, weight_matrix
+from rbk_sym.mpc.bounds import bound_vectors, weight_matrix
+from rbk_sym.mpc.settings import DEFAULTS
+from rbk_sym.mpc.solvers import SolveInfo
 from rbk_sym.rigid.linear import zoh
 
 __all__ = ["LinearMPC"]
@@ -46,10 +48,10 @@ class LinearMPC:
         craft: MarineCraft,
         U: float,
         *,
-        N: int = 20,
-        dt: float = 0.1,
+        N: int = DEFAULTS.N,
+        dt: float = DEFAULTS.dt,
         Q: Any = (10.0, 1.0, 1.0, 1.0),
-        R: Any = (1e-6, 1e-6, 1e-6),
+        R: Any = (DEFAULTS.R_scale,) * 3,
         u_min: Any = None,
         u_max: Any = None,
         solver: str = "osqp",

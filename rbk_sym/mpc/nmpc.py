@@ -71,13 +71,16 @@ class NMPC:
     def initial_guess(self, x0: np.ndarray, u_prev: np.ndarray) -> np.ndarray:
         """Hold ``x0`` and zero input (clipped into the bounds), zero slacks, over the horizon."""
         o = self.ocp
-        z0 = np.r_[x0, u_prev] if o.rate else x0
-        v0 = np.r_[np.clip(np.zeros(o.n_u), o.u_lo, o.u_hi), np.zeros(o.n_s)]
-        return np.concatenate([np.r_[z0, v0]] * o.N + [z0])
+        z0 = np.r_[x0, u_prev] if o.dims.rate else x0
+        v0 = np.r_[
+            np.clip(np.zeros(o.dims.n_u), o.constraints.u_lo, o.constraints.u_hi),
+            np.zeros(o.dims.n_s),
+        ]
+        return np.concatenate([np.r_[z0, v0]] * o.dims.N + [z0])
 
     def _shift(self, w: np.ndarray) -> np.ndarray:
         """Warm start: drop the first interval, repeat the last input and state."""
-        step = self.ocp.nz + self.ocp.nv
+        step = self.ocp.dims.nz + self.ocp.dims.nv
         return np.r_[w[step:], w[-step:]]
 
     def reference_trajectory(self, x0: np.ndarray, reference: ArrayLike) -> np.ndarray:
@@ -89,19 +92,19 @@ class NMPC:
         """
         o = self.ocp
         r = np.asarray(reference, dtype=float)
-        if r.shape == (o.nx,):
-            r = np.tile(r, (o.N + 1, 1))
-        if r.shape != (o.N + 1, o.nx):
+        if r.shape == (o.dims.nx,):
+            r = np.tile(r, (o.dims.N + 1, 1))
+        if r.shape != (o.dims.N + 1, o.dims.nx):
             raise ValueError(
-                f"reference: must be {o.nx} states or {o.N + 1} rows of them (one per stage, "
+                f"reference: must be {o.dims.nx} states or {o.dims.N + 1} rows of them (one per stage, "
                 f"N + 1) (got shape {r.shape})"
             )
         if not np.all(np.isfinite(r)):
             raise ValueError("reference: must be finite")
         r = r.copy()
-        if o.heading is not None:
-            k, prev = o.heading, float(x0[o.heading])
-            for j in range(o.N + 1):
+        if o.model.heading is not None:
+            k, prev = o.model.heading, float(x0[o.model.heading])
+            for j in range(o.dims.N + 1):
                 r[j, k] = prev + wrap_angle(float(r[j, k] - prev))
                 prev = float(r[j, k])
         return r.T
@@ -119,18 +122,18 @@ class NMPC:
         ``reference`` is one state or ``N + 1`` rows (:meth:`reference_trajectory`);
         ``u_prev`` the input applied last (rate bounds and the ``S`` weight), ``u_ref`` the
         input the ``R`` weight pulls towards (default 0, e.g. a trim thrust); ``params`` the
-        online parameters in ``ocp.ss.param_names`` order (default: the vessel file's).
+        online parameters in ``ocp.model.ss.param_names`` order (default: the vessel file's).
         """
         o = self.ocp
-        x0a = self._vector(x0, o.nx, "x0")
-        up = self._vector(u_prev, o.n_u, "u_prev", optional=True)
-        ura = self._vector(u_ref, o.n_u, "u_ref", optional=True)
-        th = o.theta0 if params is None else self._vector(params, o.n_p, "params")
+        x0a = self._vector(x0, o.dims.nx, "x0")
+        up = self._vector(u_prev, o.dims.n_u, "u_prev", optional=True)
+        ura = self._vector(u_ref, o.dims.n_u, "u_ref", optional=True)
+        th = o.model.theta0 if params is None else self._vector(params, o.dims.n_p, "params")
         for name, v in (("x0", x0a), ("u_prev", up), ("u_ref", ura), ("params", th)):
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"{name}: must be finite (got {v.tolist()})")
         R = self.reference_trajectory(x0a, reference)
-        z0 = np.r_[x0a, up] if o.rate else x0a
+        z0 = np.r_[x0a, up] if o.dims.rate else x0a
         cold = self._w is None
         w = self.initial_guess(x0a, up) if self._w is None else self._w
         t0 = time.perf_counter()
@@ -149,7 +152,9 @@ class NMPC:
         self._w = self._shift(w_new)
         self.last_plan = w_new
         # Interior-point solvers stop within their tolerance of a bound: never command past it.
-        u0 = np.clip(w_new[o.nz : o.nz + o.n_u], o.u_lo, o.u_hi)
+        u0 = np.clip(
+            w_new[o.dims.nz : o.dims.nz + o.dims.n_u], o.constraints.u_lo, o.constraints.u_hi
+        )
         return u0, info
 
     def _fallback(self, w: np.ndarray, info: SolveInfo) -> np.ndarray:
@@ -162,7 +167,11 @@ class NMPC:
         info.success = False
         info.status = f"{info.status or 'failed'} (non-finite plan)"
         info.cost = float("nan")
-        u = np.clip(np.nan_to_num(w[o.nz : o.nz + o.n_u]), o.u_lo, o.u_hi)
+        u = np.clip(
+            np.nan_to_num(w[o.dims.nz : o.dims.nz + o.dims.n_u]),
+            o.constraints.u_lo,
+            o.constraints.u_hi,
+        )
         self.reset()  # the next solve starts cold: the warm start led here
         return u
 

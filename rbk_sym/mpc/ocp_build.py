@@ -1,6 +1,7 @@
-"""Building an :class:`~rbk_sym.mpc.ocp.Ocp`: every setting checked, then its functions.
+"""Building an :class:`~rbk_sym.mpc.ocp.Ocp`: every setting checked, then its parts.
 
-The stage functions and the NLP of the problem stated in :mod:`rbk_sym.mpc.ocp`.
+The dims, model, cost, constraints and NLP (:mod:`rbk_sym.mpc.ocp_parts`) of the problem
+stated in :mod:`rbk_sym.mpc.ocp`, by keyword.
 """
 
 from __future__ import annotations
@@ -10,11 +11,27 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.marine.craft import StateSpace
+from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.mpc.bounds import OPEN, bound_vectors, closed, weight_matrix
-from rbk_sym.mpc.ocp import NMPCSettings, PathConstraint, rk4_stage
+from rbk_sym.mpc.ocp_parts import OcpConstraints, OcpCost, OcpDims, OcpModel, OcpNlp
+from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings, PathConstraint
 
-__all__ = ["build"]
+__all__ = ["build", "rk4_stage"]
+
+
+def rk4_stage(ss: StateSpace, dt: float, substeps: int = 1) -> ca.Function:
+    """``x_next = F(x, u, theta)``: ``substeps`` RK4 steps of ``ss.f`` over ``dt``, one SX Function."""
+    x, u, th = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("theta", ss.n_p)
+    f = (lambda a, b: ss.f(a, b, th)) if ss.n_p else ss.f
+    h = dt / substeps
+    xk = x
+    for _ in range(substeps):
+        k1 = f(xk, u)
+        k2 = f(xk + h / 2 * k1, u)
+        k3 = f(xk + h / 2 * k2, u)
+        k4 = f(xk + h * k3, u)
+        xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("F", [x, u, th], [xk], ["x", "u", "theta"], ["x_next"]).expand()
 
 
 def _rate(s: NMPCSettings, nu: int) -> np.ndarray | None:
@@ -55,13 +72,13 @@ def _residual(s: NMPCSettings, x: ca.SX, u: ca.SX) -> ca.SX:
     return e
 
 
-def build(ss: StateSpace, s: NMPCSettings) -> tuple[Any, ...]:
-    """The fields of :class:`~rbk_sym.mpc.ocp.Ocp`, in order."""
+def build(ss: StateSpace, s: NMPCSettings) -> dict[str, Any]:
+    """The fields of :class:`~rbk_sym.mpc.ocp.Ocp`, by name."""
     s.validate()
     nx, nu, n_p = ss.nx, ss.n_u, ss.n_p
     Q = weight_matrix(s.Q, nx, "Q", np.eye(nx))
-    R = weight_matrix(s.R, nu, "R", 1e-6 * np.eye(nu))
-    P = weight_matrix(s.P, nx, "P", 10 * Q)
+    R = weight_matrix(s.R, nu, "R", DEFAULTS.R(nu))
+    P = weight_matrix(s.P, nx, "P", DEFAULTS.P(Q))
     S = None if s.S is None else weight_matrix(s.S, nu, "S", np.zeros((nu, nu)))
     u_lo, u_hi = bound_vectors(s.u_min, s.u_max, nu, "u")
     x_lo, x_hi = bound_vectors(s.x_min, s.x_max, nx, "x")
@@ -93,6 +110,49 @@ def build(ss: StateSpace, s: NMPCSettings) -> tuple[Any, ...]:
     W = np.asarray(ca.DM(ca.diagcat(*[ca.DM(w) for w in Ws])))
     res = ca.Function("res", [z, v, r, ur], [ca.vertcat(*y)], ["z", "v", "r", "u_ref"], ["y"])
 
+    xs = (soft, xs_lo, xs_hi)
+    h, h_lo, h_hi = _constraint_rows(z, v, nx, nu, du, rate_rows, xs, (x, u, hp, path_ub))
+
+    F = rk4_stage(ss, s.dt, s.substeps)
+    nxt = F(xz, uv, th)
+    Fz = ca.Function("Fz", [z, v, th], [ca.vertcat(nxt, uv) if nz > nx else nxt],
+                     ["z", "v", "theta"], ["z_next"])  # fmt: skip
+    l1 = np.r_[np.zeros(nu), s.soft_l1 * np.ones(n_s)]
+    s_hi = OPEN * max(1.0, float(np.abs(np.r_[h_lo, h_hi]).max(initial=1.0)))
+    v_lo, v_hi = np.r_[u_lo, np.zeros(n_s)], np.r_[u_hi, s_hi * np.ones(n_s)]
+    lbz, ubz = np.r_[x_lo, -np.inf * np.ones(nz - nx)], np.r_[x_hi, np.inf * np.ones(nz - nx)]
+    lbw = np.concatenate([np.r_[lbz, v_lo]] * s.N + [lbz])
+    ubw = np.concatenate([np.r_[ubz, v_hi]] * s.N + [ubz])
+    idxbz = np.flatnonzero(np.isfinite(lbz) | np.isfinite(ubz))
+    idxbv = np.flatnonzero(np.isfinite(v_lo) | np.isfinite(v_hi))
+    dims = OcpDims(s.N, nx, nu, n_s, nz, n_p, int(rate_rows.size), int(h_lo.size),
+                   tuple(int(i) for i in idxbz), tuple(int(i) for i in idxbv))  # fmt: skip
+    nlp = _nlp(dims, Fz, res, h, W, l1, P, h_lo, h_hi)
+    theta0 = np.asarray(ss.param_values, dtype=float).reshape(-1)
+    return {
+        "settings": s,
+        "dims": dims,
+        "model": OcpModel(ss, F, Fz, theta0),
+        "cost": OcpCost(Q, R, P, W, l1, res),
+        "constraints": OcpConstraints(
+            u_lo, u_hi, x_lo, x_hi, du, rate_rows, h_lo, h_hi, h, lbw, ubw
+        ),
+        "nlp": nlp,
+    }
+
+
+def _constraint_rows(
+    z: ca.SX, v: ca.SX, nx: int, nu: int, du: np.ndarray | None, rate_rows: np.ndarray,
+    xs: tuple[np.ndarray, np.ndarray, np.ndarray], path: tuple[ca.SX, ca.SX, ca.SX, np.ndarray],
+) -> tuple[ca.Function, np.ndarray, np.ndarray]:  # fmt: skip
+    """``h(z, v)`` and its bounds: the rate rows, the soft state bounds, the path rows.
+
+    ``xs`` is ``(soft, xs_lo, xs_hi)`` (the softly bounded states and their bounds), ``path``
+    is ``(x, u, hp, upper)`` (the path rows ``hp`` in the symbols ``x``, ``u``).
+    """
+    xz, uv, sl = z[:nx], v[:nu], v[nu:]
+    soft, xs_lo, xs_hi = xs
+    x, u, hp, path_ub = path
     rows, lo, hi = [], [], []
     if rate_rows.size:
         assert du is not None
@@ -112,31 +172,15 @@ def build(ss: StateSpace, s: NMPCSettings) -> tuple[Any, ...]:
         hi.append(path_ub)
     h_lo, h_hi = closed(np.concatenate(lo or [np.zeros(0)]), np.concatenate(hi or [np.zeros(0)]))
     h = ca.Function("h", [z, v], [ca.vertcat(*rows) if rows else ca.SX(0, 1)], ["z", "v"], ["h"])
-
-    F = rk4_stage(ss, s.dt, s.substeps)
-    nxt = F(xz, uv, th)
-    Fz = ca.Function("Fz", [z, v, th], [ca.vertcat(nxt, uv) if nz > nx else nxt],
-                     ["z", "v", "theta"], ["z_next"])  # fmt: skip
-    l1 = np.r_[np.zeros(nu), s.soft_l1 * np.ones(n_s)]
-    s_hi = OPEN * max(1.0, float(np.abs(np.r_[h_lo, h_hi]).max(initial=1.0)))
-    v_lo, v_hi = np.r_[u_lo, np.zeros(n_s)], np.r_[u_hi, s_hi * np.ones(n_s)]
-    lbz, ubz = np.r_[x_lo, -np.inf * np.ones(nz - nx)], np.r_[x_hi, np.inf * np.ones(nz - nx)]
-    lbw = np.concatenate([np.r_[lbz, v_lo]] * s.N + [lbz])
-    ubw = np.concatenate([np.r_[ubz, v_hi]] * s.N + [ubz])
-    n_rate = rate_rows.size
-    nlp, lbg, ubg, eq = _nlp(s.N, nx, nu, nz, n_p, Fz, res, h, W, l1, P, h_lo, h_hi, n_rate)
-    theta0 = np.asarray(ss.param_values, dtype=float).reshape(-1)
-    return (s, ss, nx, nu, n_s, nz, n_p, Q, R, P, W, l1, u_lo, u_hi, x_lo, x_hi, du, rate_rows,
-            h_lo, h_hi, F, Fz, res, h, nlp, lbw, ubw, lbg, ubg, eq, theta0)  # fmt: skip
+    return h, h_lo, h_hi
 
 
 def _nlp(
-    N: int, nx: int, nu: int, nz: int, n_p: int, Fz: ca.Function, res: ca.Function,
-    h: ca.Function, W: np.ndarray, l1: np.ndarray, P: np.ndarray, h_lo: np.ndarray,
-    h_hi: np.ndarray, n_rate: int,
-) -> tuple[dict[str, Any], np.ndarray, np.ndarray, list[bool]]:  # fmt: skip
-    """The NLP dict, the bounds of ``g`` and which rows of ``g`` are equalities (stage order)."""
-    nv = l1.size
+    d: OcpDims, Fz: ca.Function, res: ca.Function, h: ca.Function, W: np.ndarray,
+    l1: np.ndarray, P: np.ndarray, h_lo: np.ndarray, h_hi: np.ndarray,
+) -> OcpNlp:  # fmt: skip
+    """The NLP, the bounds of ``g`` and which rows of ``g`` are equalities (stage order)."""
+    N, nx, nu, nz, nv, n_p = d.N, d.nx, d.n_u, d.nz, d.nv, d.n_p
     Z = [ca.MX.sym(f"z{k}", nz) for k in range(N + 1)]
     V = [ca.MX.sym(f"v{k}", nv) for k in range(N)]
     Rr, ur, th = ca.MX.sym("r", nx, N + 1), ca.MX.sym("u_ref", nu), ca.MX.sym("theta", n_p)
@@ -150,7 +194,7 @@ def _nlp(
         lbg.append(np.zeros(nz))
         ubg.append(np.zeros(nz))
         eq += [True] * nz
-        m = n_rate if k == 0 else h_lo.size  # x_0 is measured: its soft rows are not imposed
+        m = d.rows(k)  # x_0 is measured: its soft rows are not imposed
         if m:
             g.append(h(Z[k], V[k])[:m])
             lbg.append(h_lo[:m])
@@ -160,4 +204,4 @@ def _nlp(
     J += ca.bilin(ca.DM(P), Z[N][:nx] - Rr[:, N])
     p = ca.vertcat(ca.vec(Rr), ur, th)
     nlp = {"x": ca.vertcat(*w), "p": p, "f": J, "g": ca.vertcat(*g)}
-    return nlp, np.concatenate(lbg), np.concatenate(ubg), eq
+    return OcpNlp(nlp, np.concatenate(lbg), np.concatenate(ubg), eq)

@@ -47,17 +47,17 @@ def stage_cost(ocp: Ocp) -> ca.Function:
     The previous-input states carry no cost of their own; a tiny weight there keeps HPIPM's
     Riccati recursion well conditioned without changing the solution measurably.
     """
-    nz, nv, nx = ocp.nz, ocp.nv, ocp.nx
+    nz, nv, nx = ocp.dims.nz, ocp.dims.nv, ocp.dims.nx
     z, v = ca.SX.sym("z", nz), ca.SX.sym("v", nv)
-    r, ur = ca.SX.sym("r", nx), ca.SX.sym("u_ref", ocp.n_u)
-    y = ocp.res(z, v, r, ur)
-    W = ca.DM(ocp.W)
+    r, ur = ca.SX.sym("r", nx), ca.SX.sym("u_ref", ocp.dims.n_u)
+    y = ocp.cost.res(z, v, r, ur)
+    W = ca.DM(ocp.cost.W)
     Jz, Jv = ca.jacobian(y, z), ca.jacobian(y, v)
-    reg = 1e-9 * max(1.0, float(np.abs(ocp.R).max()))
+    reg = 1e-9 * max(1.0, float(np.abs(ocp.cost.R).max()))
     Hzz = 2 * ca.mtimes([Jz.T, W, Jz]) + ca.diag(ca.DM(np.r_[np.zeros(nx), reg * np.ones(nz - nx)]))
-    h = ocp.h(z, v)
+    h = ocp.constraints.h(z, v)
     outs = [Hzz, 2 * ca.mtimes([Jv.T, W, Jz]), 2 * ca.mtimes([Jv.T, W, Jv]),
-            2 * ca.mtimes([Jz.T, W, y]), 2 * ca.mtimes([Jv.T, W, y]) + ca.DM(ocp.l1), h,
+            2 * ca.mtimes([Jz.T, W, y]), 2 * ca.mtimes([Jv.T, W, y]) + ca.DM(ocp.cost.l1), h,
             ca.jacobian(h, z), ca.jacobian(h, v)]  # fmt: skip
     return ca.Function("qp_cost", [z, v, r, ur], outs, ["z", "v", "r", "u_ref"], list(COST_OUT))
 
@@ -68,20 +68,24 @@ def linearization(ocp: Ocp, opts: dict[str, Any] | None = None) -> ca.Function:
     ``R`` holds the references of stages ``0..N-1`` as columns; ``u_ref`` and ``theta`` are
     repeated. The dynamics and their Jacobians, then :func:`stage_cost`.
     """
-    z, v = ca.SX.sym("z", ocp.nz), ca.SX.sym("v", ocp.nv)
-    r, ur, th = ca.SX.sym("r", ocp.nx), ca.SX.sym("u_ref", ocp.n_u), ca.SX.sym("theta", ocp.n_p)
-    nxt = ocp.Fz(z, v, th)
+    z, v = ca.SX.sym("z", ocp.dims.nz), ca.SX.sym("v", ocp.dims.nv)
+    r, ur, th = (
+        ca.SX.sym("r", ocp.dims.nx),
+        ca.SX.sym("u_ref", ocp.dims.n_u),
+        ca.SX.sym("theta", ocp.dims.n_p),
+    )
+    nxt = ocp.model.Fz(z, v, th)
     outs = [nxt, ca.jacobian(nxt, z), ca.jacobian(nxt, v), *stage_cost(ocp)(z, v, r, ur)]
     f = ca.Function("qp_stage", [z, v, r, ur, th], outs, ["z", "v", "r", "u_ref", "theta"],
                     list(STAGE_OUT), opts or {})  # fmt: skip
-    return f.map(ocp.N, [False, False, False, True, True], [False] * len(outs), {})
+    return f.map(ocp.dims.N, [False, False, False, True, True], [False] * len(outs), {})
 
 
 def terminal(ocp: Ocp) -> tuple[np.ndarray, np.ndarray]:
     """``(Hzz_N, Pz)``: the terminal Hessian on ``z_N`` and the weight of ``x_N - r_N``."""
-    reg = 1e-9 * max(1.0, float(np.abs(ocp.R).max()))
-    Pz = reg * np.eye(ocp.nz)
-    Pz[: ocp.nx, : ocp.nx] = ocp.P
+    reg = 1e-9 * max(1.0, float(np.abs(ocp.cost.R).max()))
+    Pz = reg * np.eye(ocp.dims.nz)
+    Pz[: ocp.dims.nx, : ocp.dims.nx] = ocp.cost.P
     return 2 * Pz, Pz
 
 
@@ -96,14 +100,14 @@ def stage_qp(
     column fixes ``dz_0 = z0 - z_0``), of ``dv`` (``lbv``, ``ubv``) and of the rows (``lg``,
     ``ug``; stage 0 keeps only its first ``n_rate`` rows).
     """
-    N, nz, nv = ocp.N, ocp.nz, ocp.nv
+    N, nz, nv = ocp.dims.N, ocp.dims.nz, ocp.dims.nv
     stages = ca.reshape(w[: N * (nz + nv)], nz + nv, N)
     Z, V = stages[:nz, :], stages[nz:, :]
     Zall = ca.horzcat(Z, w[N * (nz + nv) :])
     o = dict(zip(STAGE_OUT, lin(Z, V, R[:, :N], ur, th), strict=True))
     H_N, Pz = terminal(ocp)
-    eN = Zall[:, N] - ca.vertcat(R[:, N], ca.DM.zeros(nz - ocp.nx))
-    lbw, ubw = closed(ocp.lbw, ocp.ubw)
+    eN = Zall[:, N] - ca.vertcat(R[:, N], ca.DM.zeros(nz - ocp.dims.nx))
+    lbw, ubw = closed(ocp.constraints.lbw, ocp.constraints.ubw)
     lbz, ubz = ca.DM(lbw[:nz]), ca.DM(ubw[:nz])
     lbv, ubv = ca.DM(lbw[nz : nz + nv]), ca.DM(ubw[nz : nz + nv])
     t = {
@@ -114,8 +118,8 @@ def stage_qp(
         "ubz": ca.horzcat(z0 - Zall[:, 0], ca.repmat(ubz, 1, N) - Zall[:, 1:]),
         "lbv": ca.repmat(lbv, 1, N) - V, "ubv": ca.repmat(ubv, 1, N) - V,
         "C": o["C"], "D": o["D"],
-        "lg": ca.repmat(ca.DM(ocp.h_lo), 1, N) - o["h"],
-        "ug": ca.repmat(ca.DM(ocp.h_hi), 1, N) - o["h"],
+        "lg": ca.repmat(ca.DM(ocp.constraints.h_lo), 1, N) - o["h"],
+        "ug": ca.repmat(ca.DM(ocp.constraints.h_hi), 1, N) - o["h"],
     }  # fmt: skip
     return t
 
@@ -180,12 +184,12 @@ class _Layout:
 
 def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
     """The QP of :func:`stage_qp` in the sparse layout of the whole ``dw``."""
-    N, nz, nv, ng, nr = ocp.N, ocp.nz, ocp.nv, ocp.ng, ocp.n_rate
+    N, nz, nv = ocp.dims.N, ocp.dims.nz, ocp.dims.nv
     stage = lin.sparsity_out
     pat = {n: stage(i) for i, n in enumerate(STAGE_OUT)}
     one = {n: ca.Sparsity(p.size1(), p.size2() // N, *_first_block(p, N)) for n, p in pat.items()}
     Hn = ca.Sparsity.dense(nz, nz)
-    H = _Layout((ocp.nw, ocp.nw), [("Hzz", one["Hzz"], N), ("HzzN", Hn, 1),
+    H = _Layout((ocp.dims.nw, ocp.dims.nw), [("Hzz", one["Hzz"], N), ("HzzN", Hn, 1),
                                    ("Hvz", one["Hvz"], N), ("Hvv", one["Hvv"], N)])  # fmt: skip
     for k in range(N):
         c = k * (nz + nv)
@@ -195,8 +199,8 @@ def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
         H.place("Hvv", k, c + nz, c + nz)
     H.place("HzzN", 0, N * (nz + nv), N * (nz + nv))
     H_sp, H_idx, H_c = H.build()
-    n_rows = N * nz + nr + (N - 1) * ng
-    A = _Layout((n_rows, ocp.nw), [("A", one["A"], N), ("B", one["B"], N), ("C", one["C"], N),
+    n_rows = N * nz + sum(ocp.dims.stage_ng)
+    A = _Layout((n_rows, ocp.dims.nw), [("A", one["A"], N), ("B", one["B"], N), ("C", one["C"], N),
                                    ("D", one["D"], N)])  # fmt: skip
     row = 0
     for k in range(N):
@@ -206,16 +210,16 @@ def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
         for i in range(nz):
             A.const(row + i, c + nz + nv + i, -1.0)
         row += nz
-        m = nr if k == 0 else ng
+        m = ocp.dims.rows(k)
         if m:
             A.place("C", k, row, c, rows_below=m)
             A.place("D", k, row, c + nz, rows_below=m)
             row += m
     A_sp, A_idx, A_c = A.build()
 
-    w, z0 = ca.MX.sym("w", ocp.nw), ca.MX.sym("z0", nz)
-    R, ur = ca.MX.sym("r", ocp.nx, N + 1), ca.MX.sym("u_ref", ocp.n_u)
-    th = ca.MX.sym("theta", ocp.n_p)
+    w, z0 = ca.MX.sym("w", ocp.dims.nw), ca.MX.sym("z0", nz)
+    R, ur = ca.MX.sym("r", ocp.dims.nx, N + 1), ca.MX.sym("u_ref", ocp.dims.n_u)
+    th = ca.MX.sym("theta", ocp.dims.n_p)
     t = stage_qp(ocp, lin, w, z0, R, ur, th)
     srcH = ca.vertcat(t["Hzz"].nz[:], t["Hvz"].nz[:], t["Hvv"].nz[:], ca.DM(H_c))
     srcA = ca.vertcat(t["A"].nz[:], t["B"].nz[:], t["C"].nz[:], t["D"].nz[:], ca.DM(A_c))
@@ -229,7 +233,7 @@ def sparse_qp(ocp: Ocp, lin: ca.Function) -> SparseQp:
     for k in range(N):
         lo.append(-t["b"][:, k])
         hi.append(-t["b"][:, k])
-        m = nr if k == 0 else ng
+        m = ocp.dims.rows(k)
         if m:
             lo.append(t["lg"][:m, k])
             hi.append(t["ug"][:m, k])

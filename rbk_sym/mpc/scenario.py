@@ -51,7 +51,7 @@ import numpy as np
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.vessel import Vessel
 from rbk_sym.marine.craft import StateSpace
-from rbk_sym.mpc.ocp import NMPCSettings
+from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 
 __all__ = ["SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario", "parse_scenario"]
 
@@ -109,8 +109,8 @@ class Scenario:
         nx_names, u_names = ss.state_names, ss.input_names
         w, b = self.weights, self.bounds
         Q = _by_name(w.get("Q", {}), nx_names, "weights.Q", 0.0)
-        P = _by_name(w["P"], nx_names, "weights.P", 0.0) if "P" in w else 10 * Q
-        R = _by_name(w.get("R", 1e-6), u_names, "weights.R", 0.0)
+        P = _by_name(w["P"], nx_names, "weights.P", 0.0) if "P" in w else DEFAULTS.P(Q)
+        R = _by_name(w.get("R", DEFAULTS.R_scale), u_names, "weights.R", 0.0)
         S = _by_name(w["S"], u_names, "weights.S", 0.0) if "S" in w else None
         lo, hi, rate = (None, None, None)
         if ss.actuators is not None:
@@ -260,7 +260,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             raise ValueError(f"dofs: must be 3dof, 4dof or 6dof (got {dofs!r})")
         if inputs not in ("tau", "actuators"):
             raise ValueError(f'inputs: must be "tau" or "actuators" (got {inputs!r})')
-        dt = d.get("dt", 0.1)
+        dt = d.get("dt", DEFAULTS.dt)
         if isinstance(dt, bool) or not isinstance(dt, int | float) or not 0 < dt <= 60:
             raise ValueError(f"dt: must be a number in (0, 60] s (got {dt!r})")
         ref = _table(d, "reference")
@@ -297,7 +297,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
                 f"bounds.{bad_b[0]}: unknown key (u_min, u_max, du_max, xs_min, xs_max)"
             )
         return Scenario(
-            name, str(d.get("description", "")), dofs, inputs, _int(d, "N", 20, 1, 500),
+            name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
             float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
             {k: float(v) for k, v in tol.items()}, opts,

@@ -64,7 +64,7 @@ class NlpSolver:
         else:
             opts = {
                 "structure_detection": "auto",
-                "equality": ocp.equality,
+                "equality": ocp.nlp.equality,
                 "fatrop": {"print_level": 0, "tol": 1e-10},
                 "print_time": False,
             }
@@ -73,7 +73,7 @@ class NlpSolver:
                 {**opts[k], **v} if isinstance(v, dict) and isinstance(opts.get(k), dict) else v
             )
         self.ocp = ocp
-        self.solver = ca.nlpsol("nmpc", s.solver, ocp.nlp, opts)
+        self.solver = ca.nlpsol("nmpc", s.solver, ocp.nlp.problem, opts)
         self._lam: np.ndarray | None = None
 
     def step(
@@ -81,11 +81,11 @@ class NlpSolver:
     ) -> tuple[np.ndarray, SolveInfo]:
         """Solve the NLP from the guess ``w`` with ``z_0`` fixed to ``z0``."""
         o = self.ocp
-        lbw, ubw = o.lbw.copy(), o.ubw.copy()
-        lbw[: o.nz] = z0
-        ubw[: o.nz] = z0
+        lbw, ubw = o.constraints.lbw.copy(), o.constraints.ubw.copy()
+        lbw[: o.dims.nz] = z0
+        ubw[: o.dims.nz] = z0
         args: dict[str, Any] = {
-            "x0": w, "p": _params(R, ur, th), "lbx": lbw, "ubx": ubw, "lbg": o.lbg, "ubg": o.ubg,
+            "x0": w, "p": _params(R, ur, th), "lbx": lbw, "ubx": ubw, "lbg": o.nlp.lbg, "ubg": o.nlp.ubg,
         }  # fmt: skip
         if self._lam is not None:
             args["lam_g0"] = self._lam
@@ -111,9 +111,9 @@ class _Rti:
 
     def __init__(self, ocp: Ocp) -> None:
         self.ocp = ocp
-        n_par = ocp.n_ref + ocp.n_p
-        self._w_new, self._p, self._J = np.zeros(ocp.nw), np.zeros(n_par), np.zeros(1)
-        J = ca.Function("J", [ocp.nlp["x"], ocp.nlp["p"]], [ocp.nlp["f"]])
+        n_par = ocp.dims.n_ref + ocp.dims.n_p
+        self._w_new, self._p, self._J = np.zeros(ocp.dims.nw), np.zeros(n_par), np.zeros(1)
+        J = ca.Function("J", [ocp.nlp.problem["x"], ocp.nlp.problem["p"]], [ocp.nlp.problem["f"]])
         self._cost_eval = bind(J, [self._w_new, self._p], [self._J], compile=ocp.settings.jit)
 
     def cost(self, w: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray) -> float:
@@ -135,10 +135,9 @@ class RtiConic(_Rti):
         s = ocp.settings
         lin = linearization(ocp, dict(JIT) if s.jit else {})
         self.qp = sparse_qp(ocp, lin)
-        N, nz, nv = ocp.N, ocp.nz, ocp.nv
+        d = ocp.dims
         qp_opts: dict[str, Any] = {
-            "N": N, "nx": [nz] * (N + 1), "nu": [nv] * N + [0],
-            "ng": [ocp.n_rate] + [ocp.ng] * (N - 1) + [0],
+            "N": d.N, "nx": d.stage_nz, "nu": d.stage_nv, "ng": d.stage_ng,
             "hpipm": {"mode": "speed"},  # same solutions here, far fewer cold-start iterations
             "print_problem": False, "error_on_fail": False, **s.solver_options,
         }  # fmt: skip
@@ -168,36 +167,31 @@ class RtiHpipm(_Rti):
         from rbk_sym.mpc.hpipm import HpipmOcpQp
 
         super().__init__(ocp)
-        s, N, nz, nv = ocp.settings, ocp.N, ocp.nz, ocp.nv
-        lbw, ubw = ocp.lbw, ocp.ubw
-        ix = np.flatnonzero(np.isfinite(lbw[:nz]) | np.isfinite(ubw[:nz])).tolist()
-        iv = np.flatnonzero(
-            np.isfinite(lbw[nz : nz + nv]) | np.isfinite(ubw[nz : nz + nv])
-        ).tolist()
-        ng = [ocp.n_rate] + [ocp.ng] * (N - 1) + [0]
+        s, d = ocp.settings, ocp.dims
         # speed_abs: the same solutions here as "speed" in fewer flops per iteration. The
         # tolerances are absolute: with R = 1e-6 the input gradients are ~1e-3, so 1e-10.
         opts = hpipm_options(s.solver_options)
-        self.solver = HpipmOcpQp([nz] * (N + 1), [nv] * N + [0], ng,
-                                 [list(range(nz))] + [ix] * N, [iv] * N + [[]], **opts)  # fmt: skip
+        self.solver = HpipmOcpQp(d.stage_nz, d.stage_nv, d.stage_ng, d.stage_idxbz,
+                                 d.stage_idxbv, **opts)  # fmt: skip
         self._in = {
-            "w": np.zeros(ocp.nw), "z0": np.zeros(nz), "r": np.zeros(ocp.nx * (N + 1)),
-            "u_ref": np.zeros(ocp.n_u), "theta": np.zeros(ocp.n_p),
+            "w": np.zeros(d.nw), "z0": np.zeros(d.nz), "r": np.zeros(d.nx * (d.N + 1)),
+            "u_ref": np.zeros(d.n_u), "theta": np.zeros(d.n_p),
         }  # fmt: skip
-        self._fill = self._compile_fill(ix, iv)
+        self._fill = self._compile_fill()
 
-    def _compile_fill(self, ix: list[int], iv: list[int]) -> Any:
+    def _compile_fill(self) -> Any:
         """The compiled function that fills HPIPM's stage buffers.
 
         Column-major stage blocks are HPIPM's stage layout, so each field of stages
         ``k0..k1`` is one contiguous slice of its flat buffer.
         """
         ocp, qp = self.ocp, self.solver
-        N, nz, nv, ng, nr = ocp.N, ocp.nz, ocp.nv, ocp.ng, ocp.n_rate
-        w, z0 = ca.MX.sym("w", ocp.nw), ca.MX.sym("z0", nz)
-        r = ca.MX.sym("r", ocp.nx * (N + 1))
-        R = ca.reshape(r, ocp.nx, N + 1)
-        ur, th = ca.MX.sym("u_ref", ocp.n_u), ca.MX.sym("theta", ocp.n_p)
+        N, nz, nv, ng, nr = ocp.dims.N, ocp.dims.nz, ocp.dims.nv, ocp.dims.ng, ocp.dims.n_rate
+        ix, iv = list(ocp.dims.idxbz), list(ocp.dims.idxbv)
+        w, z0 = ca.MX.sym("w", ocp.dims.nw), ca.MX.sym("z0", nz)
+        r = ca.MX.sym("r", ocp.dims.nx * (N + 1))
+        R = ca.reshape(r, ocp.dims.nx, N + 1)
+        ur, th = ca.MX.sym("u_ref", ocp.dims.n_u), ca.MX.sym("theta", ocp.dims.n_p)
         t = stage_qp(ocp, linearization(ocp), w, z0, R, ur, th)
 
         def seg(name: str, k0: int, k1: int) -> np.ndarray:
@@ -235,7 +229,7 @@ class RtiHpipm(_Rti):
         self, w: np.ndarray, z0: np.ndarray, R: np.ndarray, ur: np.ndarray, th: np.ndarray
     ) -> tuple[np.ndarray, SolveInfo]:
         """One QP about ``w``; the new plan is ``w + dw``."""
-        N = self.ocp.N
+        N = self.ocp.dims.N
         i = self._in
         i["w"][:], i["z0"][:], i["u_ref"][:], i["theta"][:] = w, z0, ur, th
         i["r"][:] = np.asarray(R).ravel(order="F")

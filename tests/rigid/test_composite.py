@@ -154,6 +154,7 @@ def test_order_and_splitting_do_not_change_the_body(seed: int, n: int) -> None:
         np.testing.assert_allclose(II, I_g, atol=1e-11 * scale)
 
 
+@pytest.mark.slow
 def test_the_verification_catches_a_composition_without_the_parallel_axis_term() -> None:
     def wrong(masses, positions, inertias):  # type: ignore[no-untyped-def]
         m, r, _ = combine(masses, positions, inertias)

@@ -25,9 +25,9 @@ from rbk_sym.marine.linearize import linearize
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.mss import m2c, rbody
 
-FIXTURES = Path(__file__).resolve().parent / "fixtures" / "mss"
-GCC = shutil.which("gcc")
-OCTAVE = shutil.which("octave") if shutil.which("mkoctfile") else None
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "mss"
+GCC = shutil.which("gcc") or "gcc"
+OCTAVE = shutil.which("octave") or "octave"
 P = "rbk_otter"
 NU = np.array([1.2, 0.1, -0.05, 0.02, -0.03, 0.1])
 TAU = np.array([100.0, 5.0, -3.0, 1.0, -2.0, 10.0])
@@ -67,7 +67,7 @@ def _close(got: np.ndarray, want: np.ndarray, what: str) -> None:
     assert np.abs(got - want).max() <= 1e-12 * scale, (what, got, want)
 
 
-@pytest.mark.skipif(GCC is None, reason="no C compiler")
+@pytest.mark.needs_cc
 def test_the_core_in_c_equals_the_model_and_mss(out: Path, tmp_path: Path) -> None:
     lib = tmp_path / "core.so"
     subprocess.run([GCC, "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-O1", "-fPIC",
@@ -115,9 +115,9 @@ def _vec(v: np.ndarray) -> str:
     return "[" + "; ".join(repr(float(x)) for x in np.asarray(v).ravel(order="F")) + "]"
 
 
-@pytest.mark.skipif(
-    OCTAVE is None, reason="no GNU Octave with mkoctfile (apt install octave liboctave-dev)"
-)
+@pytest.mark.needs_cc
+@pytest.mark.needs_octave
+@pytest.mark.slow
 def test_octave_builds_and_calls_every_mex_function(out: Path, tmp_path: Path) -> None:
     res = tmp_path / "res.json"
     mss = json.loads((FIXTURES / "functions.json").read_text())

@@ -90,6 +90,7 @@ def test_a_timed_trajectory_is_tracked_and_rti_equals_ipopt() -> None:
 
 
 # --- input-change weight, soft bounds, path constraints ------------------------------------
+@pytest.mark.slow
 def test_the_input_change_weight_smooths_the_commands() -> None:
     def total_variation(S):  # type: ignore[no-untyped-def]
         ctrl = NMPC(SS3, _settings3(S=S))
@@ -98,13 +99,14 @@ def test_the_input_change_weight_smooths_the_commands() -> None:
             u, info = ctrl.solve(x, np.r_[5, 2, 0.5, 0, 0, 0], u_prev=us[-1] if us else None)
             assert info.success
             us.append(u)
-            x = np.asarray(ctrl.ocp.F(x, u, [])).ravel()
+            x = np.asarray(ctrl.ocp.model.F(x, u, [])).ravel()
         return np.abs(np.diff(np.array(us), axis=0)).sum()
 
     assert total_variation([1e-4] * 3) < 0.7 * total_variation(None)
 
 
 @pytest.mark.parametrize("solver", ["rti", "ipopt"])
+@pytest.mark.slow
 def test_a_soft_speed_bound_holds_and_never_makes_the_qp_infeasible(solver: str) -> None:
     """u <= 0.5 m/s, soft: from u = 1.0 m/s (outside it) the solve succeeds; then u stays near."""
     xs_max = np.r_[np.inf, np.inf, np.inf, 0.5, np.inf, np.inf]
@@ -114,18 +116,19 @@ def test_a_soft_speed_bound_holds_and_never_makes_the_qp_infeasible(solver: str)
     for _ in range(40):
         u, info = ctrl.solve(x, np.r_[20, 0, 0, 0, 0, 0])
         assert info.success and np.all(np.isfinite(u))
-        x = np.asarray(ctrl.ocp.F(x, u, [])).ravel()
+        x = np.asarray(ctrl.ocp.model.F(x, u, [])).ravel()
         speeds.append(x[3])
     assert max(speeds[15:]) < 0.5 + 0.02
     free = NMPC(SS3, _settings3(solver=solver))  # without the bound it goes faster
     x = np.zeros(6)
     for _ in range(40):
         u, _ = free.solve(x, np.r_[20, 0, 0, 0, 0, 0])
-        x = np.asarray(free.ocp.F(x, u, [])).ravel()
+        x = np.asarray(free.ocp.model.F(x, u, [])).ravel()
     assert x[3] > 1.0
 
 
 @pytest.mark.parametrize("solver", ["rti", "ipopt"])
+@pytest.mark.slow
 def test_a_keep_out_circle_is_avoided(solver: str) -> None:
     """From the origin to x = 10 m past a circle of 2 m at x = 5 m: the track stays out."""
     xo, yo, rad = 5.0, 0.3, 2.0
@@ -137,7 +140,7 @@ def test_a_keep_out_circle_is_avoided(solver: str) -> None:
     for _ in range(150):
         u, _ = ctrl.solve(x, np.r_[10, 0, 0, 0, 0, 0])
         assert np.all(np.isfinite(u))
-        x = np.asarray(ctrl.ocp.F(x, u, [])).ravel()
+        x = np.asarray(ctrl.ocp.model.F(x, u, [])).ravel()
         track.append(x[:2])
     d = np.hypot(np.array(track)[:, 0] - xo, np.array(track)[:, 1] - yo)
     assert d.min() > rad - 0.05 and abs(x[0] - 10) < 0.5
@@ -150,13 +153,14 @@ def test_a_least_squares_stage_cost_is_added() -> None:
         ctrl = NMPC(SS3, _settings3(solver="ipopt", stage_cost=cost))
         ctrl.solve(np.zeros(6), np.r_[0, 5, 0, 0, 0, 0])
         plan = ctrl.last_plan
-        step = ctrl.ocp.nz + ctrl.ocp.nv
-        return max(abs(plan[k * step + 4]) for k in range(ctrl.ocp.N + 1))
+        step = ctrl.ocp.dims.nz + ctrl.ocp.dims.nv
+        return max(abs(plan[k * step + 4]) for k in range(ctrl.ocp.dims.N + 1))
 
     assert max_sway(lambda x, u: 10 * x[4]) < 0.8 * max_sway(None)
 
 
 # --- online parameters ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_current_is_a_parameter_one_controller_serves_two_currents() -> None:
     """Supply vessel station keeping: 0.5 m/s from the south-west, then 0.3 m/s from the
     east, the same controller (no rebuild); each run reaches the scenario's tolerance."""
@@ -262,6 +266,7 @@ def test_a_bad_actuator_is_one_clear_error(edit: tuple[str, str], message: str) 
         )
 
 
+@pytest.mark.slow
 def test_the_nmpc_commands_the_otters_propellers() -> None:
     """Two propeller thrusts as inputs: RTI turns the Otter and holds the speed, in bounds."""
     vessel = load_vessel("otter")
@@ -299,6 +304,7 @@ def test_a_bad_scenario_is_one_clear_error(text: str, message: str) -> None:
         parse_scenario(text, "s.toml")
 
 
+@pytest.mark.slow
 def test_a_scenario_names_an_unknown_state() -> None:
     sc = parse_scenario(
         'name = "a"\n[reference]\nkind = "setpoint"\nzz = 1.0\n[bounds]\nu_min = -1.0\nu_max = 1.0'
@@ -321,5 +327,6 @@ def test_benchmark_settings_are_the_benchmark_scenarios() -> None:
     """The 6-DOF benchmark as code and as its scenario file: the same problem."""
     sc = load_scenario("nmpc_benchmark")
     a, b = Ocp.build(SS, sc.settings(SS, "rti")), Ocp.build(SS, benchmark_settings("rti"))
-    for f in ("Q", "R", "P", "u_lo", "u_hi"):
-        np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
+    for part, f in (("cost", "Q"), ("cost", "R"), ("cost", "P"), ("constraints", "u_lo"),
+                    ("constraints", "u_hi")):  # fmt: skip
+        np.testing.assert_array_equal(getattr(getattr(a, part), f), getattr(getattr(b, part), f))

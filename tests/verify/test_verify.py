@@ -23,7 +23,7 @@ from rbk_sym.verify import report_json, report_markdown, run_verification
 from rbk_sym.verify.checks import CHECKS
 from rbk_sym.verify.claims import Model
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 IDS = [c.id for c in CHECKS] + ["seed_example"]
 
 
@@ -32,6 +32,7 @@ def _methods(rep, check_id: str) -> dict[str, bool]:  # type: ignore[no-untyped-
     return {m.method: m.passed for m in c.methods}
 
 
+@pytest.mark.slow
 def test_all_checks_pass_for_the_symbolic_body() -> None:
     rep = run_verification(samples=300, progress=None)
     assert [c.id for c in rep.checks] == IDS
@@ -51,6 +52,7 @@ def test_all_checks_pass_for_the_symbolic_body() -> None:
 
 
 @pytest.mark.parametrize("name", ["example.toml"])
+@pytest.mark.slow
 def test_all_checks_pass_for_a_vessel(name: str) -> None:
     rep = run_verification(load_vessel(), samples=100, progress=None)
     assert rep.passed and rep.body["kind"] == "vessel"
@@ -154,6 +156,7 @@ def _regressor_without_C_A() -> Model:
         "regressor-without-C_A",
     ],
 )
+@pytest.mark.slow
 def test_wrong_formula_is_caught_by_both_methods(make, caught_by: str) -> None:  # type: ignore[no-untyped-def]
     rep = run_verification(model=make(), samples=50, progress=None, only={caught_by})
     assert _methods(rep, caught_by) == {"sympy-exact": False, "casadi-numeric": False}
@@ -167,6 +170,7 @@ def test_the_real_I_b_is_used() -> None:
 
 
 # --- CLI and the committed report ----------------------------------------------------------
+@pytest.mark.slow
 def test_cli_writes_report_and_exit_codes(tmp_path: Path) -> None:
     out = tmp_path / "rep"
     r = subprocess.run(
@@ -205,6 +209,7 @@ def test_cli_exit_1_when_a_check_fails(monkeypatch, tmp_path: Path, capsys) -> N
     assert json.loads((tmp_path / "verification.json").read_text())["passed"] is False
 
 
+@pytest.mark.slow
 def test_committed_report_is_in_sync(update_goldens: bool) -> None:
     rep = run_verification(timings=False, progress=None)
     gen = ROOT / "generated"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import sympy as sp
-from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
+from support import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 
 from rbk_sym import RigidBody, load_vessel
 from rbk_sym.rigid.mss import Hmtrx, Smtrx, m2c, rbody

@@ -18,8 +18,8 @@ from rbk_sym.cli import main
 from rbk_sym.io.vessel import SHIPPED_VESSELS
 from rbk_sym.verify import run_verification
 
-ROOT = Path(__file__).resolve().parent.parent
-GCC = shutil.which("gcc")
+ROOT = Path(__file__).resolve().parents[2]
+GCC = shutil.which("gcc") or "gcc"
 
 
 def _strict_json(text: str) -> Any:
@@ -60,6 +60,7 @@ def _edge_bodies() -> dict[str, RigidBody]:
 
 
 @pytest.mark.parametrize("name", SHIPPED_VESSELS)
+@pytest.mark.slow
 def test_every_shipped_vessel_passes_verify(name: str) -> None:
     rep = run_verification(load_vessel(name), samples=20, timings=False)
     failed = [c.id for c in rep.checks if not c.passed]
@@ -67,6 +68,7 @@ def test_every_shipped_vessel_passes_verify(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", list(_edge_bodies()))
+@pytest.mark.slow
 def test_edge_bodies_pass_verify(name: str) -> None:
     from dataclasses import replace
 
@@ -93,6 +95,7 @@ def test_a_failed_nmpc_exits_1_with_valid_json(capsys: pytest.CaptureFixture[str
     assert "solve failed" in _one_line_error(err)
 
 
+@pytest.mark.slow
 def test_solve_never_returns_nan_as_a_command(monkeypatch: pytest.MonkeyPatch) -> None:
     from rbk_sym.mpc.closed_loop import benchmark_settings
     from rbk_sym.mpc.nmpc import NMPC
@@ -152,10 +155,11 @@ def test_huge_restoring_is_refused(capsys: pytest.CaptureFixture[str], tmp_path:
     assert code == 2 and "overflows double precision" in _one_line_error(err)
 
 
-@pytest.mark.skipif(GCC is None, reason="no C compiler")
+@pytest.mark.needs_cc
+@pytest.mark.slow
 def test_every_constant_in_emitted_c_is_exact(tmp_path: Path) -> None:
-    from codegen.project import generate_files
     from rbk_sym import parse_vessel
+    from rbk_sym.codegen.project import generate_files
 
     v = parse_vessel('name = "big"\n[rigid_body]\nmass = 1e20\nr_bg = [1, 0, 0.5]\n'
                      "radii_of_gyration = [2, 3, 1]\nenforce_triangle_inequality = false\n")  # fmt: skip
@@ -203,6 +207,7 @@ def test_absurd_sample_counts_are_refused_up_front(capsys: pytest.CaptureFixture
     assert code == 2 and "--dt: T / dt = 1e+12 output samples" in _one_line_error(err)
 
 
+@pytest.mark.slow
 def test_violent_but_valid_vessels_fail_in_one_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
     base = (ROOT / "rbk_sym" / "vessels" / "otter.toml").read_text()
     skew = tmp_path / "skew.toml"
@@ -332,6 +337,7 @@ def test_a_path_wins_over_a_shipped_name_and_nosuch_lists_them(capsys: pytest.Ca
     "make",
     ["afile", "readonly", "dangling", "include_file"],
 )
+@pytest.mark.slow
 def test_unwritable_outputs_are_one_line(make: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
     import os
 
@@ -377,6 +383,7 @@ def test_broken_pipe_is_not_a_traceback(
     assert "Traceback" not in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_regenerate_lines_reproduce_the_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -426,6 +433,7 @@ def test_toml_with_a_bom_and_overlong_names(
     assert code == 2 and "longer than" in _one_line_error(err)
 
 
+@pytest.mark.slow
 def test_a_negative_definite_restoring_spring_fails_in_one_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
     G = (-1e3 * np.eye(6)).tolist()
     v = tmp_path / "neg.toml"

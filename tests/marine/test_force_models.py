@@ -24,7 +24,7 @@ from rbk_sym.marine.control_surfaces import Fin, Screw
 from rbk_sym.marine.curves import CYLINDER_CD, HOERNER, cylinder_cd, hoerner, interp1, kappa
 from rbk_sym.marine.hull import DampingFade, LiftDrag
 
-FIXTURES = Path(__file__).resolve().parent / "fixtures" / "mss"
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "mss"
 
 
 def test_hoerner_is_mss_s_at_the_otter_s_pontoon() -> None:

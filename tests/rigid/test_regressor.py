@@ -125,6 +125,7 @@ def test_terms_not_linear_in_parameters_are_refused_by_name() -> None:
 
 
 @pytest.mark.parametrize("name", ["otter", "supply", "nmpc_benchmark"])
+@pytest.mark.slow
 def test_extended_regressor_equals_the_simulated_model(name: str, rng: np.random.Generator) -> None:
     """Y_full theta = M nu_dot + C(nu) nu + D(nu) nu + g(eta), as the simulator computes it."""
     craft = load_vessel(name).model

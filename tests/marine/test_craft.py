@@ -33,6 +33,7 @@ def _quat_state(rng: np.random.Generator, speed: float = 2.0) -> np.ndarray:
     return np.r_[rng.normal(size=3), q, random_nu(rng, speed)]
 
 
+@pytest.mark.slow
 def test_free_motion_conserves_energy_and_momentum(rng: np.random.Generator) -> None:
     drifts = []
     for _ in range(6):
@@ -75,6 +76,7 @@ def test_damping_never_increases_energy(rng: np.random.Generator) -> None:
         assert T[-1] < 0.9 * T[0]
 
 
+@pytest.mark.slow
 def test_restoring_without_damping_conserves_total_energy(rng: np.random.Generator) -> None:
     for _ in range(3):
         body = random_body(rng)

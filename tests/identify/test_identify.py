@@ -73,6 +73,7 @@ def test_savitzky_golay_on_a_sine_and_on_noise() -> None:
 
 
 # --- recovery -------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_exact_logs_recover_random_vessels_to_rounding() -> None:
     rng = np.random.default_rng(7)
     for trial in range(3):
@@ -86,6 +87,7 @@ def test_exact_logs_recover_random_vessels_to_rounding() -> None:
 
 
 @pytest.mark.parametrize("level", [1e-3, 3e-3])
+@pytest.mark.slow
 def test_noisy_logs_recover_within_a_tolerance_that_scales_with_the_noise(level: float) -> None:
     """Noise of ``level`` x RMS on nu and tau, nu differentiated by the filter: the relative
     error of every parameter (to the largest of its kind) stays below ``5 level + 1e-5``."""
@@ -135,6 +137,7 @@ def test_an_unphysical_least_squares_fit_comes_back_physical() -> None:
     assert np.abs(est.theta - _pi(vessel.body)).max() <= 1e-8 * np.abs(_pi(vessel.body)).max()
 
 
+@pytest.mark.slow
 def test_a_noisy_thin_body_is_pulled_inside() -> None:
     """A nearly planar body (one principal moment ~ the sum of the others): noise makes the
     least-squares fit break the triangle inequality; the estimate does not."""
@@ -149,6 +152,7 @@ def test_a_noisy_thin_body_is_pulled_inside() -> None:
     assert broke >= 1
 
 
+@pytest.mark.slow
 def test_full_model_recovers_damping_and_flags_what_added_mass_hides() -> None:
     # REMUS 100's rigid body, added mass, linear damping and restoring; without its lift and
     # drag, cross-flow drag, damping fade and zeroed C_A entries, which the regressor does
@@ -232,6 +236,7 @@ def test_bad_csv_is_one_line_naming_row_and_column(
     assert not (tmp_path / "fit.toml").exists()
 
 
+@pytest.mark.slow
 def test_cli_identifies_the_default_vessel_from_its_own_log(tmp_path: Path) -> None:
     log, fit = tmp_path / "log.csv", tmp_path / "fitted.toml"
     r = _cli("simulate", "--excite", "--log", str(log), "--T", "60", "--noise", "0.001")
@@ -256,6 +261,7 @@ def test_cli_identifies_the_default_vessel_from_its_own_log(tmp_path: Path) -> N
     assert r.returncode == 0 and "not physically consistent" in r.stderr and "mass" in r.stdout
 
 
+@pytest.mark.slow
 def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> None:
     """1 % noise on the undamped example, differentiated over 11 samples: the fit is 21 % low
     (errors in variables) while the standard error of m is 0.5 %. Doubling the noise moves the
@@ -286,6 +292,7 @@ def test_the_noise_check_stays_quiet_on_low_noise_logs_also_with_the_cg_at_the_c
     assert noise_bias(log, est, model="rigid", prior=craft) < 0.02
 
 
+@pytest.mark.slow
 def test_excitation_amplitude_scales_the_forcing_and_a_failure_names_it(tmp_path: Path) -> None:
     rms = {}
     for a in ("1", "0.25"):
@@ -325,6 +332,7 @@ def test_a_doubled_noise_refit_that_fails_counts_as_the_whole_estimate(monkeypat
     assert noise_bias(log, est, model="rigid", prior=craft) == 1.0
 
 
+@pytest.mark.slow
 def test_a_fit_that_ends_at_an_unphysical_body_is_a_numerical_failure(tmp_path: Path) -> None:
     """1 % noise on nu at 0.01 s shrinks the fit onto the edge of I_g > 0: exit 1 with one
     line (it is not the user's inertia_cg that is wrong), and no vessel file written."""
@@ -339,6 +347,7 @@ def test_a_fit_that_ends_at_an_unphysical_body_is_a_numerical_failure(tmp_path: 
     assert "Traceback" not in r.stderr and not fit.exists()
 
 
+@pytest.mark.slow
 def test_cli_bad_options(tmp_path: Path) -> None:
     assert _cli("identify", "--data", str(tmp_path / "none.csv")).returncode == 2
     log = tmp_path / "l.csv"
@@ -351,6 +360,7 @@ def test_cli_bad_options(tmp_path: Path) -> None:
     assert r.returncode == 2 and "--excite" in r.stderr
 
 
+@pytest.mark.slow
 def test_cli_full_model_writes_a_vessel_that_reads_back(tmp_path: Path) -> None:
     log, fit = tmp_path / "otter.csv", tmp_path / "otter_fit.toml"
     assert (

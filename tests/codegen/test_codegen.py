@@ -12,13 +12,13 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 from golden import compare_or_update_directory
+from support import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 
-from codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
 from rbk_sym import load_vessel, parse_vessel
 from rbk_sym.backend import NUMPY
 from rbk_sym.casadi_model import functions
+from rbk_sym.codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
 from rbk_sym.functions import QUANTITIES
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.regressor import Structure, theta_from_craft
@@ -26,10 +26,9 @@ from rbk_sym.rigid.linear import zoh
 from rbk_sym.rigid.random_bodies import random_body, random_nu
 from rbk_sym.rigid.regressor import pi_from_body
 
-ROOT = Path(__file__).resolve().parent.parent
-GCC = shutil.which("gcc")
+ROOT = Path(__file__).resolve().parents[2]
+GCC = shutil.which("gcc") or "gcc"
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
-needs_gcc = pytest.mark.skipif(GCC is None, reason="no C compiler")
 N = 1000
 RTOL = 1e-12
 
@@ -53,6 +52,7 @@ def _tree(d: Path) -> dict[str, bytes]:
     return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
 
 
+@pytest.mark.slow
 def test_generated_is_in_sync_and_deterministic(
     fresh: Path, tmp_path: Path, update_goldens: bool
 ) -> None:
@@ -103,8 +103,6 @@ def _build(src_dir: Path, out: Path, flags: list[str]) -> Path:
 
 @pytest.fixture(scope="module")
 def lib(fresh: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    if GCC is None:
-        pytest.skip("no C compiler")
     return _build(fresh, tmp_path_factory.mktemp("lib"), [])
 
 
@@ -126,7 +124,8 @@ def _close(a: np.ndarray, b: np.ndarray, what: str) -> None:
     assert err <= RTOL, f"{what}: relative error {err:.2e}"
 
 
-@needs_gcc
+@pytest.mark.needs_cc
+@pytest.mark.slow
 def test_plain_wrappers_match_numpy_and_casadi(lib: Path, rng: np.random.Generator) -> None:
     L = ctypes.CDLL(str(lib))
     f = functions("SX")
@@ -161,7 +160,7 @@ def test_plain_wrappers_match_numpy_and_casadi(lib: Path, rng: np.random.Generat
         _close(Yv.reshape(6, 10, order="F"), Y, f"{w} example_regressor_full = regressor")
 
 
-@needs_gcc
+@pytest.mark.needs_cc
 def test_specialized_functions_and_the_chapter_digits(lib: Path, rng: np.random.Generator) -> None:
     L = ctypes.CDLL(str(lib))
     b = load_vessel().body
@@ -191,7 +190,7 @@ def test_specialized_functions_and_the_chapter_digits(lib: Path, rng: np.random.
     _close(B, B_ref, "B")
 
 
-@needs_gcc
+@pytest.mark.needs_cc
 def test_casadi_external_loads_the_abi(lib: Path, rng: np.random.Generator) -> None:
     f = functions("SX")
     for name in (q.name for q in QUANTITIES if q.emit_c):
@@ -220,7 +219,8 @@ def test_casadi_external_loads_the_abi(lib: Path, rng: np.random.Generator) -> N
     _close(np.array(ext(nu, tau)).ravel(), b.nudot(nu, tau), "external rbk_example_nudot")
 
 
-@needs_gcc
+@pytest.mark.needs_cc
+@pytest.mark.slow
 def test_sanitizers_and_null_pointers(fresh: Path, tmp_path: Path) -> None:
     harness = tmp_path / "h.c"
     harness.write_text(
@@ -264,7 +264,8 @@ def _rk4(b, tau: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
     return nu
 
 
-@pytest.mark.skipif(shutil.which("cmake") is None or GCC is None, reason="no cmake")
+@pytest.mark.needs_cc(tools=("cmake",))
+@pytest.mark.slow
 def test_cmake_builds_and_the_example_runs(fresh: Path, tmp_path: Path) -> None:
     build = tmp_path / "build"
     env_flags = "-Wall -Wextra -Wpedantic -Werror"
@@ -311,6 +312,7 @@ def test_zoh_of_a_non_nilpotent_system() -> None:
 
 
 # --- safety: bad input, existing output, injection -------------------------------------------
+@pytest.mark.slow
 def test_bad_input_writes_nothing(tmp_path: Path) -> None:
     bad = tmp_path / "bad.toml"
     bad.write_text(
@@ -330,6 +332,7 @@ def test_bad_input_writes_nothing(tmp_path: Path) -> None:
         assert not out.exists()
 
 
+@pytest.mark.slow
 def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> None:
     out = tmp_path / "g"
     shutil.copytree(fresh, out)
@@ -338,7 +341,7 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
     with (out / ".rbk-sym-manifest").open("a") as fh:
         fh.write("src/old_generated.c\n")
     files, _ = generate_files(load_vessel(), "rbk_example", 1.0, 0.1)
-    from codegen.tree import write_tree
+    from rbk_sym.codegen.tree import write_tree
 
     write_tree(out, files)
     assert (out / "notes.txt").read_text() == "mine"
@@ -355,6 +358,7 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
     assert sorted(p.name for p in clash.rglob("*")) == ["rbk.c", "src"]
 
 
+@pytest.mark.slow
 def test_names_cannot_inject_code() -> None:
     evil = 'x */ int evil; /* "quoted" \\n and\nnewline'
     text = (
@@ -381,13 +385,14 @@ def test_no_dynamic_memory_no_mutable_globals(fresh: Path) -> None:
                 assert line.startswith("static const "), line  # file-scope data is read-only
 
 
+@pytest.mark.slow
 def test_interrupted_write_leaves_previous_output_whole(
     fresh: Path, tmp_path: Path, monkeypatch
 ) -> None:  # type: ignore[no-untyped-def]
     import os
 
     import rbk_sym.io.atomic as atomic
-    from codegen.tree import write_tree
+    from rbk_sym.codegen.tree import write_tree
 
     out = tmp_path / "g"
     shutil.copytree(fresh, out)
@@ -429,12 +434,13 @@ def _xdot_check(
         _close(B.reshape(12, 6, order="F"), B_ref, f"{prefix}_xdot_jac B")
 
 
-@needs_gcc
+@pytest.mark.needs_cc
 def test_state_space_xdot_matches_casadi(lib: Path, rng: np.random.Generator) -> None:
     _xdot_check(lib, "rbk_example", "example", rng, 300)
 
 
-@needs_gcc
+@pytest.mark.needs_cc
+@pytest.mark.slow
 def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) -> None:
     """The Otter: added mass, damping with |nu_r|, surface restoring; warning-free and exact."""
     files, _ = generate_files(load_vessel("otter"), "rbk_otter", 1.0, 0.1)
@@ -467,7 +473,7 @@ def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) 
     _close(np.array(ext(x, tau)).ravel(), load_vessel("otter").model.xdot(x, tau), "external xdot")
 
 
-@needs_gcc
+@pytest.mark.needs_cc
 def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
     from rbk_sym.marine.linearize import linearize
 
@@ -483,7 +489,8 @@ def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
     assert craft["states"][:6] == ["x", "y", "z", "phi", "theta", "psi"] and craft["U"] == 1.0
 
 
-@needs_gcc
+@pytest.mark.needs_cc
+@pytest.mark.slow
 def test_a_non_smooth_vessel_s_c_equals_its_model(tmp_path: Path, rng: np.random.Generator) -> None:
     """REMUS 100 (drag table, lift, fade, |.|): its emitted xdot and Jacobians, compiled with
     -Werror and sanitizers, equal the CasADi SX model on both sides of every branch."""

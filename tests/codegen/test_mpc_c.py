@@ -18,13 +18,13 @@ import numpy as np
 import pytest
 from golden import compare_or_update_directory
 
-from codegen.mpc_c import scenario_controller
 from rbk_sym.cli import main
+from rbk_sym.codegen.mpc_c import scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario, parse_scenario
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 CASADI = Path(ca.__file__).parent
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 HPIPM = [
@@ -35,7 +35,7 @@ HPIPM = [
     f"-Wl,-rpath,{CASADI}",
     "-lm",
 ]
-pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
+pytestmark = pytest.mark.needs_cc
 
 
 def _write(files: dict[str, str], out: Path) -> Path:
@@ -84,6 +84,7 @@ def _compare(vessel: str, scenario_text: str | None, exe: Path, steps: int) -> N
     assert c["closed_loop_cost"] == pytest.approx(py.closed_loop_cost, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_the_c_closed_loop_equals_python_on_the_6dof_benchmark(benchmark_c: Path) -> None:
     _compare("nmpc_benchmark", None, benchmark_c / "closed_loop", 50)
 
@@ -94,6 +95,7 @@ OTTER_TOML = (ROOT / "rbk_sym" / "scenarios" / "otter.toml").read_text() + "\n"
 @pytest.mark.parametrize(
     "options", ["", "solver_options = {iter_max = 2}\n"], ids=["as_shipped", "iter_max_2"]
 )
+@pytest.mark.slow
 def test_the_c_closed_loop_equals_python_on_the_otter(tmp_path: Path, options: str) -> None:
     """Two propellers, input-change weight (z carries u_prev); with 2 HPIPM iterations every
     QP stops at MAX_ITER, in C as in Python."""
@@ -130,9 +132,9 @@ def test_closed_loop_prints_the_figures(benchmark_c: Path) -> None:
     assert d["memory_bytes"]["solver"] > 0 and d["memory_bytes"]["work"] > 0
 
 
+@pytest.mark.needs_cc(tools=("cmake",))
+@pytest.mark.slow
 def test_cmake_builds_the_library_and_the_example(benchmark_c: Path, tmp_path: Path) -> None:
-    if shutil.which("cmake") is None:
-        pytest.skip("needs cmake")
     src = tmp_path / "src"
     shutil.copytree(benchmark_c, src, ignore=shutil.ignore_patterns("closed_loop"))
     build = tmp_path / "build"
@@ -149,6 +151,7 @@ def test_cmake_builds_the_library_and_the_example(benchmark_c: Path, tmp_path: P
     )
 
 
+@pytest.mark.slow
 def test_the_api_reaches_every_error_code_under_sanitizers(benchmark_c: Path) -> None:
     names = set(re.findall(r"RBK_MPC_ERR_\w+", (benchmark_c / "rbk_mpc.h").read_text()))
     tested = set(
@@ -176,9 +179,9 @@ def test_the_api_reaches_every_error_code_under_sanitizers(benchmark_c: Path) ->
     assert _run(cl, "10")["status_counts"] == {"SUCCESS": 10}
 
 
+@pytest.mark.needs_cc(tools=("valgrind",))
+@pytest.mark.slow
 def test_valgrind_finds_no_error_no_leak_and_no_allocation_in_a_step(benchmark_c: Path) -> None:
-    if shutil.which("valgrind") is None:
-        pytest.skip("needs valgrind")
     exe = _gcc(
         benchmark_c, "closed_loop_g", ["rbk_mpc.c", "rbk_mpc_model.c", "closed_loop.c"], "-O1", "-g"
     )
@@ -243,7 +246,7 @@ def test_an_option_hpipm_in_c_does_not_take_is_refused(
 
 def test_sx_kernel_prints_every_operation_as_casadi_evaluates_it(tmp_path: Path) -> None:
     """Each operation the printer knows, compiled and compared with CasADi at random points."""
-    from codegen import sx_kernel as sk
+    from rbk_sym.codegen import sx_kernel as sk
 
     x = ca.SX.sym("x", 2)
     a, b = x[0], x[1]
@@ -286,7 +289,7 @@ def test_sx_kernel_prints_every_operation_as_casadi_evaluates_it(tmp_path: Path)
 
 
 def test_an_operation_without_a_c_form_is_named() -> None:
-    from codegen.sx_kernel import sx_kernel
+    from rbk_sym.codegen.sx_kernel import sx_kernel
 
     x = ca.SX.sym("x")
     with pytest.raises(ValueError, match="operation"):

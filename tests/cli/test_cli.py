@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from conftest import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB
+import pytest
+from support import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB
 
 from rbk_sym.cli import main
 
@@ -81,6 +82,7 @@ def test_show_json_has_the_model_terms(capsys) -> None:  # type: ignore[no-untyp
     assert d["xdot"][6:] == d["nudot"]
 
 
+@pytest.mark.slow
 def test_simulate_json_csv_and_plot(tmp_path: Path) -> None:
     csv, png = tmp_path / "run.csv", tmp_path / "run.png"
     r = subprocess.run(
@@ -103,6 +105,7 @@ def test_simulate_free_body_conserves_energy(capsys) -> None:  # type: ignore[no
     assert abs(d["kinetic_energy"][1] / d["kinetic_energy"][0] - 1) < 1e-8
 
 
+@pytest.mark.slow
 def test_simulate_bad_options() -> None:
     for argv in (["--T", "-1"], ["--dt", "0"], ["--vessel", "nowhere.toml"], ["--attitude", "rpy"]):
         r = subprocess.run(

@@ -11,14 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import with_current
+from support import with_current
 
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.marine.craft import Online
 
-FIXTURES = Path(__file__).resolve().parent / "fixtures" / "mss"
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "mss"
 
 
 def test_the_otters_inertia_is_otter_m_s() -> None:
@@ -184,6 +184,7 @@ def test_show_gives_remus100_m_s_nu_dot(capsys: pytest.CaptureFixture[str], tmp_
         )
 
 
+@pytest.mark.slow
 def test_a_60_s_run_of_remus100_ends_where_mss_s_does(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
     """60 s of MSS rk4.m (SIMremus100.m's integrator) and of ``simulate --integrator rk``.
 
@@ -224,6 +225,7 @@ def test_the_nps_auv_ii_is_npsauv_m_at_500_random_states() -> None:
     assert worst < 1e-9, worst
 
 
+@pytest.mark.slow
 def test_a_60_s_run_of_the_nps_auv_ii_ends_where_mss_s_does(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
     """rk4.m at 5 ms with the commands equal to the actual inputs (npsauv.m's lags then rest)."""
     ref = json.loads((FIXTURES / "npsauv_xdot.json").read_text())

@@ -58,6 +58,7 @@ def _close(a: object, b: object, what: str) -> None:
 
 
 @pytest.mark.parametrize("q", QUANTITIES, ids=lambda q: q.name)
+@pytest.mark.slow
 def test_every_catalogue_entry_agrees_on_four_backends(
     q: Quantity, rng: np.random.Generator, sym_f: dict, sx_f: dict, mx_f: dict
 ) -> None:

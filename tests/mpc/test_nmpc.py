@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
-
 import casadi as ca
 import numpy as np
 import pytest
@@ -56,6 +54,7 @@ def reference_runs() -> dict:
     return {s: run_closed_loop(CRAFT, s, 50) for s in ("ipopt", "rti")}
 
 
+@pytest.mark.slow
 def test_rti_cost_is_within_0_1_percent_of_converged_nmpc(reference_runs: dict) -> None:
     ipopt, rti = reference_runs["ipopt"].figures(), reference_runs["rti"].figures()
     rel = abs(rti["closed_loop_cost"] - ipopt["closed_loop_cost"]) / ipopt["closed_loop_cost"]
@@ -72,6 +71,7 @@ def test_rti_cost_is_within_0_1_percent_of_converged_nmpc(reference_runs: dict) 
     assert rti["iterations"]["max"] >= 1
 
 
+@pytest.mark.slow
 def test_fatrop_matches_ipopt() -> None:
     a = run_closed_loop(CRAFT, "ipopt", 8, benchmark_settings("ipopt", N=10))
     b = run_closed_loop(CRAFT, "fatrop", 8, benchmark_settings("fatrop", N=10))
@@ -79,6 +79,7 @@ def test_fatrop_matches_ipopt() -> None:
     assert b.figures()["max_bound_violation"] <= 1e-6
 
 
+@pytest.mark.slow
 def test_rti_reaches_the_target() -> None:
     """50 steps (5 s) are too few for any controller here (bang-bang minimum time is about
     5 s for the 11.2 m move at 2000 N); at 100 steps the goals hold."""
@@ -88,6 +89,7 @@ def test_rti_reaches_the_target() -> None:
     assert f["max_bound_violation"] <= 1e-6
 
 
+@pytest.mark.slow
 def test_rate_bounds_hold_in_closed_loop() -> None:
     du = 4000.0 * np.ones(6)  # N/s and N m/s
     for solver in ("ipopt", "rti"):
@@ -98,7 +100,7 @@ def test_rate_bounds_hold_in_closed_loop() -> None:
             u, _ = ctrl.solve(x, BENCHMARK["reference"], u_prev)
             assert np.all(np.abs(u - u_prev) <= du * 0.1 * (1 + 1e-6) + 1e-6), solver
             assert np.all(np.abs(u) <= U_MAX + 1e-6)
-            x = np.asarray(ctrl.ocp.F(x, u, ctrl.ocp.theta0)).ravel()
+            x = np.asarray(ctrl.ocp.model.F(x, u, ctrl.ocp.model.theta0)).ravel()
             u_prev = u
 
 
@@ -158,6 +160,7 @@ def _rti_pair(**kw):  # type: ignore[no-untyped-def]
      {"jit": False}],
     ids=["input-bounds", "rate-bounds", "state-bounds", "no-jit"],
 )  # fmt: skip
+@pytest.mark.slow
 def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
     """The same RTI iterates, closed loop, whichever way HPIPM is called."""
     direct, conic = _rti_pair(**kw)
@@ -167,7 +170,7 @@ def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
         u_c, info_c = conic.solve(x, BENCHMARK["reference"], u_prev)
         np.testing.assert_allclose(u_d, u_c, rtol=0, atol=1e-5 * 2000)
         assert info_d.success and abs(info_d.cost - info_c.cost) <= 1e-6 * abs(info_c.cost)
-        x = np.asarray(direct.ocp.F(x, u_d, direct.ocp.theta0)).ravel()
+        x = np.asarray(direct.ocp.model.F(x, u_d, direct.ocp.model.theta0)).ravel()
         u_prev = u_d
     if "x_min" in kw:
         plan = direct.last_plan[: 10 * 18].reshape(10, 18)
@@ -226,7 +229,7 @@ def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
         HpipmOcpQp([1, 1], [1, 0], [0, 0], [[0], []], [[1], []])
 
 
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="no C compiler")
+@pytest.mark.needs_cc
 def test_compiled_function_writes_into_its_buffers() -> None:
     from rbk_sym.backend.compiled import CompiledFunction
 
@@ -251,6 +254,7 @@ def test_compiled_function_writes_into_its_buffers() -> None:
         CompiledFunction(f, [xs, ys], [o1, np.zeros(8)])
 
 
+@pytest.mark.slow
 def test_a_heading_change_goes_the_short_way() -> None:
     """From psi = 3.0 to -3.0 rad: 0.28 rad the short way round, not 6 rad the long way."""
     ctrl = NMPC(SS, benchmark_settings("rti"))

@@ -13,7 +13,7 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from codegen.printer import RbkPrinter
+from rbk_sym.codegen.printer import RbkPrinter
 
 a, b, c = sp.symbols("a b c")
 VALUES = {"a": 1.3, "b": 0.7, "c": -1.9}

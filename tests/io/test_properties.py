@@ -149,6 +149,7 @@ def _mutate(text: str, how: str, k: int) -> str:
 
 @SETTINGS
 @given(how=st.sampled_from(MUTATIONS), k=st.integers(0, 10**6))
+@pytest.mark.slow
 def test_any_log_identifies_or_is_refused_without_partial_output(
     how: str, k: int, good_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-import codegen.tree as tree
-from codegen.project import generate_files
-from codegen.tree import MANIFEST, write_tree
+import rbk_sym.codegen.tree as tree
 from rbk_sym import load_vessel
+from rbk_sym.codegen.project import generate_files
+from rbk_sym.codegen.tree import MANIFEST, write_tree
 
 
 def _tree(d: Path) -> dict[str, bytes]:
@@ -46,6 +46,7 @@ def _no_leftovers(out: Path) -> bool:
     ]
 
 
+@pytest.mark.slow
 def test_links_in_the_tree_are_never_followed(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
     a, b = two_vessels
     out, victim, elsewhere = tmp_path / "gen", tmp_path / "victim", tmp_path / "elsewhere"
@@ -123,6 +124,7 @@ def test_an_interrupted_replace_leaves_one_whole_tree(
     assert _no_leftovers(out)
 
 
+@pytest.mark.slow
 def test_concurrent_runs_are_serialized(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
     a, b = two_vessels
     out = tmp_path / "gen"
@@ -149,6 +151,7 @@ def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str
                           text=True, check=False, cwd=cwd)  # fmt: skip
 
 
+@pytest.mark.slow
 def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
     out = tmp_path / "gen"
     cmd = [sys.executable, "-m", "rbk_sym", "generate", "--prefix", "rbk_v", "--out", str(out)]
@@ -166,9 +169,12 @@ def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
     assert any(got == {k: v.encode() for k, v in r.items()} for r in runs)
 
 
+@pytest.mark.slow
 def test_outputs_never_overwrite_inputs(tmp_path: Path) -> None:
     v = tmp_path / "v.toml"
-    v.write_text((Path(__file__).parent.parent / "rbk_sym" / "vessels" / "otter.toml").read_text())
+    v.write_text(
+        (Path(__file__).resolve().parents[2] / "rbk_sym" / "vessels" / "otter.toml").read_text()
+    )
     before = v.read_bytes()
     for args in (
         ["simulate", "--vessel", str(v), "--csv", str(v), "--T", "1"],
@@ -189,6 +195,7 @@ def test_outputs_never_overwrite_inputs(tmp_path: Path) -> None:
     assert log.read_bytes() == data and v.read_bytes() == before
 
 
+@pytest.mark.slow
 def test_foreign_directories_are_refused(tmp_path: Path) -> None:
     foreign = tmp_path / "home"
     foreign.mkdir()
@@ -201,6 +208,7 @@ def test_foreign_directories_are_refused(tmp_path: Path) -> None:
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_files_keep_the_umask(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     plot, csv = tmp_path / "s.png", tmp_path / "s.csv"

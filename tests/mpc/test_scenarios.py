@@ -15,6 +15,7 @@ from rbk_sym.mpc.scenario import default_scenario
 
 
 @pytest.mark.parametrize("name", SHIPPED_VESSELS)
+@pytest.mark.slow
 def test_the_default_scenario_is_reached_by_every_solver(name: str) -> None:
     vessel = load_vessel(name)
     sc = default_scenario(vessel)
@@ -54,6 +55,7 @@ heading_deg = 2.0
 @pytest.mark.parametrize(
     ("thrust_min", "solvers"), [(-1000.0, ("rti", "ipopt")), (0.0, ("ipopt",))]
 )
+@pytest.mark.slow
 def test_an_azimuth_thruster_moves_a_craft_sideways(thrust_min: float, solvers: tuple[str, ...]) -> None:  # fmt: skip
     """5 m sideways with an aft azimuth and a bow tunnel: the angle turns within its rate.
 

@@ -15,18 +15,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+import fmpy
 import numpy as np
 import pytest
-from conftest import with_current
+from fmpy.validation import validate_fmu
+from support import with_current
 
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
 
-fmpy = pytest.importorskip("fmpy")
-from fmpy.validation import validate_fmu  # noqa: E402
-
-pytestmark = pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None,
-                                reason="no C compiler")  # fmt: skip
+pytestmark = [pytest.mark.needs_cc, pytest.mark.needs_fmpy]
 STATES = [f"eta.{n}" for n in ("x", "y", "z", "phi", "theta", "psi")] + [
     f"nu.{n}" for n in ("u", "v", "w", "p", "q", "r")
 ]
@@ -45,6 +43,7 @@ def _fmi(path: Path) -> str:
 
 
 @pytest.mark.parametrize(("name", "fmi"), [("example", "2"), ("remus100", "2"), ("remus100", "3")])
+@pytest.mark.slow
 def test_every_kind_of_input_validates(name: str, fmi: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     out = tmp_path / f"{name}.fmu"
     assert main(["fmu", "--vessel", name, "--fmi", fmi, "--out", str(out), "--json"]) == 0
@@ -59,6 +58,7 @@ def test_every_kind_of_input_validates(name: str, fmi: str, tmp_path: Path, caps
     assert all(v.unit for v in md.modelVariables), "every variable has a unit"
 
 
+@pytest.mark.slow
 def test_the_otter_fmu_validates_and_is_deterministic(otter_fmu: Path, tmp_path: Path) -> None:
     assert validate_fmu(str(otter_fmu)) == []
     again = tmp_path / "again.fmu"
@@ -70,7 +70,7 @@ def test_the_archive_has_the_layout_of_its_fmi_version(otter_fmu: Path) -> None:
     """binaries/linux64 (2.0) or x86_64-linux (3.0); 3.0: time, derivatives by value reference."""
     import zipfile
 
-    from codegen.fmu import platform_dir
+    from rbk_sym.codegen.fmu import platform_dir
 
     fmi = _fmi(otter_fmu)
     assert platform_dir(fmi) == (fmpy.platform_tuple if fmi == "3" else fmpy.platform)
@@ -184,11 +184,11 @@ def _toolbox(tool: str, *args: str, cwd: Path) -> str:
     return r.stdout + r.stderr
 
 
+@pytest.mark.needs_fmpy(modules=("fmu_manipulation_toolbox",))
 def test_a_second_importer_checks_and_runs_the_fmu(otter_fmu: Path, tmp_path: Path, reference: np.ndarray) -> None:  # fmt: skip
     """The FMU Manipulation Toolbox: its conformity and semantic checks, then a container FMU
     whose C runtime (not FMPy) instantiates ours, sets the parameters and steps it: FMPy only
     drives the container. Its trajectory is ours to 1e-6 m over 60 s."""
-    pytest.importorskip("fmu_manipulation_toolbox")
     fmi = _fmi(otter_fmu)
     shutil.copy(otter_fmu, tmp_path / "otter.fmu")
     out = _toolbox("fmutool", "-input", "otter.fmu", "-check", cwd=tmp_path)
@@ -241,18 +241,17 @@ print("ok")
 """
 
 
+@pytest.mark.slow
 def test_the_fmu_runs_clean_under_address_and_undefined_sanitizers(otter_fmu: Path, tmp_path: Path) -> None:  # fmt: skip
     """Its sources rebuilt with -fsanitize=address,undefined, then simulated (both interfaces),
     refused bad value references and freed, in a Python with the sanitizer runtimes preloaded."""
     import os
     import zipfile
 
-    from codegen.fmu import platform_dir
     from rbk_sym.cli.fmu import CFLAGS
+    from rbk_sym.codegen.fmu import platform_dir
 
-    cc = shutil.which("gcc")
-    if cc is None:
-        pytest.skip("gcc is needed for its sanitizer runtimes")
+    cc = shutil.which("gcc") or "gcc"
     libs = [subprocess.run([cc, f"-print-file-name={n}"], capture_output=True, text=True,
                            check=True).stdout.strip() for n in ("libasan.so", "libubsan.so")]  # fmt: skip
     if not all(Path(p).is_absolute() for p in libs):
