@@ -6,10 +6,10 @@ codegen of the naive matrix form (and SymForce's, when a SymForce Python is give
 The chapter's example vessel (products of inertia zero). Functions compared:
 
 - ``C_RB(nu) nu`` parametric in p: ``rbk_coriolis`` vs ``(H^T C_RB^CG H)(p, nu) nu``;
-- ``nu_dot`` vessel-specialized: ``rbk_example_nudot`` vs ``solve(M_RB, tau - C_RB(nu) nu)``;
-- ``d nu_dot / d nu`` vessel-specialized: ``rbk_example_nudot_jac`` vs CasADi's jacobian;
-- ``nu_dot`` parametric: ``rbk_nudot`` vs ``solve(M_RB(p), tau - C_RB(p, nu) nu)``;
-- the regressor ``Y(nu, nu_dot)``: ``rbk_regressor`` vs CasADi's ``jacobian`` of the same
+- ``nu_dot`` vessel-specialized: ``rbk_example_nudot_RB`` vs ``solve(M_RB, tau - C_RB(nu) nu)``;
+- ``d nu_dot / d nu`` vessel-specialized: ``rbk_example_nudot_RB_jac`` vs CasADi's jacobian;
+- ``nu_dot`` parametric: ``rbk_nudot_RB`` vs ``solve(M_RB(p), tau - C_RB(p, nu) nu)``;
+- the regressor ``Y(nu, nu_dot)``: ``rbk_regressor_RB`` vs CasADi's ``jacobian`` of the same
   ``M_RB(pi) nu_dot + C_RB(nu) nu`` with respect to ``pi`` (the harness passes its
   ``tau`` array as ``nu_dot``).
 
@@ -45,10 +45,17 @@ from rbk_sym.rigid.regressor import regressor, tau_RB_pi  # noqa: E402
 #: 0.12 in a venv of its own); shown in parentheses when SymForce is not measured in this run.
 ROWS = [
     ("C_RB(nu) nu, parametric", "rbk_coriolis", "cas_coriolis", 72, 126, 144),
-    ("nu_dot, vessel-specialized", "rbk_example_nudot", "cas_nudot_v", 58, 116, 126),
-    ("d nu_dot/d nu, vessel-specialized", "rbk_example_nudot_jac", "cas_nudot_jac_v", 30, 46, 317),
-    ("nu_dot, parametric (goal < 170)", "rbk_nudot", "cas_nudot_p", None, None, None),
-    ("regressor Y(nu, nu_dot), 6x10", "rbk_regressor", "cas_regressor", None, 48, None),
+    ("nu_dot, vessel-specialized", "rbk_example_nudot_RB", "cas_nudot_v", 58, 116, 126),
+    (
+        "d nu_dot/d nu, vessel-specialized",
+        "rbk_example_nudot_RB_jac",
+        "cas_nudot_jac_v",
+        30,
+        46,
+        317,
+    ),
+    ("nu_dot, parametric (goal < 170)", "rbk_nudot_RB", "cas_nudot_p", None, None, None),
+    ("regressor Y(nu, nu_dot), 6x10", "rbk_regressor_RB", "cas_regressor", None, 48, None),
 ]
 
 
@@ -107,7 +114,7 @@ int main(int argc, char** argv) {
   double* res[2] = {out, out2};
   fn_t f = find(name);
   int parametric = strstr(name, "_p") != 0 || strcmp(name, "rbk_coriolis") == 0 ||
-                   strcmp(name, "cas_coriolis") == 0 || strcmp(name, "rbk_nudot") == 0;
+                   strcmp(name, "cas_coriolis") == 0 || strcmp(name, "rbk_nudot_RB") == 0;
   struct timespec t0, t1;
   long i;
   if (!f) return 2;

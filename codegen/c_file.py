@@ -12,13 +12,12 @@ column-major, as in CasADi.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
-from rbk_sym.codegen.printer import Kernel, make_kernel
 from rbk_sym.codegen.routines import Routine
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 
-__all__ = ["comment_safe", "render_header", "render_source"]
+__all__ = ["comment_safe", "kernel_files", "render_header", "render_source"]
 
 _PRELUDE = """#ifndef casadi_real
 #define casadi_real double
@@ -101,13 +100,6 @@ def _abi_decls(n: str) -> list[str]:
     ]
 
 
-def _kernel(r: Routine) -> Kernel:
-    return make_kernel(
-        [(a.name, e) for a, e in zip(r.outputs, r.exprs, strict=True)],
-        [(a.name, s) for a, s in zip(r.inputs, r.in_syms, strict=True)],
-    )
-
-
 def _switch(items: Sequence[str], fmt: str, default: str) -> list[str]:
     lines = ["  switch (i) {"]
     lines += [f"    case {k}: return {fmt.format(x)};" for k, x in enumerate(items)]
@@ -116,7 +108,7 @@ def _switch(items: Sequence[str], fmt: str, default: str) -> list[str]:
 
 
 def _routine_source(r: Routine) -> tuple[list[str], int]:
-    k = _kernel(r)
+    k = r.kernel()
     n = r.name
     out = [f"/* {n}: {r.doc} ({k.flops} flops) */", f"{_eval_sig(r)} {{"]
     out += [f"  {ln}" for ln in k.lines]
@@ -192,3 +184,38 @@ def render_source(
     libm = any(f"{fn}(" in text for fn in ("sin", "cos", "fabs", "sqrt"))
     head = [_banner(what, command)] + (["#include <math.h>", ""] if libm else [])
     return "\n".join([*head, f'#include "{header}"', "", text]), flops
+
+
+def kernel_files(
+    base: str,
+    doc: str,
+    command: str,
+    routines: Sequence[Routine],
+    *,
+    out_prefix: str = "",
+    dense: bool = False,
+    c_name: Callable[[Routine], str] | None = None,
+) -> dict[str, str]:
+    """``<base>.h`` and ``<base>.c``: each routine as a plain C99 function, no CasADi ABI.
+
+    ``void <name>(const double *<in>..., double *<out_prefix><out>...)``, arrays column-major;
+    ``c_name`` names the C function of a routine (default: the routine's name); ``dense``
+    writes every output in full. The frame of the MEX core and the FMU's model.
+    """
+    name = c_name or (lambda r: r.name)
+    decl, defs = [], []
+    for r in routines:
+        sig = ", ".join(
+            [f"const double *{a.name}" for a in r.inputs]
+            + [f"double *{out_prefix}{a.name}" for a in r.outputs]
+        )
+        k = r.kernel(out_prefix, dense=dense)
+        decl.append(f"/* {r.name}: {comment_safe(r.doc)} ({k.flops} flops). */")
+        decl.append(f"void {name(r)}({sig});")
+        body = "\n".join("    " + ln for ln in k.lines)
+        defs.append(f"void {name(r)}({sig}) {{\n{body}\n}}\n")
+    guard = f"{base.upper()}_H"
+    pre = preamble(doc, command, notes=(COLUMN_MAJOR,)).rstrip("\n")
+    h = "\n".join([pre, f"#ifndef {guard}", f"#define {guard}", "", *decl, "", "#endif", ""])
+    c = "\n".join([pre, f'#include "{base}.h"', "", "#include <math.h>", "", *defs])
+    return {f"{base}.h": h, f"{base}.c": c}

@@ -17,9 +17,9 @@ import zipfile
 from importlib import resources
 from pathlib import Path
 
-import casadi as ca
 import numpy as np
 
+from rbk_sym.codegen.c_file import kernel_files
 from rbk_sym.codegen.fmu_description import (
     NX,
     VR_DER,
@@ -30,7 +30,8 @@ from rbk_sym.codegen.fmu_description import (
     variables,
 )
 from rbk_sym.codegen.printer import float_literal
-from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.codegen.routines import sx_routines
+from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
@@ -83,30 +84,14 @@ def _c_doubles(v: list[float]) -> str:
 
 
 def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
+    """``<ident>_model.h``/``.c``: the catalogue's target ``fmu`` (``f`` and ``f_jac``, dense)."""
     acts = vessel.actuators
     ss = vessel.model.state_space("SX", params=("current",), actuators=acts)
-    x, u, th = ca.SX.sym("x", 12), ca.SX.sym("u", ss.n_u), ca.SX.sym("theta", 2)
-    f = ss.f(x, u, th)
-    k_f = sx_kernel(ca.Function("f", [x, u, th], [f]), ["x", "u", "theta"], ["f"])
-    jac = ca.Function("f_jac", [x, u, th], [f, ca.jacobian(f, x), ca.jacobian(f, u)])
-    k_j = sx_kernel(jac, ["x", "u", "theta"], ["f", "jx", "ju"])
+    model = Model(vessel.body, vessel.model, acts, ss)
+    routines = sx_routines("fmu", model, lambda q: f"{ident}_{q.name}")
     doc = (f"The model of the {ident} FMU: x_dot = f(x, u, theta), x = [eta; nu] (Euler), "
            f"u = [{', '.join(ss.input_names)}], theta = [current speed m/s, direction rad].")  # fmt: skip
-    sig = "const double *x, const double *u, const double *theta"
-    h = "\n".join([
-        preamble(doc, command).rstrip("\n"), f"#ifndef {ident.upper()}_MODEL_H",
-        f"#define {ident.upper()}_MODEL_H", "",
-        f"/* x_dot ({k_f.flops} flops). */", f"void {ident}_f({sig}, double *f);",
-        "/* x_dot and its dense Jacobians d f/d x (12x12) and d f/d u (12 x nu), column-major. */",
-        f"void {ident}_f_jac({sig}, double *f, double *jx, double *ju);", "", "#endif", "",
-    ])  # fmt: skip
-    body = lambda k: "\n".join("    " + ln for ln in k.lines)  # noqa: E731
-    c = "\n".join([
-        preamble(doc, command).rstrip("\n"), f'#include "{ident}_model.h"', "",
-        "#include <math.h>", "", f"void {ident}_f({sig}, double *f) {{", body(k_f), "}", "",
-        f"void {ident}_f_jac({sig}, double *f, double *jx, double *ju) {{", body(k_j), "}", "",
-    ])  # fmt: skip
-    return {f"{ident}_model.h": h, f"{ident}_model.c": c}
+    return kernel_files(f"{ident}_model", doc, command, routines, dense=True)
 
 
 def _build_description(ident: str) -> str:

@@ -1,6 +1,7 @@
 """C MEX functions for MATLAB and GNU Octave (one MEX API), with a ``build.m`` and m-file help.
 
-Each function is a CasADi SX function printed by :mod:`rbk_sym.codegen.sx_kernel` into
+Each function is an entry of the catalogue (target ``mex`` of :mod:`rbk_sym.functions`), a
+routine of CasADi SX printed by :mod:`rbk_sym.codegen.sx_kernel` into
 ``<prefix>_core.c`` (plain C99, callable without MATLAB), and a MEX gateway that checks its
 arguments (real, non-sparse double arrays of the right size, MATLAB-style error identifiers
 ``rbk:<function>:<argument>``) and returns column vectors and matrices, column-major as MATLAB
@@ -10,151 +11,88 @@ with MSS's signatures, for MSS code to call unchanged (put ``mss/`` on the path)
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass
 
-import casadi as ca
-
-from rbk_sym.backend import backend_for
-from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.codegen.c_file import comment_safe, kernel_files
+from rbk_sym.codegen.routines import Routine, sx_routines
+from rbk_sym.functions import Arg, Model, Quantity, select
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.vessel import Vessel
-from rbk_sym.marine.kinematics import Rzyx
-from rbk_sym.rigid.body import RigidBody
-from rbk_sym.rigid.mss import m2c, rbody
 
 __all__ = ["MexFunction", "mex_files", "mex_functions"]
 
 
 @dataclass(frozen=True)
-class Arg:
-    """An argument: its name, its number of entries and its MATLAB shape (rows, cols)."""
-
-    name: str
-    n: int
-    shape: tuple[int, int]
-
-
-@dataclass(frozen=True)
 class MexFunction:
-    """One MEX function: its SX kernel, arguments, help text and defaults of trailing inputs."""
+    """One MEX function: its routine (the catalogue's entry as CasADi SX), help and folder."""
 
-    name: str
-    fn: ca.Function
-    ins: tuple[Arg, ...]
-    outs: tuple[Arg, ...]
+    routine: Routine
     help: str
-    #: Trailing inputs that may be left out, and their value (zeros)
-    optional: int = 0
     folder: str = ""
 
+    @property
+    def name(self) -> str:
+        """The MEX function's name (its file's)."""
+        return self.routine.name
 
-def _v(n: int) -> tuple[int, int]:
-    return (n, 1)
+    @property
+    def ins(self) -> tuple[Arg, ...]:
+        """Its inputs, in order."""
+        return self.routine.inputs
 
+    @property
+    def outs(self) -> tuple[Arg, ...]:
+        """Its outputs, in order."""
+        return self.routine.outputs
 
-def _vessel_functions(vessel: Vessel, P: str) -> list[MexFunction]:
-    craft = vessel.model
-    acts = vessel.actuators
-    ss = craft.state_space("SX", actuators=acts)
-    ss_tau = craft.state_space("SX")
-    nu, tau, eta = ca.SX.sym("nu", 6), ca.SX.sym("tau", 6), ca.SX.sym("eta", 6)
-    b = backend_for(nu)
-    nud = craft.nudot(b, eta[:3], Rzyx(eta[3], eta[4], eta[5]), nu, tau)
-    x, u, U = ca.SX.sym("x", 12), ca.SX.sym("u", ss.n_u), ca.SX.sym("U")
-    x0 = ca.vertcat(ca.DM.zeros(6), U, ca.DM.zeros(5))
-    f0 = ss_tau.f(x0, ca.DM.zeros(6))
-    A = ca.jacobian(ss_tau.f(x, tau), x)
-    Bt = ca.jacobian(ss_tau.f(x, tau), tau)
-    sub = lambda e: ca.substitute([e], [x, tau], [x0, ca.DM.zeros(6)])[0]  # noqa: E731
-    tau0 = -ca.DM(craft.M()) @ f0[6:]  # nu_dot = M^-1 (tau - F) + ...: affine in tau
-    names = ", ".join(ss.input_names)
-    return [
-        MexFunction(f"{P}_nudot", ca.Function("nudot", [nu, tau, eta], [nud]),
-                    (Arg("nu", 6, _v(6)), Arg("tau", 6, _v(6)), Arg("eta", 6, _v(6))),
-                    (Arg("nudot", 6, _v(6)),),
-                    f"NUDOT = {P.upper()}_NUDOT(NU, TAU, ETA) is nu_dot (6x1: m/s^2, rad/s^2, in {{b}}) of\n"
-                    f"vessel {vessel.name} at the velocity NU = [u v w p q r] (m/s, rad/s), the\n"
-                    "generalized force TAU = [X Y Z K M N] (N, N m) and the pose\n"
-                    "ETA = [x y z phi theta psi] (m, rad; default zeros), the full model\n"
-                    "M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau with its current.", optional=1),
-        MexFunction(f"{P}_xdot", ca.Function("xdot", [x, u], [ss.f(x, u)]),
-                    (Arg("x", 12, _v(12)), Arg("u", ss.n_u, _v(ss.n_u))), (Arg("xdot", 12, _v(12)),),
-                    f"XDOT = {P.upper()}_XDOT(X, U) is x_dot (12x1) of vessel {vessel.name}, X = [eta; nu]\n"
-                    f"(Euler angles, m, rad, m/s, rad/s), U = [{names}]."),
-        MexFunction(f"{P}_linss", ca.Function("linss", [U], [sub(A), sub(Bt), tau0]),
-                    (Arg("U", 1, (1, 1)),),
-                    (Arg("A", 144, (12, 12)), Arg("B", 72, (12, 6)), Arg("tau0", 6, _v(6))),
-                    f"[A, B, TAU0] = {P.upper()}_LINSS(U) linearizes vessel {vessel.name} about eta = 0,\n"
-                    "nu = [U 0 0 0 0 0] (m/s): x_dot = A (x - x0) + B (tau - TAU0) + [J nu0; 0],\n"
-                    "x = [eta; nu], tau the generalized force; TAU0 holds the trim."),
-    ]  # fmt: skip
+    @property
+    def optional(self) -> int:
+        """Trailing inputs that may be left out (zeros)."""
+        return self.routine.optional
 
 
-def _body_functions(P: str) -> list[MexFunction]:
-    p, nu = ca.SX.sym("p", 10), ca.SX.sym("nu", 6)
-    body = RigidBody.from_p(p)
-    return [
-        MexFunction(f"{P}_M_RB", ca.Function("M_RB", [p], [body.M_RB()]), (Arg("p", 10, _v(10)),),
-                    (Arg("M_RB", 36, (6, 6)),),
-                    f"M = {P.upper()}_M_RB(P) is the rigid-body mass matrix (3.44) about the CO, P =\n"
-                    "[m xg yg zg Ix Iy Iz Ixy Ixz Iyz] (kg, m, kg m^2 about the CG)."),
-        MexFunction(f"{P}_C_RB", ca.Function("C_RB", [p, nu], [body.C_RB_lagrangian(nu)]),
-                    (Arg("p", 10, _v(10)), Arg("nu", 6, _v(6))), (Arg("C_RB", 36, (6, 6)),),
-                    f"C = {P.upper()}_C_RB(P, NU) is C_RB(nu) of Theorem 3.2 (what MSS m2c(M_RB, nu)\n"
-                    "returns), P as for M_RB, NU = [u v w p q r]."),
-    ]  # fmt: skip
-
-
-def _mss_functions() -> list[MexFunction]:
-    M6, nu6, M3, nu3 = (ca.SX.sym(n, k) for n, k in (("M", 36), ("nu", 6), ("M", 9), ("nu", 3)))
-    m, R44, R55, R66 = (ca.SX.sym(n) for n in ("m", "R44", "R55", "R66"))
-    nu2, r_bg = ca.SX.sym("nu2", 3), ca.SX.sym("r_bg", 3)
-    MRB, CRB = rbody(m, R44, R55, R66, nu2, r_bg)
-    return [
-        MexFunction("m2c", ca.Function("m2c6", [M6, nu6], [m2c(ca.reshape(M6, 6, 6), nu6)]),
-                    (Arg("M", 36, (6, 6)), Arg("nu", 6, _v(6))), (Arg("C", 36, (6, 6)),),
-                    "C = M2C(M, NU) is MSS's m2c: the Coriolis-centripetal matrix of the inertia M\n"
-                    "(6x6, NU 6x1; or 3x3 with NU = [u v r], MSS's 3-DOF form).", folder="mss"),
-        MexFunction("m2c3", ca.Function("m2c3", [M3, nu3], [m2c(ca.reshape(M3, 3, 3), nu3)]),
-                    (Arg("M", 9, (3, 3)), Arg("nu", 3, _v(3))), (Arg("C", 9, (3, 3)),),
-                    "(the 3-DOF case of m2c)", folder="mss"),
-        MexFunction("rbody", ca.Function("rbody", [m, R44, R55, R66, nu2, r_bg], [MRB, CRB]),
-                    (Arg("m", 1, (1, 1)), Arg("R44", 1, (1, 1)), Arg("R55", 1, (1, 1)),
-                     Arg("R66", 1, (1, 1)), Arg("nu2", 3, _v(3)), Arg("r_bg", 3, _v(3))),
-                    (Arg("MRB", 36, (6, 6)), Arg("CRB", 36, (6, 6))),
-                    "[MRB, CRB] = RBODY(M, R44, R55, R66, NU2, R_BG) is MSS's rbody: the rigid-body\n"
-                    "matrices of mass M (kg) with radii of gyration R44, R55, R66 (m) about the CG,\n"
-                    "angular velocity NU2 = [p q r] (rad/s) and the CG R_BG from the CO (m);\n"
-                    "CRB = H' C_CG H.", folder="mss"),
-    ]  # fmt: skip
+def _help_text(r: Routine, vessel: str) -> str:
+    """The m-file help: the call, the equation, then each argument with its units."""
+    outs = ", ".join(a.name.upper() for a in r.outputs)
+    call = f"{r.name.upper()}({', '.join(a.name.upper() for a in r.inputs)})"
+    head = f"[{outs}] = {call}" if len(r.outputs) > 1 else f"{outs} = {call}"
+    lines = [f"{head} (vessel {vessel}):", *textwrap.wrap(r.doc, 76)]
+    for a, kind in [(a, "in ") for a in r.inputs] + [(a, "out") for a in r.outputs]:
+        lines.append(f"  {kind} {a.name.upper()} ({a.rows}x{a.cols}): {a.doc}")
+    if r.optional:
+        lines.append(f"The last {r.optional} input(s) may be left out (zeros).")
+    return "\n".join(lines)
 
 
 def mex_functions(vessel: Vessel, P: str) -> list[MexFunction]:
-    """Every function ``rbk-sym mex`` writes, in order."""
-    return [*_vessel_functions(vessel, P), *_body_functions(P), *_mss_functions()]
+    """Every function ``rbk-sym mex`` writes, in catalogue order (target ``mex``).
+
+    The vessel's and the rigid body's carry the prefix (the rigid body's are parametric in
+    ``p``); MSS's keep MSS's names and go to ``mss/``.
+    """
+    model = Model(vessel.body, vessel.model, vessel.actuators)
+
+    def name(q: Quantity) -> str:
+        return q.name if q.scope == "mss" else f"{P}_{q.name}"
+
+    out = []
+    for r, q in zip(sx_routines("mex", model, name), select("mex", model), strict=True):
+        folder = "mss" if q.scope == "mss" else ""
+        out.append(MexFunction(r, _help_text(r, comment_safe(vessel.name)), folder))
+    return out
 
 
 def _core_name(f: MexFunction, P: str) -> str:
     return f"{f.name}_core" if f.name.startswith(P) else f"{P}_{f.name}_core"
 
 
-def _core(funcs: list[MexFunction], P: str, command: str) -> tuple[str, str]:
+def _core(funcs: list[MexFunction], P: str, command: str) -> dict[str, str]:
     doc = f"The functions of the {P} MEX files as plain C99 (column-major arrays)."
-    decl, defs = [], []
-    for f in funcs:
-        cname = _core_name(f, P)
-        sig = ", ".join(
-            [f"const double *{a.name}" for a in f.ins] + [f"double *out_{a.name}" for a in f.outs]
-        )
-        k = sx_kernel(f.fn, [a.name for a in f.ins], [f"out_{a.name}" for a in f.outs])
-        decl.append(f"/* {f.name} ({k.flops} flops). */\nvoid {cname}({sig});")
-        defs.append(f"void {cname}({sig}) {{\n" + "\n".join("    " + ln for ln in k.lines) + "\n}")
-    guard = f"{P.upper()}_CORE_H"
-    h = "\n".join([preamble(doc, command).rstrip("\n"), f"#ifndef {guard}", f"#define {guard}", "",
-                   *decl, "", "#endif", ""])  # fmt: skip
-    c = "\n".join([preamble(doc, command).rstrip("\n"), f'#include "{P}_core.h"', "",
-                   "#include <math.h>", "", *defs, ""])  # fmt: skip
-    return h, c
+    names = {f.routine.name: _core_name(f, P) for f in funcs}
+    routines = [f.routine for f in funcs]
+    return kernel_files(f"{P}_core", doc, command, routines, out_prefix="out_",
+                        c_name=lambda r: names[r.name])  # fmt: skip
 
 
 _CHECK = """static const double *arg(const mxArray *a, mwSize n, mwSize rows, const char *fn, const char *name) {
@@ -181,7 +119,7 @@ def _gateway(f: MexFunction, P: str, command: str) -> str:
              "#include <stdio.h>", "#include <string.h>", '#include "mex.h"',
              f'#include "{P}_core.h"', "", _CHECK,
              "void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {",
-             *([f"    static const double zeros[{max(a.n for a in f.ins)}] = {{0.0}};"] if n_opt else []),
+             *([f"    static const double zeros[{max(a.size for a in f.ins)}] = {{0.0}};"] if n_opt else []),
              "    int j, n_out = nlhs > 1 ? nlhs : 1;",
              f"    if (nrhs < {n_in - n_opt} || nrhs > {n_in})",
              f'        mexErrMsgIdAndTxt("rbk:{f.name}:nargin", "expected {n_in - n_opt}'
@@ -195,17 +133,17 @@ def _gateway(f: MexFunction, P: str, command: str) -> str:
                   f"        {P}_m2c3_core(M, nu, mxGetPr(plhs[0]));", "        return;", "    }"]  # fmt: skip
     args = []
     for i, a in enumerate(f.ins):
-        take = f'arg(prhs[{i}], {a.n}, {a.shape[0]}, "{f.name}", "{a.name}")'
+        take = f'arg(prhs[{i}], {a.size}, {a.rows}, "{f.name}", "{a.name}")'
         if i >= n_in - n_opt:
             take = f"nrhs > {i} ? {take} : zeros"
         lines.append(f"    const double *in_{a.name} = {take};")
         args.append(f"in_{a.name}")
     for a in f.outs:  # computed here, then the outputs asked for (at least one) are made
-        lines.append(f"    double out_{a.name}[{a.n}];")
+        lines.append(f"    double out_{a.name}[{a.size}];")
     lines.append(f"    {_core_name(f, P)}({', '.join(args + [f'out_{a.name}' for a in f.outs])});")
     lines.append(f"    for (j = 0; j < n_out && j < {len(f.outs)}; j++) {{")
-    rows = ", ".join(str(a.shape[0]) for a in f.outs)
-    cols = ", ".join(str(a.shape[1]) for a in f.outs)
+    rows = ", ".join(str(a.rows) for a in f.outs)
+    cols = ", ".join(str(a.cols) for a in f.outs)
     ptrs = ", ".join(f"out_{a.name}" for a in f.outs)
     lines += [f"        static const mwSize rows[{len(f.outs)}] = {{{rows}}}, cols[{len(f.outs)}] = {{{cols}}};",
               f"        const double *src[{len(f.outs)}];",
@@ -251,8 +189,7 @@ end
 def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     """The files of ``rbk-sym mex``, by their path under the output folder."""
     funcs = mex_functions(vessel, P)
-    h, c = _core(funcs, P, command)
-    files = {f"{P}_core.h": h, f"{P}_core.c": c, "build.m": _build_m(funcs, P, command)}
+    files = {**_core(funcs, P, command), "build.m": _build_m(funcs, P, command)}
     for f in funcs:
         if f.name == "m2c3":
             continue

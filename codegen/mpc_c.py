@@ -22,7 +22,9 @@ import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe
 from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import Vessel
@@ -70,14 +72,11 @@ def _up64(n: int) -> int:
 
 def _model_files(o: Ocp, P: str, command: str) -> dict[str, str]:
     ss = o.model.ss
-    x, u, th = ca.SX.sym("x", o.dims.nx), ca.SX.sym("u", o.dims.n_u), ca.SX.sym("theta", o.dims.n_p)
-    f = ss.f(x, u, th) if o.dims.n_p else ss.f(x, u)
-    Jx, Ju = ca.jacobian(f, x), ca.jacobian(f, u)
-    fun_f = ca.Function("f", [x, u, th], [f])
-    fun_j = ca.Function("f_jac", [x, u, th], [f, Jx, Ju])
+    # the catalogue's target mpc_c: f and f_jac (its Jacobians' nonzeros only)
+    r_f, r_j = sx_routines("mpc_c", Model(ss=ss), lambda q: f"{P}_{q.name}")
+    Jx, Ju = r_j.exprs[1], r_j.exprs[2]
     cost = stage_cost(o)
-    k_f = sx_kernel(fun_f, ["x", "u", "theta"], ["f"])
-    k_j = sx_kernel(fun_j, ["x", "u", "theta"], ["f", "jx", "ju"], sparse=("jx", "ju"))
+    k_f, k_j = r_f.kernel(), r_j.kernel()
     k_c = sx_kernel(cost, ["z", "v", "r", "u_ref"], list(COST_OUT))
     PU = P.upper()
     xs, us = ", ".join(ss.state_names), ", ".join(ss.input_names)

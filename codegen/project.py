@@ -15,13 +15,8 @@ import shlex
 import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
-from rbk_sym.codegen.routines import (
-    DIFFERENTIABLE,
-    craft_routines,
-    jacobian_routine,
-    parametric_routines,
-    vessel_routines,
-)
+from rbk_sym.codegen.routines import library_routines, parametric_routines
+from rbk_sym.functions import Model
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
@@ -191,8 +186,7 @@ def generate_files(
     name = comment_safe(vessel.name)
     par = parametric_routines()
     lin = linearize(vessel.model, U)
-    ves = vessel_routines(prefix, vessel.body, U) + craft_routines(prefix, vessel.model, lin)
-    ves += [jacobian_routine(r) for r in ves if r.name in {f"{prefix}_{n}" for n in DIFFERENTIABLE}]
+    ves = library_routines(prefix, Model(vessel.body, vessel.model, vessel.actuators), U)
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
         "RBK_H",

@@ -1,42 +1,85 @@
-"""What is generated: each C function as a :class:`Routine` of SymPy matrices from ``rbk_sym``.
+"""What is generated: a :class:`Routine` per catalogue entry a target selects.
 
-The rigid-body functions are the catalogue's (:mod:`rbk_sym.functions`); the vessel's
-state-space model and regressor are added here.
+A routine is one function's arrays (:class:`~rbk_sym.functions.Arg`: names, shapes, units),
+the symbols of its inputs and its outputs as expressions: SymPy matrices, printed by
+:mod:`rbk_sym.codegen.printer` with CSE, or CasADi SX, printed by
+:mod:`rbk_sym.codegen.sx_kernel`. :meth:`Routine.kernel` picks the printer; every file frame
+(the CasADi-ABI library, the plain kernels of the MEX core, the FMU and the C controller)
+takes routines, so arguments are handled once.
 
-Two families: parametric in ``p`` (``rbk_*``) and specialized to one vessel (``<prefix>_*``,
-numbers folded in as exact rationals, then expanded). Matrices are column-major in C.
+The C library's two families: parametric in ``p`` (``rbk_*``) and specialized to one vessel
+(``<prefix>_*``: its numbers and ``--U`` folded in as exact rationals, then expanded).
+Matrices are column-major in C.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
+import casadi as ca
 import numpy as np
 import sympy as sp
 
-from rbk_sym.functions import ARGS, QUANTITIES, Arg, Quantity
-from rbk_sym.marine.craft import MarineCraft
-from rbk_sym.marine.linearize import CraftLinearModel
-from rbk_sym.marine.regressor import Structure, regressor_full
+from rbk_sym.codegen.printer import Kernel, make_kernel
+from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.functions import ARGS, Arg, Model, Quantity, select
 from rbk_sym.rigid.body import RigidBody
-from rbk_sym.rigid.regressor import PI_NAMES, regressor
 
-__all__ = ["Arg", "Routine", "craft_routines", "parametric_routines", "vessel_routines"]
+__all__ = [
+    "Arg",
+    "Routine",
+    "jacobian_routine",
+    "library_routines",
+    "parametric_routines",
+    "sx_routines",
+    "vessel_routines",
+]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Routine:
-    """A C function: its arrays, the SymPy symbols of each input, the SymPy outputs."""
+    """A C function: its arrays, the symbols of each input, its outputs (SymPy or CasADi SX).
+
+    ``optional``: trailing inputs a caller may leave out (zeros); ``sparse``: outputs written
+    as their nonzeros (in CasADi's order) by the SX printer.
+    """
 
     name: str
     doc: str
     inputs: tuple[Arg, ...]
     outputs: tuple[Arg, ...]
-    in_syms: tuple[sp.Matrix, ...]
-    exprs: tuple[sp.Matrix, ...]
+    in_syms: tuple[Any, ...]
+    exprs: tuple[Any, ...]
+    optional: int = 0
+    sparse: tuple[str, ...] = ()
+
+    @property
+    def is_sx(self) -> bool:
+        """True when the expressions are CasADi SX (else SymPy)."""
+        return any(isinstance(e, ca.SX) for e in self.exprs)
+
+    def function(self) -> ca.Function:
+        """The routine as a CasADi SX Function (inputs and outputs named as its arrays)."""
+        return ca.Function(self.name, list(self.in_syms), [ca.SX(e) for e in self.exprs],
+                           [a.name for a in self.inputs], [a.name for a in self.outputs])  # fmt: skip
+
+    def kernel(self, out_prefix: str = "", dense: bool = False) -> Kernel:
+        """C statements: inputs read from ``<input>[i]``, outputs written to ``<out_prefix><output>[i]``.
+
+        ``dense``: every output in full, also those the routine would write sparse.
+        """
+        outs = [f"{out_prefix}{a.name}" for a in self.outputs]
+        if self.is_sx:
+            sparse = [] if dense else [f"{out_prefix}{n}" for n in self.sparse]
+            return sx_kernel(self.function(), [a.name for a in self.inputs], outs, sparse)
+        return make_kernel(
+            [(n, sp.Matrix(e)) for n, e in zip(outs, self.exprs, strict=True)],
+            [(a.name, s) for a, s in zip(self.inputs, self.in_syms, strict=True)],
+        )
 
 
-#: The SymPy symbols of each input array.
+#: The SymPy symbols of each fixed-size input array.
 SYMBOLS: dict[str, sp.Matrix] = {
     "nu": sp.Matrix(sp.symbols("nu_0:6", real=True)),
     "nu_dot": sp.Matrix(sp.symbols("nud_0:6", real=True)),
@@ -45,23 +88,11 @@ SYMBOLS: dict[str, sp.Matrix] = {
     "x": sp.Matrix(sp.symbols("x_0:12", real=True)),
     "eta": sp.Matrix(sp.symbols("eta_0:6", real=True)),
 }
-P, NU, NU_DOT, TAU = ARGS["p"], ARGS["nu"], ARGS["nu_dot"], ARGS["tau"]
-ETA = Arg("eta", 6, 1, "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)")
-X_STATE = Arg(
-    "x",
-    12,
-    1,
-    "x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg",
-)
+P = ARGS["p"]
 
 
-def _emitted() -> tuple[Quantity, ...]:
-    return tuple(q for q in QUANTITIES if q.emit_c)
-
-
-def _outputs(q: Quantity, body: RigidBody, s: dict[str, sp.Expr]) -> tuple[sp.Matrix, ...]:
-    out = tuple(sp.Matrix(e) for e in q.build(body, s))
-    return tuple(e.applyfunc(sp.cancel) for e in out) if q.rational else out
+def _sympy_inputs() -> dict[str, Any]:
+    return {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
 
 
 def _fold(M: sp.Matrix) -> sp.Matrix:
@@ -74,79 +105,68 @@ def _fold(M: sp.Matrix) -> sp.Matrix:
     return M.applyfunc(one)
 
 
-def _regressor_routine() -> Routine:
-    nu, nud = SYMBOLS["nu"], SYMBOLS["nu_dot"]
-    cols = ", ".join(PI_NAMES)
-    return Routine(
-        "rbk_regressor",
-        "Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [" + cols + "] about the CO "
-        "(kg, kg m, kg m^2; I_b with the book's sign convention).",
-        (NU, NU_DOT), (Arg("Y", 6, 10, "rows [X, Y, Z, K, M, N], columns in the order of pi (6x10, column-major)"),),
-        (nu, nud), (regressor(nu, nud).applyfunc(sp.expand),),
-    )  # fmt: skip
+def _outputs(q: Quantity, model: Model, s: dict[str, Any]) -> tuple[sp.Matrix, ...]:
+    out = tuple(sp.Matrix(e) for e in q.build(model, s))
+    if q.rational:
+        return tuple(e.applyfunc(sp.cancel) for e in out)
+    if q.name.startswith("regressor"):  # polynomial in nu, nu_dot: expanded, terms collected
+        return tuple(e.applyfunc(sp.expand) for e in out)
+    return out
 
 
 def parametric_routines() -> list[Routine]:
-    """``rbk_*(p, ...)``: the model for any body, every function of the ABI; ``rbk_regressor``."""
+    """``rbk_*(p, ...)``: the catalogue's rigid-body entries for any body (target ``c``)."""
     body, p = RigidBody.symbolic("sympy")
-    s = {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
-    return [
-        Routine(f"rbk_{q.name}", q.doc, (P, *q.input_args), q.outputs,
-                (p, *(SYMBOLS[a] for a in q.inputs)), _outputs(q, body, s))
-        for q in _emitted()
-    ] + [_regressor_routine()]  # fmt: skip
-
-
-def craft_routines(prefix: str, craft: MarineCraft, lin: CraftLinearModel) -> list[Routine]:
-    """The vessel's full model as C routines.
-
-    ``<prefix>_xdot(x, tau)``, ``<prefix>_xdot_jac(x, tau)``, ``<prefix>_craft_linss()`` (the
-    full model ``lin`` linearized about ``nu = (U, 0, ...)``, :mod:`rbk_sym.marine.linearize`) and
-    ``<prefix>_regressor_full(nu, nu_dot, eta)`` when the vessel's terms are linear in its
-    parameters (not with hull lift and drag, a damping fade or zeroed C_A entries).
-    """
-    x, tau = SYMBOLS["x"], SYMBOLS["tau"]
-    f = craft.xdot(x, tau, "euler")
-    xdoc = "x_dot = [J(eta) nu; nu_dot]"
-    if craft.kinematics != "exact":  # MSS otter.m's, rbk_sym.marine.trim
-        xdoc = "x_dot = [J(eta - eta_0) nu; nu_dot], eta_0 the payload's trim (MSS otter.m)"
-    try:
-        regressor = [_regressor_full_routine(prefix, craft)]
-    except ValueError:  # a term the regressor does not hold: no regressor for this vessel
-        regressor = []
-    return [
-        Routine(f"{prefix}_xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).",
-                (X_STATE, TAU), (Arg("xdot", 12, 1, xdoc),), (x, tau), (f,)),
-        Routine(f"{prefix}_xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).",
-                (X_STATE, TAU), (Arg("A", 12, 12, "df/dx (12x12, column-major)"), Arg("B", 12, 6, "df/dtau (12x6, column-major)")),
-                (x, tau), (f.jacobian(x), f.jacobian(tau))),
-        Routine(f"{prefix}_craft_linss", f"The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = {lin.U:g} m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
-                (), (Arg("A", 12, 12, "df/dx at the trim (12x12, column-major)"), Arg("B", 12, 6, "df/dtau at the trim (12x6, column-major)")),
-                (), tuple(_constants(M) for M in (lin.A, lin.B))),
-        *regressor,
-    ]  # fmt: skip
-
-
-def _regressor_full_routine(prefix: str, craft: MarineCraft) -> Routine:
-    """``<prefix>_regressor_full``; ``ValueError`` if the craft has a term it does not hold."""
-    nu, nud, eta = SYMBOLS["nu"], SYMBOLS["nu_dot"], SYMBOLS["eta"]
-    st = Structure.of_craft(craft)
-    Yf = regressor_full(st, nu, nud, eta if st.needs_eta else None).applyfunc(sp.expand)
-    n = st.n_params
-    ydoc = (
-        f"Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), "
-        f"structure (added mass {st.added_mass}, linear damping {st.linear_damping}, quadratic "
-        f"{'yes' if st.quadratic_damping else 'no'}, restoring {st.restoring}), theta = [{', '.join(st.names())}]; "
-        f"eta is {'used' if st.needs_eta else 'not used (no restoring forces)'}."
-    )
-    return Routine(f"{prefix}_regressor_full", ydoc, (NU, NU_DOT, ETA),
-                   (Arg("Y_full", 6, n, f"rows [X, Y, Z, K, M, N], columns in the order of theta (6x{n}, column-major)"),),
-                   (nu, nud, eta), (Yf,))  # fmt: skip
+    model, s = Model(body), _sympy_inputs()
+    out = []
+    for q in select("c"):
+        ins, syms = q.input_args(), tuple(SYMBOLS[a] for a in q.inputs)
+        if q.parametric:
+            ins, syms = (P, *ins), (p, *syms)
+        out.append(
+            Routine(f"rbk_{q.name}", q.doc, ins, q.output_args(), syms, _outputs(q, model, s))
+        )
+    return out
 
 
 def _constants(a: np.ndarray) -> sp.Matrix:
     """A numeric matrix as SymPy Floats that print back exactly (17 digits)."""
+    a = np.atleast_2d(np.asarray(a, dtype=float))
     return sp.Matrix(a.shape[0], a.shape[1], [sp.Float(repr(float(v)), 17) for v in a.ravel()])
+
+
+def _at_U(q: Quantity, model: Model, U: float) -> tuple[sp.Matrix, ...]:
+    """A craft entry whose only input is ``U``, evaluated (CasADi) at ``U``: constants."""
+    Us = ca.SX.sym("U")
+    f = ca.Function(q.name, [Us], list(q.build(model, {"U": Us})))
+    return tuple(_constants(np.array(v).reshape(a.rows, a.cols)) for v, a in
+                 zip(f(U) if f.n_out() > 1 else [f(U)], q.output_args(model), strict=True))  # fmt: skip
+
+
+def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
+    """``<prefix>_*`` (target ``c_vessel``): the vessel's numbers and ``U`` folded in.
+
+    The rigid-body entries are built on the exact body (its numbers as rationals) and folded;
+    the craft's on its model; an entry of ``U`` alone is evaluated at ``U`` (constants).
+    """
+    assert model.body is not None
+    exact = RigidBody.from_p(sp.Matrix([sp.Rational(repr(float(x))) for x in model.body.to_p()]))
+    s = _sympy_inputs()
+    s["U"] = sp.Rational(repr(float(U_value)))
+    out = []
+    for q in select("c_vessel", model):
+        ins = tuple(a for a in q.input_args(model) if a.name != "U")
+        syms = tuple(SYMBOLS[a.name] for a in ins)
+        if q.scope == "body":
+            exprs = tuple(_fold(e) for e in _outputs(q, Model(exact), s))
+        elif q.inputs == ("U",):
+            exprs = _at_U(q, model, U_value)
+        else:
+            exprs = _outputs(q, model, s)
+        folded = "U" in q.inputs and q.scope != "body"
+        doc = q.doc_for(model) + (f" U = {U_value:g} m/s, folded in." if folded else "")
+        out.append(Routine(f"{prefix}_{q.name}", doc, ins, q.output_args(model), syms, exprs))
+    return out
 
 
 def _vec(M: sp.Matrix) -> sp.Matrix:
@@ -179,23 +199,31 @@ def jacobian_routine(r: Routine) -> Routine:
                    r.in_syms + out_syms, tuple(exprs))  # fmt: skip
 
 
-#: The vessel functions that are differentiable through ``casadi.external`` (``jac_<name>``).
-DIFFERENTIABLE = ("nudot", "xdot")
+def library_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
+    """The vessel's family of the C library: its routines, then ``jac_`` of the differentiable."""
+    ves = vessel_routines(prefix, model, U_value)
+    diff = {f"{prefix}_{q.name}" for q in select("c_vessel", model) if q.differentiable}
+    return ves + [jacobian_routine(r) for r in ves if r.name in diff]
 
 
-def vessel_routines(prefix: str, body: RigidBody, U_value: float) -> list[Routine]:
-    """``<prefix>_*``: specialized to a numeric body at speed ``U_value`` (linss)."""
-    exact = RigidBody.from_p(sp.Matrix([sp.Rational(repr(float(x))) for x in body.to_p()]))
-    s = {k: (v[0] if k == "U" else v) for k, v in SYMBOLS.items()}
-    s["U"] = sp.Rational(repr(float(U_value)))
+def sx_routines(target: str, model: Model, name: Any) -> list[Routine]:
+    """The entries ``target`` selects as CasADi SX routines, named ``name(quantity)``.
+
+    Rigid-body entries are parametric in ``p`` (the first input); the craft's and the state
+    space's have the model's numbers folded in.
+    """
     out = []
-    for q in _emitted():
-        if q.parametric_only:
-            continue
-        ins = tuple(a for a in q.input_args if a.name != "U")
-        exprs = tuple(_fold(e) for e in _outputs(q, exact, s))
-        out.append(
-            Routine(f"{prefix}_{q.name}", q.doc, ins, q.outputs,
-                    tuple(SYMBOLS[a.name] for a in ins), exprs)
-        )  # fmt: skip
+    for q in select(target, model):
+        ins = q.input_args(model)
+        syms = {a: ca.SX.sym(a, model.arg(a).rows, model.arg(a).cols) for a in q.inputs}
+        m = model
+        if q.scope == "body":
+            p = ca.SX.sym("p", 10)
+            m = Model(RigidBody.from_p(p), model.craft, model.actuators, model.ss)
+            ins, in_syms = (P, *ins), (p, *syms.values())
+        else:
+            in_syms = tuple(syms.values())
+        exprs = tuple(ca.SX(e) for e in q.build(m, syms))
+        out.append(Routine(name(q), q.doc, ins, q.output_args(model), in_syms, exprs,
+                           q.optional, q.sparse))  # fmt: skip
     return out

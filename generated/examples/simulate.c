@@ -20,13 +20,13 @@ int main(void) {
   casadi_real k1[6], k2[6], k3[6], k4[6], tmp[6];
   int step, i;
   for (step = 0; step < 1000; ++step) {
-    rbk_example_nudot_eval(nu, tau, k1);
+    rbk_example_nudot_RB_eval(nu, tau, k1);
     axpy(tmp, nu, dt / 2, k1);
-    rbk_example_nudot_eval(tmp, tau, k2);
+    rbk_example_nudot_RB_eval(tmp, tau, k2);
     axpy(tmp, nu, dt / 2, k2);
-    rbk_example_nudot_eval(tmp, tau, k3);
+    rbk_example_nudot_RB_eval(tmp, tau, k3);
     axpy(tmp, nu, dt, k3);
-    rbk_example_nudot_eval(tmp, tau, k4);
+    rbk_example_nudot_RB_eval(tmp, tau, k4);
     for (i = 0; i < 6; ++i) nu[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   }
   printf("nu(%g s) =", 1000 * dt);

@@ -166,54 +166,54 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_tau_RB_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_tau_RB_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_tau_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
+/* rbk_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   out nu_dot[6]: m/s^2, rad/s^2
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_nudot_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
-CASADI_SYMBOL_EXPORT int rbk_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_nudot_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_nudot_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_nudot_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_nudot_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_nudot_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_nudot_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_nudot_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int rbk_nudot_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
+/* rbk_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   out dnudot_dnu[36]: 1/s (6x6, column-major)
  *   out dnudot_dtau[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_nudot_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_jac_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_jac_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_jac_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_jac_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_jac_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_jac_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_jac_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_jac_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_jac_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_RB_jac_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_jac_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_jac_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_jac_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_jac_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_C_RB_lin: Linearized C*_RB = M_RB L U (3.67).
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
@@ -238,52 +238,52 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lin_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_C_RB_lin_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
+/* rbk_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
  *   in  p[10]: [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG
  *   in  U[1]: forward speed of nu_0 = [U, 0, 0, 0, 0, 0]: m/s
  *   out A[36]: 1/s (6x6, column-major)
  *   out B[36]: M_RB^-1 (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]);
-CASADI_SYMBOL_EXPORT int rbk_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_linss_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_linss_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_linss_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_linss_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_linss_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_linss_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_linss_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_linss_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_linss_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_linss_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_linss_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_linss_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int rbk_linss_RB_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]);
+CASADI_SYMBOL_EXPORT int rbk_linss_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_linss_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_linss_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_linss_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_linss_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_linss_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_regressor: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention).
+/* rbk_regressor_RB: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention).
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  nu_dot[6]: d nu/dt in {b}: m/s^2, rad/s^2
  *   out Y[60]: rows [X, Y, Z, K, M, N], columns in the order of pi (6x10, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_regressor_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]);
-CASADI_SYMBOL_EXPORT int rbk_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_regressor_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_regressor_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_regressor_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_regressor_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_regressor_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_regressor_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_regressor_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_regressor_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int rbk_regressor_RB_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]);
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 #ifdef __cplusplus
 }

@@ -71,12 +71,82 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_coriolis_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_coriolis_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_coriolis_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
+/* rbk_example_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   out nu_dot[6]: m/s^2, rad/s^2
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
+int rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* rbk_example_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   out dnudot_dnu[36]: 1/s (6x6, column-major)
+ *   out dnudot_dtau[36]: M_RB^-1 (6x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_nudot_RB_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_jac_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_jac_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_RB_jac_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_jac_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_jac_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_jac_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_jac_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* rbk_example_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
+ *   out A[36]: 1/s (6x6, column-major)
+ *   out B[36]: M_RB^-1 (6x6, column-major)
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_linss_RB_eval(casadi_real A[36], casadi_real B[36]);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+
+/* rbk_example_nudot: Forward dynamics of the whole craft, M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau, with its current.
+ *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
+ *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
+ *   in  eta[6]: [x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)
+ *   out nu_dot[6]: m/s^2, rad/s^2
+ * Returns 0. Reentrant; inputs may alias outputs. */
+int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real eta[6], casadi_real nu_dot[6]);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_alloc_mem(void);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_init_mem(int mem);
@@ -93,52 +163,6 @@ CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_name_out(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_in(casadi_int i);
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
-
-/* rbk_example_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.
- *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
- *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
- *   out dnudot_dnu[36]: 1/s (6x6, column-major)
- *   out dnudot_dtau[36]: M_RB^-1 (6x6, column-major)
- * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_example_nudot_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]);
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_jac_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_jac_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_jac_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_jac_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_jac_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
-
-/* rbk_example_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.
- *   out A[36]: 1/s (6x6, column-major)
- *   out B[36]: M_RB^-1 (6x6, column-major)
- * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_example_linss_eval(casadi_real A[36], casadi_real B[36]);
-CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_linss_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_example_linss_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_linss_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_linss_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_example_linss_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_linss_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_example_linss_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).
  *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
@@ -187,27 +211,28 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_craft_linss: The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = 1 m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0).
+/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in.
  *   out A[144]: df/dx at the trim (12x12, column-major)
  *   out B[72]: df/dtau at the trim (12x6, column-major)
+ *   out u0[6]: the trim force: N, N m
  * Returns 0. Reentrant; inputs may alias outputs. */
-int rbk_example_craft_linss_eval(casadi_real A[144], casadi_real B[72]);
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_checkout(void);
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_release(int mem);
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_incref(void);
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_craft_linss_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0[6]);
+CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_checkout(void);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_release(int mem);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_incref(void);
+CASADI_SYMBOL_EXPORT void rbk_example_linss_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces).
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
@@ -233,30 +258,30 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_in(ca
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_regressor_full_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* jac_rbk_example_nudot: Jacobian of rbk_example_nudot for casadi.external: d outputs / d inputs.
+/* jac_rbk_example_nudot_RB: Jacobian of rbk_example_nudot_RB for casadi.external: d outputs / d inputs.
  *   in  nu[6]: [u, v, w, p, q, r] in {b}: m/s, rad/s
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   in  out_nu_dot[6]: nominal nu_dot (not read)
  *   out jac_nu_dot_nu[36]: d nu_dot/d nu (6x6, column-major)
  *   out jac_nu_dot_tau[36]: d nu_dot/d tau (6x6, column-major)
  * Returns 0. Reentrant; inputs may alias outputs. */
-int jac_rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]);
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_alloc_mem(void);
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_init_mem(int mem);
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_free_mem(int mem);
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_checkout(void);
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_release(int mem);
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_incref(void);
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_decref(void);
-CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_in(void);
-CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_out(void);
-CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_default_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_out(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_in(casadi_int i);
-CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_out(casadi_int i);
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
+int jac_rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_alloc_mem(void);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_init_mem(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_free_mem(int mem);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_checkout(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_release(int mem);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_incref(void);
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_decref(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_RB_n_in(void);
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_RB_n_out(void);
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_RB_default_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_RB_name_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_RB_name_out(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_RB_sparsity_in(casadi_int i);
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_RB_sparsity_out(casadi_int i);
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
 /* jac_rbk_example_xdot: Jacobian of rbk_example_xdot for casadi.external: d outputs / d inputs.
  *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg

@@ -734,8 +734,8 @@ CASADI_SYMBOL_EXPORT int rbk_tau_RB_work(casadi_int* sz_arg, casadi_int* sz_res,
   return 0;
 }
 
-/* rbk_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (157 flops) */
-int rbk_nudot_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
+/* rbk_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (157 flops) */
+int rbk_nudot_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -788,32 +788,32 @@ int rbk_nudot_eval(const casadi_real p[10], const casadi_real nu[6], const casad
   return 0;
 }
 
-static const casadi_int rbk_nudot_sin0[3] = {10, 1, 1};
-static const casadi_int rbk_nudot_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_nudot_sin2[3] = {6, 1, 1};
-static const casadi_int rbk_nudot_sout0[3] = {6, 1, 1};
-static const casadi_real rbk_nudot_zero[10] = {0};
+static const casadi_int rbk_nudot_RB_sin0[3] = {10, 1, 1};
+static const casadi_int rbk_nudot_RB_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_nudot_RB_sin2[3] = {6, 1, 1};
+static const casadi_int rbk_nudot_RB_sout0[3] = {6, 1, 1};
+static const casadi_real rbk_nudot_RB_zero[10] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[6];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_nudot_eval(arg[0] ? arg[0] : rbk_nudot_zero, arg[1] ? arg[1] : rbk_nudot_zero, arg[2] ? arg[2] : rbk_nudot_zero, res[0] ? res[0] : o0);
+  return rbk_nudot_RB_eval(arg[0] ? arg[0] : rbk_nudot_RB_zero, arg[1] ? arg[1] : rbk_nudot_RB_zero, arg[2] ? arg[2] : rbk_nudot_RB_zero, res[0] ? res[0] : o0);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_nudot_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_nudot_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_nudot_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_nudot_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_n_in(void) { return 3; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_n_out(void) { return 1; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_name_in(casadi_int i) {
   switch (i) {
     case 0: return "p";
     case 1: return "nu";
@@ -821,27 +821,27 @@ CASADI_SYMBOL_EXPORT const char* rbk_nudot_name_in(casadi_int i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "nu_dot";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_nudot_sin0;
-    case 1: return rbk_nudot_sin1;
-    case 2: return rbk_nudot_sin2;
+    case 0: return rbk_nudot_RB_sin0;
+    case 1: return rbk_nudot_RB_sin1;
+    case 2: return rbk_nudot_RB_sin2;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_nudot_sout0;
+    case 0: return rbk_nudot_RB_sout0;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
@@ -849,8 +849,8 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, 
   return 0;
 }
 
-/* rbk_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (417 flops) */
-int rbk_nudot_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
+/* rbk_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (417 flops) */
+int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -1058,34 +1058,34 @@ int rbk_nudot_jac_eval(const casadi_real p[10], const casadi_real nu[6], const c
   return 0;
 }
 
-static const casadi_int rbk_nudot_jac_sin0[3] = {10, 1, 1};
-static const casadi_int rbk_nudot_jac_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_nudot_jac_sin2[3] = {6, 1, 1};
-static const casadi_int rbk_nudot_jac_sout0[3] = {6, 6, 1};
-static const casadi_int rbk_nudot_jac_sout1[3] = {6, 6, 1};
-static const casadi_real rbk_nudot_jac_zero[10] = {0};
+static const casadi_int rbk_nudot_RB_jac_sin0[3] = {10, 1, 1};
+static const casadi_int rbk_nudot_RB_jac_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_nudot_RB_jac_sin2[3] = {6, 1, 1};
+static const casadi_int rbk_nudot_RB_jac_sout0[3] = {6, 6, 1};
+static const casadi_int rbk_nudot_RB_jac_sout1[3] = {6, 6, 1};
+static const casadi_real rbk_nudot_RB_jac_zero[10] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[36];
   casadi_real o1[36];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_nudot_jac_eval(arg[0] ? arg[0] : rbk_nudot_jac_zero, arg[1] ? arg[1] : rbk_nudot_jac_zero, arg[2] ? arg[2] : rbk_nudot_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_nudot_RB_jac_eval(arg[0] ? arg[0] : rbk_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_nudot_RB_jac_zero, arg[2] ? arg[2] : rbk_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_nudot_jac_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_jac_n_in(void) { return 3; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_jac_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_jac_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_nudot_RB_jac_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_jac_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_nudot_RB_jac_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_nudot_RB_jac_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_jac_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_jac_name_in(casadi_int i) {
   switch (i) {
     case 0: return "p";
     case 1: return "nu";
@@ -1093,29 +1093,29 @@ CASADI_SYMBOL_EXPORT const char* rbk_nudot_jac_name_in(casadi_int i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_nudot_jac_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_nudot_RB_jac_name_out(casadi_int i) {
   switch (i) {
     case 0: return "dnudot_dnu";
     case 1: return "dnudot_dtau";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_jac_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_jac_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_nudot_jac_sin0;
-    case 1: return rbk_nudot_jac_sin1;
-    case 2: return rbk_nudot_jac_sin2;
+    case 0: return rbk_nudot_RB_jac_sin0;
+    case 1: return rbk_nudot_RB_jac_sin1;
+    case 2: return rbk_nudot_RB_jac_sin2;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_jac_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_nudot_RB_jac_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_nudot_jac_sout0;
-    case 1: return rbk_nudot_jac_sout1;
+    case 0: return rbk_nudot_RB_jac_sout0;
+    case 1: return rbk_nudot_RB_jac_sout1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
@@ -1229,8 +1229,8 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (220 flops) */
-int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
+/* rbk_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (220 flops) */
+int rbk_linss_RB_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -1377,61 +1377,61 @@ int rbk_linss_eval(const casadi_real p[10], const casadi_real U[1], casadi_real 
   return 0;
 }
 
-static const casadi_int rbk_linss_sin0[3] = {10, 1, 1};
-static const casadi_int rbk_linss_sin1[3] = {1, 1, 1};
-static const casadi_int rbk_linss_sout0[3] = {6, 6, 1};
-static const casadi_int rbk_linss_sout1[3] = {6, 6, 1};
-static const casadi_real rbk_linss_zero[10] = {0};
+static const casadi_int rbk_linss_RB_sin0[3] = {10, 1, 1};
+static const casadi_int rbk_linss_RB_sin1[3] = {1, 1, 1};
+static const casadi_int rbk_linss_RB_sout0[3] = {6, 6, 1};
+static const casadi_int rbk_linss_RB_sout1[3] = {6, 6, 1};
+static const casadi_real rbk_linss_RB_zero[10] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_linss_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[36];
   casadi_real o1[36];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_linss_eval(arg[0] ? arg[0] : rbk_linss_zero, arg[1] ? arg[1] : rbk_linss_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_linss_RB_eval(arg[0] ? arg[0] : rbk_linss_RB_zero, arg[1] ? arg[1] : rbk_linss_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_linss_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_linss_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_linss_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_linss_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_linss_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_linss_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_linss_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_linss_n_in(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_linss_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_linss_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_linss_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_linss_RB_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_linss_RB_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_linss_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_linss_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_linss_RB_name_in(casadi_int i) {
   switch (i) {
     case 0: return "p";
     case 1: return "U";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_linss_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_linss_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "A";
     case 1: return "B";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_RB_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_linss_sin0;
-    case 1: return rbk_linss_sin1;
+    case 0: return rbk_linss_RB_sin0;
+    case 1: return rbk_linss_RB_sin1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_linss_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_linss_sout0;
-    case 1: return rbk_linss_sout1;
+    case 0: return rbk_linss_RB_sout0;
+    case 1: return rbk_linss_RB_sout1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_linss_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
@@ -1439,8 +1439,8 @@ CASADI_SYMBOL_EXPORT int rbk_linss_work(casadi_int* sz_arg, casadi_int* sz_res, 
   return 0;
 }
 
-/* rbk_regressor: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention). (50 flops) */
-int rbk_regressor_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) {
+/* rbk_regressor_RB: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention). (50 flops) */
+int rbk_regressor_RB_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -1532,57 +1532,57 @@ int rbk_regressor_eval(const casadi_real nu[6], const casadi_real nu_dot[6], cas
   return 0;
 }
 
-static const casadi_int rbk_regressor_sin0[3] = {6, 1, 1};
-static const casadi_int rbk_regressor_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_regressor_sout0[3] = {6, 10, 1};
-static const casadi_real rbk_regressor_zero[6] = {0};
+static const casadi_int rbk_regressor_RB_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_regressor_RB_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_regressor_RB_sout0[3] = {6, 10, 1};
+static const casadi_real rbk_regressor_RB_zero[6] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[60];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_regressor_eval(arg[0] ? arg[0] : rbk_regressor_zero, arg[1] ? arg[1] : rbk_regressor_zero, res[0] ? res[0] : o0);
+  return rbk_regressor_RB_eval(arg[0] ? arg[0] : rbk_regressor_RB_zero, arg[1] ? arg[1] : rbk_regressor_RB_zero, res[0] ? res[0] : o0);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_regressor_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_regressor_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_regressor_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_regressor_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_regressor_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_regressor_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_regressor_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_in(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_n_out(void) { return 1; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_regressor_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_RB_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_regressor_RB_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_regressor_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_RB_name_in(casadi_int i) {
   switch (i) {
     case 0: return "nu";
     case 1: return "nu_dot";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_regressor_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_regressor_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "Y";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_RB_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_regressor_sin0;
-    case 1: return rbk_regressor_sin1;
+    case 0: return rbk_regressor_RB_sin0;
+    case 1: return rbk_regressor_RB_sin1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_regressor_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_regressor_sout0;
+    case 0: return rbk_regressor_RB_sout0;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_regressor_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_regressor_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;

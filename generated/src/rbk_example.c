@@ -182,8 +182,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_coriolis_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_nudot: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (61 flops) */
-int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
+/* rbk_example_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (61 flops) */
+int rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -211,57 +211,57 @@ int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], ca
   return 0;
 }
 
-static const casadi_int rbk_example_nudot_sin0[3] = {6, 1, 1};
-static const casadi_int rbk_example_nudot_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_example_nudot_sout0[3] = {6, 1, 1};
-static const casadi_real rbk_example_nudot_zero[6] = {0};
+static const casadi_int rbk_example_nudot_RB_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_RB_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_RB_sout0[3] = {6, 1, 1};
+static const casadi_real rbk_example_nudot_RB_zero[6] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[6];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_nudot_eval(arg[0] ? arg[0] : rbk_example_nudot_zero, arg[1] ? arg[1] : rbk_example_nudot_zero, res[0] ? res[0] : o0);
+  return rbk_example_nudot_RB_eval(arg[0] ? arg[0] : rbk_example_nudot_RB_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_zero, res[0] ? res[0] : o0);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_n_in(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_n_out(void) { return 1; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_name_in(casadi_int i) {
   switch (i) {
     case 0: return "nu";
     case 1: return "tau";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "nu_dot";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_nudot_sin0;
-    case 1: return rbk_example_nudot_sin1;
+    case 0: return rbk_example_nudot_RB_sin0;
+    case 1: return rbk_example_nudot_RB_sin1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_nudot_sout0;
+    case 0: return rbk_example_nudot_RB_sout0;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
@@ -269,8 +269,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* 
   return 0;
 }
 
-/* rbk_example_nudot_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (33 flops) */
-int rbk_example_nudot_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
+/* rbk_example_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (33 flops) */
+int rbk_example_nudot_RB_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -353,61 +353,61 @@ int rbk_example_nudot_jac_eval(const casadi_real nu[6], const casadi_real tau[6]
   return 0;
 }
 
-static const casadi_int rbk_example_nudot_jac_sin0[3] = {6, 1, 1};
-static const casadi_int rbk_example_nudot_jac_sin1[3] = {6, 1, 1};
-static const casadi_int rbk_example_nudot_jac_sout0[3] = {6, 6, 1};
-static const casadi_int rbk_example_nudot_jac_sout1[3] = {6, 6, 1};
-static const casadi_real rbk_example_nudot_jac_zero[6] = {0};
+static const casadi_int rbk_example_nudot_RB_jac_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_RB_jac_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_RB_jac_sout0[3] = {6, 6, 1};
+static const casadi_int rbk_example_nudot_RB_jac_sout1[3] = {6, 6, 1};
+static const casadi_real rbk_example_nudot_RB_jac_zero[6] = {0};
 
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[36];
   casadi_real o1[36];
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_nudot_jac_eval(arg[0] ? arg[0] : rbk_example_nudot_jac_zero, arg[1] ? arg[1] : rbk_example_nudot_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_nudot_RB_jac_eval(arg[0] ? arg[0] : rbk_example_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_example_nudot_jac_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_jac_n_in(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_jac_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_jac_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_RB_jac_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_jac_n_in(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_RB_jac_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_RB_jac_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_jac_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_jac_name_in(casadi_int i) {
   switch (i) {
     case 0: return "nu";
     case 1: return "tau";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_jac_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_RB_jac_name_out(casadi_int i) {
   switch (i) {
     case 0: return "dnudot_dnu";
     case 1: return "dnudot_dtau";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_jac_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_nudot_jac_sin0;
-    case 1: return rbk_example_nudot_jac_sin1;
+    case 0: return rbk_example_nudot_RB_jac_sin0;
+    case 1: return rbk_example_nudot_RB_jac_sin1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_jac_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_RB_jac_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_nudot_jac_sout0;
-    case 1: return rbk_example_nudot_jac_sout1;
+    case 0: return rbk_example_nudot_RB_jac_sout0;
+    case 1: return rbk_example_nudot_RB_jac_sout1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 2;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
@@ -415,8 +415,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_jac_work(casadi_int* sz_arg, casadi_i
   return 0;
 }
 
-/* rbk_example_linss: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (0 flops) */
-int rbk_example_linss_eval(casadi_real A[36], casadi_real B[36]) {
+/* rbk_example_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (0 flops) */
+int rbk_example_linss_RB_eval(casadi_real A[36], casadi_real B[36]) {
   A[0] = 0;
   A[1] = 0;
   A[2] = 0;
@@ -492,57 +492,163 @@ int rbk_example_linss_eval(casadi_real A[36], casadi_real B[36]) {
   return 0;
 }
 
-static const casadi_int rbk_example_linss_sout0[3] = {6, 6, 1};
-static const casadi_int rbk_example_linss_sout1[3] = {6, 6, 1};
+static const casadi_int rbk_example_linss_RB_sout0[3] = {6, 6, 1};
+static const casadi_int rbk_example_linss_RB_sout1[3] = {6, 6, 1};
 
-CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[36];
   casadi_real o1[36];
   (void)arg;
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_linss_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_linss_RB_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_example_linss_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_example_linss_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_linss_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_example_linss_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_linss_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_example_linss_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_example_linss_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_in(void) { return 0; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_linss_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_RB_n_in(void) { return 0; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_RB_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_RB_name_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "A";
     case 1: return "B";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_RB_sparsity_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_linss_sout0;
-    case 1: return rbk_example_linss_sout1;
+    case 0: return rbk_example_linss_RB_sout0;
+    case 1: return rbk_example_linss_RB_sout1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 0;
   if (sz_res) *sz_res = 2;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+/* rbk_example_nudot: Forward dynamics of the whole craft, M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau, with its current. (137 flops) */
+int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real eta[6], casadi_real nu_dot[6]) {
+  const casadi_real nu_0 = nu[0];
+  const casadi_real nu_1 = nu[1];
+  const casadi_real nu_2 = nu[2];
+  const casadi_real nu_3 = nu[3];
+  const casadi_real nu_4 = nu[4];
+  const casadi_real nu_5 = nu[5];
+  const casadi_real tau_0 = tau[0];
+  const casadi_real tau_1 = tau[1];
+  const casadi_real tau_2 = tau[2];
+  const casadi_real tau_3 = tau[3];
+  const casadi_real tau_4 = tau[4];
+  const casadi_real tau_5 = tau[5];
+  (void)eta;
+  const casadi_real t0 = 1000.0*nu_2 - 10000.0*nu_4;
+  const casadi_real t1 = nu_4*t0;
+  const casadi_real t2 = 1000.0*nu_1 + 10000.0*nu_5;
+  const casadi_real t3 = -1000.0*nu_3 + t2;
+  const casadi_real t4 = nu_0 + nu_4;
+  const casadi_real t5 = nu_4*t4;
+  const casadi_real t6 = nu_0*t0;
+  const casadi_real t7 = 10000.0*nu_1 - 10000.0*nu_3 + 125000.0*nu_5;
+  const casadi_real t8 = -101000.0*nu_3 + t2;
+  const casadi_real t9 = nu_5*t8;
+  const casadi_real t10 = nu_2*t4;
+  const casadi_real t11 = 2.5000000000000001e-5*nu_3;
+  const casadi_real t12 = 2.5000000000000002e-6*nu_3*t7 - 0.0025000000000000001*t10 - t11*t3 + 0.025000000000000001*t5 + 2.5000000000000002e-6*t6 + 2.5000000000000002e-6*t9 + 2.5000000000000001e-5*tau_2 + 2.5000000000000002e-6*tau_4;
+  const casadi_real t13 = nu_3*t0;
+  const casadi_real t14 = nu_0*t3;
+  const casadi_real t15 = 1000.0*nu_0 - 10000.0*nu_2 + 501000.0*nu_4;
+  const casadi_real t16 = nu_3*t15;
+  const casadi_real t17 = nu_4*t8;
+  const casadi_real t18 = nu_5*t4;
+  const casadi_real t19 = -1.0000000000000001e-5*nu_1*t0 + 1.0000000000000001e-5*nu_2*t3 - 1.0000000000000001e-5*nu_4*t7 + 1.0000000000000001e-5*nu_5*t15 + 1.0000000000000001e-5*tau_3;
+  const casadi_real t20 = nu_5*t3;
+  nu_dot[0] = 0.0010024999999999999*nu_5*t3 - 0.0010024999999999999*t1 - t12 + 0.0010024999999999999*tau_0;
+  nu_dot[1] = -0.40000000000000002*nu_1*t4 + 0.0050099999999999997*t13 + 0.00040000000000000002*t14 + 0.00040000000000000002*t16 + 0.00040000000000000002*t17 - 5.0099999999999998*t18 + t19 + 0.0050099999999999997*tau_1 - 0.00040000000000000002*tau_5;
+  nu_dot[2] = -0.00125*nu_3*t3 + 2.5000000000000001e-5*t1 - 0.025000000000000001*t10 + t11*t7 - 2.5000000000000001e-5*t20 + 1.25*t5 + 2.5000000000000001e-5*t6 + 2.5000000000000001e-5*t9 - 2.5000000000000001e-5*tau_0 + 0.00125*tau_2 + 2.5000000000000001e-5*tau_4;
+  nu_dot[3] = 1.0000000000000001e-5*t13 - 0.01*t18 + t19 + 1.0000000000000001e-5*tau_1;
+  nu_dot[4] = 2.5000000000000002e-6*t1 + t12 - 2.5000000000000002e-6*t20 - 2.5000000000000002e-6*tau_0;
+  nu_dot[5] = 0.040000000000000001*nu_1*t4 + 0.40000000000000002*nu_5*t4 - 0.00040000000000000002*t13 - 4.0000000000000003e-5*t14 - 4.0000000000000003e-5*t16 - 4.0000000000000003e-5*t17 - 0.00040000000000000002*tau_1 + 4.0000000000000003e-5*tau_5;
+  return 0;
+}
+
+static const casadi_int rbk_example_nudot_sin0[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_sin1[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_sin2[3] = {6, 1, 1};
+static const casadi_int rbk_example_nudot_sout0[3] = {6, 1, 1};
+static const casadi_real rbk_example_nudot_zero[6] = {0};
+
+CASADI_SYMBOL_EXPORT int rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real o0[6];
+  (void)iw;
+  (void)w;
+  (void)mem;
+  return rbk_example_nudot_eval(arg[0] ? arg[0] : rbk_example_nudot_zero, arg[1] ? arg[1] : rbk_example_nudot_zero, arg[2] ? arg[2] : rbk_example_nudot_zero, res[0] ? res[0] : o0);
+}
+
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_nudot_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_nudot_n_out(void) { return 1; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_nudot_default_in(casadi_int i) { (void)i; return 0; }
+
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "nu";
+    case 1: return "tau";
+    case 2: return "eta";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const char* rbk_example_nudot_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "nu_dot";
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_nudot_sin0;
+    case 1: return rbk_example_nudot_sin1;
+    case 2: return rbk_example_nudot_sin2;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return rbk_example_nudot_sout0;
+    default: return 0;
+  }
+}
+CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
@@ -995,8 +1101,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_craft_linss: The full model linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0), U = 1 m/s, with the trim force u0: x_dot = A (x - x0) + B (tau - u0). (0 flops) */
-int rbk_example_craft_linss_eval(casadi_real A[144], casadi_real B[72]) {
+/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in. (0 flops) */
+int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0[6]) {
   A[0] = 0.0;
   A[1] = 0.0;
   A[2] = 0.0;
@@ -1213,60 +1319,70 @@ int rbk_example_craft_linss_eval(casadi_real A[144], casadi_real B[72]) {
   B[69] = 0.0;
   B[70] = 0.0;
   B[71] = 4.0e-5;
+  u0[0] = 0.0;
+  u0[1] = 0.0;
+  u0[2] = 0.0;
+  u0[3] = 0.0;
+  u0[4] = 0.0;
+  u0[5] = 0.0;
   return 0;
 }
 
-static const casadi_int rbk_example_craft_linss_sout0[3] = {12, 12, 1};
-static const casadi_int rbk_example_craft_linss_sout1[3] = {12, 6, 1};
+static const casadi_int rbk_example_linss_sout0[3] = {12, 12, 1};
+static const casadi_int rbk_example_linss_sout1[3] = {12, 6, 1};
+static const casadi_int rbk_example_linss_sout2[3] = {6, 1, 1};
 
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[144];
   casadi_real o1[72];
+  casadi_real o2[6];
   (void)arg;
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_craft_linss_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_linss_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1, res[2] ? res[2] : o2);
 }
 
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_incref(void) {}
-CASADI_SYMBOL_EXPORT void rbk_example_craft_linss_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_in(void) { return 0; }
-CASADI_SYMBOL_EXPORT casadi_int rbk_example_craft_linss_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real rbk_example_craft_linss_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int rbk_example_linss_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void rbk_example_linss_incref(void) {}
+CASADI_SYMBOL_EXPORT void rbk_example_linss_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_in(void) { return 0; }
+CASADI_SYMBOL_EXPORT casadi_int rbk_example_linss_n_out(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_real rbk_example_linss_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* rbk_example_craft_linss_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* rbk_example_linss_name_out(casadi_int i) {
   switch (i) {
     case 0: return "A";
     case 1: return "B";
+    case 2: return "u0";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_craft_linss_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_linss_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return rbk_example_craft_linss_sout0;
-    case 1: return rbk_example_craft_linss_sout1;
+    case 0: return rbk_example_linss_sout0;
+    case 1: return rbk_example_linss_sout1;
+    case 2: return rbk_example_linss_sout2;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int rbk_example_craft_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 0;
-  if (sz_res) *sz_res = 2;
+  if (sz_res) *sz_res = 3;
   if (sz_iw) *sz_iw = 0;
   if (sz_w) *sz_w = 0;
   return 0;
@@ -1427,8 +1543,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, cas
   return 0;
 }
 
-/* jac_rbk_example_nudot: Jacobian of rbk_example_nudot for casadi.external: d outputs / d inputs. (33 flops) */
-int jac_rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) {
+/* jac_rbk_example_nudot_RB: Jacobian of rbk_example_nudot_RB for casadi.external: d outputs / d inputs. (33 flops) */
+int jac_rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -1512,34 +1628,34 @@ int jac_rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6]
   return 0;
 }
 
-static const casadi_int jac_rbk_example_nudot_sin0[3] = {6, 1, 1};
-static const casadi_int jac_rbk_example_nudot_sin1[3] = {6, 1, 1};
-static const casadi_int jac_rbk_example_nudot_sin2[3] = {6, 1, 1};
-static const casadi_int jac_rbk_example_nudot_sout0[3] = {6, 6, 1};
-static const casadi_int jac_rbk_example_nudot_sout1[3] = {6, 6, 1};
-static const casadi_real jac_rbk_example_nudot_zero[6] = {0};
+static const casadi_int jac_rbk_example_nudot_RB_sin0[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_RB_sin1[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_RB_sin2[3] = {6, 1, 1};
+static const casadi_int jac_rbk_example_nudot_RB_sout0[3] = {6, 6, 1};
+static const casadi_int jac_rbk_example_nudot_RB_sout1[3] = {6, 6, 1};
+static const casadi_real jac_rbk_example_nudot_RB_zero[6] = {0};
 
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real o0[36];
   casadi_real o1[36];
   (void)iw;
   (void)w;
   (void)mem;
-  return jac_rbk_example_nudot_eval(arg[0] ? arg[0] : jac_rbk_example_nudot_zero, arg[1] ? arg[1] : jac_rbk_example_nudot_zero, arg[2] ? arg[2] : jac_rbk_example_nudot_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return jac_rbk_example_nudot_RB_eval(arg[0] ? arg[0] : jac_rbk_example_nudot_RB_zero, arg[1] ? arg[1] : jac_rbk_example_nudot_RB_zero, arg[2] ? arg[2] : jac_rbk_example_nudot_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_alloc_mem(void) { return 0; }
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_init_mem(int mem) { (void)mem; return 0; }
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_free_mem(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_checkout(void) { return 0; }
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_release(int mem) { (void)mem; }
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_incref(void) {}
-CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_decref(void) {}
-CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_in(void) { return 3; }
-CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_n_out(void) { return 2; }
-CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_default_in(casadi_int i) { (void)i; return 0; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_alloc_mem(void) { return 0; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_init_mem(int mem) { (void)mem; return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_free_mem(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_checkout(void) { return 0; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_release(int mem) { (void)mem; }
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_incref(void) {}
+CASADI_SYMBOL_EXPORT void jac_rbk_example_nudot_RB_decref(void) {}
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_RB_n_in(void) { return 3; }
+CASADI_SYMBOL_EXPORT casadi_int jac_rbk_example_nudot_RB_n_out(void) { return 2; }
+CASADI_SYMBOL_EXPORT casadi_real jac_rbk_example_nudot_RB_default_in(casadi_int i) { (void)i; return 0; }
 
-CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_RB_name_in(casadi_int i) {
   switch (i) {
     case 0: return "nu";
     case 1: return "tau";
@@ -1547,29 +1663,29 @@ CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_in(casadi_int i) {
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* jac_rbk_example_nudot_RB_name_out(casadi_int i) {
   switch (i) {
     case 0: return "jac_nu_dot_nu";
     case 1: return "jac_nu_dot_tau";
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_RB_sparsity_in(casadi_int i) {
   switch (i) {
-    case 0: return jac_rbk_example_nudot_sin0;
-    case 1: return jac_rbk_example_nudot_sin1;
-    case 2: return jac_rbk_example_nudot_sin2;
+    case 0: return jac_rbk_example_nudot_RB_sin0;
+    case 1: return jac_rbk_example_nudot_RB_sin1;
+    case 2: return jac_rbk_example_nudot_RB_sin2;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* jac_rbk_example_nudot_RB_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return jac_rbk_example_nudot_sout0;
-    case 1: return jac_rbk_example_nudot_sout1;
+    case 0: return jac_rbk_example_nudot_RB_sout0;
+    case 1: return jac_rbk_example_nudot_RB_sout1;
     default: return 0;
   }
 }
-CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
+CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;

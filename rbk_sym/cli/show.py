@@ -13,10 +13,9 @@ import numpy as np
 
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli.common import finite, inputs_option, six, vessel_option
-from rbk_sym.functions import QUANTITIES
+from rbk_sym.functions import Model, select
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
-from rbk_sym.marine.craft import C_A_of, damping_of
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.names import CHAPTER_NU, CHAPTER_U, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -27,22 +26,6 @@ __all__ = [
     "show_data",
     "show_text",
 ]
-
-
-#: What ``show`` prints below the catalogue's quantities: the marine-craft terms.
-_CRAFT_TITLES = {
-    "M": "system inertia matrix M = M_RB + M_A",
-    "C_A": "added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A",
-    "D": "damping force D(nu_r) nu_r [X Y Z K M N]",
-    "crossflow": "cross-flow drag by strip theory at nu_r [X Y Z K M N] (zero without it)",
-    "lift_drag": "the hull's lift and drag at nu_r [X Y Z K M N] (zero without it)",
-    "g": "restoring force g(eta) [X Y Z K M N]",
-    "nudot": "nu_dot from the full model at eta, nu, tau",
-    "xdot": "x_dot = [J(eta) nu; nu_dot], x = [eta; nu] (J(eta - eta_0) nu where the vessel "
-    'file says [model] kinematics = "trim_shifted")',
-}
-#: The catalogue's quantities ``show`` prints (those with a title), in catalogue order.
-_SHOWN = tuple(q for q in QUANTITIES if q.title)
 
 
 def _clean(a: np.ndarray) -> Any:
@@ -79,8 +62,8 @@ def show_data(
         tau = acts.tau(NUMPY, np.asarray(u, dtype=float), nu_a, nu_r).tolist()
         extra["u"] = dict(zip(acts.input_names, map(float, u), strict=True))
     tau_a = np.asarray(tau, dtype=float).reshape(6)
-    inputs = {"nu": nu_a, "U": float(U), "tau": tau_a}
-    lift = craft.lift_drag
+    inputs = {"nu": nu_a, "U": float(U), "tau": tau_a, "eta": eta_a, "x": np.r_[eta_a, nu_a]}
+    model = Model(b, craft, vessel.actuators)
     return {
         **extra,
         "vessel": vessel.name,
@@ -89,17 +72,7 @@ def show_data(
         "eta": _clean(eta_a),
         "tau": _clean(tau_a),
         "nu_r": _clean(nu_r),
-        "M": _clean(craft.M()),
-        "C_A": _clean(C_A_of(craft, NUMPY, nu_r)),
-        "D": _clean(damping_of(craft, NUMPY, nu_a, nu_r)),
-        "crossflow": _clean(
-            craft.crossflow.force(NUMPY, nu_r) if craft.crossflow is not None else np.zeros(6)
-        ),
-        "lift_drag": _clean(lift.force(NUMPY, nu_r) if lift is not None else np.zeros(6)),
-        "g": _clean(craft.restoring_force(NUMPY, eta_a[:3], R)),
-        "nudot": _clean(craft.nudot(NUMPY, eta_a[:3], R, nu_a, tau_a)),
-        "xdot": _clean(craft.xdot(np.r_[eta_a, nu_a], tau_a)),
-        **{q.name: _clean(q.build(b, inputs)[0]) for q in _SHOWN},
+        **{q.name: _clean(q.build(model, inputs)[0]) for q in select("show", model)},
     }
 
 
@@ -131,9 +104,8 @@ def show_text(data: dict[str, Any]) -> str:
         f"eta = [{eta}]    tau = [{tau}]",
         "",
     ]
-    titles = {q.name: q.title for q in _SHOWN} | _CRAFT_TITLES
-    for key, title in titles.items():
-        out += [f"% {title}", format_matrix(key, data[key]), ""]
+    for q in select("show"):
+        out += [f"% {q.title}", format_matrix(q.name, data[q.name]), ""]
     return "\n".join(out)
 
 

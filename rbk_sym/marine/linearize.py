@@ -26,14 +26,14 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend import backend_for
+from rbk_sym.backend import Expr, backend_for
 from rbk_sym.marine.craft import MarineCraft, kinematic_J, nu_c_dot
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.state_space import state_names
 from rbk_sym.names import DOF_SETS, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
-__all__ = ["CraftLinearModel", "linearize"]
+__all__ = ["CraftLinearModel", "linearize", "trim_linear_model"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,6 +84,24 @@ class CraftLinearModel:
         return control.ss(self.A, self.B, np.eye(len(self.A)), np.zeros(self.B.shape))
 
 
+def trim_linear_model(craft: MarineCraft, U: Expr) -> tuple[Expr, Expr, Expr]:
+    """``(A, B, u0)``: the 6-DOF Euler model about ``eta = 0``, ``nu = (U, 0, 0, 0, 0, 0)``.
+
+    ``x_dot = A (x - x0) + B (tau - u0)``, ``A = df/dx`` (12x12), ``B = df/dtau`` (12x6) at the
+    trim, and ``u0`` (N, N m) the force that holds it (``nu_dot = 0``; ``nu_dot`` is affine in
+    ``tau`` with the gain ``M^-1``, so ``u0 = -M nu_dot(x0, 0)``). ``U`` (m/s) is a symbol or a
+    number of a symbolic backend (SymPy, CasADi): the one trim linearization of the tool.
+    """
+    b = backend_for(U)
+    x, tau = b.symbols("x_trim", 12), b.symbols("tau_trim", 6)
+    x0 = b.vector([0, 0, 0, 0, 0, 0, U, 0, 0, 0, 0, 0])
+    f = craft.xdot(x, tau, "euler")
+    nd0 = b.substitute(b.substitute(b.segment(f, 6, 12), x, x0), tau, b.vector([0] * 6))
+    u0 = -(b.const(craft.M()) @ nd0)
+    at = lambda e: b.substitute(b.substitute(e, x, x0), tau, u0)  # noqa: E731
+    return at(b.jacobian(f, x)), at(b.jacobian(f, tau)), u0
+
+
 def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     """The derivatives at the trim, 6-DOF, and the trim force (CasADi SX).
 
@@ -100,13 +118,9 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
         ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(ncd, nu),
         ca.jacobian(ncd, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, ncd,
     ])  # fmt: skip
-    d_nu, d_eta, c_nu, c_eta, K, J0, rhs0, ncd0 = (
-        np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6))
-    )
+    d_nu, d_eta, c_nu, c_eta, K, J0, _, _ = (np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6)))
     return {
         "M": M, "d_nu": d_nu, "d_eta": d_eta, "c_nu": c_nu, "c_eta": c_eta, "K": K, "J0": J0,
-        # nu_dot = M^-1 rhs + nu_c_dot = 0 with rhs = tau - F(x): tau0 = F(x0) - M nu_c_dot
-        "u0": -rhs0.ravel() - M @ ncd0.ravel(),
     }  # fmt: skip
 
 
@@ -124,9 +138,13 @@ def linearize(craft: MarineCraft, U: float, dofs: str = "6dof") -> CraftLinearMo
     ie, iv = (list(i) for i in DOF_SETS[dofs])
     x06 = np.r_[np.zeros(6), U, np.zeros(5)]
     s = _structured(craft, x06)
+    Us = ca.SX.sym("U")
+    lin = ca.Function("lin", [Us], [*trim_linear_model(craft, Us)])
+    A6, B6, u06 = (np.array(v) for v in lin(U))
+    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv]], u06.ravel()[iv]
     ss = craft.state_space("SX", dofs=dofs)
-    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv]], s["u0"][iv]
-    A, B = (np.array(v) for v in ss.jac(x0, u0))
+    # 6 DOF: the trim linearization; reduced: the reduced model's own Jacobians at its trim
+    A, B = (A6, B6) if dofs == "6dof" else (np.array(v) for v in ss.jac(x0, u0))
     xdot0 = np.array(ss.f(x0, u0)).ravel()
     if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
         raise ValueError(f"U: {U!r} m/s: the linearized model is not finite")

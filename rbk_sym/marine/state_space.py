@@ -18,6 +18,7 @@ __all__ = [
     "CraftModel",
     "Online",
     "StateSpace",
+    "actuated_tau",
     "build_state_space",
     "embed_reduced",
     "state_names",
@@ -116,6 +117,21 @@ class StateSpace:
         return int(self.f.size1_in(1))
 
 
+def actuated_tau(actuators: Actuators, u: Expr, b: Any) -> Any:
+    """``tau`` of the actuators' inputs ``u``, as a craft's ``xdot`` takes it.
+
+    ``T(alpha) f``, or a function of ``(nu, nu_r)`` where the forces need the flow (fins,
+    screws).
+    """
+    if not actuators.state_dependent:
+        return actuators.tau(b, u)
+
+    def tau(nu: Any, nu_r: Any) -> Any:
+        return actuators.tau(b, u, nu, nu_r)
+
+    return tau
+
+
 def build_state_space(
     craft: CraftModel,
     kind: str = "SX",
@@ -138,16 +154,11 @@ def build_state_space(
     n_dof = 6 if dofs == "6dof" else len(DOF_SETS[dofs][1])
     u = sym("u", actuators.n_u if actuators is not None else n_dof)
     b = backend_for(u)
-    tau = u
-    if actuators is not None and actuators.state_dependent:
-        acts = actuators
-
-        def tau(nu: Any, nu_r: Any) -> Any:  # the fins' and screws' forces need the flow
-            return acts.tau(b, u, nu, nu_r)
-
-    elif actuators is not None:
-        tau6 = actuators.tau(b, u)
-        tau = tau6 if dofs == "6dof" else b.vector([tau6[k] for k in DOF_SETS[dofs][1]])
+    tau: Any = u
+    if actuators is not None:
+        tau = actuated_tau(actuators, u, b)
+        if not callable(tau) and dofs != "6dof":
+            tau = b.vector([tau[k] for k in DOF_SETS[dofs][1]])
     if dofs == "6dof":
         x = sym("x", 12 if attitude == "euler" else 13)
         f = craft.xdot(x, tau, attitude, online)

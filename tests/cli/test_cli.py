@@ -58,7 +58,7 @@ def test_show_options_and_console_script(tmp_path: Path) -> None:
     assert d["C_RB_lin"][1][5] == 12.0 and d["C_RB_lin"][2][4] == -12.0
 
 
-MODEL_KEYS = {"M", "C_A", "D", "crossflow", "lift_drag", "g", "nudot", "xdot"}
+MODEL_KEYS = {"M", "C_A", "damping", "crossflow", "lift_drag", "g", "nudot", "xdot"}
 
 
 def test_show_json_has_the_model_terms(capsys) -> None:  # type: ignore[no-untyped-def]
@@ -75,7 +75,7 @@ def test_show_json_has_the_model_terms(capsys) -> None:  # type: ignore[no-untyp
     from rbk_sym import load_vessel
 
     b = load_vessel("remus100").body
-    rhs = tau - b.coriolis(nu) - C_A @ nu - np.array(d["D"]) - np.array(d["g"])
+    rhs = tau - b.coriolis(nu) - C_A @ nu - np.array(d["damping"]) - np.array(d["g"])
     rhs = rhs + np.array(d["crossflow"]) + np.array(d["lift_drag"])
     assert np.any(d["crossflow"]) and np.any(d["lift_drag"])
     np.testing.assert_allclose(M @ np.array(d["nudot"]), rhs, rtol=1e-9, atol=1e-9)

@@ -19,7 +19,7 @@ from rbk_sym import load_vessel, parse_vessel
 from rbk_sym.backend import NUMPY
 from rbk_sym.casadi_model import functions
 from rbk_sym.codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
-from rbk_sym.functions import QUANTITIES
+from rbk_sym.functions import select
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.regressor import Structure, theta_from_craft
 from rbk_sym.rigid.linear import zoh
@@ -142,18 +142,18 @@ def test_plain_wrappers_match_numpy_and_casadi(lib: Path, rng: np.random.Generat
         _close(_c(L, "rbk_C_RB_co", p, nu, outs=(36,))[0], b.C_RB_co(nu), f"{w} co")
         _close(_c(L, "rbk_coriolis", p, nu)[0], b.coriolis(nu), f"{w} coriolis")
         _close(_c(L, "rbk_tau_RB", p, nu, nud)[0], b.tau_RB(nu, nud), f"{w} tau_RB")
-        _close(_c(L, "rbk_nudot", p, nu, tau)[0], b.nudot(nu, tau), f"{w} nudot")
-        Jn, Jt = _c(L, "rbk_nudot_jac", p, nu, tau, outs=(36, 36))
-        Jn_ref, Jt_ref = (np.array(x) for x in f["nudot_jac"](p, nu, tau))
+        _close(_c(L, "rbk_nudot_RB", p, nu, tau)[0], b.nudot(nu, tau), f"{w} nudot")
+        Jn, Jt = _c(L, "rbk_nudot_RB_jac", p, nu, tau, outs=(36, 36))
+        Jn_ref, Jt_ref = (np.array(x) for x in f["nudot_RB_jac"](p, nu, tau))
         _close(Jn, Jn_ref, f"{w} dnudot_dnu")
         _close(Jt, Jt_ref, f"{w} dnudot_dtau vs CasADi")
         _close(Jt, b.M_RB_inv(), f"{w} dnudot_dtau vs numpy")
         _close(_c(L, "rbk_C_RB_lin", p, U, outs=(36,))[0], b.C_RB_lin(U[0]), f"{w} C_RB_lin")
-        A, B = _c(L, "rbk_linss", p, U, outs=(36, 36))
+        A, B = _c(L, "rbk_linss_RB", p, U, outs=(36, 36))
         A_ref, B_ref = b.linss(U[0])
         _close(A, A_ref, f"{w} A")
         _close(B, B_ref, f"{w} B")
-        Y = _c(L, "rbk_regressor", nu, nud, outs=(60,))[0].reshape(6, 10, order="F")
+        Y = _c(L, "rbk_regressor_RB", nu, nud, outs=(60,))[0].reshape(6, 10, order="F")
         pi = np.asarray(pi_from_body(b.m, b.r_bg, b.I_g), dtype=float)
         _close(Y @ pi, b.tau_RB(nu, nud), f"{w} Y pi = tau_RB")
         Yv = _c(L, "rbk_example_regressor_full", nu, nud, np.zeros(6), outs=(60,))[0]
@@ -176,15 +176,15 @@ def test_specialized_functions_and_the_chapter_digits(lib: Path, rng: np.random.
     np.testing.assert_allclose(
         _c(L, "rbk_C_RB_lin", p, np.ones(1), outs=(36,))[0], SEED_CRB_LIN, atol=1e-9
     )
-    jac = functions("SX")["nudot_jac"]
+    jac = functions("SX")["nudot_RB_jac"]
     for _ in range(N):
         nu, tau = random_nu(rng), rng.normal(size=6) * 1e3
         _close(_c(L, "rbk_example_coriolis", nu)[0], b.coriolis(nu), "coriolis")
-        _close(_c(L, "rbk_example_nudot", nu, tau)[0], b.nudot(nu, tau), "nudot")
-        Jn, Jt = _c(L, "rbk_example_nudot_jac", nu, tau, outs=(36, 36))
+        _close(_c(L, "rbk_example_nudot_RB", nu, tau)[0], b.nudot(nu, tau), "nudot_RB")
+        Jn, Jt = _c(L, "rbk_example_nudot_RB_jac", nu, tau, outs=(36, 36))
         _close(Jn, np.array(jac(p, nu, tau)[0]), "dnudot_dnu vs CasADi")
         _close(Jt, b.M_RB_inv(), "dnudot_dtau")
-    A, B = _c(L, "rbk_example_linss", outs=(36, 36))
+    A, B = _c(L, "rbk_example_linss_RB", outs=(36, 36))
     A_ref, B_ref = b.linss(1.0)
     np.testing.assert_allclose(A, A_ref, atol=1e-12)
     _close(B, B_ref, "B")
@@ -193,7 +193,7 @@ def test_specialized_functions_and_the_chapter_digits(lib: Path, rng: np.random.
 @pytest.mark.needs_cc
 def test_casadi_external_loads_the_abi(lib: Path, rng: np.random.Generator) -> None:
     f = functions("SX")
-    for name in (q.name for q in QUANTITIES if q.emit_c):
+    for name in (q.name for q in select("c") if q.parametric):
         ext = ca.external(f"rbk_{name}", str(lib))
         assert ext.n_in() == f[name].n_in() and ext.n_out() == f[name].n_out()
         assert ext.name_in() == f[name].name_in() and ext.name_out() == f[name].name_out()
@@ -213,10 +213,10 @@ def test_casadi_external_loads_the_abi(lib: Path, rng: np.random.Generator) -> N
                 strict=True,
             ):
                 _close(np.array(got), np.array(ref), f"external {name}")
-    ext = ca.external("rbk_example_nudot", str(lib))
+    ext = ca.external("rbk_example_nudot_RB", str(lib))
     b = load_vessel().body
     nu, tau = random_nu(rng), rng.normal(size=6)
-    _close(np.array(ext(nu, tau)).ravel(), b.nudot(nu, tau), "external rbk_example_nudot")
+    _close(np.array(ext(nu, tau)).ravel(), b.nudot(nu, tau), "external rbk_example_nudot_RB")
 
 
 @pytest.mark.needs_cc
@@ -232,12 +232,12 @@ def test_sanitizers_and_null_pointers(fresh: Path, tmp_path: Path) -> None:
         "  const casadi_real* arg[3] = {p, nu, 0};\n"
         "  casadi_real* res[2] = {J, 0};\n"
         "  casadi_int n_arg, n_res, n_iw, n_w;\n"
-        "  rbk_nudot_jac_work(&n_arg, &n_res, &n_iw, &n_w);\n"
-        "  if (n_arg != 3 || n_res != 2 || rbk_nudot_jac(arg, res, 0, 0, 0)) return 1;\n"
+        "  rbk_nudot_RB_jac_work(&n_arg, &n_res, &n_iw, &n_w);\n"
+        "  if (n_arg != 3 || n_res != 2 || rbk_nudot_RB_jac(arg, res, 0, 0, 0)) return 1;\n"
         "  res[1] = Jt;\n"
-        "  if (rbk_nudot_jac(arg, res, 0, 0, 0)) return 1;\n"
+        "  if (rbk_nudot_RB_jac(arg, res, 0, 0, 0)) return 1;\n"
         "  rbk_M_RB_eval(p, M);\n"
-        "  rbk_example_nudot_jac_eval(nu, nu, J, Jt);\n"
+        "  rbk_example_nudot_RB_jac_eval(nu, nu, J, Jt);\n"
         '  printf("%g %g\\n", M[3 + 6 * 3], Jt[0]);\n'
         "  return 0;\n}\n"
     )
@@ -478,12 +478,13 @@ def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
     from rbk_sym.marine.linearize import linearize
 
     L = ctypes.CDLL(str(lib))
-    A, B = (np.zeros(144), np.zeros(72))
-    fn = L.rbk_example_craft_linss_eval
-    assert fn(*[a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in (A, B)]) == 0
+    A, B, u0 = (np.zeros(144), np.zeros(72), np.zeros(6))
+    fn = L.rbk_example_linss_eval
+    assert fn(*[a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in (A, B, u0)]) == 0
     ref = linearize(load_vessel().model, 1.0)
     np.testing.assert_array_equal(A.reshape(12, 12, order="F"), ref.A)
     np.testing.assert_array_equal(B.reshape(12, 6, order="F"), ref.B)
+    np.testing.assert_array_equal(u0, ref.u0)
     craft = json.loads((fresh / "linear_model.json").read_text())["craft"]
     np.testing.assert_array_equal(np.array(craft["A"]), ref.A)
     assert craft["states"][:6] == ["x", "y", "z", "phi", "theta", "psi"] and craft["U"] == 1.0

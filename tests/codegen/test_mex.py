@@ -53,7 +53,7 @@ def _reference() -> dict[str, np.ndarray]:
     MRB, CRB = rbody(10.0, 1.0, 2.0, 3.0, np.array([0.1, 0.2, 0.3]), np.array([0.0, 0.0, 0.1]))
     return {
         "nudot": np.asarray(craft.nudot(NUMPY, ETA[:3], np.asarray(Rzyx(*ETA[3:])), NU, TAU)),
-        "xdot": np.asarray(ss.f(X, U_IN)).ravel(),
+        "xdot_u": np.asarray(ss.f(X, U_IN)).ravel(), "xdot": np.asarray(craft.xdot(X, TAU)).ravel(),
         "A": lin.A, "B": lin.B, "tau0": lin.u0,
         "M_RB": np.asarray(body.M_RB(), dtype=float), "C_RB": np.asarray(body.C_RB_lagrangian(NU), dtype=float),
         "m2c": np.asarray(m2c(np.arange(36.0).reshape(6, 6), NU), dtype=float), "MRB": MRB, "CRB": CRB,
@@ -84,7 +84,8 @@ def test_the_core_in_c_equals_the_model_and_mss(out: Path, tmp_path: Path) -> No
 
     ref = _reference()
     _close(call(f"{P}_nudot_core", NU, TAU, ETA, outs=(6,))[0], ref["nudot"].ravel(), "nudot")
-    _close(call(f"{P}_xdot_core", X, U_IN, outs=(12,))[0], ref["xdot"], "xdot")
+    _close(call(f"{P}_xdot_u_core", X, U_IN, outs=(12,))[0], ref["xdot_u"], "xdot_u")
+    _close(call(f"{P}_xdot_core", X, TAU, outs=(12,))[0], ref["xdot"], "xdot")
     A, B, t0 = call(f"{P}_linss_core", np.array([1.5]), outs=(144, 72, 6))
     _close(A.reshape(12, 12, order="F"), ref["A"], "A")
     _close(B.reshape(12, 6, order="F"), ref["B"], "B")
@@ -93,7 +94,7 @@ def test_the_core_in_c_equals_the_model_and_mss(out: Path, tmp_path: Path) -> No
         call(f"{P}_M_RB_core", BODY_P, outs=(36,))[0].reshape(6, 6, order="F"), ref["M_RB"], "M_RB"
     )
     _close(
-        call(f"{P}_C_RB_core", BODY_P, NU, outs=(36,))[0].reshape(6, 6, order="F"),
+        call(f"{P}_C_RB_lagrangian_core", BODY_P, NU, outs=(36,))[0].reshape(6, 6, order="F"),
         ref["C_RB"],
         "C_RB",
     )
@@ -126,9 +127,10 @@ def test_octave_builds_and_calls_every_mex_function(out: Path, tmp_path: Path) -
     run('{out}/build.m'); addpath('{out}'); addpath('{out}/mss');
     r.nudot = {P}_nudot({_vec(NU)}, {_vec(TAU)}, {_vec(ETA)});
     r.nudot0 = {P}_nudot({_vec(NU)}, {_vec(TAU)});
-    r.xdot = {P}_xdot({_vec(X)}, {_vec(U_IN)});
+    r.xdot_u = {P}_xdot_u({_vec(X)}, {_vec(U_IN)});
+    r.xdot = {P}_xdot({_vec(X)}, {_vec(TAU)});
     [r.A, r.B, r.tau0] = {P}_linss(1.5);
-    r.M_RB = {P}_M_RB({_vec(BODY_P)}); r.C_RB = {P}_C_RB({_vec(BODY_P)}, {_vec(NU)});
+    r.M_RB = {P}_M_RB({_vec(BODY_P)}); r.C_RB = {P}_C_RB_lagrangian({_vec(BODY_P)}, {_vec(NU)});
     r.m2c = m2c(reshape(0:35, 6, 6)', {_vec(NU)});
     r.m2c6 = m2c(reshape({_vec(np.asarray(c6["M"]))}, 6, 6), {_vec(c6["nu"])});
     r.m2c3 = m2c(reshape({_vec(np.asarray(c3["M"]))}, 3, 3), {_vec(c3["nu"])});
@@ -152,6 +154,7 @@ def test_octave_builds_and_calls_every_mex_function(out: Path, tmp_path: Path) -
     v = load_vessel("otter").model
     _close(np.ravel(r["nudot0"]), np.asarray(v.nudot(NUMPY, np.zeros(3), np.eye(3), NU, TAU)).ravel(), "nudot at eta = 0")  # fmt: skip
     _close(np.ravel(r["xdot"]), ref["xdot"], "xdot")
+    _close(np.ravel(r["xdot_u"]), ref["xdot_u"], "xdot_u")
     for k in ("A", "B", "M_RB", "C_RB", "m2c", "MRB", "CRB"):
         _close(np.asarray(r[k]), ref[k], k)
     _close(np.ravel(r["tau0"]), ref["tau0"], "tau0")

@@ -15,7 +15,7 @@ import sympy as sp
 
 from rbk_sym import RigidBody
 from rbk_sym.casadi_model import functions
-from rbk_sym.functions import QUANTITIES, Quantity
+from rbk_sym.functions import Model, Quantity, select
 from rbk_sym.rigid.random_bodies import random_body, random_nu
 
 N_BODIES = 200
@@ -32,7 +32,9 @@ def _sympy_functions() -> dict[str, Callable[..., list[np.ndarray]]]:
     body, p = RigidBody.symbolic("sympy")
     s = {"nu": _nu_s, "nu_dot": _nud_s, "tau": _tau_s, "U": _U_s}
     args = [list(p), list(_nu_s), list(_nud_s), list(_tau_s), _U_s]
-    return {q.name: sp.lambdify(args, list(q.build(body, s)), "numpy") for q in QUANTITIES}
+    return {
+        q.name: sp.lambdify(args, list(q.build(Model(body), s)), "numpy") for q in select("casadi")
+    }
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +59,7 @@ def _close(a: object, b: object, what: str) -> None:
     assert err <= RTOL, f"{what}: relative error {err:.3e}"
 
 
-@pytest.mark.parametrize("q", QUANTITIES, ids=lambda q: q.name)
+@pytest.mark.parametrize("q", select("casadi"), ids=lambda q: q.name)
 @pytest.mark.slow
 def test_every_catalogue_entry_agrees_on_four_backends(
     q: Quantity, rng: np.random.Generator, sym_f: dict, sx_f: dict, mx_f: dict
@@ -72,15 +74,17 @@ def test_every_catalogue_entry_agrees_on_four_backends(
         ins = [vals[a] for a in q.inputs]
         sx = [
             np.array(v)
-            for v in (sx_f[q.name](p, *ins) if len(q.outputs) > 1 else [sx_f[q.name](p, *ins)])
+            for v in (
+                sx_f[q.name](p, *ins) if len(q.output_args()) > 1 else [sx_f[q.name](p, *ins)]
+            )
         ]
         mx = mx_f[q.name](p, *ins)
-        mx = [np.array(v) for v in (mx if len(q.outputs) > 1 else [mx])]
-        ref = sx if q.derivative else [np.asarray(v) for v in q.build(body, vals)]
+        mx = [np.array(v) for v in (mx if len(q.output_args()) > 1 else [mx])]
+        ref = sx if q.derivative else [np.asarray(v) for v in q.build(Model(body), vals)]
         sym = sym_f[q.name](
             list(p), *(list(vals[a]) if a != "U" else vals[a] for a in ("nu", "nu_dot", "tau", "U"))
         )
-        for i, out in enumerate(q.outputs):
+        for i, out in enumerate(q.output_args()):
             w = f"body {k} {q.name}.{out.name}"
             _close(sym[i], ref[i], f"{w} sympy")
             _close(sx[i], ref[i], f"{w} SX")
@@ -104,7 +108,7 @@ def test_nudot_jacobian_matches_finite_differences(rng: np.random.Generator, sx_
     for _ in range(20):
         body = random_body(rng)
         p, nu, tau = body.to_p(), random_nu(rng), rng.normal(size=6) * body.m
-        J_nu, J_tau = (np.array(J) for J in sx_f["nudot_jac"](p, nu, tau))
+        J_nu, J_tau = (np.array(J) for J in sx_f["nudot_RB_jac"](p, nu, tau))
         h = 1e-6
         fd = np.column_stack(
             [

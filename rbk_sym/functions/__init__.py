@@ -1,0 +1,208 @@
+"""The catalogue: everything the tool exports for a craft, each quantity listed once.
+
+Each :class:`Quantity` has a target-neutral name, the equation it implements, its arguments
+(with shapes and units, :data:`ARGS`), a builder written against the backend layer, and the
+targets that export it (:data:`TARGETS`). Every target *selects* its entries with
+:func:`select`: the C library (``rbk_<name>(p, ...)``, parametric in the body, and
+``<prefix>_<name>(...)``, the vessel's numbers and ``--U`` folded in), the MEX files, the FMU,
+the C controller's model file, ``rbk-sym show`` and :func:`rbk_sym.casadi_model.functions`.
+One name is one quantity in every target.
+
+Scopes: ``body`` (the rigid body alone, Chapter 3, parametric in ``p``), ``craft`` (the whole
+vessel: added mass, damping, restoring forces, current, actuators), ``state_space`` (a
+target's state-space model ``f(x, u, theta)``), ``mss`` (MSS's own signatures). Matrices are
+stored column-major in C.
+"""
+
+from __future__ import annotations
+
+from rbk_sym.backend import backend_for
+from rbk_sym.functions.builders import (
+    _body,
+    _craft,
+    _f,
+    _f_jac,
+    _has_regressor,
+    _nu_r,
+    _nudot_RB_jac,
+    _pose,
+    _regressor_detail,
+    _regressor_full,
+    _regressor_outputs,
+    _ss_outputs,
+    _xdot_jac,
+    _xdot_u,
+    _zeros_or,
+)
+from rbk_sym.functions.quantity import ARGS, TARGETS, Arg, Model, Quantity, mat_arg, vec_arg
+from rbk_sym.marine.craft import C_A_of, damping_of
+from rbk_sym.marine.linearize import trim_linear_model
+from rbk_sym.rigid.mss import m2c, rbody
+from rbk_sym.rigid.regressor import PI_NAMES, regressor
+
+__all__ = [
+    "ARGS",
+    "QUANTITIES",
+    "TARGETS",
+    "TARGET_DOCS",
+    "Arg",
+    "Model",
+    "Quantity",
+    "markdown_table",
+    "quantity",
+    "select",
+]
+
+
+def _T(*names: str) -> frozenset[str]:
+    unknown = set(names) - set(TARGETS)
+    assert not unknown, unknown
+    return frozenset(names)
+
+
+C_UNITS = "C_RB: kg/s, kg m/s, kg m^2/s"
+FORCE = "[X, Y, Z, K, M, N]: N, N m"
+BODY_ALL = _T("c", "show", "casadi")
+Q = Quantity
+QUANTITIES: tuple[Quantity, ...] = (
+    # --- the rigid body (Chapter 3), parametric in p -----------------------------------
+    Q("M_RB", "Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).", "body",
+      _T("c", "c_vessel", "mex", "show", "casadi"), (), (mat_arg("M_RB", "M_RB: kg, kg m, kg m^2"),),
+      lambda m, s: (_body(m).M_RB(),),
+      title="rigid-body system inertia matrix about the CO, H^T M_RB^CG H (Property 3.1)"),
+    Q("I_b", "Inertia dyadic about the CO, I_b = I_g - m S^2(r_bg) (3.36).", "body", _T("show", "casadi"),
+      (), (mat_arg("I_b", "I_b: kg m^2", 3, 3),), lambda m, s: (_body(m).I_b(),),
+      title="inertia dyadic about the CO, I_g - m S^2(r_bg) (3.36)"),
+    Q("C_RB_rbody", "C_RB = H^T C_RB^CG H, as MSS rbody returns it.", "body", BODY_ALL,
+      ("nu",), (mat_arg("C_RB", C_UNITS),), lambda m, s: (_body(m).C_RB_rbody(s["nu"]),),
+      title="C_RB = H^T C_RB^CG H, as MSS rbody returns it"),
+    Q("C_RB_co", "C_RB, linear-velocity-independent parametrization (3.63) with I_b.", "body", BODY_ALL,
+      ("nu",), (mat_arg("C_RB", C_UNITS),), lambda m, s: (_body(m).C_RB_co(s["nu"]),),
+      title="C_RB, linear-velocity-independent parametrization with I_b (3.63)"),
+    Q("C_RB_lagrangian", "C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it.", "body",
+      _T("c", "mex", "show", "casadi"), ("nu",), (mat_arg("C_RB", C_UNITS),),
+      lambda m, s: (_body(m).C_RB_lagrangian(s["nu"]),),
+      title="C_RB, Lagrangian parametrization (Theorem 3.2), as MSS m2c"),
+    Q("coriolis", "C_RB(nu) nu, the same for every parametrization.", "body",
+      _T("c", "c_vessel", "show", "casadi"), ("nu",), (vec_arg("C_RB_nu", FORCE),),
+      lambda m, s: (_body(m).coriolis(s["nu"]),),
+      title="C_RB(nu) nu, the same from every parametrization [X Y Z K M N]"),
+    Q("tau_RB", "Inverse dynamics tau_RB = M_RB nu_dot + C_RB(nu) nu.", "body", _T("c", "casadi"),
+      ("nu", "nu_dot"), (vec_arg("tau", "tau_RB: N, N m"),), lambda m, s: (_body(m).tau_RB(s["nu"], s["nu_dot"]),)),
+    Q("nudot_RB", "Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse.", "body",
+      _T("c", "c_vessel", "casadi"), ("nu", "tau"), (vec_arg("nu_dot", "m/s^2, rad/s^2"),),
+      lambda m, s: (_body(m).nudot(s["nu"], s["tau"]),), differentiable=True),
+    Q("nudot_RB_jac", "Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau.", "body",
+      _T("c", "c_vessel", "casadi"), ("nu", "tau"), (mat_arg("dnudot_dnu", "1/s"), mat_arg("dnudot_dtau", "M_RB^-1")),
+      _nudot_RB_jac, derivative=True),
+    Q("C_RB_lin", "Linearized C*_RB = M_RB L U (3.67).", "body", BODY_ALL,
+      ("U",), (mat_arg("C_RB_lin", "C*_RB: kg/s, kg m/s"),), lambda m, s: (_body(m).C_RB_lin(s["U"]),),
+      title="linearized C*_RB = M_RB L U about nu_0 = [U 0 0 0 0 0] (3.67)"),
+    Q("linss_RB", "Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1.", "body",
+      _T("c", "c_vessel", "casadi"), ("U",), (mat_arg("A", "1/s"), mat_arg("B", "M_RB^-1")),
+      lambda m, s: tuple(_body(m).linss(s["U"])), rational=True),
+    Q("regressor_RB", "Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [" + ", ".join(PI_NAMES)
+      + "] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention).", "body", _T("c"),
+      ("nu", "nu_dot"), (mat_arg("Y", "rows [X, Y, Z, K, M, N], columns in the order of pi", 6, 10),),
+      lambda m, s: (regressor(s["nu"], s["nu_dot"]),), parametric=False),
+    # --- the whole craft -----------------------------------------------------------------
+    Q("M", "System inertia matrix M = M_RB + M_A.", "craft", _T("show"), (), (mat_arg("M", "kg, kg m, kg m^2"),),
+      lambda m, s: (_craft(m).M(),), title="system inertia matrix M = M_RB + M_A"),
+    Q("C_A", "Added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A.", "craft", _T("show"),
+      ("nu", "eta"), (mat_arg("C_A", "kg/s, kg m/s, kg m^2/s"),),
+      lambda m, s: (C_A_of(_craft(m), backend_for(s["nu"]), _nu_r(m, s)),),
+      title="added-mass Coriolis matrix C_A(nu_r), Theorem 3.2 applied to M_A"),
+    Q("damping", "Damping force D(nu_r) nu_r.", "craft", _T("show"), ("nu", "eta"), (vec_arg("damping", FORCE),),
+      lambda m, s: (damping_of(_craft(m), backend_for(s["nu"]), s["nu"], _nu_r(m, s)),),
+      title="damping force D(nu_r) nu_r [X Y Z K M N]"),
+    Q("crossflow", "Cross-flow drag by strip theory at nu_r (zero without it).", "craft", _T("show"),
+      ("nu", "eta"), (vec_arg("crossflow", FORCE),),
+      lambda m, s: (_zeros_or(_craft(m).crossflow, backend_for(s["nu"]), _nu_r(m, s)),),
+      title="cross-flow drag by strip theory at nu_r [X Y Z K M N] (zero without it)"),
+    Q("lift_drag", "The hull's lift and drag at nu_r (zero without it).", "craft", _T("show"),
+      ("nu", "eta"), (vec_arg("lift_drag", FORCE),),
+      lambda m, s: (_zeros_or(_craft(m).lift_drag, backend_for(s["nu"]), _nu_r(m, s)),),
+      title="the hull's lift and drag at nu_r [X Y Z K M N] (zero without it)"),
+    Q("g", "Restoring force g(eta).", "craft", _T("show"), ("eta",), (vec_arg("g", FORCE),),
+      lambda m, s: (_craft(m).restoring_force(*_pose(s["eta"])),),
+      title="restoring force g(eta) [X Y Z K M N]"),
+    Q("nudot", "Forward dynamics of the whole craft, M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau, with its current.",
+      "craft", _T("c_vessel", "mex", "show"), ("nu", "tau", "eta"), (vec_arg("nu_dot", "m/s^2, rad/s^2"),),
+      lambda m, s: (_craft(m).nudot(*_pose(s["eta"], s["nu"]), s["nu"], s["tau"]),),
+      title="nu_dot from the full model at eta, nu, tau", optional=1),
+    Q("xdot", "State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).", "craft",
+      _T("c_vessel", "mex", "show"), ("x", "tau"), (vec_arg("xdot", "x_dot = [J(eta) nu; nu_dot]", 12),),
+      lambda m, s: (_craft(m).xdot(s["x"], s["tau"], "euler"),), differentiable=True,
+      title='x_dot = [J(eta) nu; nu_dot], x = [eta; nu] (J(eta - eta_0) nu where the vessel file says [model] kinematics = "trim_shifted")'),
+    Q("xdot_jac", "Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).", "craft",
+      _T("c_vessel"), ("x", "tau"), (mat_arg("A", "df/dx", 12, 12), mat_arg("B", "df/dtau", 12, 6)), _xdot_jac,
+      derivative=True),
+    Q("xdot_u", "State-space model x_dot = f(x, u) with the actuators' inputs u (tau = T(alpha) f, fins, screws).",
+      "craft", _T("mex"), ("x", "u"), (vec_arg("xdot", "x_dot = [J(eta) nu; nu_dot]", 12),), _xdot_u,
+      when=lambda m: m.actuators is not None),
+    Q("linss", "The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
+      "craft", _T("c_vessel", "mex"), ("U",),
+      (mat_arg("A", "df/dx at the trim", 12, 12), mat_arg("B", "df/dtau at the trim", 12, 6), vec_arg("u0", "the trim force: N, N m")),
+      lambda m, s: trim_linear_model(_craft(m), s["U"]), derivative=True),
+    Q("regressor_full", "Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta).",
+      "craft", _T("c_vessel"), ("nu", "nu_dot", "eta"), _regressor_outputs, _regressor_full, when=_has_regressor,
+      detail=_regressor_detail),
+    # --- a target's state-space model f(x, u, theta) ------------------------------------
+    Q("f", "x_dot = f(x, u, theta): the state-space model with its inputs and online parameters.", "state_space",
+      _T("fmu", "mpc_c"), ("xs", "u", "theta"), _ss_outputs(("f",)), lambda m, s: (_f(m, s),)),
+    Q("f_jac", "f and its Jacobians d f/d x and d f/d u.", "state_space", _T("fmu", "mpc_c"),
+      ("xs", "u", "theta"), _ss_outputs(("f", "jx", "ju")), _f_jac, sparse=("jx", "ju"),
+      derivative=True),
+    # --- MSS's own signatures (MEX mss/) --------------------------------------------------
+    Q("m2c", "MSS m2c: the Coriolis-centripetal matrix of the inertia M (Theorem 3.2), 6-DOF; 3-DOF with nu = [u v r].",
+      "mss", _T("mex"), ("M", "nu"), (mat_arg("C", "C(nu)"),), lambda m, s: (m2c(backend_for(s["M"]).as_matrix(s["M"], 6, 6), s["nu"]),)),
+    Q("m2c3", "MSS m2c, the 3-DOF case (surge, sway, yaw).", "mss", _T("mex"), ("M3", "nu3"),
+      (mat_arg("C", "C(nu)", 3, 3),), lambda m, s: (m2c(backend_for(s["M3"]).as_matrix(s["M3"], 3, 3), s["nu3"]),)),
+    Q("rbody", "MSS rbody: M_RB and C_RB = H^T C_CG H of a body given by its mass and radii of gyration.",
+      "mss", _T("mex"), ("m", "R44", "R55", "R66", "nu2", "r_bg"), (mat_arg("MRB", "M_RB"), mat_arg("CRB", "C_RB")),
+      lambda m, s: tuple(rbody(s["m"], s["R44"], s["R55"], s["R66"], s["nu2"], s["r_bg"]))),
+)  # fmt: skip
+
+
+def select(target: str, model: Model | None = None) -> tuple[Quantity, ...]:
+    """The entries ``target`` exports (for ``model``, those it has), in catalogue order."""
+    if target not in TARGETS:
+        raise KeyError(f"{target!r}: not a target ({', '.join(TARGETS)})")
+    return tuple(q for q in QUANTITIES if target in q.targets and q.available(model))
+
+
+def quantity(name: str) -> Quantity:
+    """The catalogue entry called ``name`` (``KeyError`` naming the known ones)."""
+    for q in QUANTITIES:
+        if q.name == name:
+            return q
+    raise KeyError(f"{name!r}: not in the catalogue ({', '.join(q.name for q in QUANTITIES)})")
+
+
+#: What each target is, for the catalogue's table.
+TARGET_DOCS = {
+    "c": "C library, parametric: `rbk_<name>(p, ...)`",
+    "c_vessel": "C library, the vessel's numbers and `--U` folded in: `<prefix>_<name>(...)`",
+    "mex": "MEX files: `<prefix>_<name>` (MSS's own names in `mss/`)",
+    "fmu": "the FMU's model: `<id>_<name>`",
+    "mpc_c": "the C controller's model: `<prefix>_<name>`",
+    "show": "`rbk-sym show` (text and `--json` keys)",
+    "casadi": "`rbk_sym.casadi_model.functions()`",
+}
+
+
+def markdown_table() -> str:
+    """The catalogue as the README's Markdown table (a test keeps the README equal to it)."""
+    rows = [
+        "| name | scope | what | inputs | outputs | targets |",
+        "|---|---|---|---|---|---|",
+    ]
+    for q in QUANTITIES:
+        ins = ", ".join(f"`{a}`" for a in q.inputs) or "none"
+        try:
+            outs = ", ".join(f"`{o.name}`" for o in q.output_args())
+        except ValueError:  # sized by the model
+            outs = "(sized by the model)"
+        targets = ", ".join(t for t in TARGETS if t in q.targets)
+        rows.append(f"| `{q.name}` | {q.scope} | {q.doc} | {ins} | {outs} | {targets} |")
+    return "\n".join(rows)
