@@ -34,7 +34,7 @@ from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import DESCRIPTIONS, TAU_NAMES, TAU_UNITS
 
 __all__ = ["FMI_HEADERS", "FMI_VERSIONS", "fmu_files", "platform_dir", "write_fmu"]
@@ -94,20 +94,6 @@ def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
     return kernel_files(f"{ident}_model", doc, command, routines, dense=True)
 
 
-def _build_description(ident: str) -> str:
-    """FMI 3.0's ``sources/buildDescription.xml``: the sources an importer compiles."""
-    return f"""<?xml version="1.0" encoding="UTF-8"?>
-<fmiBuildDescription fmiVersion="3.0">
-  <BuildConfiguration modelIdentifier="{ident}">
-    <SourceFileSet language="C99">
-      <SourceFile name="{ident}.c"/>
-      <SourceFile name="{ident}_model.c"/>
-    </SourceFileSet>
-  </BuildConfiguration>
-</fmiBuildDescription>
-"""
-
-
 def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[str, str]:
     """The FMU's text files by their path in the archive (no binary), for FMI ``fmi``."""
     if fmi not in FMI_VERSIONS:
@@ -140,7 +126,9 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
     for h in FMI_HEADERS[fmi]:
         files[f"sources/{h}"] = headers.joinpath(h).read_text("utf-8")
     if fmi == "3":
-        files["sources/buildDescription.xml"] = _build_description(ident)
+        files["sources/buildDescription.xml"] = render(
+            "rbk_sym.codegen", "buildDescription.xml.in", ident=ident
+        )
     var = variables(inputs, p_start)
     files["modelDescription.xml"] = model_description(
         fmi, ident, token, vessel.description or vessel.name, var

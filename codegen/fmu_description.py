@@ -16,6 +16,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
+from rbk_sym.io.templates import render
 from rbk_sym.names import DESCRIPTIONS, ETA_NAMES, ETA_UNITS, NU_NAMES, NU_UNITS
 
 __all__ = [
@@ -128,75 +129,26 @@ def _units() -> str:
         for k, v in _UNITS.items())  # fmt: skip
 
 
-_HEAD = """<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="{version}" modelName={ident} {token}
-  description={desc}
-  generationTool="rbk-sym" variableNamingConvention="structured"{extra}>"""
-_COMMON = """  <UnitDefinitions>
-{units}
-  </UnitDefinitions>
-  <LogCategories>
-    <Category name="logStatusError" description="errors: out-of-range values, a diverged state"/>
-    <Category name="logAll" description="everything"/>
-  </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.01"/>"""
-
-
 def model_description(
     fmi: str, ident: str, token: str, description: str, var: list[Variable]
 ) -> str:
-    """The XML text for FMI ``fmi`` (``"2"`` or ``"3"``)."""
+    """The XML text for FMI ``fmi`` (``"2"`` or ``"3"``): ``templates/modelDescription<fmi>.xml.in``."""
     desc = quoteattr(f"{description}: M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau in 6 DOF (rbk-sym)")  # fmt: skip
-    common = _COMMON.format(units=_units())
+    common = render("rbk_sym.codegen", "fmi_common.xml.in", units=_units()).rstrip("\n")
     calculated = [v for v in var if v.initial == "calculated"]
     outputs = [v for v in var if v.causality == "output"]
     ders = [v for v in var if v.derivative_of is not None]
+    values: dict[str, object] = {"ident": ident, "ident_attr": quoteattr(ident), "token": token,
+                                 "desc": desc, "common": common}  # fmt: skip
     if fmi == "2":
-        head = _HEAD.format(version="2.0", ident=quoteattr(ident), token=f'guid="{token}"',
-                            desc=desc, extra=' numberOfEventIndicators="0"')  # fmt: skip
-        src = (f'      <SourceFiles>\n        <File name="{ident}.c"/>\n'
-               f'        <File name="{ident}_model.c"/>\n      </SourceFiles>')  # fmt: skip
         idx = lambda vs: "\n".join(f'      <Unknown index="{v.vr + 1}"/>' for v in vs)  # noqa: E731
-        return f"""{head}
-  <ModelExchange modelIdentifier="{ident}" providesDirectionalDerivative="true">
-{src}
-  </ModelExchange>
-  <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true" providesDirectionalDerivative="true">
-{src}
-  </CoSimulation>
-{common}
-  <ModelVariables>
-{chr(10).join(_fmi2_variable(v) for v in var)}
-  </ModelVariables>
-  <ModelStructure>
-    <Outputs>
-{idx(outputs)}
-    </Outputs>
-    <Derivatives>
-{idx(ders)}
-    </Derivatives>
-    <InitialUnknowns>
-{idx(calculated)}
-    </InitialUnknowns>
-  </ModelStructure>
-</fmiModelDescription>
-"""
-    head = _HEAD.format(version="3.0", ident=quoteattr(ident),
-                        token=f'instantiationToken="{token}"', desc=desc, extra="")  # fmt: skip
-    time = '    <Float64 name="time" valueReference="{}" causality="independent" variability="continuous" description="simulation time" unit="s"/>'
-    rows = lambda tag, vs: "\n".join(f'    <{tag} valueReference="{v.vr}"/>' for v in vs)  # noqa: E731
-    return f"""{head}
-  <ModelExchange modelIdentifier="{ident}" providesDirectionalDerivatives="true"/>
-  <CoSimulation modelIdentifier="{ident}" canHandleVariableCommunicationStepSize="true" providesDirectionalDerivatives="true"/>
-{common}
-  <ModelVariables>
-{time.format(len(var))}
-{chr(10).join(_fmi3_variable(v) for v in var)}
-  </ModelVariables>
-  <ModelStructure>
-{rows("Output", outputs)}
-{rows("ContinuousStateDerivative", ders)}
-{rows("InitialUnknown", calculated)}
-  </ModelStructure>
-</fmiModelDescription>
-"""
+        values |= {"variables": "\n".join(_fmi2_variable(v) for v in var),
+                   "outputs": idx(outputs), "derivatives": idx(ders),
+                   "initial_unknowns": idx(calculated)}  # fmt: skip
+    else:
+        rows = lambda tag, vs: "\n".join(f'    <{tag} valueReference="{v.vr}"/>' for v in vs)  # noqa: E731
+        values |= {"variables": "\n".join(_fmi3_variable(v) for v in var), "time_vr": len(var),
+                   "outputs": rows("Output", outputs),
+                   "derivatives": rows("ContinuousStateDerivative", ders),
+                   "initial_unknowns": rows("InitialUnknown", calculated)}  # fmt: skip
+    return render("rbk_sym.codegen", f"modelDescription{fmi}.xml.in", **values)

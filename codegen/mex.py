@@ -18,7 +18,8 @@ from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
 from rbk_sym.functions import Arg, Model, Quantity, select
 from rbk_sym.io.preamble import generated_by, preamble
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.io.templates import render
+from rbk_sym.marine.vessel import Vessel
 
 __all__ = ["MexFunction", "mex_files", "mex_functions"]
 
@@ -162,28 +163,10 @@ def _help(f: MexFunction, command: str) -> str:
 
 
 def _build_m(funcs: list[MexFunction], P: str, command: str) -> str:
+    """``build.m`` (``templates/build.m.in``): every MEX function's source, compiled with the core."""
     entries = ";\n".join(f"  '{f.folder}', '{f.name}'" for f in funcs if f.name != "m2c3")
-    return f"""function build()
-%BUILD  Compile the {P} MEX functions here: mex in MATLAB, mkoctfile --mex in GNU Octave.
-%   {generated_by(command)}
-here = fileparts(mfilename('fullpath'));
-core = fullfile(here, '{P}_core.c');
-names = {{
-{entries}
-}};
-octave = exist('OCTAVE_VERSION', 'builtin') ~= 0;
-for k = 1:size(names, 1)
-  d = fullfile(here, names{{k, 1}});
-  src = fullfile(d, [names{{k, 2}} '.c']);
-  if octave
-    mkoctfile('--mex', ['-I' here], '-o', fullfile(d, names{{k, 2}}), src, core);
-  else
-    mex(['-I' here], '-outdir', d, src, core);
-  end
-end
-rehash();  % the MEX files now shadow their help-only m-files
-end
-"""
+    return render("rbk_sym.codegen", "build.m.in", P=P, entries=entries,
+                  generated_by=generated_by(command))  # fmt: skip
 
 
 def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:

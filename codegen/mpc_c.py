@@ -27,7 +27,7 @@ from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.hpipm import MODES, memory_bytes
 from rbk_sym.mpc.ocp import Ocp

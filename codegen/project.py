@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import keyword
 import re
-import shlex
 
 import numpy as np
 
@@ -18,7 +17,7 @@ from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
 from rbk_sym.codegen.routines import library_routines, parametric_routines
 from rbk_sym.functions import Model
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
+from rbk_sym.io.preamble import COLUMN_MAJOR, preamble, regenerate_command
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
 from rbk_sym.marine.linearize import CraftLinearModel, linearize
@@ -82,14 +81,10 @@ def _number(x: float) -> str:
 
 def _command(vessel: Vessel, prefix: str, U: float, dt: float) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
-    parts = ["rbk-sym generate"]
-    if vessel.shipped and vessel.shipped != DEFAULT_VESSEL.removesuffix(".toml"):
-        parts.append(f"--vessel {vessel.shipped}")
-    elif not vessel.shipped:
-        arg = shlex.quote(vessel.source)
-        parts.append(f"--vessel {arg if comment_safe(arg) == arg else '<the vessel file>'}")
-    parts += [f"--prefix {prefix}", f"--U {_number(U)}", f"--dt {_number(dt)}"]
-    return " ".join(parts)
+    default = vessel.shipped == DEFAULT_VESSEL.removesuffix(".toml")
+    name = None if default else (vessel.shipped or vessel.source)
+    opts = {"--vessel": name, "--prefix": prefix, "--U": _number(U), "--dt": _number(dt)}
+    return regenerate_command("generate", opts)
 
 
 def _c_array(name: str, a: np.ndarray) -> str:

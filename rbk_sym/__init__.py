@@ -40,7 +40,8 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.marine.linearize": ("linearize", "CraftLinearModel"),
     "rbk_sym.functions": ("QUANTITIES",),
     "rbk_sym.casadi_model": ("casadi_functions",),
-    "rbk_sym.io.vessel": ("Vessel", "load_vessel", "parse_vessel", "SHIPPED_VESSELS"),
+    "rbk_sym.marine.vessel": ("Vessel",),
+    "rbk_sym.io.vessel": ("load_vessel", "parse_vessel", "SHIPPED_VESSELS"),
     "rbk_sym.mpc.nmpc": ("NMPC",),
     "rbk_sym.mpc.ocp": ("NMPCSettings", "Ocp"),
     "rbk_sym.mpc.lmpc": ("LinearMPC",),
@@ -75,11 +76,12 @@ if TYPE_CHECKING:
     from rbk_sym.errors import NumericalError
     from rbk_sym.functions import QUANTITIES
     from rbk_sym.identify.estimate import identify
-    from rbk_sym.io.vessel import SHIPPED_VESSELS, Vessel, load_vessel, parse_vessel
+    from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
     from rbk_sym.marine.craft import MarineCraft, StateSpace
     from rbk_sym.marine.linearize import CraftLinearModel, linearize
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
+    from rbk_sym.marine.vessel import Vessel
     from rbk_sym.mpc.export import acados_model
     from rbk_sym.mpc.lmpc import LinearMPC
     from rbk_sym.mpc.nmpc import NMPC

@@ -32,3 +32,13 @@ def with_current(name: str, V: float, beta: float, path: Path) -> Path:
     vc = f"velocity_ned = [{float(V * np.cos(beta))!r}, {float(V * np.sin(beta))!r}, 0.0]"
     path.write_text(text.replace(zero, vc))
     return path
+
+
+def readme_section(marker: str) -> str:
+    """The README's text between ``<!-- marker -->`` and ``<!-- /marker -->`` (rendered there)."""
+    import re
+
+    readme = (ROOT / "README.md").read_text()
+    m = re.search(rf"<!-- {marker} -->\n(.*?)\n<!-- /{marker} -->", readme, re.S)
+    assert m, f"README.md: no <!-- {marker} --> section"
+    return m.group(1)

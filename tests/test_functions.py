@@ -10,7 +10,7 @@ import re
 from pathlib import Path
 
 import pytest
-from support import ROOT
+from support import ROOT, readme_section
 
 from rbk_sym.casadi_model import functions
 from rbk_sym.cli.show import show_data
@@ -77,10 +77,7 @@ def test_the_casadi_functions_are_the_selection() -> None:
 
 
 def test_the_readme_table_is_the_catalogue() -> None:
-    readme = (ROOT / "README.md").read_text()
-    m = re.search(r"<!-- catalogue -->\n(.*?)\n<!-- /catalogue -->", readme, re.S)
-    assert m, "README.md: no <!-- catalogue --> section"
-    assert m.group(1) == markdown_table(), (
+    assert readme_section("catalogue") == markdown_table(), (
         "README.md's catalogue table is stale: replace it with the output of "
         "python -c 'from rbk_sym.functions import markdown_table; print(markdown_table())'"
     )

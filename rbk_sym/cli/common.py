@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import re
-import shlex
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -27,7 +26,6 @@ __all__ = [
     "positive",
     "progress_stream",
     "record_flags",
-    "regenerate_command",
     "six",
     "subcommand",
     "vessel_option",
@@ -107,20 +105,6 @@ def out_dir_options(p: argparse.ArgumentParser, default: str) -> None:
         "--force", action="store_true",
         help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
     )  # fmt: skip
-
-
-def regenerate_command(command: str, options: dict[str, str | None], out: str) -> str:
-    """``rbk-sym <command> --flag value ... --out <out>``: what a generated file says to run.
-
-    A value that could not be printed inside a C comment (not printable, or ``*/``) is
-    written ``<the file>``.
-    """
-    parts = [f"rbk-sym {command}"]
-    for flag, value in options.items():
-        if value:
-            q = shlex.quote(str(value))
-            parts.append(f"{flag} {q if q.isprintable() and '*/' not in q else '<the file>'}")
-    return " ".join([*parts, f"--out {out}"])
 
 
 def inputs_option(p: argparse.ArgumentParser) -> None:

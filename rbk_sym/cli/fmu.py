@@ -16,9 +16,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-from rbk_sym.cli.common import regenerate_command, vessel_option
+from rbk_sym.cli.common import vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.preamble import regenerate_command
 from rbk_sym.io.vessel import load_vessel
 
 CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]

@@ -11,8 +11,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rbk_sym.cli.common import flag_names, out_dir_options, regenerate_command, vessel_option
+from rbk_sym.cli.common import flag_names, out_dir_options, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.preamble import regenerate_command
 from rbk_sym.io.vessel import load_vessel
 
 DEFAULT_PREFIX = "rbk_mpc"

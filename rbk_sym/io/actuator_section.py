@@ -59,20 +59,14 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.actuators import KINDS, Actuator, Actuators
 from rbk_sym.marine.control_surfaces import Fin, Screw
 from rbk_sym.validation import check_table, check_vector
 
 __all__ = ["parse_actuators"]
 
-_KEYS = {
-    "name", "kind", "position", "angle_deg", "thrust_min", "thrust_max", "k_pos", "k_neg",
-    "n_max", "n_min", "thrust_rate", "alpha_min_deg", "alpha_max_deg", "alpha_rate_deg",
-}  # fmt: skip
-_FIN_KEYS = {"name", "kind", "position", "plane", "area", "cl_delta", "delta_max_deg",
-             "delta_rate_deg", "rho"}  # fmt: skip
-_SCREW_KEYS = {"name", "kind", "position", "diameter", "kt", "kq", "j_max", "wake_fraction",
-               "thrust_deduction", "torque_scale", "n_max", "n_min", "n_rate", "rho"}  # fmt: skip
+_SCHEMA = SCHEMA["actuators"]
 
 
 def _number(t: dict[str, Any], key: str, where: str, default: float | None = None) -> float:
@@ -124,7 +118,8 @@ def _thrust_limits(t: dict[str, Any], where: str) -> tuple[float, float, float, 
 def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     where = f"actuators[{i}]"
     t = check_table(t, where, header="[[actuators]]")
-    check_table(t, where, {"fin": _FIN_KEYS, "screw": _SCREW_KEYS}.get(t.get("kind"), _KEYS))
+    kind = t.get("kind")
+    check_table(t, where, _SCHEMA.allowed(kind if kind in ("fin", "screw") else "propeller"))
     name = t.get("name")
     if not isinstance(name, str) or not name.isidentifier():
         raise ValueError(f"{where}.name: must be a name of letters, digits and _ (got {name!r})")

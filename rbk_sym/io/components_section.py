@@ -25,14 +25,14 @@ symmetric and positive definite), then the combined body like any other.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.rigid.body import RigidBody
-from rbk_sym.rigid.composite import SHAPES, combine, shape_inertia
+from rbk_sym.rigid.composite import SHAPES, Component, combine, shape_inertia
 from rbk_sym.validation import (
     check_inertia,
     check_mass,
@@ -43,19 +43,7 @@ from rbk_sym.validation import (
 
 __all__ = ["Component", "body_from_components", "budget_text", "mass_budget", "parse_components"]
 
-_COMMON = {"name", "shape", "mass", "position", "orientation_deg"}
 _GIVEN = ("radii_of_gyration", "inertia_cg")
-
-
-@dataclass(frozen=True)
-class Component:
-    """One part: its mass (kg), CG in {b} (m) and inertia about that CG in {b} axes (kg m^2)."""
-
-    name: str
-    shape: str
-    mass: float
-    position: np.ndarray
-    inertia: np.ndarray
 
 
 def _dims(c: dict[str, Any], shape: str, where: str) -> dict[str, Any]:
@@ -84,7 +72,7 @@ def _component(c: Any, k: int, names: set[str]) -> Component:
             f"rigid_body.components.{name}.shape: must be one of {kinds} (got {shape!r})"
         )
     where = f"rigid_body.components.{name}"
-    allowed = _COMMON | (set(_GIVEN) if shape == "given" else set(SHAPES[shape]))
+    allowed = SCHEMA["rigid_body.components"].allowed(shape)
     check_table(c, where, allowed, required=("mass", "position"), kind=f"a {shape}")
     m = check_mass(c["mass"], f"{where}.mass")
     r = check_vector(c["position"], 3, f"{where}.position")

@@ -50,6 +50,7 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.schema import CURRENT_FORMS, SCHEMA
 from rbk_sym.marine.actuators import Actuator, Actuators
 from rbk_sym.marine.coefficients import INPUTS, Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
@@ -59,9 +60,7 @@ from rbk_sym.marine.trim import KINEMATICS
 from rbk_sym.validation import check_mass, check_table, check_vector
 
 __all__ = [
-    "ADDED_MASS_OPTIONS",
     "CURRENT_FORMS",
-    "DAMPING_OPTIONS",
     "PAYLOAD_KEYS",
     "coefficient_inputs",
     "parse_c_a",
@@ -74,16 +73,10 @@ __all__ = [
     "parse_payload",
 ]
 
-_KEYS = {"length", "draft", "cd", "strips", "rho", "heave_pitch", "diameter", "beam", "integral"}
-_LIFT_KEYS = {"span", "area", "cd0", "oswald", "rho"}
-DAMPING_OPTIONS = ("fade_surge_rate", "fade_speed")
-ADDED_MASS_OPTIONS = ("coriolis_zero", "coriolis")
-CURRENT_FORMS = ("exact", "planar", "planar_yaw")
-
 
 def parse_crossflow(t: Any) -> CrossFlow:
     """The checked section (``ValueError`` naming the field)."""
-    check_table(t, "crossflow_drag", _KEYS)
+    check_table(t, "crossflow_drag", SCHEMA["crossflow_drag"].allowed())
     vals = {}
     diameter = check_mass(t["diameter"], "crossflow_drag.diameter") if "diameter" in t else None
     if diameter is not None:
@@ -124,7 +117,8 @@ def parse_crossflow(t: Any) -> CrossFlow:
 
 def parse_lift_drag(t: Any) -> LiftDrag:
     """The ``[hull_lift_drag]`` section, checked."""
-    check_table(t, "hull_lift_drag", _LIFT_KEYS, required=("span", "area", "cd0"))
+    s = SCHEMA["hull_lift_drag"]
+    check_table(t, "hull_lift_drag", s.allowed(), required=s.required())
     vals = {key: check_mass(t[key], f"hull_lift_drag.{key}") for key in ("span", "area", "cd0")}
     e = check_mass(t.get("oswald", 0.3), "hull_lift_drag.oswald")
     if e > 1:
@@ -184,7 +178,8 @@ def parse_c_a_zero(t: dict[str, Any]) -> tuple[tuple[int, int], ...]:
 
 def parse_current(t: dict[str, Any]) -> dict[str, Any]:
     """The ``[current]`` section as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
-    check_table(t, "current", {"velocity_ned", "form"}, required=("velocity_ned",))
+    s = SCHEMA["current"]
+    check_table(t, "current", s.allowed(), required=s.required())
     form = t.get("form", "exact")
     if form not in CURRENT_FORMS:
         raise ValueError(f"current.form: must be one of {', '.join(CURRENT_FORMS)} (got {form!r})")
@@ -196,7 +191,7 @@ def parse_current(t: dict[str, Any]) -> dict[str, Any]:
 
 def parse_model(t: Any) -> dict[str, Any]:
     """The ``[model]`` options as :class:`~rbk_sym.marine.craft.MarineCraft` keywords."""
-    check_table(t, "model", {"coriolis", "kinematics"})
+    check_table(t, "model", SCHEMA["model"].allowed())
     c = t.get("coriolis", True)
     if not isinstance(c, bool):
         raise ValueError("model.coriolis: must be true or false")

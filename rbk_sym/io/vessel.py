@@ -43,7 +43,7 @@ file and the field.
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -52,15 +52,17 @@ import numpy as np
 
 from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
-from rbk_sym.io.components_section import Component, body_from_components, parse_components
+from rbk_sym.io.components_section import body_from_components, parse_components
 from rbk_sym.io.derived import check_derived
 from rbk_sym.io.paths import read_input_text
-from rbk_sym.marine.actuators import Actuators
+from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
 from rbk_sym.marine.trim import check_kinematics
+from rbk_sym.marine.vessel import Vessel
 from rbk_sym.rigid.body import RigidBody
+from rbk_sym.rigid.composite import Component
 from rbk_sym.validation import (
     check_mass,
     check_matrix,
@@ -75,20 +77,6 @@ __all__ = ["DEFAULT_VESSEL", "SHIPPED_VESSELS", "Vessel", "load_vessel", "parse_
 #: Package-data name of the built-in default vessel (the chapter's example).
 DEFAULT_VESSEL = "example.toml"
 
-_TOP_KEYS = {
-    "name": True,
-    "description": False,
-    "rigid_body": True,
-    "added_mass": False,
-    "damping": False,
-    "restoring": False,
-    "current": False,
-    "actuators": False,
-    "crossflow_drag": False,
-    "hull_lift_drag": False,
-    "coefficients": False,
-    "model": False,
-}
 #: The vessels that ship in the package (``load_vessel("otter")`` or a path).
 #: The shipped vessels by name: the ``vessels/*.toml`` of the package.
 SHIPPED_VESSELS: tuple[str, ...] = tuple(
@@ -98,42 +86,11 @@ SHIPPED_VESSELS: tuple[str, ...] = tuple(
         if f.name.endswith(".toml")
     )
 )
-_RB_KEYS = {
-    "mass",
-    "r_bg",
-    "radii_of_gyration",
-    "inertia_cg",
-    "enforce_triangle_inequality",
-    "components",
-}
-
-
-@dataclass(frozen=True, eq=False)
-class Vessel:
-    """A named vessel: its rigid body and where it was read from."""
-
-    name: str
-    body: RigidBody
-    source: str
-    description: str = ""
-    craft: MarineCraft | None = None
-    #: ``rigid_body.enforce_triangle_inequality`` of the file.
-    triangle: bool = True
-    #: The name it was loaded by when it is a shipped vessel, else "".
-    shipped: str = ""
-    #: The ``[[actuators]]`` of the file (None without that section).
-    actuators: Actuators | None = None
-    #: The ``[[rigid_body.components]]`` the body was combined from (None: given directly).
-    components: tuple[Component, ...] | None = None
-
-    @property
-    def model(self) -> MarineCraft:
-        """The marine-craft model (the bare rigid body when the file has no other section)."""
-        return self.craft if self.craft is not None else MarineCraft(self.body)
+_TOP, _RB = SCHEMA[""], SCHEMA["rigid_body"]
 
 
 def _parse_rigid_body(rb: Any) -> tuple[RigidBody, tuple[Component, ...] | None]:
-    rb = check_table(rb, "rigid_body", _RB_KEYS)
+    rb = check_table(rb, "rigid_body", _RB.allowed())
     if "components" in rb:
         direct = sorted(set(rb) & {"mass", "r_bg", "radii_of_gyration", "inertia_cg"})
         if direct:
@@ -149,7 +106,7 @@ def _parse_rigid_body(rb: Any) -> tuple[RigidBody, tuple[Component, ...] | None]
 
 
 def _direct_body(rb: dict[str, Any]) -> RigidBody:
-    check_table(rb, "rigid_body", _RB_KEYS, required=("mass", "r_bg"))
+    check_table(rb, "rigid_body", _RB.allowed(), required=_RB.required())
     has_r, has_i = "radii_of_gyration" in rb, "inertia_cg" in rb
     if has_r == has_i:
         raise ValueError(
@@ -184,7 +141,7 @@ def _table(data: dict[str, Any], name: str) -> dict[str, Any] | None:
 
 def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
     keys = ("matrix", "diagonal", "derivatives", "derivatives_diagonal")
-    check_table(t, "added_mass", {*keys, *ms.ADDED_MASS_OPTIONS})
+    check_table(t, "added_mass", SCHEMA["added_mass"].allowed())
     k = _one_of(t, keys, "added_mass")
     if k is None:
         raise ValueError(f"added_mass: give one of {', '.join(keys)}")
@@ -202,8 +159,7 @@ def _parse_added_mass(t: dict[str, Any], body: RigidBody) -> np.ndarray:
 
 
 def _parse_damping(t: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
-    keys = ("linear", "linear_diagonal", "quadratic_diagonal")
-    check_table(t, "damping", {*keys, *ms.DAMPING_OPTIONS})
+    check_table(t, "damping", SCHEMA["damping"].allowed())
     k = _one_of(t, ("linear", "linear_diagonal"), "damping")
     D = np.zeros((6, 6))
     if k == "linear":
@@ -237,15 +193,14 @@ def _missing(field: str) -> float:
 
 def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
     kind = t.get("kind")
+    rs = SCHEMA["restoring"]
+    if isinstance(kind, str) and kind in ("submerged", "surface", "linear"):
+        check_table(t, "restoring", rs.allowed(kind), required=rs.required(kind))
     if kind == "submerged":
-        need = {"weight", "buoyancy", "r_bb"}
-        check_table(t, "restoring", {"kind", *need}, required=need)
         W = _positive(t, "weight", "restoring")
         B = _positive(t, "buoyancy", "restoring")
         return Submerged(W, B, check_vector(t["r_bb"], 3, "restoring.r_bb"))
     if kind == "surface":
-        need = {"displaced_volume", "waterplane_area", "GM_T", "GM_L", "r_bf"}
-        check_table(t, "restoring", need | {"kind", "rho", "g", *ms.PAYLOAD_KEYS}, required=need)
         vals = {
             k: _positive(t, k, "restoring")
             for k in ("displaced_volume", "waterplane_area", "GM_T", "GM_L")
@@ -263,7 +218,6 @@ def _parse_restoring(t: dict[str, Any]) -> Submerged | Surface:
         )
         return Surface(G, ms.parse_payload(t), g)
     if kind == "linear":
-        check_table(t, "restoring", {"kind", "G", *ms.PAYLOAD_KEYS}, required=("G",))
         G = check_symmetric(check_matrix(t["G"], 6, "restoring.G"), "restoring.G")
         return Surface(G, ms.parse_payload(t))
     raise ValueError(f'restoring.kind: must be "submerged", "surface" or "linear" (got {kind!r})')
@@ -310,7 +264,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
             data = tomllib.loads(text)
         except RecursionError:
             raise ValueError("tables or arrays are nested too deeply") from None
-        check_table(data, "", _TOP_KEYS, required=[k for k, req in _TOP_KEYS.items() if req])
+        check_table(data, "", _TOP.allowed(), required=_TOP.required())
         name = data["name"]
         if not isinstance(name, str) or not name.strip():
             raise ValueError("name: must be a non-empty string")
@@ -330,7 +284,15 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
     return Vessel(
-        name, body, source, description, craft, triangle, actuators=actuators, components=parts
+        name,
+        body,
+        source,
+        description,
+        craft,
+        triangle,
+        actuators=actuators,
+        components=parts,
+        data=data,
     )
 
 

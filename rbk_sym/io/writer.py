@@ -1,22 +1,84 @@
 """Vessel files out, as TOML that reads back.
 
-Vessel files out: a :class:`~rbk_sym.marine.craft.MarineCraft` as TOML that
-:func:`rbk_sym.io.vessel.parse_vessel` reads back.
+:func:`vessel_file` writes a vessel that was read from a file (every shipped vessel, and every
+valid file) back from its validated tables, in the schema's order (:mod:`rbk_sym.io.schema`)
+with each key's unit: load, write, load gives the same model. :func:`vessel_toml` writes a
+:class:`~rbk_sym.marine.craft.MarineCraft` that no file holds (a fitted model), its surface
+spring as ``kind = "linear"`` with its 6x6 ``G``.
 
-Numbers are written with 17 significant digits (they read back bit for bit); the surface
-spring is written as ``kind = "linear"`` with its 6x6 ``G``.
+Numbers are written as Python's shortest round-trip form (they read back bit for bit).
 """
 
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.schema import SCHEMA, Section
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import Submerged, Surface
+from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["vessel_toml"]
+__all__ = ["vessel_file", "vessel_toml"]
+
+
+def _toml(v: Any) -> str:
+    """A TOML value: a string, a bool, a number or an array of them (inline)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return (
+            repr(v) if np.isfinite(v) else ("nan" if np.isnan(v) else ("inf" if v > 0 else "-inf"))
+        )
+    if isinstance(v, str):
+        # a JSON string is a TOML basic string, but for DEL, which TOML wants escaped
+        return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    raise ValueError(f"{v!r}: no TOML form here")
+
+
+def _table(section: Section, table: dict[str, Any], header: str) -> list[str]:
+    """``header`` and the table's keys in the schema's order, each with its unit."""
+    out = [header] if header else []
+    for key in section.keys:
+        if key.name not in table or isinstance(table[key.name], dict):
+            continue
+        value = table[key.name]
+        if isinstance(value, list) and value and all(isinstance(x, dict) for x in value):
+            continue  # an array of tables: written after the table
+        unit = f"  # {key.unit}" if key.unit else ""
+        out.append(f"{key.name} = {_toml(value)}{unit}")
+    return out
+
+
+def vessel_file(vessel: Vessel) -> str:
+    """The vessel file of a vessel read from one: its tables as read, in the schema's order.
+
+    ``ValueError`` for a vessel built in code (it has no tables: :func:`vessel_toml` writes its
+    model).
+    """
+    data = vessel.data
+    if data is None:
+        raise ValueError(f"vessel {vessel.name!r}: not read from a file (write its model instead)")
+    out = _table(SCHEMA[""], data, "")
+    for key in SCHEMA[""].keys:
+        value = data.get(key.name)
+        if isinstance(value, dict):
+            out += ["", *_table(SCHEMA[key.name], value, f"[{key.name}]")]
+            for part in value.get("components", []) if key.name == "rigid_body" else []:
+                out += [
+                    "",
+                    *_table(SCHEMA["rigid_body.components"], part, "[[rigid_body.components]]"),
+                ]
+        elif isinstance(value, list) and key.name == "actuators":
+            for act in value:
+                out += ["", *_table(SCHEMA["actuators"], act, "[[actuators]]")]
+    return "\n".join(out) + "\n"
 
 
 def _num(x: float) -> str:

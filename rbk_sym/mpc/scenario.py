@@ -49,8 +49,9 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.io.paths import read_input_text
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.io.schema import SCENARIO
 from rbk_sym.marine.craft import StateSpace
+from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 
 __all__ = ["SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario", "parse_scenario"]
@@ -62,9 +63,8 @@ SHIPPED_SCENARIOS: tuple[str, ...] = tuple(
         if f.name.endswith(".toml")
     )
 )
-_TOP = {"name", "description", "dofs", "inputs", "N", "dt", "steps", "plant_substeps",
-        "solver_options", "x0", "reference", "weights", "bounds", "current", "tolerance"}  # fmt: skip
-_TOL = ("position", "heading_deg", "speed", "depth")
+_TOP = SCENARIO[""].allowed()
+_TOL = tuple(k.name for k in SCENARIO["tolerance"].keys)
 
 
 @dataclass(frozen=True, eq=False)
@@ -237,7 +237,7 @@ def _check_reference(ref: dict[str, Any]) -> None:
         sp = ref.get("speed")
         if isinstance(sp, bool) or not isinstance(sp, int | float) or not sp > 0:
             raise ValueError(f"reference.speed: must be a number > 0 (m/s) (got {sp!r})")
-        extra = sorted(set(ref) - {"kind", "points", "speed"})
+        extra = sorted(set(ref) - SCENARIO["reference"].allowed("waypoints"))
         if extra:
             raise ValueError(f'reference.{extra[0]}: not used with kind = "waypoints"')
 
@@ -268,9 +268,10 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         cur = _table(d, "current")
         current = None
         if cur:
-            extra = sorted(set(cur) - {"speed", "direction_deg"})
+            keys = [k.name for k in SCENARIO["current"].keys]
+            extra = sorted(set(cur) - set(keys))
             if extra:
-                raise ValueError(f"current.{extra[0]}: unknown key (speed, direction_deg)")
+                raise ValueError(f"current.{extra[0]}: unknown key ({', '.join(keys)})")
             sp, di = cur.get("speed", 0.0), cur.get("direction_deg", 0.0)
             if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in (sp, di)):
                 raise ValueError("current: speed (m/s) and direction_deg must be numbers")
@@ -288,14 +289,11 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             raise ValueError("solver_options: must be a table")
         for t in ("weights", "bounds", "x0"):
             _table(d, t)
-        bad_w = sorted(set(_table(d, "weights")) - {"Q", "R", "P", "S"})
-        if bad_w:
-            raise ValueError(f"weights.{bad_w[0]}: unknown key (Q, R, P, S)")
-        bad_b = sorted(set(_table(d, "bounds")) - {"u_min", "u_max", "du_max", "xs_min", "xs_max"})
-        if bad_b:
-            raise ValueError(
-                f"bounds.{bad_b[0]}: unknown key (u_min, u_max, du_max, xs_min, xs_max)"
-            )
+        for t in ("weights", "bounds"):
+            keys = [k.name for k in SCENARIO[t].keys]
+            bad = sorted(set(_table(d, t)) - set(keys))
+            if bad:
+                raise ValueError(f"{t}.{bad[0]}: unknown key ({', '.join(keys)})")
         return Scenario(
             name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
             float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),

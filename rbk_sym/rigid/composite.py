@@ -15,13 +15,25 @@ Appendix D).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from rbk_sym.backend import Expr, backend_for
 from rbk_sym.rigid.skew import S
 
-__all__ = ["SHAPES", "combine", "shape_inertia"]
+__all__ = ["SHAPES", "Component", "combine", "shape_inertia"]
+
+
+@dataclass(frozen=True)
+class Component:
+    """One part: its mass (kg), CG in {b} (m) and inertia about that CG in {b} axes (kg m^2)."""
+
+    name: str
+    shape: str
+    mass: float
+    position: np.ndarray
+    inertia: np.ndarray
 
 
 def combine(

@@ -24,7 +24,7 @@ import numpy as np
 import sympy as sp
 
 from rbk_sym.backend import backend_for
-from rbk_sym.io.vessel import Vessel
+from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import P_SYMBOLS
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.random_bodies import random_body, random_nu
