@@ -53,6 +53,23 @@ def pytest_configure(config: pytest.Config) -> None:
         )
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The modules with slow tests first, and in each module its slow tests first.
+
+    pytest-xdist hands tests out in this order, so the long ones start early and the workers
+    finish together; a module's tests stay together (its fixtures are made once a worker).
+    """
+    module = {id(it): it.module.__name__ if it.module else "" for it in items}
+    slow_modules = {module[id(it)] for it in items if it.get_closest_marker("slow")}
+    first = {m: i for i, m in reversed(list(enumerate(module[id(it)] for it in items)))}
+
+    def key(it: pytest.Item) -> tuple[int, int, int]:
+        m = module[id(it)]
+        return (m not in slow_modules, first[m], it.get_closest_marker("slow") is None)
+
+    items.sort(key=key)
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item: pytest.Item) -> None:
     for name, (probe, _) in PROBES.items():

@@ -388,8 +388,12 @@ def test_regenerate_lines_reproduce_the_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(tmp_path)
-    shutil.copy(ROOT / "rbk_sym" / "vessels" / "otter.toml", "my.toml")
-    for argv in (["--vessel", "supply", "--U", "1.25"], ["--vessel", "my.toml", "--dt", "0.05"]):
+    # a shipped vessel and a file: the command lines are tested, not the models (cheap ones)
+    shutil.copy(ROOT / "rbk_sym" / "vessels" / "example.toml", "my.toml")
+    for argv in (
+        ["--vessel", "nmpc_benchmark", "--U", "1.25"],
+        ["--vessel", "my.toml", "--dt", "0.05"],
+    ):
         assert main(["generate", "--out", "a", *argv]) == 0
         cmd = next(
             ln

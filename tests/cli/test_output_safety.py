@@ -23,9 +23,13 @@ def _tree(d: Path) -> dict[str, bytes]:
 
 @pytest.fixture(scope="module")
 def two_vessels() -> tuple[dict[str, str], dict[str, str]]:
-    """The generated files of two vessels under one prefix (the same file names)."""
+    """The generated files of two vessels under one prefix (the same file names, other texts).
+
+    Two cheap vessels: what is tested is the tree's handling, not the model (the Otter's C is
+    tested in tests/codegen).
+    """
     a, _ = generate_files(load_vessel("example"), "rbk_v", 1.0, 0.1)
-    b, _ = generate_files(load_vessel("otter"), "rbk_v", 1.0, 0.1)
+    b, _ = generate_files(load_vessel("nmpc_benchmark"), "rbk_v", 1.0, 0.1)
     return a, b
 
 
@@ -156,11 +160,12 @@ def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
     out = tmp_path / "gen"
     cmd = [sys.executable, "-m", "rbk_sym", "generate", "--prefix", "rbk_v", "--out", str(out)]
     pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True}
-    procs = [subprocess.Popen([*cmd, "--vessel", v], **pipes) for v in ("example", "otter")]
+    vessels = ("example", "nmpc_benchmark")
+    procs = [subprocess.Popen([*cmd, "--vessel", v], **pipes) for v in vessels]
     results = [(p.wait(), p.communicate()[1]) for p in procs]
     for code, err in results:
         assert code == 0 or (code == 2 and "another rbk-sym run" in err), err
-    runs = [generate_files(load_vessel(v), "rbk_v", 1.0, 0.1)[0] for v in ("example", "otter")]
+    runs = [generate_files(load_vessel(v), "rbk_v", 1.0, 0.1)[0] for v in vessels]
     got = {
         k: v
         for k, v in _tree(out).items()

@@ -14,21 +14,30 @@ from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario
 
 
-@pytest.mark.parametrize("name", SHIPPED_VESSELS)
-@pytest.mark.slow
-def test_the_default_scenario_is_reached_by_every_solver(name: str) -> None:
+def _reached(name: str, solver: str) -> float:
+    """Run the vessel's default scenario with ``solver``: finite, within bounds, reached; its cost."""
     vessel = load_vessel(name)
     sc = default_scenario(vessel)
-    cost = {}
-    for solver in ("ipopt", "fatrop", "rti"):
-        run = run_scenario(vessel, sc, solver)
-        f = run.figures()
-        assert np.all(np.isfinite(run.U)) and np.all(np.isfinite(run.X)), solver
-        assert f["max_bound_violation"] <= 1e-6, (solver, f["max_bound_violation"])
-        assert f["reached"], (solver, f["final_errors"], sc.tolerance)
-        cost[solver] = f["closed_loop_cost"]
+    run = run_scenario(vessel, sc, solver)
+    f = run.figures()
+    assert np.all(np.isfinite(run.U)) and np.all(np.isfinite(run.X)), solver
+    assert f["max_bound_violation"] <= 1e-6, (solver, f["max_bound_violation"])
+    assert f["reached"], (solver, f["final_errors"], sc.tolerance)
+    return float(f["closed_loop_cost"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED_VESSELS)
+def test_the_default_scenario_is_reached_by_ipopt_and_rti_within_half_a_percent(name: str) -> None:
+    cost = {solver: _reached(name, solver) for solver in ("ipopt", "rti")}
     rel = abs(cost["rti"] - cost["ipopt"]) / cost["ipopt"]
     assert rel < 5e-3, cost
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED_VESSELS)
+def test_the_default_scenario_is_reached_by_fatrop(name: str) -> None:
+    _reached(name, "fatrop")
 
 
 AZIMUTH_SIDEWAYS = """
