@@ -14,22 +14,21 @@ from rbk_sym.marine.state_space import actuated_tau
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = [
-    "_R",
-    "_body",
-    "_craft",
-    "_f",
-    "_f_jac",
-    "_has_regressor",
-    "_nu_r",
-    "_nudot_RB_jac",
-    "_pose",
-    "_regressor_detail",
-    "_regressor_full",
-    "_regressor_outputs",
-    "_ss_outputs",
-    "_xdot_jac",
-    "_xdot_u",
-    "_zeros_or",
+    "body_of",
+    "craft_of",
+    "f_jac_of",
+    "f_of",
+    "has_regressor",
+    "nu_r_of",
+    "nudot_RB_jac_of",
+    "pose",
+    "regressor_detail",
+    "regressor_full_of",
+    "regressor_outputs",
+    "ss_outputs",
+    "xdot_jac_of",
+    "xdot_u_of",
+    "zeros_or",
 ]
 
 
@@ -37,59 +36,69 @@ def _R(eta: Expr) -> Expr:
     return Rzyx(eta[3], eta[4], eta[5])
 
 
-def _pose(eta: Expr, *more: Expr) -> tuple[Any, Expr, Expr]:
+def pose(eta: Expr, *more: Expr) -> tuple[Any, Expr, Expr]:
     """``(backend, position, R)`` of ``eta`` (and the backend of ``more`` too)."""
     b = backend_for(eta, *more)
     return b, b.segment(b.as_vector(eta, 6), 0, 3), _R(eta)
 
 
-def _body(m: Model) -> RigidBody:
+def body_of(m: Model) -> RigidBody:
+    """The model's rigid body (``ValueError`` without one)."""
     if m.body is None:
         raise ValueError("a rigid-body quantity needs the body")
     return m.body
 
 
-def _craft(m: Model) -> MarineCraft:
+def craft_of(m: Model) -> MarineCraft:
+    """The model's craft (``ValueError`` without one)."""
     if m.craft is None:
         raise ValueError("a craft quantity needs the vessel's model")
     return m.craft
 
 
-def _nu_r(m: Model, s: dict[str, Expr]) -> Expr:
+def nu_r_of(m: Model, s: dict[str, Expr]) -> Expr:
+    """``nu_r = nu - nu_c``: the velocity relative to the current, at the pose ``eta``."""
     b = backend_for(s["nu"], s["eta"])
-    return b.as_vector(s["nu"], 6) - _craft(m).nu_c(b, _R(s["eta"]))
+    return b.as_vector(s["nu"], 6) - craft_of(m).nu_c(b, _R(s["eta"]))
 
 
-def _nudot_RB_jac(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
-    nd = _body(m).nudot(s["nu"], s["tau"])
+def nudot_RB_jac_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The rigid body's ``d nu_dot/d nu`` and ``d nu_dot/d tau``."""
+    nd = body_of(m).nudot(s["nu"], s["tau"])
     be = backend_for(nd)
     return be.jacobian(nd, s["nu"]), be.jacobian(nd, s["tau"])
 
 
-def _xdot_jac(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
-    f = _craft(m).xdot(s["x"], s["tau"], "euler")
+def xdot_jac_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The craft's ``df/dx`` and ``df/dtau`` (Euler angles)."""
+    f = craft_of(m).xdot(s["x"], s["tau"], "euler")
     b = backend_for(f)
     return b.jacobian(f, s["x"]), b.jacobian(f, s["tau"])
 
 
-def _xdot_u(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+def xdot_u_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The craft's ``x_dot`` with the actuators' inputs ``u``."""
     assert m.actuators is not None
     tau = actuated_tau(m.actuators, s["u"], backend_for(s["x"], s["u"]))
-    return (_craft(m).xdot(s["x"], tau, "euler"),)
+    return (craft_of(m).xdot(s["x"], tau, "euler"),)
 
 
-def _f(m: Model, s: dict[str, Expr]) -> Expr:
+def f_of(m: Model, s: dict[str, Expr]) -> Expr:
+    """The model's state-space ``f(x, u, theta)`` (``f(x, u)`` without parameters)."""
     assert m.ss is not None
     return m.ss.f(s["xs"], s["u"], s["theta"]) if m.ss.n_p else m.ss.f(s["xs"], s["u"])
 
 
-def _f_jac(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
-    f = _f(m, s)
+def f_jac_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """``f`` and its Jacobians ``df/dx``, ``df/du``."""
+    f = f_of(m, s)
     b = backend_for(f)
     return f, b.jacobian(f, s["xs"]), b.jacobian(f, s["u"])
 
 
-def _ss_outputs(names: tuple[str, ...]) -> Callable[[Model], tuple[Arg, ...]]:
+def ss_outputs(names: tuple[str, ...]) -> Callable[[Model], tuple[Arg, ...]]:
+    """The outputs ``names`` (of ``f``, ``jx``, ``ju``), sized by the model's state space."""
+
     def outputs(m: Model) -> tuple[Arg, ...]:
         assert m.ss is not None
         nx, nu = m.ss.nx, m.ss.n_u
@@ -103,21 +112,24 @@ def _ss_outputs(names: tuple[str, ...]) -> Callable[[Model], tuple[Arg, ...]]:
     return outputs
 
 
-def _regressor_outputs(m: Model) -> tuple[Arg, ...]:
-    n = Structure.of_craft(_craft(m)).n_params
+def regressor_outputs(m: Model) -> tuple[Arg, ...]:
+    """``Y_full``, 6 x (the craft's parameter count)."""
+    n = Structure.of_craft(craft_of(m)).n_params
     return (mat_arg("Y_full", "rows [X, Y, Z, K, M, N], columns in the order of theta", 6, n),)
 
 
-def _has_regressor(m: Model) -> bool:
+def has_regressor(m: Model) -> bool:
+    """Whether the craft is linear in its parameters (a regressor holds all its terms)."""
     try:
-        Structure.of_craft(_craft(m))
+        Structure.of_craft(craft_of(m))
     except ValueError:  # a term the regressor does not hold
         return False
     return True
 
 
-def _regressor_detail(m: Model) -> str:
-    st = Structure.of_craft(_craft(m))
+def regressor_detail(m: Model) -> str:
+    """The regressor's structure and parameter order, for its doc line."""
+    st = Structure.of_craft(craft_of(m))
     return (
         f"structure (added mass {st.added_mass}, linear damping {st.linear_damping}, quadratic "
         f"{'yes' if st.quadratic_damping else 'no'}, restoring {st.restoring}), theta = "
@@ -126,10 +138,12 @@ def _regressor_detail(m: Model) -> str:
     )
 
 
-def _regressor_full(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
-    st = Structure.of_craft(_craft(m))
+def regressor_full_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """``Y_full(nu, nu_dot, eta)`` of the craft."""
+    st = Structure.of_craft(craft_of(m))
     return (regressor_full(st, s["nu"], s["nu_dot"], s["eta"] if st.needs_eta else None),)
 
 
-def _zeros_or(force: Any, b: Any, nu_r: Expr) -> Expr:
+def zeros_or(force: Any, b: Any, nu_r: Expr) -> Expr:
+    """The force model's force at ``nu_r``, or zeros without one."""
     return force.force(b, nu_r) if force is not None else b.vector([0] * 6)
