@@ -109,7 +109,7 @@ def _outputs(q: Quantity, model: Model, s: dict[str, Any]) -> tuple[sp.Matrix, .
     out = tuple(sp.Matrix(e) for e in q.build(model, s))
     if q.rational:
         return tuple(e.applyfunc(sp.cancel) for e in out)
-    if q.name.startswith("regressor"):  # polynomial in nu, nu_dot: expanded, terms collected
+    if q.polynomial:  # expanded, terms collected
         return tuple(e.applyfunc(sp.expand) for e in out)
     return out
 

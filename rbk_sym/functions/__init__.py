@@ -104,7 +104,7 @@ QUANTITIES: tuple[Quantity, ...] = (
     Q("regressor_RB", "Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [" + ", ".join(PI_NAMES)
       + "] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention).", "body", _T("c"),
       ("nu", "nu_dot"), (mat_arg("Y", "rows [X, Y, Z, K, M, N], columns in the order of pi", 6, 10),),
-      lambda m, s: (regressor(s["nu"], s["nu_dot"]),), parametric=False),
+      lambda m, s: (regressor(s["nu"], s["nu_dot"]),), parametric=False, polynomial=True),
     # --- the whole craft -----------------------------------------------------------------
     Q("M", "System inertia matrix M = M_RB + M_A.", "craft", _T("show"), (), (mat_arg("M", "kg, kg m, kg m^2"),),
       lambda m, s: (craft_of(m).M(),), title="system inertia matrix M = M_RB + M_A"),
@@ -145,7 +145,7 @@ QUANTITIES: tuple[Quantity, ...] = (
       (mat_arg("A", "df/dx at the trim", 12, 12), mat_arg("B", "df/dtau at the trim", 12, 6), vec_arg("u0", "the trim force: N, N m")),
       lambda m, s: trim_linear_model(craft_of(m), s["U"]), derivative=True),
     Q("regressor_full", "Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta).",
-      "craft", _T("c_vessel"), ("nu", "nu_dot", "eta"), regressor_outputs, regressor_full_of, when=has_regressor,
+      "craft", _T("c_vessel"), ("nu", "nu_dot", "eta"), regressor_outputs, regressor_full_of, when=has_regressor, polynomial=True,
       detail=regressor_detail),
     # --- a target's state-space model f(x, u, theta) ------------------------------------
     Q("f", "x_dot = f(x, u, theta): the state-space model with its inputs and online parameters.", "state_space",

@@ -119,6 +119,8 @@ class Quantity:
     parametric: bool = True
     derivative: bool = False
     rational: bool = False
+    #: entries are polynomials in the inputs (expanded before emitting)
+    polynomial: bool = False
     differentiable: bool = False
     optional: int = 0
     sparse: tuple[str, ...] = ()
