@@ -76,6 +76,7 @@ def test_links_in_the_tree_are_never_followed(tmp_path: Path, two_vessels) -> No
     assert (out / "include").read_text() == "a file of the user's"
 
 
+@pytest.mark.slow
 def test_user_files_are_carried_over(tmp_path: Path, two_vessels) -> None:  # type: ignore[no-untyped-def]
     a, b = two_vessels
     out = tmp_path / "gen"
@@ -91,6 +92,7 @@ def test_user_files_are_carried_over(tmp_path: Path, two_vessels) -> None:  # ty
     assert _no_leftovers(out)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("step", range(6))
 def test_an_interrupted_replace_leaves_one_whole_tree(
     tmp_path: Path, two_vessels, monkeypatch, step: int
