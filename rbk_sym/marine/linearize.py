@@ -103,7 +103,7 @@ def trim_linear_model(craft: MarineCraft, U: Expr) -> tuple[Expr, Expr, Expr]:
 
 
 def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
-    """The derivatives at the trim, 6-DOF, and the trim force (CasADi SX).
+    """The derivatives at the trim, 6-DOF (CasADi SX); the trim force is trim_linear_model's.
 
     Of the force terms ``rhs``, of the current's ``nu_c_dot`` and of the kinematics.
     """
@@ -116,9 +116,9 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     kin = kinematic_J(craft, b, eta, R) @ nu
     f = ca.Function("f", [eta, nu, tau], [
         ca.jacobian(rhs, nu), ca.jacobian(rhs, eta), ca.jacobian(ncd, nu),
-        ca.jacobian(ncd, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu), rhs, ncd,
+        ca.jacobian(ncd, eta), ca.jacobian(kin, eta), ca.jacobian(kin, nu),
     ])  # fmt: skip
-    d_nu, d_eta, c_nu, c_eta, K, J0, _, _ = (np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6)))
+    d_nu, d_eta, c_nu, c_eta, K, J0 = (np.array(v) for v in f(x0[:6], x0[6:], np.zeros(6)))
     return {
         "M": M, "d_nu": d_nu, "d_eta": d_eta, "c_nu": c_nu, "c_eta": c_eta, "K": K, "J0": J0,
     }  # fmt: skip
