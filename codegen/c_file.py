@@ -108,7 +108,7 @@ def _switch(items: Sequence[str], fmt: str, default: str) -> list[str]:
 
 
 def _routine_source(r: Routine) -> tuple[list[str], int]:
-    k = r.kernel()
+    k = r.kernel(real="casadi_real")
     n = r.name
     out = [f"/* {n}: {r.doc} ({k.flops} flops) */", f"{_eval_sig(r)} {{"]
     out += [f"  {ln}" for ln in k.lines]

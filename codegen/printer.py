@@ -116,9 +116,11 @@ def count_flops(c_lines: Sequence[str]) -> int:
 
 
 def make_kernel(
-    outputs: Sequence[tuple[str, sp.Matrix]], inputs: Sequence[tuple[str, sp.Matrix]]
+    outputs: Sequence[tuple[str, sp.Matrix]],
+    inputs: Sequence[tuple[str, sp.Matrix]],
+    real: str = "double",
 ) -> Kernel:
-    """CSE over all outputs; inputs are read into locals named after the symbols' arrays."""
+    """CSE over all outputs; inputs are read into ``const <real>`` locals named after the symbols."""
     printer = RbkPrinter()
     flat = [e for _, M in outputs for e in (M.T.reshape(M.rows * M.cols, 1))]  # column-major
     tmps = sp.numbered_symbols("t")
@@ -134,9 +136,9 @@ def make_kernel(
             lines.append(f"(void){name};")  # an input the outputs do not depend on
         for i, s in enumerate(vec):
             if s in used:
-                lines.append(f"const casadi_real {printer.doprint(s)} = {name}[{i}];")
+                lines.append(f"const {real} {printer.doprint(s)} = {name}[{i}];")
     for t, e in repl:
-        lines.append(f"const casadi_real {t} = {printer.doprint(e)};")
+        lines.append(f"const {real} {t} = {printer.doprint(e)};")
     k = 0
     for name, M in outputs:
         for i in range(M.rows * M.cols):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import keyword
 import re
+from collections.abc import Callable
 
 import numpy as np
 
@@ -173,13 +174,25 @@ def _simulate(prefix: str, name: str, cmd: str) -> str:
 
 
 def generate_files(
-    vessel: Vessel, prefix: str, U: float, dt: float, report: dict[str, str] | None = None
+    vessel: Vessel,
+    prefix: str,
+    U: float,
+    dt: float,
+    report: dict[str, str] | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> tuple[dict[str, str], dict[str, int]]:
-    """Every generated file (relative path -> text) and the flops of each function."""
+    """Every generated file (relative path -> text) and the flops of each function.
+
+    ``progress(phase)`` is called as each phase starts (the parametric library, the
+    vessel's library, the files).
+    """
+    say = progress or (lambda _: None)
     validate_prefix(prefix)
     cmd = _command(vessel, prefix, U, dt)
     name = comment_safe(vessel.name)
+    say("the parametric library rbk_*")
     par = parametric_routines()
+    say(f"the library of {name}, {prefix}_*")
     lin = linearize(vessel.model, U)
     ves = library_routines(prefix, Model(vessel.body, vessel.model, vessel.actuators), U)
     files: dict[str, str] = {}
@@ -189,6 +202,7 @@ def generate_files(
         cmd,
         par,
     )
+    say("printing C")
     src, flops = render_source("rbk.h", "Rigid-body kinetics, parametric in p.", cmd, par)
     files["src/rbk.c"] = src
     what = f"Rigid-body kinetics specialized to vessel {name} (constants folded in)."

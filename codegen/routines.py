@@ -14,7 +14,8 @@ Matrices are column-major in C.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
@@ -53,6 +54,7 @@ class Routine:
     exprs: tuple[Any, ...]
     optional: int = 0
     sparse: tuple[str, ...] = ()
+    _kernels: dict[tuple[str, bool, str], Kernel] = field(default_factory=dict, repr=False)
 
     @property
     def is_sx(self) -> bool:
@@ -64,18 +66,26 @@ class Routine:
         return ca.Function(self.name, list(self.in_syms), [ca.SX(e) for e in self.exprs],
                            [a.name for a in self.inputs], [a.name for a in self.outputs])  # fmt: skip
 
-    def kernel(self, out_prefix: str = "", dense: bool = False) -> Kernel:
+    def kernel(self, out_prefix: str = "", dense: bool = False, real: str = "double") -> Kernel:
         """C statements: inputs read from ``<input>[i]``, outputs written to ``<out_prefix><output>[i]``.
 
-        ``dense``: every output in full, also those the routine would write sparse.
+        ``dense``: every output in full, also those the routine would write sparse; ``real``:
+        the C type of the locals.
         """
+        key = (out_prefix, dense, real)
+        if key not in self._kernels:  # SymPy's CSE takes seconds: print a routine once
+            self._kernels[key] = self._print(out_prefix, dense, real)
+        return self._kernels[key]
+
+    def _print(self, out_prefix: str, dense: bool, real: str) -> Kernel:
         outs = [f"{out_prefix}{a.name}" for a in self.outputs]
         if self.is_sx:
             sparse = [] if dense else [f"{out_prefix}{n}" for n in self.sparse]
-            return sx_kernel(self.function(), [a.name for a in self.inputs], outs, sparse)
+            return sx_kernel(self.function(), [a.name for a in self.inputs], outs, sparse, real)
         return make_kernel(
             [(n, sp.Matrix(e)) for n, e in zip(outs, self.exprs, strict=True)],
             [(a.name, s) for a, s in zip(self.inputs, self.in_syms, strict=True)],
+            real,
         )
 
 
@@ -114,8 +124,12 @@ def _outputs(q: Quantity, model: Model, s: dict[str, Any]) -> tuple[sp.Matrix, .
     return out
 
 
-def parametric_routines() -> list[Routine]:
-    """``rbk_*(p, ...)``: the catalogue's rigid-body entries for any body (target ``c``)."""
+@functools.cache
+def parametric_routines() -> tuple[Routine, ...]:
+    """``rbk_*(p, ...)``: the catalogue's rigid-body entries for any body (target ``c``).
+
+    The same for every vessel, so built (and printed) once per process.
+    """
     body, p = RigidBody.symbolic("sympy")
     model, s = Model(body), _sympy_inputs()
     out = []
@@ -126,7 +140,7 @@ def parametric_routines() -> list[Routine]:
         out.append(
             Routine(f"rbk_{q.name}", q.doc, ins, q.output_args(), syms, _outputs(q, model, s))
         )
-    return out
+    return tuple(out)
 
 
 def _constants(a: np.ndarray) -> sp.Matrix:
@@ -146,8 +160,10 @@ def _at_U(q: Quantity, model: Model, U: float) -> tuple[sp.Matrix, ...]:
 def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
     """``<prefix>_*`` (target ``c_vessel``): the vessel's numbers and ``U`` folded in.
 
-    The rigid-body entries are built on the exact body (its numbers as rationals) and folded;
-    the craft's on its model; an entry of ``U`` alone is evaluated at ``U`` (constants).
+    The rigid-body entries are built on the exact body (its numbers as rationals) and folded,
+    then printed with SymPy's CSE; the craft's are CasADi SX on its model (hydrodynamic tables
+    and branches stay exact, and CasADi's graph beats expanding floats); an entry of ``U``
+    alone is evaluated at ``U`` (constants).
     """
     assert model.body is not None
     exact = RigidBody.from_p(sp.Matrix([sp.Rational(repr(float(x))) for x in model.body.to_p()]))
@@ -162,7 +178,9 @@ def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
         elif q.inputs == ("U",):
             exprs = _at_U(q, model, U_value)
         else:
-            exprs = _outputs(q, model, s)
+            syms = tuple(ca.SX.sym(a.name, a.rows, a.cols) for a in ins)
+            built = q.build(model, dict(zip(q.inputs, syms, strict=True)))
+            exprs = tuple(ca.cse([ca.SX(e) for e in built]))
         folded = "U" in q.inputs and q.scope != "body"
         doc = q.doc_for(model) + (f" U = {U_value:g} m/s, folded in." if folded else "")
         out.append(Routine(f"{prefix}_{q.name}", doc, ins, q.output_args(model), syms, exprs))
@@ -188,12 +206,17 @@ def jacobian_routine(r: Routine) -> Routine:
         sp.Matrix(o.rows, o.cols, sp.symbols(f"out_{o.name}_0:{o.size}", real=True))
         for o in r.outputs
     )
+    if r.is_sx:
+        out_syms = tuple(ca.SX.sym(f"out_{o.name}", o.rows, o.cols) for o in r.outputs)
     args, exprs = [], []
     for o, e in zip(r.outputs, r.exprs, strict=True):
         for a, x in zip(r.inputs, r.in_syms, strict=True):
             args.append(Arg(f"jac_{o.name}_{a.name}", o.size, a.size,
                             f"d {o.name}/d {a.name} ({o.size}x{a.size}, column-major)"))  # fmt: skip
-            exprs.append(_vec(sp.Matrix(e)).jacobian(_vec(sp.Matrix(x))))
+            if r.is_sx:
+                exprs.append(ca.cse(ca.jacobian(ca.vec(e), ca.vec(x))))
+            else:
+                exprs.append(_vec(sp.Matrix(e)).jacobian(_vec(sp.Matrix(x))))
     doc = f"Jacobian of {r.name} for casadi.external: d outputs / d inputs."
     return Routine(f"jac_{r.name}", doc, r.inputs + outs_in, tuple(args),
                    r.in_syms + out_syms, tuple(exprs))  # fmt: skip

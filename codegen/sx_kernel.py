@@ -43,9 +43,15 @@ def _literal(x: float) -> str:
 
 
 def sx_kernel(
-    f: ca.Function, in_names: Sequence[str], out_names: Sequence[str], sparse: Sequence[str] = ()
+    f: ca.Function,
+    in_names: Sequence[str],
+    out_names: Sequence[str],
+    sparse: Sequence[str] = (),
+    real: str = "double",
 ) -> Kernel:
     """C statements evaluating the SX function ``f``: inputs ``in_names[i][nz]``, outputs dense.
+
+    Locals are ``const <real>`` (``casadi_real`` in a file with CasADi's ABI).
 
     Every output is written in full, column-major (its structural zeros as ``0.0``), but those
     named in ``sparse``, which get their nonzeros only, in CasADi's (column-major) order. An
@@ -71,7 +77,7 @@ def sx_kernel(
         if op == ca.OP_INPUT:
             slot[outs[0]] = name = f"a{k}"
             input_of[name] = ins[0]
-            stmts.append((name, f"const double {name} = {in_names[ins[0]]}[{ins[1]}];", ()))
+            stmts.append((name, f"const {real} {name} = {in_names[ins[0]]}[{ins[1]}];", ()))
         elif op == ca.OP_OUTPUT:
             i = index[outs[0]][outs[1]]
             written[outs[0]].add(i)
@@ -83,7 +89,7 @@ def sx_kernel(
             fmt = _UNARY.get(op) or _BINARY[op]
             args = tuple(slot[i] for i in ins)
             slot[outs[0]] = name = f"a{k}"
-            stmts.append((name, f"const double {name} = {fmt.format(*args)};", args))
+            stmts.append((name, f"const {real} {name} = {fmt.format(*args)};", args))
         else:
             raise ValueError(f"{f.name()}: CasADi operation {op} has no C form here")
     live: set[str] = set()  # CasADi keeps operations no output needs: leave them out

@@ -32,7 +32,8 @@ def run(args: argparse.Namespace) -> int:
         validate_prefix,
     )
     from rbk_sym.codegen.tree import check_tree, write_tree
-    from rbk_sym.verify import report_files, run_verification
+    from rbk_sym.verify import report_files
+    from rbk_sym.verify.background import verifying
 
     if args.prefix is not None:
         validate_prefix(args.prefix)
@@ -40,14 +41,20 @@ def run(args: argparse.Namespace) -> int:
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
     linear_model(vessel, args.U, args.dt)  # U and dt checked before the work
-    print("rbk-sym generate: verifying the model ...", file=sys.stderr)
-    rep = run_verification(timings=False, progress=None)
+
+    def say(phase: str) -> None:
+        print(f"rbk-sym generate: {phase} ...", file=sys.stderr, flush=True)
+
+    with verifying() as report:
+        say("verifying the model (in a second process)")
+        files, flops = generate_files(vessel, prefix, args.U, args.dt, progress=say)
+        say("waiting for the verification")
+        rep = report()
     if not rep.passed:
         print("rbk-sym generate: the model failed its own verification; nothing written",
               file=sys.stderr)  # fmt: skip
         return 1
-    print(f"rbk-sym generate: emitting C for {prefix} ...", file=sys.stderr)
-    files, flops = generate_files(vessel, prefix, args.U, args.dt, report_files(rep))
+    files |= report_files(rep)
     written = write_tree(args.out, files, force=args.force)
     print(f"wrote {len(written)} files to {args.out}")
     for name in sorted(flops):

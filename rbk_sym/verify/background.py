@@ -1,0 +1,52 @@
+"""The symbolic verification in a second process, while the caller does its own work.
+
+``rbk-sym generate`` proves the model and emits C; the two are independent until the report
+is written, so on a machine with two cores they run side by side.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+from rbk_sym.verify.engine import run_verification
+from rbk_sym.verify.report import Report
+
+__all__ = ["verifying"]
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on every platform
+        return os.cpu_count() or 1
+
+
+def _symbolic_report() -> Report:
+    return run_verification(timings=False, progress=None)
+
+
+@contextmanager
+def verifying() -> Iterator[Callable[[], Report]]:
+    """Start the symbolic body's verification (``timings=False``); yield a wait for its report.
+
+    With one core the verification runs when the report is asked for; if the caller fails,
+    the second process is stopped. A fresh interpreter
+    (``spawn``) is used, never ``fork``, which is unsafe in a process with threads.
+    """
+    if _cores() < 2:
+        yield _symbolic_report
+        return
+    pool = multiprocessing.get_context("spawn").Pool(1)
+    try:
+        result = pool.apply_async(_symbolic_report)
+        yield result.get
+    except BaseException:
+        pool.terminate()  # the caller failed: its report is not needed
+        raise
+    else:
+        pool.close()
+    finally:
+        pool.join()

@@ -1,0 +1,44 @@
+"""The verification in a second process: the same report, and a failed proof writes nothing."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from rbk_sym.cli import main
+from rbk_sym.verify import background, report_files, run_verification
+from rbk_sym.verify.report import CheckResult, MethodResult, Report
+
+
+def test_the_second_process_gives_the_report_of_a_direct_run(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(background, "_cores", lambda: 2)
+    with background.verifying() as report:
+        rep = report()
+    assert report_files(rep) == report_files(run_verification(timings=False, progress=None))
+
+
+def _failed() -> Report:
+    bad = CheckResult(
+        "skew", "S(a)", "(3.8)", "S = -S^T", [], [MethodResult("sympy-exact", False, "x", None)]
+    )
+    return Report({"kind": "symbolic"}, [bad], None)
+
+
+def test_a_failed_verification_writes_nothing(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(background, "_cores", lambda: 1)  # in this process, so it can fail
+    monkeypatch.setattr(background, "_symbolic_report", _failed)
+    out = tmp_path / "g"
+    assert main(["generate", "--vessel", "example", "--out", str(out)]) == 1
+    assert "failed its own verification; nothing written" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_failed_emission_stops_the_second_process(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(background, "_cores", lambda: 2)
+    with pytest.raises(RuntimeError, match="emission"), background.verifying():
+        raise RuntimeError("emission")
