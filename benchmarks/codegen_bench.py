@@ -2,6 +2,11 @@
 codegen of the naive matrix form (and SymForce's, when a SymForce Python is given), in one run.
 
     python benchmarks/codegen_bench.py [--calls N] [--symforce-python PATH] [--no-callgrind]
+    python benchmarks/codegen_bench.py --times [--repeat N]
+
+``--times``: the wall time of ``rbk-sym generate`` for every shipped vessel and of the CMake
+configure of ``rbk-sym mpc-c``'s output, each in a fresh process as a user runs them (goals:
+10 s and 5 s), against ``python -c "import rbk_sym.cli"`` in the same run as the baseline.
 
 The chapter's example vessel (products of inertia zero). Functions compared:
 
@@ -27,6 +32,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
@@ -199,6 +205,47 @@ def symforce_flops(python: str, work: Path) -> dict[str, int]:
     return {k: int(v) for k, v in json.loads(r.stdout).items()}
 
 
+def _wall(cmd: list[str], repeat: int, cwd: Path | None = None) -> float:
+    """The best of ``repeat`` wall times of ``cmd`` (s); it must succeed."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, cwd=cwd)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def generation_times(repeat: int) -> int:
+    """Print the time of ``generate`` per shipped vessel and of the mpc-c configure."""
+    from rbk_sym.io.vessel import SHIPPED_VESSELS
+
+    rbk = [sys.executable, "-m", "rbk_sym"]
+    base = _wall([sys.executable, "-c", "import rbk_sym.cli"], repeat)
+    print(f"baseline: python -c 'import rbk_sym.cli' {base:.2f} s (best of {repeat})")
+    print(f"{'command':44} {'wall s':>7} {'goal s':>6} {'x baseline':>10}")
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        for i, name in enumerate(SHIPPED_VESSELS):
+            print(f"generate --vessel {name} ...", file=sys.stderr)
+            out = work / f"g{i}"
+            t = _wall([*rbk, "generate", "--vessel", name, "--force", "--out", str(out)], repeat)
+            print(f"{'generate --vessel ' + name:44} {t:7.2f} {10:6d} {t / base:10.1f}")
+        if shutil.which("cmake") is None:
+            print("cmake configure of mpc-c: no cmake on PATH, not measured")
+            return 0
+        print("mpc-c and its configure ...", file=sys.stderr)
+        mpc = work / "mpc"
+        subprocess.run([*rbk, "mpc-c", "--out", str(mpc)], check=True, capture_output=True)
+        best = float("inf")
+        for k in range(repeat):  # a fresh build directory each time: a first configure
+            t = _wall(["cmake", "-S", str(mpc), "-B", str(work / f"build{k}")], 1)
+            best = min(best, t)
+        print(
+            f"{'cmake configure of mpc-c (fresh build dir)':44} {best:7.2f} {5:6d} {best / base:10.1f}"
+        )
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -206,7 +253,11 @@ def main() -> int:
     ap.add_argument("--calls", type=int, default=2_000_000, help="calls per timing run")
     ap.add_argument("--symforce-python", help="a Python with symforce==0.12 installed (optional)")
     ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--times", action="store_true", help="time generate and the mpc-c configure")
+    ap.add_argument("--repeat", type=int, default=1, help="with --times: best of N runs")
     args = ap.parse_args()
+    if args.times:
+        return generation_times(args.repeat)
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         print("generating rbk-sym C ...", file=sys.stderr)

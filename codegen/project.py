@@ -11,7 +11,9 @@ from __future__ import annotations
 import keyword
 import re
 from collections.abc import Callable
+from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
@@ -21,11 +23,18 @@ from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble, regenerate_command
 from rbk_sym.io.templates import render
 from rbk_sym.io.vessel import DEFAULT_VESSEL, Vessel
-from rbk_sym.marine.linearize import CraftLinearModel, linearize
+from rbk_sym.marine.linearize import CraftLinearModel, linearize, trim_linear_model
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.linear import zoh
 
-__all__ = ["default_prefix", "generate_files", "linear_model", "validate_prefix"]
+__all__ = [
+    "ExampleRun",
+    "default_prefix",
+    "example_run",
+    "generate_files",
+    "linear_model",
+    "validate_prefix",
+]
 
 _IDENT = re.compile(r"[A-Za-z][A-Za-z0-9_]*", re.ASCII)
 _C_KEYWORDS = frozenset(
@@ -159,17 +168,58 @@ def _cmake(prefix: str, cmd: str) -> str:
     )
 
 
-#: The example's constant input: 1 kN surge force and 100 N m yaw moment.
-SIM_TAU = (1000.0, 0.0, 0.0, 0.0, 0.0, 100.0)
-SIM_T, SIM_DT = 10.0, 0.01
+#: The example runs this long (s) in RK4 steps of SIM_DT (s).
+SIM_T, SIM_DT = 20.0, 0.01
+#: The actuators that propel a craft; the example runs each at half its largest input.
+PROPULSION = frozenset({"propeller", "screw"})
 
 
-def _simulate(prefix: str, name: str, cmd: str) -> str:
-    what = f"Integrates vessel {name} from rest with RK4 for {SIM_T:g} s under a constant tau and prints nu."
+@dataclass(frozen=True)
+class ExampleRun:
+    """What ``examples/simulate.c`` integrates: a function of the C library and its input.
+
+    From ``x0`` (Euler angles, at the origin surging at ``U``) for :data:`SIM_T` s. A craft
+    with actuators runs ``<prefix>_xdot_u`` with each propeller and screw at half its upper
+    input bound and every other input at zero (straight ahead); one without runs
+    ``<prefix>_xdot`` under the trim force of ``2 U`` (it speeds up towards ``2 U``; a rigid
+    body with no hull forces has a zero trim force and keeps ``U``).
+    """
+
+    function: str
+    input: str
+    values: tuple[float, ...]
+    x0: tuple[float, ...]
+    doc: str
+
+
+def example_run(vessel: Vessel, U: float) -> ExampleRun:
+    """The generated example's run for ``vessel`` at ``U`` (m/s)."""
+    x0 = (0.0,) * 6 + (float(U),) + (0.0,) * 5
+    act = vessel.actuators
+    if act is not None:
+        kinds = [a.kind for a in act.items for _ in range(a.n_inputs)]
+        hi = act.bounds()[1]
+        u = tuple(float(h) / 2 if k in PROPULSION else 0.0 for k, h in zip(kinds, hi, strict=True))
+        names = ", ".join(act.input_names)
+        doc = f"u = [{names}]: each propeller and screw at half its largest input, the rest 0"
+        return ExampleRun("xdot_u", "u", u, x0, doc)
+    u0 = trim_linear_model(vessel.model, ca.SX(2.0 * U))[2]
+    tau = tuple(float(v) + 0.0 for v in np.array(ca.evalf(u0)).ravel())
+    doc = f"tau = [X Y Z K M N] (N, N m): the trim force at {_number(2 * U)} m/s"
+    return ExampleRun("xdot", "tau", tau, x0, doc)
+
+
+def _simulate(vessel: Vessel, prefix: str, U: float, cmd: str) -> str:
+    run = example_run(vessel, U)
+    name = comment_safe(vessel.name)
+    what = (f"Integrates vessel {name} ({prefix}_{run.function}, the whole model) with RK4 for "
+            f"{SIM_T:g} s from surge at {_number(U)} m/s under a constant input; prints eta and nu.")  # fmt: skip
+    lit = lambda v: ", ".join(repr(float(x)) for x in v)  # noqa: E731  (shortest exact)
     return render(
         "rbk_sym.codegen", "simulate.c.in", preamble=preamble(what, cmd, notes=(COLUMN_MAJOR,)),
-        prefix=prefix, tau=", ".join(f"{x:.1f}" for x in SIM_TAU), dt=repr(SIM_DT),
-        steps=round(SIM_T / SIM_DT),
+        prefix=prefix, function=run.function, input=run.input, n_input=len(run.values),
+        input_values=lit(run.values), input_doc=comment_safe(run.doc), x0=lit(run.x0),
+        U=_number(U), dt=repr(SIM_DT), steps=round(SIM_T / SIM_DT),
     )  # fmt: skip
 
 
@@ -212,6 +262,6 @@ def generate_files(
     flops |= f2
     files |= _linear(vessel, prefix, U, dt, cmd, lin)
     files["CMakeLists.txt"] = _cmake(prefix, cmd)
-    files["examples/simulate.c"] = _simulate(prefix, name, cmd)
+    files["examples/simulate.c"] = _simulate(vessel, prefix, U, cmd)
     files |= report or {}
     return files, flops

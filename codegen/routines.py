@@ -172,8 +172,9 @@ def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
     out = []
     for q in select("c_vessel", model):
         ins = tuple(a for a in q.input_args(model) if a.name != "U")
-        syms = tuple(SYMBOLS[a.name] for a in ins)
+        syms: tuple[Any, ...] = ()
         if q.scope == "body":
+            syms = tuple(SYMBOLS[a.name] for a in ins)
             exprs = tuple(_fold(e) for e in _outputs(q, Model(exact), s))
         elif q.inputs == ("U",):
             exprs = _at_U(q, model, U_value)

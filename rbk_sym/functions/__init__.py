@@ -138,7 +138,7 @@ QUANTITIES: tuple[Quantity, ...] = (
       _T("c_vessel"), ("x", "tau"), (mat_arg("A", "df/dx", 12, 12), mat_arg("B", "df/dtau", 12, 6)), xdot_jac_of,
       derivative=True),
     Q("xdot_u", "State-space model x_dot = f(x, u) with the actuators' inputs u (tau = T(alpha) f, fins, screws).",
-      "craft", _T("mex"), ("x", "u"), (vec_arg("xdot", "x_dot = [J(eta) nu; nu_dot]", 12),), xdot_u_of,
+      "craft", _T("c_vessel", "mex"), ("x", "u"), (vec_arg("xdot", "x_dot = [J(eta) nu; nu_dot]", 12),), xdot_u_of,
       when=lambda m: m.actuators is not None),
     Q("linss", "The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0).",
       "craft", _T("c_vessel", "mex"), ("U",),

@@ -89,9 +89,11 @@ class Coefficients:
         return 0.5 * self.rho * self.length**k
 
     def hydrodynamic(self, b: Backend, nu_r: Expr, M_RB: np.ndarray | None = None) -> Expr:
-        """The derivatives' forces of the motion and the cross-flow drag (6, N and N m).
+        """The hull's forces: the derivatives', the cross-flow drag and the resistance (6, N, N m).
 
-        With ``rigid_body = "npsauv"``, npsauv.m's rigid-body terms too, from ``M_RB``.
+        The resistance ``-rho/2 L^2 Cd0 u_r^2`` is the part of npsauv.m's thrust term
+        ``rho/2 L^2 u_r^2 Cd0 (|prop| prop - 1)`` that does not depend on the propeller, so a
+        model driven by ``tau`` keeps it. With ``rigid_body = "npsauv"``, npsauv.m's rigid-body terms too, from ``M_RB``.
         """
         nu = [nu_r[i] for i in range(6)]
         forces = []
@@ -105,6 +107,7 @@ class Coefficients:
                 total = total + self._r(k) * group
             forces.append(total)
         out = b.vector(forces) + self._crossflow(b, nu[1], nu[2], nu[4], nu[5])
+        out = out + b.vector([-self._r(2) * self.cd0 * nu[0] * nu[0], 0, 0, 0, 0, 0])
         if self.rigid_body == "npsauv":
             assert M_RB is not None
             out = out + _rigid_npsauv(b, nu_r, M_RB)
@@ -131,7 +134,11 @@ class Coefficients:
         return b.vector([0, -k * Cy, -k * Cz, 0, -k * Cm, -k * Cn])
 
     def control(self, b: Backend, uc: Expr, nu: Expr, nu_r: Expr) -> Expr:
-        """The control surfaces' and the propeller's forces (6) at the inputs ``uc``."""
+        """The control surfaces' and the propeller's forces (6) at the inputs ``uc``.
+
+        With ``hydrodynamic`` they sum to npsauv.m's forces. At zero inputs they are not zero:
+        npsauv.m's propeller terms (``eps = -1`` at ``n = 0``, its roll torque ``Kprop``) stay.
+        """
         c, L, r2, r3, r4 = self.c, self.length, self._r(2), self._r(3), self._r(4)
         dr, ds, dbp, dbs = uc[0], uc[1], uc[2], uc[3]
         n_p = 2 * np.pi * uc[4]  # rad/s
@@ -139,7 +146,7 @@ class Coefficients:
         ur, vr, wr, p, q, r = (nu_r[i] for i in range(6))
         eps_p = 1e-10
         prop = 0.012 * n_p / (u + eps_p)
-        Xprop = self.cd0 * (b.fabs(prop) * prop - 1)
+        Xprop = self.cd0 * b.fabs(prop) * prop  # its "- Cd0" is the hull's (hydrodynamic)
         Ct = 0.008 * L**2 * b.fabs(prop) * prop / 2
         Ct1 = 0.008 * L**2 / 2
         sgn = lambda x: b.if_positive(x, 1.0, b.if_positive(-x, -1.0, 0.0))  # noqa: E731

@@ -59,10 +59,14 @@ class NlpSolver:
     def __init__(self, ocp: Ocp) -> None:
         s = ocp.settings
         opts: dict[str, Any]
+        # expand: the MX graph of the stages as one SX graph, whose exact Hessian evaluates
+        # in a fraction of the MX one's time (the NPS AUV II's default scenario: half)
         if s.solver == "ipopt":
-            opts = {"ipopt": {"print_level": 0, "tol": 1e-10, "sb": "yes"}, "print_time": False}
+            opts = {"ipopt": {"print_level": 0, "tol": 1e-10, "sb": "yes"}, "print_time": False,
+                    "expand": True}  # fmt: skip
         else:
             opts = {
+                "expand": True,
                 "structure_detection": "auto",
                 "equality": ocp.nlp.equality,
                 "fatrop": {"print_level": 0, "tol": 1e-10},

@@ -18,8 +18,9 @@ from support import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_N
 from rbk_sym import load_vessel, parse_vessel
 from rbk_sym.backend import NUMPY
 from rbk_sym.casadi_model import functions
-from rbk_sym.codegen.project import SIM_DT, SIM_T, SIM_TAU, generate_files
+from rbk_sym.codegen.project import SIM_T, ExampleRun, example_run, generate_files
 from rbk_sym.functions import select
+from rbk_sym.io.vessel import SHIPPED_VESSELS
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.regressor import Structure, theta_from_craft
 from rbk_sym.rigid.linear import zoh
@@ -253,15 +254,23 @@ def test_sanitizers_and_null_pointers(fresh: Path, tmp_path: Path) -> None:
     assert r.stdout.split()[0] == "101000"
 
 
-def _rk4(b, tau: np.ndarray) -> np.ndarray:  # type: ignore[no-untyped-def]
-    nu = np.zeros(6)
-    for _ in range(round(SIM_T / SIM_DT)):
-        k1 = b.nudot(nu, tau)
-        k2 = b.nudot(nu + SIM_DT / 2 * k1, tau)
-        k3 = b.nudot(nu + SIM_DT / 2 * k2, tau)
-        k4 = b.nudot(nu + SIM_DT * k3, tau)
-        nu = nu + SIM_DT / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return nu
+def _example_state(stdout: str) -> np.ndarray:
+    """``eta`` and ``nu`` as ``examples/simulate.c`` prints them."""
+    rows = [ln.split("=")[1].split("(")[0].split() for ln in stdout.splitlines()[1:3]]
+    return np.array([float(x) for row in rows for x in row])
+
+
+def _simulate_reference(vessel: str, run: ExampleRun) -> np.ndarray:
+    """``rbk-sym simulate`` (CVODES) of the example's run: final eta and nu."""
+    flag = "--u" if run.input == "u" else "--tau"
+    r = subprocess.run(
+        [sys.executable, "-m", "rbk_sym", "simulate", "--vessel", vessel, "--attitude", "euler",
+         "--eta0", *map(repr, run.x0[:6]), "--nu0", *map(repr, run.x0[6:]), flag,
+         *map(repr, run.values), "--T", repr(SIM_T), "--json"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    info = json.loads(r.stdout)
+    return np.r_[info["eta"], info["nu"]]
 
 
 @pytest.mark.needs_cc(tools=("cmake",))
@@ -278,10 +287,34 @@ def test_cmake_builds_and_the_example_runs(fresh: Path, tmp_path: Path) -> None:
     out = subprocess.run(
         [str(build / "rbk_example_simulate")], check=True, capture_output=True, text=True
     ).stdout
-    nu_c = np.array([float(x) for x in out.split("=")[1].split()])
-    np.testing.assert_allclose(
-        nu_c, _rk4(load_vessel().body, np.array(SIM_TAU)), rtol=1e-9, atol=1e-12
-    )
+    # the chapter's rigid body has no hull forces: its trim force is zero and it keeps 1 m/s
+    np.testing.assert_allclose(_example_state(out), np.r_[SIM_T, np.zeros(5), 1.0, np.zeros(5)])
+
+
+@pytest.mark.needs_cc
+@pytest.mark.slow
+@pytest.mark.parametrize("vessel", SHIPPED_VESSELS)
+def test_the_example_runs_the_whole_model_as_simulate_does(vessel: str, tmp_path: Path) -> None:
+    """The generated example (RK4 of ``xdot_u`` or ``xdot`` in C) against CVODES in Python."""
+    v = load_vessel(vessel)
+    prefix = f"rbk_{vessel}"
+    files, _ = generate_files(v, prefix, 1.0, 0.1)
+    for rel in ("examples/simulate.c", f"src/{prefix}.c", f"include/{prefix}.h"):
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(files[rel])
+    exe = tmp_path / "sim"
+    subprocess.run(
+        [GCC, *STRICT, "-O1", f"-I{tmp_path / 'include'}", str(tmp_path / "examples/simulate.c"),
+         str(tmp_path / "src" / f"{prefix}.c"), "-o", str(exe), "-lm"],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout
+    run = example_run(v, 1.0)
+    assert run.function == ("xdot_u" if v.actuators else "xdot")
+    c, ref = _example_state(out), _simulate_reference(vessel, run)
+    np.testing.assert_allclose(c, ref, rtol=1e-6, atol=1e-8)
+    if vessel != "example":  # a hull and a push: it moves on at a plausible speed, upright
+        assert 0.5 < c[6] < 5.0 and np.all(np.abs(c[3:6]) < 0.1), c
 
 
 def test_linear_model_json_and_zoh(fresh: Path) -> None:

@@ -14,12 +14,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 if(NOT HPIPM_LIBRARY_DIR)
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  # the first python3 on PATH (an active venv's), asked once; FindPython3 probes many times
+  find_program(RBK_PYTHON NAMES python3 python)
   execute_process(
-    COMMAND ${Python3_EXECUTABLE} -c "import casadi, os; print(os.path.dirname(casadi.__file__))"
+    COMMAND ${RBK_PYTHON} -c "import casadi, os; print(os.path.dirname(casadi.__file__))"
     OUTPUT_VARIABLE CASADI_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE found)
   if(NOT found EQUAL 0)
-    message(FATAL_ERROR "HPIPM: no casadi in ${Python3_EXECUTABLE}; give HPIPM_LIBRARY_DIR and HPIPM_INCLUDE_DIRS")
+    message(FATAL_ERROR "HPIPM: no casadi in ${RBK_PYTHON} (set RBK_PYTHON); or give HPIPM_LIBRARY_DIR and HPIPM_INCLUDE_DIRS")
   endif()
   set(HPIPM_LIBRARY_DIR ${CASADI_DIR})
   set(HPIPM_INCLUDE_DIRS ${CASADI_DIR}/include)
