@@ -93,7 +93,8 @@ class Coefficients:
 
         The resistance ``-rho/2 L^2 Cd0 u_r^2`` is the part of npsauv.m's thrust term
         ``rho/2 L^2 u_r^2 Cd0 (|prop| prop - 1)`` that does not depend on the propeller, so a
-        model driven by ``tau`` keeps it. With ``rigid_body = "npsauv"``, npsauv.m's rigid-body terms too, from ``M_RB``.
+        model driven by ``tau`` keeps it. With ``rigid_body = "npsauv"``, npsauv.m's rigid-body
+        terms too, from ``M_RB``.
         """
         nu = [nu_r[i] for i in range(6)]
         forces = []
