@@ -8,8 +8,8 @@ are never followed: generated paths are written only into the fresh staging dire
 the old tree is removed with ``shutil.rmtree``, which unlinks symbolic links without
 following them.
 
-Beside ``DIR``: ``.DIR.rbk-sym.lock`` (the lock) and, while a run is under way,
-``.DIR.rbk-staging-*`` and ``.DIR.rbk-old-*``. A run interrupted at any point leaves either
+Beside ``DIR``, while a run is under way: ``.DIR.rbk-sym.lock`` (the lock, removed as the
+run ends), ``.DIR.rbk-staging-*`` and ``.DIR.rbk-old-*``. A run interrupted at any point leaves either
 the old tree or the new one in ``DIR``; the next run finishes or undoes the swap and removes
 the leftovers.
 """
@@ -19,8 +19,14 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # not on Windows
+    fcntl = None  # type: ignore[assignment]
 
 from filelock import FileLock, Timeout
 
@@ -121,18 +127,53 @@ def write_tree(out_dir: str | Path, files: Mapping[str, str], *, force: bool = F
     """
     out = _checked_path(out_dir)  # what is in it is checked under the lock
     out.parent.mkdir(parents=True, exist_ok=True)
-    lock = FileLock(out.parent / f".{out.name}.rbk-sym.lock")
-    try:
-        lock.acquire(timeout=0)
-    except Timeout:
-        raise ValueError(f"out_dir: another rbk-sym run is writing {out}; try again") from None
-    try:
+    with _run_lock(out):
         _finish_or_undo(out)
         old = _check_replaceable(out, files, force)
         _swap(out, files, old)
-    finally:
-        lock.release()
     return sorted(files)
+
+
+@contextmanager
+def _run_lock(out: Path) -> Iterator[None]:
+    """Hold ``.DIR.rbk-sym.lock`` beside ``DIR`` for the run; it is gone when the run ends.
+
+    POSIX: ``flock`` on the file, which the holder unlinks *before* it unlocks, and a run that
+    gets the lock checks the path still names the file it locked (else the holder was just
+    finishing: busy), so removing the file never lets two runs hold it. Elsewhere filelock's.
+    """
+    path = out.parent / f".{out.name}.rbk-sym.lock"
+    busy = f"out_dir: another rbk-sym run is writing {out}; try again"
+    if fcntl is None:  # Windows: filelock, which removes the file as it releases
+        lock = FileLock(path)
+        try:
+            lock.acquire(timeout=0)
+        except Timeout:
+            raise ValueError(busy) from None
+        try:
+            yield
+        finally:
+            lock.release()
+        return
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ValueError(busy) from None
+        mine = os.fstat(fd)
+        try:
+            now = os.stat(path)
+        except FileNotFoundError:
+            raise ValueError(busy) from None
+        if (now.st_dev, now.st_ino) != (mine.st_dev, mine.st_ino):
+            raise ValueError(busy)
+        try:
+            yield
+        finally:
+            path.unlink(missing_ok=True)  # while still locked
+    finally:
+        os.close(fd)  # unlocks
 
 
 def _check_replaceable(out: Path, files: Mapping[str, str], force: bool) -> set[str]:

@@ -14,10 +14,13 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import Any, NoReturn, TextIO
 
+import numpy as np
+
 __all__ = [
     "EXIT_FAILED",
     "EXIT_USAGE",
     "Parser",
+    "actuator_inputs",
     "finite",
     "flag_names",
     "inputs_option",
@@ -108,12 +111,28 @@ def out_dir_options(p: argparse.ArgumentParser, default: str) -> None:
 
 
 def inputs_option(p: argparse.ArgumentParser) -> None:
-    """``--u VALUE ...``: the inputs of the vessel's actuators, in its file's order."""
+    """``--u VALUE ...`` (the actuators' inputs, in the file's order) and ``--u-kind``."""
     p.add_argument(
         "--u", nargs="+", type=finite, metavar="U",
         help="the actuators' inputs in the vessel file's order instead of --tau (thrust N, "
         "azimuth angle rad, fin angle rad, screw shaft speed rev/s; names: rbk-sym show --json)",
     )  # fmt: skip
+    p.add_argument(
+        "--u-kind", choices=("input", "shaft"), default="input",
+        help="input (default): --u as above; shaft: each propeller's, tunnel's and azimuth's "
+        "thrust given as its shaft speed n (rad/s), thrust k n|n| as MSS otter.m, supply.m",
+    )  # fmt: skip
+
+
+def actuator_inputs(vessel: Any, u: Any, kind: str) -> np.ndarray:
+    """``--u`` (or rows of ``--u-file``) as the model's inputs; ``ValueError`` naming the option."""
+    if vessel.actuators is None:
+        raise ValueError(f"--u: vessel {vessel.name!r} has no [[actuators]] section")
+    u = np.asarray(u, dtype=float)
+    if u.shape[-1] != vessel.actuators.n_u:
+        names = ", ".join(vessel.actuators.input_names)
+        raise ValueError(f"--u: must be {vessel.actuators.n_u} numbers ({names})")
+    return vessel.actuators.inputs_from_shaft(u) if kind == "shaft" else u
 
 
 _SUMMARY = re.compile(r"``rbk-sym ([a-z0-9-]+)``: (.+)\.")

@@ -50,9 +50,11 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the closed loop; print its figures."""
-    from rbk_sym.mpc.closed_loop import run_scenario
+    from rbk_sym.mpc.closed_loop import MAX_STEPS, run_scenario
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
 
+    if args.steps is not None and not 1 <= args.steps <= MAX_STEPS:  # before any work
+        raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {args.steps})")
     if args.plot is not None:
         check_output_file(args.plot, "plot")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
@@ -78,13 +80,12 @@ def run(args: argparse.Namespace) -> int:
     )
     print(f"iterations: median {it['median']:g}, max {it['max']}")
     print(f"closed-loop cost {fig['closed_loop_cost']:.6g}")
-    print(
-        f"final position error {fig['final_position_error']:.4g} m, heading error "
-        f"{fig['final_heading_error_deg']:.4g} deg; max input-bound violation "
-        f"{fig['max_bound_violation']:.3g}"
-    )
-    fin = ", ".join(f"{k} {v:.4g}" for k, v in fig["final_errors"].items())
-    print(f"final errors: {fin}; reached: {'yes' if fig['reached'] else 'no'}")
+    print(f"max input-bound violation {fig['max_bound_violation']:.3g}")
+    units = {"position": "m", "heading_deg": "deg", "speed": "m/s", "depth": "m"}
+    fin = ", ".join(f"{k.removesuffix('_deg')} {v:.4g} {units[k]}"
+                    for k, v in fig["final_errors"].items())  # fmt: skip
+    print(f"final errors (what the scenario references): {fin or 'none'}; "
+          f"reached: {'yes' if fig['reached'] else 'no'}")  # fmt: skip
     if args.plot:
         print(f"wrote plot: {args.plot}")
     return _failures(loop)

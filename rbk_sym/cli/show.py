@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.cli.common import finite, inputs_option, six, vessel_option
+from rbk_sym.cli.common import actuator_inputs, finite, inputs_option, six, vessel_option
 from rbk_sym.functions import Model, select
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
@@ -151,7 +151,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.u is not None and any(args.tau):
         raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
-    data = show_data(vessel, args.nu, args.U, args.eta, args.tau, args.u)
+    u = None if args.u is None else actuator_inputs(vessel, args.u, args.u_kind).tolist()
+    data = show_data(vessel, args.nu, args.U, args.eta, args.tau, u)
     bad = [k for k, v in data.items()
            if not isinstance(v, str | dict) and not np.all(np.isfinite(v))]  # fmt: skip
     if bad:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from rbk_sym.cli.common import (
+    actuator_inputs,
     finite,
     flag_names,
     inputs_option,
@@ -35,6 +36,12 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
     six(m, "--tau", TAU_NAMES, [0.0] * 6, "N, N m (default 0)")
     inputs_option(m)
+    m.add_argument("--u-file", metavar="FILE.csv", help="time-varying inputs: header t, then "
+                   "X,Y,Z,K,M,N or the actuators' input names; each row held until the next "
+                   "(rows at the --dt grid's times; --u-kind applies)")  # fmt: skip
+    m.add_argument("--current", nargs=2, type=finite, metavar=("SPEED", "DIRECTION_DEG"),
+                   help="a current of SPEED m/s going DIRECTION_DEG (from north towards east) "
+                   "in {n}, in place of the vessel file's (its [current] form is kept)")  # fmt: skip
     m.add_argument("--T", type=positive, metavar="SECONDS", help="duration (20; 120 with --excite)")
     m.add_argument(
         "--dt", type=positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
@@ -97,24 +104,25 @@ def run(args: argparse.Namespace) -> int:
     check_distinct(
         {"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None}, outputs
     )
+    if args.u_file is not None:
+        check_distinct({"u_file": args.u_file}, outputs)
     vessel = load_vessel(args.vessel)
+    if args.current is not None:
+        vessel = _with_current(vessel, *args.current)
     craft = vessel.model
     if args.excite:
+        if args.u is not None or args.u_file is not None:
+            raise ValueError("--excite: drives every DOF itself; leave out --u and --u-file")
         return _excite(args, vessel)
     if args.log or args.noise:
         raise ValueError("--log and --noise: need --excite")
     T = 20.0 if args.T is None else args.T
     x0, tau = _initial_state(args)
-    if args.u is not None:
-        if any(args.tau):
-            raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
-        if vessel.actuators is None:
-            raise ValueError(f"--u: vessel {vessel.name!r} has no [[actuators]] section")
-        tau = np.asarray(args.u, dtype=float)
+    tau, by_actuators = _inputs(args, vessel, tau, T)
     traj = simulate(
         craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
         integrator=args.integrator, progress=progress_stream(args),
-        actuators=vessel.actuators if args.u is not None else None,
+        actuators=vessel.actuators if by_actuators else None,
     )  # fmt: skip
     info = summary(craft, traj, tau)
     if args.csv:
@@ -142,6 +150,46 @@ def run(args: argparse.Namespace) -> int:
         if path:
             print(f"wrote {what}: {path}")
     return 0
+
+
+def _with_current(vessel: Vessel, speed: float, direction_deg: float) -> Vessel:
+    """``vessel`` in the current ``speed`` m/s going ``direction_deg`` in {n} (its form kept)."""
+    from dataclasses import replace
+
+    if speed < 0:
+        raise ValueError(f"--current: SPEED must be >= 0 m/s (got {speed!r})")
+    beta = np.radians(direction_deg)
+    v_c = np.array([speed * np.cos(beta), speed * np.sin(beta), 0.0])
+    return replace(vessel, craft=replace(vessel.model, v_c_ned=v_c))
+
+
+def _inputs(
+    args: argparse.Namespace, vessel: Vessel, tau: np.ndarray, T: float
+) -> tuple[np.ndarray, bool]:
+    """The input (constant, or a row per step of --dt) and whether it is the actuators'."""
+    from rbk_sym.io.input_file import held_inputs, read_input_file
+
+    given = [f for f, v in (("--u", args.u), ("--u-file", args.u_file)) if v is not None]
+    if len(given) == 2:
+        raise ValueError("--u, --u-file: give constant inputs or a file of them, not both")
+    if given and any(args.tau):
+        raise ValueError(f"{given[0]}, --tau: give the inputs or a constant force, not both")
+    if args.u is not None:
+        return actuator_inputs(vessel, args.u, args.u_kind), True
+    if args.u_file is None:
+        if args.u_kind != "input":
+            raise ValueError("--u-kind: applies to --u or --u-file")
+        return tau, False
+    choices = [TAU_NAMES] + ([vessel.actuators.input_names] if vessel.actuators else [])
+    f = read_input_file(args.u_file, choices, "--u-file")
+    rows = held_inputs(f, args.dt, round(T / args.dt))
+    if f.names == TAU_NAMES:
+        if args.u_kind != "input":
+            raise ValueError("--u-kind shaft: a file of forces X..N has no shaft speeds")
+        if args.dofs != "6dof":
+            rows = rows[:, list(DOF_SETS[args.dofs][1])]
+        return rows, False
+    return actuator_inputs(vessel, rows, args.u_kind), True
 
 
 def _excite(args: argparse.Namespace, vessel: Vessel) -> int:

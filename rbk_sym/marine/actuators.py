@@ -113,6 +113,25 @@ class Actuators:
             out += [f"{a.name}.{first}"] + ([f"{a.name}.alpha"] if a.kind == "azimuth" else [])
         return tuple(out)
 
+    def inputs_from_shaft(self, u: np.ndarray) -> np.ndarray:
+        """The inputs with each thruster's first input a shaft speed (rad/s) made its thrust.
+
+        MSS gives ``otter.m`` and ``supply.m`` shaft speeds: ``f = k n|n|``
+        (:meth:`Actuator.thrust`, saturated at the thrust limits). Fins' angles, screws' speeds
+        (rev/s, already the model's input) and azimuths' angles pass unchanged. ``u``: one row
+        or a row per time. ``ValueError`` naming a thruster without ``k_pos`` and ``k_neg``.
+        """
+        u = np.array(u, dtype=float)
+        j = 0
+        for a in self.items:
+            if a.law is None and self.joint is None:
+                if a.k_pos <= 0 or a.k_neg <= 0:
+                    raise ValueError(f"--u-kind shaft: actuators.{a.name} has no k_pos and k_neg "
+                                     "(the thrust of a shaft speed)")  # fmt: skip
+                u[..., j] = np.vectorize(a.thrust)(u[..., j])
+            j += a.n_inputs
+        return u
+
     def bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Lower and upper input bounds and the rate bounds (per second, inf for none)."""
         lo, hi, rate = [], [], []

@@ -87,13 +87,15 @@ def integrate_on_grid(
     progress: TextIO | None = None,
     label: str = "integrating",
     check: Callable[[np.ndarray, float], None] | None = None,
+    u: np.ndarray | None = None,
     **args: Any,
 ) -> np.ndarray:
     """The states of ``dae`` at every time of ``grid`` (rows), from ``x0``.
 
-    Integrated in chunks (progress after each); ``check(x, t)`` sees each output sample. A
-    failure of the integrator, or a non-finite state, is a :class:`NumericalError` naming the
-    interval.
+    Integrated in chunks (progress after each); ``check(x, t)`` sees each output sample. With
+    ``u`` (a row per interval of ``grid``), ``dae["u"]`` is held at row ``k`` over interval
+    ``k`` (CasADi's piecewise-constant controls). A failure of the integrator, or a
+    non-finite state, is a :class:`NumericalError` naming the interval.
     """
     n = len(grid) - 1
     chunk = max(1, n // 20)
@@ -103,6 +105,8 @@ def integrate_on_grid(
             stop = min(n, start + chunk)
             F = ca.integrator("F", integrator, dae, grid[start], grid[start + 1 : stop + 1], opts)
             where = f"between t = {grid[start]:.6g} and {grid[stop]:.6g} s"
+            if u is not None:
+                args["u"] = u[start:stop].T
             try:
                 out = np.array(F(x0=xk, **args)["xf"]).T
             except RuntimeError as e:
@@ -134,9 +138,11 @@ def simulate(
     progress: TextIO | None = None,
     actuators: Actuators | None = None,
 ) -> Trajectory:
-    """Integrate ``x_dot = f(x, tau)`` from ``x0`` under a constant ``tau`` for ``T`` seconds.
+    """Integrate ``x_dot = f(x, tau)`` from ``x0`` under ``tau`` for ``T`` seconds.
 
-    With ``actuators``, ``tau`` holds their inputs (constant) instead of the force.
+    ``tau`` is constant (``(n_u,)``) or a row per output step (``(round(T / dt), n_u)``), held
+    over the step (zero-order hold). With ``actuators``, it holds their inputs instead of the
+    force.
     """
     if not (np.isfinite(T) and T > 0):
         raise ValueError(f"T: must be finite and > 0 s (got {T!r})")
@@ -147,10 +153,14 @@ def simulate(
     tau = np.asarray(tau, dtype=float)
     if x0.shape != (ss.nx,):
         raise ValueError(f"x0: must have {ss.nx} entries for this model (got {x0.size})")
-    if tau.shape != (ss.n_u,):
-        what = "u" if actuators is not None else "tau"
-        raise ValueError(f"{what}: must have {ss.n_u} entries for this model (got {tau.size})")
     n = round(T / dt)
+    what = "u" if actuators is not None else "tau"
+    if tau.ndim == 2:
+        if tau.shape != (n, ss.n_u):
+            raise ValueError(f"{what}: must have a row of {ss.n_u} per step of dt, {n} rows "
+                             f"(got {tau.shape[0]} of {tau.shape[1]})")  # fmt: skip
+    elif tau.shape != (ss.n_u,):
+        raise ValueError(f"{what}: must have {ss.n_u} entries for this model (got {tau.size})")
     if n > MAX_SAMPLES:
         raise ValueError(
             f"dt: T / dt = {T / dt:.3g} output samples; at most {MAX_SAMPLES} (raise dt or lower T)"
@@ -160,7 +170,7 @@ def simulate(
         _check_euler(x0, 0.0)
     grid = np.linspace(0.0, n * dt, n + 1)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
-    dae = {"x": x, "p": u, "ode": ss.f(x, u)}
+    dae = {"x": x, "u": u, "ode": ss.f(x, u)}
     if integrator == "cvodes":
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000, **QUIET}
     elif integrator == "rk":
@@ -169,7 +179,8 @@ def simulate(
     else:
         raise ValueError(f"integrator: must be 'cvodes' or 'rk' (got {integrator!r})")
     check = _check_euler if euler6 else None
-    X = integrate_on_grid(dae, grid, x0, opts, integrator, progress, "simulating", check, p=tau)
+    held = np.broadcast_to(tau, (n, ss.n_u)) if tau.ndim == 1 else tau
+    X = integrate_on_grid(dae, grid, x0, opts, integrator, progress, "simulating", check, held)
     return Trajectory(grid, X, ss, integrator)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.vessel import Vessel, load_vessel
-from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.craft import MarineCraft, StateSpace
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.scenario import Scenario, load_scenario
@@ -55,7 +55,8 @@ class ClosedLoop:
     """What a closed-loop run did, step by step, and its figures.
 
     ``reference`` holds the reference of each step (rows, ``steps + 1``); ``tolerance`` the
-    scenario's (``reached`` checks them at the end).
+    scenario's (``reached`` checks them at the end); ``referenced`` the states the scenario
+    steers (``None``: every state), the only ones whose errors are reported and plotted.
     """
 
     solver: str
@@ -75,6 +76,7 @@ class ClosedLoop:
     state_names: tuple[str, ...] = ()
     input_names: tuple[str, ...] = ()
     tolerance: dict[str, float] | None = None
+    referenced: tuple[str, ...] | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -97,14 +99,24 @@ class ClosedLoop:
             e[:, k] = (e[:, k] + np.pi) % (2 * np.pi) - np.pi
         return e
 
+    def is_referenced(self, name: str) -> bool:
+        """True when the run steers state ``name`` (it has one)."""
+        return name in self.state_names and (self.referenced is None or name in self.referenced)
+
     def final_errors(self) -> dict[str, float]:
-        """Position (m), heading (deg), speed (m/s) and depth (m) errors at the end."""
+        """Position (m), heading (deg), speed (m/s) and depth (m) errors at the end.
+
+        Only what the scenario references: ``position`` when it steers x or y (the norm over
+        the referenced of x, y, z), ``heading_deg`` psi, ``speed`` u, ``depth`` z.
+        """
         e, n = self.errors()[-1], self.state_names
-        pos = [n.index(k) for k in ("x", "y", "z") if k in n]
-        out = {"position": float(np.linalg.norm(e[pos]))}
+        out: dict[str, float] = {}
+        if self.is_referenced("x") or self.is_referenced("y"):
+            pos = [n.index(k) for k in ("x", "y", "z") if self.is_referenced(k)]
+            out["position"] = float(np.linalg.norm(e[pos]))
         for key, name, scale in (("heading_deg", "psi", 180 / np.pi), ("speed", "u", 1.0),
                                  ("depth", "z", 1.0)):  # fmt: skip
-            if name in n:
+            if self.is_referenced(name):
                 out[key] = float(abs(e[n.index(name)]) * scale)
         return out
 
@@ -128,8 +140,8 @@ class ClosedLoop:
                          "max_after_first": float(after_first.max())},
             "iterations": {"median": float(np.median(self.iterations)), "max": int(self.iterations.max())},
             "closed_loop_cost": self.closed_loop_cost,
-            "final_position_error": fin["position"],
-            "final_heading_error_deg": fin.get("heading_deg", 0.0),
+            "final_position_error": fin.get("position"),
+            "final_heading_error_deg": fin.get("heading_deg"),
             "max_bound_violation": float(max(viol, 0.0)),
             "status_counts": dict(Counter(self.statuses)),
             "failed_steps": len(self.failed_steps),
@@ -137,6 +149,30 @@ class ClosedLoop:
             "reached": self.reached,
             "final_state": dict(zip(self.state_names, map(float, self.X[-1]), strict=True)),
         }  # fmt: skip
+
+
+#: The states each tolerance measures (one of them must be referenced).
+_TOLERANCE_STATES = {"position": ("x", "y"), "heading_deg": ("psi",), "speed": ("u",),
+                     "depth": ("z",)}  # fmt: skip
+
+
+def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> None:
+    """``ValueError`` for a tolerance on what the scenario does not steer."""
+
+    def weight(W: Any, default: np.ndarray) -> np.ndarray:
+        if W is None:
+            return default
+        W = np.asarray(W, dtype=float)
+        return np.diag(W) if W.ndim == 1 else W
+
+    Q = weight(s.Q, np.eye(ss.nx))
+    ref = scenario.referenced(ss, Q, weight(s.P, Q))
+    for key in scenario.tolerance:
+        if not any(n in ref for n in _TOLERANCE_STATES[key]):
+            names = " or ".join(_TOLERANCE_STATES[key])
+            raise ValueError(
+                f"tolerance.{key}: the scenario neither references nor weights {names}"
+            )
 
 
 def run_scenario(
@@ -159,6 +195,7 @@ def run_scenario(
     if not 1 <= steps <= MAX_STEPS:
         raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
     ss = scenario.state_space(vessel)
+    _check_tolerance(scenario, ss, settings or scenario.settings(ss, solver))
     ctrl = controller or NMPC(ss, settings or scenario.settings(ss, solver))
     ctrl.reset()
     o = ctrl.ocp
@@ -197,7 +234,8 @@ def run_scenario(
         ref[:, h] = Xa[:, h] + (ref[:, h] - Xa[:, h] + np.pi) % (2 * np.pi) - np.pi
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
                       np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
-                      tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance)  # fmt: skip
+                      tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance,
+                      scenario.referenced(ss, o.cost.Q, o.cost.P))  # fmt: skip
 
 
 def run_closed_loop(

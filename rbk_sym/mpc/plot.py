@@ -20,32 +20,44 @@ _ANGLES = ETA_NAMES[3:]
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
-    """Plot the closed loop's states, references, inputs and bounds to a PNG at ``path``."""
+    """Plot the closed loop's states, references, inputs and bounds to a PNG at ``path``.
+
+    A reference is drawn only for the states the scenario references (``run.referenced``).
+    """
     plt = pyplot()
     t, X, U, Rf, n = run.t, run.X, run.U, run.reference, run.state_names
     fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
     ix, iy = n.index("x"), n.index("y")
     ax[0, 0].plot(X[:, iy], X[:, ix], label="track")
-    ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
+    if run.is_referenced("x") or run.is_referenced("y"):
+        ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()
     for j, pname in enumerate(k for k in ("x", "y", "z") if k in n):
         i = n.index(pname)
         ax[0, 1].plot(t, X[:, i], label=pname, color=f"C{j}")
-        ax[0, 1].plot(t, Rf[:, i], ":", color=f"C{j}")
+        if run.is_referenced(pname):
+            ax[0, 1].plot(t, Rf[:, i], ":", color=f"C{j}")
     ax[0, 1].set(xlabel="t (s)", ylabel="m", title="position, reference dotted")
     ax[0, 1].legend()
     for j, aname in enumerate(k for k in _ANGLES if k in n):
         i = n.index(aname)
         ax[0, 2].plot(t, np.degrees(np.unwrap(X[:, i])), label=aname, color=f"C{j}")
-        ax[0, 2].plot(t, np.degrees(np.unwrap(Rf[:, i])), ":", color=f"C{j}")
+        if run.is_referenced(aname):
+            ax[0, 2].plot(t, np.degrees(np.unwrap(Rf[:, i])), ":", color=f"C{j}")
     ax[0, 2].set(xlabel="t (s)", ylabel="deg", title="attitude (unwrapped), reference dotted")
     ax[0, 2].legend()
     vel = [k for k in NU_NAMES if k in n]
-    for vname in vel:
-        ax[1, 0].plot(t, X[:, n.index(vname)], label=vname)
-    ax[1, 0].set(xlabel="t (s)", ylabel="m/s (u, v, w), rad/s (p, q, r)", title="velocities")
+    for j, vname in enumerate(vel):
+        ax[1, 0].plot(t, X[:, n.index(vname)], label=vname, color=f"C{j}")
+        if run.is_referenced(vname):
+            ax[1, 0].plot(t, Rf[:, n.index(vname)], ":", color=f"C{j}")
+    ax[1, 0].set(
+        xlabel="t (s)",
+        ylabel="m/s (u, v, w), rad/s (p, q, r)",
+        title="velocities, reference dotted",
+    )
     ax[1, 0].legend(ncol=2)
     tu = t[:-1]
     names = run.input_names or tuple(f"u{i}" for i in range(U.shape[1]))

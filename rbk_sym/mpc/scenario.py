@@ -137,6 +137,20 @@ class Scenario:
         """The reference state at the times ``t`` (rows), from ``[reference]``."""
         return _reference(self.reference, ss.state_names, np.atleast_1d(t))
 
+    def referenced(self, ss: StateSpace, Q: np.ndarray, P: np.ndarray) -> tuple[str, ...]:
+        """The states the scenario steers: named by its reference, or weighted in ``Q`` or ``P``.
+
+        A state neither named nor weighted is free (an AUV's x and y on its way to a depth):
+        its error is not the controller's, so it is not reported or plotted.
+        """
+        ref = self.reference
+        if ref["kind"] == "waypoints":
+            named = {"x", "y", "psi", "u"}
+        else:
+            named = {k.removesuffix("_deg") for k in ref if k not in ("kind", "t")}
+        weighted = {n for i, n in enumerate(ss.state_names) if Q[i, i] > 0 or P[i, i] > 0}
+        return tuple(n for n in ss.state_names if n in named | weighted)
+
     def step_references(self, ss: StateSpace, dt: float, N: int, steps: int) -> np.ndarray:
         """The reference at each step's time ``k dt``: ``steps + N + 1`` rows.
 

@@ -28,21 +28,34 @@ def _symbolic_report() -> Report:
     return run_verification(timings=False, progress=None)
 
 
+#: The report once this process has it: the proofs of the code it runs, which cannot change.
+_proven: list[Report] = []
+
+
+def _keep(get: Callable[[], Report]) -> Callable[[], Report]:
+    def report() -> Report:
+        if not _proven:
+            _proven.append(get())
+        return _proven[0]
+
+    return report
+
+
 @contextmanager
 def verifying() -> Iterator[Callable[[], Report]]:
     """Start the symbolic body's verification (``timings=False``); yield a wait for its report.
 
     With one core the verification runs when the report is asked for; if the caller fails,
-    the second process is stopped. A fresh interpreter
+    the second process is stopped. A process proves its model once and keeps the report. A fresh interpreter
     (``spawn``) is used, never ``fork``, which is unsafe in a process with threads.
     """
-    if _cores() < 2:
-        yield _symbolic_report
+    if _proven or _cores() < 2:
+        yield _keep(_symbolic_report)
         return
     pool = multiprocessing.get_context("spawn").Pool(1)
     try:
         result = pool.apply_async(_symbolic_report)
-        yield result.get
+        yield _keep(result.get)
     except BaseException:
         pool.terminate()  # the caller failed: its report is not needed
         raise

@@ -43,11 +43,8 @@ def _is_one_whole_run(out: Path, *runs: dict[str, str]) -> bool:
 
 
 def _no_leftovers(out: Path) -> bool:
-    return not [
-        p
-        for p in out.parent.iterdir()
-        if p.name.startswith(f".{out.name}.rbk-") and "lock" not in p.name
-    ]
+    """No staging tree, no old tree and no lock beside ``out`` (the lock goes with the run)."""
+    return not [p for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.rbk-")]
 
 
 @pytest.mark.slow

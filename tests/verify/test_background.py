@@ -15,9 +15,12 @@ def test_the_second_process_gives_the_report_of_a_direct_run(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     monkeypatch.setattr(background, "_cores", lambda: 2)
+    monkeypatch.setattr(background, "_proven", [])
     with background.verifying() as report:
         rep = report()
     assert report_files(rep) == report_files(run_verification(timings=False, progress=None))
+    with background.verifying() as again:  # kept: no second process
+        assert again() is rep
 
 
 def _failed() -> Report:
@@ -31,6 +34,7 @@ def test_a_failed_verification_writes_nothing(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     monkeypatch.setattr(background, "_cores", lambda: 1)  # in this process, so it can fail
+    monkeypatch.setattr(background, "_proven", [])
     monkeypatch.setattr(background, "_symbolic_report", _failed)
     out = tmp_path / "g"
     assert main(["generate", "--vessel", "example", "--out", str(out)]) == 1
@@ -40,5 +44,6 @@ def test_a_failed_verification_writes_nothing(
 
 def test_a_failed_emission_stops_the_second_process(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(background, "_cores", lambda: 2)
+    monkeypatch.setattr(background, "_proven", [])
     with pytest.raises(RuntimeError, match="emission"), background.verifying():
         raise RuntimeError("emission")
