@@ -17,7 +17,7 @@ import numpy as np
 from rbk_sym.cli.common import progress_stream
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
-from rbk_sym.names import TAU_NAMES
+from rbk_sym.names import NU_NAMES, TAU_NAMES
 
 
 def add_arguments(i: argparse.ArgumentParser) -> None:
@@ -41,9 +41,9 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument(
         "--half-width",
         type=int,
-        default=5,
         metavar="K",
-        help="Savitzky-Golay window 2K + 1 samples, degree 4 (default 5)",
+        help="Savitzky-Golay window 2K + 1 samples, degree 4 (default: the widest, 3 to 25, "
+        "whose smoothing bias on the log's own motion is at most 0.5 %%)",
     )
     i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
     i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
@@ -52,6 +52,8 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
 
 #: A move of the estimate, when the noise on nu is doubled, above which it is warned of
 NOISE_BIAS_MAX = 0.05
+#: A smoothing bias of the inertia (any DOF) above which it is warned of
+SMOOTHING_BIAS_MAX = 0.02
 
 
 def run(args: argparse.Namespace) -> int:
@@ -63,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.vessel import load_vessel, parse_vessel
     from rbk_sym.io.writer import vessel_toml
 
-    if args.half_width < 2:
+    if args.half_width is not None and args.half_width < 2:
         raise ValueError(f"half_width: must be >= 2 (got {args.half_width})")
     if args.name is not None and not args.name.strip():
         raise ValueError("name: must not be empty")
@@ -78,7 +80,9 @@ def run(args: argparse.Namespace) -> int:
     options = {"model": args.model, "prior": prior.model if prior else None,
                "constraint": constraint, "half_width": args.half_width}  # fmt: skip
     est = identify(log, **options, progress=progress_stream(args))
+    options["half_width"] = est.half_width or None  # the refits smooth as the fit did
     bias = noise_bias(log, est, **options)
+    smoothing = max(est.smoothing_bias)
     if args.out:
         name = args.name or f"{prior.name if prior else Path(args.data).stem}_identified"
         text = vessel_toml(
@@ -115,8 +119,16 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"rbk-sym identify: warning: noise on nu biases the estimate: doubling it moves the "
             f"inertial parameters by {bias:.0%} (errors in variables, not in the standard "
-            f"errors); log u_dot ... r_dot, or widen --half-width (now {args.half_width}) while "
+            f"errors); log u_dot ... r_dot, or widen --half-width (now {est.half_width}) while "
             "the window stays short against the motion (a wide one smooths the motion too)",
+            file=sys.stderr,
+        )
+    if smoothing > SMOOTHING_BIAS_MAX:
+        dof = NU_NAMES[int(np.argmax(est.smoothing_bias))]
+        print(
+            f"rbk-sym identify: warning: the {2 * est.half_width + 1}-sample window smooths the "
+            f"motion: it biases the inertia by up to {smoothing:.1%} ({dof}_dot, estimated "
+            "from the log's spectrum); log u_dot ... r_dot, narrow --half-width, or log faster",
             file=sys.stderr,
         )
     if not est.least_squares_consistent:
@@ -128,13 +140,13 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json_dumps({**est.to_json(), "noise_bias": bias}))
         return 0
-    print(_text(est))
+    print(_text(est, bias))
     if args.out:
         print(f"wrote {args.out}")
     return 0
 
 
-def _text(est: Any) -> str:
+def _text(est: Any, noise_bias: float) -> str:
     b = est.craft.body
     fmt = lambda v: " ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float).ravel())  # noqa: E731
     lines = [
@@ -152,5 +164,10 @@ def _text(est: Any) -> str:
         "residual RMS  "
         + "  ".join(f"{k} {v:.3g}" for k, v in zip(TAU_NAMES, est.residual_rms, strict=True))
         + "  (N, N m)"
+    )
+    dof = NU_NAMES[int(np.argmax(est.smoothing_bias))]
+    lines.append(
+        f"bias of the inertial parameters: smoothing up to {max(est.smoothing_bias):.2%} "
+        f"({dof}_dot, from the log's spectrum), noise {noise_bias:.2%} (doubling it)"
     )
     return "\n".join(lines)

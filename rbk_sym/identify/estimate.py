@@ -47,10 +47,11 @@ from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chu
 from rbk_sym.identify.physical import is_consistent, phi_from_pi, pi_from_phi, project
 from rbk_sym.identify.preflight import structures
 from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
+from rbk_sym.identify.smoothing_bias import MIN_HALF_WIDTH, choose_half_width, smoothing_bias
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
-from rbk_sym.names import TAU_NAMES
+from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.rigid.regressor import pi_from_body
 
 __all__ = ["Estimate", "identify"]
@@ -80,6 +81,11 @@ class Estimate:
     derivative: str
     #: Per nu channel: the RMS of its noise, from the smoothing residual (m/s, rad/s)
     nu_noise: tuple[float, ...] = (0.0,) * 6
+    #: The Savitzky-Golay half-width used (given, or chosen from the log; 0: logged nu_dot)
+    half_width: int = 0
+    #: Per DOF: the inertia's relative bias from smoothing the motion (0 with a logged nu_dot;
+    #: :func:`~rbk_sym.identify.smoothing_bias.smoothing_bias`)
+    smoothing_bias: tuple[float, ...] = (0.0,) * 6
 
     def to_json(self) -> dict[str, Any]:
         """The estimate as plain JSON types (what ``identify --json`` prints)."""
@@ -99,6 +105,9 @@ class Estimate:
             "least_squares_consistent": self.least_squares_consistent,
             "samples": self.n_samples,
             "derivative": self.derivative,
+            "half_width": self.half_width,
+            "smoothing_bias": max(self.smoothing_bias),
+            "smoothing_bias_per_dof": dict(zip(NU_NAMES, self.smoothing_bias, strict=True)),
         }
         return out
 
@@ -185,15 +194,21 @@ def identify(
     prior: MarineCraft | None = None,
     *,
     constraint: str | None = None,
-    half_width: int = 5,
+    half_width: int | None = None,
     progress: TextIO | None = None,
 ) -> Estimate:
     """Estimate the parameters of ``model`` (``"rigid"`` or ``"full"``) from ``log``.
 
     ``constraint``: ``"triangle"`` (default) or ``"positive"`` (:mod:`rbk_sym.identify.physical`).
+    ``half_width``: the Savitzky-Golay window (``2 K + 1`` samples); ``None`` chooses it from
+    the log's own motion (:func:`~rbk_sym.identify.smoothing_bias.choose_half_width`).
     """
+    if half_width is None:
+        half_width = _default_half_width(log)
     st, known, constraint = structures(log, model, prior, constraint, half_width)
     nu, nud, eta, tau, noise = _prepare(log, half_width)
+    bias = (np.zeros(6) if log.nu_dot is not None
+            else smoothing_bias(log.t, log.nu, noise, half_width, SG_ORDER))  # fmt: skip
     # channels below the noise floor carry only noise: leave them out of the regressor
     rms = np.sqrt(np.mean(nu**2, axis=0))
     quiet = rms <= SNR_MIN * np.maximum(noise, ZERO_REL * rms.max())
@@ -243,7 +258,18 @@ def identify(
         if log.nu_dot is not None
         else f"Savitzky-Golay, degree {SG_ORDER}, {2 * half_width + 1} samples",
         nu_noise=tuple(float(s) for s in noise),
+        half_width=0 if log.nu_dot is not None else half_width,
+        smoothing_bias=tuple(float(b) for b in bias),
     )
+
+
+def _default_half_width(log: LogData) -> int:
+    """The widest window that keeps the log's motion (its noise measured at the narrowest)."""
+    if log.nu_dot is not None:
+        return MIN_HALF_WIDTH  # not used to differentiate
+    k = min(MIN_HALF_WIDTH, max(1, (len(log.t) - 11) // 2))
+    *_, noise = _prepare(log, k)
+    return choose_half_width(log.t, log.nu, noise, SG_ORDER)
 
 
 def _fit(

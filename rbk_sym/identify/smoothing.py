@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["centre_gain", "savitzky_golay"]
+__all__ = ["centre_gain", "derivative_gain", "savitzky_golay"]
 
 
 def savitzky_golay(
@@ -77,3 +77,16 @@ def _uniform(y: np.ndarray, h: float, k: int, order: int) -> tuple[np.ndarray, n
         a, b = _weights(j - (i - start), order)
         smooth[i], deriv[i] = a @ y[start : start + w], b @ y[start : start + w] / h
     return smooth, deriv
+
+
+def derivative_gain(wh: np.ndarray, half_width: int, order: int = 4) -> np.ndarray:
+    """The derivative filter's response over the exact derivative's, ``H(w) / (i w)``.
+
+    Inside a uniform grid of step ``h``, at ``wh = w h`` (rad per sample, in ``[0, pi]``): real
+    (the window is symmetric), 1 at 0, below 1 where the window smooths the motion.
+    """
+    j = np.arange(-half_width, half_width + 1, dtype=float)
+    _, c1 = _weights(j, order)
+    wh = np.asarray(wh, dtype=float)
+    safe = np.where(wh > 0, wh, 1.0)
+    return np.where(wh > 0, np.sin(np.outer(safe, j)) @ c1 / safe, 1.0)

@@ -263,7 +263,7 @@ def test_cli_identifies_the_default_vessel_from_its_own_log(tmp_path: Path) -> N
 
 @pytest.mark.slow
 def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> None:
-    """1 % noise on the undamped example, differentiated over 11 samples: the fit is 21 % low
+    """1 % noise on the undamped example, differentiated over 11 samples: the fit is 19 % low
     (errors in variables) while the standard error of m is 0.5 %. Doubling the noise moves the
     estimate by about that bias, and the CLI says so; the noise-free log moves by < 2 %."""
     moves, mass = {}, {}
@@ -271,7 +271,7 @@ def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> No
         log = tmp_path / f"log{level}.csv"
         r = _cli("simulate", "--excite", "--log", str(log), "--noise", level)
         assert r.returncode == 0, r.stderr
-        r = _cli("identify", "--data", str(log), "--json")
+        r = _cli("identify", "--data", str(log), "--json", "--half-width", "5")
         assert r.returncode == 0, r.stderr
         d = json.loads(r.stdout)
         moves[level], mass[level] = d["noise_bias"], d["mass"]
@@ -279,6 +279,10 @@ def test_a_bias_from_noise_on_nu_is_measured_and_warned_of(tmp_path: Path) -> No
         assert warned == (level != "0"), r.stderr
     assert mass["0.01"] < 900.0 and abs(mass["0"] - 1000.0) < 10.0  # the bias is real
     assert moves["0"] < 0.02 and 0.1 < moves["0.01"] < 0.4
+    # the default window, chosen from this slow motion, is wider: far less noise gets through
+    r = _cli("identify", "--data", str(tmp_path / "log0.01.csv"), "--json")
+    d = json.loads(r.stdout)
+    assert d["half_width"] > 5 and abs(d["mass"] - 1000.0) < 50.0 and d["noise_bias"] < 0.05
 
 
 @pytest.mark.parametrize("name", ["supply", "otter"])
@@ -334,14 +338,16 @@ def test_a_doubled_noise_refit_that_fails_counts_as_the_whole_estimate(monkeypat
 
 @pytest.mark.slow
 def test_a_fit_that_ends_at_an_unphysical_body_is_a_numerical_failure(tmp_path: Path) -> None:
-    """1 % noise on nu at 0.01 s shrinks the fit onto the edge of I_g > 0: exit 1 with one
-    line (it is not the user's inertia_cg that is wrong), and no vessel file written."""
+    """1 % noise on nu at 0.01 s through an 11-sample window shrinks the fit onto the edge of
+    I_g > 0: exit 1 with one line (it is not the user's inertia_cg that is wrong), and no vessel
+    file written. (The default window, chosen from the log, is wider and fits.)"""
     log, fit = tmp_path / "log.csv", tmp_path / "fit.toml"
     r = _cli(
         "simulate", "--excite", "--T", "1000", "--dt", "0.01", "--noise", "0.01", "--log", str(log)
     )
     assert r.returncode == 0, r.stderr
-    r = _cli("identify", "--data", str(log), "--vessel", "example", "--out", str(fit))
+    r = _cli("identify", "--data", str(log), "--vessel", "example", "--out", str(fit),
+             "--half-width", "5")  # fmt: skip
     errors = [ln for ln in r.stderr.splitlines() if ": error: " in ln]
     assert r.returncode == 1 and len(errors) == 1 and "does not determine one" in errors[0]
     assert "Traceback" not in r.stderr and not fit.exists()

@@ -1,0 +1,85 @@
+"""What differentiating ``nu`` by Savitzky-Golay does to the inertia: the smoothing bias.
+
+A window wide against the motion lowers ``nu_dot`` where the motion is fast; the least-squares
+fit of ``tau = M nu_dot + ...`` then makes ``M`` larger. In one DOF, with ``G(w)`` the
+filter's gain on the derivative (:func:`~rbk_sym.identify.smoothing.derivative_gain`) and
+``W(w) = w^2 S(w)`` the spectrum of the true ``nu_dot``, the estimate is ``M`` times
+``sum G W / sum G^2 W``. ``S`` is the periodogram of the logged ``nu`` less its white-noise
+floor (the noise the residual of the smoothing measures), so the bias comes from the log's
+own motion; :func:`choose_half_width` picks the widest window whose bias stays small.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rbk_sym.identify.smoothing import derivative_gain
+
+__all__ = ["MAX_HALF_WIDTH", "MIN_HALF_WIDTH", "TARGET", "choose_half_width", "smoothing_bias"]
+
+#: The default window is the widest whose smoothing bias is at most this (relative)
+TARGET = 0.005
+#: The periodogram is averaged over len / BAND bins to find the motion's band
+BAND = 200
+#: A band is motion where its average is this many times the noise floor
+CLEAR = 4.0
+#: Widest window the default considers (2 x 25 + 1 samples)
+MAX_HALF_WIDTH = 25
+#: Narrowest window the default takes: 7 samples (at 5 a quartic interpolates, and the
+#: smoothing residual no longer measures the noise)
+MIN_HALF_WIDTH = 3
+
+
+def _spectra(t: np.ndarray, nu: np.ndarray, noise: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(w h, W)``: frequencies (rad per sample) and each channel's ``nu_dot`` power (columns)."""
+    # mirrored, so the periodic extension has no jump at the ends (a jump leaks power into
+    # every frequency, which the w^2 of a derivative would make the largest)
+    x = np.concatenate([nu, nu[::-1]]) - nu.mean(axis=0)
+    n = len(x)
+    s2 = np.asarray(noise, dtype=float) ** 2
+    P = np.abs(np.fft.rfft(x, axis=0)) ** 2 / n  # white noise of variance s^2: s^2 a bin
+    # the motion's band: where the periodogram, averaged over BAND bins, stands clear of the
+    # noise floor; outside it the bins are noise (weighted by w^2 they would swamp the sums)
+    m = max(1, len(P) // BAND)
+    c = np.cumsum(np.vstack([np.zeros((1, P.shape[1])), P]), axis=0)  # a running mean, O(n)
+    lo = np.clip(np.arange(len(P)) - m // 2, 0, len(P))
+    hi = np.clip(lo + m, 0, len(P))
+    S = (c[hi] - c[lo]) / (hi - lo)[:, None]
+    W = np.where(S > CLEAR * s2, P - s2, 0.0)  # less the floor: each bin's noise averages s^2
+    wh = 2 * np.pi * np.fft.rfftfreq(n)
+    keep = np.any(W != 0, axis=1)  # the band only: the filter's response is costly on 10^6 bins
+    return wh[keep], wh[keep, None] ** 2 * W[keep]
+
+
+def smoothing_bias(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, half_width: int,
+                   order: int = 4) -> np.ndarray:  # fmt: skip
+    """Relative bias of the inertia each DOF's ``nu_dot`` drives (6,): ``sum G W / sum G^2 W - 1``.
+
+    On the log's mean step; 0 for a channel without motion above its noise.
+    """
+    wh, W = _spectra(t, nu, noise)
+    G = derivative_gain(wh, half_width, order)[:, None]
+    den = (G**2 * W).sum(axis=0)
+    num = (G * W).sum(axis=0)
+    return np.where(den > 0, num / np.where(den > 0, den, 1.0) - 1.0, 0.0)
+
+
+def choose_half_width(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, order: int = 4) -> int:
+    """The widest half-width (2 to 25) whose smoothing bias is at most :data:`TARGET` in every DOF.
+
+    Wide windows let less noise through, so the widest that keeps the motion is taken; the
+    narrowest when none does (its bias is then reported and warned of).
+    """
+    n = len(t)
+    wh, W = _spectra(t, nu, noise)
+    best = MIN_HALF_WIDTH
+    for k in range(MIN_HALF_WIDTH, MAX_HALF_WIDTH + 1):
+        if 2 * k + 1 + 10 > n:
+            break
+        G = derivative_gain(wh, k, order)[:, None]
+        den = (G**2 * W).sum(axis=0)
+        b = np.where(den > 0, (G * W).sum(axis=0) / np.where(den > 0, den, 1.0) - 1.0, 0.0)
+        if np.max(np.abs(b)) > TARGET:
+            break
+        best = k
+    return best
