@@ -154,9 +154,12 @@ def subcommand(sub: Any, command: ModuleType) -> argparse.ArgumentParser:
     return p
 
 
-def vessel_option(p: argparse.ArgumentParser, help: str) -> None:
-    """``--vessel FILE``: a vessel file or the name of a shipped vessel."""
-    p.add_argument("--vessel", metavar="FILE", help=help)
+def vessel_option(p: argparse.ArgumentParser, default: str = "example") -> None:
+    """``--vessel FILE|NAME``: a vessel file or a shipped vessel's name (``default``: without)."""
+    p.add_argument(
+        "--vessel", metavar="FILE|NAME",
+        help=f"vessel TOML file or shipped name (rbk-sym vessels lists them; default: {default})",
+    )  # fmt: skip
 
 
 def flag_names(p: argparse.ArgumentParser, **flags: str) -> None:

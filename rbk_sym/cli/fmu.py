@@ -27,7 +27,7 @@ CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym fmu``."""
-    vessel_option(g, "vessel TOML file or shipped name (default: built-in example)")
+    vessel_option(g)
     g.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2)")
     g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu")
     g.add_argument("--json", action="store_true", help="print one JSON object")

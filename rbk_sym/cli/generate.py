@@ -15,7 +15,7 @@ from rbk_sym.io.vessel import load_vessel
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym generate``."""
-    vessel_option(g, "vessel TOML file (default: built-in example)")
+    vessel_option(g)
     g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")

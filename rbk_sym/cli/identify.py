@@ -25,8 +25,8 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument("--data", metavar="FILE.csv", required=True, help="the log")
     i.add_argument(
         "--vessel",
-        metavar="PRIOR.toml",
-        help="prior vessel: its hydrodynamic terms "
+        metavar="FILE|NAME",
+        help="prior vessel (file or shipped name; default: none): its hydrodynamic terms "
         "(subtracted for --model rigid, their structure for --model full) and the "
         "values kept for parameters the data do not excite",
     )

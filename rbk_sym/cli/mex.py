@@ -19,7 +19,7 @@ from rbk_sym.io.vessel import load_vessel
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym mex``."""
-    vessel_option(g, "vessel TOML file or shipped name (default: built-in example)")
+    vessel_option(g)
     g.add_argument("--prefix", metavar="NAME", help="function prefix (default: rbk_<vessel name>)")
     out_dir_options(g, "mex")
     g.add_argument("--json", action="store_true", help="print one JSON object")

@@ -21,7 +21,7 @@ DEFAULT_PREFIX = "rbk_mpc"
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym mpc-c``."""
-    vessel_option(g, "vessel (default: the nmpc_benchmark body)")
+    vessel_option(g, "nmpc_benchmark")
     g.add_argument(
         "--scenario",
         metavar="FILE.toml",

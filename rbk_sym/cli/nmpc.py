@@ -39,7 +39,7 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
 
-    vessel_option(n, "vessel (default: the nmpc_benchmark body)")
+    vessel_option(n, "nmpc_benchmark")
     hint = "scenario file or shipped scenario name (default: the vessel's own)"
     n.add_argument("--scenario", metavar="FILE.toml", help=hint)
     n.add_argument("--solver", choices=SOLVERS, default="rti")

@@ -111,7 +111,7 @@ def show_text(data: dict[str, Any]) -> str:
 
 def add_arguments(s: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym show``."""
-    vessel_option(s, "vessel TOML file (default: built-in example)")
+    vessel_option(s)
     six(
         s,
         "--nu",

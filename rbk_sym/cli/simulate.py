@@ -31,7 +31,7 @@ from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
 def add_arguments(m: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym simulate``."""
-    vessel_option(m, "vessel file or shipped name (default: example)")
+    vessel_option(m)
     six(m, "--eta0", ETA_NAMES, [0.0] * 6, "m and rad (default 0)")
     six(m, "--nu0", NU_NAMES, CHAPTER_NU, "m/s, rad/s (default: the chapter's nu)")
     six(m, "--tau", TAU_NAMES, [0.0] * 6, "N, N m (default 0)")

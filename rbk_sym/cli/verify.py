@@ -21,7 +21,7 @@ MAX_SAMPLES = 100_000
 
 def add_arguments(v: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym verify``."""
-    vessel_option(v, "verify for this vessel's numbers")
+    vessel_option(v, "the fully symbolic body; a vessel verifies at its numbers")
     v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
     v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")
     v.add_argument(

@@ -72,7 +72,14 @@ from rbk_sym.validation import (
     check_vector,
 )
 
-__all__ = ["DEFAULT_VESSEL", "SHIPPED_VESSELS", "Vessel", "load_vessel", "parse_vessel"]
+__all__ = [
+    "DEFAULT_VESSEL",
+    "SHIPPED_VESSELS",
+    "Vessel",
+    "load_vessel",
+    "parse_vessel",
+    "shipped_file",
+]
 
 #: Package-data name of the built-in default vessel (the chapter's example).
 DEFAULT_VESSEL = "example.toml"
@@ -321,7 +328,14 @@ MAX_VESSEL_BYTES = 1 << 20
 _SHIPPED_HINT = f"shipped: {', '.join(SHIPPED_VESSELS)}; `rbk-sym vessels` lists them"
 
 
+def shipped_file(name: str) -> Path:
+    """The installed file of shipped vessel ``name`` (``rbk_sym/vessels/<name>.toml``)."""
+    if name not in SHIPPED_VESSELS:
+        raise ValueError(f"vessel: {name!r} is not a shipped vessel ({_SHIPPED_HINT})")
+    return Path(str(resources.files("rbk_sym").joinpath("vessels", f"{name}.toml")))
+
+
 def _shipped(name: str) -> Vessel:
-    text = resources.files("rbk_sym").joinpath("vessels", f"{name}.toml").read_text("utf-8")
+    text = shipped_file(name).read_text("utf-8")
     v = parse_vessel(text, f"<built-in {name}.toml>")
     return replace(v, shipped=name)
