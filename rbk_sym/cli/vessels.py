@@ -23,7 +23,8 @@ def add_arguments(v: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print each shipped vessel's name, mass, description and file; or write a copy."""
     if args.copy:
-        return _copy(*args.copy, as_json=args.json)
+        name, dest = args.copy
+        return _copy(name, dest, args.json)
     default = DEFAULT_VESSEL.removesuffix(".toml")
     rows: list[dict[str, Any]] = []
     for name in SHIPPED_VESSELS:
