@@ -82,7 +82,6 @@ def run(args: argparse.Namespace) -> int:
     est = identify(log, **options, progress=progress_stream(args))
     options["half_width"] = est.half_width or None  # the refits smooth as the fit did
     bias = noise_bias(log, est, **options)
-    smoothing = max(est.smoothing_bias)
     if args.out:
         name = args.name or f"{prior.name if prior else Path(args.data).stem}_identified"
         text = vessel_toml(
@@ -103,13 +102,26 @@ def run(args: argparse.Namespace) -> int:
         parse_vessel(text, args.out)  # the estimate must read back as a valid vessel
         p = Path(args.out)
         write_files_atomically(p.parent, {p.name: text})
+    _warnings(est, bias, prior is not None)
+    if args.json:
+        print(json_dumps({**est.to_json(), "noise_bias": bias}))
+        return 0
+    print(_text(est, bias))
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0
+
+
+def _warnings(est: Any, bias: float, has_prior: bool) -> None:
+    """What the fit cannot vouch for, one warning line each on stderr."""
+    smoothing = max(est.smoothing_bias)
     if est.unexcited:
         print(
             "rbk-sym identify: warning: the data do not excite "
             + ", ".join(est.unexcited)
             + (
                 " (kept at the prior's values)"
-                if prior
+                if has_prior
                 else " (kept at the nearest consistent values; "
                 "give --vessel PRIOR.toml to hold them)"
             ),
@@ -137,13 +149,6 @@ def run(args: argparse.Namespace) -> int:
             f"consistent ({est.constraint}); the estimate is the constrained fit",
             file=sys.stderr,
         )
-    if args.json:
-        print(json_dumps({**est.to_json(), "noise_bias": bias}))
-        return 0
-    print(_text(est, bias))
-    if args.out:
-        print(f"wrote {args.out}")
-    return 0
 
 
 def _text(est: Any, noise_bias: float) -> str:

@@ -46,8 +46,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chunked
 from rbk_sym.identify.physical import is_consistent, phi_from_pi, pi_from_phi, project
 from rbk_sym.identify.preflight import structures
-from rbk_sym.identify.smoothing import centre_gain, savitzky_golay
-from rbk_sym.identify.smoothing_bias import MIN_HALF_WIDTH, choose_half_width, smoothing_bias
+from rbk_sym.identify.smoothing_bias import SG_ORDER, default_half_width, prepare, smoothing_bias
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure, craft_from_theta, regressor_full, theta_from_craft
@@ -57,7 +56,6 @@ from rbk_sym.rigid.regressor import pi_from_body
 __all__ = ["Estimate", "identify"]
 
 SNR_MIN = 10.0
-SG_ORDER = 4
 ZERO_REL = 1e-8  # a channel this far below the largest is numerically zero
 SV_REL = 1e-6
 NULL_SHARE = 0.01
@@ -148,20 +146,6 @@ def _block(st: Structure, nu: np.ndarray, nud: np.ndarray, eta: np.ndarray) -> n
     return _regressor(st)(nu, nud, eta)
 
 
-def _prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
-    """``(nu, nu_dot, eta, tau, noise)``: the samples used and the noise of each nu channel."""
-    nu_s, nud_f = savitzky_golay(log.t, log.nu, half_width, SG_ORDER)
-    res = log.nu - nu_s
-    gain = centre_gain(half_width, SG_ORDER)
-    noise = np.sqrt(np.mean(res[half_width:-half_width] ** 2, axis=0) / (1 - gain))
-    if log.nu_dot is not None:
-        nu, nud, sl = log.nu, log.nu_dot, slice(0, len(log.t))
-    else:
-        nu, nud, sl = nu_s, nud_f, slice(half_width, len(log.t) - half_width)
-    eta = log.eta if log.eta is not None else np.zeros_like(log.nu)
-    return nu[sl], nud[sl], eta[sl], log.tau[sl], noise
-
-
 def _bounds(st: Structure) -> tuple[np.ndarray, np.ndarray]:
     lb, ub = np.full(st.n_params, -np.inf), np.full(st.n_params, np.inf)
     k = 10
@@ -204,9 +188,9 @@ def identify(
     the log's own motion (:func:`~rbk_sym.identify.smoothing_bias.choose_half_width`).
     """
     if half_width is None:
-        half_width = _default_half_width(log)
+        half_width = default_half_width(log)
     st, known, constraint = structures(log, model, prior, constraint, half_width)
-    nu, nud, eta, tau, noise = _prepare(log, half_width)
+    nu, nud, eta, tau, noise = prepare(log, half_width)
     bias = (np.zeros(6) if log.nu_dot is not None
             else smoothing_bias(log.t, log.nu, noise, half_width, SG_ORDER))  # fmt: skip
     # channels below the noise floor carry only noise: leave them out of the regressor
@@ -261,15 +245,6 @@ def identify(
         half_width=0 if log.nu_dot is not None else half_width,
         smoothing_bias=tuple(float(b) for b in bias),
     )
-
-
-def _default_half_width(log: LogData) -> int:
-    """The widest window that keeps the log's motion (its noise measured at the narrowest)."""
-    if log.nu_dot is not None:
-        return MIN_HALF_WIDTH  # not used to differentiate
-    k = min(MIN_HALF_WIDTH, max(1, (len(log.t) - 11) // 2))
-    *_, noise = _prepare(log, k)
-    return choose_half_width(log.t, log.nu, noise, SG_ORDER)
 
 
 def _fit(

@@ -6,16 +6,30 @@ filter's gain on the derivative (:func:`~rbk_sym.identify.smoothing.derivative_g
 ``W(w) = w^2 S(w)`` the spectrum of the true ``nu_dot``, the estimate is ``M`` times
 ``sum G W / sum G^2 W``. ``S`` is the periodogram of the logged ``nu`` less its white-noise
 floor (the noise the residual of the smoothing measures), so the bias comes from the log's
-own motion; :func:`choose_half_width` picks the widest window whose bias stays small.
+own motion; :func:`choose_half_width` picks the widest window whose bias stays small, and
+:func:`prepare` gives the fit its samples: smoothed ``nu`` and its derivative, and the noise.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from rbk_sym.identify.smoothing import derivative_gain
+from rbk_sym.identify.smoothing import centre_gain, derivative_gain, savitzky_golay
+from rbk_sym.io.logs import LogData
 
-__all__ = ["MAX_HALF_WIDTH", "MIN_HALF_WIDTH", "TARGET", "choose_half_width", "smoothing_bias"]
+__all__ = [
+    "MAX_HALF_WIDTH",
+    "MIN_HALF_WIDTH",
+    "SG_ORDER",
+    "TARGET",
+    "choose_half_width",
+    "default_half_width",
+    "prepare",
+    "smoothing_bias",
+]
+
+#: The degree of the Savitzky-Golay polynomial
+SG_ORDER = 4
 
 #: The default window is the widest whose smoothing bias is at most this (relative)
 TARGET = 0.005
@@ -83,3 +97,26 @@ def choose_half_width(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, order: i
             break
         best = k
     return best
+
+
+def prepare(log: LogData, half_width: int) -> tuple[np.ndarray, ...]:
+    """``(nu, nu_dot, eta, tau, noise)``: the samples used and the noise of each nu channel."""
+    nu_s, nud_f = savitzky_golay(log.t, log.nu, half_width, SG_ORDER)
+    res = log.nu - nu_s
+    gain = centre_gain(half_width, SG_ORDER)
+    noise = np.sqrt(np.mean(res[half_width:-half_width] ** 2, axis=0) / (1 - gain))
+    if log.nu_dot is not None:
+        nu, nud, sl = log.nu, log.nu_dot, slice(0, len(log.t))
+    else:
+        nu, nud, sl = nu_s, nud_f, slice(half_width, len(log.t) - half_width)
+    eta = log.eta if log.eta is not None else np.zeros_like(log.nu)
+    return nu[sl], nud[sl], eta[sl], log.tau[sl], noise
+
+
+def default_half_width(log: LogData) -> int:
+    """The widest window that keeps the log's motion (its noise measured at the narrowest)."""
+    if log.nu_dot is not None:
+        return MIN_HALF_WIDTH  # not used to differentiate
+    k = min(MIN_HALF_WIDTH, max(1, (len(log.t) - 11) // 2))
+    *_, noise = prepare(log, k)
+    return choose_half_width(log.t, log.nu, noise, SG_ORDER)

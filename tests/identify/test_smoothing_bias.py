@@ -95,3 +95,27 @@ def test_vessels_the_regressor_cannot_hold_are_refused(name: str, section: str) 
 def test_no_motion_no_bias() -> None:
     t = np.arange(200) * 0.1
     assert np.all(smoothing_bias(t, np.zeros((200, 6)), np.full(6, 1e-3), 5) == 0.0)
+
+
+@pytest.mark.slow
+def test_the_command_reports_and_warns_of_it(
+    logs, tmp_path, capsys: pytest.CaptureFixture[str]
+) -> None:  # type: ignore[no-untyped-def]
+    """The Otter's log through 11 samples: JSON has the figure; the text warns above 2 %."""
+    import json
+
+    from rbk_sym.cli import main
+    from rbk_sym.io.logs import write_log
+
+    path = tmp_path / "otter.csv"
+    write_log(str(path), logs["otter"][0])
+    argv = ["identify", "--data", str(path), "--vessel", "otter", "--half-width", "5"]
+    assert main([*argv, "--json"]) == 0
+    cap = capsys.readouterr()
+    d = json.loads(cap.out)
+    assert d["half_width"] == 5 and d["smoothing_bias"] > WARN
+    assert d["smoothing_bias"] == max(d["smoothing_bias_per_dof"].values())
+    assert "window smooths the motion" in cap.err
+    assert main(argv[:-2]) == 0  # the default window: narrower, and said in the text
+    out = capsys.readouterr().out
+    assert "7 samples" in out and "bias of the inertial parameters: smoothing up to" in out
