@@ -199,12 +199,15 @@ def example_run(vessel: Vessel, U: float) -> ExampleRun:
     if act is not None:
         kinds = [a.kind for a in act.items for _ in range(a.n_inputs)]
         hi = act.bounds()[1]
-        u = tuple(float(h) / 2 if k in PROPULSION else 0.0 for k, h in zip(kinds, hi, strict=True))
+        u = tuple(float(h) / 2 if k in PROPULSION and np.isfinite(h) else 0.0
+                  for k, h in zip(kinds, hi, strict=True))  # fmt: skip
         names = ", ".join(act.input_names)
         doc = f"u = [{names}]: each propeller and screw at half its largest input, the rest 0"
         return ExampleRun("xdot_u", "u", u, x0, doc)
     u0 = trim_linear_model(vessel.model, ca.SX(2.0 * U))[2]
     tau = tuple(float(v) + 0.0 for v in np.array(ca.evalf(u0)).ravel())
+    if not all(np.isfinite(tau)):
+        raise ValueError(f"U: {U!r} m/s: the example's trim force at 2 U overflows")
     doc = f"tau = [X Y Z K M N] (N, N m): the trim force at {_number(2 * U)} m/s"
     return ExampleRun("xdot", "tau", tau, x0, doc)
 

@@ -27,6 +27,7 @@ def run(args: argparse.Namespace) -> int:
     """Verify the model, then write the tree; exit 1 if the model fails its verification."""
     from rbk_sym.codegen.project import (
         default_prefix,
+        example_run,
         generate_files,
         linear_model,
         validate_prefix,
@@ -41,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
     linear_model(vessel, args.U, args.dt)  # U and dt checked before the work
+    example_run(vessel, args.U)
 
     def say(phase: str) -> None:
         print(f"rbk-sym generate: {phase} ...", file=sys.stderr, flush=True)
