@@ -418,13 +418,14 @@ def test_regenerate_lines_reproduce_the_files(
         (["show", "--U", "1e308", "--json"], "C_RB_lin is not finite"),
         (["verify", "--samples", "100000000", "--out", "v"], "--samples: must be from 1 to"),
         (["nmpc", "--steps", "100000000"], "--steps: must be from 1 to"),
+        (["nmpc", "--steps", "0"], "--steps: must be from 1 to 100000 (got 0)"),
     ],
 )
 def test_absurd_values_are_refused_up_front(argv: list[str], says: str, capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     monkeypatch.chdir(tmp_path)
     code, out, err = _run(capsys, *argv)
     assert code == 2 and says in _one_line_error(err) and out == ""
-    assert "verifying" not in err and list(tmp_path.iterdir()) == []
+    assert "verifying" not in err and "building" not in err and list(tmp_path.iterdir()) == []
 
 
 def test_toml_with_a_bom_and_overlong_names(
