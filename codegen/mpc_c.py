@@ -14,8 +14,10 @@ The files, for a prefix ``P``:
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from importlib import resources
 
 import casadi as ca
 import numpy as np
@@ -35,7 +37,7 @@ from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost, terminal
 from rbk_sym.mpc.scenario import Scenario
 from rbk_sym.mpc.solvers import hpipm_options
 
-__all__ = ["ClosedLoopSetup", "controller_files", "scenario_controller"]
+__all__ = ["ClosedLoopSetup", "check_controller_prefix", "controller_files", "scenario_controller"]
 
 _NOTE = "Dense matrices are column-major (CasADi's and HPIPM's convention): M[i + rows*j]."
 
@@ -196,6 +198,33 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
         state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
         heading=-1 if o.model.heading is None else o.model.heading,
     )  # fmt: skip
+
+
+def _file_scope_names(template: str) -> set[str]:
+    """Identifiers a template declares at file scope (its lines that start a declaration)."""
+    text = resources.files("rbk_sym.codegen").joinpath("templates", template).read_text()
+    names: set[str] = set()
+    for line in text.splitlines():
+        if re.match(r"(static|void|int|double)\b", line):
+            names |= set(re.findall(r"([A-Za-z_]\w*)\s*[\[(]", line.split("{")[0]))
+    return names
+
+
+def check_controller_prefix(prefix: str) -> str:
+    """``prefix`` if the controller's names do not collide with ``closed_loop.c``'s.
+
+    The example is the CMake target ``closed_loop`` and declares its own file-scope names
+    (``x_init``, ``plant``, ...); ``ValueError`` names the first clash.
+    """
+    api = re.findall(r"\$\{P\}_(\w+)", resources.files("rbk_sym.codegen")
+                     .joinpath("templates", "mpc.h.in").read_text())  # fmt: skip
+    example = _file_scope_names("mpc_closed_loop.c.in") | {"closed_loop", "main"}
+    ours = {prefix} | {f"{prefix}_{a}" for a in api}
+    clash = sorted(ours & example)
+    if clash:
+        raise ValueError(f"prefix: {prefix!r} makes {clash[0]!r}, a name of the example "
+                         "closed_loop.c (or its CMake target); choose another")  # fmt: skip
+    return prefix
 
 
 def scenario_controller(

@@ -1,8 +1,12 @@
-"""Checks on numeric mass properties. Each failure is a ``ValueError`` naming field and rule."""
+"""Checks on mass properties and on the names and texts of input files.
+
+Each failure is a ``ValueError`` naming the field and the rule.
+"""
 
 from __future__ import annotations
 
 import math
+import unicodedata
 from collections.abc import Collection
 from typing import Any
 
@@ -16,8 +20,36 @@ __all__ = [
     "check_psd",
     "check_symmetric",
     "check_table",
+    "check_text",
     "check_vector",
 ]
+
+#: Unicode categories no name or text may hold: controls (a carriage return ends a comment line
+#: in MATLAB, ESC drives a terminal), format characters (bidi overrides, zero widths) and the
+#: line and paragraph separators; they reach generated C, m-files, XML and the terminal.
+_UNSAFE = frozenset({"Cc", "Cf", "Cs", "Co", "Cn", "Zl", "Zp"})
+#: Longest name or description (a line of a report, a comment, an XML attribute).
+MAX_TEXT = 200
+
+
+def check_text(value: Any, field: str, *, empty: bool = False) -> str:
+    """``value`` if it is a string of at most :data:`MAX_TEXT` printable characters.
+
+    ``empty``: an empty (or blank) string is allowed. ``ValueError`` names the first unsafe
+    character by its code point and position.
+    """
+    if not isinstance(value, str) or (not empty and not value.strip()):
+        raise ValueError(f"{field}: must be a {'' if empty else 'non-empty '}string")
+    if len(value) > MAX_TEXT:
+        raise ValueError(f"{field}: at most {MAX_TEXT} characters (got {len(value)})")
+    for i, ch in enumerate(value):
+        if unicodedata.category(ch) in _UNSAFE:
+            raise ValueError(
+                f"{field}: must not hold control or format characters "
+                f"(U+{ord(ch):04X} at position {i + 1})"
+            )
+    return value
+
 
 #: Relative tolerance for symmetry and the triangle inequality (round-off, not physics).
 REL_TOL = 1e-9

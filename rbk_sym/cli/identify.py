@@ -18,6 +18,7 @@ from rbk_sym.cli.common import progress_stream
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.names import NU_NAMES, TAU_NAMES
+from rbk_sym.validation import check_text
 
 
 def add_arguments(i: argparse.ArgumentParser) -> None:
@@ -67,8 +68,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.half_width is not None and args.half_width < 2:
         raise ValueError(f"half_width: must be >= 2 (got {args.half_width})")
-    if args.name is not None and not args.name.strip():
-        raise ValueError("name: must not be empty")
+    if args.name is not None:  # before the work: it goes into the file written at the end
+        check_text(args.name, "name")
     if args.out is not None:
         check_output_file(args.out, "out")
     check_distinct({"data": args.data, "vessel": args.vessel}, {"out": args.out})

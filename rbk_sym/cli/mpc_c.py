@@ -42,12 +42,12 @@ def _command(args: argparse.Namespace, prefix: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Build the controller, write the tree, print what was written."""
-    from rbk_sym.codegen.mpc_c import scenario_controller
+    from rbk_sym.codegen.mpc_c import check_controller_prefix, scenario_controller
     from rbk_sym.codegen.project import validate_prefix
     from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
 
-    prefix = validate_prefix(args.prefix or DEFAULT_PREFIX)
+    prefix = check_controller_prefix(validate_prefix(args.prefix or DEFAULT_PREFIX))
     check_tree(args.out, force=args.force)
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
 from rbk_sym.cli.common import progress_stream, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_output_file
+from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import load_vessel
 
 #: The figures ``--json`` prints, in order.
@@ -56,7 +57,11 @@ def run(args: argparse.Namespace) -> int:
     if args.steps is not None and not 1 <= args.steps <= MAX_STEPS:  # before any work
         raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {args.steps})")
     if args.plot is not None:
-        check_output_file(args.plot, "plot")
+        given = {"vessel": args.vessel, "scenario": args.scenario}
+        check_distinct(
+            {k: v for k, v in given.items() if v and Path(v).exists()}, {"plot": args.plot}
+        )
+        check_output_file(args.plot, "plot", ".png")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)

@@ -98,12 +98,12 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.marine.simulate import simulate
 
     outputs = {"csv": args.csv, "plot": args.plot, "log": args.log}
-    for param, path in outputs.items():
-        if path is not None:
-            check_output_file(path, param)
     check_distinct(
         {"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None}, outputs
     )
+    for param, path in outputs.items():
+        if path is not None:
+            check_output_file(path, param, ".png" if param == "plot" else None)
     if args.u_file is not None:
         check_distinct({"u_file": args.u_file}, outputs)
     vessel = load_vessel(args.vessel)

@@ -121,8 +121,11 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     kind = t.get("kind")
     check_table(t, where, _SCHEMA.allowed(kind if kind in ("fin", "screw") else "propeller"))
     name = t.get("name")
-    if not isinstance(name, str) or not name.isidentifier():
-        raise ValueError(f"{where}.name: must be a name of letters, digits and _ (got {name!r})")
+    if not isinstance(name, str) or not (name.isascii() and name.isidentifier()):
+        raise ValueError(
+            f"{where}.name: must be a name of ASCII letters, digits and _ (got {name!r}): it "
+            "becomes C, FMI and MATLAB identifiers"
+        )
     if name in seen:
         raise ValueError(f"{where}.name: {name!r} is given twice")
     seen.add(name)

@@ -38,6 +38,7 @@ from rbk_sym.validation import (
     check_mass,
     check_positive_vector,
     check_table,
+    check_text,
     check_vector,
 )
 
@@ -60,9 +61,7 @@ def _dims(c: dict[str, Any], shape: str, where: str) -> dict[str, Any]:
 def _component(c: Any, k: int, names: set[str]) -> Component:
     where = f"rigid_body.components[{k}]"
     check_table(c, where, header="[[rigid_body.components]]")
-    name = c.get("name")
-    if not isinstance(name, str) or not name.strip():
-        raise ValueError(f"{where}.name: must be a non-empty string")
+    name = check_text(c.get("name"), f"{where}.name")
     if name in names:
         raise ValueError(f"{where}.name: {name!r} is given twice")
     shape = c.get("shape")

@@ -89,10 +89,17 @@ def check_output_dir(path: str | Path, param: str) -> Path:
     return p
 
 
-def check_output_file(path: str | Path, param: str) -> Path:
-    """A file that can be written (its directory exists or can be made); not a directory."""
+def check_output_file(path: str | Path, param: str, suffix: str | None = None) -> Path:
+    """A file that can be written (its directory exists or can be made); not a directory.
+
+    ``suffix`` (``".png"``): the file's format, which its name must end in (case ignored).
+    """
     p = _name(param, path)
     _check_length(param, p)
+    if suffix is not None and p.suffix.lower() != suffix:
+        raise ValueError(
+            f"{param}: {p} must end in {suffix} (it is written as {suffix[1:].upper()})"
+        )
     if p.is_dir():
         raise ValueError(f"{param}: {p} is a directory")
     if p.exists() and not p.is_file():

@@ -72,8 +72,8 @@ _V3, _V6, _M6 = "array of 3 numbers", "array of 6 numbers", "6x6 array"
 _ACT, _FIN, _SCREW = ("propeller", "tunnel", "azimuth"), ("fin",), ("screw",)
 SCHEMA: dict[str, Section] = {s.name: s for s in (
     Section("", "the file", (
-        K("name", "string", "", REQUIRED, "the vessel's name (C prefix rbk_<name>, FMU identifier)"),
-        K("description", "string", "", '""', "one line shown by rbk-sym vessels and in the FMU"),
+        K("name", "string", "", REQUIRED, "the vessel's name (C prefix rbk_<name>, FMU identifier); printable, at most 200 characters"),
+        K("description", "string", "", '""', "one line shown by rbk-sym vessels and in the FMU; printable"),
         K("rigid_body", "table", "", REQUIRED, "the rigid body: mass properties, or components"),
         K("added_mass", "table", "", "none", "M_A"),
         K("damping", "table", "", "none", "D and the quadratic damping"),
@@ -94,7 +94,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("components", "array of tables", "", "none", "the body as a sum of parts, instead of the above"),
     )),
     Section("rigid_body.components", "one part of the body (Theorem 3.1)", (
-        K("name", "string", "", REQUIRED, "unique"),
+        K("name", "string", "", REQUIRED, "unique; printable"),
         K("shape", "string", "", REQUIRED, f"one of {', '.join(('given', *SHAPES))}"),
         K("mass", "number", "kg", REQUIRED, "its mass"),
         K("position", _V3, "m", REQUIRED, "its CG in {b} from the CO"),
@@ -173,7 +173,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         *(K(n, "number", "", REQUIRED, "derivative of npsauv.m") for n in COEFFICIENT_NAMES),
     )),
     Section("actuators", "one thruster, control surface or screw", (
-        K("name", "string", "", REQUIRED, "unique, letters, digits and _"),
+        K("name", "string", "", REQUIRED, "unique, ASCII letters, digits and _"),
         K("kind", "string", "", REQUIRED, f"one of {', '.join(KINDS)}"),
         K("position", _V3, "m", REQUIRED, "in {b} from the CO"),
         K("angle_deg", "number", "deg", "0 (tunnel 90)", "thrust direction from x towards y (not an azimuth)", _ACT),
@@ -209,8 +209,8 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
 #: are keys of their tables by name (``Q = {psi = 10.0}``), which these do not list.
 SCENARIO: dict[str, Section] = {s.name: s for s in (
     Section("", "the scenario file", (
-        K("name", "string", "", REQUIRED, "the scenario's name"),
-        K("description", "string", "", '""', "one line"),
+        K("name", "string", "", REQUIRED, "the scenario's name; printable"),
+        K("description", "string", "", '""', "one line; printable"),
         K("dofs", "string", "", '"6dof"', "3dof, 4dof or 6dof (Euler)"),
         K("inputs", "string", "", '"tau"', "tau (generalized forces) or actuators"),
         K("N", "integer", "", "20", "horizon, intervals (1 to 500)"),

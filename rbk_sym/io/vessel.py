@@ -69,6 +69,7 @@ from rbk_sym.validation import (
     check_psd,
     check_symmetric,
     check_table,
+    check_text,
     check_vector,
 )
 
@@ -272,12 +273,8 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         except RecursionError:
             raise ValueError("tables or arrays are nested too deeply") from None
         check_table(data, "", _TOP.allowed(), required=_TOP.required())
-        name = data["name"]
-        if not isinstance(name, str) or not name.strip():
-            raise ValueError("name: must be a non-empty string")
-        description = data.get("description", "")
-        if not isinstance(description, str):
-            raise ValueError("description: must be a string")
+        name = check_text(data["name"], "name")
+        description = check_text(data.get("description", ""), "description", empty=True)
         body, parts = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
         check_derived(craft if craft is not None else MarineCraft(body))

@@ -20,6 +20,7 @@ from rbk_sym.io.schema import SCHEMA, Section
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import Submerged, Surface
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.validation import check_text
 
 __all__ = ["vessel_file", "vessel_toml"]
 
@@ -109,9 +110,9 @@ def vessel_toml(
     """The TOML text of a vessel file for ``craft`` (with ``#`` comment lines first)."""
     b = craft.body
     out = [f"# {' '.join(c.splitlines())}" for c in comments]  # a line break must not end a comment
-    out += [f"name = {json.dumps(name)}"]
+    out += [f"name = {_toml(check_text(name, 'name'))}"]
     if description:
-        out.append(f"description = {json.dumps(description)}")
+        out.append(f"description = {_toml(check_text(description, 'description'))}")
     out += [
         "",
         "[rigid_body]",

@@ -53,6 +53,7 @@ from rbk_sym.io.schema import SCENARIO
 from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
+from rbk_sym.validation import check_text
 
 __all__ = ["SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario", "parse_scenario"]
 
@@ -162,6 +163,8 @@ class Scenario:
 def _by_name(v: Any, names: tuple[str, ...], where: str, default: float) -> np.ndarray:
     """A vector over ``names`` from a number (every entry) or a table by name (``_deg``: deg)."""
     if isinstance(v, int | float) and not isinstance(v, bool):
+        if np.isnan(v):
+            raise ValueError(f"{where}: must be a number (got nan)")
         return np.full(len(names), float(v))
     if not isinstance(v, dict):
         raise ValueError(f"{where}: must be a number or a table by name ({', '.join(names)})")
@@ -266,9 +269,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         unknown = sorted(set(d) - _TOP)
         if unknown:
             raise ValueError(f"{unknown[0]}: unknown key (allowed: {', '.join(sorted(_TOP))})")
-        name = d.get("name")
-        if not isinstance(name, str) or not name.strip():
-            raise ValueError("name: must be a non-empty string")
+        name = check_text(d.get("name"), "name")
+        check_text(d.get("description", ""), "description", empty=True)
         dofs, inputs = d.get("dofs", "6dof"), d.get("inputs", "tau")
         if dofs not in ("3dof", "4dof", "6dof"):
             raise ValueError(f"dofs: must be 3dof, 4dof or 6dof (got {dofs!r})")
@@ -289,6 +291,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             sp, di = cur.get("speed", 0.0), cur.get("direction_deg", 0.0)
             if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in (sp, di)):
                 raise ValueError("current: speed (m/s) and direction_deg must be numbers")
+            if not np.isfinite(di):
+                raise ValueError(f"current.direction_deg: must be finite (got {di!r})")
             if not 0 <= sp <= 10:
                 raise ValueError(f"current.speed: must be from 0 to 10 m/s (got {sp})")
             current = (float(sp), float(np.radians(di)))
@@ -296,8 +300,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         for k, v in tol.items():
             if k not in _TOL:
                 raise ValueError(f"tolerance.{k}: unknown key (allowed: {', '.join(_TOL)})")
-            if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
-                raise ValueError(f"tolerance.{k}: must be a number > 0 (got {v!r})")
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v < np.inf:
+                raise ValueError(f"tolerance.{k}: must be a finite number > 0 (got {v!r})")
         opts = d.get("solver_options", {})
         if not isinstance(opts, dict):
             raise ValueError("solver_options: must be a table")

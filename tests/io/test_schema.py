@@ -16,6 +16,7 @@ from rbk_sym.backend import NUMPY
 from rbk_sym.io.schema import SCHEMA, markdown
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
 from rbk_sym.io.writer import vessel_file
+from rbk_sym.validation import check_text
 
 
 @pytest.mark.parametrize("name", SHIPPED_VESSELS)
@@ -51,6 +52,11 @@ def test_every_shipped_vessel_round_trips_through_the_writer(name: str) -> None:
 
 @given(st.text(max_size=40))
 def test_any_name_and_description_round_trip(text: str) -> None:
+    """Every name the reader takes (control, format and unassigned characters it refuses)."""
+    try:
+        check_text("v" + text, "name")
+    except ValueError:
+        return
     v = load_vessel("example")
     data = {**(v.data or {}), "name": "v" + text, "description": text}
     w = parse_vessel(vessel_file(type(v)(**{**v.__dict__, "data": data})), "<t>")

@@ -294,7 +294,7 @@ def test_every_shipped_vessel_has_a_default_scenario() -> None:
          "reference.points: must be two or more"),
         ('name = "a"\n[reference]\nkind = "trajectory"\nt = [0, 0]', "reference.t: must be two"),
         ('name = "a"\n[reference]\nkind = "setpoint"\n[tolerance]\nposition = -1',
-         "tolerance.position: must be a number > 0"),
+         "tolerance.position: must be a finite number > 0"),
         ('name = "a"\n[reference]\nkind = "setpoint"\n[current]\nspeed = 50',
          "current.speed: must be from 0 to 10"),
     ],

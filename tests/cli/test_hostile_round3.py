@@ -1,0 +1,135 @@
+"""Hostile inputs, round 3 (issue 30): names that would inject, values that would be written raw.
+
+Every case is refused in one line naming the field and the rule, with exit 2 and nothing
+written; a name that is only unusual (not unsafe) goes through every writer intact.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rbk_sym.cli import main
+from rbk_sym.codegen.mpc_c import check_controller_prefix
+from rbk_sym.io.vessel import load_vessel, parse_vessel
+from rbk_sym.io.writer import vessel_toml
+from rbk_sym.mpc.scenario import parse_scenario
+from rbk_sym.validation import check_text
+
+OTTER = resources.files("rbk_sym").joinpath("vessels", "otter.toml").read_text()
+SCENARIO = resources.files("rbk_sym").joinpath("scenarios", "otter.toml").read_text()
+#: A carriage return ends a comment line in MATLAB; ESC, BS break XML; U+202E reorders text.
+UNSAFE = ["\r", "\n", "\x1b[2J", "\x08", "\x00", "\u202e", "\u2028", "\x7f", "\u200b"]
+
+
+def _refused(argv: list[str], says: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and "\n" not in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("bad", UNSAFE)
+@pytest.mark.parametrize(
+    ("old", "field"),
+    [('name = "otter"', "name"), ('name = "payload"', "rigid_body.components[1].name"),
+     ('description = "Otter USV', "description")],
+)  # fmt: skip
+def test_a_control_or_format_character_in_a_vessel_name_is_refused(
+    bad: str, old: str, field: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    new = (
+        old[:-1] + json.dumps(bad)[1:-1] + old[-1]
+        if old.endswith('"')
+        else old + json.dumps(bad)[1:-1]
+    )
+    text = OTTER.replace(old, new, 1)
+    assert text != OTTER
+    f = tmp_path / "v.toml"
+    f.write_text(text)
+    _refused(["show", "--vessel", str(f)], f"{field}: must not hold control or format", capsys)
+    out = tmp_path / "mex"
+    _refused(["mex", "--vessel", str(f), "--out", str(out)], "must not hold control", capsys)
+    assert not out.exists() and f.read_text() == text
+
+
+def test_a_scenario_name_and_description_are_checked_too() -> None:
+    for key in ("name", "description"):
+        text = SCENARIO.replace(f'{key} = "', f'{key} = "\\r', 1)
+        with pytest.raises(ValueError, match=f"{key}: must not hold control or format"):
+            parse_scenario(text)
+
+
+@pytest.mark.parametrize("name", ["é", "ß", "propeller-1", "1st"])
+def test_actuator_names_are_ascii_identifiers(name: str) -> None:
+    with pytest.raises(ValueError, match=r"actuators.*name: must be a name of ASCII letters"):
+        parse_vessel(OTTER.replace('name = "port"', f'name = "{name}"', 1))
+
+
+@given(st.text(min_size=1, max_size=40).filter(lambda s: s.strip()))
+@settings(max_examples=150, deadline=None)
+def test_any_safe_name_round_trips_through_the_vessel_writer(name: str) -> None:
+    """Quotes, backslashes, comment openers, astral characters: written as TOML that reads back."""
+    try:
+        check_text(name, "name")
+    except ValueError:
+        return  # unsafe: refused before any writer (the tests above)
+    v = load_vessel("example")
+    text = vessel_toml(name, v.model, description=name + ' */ %} --> # "', triangle=False)
+    assert tomllib.loads(text)["name"] == name
+    assert parse_vessel(text).name == name
+
+
+def test_identify_checks_its_name_before_the_fit(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    log = tmp_path / "log.csv"
+    log.write_text("t,u,v,w,p,q,r,X,Y,Z,K,M,N\n")  # not even read: the name is refused first
+    _refused(["identify", "--data", str(log), "--name", "a\rb", "--out", str(tmp_path / "f.toml")],
+             "--name: must not hold control or format characters (U+000D at position 2)", capsys)  # fmt: skip
+
+
+@pytest.mark.parametrize("prefix", ["closed_loop", "x"])
+def test_an_mpc_c_prefix_that_collides_with_the_example_is_refused(
+    prefix: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "m"
+    _refused(["mpc-c", "--prefix", prefix, "--out", str(out)], "a name of the example", capsys)
+    assert not out.exists()
+    assert check_controller_prefix("rbk_mpc") == "rbk_mpc"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "says"),
+    [("[tolerance]", "[current]\nspeed = 0.3\ndirection_deg = nan\n\n[tolerance]",
+      "current.direction_deg: must be finite"),
+     ("heading_deg = 3.0", "heading_deg = inf", "tolerance.heading_deg: must be a finite number"),
+     ("psi = 20.0", "psi = nan", "weights.Q.psi: must be a number (got nan)")],
+)  # fmt: skip
+def test_scenario_values_are_finite(old: str, new: str, says: str) -> None:
+    text = SCENARIO.replace(old, new, 1)
+    assert text != SCENARIO
+    with pytest.raises(ValueError, match=says.replace("(", r"\(").replace(")", r"\)")):
+        sc = parse_scenario(text)
+        ss = sc.state_space(load_vessel("otter"))
+        sc.settings(ss, "rti")
+
+
+@pytest.mark.parametrize("which", ["scenario", "vessel"])
+def test_a_plot_never_overwrites_an_input(which: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    f = tmp_path / "in.toml"
+    f.write_text(SCENARIO if which == "scenario" else OTTER)
+    other = ["--vessel", "otter"] if which == "scenario" else ["--scenario", "otter"]
+    _refused(
+        ["nmpc", f"--{which}", str(f), *other, "--plot", str(f)], "refusing to overwrite", capsys
+    )
+    assert f.read_text() == (SCENARIO if which == "scenario" else OTTER)
+
+
+def test_a_plot_is_a_png_by_name(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    for argv in (["simulate", "--T", "1"], ["nmpc", "--steps", "1"]):
+        _refused([*argv, "--plot", str(tmp_path / "out.xyz")], "must end in .png", capsys)
+    assert list(tmp_path.iterdir()) == []
