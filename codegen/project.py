@@ -56,16 +56,17 @@ MAX_PREFIX = 64
 
 
 def default_prefix(vessel_name: str) -> str:
-    """``rbk_<vessel name>`` made a valid C identifier (lower case, ``_`` for the rest)."""
-    s = re.sub(r"[^a-z0-9_]", "_", vessel_name.lower())
-    return f"rbk_{s}"[:MAX_PREFIX]
+    """``rbk_<vessel name>`` made a valid prefix (lower case ASCII, one ``_`` for each run of the rest)."""
+    s = re.sub(r"[^a-z0-9]+", "_", vessel_name.lower(), flags=re.ASCII).strip("_")
+    return f"rbk_{s}"[:MAX_PREFIX].rstrip("_") if s else "rbk_vessel"
 
 
 def validate_prefix(prefix: str) -> str:
     """``prefix`` if it is a valid C prefix for the generated names, else ``ValueError``.
 
-    A letter, then letters, digits and ``_`` (a leading underscore is reserved in C), at most
-    :data:`MAX_PREFIX` characters, not a C keyword and not one of the reserved names.
+    A letter, then letters, digits and single ``_`` (a leading underscore is reserved in C), not
+    ending in ``_``, at most :data:`MAX_PREFIX` characters, not a C keyword and not one of the
+    reserved names.
     """
     if not isinstance(prefix, str) or not _IDENT.fullmatch(prefix):
         raise ValueError(
@@ -73,6 +74,11 @@ def validate_prefix(prefix: str) -> str:
         )
     if len(prefix) > MAX_PREFIX:
         raise ValueError(f"prefix: at most {MAX_PREFIX} characters (got {len(prefix)})")
+    if "__" in prefix or prefix.endswith("_"):
+        raise ValueError(
+            f"prefix: must not hold __ or end in _ (got {prefix!r}): <prefix>_<name> would, and "
+            "C++ reserves such names and CasADi refuses them"
+        )
     if prefix in _C_KEYWORDS or keyword.iskeyword(prefix):
         raise ValueError(f"prefix: {prefix!r} is a keyword")
     if prefix.lower() in _RESERVED:

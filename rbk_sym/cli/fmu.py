@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -29,7 +30,8 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym fmu``."""
     vessel_option(g)
     g.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2)")
-    g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu")
+    g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu here, each "
+                   "character other than a letter, digit, - or _ made _")  # fmt: skip
     g.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -53,6 +55,12 @@ def _compile(files: dict[str, str], ident: str) -> bytes:
         return lib.read_bytes()
 
 
+def default_out(vessel_name: str) -> Path:
+    """``<name>.fmu`` in the working directory, whatever the name holds (never a path)."""
+    stem = re.sub(r"[^A-Za-z0-9_-]", "_", vessel_name, flags=re.ASCII)
+    return Path(f"{stem}.fmu")
+
+
 def run(args: argparse.Namespace) -> int:
     """Build and write the FMU; print what was written."""
     try:
@@ -66,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
 
     vessel = load_vessel(args.vessel)
     ident = default_prefix(vessel.name)
-    out = Path(args.out if args.out is not None else f"{vessel.name}.fmu")
+    out = Path(args.out) if args.out is not None else default_out(vessel.name)
     check_output_file(out, "out")
     check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
                    {"out": str(out)})  # fmt: skip

@@ -133,3 +133,52 @@ def test_a_plot_is_a_png_by_name(tmp_path: Path, capsys: pytest.CaptureFixture[s
     for argv in (["simulate", "--T", "1"], ["nmpc", "--steps", "1"]):
         _refused([*argv, "--plot", str(tmp_path / "out.xyz")], "must end in .png", capsys)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "name", ["../escape_fmu", "/tmp/abs", "sub/dir", 'a"/><ScalarVariable', "..", "x\\y"]
+)
+def test_the_fmu_default_output_is_a_plain_file_here(name: str) -> None:
+    from rbk_sym.cli.fmu import default_out
+
+    out = default_out(name)
+    assert out.parent == Path(".") and out.suffix == ".fmu" and "/" not in out.name
+    assert out.name.removesuffix(".fmu").replace("_", "").replace("-", "").isalnum() or set(
+        out.name.removesuffix(".fmu")
+    ) <= {"_", "-"}
+
+
+@pytest.mark.needs_fmpy
+@pytest.mark.needs_cc
+def test_a_vessel_name_does_not_choose_where_the_fmu_goes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    work = tmp_path / "work"
+    work.mkdir()
+    f = work / "v.toml"
+    f.write_text(OTTER.replace('name = "otter"', 'name = "../escape_fmu"', 1))
+    monkeypatch.chdir(work)
+    assert main(["fmu", "--vessel", str(f)]) == 0
+    capsys.readouterr()
+    assert sorted(p.name for p in work.iterdir()) == ["___escape_fmu.fmu", "v.toml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["work"]
+
+
+@pytest.mark.parametrize("cmd", ["generate", "mex", "mpc-c"])
+@pytest.mark.parametrize("prefix", ["a__b", "ab_"])
+def test_a_prefix_with_a_double_or_trailing_underscore_is_refused(
+    cmd: str, prefix: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``<prefix>_<name>`` would hold ``__``: reserved in C++, refused by CasADi (was a crash)."""
+    out = tmp_path / "o"
+    _refused(
+        [cmd, "--prefix", prefix, "--out", str(out)], "prefix: must not hold __ or end in _", capsys
+    )
+    assert not out.exists()
+
+
+def test_a_default_prefix_is_always_valid() -> None:
+    from rbk_sym.codegen.project import default_prefix, validate_prefix
+
+    for name in ["../escape_fmu", "Ωmega", "a  b__c_", "___", "x" * 300]:
+        assert validate_prefix(default_prefix(name))

@@ -393,11 +393,15 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
 
 @pytest.mark.slow
 def test_names_cannot_inject_code() -> None:
-    evil = 'x */ int evil; /* "quoted" \\n and\nnewline'
+    """A comment closer, quotes and a backslash-n in the name change only comments; a real
+    line break is refused when the file is read (tests/cli/test_hostile_round3.py)."""
+    evil = 'x */ int evil; /* "quoted" \\n and %} --> # newline'
     text = (
         f"name = {json.dumps(evil)}\n[rigid_body]\nmass = 1000.0\nr_bg = [10.0, 0.0, 1.0]\n"
         "radii_of_gyration = [10.0, 20.0, 5.0]\nenforce_triangle_inequality = false\n"
     )
+    with pytest.raises(ValueError, match="name: must not hold control"):
+        parse_vessel(text.replace("newline", "\\nnewline", 1), "evil.toml")
     v = parse_vessel(text, "evil.toml")
     files, _ = generate_files(v, "rbk_example", 1.0, 0.1)
     clean, _ = generate_files(load_vessel(), "rbk_example", 1.0, 0.1)
