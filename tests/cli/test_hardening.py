@@ -218,7 +218,7 @@ def test_violent_but_valid_vessels_fail_in_one_line(capsys: pytest.CaptureFixtur
         base,
     )
     skew.write_text(text)
-    code, _, err = _run(capsys, "simulate", "--vessel", str(skew), "--T", "5")
+    code, _, err = _run(capsys, "simulate", "--vessel", str(skew), "--T", "1")  # stiff at once
     assert code in (0, 1) and ("Traceback" not in err)
     if code:
         _one_line_error(err)

@@ -57,10 +57,13 @@ def _tree(d: Path) -> dict[str, bytes]:
 def test_generated_is_in_sync_and_deterministic(
     fresh: Path, tmp_path: Path, update_goldens: bool
 ) -> None:
+    """This run's tree is the committed one, which an earlier run wrote: byte for byte the same
+    across runs (test_readme_commands checks a third, by the README's command)."""
     compare_or_update_directory(fresh, ROOT / "generated", update_goldens)
-    r = _generate(tmp_path / "again")
-    assert r.returncode == 0, r.stderr
-    assert _tree(tmp_path / "again") == _tree(fresh), "a rerun is not byte-identical"
+    if update_goldens:  # then nothing was compared: a second run must equal this one
+        r = _generate(tmp_path / "again")
+        assert r.returncode == 0, r.stderr
+        assert _tree(tmp_path / "again") == _tree(fresh), "a rerun is not byte-identical"
 
 
 def test_golden_mismatch_shows_a_diff_and_how_to_update(tmp_path: Path) -> None:

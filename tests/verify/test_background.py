@@ -5,9 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from support import ROOT
 
 from rbk_sym.cli import main
-from rbk_sym.verify import background, report_files, run_verification
+from rbk_sym.codegen import project
+from rbk_sym.verify import background, report_files
 from rbk_sym.verify.report import CheckResult, MethodResult, Report
 
 
@@ -18,7 +20,8 @@ def test_the_second_process_gives_the_report_of_a_direct_run(
     monkeypatch.setattr(background, "_proven", [])
     with background.verifying() as report:
         rep = report()
-    assert report_files(rep) == report_files(run_verification(timings=False, progress=None))
+    for name, text in report_files(rep).items():  # the committed report is a direct run's
+        assert text == (ROOT / "generated" / name).read_text(), name
     with background.verifying() as again:  # kept: no second process
         assert again() is rep
 
@@ -36,6 +39,8 @@ def test_a_failed_verification_writes_nothing(
     monkeypatch.setattr(background, "_cores", lambda: 1)  # in this process, so it can fail
     monkeypatch.setattr(background, "_proven", [])
     monkeypatch.setattr(background, "_symbolic_report", _failed)
+    # the C is not what is under test here: a stand-in, so only the verification can fail
+    monkeypatch.setattr(project, "generate_files", lambda *a, **k: ({"x.c": "/* */\n"}, {}))
     out = tmp_path / "g"
     assert main(["generate", "--vessel", "example", "--out", str(out)]) == 1
     assert "failed its own verification; nothing written" in capsys.readouterr().err
