@@ -86,6 +86,16 @@ def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
     tau = np.asarray(args.tau)
     if args.dofs != "6dof":
         ie, iv = DOF_SETS[args.dofs]
+        given = (("--eta0", args.eta0, ie, ETA_NAMES), ("--nu0", args.nu0, iv, NU_NAMES),
+                 ("--tau", args.tau, iv, TAU_NAMES))  # fmt: skip
+        for flag, v, keep, names in given:
+            if flag == "--nu0" and list(v) == list(CHAPTER_NU):  # the default: not the user's
+                continue
+            dropped = [i for i in range(6) if i not in keep and v[i] != 0]
+            if dropped:
+                i = dropped[0]
+                raise ValueError(f"{flag}: the {args.dofs} model has no {names[i]} (got "
+                                 f"{float(v[i])!r}); leave it 0 or use --dofs 6dof")  # fmt: skip
         return np.r_[eta0[list(ie)], nu0[list(iv)]], tau[list(iv)]
     if args.attitude == "quaternion":
         return np.r_[eta0[:3], euler_to_quat(NUMPY, *eta0[3:]), nu0], tau

@@ -182,3 +182,20 @@ def test_a_default_prefix_is_always_valid() -> None:
 
     for name in ["../escape_fmu", "Ωmega", "a  b__c_", "___", "x" * 300]:
         assert validate_prefix(default_prefix(name))
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [(["--dofs", "4dof", "--eta0", "0", "0", "0", "0", "1.5708", "0"], "--eta0: the 4dof model has no theta (got 1.5708)"),
+     (["--dofs", "3dof", "--tau", "1", "0", "5", "0", "0", "0"], "--tau: the 3dof model has no Z (got 5.0)"),
+     (["--dofs", "3dof", "--nu0", "1", "0", "0", "0.2", "0", "0"], "--nu0: the 3dof model has no p (got 0.2)")],
+)  # fmt: skip
+def test_a_value_the_reduced_model_cannot_take_is_refused(
+    argv: list[str], says: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _refused(["simulate", "--T", "1", *argv], says, capsys)
+
+
+def test_the_default_nu0_serves_a_reduced_model(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", "--dofs", "3dof", "--T", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["t_final"] == 1.0
