@@ -179,9 +179,8 @@ def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
         elif q.inputs == ("U",):
             exprs = _at_U(q, model, U_value)
         else:
-            syms = tuple(ca.SX.sym(a.name, a.rows, a.cols) for a in ins)
-            built = q.build(model, dict(zip(q.inputs, syms, strict=True)))
-            exprs = tuple(ca.cse([ca.SX(e) for e in built]))
+            syms, built = _sx_build(q, model)
+            exprs = tuple(ca.cse(list(built)))
         folded = "U" in q.inputs and q.scope != "body"
         doc = q.doc_for(model) + (f" U = {U_value:g} m/s, folded in." if folded else "")
         out.append(Routine(f"{prefix}_{q.name}", doc, ins, q.output_args(model), syms, exprs))
@@ -203,12 +202,11 @@ def jacobian_routine(r: Routine) -> Routine:
     outs_in = tuple(
         Arg(f"out_{o.name}", o.rows, o.cols, f"nominal {o.name} (not read)") for o in r.outputs
     )
-    out_syms = tuple(
-        sp.Matrix(o.rows, o.cols, sp.symbols(f"out_{o.name}_0:{o.size}", real=True))
+    out_syms: tuple[Any, ...] = tuple(
+        ca.SX.sym(f"out_{o.name}", o.rows, o.cols) if r.is_sx
+        else sp.Matrix(o.rows, o.cols, sp.symbols(f"out_{o.name}_0:{o.size}", real=True))
         for o in r.outputs
-    )
-    if r.is_sx:
-        out_syms = tuple(ca.SX.sym(f"out_{o.name}", o.rows, o.cols) for o in r.outputs)
+    )  # fmt: skip
     args, exprs = [], []
     for o, e in zip(r.outputs, r.exprs, strict=True):
         for a, x in zip(r.inputs, r.in_syms, strict=True):
@@ -230,6 +228,12 @@ def library_routines(prefix: str, model: Model, U_value: float) -> list[Routine]
     return ves + [jacobian_routine(r) for r in ves if r.name in diff]
 
 
+def _sx_build(q: Quantity, model: Model) -> tuple[tuple[ca.SX, ...], tuple[ca.SX, ...]]:
+    """``q``'s input symbols (sized by ``model``) and its outputs, built in CasADi SX."""
+    syms = {a: ca.SX.sym(a, model.arg(a).rows, model.arg(a).cols) for a in q.inputs}
+    return tuple(syms.values()), tuple(ca.SX(e) for e in q.build(model, syms))
+
+
 def sx_routines(target: str, model: Model, name: Any) -> list[Routine]:
     """The entries ``target`` selects as CasADi SX routines, named ``name(quantity)``.
 
@@ -239,15 +243,13 @@ def sx_routines(target: str, model: Model, name: Any) -> list[Routine]:
     out = []
     for q in select(target, model):
         ins = q.input_args(model)
-        syms = {a: ca.SX.sym(a, model.arg(a).rows, model.arg(a).cols) for a in q.inputs}
-        m = model
         if q.scope == "body":
             p = ca.SX.sym("p", 10)
-            m = Model(RigidBody.from_p(p), model.craft, model.actuators, model.ss)
-            ins, in_syms = (P, *ins), (p, *syms.values())
+            in_syms, exprs = _sx_build(q, Model(RigidBody.from_p(p), model.craft,
+                                                model.actuators, model.ss))  # fmt: skip
+            ins, in_syms = (P, *ins), (p, *in_syms)
         else:
-            in_syms = tuple(syms.values())
-        exprs = tuple(ca.SX(e) for e in q.build(m, syms))
+            in_syms, exprs = _sx_build(q, model)
         out.append(Routine(name(q), q.doc, ins, q.output_args(model), in_syms, exprs,
                            q.optional, q.sparse))  # fmt: skip
     return out

@@ -166,10 +166,12 @@ def _with_current(vessel: Vessel, speed: float, direction_deg: float) -> Vessel:
     """``vessel`` in the current ``speed`` m/s going ``direction_deg`` in {n} (its form kept)."""
     from dataclasses import replace
 
+    from rbk_sym.backend import NUMPY
+    from rbk_sym.marine.state_space import current_ned
+
     if speed < 0:
         raise ValueError(f"--current: SPEED must be >= 0 m/s (got {speed!r})")
-    beta = np.radians(direction_deg)
-    v_c = np.array([speed * np.cos(beta), speed * np.sin(beta), 0.0])
+    v_c = np.asarray(current_ned(NUMPY, speed, np.radians(direction_deg)), dtype=float).ravel()
     return replace(vessel, craft=replace(vessel.model, v_c_ned=v_c))
 
 

@@ -65,6 +65,14 @@ def _spectra(t: np.ndarray, nu: np.ndarray, noise: np.ndarray) -> tuple[np.ndarr
     return wh[keep], wh[keep, None] ** 2 * W[keep]
 
 
+def _bias(wh: np.ndarray, W: np.ndarray, half_width: int, order: int) -> np.ndarray:
+    """``sum G W / sum G^2 W - 1`` per channel (0 where there is no motion)."""
+    G = derivative_gain(wh, half_width, order)[:, None]
+    den = (G**2 * W).sum(axis=0)
+    num = (G * W).sum(axis=0)
+    return np.where(den > 0, num / np.where(den > 0, den, 1.0) - 1.0, 0.0)
+
+
 def smoothing_bias(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, half_width: int,
                    order: int = 4) -> np.ndarray:  # fmt: skip
     """Relative bias of the inertia each DOF's ``nu_dot`` drives (6,): ``sum G W / sum G^2 W - 1``.
@@ -72,28 +80,19 @@ def smoothing_bias(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, half_width:
     On the log's mean step; 0 for a channel without motion above its noise.
     """
     wh, W = _spectra(t, nu, noise)
-    G = derivative_gain(wh, half_width, order)[:, None]
-    den = (G**2 * W).sum(axis=0)
-    num = (G * W).sum(axis=0)
-    return np.where(den > 0, num / np.where(den > 0, den, 1.0) - 1.0, 0.0)
+    return _bias(wh, W, half_width, order)
 
 
 def choose_half_width(t: np.ndarray, nu: np.ndarray, noise: np.ndarray, order: int = 4) -> int:
-    """The widest half-width (2 to 25) whose smoothing bias is at most :data:`TARGET` in every DOF.
+    """The widest half-width (3 to 25) whose smoothing bias is at most :data:`TARGET` in every DOF.
 
     Wide windows let less noise through, so the widest that keeps the motion is taken; the
     narrowest when none does (its bias is then reported and warned of).
     """
-    n = len(t)
-    wh, W = _spectra(t, nu, noise)
+    wh, W = _spectra(t, nu, noise)  # once: the spectrum does not depend on the window
     best = MIN_HALF_WIDTH
     for k in range(MIN_HALF_WIDTH, MAX_HALF_WIDTH + 1):
-        if 2 * k + 1 + 10 > n:
-            break
-        G = derivative_gain(wh, k, order)[:, None]
-        den = (G**2 * W).sum(axis=0)
-        b = np.where(den > 0, (G * W).sum(axis=0) / np.where(den > 0, den, 1.0) - 1.0, 0.0)
-        if np.max(np.abs(b)) > TARGET:
+        if 2 * k + 1 + 10 > len(t) or np.max(np.abs(_bias(wh, W, k, order))) > TARGET:
             break
         best = k
     return best

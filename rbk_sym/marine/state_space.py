@@ -20,6 +20,7 @@ __all__ = [
     "StateSpace",
     "actuated_tau",
     "build_state_space",
+    "current_ned",
     "embed_reduced",
     "state_names",
 ]
@@ -182,6 +183,11 @@ def build_state_space(
     return StateSpace(F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators)
 
 
+def current_ned(b: Any, V: Any, beta: Any) -> Any:
+    """``v_c^n = V [cos beta, sin beta, 0]`` (m/s in {n}): speed ``V``, going ``beta`` (rad)."""
+    return b.vector([V * b.cos(beta), V * b.sin(beta), 0])
+
+
 def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, Any, np.ndarray]:
     """The symbol ``theta``, the :class:`Online` built from it and the file's values."""
     unknown = [g for g in params if g not in PARAMS]
@@ -196,9 +202,7 @@ def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, 
     j = 0
     for g in params:
         if g == "current":
-            V, beta = theta[j], theta[j + 1]
-            b = backend_for(theta)
-            kw["v_c_ned"] = b.vector([V * b.cos(beta), V * b.sin(beta), 0])
+            kw["v_c_ned"] = current_ned(backend_for(theta), theta[j], theta[j + 1])
             vc = np.asarray(craft.v_c_ned, dtype=float)
             values += [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))]
         else:

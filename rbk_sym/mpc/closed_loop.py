@@ -50,6 +50,14 @@ def benchmark_settings(solver: str = "rti", **kw: Any) -> NMPCSettings:
     return NMPCSettings(**base)
 
 
+#: Each final error (the scenario's tolerance keys): the states that make it reported (any one
+#: referenced) and its scale to the unit of the key.
+MEASURES: dict[str, tuple[tuple[str, ...], float]] = {
+    "position": (("x", "y"), 1.0), "heading_deg": (("psi",), 180 / np.pi),
+    "speed": (("u",), 1.0), "depth": (("z",), 1.0),
+}  # fmt: skip
+
+
 @dataclass
 class ClosedLoop:
     """What a closed-loop run did, step by step, and its figures.
@@ -111,13 +119,12 @@ class ClosedLoop:
         """
         e, n = self.errors()[-1], self.state_names
         out: dict[str, float] = {}
-        if self.is_referenced("x") or self.is_referenced("y"):
-            pos = [n.index(k) for k in ("x", "y", "z") if self.is_referenced(k)]
-            out["position"] = float(np.linalg.norm(e[pos]))
-        for key, name, scale in (("heading_deg", "psi", 180 / np.pi), ("speed", "u", 1.0),
-                                 ("depth", "z", 1.0)):  # fmt: skip
-            if self.is_referenced(name):
-                out[key] = float(abs(e[n.index(name)]) * scale)
+        for key, (states, scale) in MEASURES.items():
+            if any(self.is_referenced(k) for k in states):
+                # position: the norm over the referenced of x, y, z
+                idx = [n.index(k) for k in (("x", "y", "z") if key == "position" else states)
+                       if self.is_referenced(k)]  # fmt: skip
+                out[key] = float(np.linalg.norm(e[idx]) * scale)
         return out
 
     @property
@@ -151,11 +158,6 @@ class ClosedLoop:
         }  # fmt: skip
 
 
-#: The states each tolerance measures (one of them must be referenced).
-_TOLERANCE_STATES = {"position": ("x", "y"), "heading_deg": ("psi",), "speed": ("u",),
-                     "depth": ("z",)}  # fmt: skip
-
-
 def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> None:
     """``ValueError`` for a tolerance on what the scenario does not steer."""
 
@@ -168,8 +170,8 @@ def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> Non
     Q = weight(s.Q, np.eye(ss.nx))
     ref = scenario.referenced(ss, Q, weight(s.P, Q))
     for key in scenario.tolerance:
-        if not any(n in ref for n in _TOLERANCE_STATES[key]):
-            names = " or ".join(_TOLERANCE_STATES[key])
+        if not any(n in ref for n in MEASURES[key][0]):
+            names = " or ".join(MEASURES[key][0])
             raise ValueError(
                 f"tolerance.{key}: the scenario neither references nor weights {names}"
             )

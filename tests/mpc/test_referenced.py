@@ -83,3 +83,10 @@ def test_a_tolerance_on_what_the_scenario_does_not_steer_is_refused() -> None:
     )
     with pytest.raises(ValueError, match=r"tolerance\.position: the scenario neither references"):
         run_scenario(vessel, sc, "rti")
+
+
+def test_every_tolerance_key_has_its_measure() -> None:
+    from rbk_sym.io.schema import SCENARIO
+    from rbk_sym.mpc.closed_loop import MEASURES as measures
+
+    assert set(measures) == {k.name for k in SCENARIO["tolerance"].keys} == set(MEASURES)
