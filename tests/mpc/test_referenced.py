@@ -87,6 +87,7 @@ def test_a_tolerance_on_what_the_scenario_does_not_steer_is_refused() -> None:
 
 def test_every_tolerance_key_has_its_measure() -> None:
     from rbk_sym.io.schema import SCENARIO
-    from rbk_sym.mpc.closed_loop import MEASURES as measures
+    from rbk_sym.mpc import closed_loop
 
-    assert set(measures) == {k.name for k in SCENARIO["tolerance"].keys} == set(MEASURES)
+    tolerances = {k.name for k in SCENARIO["tolerance"].keys}
+    assert set(closed_loop.MEASURES) == tolerances == set(MEASURES)
