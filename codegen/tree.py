@@ -1,24 +1,29 @@
-"""The output tree of ``rbk-sym generate``, replaced as a whole.
+"""The output tree of ``rbk-sym generate``, ``mpc-c`` and ``mex``, replaced as a whole.
 
-A run builds the new tree in a staging directory beside ``DIR`` and swaps it in with two
-renames, under a lock, so ``DIR`` always holds one whole run's files: never a mix of two
-vessels, never a half-written file. The user's own files in ``DIR`` (anything the manifest
-of the earlier run does not list) are carried over into the new tree. Links in the old tree
-are never followed: generated paths are written only into the fresh staging directory, and
-the old tree is removed with ``shutil.rmtree``, which unlinks symbolic links without
-following them.
+A run builds the new tree in a staging directory beside ``DIR``, gives it hard links to the
+user's own files in ``DIR`` (anything the manifest of the earlier run does not list), and
+swaps it in with one atomic exchange of the two names (Linux ``renameat2(RENAME_EXCHANGE)``,
+macOS ``renamex_np(RENAME_SWAP)``), under a lock; then the old tree, now at the staging name,
+is removed. At every instant ``DIR`` is the old tree or the new one, whole, with the user's
+files: never a mix of two runs, never missing. Where the system or file system has no
+exchange, two renames are used and a run killed between them has its old tree renamed back
+by the next run.
 
-Beside ``DIR``, while a run is under way: ``.DIR.rbk-sym.lock`` (the lock, removed as the
-run ends), ``.DIR.rbk-staging-*`` and ``.DIR.rbk-old-*``. A run interrupted at any point leaves either
-the old tree or the new one in ``DIR``; the next run finishes or undoes the swap and removes
-the leftovers.
+Beside ``DIR`` while a run is under way: ``.DIR.rbk-sym.lock`` and ``.DIR.rbk-staging-<token>``,
+a name unique to the run and recorded in its journal (:mod:`rbk_sym.temporaries`). A run
+that ends in any way Python sees removes both; after SIGKILL, the next rbk-sym run removes
+the staging directory (only the one the killed run made) and reuses the lock. Links in the
+old tree are never followed.
 """
 
 from __future__ import annotations
 
+import ctypes
+import errno
 import os
 import shutil
-import tempfile
+import struct
+import sys
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
@@ -30,14 +35,14 @@ except ImportError:  # not on Windows
 
 from filelock import FileLock, Timeout
 
-from rbk_sym.io.atomic import umask, write_files_atomically
+from rbk_sym import temporaries
+from rbk_sym.io.atomic import umask
 from rbk_sym.io.paths import check_output_dir
+from rbk_sym.temporaries import sweep
 
 __all__ = ["MANIFEST", "check_tree", "read_manifest", "write_tree"]
 
 MANIFEST = ".rbk-sym-manifest"
-#: Written into the old tree once the user's files are carried over: it may then be removed.
-_CARRIED = ".rbk-sym-carried"
 
 
 def read_manifest(out: Path) -> set[str] | None:
@@ -61,42 +66,119 @@ def _generated_dirs(rels: set[str]) -> set[str]:
     return {str(p) for r in rels for p in Path(r).parents if str(p) != "."}
 
 
-def _carry_user_files(old: Path, new: Path, generated: set[str]) -> None:
-    """Move what the user put in ``old`` (not generated, not ours) into ``new``, by rename."""
+def _link_user_files(old: Path, new: Path, generated: set[str]) -> None:
+    """Give ``new`` a hard link to each file the user put in ``old`` (not generated, not ours).
+
+    Directories are made anew with the user's modes; ``old`` is not changed, so it stays whole
+    until the exchange. A file that cannot be linked (immutable, another file system) is refused.
+    """
     dirs = _generated_dirs(generated)
+    made: list[tuple[Path, Path]] = []
     for dirpath, dirnames, filenames in os.walk(old):  # does not descend into links
         base = Path(dirpath)
         rel_dir = base.relative_to(old)
         for name in [*dirnames, *filenames]:
             rel = str(rel_dir / name) if str(rel_dir) != "." else name
-            if rel in generated or rel in (MANIFEST, _CARRIED):
+            src = base / name
+            if rel in generated or rel == MANIFEST:
                 continue
             if rel in dirs:  # a generated directory: walk into it; a link there is dropped
-                if (base / name).is_symlink():
+                if src.is_symlink():
                     dirnames.remove(name)
                 continue
             target = new / rel
             if os.path.lexists(target):  # the clash check keeps the new tree off user files
+                if name in dirnames:
+                    dirnames.remove(name)
                 continue
             target.parent.mkdir(parents=True, exist_ok=True)
-            os.rename(base / name, target)
-            if name in dirnames:
-                dirnames.remove(name)
+            if name in dirnames and not src.is_symlink():
+                target.mkdir()
+                made.append((src, target))
+                continue
+            try:
+                os.link(src, target, follow_symlinks=False)
+            except OSError as e:
+                raise ValueError(
+                    f"out_dir: cannot carry your file {src} into the new tree ({e.strerror}); "
+                    "nothing was changed"
+                ) from None
+    for src, target in reversed(made):  # deepest first, once they are filled
+        shutil.copystat(src, target, follow_symlinks=False)
 
 
-def _finish_or_undo(out: Path) -> None:
-    """Complete a swap an earlier run left half done, and remove its leftovers."""
-    parent, name = out.parent, out.name
-    for old in sorted(parent.glob(f".{name}.rbk-old-*")):
-        if not out.exists() and not out.is_symlink():
-            os.rename(old, out)  # interrupted between the renames: the old tree comes back
-            continue
-        if not (old / _CARRIED).exists():
-            _carry_user_files(old, out, read_manifest(old) or set())
-            (old / _CARRIED).touch()
-        shutil.rmtree(old)
-    for staging in parent.glob(f".{name}.rbk-staging-*"):
-        shutil.rmtree(staging)
+#: ``FS_IOC_GETFLAGS`` and its immutable and append-only bits (linux/fs.h).
+_FS_IOC_GETFLAGS, _FS_NO_UNLINK = 0x80086601, 0x10 | 0x20
+
+
+def _unremovable(path: Path) -> str | None:
+    """Why ``path`` could not be removed from its directory, or None."""
+    if fcntl is None or not sys.platform.startswith("linux") or path.is_symlink():
+        return None
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError:
+        return None
+    try:
+        flags = struct.unpack("l", fcntl.ioctl(fd, _FS_IOC_GETFLAGS, b"\0" * 8))[0]
+    except OSError:
+        return None
+    finally:
+        os.close(fd)
+    return "immutable or append-only" if flags & _FS_NO_UNLINK else None
+
+
+def _check_removable(old: Path) -> None:
+    """Refuse, before the swap, an old tree that could not be removed after it."""
+    uid = os.geteuid() if hasattr(os, "geteuid") else 0
+    for dirpath, dirnames, filenames in os.walk(old):
+        base = Path(dirpath)
+        for name in [*dirnames, *filenames]:
+            why = _unremovable(base / name)
+            if why is None and uid != 0 and not os.access(base, os.W_OK | os.X_OK):
+                if os.stat(base).st_uid != uid:
+                    why = "in a directory you may not write"
+            if why:
+                raise ValueError(
+                    f"out_dir: {base / name} is {why}; the old tree could not be removed, "
+                    "nothing was changed"
+                )
+
+
+def _rmtree(path: Path) -> None:
+    """Remove the old tree, making its read-only directories writable first (they are ours now)."""
+
+    def retry(func: object, p: str, _exc: object) -> None:
+        parent = os.path.dirname(p)
+        os.chmod(parent, os.stat(parent).st_mode | 0o700)
+        func(p)  # type: ignore[operator]
+
+    for dirpath, dirnames, _ in os.walk(path):
+        for d in dirnames:
+            q = os.path.join(dirpath, d)
+            if not os.path.islink(q):
+                os.chmod(q, os.stat(q).st_mode | 0o700)
+    shutil.rmtree(path, onerror=retry)
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the names ``a`` and ``b`` atomically; False where the system cannot."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        if sys.platform.startswith("linux"):
+            ok = libc.renameat2(-100, os.fsencode(a), -100, os.fsencode(b), 2)  # AT_FDCWD, EXCHANGE
+        elif sys.platform == "darwin":
+            ok = libc.renamex_np(os.fsencode(a), os.fsencode(b), 2)  # RENAME_SWAP
+        else:
+            return False
+    except (AttributeError, OSError):  # no such function in this C library
+        return False
+    if ok == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
 
 
 def check_tree(out_dir: str | Path, *, force: bool = False) -> Path:
@@ -127,8 +209,8 @@ def write_tree(out_dir: str | Path, files: Mapping[str, str], *, force: bool = F
     """
     out = _checked_path(out_dir)  # what is in it is checked under the lock
     out.parent.mkdir(parents=True, exist_ok=True)
+    sweep()  # a killed run's staging directory
     with _run_lock(out):
-        _finish_or_undo(out)
         old = _check_replaceable(out, files, force)
         _swap(out, files, old)
     return sorted(files)
@@ -155,6 +237,7 @@ def _run_lock(out: Path) -> Iterator[None]:
         finally:
             lock.release()
         return
+    temporaries.lock_intent(path)
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         try:
@@ -168,10 +251,12 @@ def _run_lock(out: Path) -> Iterator[None]:
             raise ValueError(busy) from None
         if (now.st_dev, now.st_ino) != (mine.st_dev, mine.st_ino):
             raise ValueError(busy)
+        temporaries.lock_taken(path, fd)
         try:
             yield
         finally:
             path.unlink(missing_ok=True)  # while still locked
+            temporaries.forget(path)
     finally:
         os.close(fd)  # unlocks
 
@@ -208,20 +293,40 @@ def _check_replaceable(out: Path, files: Mapping[str, str], force: bool) -> set[
 def _swap(out: Path, files: Mapping[str, str], old_files: set[str]) -> None:
     manifest = "# Files generated here by rbk-sym generate; the next run replaces only these.\n"
     staged = {**files, MANIFEST: manifest + "".join(f"{rel}\n" for rel in sorted(files))}
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.rbk-staging-", dir=out.parent))
+    staging = temporaries.temporary_dir(f".{out.name}.rbk-staging-", out.parent)
     try:
-        write_files_atomically(staging, staged)
-        staging.chmod(0o777 & ~umask())
+        _write_new(staging, staged)
         if not out.exists():
+            staging.chmod(0o777 & ~umask())
             os.rename(staging, out)
+            temporaries.forget(staging)
             return
-        old = Path(tempfile.mkdtemp(prefix=f".{out.name}.rbk-old-", dir=out.parent))
-        os.rmdir(old)  # a free name for the rename
+        _link_user_files(out, staging, old_files | set(files))
+        _check_removable(out)
+        shutil.copystat(out, staging)  # the directory keeps its mode
+        temporaries.also_may_be(staging, out)
+        if _exchange(staging, out):
+            _rmtree(staging)  # the old tree now
+            temporaries.forget(staging)
+            return
+        old = temporaries.temporary_name(f".{out.name}.rbk-old-", out.parent, restore=out)
         os.rename(out, old)
         os.rename(staging, out)
-        _carry_user_files(old, out, old_files | set(files))
-        (old / _CARRIED).touch()
-        shutil.rmtree(old)
+        temporaries.forget(staging)
+        _rmtree(old)
+        temporaries.forget(old)
     finally:
-        if staging.exists():
-            shutil.rmtree(staging)
+        if os.path.lexists(staging) and str(staging.absolute()) in temporaries.pending():
+            _rmtree(staging)
+            temporaries.forget(staging)
+
+
+def _write_new(root: Path, files: Mapping[str, str]) -> None:
+    """Write ``files`` into the fresh directory ``root`` (which only this run knows)."""
+    mode = 0o666 & ~umask()
+    for rel, text in files.items():
+        target = root / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, mode)
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)

@@ -9,15 +9,16 @@ from, and outputs written into, those arrays in CasADi's column-major layout.
 
 from __future__ import annotations
 
-import atexit
 import ctypes
+import os
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
+
+from rbk_sym.temporaries import temporary_dir
 
 __all__ = ["CompiledFunction", "bind", "have_compiler"]
 
@@ -47,8 +48,7 @@ class CompiledFunction:
             for i, b in enumerate(bufs):
                 if b.dtype != np.float64 or not b.flags.c_contiguous or b.size != nnz(i):
                     raise ValueError(f"{f.name()}: {what} {i} must be {nnz(i)} contiguous float64")
-        self._dir = Path(tempfile.mkdtemp(prefix="rbk_cf_"))
-        atexit.register(shutil.rmtree, self._dir, True)
+        self._dir = temporary_dir("rbk_cf_")  # removed as the run ends, however it ends
         name = f"{f.name()}_cf"
         g = ca.CodeGenerator(
             f"{name}.c",
@@ -61,6 +61,7 @@ class CompiledFunction:
             [cc, "-O2", "-fPIC", "-shared", str(src), "-o", str(lib), "-lm"],
             check=True,
             capture_output=True,
+            env={**os.environ, "TMPDIR": str(self._dir)},  # its temporaries go with ours
         )
         self._lib = ctypes.CDLL(str(lib))
         self._fn = getattr(self._lib, f.name())

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import signal
 import sys
 import warnings
 from collections.abc import Sequence
@@ -39,6 +40,7 @@ from rbk_sym.cli.common import (
     subcommand,
 )
 from rbk_sym.errors import NumericalError
+from rbk_sym.temporaries import Interrupted, raise_on_signals, sweep
 
 __all__ = ["build_parser", "main"]
 
@@ -67,7 +69,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``rbk-sym`` console script and ``python -m rbk_sym``.
 
     Exit status: 0 success, 1 a check failed or the run failed numerically, 2 bad input
-    (including files that cannot be read or written), 130 interrupted. Every error is one line
+    (including files that cannot be read or written), 128 + the signal when interrupted (130
+    SIGINT, 143 SIGTERM). Every error is one line
     on stderr, never a traceback.
     """
     args = build_parser().parse_args(argv)
@@ -77,6 +80,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if empty:  # no option falls back to its default on an empty value
         err(f"{empty[0]}: must not be empty")
         return EXIT_USAGE
+    raise_on_signals()  # SIGTERM and SIGHUP unwind too, so temporaries are removed
+    sweep()  # and those a killed run left
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             # finiteness is checked where it matters; warnings would precede the one line
@@ -102,9 +107,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RuntimeError as e:  # CasADi's integrators and solvers raise these
         err(f"numerical failure: {_one_line(e)}")
         return EXIT_FAILED
-    except KeyboardInterrupt:
-        print(f"rbk-sym {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        signum = e.signum if isinstance(e, Interrupted) else 2
+        print(f"rbk-sym {args.command}: interrupted ({signal.Signals(signum).name})",
+              file=sys.stderr)  # fmt: skip
+        return 128 + signum
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -14,14 +14,15 @@ import re
 import shutil
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 from rbk_sym.cli.common import vessel_option
+from rbk_sym.io.atomic import atomic_file
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.preamble import regenerate_command
 from rbk_sym.io.vessel import load_vessel
+from rbk_sym.temporaries import temporary_directory
 
 CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 
@@ -40,15 +41,15 @@ def _compile(files: dict[str, str], ident: str) -> bytes:
     cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
     if cc is None:
         raise ValueError("fmu: no C compiler (cc or gcc, or set CC) to build the binary")
-    with tempfile.TemporaryDirectory() as d:
-        src = Path(d)
+    with temporary_directory("rbk_fmu_") as src:
         for name, text in files.items():
             if name.startswith("sources/"):
                 (src / name.removeprefix("sources/")).write_text(text)
         lib = src / f"{ident}.so"
         cmd = [cc, *CFLAGS, f"-I{src}", str(src / f"{ident}.c"), str(src / f"{ident}_model.c"),
                "-o", str(lib), "-lm"]  # fmt: skip
-        r = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        env = {**os.environ, "TMPDIR": str(src)}  # the compiler's temporaries go with ours
+        r = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
         if r.returncode != 0:
             first = (r.stderr.strip().splitlines() or ["(no message)"])[0]
             raise ValueError(f"fmu: the C compiler failed: {first}")
@@ -83,13 +84,8 @@ def run(args: argparse.Namespace) -> int:
     command = regenerate_command("fmu", {"--vessel": args.vessel, "--fmi": fmi_flag}, "FILE.fmu")
     files = fmu_files(vessel, ident, command, args.fmi)
     binary = _compile(files, ident)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
-    try:
+    with atomic_file(out) as tmp:
         write_fmu(files, binary, ident, tmp, args.fmi)
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
     fmi, where = f"{args.fmi}.0", platform_dir(args.fmi)
     info = {"out": str(out), "model_identifier": ident, "vessel": vessel.name, "fmi": fmi,
             "platform": where, "bytes": out.stat().st_size}  # fmt: skip

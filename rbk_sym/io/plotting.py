@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-from rbk_sym.io.atomic import umask
+from rbk_sym.io.atomic import atomic_file
 
 __all__ = ["finish", "pyplot", "save_png"]
 
@@ -35,15 +33,8 @@ def finish(fig: Any, axes: Any, title: str, path: str | Path) -> None:
 def save_png(fig: Any, path: str | Path) -> None:
     """Save ``fig`` to a temporary file beside ``path``, then rename: never a half-written PNG."""
     plt = pyplot()
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".png", dir=p.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=90)
-        os.chmod(tmp, 0o666 & ~umask())  # mkstemp makes 0600; give what open() would
-        os.replace(tmp, p)
+        with atomic_file(path) as tmp:
+            fig.savefig(tmp, dpi=90, format="png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)

@@ -1,4 +1,7 @@
-"""Nothing lost, nothing written outside the output: links, interruptions, races, inputs."""
+"""Nothing lost, nothing written outside the output: links, races, inputs.
+
+Interruptions at every file-system call: tests/io/test_interrupted_writes.py.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-import rbk_sym.codegen.tree as tree
 from rbk_sym import load_vessel
 from rbk_sym.codegen.project import generate_files
 from rbk_sym.codegen.tree import MANIFEST, write_tree
@@ -86,44 +88,6 @@ def test_user_files_are_carried_over(tmp_path: Path, two_vessels) -> None:  # ty
     assert (out / "mine.txt").read_text() == "notes"
     assert (out / "include" / "mine.h").read_text() == "/* mine */"
     assert (out / "build" / "x.o").read_text() == "obj"
-    assert _no_leftovers(out)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("step", range(6))
-def test_an_interrupted_replace_leaves_one_whole_tree(
-    tmp_path: Path, two_vessels, monkeypatch, step: int
-) -> None:  # type: ignore[no-untyped-def]
-    """Stop the replacement at each rename or removal: DIR holds the old tree or the new one,
-    and the next run finishes the job with no leftovers."""
-    a, b = two_vessels
-    out = tmp_path / "gen"
-    write_tree(out, a)
-    (out / "mine.txt").write_text("notes")
-    calls = {"n": 0}
-    real_rename, real_rmtree = os.rename, shutil.rmtree
-
-    def stop(real):  # type: ignore[no-untyped-def]
-        def f(*args, **kw):  # type: ignore[no-untyped-def]
-            calls["n"] += 1
-            if calls["n"] == step + 1:
-                raise KeyboardInterrupt  # as if killed here
-            return real(*args, **kw)
-
-        return f
-
-    monkeypatch.setattr(tree.os, "rename", stop(real_rename))
-    monkeypatch.setattr(tree.shutil, "rmtree", stop(real_rmtree))
-    try:
-        write_tree(out, b)
-    except KeyboardInterrupt:
-        pass
-    monkeypatch.undo()
-    assert _is_one_whole_run(out, a, b) or (
-        not out.exists() and list(tmp_path.glob(".gen.rbk-old-*"))
-    )
-    write_tree(out, b)  # the next run recovers, and replaces
-    assert _is_one_whole_run(out, b) and (out / "mine.txt").read_text() == "notes"
     assert _no_leftovers(out)
 
 
