@@ -32,7 +32,8 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     vessel_option(g)
     g.add_argument("--fmi", choices=("2", "3"), default="2", help="FMI version (default 2)")
     g.add_argument("--out", metavar="FILE.fmu", help="default: <vessel name>.fmu here, each "
-                   "character other than a letter, digit, - or _ made _")  # fmt: skip
+                   "character other than a letter, digit, - or _ made _; DIR/ puts that name "
+                   "in DIR")  # fmt: skip
     g.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -75,7 +76,9 @@ def run(args: argparse.Namespace) -> int:
 
     vessel = load_vessel(args.vessel)
     ident = default_prefix(vessel.name)
-    out = Path(args.out) if args.out is not None else default_out(vessel.name)
+    out = default_out(vessel.name)
+    if args.out is not None:  # a trailing / names the directory the default name goes in
+        out = Path(args.out) / out.name if args.out.endswith(("/", os.sep)) else Path(args.out)
     check_output_file(out, "out")
     check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
                    {"out": str(out)})  # fmt: skip

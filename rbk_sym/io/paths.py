@@ -8,8 +8,11 @@ Inputs are read whole, as text, from regular files of bounded size.
 from __future__ import annotations
 
 import os
+import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
+
+from rbk_sym import temporaries
 
 __all__ = [
     "MAX_INPUT_BYTES",
@@ -25,10 +28,16 @@ MAX_INPUT_BYTES = 1 << 30
 
 
 def _name(param: str, path: str | Path) -> Path:
-    if not str(path):
+    text = str(path)
+    if not text:
         raise ValueError(f"{param}: must not be empty")
-    if "\0" in str(path):
+    if "\0" in text:
         raise ValueError(f"{param}: must not contain a NUL character")
+    bad = next((ch for ch in text if unicodedata.category(ch) in ("Cc", "Cf")), None)
+    if bad is not None:  # a newline or a bidi control would forge what is printed
+        raise ValueError(
+            f"{param}: must not contain the control or format character U+{ord(bad):04X}"
+        )
     return Path(path)
 
 
@@ -77,6 +86,10 @@ def _check_creatable(param: str, p: Path, is_dir: bool) -> None:
         raise ValueError(f"{param}: {base} exists and is not a directory")
     if not os.access(base, os.W_OK | os.X_OK):
         raise ValueError(f"{param}: {base} is not writable")
+    try:  # what access() cannot tell: /proc, a read-only mount, a full quota
+        temporaries.remove(temporaries.temporary_file(".rbk-sym-probe-", "", base))
+    except OSError as e:
+        raise ValueError(f"{param}: cannot create files in {base} ({e.strerror})") from None
 
 
 def check_output_dir(path: str | Path, param: str) -> Path:
@@ -95,6 +108,8 @@ def check_output_file(path: str | Path, param: str, suffix: str | None = None) -
     ``suffix`` (``".png"``): the file's format, which its name must end in (case ignored).
     """
     p = _name(param, path)
+    if str(path).endswith(("/", os.sep)):
+        raise ValueError(f"{param}: {path} names a directory (it ends in /); give a file name")
     _check_length(param, p)
     if suffix is not None and p.suffix.lower() != suffix:
         raise ValueError(

@@ -199,3 +199,41 @@ def test_a_value_the_reduced_model_cannot_take_is_refused(
 def test_the_default_nu0_serves_a_reduced_model(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["simulate", "--dofs", "3dof", "--T", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["t_final"] == 1.0
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (["fmu", "--out", "/proc/x.fmu"], "--out: cannot create files in /proc"),
+        (["simulate", "--csv", "/proc/x.csv"], "--csv: cannot create files in /proc"),
+        (["generate", "--out", "/proc/gen"], "--out: cannot create files in /proc"),
+        (["simulate", "--csv", "newdir/"], "--csv: newdir/ names a directory (it ends in /)"),
+        (["simulate", "--plot", "newdir/"], "--plot: newdir/ names a directory (it ends in /)"),
+        (
+            ["simulate", "--csv", "a\rb.csv"],
+            "--csv: must not contain the control or format character U+000D",
+        ),
+        (
+            ["simulate", "--csv", "a\u202eb.csv"],
+            "--csv: must not contain the control or format character U+202E",
+        ),
+        (
+            ["generate", "--out", "g\nen"],
+            "--out: must not contain the control or format character U+000A",
+        ),
+    ],
+)
+def test_an_output_location_is_checked_before_the_work(
+    argv: list[str], says: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    _refused(argv, says, capsys)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_fmu_out_ending_in_a_slash_is_a_directory(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    assert main(["fmu", "--vessel", "example", "--out", "newdir/"]) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["newdir"]
+    assert [p.name for p in (tmp_path / "newdir").iterdir()] == ["example.fmu"]

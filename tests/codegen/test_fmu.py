@@ -156,6 +156,54 @@ def test_directional_derivatives_are_the_model_s_jacobians(otter_fmu: Path) -> N
     fmu.freeInstance()
 
 
+EXTREME = [
+    {"nu.u": 1e200, "nu.q": 1e200},
+    {"nu.r": 1e200, "nu.v": -1e160},
+    {"eta.theta": np.pi / 2, "nu.q": 0.1},
+]
+
+
+@pytest.mark.parametrize("state", EXTREME, ids=["1e200 m/s", "1e200 rad/s", "theta 90 deg"])
+def test_get_real_never_returns_a_non_finite_derivative(otter_fmu: Path, state: dict[str, float]) -> None:  # fmt: skip
+    """fmi2GetReal / fmi3GetFloat64 of a derivative or nu_dot: a finite value, or fmi*Error as
+    GetDerivatives reports; the states themselves are read back as set."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Model
+    from fmpy.fmi3 import FMU3Model
+
+    md = read_model_description(str(otter_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmi3 = md.fmiVersion == "3.0"
+    fmu = (FMU3Model if fmi3 else FMU2Model)(
+        guid=md.guid, unzipDirectory=extract(str(otter_fmu)),
+        modelIdentifier=md.modelExchange.modelIdentifier,
+    )  # fmt: skip
+    fmu.instantiate()
+    if not fmi3:
+        fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    x = np.zeros(12)
+    for k, v in state.items():
+        x[STATES.index(k)] = v
+    fmu.setContinuousStates((ctypes.c_double * 12)(*x), 12)
+    get = fmu.getFloat64 if fmi3 else fmu.getReal
+    np.testing.assert_array_equal(get([vr[n] for n in STATES]), x)
+    refused = 0
+    names = [f"der({n})" for n in STATES] + [f"nu_dot.{n}" for n in "uvwpqr"]
+    for name in names:
+        try:
+            value = get([vr[name]])[0]
+        except Exception as e:  # FMPy raises on fmi*Error
+            assert "status 3" in str(e)
+            refused += 1
+        else:
+            assert np.isfinite(value), name
+    if "nu.u" in state or "nu.r" in state:
+        assert refused > 0  # the quadratic damping overflows
+    fmu.freeInstance()
+
+
 @pytest.mark.parametrize(("name", "value"), [("current.speed", -1.0), ("rk4_step", 0.0), ("eta0.x", float("nan"))])  # fmt: skip
 def test_out_of_range_parameters_are_an_fmi_error_not_a_crash(name: str, value: float, otter_fmu: Path) -> None:  # fmt: skip
     with pytest.raises(Exception, match=r"fmi2SetReal|fmi3SetFloat64|failed with status 3"):
