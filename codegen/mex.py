@@ -21,7 +21,10 @@ from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["MexFunction", "mex_files", "mex_functions"]
+__all__ = ["NAMELENGTHMAX", "MexFunction", "check_mex_prefix", "mex_files", "mex_functions"]
+
+#: MATLAB's ``namelengthmax``: a longer function name is truncated, so the MEX file is not found.
+NAMELENGTHMAX = 63
 
 
 @dataclass(frozen=True)
@@ -82,6 +85,20 @@ def mex_functions(vessel: Vessel, P: str) -> list[MexFunction]:
         folder = "mss" if q.scope == "mss" else ""
         out.append(MexFunction(r, _help_text(r, comment_safe(vessel.name)), folder))
     return out
+
+
+def check_mex_prefix(vessel: Vessel, P: str) -> str:
+    """``P``, once every MEX function name it makes fits MATLAB's :data:`NAMELENGTHMAX`."""
+    model = Model(vessel.body, vessel.model, vessel.actuators)
+    longest = max((q.name for q in select("mex", model) if q.scope != "mss"), key=len)
+    name = f"{P}_{longest}"
+    if len(name) > NAMELENGTHMAX:
+        room = NAMELENGTHMAX - len(longest) - 1
+        raise ValueError(
+            f"prefix: the MEX function {name[:20]}... would be {len(name)} characters, beyond "
+            f"MATLAB's namelengthmax {NAMELENGTHMAX}; give a prefix of at most {room} characters"
+        )
+    return P
 
 
 def _core_name(f: MexFunction, P: str) -> str:

@@ -181,14 +181,27 @@ def _exchange(a: Path, b: Path) -> bool:
     raise OSError(err, os.strerror(err), str(b))
 
 
-def check_tree(out_dir: str | Path, *, force: bool = False) -> Path:
+def check_tree(
+    out_dir: str | Path, *, force: bool = False, inputs: Mapping[str, str | Path | None] = {}
+) -> Path:
     """``out_dir`` checked as :func:`write_tree` does before it knows the files.
 
     A usable directory name, not the current directory, not a link, not a foreign
-    non-empty directory (unless ``force``).
+    non-empty directory (unless ``force``); no file of ``inputs`` (parameter -> path) is one
+    the earlier run generated there (the new tree replaces those).
     """
     out = _checked_path(out_dir)
-    _check_replaceable(out, {}, force)
+    old = _check_replaceable(out, {}, force)
+    real = Path(os.path.realpath(out))
+    for param, path in inputs.items():
+        if not path or not os.path.exists(path):
+            continue
+        inside = Path(os.path.realpath(path))
+        if inside.is_relative_to(real) and str(inside.relative_to(real)) in old | {MANIFEST}:
+            raise ValueError(
+                f"{param}: {path} is a file generated in {out}, which this run replaces; "
+                "copy it out first"
+            )
     return out
 
 

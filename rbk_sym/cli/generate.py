@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.prefix is not None:
         validate_prefix(args.prefix)
-    check_tree(args.out, force=args.force)
+    check_tree(args.out, force=args.force, inputs={"vessel": args.vessel})
     vessel = load_vessel(args.vessel)
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
     linear_model(vessel, args.U, args.dt)  # U and dt checked before the work

@@ -28,14 +28,14 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Write the MEX sources; print what was written."""
-    from rbk_sym.codegen.mex import mex_files
+    from rbk_sym.codegen.mex import check_mex_prefix, mex_files
     from rbk_sym.codegen.project import default_prefix, validate_prefix
     from rbk_sym.codegen.tree import check_tree, write_tree
 
+    check_tree(args.out, force=args.force, inputs={"vessel": args.vessel})
     vessel = load_vessel(args.vessel)
     default = default_prefix(vessel.name)
-    prefix = validate_prefix(args.prefix or default)
-    check_tree(args.out, force=args.force)
+    prefix = check_mex_prefix(vessel, validate_prefix(args.prefix or default))
     print(f"rbk-sym mex: writing the MEX sources of {vessel.name} ...", file=sys.stderr)
     opts = {"--vessel": args.vessel, "--prefix": prefix if prefix != default else None}
     files = mex_files(vessel, prefix, regenerate_command("mex", opts, "DIR"))

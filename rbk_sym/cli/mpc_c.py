@@ -48,7 +48,9 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
 
     prefix = check_controller_prefix(validate_prefix(args.prefix or DEFAULT_PREFIX))
-    check_tree(args.out, force=args.force)
+    check_tree(
+        args.out, force=args.force, inputs={"vessel": args.vessel, "scenario": args.scenario}
+    )
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",

@@ -237,3 +237,32 @@ def test_an_fmu_out_ending_in_a_slash_is_a_directory(tmp_path: Path, monkeypatch
     assert main(["fmu", "--vessel", "example", "--out", "newdir/"]) == 0
     assert [p.name for p in tmp_path.iterdir()] == ["newdir"]
     assert [p.name for p in (tmp_path / "newdir").iterdir()] == ["example.fmu"]
+
+
+@pytest.mark.parametrize("command", ["mex", "mpc-c"])
+def test_an_input_generated_in_the_output_tree_is_refused(
+    command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main([command, "--out", str(out)]) == 0
+    capsys.readouterr()
+    listed = (out / ".rbk-sym-manifest").read_text().split("\n")[1]
+    before = (out / listed).read_bytes()
+    _refused([command, "--out", str(out), "--vessel", str(out / listed)],
+             f"--vessel: {out / listed} is a file generated in", capsys)  # fmt: skip
+    assert (out / listed).read_bytes() == before
+
+
+@pytest.mark.parametrize("length", [48, 60, 64])
+def test_a_mex_prefix_beyond_namelengthmax_is_refused(
+    length: int, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _refused(["mex", "--out", str(tmp_path / "m"), "--prefix", "a" * length],
+             "beyond MATLAB's namelengthmax 63; give a prefix of at most 47", capsys)  # fmt: skip
+    assert not (tmp_path / "m").exists()
+
+
+def test_the_longest_mex_prefix_fits_namelengthmax(tmp_path: Path) -> None:
+    assert main(["mex", "--out", str(tmp_path / "m"), "--prefix", "a" * 47]) == 0
+    names = [p.stem for p in (tmp_path / "m").rglob("*.m") if p.stem != "build"]
+    assert max(map(len, names)) == 63
