@@ -22,6 +22,7 @@ __all__ = [
     "check_table",
     "check_text",
     "check_vector",
+    "shown",
 ]
 
 #: Unicode categories no name or text may hold: controls (a carriage return ends a comment line
@@ -49,6 +50,16 @@ def check_text(value: Any, field: str, *, empty: bool = False) -> str:
                 f"(U+{ord(ch):04X} at position {i + 1})"
             )
     return value
+
+
+def shown(text: str) -> str:
+    """``text`` as a message may print it: itself if safe, else its escaped Python form.
+
+    A newline or an ESC sequence in a user's string then cannot forge or clear the output.
+    """
+    if all(unicodedata.category(ch) not in _UNSAFE for ch in text) and len(text) <= MAX_TEXT:
+        return text
+    return ascii(text[:MAX_TEXT]) + ("..." if len(text) > MAX_TEXT else "")
 
 
 #: Relative tolerance for symmetry and the triangle inequality (round-off, not physics).

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.cli.common import progress_stream
+from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.names import NU_NAMES, TAU_NAMES
@@ -61,13 +62,17 @@ def run(args: argparse.Namespace) -> int:
     """Fit, report, and write the estimate as a vessel file when asked."""
     from rbk_sym.identify.estimate import identify
     from rbk_sym.identify.noise_bias import noise_bias
+    from rbk_sym.identify.smoothing_bias import MIN_HALF_WIDTH, SG_ORDER
     from rbk_sym.io.atomic import write_files_atomically
     from rbk_sym.io.logs import read_log
     from rbk_sym.io.vessel import load_vessel, parse_vessel
     from rbk_sym.io.writer import vessel_toml
 
-    if args.half_width is not None and args.half_width < 2:
-        raise ValueError(f"half_width: must be >= 2 (got {args.half_width})")
+    if args.half_width is not None and args.half_width < MIN_HALF_WIDTH:
+        raise ValueError(
+            f"half_width: must be >= {MIN_HALF_WIDTH} (got {args.half_width}): a narrower "
+            f"window of degree {SG_ORDER} fits every sample exactly and smooths nothing"
+        )
     if args.name is not None:  # before the work: it goes into the file written at the end
         check_text(args.name, "name")
     if args.out is not None:
@@ -80,9 +85,15 @@ def run(args: argparse.Namespace) -> int:
     )
     options = {"model": args.model, "prior": prior.model if prior else None,
                "constraint": constraint, "half_width": args.half_width}  # fmt: skip
-    est = identify(log, **options, progress=progress_stream(args))
-    options["half_width"] = est.half_width or None  # the refits smooth as the fit did
-    bias = noise_bias(log, est, **options)
+    try:
+        est = identify(log, **options, progress=progress_stream(args))
+        options["half_width"] = est.half_width or None  # the refits smooth as the fit did
+        bias = noise_bias(log, est, **options)
+    except np.linalg.LinAlgError as e:  # a ValueError, but not one of the user's values
+        raise NumericalError(
+            f"{log.source}: the least-squares fit failed ({e}); the log does not determine "
+            "the parameters at double precision"
+        ) from None
     if args.out:
         name = args.name or f"{prior.name if prior else Path(args.data).stem}_identified"
         text = vessel_toml(

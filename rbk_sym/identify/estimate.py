@@ -45,7 +45,7 @@ from rbk_sym.backend.compiled import bind
 from rbk_sym.errors import NumericalError
 from rbk_sym.identify.lsq import CHUNK, Factors, WeightedSystem, accumulate, chunked
 from rbk_sym.identify.physical import is_consistent, phi_from_pi, pi_from_phi, project
-from rbk_sym.identify.preflight import structures
+from rbk_sym.identify.preflight import check_log, structures
 from rbk_sym.identify.smoothing_bias import SG_ORDER, default_half_width, prepare, smoothing_bias
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
@@ -187,6 +187,7 @@ def identify(
     ``half_width``: the Savitzky-Golay window (``2 K + 1`` samples); ``None`` chooses it from
     the log's own motion (:func:`~rbk_sym.identify.smoothing_bias.choose_half_width`).
     """
+    check_log(log)  # before the window is chosen from it
     if half_width is None:
         half_width = default_half_width(log)
     st, known, constraint = structures(log, model, prior, constraint, half_width)

@@ -1,7 +1,8 @@
 """What ``identify`` checks before it fits: the model, the constraint, and the log itself.
 
-A log that cannot identify anything (constant velocities, time stamps that are not seconds
-or have lost their precision, too few rows for the filter) is refused with the reason.
+A log that cannot identify anything (constant velocities, no applied force, time stamps that
+are not seconds, have lost their precision or have a gap the derivative would span, too few
+rows for the filter) is refused with the reason.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure
 
-__all__ = ["RIGID", "STEP_RANGE", "structures"]
+__all__ = ["GAP", "RIGID", "STEP_RANGE", "check_log", "structures"]
 
 #: The rigid body alone: the ten inertial parameters.
 RIGID = Structure("none", "none", False, "none")
@@ -43,15 +44,17 @@ def structures(
         raise ValueError(
             f"half_width: {half_width} needs more rows than {log.source} has ({len(log.t)})"
         )
-    _check_identifiable(log)
     return st, known, constraint
 
 
 #: Sample steps a log of vessel motion can have, in seconds.
 STEP_RANGE = (1e-6, 1e4)
+#: The longest step, in median steps, that the Savitzky-Golay derivative spans (jitter, a
+#: dropped sample or two); a longer one is a gap in the log.
+GAP = 10.0
 
 
-def _check_identifiable(log: LogData) -> None:
+def check_log(log: LogData) -> None:
     """``ValueError`` for a log that cannot identify anything, with the reason."""
     dts = np.diff(log.t)
     med = float(np.median(dts))
@@ -66,6 +69,18 @@ def _check_identifiable(log: LogData) -> None:
         raise ValueError(
             f"{log.source}: column t: steps of {dts.min():.3g} s at times near {t_max:.3g} s "
             "lose precision in double; give the time from the start of the log"
+        )
+    if log.nu_dot is None and float(dts.max()) > GAP * med:  # differentiated across it
+        k = int(np.argmax(dts))
+        raise ValueError(
+            f"{log.source}: column t: a step of {dts[k]:.3g} s after t = {log.t[k]:.6g} s, "
+            f"more than {GAP:g} times the median step {med:.3g} s: nu cannot be differentiated "
+            "across a gap; split the log there, or log u_dot ... r_dot"
+        )
+    if not np.any(log.tau):
+        raise ValueError(
+            f"{log.source}: columns X Y Z K M N: zero over the whole log; without applied "
+            "forces the equations hold for any mass, so nothing can be identified"
         )
     span = log.nu.max(axis=0) - log.nu.min(axis=0)
     if np.all(span <= 1e-12 * max(1.0, float(np.abs(log.nu).max()))):

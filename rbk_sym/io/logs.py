@@ -7,7 +7,9 @@ CSV format: a header row naming the columns (any order; unknown columns are igno
 - optional, all six or none: ``x y z phi theta psi`` (m, rad; zyx Euler angles, needed for
   restoring forces), ``u_dot v_dot w_dot p_dot q_dot r_dot`` (m/s^2, rad/s^2).
 
-Rows are numbered as in the file (the header is row 1). Every cell must be a finite number.
+Rows are numbered as in the file (the header is row 1). Every cell must be a finite number
+within the range of a vessel's motion (:data:`LOG_RANGES`); the header line is at most
+:data:`MAX_HEADER_BYTES` long.
 """
 
 from __future__ import annotations
@@ -23,10 +25,13 @@ import numpy as np
 
 from rbk_sym.io.paths import check_input_file
 from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
+from rbk_sym.validation import shown
 
 __all__ = [
     "DOT_COLUMNS",
     "ETA_COLUMNS",
+    "LOG_RANGES",
+    "MAX_HEADER_BYTES",
     "NU_COLUMNS",
     "TAU_COLUMNS",
     "LogData",
@@ -39,6 +44,20 @@ TAU_COLUMNS = TAU_NAMES
 ETA_COLUMNS = ETA_NAMES
 DOT_COLUMNS = tuple(f"{c}_dot" for c in NU_COLUMNS)
 _MIN_ROWS = 20
+#: The longest header line read (characters): a longer first line is not a header.
+MAX_HEADER_BYTES = 1 << 24
+#: |value| bounds of a log of vessel motion, by column, with the unit: far beyond any craft
+#: (a ship's thrust is ~1e7 N), near enough that the regression stays within double precision.
+LOG_RANGES: dict[str, tuple[float, str]] = {
+    **{c: (1e7, "m") for c in ETA_COLUMNS[:3]},
+    **{c: (1e6, "rad") for c in ETA_COLUMNS[3:]},
+    **{c: (1e3, "m/s") for c in NU_COLUMNS[:3]},
+    **{c: (1e3, "rad/s") for c in NU_COLUMNS[3:]},
+    **{c: (1e12, "N") for c in TAU_COLUMNS[:3]},
+    **{c: (1e14, "N m") for c in TAU_COLUMNS[3:]},
+    **{c: (1e4, "m/s^2") for c in DOT_COLUMNS[:3]},
+    **{c: (1e4, "rad/s^2") for c in DOT_COLUMNS[3:]},
+}
 
 
 @dataclass(frozen=True)
@@ -75,7 +94,18 @@ def read_log(path: str | Path) -> LogData:
     p = check_input_file(path, "data")
     try:
         with open(p, encoding="utf-8-sig", newline="") as fh:  # a byte-order mark is dropped
-            header = [h.strip() for h in next(csv.reader([fh.readline()]), [])]
+            first = fh.readline(MAX_HEADER_BYTES + 1)
+        if len(first) > MAX_HEADER_BYTES:
+            raise ValueError(
+                f"{src}: the first line is longer than {MAX_HEADER_BYTES} characters; expected "
+                "a header row of column names"
+            )
+        if "\0" in first:
+            raise ValueError(f"{src}: the first line holds NUL bytes; expected a CSV header row")
+        try:
+            header = [h.strip() for h in next(csv.reader([first]), [])]
+        except csv.Error as e:  # a name beyond csv's field limit
+            raise ValueError(f"{src}: the header row: {e}") from None
     except (OSError, UnicodeDecodeError) as e:
         raise ValueError(f"{src}: cannot read the log ({e.__class__.__name__}: {e})") from None
     if not header or header == [""]:
@@ -83,7 +113,7 @@ def read_log(path: str | Path) -> LogData:
     counts = Counter(header)
     dup = sorted(h for h, c in counts.items() if c > 1)
     if dup:
-        raise ValueError(f"{src}: column {dup[0]}: appears more than once in the header")
+        raise ValueError(f"{src}: column {shown(dup[0])}: appears more than once in the header")
     for c in ("t", *NU_COLUMNS, *TAU_COLUMNS):
         if c not in counts:
             raise ValueError(
@@ -101,6 +131,14 @@ def read_log(path: str | Path) -> LogData:
     n = len(data)
     if n < _MIN_ROWS:
         raise ValueError(f"{src}: {n} data rows; identification needs at least {_MIN_ROWS}")
+    for c, (limit, unit) in LOG_RANGES.items():
+        if c in col and col[c] in used:
+            big = np.flatnonzero(np.abs(data[:, col[c]]) > limit)
+            if big.size:
+                raise ValueError(
+                    f"{src}: row {int(big[0]) + 2}, column {c}: {data[big[0], col[c]]:.6g} is "
+                    f"beyond {limit:g} {unit} in magnitude, the range of a log of vessel motion"
+                )
     cols = lambda names: data[:, [col[c] for c in names]]  # noqa: E731
     return LogData(
         t=data[:, col["t"]],

@@ -74,14 +74,14 @@ def _existing_ancestor(p: Path) -> Path:
     return q
 
 
-def _check_creatable(param: str, p: Path, is_dir: bool) -> None:
+def _check_creatable(param: str, p: Path) -> None:
     """The directory that will hold ``p`` exists, or can be made, in a writable directory.
 
-    For an existing directory ``p`` that is ``p`` itself.
+    For a directory too that is its parent: a tree is staged beside it and swapped in.
     """
     if p.is_symlink() and not p.exists():
         raise ValueError(f"{param}: {p} is a dangling symbolic link")
-    base = _existing_ancestor(p if is_dir and p.exists() else p.parent)
+    base = _existing_ancestor(p.absolute().parent)
     if not base.is_dir():
         raise ValueError(f"{param}: {base} exists and is not a directory")
     if not os.access(base, os.W_OK | os.X_OK):
@@ -90,6 +90,8 @@ def _check_creatable(param: str, p: Path, is_dir: bool) -> None:
         temporaries.remove(temporaries.temporary_file(".rbk-sym-probe-", "", base))
     except OSError as e:
         raise ValueError(f"{param}: cannot create files in {base} ({e.strerror})") from None
+    if p.is_dir() and not os.access(p, os.W_OK | os.X_OK):
+        raise ValueError(f"{param}: {p} is not writable")
 
 
 def check_output_dir(path: str | Path, param: str) -> Path:
@@ -98,7 +100,7 @@ def check_output_dir(path: str | Path, param: str) -> Path:
     _check_length(param, p)
     if p.exists() and not p.is_dir():
         raise ValueError(f"{param}: {p} exists and is not a directory")
-    _check_creatable(param, p, is_dir=True)
+    _check_creatable(param, p)
     return p
 
 
@@ -119,7 +121,7 @@ def check_output_file(path: str | Path, param: str, suffix: str | None = None) -
         raise ValueError(f"{param}: {p} is a directory")
     if p.exists() and not p.is_file():
         raise ValueError(f"{param}: {p} exists and is not a regular file")
-    _check_creatable(param, p, is_dir=False)
+    _check_creatable(param, p)
     return p
 
 

@@ -266,3 +266,65 @@ def test_the_longest_mex_prefix_fits_namelengthmax(tmp_path: Path) -> None:
     assert main(["mex", "--out", str(tmp_path / "m"), "--prefix", "a" * 47]) == 0
     names = [p.stem for p in (tmp_path / "m").rglob("*.m") if p.stem != "build"]
     assert max(map(len, names)) == 63
+
+
+def _log_variant(tmp_path: Path, name: str, change: object) -> Path:
+    """The example's own excited log with ``change(header, rows)`` applied."""
+    base = tmp_path / "base.csv"
+    if not base.exists():
+        assert main(["simulate", "--excite", "--log", str(base), "--T", "20"]) == 0
+    lines = base.read_text().splitlines()
+    header, rows = lines[0].split(","), [r.split(",") for r in lines[1:]]
+    text = change(header, rows)  # type: ignore[operator]
+    out = tmp_path / name
+    if isinstance(text, bytes):
+        out.write_bytes(text)
+    else:
+        out.write_text("\n".join(",".join(r) for r in [header, *rows]) + "\n")
+    return out
+
+
+def _gap(h: list[str], rows: list[list[str]]) -> None:
+    for r in rows[200:]:
+        r[0] = repr(float(r[0]) + 1e6)
+
+
+def _zero_forces(h: list[str], rows: list[list[str]]) -> None:
+    for r in rows:
+        r[h.index("X") : h.index("N") + 1] = ["0"] * 6
+
+
+def _huge_force(h: list[str], rows: list[list[str]]) -> None:
+    rows[5][h.index("X")] = "1e300"
+
+
+def _long_header(h: list[str], rows: list[list[str]]) -> None:
+    h[0] = "t" + "x" * 200_000
+
+
+@pytest.mark.parametrize(
+    ("change", "says"),
+    [
+        (_gap, "column t: a step of 1e+06 s after t = 9.95 s, more than 10 times the median"),
+        (_zero_forces, "columns X Y Z K M N: zero over the whole log"),
+        (_huge_force, "row 7, column X: 1e+300 is beyond 1e+12 N in magnitude"),
+        (_long_header, "the header row: field larger than field limit (131072)"),
+        (lambda h, rows: b"\0" * 200_000, "the first line holds NUL bytes"),
+        (lambda h, rows: b"t,u\0v\n1,2\n", "the first line holds NUL bytes"),
+    ],
+    ids=["gap", "zero forces", "1e300 N", "long header", "NUL, no newline", "NUL"],
+)
+def test_a_log_that_cannot_identify_says_why(
+    change: object, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = _log_variant(tmp_path, "log.csv", change)
+    capsys.readouterr()
+    _refused(["identify", "--data", str(log), "--out", str(tmp_path / "fit.toml")],
+             f"{log}: {says}", capsys)  # fmt: skip
+    assert not (tmp_path / "fit.toml").exists()
+
+
+def test_a_half_width_that_smooths_nothing_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    _refused(["identify", "--data", "any.csv", "--half-width", "2"],
+             "--half-width: must be >= 3 (got 2): a narrower window of degree 4 fits every "
+             "sample exactly", capsys)  # fmt: skip
