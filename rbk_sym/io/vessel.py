@@ -55,6 +55,7 @@ from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import body_from_components, parse_components
 from rbk_sym.io.derived import check_derived
 from rbk_sym.io.paths import read_input_text
+from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
@@ -273,6 +274,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         except RecursionError:
             raise ValueError("tables or arrays are nested too deeply") from None
         check_table(data, "", _TOP.allowed(), required=_TOP.required())
+        check_ranges(data, SCHEMA)
         name = check_text(data["name"], "name")
         description = check_text(data.get("description", ""), "description", empty=True)
         body, parts = _parse_rigid_body(data["rigid_body"])

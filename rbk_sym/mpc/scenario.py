@@ -40,6 +40,8 @@ angle as ``<name>_deg``; a name left out of a table is 0)::
 
 from __future__ import annotations
 
+import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -49,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.io.paths import read_input_text
+from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCENARIO
 from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.vessel import Vessel
@@ -170,13 +173,28 @@ def _by_name(v: Any, names: tuple[str, ...], where: str, default: float) -> np.n
         raise ValueError(f"{where}: must be a number or a table by name ({', '.join(names)})")
     out = np.full(len(names), default)
     for k, val in v.items():
-        name, deg = (k[:-4], True) if k.endswith("_deg") else (k, False)
-        if name not in names:
-            raise ValueError(f"{where}.{k}: unknown name (the model has {', '.join(names)})")
+        j, deg = _named(k, names, where, v)
         if isinstance(val, bool) or not isinstance(val, int | float) or np.isnan(val):
             raise ValueError(f"{where}.{k}: must be a number (got {val!r})")
-        out[names.index(name)] = np.radians(val) if deg else float(val)
+        out[j] = np.radians(val) if deg else float(val)
     return out
+
+
+#: The names that are angles or angular rates, which ``<name>_deg`` may give in degrees.
+_ANGULAR = re.compile(r"(?:^|\.)(?:phi|theta|psi|p|q|r|delta|alpha)$")
+
+
+def _named(k: str, names: tuple[str, ...], where: str, table: dict[str, Any]) -> tuple[int, bool]:
+    """The index of key ``k`` of a table by name, and whether it is in degrees (``_deg``)."""
+    deg = k.endswith("_deg")
+    name = k[:-4] if deg else k
+    if name not in names:
+        raise ValueError(f"{where}.{k}: unknown name (the model has {', '.join(names)})")
+    if deg and not _ANGULAR.search(name):
+        raise ValueError(f"{where}.{k}: {name} is not an angle; give it as {name} (no _deg)")
+    if deg and name in table:
+        raise ValueError(f"{where}.{k}: {name} is given too; give one of {name}, {k}")
+    return names.index(name), deg
 
 
 def _reference(ref: dict[str, Any], names: tuple[str, ...], t: np.ndarray) -> np.ndarray:
@@ -188,10 +206,11 @@ def _reference(ref: dict[str, Any], names: tuple[str, ...], t: np.ndarray) -> np
         ts = np.asarray(ref["t"], dtype=float)
         cols = np.zeros((ts.size, len(names)))
         for k, vals in body.items():
-            arr = np.asarray(vals, dtype=float)
+            j, deg = _named(k, names, "reference", body)
+            arr = np.asarray(vals, dtype=float)  # numbers: checked by _check_reference
             if arr.shape != ts.shape:
                 raise ValueError(f"reference.{k}: must have one value per time in reference.t")
-            cols[:, _index(k, names)] = np.radians(arr) if k.endswith("_deg") else arr
+            cols[:, j] = np.radians(arr) if deg else arr
         return np.array([np.interp(t, ts, cols[:, j]) for j in range(len(names))]).T
     # waypoints: the path at a constant speed, heading along each leg
     pts = np.asarray(ref["points"], dtype=float)
@@ -207,13 +226,6 @@ def _reference(ref: dict[str, Any], names: tuple[str, ...], t: np.ndarray) -> np
     out[:, names.index("psi")] = psi[leg]
     out[:, names.index("u")] = np.where(t < tk[-1], U, 0.0)
     return out
-
-
-def _index(k: str, names: tuple[str, ...]) -> int:
-    name = k[:-4] if k.endswith("_deg") else k
-    if name not in names:
-        raise ValueError(f"reference.{k}: unknown state (the model has {', '.join(names)})")
-    return names.index(name)
 
 
 def _int(d: dict[str, Any], key: str, default: int, lo: int, hi: int) -> int:
@@ -236,6 +248,16 @@ def _check_reference(ref: dict[str, Any]) -> None:
         raise ValueError(
             f"reference.kind: must be setpoint, trajectory or waypoints (got {kind!r})"
         )
+    by_name = {k: v for k, v in ref.items() if k not in ("kind", "t", "points", "speed")}
+    for k, v in by_name.items():  # the states by name: numbers, or lists of them in time
+        vals = v if kind == "trajectory" and isinstance(v, list) else [v]
+        if kind == "trajectory" and not isinstance(v, list):
+            raise ValueError(
+                f"reference.{k}: must be a list of numbers, one per time in reference.t"
+            )
+        for x in vals:
+            if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+                raise ValueError(f"reference.{k}: must hold finite numbers (got {x!r})")
     if kind == "trajectory":
         ts = ref.get("t")
         if not isinstance(ts, list) or len(ts) < 2 or np.any(np.diff(np.asarray(ts, float)) <= 0):
@@ -269,6 +291,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         unknown = sorted(set(d) - _TOP)
         if unknown:
             raise ValueError(f"{unknown[0]}: unknown key (allowed: {', '.join(sorted(_TOP))})")
+        check_ranges(d, SCENARIO)
         name = check_text(d.get("name"), "name")
         check_text(d.get("description", ""), "description", empty=True)
         dofs, inputs = d.get("dofs", "6dof"), d.get("inputs", "tau")

@@ -25,14 +25,14 @@ def _with(old: str, new: str) -> str:
 
 
 BAD_FILES = [
-    (_with("mass = 100.0", "mass = -1.0"), "rigid_body.mass: must be finite and > 0"),
-    (_with("mass = 100.0", "mass = 0.0"), "rigid_body.mass: must be finite and > 0"),
-    (_with("mass = 100.0", "mass = nan"), "rigid_body.mass: must be finite and > 0"),
-    (_with("mass = 100.0", "mass = inf"), "rigid_body.mass: must be finite and > 0"),
+    (_with("mass = 100.0", "mass = -1.0"), "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got -1.0)"),
+    (_with("mass = 100.0", "mass = 0.0"), "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got 0.0)"),
+    (_with("mass = 100.0", "mass = nan"), "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got nan)"),
+    (_with("mass = 100.0", "mass = inf"), "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got inf)"),
     (_with("mass = 100.0", 'mass = "heavy"'), "rigid_body.mass: must be a number"),
     (_with("mass = 100.0", "mass = true"), "rigid_body.mass: must be a number"),
     (_with("r_bg = [1.0, 0.0, 0.5]", "r_bg = [1.0, 0.0]"), "rigid_body.r_bg: must have 3 entries"),
-    (_with("r_bg = [1.0, 0.0, 0.5]", "r_bg = [1.0, nan, 0.0]"), "rigid_body.r_bg[1]: must be finite"),
+    (_with("r_bg = [1.0, 0.0, 0.5]", "r_bg = [1.0, nan, 0.0]"), "rigid_body.r_bg[1]: must be a number in [-1e4, 1e4] m (got nan)"),
     (_with("r_bg = [1.0, 0.0, 0.5]", "r_bg = 3.0"), "rigid_body.r_bg: must be a list of 3"),
     (_with("[0.0, 12.0, 0.0]", "[1.0, 12.0, 0.0]"), "rigid_body.inertia_cg: must be symmetric"),
     (_with("[0.0, 0.0, 15.0]]", "[0.0, 0.0, -15.0]]"), "rigid_body.inertia_cg: must be positive definite"),
@@ -45,7 +45,7 @@ BAD_FILES = [
     (GOOD + "colour = 3\n", "rigid_body.colour: unknown key"),
     ('wake = 1\n' + GOOD, "wake: unknown key"),
     (GOOD.replace("[rigid_body]", "[rigid_body"), "not valid TOML"),
-    (_with("inertia_cg", "radii_of_gyration = [1.0, -2.0, 1.0]\n#"), "radii_of_gyration[1]: must be > 0"),
+    (_with("inertia_cg", "radii_of_gyration = [1.0, -2.0, 1.0]\n#"), "radii_of_gyration[1]: must be a number in (0, 1e4] m (got -2.0)"),
     (_with("inertia_cg", "radii_of_gyration = [1.0, 3.0, 1.0]\n#"), "triangle inequality"),
     (_with('name = "t"', "name = 5"), "name: must be a non-empty string"),
     (_with("inertia_cg", "enforce_triangle_inequality = 1\ninertia_cg"), "must be true or false"),

@@ -127,11 +127,22 @@ def test_json_is_always_strict(capsys: pytest.CaptureFixture[str], tmp_path: Pat
 @pytest.mark.parametrize(
     ("rigid_body", "field"),
     [
-        ("mass = 1e308\nr_bg = [1e200, 0, 0]\nradii_of_gyration = [1, 1, 1]", "M_RB overflows"),
-        ("mass = 5e-324\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]", "rigid_body"),
-        ("mass = 1e308\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]", "rigid_body: "),
-        ("mass = 1.0\nr_bg = [1e308, 0, 0]\nradii_of_gyration = [1, 1, 1]", "rigid_body: "),
-        (f"mass = {'9' * 400}\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]", "mass: 999"),
+        (
+            "mass = 1e308\nr_bg = [1e200, 0, 0]\nradii_of_gyration = [1, 1, 1]",
+            "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got 1e+308)",
+        ),
+        (
+            "mass = 5e-324\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]",
+            "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got 5e-324)",
+        ),
+        (
+            "mass = 1.0\nr_bg = [1e308, 0, 0]\nradii_of_gyration = [1, 1, 1]",
+            "rigid_body.r_bg[0]: must be a number in [-1e4, 1e4] m (got 1e+308)",
+        ),
+        (
+            f"mass = {'9' * 400}\nr_bg = [0, 0, 0]\nradii_of_gyration = [1, 1, 1]",
+            "rigid_body.mass: must be a number in [1e-6, 1e10] kg (got 999",
+        ),
     ],
 )
 def test_values_beyond_double_precision_are_refused(
@@ -152,7 +163,10 @@ def test_huge_restoring_is_refused(capsys: pytest.CaptureFixture[str], tmp_path:
     v = tmp_path / "v.toml"
     v.write_text(text)
     code, _, err = _run(capsys, "show", "--vessel", str(v))
-    assert code == 2 and "overflows double precision" in _one_line_error(err)
+    assert (
+        code == 2
+        and "restoring.waterplane_area: must be a number in [1e-8, 1e8] m^2" in _one_line_error(err)
+    )
 
 
 @pytest.mark.needs_cc
@@ -161,8 +175,8 @@ def test_every_constant_in_emitted_c_is_exact(tmp_path: Path) -> None:
     from rbk_sym import parse_vessel
     from rbk_sym.codegen.project import generate_files
 
-    v = parse_vessel('name = "big"\n[rigid_body]\nmass = 1e20\nr_bg = [1, 0, 0.5]\n'
-                     "radii_of_gyration = [2, 3, 1]\nenforce_triangle_inequality = false\n")  # fmt: skip
+    v = parse_vessel('name = "big"\n[rigid_body]\nmass = 1e10\nr_bg = [1, 0, 0.5]\n'
+                     "radii_of_gyration = [2e3, 3e3, 1e3]\nenforce_triangle_inequality = false\n")  # fmt: skip
     files, _ = generate_files(v, "rbk_big", 1.0, 0.1)
     src = files["src/rbk_big.c"]
     for lit in re.findall(r"(?<![\w.])\d+(?![\w.])", src):  # integer literals

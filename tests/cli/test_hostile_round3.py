@@ -7,10 +7,12 @@ written; a name that is only unusual (not unsafe) goes through every writer inta
 from __future__ import annotations
 
 import json
+import re
 import tomllib
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -105,14 +107,14 @@ def test_an_mpc_c_prefix_that_collides_with_the_example_is_refused(
 @pytest.mark.parametrize(
     ("old", "new", "says"),
     [("[tolerance]", "[current]\nspeed = 0.3\ndirection_deg = nan\n\n[tolerance]",
-      "current.direction_deg: must be finite"),
-     ("heading_deg = 3.0", "heading_deg = inf", "tolerance.heading_deg: must be a finite number"),
-     ("psi = 20.0", "psi = nan", "weights.Q.psi: must be a number (got nan)")],
+      "current.direction_deg: must be a number in [-360, 360] deg (got nan)"),
+     ("heading_deg = 3.0", "heading_deg = inf", "tolerance.heading_deg: must be a number in (0, 180] deg (got inf)"),
+     ("psi = 20.0", "psi = nan", "weights.Q.psi: must be a number in [0, 1e12] (got nan)")],
 )  # fmt: skip
 def test_scenario_values_are_finite(old: str, new: str, says: str) -> None:
     text = SCENARIO.replace(old, new, 1)
     assert text != SCENARIO
-    with pytest.raises(ValueError, match=says.replace("(", r"\(").replace(")", r"\)")):
+    with pytest.raises(ValueError, match=re.escape(says)):
         sc = parse_scenario(text)
         ss = sc.state_space(load_vessel("otter"))
         sc.settings(ss, "rti")
@@ -328,3 +330,34 @@ def test_a_half_width_that_smooths_nothing_is_refused(capsys: pytest.CaptureFixt
     _refused(["identify", "--data", "any.csv", "--half-width", "2"],
              "--half-width: must be >= 3 (got 2): a narrower window of degree 4 fits every "
              "sample exactly", capsys)  # fmt: skip
+
+
+TRAJECTORY = 'name = "t"\n[reference]\nkind = "trajectory"\nt = [0.0, 10.0]\nu = [0.0, 1.0]\n'
+WAYPOINTS = 'name = "w"\n[reference]\nkind = "waypoints"\npoints = [[0, 0], [10, 0]]\nspeed = 1.0\n'
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        (TRAJECTORY.replace("t = [0.0, 10.0]", 't = ["0", "10"]'),
+         "reference.t[0]: must be a number in [0, 1e7] s (got the string '0')"),
+        (TRAJECTORY.replace("u = [0.0, 1.0]", 'u = ["0", "1"]'),
+         "reference.u: must hold finite numbers (got '0')"),
+        (TRAJECTORY.replace("u = [0.0, 1.0]", "u = 1.0"),
+         "reference.u: must be a list of numbers, one per time in reference.t"),
+        (WAYPOINTS.replace("[10, 0]]", '["10", 0]]'),
+         "reference.points[1][0]: must be a number in [-1e7, 1e7] m (got the string '10')"),
+        (SCENARIO.replace("psi_deg = 90.0", "x_deg = 90.0"),
+         "reference.x_deg: x is not an angle; give it as x (no _deg)"),
+        (SCENARIO.replace("psi_deg = 90.0", "psi_deg = 90.0\npsi = 2.6"),
+         "reference.psi_deg: psi is given too; give one of psi, psi_deg"),
+        (SCENARIO.replace("psi_deg = 90.0", 'psi_deg = "90"'),
+         "reference.psi_deg: must hold finite numbers (got '90')"),
+    ],
+    ids=["t strings", "values strings", "values not a list", "point string", "x_deg", "psi twice",
+         "string setpoint"],
+)  # fmt: skip
+def test_a_scenario_s_reference_is_numbers_by_name_once(text: str, says: str) -> None:
+    with pytest.raises(ValueError, match=re.escape(says)):
+        sc = parse_scenario(text, "s.toml")
+        sc.reference_at(load_vessel("otter").model.state_space("SX"), np.array([0.0]))

@@ -64,7 +64,7 @@ def vessel_text(draw: st.DrawFn) -> tuple[str, bool]:
     """A vessel file and whether it is valid by construction (a real mass distribution)."""
     if draw(st.booleans()):  # valid: point masses in a box, their inertia about the CG
         rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
-        scale = 10.0 ** draw(st.integers(-2, 3))
+        scale = 10.0 ** draw(st.integers(-2, 2))  # 1 cm and ~1e-5 kg to 100 m and ~1e7 kg
         pts = rng.normal(size=(draw(st.integers(4, 12)), 3)) * scale
         ms = rng.uniform(0.5, 2.0, len(pts)) * scale**3
         m = float(ms.sum())

@@ -300,7 +300,7 @@ inertia_cg = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 15.0]]
         ),
         (
             "[damping]\nquadratic_diagonal = [1, 1, 1, 1, -0.5, 1]\n",
-            "damping.quadratic_diagonal[4]: must be >= 0",
+            "damping.quadratic_diagonal[4]: must be a number in [0, 1e18] kg/m, kg m^2 (got -0.5)",
         ),
         ('[restoring]\nkind = "floating"\n', "restoring.kind: must be"),
         (
@@ -309,7 +309,7 @@ inertia_cg = [[10.0, 0.0, 0.0], [0.0, 12.0, 0.0], [0.0, 0.0, 15.0]]
         ),
         (
             '[restoring]\nkind = "submerged"\nweight = -1.0\nbuoyancy = 1.0\nr_bb = [0, 0, 0]\n',
-            "restoring.weight: must be finite and > 0",
+            "restoring.weight: must be a number in (0, 1e11] N (got -1.0)",
         ),
         (
             '[restoring]\nkind = "surface"\ndisplaced_volume = 1.0\nwaterplane_area = 1.0\nGM_T = 0.0\nGM_L = 1.0\nr_bf = [0, 0]\n',

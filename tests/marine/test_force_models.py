@@ -133,14 +133,14 @@ def test_remus100_s_model_and_jacobians_are_finite_at_rest() -> None:
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("area = 0.0133", "area = -0.0133"), r"actuators.rudder.area: must be > 0"),
+        (("area = 0.0133", "area = -0.0133"), r"actuators.rudder.area: must be a number in \[1e-8, 1e8\] m\^2 \(got -0.0133\)"),
         (('plane = "vertical"', 'plane = "sideways"'), r"actuators.rudder.plane: must be"),
         (("delta_max_deg = 20.0", "delta_max = 20.0"), r"actuators\[0\].delta_max: unknown key"),
         (("kt = [0.4566, 0.1798]", ""), r"actuators.propeller.kt: missing required key"),
-        (("wake_fraction = 0.056", "wake_fraction = 1.5"), r"actuators.propeller.wake_fraction: must be in \[0, 1\)"),
-        (("cd0 = 0.05703920106809604", "cd0 = -1.0"), r"hull_lift_drag.cd0: must be finite and > 0"),
+        (("wake_fraction = 0.056", "wake_fraction = 1.5"), r"actuators.propeller.wake_fraction: must be a number in \[0, 1\) \(got 1.5\)"),
+        (("cd0 = 0.05703920106809604", "cd0 = -1.0"), r"hull_lift_drag.cd0: must be a number in \(0, 10\] \(got -1.0\)"),
         (('fade_speed = "mss_remus100"', 'fade_speed = "fast"'), r"damping.fade_speed: must be one of"),
-        (("coriolis_zero = [[5, 3]", "coriolis_zero = [[7, 3]"), r"added_mass.coriolis_zero: must be a list"),
+        (("coriolis_zero = [[5, 3]", "coriolis_zero = [[7, 3]"), r"added_mass.coriolis_zero\[0\]\[0\]: must be a number in \[1, 6\] \(got 7\)"),
         (('form = "planar_yaw"', 'form = "sideways"'), r"current.form: must be one of"),
     ],
 )  # fmt: skip

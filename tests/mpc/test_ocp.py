@@ -288,15 +288,15 @@ def test_every_shipped_vessel_has_a_default_scenario() -> None:
     ("text", "message"),
     [
         ('name = "a"\n[reference]\nkind = "circle"', "reference.kind: must be"),
-        ('name = "a"\nN = 0\n[reference]\nkind = "setpoint"', "N: must be an integer from 1"),
+        ('name = "a"\nN = 0\n[reference]\nkind = "setpoint"', r"N: must be a number in \[1, 500\] \(got 0\)"),
         ('name = "a"\ncolour = 1\n[reference]\nkind = "setpoint"', "colour: unknown key"),
         ('name = "a"\n[reference]\nkind = "waypoints"\npoints = [[0, 0]]\nspeed = 1',
          "reference.points: must be two or more"),
         ('name = "a"\n[reference]\nkind = "trajectory"\nt = [0, 0]', "reference.t: must be two"),
         ('name = "a"\n[reference]\nkind = "setpoint"\n[tolerance]\nposition = -1',
-         "tolerance.position: must be a finite number > 0"),
+         r"tolerance.position: must be a number in \(0, 1e6\] m \(got -1\)"),
         ('name = "a"\n[reference]\nkind = "setpoint"\n[current]\nspeed = 50',
-         "current.speed: must be from 0 to 10"),
+         r"current.speed: must be a number in \[0, 10\] m/s \(got 50\)"),
     ],
 )  # fmt: skip
 def test_a_bad_scenario_is_one_clear_error(text: str, message: str) -> None:
