@@ -124,15 +124,25 @@ def inputs_option(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-def actuator_inputs(vessel: Any, u: Any, kind: str) -> np.ndarray:
-    """``--u`` (or rows of ``--u-file``) as the model's inputs; ``ValueError`` naming the option."""
+def actuator_inputs(vessel: Any, u: Any, kind: str, command: str) -> np.ndarray:
+    """``--u`` (or rows of ``--u-file``) as the model's inputs; ``ValueError`` naming the option.
+
+    Inputs beyond the actuators' limits are saturated at them, as the FMU does, and said so.
+    """
     if vessel.actuators is None:
         raise ValueError(f"--u: vessel {vessel.name!r} has no [[actuators]] section")
     u = np.asarray(u, dtype=float)
     if u.shape[-1] != vessel.actuators.n_u:
         names = ", ".join(vessel.actuators.input_names)
         raise ValueError(f"--u: must be {vessel.actuators.n_u} numbers ({names})")
-    return vessel.actuators.inputs_from_shaft(u) if kind == "shaft" else u
+    acts = vessel.actuators
+    u, n, j = acts.saturate(acts.inputs_from_shaft(u) if kind == "shaft" else u)
+    if n:  # one rule with the FMU and the controllers: the actuator's limits hold
+        lo, hi, _ = acts.bounds()
+        more = f" (and {n - 1} more values)" if n > 1 else ""
+        print(f"rbk-sym {command}: warning: --u: {acts.input_names[j]} is beyond its limits "
+              f"[{lo[j]:g}, {hi[j]:g}]{more}; saturated there", file=sys.stderr)  # fmt: skip
+    return u
 
 
 _SUMMARY = re.compile(r"``rbk-sym ([a-z0-9-]+)``: (.+)\.")

@@ -151,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.u is not None and any(args.tau):
         raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
-    u = None if args.u is None else actuator_inputs(vessel, args.u, args.u_kind).tolist()
+    u = None if args.u is None else actuator_inputs(vessel, args.u, args.u_kind, "show").tolist()
     data = show_data(vessel, args.nu, args.U, args.eta, args.tau, u)
     bad = [k for k, v in data.items()
            if not isinstance(v, str | dict) and not np.all(np.isfinite(v))]  # fmt: skip

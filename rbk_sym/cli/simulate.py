@@ -187,7 +187,7 @@ def _inputs(
     if given and any(args.tau):
         raise ValueError(f"{given[0]}, --tau: give the inputs or a constant force, not both")
     if args.u is not None:
-        return actuator_inputs(vessel, args.u, args.u_kind), True
+        return actuator_inputs(vessel, args.u, args.u_kind, "simulate"), True
     if args.u_file is None:
         if args.u_kind != "input":
             raise ValueError("--u-kind: applies to --u or --u-file")
@@ -201,7 +201,7 @@ def _inputs(
         if args.dofs != "6dof":
             rows = rows[:, list(DOF_SETS[args.dofs][1])]
         return rows, False
-    return actuator_inputs(vessel, rows, args.u_kind), True
+    return actuator_inputs(vessel, rows, args.u_kind, "simulate"), True
 
 
 def _excite(args: argparse.Namespace, vessel: Vessel) -> int:

@@ -183,10 +183,13 @@ def parse_current(t: dict[str, Any]) -> dict[str, Any]:
     form = t.get("form", "exact")
     if form not in CURRENT_FORMS:
         raise ValueError(f"current.form: must be one of {', '.join(CURRENT_FORMS)} (got {form!r})")
-    return {
-        "v_c_ned": check_vector(t["velocity_ned"], 3, "current.velocity_ned"),
-        "current_form": form,
-    }
+    v_c = check_vector(t["velocity_ned"], 3, "current.velocity_ned")
+    if form == "planar" and v_c[2] != 0.0:
+        raise ValueError(
+            f'current.velocity_ned[2]: form = "planar" has no vertical current (got {v_c[2]!r} '
+            'm/s); give 0, or form = "exact"'
+        )
+    return {"v_c_ned": v_c, "current_form": form}
 
 
 def parse_model(t: Any) -> dict[str, Any]:

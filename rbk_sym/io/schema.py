@@ -288,7 +288,7 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
     "current": {"velocity_ned": "[-20, 20]"},
     "crossflow_drag": {"length": _LENGTH, "draft": _LENGTH, "cd": "[0, 10]", "beam": _LENGTH,
                        "strips": "[1, 10000]", "rho": _RHO, "diameter": _LENGTH},
-    "hull_lift_drag": {"span": _LENGTH, "area": _AREA, "cd0": "(0, 10]", "oswald": "(0, 1]",
+    "hull_lift_drag": {"span": _LENGTH, "area": _AREA, "cd0": "(0, 10]", "oswald": "[0.05, 1]",
                        "rho": _RHO},
     "coefficients": {"length": _LENGTH, "rho": _RHO, "cdy": "[0, 10]", "cdz": "[0, 10]",
                      "height": _LENGTH, "width": _LENGTH, "cd0": "[0, 10]",

@@ -132,6 +132,18 @@ class Actuators:
             j += a.n_inputs
         return u
 
+    def saturate(self, u: np.ndarray) -> tuple[np.ndarray, int, int]:
+        """``u`` (a row, or a row per time) clipped to :meth:`bounds`, as the FMU takes it.
+
+        Also the number of values clipped and the column of the first (-1 for none).
+        """
+        lo, hi, _ = self.bounds()
+        u = np.asarray(u, dtype=float)
+        out = np.clip(u, lo, hi)
+        changed = out != u
+        cols = np.flatnonzero(changed.reshape(-1, self.n_u).any(axis=0))
+        return out, int(changed.sum()), int(cols[0]) if cols.size else -1
+
     def bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Lower and upper input bounds and the rate bounds (per second, inf for none)."""
         lo, hi, rate = [], [], []

@@ -361,3 +361,65 @@ def test_a_scenario_s_reference_is_numbers_by_name_once(text: str, says: str) ->
     with pytest.raises(ValueError, match=re.escape(says)):
         sc = parse_scenario(text, "s.toml")
         sc.reference_at(load_vessel("otter").model.state_space("SX"), np.array([0.0]))
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "says"),
+    [
+        ("payload_mass = 25.0", "payload_mass = 1e300",
+         "restoring.payload_mass: must be a number in (0, 1e10] kg (got 1e+300)"),
+        ("payload_mass = 25.0", "payload_mass = 1e4",
+         "restoring.payload_mass: 10000 kg is more than 10 times the vessel's mass (80 kg)"),
+        ("payload_position = [0.05, 0.0, -0.35]", "payload_position = [100.0, 100.0, 0.0]",
+         "restoring.payload_position: 141 m from the CO is more than 10 times the vessel's size"),
+    ],
+    ids=["1e300 kg", "10 t on 80 kg", "141 m off"],
+)  # fmt: skip
+def test_a_payload_the_vessel_cannot_carry_is_refused(old: str, new: str, says: str) -> None:
+    assert old in OTTER
+    with pytest.raises(ValueError, match=re.escape(says)):
+        parse_vessel(OTTER.replace(old, new), "otter.toml")
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "rule"),
+    [("oswald", "1e-300", "[0.05, 1]"), ("delta_max_deg", "720", "(0, 90]"),
+     ("delta_max_deg", "1e308", "(0, 90]"), ("area", "1e-300", "[1e-8, 1e8] m^2")],
+)  # fmt: skip
+def test_remus_values_beyond_physics_are_refused(key: str, value: str, rule: str) -> None:
+    text = resources.files("rbk_sym").joinpath("vessels", "remus100.toml").read_text()
+    new = re.sub(rf"(?m)^{key} = [^#\n]*", f"{key} = {value}", text, count=1)
+    assert new != text
+    with pytest.raises(ValueError, match=re.escape(f"{key}: must be a number in {rule}")):
+        parse_vessel(new, "remus100.toml")
+
+
+def test_a_planar_current_with_a_vertical_component_is_refused() -> None:
+    example = resources.files("rbk_sym").joinpath("vessels", "example.toml").read_text()
+    text = example + '\n[current]\nvelocity_ned = [0.3, 0.1, 0.05]\nform = "planar"\n'
+    with pytest.raises(
+        ValueError,
+        match=re.escape('current.velocity_ned[2]: form = "planar" has no vertical current'),
+    ):
+        parse_vessel(text, "example.toml")
+    parse_vessel(text.replace("0.05]", "0.0]"), "example.toml")
+
+
+@pytest.mark.parametrize(
+    ("argv", "column"),
+    [(["show", "--vessel", "remus100", "--u", "0", "0", "1e6"], "propeller.n"),
+     (["simulate", "--vessel", "otter", "--T", "1", "--u", "1e6", "0"], "port.thrust")],
+)  # fmt: skip
+def test_inputs_beyond_the_actuators_limits_are_saturated_and_said(
+    argv: list[str], column: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """As the FMU and the controllers take them: at the limits of ``Actuators.bounds``."""
+    assert main([*argv, "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert f"warning: --u: {column} is beyond its limits" in err and "saturated there" in err
+    vessel = load_vessel(argv[2])
+    u = [float(x) for x in argv[argv.index("--u") + 1 :]]
+    lo, hi, _ = vessel.actuators.bounds()
+    assert main([*argv[: argv.index("--u")], "--u", *map(str, np.clip(u, lo, hi)), "--json"]) == 0
+    same, err2 = capsys.readouterr()
+    assert json.loads(same) == json.loads(out) and "warning" not in err2

@@ -119,8 +119,8 @@ def test_show_mass_budget_text_and_json(tmp_path: Path, capsys: pytest.CaptureFi
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("mass = 25.0", "mass = -25.0"), "rigid_body.components.payload.mass: must be finite and > 0"),
-        (('shape = "point"', 'shape = "box"\nsize = [1.0, -0.2, 0.1]'), r"rigid_body.components.payload.size\[1\]: must be > 0"),
+        (("mass = 25.0", "mass = -25.0"), r"rigid_body.components.payload.mass: must be a number in \[1e-6, 1e10\] kg \(got -25.0\)"),
+        (('shape = "point"', 'shape = "box"\nsize = [1.0, -0.2, 0.1]'), r"rigid_body.components.payload.size\[1\]: must be a number in \[1e-4, 1e4\] m \(got -0.2\)"),
         (('shape = "point"', 'shape = "box"'), "rigid_body.components.payload.size: missing"),
         (('shape = "point"', 'shape = "cone"'), "rigid_body.components.payload.shape: must be one of"),
         (('name = "payload"', 'name = "hull"'), r"rigid_body.components\[1\].name: 'hull' is given twice"),
