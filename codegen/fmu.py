@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rbk_sym.codegen.c_file import kernel_files
+from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.fmu_description import (
     NX,
     VR_DER,
@@ -111,7 +111,7 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
     text = "".join(model.values()) + repr(sorted(values.items())) + fmi
     token = str(uuid.UUID(hashlib.sha256(text.encode()).hexdigest()[:32]))
     doc = (f"FMI {fmi}.0 functions of the {ident} FMU (Model Exchange and Co-Simulation): "
-           f"the vessel {vessel.name}.")  # fmt: skip
+           f"the vessel {comment_safe(vessel.name)}.")  # fmt: skip
     core_doc = (f"The {ident} FMU's model state, value references, limits and RK4 step "
                 "(shared by FMI 2.0 and 3.0).")  # fmt: skip
     files = {f"sources/{k}": v for k, v in model.items()}
