@@ -258,6 +258,11 @@ def _check_reference(ref: dict[str, Any]) -> None:
         for x in vals:
             if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
                 raise ValueError(f"reference.{k}: must hold finite numbers (got {x!r})")
+        if kind == "trajectory" and isinstance(ref.get("t"), list) and len(v) != len(ref["t"]):
+            raise ValueError(
+                f"reference.{k}: must have one value per time in reference.t ({len(ref['t'])}); "
+                f"got {len(v)}"
+            )
     if kind == "trajectory":
         ts = ref.get("t")
         if not isinstance(ts, list) or len(ts) < 2 or np.any(np.diff(np.asarray(ts, float)) <= 0):
