@@ -36,6 +36,7 @@ COMMANDS = {
     "simulate --log": (["simulate", "--excite", "--log", "OUT"], "csv", 1.5),
     "identify --out": (["identify", "--data", "LOG", "--out", "OUT"], "toml", 1.5),
     "vessels --copy": (["vessels", "--copy", "otter", "OUT"], "toml", 0.6),
+    "nmpc --plot": (["nmpc", "--steps", "20", "--plot", "OUT"], "png", 4.0),
 }
 SUFFIX = {"tree": "", "files": "", "fmu": ".fmu", "csv": ".csv", "png": ".png", "toml": ".toml"}
 
