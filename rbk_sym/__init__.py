@@ -34,6 +34,8 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.rigid.regressor": ("regressor", "pi_from_body", "body_from_pi"),
     "rbk_sym.rigid.sname": ("derive_sname",),
     "rbk_sym.rigid.mss": ("Smtrx", "Hmtrx", "m2c", "rbody"),
+    "rbk_sym.marine.waves": ("waveSpectrum", "torsetSpectrum", "waveDirectionalSpectrum"),
+    "rbk_sym.marine.wind": ("isherwood72", "blendermann94"),
     "rbk_sym.marine.craft": ("MarineCraft", "StateSpace"),
     "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
     "rbk_sym.marine.simulate": ("simulate",),
@@ -82,6 +84,8 @@ if TYPE_CHECKING:
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
     from rbk_sym.marine.vessel import Vessel
+    from rbk_sym.marine.waves import torsetSpectrum, waveDirectionalSpectrum, waveSpectrum
+    from rbk_sym.marine.wind import blendermann94, isherwood72
     from rbk_sym.mpc.export import acados_model
     from rbk_sym.mpc.lmpc import LinearMPC
     from rbk_sym.mpc.nmpc import NMPC
@@ -155,11 +159,13 @@ __all__ = [
     "Structure",
     "Vessel",
     "acados_model",
+    "blendermann94",
     "body_from_pi",
     "casadi_functions",
     "coriolis",
     "derive_sname",
     "identify",
+    "isherwood72",
     "linearize",
     "linss",
     "load_vessel",
@@ -173,4 +179,7 @@ __all__ = [
     "run_verification",
     "simulate",
     "tau_RB",
+    "torsetSpectrum",
+    "waveDirectionalSpectrum",
+    "waveSpectrum",
 ]
