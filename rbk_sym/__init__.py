@@ -36,6 +36,7 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.rigid.mss": ("Smtrx", "Hmtrx", "m2c", "rbody"),
     "rbk_sym.marine.waves": ("waveSpectrum", "torsetSpectrum", "waveDirectionalSpectrum"),
     "rbk_sym.marine.wind": ("isherwood72", "blendermann94"),
+    "rbk_sym.marine.wave_loads": ("waveForceRAO", "mean_drift"),
     "rbk_sym.marine.craft": ("MarineCraft", "StateSpace"),
     "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
     "rbk_sym.marine.simulate": ("simulate",),
@@ -84,6 +85,7 @@ if TYPE_CHECKING:
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
     from rbk_sym.marine.vessel import Vessel
+    from rbk_sym.marine.wave_loads import mean_drift, waveForceRAO
     from rbk_sym.marine.waves import torsetSpectrum, waveDirectionalSpectrum, waveSpectrum
     from rbk_sym.marine.wind import blendermann94, isherwood72
     from rbk_sym.mpc.export import acados_model
@@ -170,6 +172,7 @@ __all__ = [
     "linss",
     "load_vessel",
     "m2c",
+    "mean_drift",
     "nudot",
     "parse_vessel",
     "pi_from_body",
@@ -181,5 +184,6 @@ __all__ = [
     "tau_RB",
     "torsetSpectrum",
     "waveDirectionalSpectrum",
+    "waveForceRAO",
     "waveSpectrum",
 ]

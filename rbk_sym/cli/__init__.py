@@ -23,6 +23,7 @@ from rbk_sym.cli import (
     fmu,
     generate,
     identify,
+    import_hydro,
     mex,
     mpc_c,
     nmpc,
@@ -45,7 +46,8 @@ from rbk_sym.temporaries import Interrupted, raise_on_signals, sweep
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, fmu, mex, identify, vessels)
+SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, fmu, mex, identify, import_hydro,
+               vessels)  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
     traj = simulate(
         craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
         integrator=args.integrator, progress=progress_stream(args),
-        actuators=vessel.actuators if by_actuators else None,
+        actuators=vessel.actuators if by_actuators else None, sea=vessel.sea, wind=vessel.wind,
     )  # fmt: skip
     info = summary(craft, traj, tau)
     if args.csv:

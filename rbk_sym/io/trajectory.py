@@ -12,7 +12,7 @@ from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.marine.craft import MarineCraft, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
 from rbk_sym.marine.simulate import Trajectory, energies
-from rbk_sym.names import ETA_NAMES, NU_NAMES
+from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
 
 __all__ = ["conservative", "eta_nu", "summary", "write_csv", "write_plot"]
 
@@ -66,12 +66,29 @@ def summary(craft: MarineCraft, traj: Trajectory, tau: np.ndarray) -> dict[str, 
     }
 
 
+#: The environment's columns of the CSV: (name of the load, column prefix).
+LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
+
+
 def write_csv(path: str | Path, traj: Trajectory) -> None:
-    """Columns ``t, x, y, z, phi, theta, psi, u, v, w, p, q, r`` (s, m, rad, m/s, rad/s)."""
+    """Columns ``t, x, y, z, phi, theta, psi, u, v, w, p, q, r`` (s, m, rad, m/s, rad/s).
+
+    With a sea or a wind also ``wave1_X ... wave1_N``, ``drift_X ...``, ``wind_X ...`` (N,
+    N m in {b}) and ``zeta`` (m, the wave elevation at the CO).
+    """
     eta, nu = eta_nu(traj)
-    lines = [",".join(("t", *ETA_NAMES, *NU_NAMES))]
-    for k in range(len(traj.t)):
-        lines.append(",".join(f"{v:.12g}" for v in (traj.t[k], *eta[k], *nu[k])))
+    names = ["t", *ETA_NAMES, *NU_NAMES]
+    cols = [traj.t[:, None], eta, nu]
+    if traj.loads is not None:
+        for key, prefix in LOAD_COLUMNS:
+            names += [f"{prefix}_{n}" for n in TAU_NAMES]
+            cols.append(traj.loads[key])
+        names.append("zeta")
+        cols.append(traj.loads["zeta"].reshape(-1, 1))
+    table = np.hstack(cols)
+    lines = [",".join(names)]
+    for row in table:
+        lines.append(",".join(f"{v:.12g}" for v in row))
     p = Path(path)
     write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
 

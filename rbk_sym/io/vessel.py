@@ -54,6 +54,7 @@ from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import body_from_components, parse_components
 from rbk_sym.io.derived import check_derived
+from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCHEMA
@@ -283,6 +284,8 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         actuators = parse_actuators(data["actuators"]) if "actuators" in data else None
         if craft is not None and craft.coefficients is not None:
             actuators = ms.coefficient_inputs(craft.coefficients, actuators)
+        sea = parse_waves(data["waves"], source) if "waves" in data else None
+        wind = parse_wind(data["wind"]) if "wind" in data else None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
@@ -299,6 +302,8 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         actuators=actuators,
         components=parts,
         data=data,
+        sea=sea,
+        wind=wind,
     )
 
 

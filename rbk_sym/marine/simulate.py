@@ -20,6 +20,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, Rzyx
+from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.progress import Progress
 
 __all__ = ["QUIET", "Trajectory", "energies", "integrate_on_grid", "momentum_ned", "simulate"]
@@ -33,6 +34,9 @@ class Trajectory:
     X: np.ndarray
     model: StateSpace
     integrator: str
+    #: With a sea or a wind: ``tau_wave1``, ``tau_drift``, ``tau_wind`` (rows of 6, N and
+    #: N m in {b}) and ``zeta`` (the wave elevation at the CO, m) at each sample.
+    loads: dict[str, np.ndarray] | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -137,18 +141,23 @@ def simulate(
     atol: float = 1e-12,
     progress: TextIO | None = None,
     actuators: Actuators | None = None,
+    sea: Sea | None = None,
+    wind: Wind | None = None,
 ) -> Trajectory:
     """Integrate ``x_dot = f(x, tau)`` from ``x0`` under ``tau`` for ``T`` seconds.
 
     ``tau`` is constant (``(n_u,)``) or a row per output step (``(round(T / dt), n_u)``), held
     over the step (zero-order hold). With ``actuators``, it holds their inputs instead of the
-    force.
+    force. ``sea`` and ``wind`` add their loads, continuous in time and in the state
+    (:mod:`rbk_sym.marine.sea`), to ``tau``.
     """
     if not (np.isfinite(T) and T > 0):
         raise ValueError(f"T: must be finite and > 0 s (got {T!r})")
     if not (np.isfinite(dt) and 0 < dt <= T):
         raise ValueError(f"dt: must be > 0 and <= T (got {dt!r})")
-    ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators)  # type: ignore[arg-type]
+    env = sea is not None or wind is not None
+    ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators,  # type: ignore[arg-type]
+                           params=("environment",) if env else ())  # fmt: skip
     x0 = np.asarray(x0, dtype=float)
     tau = np.asarray(tau, dtype=float)
     if x0.shape != (ss.nx,):
@@ -170,7 +179,14 @@ def simulate(
         _check_euler(x0, 0.0)
     grid = np.linspace(0.0, n * dt, n + 1)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
-    dae = {"x": x, "u": u, "ode": ss.f(x, u)}
+    loads = None
+    if not env:
+        dae = {"x": x, "u": u, "ode": ss.f(x, u)}
+    else:
+        t = ca.SX.sym("t")
+        parts = _environment(ss, t, x, sea, wind)
+        dae = {"t": t, "x": x, "u": u, "ode": ss.f(x, u, parts[0] + parts[1] + parts[2])}
+        loads = ca.Function("loads", [t, x], parts)
     if integrator == "cvodes":
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000, **QUIET}
     elif integrator == "rk":
@@ -181,7 +197,25 @@ def simulate(
     check = _check_euler if euler6 else None
     held = np.broadcast_to(tau, (n, ss.n_u)) if tau.ndim == 1 else tau
     X = integrate_on_grid(dae, grid, x0, opts, integrator, progress, "simulating", check, held)
-    return Trajectory(grid, X, ss, integrator)
+    if loads is None:
+        return Trajectory(grid, X, ss, integrator)
+    vals = [np.asarray(v) for v in loads.map(len(grid))(grid[None, :], X.T)]
+    names = ("tau_wave1", "tau_drift", "tau_wind", "zeta")
+    return Trajectory(grid, X, ss, integrator, {n: v.T for n, v in zip(names, vals, strict=True)})
+
+
+def _environment(ss: StateSpace, t: Any, x: Any, sea: Sea | None, wind: Wind | None) -> list[Any]:
+    """``[tau_wave1, tau_drift, tau_wind, zeta]`` of the state ``x`` (SX) at time ``t``."""
+    at = {n: x[i] for i, n in enumerate(ss.state_names)}
+    if "psi" in at:
+        psi = at["psi"]
+    else:  # unit quaternion [eta_q, eps1, eps2, eps3]: the zyx yaw (Fossen Eq. 2.71)
+        e, e1, e2, e3 = (at[n] for n in ("eta_q", "eps1", "eps2", "eps3"))
+        psi = ca.atan2(2 * (e1 * e2 + e3 * e), 1 - 2 * (e2**2 + e3**2))
+    u, v = at["u"], at.get("v", 0)
+    zero = ca.SX.zeros(6)
+    w1, drift, zeta = sea.loads(t, psi, u) if sea is not None else (zero, zero, ca.SX(0))
+    return [w1, drift, wind.loads(psi, u, v) if wind is not None else zero, zeta]
 
 
 def _pos_R(traj: Trajectory, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -29,6 +29,8 @@ __all__ = [
 PARAMS: dict[str, tuple[str, ...]] = {
     "current": ("V_c", "beta_c"),
     "rigid_body": ("m", "xg", "yg", "zg", "Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"),
+    #: loads of the sea and the wind (6 DOF in {b}, N and N m), added to tau
+    "environment": ("X", "Y", "Z", "K", "M", "N"),
 }
 
 
@@ -39,6 +41,8 @@ class Online:
     v_c_ned: Expr | None = None
     #: ``(m, r_bg, I_g)``
     rigid: tuple[Expr, Expr, Expr] | None = None
+    #: Environmental loads (6 DOF in {b}) added to ``tau``
+    tau_env: Expr | None = None
 
 
 class CraftModel(Protocol):
@@ -160,6 +164,8 @@ def build_state_space(
         tau = actuated_tau(actuators, u, b)
         if not callable(tau) and dofs != "6dof":
             tau = b.vector([tau[k] for k in DOF_SETS[dofs][1]])
+    if online is not None and online.tau_env is not None:
+        tau = _plus_env(tau, online.tau_env, dofs, b)
     if dofs == "6dof":
         x = sym("x", 12 if attitude == "euler" else 13)
         f = craft.xdot(x, tau, attitude, online)
@@ -181,6 +187,15 @@ def build_state_space(
     )
     pnames = tuple(f"{g}.{e}" for g in params for e in PARAMS[g])
     return StateSpace(F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators)
+
+
+def _plus_env(tau: Any, env: Any, dofs: str, b: Any) -> Any:
+    """``tau`` plus the environmental loads, in the model's DOFs (callable ``tau`` too)."""
+    if callable(tau):  # a 6-DOF tau of the velocities (fins, screws)
+        return lambda *a: tau(*a) + env
+    if dofs == "6dof":
+        return tau + env
+    return tau + b.vector([env[k] for k in DOF_SETS[dofs][1]])
 
 
 def current_ned(b: Any, V: Any, beta: Any) -> Any:
@@ -205,6 +220,9 @@ def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, 
             kw["v_c_ned"] = current_ned(backend_for(theta), theta[j], theta[j + 1])
             vc = np.asarray(craft.v_c_ned, dtype=float)
             values += [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))]
+        elif g == "environment":
+            kw["tau_env"] = theta[j : j + 6]
+            values += [0.0] * 6  # calm: the loads come from the sea and wind models
         else:
             body = RigidBody.from_p(theta[j : j + 10])
             kw["rigid"] = (body.m, body.r_bg, body.I_g)

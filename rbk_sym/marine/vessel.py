@@ -11,6 +11,7 @@ from typing import Any
 
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.composite import Component
 
@@ -37,6 +38,9 @@ class Vessel:
     #: The file's tables as read and validated (what :func:`rbk_sym.io.writer.vessel_file`
     #: writes back); None for a vessel not read from a file.
     data: dict[str, Any] | None = field(default=None, repr=False)
+    #: The ``[waves]`` and ``[wind]`` of the file (None without them): what the simulation sees.
+    sea: Sea | None = field(default=None, repr=False)
+    wind: Wind | None = field(default=None, repr=False)
 
     @property
     def model(self) -> MarineCraft:

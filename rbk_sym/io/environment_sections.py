@@ -1,0 +1,94 @@
+"""The vessel file's ``[waves]`` and ``[wind]``: the sea and the wind the simulation sees.
+
+::
+
+    [waves]                       # a sea state on the vessel's force RAOs (MSS waveForceRAO.m)
+    hydro = "supply"              # hydro data: a shipped name (supply, s175, tanker) or an
+                                  #   NPZ of rbk-sym import-hydro (relative to this file)
+    spectrum = "JONSWAP"          # Modified PM, JONSWAP or Torsethaugen
+    Hs = 2.5                      # m, significant wave height
+    w0 = 0.7                      # rad/s, peak frequency
+    gamma = 3.3                   # JONSWAP's peak enhancement
+    direction_deg = 150.0         # where the waves go, in {n} (MSS's beta_wave)
+    frequencies = 100             # components in frequency (0 to omega_max)
+    directions = 1                # 1: long-crested; more: cos^2 spreading
+    seed = 1                      # the draw of the frequencies and directions
+    drift = true                  # the 2nd-order mean drift of its driftfrc
+
+    [wind]                        # a mean wind, Blendermann's (1994) loads (MSS blendermann94.m)
+    speed = 10.0                  # m/s
+    direction_deg = 180.0         # where it comes from, in {n}
+    vessel_type = 11              # Blendermann's table: 11 offshore supply vessel (1..17)
+    AFw = 160.7                   # m^2, frontal projected area
+    ALw = 434.8                   # m^2, lateral projected area
+    sH = 5.1                      # m, horizontal distance of ALw's centroid from midships
+    sL = 1.48                     # m, its height above the waterline
+    Loa = 55.0                    # m, length overall
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+from rbk_sym.io.hydro import load_hydro
+from rbk_sym.io.schema import SCHEMA
+from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.validation import check_table
+
+__all__ = ["parse_waves", "parse_wind"]
+
+SPECTRA = ("Modified PM", "JONSWAP", "Torsethaugen")
+
+
+def _int(t: dict[str, Any], key: str, where: str, default: int) -> int:
+    v = t.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ValueError(f"{where}.{key}: must be an integer (got {v!r})")
+    return v
+
+
+def parse_waves(t: Any, source: str) -> Sea:
+    """``[waves]`` as a :class:`~rbk_sym.marine.sea.Sea` (an .npz found beside ``source``)."""
+    s = SCHEMA["waves"]
+    check_table(t, "waves", s.allowed(), required=s.required())
+    spectrum = t["spectrum"]
+    if spectrum not in SPECTRA:
+        raise ValueError(f"waves.spectrum: must be one of {', '.join(SPECTRA)} (got {spectrum!r})")
+    if (spectrum == "JONSWAP") != ("gamma" in t):
+        raise ValueError('waves.gamma: given with spectrum = "JONSWAP" only, and needed there')
+    hydro_name = t["hydro"]
+    if not isinstance(hydro_name, str) or not hydro_name:
+        raise ValueError("waves.hydro: must be a shipped name or an .npz file")
+    here = Path(source).parent if not source.startswith("<") else Path.cwd()
+    path = here / hydro_name if hydro_name.endswith(".npz") else hydro_name
+    try:
+        hydro = load_hydro(path)
+    except ValueError as e:
+        raise ValueError(f"waves.hydro: {e}") from None
+    Hs, w0 = float(t["Hs"]), float(t["w0"])
+    params = [Hs, w0, float(t["gamma"])] if spectrum == "JONSWAP" else [Hs, w0]
+    drift = t.get("drift", True)
+    if not isinstance(drift, bool):
+        raise ValueError("waves.drift: must be true or false")
+    try:
+        return Sea.from_spectrum(
+            hydro, spectrum, params, math.radians(float(t["direction_deg"])),
+            frequencies=_int(t, "frequencies", "waves", 100),
+            directions=_int(t, "directions", "waves", 1), seed=_int(t, "seed", "waves", 1),
+            drift=drift,
+        )  # fmt: skip
+    except ValueError as e:
+        raise ValueError(f"waves: {e}") from None
+
+
+def parse_wind(t: Any) -> Wind:
+    """``[wind]`` as a :class:`~rbk_sym.marine.sea.Wind`."""
+    s = SCHEMA["wind"]
+    check_table(t, "wind", s.allowed(), required=s.required())
+    return Wind(
+        float(t["speed"]), math.radians(float(t["direction_deg"])),
+        _int(t, "vessel_type", "wind", 0),
+        *(float(t[k]) for k in ("AFw", "ALw", "sH", "sL", "Loa")),
+    )  # fmt: skip

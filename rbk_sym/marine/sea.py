@@ -1,0 +1,152 @@
+"""A sea state and a wind as loads in the model: ``tau_env(t, eta, nu)`` for the simulation.
+
+:class:`Sea`: the 1st-order wave loads of :func:`~rbk_sym.marine.wave_loads.waveForceRAO` (the
+same superposition, RAOs interpolated in frequency once and linearly, extrapolated, in the
+relative heading with CasADi's ``interpolant``) and the mean drift of ``driftfrc``, written as
+CasADi expressions of ``t``, ``psi`` and the forward speed ``U = u`` so an integrator sees them
+continuously in time. :class:`Wind`: Blendermann's (1994) loads of the wind relative to the
+vessel (:func:`~rbk_sym.marine.wind.blendermann94`'s formulas). Loads in {b}, N and N m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.marine.hydro import HydroData
+from rbk_sym.marine.wave_loads import _state, mss_phases
+from rbk_sym.marine.waves import waveDirectionalSpectrum
+from rbk_sym.marine.wind import BLENDERMANN_VESSELS, RHO_AIR
+
+__all__ = ["Sea", "Wind"]
+
+
+def _wrap(a: Any) -> Any:
+    """``mod(a, 2 pi)`` in [0, 2 pi), as MATLAB's ``mod``, for any heading."""
+    return a - 2 * math.pi * ca.floor(a / (2 * math.pi))
+
+
+@dataclass(frozen=True)
+class Sea:
+    """Waves from ``beta_wave`` (rad in {n}, MSS's: 0 following sea at psi = 0) on a vessel.
+
+    ``Omega`` (nf), ``mu`` (nd), ``Amp`` (nf x nd), ``phases`` (nf x nd): the sea's components,
+    as :func:`~rbk_sym.marine.waves.waveDirectionalSpectrum` and ``waveForceRAO`` make them;
+    ``S`` and ``dOmega`` the spectrum for the drift.
+    """
+
+    hydro: HydroData
+    Omega: np.ndarray
+    mu: np.ndarray
+    Amp: np.ndarray
+    phases: np.ndarray
+    beta_wave: float
+    S: np.ndarray
+    dOmega: float
+    drift: bool = True
+
+    @classmethod
+    def from_spectrum(
+        cls, hydro: HydroData, spectrum: str, parameters: list[float], beta_wave: float, *,
+        frequencies: int = 100, directions: int = 1, omega_max: float | None = None,
+        seed: int = 1, drift: bool = True,
+    ) -> Sea:  # fmt: skip
+        """The sea of ``spectrum`` ('Modified PM', 'JONSWAP', 'Torsethaugen'), drawn with ``seed``.
+
+        ``directions`` > 1 spreads it (cos^2); ``omega_max`` defaults to the RAOs' last
+        frequency, at most 3 rad/s (MSS's example); the phases are ``waveForceRAO.m``'s.
+        """
+        w_max = omega_max if omega_max is not None else min(3.0, float(hydro.forceRAO.w[-1]))
+        rng = np.random.default_rng(seed)
+        _, Omega, Amp, S, _, mu = waveDirectionalSpectrum(
+            spectrum, parameters, frequencies, w_max, directions > 1, max(directions, 2), rng
+        )
+        return cls(hydro, Omega.ravel(), mu.ravel(), Amp, mss_phases(frequencies, mu.size),
+                   float(beta_wave), S.ravel(), w_max / frequencies, drift)  # fmt: skip
+
+    def _tables(self) -> tuple[ca.Function, ca.Function | None]:
+        """Heading interpolants: the RAOs' Re and Im at the sea's frequencies, and the drift."""
+        st = _state(self.hydro, self.Omega, self.Omega.size, self.mu.size, self.phases)
+        h = np.asarray(self.hydro.headings, dtype=float)
+        vals = np.concatenate([st.re.transpose(2, 0, 1).reshape(h.size, -1),
+                               st.im.transpose(2, 0, 1).reshape(h.size, -1)], axis=1)  # fmt: skip
+        rao = ca.interpolant("rao", "linear", [h], vals.T.ravel(order="F"))
+        drift = None
+        if self.drift and self.hydro.driftfrc is not None:
+            d = self.hydro.driftfrc
+            D = np.stack([np.stack([np.interp(self.Omega, d.w, d.amp[k, :, j, 0])
+                                    for j in range(h.size)]) for k in range(6)])  # fmt: skip
+            mean = 2 * np.einsum("f,khf->hk", self.S, D) * self.dOmega  # [heading, DOF]
+            drift = ca.interpolant("drift", "linear", [h], mean.T.ravel(order="F"))
+        return rao, drift
+
+    def loads(self, t: Any, psi: Any, U: Any) -> tuple[Any, Any, Any]:
+        """``(tau_wave1, tau_drift, zeta)`` as CasADi SX of time, heading and speed."""
+        rao, drift = self._tables()
+        nf, nd = self.Omega.size, self.mu.size
+        g = self.hydro.g
+        tau = ca.SX.zeros(6)
+        zeta = ca.SX(0)
+        W = self.Omega
+        for k in range(nd):
+            beta = _wrap(self.beta_wave - psi + self.mu[k])
+            w_e = ca.fabs(W - (W**2 / g) * U * ca.cos(beta))
+            arg = w_e * t + self.phases[:, k]
+            A = self.Amp[:, k]
+            zeta += ca.dot(A, ca.cos(arg))
+            H = ca.reshape(rao(beta), nf, 12)  # frequency x (6 Re, 6 Im)
+            for d in range(6):
+                re, im = H[:, d], H[:, 6 + d]
+                tau[d] += ca.dot(ca.sqrt(re**2 + im**2) * A, ca.cos(arg + ca.atan2(im, re)))
+        tau_drift = ca.SX.zeros(6)
+        if drift is not None:
+            tau_drift = drift(_wrap(self.beta_wave - psi))
+        return tau, tau_drift, zeta
+
+
+@dataclass(frozen=True)
+class Wind:
+    """A mean wind of ``speed`` (m/s) from ``direction`` (rad in {n}, where it comes from).
+
+    Blendermann's coefficients of ``vessel_no`` (:data:`BLENDERMANN_VESSELS`), the frontal and
+    lateral projected areas ``AFw``, ``ALw`` (m^2), ``sH``, ``sL`` (m) and ``Loa`` (m).
+    """
+
+    speed: float
+    direction: float
+    vessel_no: int
+    AFw: float
+    ALw: float
+    sH: float
+    sL: float
+    Loa: float
+
+    def loads(self, psi: Any, u: Any, v: Any) -> Any:
+        """``tau_wind = [X, Y, 0, K, 0, N]`` (SX) of heading and body velocity (Fossen Ch. 10.1).
+
+        X, Y and N as :func:`~rbk_sym.marine.wind.blendermann94`; K = q CK A_Lw H_m with the
+        mean height ``H_m = A_Lw / Loa`` (Blendermann's heeling moment, which MSS computes as
+        ``CK`` but does not return). The relative wind is ``u_rw = u - V cos(beta - psi)``,
+        ``v_rw = v - V sin(beta - psi)`` with ``beta = direction + pi`` (where the wind goes),
+        and ``gamma_rw = -atan2(v_rw, u_rw)``.
+        """
+        _, CDt, bow, stern, delta, kappa = BLENDERMANN_VESSELS[self.vessel_no - 1]
+        going = self.direction + math.pi
+        u_rw = u - self.speed * ca.cos(going - psi)
+        v_rw = v - self.speed * ca.sin(going - psi)
+        g = -ca.atan2(v_rw, u_rw)
+        V2 = u_rw**2 + v_rw**2
+        CDlAF = ca.if_else(ca.fabs(g) <= math.pi / 2, bow, stern)
+        CDl = CDlAF * self.AFw / self.ALw
+        den = 1 - 0.5 * delta * (1 - CDl / CDt) * ca.sin(2 * g) ** 2
+        CX, CY = -CDlAF * ca.cos(g) / den, CDt * ca.sin(g) / den
+        CK = kappa * (self.sH / (self.ALw / self.Loa)) * CY
+        CN = (self.sL / self.Loa - 0.18 * (g - math.pi / 2)) * CY
+        q = 0.5 * RHO_AIR * V2
+        Hm = self.ALw / self.Loa
+        return ca.vertcat(q * CX * self.AFw, q * CY * self.ALw, 0, q * CK * self.ALw * Hm, 0,
+                          q * CN * self.ALw * self.Loa)  # fmt: skip

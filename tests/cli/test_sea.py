@@ -1,0 +1,80 @@
+"""``[waves]`` and ``[wind]`` in a vessel file: ``rbk-sym simulate`` sees them; bad ones exit 2."""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rbk_sym.cli import main
+from rbk_sym.io.vessel import parse_vessel
+
+SUPPLY = resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text()
+WAVES = """
+[waves]
+hydro = "supply"
+spectrum = "JONSWAP"
+Hs = 2.5
+w0 = 0.7
+gamma = 3.3
+direction_deg = 150.0
+frequencies = 60
+"""
+WIND = """
+[wind]
+speed = 10.0
+direction_deg = 180.0
+vessel_type = 11
+AFw = 160.7
+ALw = 434.8
+sH = 5.1
+sL = 1.48
+Loa = 55.0
+"""
+
+
+def test_simulate_writes_the_loads_and_the_elevation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    v = tmp_path / "v.toml"
+    v.write_text(SUPPLY + WAVES + WIND)
+    csv = tmp_path / "s.csv"
+    argv = ["simulate", "--vessel", str(v), "--T", "30", "--dofs", "3dof", "--nu0", *"000000"]
+    assert main([*argv, "--csv", str(csv)]) == 0
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    assert {"wave1_X", "drift_Y", "wind_N", "zeta"} <= set(d.dtype.names or ())
+    assert 0.3 < np.std(d["zeta"]) < 1.2  # Hs / 4 = 0.63 m, over 30 s
+    assert np.all(d["drift_Z"] == d["drift_Z"]) and np.std(d["wave1_X"]) > 1e4
+    still = tmp_path / "calm.csv"
+    v.write_text(SUPPLY)
+    assert main([*argv, "--csv", str(still)]) == 0
+    assert np.abs(np.genfromtxt(still, delimiter=",", names=True)["x"]).max() == 0  # at rest
+    assert np.abs(d["x"]).max() > 0.1  # the sea moves it
+
+
+@pytest.mark.parametrize(
+    ("section", "old", "new", "says"),
+    [(WAVES, "Hs = 2.5", "Hs = 0.0", "waves.Hs: must be a number in (0, 30] m"),
+     (WAVES, "Hs = 2.5", "Hs = nan", "waves.Hs: must be a number in (0, 30] m (got nan)"),
+     (WAVES, 'hydro = "supply"', 'hydro = "nowhere.npz"', "waves.hydro: hydro: cannot read"),
+     (WAVES, 'spectrum = "JONSWAP"', 'spectrum = "PM"', "waves.spectrum: must be one of"),
+     (WAVES, "gamma = 3.3\n", "", 'waves.gamma: given with spectrum = "JONSWAP" only'),
+     (WAVES, "w0 = 0.7", "w0 = 2.0", "w0 sqrt(Hs) in [0, 1.75]"),
+     (WAVES, "frequencies = 60", "frequencies = 1.5", "waves.frequencies: must be an integer"),
+     (WAVES, "frequencies = 60", "colour = 1", "waves.colour: unknown key"),
+     (WIND, "vessel_type = 11", "vessel_type = 18", "wind.vessel_type: must be a number in [1, 17]"),
+     (WIND, "speed = 10.0", 'speed = "10"', "wind.speed: must be a number in [0, 80] m/s"),
+     (WIND, "Loa = 55.0\n", "", "wind.Loa: missing required key")],
+)  # fmt: skip
+def test_a_bad_sea_or_wind_is_one_line(section: str, old: str, new: str, says: str, tmp_path: Path,
+                                      capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    v = tmp_path / "v.toml"
+    assert old in section
+    v.write_text(SUPPLY + section.replace(old, new))
+    out = tmp_path / "s.csv"
+    assert main(["simulate", "--vessel", str(v), "--T", "1", "--csv", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and "\n" not in err and not out.exists(), err
+    with pytest.raises(ValueError, match=re.escape(says)):
+        parse_vessel(SUPPLY + section.replace(old, new), str(v))
