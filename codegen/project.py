@@ -18,6 +18,7 @@ import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
 from rbk_sym.codegen.routines import library_routines, parametric_routines
+from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Model
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble, regenerate_command
@@ -167,10 +168,14 @@ def _linear(
     }
 
 
-def _cmake(prefix: str, cmd: str) -> str:
+def _cmake(prefix: str, cmd: str, sea: bool = False) -> str:
     what = f"CMake build of {prefix}: static and shared libraries and, as the top project, the example."
     return render(
-        "rbk_sym.codegen", "CMakeLists.txt.in", preamble=preamble(what, cmd, "hash"), prefix=prefix
+        "rbk_sym.codegen",
+        "CMakeLists.txt.in",
+        preamble=preamble(what, cmd, "hash"),
+        prefix=prefix,
+        sea_sources=f" src/{prefix}_sea.c" if sea else "",
     )
 
 
@@ -270,7 +275,9 @@ def generate_files(
     files[f"src/{prefix}.c"] = src
     flops |= f2
     files |= _linear(vessel, prefix, U, dt, cmd, lin)
-    files["CMakeLists.txt"] = _cmake(prefix, cmd)
+    sea = sea_files(vessel, prefix, cmd)
+    files |= sea
+    files["CMakeLists.txt"] = _cmake(prefix, cmd, bool(sea))
     files["examples/simulate.c"] = _simulate(vessel, prefix, U, cmd)
     files |= report or {}
     return files, flops

@@ -1,0 +1,132 @@
+"""The sea's and the wind's C (``<prefix>_wave_loads``, ``<prefix>_wind_loads``) against Python.
+
+Compiled with ``-std=c99 -Wall -Wextra -Wpedantic -Werror`` and ``-fsanitize=address,undefined``
+into a driver that reads (t, psi, u, v) lines; its loads equal the CasADi expressions of
+:mod:`rbk_sym.marine.sea` (which equal MSS's waveForceRAO.m, tests/marine/test_wave_loads.py)
+to 1e-12 of their range; NaN and 1e300 arguments run clean under the sanitizers.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from importlib import resources
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from rbk_sym.codegen.sea_c import sea_files
+from rbk_sym.io.vessel import parse_vessel
+
+pytestmark = pytest.mark.needs_cc
+
+SEA = """
+[waves]
+hydro = "supply"
+spectrum = "JONSWAP"
+Hs = 2.5
+w0 = 0.7
+gamma = 3.3
+direction_deg = 150.0
+frequencies = 40
+directions = 3
+
+[wind]
+speed = 10.0
+direction_deg = 200.0
+vessel_type = 11
+AFw = 160.7
+ALw = 434.8
+sH = 5.1
+sL = 1.48
+Loa = 55.0
+"""
+DRIVER = r"""
+#include <stdio.h>
+#include "rbk_s_sea.h"
+int main(void) {
+    double t, psi, u, v, w1[6], dr[6], wi[6], z;
+    while (scanf("%lf %lf %lf %lf", &t, &psi, &u, &v) == 4) {
+        double eta[6] = {0, 0, 0, 0, 0, 0}, nu[6] = {0, 0, 0, 0, 0, 0};
+        int i, a, b;
+        eta[5] = psi; nu[0] = u; nu[1] = v;
+        a = rbk_s_wave_loads(t, eta, nu, w1, dr, &z);
+        b = rbk_s_wind_loads(eta, nu, wi);
+        printf("%d %d", a, b);
+        for (i = 0; i < 6; i++) printf(" %.17g", w1[i]);
+        for (i = 0; i < 6; i++) printf(" %.17g", dr[i]);
+        for (i = 0; i < 6; i++) printf(" %.17g", wi[i]);
+        printf(" %.17g\n", z);
+    }
+    return 0;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def vessel():  # type: ignore[no-untyped-def]
+    text = resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text()
+    return parse_vessel(text + SEA, "supply_sea.toml")
+
+
+def _build(tmp: Path, vessel, flags: list[str]) -> Path:  # type: ignore[no-untyped-def]
+    for rel, text in sea_files(vessel, "rbk_s", "cmd").items():
+        (tmp / Path(rel).name).write_text(text)
+    (tmp / "driver.c").write_text(DRIVER)
+    exe = tmp / "driver"
+    cc = shutil.which("gcc") or "cc"
+    cmd = [cc, "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *flags, f"-I{tmp}",
+           str(tmp / "driver.c"), str(tmp / "rbk_s_sea.c"), "-o", str(exe), "-lm"]  # fmt: skip
+    r = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
+    return exe
+
+
+def _run(exe: Path, rows: np.ndarray) -> np.ndarray:
+    text = "\n".join(" ".join(repr(float(x)) for x in r) for r in rows) + "\n"
+    r = subprocess.run([str(exe)], input=text, capture_output=True, text=True, check=False)
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    return np.array([[float(x) for x in ln.split()] for ln in r.stdout.splitlines()])
+
+
+def test_the_c_loads_equal_python(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
+    exe = _build(tmp_path, vessel, ["-O2"])
+    rng = np.random.default_rng(5)
+    rows = np.c_[rng.uniform(0, 3600, 200), rng.uniform(-20, 20, 200), rng.uniform(-3, 8, 200),
+                 rng.uniform(-2, 2, 200)]  # fmt: skip
+    out = _run(exe, rows)
+    assert np.all(out[:, :2] == 0)
+    t, psi, U, v = (ca.SX.sym(n) for n in ("t", "psi", "U", "v"))
+    w1, dr, z = vessel.sea.loads(t, psi, U)
+    F = ca.Function("F", [t, psi, U, v], [w1, dr, vessel.wind.loads(psi, U, v), z])
+    want = np.array([np.concatenate([np.asarray(o).ravel() for o in F(*r)]) for r in rows])
+    got = out[:, 2:]
+    scale = np.abs(want).max(axis=0)
+    scale[scale == 0] = 1.0
+    np.testing.assert_array_less(np.abs(got - want) / scale, 1e-12)
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="the sanitizers need gcc")
+def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
+    exe = _build(tmp_path, vessel, ["-O1", "-g", "-fsanitize=address,undefined",
+                                    "-fno-sanitize-recover=all"])  # fmt: skip
+    nan, huge = float("nan"), 1e300
+    rows = np.array([[nan, 0, 0, 0], [0, nan, 1, 0], [1, 0, nan, 0], [1, 0, 0, nan],
+                     [huge, 0, 1, 0], [1, huge, 1, 0], [1, 0, huge, 0], [1, 0, 0, huge],
+                     [-huge, -huge, -huge, -huge], [5.0, 1.0, 2.0, 0.5]])  # fmt: skip
+    out = _run(exe, rows)
+    assert list(out[:4, 0]) == [1, 1, 1, 0] and list(out[:4, 1]) == [0, 1, 1, 1]
+    assert np.all(out[:3, 2:14] == 0) and np.all(np.isfinite(out[-1]))
+
+
+def test_generate_builds_the_sea_into_the_library(vessel) -> None:  # type: ignore[no-untyped-def]
+    from rbk_sym.codegen.project import _cmake
+
+    files = sea_files(vessel, "rbk_s", "cmd")
+    assert set(files) == {"include/rbk_s_sea.h", "src/rbk_s_sea.c"}
+    assert "src/rbk_s_sea.c" in _cmake("rbk_s", "cmd", sea=True)
+    assert "sea" not in _cmake("rbk_s", "cmd")
+    calm = parse_vessel(resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text())
+    assert sea_files(calm, "rbk_s", "cmd") == {}
