@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
-from rbk_sym.io.preamble import preamble
+from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
@@ -146,7 +146,7 @@ def sea_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     if not parts:
         return {}
     what = f"The sea and the wind of vessel {P}: loads for a simulator or a disturbance model."
-    head = render("rbk_sym.codegen", "sea.h.in", preamble=preamble(what, command),
+    head = render("rbk_sym.codegen", "sea.h.in", preamble=preamble(what, command, notes=(COLUMN_MAJOR,)),
                   GUARD=f"{P.upper()}_SEA_H", declarations="\n".join(p[0] for p in parts))  # fmt: skip
     src = render("rbk_sym.codegen", "sea.c.in", preamble=preamble(what, command), P=P,
                  body="\n".join(p[1] for p in parts))  # fmt: skip
