@@ -60,6 +60,7 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
             "double tau_wave1[6], double tau_drift[6], double *zeta);\n")  # fmt: skip
     code = f"""enum {{ NF = {nf}, ND = {nd}, NH = {nh} }};
 static const double BETA_WAVE = {float_literal(sea.beta_wave)}, G = {float_literal(sea.hydro.g)};
+static const double U_ENCOUNTER = {float_literal(sea.U)};
 {arrays}
 /* Heading a in [0, 2 pi) and the HEADING segment k (the last two beyond the last), weight s. */
 static double wrap(double a) {{ return a - 6.283185307179586 * floor(a / 6.283185307179586); }}
@@ -76,12 +77,13 @@ int {P}_wave_loads(double t, const double eta[6], const double nu[6], double tau
     double s, b;
     for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
     *zeta = 0.0;
-    if (!isfinite(t) || !isfinite(eta[5]) || !isfinite(nu[0])) return 1;
+    (void)nu;
+    if (!isfinite(t) || !isfinite(eta[5])) return 1;
     for (k = 0; k < ND; k++) {{
         double doppler;
         b = wrap(BETA_WAVE - eta[5] + MU[k]);
         m = segment(b, &s);
-        doppler = nu[0] * cos(b) / G;  /* w_e = |w - w^2 U cos(beta) / g| */
+        doppler = U_ENCOUNTER * cos(b) / G;  /* w_e = |w - w^2 U cos(beta) / g|, U fixed */
         for (j = 0; j < NF; j++) {{
             const double w = OMEGA[j], A = AMP[j * ND + k];
             const double x = fabs(w - w * w * doppler) * t + PHASE[j * ND + k];

@@ -33,6 +33,8 @@ JSON_KEYS = (
     "final_errors",
     "reached",
     "final_state",
+    "position_footprint_95",
+    "mean_abs_input",
 )
 
 
@@ -91,6 +93,11 @@ def run(args: argparse.Namespace) -> int:
                     for k, v in fig["final_errors"].items())  # fmt: skip
     print(f"final errors (what the scenario references): {fin or 'none'}; "
           f"reached: {'yes' if fig['reached'] else 'no'}")  # fmt: skip
+    if fig["position_footprint_95"] is not None:
+        print(f"position footprint (95th percentile over the second half): "
+              f"{fig['position_footprint_95']:.3g} m")  # fmt: skip
+    used = ", ".join(f"{k} {v:.4g}" for k, v in fig["mean_abs_input"].items())
+    print(f"mean |input|: {used}")
     if args.plot:
         print(f"wrote plot: {args.plot}")
     return _failures(loop)

@@ -14,6 +14,7 @@
     directions = 1                # 1: long-crested; more: cos^2 spreading
     seed = 1                      # the draw of the frequencies and directions
     drift = true                  # the 2nd-order mean drift of its driftfrc
+    speed = 0.0                   # m/s, the vessel's speed for the encounter frequency
 
     [wind]                        # a mean wind, Blendermann's (1994) loads (MSS blendermann94.m)
     speed = 10.0                  # m/s
@@ -77,7 +78,7 @@ def parse_waves(t: Any, source: str) -> Sea:
             hydro, spectrum, params, math.radians(float(t["direction_deg"])),
             frequencies=_int(t, "frequencies", "waves", 100),
             directions=_int(t, "directions", "waves", 1), seed=_int(t, "seed", "waves", 1),
-            drift=drift,
+            drift=drift, U=float(t.get("speed", 0.0)),
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"waves: {e}") from None

@@ -162,6 +162,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("directions", "integer", "", "1", "1: long-crested; more: cos^2 spreading"),
         K("seed", "integer", "", "1", "the draw of frequencies and directions"),
         K("drift", "bool", "", "true", "the 2nd-order mean drift (driftfrc)"),
+        K("speed", "number", "m/s", "0", "the vessel's speed for the encounter frequency (fixed, as MSS's U)"),
     )),
     Section("wind", "a mean wind, Blendermann's loads (MSS blendermann94.m)", (
         K("speed", "number", "m/s", REQUIRED, "wind speed"),
@@ -256,6 +257,8 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("bounds", "table", "", "the actuators' limits", "u_min, u_max, du_max, xs_min, xs_max"),
         K("current", "table", "", "none", "an online parameter"),
         K("tolerance", "table", "", "position 0.1 m", '"reached" at the end'),
+        K("waves", "table", "", "none", "a sea state the plant sees (as the vessel file's [waves])"),
+        K("wind", "table", "", "none", "a mean wind the plant sees (as the vessel file's [wind])"),
     )),
     Section("weights", "the cost's weights", (
         K("Q", "table or number", "", "0", "state weight by name"),
@@ -311,7 +314,8 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
                   "G": "[-1e18, 1e18]", "payload_mass": "(0, 1e10]", "payload_position": _POS},
     "current": {"velocity_ned": "[-20, 20]"},
     "waves": {"Hs": "(0, 30]", "w0": "[0.1, 5]", "gamma": "[1, 7]", "direction_deg": _DEG,
-              "frequencies": "[1, 1000]", "directions": "[1, 100]", "seed": "[0, 1e9]"},
+              "frequencies": "[1, 1000]", "directions": "[1, 100]", "seed": "[0, 1e9]",
+              "speed": "[-30, 30]"},
     "wind": {"speed": "[0, 80]", "direction_deg": _DEG, "vessel_type": "[1, 17]", "AFw": _AREA,
              "ALw": _AREA, "sH": _POS, "sL": _POS, "Loa": _LENGTH},
     "crossflow_drag": {"length": _LENGTH, "draft": _LENGTH, "cd": "[0, 10]", "beam": _LENGTH,
@@ -355,6 +359,7 @@ def _with_ranges(schema: dict[str, Section], ranges: dict[str, dict[str, str]]) 
 
 _with_ranges(SCHEMA, VESSEL_RANGES)
 _with_ranges(SCENARIO, SCENARIO_RANGES)
+SCENARIO["waves"], SCENARIO["wind"] = SCHEMA["waves"], SCHEMA["wind"]  # one definition
 
 
 def markdown(schema: dict[str, Section] | None = None) -> str:

@@ -22,7 +22,7 @@ from rbk_sym.marine.wave_loads import _state, mss_phases
 from rbk_sym.marine.waves import waveDirectionalSpectrum
 from rbk_sym.marine.wind import BLENDERMANN_VESSELS, RHO_AIR
 
-__all__ = ["Sea", "Wind"]
+__all__ = ["Sea", "Wind", "environment_loads"]
 
 
 def _wrap(a: Any) -> Any:
@@ -48,12 +48,16 @@ class Sea:
     S: np.ndarray
     dOmega: float
     drift: bool = True
+    #: The speed (m/s) of the encounter frequency ``w_e = |w - w^2 U cos(beta) / g|``: fixed, as
+    #: waveForceRAO.m takes it. With the state's ``u`` in its place ``w_e t`` would feed the
+    #: speed back into the phase, growing with t (the phase should be ``int w_e dt``).
+    U: float = 0.0
 
     @classmethod
     def from_spectrum(
         cls, hydro: HydroData, spectrum: str, parameters: list[float], beta_wave: float, *,
         frequencies: int = 100, directions: int = 1, omega_max: float | None = None,
-        seed: int = 1, drift: bool = True,
+        seed: int = 1, drift: bool = True, U: float = 0.0,
     ) -> Sea:  # fmt: skip
         """The sea of ``spectrum`` ('Modified PM', 'JONSWAP', 'Torsethaugen'), drawn with ``seed``.
 
@@ -66,7 +70,7 @@ class Sea:
             spectrum, parameters, frequencies, w_max, directions > 1, max(directions, 2), rng
         )
         return cls(hydro, Omega.ravel(), mu.ravel(), Amp, mss_phases(frequencies, mu.size),
-                   float(beta_wave), S.ravel(), w_max / frequencies, drift)  # fmt: skip
+                   float(beta_wave), S.ravel(), w_max / frequencies, drift, float(U))  # fmt: skip
 
     def _tables(self) -> tuple[ca.Function, ca.Function | None]:
         """Heading interpolants: the RAOs' Re and Im at the sea's frequencies, and the drift."""
@@ -150,3 +154,23 @@ class Wind:
         Hm = self.ALw / self.Loa
         return ca.vertcat(q * CX * self.AFw, q * CY * self.ALw, 0, q * CK * self.ALw * Hm, 0,
                           q * CN * self.ALw * self.Loa)  # fmt: skip
+
+
+def environment_loads(
+    state_names: tuple[str, ...], t: Any, x: Any, sea: Sea | None, wind: Wind | None
+) -> list[Any]:
+    """``[tau_wave1, tau_drift, tau_wind, zeta]`` (SX) at time ``t`` and state ``x``.
+
+    The heading and velocities are read from ``x`` by ``state_names`` (Euler, quaternion or
+    a reduced model); the encounter frequency takes the sea's fixed speed ``Sea.U``.
+    """
+    at = {n: x[i] for i, n in enumerate(state_names)}
+    if "psi" in at:
+        psi = at["psi"]
+    else:  # unit quaternion [eta_q, eps1, eps2, eps3]: the zyx yaw (Fossen Eq. 2.71)
+        e, e1, e2, e3 = (at[n] for n in ("eta_q", "eps1", "eps2", "eps3"))
+        psi = ca.atan2(2 * (e1 * e2 + e3 * e), 1 - 2 * (e2**2 + e3**2))
+    u, v = at["u"], at.get("v", 0)
+    zero = ca.SX.zeros(6)
+    w1, drift, zeta = sea.loads(t, psi, sea.U) if sea is not None else (zero, zero, ca.SX(0))
+    return [w1, drift, wind.loads(psi, u, v) if wind is not None else zero, zeta]

@@ -20,7 +20,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, Rzyx
-from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.sea import Sea, Wind, environment_loads
 from rbk_sym.progress import Progress
 
 __all__ = ["QUIET", "Trajectory", "energies", "integrate_on_grid", "momentum_ned", "simulate"]
@@ -184,7 +184,7 @@ def simulate(
         dae = {"x": x, "u": u, "ode": ss.f(x, u)}
     else:
         t = ca.SX.sym("t")
-        parts = _environment(ss, t, x, sea, wind)
+        parts = environment_loads(ss.state_names, t, x, sea, wind)
         dae = {"t": t, "x": x, "u": u, "ode": ss.f(x, u, parts[0] + parts[1] + parts[2])}
         loads = ca.Function("loads", [t, x], parts)
     if integrator == "cvodes":
@@ -202,20 +202,6 @@ def simulate(
     vals = [np.asarray(v) for v in loads.map(len(grid))(grid[None, :], X.T)]
     names = ("tau_wave1", "tau_drift", "tau_wind", "zeta")
     return Trajectory(grid, X, ss, integrator, {n: v.T for n, v in zip(names, vals, strict=True)})
-
-
-def _environment(ss: StateSpace, t: Any, x: Any, sea: Sea | None, wind: Wind | None) -> list[Any]:
-    """``[tau_wave1, tau_drift, tau_wind, zeta]`` of the state ``x`` (SX) at time ``t``."""
-    at = {n: x[i] for i, n in enumerate(ss.state_names)}
-    if "psi" in at:
-        psi = at["psi"]
-    else:  # unit quaternion [eta_q, eps1, eps2, eps3]: the zyx yaw (Fossen Eq. 2.71)
-        e, e1, e2, e3 = (at[n] for n in ("eta_q", "eps1", "eps2", "eps3"))
-        psi = ca.atan2(2 * (e1 * e2 + e3 * e), 1 - 2 * (e2**2 + e3**2))
-    u, v = at["u"], at.get("v", 0)
-    zero = ca.SX.zeros(6)
-    w1, drift, zeta = sea.loads(t, psi, u) if sea is not None else (zero, zero, ca.SX(0))
-    return [w1, drift, wind.loads(psi, u, v) if wind is not None else zero, zeta]
 
 
 def _pos_R(traj: Trajectory, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -14,11 +14,13 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any, TextIO
 
+import casadi as ca
 import numpy as np
 
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.craft import MarineCraft, StateSpace
+from rbk_sym.marine.sea import Sea, Wind, environment_loads
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.scenario import Scenario, load_scenario
@@ -155,7 +157,42 @@ class ClosedLoop:
             "final_errors": fin,
             "reached": self.reached,
             "final_state": dict(zip(self.state_names, map(float, self.X[-1]), strict=True)),
+            "position_footprint_95": self.footprint(),
+            "mean_abs_input": dict(zip(self.input_names, map(float, np.abs(self.U).mean(axis=0)),
+                                       strict=True)),
         }  # fmt: skip
+
+    def footprint(self) -> float | None:
+        """The 95th percentile of the horizontal position error (m) over the run's second half.
+
+        Station keeping's figure: the radius the vessel stays within once it has settled; None
+        when the run does not steer x and y.
+        """
+        if not (self.is_referenced("x") and self.is_referenced("y")):
+            return None
+        n = self.state_names
+        e = self.errors()[len(self.t) // 2 :]
+        return float(np.percentile(np.hypot(e[:, n.index("x")], e[:, n.index("y")]), 95))
+
+
+def _plant_at_sea(ss: StateSpace, h: float, sea: Sea | None, wind: Wind | None) -> ca.Function:
+    """One RK4 step ``x_next = F(x, u, theta, t)`` of the plant with the sea's and wind's loads.
+
+    ``ss`` takes the controller's parameters then the environment's (``params`` ending in
+    ``"environment"``); the loads are evaluated at each stage's time and state.
+    """
+    x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
+    th, t = ca.SX.sym("theta", ss.n_p - 6), ca.SX.sym("t")
+
+    def f(xx: ca.SX, tt: ca.SX) -> ca.SX:
+        w1, drift, wi, _ = environment_loads(ss.state_names, tt, xx, sea, wind)
+        return ss.f(xx, u, ca.vertcat(th, w1 + drift + wi))
+
+    k1 = f(x, t)
+    k2 = f(x + h / 2 * k1, t + h / 2)
+    k3 = f(x + h / 2 * k2, t + h / 2)
+    k4 = f(x + h * k3, t + h)
+    return ca.Function("F", [x, u, th, t], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
 
 
 def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> None:
@@ -203,7 +240,13 @@ def run_scenario(
     o = ctrl.ocp
     theta = scenario.params(current)
     dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
-    plant = rk4_stage(ss, dt / sub)
+    sea = scenario.sea if scenario.sea is not None else vessel.sea
+    wind = scenario.wind if scenario.wind is not None else vessel.wind
+    if sea is None and wind is None:
+        calm = rk4_stage(ss, dt / sub)
+        plant: Any = lambda x, u, th, t: calm(x, u, th)  # noqa: E731
+    else:
+        plant = _plant_at_sea(scenario.state_space(vessel, environment=True), dt / sub, sea, wind)
     x = scenario.initial_state(ss)
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []
@@ -211,8 +254,8 @@ def run_scenario(
     bar = Progress(progress)
     for k in range(steps):
         u, info = ctrl.solve(x, Rall[k : k + N + 1], u_prev=u_prev, params=theta)
-        for _ in range(sub):
-            x = np.asarray(plant(x, u, theta)).ravel()
+        for i in range(sub):
+            x = np.asarray(plant(x, u, theta, dt * (k + i / sub))).ravel()
         if not np.all(np.isfinite(x)):
             bar.done()  # the error starts a line of its own
             raise NumericalError(

@@ -50,10 +50,12 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCENARIO
 from rbk_sym.marine.craft import StateSpace
+from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.validation import check_text
@@ -90,17 +92,24 @@ class Scenario:
     current: tuple[float, float] | None
     tolerance: dict[str, float]
     solver_options: dict[str, Any] = field(default_factory=dict)
+    #: A sea and a wind the plant sees (the controller does not): disturbances (None: calm).
+    sea: Sea | None = field(default=None, repr=False)
+    wind: Wind | None = field(default=None, repr=False)
 
     # --- the model and the controller ---------------------------------------------------
-    def state_space(self, vessel: Vessel) -> StateSpace:
-        """The controller's (and the plant's) model of ``vessel`` for this scenario."""
+    def state_space(self, vessel: Vessel, environment: bool = False) -> StateSpace:
+        """The controller's (and the plant's) model of ``vessel`` for this scenario.
+
+        ``environment``: the plant's, with the sea's and wind's loads as the last parameters.
+        """
         if self.inputs == "actuators" and vessel.actuators is None:
             raise ValueError(
                 f"inputs: scenario {self.name!r} commands actuators, and vessel "
                 f"{vessel.name!r} has no [[actuators]] section"
             )
         acts = vessel.actuators if self.inputs == "actuators" else None
-        params = ("current",) if self.current is not None else ()
+        params: tuple[str, ...] = ("current",) if self.current is not None else ()
+        params += ("environment",) if environment else ()
         return vessel.model.state_space("SX", dofs=self.dofs, params=params, actuators=acts)
 
     def params(self, current: tuple[float, float] | None = None) -> np.ndarray:
@@ -340,11 +349,13 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             bad = sorted(set(_table(d, t)) - set(keys))
             if bad:
                 raise ValueError(f"{t}.{bad[0]}: unknown key ({', '.join(keys)})")
+        sea = parse_waves(d["waves"], source) if "waves" in d else None
+        wind = parse_wind(d["wind"]) if "wind" in d else None
         return Scenario(
             name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
             float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
-            {k: float(v) for k, v in tol.items()}, opts,
+            {k: float(v) for k, v in tol.items()}, opts, sea, wind,
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

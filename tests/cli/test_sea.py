@@ -78,3 +78,22 @@ def test_a_bad_sea_or_wind_is_one_line(section: str, old: str, new: str, says: s
     assert says in err and "\n" not in err and not out.exists(), err
     with pytest.raises(ValueError, match=re.escape(says)):
         parse_vessel(SUPPLY + section.replace(old, new), str(v))
+
+
+def test_the_supply_vessel_keeps_station_at_sea(capsys: pytest.CaptureFixture[str]) -> None:
+    """dp_seastate: JONSWAP Hs = 2.5 m, Tp = 9 s from 30 deg off the bow, 10 m/s wind and
+    0.5 m/s current; the controller knows only the current. It reaches and keeps the position."""
+    import json
+
+    assert main(["nmpc", "--vessel", "supply", "--scenario", "dp_seastate", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["reached"] and d["failed_steps"] == 0
+    assert d["position_footprint_95"] < 2.0 and d["final_heading_error_deg"] < 3.0
+    used = d["mean_abs_input"]
+    assert set(used) >= {"main_port.thrust", "bow_tunnel_1.thrust"} and all(
+        v > 0 for v in used.values()
+    )
+    calm = "supply"  # the same station keeping without the sea needs less thrust
+    assert main(["nmpc", "--vessel", "supply", "--scenario", calm, "--json"]) in (0, 1)
+    d0 = json.loads(capsys.readouterr().out)
+    assert sum(used.values()) > sum(d0["mean_abs_input"].values())

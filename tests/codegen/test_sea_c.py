@@ -99,7 +99,7 @@ def test_the_c_loads_equal_python(tmp_path: Path, vessel) -> None:  # type: igno
     out = _run(exe, rows)
     assert np.all(out[:, :2] == 0)
     t, psi, U, v = (ca.SX.sym(n) for n in ("t", "psi", "U", "v"))
-    w1, dr, z = vessel.sea.loads(t, psi, U)
+    w1, dr, z = vessel.sea.loads(t, psi, vessel.sea.U)  # the encounter speed is fixed
     F = ca.Function("F", [t, psi, U, v], [w1, dr, vessel.wind.loads(psi, U, v), z])
     want = np.array([np.concatenate([np.asarray(o).ravel() for o in F(*r)]) for r in rows])
     got = out[:, 2:]
@@ -117,8 +117,9 @@ def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, v
                      [huge, 0, 1, 0], [1, huge, 1, 0], [1, 0, huge, 0], [1, 0, 0, huge],
                      [-huge, -huge, -huge, -huge], [5.0, 1.0, 2.0, 0.5]])  # fmt: skip
     out = _run(exe, rows)
-    assert list(out[:4, 0]) == [1, 1, 1, 0] and list(out[:4, 1]) == [0, 1, 1, 1]
-    assert np.all(out[:3, 2:14] == 0) and np.all(np.isfinite(out[-1]))
+    # the wave loads read t and psi (their encounter speed is the sea's own), the wind psi, u, v
+    assert list(out[:4, 0]) == [1, 1, 0, 0] and list(out[:4, 1]) == [0, 1, 1, 1]
+    assert np.all(out[:2, 2:14] == 0) and np.all(np.isfinite(out[-1]))
 
 
 def test_generate_builds_the_sea_into_the_library(vessel) -> None:  # type: ignore[no-untyped-def]
