@@ -72,6 +72,9 @@ def journal_dir() -> Path:
 
 
 def _record(entry: dict[str, object]) -> None:
+    if not _journal_at_exit:  # the run removes its own temporaries as it ends, journal or not
+        atexit.register(finish)
+        _journal_at_exit.append(True)
     if fcntl is None:
         return
     if not _journal:
@@ -79,9 +82,6 @@ def _record(entry: dict[str, object]) -> None:
         name = d / f"{os.getpid()}.{secrets.token_hex(4)}.jsonl"
         fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_APPEND, 0o600)
         fcntl.flock(fd, fcntl.LOCK_EX)
-        if not _journal_at_exit:
-            atexit.register(finish)
-            _journal_at_exit.append(True)
         _journal.append((fd, str(name)))
     os.write(_journal[0][0], (json.dumps(entry) + "\n").encode())
 
