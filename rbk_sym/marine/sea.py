@@ -3,9 +3,10 @@
 :class:`Sea`: the 1st-order wave loads of :func:`~rbk_sym.marine.wave_loads.waveForceRAO` (the
 same superposition, RAOs interpolated in frequency once and linearly, extrapolated, in the
 relative heading with CasADi's ``interpolant``) and the mean drift of ``driftfrc``, written as
-CasADi expressions of ``t``, ``psi`` and the forward speed ``U = u`` so an integrator sees them
-continuously in time. :class:`Wind`: Blendermann's (1994) loads of the wind relative to the
-vessel (:func:`~rbk_sym.marine.wind.blendermann94`'s formulas). Loads in {b}, N and N m.
+CasADi expressions of ``t`` and ``psi`` (the encounter frequency at the sea's fixed speed
+``U``, as waveForceRAO.m takes it) so an integrator sees them continuously in time.
+:class:`Wind`: Blendermann's (1994) loads of the wind relative to the vessel
+(:func:`~rbk_sym.marine.wind.blendermann94`'s formulas). Loads in {b}, N and N m.
 """
 
 from __future__ import annotations
@@ -89,7 +90,11 @@ class Sea:
         return rao, drift
 
     def loads(self, t: Any, psi: Any, U: Any) -> tuple[Any, Any, Any]:
-        """``(tau_wave1, tau_drift, zeta)`` as CasADi SX of time, heading and speed."""
+        """``(tau_wave1, tau_drift, zeta)`` as CasADi SX of time, heading and encounter speed.
+
+        :func:`environment_loads` passes the sea's own fixed ``U``; any expression may be
+        given (``waveForceRAO``'s ``U`` argument).
+        """
         rao, drift = self._tables()
         nf, nd = self.Omega.size, self.mu.size
         g = self.hydro.g
