@@ -93,13 +93,33 @@ def write_csv(path: str | Path, traj: Trajectory) -> None:
     write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
 
 
+def _plot_loads(ax: Any, t: np.ndarray, loads: dict[str, np.ndarray]) -> None:
+    ax[0].plot(t, loads["zeta"])
+    ax[0].set(xlabel="t (s)", ylabel="m", title="wave elevation at the CO")
+    for (key, prefix), style in zip(LOAD_COLUMNS, ("-", "--", ":"), strict=True):
+        for j, n in ((0, "X"), (1, "Y")):
+            ax[1].plot(t, loads[key][:, j] / 1e3, style, label=f"{prefix} {n}")
+        ax[2].plot(t, loads[key][:, 5] / 1e3, style, label=f"{prefix} N")
+    ax[1].set(xlabel="t (s)", ylabel="kN", title="loads in {b}: X, Y")
+    ax[2].set(xlabel="t (s)", ylabel="kN m", title="loads in {b}: N")
+    ax[1].legend(fontsize="small")
+    ax[2].legend(fontsize="small")
+
+
 def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: str) -> None:
-    """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG."""
+    """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG.
+
+    With a sea or a wind, a third row: the wave elevation at the CO, the horizontal loads and
+    the yaw moment (1st-order waves, mean drift, wind).
+    """
     plt = pyplot()
     eta, nu = eta_nu(traj)
     t = traj.t
     T, V = energies(craft, traj)
-    fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
+    rows = 2 if traj.loads is None else 3
+    fig, ax = plt.subplots(rows, 3, figsize=(13, 3.5 * rows), constrained_layout=True)
+    if traj.loads is not None:
+        _plot_loads(ax[2], t, traj.loads)
     ax[0, 0].plot(eta[:, 1], eta[:, 0])
     ax[0, 0].plot(eta[0, 1], eta[0, 0], "o", label="start")
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="track in {n}")

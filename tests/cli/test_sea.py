@@ -97,3 +97,24 @@ def test_the_supply_vessel_keeps_station_at_sea(capsys: pytest.CaptureFixture[st
     assert main(["nmpc", "--vessel", "supply", "--scenario", calm, "--json"]) in (0, 1)
     d0 = json.loads(capsys.readouterr().out)
     assert sum(used.values()) > sum(d0["mean_abs_input"].values())
+
+
+def test_the_plot_gets_a_row_of_the_sea(tmp_path: Path) -> None:
+    import struct
+
+    v = tmp_path / "v.toml"
+    v.write_text(SUPPLY + WAVES + WIND)
+    heights = {}
+    for name, text in (("sea", SUPPLY + WAVES + WIND), ("calm", SUPPLY)):
+        v.write_text(text)
+        png = tmp_path / f"{name}.png"
+        assert (
+            main(
+                ["simulate", "--vessel", str(v), "--T", "10", "--dofs", "3dof", "--plot", str(png)]
+            )
+            == 0
+        )
+        data = png.read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n")
+        heights[name] = struct.unpack(">I", data[20:24])[0]  # IHDR height
+    assert heights["sea"] == pytest.approx(1.5 * heights["calm"], rel=0.02)
