@@ -45,7 +45,9 @@ def test_simulate_writes_the_loads_and_the_elevation(tmp_path: Path, capsys: pyt
     d = np.genfromtxt(csv, delimiter=",", names=True)
     assert {"wave1_X", "drift_Y", "wind_N", "zeta"} <= set(d.dtype.names or ())
     assert 0.3 < np.std(d["zeta"]) < 1.2  # Hs / 4 = 0.63 m, over 30 s
-    assert np.all(d["drift_Z"] == d["drift_Z"]) and np.std(d["wave1_X"]) > 1e4
+    assert (
+        all(np.all(np.isfinite(d[c])) for c in d.dtype.names or ()) and np.std(d["wave1_X"]) > 1e4
+    )
     still = tmp_path / "calm.csv"
     v.write_text(SUPPLY)
     assert main([*argv, "--csv", str(still)]) == 0
