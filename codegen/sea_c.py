@@ -7,8 +7,9 @@ at those frequencies, by heading, are static arrays; each call interpolates the 
     tau_i += A (Re H_i cos(w_e t + eps) - Im H_i sin(w_e t + eps))
 
 which is ``|H_i| A cos(w_e t + arg H_i + eps)`` of ``waveForceRAO.m`` without its square root
-and arctangent: one ``sin`` and one ``cos`` a component. The wind is Blendermann's formulas
-(:class:`rbk_sym.marine.sea.Wind`). Written by ``rbk-sym generate`` for a vessel with
+and arctangent: one ``sin`` and one ``cos`` a component. The wind is
+:meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX (:mod:`rbk_sym.codegen.sx_kernel`).
+Written by ``rbk-sym generate`` for a vessel with
 ``[waves]`` or ``[wind]``, as ``include/<prefix>_sea.h`` and ``src/<prefix>_sea.c``.
 """
 
@@ -16,15 +17,15 @@ from __future__ import annotations
 
 import math
 
+import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
-from rbk_sym.marine.wave_loads import _state
-from rbk_sym.marine.wind import BLENDERMANN_VESSELS, RHO_AIR
 
 __all__ = ["sea_files"]
 
@@ -36,15 +37,10 @@ def _array(name: str, a: np.ndarray) -> str:
 
 
 def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
-    st = _state(sea.hydro, sea.Omega, sea.Omega.size, sea.mu.size, sea.phases)
+    st = sea.rao_state
     h = np.asarray(sea.hydro.headings, dtype=float)
     nf, nd, nh = sea.Omega.size, sea.mu.size, h.size
-    drift = np.zeros((nh, 6))
-    if sea.drift and sea.hydro.driftfrc is not None:
-        d = sea.hydro.driftfrc
-        D = np.stack([np.stack([np.interp(sea.Omega, d.w, d.amp[k, :, j, 0]) for j in range(nh)])
-                      for k in range(6)])  # fmt: skip
-        drift = 2 * np.einsum("f,khf->hk", sea.S, D) * sea.dOmega
+    drift = sea.drift_table if sea.drift_table is not None else np.zeros((nh, 6))
     arrays = "".join([
         _array("OMEGA", sea.Omega), _array("MU", sea.mu), _array("AMP", sea.Amp),
         _array("PHASE", sea.phases), _array("HEADING", h),
@@ -104,34 +100,24 @@ int {P}_wave_loads(double t, const double eta[6], const double nu[6], double tau
 
 
 def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
-    _, CDt, bow, stern, delta, kappa = BLENDERMANN_VESSELS[wind.vessel_no - 1]
-    c = {k: float_literal(v) for k, v in {
-        "V": wind.speed, "GOING": wind.direction + math.pi, "CDT": CDt, "BOW": bow,
-        "STERN": stern, "DELTA": delta, "KAPPA": kappa, "AF": wind.AFw, "AL": wind.ALw,
-        "SH": wind.sH, "SL": wind.sL, "LOA": wind.Loa, "RHO": RHO_AIR}.items()}  # fmt: skip
+    """The wind's C: :meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX."""
+    eta, nu = ca.SX.sym("eta", 6), ca.SX.sym("nu", 6)
+    f = ca.Function("wind", [eta, nu], [wind.loads(eta[5], nu[0], nu[1])])
+    kernel = sx_kernel(f, ["eta", "nu"], ["tau_wind"])
     decl = (f"/* Blendermann's (1994) loads of a {wind.speed:g} m/s wind from "
             f"{math.degrees(wind.direction):g} deg in {{n}}, relative to the vessel:\n"
             " * tau_wind = [X, Y, 0, K, 0, N]. */\n"
             f"int {P}_wind_loads(const double eta[6], const double nu[6], double tau_wind[6]);\n")  # fmt: skip
+    body = "\n".join(f"    {ln}" for ln in kernel.lines)
     code = f"""int {P}_wind_loads(const double eta[6], const double nu[6], double tau_wind[6]) {{
-    const double u_rw = nu[0] - {c["V"]} * cos({c["GOING"]} - eta[5]);
-    const double v_rw = nu[1] - {c["V"]} * sin({c["GOING"]} - eta[5]);
-    const double g = -atan2(v_rw, u_rw), q = 0.5 * {c["RHO"]} * (u_rw * u_rw + v_rw * v_rw);
-    const double cdl_af = fabs(g) <= 1.5707963267948966 ? {c["BOW"]} : {c["STERN"]};
-    const double cdl = cdl_af * {c["AF"]} / {c["AL"]};
-    const double s2 = sin(2.0 * g);
-    const double den = 1.0 - 0.5 * {c["DELTA"]} * (1.0 - cdl / {c["CDT"]}) * s2 * s2;
-    const double cx = -cdl_af * cos(g) / den, cy = {c["CDT"]} * sin(g) / den;
-    const double hm = {c["AL"]} / {c["LOA"]};
-    const double ck = {c["KAPPA"]} * ({c["SH"]} / hm) * cy;
-    const double cn = ({c["SL"]} / {c["LOA"]} - 0.18 * (g - 1.5707963267948966)) * cy;
     int d;
-    for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
-    if (!isfinite(eta[5]) || !isfinite(nu[0]) || !isfinite(nu[1])) return 1;
-    tau_wind[0] = q * cx * {c["AF"]};
-    tau_wind[1] = q * cy * {c["AL"]};
-    tau_wind[3] = q * ck * {c["AL"]} * hm;
-    tau_wind[5] = q * cn * {c["AL"]} * {c["LOA"]};
+    if (!isfinite(eta[5]) || !isfinite(nu[0]) || !isfinite(nu[1])) {{
+        for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
+        return 1;
+    }}
+    {{
+{body}
+    }}
     return 0;
 }}
 """

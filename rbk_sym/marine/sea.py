@@ -13,15 +13,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
+from rbk_sym.backend import backend_for
 from rbk_sym.marine.hydro import HydroData
-from rbk_sym.marine.wave_loads import _state, mss_phases
+from rbk_sym.marine.kinematics import Rquat, euler_from_R
+from rbk_sym.marine.wave_loads import WaveForceState, drift_by_heading, initial_state, mss_phases
 from rbk_sym.marine.waves import waveDirectionalSpectrum
-from rbk_sym.marine.wind import BLENDERMANN_VESSELS, RHO_AIR
+from rbk_sym.marine.wind import RHO_AIR, blendermann_coefficients
 
 __all__ = ["Sea", "Wind", "environment_loads"]
 
@@ -73,20 +76,32 @@ class Sea:
         return cls(hydro, Omega.ravel(), mu.ravel(), Amp, mss_phases(frequencies, mu.size),
                    float(beta_wave), S.ravel(), w_max / frequencies, drift, float(U))  # fmt: skip
 
+    @cached_property
+    def rao_state(self) -> WaveForceState:
+        """The force RAOs at the sea's frequencies and its phases (``waveForceRAO``'s tables)."""
+        return initial_state(self.hydro, self.Omega, self.Omega.size, self.mu.size, self.phases)
+
+    @cached_property
+    def drift_table(self) -> np.ndarray | None:
+        """The mean drift at each of the vessel's headings [heading, DOF]; None without it."""
+        if not self.drift or self.hydro.driftfrc is None:
+            return None
+        return drift_by_heading(self.hydro, self.S, self.Omega, self.dOmega)
+
+    @cached_property
     def _tables(self) -> tuple[ca.Function, ca.Function | None]:
-        """Heading interpolants: the RAOs' Re and Im at the sea's frequencies, and the drift."""
-        st = _state(self.hydro, self.Omega, self.Omega.size, self.mu.size, self.phases)
+        """Heading interpolants of :attr:`rao_state` (Re, Im) and :attr:`drift_table`."""
+        st = self.rao_state
         h = np.asarray(self.hydro.headings, dtype=float)
         vals = np.concatenate([st.re.transpose(2, 0, 1).reshape(h.size, -1),
                                st.im.transpose(2, 0, 1).reshape(h.size, -1)], axis=1)  # fmt: skip
         rao = ca.interpolant("rao", "linear", [h], vals.T.ravel(order="F"))
-        drift = None
-        if self.drift and self.hydro.driftfrc is not None:
-            d = self.hydro.driftfrc
-            D = np.stack([np.stack([np.interp(self.Omega, d.w, d.amp[k, :, j, 0])
-                                    for j in range(h.size)]) for k in range(6)])  # fmt: skip
-            mean = 2 * np.einsum("f,khf->hk", self.S, D) * self.dOmega  # [heading, DOF]
-            drift = ca.interpolant("drift", "linear", [h], mean.T.ravel(order="F"))
+        mean = self.drift_table
+        drift = (
+            None
+            if mean is None
+            else ca.interpolant("drift", "linear", [h], mean.T.ravel(order="F"))
+        )
         return rao, drift
 
     def loads(self, t: Any, psi: Any, U: Any) -> tuple[Any, Any, Any]:
@@ -95,7 +110,7 @@ class Sea:
         :func:`environment_loads` passes the sea's own fixed ``U``; any expression may be
         given (``waveForceRAO``'s ``U`` argument).
         """
-        rao, drift = self._tables()
+        rao, drift = self._tables
         nf, nd = self.Omega.size, self.mu.size
         g = self.hydro.g
         tau = ca.SX.zeros(6)
@@ -143,18 +158,14 @@ class Wind:
         ``v_rw = v - V sin(beta - psi)`` with ``beta = direction + pi`` (where the wind goes),
         and ``gamma_rw = -atan2(v_rw, u_rw)``.
         """
-        _, CDt, bow, stern, delta, kappa = BLENDERMANN_VESSELS[self.vessel_no - 1]
         going = self.direction + math.pi
         u_rw = u - self.speed * ca.cos(going - psi)
         v_rw = v - self.speed * ca.sin(going - psi)
         g = -ca.atan2(v_rw, u_rw)
         V2 = u_rw**2 + v_rw**2
-        CDlAF = ca.if_else(ca.fabs(g) <= math.pi / 2, bow, stern)
-        CDl = CDlAF * self.AFw / self.ALw
-        den = 1 - 0.5 * delta * (1 - CDl / CDt) * ca.sin(2 * g) ** 2
-        CX, CY = -CDlAF * ca.cos(g) / den, CDt * ca.sin(g) / den
-        CK = kappa * (self.sH / (self.ALw / self.Loa)) * CY
-        CN = (self.sL / self.Loa - 0.18 * (g - math.pi / 2)) * CY
+        CX, CY, CK, CN = blendermann_coefficients(
+            backend_for(g), g, self.vessel_no, self.AFw, self.ALw, self.sH, self.sL, self.Loa
+        )
         q = 0.5 * RHO_AIR * V2
         Hm = self.ALw / self.Loa
         return ca.vertcat(q * CX * self.AFw, q * CY * self.ALw, 0, q * CK * self.ALw * Hm, 0,
@@ -172,9 +183,9 @@ def environment_loads(
     at = {n: x[i] for i, n in enumerate(state_names)}
     if "psi" in at:
         psi = at["psi"]
-    else:  # unit quaternion [eta_q, eps1, eps2, eps3]: the zyx yaw (Fossen Eq. 2.71)
-        e, e1, e2, e3 = (at[n] for n in ("eta_q", "eps1", "eps2", "eps3"))
-        psi = ca.atan2(2 * (e1 * e2 + e3 * e), 1 - 2 * (e2**2 + e3**2))
+    else:  # unit quaternion [eta_q, eps1, eps2, eps3]: the zyx yaw of its rotation
+        q = ca.vertcat(*(at[n] for n in ("eta_q", "eps1", "eps2", "eps3")))
+        psi = euler_from_R(Rquat(q))[2]
     u, v = at["u"], at.get("v", 0)
     zero = ca.SX.zeros(6)
     w1, drift, zeta = sea.loads(t, psi, sea.U) if sea is not None else (zero, zero, ca.SX(0))

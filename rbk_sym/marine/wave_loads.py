@@ -23,7 +23,14 @@ import numpy as np
 
 from rbk_sym.marine.hydro import HydroData
 
-__all__ = ["WaveForceState", "mean_drift", "mss_phases", "waveForceRAO"]
+__all__ = [
+    "WaveForceState",
+    "drift_by_heading",
+    "initial_state",
+    "mean_drift",
+    "mss_phases",
+    "waveForceRAO",
+]
 
 
 @dataclass(frozen=True)
@@ -58,7 +65,14 @@ def mss_phases(numFreqIntervals: int, numDirections: int) -> np.ndarray:
     return 2 * math.pi * draws.reshape(numDirections, numFreqIntervals).T
 
 
-def _state(vessel: HydroData, Omega: np.ndarray, nf: int, nd: int, phases: Any) -> WaveForceState:
+def initial_state(
+    vessel: HydroData, Omega: np.ndarray, nf: int, nd: int, phases: Any = None
+) -> WaveForceState:
+    """``waveForceRAO.m``'s persistent tables at the sea's frequencies ``Omega``.
+
+    The zero-speed force RAOs' Re and Im (interpolated linearly, extrapolated) and the phases
+    (``phases``, or :func:`mss_phases`).
+    """
     rao = vessel.forceRAO
     if rao.phase is None:
         raise ValueError("vessel.forceRAO.phase: missing (a force RAO needs its phases)")
@@ -102,7 +116,7 @@ def waveForceRAO(
         if not math.isfinite(v):
             raise ValueError(f"{name}: must be finite (got {v!r})")
     if state is None:
-        state = _state(vessel, Omega, nf, nd, phases)
+        state = initial_state(vessel, Omega, nf, nd, phases)
     g = vessel.g
     beta_RAO = np.mod(beta_wave - psi + mu, 2 * math.pi)
     w_e = np.abs(Omega[:, None] - (Omega[:, None] ** 2 / g) * U * np.cos(beta_RAO[None, :]))
@@ -118,24 +132,31 @@ def waveForceRAO(
     return tau, zeta, state
 
 
+def drift_by_heading(
+    vessel: HydroData, S: np.ndarray, Omega: np.ndarray, dOmega: float
+) -> np.ndarray:
+    """``2 sum_j S(w_j) dw D_i(w_j, beta_h)`` at each of the vessel's headings: [heading, DOF].
+
+    The drift force per unit amplitude squared ``D`` (``vessel.driftfrc``, zero speed,
+    interpolated in frequency as the RAOs are) times ``A_j^2 = 2 S(w_j) dw`` (Fossen 2021,
+    Eq. 10.101); zeros for a vessel without ``driftfrc``.
+    """
+    h = np.asarray(vessel.headings, dtype=float)
+    if vessel.driftfrc is None:
+        return np.zeros((h.size, 6))
+    d = vessel.driftfrc
+    Omega = np.asarray(Omega, dtype=float).ravel()
+    A2 = 2 * np.asarray(S, dtype=float).ravel() * dOmega
+    return np.stack([A2 @ _interp1(d.w, d.amp[k, :, :, 0], Omega) for k in range(6)], axis=1)
+
+
 def mean_drift(
     vessel: HydroData, S: np.ndarray, Omega: np.ndarray, dOmega: float, beta: float, U: float = 0.0
 ) -> np.ndarray:
     """The mean 2nd-order drift loads (6, N and N m) in a sea of spectrum ``S(Omega)``.
 
-    ``2 sum_j S(w_j) dw D_i(w_j, beta)``: the drift force per unit amplitude squared ``D``
-    (``vessel.driftfrc``, zero speed, interpolated in frequency and linearly in the relative
-    heading ``beta``, rad) times ``A_j^2 = 2 S(w_j) dw`` (Fossen 2021, Eq. 10.101). Zero for a
-    vessel without ``driftfrc``. ``U`` is not used: the tables are at zero speed.
+    :func:`drift_by_heading` interpolated linearly in the relative heading ``beta`` (rad).
+    Zero for a vessel without ``driftfrc``. ``U`` is not used: the tables are at zero speed.
     """
-    if vessel.driftfrc is None:
-        return np.zeros(6)
-    D = vessel.driftfrc.amp[:, :, :, 0]
-    Omega = np.asarray(Omega, dtype=float).ravel()
-    b = np.array([math.fmod(beta, 2 * math.pi) % (2 * math.pi)])
-    out = np.empty(6)
-    for d in range(6):
-        at_w = _interp1(vessel.driftfrc.w, D[d], Omega)  # [frequency, heading]
-        at = _interp1(vessel.headings, at_w.T, b)[0]  # [frequency]
-        out[d] = float(np.sum(2 * np.asarray(S, dtype=float).ravel() * dOmega * at))
-    return out
+    table = drift_by_heading(vessel, S, Omega, dOmega)
+    return _interp1(vessel.headings, table, np.array([beta % (2 * math.pi)]))[0]

@@ -13,7 +13,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BLENDERMANN_VESSELS", "RHO_AIR", "blendermann94", "isherwood72"]
+from rbk_sym.backend import Backend, Expr, backend_for
+
+__all__ = [
+    "BLENDERMANN_VESSELS",
+    "RHO_AIR",
+    "blendermann94",
+    "blendermann_coefficients",
+    "isherwood72",
+]
 
 RHO_AIR = 1.224  # kg/m^3, air at 20 C (MSS)
 
@@ -163,6 +171,26 @@ BLENDERMANN_VESSELS: tuple[tuple[str, float, float, float, float, float], ...] =
 )
 
 
+def blendermann_coefficients(
+    b: Backend, g: Expr, vessel_no: int, AFw: float, ALw: float, sH: float, sL: float, Loa: float
+) -> tuple[Expr, Expr, Expr, Expr]:
+    """Blendermann's ``(CX, CY, CK, CN)`` at the relative wind angle ``g`` (Eq. 10.29-10.32).
+
+    ``g`` (rad, bow 0) is a scalar of any backend ``b``; ``vessel_no`` picks the coefficients
+    of :data:`BLENDERMANN_VESSELS`. The one formula of :func:`blendermann94`, of the model's
+    wind (:class:`rbk_sym.marine.sea.Wind`) and of its C.
+    """
+    _, CDt, bow, stern, delta, kappa = BLENDERMANN_VESSELS[vessel_no - 1]
+    CDlAF = b.if_positive(b.fabs(g) - math.pi / 2, stern, bow)  # the bow's for |g| <= pi/2
+    CDl = CDlAF * AFw / ALw
+    den = 1 - 0.5 * delta * (1 - CDl / CDt) * b.sin(2 * g) ** 2
+    CX = -CDlAF * b.cos(g) / den
+    CY = CDt * b.sin(g) / den
+    CK = kappa * (sH / (ALw / Loa)) * CY
+    CN = (sL / Loa - 0.18 * (g - math.pi / 2)) * CY
+    return CX, CY, CK, CN
+
+
 def blendermann94(
     gamma_r: Any,
     V_r: float,
@@ -194,15 +222,10 @@ def blendermann94(
     g = np.asarray(gamma_r, dtype=float)
     if not np.all(np.isfinite(g)):
         raise ValueError("gamma_r: must be finite (rad)")
-    _, CDt, bow, stern, delta, kappa = BLENDERMANN_VESSELS[int(vessel_no) - 1]
-    Hm = v["ALw"] / v["Loa"]
-    CDlAF = np.where(np.abs(g) <= math.pi / 2, bow, stern)
-    CDl = CDlAF * v["AFw"] / v["ALw"]
-    den = 1 - 0.5 * delta * (1 - CDl / CDt) * np.sin(2 * g) ** 2
-    CX = -CDlAF * np.cos(g) / den
-    CY = CDt * np.sin(g) / den
-    CK = kappa * (v["sH"] / Hm) * CY
-    CN = (v["sL"] / v["Loa"] - 0.18 * (g - math.pi / 2)) * CY
+    b = backend_for(0.0)
+    coef = [blendermann_coefficients(b, float(x), int(vessel_no), v["AFw"], v["ALw"], v["sH"],
+                                     v["sL"], v["Loa"]) for x in g.ravel()]  # fmt: skip
+    CX, CY, CK, CN = (np.array([c[i] for c in coef]).reshape(g.shape) for i in range(4))
     q = 0.5 * RHO_AIR * v["V_r"] ** 2
     tau = np.array([q * CX * v["AFw"], q * CY * v["ALw"], q * CN * v["ALw"] * v["Loa"]])
     return tau, CX, CY, CK, CN
