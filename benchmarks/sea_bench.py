@@ -1,5 +1,6 @@
 """ns per call of the generated ``<prefix>_wave_loads`` against a bare loop of the same number
-of ``sin`` and ``cos`` calls, compiled and timed in the same run (gcc -O2).
+of ``sin`` and ``cos`` calls on the same arguments' frequencies and phases, compiled and
+timed in the same run (gcc -O2).
 
     python benchmarks/sea_bench.py [--frequencies N] [--directions N] [--calls N]
 
@@ -19,6 +20,8 @@ import tempfile
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.io.vessel import parse_vessel
 
@@ -27,15 +30,17 @@ HARNESS = r"""
 #include <stdio.h>
 #include <time.h>
 #include "rbk_b_sea.h"
+/* the sea's frequencies and phases: the baseline's arguments are the loads' */
+static const double W[] = {W_VALUES}, PH[] = {PH_VALUES};
 static double now(void) { struct timespec s; clock_gettime(CLOCK_MONOTONIC, &s); return s.tv_sec + 1e-9 * s.tv_nsec; }
 int main(int argc, char **argv) {
     long n = atol(argv[1]), k, j;
     int comps = atoi(argv[2]);
-    double eta[6] = {0, 0, 0, 0, 0, 0.3}, nu[6] = {2, 0, 0, 0, 0, 0}, a[6], b[6], z, acc = 0, t0, t1, t2;
+    double eta[6] = {0, 0, 0, 0, 0, 0.3}, nu[6] = {2, 0, 0, 0, 0, 0}, sea[2] = {RBK_B_WAVES_HS, RBK_B_WAVES_DIRECTION}, a[6], b[6], z, acc = 0, t0, t1, t2;
     t0 = now();
-    for (k = 0; k < n; k++) { rbk_b_wave_loads(0.1 * (double)k, eta, nu, a, b, &z); acc += a[0] + z; }
+    for (k = 0; k < n; k++) { rbk_b_wave_loads(0.1 * (double)k, eta, nu, sea, a, b, &z); acc += a[0] + z; }
     t1 = now();
-    for (k = 0; k < n; k++) for (j = 0; j < comps; j++) { double x = 0.1 * (double)k * (0.5 + 1e-3 * (double)j) + 1e-2 * (double)j; acc += sin(x) + cos(x); }
+    for (k = 0; k < n; k++) for (j = 0; j < comps; j++) { double x = W[j] * (0.1 * (double)k) + PH[j]; acc += sin(x) + cos(x); }
     t2 = now();
     printf("%.17g %.17g %.17g\n", (t1 - t0) / (double)n * 1e9, (t2 - t1) / (double)n * 1e9, acc);
     return 0;
@@ -59,7 +64,12 @@ def main() -> None:
         tmp = Path(d)
         for rel, text in sea_files(vessel, "rbk_b", "bench").items():
             (tmp / Path(rel).name).write_text(text)
-        (tmp / "harness.c").write_text("#include <stdlib.h>\n" + HARNESS)
+        w = np.repeat(vessel.sea.Omega, vessel.sea.mu.size)  # [frequency][direction], as PHASE
+        ph = vessel.sea.phases.ravel()
+        harness = HARNESS.replace("W_VALUES", ", ".join(map(repr, w.tolist()))).replace(
+            "PH_VALUES", ", ".join(map(repr, ph.tolist()))
+        )
+        (tmp / "harness.c").write_text("#include <stdlib.h>\n" + harness)
         cc = shutil.which("gcc") or "cc"
         subprocess.run([cc, "-O2", "-std=gnu99", f"-I{tmp}", str(tmp / "harness.c"),
                         str(tmp / "rbk_b_sea.c"), "-o", str(tmp / "h"), "-lm"], check=True)  # fmt: skip

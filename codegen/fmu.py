@@ -1,9 +1,12 @@
 """An FMU of a vessel, FMI 2.0 or 3.0: Model Exchange and Co-Simulation in one, sources and a binary.
 
 The model is the vessel's ``x_dot = f(x, u, theta)`` (Euler angles, ``x = [eta; nu]``;
-``u`` its actuators' inputs, or ``tau``; ``theta`` the current ``[V_c, beta_c]``), printed
-from CasADi SX by :mod:`rbk_sym.codegen.sx_kernel` with its dense Jacobians (the FMU's directional
-derivatives). ``templates/fmu_core.h.in`` holds what both versions share (value references,
+``u`` its actuators' inputs, or ``tau``; ``theta`` the current ``[V_c, beta_c]``, then, with
+the vessel file's ``[waves]`` or ``[wind]``, their loads ``tau_env`` at the time and state),
+printed from CasADi SX by :mod:`rbk_sym.codegen.sx_kernel` with its dense Jacobians (the
+FMU's directional derivatives, provided without a sea or a wind only). The sea and the wind
+are :mod:`rbk_sym.codegen.sea_c`'s C, their state (``waves.Hs``, ``waves.direction``,
+``wind.speed``, ``wind.direction``) parameters, their loads and the elevation outputs. ``templates/fmu_core.h.in`` holds what both versions share (value references,
 limits, the RK4 step, the partial derivatives); ``fmu2.c.in`` and ``fmu3.c.in`` the FMI
 functions. Co-Simulation steps by classic RK4 in ``ceil(h / rk4_step)`` equal substeps, with
 no allocation after instantiation. The variables: :mod:`rbk_sym.codegen.fmu_description`.
@@ -26,11 +29,15 @@ from rbk_sym.codegen.fmu_description import (
     VR_NUDOT,
     VR_U,
     Input,
+    Output,
+    Parameter,
     model_description,
+    parameters,
     variables,
 )
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.routines import sx_routines
+from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
@@ -86,12 +93,85 @@ def _c_doubles(v: list[float]) -> str:
 def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
     """``<ident>_model.h``/``.c``: the catalogue's target ``fmu`` (``f`` and ``f_jac``, dense)."""
     acts = vessel.actuators
-    ss = vessel.model.state_space("SX", params=("current",), actuators=acts)
+    env = vessel.sea is not None or vessel.wind is not None
+    params = ("current", "environment") if env else ("current",)
+    ss = vessel.model.state_space("SX", params=params, actuators=acts)
     model = Model(vessel.body, vessel.model, acts, ss)
     routines = sx_routines("fmu", model, lambda q: f"{ident}_{q.name}")
+    theta = "current speed m/s, direction rad" + (", tau_env (6, {b})" if env else "")
     doc = (f"The model of the {ident} FMU: x_dot = f(x, u, theta), x = [eta; nu] (Euler), "
-           f"u = [{', '.join(ss.input_names)}], theta = [current speed m/s, direction rad].")  # fmt: skip
+           f"u = [{', '.join(ss.input_names)}], theta = [{theta}].")  # fmt: skip
     return kernel_files(f"{ident}_model", doc, command, routines, dense=True)
+
+
+def _loads(prefix: str, what: str) -> list[Output]:
+    return [(f"{prefix}.{n}", u.replace(" ", "."), f"{what}, {n} in {{b}}")
+            for n, u in zip(TAU_NAMES, TAU_UNITS, strict=True)]  # fmt: skip
+
+
+def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
+    """The sea's and the wind's parameters and outputs (none without them)."""
+    params: list[Parameter] = []
+    outputs: list[Output] = []
+    if vessel.sea is not None:
+        params += [("waves.Hs", "m", "significant wave height: the vessel file's sea scaled by "
+                    "Hs over its Hs", 0.0, 30.0, vessel.sea.Hs),
+                   ("waves.direction", "rad", "where the waves go in {n} (MSS beta_wave)",
+                    -np.inf, np.inf, vessel.sea.beta_wave)]  # fmt: skip
+        outputs += [*_loads("tau_wave1", "1st-order wave load"),
+                    *_loads("tau_drift", "2nd-order mean drift load"),
+                    ("zeta", "m", "wave elevation at the CO")]  # fmt: skip
+    if vessel.wind is not None:
+        params += [("wind.speed", "m/s", "mean wind speed (the vessel file's gusts added)", 0.0,
+                    80.0, vessel.wind.speed),
+                   ("wind.direction", "rad", "where the wind comes from in {n}", -np.inf, np.inf,
+                    vessel.wind.direction)]  # fmt: skip
+        outputs += _loads("tau_wind", "wind load")
+    return params, outputs
+
+
+def _environment_c(vessel: Vessel, ident: str, params: list[Parameter]) -> dict[str, str]:
+    """The core's C for the sea and the wind: ``env_*`` of ``templates/fmu_core.h.in``."""
+    if vessel.sea is None and vessel.wind is None:
+        return {"env_include": "", "env_core": "", "env_get": "", "env_theta": "(void)t;",
+                "env_what": "no sea, no wind"}  # fmt: skip
+    at = {p[0]: i for i, p in enumerate(params)}
+    calls, terms, k = [], [], 0
+    if vessel.sea is not None:
+        calls.append(f"    sea[0] = c->p[{at['waves.Hs']}];\n    sea[1] = c->p[{at['waves.direction']}];\n"
+                     f"    (void){ident}_wave_loads(t, x, x + 6, sea, out, out + 6, out + 12);")  # fmt: skip
+        terms += ["e[i]", "e[6 + i]"]
+        k = 13
+    if vessel.wind is not None:
+        calls.append(f"    wind[0] = c->p[{at['wind.speed']}];\n    wind[1] = c->p[{at['wind.direction']}];\n"
+                     f"    (void){ident}_wind_loads(t, x, x + 6, wind, out + {k});")  # fmt: skip
+        terms.append(f"e[{k} + i]")
+    decl = "    double sea[2], wind[2];\n    (void)sea;\n    (void)wind;\n"
+    core = f"""/* The outputs after the parameters at time t and state x: {"tau_wave1, tau_drift, zeta" if vessel.sea else ""}{", " if vessel.sea and vessel.wind else ""}{"tau_wind" if vessel.wind else ""}
+ * (the sea's loads are zero at a non-finite time or heading: the derivatives say so). */
+static void core_env(const Core *c, double t, const double *x, double out[NENV]) {{
+{decl}{chr(10).join(calls)}
+}}
+
+static double core_env_output(const Core *c, unsigned k) {{
+    double out[NENV];
+    core_env(c, c->t, c->x, out);
+    return out[k];
+}}
+"""
+    theta = ("{\n        double e[NENV];\n        int i;\n        core_env(c, t, x, e);\n"
+             f"        for (i = 0; i < 6; i++) th[2 + i] = {' + '.join(terms)};\n    }}")  # fmt: skip
+    return {"env_include": f'#include "{ident}_sea.h"\n', "env_core": core,
+            "env_get": "    else if (r < NVR) *v = core_env_output(c, r - VR_ENV);\n",
+            "env_theta": theta, "env_what": "the sea's and the wind's loads"}  # fmt: skip
+
+
+def _param_defines(params: list[Parameter], env: bool) -> str:
+    at = {p[0]: i for i, p in enumerate(params)}
+    rows = [("P_SPEED", at["current.speed"]), ("P_DIRECTION", at["current.direction"]),
+            ("P_ETA0", at["eta0.x"]), ("P_NU0", at["nu0.u"]), ("P_STEP", at["rk4_step"]),
+            ("NP", len(params)), ("NTHETA", 8 if env else 2)]  # fmt: skip
+    return "\n".join(f"#define {n} {v}" for n, v in rows)
 
 
 def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[str, str]:
@@ -100,21 +180,28 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
         raise ValueError(f"fmi: must be 2 or 3 (got {fmi!r})")
     inputs = _inputs(vessel)
     vc = np.asarray(vessel.model.v_c_ned, dtype=float)
-    p_start = [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0])), *[0.0] * 12, 0.01]
+    env_params, env_outputs = _environment(vessel)
+    params = parameters((float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))),
+                        env_params)  # fmt: skip
     model = _model_c(vessel, ident, command)
+    sea = {f"sources/{Path(k).name}": v for k, v in sea_files(vessel, ident, command).items()}
     values = {
         "id": ident, "ID": ident.upper(), "nu": len(inputs), "nx": NX, "vr_der": VR_DER,
         "vr_nudot": VR_NUDOT, "vr_u": VR_U,
         "u_min": _c_doubles([i[3] for i in inputs]), "u_max": _c_doubles([i[4] for i in inputs]),
-        "p_start": _c_doubles(p_start),
+        "p_start": _c_doubles([p[5] for p in params]),
+        "p_min": _c_doubles([p[3] for p in params]), "p_max": _c_doubles([p[4] for p in params]),
+        "p_names": ", ".join(f'"{p[0]}"' for p in params),
+        "param_defines": _param_defines(params, bool(sea)), "n_env": len(env_outputs),
+        **_environment_c(vessel, ident, params),
     }  # fmt: skip
-    text = "".join(model.values()) + repr(sorted(values.items())) + fmi
+    text = "".join(model.values()) + "".join(sea.values()) + repr(sorted(values.items())) + fmi
     token = str(uuid.UUID(hashlib.sha256(text.encode()).hexdigest()[:32]))
     doc = (f"FMI {fmi}.0 functions of the {ident} FMU (Model Exchange and Co-Simulation): "
            f"the vessel {comment_safe(vessel.name)}.")  # fmt: skip
     core_doc = (f"The {ident} FMU's model state, value references, limits and RK4 step "
                 "(shared by FMI 2.0 and 3.0).")  # fmt: skip
-    files = {f"sources/{k}": v for k, v in model.items()}
+    files = {f"sources/{k}": v for k, v in model.items()} | sea
     files[f"sources/{ident}_core.h"] = render(
         "rbk_sym.codegen", "fmu_core.h.in", preamble=preamble(core_doc, command).rstrip("\n"),
         guid=token, **values,
@@ -125,13 +212,15 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
     headers = resources.files("fmpy").joinpath("c-code")
     for h in FMI_HEADERS[fmi]:
         files[f"sources/{h}"] = headers.joinpath(h).read_text("utf-8")
+    sources = sorted(Path(k).name for k in files if k.endswith(".c"))
     if fmi == "3":
         files["sources/buildDescription.xml"] = render(
-            "rbk_sym.codegen", "buildDescription.xml.in", ident=ident
-        )
-    var = variables(inputs, p_start)
+            "rbk_sym.codegen", "buildDescription.xml.in", ident=ident,
+            source_files="\n".join(f'      <SourceFile name="{f}"/>' for f in sources),
+        )  # fmt: skip
+    var = variables(inputs, params, env_outputs)
     files["modelDescription.xml"] = model_description(
-        fmi, ident, token, vessel.description or vessel.name, var
+        fmi, ident, token, vessel.description or vessel.name, var, sources, derivatives=not sea
     )
     return files
 

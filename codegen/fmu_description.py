@@ -2,10 +2,12 @@
 
 Value references (the same in both versions and in ``templates/fmu_core.h.in``): the 12
 states ``x = [eta; nu]`` (outputs), their derivatives, ``nu_dot`` (outputs), the inputs, then
-the parameters ``current.speed`` (m/s, 0 to 20), ``current.direction`` (rad, where the
-current goes in {n}), ``eta0``, ``nu0`` (the initial state) and ``rk4_step`` (s); FMI 3.0's
-independent variable ``time`` is the last. Names, units and descriptions come from
-:mod:`rbk_sym.names` and the vessel's actuators.
+the parameters (:data:`Parameter`: ``current.speed`` (m/s, 0 to 20), ``current.direction``
+(rad, where the current goes in {n}), with a sea ``waves.Hs`` and ``waves.direction``, with a
+wind ``wind.speed`` and ``wind.direction``, then ``eta0``, ``nu0`` (the initial state) and
+``rk4_step`` (s)), then the sea's and wind's loads and the wave elevation (outputs, with a sea
+or a wind); FMI 3.0's independent variable ``time`` is the last. Names, units and
+descriptions come from :mod:`rbk_sym.names` and the vessel's actuators.
 """
 
 from __future__ import annotations
@@ -25,8 +27,11 @@ __all__ = [
     "VR_NUDOT",
     "VR_U",
     "Input",
+    "Output",
+    "Parameter",
     "Variable",
     "model_description",
+    "parameters",
     "variables",
 ]
 
@@ -44,6 +49,10 @@ _DER_UNIT = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2"}
 
 #: An input: name, unit, description, lower and upper limit
 Input = tuple[str, str, str, float, float]
+#: A parameter: name, unit, description, lower and upper limit, start value
+Parameter = tuple[str, str, str, float, float, float]
+#: An output beyond the states and nu_dot: name, unit, description
+Output = tuple[str, str, str]
 
 
 @dataclass(frozen=True)
@@ -79,7 +88,25 @@ class Variable:
         return out
 
 
-def variables(inputs: list[Input], p_start: list[float]) -> list[Variable]:
+def parameters(current: tuple[float, float], environment: list[Parameter]) -> list[Parameter]:
+    """The parameters in value-reference order: the current, ``environment``'s, the start, the step."""
+    inf = np.inf
+    return [
+        ("current.speed", "m/s", "current speed (constant in {n})", 0.0, 20.0, current[0]),
+        ("current.direction", "rad", "direction the current goes in {n}, from North", -inf,
+         inf, current[1]),
+        *environment,
+        *[(f"eta0.{n}", u, f"initial {DESCRIPTIONS[n]}", -inf, inf, 0.0)
+          for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)],
+        *[(f"nu0.{n}", u, f"initial {DESCRIPTIONS[n]}", -inf, inf, 0.0)
+          for n, u in zip(NU_NAMES, NU_UNITS, strict=True)],
+        ("rk4_step", "s", "co-simulation: the largest RK4 substep", 1e-9, 10.0, 0.01),
+    ]  # fmt: skip
+
+
+def variables(
+    inputs: list[Input], params: list[Parameter], outputs: list[Output]
+) -> list[Variable]:
     """The variables in value-reference order (see the module's docstring)."""
     states = [(f"eta.{n}", u, DESCRIPTIONS[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
     states += [(f"nu.{n}", u, DESCRIPTIONS[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
@@ -93,19 +120,12 @@ def variables(inputs: list[Input], p_start: list[float]) -> list[Variable]:
             for i, (n, u) in enumerate(zip(NU_NAMES, NU_UNITS, strict=True))]  # fmt: skip
     out += [Variable(VR_U + i, n, "input", "continuous", d, u, start=0.0, lo=lo, hi=hi)
             for i, (n, u, d, lo, hi) in enumerate(inputs)]  # fmt: skip
-    params: list[tuple[str, str, str, float, float]] = [
-        ("current.speed", "m/s", "current speed (constant in {n})", 0.0, 20.0),
-        ("current.direction", "rad", "direction the current goes in {n}, from North", -np.inf,
-         np.inf),
-        *[(f"eta0.{n}", u, f"initial {DESCRIPTIONS[n]}", -np.inf, np.inf)
-          for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)],
-        *[(f"nu0.{n}", u, f"initial {DESCRIPTIONS[n]}", -np.inf, np.inf)
-          for n, u in zip(NU_NAMES, NU_UNITS, strict=True)],
-        ("rk4_step", "s", "co-simulation: the largest RK4 substep", 1e-9, 10.0),
-    ]  # fmt: skip
     vr = VR_U + len(inputs)
     out += [Variable(vr + i, n, "parameter", "fixed", d, u, "exact", start, lo, hi)
-            for i, ((n, u, d, lo, hi), start) in enumerate(zip(params, p_start, strict=True))]  # fmt: skip
+            for i, (n, u, d, lo, hi, start) in enumerate(params)]  # fmt: skip
+    vr += len(params)
+    out += [Variable(vr + i, n, "output", "continuous", d, u, "calculated")
+            for i, (n, u, d) in enumerate(outputs)]  # fmt: skip
     return out
 
 
@@ -130,16 +150,24 @@ def _units() -> str:
 
 
 def model_description(
-    fmi: str, ident: str, token: str, description: str, var: list[Variable]
-) -> str:
-    """The XML text for FMI ``fmi`` (``"2"`` or ``"3"``): ``templates/modelDescription<fmi>.xml.in``."""
+    fmi: str, ident: str, token: str, description: str, var: list[Variable],
+    sources: list[str], derivatives: bool = True,
+) -> str:  # fmt: skip
+    """The XML text for FMI ``fmi`` (``"2"`` or ``"3"``): ``templates/modelDescription<fmi>.xml.in``.
+
+    ``sources`` the C files to compile; ``derivatives`` whether directional derivatives are
+    provided (not with a sea or a wind, whose loads are not differentiated).
+    """
     desc = quoteattr(f"{description}: M nu_dot + C(nu) nu + D(nu) nu + g(eta) = tau in 6 DOF (rbk-sym)")  # fmt: skip
     common = render("rbk_sym.codegen", "fmi_common.xml.in", units=_units()).rstrip("\n")
     calculated = [v for v in var if v.initial == "calculated"]
     outputs = [v for v in var if v.causality == "output"]
     ders = [v for v in var if v.derivative_of is not None]
     values: dict[str, object] = {"ident": ident, "ident_attr": quoteattr(ident), "token": token,
-                                 "desc": desc, "common": common}  # fmt: skip
+                                 "desc": desc, "common": common,
+                                 "derivatives_provided": "true" if derivatives else "false",
+                                 "source_files": "\n".join(f"        <File name={quoteattr(f)}/>"
+                                                           for f in sources)}  # fmt: skip
     if fmi == "2":
         idx = lambda vs: "\n".join(f'      <Unknown index="{v.vr + 1}"/>' for v in vs)  # noqa: E731
         values |= {"variables": "\n".join(_fmi2_variable(v) for v in var),

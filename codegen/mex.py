@@ -6,7 +6,9 @@ routine of CasADi SX printed by :mod:`rbk_sym.codegen.sx_kernel` into
 arguments (real, non-sparse double arrays of the right size, MATLAB-style error identifiers
 ``rbk:<function>:<argument>``) and returns column vectors and matrices, column-major as MATLAB
 stores them. The vessel's functions carry its prefix; ``mss/`` holds ``m2c`` and ``rbody``
-with MSS's signatures, for MSS code to call unchanged (put ``mss/`` on the path).
+with MSS's signatures, for MSS code to call unchanged (put ``mss/`` on the path). A vessel with
+``[waves]`` or ``[wind]`` also gets ``<prefix>_wave_loads`` and ``<prefix>_wind_loads``,
+gateways of :mod:`rbk_sym.codegen.sea_c`'s C (``<prefix>_sea.c``).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from dataclasses import dataclass
 
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
+from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Arg, Model, Quantity, select
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.templates import render
@@ -179,21 +182,100 @@ def _help(f: MexFunction, command: str) -> str:
                       f"%   identifier rbk:{f.name}:<argument>. {generated_by(command)}", ""])  # fmt: skip
 
 
-def _build_m(funcs: list[MexFunction], P: str, command: str) -> str:
-    """``build.m`` (``templates/build.m.in``): every MEX function's source, compiled with the core."""
-    entries = ";\n".join(f"  '{f.folder}', '{f.name}'" for f in funcs if f.name != "m2c3")
-    return render("rbk_sym.codegen", "build.m.in", P=P, entries=entries,
+def _build_m(funcs: list[str], P: str, command: str, sea: bool) -> str:
+    """``build.m`` (``templates/build.m.in``): every MEX function's source, with the core.
+
+    ``funcs`` are ``folder/name`` or ``name``; ``sea``: the sea's C is compiled in too.
+    """
+    entries = ";\n".join(f"  '{f.rpartition('/')[0]}', '{f.rpartition('/')[2]}'" for f in funcs)
+    cores = ", ".join(f"fullfile(here, '{P}_{n}.c')" for n in ("core", "sea")[: 1 + sea])
+    return render("rbk_sym.codegen", "build.m.in", P=P, entries=entries, cores=cores,
                   generated_by=generated_by(command))  # fmt: skip
+
+
+#: The sea's MEX functions: name, its C's state argument, the outputs (name, rows, what)
+_SEA_MEX = {
+    "wave_loads": ("sea", "[Hs (m), beta_wave (rad, where the waves go in {n})]",
+                   (("tau_wave1", 6, "1st-order wave loads in {b}, N and N m"),
+                    ("tau_drift", 6, "2nd-order mean drift loads in {b}, N and N m"),
+                    ("zeta", 1, "wave elevation at the CO, m")),
+                   "sea must be finite and Hs >= 0", ("WAVES_HS", "WAVES_DIRECTION")),
+    "wind_loads": ("wind", "[mean speed (m/s), direction (rad, where it comes from in {n})]",
+                   (("tau_wind", 6, "Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
+                   "wind must be finite and its speed >= 0",
+                   ("WIND_SPEED", "WIND_DIRECTION")),
+}  # fmt: skip
+
+
+def _sea_gateway(kind: str, P: str, command: str) -> tuple[str, str]:
+    """The MEX gateway and help of ``<P>_<kind>`` (``kind`` a key of :data:`_SEA_MEX`)."""
+    state, what, outs, rule, macros = _SEA_MEX[kind]
+    fn = f"{P}_{kind}"
+    n = len(outs)
+    call_outs = ", ".join(f"out_{o}" if rows > 1 else f"&out_{o}" for o, rows, _ in outs)
+    lines = [preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
+             "#include <stdio.h>", "#include <string.h>", '#include "mex.h"',
+             f'#include "{P}_sea.h"', "", _CHECK,
+             "void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {",
+             f"    static const double file_{state}[2] = {{{P.upper()}_{macros[0]}, {P.upper()}_{macros[1]}}};",
+             *[f"    double out_{o}[{rows}];" if rows > 1 else f"    double out_{o};"
+               for o, rows, _ in outs],
+             "    const double *t, *eta, *nu, *st;",
+             "    int j;",
+             "    if (nrhs < 3 || nrhs > 4)",
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargin", "expected 3 to 4 inputs (got %d).", nrhs);',
+             f"    if (nlhs > {n})",
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargout", "at most {n} output{"s" if n > 1 else ""} (got %d).", nlhs);',
+             f'    t = arg(prhs[0], 1, 1, "{fn}", "t");',
+             f'    eta = arg(prhs[1], 6, 6, "{fn}", "eta");',
+             f'    nu = arg(prhs[2], 6, 6, "{fn}", "nu");',
+             f'    st = nrhs > 3 ? arg(prhs[3], 2, 2, "{fn}", "{state}") : file_{state};',
+             "    if (!mxIsFinite(t[0]))",
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:t", "t must be finite.");',
+             "    for (j = 0; j < 6; j++) {",
+             "        if (!mxIsFinite(eta[j]))",
+             f'            mexErrMsgIdAndTxt("rbk:{fn}:eta", "eta must be finite.");',
+             "        if (!mxIsFinite(nu[j]))",
+             f'            mexErrMsgIdAndTxt("rbk:{fn}:nu", "nu must be finite.");',
+             "    }",
+             f"    if ({fn}(t[0], eta, nu, st, {call_outs}) != 0)",
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:{state}", "{rule}.");',
+             "    for (j = 0; j < (nlhs > 1 ? nlhs : 1); j++) {",
+             f"        static const mwSize rows[{n}] = {{{', '.join(str(r) for _, r, _ in outs)}}};",
+             f"        const double *src[{n}];",
+             *[f"        src[{j}] = {'' if rows > 1 else '&'}out_{o};" for j, (o, rows, _) in enumerate(outs)],
+             "        plhs[j] = mxCreateDoubleMatrix(rows[j], 1, mxREAL);",
+             "        memcpy(mxGetPr(plhs[j]), src[j], rows[j] * sizeof(double));",
+             "    }", "}", ""]  # fmt: skip
+    names = ", ".join(o.upper() for o, _, _ in outs)
+    head = f"[{names}]" if n > 1 else names
+    text = [f"%{head} = {fn.upper()}(T, ETA, NU, {state.upper()}) (the vessel file's {'sea' if state == 'sea' else 'wind'}):",
+            "%   at time T (s), position and Euler angles ETA (6x1) and velocity NU (6x1, {b}).",
+            f"%   {state.upper()} (2x1): {what}; left out, the vessel file's.",
+            *[f"%   out {o.upper()} ({rows}x1): {d}" for o, rows, d in outs],
+            "%", "%   Arguments are checked (size, real, full double); errors have the",
+            f"%   identifier rbk:{fn}:<argument>. {generated_by(command)}", ""]  # fmt: skip
+    return "\n".join(lines), "\n".join(text)
 
 
 def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     """The files of ``rbk-sym mex``, by their path under the output folder."""
     funcs = mex_functions(vessel, P)
-    files = {**_core(funcs, P, command), "build.m": _build_m(funcs, P, command)}
+    files = _core(funcs, P, command)
+    built = []
     for f in funcs:
         if f.name == "m2c3":
             continue
         base = f"{f.folder}/{f.name}" if f.folder else f.name
         files[f"{base}.c"] = _gateway(f, P, command)
         files[f"{base}.m"] = _help(f, command)
+        built.append(base)
+    sea = sea_files(vessel, P, command)
+    for rel, text in sea.items():
+        files[rel.rpartition("/")[2]] = text
+    for kind, present in (("wave_loads", vessel.sea), ("wind_loads", vessel.wind)):
+        if present is not None:
+            files[f"{P}_{kind}.c"], files[f"{P}_{kind}.m"] = _sea_gateway(kind, P, command)
+            built.append(f"{P}_{kind}")
+    files["build.m"] = _build_m(built, P, command, bool(sea))
     return files

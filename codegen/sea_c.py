@@ -7,8 +7,11 @@ at those frequencies, by heading, are static arrays; each call interpolates the 
     tau_i += A (Re H_i cos(w_e t + eps) - Im H_i sin(w_e t + eps))
 
 which is ``|H_i| A cos(w_e t + arg H_i + eps)`` of ``waveForceRAO.m`` without its square root
-and arctangent: one ``sin`` and one ``cos`` a component. The wind is
-:meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX (:mod:`rbk_sym.codegen.sx_kernel`).
+and arctangent: one ``sin`` and one ``cos`` a component (the sums at the two tabulated
+headings are blended once a direction, which is the same linear interpolation). The sea state
+``[Hs, beta_wave]`` and the mean wind ``[speed, direction]`` are arguments, the vessel file's
+as macros. The wind is :meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX
+(:mod:`rbk_sym.codegen.sx_kernel`).
 Written by ``rbk-sym generate`` for a vessel with
 ``[waves]`` or ``[wind]``, as ``include/<prefix>_sea.h`` and ``src/<prefix>_sea.c``.
 """
@@ -36,6 +39,11 @@ def _array(name: str, a: np.ndarray) -> str:
     return f"static const double {name}[{len(vals)}] = {{\n    " + ",\n    ".join(rows) + "\n};\n"
 
 
+def _segments(re: np.ndarray, im: np.ndarray) -> np.ndarray:
+    """[segment][frequency][24]: ``re``, ``im`` [heading][frequency][DOF] at both ends."""
+    return np.concatenate([re[:-1], re[1:], -im[:-1], -im[1:]], axis=2)
+
+
 def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
     st = sea.rao_state
     h = np.asarray(sea.hydro.headings, dtype=float)
@@ -44,18 +52,25 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
     arrays = "".join([
         _array("OMEGA", sea.Omega), _array("MU", sea.mu), _array("AMP", sea.Amp),
         _array("PHASE", sea.phases), _array("HEADING", h),
-        # [heading][frequency][Re of the 6 DOFs, Im of the 6 DOFs]: one contiguous row a term
-        _array("RAO", np.concatenate([st.re.transpose(2, 1, 0), st.im.transpose(2, 1, 0)], axis=2)),
+        # [heading segment][frequency][Re at its 2 ends, -Im at its 2 ends] (24 = 4 x 6 DOFs):
+        # one contiguous row a component, so the 12 sums of a direction are one axpy
+        _array("RAO", _segments(st.re.transpose(2, 1, 0), st.im.transpose(2, 1, 0))),
         _array("DRIFT", drift),
     ])  # fmt: skip
-    decl = (f"/* 1st-order wave loads tau_wave1 and mean drift tau_drift ({{b}}) and the wave\n"
+    decl = (f"/* The sea of the vessel file: waves going {math.degrees(sea.beta_wave):g} deg in {{n}}, "
+            f"Hs = {sea.Hs:g} m. */\n"
+            f"#define {P.upper()}_WAVES_HS {float_literal(sea.Hs)}\n"
+            f"#define {P.upper()}_WAVES_DIRECTION {float_literal(sea.beta_wave)}\n\n"
+            f"/* 1st-order wave loads tau_wave1 and mean drift tau_drift ({{b}}) and the wave\n"
             f" * elevation zeta (m) at the CO at time t (s): MSS waveForceRAO.m's sea of {nf}\n"
-            f" * frequencies and {nd} directions, waves going {math.degrees(sea.beta_wave):g} deg "
-            "in {n}. */\n"
+            f" * frequencies and {nd} directions. sea = [Hs (m), beta_wave (rad, where the waves\n"
+            f" * go in {{n}})]: the components scale by Hs / {P.upper()}_WAVES_HS, the drift by its\n"
+            " * square. Returns 1 (loads 0) if t, psi or sea is not finite or Hs < 0. */\n"
             f"int {P}_wave_loads(double t, const double eta[6], const double nu[6], "
-            "double tau_wave1[6], double tau_drift[6], double *zeta);\n")  # fmt: skip
+            "const double sea[2],\n"
+            "    double tau_wave1[6], double tau_drift[6], double *zeta);\n")  # fmt: skip
     code = f"""enum {{ NF = {nf}, ND = {nd}, NH = {nh} }};
-static const double BETA_WAVE = {float_literal(sea.beta_wave)}, G = {float_literal(sea.hydro.g)};
+static const double HS = {float_literal(sea.Hs)}, G = {float_literal(sea.hydro.g)};
 static const double U_ENCOUNTER = {float_literal(sea.U)};
 {arrays}
 /* Heading a in [0, 2 pi) and the HEADING segment k (the last two beyond the last), weight s. */
@@ -67,32 +82,41 @@ static int segment(double b, double *s) {{
     return k;
 }}
 
-int {P}_wave_loads(double t, const double eta[6], const double nu[6], double tau_wave1[6],
-                   double tau_drift[6], double *zeta) {{
+int {P}_wave_loads(double t, const double eta[6], const double nu[6], const double sea[2],
+                   double tau_wave1[6], double tau_drift[6], double *zeta) {{
     int i, j, k, d, m;
-    double s, b;
+    double s, b, gain;
     for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
     *zeta = 0.0;
     (void)nu;
-    if (!isfinite(t) || !isfinite(eta[5])) return 1;
+    if (!isfinite(t) || !isfinite(eta[5]) || !isfinite(sea[0]) || !isfinite(sea[1]) || sea[0] < 0.0)
+        return 1;
+    gain = sea[0] / HS;
     for (k = 0; k < ND; k++) {{
-        double doppler;
-        b = wrap(BETA_WAVE - eta[5] + MU[k]);
+        /* the sums at the two ends of the heading segment, blended once: linear in the heading */
+        double doppler, z = 0.0, cs[2 * NF], sum[12] = {{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}};
+        const double *row;
+        b = wrap(sea[1] - eta[5] + MU[k]);
         m = segment(b, &s);
         doppler = U_ENCOUNTER * cos(b) / G;  /* w_e = |w - w^2 U cos(beta) / g|, U fixed */
-        for (j = 0; j < NF; j++) {{
+        for (j = 0; j < NF; j++) {{  /* the trigonometry first: no call among the sums */
             const double w = OMEGA[j], A = AMP[j * ND + k];
             const double x = fabs(w - w * w * doppler) * t + PHASE[j * ND + k];
-            const double *h0 = &RAO[(m * NF + j) * 12], *h1 = h0 + NF * 12;
-            const double ac = A * cos(x), as = A * sin(x);
-            *zeta += ac;
-            for (d = 0; d < 6; d++)  /* Re and Im of the RAO, linear in the heading */
-                tau_wave1[d] += ac * (h0[d] + s * (h1[d] - h0[d])) - as * (h0[6 + d] + s * (h1[6 + d] - h0[6 + d]));
+            cs[2 * j] = A * cos(x);
+            cs[2 * j + 1] = A * sin(x);
+            z += cs[2 * j];
         }}
+        *zeta += z;
+        row = &RAO[m * NF * 24];
+        for (j = 0; j < NF; j++, row += 24)
+            for (d = 0; d < 12; d++) sum[d] += cs[2 * j] * row[d] + cs[2 * j + 1] * row[12 + d];
+        for (d = 0; d < 6; d++) tau_wave1[d] += gain * (sum[d] + s * (sum[6 + d] - sum[d]));
     }}
-    b = wrap(BETA_WAVE - eta[5]);
+    *zeta *= gain;
+    b = wrap(sea[1] - eta[5]);
     m = segment(b, &s);
-    for (i = 0; i < 6; i++) tau_drift[i] = DRIFT[m * 6 + i] + s * (DRIFT[(m + 1) * 6 + i] - DRIFT[m * 6 + i]);
+    for (i = 0; i < 6; i++)
+        tau_drift[i] = gain * gain * (DRIFT[m * 6 + i] + s * (DRIFT[(m + 1) * 6 + i] - DRIFT[m * 6 + i]));
     return 0;
 }}
 """
@@ -101,21 +125,32 @@ int {P}_wave_loads(double t, const double eta[6], const double nu[6], double tau
 
 def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
     """The wind's C: :meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX."""
-    eta, nu = ca.SX.sym("eta", 6), ca.SX.sym("nu", 6)
-    f = ca.Function("wind", [eta, nu], [wind.loads(eta[5], nu[0], nu[1])])
-    kernel = sx_kernel(f, ["eta", "nu"], ["tau_wind"])
-    decl = (f"/* Blendermann's (1994) loads of a {wind.speed:g} m/s wind from "
-            f"{math.degrees(wind.direction):g} deg in {{n}}, relative to the vessel:\n"
-            " * tau_wind = [X, Y, 0, K, 0, N]. */\n"
-            f"int {P}_wind_loads(const double eta[6], const double nu[6], double tau_wind[6]);\n")  # fmt: skip
+    t, eta, nu, w = ca.SX.sym("t"), ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("wind", 2)
+    f = ca.Function("wind", [t, eta, nu, w], [wind.loads(t, eta[5], nu[0], nu[1], w[0], w[1])])
+    kernel = sx_kernel(f, ["t_now", "eta", "nu", "wind"], ["tau_wind"])
+    gusts = (f" plus {wind.gusts}'s gusts\n * ({len(wind.gust_f)} components drawn at the file's "
+             "speed, scaled by the speed over it)" if wind.gusts else "")  # fmt: skip
+    decl = (f"/* The wind of the vessel file: {wind.speed:g} m/s from "
+            f"{math.degrees(wind.direction):g} deg in {{n}}. */\n"
+            f"#define {P.upper()}_WIND_SPEED {float_literal(wind.speed)}\n"
+            f"#define {P.upper()}_WIND_DIRECTION {float_literal(wind.direction)}\n\n"
+            f"/* Blendermann's (1994) loads tau_wind = [X, Y, 0, K, 0, N] ({{b}}) at time t (s) of the\n"
+            f" * wind relative to the vessel: wind = [mean speed (m/s), direction (rad, where it\n"
+            f" * comes from in {{n}})]{gusts}. Returns 1 (loads 0) if an argument it reads\n"
+            " * is not finite or the speed < 0. */\n"
+            f"int {P}_wind_loads(double t, const double eta[6], const double nu[6], "
+            "const double wind[2],\n    double tau_wind[6]);\n")  # fmt: skip
     body = "\n".join(f"    {ln}" for ln in kernel.lines)
-    code = f"""int {P}_wind_loads(const double eta[6], const double nu[6], double tau_wind[6]) {{
+    code = f"""int {P}_wind_loads(double t, const double eta[6], const double nu[6], const double wind[2],
+                   double tau_wind[6]) {{
     int d;
-    if (!isfinite(eta[5]) || !isfinite(nu[0]) || !isfinite(nu[1])) {{
+    if (!isfinite(t) || !isfinite(eta[5]) || !isfinite(nu[0]) || !isfinite(nu[1]) ||
+        !isfinite(wind[0]) || !isfinite(wind[1]) || wind[0] < 0.0) {{
         for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
         return 1;
     }}
     {{
+        const double t_now[1] = {{t}};
 {body}
     }}
     return 0;

@@ -18,6 +18,7 @@ FIGURES: dict[str, list[str]] = {
                              "--tau", "120", "0", "0", "0", "0", "8", "--T", "40"],
     "nmpc_supply.png": ["nmpc", "--vessel", "supply"],
     "nmpc_rti.png": ["nmpc", "--steps", "100"],
+    "nmpc_dp_seastate.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_seastate"],
 }  # fmt: skip
 
 

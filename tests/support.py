@@ -42,3 +42,52 @@ def readme_section(marker: str) -> str:
     m = re.search(rf"<!-- {marker} -->\n(.*?)\n<!-- /{marker} -->", readme, re.S)
     assert m, f"README.md: no <!-- {marker} --> section"
     return m.group(1)
+
+
+#: A sea state and a wind for MSS's supply vessel (its hydro data), as a vessel file's sections:
+#: JONSWAP Hs = 2.5 m, w0 = 0.7 rad/s going 150 deg; Blendermann's offshore supply vessel.
+WAVES = """
+[waves]
+hydro = "supply"
+spectrum = "JONSWAP"
+Hs = 2.5
+w0 = 0.7
+gamma = 3.3
+direction_deg = 150.0
+frequencies = 40
+"""
+WIND = """
+[wind]
+speed = 10.0
+direction_deg = 200.0
+vessel_type = 11
+AFw = 160.7
+ALw = 434.8
+sH = 5.1
+sL = 1.48
+Loa = 55.0
+"""
+#: Spread over 3 directions, NORSOK's gusts: every loop of the sea's and the wind's C run
+AT_SEA = WAVES + "directions = 3\n" + WIND + 'gusts = "NORSOK"\ngust_frequencies = 30\n'
+
+
+def supply_at_sea(path: Path, extra: str = "") -> Path:
+    """The shipped supply vessel with :data:`AT_SEA` (and ``extra`` sections) at ``path``."""
+    text = resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text()
+    path.write_text(text + extra + AT_SEA)
+    return path
+
+
+def sanitizer_runtimes() -> list[str]:
+    """gcc's ASan and UBSan runtimes, for LD_PRELOAD (a skip without them)."""
+    import shutil
+    import subprocess
+
+    import pytest
+
+    cc = shutil.which("gcc") or "gcc"
+    libs = [subprocess.run([cc, f"-print-file-name={n}"], capture_output=True, text=True,
+                           check=True).stdout.strip() for n in ("libasan.so", "libubsan.so")]  # fmt: skip
+    if not all(Path(p).is_absolute() for p in libs):
+        pytest.skip("no sanitizer runtimes for this gcc")
+    return libs

@@ -3,7 +3,8 @@
 Write an FMI 2.0 or 3.0 FMU of the vessel's 6-DOF model: Model Exchange and Co-Simulation (RK4
 with substeps of the parameter rk4_step), its C sources and a binary for this platform (built
 with the system's C compiler). Inputs: the actuators' commands, or tau; parameters: the current
-and the initial state; outputs: eta, nu and nu_dot.
+(the vessel file's sea state and wind, if it has them) and the initial state; outputs: eta, nu
+and nu_dot (and the sea's and wind's loads and the wave elevation).
 """
 
 from __future__ import annotations
@@ -47,8 +48,8 @@ def _compile(files: dict[str, str], ident: str) -> bytes:
             if name.startswith("sources/"):
                 (src / name.removeprefix("sources/")).write_text(text)
         lib = src / f"{ident}.so"
-        cmd = [cc, *CFLAGS, f"-I{src}", str(src / f"{ident}.c"), str(src / f"{ident}_model.c"),
-               "-o", str(lib), "-lm"]  # fmt: skip
+        sources = sorted(str(src / Path(n).name) for n in files if n.endswith(".c"))
+        cmd = [cc, *CFLAGS, f"-I{src}", *sources, "-o", str(lib), "-lm"]
         env = {**os.environ, "TMPDIR": str(src)}  # the compiler's temporaries go with ours
         r = subprocess.run(cmd, capture_output=True, text=True, check=False, env=env)
         if r.returncode != 0:

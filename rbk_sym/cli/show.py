@@ -76,6 +76,70 @@ def show_data(
     }
 
 
+def environment_data(
+    vessel: Vessel, t: float, eta: Sequence[float], nu: Sequence[float]
+) -> dict[str, Any]:
+    """The vessel file's sea and wind and their loads (N, N m in {b}) at time ``t`` (s) and the state.
+
+    Empty without ``[waves]`` or ``[wind]``. The loads are :func:`~rbk_sym.marine.sea.environment_loads`'s
+    (the simulation's); ``Hs_components`` is ``4 sqrt(sum A^2 / 2)`` of the drawn components.
+    """
+    import math
+
+    import casadi as ca
+
+    from rbk_sym.marine.sea import environment_loads
+    from rbk_sym.names import ETA_NAMES
+
+    sea, wind = vessel.sea, vessel.wind
+    if sea is None and wind is None:
+        return {}
+    names = (*ETA_NAMES, *NU_NAMES)
+    w1, drift, wi, zeta = (np.asarray(ca.DM(a), dtype=float).ravel() for a in environment_loads(
+        names, float(t), ca.DM(np.r_[eta, nu]), sea, wind))  # fmt: skip
+    out: dict[str, Any] = {"t": float(t)}
+    if sea is not None:
+        out["waves"] = {
+            "hydro": sea.hydro.name, "spectrum": sea.spectrum, "parameters": list(sea.parameters),
+            "direction_deg": math.degrees(sea.beta_wave), "frequencies": int(sea.Omega.size),
+            "directions": int(sea.mu.size), "speed": sea.U,
+            "Hs_components": 4 * math.sqrt(float(np.sum(sea.Amp**2)) / 2),
+            "tau_wave1": _clean(w1), "tau_drift": _clean(drift), "zeta": float(zeta[0]),
+        }  # fmt: skip
+    if wind is not None:
+        gusts = np.asarray(wind.gust_A, dtype=float)
+        out["wind"] = {
+            "speed": wind.speed, "direction_deg": math.degrees(wind.direction),
+            "vessel_type": wind.vessel_no, "gusts": wind.gusts or None,
+            "gust_std": math.sqrt(float(np.sum(gusts**2)) / 2),
+            "speed_now": wind.speed + float(wind.gust(np.array([float(t)]))[0]),
+            "tau_wind": _clean(wi),
+        }  # fmt: skip
+    return out
+
+
+def environment_text(env: dict[str, Any]) -> list[str]:
+    """The lines of :func:`environment_data` (none without a sea or a wind)."""
+    if not env:
+        return []
+    out = [f"% The sea and the wind at t = {env['t']:g} s (loads in {{b}}, N and N m)"]
+    if "waves" in env:
+        w = env["waves"]
+        par = ", ".join(f"{x:g}" for x in w["parameters"])
+        out += [f"waves: {w['spectrum']} [{par}] on {w['hydro']}'s RAOs, going "
+                f"{w['direction_deg']:g} deg, {w['frequencies']} x {w['directions']} components "
+                f"(their Hs {w['Hs_components']:.3g} m), encounter speed {w['speed']:g} m/s",
+                format_matrix("tau_wave1", w["tau_wave1"]), format_matrix("tau_drift", w["tau_drift"]),
+                f"zeta = {w['zeta']:.6g} m"]  # fmt: skip
+    if "wind" in env:
+        w = env["wind"]
+        gust = f", {w['gusts']} gusts (std {w['gust_std']:.3g} m/s)" if w["gusts"] else ""
+        out += [f"wind: {w['speed']:g} m/s from {w['direction_deg']:g} deg{gust}, now "
+                f"{w['speed_now']:.4g} m/s; Blendermann type {w['vessel_type']}",
+                format_matrix("tau_wind", w["tau_wind"])]  # fmt: skip
+    return [*out, ""]
+
+
 def _fmt(x: float, integral: bool) -> str:
     if integral:
         return str(round(x))
@@ -106,6 +170,7 @@ def show_text(data: dict[str, Any]) -> str:
     ]
     for q in select("show"):
         out += [f"% {q.title}", format_matrix(q.name, data[q.name]), ""]
+    out += environment_text(data.get("environment", {}))
     return "\n".join(out)
 
 
@@ -131,6 +196,8 @@ def add_arguments(s: argparse.ArgumentParser) -> None:
         "position (m) and zyx Euler angles (rad) in {n} (default 0)",
     )
     six(s, "--tau", TAU_NAMES, [0.0] * 6, "generalized force in {b}, N and N m (default 0)")
+    s.add_argument("--t", type=finite, default=0.0, metavar="SECONDS",
+                   help="time of the sea's and wind's loads, s (with [waves] or [wind]; default 0)")  # fmt: skip
     inputs_option(s)
     s.add_argument(
         "--mass-budget", action="store_true",
@@ -153,6 +220,9 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
     u = None if args.u is None else actuator_inputs(vessel, args.u, args.u_kind, "show").tolist()
     data = show_data(vessel, args.nu, args.U, args.eta, args.tau, u)
+    env = environment_data(vessel, args.t, args.eta, args.nu)
+    if env:
+        data["environment"] = env
     bad = [k for k, v in data.items()
            if not isinstance(v, str | dict) and not np.all(np.isfinite(v))]  # fmt: skip
     if bad:

@@ -138,7 +138,8 @@ def run(args: argparse.Namespace) -> int:
     if args.csv:
         write_csv(args.csv, traj)
     if args.plot:
-        write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s")
+        write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s",
+                   vessel.sea, vessel.wind)  # fmt: skip
     if args.json:
         print(json_dumps(info))
         return 0

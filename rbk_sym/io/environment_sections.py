@@ -25,6 +25,10 @@
     sH = 5.1                      # m, horizontal distance of ALw's centroid from midships
     sL = 1.48                     # m, its height above the waterline
     Loa = 55.0                    # m, length overall
+    gusts = "NORSOK"              # gusts from a spectrum: Harris or NORSOK (none if absent)
+    gust_frequencies = 100        # components, in bins of equal ratio from 0.001 to 1 Hz
+    gust_seed = 1                 # the draw of their phases
+    height = 10.0                 # m, NORSOK's height above the sea
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from typing import Any
 from rbk_sym.io.hydro import load_hydro
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.wind import GUST_SPECTRA, gust_components
 from rbk_sym.validation import check_table
 
 __all__ = ["parse_waves", "parse_wind"]
@@ -88,8 +93,28 @@ def parse_wind(t: Any) -> Wind:
     """``[wind]`` as a :class:`~rbk_sym.marine.sea.Wind`."""
     s = SCHEMA["wind"]
     check_table(t, "wind", s.allowed(), required=s.required())
+    speed = float(t["speed"])
+    gusts = t.get("gusts", "")
+    extra = ("gust_frequencies", "gust_seed", "height")
+    if not gusts and any(k in t for k in extra):
+        raise ValueError(f"wind.gusts: needed with {', '.join(k for k in extra if k in t)}")
+    comps: tuple[tuple[float, ...], ...] = ((), (), ())
+    if gusts:
+        if gusts not in GUST_SPECTRA:
+            raise ValueError(
+                f"wind.gusts: must be one of {', '.join(GUST_SPECTRA)} (got {gusts!r})"
+            )
+        if speed <= 0:
+            raise ValueError("wind.speed: gusts need a mean wind > 0 m/s")
+        if gusts == "Harris" and "height" in t:
+            raise ValueError("wind.height: NORSOK's only (Harris's spectrum is at 10 m)")
+        f, A, ph = gust_components(
+            gusts, speed, frequencies=_int(t, "gust_frequencies", "wind", 100),
+            z=float(t.get("height", 10.0)), seed=_int(t, "gust_seed", "wind", 1),
+        )  # fmt: skip
+        comps = tuple(tuple(map(float, a)) for a in (f, A, ph))
+    AFw, ALw, sH, sL, Loa = (float(t[k]) for k in ("AFw", "ALw", "sH", "sL", "Loa"))
     return Wind(
-        float(t["speed"]), math.radians(float(t["direction_deg"])),
-        _int(t, "vessel_type", "wind", 0),
-        *(float(t[k]) for k in ("AFw", "ALw", "sH", "sL", "Loa")),
+        speed, math.radians(float(t["direction_deg"])), _int(t, "vessel_type", "wind", 0),
+        AFw, ALw, sH, sL, Loa, comps[0], comps[1], comps[2], str(gusts),
     )  # fmt: skip

@@ -9,8 +9,10 @@ import numpy as np
 
 from rbk_sym.io.atomic import write_files_atomically
 from rbk_sym.io.plotting import finish, pyplot
+from rbk_sym.io.sea_plot import LOAD_COLUMNS, sea_row
 from rbk_sym.marine.craft import MarineCraft, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
+from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.simulate import Trajectory, energies
 from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -66,10 +68,6 @@ def summary(craft: MarineCraft, traj: Trajectory, tau: np.ndarray) -> dict[str, 
     }
 
 
-#: The environment's columns of the CSV: (name of the load, column prefix).
-LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
-
-
 def write_csv(path: str | Path, traj: Trajectory) -> None:
     """Columns ``t, x, y, z, phi, theta, psi, u, v, w, p, q, r`` (s, m, rad, m/s, rad/s).
 
@@ -93,24 +91,14 @@ def write_csv(path: str | Path, traj: Trajectory) -> None:
     write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
 
 
-def _plot_loads(ax: Any, t: np.ndarray, loads: dict[str, np.ndarray]) -> None:
-    ax[0].plot(t, loads["zeta"])
-    ax[0].set(xlabel="t (s)", ylabel="m", title="wave elevation at the CO")
-    for (key, prefix), style in zip(LOAD_COLUMNS, ("-", "--", ":"), strict=True):
-        for j, n in ((0, "X"), (1, "Y")):
-            ax[1].plot(t, loads[key][:, j] / 1e3, style, label=f"{prefix} {n}")
-        ax[2].plot(t, loads[key][:, 5] / 1e3, style, label=f"{prefix} N")
-    ax[1].set(xlabel="t (s)", ylabel="kN", title="loads in {b}: X, Y")
-    ax[2].set(xlabel="t (s)", ylabel="kN m", title="loads in {b}: N")
-    ax[1].legend(fontsize="small")
-    ax[2].legend(fontsize="small")
-
-
-def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: str) -> None:
+def write_plot(
+    path: str | Path, craft: MarineCraft, traj: Trajectory, title: str,
+    sea: Sea | None = None, wind: Wind | None = None,
+) -> None:  # fmt: skip
     """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG.
 
-    With a sea or a wind, a third row: the wave elevation at the CO, the horizontal loads and
-    the yaw moment (1st-order waves, mean drift, wind).
+    With a sea or a wind, a third row (:func:`~rbk_sym.io.sea_plot.sea_row`): the spectrum,
+    the wave elevation at the CO, the horizontal loads and the yaw moment.
     """
     plt = pyplot()
     eta, nu = eta_nu(traj)
@@ -119,7 +107,8 @@ def write_plot(path: str | Path, craft: MarineCraft, traj: Trajectory, title: st
     rows = 2 if traj.loads is None else 3
     fig, ax = plt.subplots(rows, 3, figsize=(13, 3.5 * rows), constrained_layout=True)
     if traj.loads is not None:
-        _plot_loads(ax[2], t, traj.loads)
+        sea_row(fig, ax[2], t, traj.loads, sea, wind)
+        ax = ax[:2]
     ax[0, 0].plot(eta[:, 1], eta[:, 0])
     ax[0, 0].plot(eta[0, 1], eta[0, 0], "o", label="start")
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="track in {n}")

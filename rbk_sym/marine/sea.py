@@ -6,7 +6,8 @@ relative heading with CasADi's ``interpolant``) and the mean drift of ``driftfrc
 CasADi expressions of ``t`` and ``psi`` (the encounter frequency at the sea's fixed speed
 ``U``, as waveForceRAO.m takes it) so an integrator sees them continuously in time.
 :class:`Wind`: Blendermann's (1994) loads of the wind relative to the vessel
-(:func:`~rbk_sym.marine.wind.blendermann94`'s formulas). Loads in {b}, N and N m.
+(:func:`~rbk_sym.marine.wind.blendermann94`'s formulas), the mean wind plus gusts drawn from
+Harris's or NORSOK's spectrum. Loads in {b}, N and N m.
 """
 
 from __future__ import annotations
@@ -56,6 +57,12 @@ class Sea:
     #: waveForceRAO.m takes it. With the state's ``u`` in its place ``w_e t`` would feed the
     #: speed back into the phase, growing with t (the phase should be ``int w_e dt``).
     U: float = 0.0
+    #: The significant wave height (m) of the spectrum the components were drawn from; a
+    #: generated simulator's ``Hs`` scales them by ``Hs / Hs`` (the drift by its square).
+    Hs: float = 1.0
+    #: The spectrum's name and parameters (``[Hs, w0]``, JONSWAP's ``[Hs, w0, gamma]``)
+    spectrum: str = ""
+    parameters: tuple[float, ...] = ()
 
     @classmethod
     def from_spectrum(
@@ -74,7 +81,8 @@ class Sea:
             spectrum, parameters, frequencies, w_max, directions > 1, max(directions, 2), rng
         )
         return cls(hydro, Omega.ravel(), mu.ravel(), Amp, mss_phases(frequencies, mu.size),
-                   float(beta_wave), S.ravel(), w_max / frequencies, drift, float(U))  # fmt: skip
+                   float(beta_wave), S.ravel(), w_max / frequencies, drift, float(U),
+                   float(parameters[0]), spectrum, tuple(map(float, parameters)))  # fmt: skip
 
     @cached_property
     def rao_state(self) -> WaveForceState:
@@ -104,12 +112,19 @@ class Sea:
         )
         return rao, drift
 
-    def loads(self, t: Any, psi: Any, U: Any) -> tuple[Any, Any, Any]:
+    def loads(
+        self, t: Any, psi: Any, U: Any, Hs: Any = None, beta_wave: Any = None
+    ) -> tuple[Any, Any, Any]:
         """``(tau_wave1, tau_drift, zeta)`` as CasADi SX of time, heading and encounter speed.
 
         :func:`environment_loads` passes the sea's own fixed ``U``; any expression may be
-        given (``waveForceRAO``'s ``U`` argument).
+        given (``waveForceRAO``'s ``U`` argument). ``Hs`` (m) and ``beta_wave`` (rad), when
+        given, replace the sea's: the components scale by ``Hs / self.Hs`` and the drift by
+        its square, which is the spectrum at that ``Hs`` for the Modified PM and JONSWAP forms
+        at a fixed peak frequency (Torsethaugen's shape changes with Hs: it is the file's, scaled).
         """
+        gain = 1.0 if Hs is None else Hs / self.Hs
+        beta_wave = self.beta_wave if beta_wave is None else beta_wave
         rao, drift = self._tables
         nf, nd = self.Omega.size, self.mu.size
         g = self.hydro.g
@@ -117,10 +132,10 @@ class Sea:
         zeta = ca.SX(0)
         W = self.Omega
         for k in range(nd):
-            beta = _wrap(self.beta_wave - psi + self.mu[k])
+            beta = _wrap(beta_wave - psi + self.mu[k])
             w_e = ca.fabs(W - (W**2 / g) * U * ca.cos(beta))
             arg = w_e * t + self.phases[:, k]
-            A = self.Amp[:, k]
+            A = gain * self.Amp[:, k]
             zeta += ca.dot(A, ca.cos(arg))
             H = ca.reshape(rao(beta), nf, 12)  # frequency x (6 Re, 6 Im)
             for d in range(6):
@@ -128,7 +143,7 @@ class Sea:
                 tau[d] += ca.dot(ca.sqrt(re**2 + im**2) * A, ca.cos(arg + ca.atan2(im, re)))
         tau_drift = ca.SX.zeros(6)
         if drift is not None:
-            tau_drift = drift(_wrap(self.beta_wave - psi))
+            tau_drift = gain**2 * drift(_wrap(beta_wave - psi))
         return tau, tau_drift, zeta
 
 
@@ -148,9 +163,32 @@ class Wind:
     sH: float
     sL: float
     Loa: float
+    #: Gusts along the mean direction, ``sum A cos(2 pi f t + phase)`` (m/s): the components
+    #: of :func:`~rbk_sym.marine.wind.gust_components`; empty: the mean wind alone.
+    gust_f: tuple[float, ...] = ()
+    gust_A: tuple[float, ...] = ()
+    gust_phase: tuple[float, ...] = ()
+    #: The gusts' spectrum (``Harris`` or ``NORSOK``), for the record; "" without gusts.
+    gusts: str = ""
 
-    def loads(self, psi: Any, u: Any, v: Any) -> Any:
-        """``tau_wind = [X, Y, 0, K, 0, N]`` (SX) of heading and body velocity (Fossen Ch. 10.1).
+    def gust(self, t: Any) -> Any:
+        """The gust speed ``V_g(t)`` (m/s, SX or float) added to the mean wind."""
+        if not self.gust_f:
+            return 0.0 * t
+        f, A, ph = (np.asarray(a, dtype=float) for a in (self.gust_f, self.gust_A, self.gust_phase))
+        if isinstance(t, (ca.SX, ca.MX)):
+            return ca.dot(ca.DM(A), ca.cos(2 * math.pi * ca.DM(f) * t + ca.DM(ph)))
+        return np.cos(2 * math.pi * np.multiply.outer(np.asarray(t, dtype=float), f) + ph) @ A
+
+    def loads(
+        self, t: Any, psi: Any, u: Any, v: Any, speed: Any = None, direction: Any = None
+    ) -> Any:
+        """``tau_wind = [X, Y, 0, K, 0, N]`` (SX) at time ``t``, heading and body velocity.
+
+        Fossen (2021), Ch. 10.1. ``speed`` and ``direction``, when given, replace the mean
+        wind's (a generated simulator's parameters); the gusts, drawn at ``self.speed``, scale
+        by ``speed / self.speed`` (a constant turbulence intensity: an approximation of their
+        spectrum at the new speed, exact at ``self.speed``).
 
         X, Y and N as :func:`~rbk_sym.marine.wind.blendermann94`; K = q CK A_Lw H_m with the
         mean height ``H_m = A_Lw / Loa`` (Blendermann's heeling moment, which MSS computes as
@@ -158,9 +196,14 @@ class Wind:
         ``v_rw = v - V sin(beta - psi)`` with ``beta = direction + pi`` (where the wind goes),
         and ``gamma_rw = -atan2(v_rw, u_rw)``.
         """
-        going = self.direction + math.pi
-        u_rw = u - self.speed * ca.cos(going - psi)
-        v_rw = v - self.speed * ca.sin(going - psi)
+        gust = self.gust(t)
+        if speed is None:
+            V = self.speed + gust
+        else:  # the gusts' standard deviation in proportion (a constant turbulence intensity)
+            V = speed + (speed / self.speed if self.speed > 0 else 0.0) * gust
+        going = (self.direction if direction is None else direction) + math.pi
+        u_rw = u - V * ca.cos(going - psi)
+        v_rw = v - V * ca.sin(going - psi)
         g = -ca.atan2(v_rw, u_rw)
         V2 = u_rw**2 + v_rw**2
         CX, CY, CK, CN = blendermann_coefficients(
@@ -189,4 +232,4 @@ def environment_loads(
     u, v = at["u"], at.get("v", 0)
     zero = ca.SX.zeros(6)
     w1, drift, zeta = sea.loads(t, psi, sea.U) if sea is not None else (zero, zero, ca.SX(0))
-    return [w1, drift, wind.loads(psi, u, v) if wind is not None else zero, zeta]
+    return [w1, drift, wind.loads(t, psi, u, v) if wind is not None else zero, zeta]

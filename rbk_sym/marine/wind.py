@@ -17,10 +17,14 @@ from rbk_sym.backend import Backend, Expr, backend_for
 
 __all__ = [
     "BLENDERMANN_VESSELS",
+    "GUST_SPECTRA",
     "RHO_AIR",
     "blendermann94",
     "blendermann_coefficients",
+    "gust_components",
+    "harris_spectrum",
     "isherwood72",
+    "norsok_spectrum",
 ]
 
 RHO_AIR = 1.224  # kg/m^3, air at 20 C (MSS)
@@ -229,3 +233,57 @@ def blendermann94(
     q = 0.5 * RHO_AIR * v["V_r"] ** 2
     tau = np.array([q * CX * v["AFw"], q * CY * v["ALw"], q * CN * v["ALw"] * v["Loa"]])
     return tau, CX, CY, CK, CN
+
+
+#: Harris's (1971) surface drag coefficient and length scale (m), as in Fossen (2021, Ch. 10.1).
+KAPPA_HARRIS, L_HARRIS = 0.0026, 1800.0
+
+
+def harris_spectrum(f: Any, V10: float, kappa: float = KAPPA_HARRIS, L: float = L_HARRIS) -> Any:
+    """Harris's (1971) gust spectrum ``S(f) = 4 kappa L V10 / (2 + (L f / V10)^2)^(5/6)``.
+
+    ``f`` (Hz, an array or any backend's scalar), ``V10`` (m/s) the mean wind 10 m above the
+    sea; ``S`` in (m/s)^2 / Hz, its integral over f the gusts' variance (Fossen 2021, Ch. 10.1).
+    """
+    return 4 * kappa * L * V10 / (2 + (L * f / V10) ** 2) ** (5 / 6)
+
+
+def norsok_spectrum(f: Any, U0: float, z: float = 10.0) -> Any:
+    """The NORSOK N-003 (Froya) gust spectrum at height ``z`` (m) of the 1-hour mean ``U0`` (m/s).
+
+    ``S(f) = 320 (U0/10)^2 (z/10)^0.45 / (1 + f~^n)^(5/(3n))``, ``f~ = 172 f (z/10)^(2/3)
+    (U0/10)^(-0.75)``, ``n = 0.468``; ``f`` in Hz, ``S`` in (m/s)^2 / Hz (Fossen 2021, Ch. 10.1).
+    """
+    n = 0.468
+    ft = 172 * f * (z / 10) ** (2 / 3) * (U0 / 10) ** -0.75
+    return 320 * (U0 / 10) ** 2 * (z / 10) ** 0.45 / (1 + ft**n) ** (5 / (3 * n))
+
+
+#: The gust spectra of a ``[wind]`` section by name.
+GUST_SPECTRA = ("Harris", "NORSOK")
+
+
+def gust_components(
+    spectrum: str, V: float, *, frequencies: int = 100, f_min: float = 1e-3, f_max: float = 1.0,
+    z: float = 10.0, seed: int = 1,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """``(f, A, phase)``: the gusts ``V_g(t) = sum_k A_k cos(2 pi f_k t + phase_k)`` (m/s).
+
+    ``spectrum`` one of :data:`GUST_SPECTRA` at the mean wind ``V`` (m/s; NORSOK at height
+    ``z``). The band ``[f_min, f_max]`` (Hz) is cut in ``frequencies`` bins of equal ratio (so
+    the sum does not repeat after ``1 / df``, as equal bins would), ``f_k`` each bin's
+    geometric centre, ``A_k = sqrt(2 S(f_k) df_k)`` so the gusts' variance is ``sum S df``;
+    the phases are uniform in [0, 2 pi), drawn by ``numpy.random.default_rng(seed)``.
+    """
+    if spectrum not in GUST_SPECTRA:
+        raise ValueError(f"gusts: must be one of {', '.join(GUST_SPECTRA)} (got {spectrum!r})")
+    if not (V > 0 and math.isfinite(V)):
+        raise ValueError(f"speed: gusts need a mean wind > 0 m/s (got {V!r})")
+    if not (0 < f_min < f_max and math.isfinite(f_max)) or frequencies < 1:
+        raise ValueError("gust_frequencies: at least one frequency in 0 < f_min < f_max")
+    edges = np.geomspace(f_min, f_max, frequencies + 1)
+    f = np.sqrt(edges[:-1] * edges[1:])
+    S = harris_spectrum(f, V) if spectrum == "Harris" else norsok_spectrum(f, V, z)
+    A = np.sqrt(2 * S * np.diff(edges))
+    phase = np.random.default_rng(seed).uniform(0, 2 * math.pi, frequencies)
+    return f, A, phase

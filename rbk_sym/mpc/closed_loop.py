@@ -87,6 +87,9 @@ class ClosedLoop:
     input_names: tuple[str, ...] = ()
     tolerance: dict[str, float] | None = None
     referenced: tuple[str, ...] | None = None
+    #: The sea and the wind the plant met (not the controller), if any
+    sea: Sea | None = None
+    wind: Wind | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -280,7 +283,7 @@ def run_scenario(
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
                       np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
                       tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance,
-                      scenario.referenced(ss, o.cost.Q, o.cost.P))  # fmt: skip
+                      scenario.referenced(ss, o.cost.Q, o.cost.P), sea, wind)  # fmt: skip
 
 
 def run_closed_loop(

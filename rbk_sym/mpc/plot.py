@@ -2,6 +2,8 @@
 
 Works for every model (3-, 4- or 6-DOF, tau or actuator inputs): states are found by name.
 Angles in degrees, the heading unwrapped (a turn through +-180 deg is drawn as one curve).
+Station keeping draws the 95% position footprint; at sea a third row shows the spectrum, the
+wave elevation and the loads the plant met (:func:`~rbk_sym.io.sea_plot.sea_row`).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from rbk_sym.io.plotting import finish, pyplot
+from rbk_sym.io.sea_plot import loads_along, sea_row
 from rbk_sym.mpc.closed_loop import ClosedLoop
 from rbk_sym.names import ETA_NAMES, NU_NAMES
 
@@ -26,11 +29,22 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     """
     plt = pyplot()
     t, X, U, Rf, n = run.t, run.X, run.U, run.reference, run.state_names
-    fig, ax = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
+    at_sea = run.sea is not None or run.wind is not None
+    fig, ax = plt.subplots(3 if at_sea else 2, 3, figsize=(13, 10.5 if at_sea else 7),
+                           constrained_layout=True)  # fmt: skip
+    if at_sea:
+        sea_row(fig, ax[2], t, loads_along(n, t, X, run.sea, run.wind), run.sea, run.wind)
+        ax = ax[:2]
     ix, iy = n.index("x"), n.index("y")
     ax[0, 0].plot(X[:, iy], X[:, ix], label="track")
     if run.is_referenced("x") or run.is_referenced("y"):
         ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
+    footprint = run.footprint()
+    held = np.ptp(Rf[len(t) // 2 :][:, [ix, iy]], axis=0).max() < 1e-9  # station keeping
+    if footprint is not None and held:  # about the position held in the run's second half
+        a = np.linspace(0, 2 * np.pi, 100)
+        ax[0, 0].plot(Rf[-1, iy] + footprint * np.sin(a), Rf[-1, ix] + footprint * np.cos(a),
+                      "--", lw=0.8, label=f"95% footprint {footprint:.2f} m")  # fmt: skip
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()

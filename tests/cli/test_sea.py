@@ -8,32 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support import WAVES, WIND
 
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import parse_vessel
 
 SUPPLY = resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text()
-WAVES = """
-[waves]
-hydro = "supply"
-spectrum = "JONSWAP"
-Hs = 2.5
-w0 = 0.7
-gamma = 3.3
-direction_deg = 150.0
-frequencies = 60
-"""
-WIND = """
-[wind]
-speed = 10.0
-direction_deg = 180.0
-vessel_type = 11
-AFw = 160.7
-ALw = 434.8
-sH = 5.1
-sL = 1.48
-Loa = 55.0
-"""
 
 
 def test_simulate_writes_the_loads_and_the_elevation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
@@ -63,11 +43,17 @@ def test_simulate_writes_the_loads_and_the_elevation(tmp_path: Path, capsys: pyt
      (WAVES, 'spectrum = "JONSWAP"', 'spectrum = "PM"', "waves.spectrum: must be one of"),
      (WAVES, "gamma = 3.3\n", "", 'waves.gamma: given with spectrum = "JONSWAP" only'),
      (WAVES, "w0 = 0.7", "w0 = 2.0", "w0 sqrt(Hs) in [0, 1.75]"),
-     (WAVES, "frequencies = 60", "frequencies = 1.5", "waves.frequencies: must be an integer"),
-     (WAVES, "frequencies = 60", "colour = 1", "waves.colour: unknown key"),
+     (WAVES, "frequencies = 40", "frequencies = 1.5", "waves.frequencies: must be an integer"),
+     (WAVES, "frequencies = 40", "colour = 1", "waves.colour: unknown key"),
      (WIND, "vessel_type = 11", "vessel_type = 18", "wind.vessel_type: must be a number in [1, 17]"),
      (WIND, "speed = 10.0", 'speed = "10"', "wind.speed: must be a number in [0, 80] m/s"),
-     (WIND, "Loa = 55.0\n", "", "wind.Loa: missing required key")],
+     (WIND, "Loa = 55.0\n", "", "wind.Loa: missing required key"),
+     (WIND, "Loa = 55.0", 'Loa = 55.0\ngusts = "Davenport"', "wind.gusts: must be one of Harris, NORSOK"),
+     (WIND, "Loa = 55.0", "Loa = 55.0\ngust_seed = 3", "wind.gusts: needed with gust_seed"),
+     (WIND, "Loa = 55.0", 'Loa = 55.0\ngusts = "Harris"\nheight = 30.0', "wind.height: NORSOK's only"),
+     (WIND, "Loa = 55.0", 'Loa = 55.0\ngusts = "NORSOK"\nheight = 0.5', "wind.height: must be a number in [1, 200] m"),
+     (WIND, "Loa = 55.0", 'Loa = 55.0\ngusts = "NORSOK"\ngust_frequencies = 0', "wind.gust_frequencies: must be a number in [1, 1000]"),
+     (WIND, "speed = 10.0", 'speed = 0.0\ngusts = "NORSOK"', "wind.speed: gusts need a mean wind > 0 m/s")],
 )  # fmt: skip
 def test_a_bad_sea_or_wind_is_one_line(section: str, old: str, new: str, says: str, tmp_path: Path,
                                       capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
@@ -120,3 +106,48 @@ def test_the_plot_gets_a_row_of_the_sea(tmp_path: Path) -> None:
         assert data.startswith(b"\x89PNG\r\n\x1a\n")
         heights[name] = struct.unpack(">I", data[20:24])[0]  # IHDR height
     assert heights["sea"] == pytest.approx(1.5 * heights["calm"], rel=0.02)
+
+
+def test_show_prints_the_sea_and_wind_and_their_loads(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """``show --t``: the sea state, the wind and their loads at that time and state, as the
+    simulation's (environment_loads); nothing of the kind for a vessel in calm water."""
+    import json
+
+    import casadi as ca
+
+    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.marine.sea import environment_loads
+
+    v = tmp_path / "v.toml"
+    v.write_text(SUPPLY + WAVES + WIND.replace("Loa = 55.0", 'Loa = 55.0\ngusts = "Harris"'))
+    eta, nu = [1.0, 2.0, 0.0, 0.0, 0.0, 0.4], [0.5, -0.2, 0.0, 0.0, 0.0, 0.01]
+    argv = [
+        "show",
+        "--vessel",
+        str(v),
+        "--t",
+        "12.5",
+        "--eta",
+        *map(str, eta),
+        "--nu",
+        *map(str, nu),
+    ]
+    assert main([*argv, "--json"]) == 0
+    env = json.loads(capsys.readouterr().out)["environment"]
+    vessel = load_vessel(str(v))
+    names = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+    w1, dr, wi, z = (np.asarray(ca.DM(a)).ravel() for a in environment_loads(
+        names, 12.5, ca.DM(eta + nu), vessel.sea, vessel.wind))  # fmt: skip
+    np.testing.assert_allclose(env["waves"]["tau_wave1"], w1, rtol=1e-12)
+    np.testing.assert_allclose(env["waves"]["tau_drift"], dr, rtol=1e-12)
+    np.testing.assert_allclose(env["wind"]["tau_wind"], wi, rtol=1e-12)
+    assert env["waves"]["zeta"] == pytest.approx(float(z[0]), rel=1e-12)
+    assert env["waves"]["spectrum"] == "JONSWAP" and env["waves"]["parameters"] == [2.5, 0.7, 3.3]
+    assert 2.0 < env["waves"]["Hs_components"] < 3.0 and env["wind"]["gusts"] == "Harris"
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "waves: JONSWAP [2.5, 0.7, 3.3] on supply's RAOs" in text and "Harris gusts" in text
+    assert "tau_wave1 =" in text and "tau_wind =" in text and "zeta = " in text
+    v.write_text(SUPPLY)
+    assert main(["show", "--vessel", str(v), "--json"]) == 0
+    assert "environment" not in json.loads(capsys.readouterr().out)

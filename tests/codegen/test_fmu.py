@@ -19,7 +19,7 @@ import fmpy
 import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
-from support import with_current
+from support import sanitizer_runtimes, with_current
 
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
@@ -300,10 +300,7 @@ def test_the_fmu_runs_clean_under_address_and_undefined_sanitizers(otter_fmu: Pa
     from rbk_sym.codegen.fmu import platform_dir
 
     cc = shutil.which("gcc") or "gcc"
-    libs = [subprocess.run([cc, f"-print-file-name={n}"], capture_output=True, text=True,
-                           check=True).stdout.strip() for n in ("libasan.so", "libubsan.so")]  # fmt: skip
-    if not all(Path(p).is_absolute() for p in libs):
-        pytest.skip("no sanitizer runtimes for this gcc")
+    libs = sanitizer_runtimes()
     d = tmp_path / "fmu"
     zipfile.ZipFile(otter_fmu).extractall(d)
     src, fmi = d / "sources", _fmi(otter_fmu)

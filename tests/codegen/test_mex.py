@@ -178,3 +178,62 @@ def test_mex_files_say_how_to_regenerate_and_bad_arguments_exit_2(out: Path, tmp
     assert main(["mex", "--vessel", "nosuch", "--out", str(tmp_path / "m")]) == 2
     assert main(["mex", "--prefix", "1bad", "--out", str(tmp_path / "m")]) == 2
     assert not (tmp_path / "m").exists()
+
+
+@pytest.mark.needs_cc
+@pytest.mark.needs_octave
+@pytest.mark.slow
+def test_octave_calls_the_sea_s_and_the_wind_s_mex_functions(tmp_path: Path) -> None:
+    """A vessel with [waves] and [wind]: build.m compiles <P>_wave_loads and <P>_wind_loads with
+    the sea's C; with the file's sea state (left out) and another, their loads are the model's
+    (rbk_sym.marine.sea, which equals MSS's waveForceRAO.m); a NaN time is an error."""
+    import casadi as ca
+    from support import supply_at_sea
+
+    from rbk_sym.marine.sea import environment_loads
+
+    vf = supply_at_sea(tmp_path / "supply_sea.toml")
+    d = tmp_path / "mex"
+    assert main(["mex", "--vessel", str(vf), "--out", str(d)]) == 0
+    for n in ("rbk_supply_sea.c", "rbk_supply_wave_loads.c", "rbk_supply_wind_loads.m"):
+        assert (d / n).exists(), n
+    res = tmp_path / "res.json"
+    t, sea, wind = 41.5, [3.5, 0.4], [14.0, -2.0]
+    script = f"""
+    run('{d}/build.m'); addpath('{d}');
+    [r.w1, r.dr, r.z] = rbk_supply_wave_loads({t!r}, {_vec(ETA)}, {_vec(NU)});
+    [r.w1s, r.drs, r.zs] = rbk_supply_wave_loads({t!r}, {_vec(ETA)}, {_vec(NU)}, {_vec(np.array(sea))});
+    r.wi = rbk_supply_wind_loads({t!r}, {_vec(ETA)}, {_vec(NU)});
+    r.wis = rbk_supply_wind_loads({t!r}, {_vec(ETA)}, {_vec(NU)}, {_vec(np.array(wind))});
+    bad = {{ @() rbk_supply_wave_loads(NaN, zeros(6, 1), zeros(6, 1)), ...
+            @() rbk_supply_wind_loads(0, zeros(6, 1), zeros(6, 1), [-1; 0]), ...
+            @() rbk_supply_wave_loads(0, zeros(5, 1), zeros(6, 1)), ...
+            @() rbk_supply_wave_loads(0, zeros(6, 1), zeros(6, 1), [-2; 0]), ...
+            @() rbk_supply_wind_loads(0, zeros(6, 1), [NaN; zeros(5, 1)]) }};
+    r.errors = {{}};
+    for k = 1:numel(bad)
+      try, bad{{k}}(); r.errors{{end + 1}} = 'no error'; catch e, r.errors{{end + 1}} = e.identifier; end
+    end
+    fid = fopen('{res}', 'w'); fputs(fid, jsonencode(r)); fclose(fid);
+    """  # fmt: skip
+    p = subprocess.run([OCTAVE, "--no-gui", "--quiet", "--norc", "--eval", script],
+                       capture_output=True, text=True, timeout=600, check=False)  # fmt: skip
+    assert res.exists(), p.stderr
+    r = json.loads(res.read_text())
+    v = load_vessel(str(vf))
+    names = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r")
+    w1, dr, wi, z = (np.asarray(ca.DM(a)).ravel() for a in environment_loads(
+        names, t, ca.DM(X), v.sea, v.wind))  # fmt: skip
+    _close(np.ravel(r["w1"]), w1, "tau_wave1")
+    _close(np.ravel(r["dr"]), dr, "tau_drift")
+    _close(np.ravel(r["wi"]), wi, "tau_wind")
+    _close(np.ravel(r["z"]), z, "zeta")
+    tt, psi, uu, vv = (ca.SX.sym(n) for n in ("t", "psi", "u", "v"))
+    w1s, drs, zs = v.sea.loads(tt, psi, v.sea.U, sea[0], sea[1])
+    F = ca.Function("F", [tt, psi, uu, vv], [w1s, drs, zs, v.wind.loads(tt, psi, uu, vv, *wind)])
+    want = [np.asarray(o).ravel() for o in F(t, ETA[5], NU[0], NU[1])]
+    for k, w in zip(("w1s", "drs", "zs", "wis"), want, strict=True):
+        _close(np.ravel(r[k]), w, k)
+    assert r["errors"] == ["rbk:rbk_supply_wave_loads:t", "rbk:rbk_supply_wind_loads:wind",
+                           "rbk:rbk_supply_wave_loads:eta", "rbk:rbk_supply_wave_loads:sea",
+                           "rbk:rbk_supply_wind_loads:nu"]  # fmt: skip

@@ -16,44 +16,25 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from support import AT_SEA
 
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.io.vessel import parse_vessel
 
 pytestmark = pytest.mark.needs_cc
 
-SEA = """
-[waves]
-hydro = "supply"
-spectrum = "JONSWAP"
-Hs = 2.5
-w0 = 0.7
-gamma = 3.3
-direction_deg = 150.0
-frequencies = 40
-directions = 3
-
-[wind]
-speed = 10.0
-direction_deg = 200.0
-vessel_type = 11
-AFw = 160.7
-ALw = 434.8
-sH = 5.1
-sL = 1.48
-Loa = 55.0
-"""
 DRIVER = r"""
 #include <stdio.h>
 #include "rbk_s_sea.h"
 int main(void) {
-    double t, psi, u, v, w1[6], dr[6], wi[6], z;
-    while (scanf("%lf %lf %lf %lf", &t, &psi, &u, &v) == 4) {
+    double t, psi, u, v, sea[2], wind[2], w1[6], dr[6], wi[6], z;
+    while (scanf("%lf %lf %lf %lf %lf %lf %lf %lf", &t, &psi, &u, &v, &sea[0], &sea[1], &wind[0],
+                 &wind[1]) == 8) {
         double eta[6] = {0, 0, 0, 0, 0, 0}, nu[6] = {0, 0, 0, 0, 0, 0};
         int i, a, b;
         eta[5] = psi; nu[0] = u; nu[1] = v;
-        a = rbk_s_wave_loads(t, eta, nu, w1, dr, &z);
-        b = rbk_s_wind_loads(eta, nu, wi);
+        a = rbk_s_wave_loads(t, eta, nu, sea, w1, dr, &z);
+        b = rbk_s_wind_loads(t, eta, nu, wind, wi);
         printf("%d %d", a, b);
         for (i = 0; i < 6; i++) printf(" %.17g", w1[i]);
         for (i = 0; i < 6; i++) printf(" %.17g", dr[i]);
@@ -68,7 +49,7 @@ int main(void) {
 @pytest.fixture(scope="module")
 def vessel():  # type: ignore[no-untyped-def]
     text = resources.files("rbk_sym").joinpath("vessels", "supply.toml").read_text()
-    return parse_vessel(text + SEA, "supply_sea.toml")
+    return parse_vessel(text + AT_SEA, "supply_sea.toml")
 
 
 def _build(tmp: Path, vessel, flags: list[str]) -> Path:  # type: ignore[no-untyped-def]
@@ -92,16 +73,26 @@ def _run(exe: Path, rows: np.ndarray) -> np.ndarray:
 
 
 def test_the_c_loads_equal_python(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
+    """At random times, headings, velocities, sea states and winds; the file's among them."""
     exe = _build(tmp_path, vessel, ["-O2"])
     rng = np.random.default_rng(5)
-    rows = np.c_[rng.uniform(0, 3600, 200), rng.uniform(-20, 20, 200), rng.uniform(-3, 8, 200),
-                 rng.uniform(-2, 2, 200)]  # fmt: skip
+    n = 200
+    rows = np.c_[rng.uniform(0, 3600, n), rng.uniform(-20, 20, n), rng.uniform(-3, 8, n),
+                 rng.uniform(-2, 2, n), rng.uniform(0, 6, n), rng.uniform(-7, 7, n),
+                 rng.uniform(0, 30, n), rng.uniform(-7, 7, n)]  # fmt: skip
+    rows[0, 4:] = vessel.sea.Hs, vessel.sea.beta_wave, vessel.wind.speed, vessel.wind.direction
     out = _run(exe, rows)
     assert np.all(out[:, :2] == 0)
-    t, psi, U, v = (ca.SX.sym(n) for n in ("t", "psi", "U", "v"))
-    w1, dr, z = vessel.sea.loads(t, psi, vessel.sea.U)  # the encounter speed is fixed
-    F = ca.Function("F", [t, psi, U, v], [w1, dr, vessel.wind.loads(psi, U, v), z])
+    t, psi, U, v, Hs, beta, V, d = (ca.SX.sym(n) for n in "t psi U v Hs beta V d".split())
+    w1, dr, z = vessel.sea.loads(t, psi, vessel.sea.U, Hs, beta)  # the encounter speed is fixed
+    F = ca.Function("F", [t, psi, U, v, Hs, beta, V, d],
+                    [w1, dr, vessel.wind.loads(t, psi, U, v, V, d), z])  # fmt: skip
     want = np.array([np.concatenate([np.asarray(o).ravel() for o in F(*r)]) for r in rows])
+    # the file's sea and wind are the model's own (no parameter given)
+    w1f, drf, zf = vessel.sea.loads(t, psi, vessel.sea.U)
+    Ff = ca.Function("Ff", [t, psi, U, v], [w1f, drf, vessel.wind.loads(t, psi, U, v), zf])
+    own = np.concatenate([np.asarray(o).ravel() for o in Ff(*rows[0, :4])])
+    np.testing.assert_allclose(want[0], own, rtol=1e-13, atol=0)
     got = out[:, 2:]
     scale = np.abs(want).max(axis=0)
     scale[scale == 0] = 1.0
@@ -113,13 +104,20 @@ def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, v
     exe = _build(tmp_path, vessel, ["-O1", "-g", "-fsanitize=address,undefined",
                                     "-fno-sanitize-recover=all"])  # fmt: skip
     nan, huge = float("nan"), 1e300
-    rows = np.array([[nan, 0, 0, 0], [0, nan, 1, 0], [1, 0, nan, 0], [1, 0, 0, nan],
-                     [huge, 0, 1, 0], [1, huge, 1, 0], [1, 0, huge, 0], [1, 0, 0, huge],
-                     [-huge, -huge, -huge, -huge], [5.0, 1.0, 2.0, 0.5]])  # fmt: skip
+    ok = [2.5, 1.0, 10.0, 3.0]
+    rows = np.array([[nan, 0, 0, 0, *ok], [0, nan, 1, 0, *ok], [1, 0, nan, 0, *ok],
+                     [1, 0, 0, nan, *ok], [1, 0, 0, 0, nan, 1, 10, 3], [1, 0, 0, 0, 2.5, nan, 10, 3],
+                     [1, 0, 0, 0, 2.5, 1, nan, 3], [1, 0, 0, 0, 2.5, 1, 10, nan],
+                     [1, 0, 0, 0, -1, 1, -1, 3],
+                     [huge, 0, 1, 0, *ok], [1, huge, 1, 0, *ok], [1, 0, huge, 0, *ok],
+                     [1, 0, 0, huge, *ok], [1, 0, 0, 0, huge, huge, huge, huge],
+                     [-huge] * 8, [5.0, 1.0, 2.0, 0.5, *ok]])  # fmt: skip
     out = _run(exe, rows)
-    # the wave loads read t and psi (their encounter speed is the sea's own), the wind psi, u, v
-    assert list(out[:4, 0]) == [1, 1, 0, 0] and list(out[:4, 1]) == [0, 1, 1, 1]
-    assert np.all(out[:2, 2:14] == 0) and np.all(np.isfinite(out[-1]))
+    # the wave loads read t, psi and the sea state (their encounter speed is the sea's own);
+    # the wind t, psi, u, v and the wind; a negative Hs or wind speed is refused
+    assert list(out[:9, 0]) == [1, 1, 0, 0, 1, 1, 0, 0, 1]
+    assert list(out[:9, 1]) == [1, 1, 1, 1, 0, 0, 1, 1, 1]
+    assert np.all(out[out[:, 0] == 1, 2:14] == 0) and np.all(np.isfinite(out[-1]))
 
 
 def test_generate_builds_the_sea_into_the_library(vessel) -> None:  # type: ignore[no-untyped-def]

@@ -1,9 +1,11 @@
 """First-order wave loads and the hydro data against MSS's waveForceRAO.m in GNU Octave.
 
 tests/fixtures/mss/wave_loads.mat (tests/fixtures/mss/make_wave_load_fixtures.sh): MSS's supply
-(ShipX), s175 (ShipX) and tanker (WAMIT) in a spread JONSWAP sea, at wave directions 0, 2 pi/3
-and pi rad and speeds 0 and 5 m/s: the first case over 600 s at 1 Hz, the other five over 20 s
-at 10 Hz (waveForceRAO.m takes about 0.1 s a call in Octave). The phases are the ones
+(ShipX), s175 (ShipX) and tanker (WAMIT) in a spread JONSWAP sea (12 directions), at wave
+directions 0, 2 pi/3 and pi rad and speeds 0 and 5 m/s: the first case over 600 s at 1 Hz, the
+other five over 20 s at 10 Hz (waveForceRAO.m takes about 0.24 s a call in Octave there).
+tests/fixtures/mss/wave_loads_600s.mat (make_long_crested_fixtures.sh): the same vessels,
+directions and speeds in a long-crested sea, each over 600 s at 10 Hz. The phases are the ones
 waveForceRAO.m drew in Octave, passed in.
 """
 
@@ -30,22 +32,45 @@ CASES = [(v, k) for v in (1, 2, 3) for k in range(1, 7)]
 @pytest.mark.skipif(not FIX, reason="wave_loads.mat not generated")
 @pytest.mark.parametrize(("v", "k"), CASES, ids=[f"{SHIPPED_HYDRO[v - 1]}-{k}" for v, k in CASES])
 def test_first_order_loads_equal_mss(v: int, k: int) -> None:
+    _check_case(FIX, v, k, FIX[f"v{v}_c{k}_t"].ravel())
+
+
+def _check_case(F: dict[str, np.ndarray], v: int, k: int, t: np.ndarray) -> None:
+    """waveForceRAO over ``t`` for vessel ``v``, case ``k`` of fixture ``F``: each DOF to 1e-9
+    of its range, and the elevation."""
     vessel = load_hydro(SHIPPED_HYDRO[v - 1])
     p, q = f"v{v}_", f"v{v}_c{k}_"
-    Omega, mu, Amp, S_M = (FIX[p + n] for n in ("Omega", "mu", "Amp", "S_M"))
-    beta, U = float(FIX[q + "beta"].ravel()[0]), float(FIX[q + "U"].ravel()[0])
-    t = FIX[q + "t"].ravel()
-    want_tau, want_zeta = FIX[q + "tau"], FIX[q + "zeta"].ravel()
+    Omega, mu, Amp, S_M = (F[p + n] for n in ("Omega", "mu", "Amp", "S_M"))
+    beta, U = float(F[q + "beta"].ravel()[0]), float(F[q + "U"].ravel()[0])
+    want_tau, want_zeta = F[q + "tau"], F[q + "zeta"].ravel()
     state = None
     tau = np.empty((6, t.size))
     zeta = np.empty(t.size)
     for i, ti in enumerate(t):
         tau[:, i], zeta[i], state = waveForceRAO(ti, S_M, Amp, Omega, mu, vessel, U, 0.0, beta,
-                                                 Omega.size, state, phases=FIX[p + "phases"])  # fmt: skip
+                                                 Omega.size, state, phases=F[p + "phases"])  # fmt: skip
     scale = np.abs(want_tau).max(axis=1, keepdims=True)
     assert np.all(scale > 0)
     np.testing.assert_array_less(np.abs(tau - want_tau) / scale, 1e-9)
     np.testing.assert_array_less(np.abs(zeta - want_zeta) / np.abs(want_zeta).max(), 1e-9)
+
+
+LONG = Path(__file__).parents[1] / "fixtures" / "mss" / "wave_loads_600s.mat"
+
+
+@pytest.fixture(scope="module")
+def long_crested() -> dict[str, np.ndarray]:
+    if not LONG.exists():
+        pytest.skip("wave_loads_600s.mat not generated")
+    return sio.loadmat(str(LONG))
+
+
+@pytest.mark.parametrize(("v", "k"), CASES, ids=[f"{SHIPPED_HYDRO[v - 1]}-{k}" for v, k in CASES])
+def test_600_s_at_10_hz_equal_mss(v: int, k: int, long_crested: dict[str, np.ndarray]) -> None:
+    """Every DOF to 1e-9 of its range over 6001 samples, and the elevation."""
+    t = long_crested["t"].ravel()
+    assert t.size == 6001 and t[-1] == 600.0
+    _check_case(long_crested, v, k, t)
 
 
 @pytest.mark.parametrize("name", SHIPPED_HYDRO)

@@ -1,7 +1,9 @@
 """Wind loads against MSS's isherwood72.m and blendermann94.m run in GNU Octave (fixtures).
 
 tests/fixtures/mss/environment.mat: both over relative wind directions 0 to 360 deg in steps
-of 5 deg at 20 m/s; blendermann94 for each of its 17 vessel types.
+of 5 deg at 20 m/s; blendermann94 for each of its 17 vessel types. The gust spectra (MSS has
+none) against their variances derived by hand in closed form (Gamma functions), and their
+realizations against the spectra.
 """
 
 from __future__ import annotations
@@ -13,7 +15,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rbk_sym.marine.wind import BLENDERMANN_VESSELS, blendermann94, isherwood72
+from rbk_sym.marine.wind import (
+    BLENDERMANN_VESSELS,
+    blendermann94,
+    gust_components,
+    harris_spectrum,
+    isherwood72,
+    norsok_spectrum,
+)
 
 sio = pytest.importorskip("scipy.io")
 FIX = sio.loadmat(str(Path(__file__).parents[1] / "fixtures" / "mss" / "environment.mat"))
@@ -62,3 +71,79 @@ def test_head_wind_pushes_aft_and_beam_wind_pushes_sideways() -> None:
 def test_bad_wind_arguments_are_refused(call: object, says: str) -> None:
     with pytest.raises(ValueError, match=re.escape(says)):
         call()  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("V10", [2.0, 10.0, 35.0])
+def test_harris_spectrum_integrates_to_its_closed_form_variance(V10: float) -> None:
+    """sigma^2 = 4 kappa V10^2 int_0^inf (2 + x^2)^(-5/6) dx, x = L f / V10, and that integral
+    is 2^(-1/3) sqrt(pi) Gamma(1/3) / (2 Gamma(5/6)) (the Beta function): sigma ~ 0.13 V10."""
+    from scipy.integrate import quad
+    from scipy.special import gamma
+
+    got = quad(lambda f: harris_spectrum(f, V10), 0, np.inf, limit=500)[0]
+    want = (
+        4 * 0.0026 * V10**2 * 2 ** (-1 / 3) * math.sqrt(math.pi) * gamma(1 / 3) / (2 * gamma(5 / 6))
+    )
+    assert got == pytest.approx(want, rel=1e-9)
+    assert math.sqrt(want) / V10 == pytest.approx(0.1318, abs=1e-4)
+
+
+@pytest.mark.parametrize(("U0", "z"), [(10.0, 10.0), (20.0, 30.0), (5.0, 2.0)])
+def test_norsok_spectrum_integrates_to_its_closed_form_variance(U0: float, z: float) -> None:
+    """With f~ = c f, c = 172 (z/10)^(2/3) (U0/10)^(-3/4): sigma^2 = 320 (U0/10)^2 (z/10)^0.45 / c
+    int_0^inf (1 + x^n)^(-5/(3n)) dx, and that integral is Gamma(1 + 1/n) Gamma(a - 1/n) / Gamma(a),
+    a = 5/(3n)."""
+    from scipy.integrate import quad
+    from scipy.special import gamma
+
+    n = 0.468
+    a, c = 5 / (3 * n), 172 * (z / 10) ** (2 / 3) * (U0 / 10) ** -0.75
+    got = quad(lambda f: norsok_spectrum(f, U0, z), 0, np.inf, limit=500)[0]
+    want = (
+        320 * (U0 / 10) ** 2 * (z / 10) ** 0.45 / c * gamma(1 + 1 / n) * gamma(a - 1 / n) / gamma(a)
+    )
+    assert got == pytest.approx(want, rel=1e-8)
+    # at f = 0 the spectrum is its numerator: 320 (U0/10)^2 (z/10)^0.45
+    assert norsok_spectrum(0.0, U0, z) == pytest.approx(320 * (U0 / 10) ** 2 * (z / 10) ** 0.45)
+
+
+@pytest.mark.parametrize("spectrum", ["Harris", "NORSOK"])
+def test_gusts_have_the_variance_of_their_spectrum_band(spectrum: str) -> None:
+    """sum A^2 / 2 is the band's integral of S (to the bins' midpoint error); a long record of
+    the realization has that variance and zero mean; a seed draws the same gusts."""
+    from scipy.integrate import quad
+
+    from rbk_sym.marine.sea import Wind
+
+    S = (
+        (lambda f: harris_spectrum(f, 12.0))
+        if spectrum == "Harris"
+        else (lambda f: norsok_spectrum(f, 12.0))
+    )
+    f, A, ph = gust_components(spectrum, 12.0, frequencies=200)
+    band = quad(S, 1e-3, 1.0, limit=500)[0]
+    assert np.sum(A**2) / 2 == pytest.approx(band, rel=1e-3)
+    w = Wind(12.0, 0.0, 11, 160.7, 434.8, 5.1, 1.48, 55.0, tuple(f), tuple(A), tuple(ph), spectrum)
+    t = np.arange(0.0, 200000.0, 0.5)
+    g = w.gust(t)
+    assert abs(np.mean(g)) < 0.05 * math.sqrt(band)
+    assert np.var(g) == pytest.approx(np.sum(A**2) / 2, rel=0.05)
+    again = gust_components(spectrum, 12.0, frequencies=200)
+    assert all(np.array_equal(x, y) for x, y in zip(again, (f, A, ph), strict=True))
+    assert not np.array_equal(gust_components(spectrum, 12.0, frequencies=200, seed=2)[2], ph)
+
+
+def test_the_model_s_wind_adds_the_gusts_to_the_mean_speed() -> None:
+    """Wind.loads in a head wind at rest: X = q CX AFw with q of (V + V_g(t))^2."""
+    import casadi as ca
+
+    from rbk_sym.marine.sea import Wind
+
+    f, A, ph = gust_components("NORSOK", 15.0, frequencies=50)
+    w = Wind(15.0, 0.0, 11, 160.7, 434.8, 5.1, 1.48, 55.0, tuple(f), tuple(A), tuple(ph), "NORSOK")
+    t = ca.SX.sym("t")
+    X = ca.Function("X", [t], [w.loads(t, 0.0, 0.0, 0.0)[0]])
+    for tk in (0.0, 17.3, 400.0):
+        V = 15.0 + float(w.gust(np.array([tk]))[0])
+        tau, *_ = blendermann94(0.0, V, 160.7, 434.8, 5.1, 1.48, 55.0, 11)
+        assert float(X(tk)) == pytest.approx(float(tau[0]), rel=1e-12)
