@@ -105,6 +105,18 @@ def _number(x: Any, field: str) -> float:
         raise ValueError(f"{field}: {str(x)[:20]}... is beyond double precision") from None
 
 
+def check_unique_name(name: Any, field: str, seen: set[str], becomes: str) -> str:
+    """``name`` as an ASCII identifier not in ``seen`` (then added): what ``becomes`` of it."""
+    if not isinstance(name, str) or not (name.isascii() and name.isidentifier()):
+        raise ValueError(
+            f"{field}: must be a name of ASCII letters, digits and _ (got {name!r}): it {becomes}"
+        )
+    if name in seen:
+        raise ValueError(f"{field}: {name!r} is given twice")
+    seen.add(name)
+    return name
+
+
 def check_mass(m: Any, field: str = "mass") -> float:
     """``m`` must be a finite number > 0 (kg)."""
     v = _number(m, field)

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rbk_sym.cli import (
+    estimate,
     fmu,
     generate,
     identify,
@@ -46,8 +47,8 @@ from rbk_sym.temporaries import Interrupted, raise_on_signals, sweep
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, nmpc, mpc_c, fmu, mex, identify, import_hydro,
-               vessels)  # fmt: skip
+SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, fmu, mex, identify,
+               import_hydro, vessels)  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:

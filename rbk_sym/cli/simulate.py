@@ -69,7 +69,10 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
         "--accel", action="store_true", help="with --excite: add the exact u_dot ... r_dot"
     )
     m.add_argument(
-        "--seed", type=natural, default=0, help="with --excite: phases and noise (default 0)"
+        "--seed",
+        type=natural,
+        default=0,
+        help="with --excite: phases and noise; with [[sensors]]: their noise and biases (default 0)",
     )
     m.add_argument("--amplitude", type=positive, default=1.0, metavar="SCALE",
                    help="with --excite: scale of the multi-sine (default 1: forces of M_ii x "
@@ -136,7 +139,12 @@ def run(args: argparse.Namespace) -> int:
     )  # fmt: skip
     info = summary(craft, traj, tau)
     if args.csv:
-        write_csv(args.csv, traj)
+        inputs = (
+            _input_columns(vessel, args.dofs, tau, by_actuators, len(traj.t))
+            if vessel.sensors
+            else None
+        )
+        write_csv(args.csv, traj, vessel.sensors, args.seed, inputs)
     if args.plot:
         write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s",
                    vessel.sea, vessel.wind)  # fmt: skip
@@ -203,6 +211,20 @@ def _inputs(
             rows = rows[:, list(DOF_SETS[args.dofs][1])]
         return rows, False
     return actuator_inputs(vessel, rows, args.u_kind, "simulate"), True
+
+
+def _input_columns(
+    vessel: Vessel, dofs: str, u: np.ndarray, by_actuators: bool, n: int
+) -> dict[str, np.ndarray]:
+    """The inputs at each output time, by name: what ``rbk-sym estimate`` reads.
+
+    Held over each step; the last output time repeats the last step's.
+    """
+    names = (vessel.actuators.input_names if by_actuators and vessel.actuators else
+             tuple(TAU_NAMES[i] for i in DOF_SETS[dofs][1]))  # fmt: skip
+    rows = np.broadcast_to(u, (n - 1, len(names))) if u.ndim == 1 else u
+    rows = np.vstack([rows, rows[-1:]])
+    return {name: rows[:, j] for j, name in enumerate(names)}
 
 
 def _excite(args: argparse.Namespace, vessel: Vessel) -> int:

@@ -62,7 +62,7 @@ import numpy as np
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.actuators import KINDS, Actuator, Actuators
 from rbk_sym.marine.control_surfaces import Fin, Screw
-from rbk_sym.validation import check_table, check_vector
+from rbk_sym.validation import check_table, check_unique_name, check_vector
 
 __all__ = ["parse_actuators"]
 
@@ -120,15 +120,8 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     t = check_table(t, where, header="[[actuators]]")
     kind = t.get("kind")
     check_table(t, where, _SCHEMA.allowed(kind if kind in ("fin", "screw") else "propeller"))
-    name = t.get("name")
-    if not isinstance(name, str) or not (name.isascii() and name.isidentifier()):
-        raise ValueError(
-            f"{where}.name: must be a name of ASCII letters, digits and _ (got {name!r}): it "
-            "becomes C, FMI and MATLAB identifiers"
-        )
-    if name in seen:
-        raise ValueError(f"{where}.name: {name!r} is given twice")
-    seen.add(name)
+    name = check_unique_name(t.get("name"), f"{where}.name", seen,
+                             "becomes C, FMI and MATLAB identifiers")  # fmt: skip
     where = f"actuators.{name}"
     kind = t.get("kind")
     if kind not in KINDS:

@@ -88,6 +88,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("restoring", "table", "", "none", "g(eta)"),
         K("current", "table", "", "none", "a current constant in {n}"),
         K("actuators", "array of tables", "", "none", "thrusters, fins, screws"),
+        K("sensors", "array of tables", "", "none", "GNSS, compass, gyro, accelerometer, DVL, depth (simulate, estimate)"),
         K("crossflow_drag", "table", "", "none", "strip-theory cross-flow drag"),
         K("hull_lift_drag", "table", "", "none", "a slender hull's lift and drag"),
         K("coefficients", "table", "", "none", "a derivative (coefficient) model"),
@@ -208,6 +209,16 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         *(K(n, "number", "", "none", "npsauv.m's own constant") for n in
           ("cdy", "cdz", "height", "width", "cd0", "delta_max_deg", "n_max")),
         *(K(n, "number", "", REQUIRED, "derivative of npsauv.m") for n in COEFFICIENT_NAMES),
+    )),
+    Section("sensors", "one sensor (rbk_sym.marine.sensors)", (
+        K("kind", "string", "", REQUIRED, "gnss, compass, gyro, accelerometer, dvl or depth"),
+        K("name", "string", "", "the kind", "unique, ASCII letters, digits and _ (its log columns <name>_<component>)"),
+        K("rate", "number", "Hz", REQUIRED, "samples a second"),
+        K("noise_std", "number", "", REQUIRED, "white noise a sample, standard deviation, in the sensor's SI unit (m, rad, rad/s, m/s^2, m/s)"),
+        K("lever_arm", _V3, "m", "[0, 0, 0]", "in {b} from the CO (gnss, accelerometer, dvl, depth)"),
+        K("bias_std", "number", "", "0", "the bias's initial standard deviation (gyro: rad/s, accelerometer: m/s^2)"),
+        K("bias_walk", "number", "", "0", "the bias's random walk, per sqrt(s) (gyro, accelerometer)"),
+        K("dropouts", "array of [start, end]", "s", "[]", "windows without samples"),
     )),
     Section("actuators", "one thruster, control surface or screw", (
         K("name", "string", "", REQUIRED, "unique, ASCII letters, digits and _"),
@@ -331,6 +342,8 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
                      "height": _LENGTH, "width": _LENGTH, "cd0": "[0, 10]",
                      "delta_max_deg": "(0, 90]", "n_max": "(0, 1e5]",
                      **{n: "[-1e6, 1e6]" for n in COEFFICIENT_NAMES}},
+    "sensors": {"rate": "(0, 1000]", "noise_std": "[0, 1e6]", "lever_arm": _POS,
+                "bias_std": "[0, 1e3]", "bias_walk": "[0, 1e3]", "dropouts": "[0, 1e7]"},
     "actuators": {"position": _POS, "angle_deg": _DEG, "thrust_min": _FORCE, "thrust_max": _FORCE,
                   "k_pos": "[0, 1e9]", "k_neg": "[0, 1e9]", "n_max": "(0, 1e5]",
                   "n_min": "[-1e5, 1e5]", "thrust_rate": "(0, 1e10]", "alpha_min_deg": _DEG,
@@ -375,7 +388,7 @@ def markdown(schema: dict[str, Section] | None = None) -> str:
     out = []
     for s in (SCHEMA if schema is None else schema).values():
         title = f"`[{s.name}]`" if s.name else "top level"
-        if schema is None and s.name in ("actuators", "rigid_body.components"):
+        if s.name in ("actuators", "sensors", "rigid_body.components"):
             title = f"`[[{s.name}]]`"
         out += [
             f"{title}: {s.doc}" + (f" (variants by `{s.variant_key}`)" if s.variant_key else ""),

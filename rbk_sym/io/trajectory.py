@@ -13,10 +13,11 @@ from rbk_sym.io.sea_plot import LOAD_COLUMNS, sea_row
 from rbk_sym.marine.craft import MarineCraft, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
 from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.sensors import Sensor, sample
 from rbk_sym.marine.simulate import Trajectory, energies
 from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
 
-__all__ = ["conservative", "eta_nu", "summary", "write_csv", "write_plot"]
+__all__ = ["conservative", "eta_nu", "sensor_samples", "summary", "write_csv", "write_plot"]
 
 
 def eta_nu(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
@@ -68,15 +69,41 @@ def summary(craft: MarineCraft, traj: Trajectory, tau: np.ndarray) -> dict[str, 
     }
 
 
-def write_csv(path: str | Path, traj: Trajectory) -> None:
+def sensor_samples(
+    traj: Trajectory, sensors: tuple[Sensor, ...], seed: int = 0
+) -> dict[str, np.ndarray]:
+    """The sensors' samples along ``traj`` (:func:`rbk_sym.marine.sensors.sample`), NaN where none.
+
+    On the 6-DOF Euler states of :func:`eta_nu`; an accelerometer's ``x_dot`` is the output
+    grid's central differences (``numpy.gradient``, second order).
+    """
+    eta, nu = eta_nu(traj)
+    X = np.hstack([eta, nu])
+    Xdot = np.gradient(X, traj.t, axis=0) if len(traj.t) > 2 else np.zeros_like(X)
+    return sample(sensors, (*ETA_NAMES, *NU_NAMES), traj.t, X, Xdot, seed)
+
+
+def write_csv(
+    path: str | Path, traj: Trajectory, sensors: tuple[Sensor, ...] = (), seed: int = 0,
+    inputs: dict[str, np.ndarray] | None = None,
+) -> None:  # fmt: skip
     """Columns ``t, x, y, z, phi, theta, psi, u, v, w, p, q, r`` (s, m, rad, m/s, rad/s).
 
     With a sea or a wind also ``wave1_X ... wave1_N``, ``drift_X ...``, ``wind_X ...`` (N,
-    N m in {b}) and ``zeta`` (m, the wave elevation at the CO).
+    N m in {b}) and ``zeta`` (m, the wave elevation at the CO); ``inputs`` by name (the
+    actuators' or ``X ... N``); with ``sensors`` their samples, ``<name>_<component>``, empty
+    where a sensor has no sample (:func:`sensor_samples`).
     """
     eta, nu = eta_nu(traj)
     names = ["t", *ETA_NAMES, *NU_NAMES]
     cols = [traj.t[:, None], eta, nu]
+    if inputs:
+        names += list(inputs)
+        cols.append(np.column_stack(list(inputs.values())))
+    if sensors:
+        samples = sensor_samples(traj, sensors, seed)
+        names += list(samples)
+        cols.append(np.column_stack(list(samples.values())))
     if traj.loads is not None:
         for key, prefix in LOAD_COLUMNS:
             names += [f"{prefix}_{n}" for n in TAU_NAMES]
@@ -86,7 +113,7 @@ def write_csv(path: str | Path, traj: Trajectory) -> None:
     table = np.hstack(cols)
     lines = [",".join(names)]
     for row in table:
-        lines.append(",".join(f"{v:.12g}" for v in row))
+        lines.append(",".join("" if np.isnan(v) else f"{v:.12g}" for v in row))
     p = Path(path)
     write_files_atomically(p.parent, {p.name: "\n".join(lines) + "\n"})
 

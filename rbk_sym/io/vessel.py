@@ -58,6 +58,7 @@ from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCHEMA
+from rbk_sym.io.sensor_section import parse_sensors
 from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
@@ -286,6 +287,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
             actuators = ms.coefficient_inputs(craft.coefficients, actuators)
         sea = parse_waves(data["waves"], source) if "waves" in data else None
         wind = parse_wind(data["wind"]) if "wind" in data else None
+        sensors = parse_sensors(data["sensors"]) if "sensors" in data else ()
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
@@ -304,6 +306,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         data=data,
         sea=sea,
         wind=wind,
+        sensors=sensors,
     )
 
 

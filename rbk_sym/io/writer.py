@@ -76,9 +76,9 @@ def vessel_file(vessel: Vessel) -> str:
                     "",
                     *_table(SCHEMA["rigid_body.components"], part, "[[rigid_body.components]]"),
                 ]
-        elif isinstance(value, list) and key.name == "actuators":
-            for act in value:
-                out += ["", *_table(SCHEMA["actuators"], act, "[[actuators]]")]
+        elif isinstance(value, list) and key.name in ("actuators", "sensors"):
+            for item in value:
+                out += ["", *_table(SCHEMA[key.name], item, f"[[{key.name}]]")]
     return "\n".join(out) + "\n"
 
 

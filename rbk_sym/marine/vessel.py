@@ -12,6 +12,7 @@ from typing import Any
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.sensors import Sensor
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.composite import Component
 
@@ -41,6 +42,8 @@ class Vessel:
     #: The ``[waves]`` and ``[wind]`` of the file (None without them): what the simulation sees.
     sea: Sea | None = field(default=None, repr=False)
     wind: Wind | None = field(default=None, repr=False)
+    #: The ``[[sensors]]`` of the file: what ``simulate`` logs and an estimator reads.
+    sensors: tuple[Sensor, ...] = ()
 
     @property
     def model(self) -> MarineCraft:

@@ -1,0 +1,119 @@
+"""``rbk-sym estimate``: the vessel model's own EKF over a log of inputs and sensor samples.
+
+The filter (continuous-discrete EKF on the vessel's x_dot, gyro biases, multi-rate updates,
+the compass innovation wrapped) reads the vessel's [[sensors]] from the log (as ``rbk-sym
+simulate --csv`` writes it for such a vessel) and writes the estimates and their standard
+deviations; with the true state in the log, the errors too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.cli.common import vessel_option
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.vessel import load_vessel
+from rbk_sym.marine.sensors import Sensor
+from rbk_sym.names import DOF_SETS, TAU_NAMES
+
+
+def add_arguments(e: argparse.ArgumentParser) -> None:
+    """The options of ``rbk-sym estimate``."""
+    vessel_option(e)
+    e.add_argument("--log", metavar="FILE.csv", required=True,
+                   help="t, the inputs, the sensors' columns (empty: no sample); optionally "
+                   "the true state")  # fmt: skip
+    e.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof")
+    e.add_argument("--x0", nargs="+", type=float, metavar="X",
+                   help="the initial estimate, the model's states in order (default: the "
+                   "first GNSS/compass/depth samples, at rest)")  # fmt: skip
+    e.add_argument("--out", metavar="FILE.csv", help="write t, the estimates, std_<state>")
+    e.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _start(
+    names: tuple[str, ...], log_samples: dict[str, np.ndarray], sensors: tuple[Sensor, ...]
+) -> np.ndarray:
+    """The default initial estimate: at rest where the first samples put it.
+
+    GNSS x, y; compass psi; depth z (lever arms left out: the filter's first updates take them).
+    """
+    x0 = np.zeros(len(names))
+    first = {c: v[np.flatnonzero(np.isfinite(v))[0]] for c, v in log_samples.items()
+             if np.any(np.isfinite(v))}  # fmt: skip
+    for s in sensors:
+        for comp, col in zip(s.components, s.columns, strict=True):
+            target = {"gnss": comp, "compass": "psi", "depth": "z"}.get(s.kind)
+            if target in names and col in first:
+                x0[names.index(target)] = first[col]
+    return x0
+
+
+def run(args: argparse.Namespace) -> int:
+    """Estimate; print the final estimate and the errors (or one JSON object)."""
+    from rbk_sym.estimation.run import estimate_log, estimation_errors
+    from rbk_sym.io.sensor_log import log_header, read_sensor_log
+
+    if args.out is not None:
+        check_output_file(args.out, "out")
+        check_distinct({"log": args.log}, {"out": args.out})
+    vessel = load_vessel(args.vessel)
+    if not vessel.sensors:
+        raise ValueError(f"vessel {vessel.name!r}: has no [[sensors]] section to estimate from")
+    acts = vessel.actuators
+    header = log_header(args.log)
+    tau_names = tuple(TAU_NAMES[i] for i in DOF_SETS[args.dofs][1])
+    inputs: tuple[str, ...] = tau_names
+    if acts is not None and all(n in header for n in acts.input_names):
+        inputs = acts.input_names  # the actuators' commands, when the log has them
+    elif not all(n in header for n in tau_names) and acts is not None:
+        inputs = acts.input_names  # neither: say the actuators' are missing
+    ss = vessel.model.state_space(
+        "SX", dofs=args.dofs, actuators=acts if inputs != tau_names else None
+    )
+    log = read_sensor_log(args.log, vessel.sensors, inputs, ss.state_names)
+    if args.x0 is not None and len(args.x0) != ss.nx:
+        raise ValueError(f"--x0: must be {ss.nx} numbers ({', '.join(ss.state_names)})")
+    x0 = (
+        np.array(args.x0)
+        if args.x0 is not None
+        else _start(ss.state_names, log.samples, vessel.sensors)
+    )
+    if not np.all(np.isfinite(x0)):
+        raise ValueError("--x0: must be finite")
+    print(
+        f"rbk-sym estimate: {len(log.t)} rows, {len(vessel.sensors)} sensors ...", file=sys.stderr
+    )
+    est = estimate_log(ss, vessel.sensors, log.t, log.u, log.samples, x0, present=log.present)
+    if args.out:
+        from rbk_sym.io.atomic import write_files_atomically
+
+        names = ["t", *est.names, *(f"std_{n}" for n in est.names)]
+        table = np.column_stack([est.t, est.X, est.std])
+        text = ",".join(names) + "\n" + "\n".join(",".join(f"{v:.12g}" for v in r) for r in table)
+        p = Path(args.out)
+        write_files_atomically(p.parent, {p.name: text + "\n"})
+    info: dict[str, Any] = {"vessel": vessel.name, "rows": len(log.t), "states": list(est.names),
+            "final": dict(zip(est.names, map(float, est.X[-1]), strict=True)),
+            "final_std": dict(zip(est.names, map(float, est.std[-1]), strict=True)),
+            "samples_used": est.used, "samples_rejected": est.rejected}  # fmt: skip
+    if log.truth is not None:
+        info["errors"] = estimation_errors(est, log.truth, ss.state_names)
+    if args.json:
+        print(json_dumps(info))
+        return 0
+    for n in est.names:
+        print(f"{n:>12} = {info['final'][n]: .6g}  (std {info['final_std'][n]:.3g})")
+    print("samples used: " + ", ".join(f"{k} {v}" for k, v in est.used.items()) +
+          "; rejected: " + ", ".join(f"{k} {v}" for k, v in est.rejected.items()))  # fmt: skip
+    for k, v in info.get("errors", {}).items():
+        print(f"{k}: {v:.4g}")
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,166 @@
+"""A continuous-discrete extended Kalman filter generated from the vessel's own model.
+
+The state is the model's ``x`` (a state space of :mod:`rbk_sym.marine.state_space`: Euler,
+quaternion-free reduced models, 3 or 6 DOF), then a bias ``[b_p, b_q, b_r]`` for each gyro
+(``gyro_bias=True``). Between samples ``x`` follows ``x_dot = f(x, u, theta)`` by classic RK4
+over steps of at most ``dt_max``, the covariance by the RK4 map's own Jacobian (CasADi, exact
+for that map): ``P <- Phi P Phi^T + Q dt``. Each sensor updates when it has a sample (its
+``h`` of :func:`rbk_sym.marine.sensors.measurement`, Jacobian by CasADi, ``R = noise_std^2
+I``, Joseph form); a compass's innovation is wrapped to [-pi, pi), so a heading wrong by
+180 deg turns the short way. A sample with a NaN or an infinite entry is not used and counted
+(:attr:`ModelEKF.rejected`); a step that would leave ``x`` or ``P`` non-finite raises.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.errors import NumericalError
+from rbk_sym.marine.sensors import NEEDS_XDOT, Sensor, measurement
+from rbk_sym.marine.state_space import StateSpace
+
+__all__ = ["EKFSettings", "ModelEKF"]
+
+_POSITIONS = ("x", "y", "z")
+_ANGLES = ("phi", "theta", "psi")
+
+
+@dataclass(frozen=True)
+class EKFSettings:
+    """The filter's tuning, by state name (SI units; defaults for any state not named).
+
+    ``q``: process noise spectral density (unit^2 / s) of each state's derivative (the
+    model's error: accelerations for velocities); ``q_bias``: of each gyro bias
+    ((rad/s)^2 / s); ``p0``: the initial standard deviation of each state; ``p0_bias`` of the
+    biases; ``dt_max`` (s) the longest RK4 step of the prediction.
+    """
+
+    q: Mapping[str, float] = field(default_factory=dict)
+    q_default_velocity: float = 1e-2
+    q_default_position: float = 1e-6
+    q_bias: float = 1e-8
+    p0: Mapping[str, float] = field(default_factory=dict)
+    p0_default: float = 1.0
+    p0_bias: float = 0.01
+    dt_max: float = 0.05
+    gyro_bias: bool = True
+
+
+class ModelEKF:
+    """The EKF of state space ``ss`` with ``sensors``, from ``x0`` (``ss``'s state).
+
+    ``theta``: the model's online parameters (``ss.param_names``), held. :meth:`predict`
+    runs the model to a time, :meth:`update` takes one sensor's sample.
+    """
+
+    def __init__(
+        self, ss: StateSpace, sensors: tuple[Sensor, ...], x0: np.ndarray,
+        settings: EKFSettings | None = None, theta: np.ndarray | None = None,
+    ) -> None:  # fmt: skip
+        self.ss, self.sensors = ss, tuple(sensors)
+        self.settings = s = settings or EKFSettings()
+        self.theta = np.zeros(ss.n_p) if theta is None else np.asarray(theta, dtype=float)
+        gyros = [x for x in self.sensors if x.kind == "gyro"] if s.gyro_bias else []
+        self._bias_at = {g.name: ss.nx + 3 * i for i, g in enumerate(gyros)}
+        self.n = ss.nx + 3 * len(gyros)
+        names = ss.state_names
+        self.state_names = (*names, *(f"{g.name}_b{c}" for g in gyros for c in "pqr"))
+        p0 = [s.p0.get(n, s.p0_default) for n in names] + [s.p0_bias] * (3 * len(gyros))
+        self.P0 = np.diag(np.square(p0))
+        qd = [s.q.get(n, s.q_default_position if n in _POSITIONS + _ANGLES else
+                      s.q_default_velocity) for n in names]  # fmt: skip
+        self.Qc = np.diag(qd + [s.q_bias] * (3 * len(gyros)))
+        self._build()
+        self.reset(x0)
+
+    def reset(self, x0: np.ndarray, t: float = 0.0) -> None:
+        """Start again from ``x0`` (the model's state; biases 0) at time ``t``, ``P = P0``."""
+        x0 = np.asarray(x0, dtype=float).ravel()
+        if x0.size != self.ss.nx or not np.all(np.isfinite(x0)):
+            raise ValueError(
+                f"x0: must be {self.ss.nx} finite numbers ({', '.join(self.ss.state_names)})"
+            )
+        self.x = np.r_[x0, np.zeros(self.n - self.ss.nx)]
+        self.P = self.P0.copy()
+        self.t = float(t)
+        self.rejected: dict[str, int] = {x.name: 0 for x in self.sensors}
+
+    def _build(self) -> None:
+        ss, n = self.ss, self.n
+        z, u, h = ca.SX.sym("z", n), ca.SX.sym("u", ss.n_u), ca.SX.sym("h")
+        th = ca.SX.sym("theta", ss.n_p)
+        x = z[: ss.nx]
+
+        def f(xx: ca.SX) -> ca.SX:
+            return ss.f(xx, u, th) if ss.n_p else ss.f(xx, u)
+
+        k1 = f(x)
+        k2 = f(x + h / 2 * k1)
+        k3 = f(x + h / 2 * k2)
+        k4 = f(x + h * k3)
+        z_next = ca.vertcat(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), z[ss.nx :])
+        self._step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
+        self._h = {}
+        for sensor in self.sensors:
+            y = measurement(sensor, ss.state_names, x, f(x) if sensor.kind in NEEDS_XDOT else None)
+            if sensor.name in self._bias_at:
+                i = self._bias_at[sensor.name]
+                y = y + z[i : i + 3]
+            self._h[sensor.name] = ca.Function(f"h_{sensor.name}", [z, u, th],
+                                               [y, ca.jacobian(y, z)])  # fmt: skip
+        self._u = np.zeros(ss.n_u)
+
+    @property
+    def std(self) -> np.ndarray:
+        """The estimate's standard deviations (square roots of ``P``'s diagonal)."""
+        return np.sqrt(np.maximum(np.diag(self.P), 0.0))
+
+    def predict(self, t: float, u: np.ndarray) -> None:
+        """Run the model from :attr:`t` to ``t`` (s) with the inputs ``u`` held."""
+        self._u = np.asarray(u, dtype=float).ravel()
+        if not np.all(np.isfinite(self._u)):
+            raise ValueError("u: the inputs must be finite")
+        T = float(t) - self.t
+        if T < 0:
+            raise ValueError(f"t: {t} s is before the filter's time {self.t} s")
+        steps = max(1, math.ceil(T / self.settings.dt_max - 1e-9)) if T > 0 else 0
+        for _ in range(steps):
+            h = T / steps
+            zn, Phi = self._step(self.x, self._u, self.theta, h)
+            self.x = np.asarray(zn).ravel()
+            Phi = np.asarray(Phi)
+            self.P = Phi @ self.P @ Phi.T + self.Qc * h
+        self.t = float(t)
+        self._check("prediction")
+
+    def update(self, name: str, y: np.ndarray) -> bool:
+        """Take sensor ``name``'s sample ``y``; False (and counted) if it is not finite."""
+        sensor = next((s for s in self.sensors if s.name == name), None)
+        if sensor is None:
+            raise ValueError(f"sensor: no sensor named {name!r}")
+        y = np.asarray(y, dtype=float).ravel()
+        if y.size != sensor.size or not np.all(np.isfinite(y)):
+            self.rejected[name] += 1
+            return False
+        hz, H = self._h[name](self.x, self._u, self.theta)
+        e = y - np.asarray(hz).ravel()
+        if sensor.kind == "compass":
+            e = np.mod(e + math.pi, 2 * math.pi) - math.pi
+        H = np.asarray(H)
+        R = np.eye(sensor.size) * max(sensor.noise_std, 1e-12) ** 2
+        S = H @ self.P @ H.T + R
+        K = np.linalg.solve(S, H @ self.P).T
+        IKH = np.eye(self.n) - K @ H
+        self.P = IKH @ self.P @ IKH.T + K @ R @ K.T
+        self.x = self.x + K @ e
+        self._check(f"update by {name}")
+        return True
+
+    def _check(self, what: str) -> None:
+        if not (np.all(np.isfinite(self.x)) and np.all(np.isfinite(self.P))):
+            raise NumericalError(f"estimator: the {what} at t = {self.t:g} s is not finite")

@@ -1,0 +1,82 @@
+"""The ``[[sensors]]`` section of a vessel or scenario file (:mod:`rbk_sym.marine.sensors`).
+
+One table per sensor::
+
+    [[sensors]]
+    kind = "gnss"                  # gnss | compass | gyro | accelerometer | dvl | depth
+    name = "gnss"                  # default: the kind; its log columns are <name>_<component>
+    rate = 5.0                     # Hz
+    noise_std = 0.5                # a sample's white noise, SI (here m)
+    lever_arm = [1.0, 0.0, -1.5]   # m, in {b} from the CO (gnss, accelerometer, dvl, depth)
+    dropouts = [[60.0, 90.0]]      # s: no samples in [start, end)
+
+    [[sensors]]
+    kind = "gyro"
+    rate = 50.0
+    noise_std = 0.001              # rad/s
+    bias_std = 0.002               # rad/s: the bias starts N(0, bias_std^2) a component
+    bias_walk = 1e-4               # rad/s / sqrt(s): and walks
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rbk_sym.io.schema import SCHEMA
+from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, Sensor
+from rbk_sym.validation import check_table, check_unique_name, check_vector
+
+__all__ = ["parse_sensors"]
+
+_SCHEMA = SCHEMA["sensors"]
+
+
+def _number(t: dict[str, Any], key: str, where: str, default: float) -> float:
+    v = t.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int | float):
+        raise ValueError(f"{where}.{key}: must be a number (got {v!r})")
+    return float(v)
+
+
+def _dropouts(v: Any, where: str) -> tuple[tuple[float, float], ...]:
+    if not isinstance(v, list):
+        raise ValueError(f"{where}.dropouts: must be an array of [start, end] (s)")
+    out = []
+    for i, w in enumerate(v):
+        a, b = check_vector(w, 2, f"{where}.dropouts[{i}]")
+        if not b > a:
+            raise ValueError(f"{where}.dropouts[{i}]: the end must be after the start (got {w!r})")
+        out.append((float(a), float(b)))
+    return tuple(out)
+
+
+def _sensor(t: Any, i: int, seen: set[str]) -> Sensor:
+    where = f"sensors[{i}]"
+    t = check_table(t, where, _SCHEMA.allowed(), required=_SCHEMA.required(), header="[[sensors]]")
+    kind = t["kind"]
+    if kind not in SENSOR_KINDS:
+        raise ValueError(f"{where}.kind: must be one of {', '.join(SENSOR_KINDS)} (got {kind!r})")
+    name = check_unique_name(t.get("name", kind), f"{where}.name", seen,
+                             "names log columns and C identifiers")  # fmt: skip
+    where = f"sensors.{name}"
+    for key in ("bias_std", "bias_walk"):
+        if key in t and kind not in BIASED:
+            raise ValueError(f"{where}.{key}: a gyro's or an accelerometer's only")
+    if "lever_arm" in t and kind in ("compass", "gyro"):
+        raise ValueError(f"{where}.lever_arm: a {kind} reads the same anywhere on a rigid body")
+    r = check_vector(t.get("lever_arm", [0.0, 0.0, 0.0]), 3, f"{where}.lever_arm")
+    rate = _number(t, "rate", where, 0.0)
+    if not rate > 0:
+        raise ValueError(f"{where}.rate: must be > 0 Hz (got {t['rate']!r})")
+    return Sensor(kind, name, rate, _number(t, "noise_std", where, 0.0),
+                  (float(r[0]), float(r[1]), float(r[2])), _number(t, "bias_std", where, 0.0),
+                  _number(t, "bias_walk", where, 0.0),
+                  _dropouts(t.get("dropouts", []), where))  # fmt: skip
+
+
+def parse_sensors(v: Any) -> tuple[Sensor, ...]:
+    """``[[sensors]]`` as :class:`~rbk_sym.marine.sensors.Sensor` s, in file order."""
+    if not isinstance(v, list) or not v:
+        raise ValueError("sensors: must be one or more [[sensors]] tables")
+    seen: set[str] = set()
+    return tuple(_sensor(t, i, seen) for i, t in enumerate(v))
