@@ -161,11 +161,13 @@ def _controller_values(o: Ocp, P: str) -> dict[str, object]:
 
 
 def controller_files(
-    ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None
-) -> dict[str, str]:
+    ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None,
+    estimator: dict[str, str] | None = None,
+) -> dict[str, str]:  # fmt: skip
     """The files of the C controller of ``ocp`` (an RTI problem), by name.
 
-    Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here.
+    Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here. ``estimator``:
+    the EKF's files (:func:`rbk_sym.codegen.est_c.estimator_files`), built into the library.
     """
     P = prefix
     v = _controller_values(ocp, P)
@@ -176,8 +178,10 @@ def controller_files(
         f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v),
         **_model_files(ocp, P, command),
     }
+    files.update(estimator or {})
     files["CMakeLists.txt"] = render(
         "rbk_sym.codegen", "mpc_cmake.txt.in", P=P,
+        est_sources=f" {P}_est.c" if estimator else "",
         preamble=preamble(f"Builds the controller {P} (a library) and closed_loop.", command, style="hash").rstrip("\n"),
     )  # fmt: skip
     if setup is not None:
@@ -228,14 +232,27 @@ def check_controller_prefix(prefix: str) -> str:
 
 
 def scenario_controller(
-    vessel: Vessel, scenario: Scenario, prefix: str, command: str
+    vessel: Vessel, scenario: Scenario, prefix: str, command: str, estimator: str = "none"
 ) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
 
     The example runs what :func:`rbk_sym.mpc.closed_loop.run_scenario` runs: the same initial
-    state, references, parameters (the scenario's current) and plant substeps.
+    state, references, parameters (the scenario's current) and plant substeps. ``estimator
+    = "ekf"`` adds ``<prefix>_est.h``/``.c``: the model's EKF on the scenario's sensors (or the
+    vessel's), as ``run_scenario`` runs it.
     """
     ss = scenario.state_space(vessel)
+    est_files = None
+    if estimator == "ekf":
+        from rbk_sym.codegen.est_c import estimator_files
+        from rbk_sym.estimation.ekf import ModelEKF
+
+        sensors = scenario.sensors or vessel.sensors
+        if not sensors:
+            raise ValueError("--estimator: ekf needs [[sensors]] in the scenario or the vessel")
+        theta = np.asarray(scenario.params(None), dtype=float)
+        ekf = ModelEKF(ss, sensors, scenario.initial_state(ss), theta=theta if ss.n_p else None)
+        est_files = estimator_files(ekf, prefix, command)
     o = Ocp.build(ss, scenario.settings(ss, "rti"))
     setup = ClosedLoopSetup(
         scenario.name,
@@ -245,4 +262,4 @@ def scenario_controller(
         scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps),
         np.asarray(scenario.params(None), dtype=float),
     )
-    return o, controller_files(o, prefix, command, setup)
+    return o, controller_files(o, prefix, command, setup, est_files)

@@ -19,6 +19,7 @@ FIGURES: dict[str, list[str]] = {
     "nmpc_supply.png": ["nmpc", "--vessel", "supply"],
     "nmpc_rti.png": ["nmpc", "--steps", "100"],
     "nmpc_dp_seastate.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_seastate"],
+    "nmpc_gnss_dropout.png": ["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout"],
 }  # fmt: skip
 
 

@@ -57,7 +57,7 @@ def _start(
 
 def run(args: argparse.Namespace) -> int:
     """Estimate; print the final estimate and the errors (or one JSON object)."""
-    from rbk_sym.estimation.run import estimate_log, estimation_errors
+    from rbk_sym.estimation.run import estimate_log, state_errors
     from rbk_sym.io.sensor_log import log_header, read_sensor_log
 
     if args.out is not None:
@@ -104,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
             "final_std": dict(zip(est.names, map(float, est.std[-1]), strict=True)),
             "samples_used": est.used, "samples_rejected": est.rejected}  # fmt: skip
     if log.truth is not None:
-        info["errors"] = estimation_errors(est, log.truth, ss.state_names)
+        info["errors"] = state_errors(est.X, log.truth, ss.state_names)
     if args.json:
         print(json_dumps(info))
         return 0

@@ -28,6 +28,9 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
         help="scenario file or shipped name (default: the vessel's own)",
     )
     g.add_argument("--prefix", metavar="NAME", help=f"C prefix (default: {DEFAULT_PREFIX})")
+    g.add_argument("--estimator", choices=("none", "ekf"),
+                   help="ekf: add <prefix>_est.h/.c, the model's EKF on the scenario's (or the "
+                   "vessel's) sensors (default: the scenario's estimator)")  # fmt: skip
     out_dir_options(g, "mpc_c")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(g, out_dir="--out")
@@ -35,7 +38,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def _command(args: argparse.Namespace, prefix: str) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
-    opts = {"--vessel": args.vessel, "--scenario": args.scenario}
+    opts = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator}
     opts["--prefix"] = prefix if prefix != DEFAULT_PREFIX else None
     return regenerate_command("mpc-c", opts, "DIR")
 
@@ -55,7 +58,8 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
           file=sys.stderr)  # fmt: skip
-    o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix))
+    estimator = args.estimator or (scenario.estimator or "none")
+    o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix), estimator)
     written = write_tree(args.out, files, force=args.force)
     sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
     fig = {

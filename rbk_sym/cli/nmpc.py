@@ -35,17 +35,22 @@ JSON_KEYS = (
     "final_state",
     "position_footprint_95",
     "mean_abs_input",
+    "estimator",
 )
 
 
 def add_arguments(n: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
+    from rbk_sym.mpc.scenario import ESTIMATORS
 
     vessel_option(n, "nmpc_benchmark")
     hint = "scenario file or shipped scenario name (default: the vessel's own)"
     n.add_argument("--scenario", metavar="FILE.toml", help=hint)
     n.add_argument("--solver", choices=SOLVERS, default="rti")
+    n.add_argument("--estimator", choices=ESTIMATORS,
+                   help="what the controller sees: none (the true state) or ekf (the model's "
+                   "EKF on the scenario's sensors); default: the scenario's")  # fmt: skip
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
@@ -67,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
-    loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args))
+    loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args),
+                        estimator=args.estimator)  # fmt: skip
     fig = loop.figures()
     if args.plot:
         from rbk_sym.mpc.plot import plot_closed_loop
@@ -98,6 +104,13 @@ def run(args: argparse.Namespace) -> int:
               f"{fig['position_footprint_95']:.3g} m")  # fmt: skip
     used = ", ".join(f"{k} {v:.4g}" for k, v in fig["mean_abs_input"].items())
     print(f"mean |input|: {used}")
+    e = fig["estimator"]
+    if e is not None:
+        errs = ", ".join(f"{k} {v:.3g}" for k, v in e.items() if isinstance(v, float))
+        print(
+            f"estimator {e['kind']}: {errs}; samples rejected: "
+            + (", ".join(f"{k} {v}" for k, v in e["samples_rejected"].items()) or "none")
+        )
     if args.plot:
         print(f"wrote plot: {args.plot}")
     return _failures(loop)

@@ -126,8 +126,8 @@ class ModelEKF:
         if not np.all(np.isfinite(self._u)):
             raise ValueError("u: the inputs must be finite")
         T = float(t) - self.t
-        if T < 0:
-            raise ValueError(f"t: {t} s is before the filter's time {self.t} s")
+        if not T >= 0 or T / self.settings.dt_max > 1e8:
+            raise ValueError(f"t: {t} s must be finite and not before the filter's {self.t} s")
         steps = max(1, math.ceil(T / self.settings.dt_max - 1e-9)) if T > 0 else 0
         for _ in range(steps):
             h = T / steps

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -12,7 +11,7 @@ from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.state_space import StateSpace
 
-__all__ = ["Estimate", "estimate_log", "estimation_errors"]
+__all__ = ["Estimate", "estimate_log", "state_errors"]
 
 
 @dataclass(frozen=True)
@@ -56,17 +55,17 @@ def estimate_log(
                     dict(ekf.rejected))  # fmt: skip
 
 
-def estimation_errors(
-    est: Estimate, truth: np.ndarray, state_names: tuple[str, ...]
-) -> dict[str, Any]:
-    """The estimate's errors against the true state ``truth`` (rows, ``state_names``).
+def state_errors(
+    X_hat: np.ndarray, X: np.ndarray, state_names: tuple[str, ...]
+) -> dict[str, float]:
+    """The errors of estimates ``X_hat`` against the true states ``X`` (rows, ``state_names``).
 
     ``position_error_max_m`` and ``_rms_m`` (horizontal), ``heading_error_max_deg`` (wrapped),
-    ``velocity_error_rms`` (m/s, the linear velocities').
+    ``velocity_error_rms`` (m/s, the linear velocities'); those the states allow.
     """
     n = list(state_names)
-    E = est.X[:, : len(n)] - truth
-    out: dict[str, Any] = {}
+    E = X_hat[:, : len(n)] - X
+    out: dict[str, float] = {}
     if "x" in n and "y" in n:
         d = np.hypot(E[:, n.index("x")], E[:, n.index("y")])
         out["position_error_max_m"] = float(d.max())

@@ -272,6 +272,10 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("bounds", "table", "", "the actuators' limits", "u_min, u_max, du_max, xs_min, xs_max"),
         K("current", "table", "", "none", "an online parameter"),
         K("tolerance", "table", "", "position 0.1 m", '"reached" at the end'),
+        K("sensors", "array of tables", "", "none", "the plant's sensors (as the vessel file's [[sensors]]); with estimator"),
+        K("estimator", "string", "", '"none"', "none (the controller sees the true state) or ekf (it sees the model's EKF on the sensors)"),
+        K("input_noise", "number", "", "0", "relative noise on the plant's inputs, a standard deviation a step"),
+        K("seed", "integer", "", "1", "the draw of the sensors' and the inputs' noise"),
         K("waves", "table", "", "none", "a sea state the plant sees (as the vessel file's [waves])"),
         K("wind", "table", "", "none", "a mean wind the plant sees (as the vessel file's [wind])"),
     )),
@@ -357,7 +361,7 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
 #: The scenario file's, the same way; a table by name (``Q = {psi = 10}``) bounds its values.
 SCENARIO_RANGES: dict[str, dict[str, str]] = {
     "": {"N": "[1, 500]", "dt": "(0, 60]", "steps": "[1, 100000]", "plant_substeps": "[1, 1000]",
-         "x0": "[-1e7, 1e7]"},
+         "x0": "[-1e7, 1e7]", "input_noise": "[0, 1]", "seed": "[0, 1e9]"},
     "weights": {"Q": "[0, 1e12]", "R": "[0, 1e12]", "P": "[0, 1e12]", "S": "[0, 1e12]"},
     "bounds": {k: "[-1e9, 1e9]" for k in ("u_min", "u_max", "xs_min", "xs_max")}
     | {"du_max": "(0, 1e10]"},
@@ -378,6 +382,7 @@ def _with_ranges(schema: dict[str, Section], ranges: dict[str, dict[str, str]]) 
 _with_ranges(SCHEMA, VESSEL_RANGES)
 _with_ranges(SCENARIO, SCENARIO_RANGES)
 SCENARIO["waves"], SCENARIO["wind"] = SCHEMA["waves"], SCHEMA["wind"]  # one definition
+SCENARIO["sensors"] = SCHEMA["sensors"]
 
 
 def markdown(schema: dict[str, Section] | None = None) -> str:

@@ -32,7 +32,7 @@ import numpy as np
 
 from rbk_sym.marine.kinematics import Rquat, Rzyx
 
-__all__ = ["SENSOR_KINDS", "Sensor", "measurement", "sample"]
+__all__ = ["SENSOR_KINDS", "Sensor", "SensorStream", "measurement", "sample"]
 
 #: Each kind's components (the CSV columns are ``<name>_<component>``) and unit
 SENSOR_KINDS: dict[str, tuple[tuple[str, ...], str]] = {
@@ -134,6 +134,56 @@ def measurement(
     raise ValueError(f"sensors.{sensor.name}.kind: must be one of {', '.join(SENSOR_KINDS)}")
 
 
+class SensorStream:
+    """The sensors' samples as a run goes: :meth:`take` at each time, in order.
+
+    Each sensor has its own random stream of ``numpy.random.SeedSequence(seed)`` (adding one
+    changes no other's), its bias (a gyro's, an accelerometer's) drawn at the first time and
+    walking between samples. A sensor samples at the first time of each of its periods
+    (``floor(t rate)`` steps up; the first time included) outside its dropouts.
+    """
+
+    def __init__(
+        self, sensors: tuple[Sensor, ...], state_names: tuple[str, ...],
+        seed: int | np.random.SeedSequence = 1, g: float = 9.81,
+    ) -> None:  # fmt: skip
+        self.sensors = tuple(sensors)
+        seq = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+        self.rngs = [np.random.default_rng(s) for s in seq.spawn(len(sensors))]
+        xs, xds = ca.SX.sym("x", len(state_names)), ca.SX.sym("xd", len(state_names))
+        self.h = [ca.Function("h", [xs, xds], [measurement(s, state_names, xs, xds, g)])
+                  for s in self.sensors]  # fmt: skip
+        self.needs_xdot = any(s.kind in NEEDS_XDOT for s in self.sensors)
+        self.bias = [rng.normal(0.0, s.bias_std, s.size) if s.kind in BIASED else None
+                     for s, rng in zip(self.sensors, self.rngs, strict=True)]  # fmt: skip
+        self._period: list[float | None] = [None] * len(self.sensors)
+        self._last: list[float | None] = [None] * len(self.sensors)
+
+    def take(
+        self, t: float, x: np.ndarray, xdot: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """The samples at time ``t`` (s) of the state ``x``, by sensor name (only those due)."""
+        out = {}
+        for i, (s, rng, h) in enumerate(zip(self.sensors, self.rngs, self.h, strict=True)):
+            period = math.floor(t * s.rate + 1e-9)
+            due = self._period[i] is None or period > self._period[i]  # type: ignore[operator]
+            self._period[i] = period
+            if not due or s.out(t):
+                continue
+            b = self.bias[i]
+            if b is not None:
+                last = t if self._last[i] is None else self._last[i]
+                b = self.bias[i] = b + s.bias_walk * math.sqrt(t - last) * rng.normal(size=s.size)  # type: ignore[operator]
+            self._last[i] = t
+            d = np.zeros_like(x) if xdot is None else xdot
+            y = np.asarray(h(x, d)).ravel() + (0.0 if b is None else b)
+            y = y + rng.normal(0.0, s.noise_std, s.size)
+            if s.kind == "compass":
+                y = np.mod(y + math.pi, 2 * math.pi) - math.pi
+            out[s.name] = y
+        return out
+
+
 def sample(
     sensors: tuple[Sensor, ...], state_names: tuple[str, ...], t: np.ndarray, X: np.ndarray,
     Xdot: np.ndarray | None = None, seed: int = 1, g: float = 9.81,
@@ -141,34 +191,13 @@ def sample(
     """Each sensor's samples along a trajectory: ``{column: values}``, NaN where none.
 
     ``t`` (n) the times, ``X`` (n x nx) the states, ``Xdot`` their derivatives (an
-    accelerometer's). A sensor samples at the first time of each of its periods
-    (``floor(t rate)`` steps up, ``t[0]`` included) outside its dropouts; each has its own
-    random stream of ``numpy.random.SeedSequence(seed)``, so adding one changes no other's.
+    accelerometer's); the samples of a :class:`SensorStream` taken at each time.
     """
-    t = np.asarray(t, dtype=float)
-    out: dict[str, np.ndarray] = {}
-    streams = np.random.SeedSequence(seed).spawn(len(sensors))
-    xs, xds = ca.SX.sym("x", len(state_names)), ca.SX.sym("xd", len(state_names))
-    for sensor, stream in zip(sensors, streams, strict=True):
-        rng = np.random.default_rng(stream)
-        h = ca.Function("h", [xs, xds], [measurement(sensor, state_names, xs, xds, g)])
-        D = np.zeros_like(X) if Xdot is None else Xdot
-        clean = np.asarray(h.map(t.size)(X.T, D.T)).T.reshape(t.size, sensor.size)
-        period = np.floor(t * sensor.rate + 1e-9)
-        takes = np.r_[True, np.diff(period) > 0] & ~np.array([sensor.out(x) for x in t])
-        y = np.full((t.size, sensor.size), np.nan)
-        bias = rng.normal(0.0, sensor.bias_std, sensor.size) if sensor.kind in BIASED else None
-        last = t[0]
-        for i in np.flatnonzero(takes):
-            if bias is not None:
-                bias = bias + sensor.bias_walk * math.sqrt(t[i] - last) * rng.normal(
-                    size=sensor.size
-                )
-                last = t[i]
-            y[i] = clean[i] + (0.0 if bias is None else bias) + rng.normal(0.0, sensor.noise_std,
-                                                                        sensor.size)  # fmt: skip
-        if sensor.kind == "compass":
-            y = np.mod(y + math.pi, 2 * math.pi) - math.pi
-        for j, col in enumerate(sensor.columns):
-            out[col] = y[:, j]
-    return out
+    stream = SensorStream(sensors, state_names, seed, g)
+    cols = {c: np.full(len(t), np.nan) for s in sensors for c in s.columns}
+    for k, tk in enumerate(np.asarray(t, dtype=float)):
+        for name, y in stream.take(float(tk), X[k], None if Xdot is None else Xdot[k]).items():
+            s = next(x for x in sensors if x.name == name)
+            for c, v in zip(s.columns, y, strict=True):
+                cols[c][k] = v
+    return cols

@@ -90,6 +90,11 @@ class ClosedLoop:
     #: The sea and the wind the plant met (not the controller), if any
     sea: Sea | None = None
     wind: Wind | None = None
+    #: With an estimator: its name, the estimates the controller saw (rows as ``X``) and the
+    #: sensors' samples it rejected
+    estimator: str = ""
+    X_hat: np.ndarray | None = None
+    rejected: dict[str, int] | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -161,9 +166,25 @@ class ClosedLoop:
             "reached": self.reached,
             "final_state": dict(zip(self.state_names, map(float, self.X[-1]), strict=True)),
             "position_footprint_95": self.footprint(),
+            "estimator": self.estimation_errors(),
             "mean_abs_input": dict(zip(self.input_names, map(float, np.abs(self.U).mean(axis=0)),
                                        strict=True)),
         }  # fmt: skip
+
+    def estimation_errors(self) -> dict[str, Any] | None:
+        """The estimator's errors over the run (None without one).
+
+        ``position_error_max_m`` and ``_rms_m`` (horizontal), ``heading_error_max_deg``,
+        ``velocity_error_rms`` (m/s), and the samples rejected by sensor.
+        """
+        if self.X_hat is None:
+            return None
+        from rbk_sym.estimation.run import state_errors
+
+        out: dict[str, Any] = {"kind": self.estimator}
+        out |= state_errors(self.X_hat, self.X, self.state_names)
+        out["samples_rejected"] = dict(self.rejected or {})
+        return out
 
     def footprint(self) -> float | None:
         """The 95th percentile of the horizontal position error (m) over the run's second half.
@@ -176,6 +197,56 @@ class ClosedLoop:
         n = self.state_names
         e = self.errors()[len(self.t) // 2 :]
         return float(np.percentile(np.hypot(e[:, n.index("x")], e[:, n.index("y")]), 95))
+
+
+class _Estimation:
+    """What the controller sees of the plant: the true state, or the EKF's on the sensors."""
+
+    def __init__(self, scenario: Scenario, ss: StateSpace, x0: np.ndarray, theta: np.ndarray,
+                 kind: str | None) -> None:  # fmt: skip
+        self.kind = scenario.estimator if kind is None else ("" if kind == "none" else kind)
+        if self.kind and not scenario.sensors:
+            raise ValueError(f"estimator: {self.kind} needs the scenario's [[sensors]]")
+        self.ekf = None
+        if self.kind == "ekf":
+            from rbk_sym.estimation.ekf import ModelEKF
+            from rbk_sym.marine.sensors import SensorStream
+
+            self.ekf = ModelEKF(ss, scenario.sensors, x0, theta=theta if ss.n_p else None)
+            self.stream = SensorStream(scenario.sensors, ss.state_names,
+                                       np.random.SeedSequence(scenario.seed).spawn(2)[0])  # fmt: skip
+            self.ss, self.theta = ss, theta
+            self._take(0.0, x0)
+            self.rows = [self.ekf.x[: ss.nx].copy()]
+
+    def _take(self, t: float, x: np.ndarray) -> None:
+        assert self.ekf is not None
+        xdot = None
+        if self.stream.needs_xdot:
+            args = (x, self.ekf._u, self.theta) if self.ss.n_p else (x, self.ekf._u)
+            xdot = np.asarray(self.ss.f(*args)).ravel()
+        for name, y in self.stream.take(t, x, xdot).items():
+            self.ekf.update(name, y)
+
+    def seen(self, x: np.ndarray) -> np.ndarray:
+        """The state the controller is given."""
+        return x if self.ekf is None else self.ekf.x[: self.ss.nx].copy()
+
+    def step(self, t: float, x: np.ndarray, u: np.ndarray) -> None:
+        """The filter to time ``t`` with the commands ``u``, then the sensors' samples of ``x``."""
+        if self.ekf is not None:
+            self.ekf.predict(t, u)
+            self._take(t, x)
+
+    def record(self) -> None:
+        if self.ekf is not None:
+            self.rows.append(self.ekf.x[: self.ss.nx].copy())
+
+    def X_hat(self) -> np.ndarray | None:
+        return None if self.ekf is None else np.array(self.rows)
+
+    def rejected(self) -> dict[str, int] | None:
+        return None if self.ekf is None else dict(self.ekf.rejected)
 
 
 def _plant_at_sea(ss: StateSpace, h: float, sea: Sea | None, wind: Wind | None) -> ca.Function:
@@ -227,11 +298,16 @@ def run_scenario(
     current: tuple[float, float] | None = None,
     controller: NMPC | None = None,
     settings: NMPCSettings | None = None,
+    estimator: str | None = None,
 ) -> ClosedLoop:
     """Run ``scenario`` on ``vessel`` with ``solver`` (``steps`` overrides the scenario's).
 
     ``current`` (speed m/s, direction rad) replaces the scenario's, for the plant and the
     controller's parameter; ``controller`` reuses an NMPC built for this scenario (no rebuild).
+    ``estimator`` (``"none"``, ``"ekf"``) replaces the scenario's: with ``"ekf"`` the
+    controller sees the model's EKF (:class:`~rbk_sym.estimation.ekf.ModelEKF`, from the true
+    initial state) on the scenario's sensors, which sample the plant at its substeps; the
+    plant's inputs carry the scenario's ``input_noise``, the filter knows the commands.
     """
     steps = scenario.steps if steps is None else steps
     if not 1 <= steps <= MAX_STEPS:
@@ -251,14 +327,20 @@ def run_scenario(
     else:
         plant = _plant_at_sea(scenario.state_space(vessel, environment=True), dt / sub, sea, wind)
     x = scenario.initial_state(ss)
+    est = _Estimation(scenario, ss, x, theta, estimator)
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed).spawn(2)[1])
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []
     u_prev = np.zeros(o.dims.n_u)
     bar = Progress(progress)
     for k in range(steps):
-        u, info = ctrl.solve(x, Rall[k : k + N + 1], u_prev=u_prev, params=theta)
+        u, info = ctrl.solve(est.seen(x), Rall[k : k + N + 1], u_prev=u_prev, params=theta)
+        u_plant = (
+            u * (1 + scenario.input_noise * rng.normal(size=u.size)) if scenario.input_noise else u
+        )
         for i in range(sub):
-            x = np.asarray(plant(x, u, theta, dt * (k + i / sub))).ravel()
+            x = np.asarray(plant(x, u_plant, theta, dt * (k + i / sub))).ravel()
+            est.step(dt * (k + (i + 1) / sub), x, u)
         if not np.all(np.isfinite(x)):
             bar.done()  # the error starts a line of its own
             raise NumericalError(
@@ -267,6 +349,7 @@ def run_scenario(
                 "bounds and weights do not suit this vessel"
             )
         X.append(x)
+        est.record()
         U.append(u)
         u_prev = u
         T.append(info.solve_ms)
@@ -283,7 +366,8 @@ def run_scenario(
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
                       np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
                       tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance,
-                      scenario.referenced(ss, o.cost.Q, o.cost.P), sea, wind)  # fmt: skip
+                      scenario.referenced(ss, o.cost.Q, o.cost.P), sea, wind, est.kind,
+                      est.X_hat(), est.rejected())  # fmt: skip
 
 
 def run_closed_loop(

@@ -37,6 +37,9 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
         ax = ax[:2]
     ix, iy = n.index("x"), n.index("y")
     ax[0, 0].plot(X[:, iy], X[:, ix], label="track")
+    if run.X_hat is not None:  # what the controller saw
+        ax[0, 0].plot(run.X_hat[:, iy], run.X_hat[:, ix], "--", lw=0.9,
+                      label=f"{run.estimator.upper()} estimate")  # fmt: skip
     if run.is_referenced("x") or run.is_referenced("y"):
         ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
     footprint = run.footprint()
@@ -85,7 +88,17 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
                     a.axhline(b * scale, color=f"C{j}", ls="--", lw=0.7)
         a.set(xlabel="t (s)", ylabel=unit, title=f"{label}, bounds dashed")
         a.legend(fontsize="small", ncol=2)
-    for a in (ax[1, 1], ax[1, 2])[len(groups) :]:
+    free = list((ax[1, 1], ax[1, 2])[len(groups) :])
+    if run.X_hat is not None and free:  # the estimator's errors in the panel left free
+        a = free.pop(0)
+        E = run.X_hat - X
+        a.plot(t, np.hypot(E[:, ix], E[:, iy]), label="position (m)")
+        if "psi" in n:
+            e = np.mod(E[:, n.index("psi")] + np.pi, 2 * np.pi) - np.pi
+            a.plot(t, np.degrees(np.abs(e)), label="heading (deg)")
+        a.set(xlabel="t (s)", title=f"{run.estimator.upper()} estimate's errors")
+        a.legend(fontsize="small")
+    for a in free:
         a.axis("off")
     finish(fig, ax, title, path)
 

@@ -1,0 +1,65 @@
+"""The vessel model's EKF as C99 (``<prefix>_est.h``, ``<prefix>_est.c``): static memory.
+
+The filter of :class:`rbk_sym.estimation.ekf.ModelEKF`, the same numbers: its RK4 step and
+that step's Jacobian, each sensor's ``h`` and Jacobian are the filter's own CasADi SX,
+printed by :mod:`rbk_sym.codegen.sx_kernel`; the covariance algebra (``Phi P Phi^T + Q h``,
+the gain by a Cholesky factor of the innovation covariance, the Joseph form) is
+``templates/est.c.in``. A sample with a NaN or an inf is refused and counted, never used.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.estimation.ekf import ModelEKF
+from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
+from rbk_sym.io.templates import render
+
+__all__ = ["estimator_files"]
+
+
+def _doubles(v: object) -> str:
+    return ", ".join(float_literal(float(x)) for x in v)  # type: ignore[attr-defined]
+
+
+def _body(f: ca.Function, ins: list[str], outs: list[str]) -> str:
+    return "\n".join("    " + ln for ln in sx_kernel(f, ins, outs).lines)
+
+
+def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
+    """``<P>_est.h`` and ``<P>_est.c`` of the filter ``ekf`` (its model, sensors, tuning)."""
+    ss, sensors, n = ekf.ss, ekf.sensors, ekf.n
+    if not sensors:
+        raise ValueError("estimator: needs sensors ([[sensors]] in the scenario or the vessel)")
+    PU = P.upper()
+    h_funcs, cases = [], []
+    for k, s in enumerate(sensors):
+        name = f"h_{k}"
+        body = _body(ekf._h[s.name], ["z", "u", "theta"], ["y", "H"])
+        h_funcs.append(f"/* {s.kind} {s.name} */\nstatic void {name}(const double *z, const double *u, "
+                       f"const double *theta, double *y, double *H) {{\n{body}\n}}\n")  # fmt: skip
+        cases.append(f"    case {k}: {name}(z, u, theta, y, H); break;")
+    m_max = max(s.size for s in sensors)
+    values = {
+        "P": P, "PU": PU, "n": n, "nx": ss.nx, "nu": ss.n_u, "nu1": max(1, ss.n_u),
+        "n_p": ss.n_p, "n_p1": max(1, ss.n_p), "n_sensors": len(sensors), "m_max": m_max,
+        "n_work": max(n + 3 * n * n, 3 * m_max * n + 3 * n * n + n),
+        "state_names": ", ".join(ekf.state_names), "dt_max": float_literal(ekf.settings.dt_max),
+        "sensor_list": ", ".join(f"{k} {s.name} ({s.kind}, {s.size})" for k, s in enumerate(sensors)),
+        "sensor_defines": "\n".join(f"#define {PU}_EST_{s.name.upper()} {k}"
+                                    for k, s in enumerate(sensors)),
+        "q_c": _doubles(ekf.Qc.diagonal()), "p_0": _doubles(ekf.P0.diagonal()),
+        "r_var": _doubles(max(s.noise_std, 1e-12) ** 2 for s in sensors),
+        "compass": ", ".join("1" if s.kind == "compass" else "0" for s in sensors),
+        "sizes": ", ".join(str(s.size) for s in sensors),
+        "step_body": _body(ekf._step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),
+        "h_functions": "\n".join(h_funcs), "h_switch": "\n".join(cases),
+    }  # fmt: skip
+    what = f"The EKF {P}_est of the vessel model: {len(sensors)} sensors, static memory."
+    pre = preamble(what, command, notes=(COLUMN_MAJOR,)).rstrip("\n")
+    return {
+        f"{P}_est.h": render("rbk_sym.codegen", "est.h.in", preamble=pre, **values),
+        f"{P}_est.c": render("rbk_sym.codegen", "est.c.in", preamble=pre, **values),
+    }
