@@ -37,6 +37,8 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.marine.waves": ("waveSpectrum", "torsetSpectrum", "waveDirectionalSpectrum"),
     "rbk_sym.marine.wind": ("isherwood72", "blendermann94"),
     "rbk_sym.marine.wave_loads": ("waveForceRAO", "mean_drift"),
+    "rbk_sym.estimation.mss": ("EKF_5states", "ins_mekf"),
+    "rbk_sym.estimation.ekf": ("ModelEKF", "EKFSettings"),
     "rbk_sym.marine.craft": ("MarineCraft", "StateSpace"),
     "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
     "rbk_sym.marine.simulate": ("simulate",),
@@ -77,6 +79,8 @@ def __dir__() -> list[str]:
 if TYPE_CHECKING:
     from rbk_sym.casadi_model import functions as casadi_functions
     from rbk_sym.errors import NumericalError
+    from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
+    from rbk_sym.estimation.mss import EKF_5states, ins_mekf
     from rbk_sym.functions import QUANTITIES
     from rbk_sym.identify.estimate import identify
     from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
@@ -137,6 +141,8 @@ __all__ = [
     "C_lagrangian",
     "C_lagrangian_3dof",
     "CraftLinearModel",
+    "EKFSettings",
+    "EKF_5states",
     "H",
     "H_inv",
     "Hmtrx",
@@ -151,6 +157,7 @@ __all__ = [
     "M_RB_inv_apply",
     "M_RB_property31",
     "MarineCraft",
+    "ModelEKF",
     "NMPCSettings",
     "NumericalError",
     "Ocp",
@@ -167,6 +174,7 @@ __all__ = [
     "coriolis",
     "derive_sname",
     "identify",
+    "ins_mekf",
     "isherwood72",
     "linearize",
     "linss",

@@ -26,7 +26,10 @@ from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, Sensor
 from rbk_sym.validation import check_table, check_unique_name, check_vector
 
-__all__ = ["parse_sensors"]
+__all__ = ["ESTIMATORS", "parse_estimation", "parse_sensors"]
+
+#: The estimators a closed loop may see the plant through ("none": the true state)
+ESTIMATORS = ("none", "ekf")
 
 _SCHEMA = SCHEMA["sensors"]
 
@@ -80,3 +83,14 @@ def parse_sensors(v: Any) -> tuple[Sensor, ...]:
         raise ValueError("sensors: must be one or more [[sensors]] tables")
     seen: set[str] = set()
     return tuple(_sensor(t, i, seen) for i, t in enumerate(v))
+
+
+def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str]:
+    """A scenario's ``[[sensors]]`` and ``estimator`` ("" for none): an estimator needs sensors."""
+    sensors = parse_sensors(d["sensors"]) if "sensors" in d else ()
+    estimator = d.get("estimator", "none")
+    if estimator not in ESTIMATORS:
+        raise ValueError(f"estimator: must be one of {', '.join(ESTIMATORS)} (got {estimator!r})")
+    if estimator != "none" and not sensors:
+        raise ValueError(f"estimator: {estimator} needs the plant's [[sensors]]")
+    return sensors, "" if estimator == "none" else estimator

@@ -54,7 +54,7 @@ from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCENARIO
-from rbk_sym.io.sensor_section import parse_sensors
+from rbk_sym.io.sensor_section import ESTIMATORS, parse_estimation
 from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
@@ -62,17 +62,8 @@ from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.validation import check_text
 
-__all__ = [
-    "ESTIMATORS",
-    "SHIPPED_SCENARIOS",
-    "Scenario",
-    "default_scenario",
-    "load_scenario",
-    "parse_scenario",
-]
-
-#: The estimators a closed loop may see the plant through ("none": the true state)
-ESTIMATORS = ("none", "ekf")
+__all__ = ["ESTIMATORS", "SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario",
+           "parse_scenario"]  # fmt: skip
 
 SHIPPED_SCENARIOS: tuple[str, ...] = tuple(
     sorted(
@@ -370,21 +361,13 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
                 raise ValueError(f"{t}.{bad[0]}: unknown key ({', '.join(keys)})")
         sea = parse_waves(d["waves"], source) if "waves" in d else None
         wind = parse_wind(d["wind"]) if "wind" in d else None
-        sensors = parse_sensors(d["sensors"]) if "sensors" in d else ()
-        estimator = d.get("estimator", "none")
-        if estimator not in ESTIMATORS:
-            raise ValueError(
-                f"estimator: must be one of {', '.join(ESTIMATORS)} (got {estimator!r})"
-            )
-        if estimator != "none" and not sensors:
-            raise ValueError(f"estimator: {estimator} needs the plant's [[sensors]]")
-        noise = float(d.get("input_noise", 0.0))
+        sensors, estimator = parse_estimation(d)
         return Scenario(
             name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
             float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
-            {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors,
-            "" if estimator == "none" else estimator, noise, _int(d, "seed", 1, 0, 10**9),
+            {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors, estimator,
+            float(d.get("input_noise", 0.0)), _int(d, "seed", 1, 0, 10**9),
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

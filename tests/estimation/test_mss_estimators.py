@@ -66,3 +66,38 @@ def test_bad_arguments_are_refused(kw: dict[str, object], says: str) -> None:
     args: dict[str, object] = {"frame": "NED", "Z": 10, **kw}
     with pytest.raises(ValueError, match=says):
         EKF_5states(0.0, 0.0, 0.1, args.pop("Z"), args.pop("frame"), np.eye(2), np.eye(2), **args)  # type: ignore[arg-type]
+
+
+INS = Path(__file__).parents[1] / "fixtures" / "mss" / "ins_mekf.mat"
+
+
+@pytest.mark.parametrize("case", ["a", "b", "c"])
+def test_ins_mekf_equals_mss_at_every_step(case: str) -> None:
+    """Position and magnetometer aiding (a); with velocity and gravity aiding (b); with the
+    sea-level pseudo-measurement's 17th state (c): x_ins and P's diagonal after each of
+    2001 calls (aided every 50th) to 1e-9 of each entry's range."""
+    from rbk_sym.estimation.mss import INSNoise, ins_mekf
+
+    F = sio.loadmat(str(INS))
+    h, mu, Z = float(F["h"].ravel()[0]), float(F["mu"].ravel()[0]), int(F["Z"].ravel()[0])
+    Qd = F["Qd"]
+    ps = case == "c"
+    if ps:
+        Qd = np.block([[Qd, np.zeros((12, 1))], [np.zeros((1, 12)), 0.01 * np.ones((1, 1))]])
+    Rd = INSNoise(0.25 * np.eye(3), 0.0025 * np.eye(3), 1e-4 * np.eye(3), 1e-3 * np.eye(3), 1e-2,
+                  applicationFlag=case == "b", pseudoFlag=ps)  # fmt: skip
+    x = np.r_[0, 0, 0, 2, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, *([0] if ps else [])].astype(float)
+    P = np.eye(16 if ps else 15)
+    imu, yp, yv, m_ref = F["imu"], F["y_pos"], F["y_vel"], F["m_ref"].ravel()
+    X, Pd = [], []
+    for k in range(imu.shape[1]):
+        aid = {} if k % Z else {"y_pos": yp[:, k], **({"y_vel": yv[:, k]} if case == "b" else {})}
+        x, P = ins_mekf(x, P, mu, h, Qd, Rd, imu[:, k], m_ref, **aid)
+        X.append(x)
+        Pd.append(np.diag(P))
+    for got, want in ((np.array(X).T, F[f"x_{case}"]), (np.array(Pd).T, F[f"Pd_{case}"])):
+        scale = np.maximum(np.abs(want).max(axis=1, keepdims=True), 1e-12)
+        np.testing.assert_array_less(np.abs(got - want) / scale, 1e-9)
+    np.testing.assert_allclose(P, F[f"P_{case}"], rtol=1e-9, atol=1e-12)
+    # it navigates: the position within a few metres of the GNSS fixes at the end
+    assert np.linalg.norm(X[-1][:2] - yp[:2, -1]) < 3.0
