@@ -277,6 +277,7 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("estimator", "string", "", '"none"', "none (the controller sees the true state) or ekf (it sees the model's EKF on the sensors)"),
         K("input_noise", "number", "", "0", "relative noise on the plant's inputs, a standard deviation a step"),
         K("seed", "integer", "", "1", "the draw of the sensors' and the inputs' noise"),
+        K("wind_feedforward", "bool", "", "false", "the controller takes the wind's loads at the state it sees as a known parameter (an anemometer)"),
         K("waves", "table", "", "none", "a sea state the plant sees (as the vessel file's [waves])"),
         K("wind", "table", "", "none", "a mean wind the plant sees (as the vessel file's [wind])"),
     )),

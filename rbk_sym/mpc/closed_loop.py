@@ -23,6 +23,7 @@ from rbk_sym.marine.craft import MarineCraft, StateSpace
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
+from rbk_sym.mpc.on_estimates import Estimation
 from rbk_sym.mpc.scenario import Scenario, load_scenario
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.progress import Progress
@@ -199,54 +200,23 @@ class ClosedLoop:
         return float(np.percentile(np.hypot(e[:, n.index("x")], e[:, n.index("y")]), 95))
 
 
-class _Estimation:
-    """What the controller sees of the plant: the true state, or the EKF's on the sensors."""
+def _plant(
+    scenario: Scenario, vessel: Vessel, ss: StateSpace, h: float, sea: Sea | None,
+    wind: Wind | None,
+) -> Any:  # fmt: skip
+    """One RK4 step ``x_next = plant(x, u, theta, t)`` of the plant, in calm water or at sea."""
+    if sea is None and wind is None:
+        calm = rk4_stage(ss, h)
+        return lambda x, u, th, t: calm(x, u, th)
+    return _plant_at_sea(scenario.state_space(vessel, environment=True), h, sea, wind)
 
-    def __init__(self, scenario: Scenario, ss: StateSpace, x0: np.ndarray, theta: np.ndarray,
-                 kind: str | None) -> None:  # fmt: skip
-        self.kind = scenario.estimator if kind is None else ("" if kind == "none" else kind)
-        if self.kind and not scenario.sensors:
-            raise ValueError(f"estimator: {self.kind} needs the scenario's [[sensors]]")
-        self.ekf = None
-        if self.kind == "ekf":
-            from rbk_sym.estimation.ekf import ModelEKF
-            from rbk_sym.marine.sensors import SensorStream
 
-            self.ekf = ModelEKF(ss, scenario.sensors, x0, theta=theta if ss.n_p else None)
-            self.stream = SensorStream(scenario.sensors, ss.state_names,
-                                       np.random.SeedSequence(scenario.seed).spawn(2)[0])  # fmt: skip
-            self.ss, self.theta = ss, theta
-            self._take(0.0, x0)
-            self.rows = [self.ekf.x[: ss.nx].copy()]
-
-    def _take(self, t: float, x: np.ndarray) -> None:
-        assert self.ekf is not None
-        xdot = None
-        if self.stream.needs_xdot:
-            args = (x, self.ekf._u, self.theta) if self.ss.n_p else (x, self.ekf._u)
-            xdot = np.asarray(self.ss.f(*args)).ravel()
-        for name, y in self.stream.take(t, x, xdot).items():
-            self.ekf.update(name, y)
-
-    def seen(self, x: np.ndarray) -> np.ndarray:
-        """The state the controller is given."""
-        return x if self.ekf is None else self.ekf.x[: self.ss.nx].copy()
-
-    def step(self, t: float, x: np.ndarray, u: np.ndarray) -> None:
-        """The filter to time ``t`` with the commands ``u``, then the sensors' samples of ``x``."""
-        if self.ekf is not None:
-            self.ekf.predict(t, u)
-            self._take(t, x)
-
-    def record(self) -> None:
-        if self.ekf is not None:
-            self.rows.append(self.ekf.x[: self.ss.nx].copy())
-
-    def X_hat(self) -> np.ndarray | None:
-        return None if self.ekf is None else np.array(self.rows)
-
-    def rejected(self) -> dict[str, int] | None:
-        return None if self.ekf is None else dict(self.ekf.rejected)
+def _wind_feedforward(ss: StateSpace, wind: Wind | None) -> ca.Function:
+    """``tau_wind(t, x)`` (6, {b}): the wind's loads at a state, the controller's known parameter."""
+    if wind is None:
+        raise ValueError("wind_feedforward: needs a [wind] in the scenario or the vessel")
+    t, x = ca.SX.sym("t"), ca.SX.sym("x", ss.nx)
+    return ca.Function("tau_wind", [t, x], [environment_loads(ss.state_names, t, x, None, wind)[2]])
 
 
 def _plant_at_sea(ss: StateSpace, h: float, sea: Sea | None, wind: Wind | None) -> ca.Function:
@@ -313,31 +283,30 @@ def run_scenario(
     if not 1 <= steps <= MAX_STEPS:
         raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
     ss = scenario.state_space(vessel)
-    _check_tolerance(scenario, ss, settings or scenario.settings(ss, solver))
-    ctrl = controller or NMPC(ss, settings or scenario.settings(ss, solver))
+    ff = scenario.wind_feedforward  # the controller's model takes tau_env: the wind's loads
+    ss_c = scenario.state_space(vessel, environment=ff)
+    _check_tolerance(scenario, ss_c, settings or scenario.settings(ss_c, solver))
+    ctrl = controller or NMPC(ss_c, settings or scenario.settings(ss_c, solver))
     ctrl.reset()
     o = ctrl.ocp
     theta = scenario.params(current)
     dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
     sea = scenario.sea if scenario.sea is not None else vessel.sea
     wind = scenario.wind if scenario.wind is not None else vessel.wind
-    if sea is None and wind is None:
-        calm = rk4_stage(ss, dt / sub)
-        plant: Any = lambda x, u, th, t: calm(x, u, th)  # noqa: E731
-    else:
-        plant = _plant_at_sea(scenario.state_space(vessel, environment=True), dt / sub, sea, wind)
+    known = _wind_feedforward(ss, wind) if ff else None
+    plant = _plant(scenario, vessel, ss, dt / sub, sea, wind)
     x = scenario.initial_state(ss)
-    est = _Estimation(scenario, ss, x, theta, estimator)
+    est = Estimation(scenario, ss, x, theta, estimator)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed).spawn(2)[1])
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []
     u_prev = np.zeros(o.dims.n_u)
     bar = Progress(progress)
     for k in range(steps):
-        u, info = ctrl.solve(est.seen(x), Rall[k : k + N + 1], u_prev=u_prev, params=theta)
-        u_plant = (
-            u * (1 + scenario.input_noise * rng.normal(size=u.size)) if scenario.input_noise else u
-        )
+        seen = est.seen(x)
+        th_c = theta if known is None else np.r_[theta, np.asarray(known(dt * k, seen)).ravel()]
+        u, info = ctrl.solve(seen, Rall[k : k + N + 1], u_prev=u_prev, params=th_c)
+        u_plant = u * (1 + scenario.input_noise * rng.normal(size=u.size))  # 0: u itself
         for i in range(sub):
             x = np.asarray(plant(x, u_plant, theta, dt * (k + i / sub))).ravel()
             est.step(dt * (k + (i + 1) / sub), x, u)

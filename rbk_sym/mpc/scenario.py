@@ -41,7 +41,6 @@ angle as ``<name>_deg``; a name left out of a table is 0)::
 from __future__ import annotations
 
 import math
-import re
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -59,6 +58,7 @@ from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.mpc.scenario_tables import by_name, reference_rows
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.validation import check_text
 
@@ -105,6 +105,8 @@ class Scenario:
     #: seed of it and of the sensors
     input_noise: float = 0.0
     seed: int = 1
+    #: The controller takes the wind's loads at the state it sees as a known parameter
+    wind_feedforward: bool = False
 
     # --- the model and the controller ---------------------------------------------------
     def state_space(self, vessel: Vessel, environment: bool = False) -> StateSpace:
@@ -131,21 +133,21 @@ class Scenario:
         """The NMPC settings: weights and bounds by name, defaults from the actuators."""
         nx_names, u_names = ss.state_names, ss.input_names
         w, b = self.weights, self.bounds
-        Q = _by_name(w.get("Q", {}), nx_names, "weights.Q", 0.0)
-        P = _by_name(w["P"], nx_names, "weights.P", 0.0) if "P" in w else DEFAULTS.P(Q)
-        R = _by_name(w.get("R", DEFAULTS.R_scale), u_names, "weights.R", 0.0)
-        S = _by_name(w["S"], u_names, "weights.S", 0.0) if "S" in w else None
+        Q = by_name(w.get("Q", {}), nx_names, "weights.Q", 0.0)
+        P = by_name(w["P"], nx_names, "weights.P", 0.0) if "P" in w else DEFAULTS.P(Q)
+        R = by_name(w.get("R", DEFAULTS.R_scale), u_names, "weights.R", 0.0)
+        S = by_name(w["S"], u_names, "weights.S", 0.0) if "S" in w else None
         lo, hi, rate = (None, None, None)
         if ss.actuators is not None:
             lo, hi, rate = ss.actuators.bounds()
-        u_lo = _by_name(b["u_min"], u_names, "bounds.u_min", -np.inf) if "u_min" in b else lo
-        u_hi = _by_name(b["u_max"], u_names, "bounds.u_max", np.inf) if "u_max" in b else hi
-        du = _by_name(b["du_max"], u_names, "bounds.du_max", np.inf) if "du_max" in b else rate
+        u_lo = by_name(b["u_min"], u_names, "bounds.u_min", -np.inf) if "u_min" in b else lo
+        u_hi = by_name(b["u_max"], u_names, "bounds.u_max", np.inf) if "u_max" in b else hi
+        du = by_name(b["du_max"], u_names, "bounds.du_max", np.inf) if "du_max" in b else rate
         if du is not None and not np.any(np.isfinite(du)):
             du = None
         if u_lo is None or u_hi is None:
             raise ValueError('bounds: u_min and u_max are needed with inputs = "tau"')
-        xs = {k: _by_name(b[k], nx_names, f"bounds.{k}", np.inf if k == "xs_max" else -np.inf)
+        xs = {k: by_name(b[k], nx_names, f"bounds.{k}", np.inf if k == "xs_max" else -np.inf)
               for k in ("xs_min", "xs_max") if k in b}  # fmt: skip
         return NMPCSettings(N=self.N, dt=self.dt, Q=Q, R=R, P=P, S=S, u_min=u_lo, u_max=u_hi,
                             du_max=du, xs_min=xs.get("xs_min"), xs_max=xs.get("xs_max"),
@@ -154,11 +156,11 @@ class Scenario:
     # --- states ---------------------------------------------------------------------------
     def initial_state(self, ss: StateSpace) -> np.ndarray:
         """``x0`` from the ``[x0]`` table (rest at the origin by default)."""
-        return _by_name(self.x0, ss.state_names, "x0", 0.0)
+        return by_name(self.x0, ss.state_names, "x0", 0.0)
 
     def reference_at(self, ss: StateSpace, t: np.ndarray) -> np.ndarray:
         """The reference state at the times ``t`` (rows), from ``[reference]``."""
-        return _reference(self.reference, ss.state_names, np.atleast_1d(t))
+        return reference_rows(self.reference, ss.state_names, np.atleast_1d(t))
 
     def referenced(self, ss: StateSpace, Q: np.ndarray, P: np.ndarray) -> tuple[str, ...]:
         """The states the scenario steers: named by its reference, or weighted in ``Q`` or ``P``.
@@ -182,75 +184,19 @@ class Scenario:
         return self.reference_at(ss, dt * np.arange(steps + 1 + N))
 
 
-def _by_name(v: Any, names: tuple[str, ...], where: str, default: float) -> np.ndarray:
-    """A vector over ``names`` from a number (every entry) or a table by name (``_deg``: deg)."""
-    if isinstance(v, int | float) and not isinstance(v, bool):
-        if np.isnan(v):
-            raise ValueError(f"{where}: must be a number (got nan)")
-        return np.full(len(names), float(v))
-    if not isinstance(v, dict):
-        raise ValueError(f"{where}: must be a number or a table by name ({', '.join(names)})")
-    out = np.full(len(names), default)
-    for k, val in v.items():
-        j, deg = _named(k, names, where, v)
-        if isinstance(val, bool) or not isinstance(val, int | float) or np.isnan(val):
-            raise ValueError(f"{where}.{k}: must be a number (got {val!r})")
-        out[j] = np.radians(val) if deg else float(val)
-    return out
-
-
-#: The names that are angles or angular rates, which ``<name>_deg`` may give in degrees.
-_ANGULAR = re.compile(r"(?:^|\.)(?:phi|theta|psi|p|q|r|delta|alpha)$")
-
-
-def _named(k: str, names: tuple[str, ...], where: str, table: dict[str, Any]) -> tuple[int, bool]:
-    """The index of key ``k`` of a table by name, and whether it is in degrees (``_deg``)."""
-    deg = k.endswith("_deg")
-    name = k[:-4] if deg else k
-    if name not in names:
-        raise ValueError(f"{where}.{k}: unknown name (the model has {', '.join(names)})")
-    if deg and not _ANGULAR.search(name):
-        raise ValueError(f"{where}.{k}: {name} is not an angle; give it as {name} (no _deg)")
-    if deg and name in table:
-        raise ValueError(f"{where}.{k}: {name} is given too; give one of {name}, {k}")
-    return names.index(name), deg
-
-
-def _reference(ref: dict[str, Any], names: tuple[str, ...], t: np.ndarray) -> np.ndarray:
-    kind = ref["kind"]
-    body = {k: v for k, v in ref.items() if k not in ("kind", "t", "points", "speed")}
-    if kind == "setpoint":
-        return np.tile(_by_name(body, names, "reference", 0.0), (t.size, 1))
-    if kind == "trajectory":
-        ts = np.asarray(ref["t"], dtype=float)
-        cols = np.zeros((ts.size, len(names)))
-        for k, vals in body.items():
-            j, deg = _named(k, names, "reference", body)
-            arr = np.asarray(vals, dtype=float)  # numbers: checked by _check_reference
-            if arr.shape != ts.shape:
-                raise ValueError(f"reference.{k}: must have one value per time in reference.t")
-            cols[:, j] = np.radians(arr) if deg else arr
-        return np.array([np.interp(t, ts, cols[:, j]) for j in range(len(names))]).T
-    # waypoints: the path at a constant speed, heading along each leg
-    pts = np.asarray(ref["points"], dtype=float)
-    U = float(ref["speed"])
-    legs = np.diff(pts, axis=0)
-    dist = np.linalg.norm(legs, axis=1)
-    tk = np.r_[0.0, np.cumsum(dist / U)]
-    psi = np.unwrap(np.arctan2(legs[:, 1], legs[:, 0]))
-    out = np.zeros((t.size, len(names)))
-    out[:, names.index("x")] = np.interp(t, tk, pts[:, 0])
-    out[:, names.index("y")] = np.interp(t, tk, pts[:, 1])
-    leg = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, len(dist) - 1)
-    out[:, names.index("psi")] = psi[leg]
-    out[:, names.index("u")] = np.where(t < tk[-1], U, 0.0)
-    return out
-
-
 def _int(d: dict[str, Any], key: str, default: int, lo: int, hi: int) -> int:
     v = d.get(key, default)
     if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
         raise ValueError(f"{key}: must be an integer from {lo} to {hi} (got {v!r})")
+    return v
+
+
+def _flag(d: dict[str, Any], key: str, allowed: bool) -> bool:
+    v = d.get(key, False)
+    if not isinstance(v, bool):
+        raise ValueError(f"{key}: must be true or false (got {v!r})")
+    if v and not allowed:
+        raise ValueError(f"{key}: needs the scenario's [wind]")
     return v
 
 
@@ -261,7 +207,7 @@ def _table(d: dict[str, Any], key: str) -> dict[str, Any]:
     return v
 
 
-def _check_reference(ref: dict[str, Any]) -> None:
+def _checkreference_rows(ref: dict[str, Any]) -> None:
     kind = ref.get("kind")
     if kind not in ("setpoint", "trajectory", "waypoints"):
         raise ValueError(
@@ -327,7 +273,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         if isinstance(dt, bool) or not isinstance(dt, int | float) or not 0 < dt <= 60:
             raise ValueError(f"dt: must be a number in (0, 60] s (got {dt!r})")
         ref = _table(d, "reference")
-        _check_reference(ref)
+        _checkreference_rows(ref)
         cur = _table(d, "current")
         current = None
         if cur:
@@ -368,6 +314,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
             {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors, estimator,
             float(d.get("input_noise", 0.0)), _int(d, "seed", 1, 0, 10**9),
+            _flag(d, "wind_feedforward", "wind" in d),
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

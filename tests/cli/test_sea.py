@@ -87,6 +87,25 @@ def test_the_supply_vessel_keeps_station_at_sea(capsys: pytest.CaptureFixture[st
     assert sum(used.values()) > sum(d0["mean_abs_input"].values())
 
 
+def test_a_known_wind_fed_forward_tightens_the_footprint(tmp_path: Path) -> None:
+    """wind_feedforward: the controller's model takes the wind's loads at the state it sees
+    (an anemometer); on dp_seastate the footprint shrinks (1.06 to 0.91 m here)."""
+    from support import ROOT
+
+    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.mpc.closed_loop import run_scenario
+    from rbk_sym.mpc.scenario import load_scenario, parse_scenario
+
+    text = (ROOT / "rbk_sym" / "scenarios" / "dp_seastate.toml").read_text()
+    ff = parse_scenario(text.replace("steps = 300", "steps = 300\nwind_feedforward = true"), "ff")
+    supply = load_vessel("supply")
+    with_ff, without = run_scenario(supply, ff), run_scenario(supply, load_scenario("dp_seastate"))
+    assert with_ff.reached and with_ff.footprint() < 0.95 * without.footprint()
+    with pytest.raises(ValueError, match=r"wind_feedforward: needs the scenario's \[wind\]"):
+        calm = text.replace("steps = 300", "steps = 300\nwind_feedforward = true")
+        parse_scenario(calm[: calm.index("[wind]")], "s.toml")
+
+
 def test_the_plot_gets_a_row_of_the_sea(tmp_path: Path) -> None:
     import struct
 
