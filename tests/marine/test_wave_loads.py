@@ -50,7 +50,9 @@ def _check_case(F: dict[str, np.ndarray], v: int, k: int, t: np.ndarray) -> None
         tau[:, i], zeta[i], state = waveForceRAO(ti, S_M, Amp, Omega, mu, vessel, U, 0.0, beta,
                                                  Omega.size, state, phases=F[p + "phases"])  # fmt: skip
     scale = np.abs(want_tau).max(axis=1, keepdims=True)
-    assert np.all(scale > 0)
+    assert scale.max() > 0
+    # a long-crested head or following sea has no sway, roll, yaw: those to 1e-9 of the largest
+    scale = np.maximum(scale, 1e-9 * scale.max())
     np.testing.assert_array_less(np.abs(tau - want_tau) / scale, 1e-9)
     np.testing.assert_array_less(np.abs(zeta - want_zeta) / np.abs(want_zeta).max(), 1e-9)
 
