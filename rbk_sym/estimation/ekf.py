@@ -116,6 +116,11 @@ class ModelEKF:
         self._u = np.zeros(ss.n_u)
 
     @property
+    def u(self) -> np.ndarray:
+        """The inputs held since the last :meth:`predict`."""
+        return self._u.copy()
+
+    @property
     def std(self) -> np.ndarray:
         """The estimate's standard deviations (square roots of ``P``'s diagonal)."""
         return np.sqrt(np.maximum(np.diag(self.P), 0.0))

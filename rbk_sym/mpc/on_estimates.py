@@ -3,7 +3,8 @@
 :class:`Estimation` runs the model's EKF (:class:`~rbk_sym.estimation.ekf.ModelEKF`) on a
 scenario's sensors as :func:`~rbk_sym.mpc.closed_loop.run_scenario` steps the plant: the
 sensors sample the plant at its substeps (a :class:`~rbk_sym.marine.sensors.SensorStream`),
-the filter predicts with the commanded inputs.
+the filter predicts with the commanded inputs. An accelerometer reads the model's ``x_dot``
+at the commanded inputs (the plant's disturbances, noise and sea, are not in what it reads).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ class Estimation:
         assert self.ekf is not None
         xdot = None
         if self.stream.needs_xdot:
-            args = (x, self.ekf._u, self.theta) if self.ss.n_p else (x, self.ekf._u)
+            args = (x, self.ekf.u, self.theta) if self.ss.n_p else (x, self.ekf.u)
             xdot = np.asarray(self.ss.f(*args)).ravel()
         for name, y in self.stream.take(t, x, xdot).items():
             self.ekf.update(name, y)

@@ -327,6 +327,8 @@ def test_an_empty_value_of_any_option_is_refused_and_named(command: str, option:
     if command == "identify" and option != "--data":
         Path("log.csv").write_text("t,u,v,w,p,q,r,X,Y,Z,K,M,N\n")
         argv += ["--data", "log.csv"]
+    if command == "estimate" and option != "--log":  # its --log is required
+        argv += ["--log", "log.csv"]
     if command == "import-hydro":  # its FILE.mat and --out are required
         argv += ["x.mat", *(["--out", "o"] if option != "--out" else [])]
     before = sorted(tmp_path.iterdir())

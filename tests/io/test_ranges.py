@@ -116,7 +116,8 @@ def _present(data: dict[str, Any], schema: dict[str, Section]) -> list[tuple[lis
                 if isinstance(t, dict) and part in t:
                     v = t[part]
                     if isinstance(v, list):
-                        nxt += [([*r, part, i], f"{p}{part}.{x['name']}.") for i, x in enumerate(v)]
+                        nxt += [([*r, part, i], f"{p}{part}.{x['name']}." if "name" in x
+                                 else f"{p}{part}[{i}].") for i, x in enumerate(v)]  # fmt: skip
                     else:
                         nxt.append(([*r, part], f"{p}{part}."))
             routes = nxt
