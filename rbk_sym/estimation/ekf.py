@@ -1,7 +1,8 @@
 """A continuous-discrete extended Kalman filter generated from the vessel's own model.
 
-The state is the model's ``x`` (a state space of :mod:`rbk_sym.marine.state_space`: Euler,
-quaternion-free reduced models, 3 or 6 DOF), then a bias ``[b_p, b_q, b_r]`` for each gyro
+The state is the model's ``x`` (a state space of :mod:`rbk_sym.marine.state_space`: Euler
+angles in 6 DOF, or a reduced 3- or 4-DOF model; not the quaternion form, whose unit norm an
+additive update would not keep), then a bias ``[b_p, b_q, b_r]`` for each gyro
 (``gyro_bias=True``). Between samples ``x`` follows ``x_dot = f(x, u, theta)`` by classic RK4
 over steps of at most ``dt_max``, the covariance by the RK4 map's own Jacobian (CasADi, exact
 for that map): ``P <- Phi P Phi^T + Q dt``. Each sensor updates when it has a sample (its
@@ -62,6 +63,10 @@ class ModelEKF:
         self, ss: StateSpace, sensors: tuple[Sensor, ...], x0: np.ndarray,
         settings: EKFSettings | None = None, theta: np.ndarray | None = None,
     ) -> None:  # fmt: skip
+        if "eta_q" in ss.state_names:
+            raise ValueError(
+                "attitude: the EKF takes Euler angles (or a reduced model), not a quaternion"
+            )
         self.ss, self.sensors = ss, tuple(sensors)
         self.settings = s = settings or EKFSettings()
         self.theta = np.zeros(ss.n_p) if theta is None else np.asarray(theta, dtype=float)

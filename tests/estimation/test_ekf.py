@@ -153,3 +153,10 @@ def test_the_readme_example_runs() -> None:
     code = re.search(r"```python\n(.*?)```", readme_section("estimate-example"), re.S)
     assert code
     exec(compile(code.group(1), "README.md", "exec"), {})
+
+
+def test_a_quaternion_state_is_refused() -> None:
+    """An additive update would not keep the quaternion's unit norm: Euler or reduced only."""
+    ss = OTTER.model.state_space("SX", attitude="quaternion")
+    with pytest.raises(ValueError, match="the EKF takes Euler angles"):
+        ModelEKF(ss, (COMPASS,), np.zeros(ss.nx))
