@@ -39,6 +39,13 @@ class EKFSettings:
     model's error: accelerations for velocities); ``q_bias``: of each gyro bias
     ((rad/s)^2 / s); ``p0``: the initial standard deviation of each state; ``p0_bias`` of the
     biases; ``dt_max`` (s) the longest RK4 step of the prediction.
+
+    ``wave_filter``: by position or angle (``x``, ``y``, ``psi``, ...), the peak frequency
+    ``omega0`` (rad/s) and damping ``zeta`` of a 2nd-order wave model, ``xi_ddot + 2 zeta
+    omega0 xi_dot + omega0^2 xi = w`` (``q_wave`` the density of ``w``, ``p0_wave`` the
+    initial standard deviation of ``xi`` and ``xi_dot``), whose ``xi`` adds to what GNSS and
+    the compass measure of it: the model's state is then the low-frequency motion, the wave
+    motion is the filter's and not the controller's (Fossen 2021, Ch. 13, wave filtering).
     """
 
     q: Mapping[str, float] = field(default_factory=dict)
@@ -50,6 +57,9 @@ class EKFSettings:
     p0_bias: float = 0.01
     dt_max: float = 0.05
     gyro_bias: bool = True
+    wave_filter: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    q_wave: float = 0.1
+    p0_wave: float = 0.5
 
 
 class ModelEKF:
@@ -72,14 +82,29 @@ class ModelEKF:
         self.theta = np.zeros(ss.n_p) if theta is None else np.asarray(theta, dtype=float)
         gyros = [x for x in self.sensors if x.kind == "gyro"] if s.gyro_bias else []
         self._bias_at = {g.name: ss.nx + 3 * i for i, g in enumerate(gyros)}
-        self.n = ss.nx + 3 * len(gyros)
         names = ss.state_names
-        self.state_names = (*names, *(f"{g.name}_b{c}" for g in gyros for c in "pqr"))
+        for d, (w0, zeta) in s.wave_filter.items():
+            if d not in names or d not in _POSITIONS + _ANGLES:
+                pos = ", ".join(n for n in names if n in _POSITIONS + _ANGLES)
+                raise ValueError(
+                    f"wave_filter.{d}: must be a position or an angle of the model ({pos})"
+                )
+            if not (w0 > 0 and zeta >= 0 and np.isfinite(w0) and np.isfinite(zeta)):
+                raise ValueError(
+                    f"wave_filter.{d}: omega0 > 0 and zeta >= 0 (got {w0!r}, {zeta!r})"
+                )
+        nb = ss.nx + 3 * len(gyros)
+        self._wave_at = {d: nb + 2 * i for i, d in enumerate(s.wave_filter)}
+        self.n = nb + 2 * len(s.wave_filter)
+        biases = (f"{g.name}_b{c}" for g in gyros for c in "pqr")
+        waves = (f"wave_{d}{k}" for d in s.wave_filter for k in ("", "_dot"))
+        self.state_names = (*names, *biases, *waves)
+        nw = 2 * len(s.wave_filter)
         p0 = [s.p0.get(n, s.p0_default) for n in names] + [s.p0_bias] * (3 * len(gyros))
-        self.P0 = np.diag(np.square(p0))
+        self.P0 = np.diag(np.square(p0 + [s.p0_wave] * nw))
         qd = [s.q.get(n, s.q_default_position if n in _POSITIONS + _ANGLES else
                       s.q_default_velocity) for n in names]  # fmt: skip
-        self.Qc = np.diag(qd + [s.q_bias] * (3 * len(gyros)))
+        self.Qc = np.diag(qd + [s.q_bias] * (3 * len(gyros)) + [0.0, s.q_wave] * len(s.wave_filter))
         self._build()
         self.reset(x0)
 
@@ -104,11 +129,18 @@ class ModelEKF:
         def f(xx: ca.SX) -> ca.SX:
             return ss.f(xx, u, th) if ss.n_p else ss.f(xx, u)
 
-        k1 = f(x)
-        k2 = f(x + h / 2 * k1)
-        k3 = f(x + h / 2 * k2)
-        k4 = f(x + h * k3)
-        z_next = ca.vertcat(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), z[ss.nx :])
+        def F(zz: ca.SX) -> ca.SX:  # the model, constant biases, the wave models
+            out = [f(zz[: ss.nx]), ca.SX.zeros(len(self._bias_at) * 3)]
+            for d, i in self._wave_at.items():
+                w0, zeta = self.settings.wave_filter[d]
+                out.append(ca.vertcat(zz[i + 1], -(w0**2) * zz[i] - 2 * zeta * w0 * zz[i + 1]))
+            return ca.vertcat(*out)
+
+        k1 = F(z)
+        k2 = F(z + h / 2 * k1)
+        k3 = F(z + h / 2 * k2)
+        k4 = F(z + h * k3)
+        z_next = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         self._step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
         self._h = {}
         for sensor in self.sensors:
@@ -116,9 +148,19 @@ class ModelEKF:
             if sensor.name in self._bias_at:
                 i = self._bias_at[sensor.name]
                 y = y + z[i : i + 3]
+            y = y + self._wave_seen(sensor, z)
             self._h[sensor.name] = ca.Function(f"h_{sensor.name}", [z, u, th],
                                                [y, ca.jacobian(y, z)])  # fmt: skip
         self._u = np.zeros(ss.n_u)
+
+    def _wave_seen(self, sensor: Sensor, z: ca.SX) -> ca.SX:
+        """The wave motion in what ``sensor`` measures.
+
+        GNSS its x, y; a compass its psi; a depth sensor its z (the others none).
+        """
+        comps = {"gnss": ("x", "y"), "compass": ("psi",), "depth": ("z",)}.get(sensor.kind, ())
+        return ca.vertcat(*[z[self._wave_at[c]] if c in self._wave_at else ca.SX(0) for c in comps]
+                          or [ca.SX.zeros(sensor.size)])  # fmt: skip
 
     @property
     def u(self) -> np.ndarray:

@@ -160,3 +160,52 @@ def test_a_quaternion_state_is_refused() -> None:
     ss = OTTER.model.state_space("SX", attitude="quaternion")
     with pytest.raises(ValueError, match="the EKF takes Euler angles"):
         ModelEKF(ss, (COMPASS,), np.zeros(ss.nx))
+
+
+def test_the_wave_filter_keeps_the_wave_motion_out_of_the_low_frequency_estimate() -> None:
+    """GNSS and compass see the craft plus a 0.5 m (x, y) and 2 deg (psi) oscillation at
+    0.8 rad/s, a wave's first-order motion. With the 2nd-order wave model of those DOFs the
+    model's states stay on the low-frequency motion and the wave states take the oscillation;
+    without it the oscillation leaks into the estimate the controller would see."""
+    rng = np.random.default_rng(5)
+    w0 = 0.8
+    probe = ModelEKF(SS, SENSORS, np.zeros(SS.nx))
+    t, Z = _truth(120.0, 0.05, rng, probe)
+    wave = {"x": 0.5 * np.sin(w0 * t), "y": 0.5 * np.cos(w0 * t + 0.3),
+            "psi": np.radians(2.0) * np.sin(w0 * t + 1.0)}  # fmt: skip
+    sensors = SENSORS
+
+    def run(settings: EKFSettings) -> tuple[np.ndarray, ModelEKF]:
+        ekf = ModelEKF(SS, sensors, Z[0, : SS.nx], settings)
+        out = []
+        for k, tk in enumerate(t):
+            ekf.predict(tk, U)
+            for s in sensors:
+                if k % round(20 / s.rate) == 0:
+                    y = _samples(s, Z[k], rng)
+                    if s.kind == "gnss":
+                        y = y + np.array([wave["x"][k], wave["y"][k]])
+                    elif s.kind == "compass":
+                        y = y + wave["psi"][k]
+                    ekf.update(s.name, y)
+            out.append(ekf.x.copy())
+        return np.array(out), ekf
+
+    filt = {d: (w0, 0.05) for d in ("x", "y", "psi")}
+    with_wf, ekf = run(EKFSettings(wave_filter=filt, q_wave=0.05))
+    without, _ = run(EKFSettings())
+    late = t > 40
+    basis = np.c_[np.sin(w0 * t[late]), np.cos(w0 * t[late])]
+
+    def at_w0(X: np.ndarray) -> float:
+        """The amplitude (m) of the estimate's x, y error at the wave's frequency."""
+        E = X[late, :2] - Z[late, :2]
+        return float(np.hypot(*np.linalg.lstsq(basis, E, rcond=None)[0]).max())
+
+    assert at_w0(with_wf) < 0.05 and at_w0(without) > 0.15  # 0.5 m of wave motion
+    lf = np.hypot(*(with_wf[late, :2] - Z[late, :2]).T)
+    assert np.sqrt(np.mean(lf**2)) < 0.15  # the low-frequency estimate
+    xi = with_wf[late, ekf.state_names.index("wave_x")]
+    assert np.corrcoef(xi, wave["x"][late])[0, 1] > 0.85  # the wave state took the oscillation
+    with pytest.raises(ValueError, match=r"wave_filter\.u: must be a position or an angle"):
+        ModelEKF(SS, sensors, np.zeros(SS.nx), EKFSettings(wave_filter={"u": (0.8, 0.1)}))
