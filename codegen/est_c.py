@@ -11,17 +11,13 @@ from __future__ import annotations
 
 import casadi as ca
 
-from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.printer import c_doubles, float_literal
 from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 
 __all__ = ["estimator_files"]
-
-
-def _doubles(v: object) -> str:
-    return ", ".join(float_literal(float(x)) for x in v)  # type: ignore[attr-defined]
 
 
 def _body(f: ca.Function, ins: list[str], outs: list[str]) -> str:
@@ -50,8 +46,8 @@ def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
         "sensor_list": ", ".join(f"{k} {s.name} ({s.kind}, {s.size})" for k, s in enumerate(sensors)),
         "sensor_defines": "\n".join(f"#define {PU}_EST_{s.name.upper()} {k}"
                                     for k, s in enumerate(sensors)),
-        "q_c": _doubles(ekf.Qc.diagonal()), "p_0": _doubles(ekf.P0.diagonal()),
-        "r_var": _doubles(max(s.noise_std, 1e-12) ** 2 for s in sensors),
+        "q_c": c_doubles(ekf.Qc.diagonal()), "p_0": c_doubles(ekf.P0.diagonal()),
+        "r_var": c_doubles([max(s.noise_std, 1e-12) ** 2 for s in sensors]),
         "compass": ", ".join("1" if s.kind == "compass" else "0" for s in sensors),
         "sizes": ", ".join(str(s.size) for s in sensors),
         "step_body": _body(ekf._step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),

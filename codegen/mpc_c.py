@@ -13,7 +13,6 @@ The files, for a prefix ``P``:
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -23,7 +22,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe
-from rbk_sym.codegen.printer import float_literal
+from rbk_sym.codegen.printer import c_doubles, float_literal
 from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.functions import Model
@@ -52,16 +51,6 @@ class ClosedLoopSetup:
     x0: np.ndarray
     references: np.ndarray  # (steps + N + 1, nx): the reference at each step's time
     theta: np.ndarray
-
-
-def _doubles(a: Sequence[float] | np.ndarray) -> str:
-    vals = [float(v) for v in np.asarray(a, dtype=float).ravel(order="F")]
-    if not vals:
-        return "0.0"
-    return ", ".join(
-        float_literal(v) if math.isfinite(v) else ("HUGE_VAL" if v > 0 else "-HUGE_VAL")
-        for v in vals
-    )
 
 
 def _ints(a: Sequence[int] | np.ndarray) -> str:
@@ -150,11 +139,11 @@ def _controller_values(o: Ocp, P: str) -> dict[str, object]:
         "param_names": ", ".join(ss.param_names) or "none",
         "heading": -1 if o.model.heading is None else o.model.heading, "rate": int(o.dims.rate),
         "n_rate": o.dims.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
-        "lbz": _doubles(lbw[:nz]), "ubz": _doubles(ubw[:nz]),
-        "lbv": _doubles(lbw[nz : nz + nv]), "ubv": _doubles(ubw[nz : nz + nv]),
-        "ix": _ints(ix), "iv": _ints(iv), "u_lo": _doubles(o.constraints.u_lo), "u_hi": _doubles(o.constraints.u_hi),
-        "h_lo": _doubles(o.constraints.h_lo), "h_hi": _doubles(o.constraints.h_hi),
-        "theta0": _doubles(o.model.theta0), "H_N": _doubles(terminal(o)[0]),
+        "lbz": c_doubles(lbw[:nz]), "ubz": c_doubles(ubw[:nz]),
+        "lbv": c_doubles(lbw[nz : nz + nv]), "ubv": c_doubles(ubw[nz : nz + nv]),
+        "ix": _ints(ix), "iv": _ints(iv), "u_lo": c_doubles(o.constraints.u_lo), "u_hi": c_doubles(o.constraints.u_hi),
+        "h_lo": c_doubles(o.constraints.h_lo), "h_hi": c_doubles(o.constraints.h_hi),
+        "theta0": c_doubles(o.model.theta0), "H_N": c_doubles(terminal(o)[0]),
         "mode": MODES[opts["mode"]], "iter_max": opts["iter_max"], "tol": float_literal(float(opts["tol"])),
         "scratch_doubles": scratch // 8 + 8,
     }  # fmt: skip
@@ -197,8 +186,8 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
         "rbk_sym.codegen", "mpc_closed_loop.c.in", P=P, PU=P.upper(),
         preamble=preamble(what, command, notes=(_NOTE,)).rstrip("\n"),
         steps=setup.steps, substeps=setup.plant_substeps, n_ref=setup.references.shape[0],
-        x0=_doubles(setup.x0), theta=_doubles(setup.theta if o.dims.n_p else [0.0]),
-        references=_doubles(setup.references.T), Q=_doubles(o.cost.Q), R=_doubles(o.cost.R),
+        x0=c_doubles(setup.x0), theta=c_doubles(setup.theta if o.dims.n_p else [0.0]),
+        references=c_doubles(setup.references.T), Q=c_doubles(o.cost.Q), R=c_doubles(o.cost.R),
         state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
         heading=-1 if o.model.heading is None else o.model.heading,
     )  # fmt: skip

@@ -11,10 +11,19 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-__all__ = ["EXACT_INT", "Kernel", "RbkPrinter", "count_flops", "float_literal", "make_kernel"]
+__all__ = [
+    "EXACT_INT",
+    "Kernel",
+    "RbkPrinter",
+    "c_doubles",
+    "count_flops",
+    "float_literal",
+    "make_kernel",
+]
 
 
 #: Integers up to this magnitude are exact as C ``int``/``long`` literals and as doubles.
@@ -151,3 +160,17 @@ def make_kernel(
 def _is_load(line: str, inputs: Sequence[tuple[str, sp.Matrix]]) -> bool:
     rhs = line.split("=", 1)[1].strip().rstrip(";")
     return any(rhs.startswith(f"{name}[") and rhs.endswith("]") for name, _ in inputs)
+
+
+def c_doubles(a: Sequence[float] | np.ndarray) -> str:
+    """The entries of ``a`` (flattened column-major) as a C initializer list.
+
+    +-inf as ``+-HUGE_VAL``; ``0.0`` for none (a C array has at least one element).
+    """
+    vals = [float(v) for v in np.asarray(a, dtype=float).ravel(order="F")]
+    if not vals:
+        return "0.0"
+    return ", ".join(
+        float_literal(v) if math.isfinite(v) else ("HUGE_VAL" if v > 0 else "-HUGE_VAL")
+        for v in vals
+    )

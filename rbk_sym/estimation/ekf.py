@@ -22,7 +22,9 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.errors import NumericalError
+from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sensors import NEEDS_XDOT, Sensor, measurement
+from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.marine.state_space import StateSpace
 
 __all__ = ["EKFSettings", "ModelEKF"]
@@ -136,11 +138,7 @@ class ModelEKF:
                 out.append(ca.vertcat(zz[i + 1], -(w0**2) * zz[i] - 2 * zeta * w0 * zz[i + 1]))
             return ca.vertcat(*out)
 
-        k1 = F(z)
-        k2 = F(z + h / 2 * k1)
-        k3 = F(z + h / 2 * k2)
-        k4 = F(z + h * k3)
-        z_next = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        z_next = rk4_step(lambda zz, _t: F(zz), z, h)
         self._step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
         self._h = {}
         for sensor in self.sensors:
@@ -202,7 +200,7 @@ class ModelEKF:
         hz, H = self._h[name](self.x, self._u, self.theta)
         e = y - np.asarray(hz).ravel()
         if sensor.kind == "compass":
-            e = np.mod(e + math.pi, 2 * math.pi) - math.pi
+            e = ssa(e)
         H = np.asarray(H)
         R = np.eye(sensor.size) * max(sensor.noise_std, 1e-12) ** 2
         S = H @ self.P @ H.T + R

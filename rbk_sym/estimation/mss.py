@@ -12,16 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from rbk_sym.marine.kinematics import Rquat, ssa
+from rbk_sym.rigid.skew import S
+
 __all__ = ["EKF5State", "EKF_5states", "INSNoise", "expm_taylor", "gravity", "ins_mekf", "ssa"]
 
 #: WGS-84: semi-major axis (m) and flattening
 WGS84_A, WGS84_F = 6378137.0, 1 / 298.257223563
-
-
-def ssa(angle: ArrayLike) -> np.ndarray:
-    """MSS ``ssa``: the smallest signed angle, in [-pi, pi) (rad)."""
-    a = np.asarray(angle, dtype=float)
-    return np.mod(a + math.pi, 2 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -123,15 +120,6 @@ def gravity(mu: float) -> float:
     return 9.7803253359 * (1 + 0.001931850400 * s2) / math.sqrt(1 - 0.006694384442 * s2)
 
 
-def _smtrx(a: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-
-
-def _rquat(q: np.ndarray) -> np.ndarray:
-    S = _smtrx(q[1:4])
-    return np.eye(3) + 2 * q[0] * S + 2 * S @ S
-
-
 def _quatprod(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     e1, v1, e2, v2 = q1[0], q1[1:4], q2[0], q2[1:4]
     return np.r_[e1 * e2 - v1 @ v2, e2 * v1 + e1 * v2 + np.cross(v1, v2)]
@@ -208,12 +196,12 @@ def ins_mekf(
     p, v, b_acc, q, b_ars = x[0:3], x[3:6], x[6:9], x[9:13], x[13:16]
     zn_int = x[16] if ps else 0.0
     g_n = np.array([0.0, 0.0, gravity(mu)])
-    Rq = _rquat(q)
+    Rq = Rquat(q)
     f_imu, w_imu = imu[0:3], imu[3:6]
     f_ins, w_ins = f_imu - b_acc, w_imu - b_ars
     O3, I3 = np.zeros((3, 3)), np.eye(3)
-    A = np.block([[O3, I3, O3, O3, O3], [O3, O3, -Rq, -Rq @ _smtrx(f_ins), O3],
-                  [O3, O3, -I3 / T_acc, O3, O3], [O3, O3, O3, -_smtrx(w_ins), -I3],
+    A = np.block([[O3, I3, O3, O3, O3], [O3, O3, -Rq, -Rq @ S(f_ins), O3],
+                  [O3, O3, -I3 / T_acc, O3, O3], [O3, O3, O3, -S(w_ins), -I3],
                   [O3, O3, O3, O3, -I3 / T_ars]])  # fmt: skip
     if ps:
         A = np.block([[A, np.zeros((15, 1))], [np.zeros((1, 16))]])
@@ -256,7 +244,7 @@ def _ins_propagate(
     v = v + h * a_ins
     # expm(Tw h), Tw = Tquat(w) = 0.5 [[0, -w^T], [w, -S(w)]]: Tw^2 = -(|w|/2)^2 I, so the
     # exponential is cos(a) I + sin(a) / (|w| / 2) Tw with a = |w| h / 2 (MSS takes expm)
-    Tw = 0.5 * np.block([[np.zeros((1, 1)), -w_ins[None, :]], [w_ins[:, None], -_smtrx(w_ins)]])
+    Tw = 0.5 * np.block([[np.zeros((1, 1)), -w_ins[None, :]], [w_ins[:, None], -S(w_ins)]])
     half = 0.5 * float(np.linalg.norm(w_ins))
     a = half * h
     E = math.cos(a) * np.eye(4) + (math.sin(a) / half if half > 0 else h) * Tw
@@ -290,14 +278,14 @@ def _ins_aiding(
     if imu.size == 9:
         m_imu = imu[6:9]
         v02 = m_ref / np.linalg.norm(m_ref)
-        rows.append(np.hstack([O3, O3, O3, _smtrx(Rq.T @ v02), O3]))
+        rows.append(np.hstack([O3, O3, O3, S(Rq.T @ v02), O3]))
         dy.append(m_imu / np.linalg.norm(m_imu) - Rq.T @ v02)
         Rs.append(np.asarray(Rd.magnetometer, dtype=float))
     if Rd.applicationFlag:
         v01 = np.array([0.0, 0.0, -1.0])
         nf = np.linalg.norm(f_imu)
         v1 = v01 if nf < 1e-6 else f_imu / nf
-        rows.append(np.hstack([O3, O3, O3, _smtrx(Rq.T @ v01), O3]))
+        rows.append(np.hstack([O3, O3, O3, S(Rq.T @ v01), O3]))
         dy.append(v1 - Rq.T @ v01)
         Rs.append(np.asarray(Rd.gravityRefVector, dtype=float))
     Cd = np.vstack(rows) if rows else np.zeros((0, 15))

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
+from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.state_space import StateSpace
 
@@ -71,7 +72,7 @@ def state_errors(
         out["position_error_max_m"] = float(d.max())
         out["position_error_rms_m"] = float(math.sqrt(np.mean(d**2)))
     if "psi" in n:
-        e = np.mod(E[:, n.index("psi")] + math.pi, 2 * math.pi) - math.pi
+        e = ssa(E[:, n.index("psi")])
         out["heading_error_max_deg"] = float(np.degrees(np.abs(e).max()))
     vel = [n.index(c) for c in ("u", "v", "w") if c in n]
     if vel:

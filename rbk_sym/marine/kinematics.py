@@ -8,6 +8,10 @@ Euler angles (zyx convention): ``eta = [x, y, z, phi, theta, psi]`` (m, rad) in 
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+
 from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.rigid.skew import S
 
@@ -22,6 +26,7 @@ __all__ = [
     "check_euler_regular",
     "euler_from_R",
     "euler_to_quat",
+    "ssa",
 ]
 
 #: |cos(theta)| below this is treated as the Euler-angle singularity.
@@ -133,3 +138,11 @@ def euler_to_quat(b: Backend, phi: Expr, theta: Expr, psi: Expr) -> Expr:
             c1 * c2 * s3 - s1 * s2 * c3,
         ]
     )
+
+
+def ssa(angle: Any) -> Any:
+    """MSS ``ssa``: the smallest signed angle equal to ``angle`` (mod 2 pi), in [-pi, pi) rad.
+
+    Numbers or numpy arrays (element-wise).
+    """
+    return np.mod(np.asarray(angle, dtype=float) + np.pi, 2 * np.pi) - np.pi

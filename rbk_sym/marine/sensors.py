@@ -30,7 +30,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.marine.kinematics import Rquat, Rzyx
+from rbk_sym.marine.kinematics import Rquat, Rzyx, ssa
 
 __all__ = ["SENSOR_KINDS", "Sensor", "SensorStream", "measurement", "sample"]
 
@@ -93,10 +93,8 @@ def _attitude(at: dict[str, Any]) -> tuple[Any, Any]:
     if "eta_q" in at:
         R = Rquat(ca.vertcat(*(at[n] for n in ("eta_q", "eps1", "eps2", "eps3"))))
         return R, ca.atan2(R[1, 0], R[0, 0])
-    phi, theta, psi = (at.get(n, 0) for n in ("phi", "theta", "psi"))
-    return Rzyx(ca.SX(phi) if isinstance(phi, int) else phi,
-                ca.SX(theta) if isinstance(theta, int) else theta,
-                ca.SX(psi) if isinstance(psi, int) else psi), psi  # fmt: skip
+    phi, theta, psi = (at.get(n, ca.SX(0)) for n in ("phi", "theta", "psi"))
+    return Rzyx(phi, theta, psi), psi
 
 
 def measurement(
@@ -179,7 +177,7 @@ class SensorStream:
             y = np.asarray(h(x, d)).ravel() + (0.0 if b is None else b)
             y = y + rng.normal(0.0, s.noise_std, s.size)
             if s.kind == "compass":
-                y = np.mod(y + math.pi, 2 * math.pi) - math.pi
+                y = ssa(y)
             out[s.name] = y
         return out
 

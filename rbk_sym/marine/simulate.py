@@ -23,7 +23,24 @@ from rbk_sym.marine.kinematics import Rquat, Rzyx
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
 from rbk_sym.progress import Progress
 
-__all__ = ["QUIET", "Trajectory", "energies", "integrate_on_grid", "momentum_ned", "simulate"]
+__all__ = [
+    "QUIET",
+    "Trajectory",
+    "energies",
+    "integrate_on_grid",
+    "momentum_ned",
+    "rk4_step",
+    "simulate",
+]
+
+
+def rk4_step(f: Callable[[Any, Any], Any], x: Any, h: Any, t: Any = 0.0) -> Any:
+    """One classic RK4 step of ``x_dot = f(x, t)`` from time ``t`` over ``h`` (any backend)."""
+    k1 = f(x, t)
+    k2 = f(x + h / 2 * k1, t + h / 2)
+    k3 = f(x + h / 2 * k2, t + h / 2)
+    k4 = f(x + h * k3, t + h)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,9 @@ import numpy as np
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.craft import MarineCraft, StateSpace
+from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
+from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.on_estimates import Estimation
@@ -115,7 +117,7 @@ class ClosedLoop:
         e = self.X - self.reference
         if "psi" in self.state_names:
             k = self.state_names.index("psi")
-            e[:, k] = (e[:, k] + np.pi) % (2 * np.pi) - np.pi
+            e[:, k] = ssa(e[:, k])
         return e
 
     def is_referenced(self, name: str) -> bool:
@@ -232,11 +234,7 @@ def _plant_at_sea(ss: StateSpace, h: float, sea: Sea | None, wind: Wind | None) 
         w1, drift, wi, _ = environment_loads(ss.state_names, tt, xx, sea, wind)
         return ss.f(xx, u, ca.vertcat(th, w1 + drift + wi))
 
-    k1 = f(x, t)
-    k2 = f(x + h / 2 * k1, t + h / 2)
-    k3 = f(x + h / 2 * k2, t + h / 2)
-    k4 = f(x + h * k3, t + h)
-    return ca.Function("F", [x, u, th, t], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    return ca.Function("F", [x, u, th, t], [rk4_step(f, x, h, t)])
 
 
 def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> None:
@@ -331,7 +329,7 @@ def run_scenario(
     ref = Rall[: steps + 1].copy()
     if o.model.heading is not None:  # the reference the controller saw: nearest the heading
         h = o.model.heading
-        ref[:, h] = Xa[:, h] + (ref[:, h] - Xa[:, h] + np.pi) % (2 * np.pi) - np.pi
+        ref[:, h] = Xa[:, h] + ssa(ref[:, h] - Xa[:, h])
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
                       np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
                       tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance,

@@ -28,8 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
+from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.mpc.bounds import OPEN, bound_vectors, closed, weight_matrix
 from rbk_sym.mpc.ocp_build import build, rk4_stage
@@ -59,7 +58,7 @@ __all__ = [
 
 def wrap_angle(a: float) -> float:
     """The angle in ``[-pi, pi)`` equal to ``a`` modulo ``2 pi`` (rad)."""
-    return float((a + np.pi) % (2 * np.pi) - np.pi)
+    return float(ssa(a))
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,6 +11,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.mpc.bounds import OPEN, bound_vectors, closed, weight_matrix
 from rbk_sym.mpc.ocp_parts import OcpConstraints, OcpCost, OcpDims, OcpModel, OcpNlp
@@ -26,11 +27,7 @@ def rk4_stage(ss: StateSpace, dt: float, substeps: int = 1) -> ca.Function:
     h = dt / substeps
     xk = x
     for _ in range(substeps):
-        k1 = f(xk, u)
-        k2 = f(xk + h / 2 * k1, u)
-        k3 = f(xk + h / 2 * k2, u)
-        k4 = f(xk + h * k3, u)
-        xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        xk = rk4_step(lambda a, _t: f(a, u), xk, h)
     return ca.Function("F", [x, u, th], [xk], ["x", "u", "theta"], ["x_next"]).expand()
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from rbk_sym.io.plotting import finish, pyplot
 from rbk_sym.io.sea_plot import loads_along, sea_row
+from rbk_sym.marine.kinematics import ssa
 from rbk_sym.mpc.closed_loop import ClosedLoop
 from rbk_sym.names import ETA_NAMES, NU_NAMES
 
@@ -94,7 +95,7 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
         E = run.X_hat - X
         a.plot(t, np.hypot(E[:, ix], E[:, iy]), label="position (m)")
         if "psi" in n:
-            e = np.mod(E[:, n.index("psi")] + np.pi, 2 * np.pi) - np.pi
+            e = ssa(E[:, n.index("psi")])
             a.plot(t, np.degrees(np.abs(e)), label="heading (deg)")
         a.set(xlabel="t (s)", title=f"{run.estimator.upper()} estimate's errors")
         a.legend(fontsize="small")
