@@ -21,16 +21,18 @@ from importlib import resources
 import casadi as ca
 import numpy as np
 
+from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
 from rbk_sym.codegen.printer import c_doubles, float_literal
 from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
+from rbk_sym.marine.sensors import BIASED, Sensor
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
-from rbk_sym.mpc.hpipm import MODES, memory_bytes
 from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost, terminal
 from rbk_sym.mpc.scenario import Scenario
@@ -51,6 +53,10 @@ class ClosedLoopSetup:
     x0: np.ndarray
     references: np.ndarray  # (steps + N + 1, nx): the reference at each step's time
     theta: np.ndarray
+    #: With the estimator: the plant's sensors, the seed of their noise and the inputs' noise
+    sensors: tuple[Sensor, ...] = ()
+    seed: int = 1
+    input_noise: float = 0.0
 
 
 def _ints(a: Sequence[int] | np.ndarray) -> str:
@@ -178,6 +184,32 @@ def controller_files(
     return files
 
 
+def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
+    """``closed_loop.c``'s sensors (rates, noises, biases, dropouts) and the error's states."""
+    ss = setup.sensors
+    drops = [w for s in ss for w in s.dropouts]
+    at = np.cumsum([0, *[len(s.dropouts) for s in ss]])
+    vel = [names.index(c) for c in ("u", "v", "w") if c in names]
+    ix, iy = (names.index("x"), names.index("y")) if {"x", "y"} <= set(names) else (-1, -1)
+    return "\n".join([
+        f"#define NS {len(ss)}", f"#define MMAX {max(s.size for s in ss)}",
+        f"#define SEED {int(setup.seed)}ULL", f"#define INPUT_NOISE {float_literal(setup.input_noise)}",
+        f"#define IX {ix}", f"#define IY {iy}", f"#define N_VEL {len(vel)}",
+        f"static const int VEL[{max(1, len(vel))}] = {{{_ints(vel)}}};",
+        f"static const double RATE[NS] = {{{c_doubles([s.rate for s in ss])}}};",
+        f"static const double NOISE_STD[NS] = {{{c_doubles([s.noise_std for s in ss])}}};",
+        f"static const double BIAS_STD[NS] = {{{c_doubles([s.bias_std for s in ss])}}};",
+        f"static const double BIAS_WALK[NS] = {{{c_doubles([s.bias_walk for s in ss])}}};",
+        f"static const int BIASED[NS] = {{{_ints([s.kind in BIASED for s in ss])}}};",
+        f"static const int COMPASS_KIND[NS] = {{{_ints([s.kind == 'compass' for s in ss])}}};",
+        f"static const int DROP_AT[NS + 1] = {{{_ints(at)}}}; /* sensor k's: DROPS[DROP_AT[k]..] */",
+        f"static const double DROPS[{max(2, 2 * len(drops))}] = "
+        f"{{{c_doubles([v for w in drops for v in w] or [0.0, 0.0])}}}; /* [start, end) s */",
+        "static const char *const SENSOR_NAMES[NS] = {"
+        + ", ".join(f'"{s.name}"' for s in ss) + "};",
+    ])  # fmt: skip
+
+
 def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
     what = (
         f"The scenario {comment_safe(setup.name)} in closed loop with {P}: prints one JSON object."
@@ -190,6 +222,11 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
         references=c_doubles(setup.references.T), Q=c_doubles(o.cost.Q), R=c_doubles(o.cost.R),
         state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
         heading=-1 if o.model.heading is None else o.model.heading,
+        with_est=int(bool(setup.sensors)),
+        estimator_section=render(
+            "rbk_sym.codegen", "closed_loop_est.c.in", P=P, PU=P.upper(),
+            sensor_tables=_sensor_tables(o.model.ss.state_names, setup),
+        ) if setup.sensors else "",
     )  # fmt: skip
 
 
@@ -211,7 +248,8 @@ def check_controller_prefix(prefix: str) -> str:
     """
     api = re.findall(r"\$\{P\}_(\w+)", resources.files("rbk_sym.codegen")
                      .joinpath("templates", "mpc.h.in").read_text())  # fmt: skip
-    example = _file_scope_names("mpc_closed_loop.c.in") | {"closed_loop", "main"}
+    example = (_file_scope_names("mpc_closed_loop.c.in") | _file_scope_names("closed_loop_est.c.in")
+               | {"closed_loop", "main"})  # fmt: skip
     ours = {prefix} | {f"{prefix}_{a}" for a in api}
     clash = sorted(ours & example)
     if clash:
@@ -232,15 +270,19 @@ def scenario_controller(
     """
     ss = scenario.state_space(vessel)
     est_files = None
+    sensors = scenario.sensors or vessel.sensors
     if estimator == "ekf":
-        from rbk_sym.codegen.est_c import estimator_files
-        from rbk_sym.estimation.ekf import ModelEKF
+        from dataclasses import replace
 
-        sensors = scenario.sensors or vessel.sensors
+        from rbk_sym.codegen.est_c import estimator_files
+        from rbk_sym.mpc.on_estimates import estimator as build_estimator
+
         if not sensors:
             raise ValueError("--estimator: ekf needs [[sensors]] in the scenario or the vessel")
         theta = np.asarray(scenario.params(None), dtype=float)
-        ekf = ModelEKF(ss, sensors, scenario.initial_state(ss), theta=theta if ss.n_p else None)
+        ekf = build_estimator(replace(scenario, estimator="ekf", sensors=sensors), ss,
+                              scenario.initial_state(ss), theta)  # fmt: skip
+        assert isinstance(ekf, ModelEKF)
         est_files = estimator_files(ekf, prefix, command)
     o = Ocp.build(ss, scenario.settings(ss, "rti"))
     setup = ClosedLoopSetup(
@@ -250,5 +292,8 @@ def scenario_controller(
         scenario.initial_state(ss),
         scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps),
         np.asarray(scenario.params(None), dtype=float),
+        sensors if est_files else (),
+        scenario.seed,
+        scenario.input_noise if est_files else 0.0,
     )
     return o, controller_files(o, prefix, command, setup, est_files)

@@ -20,6 +20,9 @@ FIGURES: dict[str, list[str]] = {
     "nmpc_rti.png": ["nmpc", "--steps", "100"],
     "nmpc_dp_seastate.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_seastate"],
     "nmpc_gnss_dropout.png": ["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout"],
+    "nmpc_gnss_dropout_mhe.png": ["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout",
+                                  "--estimator", "mhe"],
+    "nmpc_dp_wave_filter.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_wave_filter"],
 }  # fmt: skip
 
 

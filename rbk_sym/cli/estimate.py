@@ -33,6 +33,15 @@ def add_arguments(e: argparse.ArgumentParser) -> None:
     e.add_argument("--x0", nargs="+", type=float, metavar="X",
                    help="the initial estimate, the model's states in order (default: the "
                    "first GNSS/compass/depth samples, at rest)")  # fmt: skip
+    e.add_argument(
+        "--estimator",
+        choices=("ekf", "mhe"),
+        default="ekf",
+        help="the model's EKF, or its moving-horizon estimator (RTI on HPIPM)",
+    )
+    e.add_argument(
+        "--horizon", type=int, default=20, help="the MHE's window, in rows of the log (2 to 200)"
+    )
     e.add_argument("--out", metavar="FILE.csv", help="write t, the estimates, std_<state>")
     e.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -90,7 +99,10 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"rbk-sym estimate: {len(log.t)} rows, {len(vessel.sensors)} sensors ...", file=sys.stderr
     )
-    est = estimate_log(ss, vessel.sensors, log.t, log.u, log.samples, x0, present=log.present)
+    if not 2 <= args.horizon <= 200:
+        raise ValueError(f"--horizon: must be from 2 to 200 rows (got {args.horizon})")
+    est = estimate_log(ss, vessel.sensors, log.t, log.u, log.samples, x0, present=log.present,
+                       estimator=args.estimator, horizon=args.horizon)  # fmt: skip
     if args.out:
         from rbk_sym.io.atomic import write_files_atomically
 

@@ -49,8 +49,9 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     n.add_argument("--scenario", metavar="FILE.toml", help=hint)
     n.add_argument("--solver", choices=SOLVERS, default="rti")
     n.add_argument("--estimator", choices=ESTIMATORS,
-                   help="what the controller sees: none (the true state) or ekf (the model's "
-                   "EKF on the scenario's sensors); default: the scenario's")  # fmt: skip
+                   help="what the controller sees: none (the true state), ekf or mhe (the "
+                   "model's EKF or moving-horizon estimator on the scenario's sensors); "
+                   "default: the scenario's")  # fmt: skip
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")

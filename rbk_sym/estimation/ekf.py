@@ -38,9 +38,10 @@ class EKFSettings:
     """The filter's tuning, by state name (SI units; defaults for any state not named).
 
     ``q``: process noise spectral density (unit^2 / s) of each state's derivative (the
-    model's error: accelerations for velocities); ``q_bias``: of each gyro bias
-    ((rad/s)^2 / s); ``p0``: the initial standard deviation of each state; ``p0_bias`` of the
-    biases; ``dt_max`` (s) the longest RK4 step of the prediction.
+    model's error: accelerations for velocities), by the filter's state name (a bias
+    ``gyro_br``, a wave state ``wave_x_dot`` too); ``q_bias``: of each gyro bias
+    ((rad/s)^2 / s); ``p0``: the initial standard deviation of each state (by name, as
+    ``q``); ``p0_bias`` of the biases; ``dt_max`` (s) the longest RK4 step of the prediction.
 
     ``wave_filter``: by position or angle (``x``, ``y``, ``psi``, ...), the peak frequency
     ``omega0`` (rad/s) and damping ``zeta`` of a 2nd-order wave model, ``xi_ddot + 2 zeta
@@ -98,15 +99,23 @@ class ModelEKF:
         nb = ss.nx + 3 * len(gyros)
         self._wave_at = {d: nb + 2 * i for i, d in enumerate(s.wave_filter)}
         self.n = nb + 2 * len(s.wave_filter)
-        biases = (f"{g.name}_b{c}" for g in gyros for c in "pqr")
-        waves = (f"wave_{d}{k}" for d in s.wave_filter for k in ("", "_dot"))
+        biases = tuple(f"{g.name}_b{c}" for g in gyros for c in "pqr")
+        waves = tuple(f"wave_{d}{k}" for d in s.wave_filter for k in ("", "_dot"))
         self.state_names = (*names, *biases, *waves)
-        nw = 2 * len(s.wave_filter)
-        p0 = [s.p0.get(n, s.p0_default) for n in names] + [s.p0_bias] * (3 * len(gyros))
-        self.P0 = np.diag(np.square(p0 + [s.p0_wave] * nw))
-        qd = [s.q.get(n, s.q_default_position if n in _POSITIONS + _ANGLES else
-                      s.q_default_velocity) for n in names]  # fmt: skip
-        self.Qc = np.diag(qd + [s.q_bias] * (3 * len(gyros)) + [0.0, s.q_wave] * len(s.wave_filter))
+        for key, given in (("q", s.q), ("p0", s.p0)):
+            for d in given:
+                if d not in self.state_names:
+                    raise ValueError(
+                        f"{key}.{d}: not a state of the filter ({', '.join(self.state_names)})"
+                    )
+        p0_default = [s.p0_default] * len(names) + [s.p0_bias] * len(biases)
+        self.P0 = np.diag(np.square([s.p0.get(n, d) for n, d in
+                                     zip(self.state_names, p0_default + [s.p0_wave] * len(waves),
+                                         strict=True)]))  # fmt: skip
+        q_default = [s.q_default_position if n in _POSITIONS + _ANGLES else s.q_default_velocity
+                     for n in names] + [s.q_bias] * len(biases)  # fmt: skip
+        q_default += [0.0, s.q_wave] * len(s.wave_filter)
+        self.Qc = np.diag([s.q.get(n, d) for n, d in zip(self.state_names, q_default, strict=True)])
         self._build()
         self.reset(x0)
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
+from rbk_sym.estimation.mhe import MHESettings, ModelMHE
 from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.state_space import StateSpace
@@ -31,15 +32,26 @@ def estimate_log(
     ss: StateSpace, sensors: tuple[Sensor, ...], t: np.ndarray, u: np.ndarray,
     samples: dict[str, np.ndarray], x0: np.ndarray, settings: EKFSettings | None = None,
     theta: np.ndarray | None = None, present: dict[str, np.ndarray] | None = None,
+    estimator: str = "ekf", horizon: int = 20,
 ) -> Estimate:  # fmt: skip
-    """Run :class:`~rbk_sym.estimation.ekf.ModelEKF` over a log.
+    """Run the model's EKF or MHE over a log.
 
-    At each time the model's prediction with the inputs held from the previous row, then
-    each sensor's sample there. ``present`` (by column) says where a sample is (default:
-    where it is not NaN); a present sample with a NaN or an inf is rejected and counted.
+    :class:`~rbk_sym.estimation.ekf.ModelEKF`, or with ``estimator = "mhe"``
+    :class:`~rbk_sym.estimation.mhe.ModelMHE` over windows of ``horizon`` rows. At each time
+    the model's prediction with the inputs held from the previous row, then each sensor's
+    sample there. ``present`` (by column) says where a sample is (default: where it is not
+    NaN); a present sample with a NaN or an inf is rejected and counted.
     """
-    ekf = ModelEKF(ss, sensors, x0, settings, theta)
-    ekf.t = float(t[0])
+    ekf: ModelEKF | ModelMHE
+    if estimator == "mhe":
+        dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.1
+        mhe = MHESettings(N=horizon, dt=dt, ekf=settings or EKFSettings())
+        ekf = ModelMHE(ss, sensors, x0, mhe, theta)
+    elif estimator == "ekf":
+        ekf = ModelEKF(ss, sensors, x0, settings, theta)
+    else:
+        raise ValueError(f"estimator: must be ekf or mhe (got {estimator!r})")
+    ekf.reset(x0, float(t[0]))
     X, S = [], []
     used = dict.fromkeys((s.name for s in sensors), 0)
     for k, tk in enumerate(t):

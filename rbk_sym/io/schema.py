@@ -274,7 +274,8 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("current", "table", "", "none", "an online parameter"),
         K("tolerance", "table", "", "position 0.1 m", '"reached" at the end'),
         K("sensors", "array of tables", "", "none", "the plant's sensors (as the vessel file's [[sensors]]); with estimator"),
-        K("estimator", "string", "", '"none"', "none (the controller sees the true state) or ekf (it sees the model's EKF on the sensors)"),
+        K("estimator", "string", "", '"none"', "none (the controller sees the true state), ekf or mhe (it sees the model's EKF or moving-horizon estimator on the sensors)"),
+        K("estimation", "table", "", "the filter's defaults", "the estimator's tuning"),
         K("input_noise", "number", "", "0", "relative noise on the plant's inputs, a standard deviation a step"),
         K("seed", "integer", "", "1", "the draw of the sensors' and the inputs' noise"),
         K("wind_feedforward", "bool", "", "false", "the controller takes the wind's loads at the state it sees as a known parameter (an anemometer)"),
@@ -297,6 +298,13 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
     Section("current", "the current, told to the controller", (
         K("speed", "number", "m/s", "0", "0 to 10"),
         K("direction_deg", "number", "deg", "0", "where the current goes, in {n}"),
+    )),
+    Section("estimation", "the estimator's tuning, by state name", (
+        K("horizon", "integer", "", "20", "the MHE's window, intervals of dt (2 to 200)"),
+        K("bounds", "table", "SI", "none", "the MHE's bounds, [lower, upper] by state (u, gyro_br, ...)"),
+        K("wave_filter", "table", "rad/s, 1", "none", "[omega0, zeta] of a 2nd-order wave model by position or angle (x, y, psi): wave filtering"),
+        K("gyro_bias", "bool", "", "true", "each gyro's bias is a state"),
+        K("q", "table", "SI^2/s", "1e-2 (velocities), 1e-6 (positions)", "process noise density by state"),
     )),
     Section("tolerance", "when the end counts as reached", (
         K("position", "number", "m", "", "over the position states"),

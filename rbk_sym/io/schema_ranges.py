@@ -64,6 +64,7 @@ SCENARIO_RANGES: dict[str, dict[str, str]] = {
     "bounds": {k: "[-1e9, 1e9]" for k in ("u_min", "u_max", "xs_min", "xs_max")}
     | {"du_max": "(0, 1e10]"},
     "current": {"speed": "[0, 10]", "direction_deg": _DEG},
+    "estimation": {"horizon": "[2, 200]", "q": "[0, 1e9]"},
     "tolerance": {"position": "(0, 1e6]", "heading_deg": "(0, 180]", "speed": "(0, 100]",
                   "depth": "(0, 1e4]"},
     "reference": {"t": "[0, 1e7]", "points": "[-1e7, 1e7]", "speed": "(0, 100]"},

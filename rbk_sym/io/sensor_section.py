@@ -20,16 +20,17 @@ One table per sensor::
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Any
 
-from rbk_sym.io.schema import SCHEMA
+from rbk_sym.io.schema import SCENARIO, SCHEMA
 from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, Sensor
 from rbk_sym.validation import check_table, check_unique_name, check_vector
 
-__all__ = ["ESTIMATORS", "parse_estimation", "parse_sensors"]
+__all__ = ["ESTIMATORS", "EstimatorTuning", "parse_estimation", "parse_sensors"]
 
 #: The estimators a closed loop may see the plant through ("none": the true state)
-ESTIMATORS = ("none", "ekf")
+ESTIMATORS = ("none", "ekf", "mhe")
 
 _SCHEMA = SCHEMA["sensors"]
 
@@ -85,12 +86,60 @@ def parse_sensors(v: Any) -> tuple[Sensor, ...]:
     return tuple(_sensor(t, i, seen) for i, t in enumerate(v))
 
 
-def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str]:
-    """A scenario's ``[[sensors]]`` and ``estimator`` ("" for none): an estimator needs sensors."""
+@dataclass(frozen=True)
+class EstimatorTuning:
+    """A scenario's ``[estimation]``: the estimator's options by state name (SI units).
+
+    ``horizon``: the MHE's window (intervals of the scenario's ``dt``); ``bounds``: the MHE's
+    bounds ``(lower, upper)``; ``wave_filter``: ``(omega0 rad/s, zeta)`` of a 2nd-order wave
+    model per position or angle; ``gyro_bias``: each gyro's bias estimated; ``q``: process noise
+    densities. The names are checked against the estimator's states when it is built.
+    """
+
+    horizon: int = 20
+    bounds: dict[str, tuple[float, float]] = field(default_factory=dict)
+    wave_filter: dict[str, tuple[float, float]] = field(default_factory=dict)
+    gyro_bias: bool = True
+    q: dict[str, float] = field(default_factory=dict)
+
+
+def _pairs(t: dict[str, Any], key: str) -> dict[str, tuple[float, float]]:
+    v = check_table(t.get(key, {}), f"estimation.{key}")
+    out = {}
+    for name, pair in v.items():
+        a, b = check_vector(pair, 2, f"estimation.{key}.{name}")
+        out[str(name)] = (float(a), float(b))
+    return out
+
+
+def _tuning(d: dict[str, Any]) -> EstimatorTuning:
+    sec = SCENARIO["estimation"]
+    t = check_table(d.get("estimation", {}), "estimation", sec.allowed())
+    h = t.get("horizon", 20)
+    if isinstance(h, bool) or not isinstance(h, int) or not 2 <= h <= 200:
+        raise ValueError(f"estimation.horizon: must be an integer from 2 to 200 (got {h!r})")
+    gb = t.get("gyro_bias", True)
+    if not isinstance(gb, bool):
+        raise ValueError(f"estimation.gyro_bias: must be true or false (got {gb!r})")
+    q = check_table(t.get("q", {}), "estimation.q")
+    qs = {str(k): _number(q, k, "estimation.q", 0.0) for k in q}
+    for k, v in qs.items():
+        if not 0 <= v < float("inf"):
+            raise ValueError(f"estimation.q.{k}: must be a finite number >= 0 (got {v!r})")
+    return EstimatorTuning(h, _pairs(t, "bounds"), _pairs(t, "wave_filter"), gb, qs)
+
+
+def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str, EstimatorTuning]:
+    """A scenario's ``[[sensors]]``, ``estimator`` ("" for none) and ``[estimation]``.
+
+    An estimator needs sensors; ``[estimation]`` needs an estimator.
+    """
     sensors = parse_sensors(d["sensors"]) if "sensors" in d else ()
     estimator = d.get("estimator", "none")
     if estimator not in ESTIMATORS:
         raise ValueError(f"estimator: must be one of {', '.join(ESTIMATORS)} (got {estimator!r})")
     if estimator != "none" and not sensors:
         raise ValueError(f"estimator: {estimator} needs the plant's [[sensors]]")
-    return sensors, "" if estimator == "none" else estimator
+    if "estimation" in d and estimator == "none":
+        raise ValueError("estimation: tunes an estimator, and the scenario names none (estimator)")
+    return sensors, "" if estimator == "none" else estimator, _tuning(d)

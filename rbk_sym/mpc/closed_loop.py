@@ -272,9 +272,10 @@ def run_scenario(
 
     ``current`` (speed m/s, direction rad) replaces the scenario's, for the plant and the
     controller's parameter; ``controller`` reuses an NMPC built for this scenario (no rebuild).
-    ``estimator`` (``"none"``, ``"ekf"``) replaces the scenario's: with ``"ekf"`` the
-    controller sees the model's EKF (:class:`~rbk_sym.estimation.ekf.ModelEKF`, from the true
-    initial state) on the scenario's sensors, which sample the plant at its substeps; the
+    ``estimator`` (``"none"``, ``"ekf"``, ``"mhe"``) replaces the scenario's: the controller
+    then sees the model's EKF (:class:`~rbk_sym.estimation.ekf.ModelEKF`) or MHE
+    (:class:`~rbk_sym.estimation.mhe.ModelMHE`), from the true initial state, on the scenario's
+    sensors, which sample the plant at its substeps; the
     plant's inputs carry the scenario's ``input_noise``, the filter knows the commands.
     """
     steps = scenario.steps if steps is None else steps
@@ -284,17 +285,17 @@ def run_scenario(
     ff = scenario.wind_feedforward  # the controller's model takes tau_env: the wind's loads
     ss_c = scenario.state_space(vessel, environment=ff)
     _check_tolerance(scenario, ss_c, settings or scenario.settings(ss_c, solver))
+    theta = scenario.params(current)
+    x = scenario.initial_state(ss)
+    est = Estimation(scenario, ss, x, theta, estimator)  # its errors before the build
     ctrl = controller or NMPC(ss_c, settings or scenario.settings(ss_c, solver))
     ctrl.reset()
     o = ctrl.ocp
-    theta = scenario.params(current)
     dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
     sea = scenario.sea if scenario.sea is not None else vessel.sea
     wind = scenario.wind if scenario.wind is not None else vessel.wind
     known = _wind_feedforward(ss, wind) if ff else None
     plant = _plant(scenario, vessel, ss, dt / sub, sea, wind)
-    x = scenario.initial_state(ss)
-    est = Estimation(scenario, ss, x, theta, estimator)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed).spawn(2)[1])
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok = [x], [], [], [], [], []

@@ -53,7 +53,7 @@ from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCENARIO
-from rbk_sym.io.sensor_section import ESTIMATORS, parse_estimation
+from rbk_sym.io.sensor_section import ESTIMATORS, EstimatorTuning, parse_estimation
 from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
@@ -107,6 +107,8 @@ class Scenario:
     seed: int = 1
     #: The controller takes the wind's loads at the state it sees as a known parameter
     wind_feedforward: bool = False
+    #: The estimator's ``[estimation]``
+    estimation: EstimatorTuning = field(default_factory=EstimatorTuning)
 
     # --- the model and the controller ---------------------------------------------------
     def state_space(self, vessel: Vessel, environment: bool = False) -> StateSpace:
@@ -307,14 +309,14 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
                 raise ValueError(f"{t}.{bad[0]}: unknown key ({', '.join(keys)})")
         sea = parse_waves(d["waves"], source) if "waves" in d else None
         wind = parse_wind(d["wind"]) if "wind" in d else None
-        sensors, estimator = parse_estimation(d)
+        sensors, estimator, tuning = parse_estimation(d)
         return Scenario(
             name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
             float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
             {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors, estimator,
             float(d.get("input_noise", 0.0)), _int(d, "seed", 1, 0, 10**9),
-            _flag(d, "wind_feedforward", "wind" in d),
+            _flag(d, "wind_feedforward", "wind" in d), tuning,
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

@@ -7,7 +7,7 @@ reference and the online parameters:
 - :class:`NlpSolver`: ipopt (exact Hessian, the reference) or fatrop (structure-exploiting
   interior point), through CasADi's ``nlpsol``, warm-started with the last multipliers;
 - :class:`RtiHpipm`: SQP real-time iteration, one Gauss-Newton QP per step given to HPIPM's
-  OCP-QP API directly (:mod:`rbk_sym.mpc.hpipm`), its stage data compiled to C and written
+  OCP-QP API directly (:mod:`rbk_sym.backend.hpipm`), its stage data compiled to C and written
   into HPIPM's buffers (:mod:`rbk_sym.backend.compiled`);
 - :class:`RtiConic`: the same QP, as one sparse matrix, through CasADi's ``conic`` to HPIPM.
 """
@@ -168,7 +168,7 @@ class RtiHpipm(_Rti):
     """
 
     def __init__(self, ocp: Ocp) -> None:
-        from rbk_sym.mpc.hpipm import HpipmOcpQp
+        from rbk_sym.backend.hpipm import HpipmOcpQp
 
         super().__init__(ocp)
         s, d = ocp.settings, ocp.dims
@@ -250,7 +250,7 @@ HPIPM_DEFAULTS: dict[str, Any] = {"mode": "speed_abs", "tol": 1e-10, "iter_max":
 
 def hpipm_options(solver_options: dict[str, Any]) -> dict[str, Any]:
     """HPIPM's ``mode``, ``tol`` and ``iter_max`` for RTI, checked (``ValueError`` names the key)."""
-    from rbk_sym.mpc.hpipm import MODES
+    from rbk_sym.backend.hpipm import MODES
 
     bad = sorted(set(solver_options) - set(HPIPM_DEFAULTS))
     if bad:

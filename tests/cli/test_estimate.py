@@ -83,6 +83,24 @@ def test_estimate_follows_the_log_and_reports_its_errors(otter: Path, tmp_path: 
     assert est["std_x"][t == 29.95][0] > 2 * est["std_x"][t == 19.95][0]
 
 
+def test_estimate_by_the_mhe(otter: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """``--estimator mhe``: the same log through the moving-horizon estimator (a window of 20
+    rows); its errors as small as the EKF's, its standard deviations growing in the outage."""
+    log, out = tmp_path / "log.csv", tmp_path / "est.csv"
+    _simulate(otter, log)
+    capsys.readouterr()
+    argv = ["estimate", "--vessel", str(otter), "--dofs", "3dof", "--log", str(log),
+            "--estimator", "mhe", "--out", str(out), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    err = json.loads(capsys.readouterr().out)["errors"]
+    assert err["position_error_rms_m"] < 0.5 and err["heading_error_max_deg"] < 5.0
+    est = np.genfromtxt(out, delimiter=",", names=True)
+    t = est["t"]
+    assert est["std_x"][t == 29.95][0] > 2 * est["std_x"][t == 19.95][0]
+    assert main([*argv[:-3], "--horizon", "1"]) == 2
+    assert "--horizon: must be from 2 to 200" in capsys.readouterr().err
+
+
 def test_bad_samples_in_the_log_are_counted_and_bad_logs_exit_2(otter: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     log = tmp_path / "log.csv"
     _simulate(otter, log)

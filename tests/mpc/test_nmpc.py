@@ -178,7 +178,7 @@ def test_direct_hpipm_equals_casadi_conic(kw: dict) -> None:
 
 
 def test_hpipm_ocp_qp_against_an_independent_qp_solver() -> None:
-    from rbk_sym.mpc.hpipm import HpipmOcpQp
+    from rbk_sym.backend.hpipm import HpipmOcpQp
 
     rng = np.random.default_rng(3)
     N, nx, nu = 8, 4, 2

@@ -6,10 +6,17 @@
  */
 /* Usage: closed_loop [STEPS] [--trajectory]. The plant is the controller's model, RK4 with
  * 10 substeps a step; --trajectory adds the states, inputs, each step's time, QP
- * iterations and status. */
+ * iterations and status. With WITH_ESTIMATOR, the controller sees the EKF (rbk_mpc_est.h) on
+ * the scenario's sensors, sampled from the plant at its substeps (their noise, biases and
+ * dropouts drawn here, seeded: a run repeats; not numpy's draws), and the plant's inputs carry
+ * the scenario's relative noise; the report adds the estimator's errors. */
 #define _POSIX_C_SOURCE 199309L
 #include "rbk_mpc.h"
 #include "rbk_mpc_model.h"
+#define WITH_ESTIMATOR 0
+#if WITH_ESTIMATOR
+#include "rbk_mpc_est.h"
+#endif
 
 #include <math.h>
 #include <stdio.h>
@@ -75,20 +82,18 @@ static double wrap_angle(double a) {
     return t - pi;
 }
 
-static void plant(double *x, const double *u) { /* RK4 of the model, SUBSTEPS steps of dt / SUBSTEPS */
+static void plant(double *x, const double *u) { /* RK4 of the model over dt / SUBSTEPS */
     const double h = RBK_MPC_DT / SUBSTEPS;
     double k1[NX], k2[NX], k3[NX], k4[NX], xi[NX];
-    int s, i;
-    for (s = 0; s < SUBSTEPS; s++) {
-        rbk_mpc_f(x, u, theta, k1);
-        for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k1[i];
-        rbk_mpc_f(xi, u, theta, k2);
-        for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k2[i];
-        rbk_mpc_f(xi, u, theta, k3);
-        for (i = 0; i < NX; i++) xi[i] = x[i] + h * k3[i];
-        rbk_mpc_f(xi, u, theta, k4);
-        for (i = 0; i < NX; i++) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
+    int i;
+    rbk_mpc_f(x, u, theta, k1);
+    for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k1[i];
+    rbk_mpc_f(xi, u, theta, k2);
+    for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k2[i];
+    rbk_mpc_f(xi, u, theta, k3);
+    for (i = 0; i < NX; i++) xi[i] = x[i] + h * k3[i];
+    rbk_mpc_f(xi, u, theta, k4);
+    for (i = 0; i < NX; i++) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
 }
 
 static void number(double v) {
@@ -102,6 +107,16 @@ static void vector(const double *v, int n) {
     for (i = 0; i < n; i++) {
         if (i) printf(", ");
         number(v[i]);
+    }
+    printf("]");
+}
+
+static void rows(const char *name, const double *v, int n_rows, int n) { /* , "name": [[..], ..] */
+    int k;
+    printf(", \"%s\": [", name);
+    for (k = 0; k < n_rows; k++) {
+        if (k) printf(", ");
+        vector(v + (size_t)k * (size_t)n, n);
     }
     printf("]");
 }
@@ -154,18 +169,14 @@ static void report(int steps, int trajectory) {
         }
     printf("}, \"memory_bytes\": {\"solver\": %lu, \"work\": %lu}", (unsigned long)sizeof solver,
            (unsigned long)RBK_MPC_WORK_SIZE);
+#if WITH_ESTIMATOR
+    estimator_report(steps);
+    if (trajectory) rows("X_hat", X_hat[0], steps + 1, NX);
+#endif
     if (trajectory) {
-        printf(", \"X\": [");
-        for (k = 0; k <= steps; k++) {
-            if (k) printf(", ");
-            vector(X[k], NX);
-        }
-        printf("], \"U\": [");
-        for (k = 0; k < steps; k++) {
-            if (k) printf(", ");
-            vector(U[k], NU);
-        }
-        printf("], \"step_us_each\": ");
+        rows("X", X[0], steps + 1, NX);
+        rows("U", U[0], steps, NU);
+        printf(", \"step_us_each\": ");
         vector(step_us, steps);
         printf(", \"qp_iter\": ");
         vector(qp_iter, steps);
@@ -177,8 +188,8 @@ static void report(int steps, int trajectory) {
 }
 
 int main(int argc, char **argv) {
-    int steps = STEPS, trajectory = 0, k, i, rc;
-    double x[NX], u_prev[NU] = {0};
+    int steps = STEPS, trajectory = 0, k, i, rc, sub;
+    double x[NX], u_prev[NU] = {0}, u_plant[NU], seen[NX];
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--trajectory") == 0) trajectory = 1;
         else {
@@ -197,11 +208,22 @@ int main(int argc, char **argv) {
     }
     memcpy(x, x_init, sizeof x);
     memcpy(X[0], x, sizeof x);
+    memcpy(seen, x, sizeof x);
     if (RBK_MPC_NP > 0) rbk_mpc_set_params(&solver, theta, RBK_MPC_NP);
+#if WITH_ESTIMATOR
+    rbk_mpc_est_init(&est, x, 0.0, RBK_MPC_EST_NP > 0 ? theta : NULL);
+    sensors_init();
+    if (sense(0.0, x, u_prev) != RBK_MPC_EST_OK) {
+        fprintf(stderr, "closed_loop: error: the estimator's first update is not finite\n");
+        return 1;
+    }
+    memcpy(seen, est.x, sizeof seen);
+    memcpy(X_hat[0], seen, sizeof seen);
+#endif
     for (k = 0; k < steps; k++) {
         rbk_mpc_info info;
         double t0;
-        rbk_mpc_set_x0(&solver, x, NX);
+        rbk_mpc_set_x0(&solver, seen, NX);
         rbk_mpc_set_u_prev(&solver, u_prev, NU);
         rbk_mpc_set_reference_all(&solver, references + k * NX, NX * (RBK_MPC_N + 1));
         t0 = now_us();
@@ -221,8 +243,30 @@ int main(int argc, char **argv) {
         prep_us[k] = info.prep_us;
         qp_us[k] = info.qp_us;
         qp_iter[k] = info.qp_iter;
-        plant(x, U[k]);
+        for (i = 0; i < NU; i++) u_plant[i] = U[k][i];
+#if WITH_ESTIMATOR
+        for (i = 0; i < NU; i++) u_plant[i] *= 1.0 + INPUT_NOISE * gauss(NS);
+#endif
+        for (sub = 0; sub < SUBSTEPS; sub++) {
+            plant(x, u_plant);
+#if WITH_ESTIMATOR
+            {
+                const double t = RBK_MPC_DT * (k + (double)(sub + 1) / SUBSTEPS);
+                if (rbk_mpc_est_predict(&est, t, U[k]) != RBK_MPC_EST_OK || sense(t, x, U[k]) != RBK_MPC_EST_OK) {
+                    fprintf(stderr, "closed_loop: error: the estimator is not finite at step %d\n", k + 1);
+                    report(k, trajectory);
+                    return 1;
+                }
+            }
+#endif
+        }
         memcpy(X[k + 1], x, sizeof x);
+#if WITH_ESTIMATOR
+        memcpy(seen, est.x, sizeof seen);
+        memcpy(X_hat[k + 1], seen, sizeof seen);
+#else
+        memcpy(seen, x, sizeof seen);
+#endif
         for (i = 0; i < NX; i++)
             if (!isfinite(x[i])) {
                 fprintf(stderr, "closed_loop: error: the plant state is not finite at step %d\n", k + 1);
