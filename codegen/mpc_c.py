@@ -284,16 +284,24 @@ def scenario_controller(
                               scenario.initial_state(ss), theta)  # fmt: skip
         assert isinstance(ekf, ModelEKF)
         est_files = estimator_files(ekf, prefix, command)
-    o = Ocp.build(ss, scenario.settings(ss, "rti"))
+    x0, ss_c, st = scenario.initial_state(ss), ss, scenario.settings(ss, "rti")
+    if scenario.path is not None:  # the path-following NMPC: its model carries s (from 0)
+        if est_files:
+            raise ValueError("--estimator: ekf with a [path] is not emitted in C (run nmpc)")
+        from rbk_sym.mpc.path_task import PathTask
+
+        task = PathTask(scenario.path, ss, st.dt)
+        if task.follow != "nmpc":
+            raise ValueError(f"path.follow: {task.follow} runs in Python (nmpc --guidance); "
+                             "mpc-c emits the path-following NMPC (follow = \"nmpc\")")  # fmt: skip
+        ss_c, st, x0 = task.controller_model(), task.controller_settings(st), np.r_[x0, 0.0]
+    o = Ocp.build(ss_c, st)
+    refs = scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps)
+    if ss_c is not ss:
+        refs = np.c_[refs * 0.0, np.zeros(refs.shape[0])]  # the path's cost is in the stages
     setup = ClosedLoopSetup(
-        scenario.name,
-        scenario.steps,
-        scenario.plant_substeps,
-        scenario.initial_state(ss),
-        scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps),
-        np.asarray(scenario.params(None), dtype=float),
-        sensors if est_files else (),
-        scenario.seed,
-        scenario.input_noise if est_files else 0.0,
-    )
+        scenario.name, scenario.steps, scenario.plant_substeps, x0, refs,
+        np.asarray(scenario.params(None), dtype=float), sensors if est_files else (),
+        scenario.seed, scenario.input_noise if est_files else 0.0,
+    )  # fmt: skip
     return o, controller_files(o, prefix, command, setup, est_files)

@@ -23,6 +23,7 @@ FIGURES: dict[str, list[str]] = {
     "nmpc_gnss_dropout_mhe.png": ["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout",
                                   "--estimator", "mhe"],
     "nmpc_dp_wave_filter.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_wave_filter"],
+    "nmpc_path_following.png": ["nmpc", "--vessel", "otter", "--scenario", "path_following"],
 }  # fmt: skip
 
 

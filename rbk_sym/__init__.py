@@ -39,6 +39,9 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.marine.wave_loads": ("waveForceRAO", "mean_drift"),
     "rbk_sym.estimation.mss": ("EKF_5states", "ins_mekf"),
     "rbk_sym.estimation.ekf": ("ModelEKF", "EKFSettings"),
+    "rbk_sym.guidance.mss": ("LOSchi", "ILOSpsi", "ALOSpsi", "ALOS3D", "LOSobserver",
+                             "addIntermediateWaypoints"),
+    "rbk_sym.guidance.hermite": ("ALOSpsiHermite", "hermiteSpline"),
     "rbk_sym.marine.craft": ("MarineCraft", "StateSpace"),
     "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
     "rbk_sym.marine.simulate": ("simulate",),
@@ -82,6 +85,15 @@ if TYPE_CHECKING:
     from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
     from rbk_sym.estimation.mss import EKF_5states, ins_mekf
     from rbk_sym.functions import QUANTITIES
+    from rbk_sym.guidance.hermite import ALOSpsiHermite, hermiteSpline
+    from rbk_sym.guidance.mss import (
+        ALOS3D,
+        ALOSpsi,
+        ILOSpsi,
+        LOSchi,
+        LOSobserver,
+        addIntermediateWaypoints,
+    )
     from rbk_sym.identify.estimate import identify
     from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
     from rbk_sym.marine.craft import MarineCraft, StateSpace
@@ -126,6 +138,7 @@ if TYPE_CHECKING:
 
 #: The same names as :data:`_EXPORTS` (a test keeps them equal).
 __all__ = [
+    "ALOS3D",
     "C_RB_CG",
     "M_RB",
     "M_RB_CG",
@@ -133,6 +146,8 @@ __all__ = [
     "P_NAMES",
     "QUANTITIES",
     "SHIPPED_VESSELS",
+    "ALOSpsi",
+    "ALOSpsiHermite",
     "C_RB_block_form",
     "C_RB_co",
     "C_RB_lagrangian",
@@ -146,11 +161,14 @@ __all__ = [
     "H",
     "H_inv",
     "Hmtrx",
+    "ILOSpsi",
     "I_b",
     "I_b_expanded",
     "I_b_outer",
     "I_g_from_components",
     "I_g_from_radii",
+    "LOSchi",
+    "LOSobserver",
     "L_matrix",
     "LinearMPC",
     "M_RB_inv",
@@ -168,11 +186,13 @@ __all__ = [
     "Structure",
     "Vessel",
     "acados_model",
+    "addIntermediateWaypoints",
     "blendermann94",
     "body_from_pi",
     "casadi_functions",
     "coriolis",
     "derive_sname",
+    "hermiteSpline",
     "identify",
     "ins_mekf",
     "isherwood72",

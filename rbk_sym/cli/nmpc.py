@@ -36,12 +36,14 @@ JSON_KEYS = (
     "position_footprint_95",
     "mean_abs_input",
     "estimator",
+    "path",
 )
 
 
 def add_arguments(n: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym nmpc``."""
     from rbk_sym.mpc.nmpc import SOLVERS
+    from rbk_sym.mpc.path_task import FOLLOW
     from rbk_sym.mpc.scenario import ESTIMATORS
 
     vessel_option(n, "nmpc_benchmark")
@@ -52,6 +54,12 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
                    help="what the controller sees: none (the true state), ekf or mhe (the "
                    "model's EKF or moving-horizon estimator on the scenario's sensors); "
                    "default: the scenario's")  # fmt: skip
+    n.add_argument(
+        "--guidance",
+        choices=FOLLOW,
+        help="how the scenario's [path] is followed: the path-following NMPC, or "
+        "MSS's LOS law feeding the NMPC's heading and speed (default: its follow)",
+    )
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
@@ -74,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
     loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args),
-                        estimator=args.estimator)  # fmt: skip
+                        estimator=args.estimator, guidance=args.guidance)  # fmt: skip
     fig = loop.figures()
     if args.plot:
         from rbk_sym.mpc.plot import plot_closed_loop
@@ -112,6 +120,12 @@ def run(args: argparse.Namespace) -> int:
             f"estimator {e['kind']}: {errs}; samples rejected: "
             + (", ".join(f"{k} {v}" for k, v in e["samples_rejected"].items()) or "none")
         )
+    p = fig["path"]
+    if p is not None:
+        print(f"path ({p['follow']}): cross-track after the first leg {p['cross_track_rms_m']:.3g} m "
+              f"rms, {p['cross_track_max_m']:.3g} m at most; along-track speed "
+              f"{p['along_track_speed_rms']:.3g} m/s rms off; completed: "
+              f"{'yes' if p['completed'] else 'no'}")  # fmt: skip
     if args.plot:
         print(f"wrote plot: {args.plot}")
     return _failures(loop)

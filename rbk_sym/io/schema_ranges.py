@@ -59,12 +59,18 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
 #: The scenario file's, the same way; a table by name (``Q = {psi = 10}``) bounds its values.
 SCENARIO_RANGES: dict[str, dict[str, str]] = {
     "": {"N": "[1, 500]", "dt": "(0, 60]", "steps": "[1, 100000]", "plant_substeps": "[1, 1000]",
+         "substeps": "[1, 100]",
          "x0": "[-1e7, 1e7]", "input_noise": "[0, 1]", "seed": "[0, 1e9]"},
     "weights": {"Q": "[0, 1e12]", "R": "[0, 1e12]", "P": "[0, 1e12]", "S": "[0, 1e12]"},
     "bounds": {k: "[-1e9, 1e9]" for k in ("u_min", "u_max", "xs_min", "xs_max")}
     | {"du_max": "(0, 1e10]"},
     "current": {"speed": "[0, 10]", "direction_deg": _DEG},
     "estimation": {"horizon": "[2, 200]", "q": "[0, 1e9]"},
+    "path": {"points": "[-1e7, 1e7]", "lawn_mower": "[-1e7, 1e7]", "intermediate": "[1, 100]",
+             "R_switch": "[0, 1e5]", "speed": "(0, 100]", "w_path": "(0, 1e9]",
+             "w_speed": "(0, 1e9]", "Delta_h": "(0, 1e5]", "Delta_v": "(0, 1e5]",
+             "gamma_h": "[0, 10]", "gamma_v": "[0, 10]", "kappa": "[0, 10]",
+             "M_theta_deg": "[0, 90]"},
     "tolerance": {"position": "(0, 1e6]", "heading_deg": "(0, 180]", "speed": "(0, 100]",
                   "depth": "(0, 1e4]"},
     "reference": {"t": "[0, 1e7]", "points": "[-1e7, 1e7]", "speed": "(0, 100]"},

@@ -26,6 +26,7 @@ from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.on_estimates import Estimation
+from rbk_sym.mpc.path_task import controller_task
 from rbk_sym.mpc.scenario import Scenario, load_scenario
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.progress import Progress
@@ -98,6 +99,9 @@ class ClosedLoop:
     estimator: str = ""
     X_hat: np.ndarray | None = None
     rejected: dict[str, int] | None = None
+    #: With a ``[path]``: how well it was followed (:meth:`PathTask.figures`), its waypoints
+    path: dict[str, Any] | None = None
+    path_points: np.ndarray | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -143,6 +147,8 @@ class ClosedLoop:
     @property
     def reached(self) -> bool:
         """Every tolerance of the scenario holds at the end (no tolerance: position <= 0.1 m)."""
+        if self.path is not None:
+            return bool(self.path["completed"]) and not self.failed_steps
         tol = self.tolerance or {"position": 0.1}
         fin = self.final_errors()
         return all(fin.get(k, 0.0) <= v for k, v in tol.items()) and not self.failed_steps
@@ -170,6 +176,7 @@ class ClosedLoop:
             "final_state": dict(zip(self.state_names, map(float, self.X[-1]), strict=True)),
             "position_footprint_95": self.footprint(),
             "estimator": self.estimation_errors(),
+            "path": self.path,
             "mean_abs_input": dict(zip(self.input_names, map(float, np.abs(self.U).mean(axis=0)),
                                        strict=True)),
         }  # fmt: skip
@@ -267,16 +274,14 @@ def run_scenario(
     controller: NMPC | None = None,
     settings: NMPCSettings | None = None,
     estimator: str | None = None,
+    guidance: str | None = None,
 ) -> ClosedLoop:
     """Run ``scenario`` on ``vessel`` with ``solver`` (``steps`` overrides the scenario's).
 
-    ``current`` (speed m/s, direction rad) replaces the scenario's, for the plant and the
-    controller's parameter; ``controller`` reuses an NMPC built for this scenario (no rebuild).
-    ``estimator`` (``"none"``, ``"ekf"``, ``"mhe"``) replaces the scenario's: the controller
-    then sees the model's EKF (:class:`~rbk_sym.estimation.ekf.ModelEKF`) or MHE
-    (:class:`~rbk_sym.estimation.mhe.ModelMHE`), from the true initial state, on the scenario's
-    sensors, which sample the plant at its substeps; the
-    plant's inputs carry the scenario's ``input_noise``, the filter knows the commands.
+    ``current`` (m/s, rad) replaces the scenario's; ``controller`` reuses an NMPC built for it.
+    ``estimator`` (none, ekf, mhe) replaces the scenario's: the controller sees the model's EKF
+    or MHE (:mod:`rbk_sym.mpc.on_estimates`) on its sensors. A ``[path]``: by the path-following
+    NMPC, or an LOS law (``guidance``) feeding it (:class:`~rbk_sym.mpc.path_task.PathTask`).
     """
     steps = scenario.steps if steps is None else steps
     if not 1 <= steps <= MAX_STEPS:
@@ -284,11 +289,12 @@ def run_scenario(
     ss = scenario.state_space(vessel)
     ff = scenario.wind_feedforward  # the controller's model takes tau_env: the wind's loads
     ss_c = scenario.state_space(vessel, environment=ff)
-    _check_tolerance(scenario, ss_c, settings or scenario.settings(ss_c, solver))
-    theta = scenario.params(current)
-    x = scenario.initial_state(ss)
+    base = settings or scenario.settings(ss_c, solver)
+    _check_tolerance(scenario, ss_c, base)
+    theta, x = scenario.params(current), scenario.initial_state(ss)
     est = Estimation(scenario, ss, x, theta, estimator)  # its errors before the build
-    ctrl = controller or NMPC(ss_c, settings or scenario.settings(ss_c, solver))
+    task = controller_task(scenario, ss_c, base.dt, guidance)
+    ctrl = controller or NMPC(task.controller_model(), task.controller_settings(base))
     ctrl.reset()
     o = ctrl.ocp
     dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
@@ -304,38 +310,47 @@ def run_scenario(
     for k in range(steps):
         seen = est.seen(x)
         th_c = theta if known is None else np.r_[theta, np.asarray(known(dt * k, seen)).ravel()]
-        u, info = ctrl.solve(seen, Rall[k : k + N + 1], u_prev=u_prev, params=th_c)
+        R_k = task.references(seen, Rall[k : k + N + 1])
+        u_c, info = ctrl.solve(task.seen(seen), R_k, u_prev=u_prev, params=th_c)
+        u = task.plant_input(u_c)
         u_plant = u * (1 + scenario.input_noise * rng.normal(size=u.size))  # 0: u itself
         for i in range(sub):
             x = np.asarray(plant(x, u_plant, theta, dt * (k + i / sub))).ravel()
             est.step(dt * (k + (i + 1) / sub), x, u)
         if not np.all(np.isfinite(x)):
             bar.done()  # the error starts a line of its own
-            raise NumericalError(
-                f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not "
-                f"finite ({ctrl.settings.solver} status {info.status!r}); the scenario's "
-                "bounds and weights do not suit this vessel"
-            )
+            raise _diverged(k, steps, ctrl.settings.solver, info.status)
         X.append(x)
         est.record()
+        task.record(x)
         U.append(u)
-        u_prev = u
+        u_prev = u_c
         T.append(info.solve_ms)
         It.append(info.iterations)
         St.append(info.status)
         Ok.append(info.success)
         bar.update(f"{ctrl.settings.solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
     bar.done()
-    Xa = np.array(X)
+    Xa, nu, nx = np.array(X), ss.n_u, ss.nx  # the craft's (a path's s and v_s: the controller's)
     ref = Rall[: steps + 1].copy()
     if o.model.heading is not None:  # the reference the controller saw: nearest the heading
         h = o.model.heading
         ref[:, h] = Xa[:, h] + ssa(ref[:, h] - Xa[:, h])
+    Q, R, P = o.cost.Q[:nx, :nx], o.cost.R[:nu, :nu], o.cost.P[:nx, :nx]
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
-                      np.array(T), np.array(It), ref, o.constraints.u_lo, o.constraints.u_hi, o.cost.Q, o.cost.R, tuple(St),
-                      tuple(Ok), ss.state_names, ss.input_names, scenario.tolerance,
-                      scenario.referenced(ss, o.cost.Q, o.cost.P), sea, wind, est.kind,
-                      est.X_hat(), est.rejected())  # fmt: skip
+                      np.array(T), np.array(It), ref, o.constraints.u_lo[:nu],
+                      o.constraints.u_hi[:nu], Q, R, tuple(St), tuple(Ok), ss.state_names,
+                      ss.input_names, scenario.tolerance, scenario.referenced(ss, Q, P), sea, wind,
+                      est.kind, est.X_hat(), est.rejected(), task.figures(dt),
+                      task.points)  # fmt: skip
+
+
+def _diverged(k: int, steps: int, solver: str, status: str) -> NumericalError:
+    """The error of a plant state gone non-finite at step ``k``."""
+    return NumericalError(
+        f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not finite "
+        f"({solver} status {status!r}); the scenario's bounds and weights do not suit this vessel"
+    )
 
 
 def run_closed_loop(

@@ -9,6 +9,7 @@ wave elevation and the loads the plant met (:func:`~rbk_sym.io.sea_plot.sea_row`
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -21,6 +22,26 @@ from rbk_sym.names import ETA_NAMES, NU_NAMES
 __all__ = ["plot_closed_loop"]
 
 _ANGLES = ETA_NAMES[3:]
+
+
+def _positions(a: Any, run: ClosedLoop) -> None:
+    """The track in {n} on axes ``a``: estimate, reference, path and footprint where there."""
+    t, X, Rf, n = run.t, run.X, run.reference, run.state_names
+    ix, iy = n.index("x"), n.index("y")
+    a.plot(X[:, iy], X[:, ix], label="track")
+    if run.X_hat is not None:  # what the controller saw
+        a.plot(run.X_hat[:, iy], run.X_hat[:, ix], "--", lw=0.9,
+                      label=f"{run.estimator.upper()} estimate")  # fmt: skip
+    if run.is_referenced("x") or run.is_referenced("y"):
+        a.plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
+    if run.path_points is not None:  # the legs to follow
+        a.plot(*run.path_points[:, 1::-1].T, "k--o", ms=3, lw=0.8, label="path")
+    footprint = run.footprint()
+    held = np.ptp(Rf[len(t) // 2 :][:, [ix, iy]], axis=0).max() < 1e-9  # station keeping
+    if footprint is not None and held:  # about the position held in the run's second half
+        q = np.linspace(0, 2 * np.pi, 100)
+        a.plot(Rf[-1, iy] + footprint * np.sin(q), Rf[-1, ix] + footprint * np.cos(q),
+                      "--", lw=0.8, label=f"95% footprint {footprint:.2f} m")  # fmt: skip
 
 
 def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
@@ -36,19 +57,7 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     if at_sea:
         sea_row(fig, ax[2], t, loads_along(n, t, X, run.sea, run.wind), run.sea, run.wind)
         ax = ax[:2]
-    ix, iy = n.index("x"), n.index("y")
-    ax[0, 0].plot(X[:, iy], X[:, ix], label="track")
-    if run.X_hat is not None:  # what the controller saw
-        ax[0, 0].plot(run.X_hat[:, iy], run.X_hat[:, ix], "--", lw=0.9,
-                      label=f"{run.estimator.upper()} estimate")  # fmt: skip
-    if run.is_referenced("x") or run.is_referenced("y"):
-        ax[0, 0].plot(Rf[:, iy], Rf[:, ix], ":", label="reference")
-    footprint = run.footprint()
-    held = np.ptp(Rf[len(t) // 2 :][:, [ix, iy]], axis=0).max() < 1e-9  # station keeping
-    if footprint is not None and held:  # about the position held in the run's second half
-        a = np.linspace(0, 2 * np.pi, 100)
-        ax[0, 0].plot(Rf[-1, iy] + footprint * np.sin(a), Rf[-1, ix] + footprint * np.cos(a),
-                      "--", lw=0.8, label=f"95% footprint {footprint:.2f} m")  # fmt: skip
+    _positions(ax[0, 0], run)
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()
@@ -93,7 +102,7 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     if run.X_hat is not None and free:  # the estimator's errors in the panel left free
         a = free.pop(0)
         E = run.X_hat - X
-        a.plot(t, np.hypot(E[:, ix], E[:, iy]), label="position (m)")
+        a.plot(t, np.hypot(E[:, n.index("x")], E[:, n.index("y")]), label="position (m)")
         if "psi" in n:
             e = ssa(E[:, n.index("psi")])
             a.plot(t, np.degrees(np.abs(e)), label="heading (deg)")

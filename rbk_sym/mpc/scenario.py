@@ -58,6 +58,7 @@ from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.mpc.path_task import PathSpec, parse_path
 from rbk_sym.mpc.scenario_tables import by_name, reference_rows
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
 from rbk_sym.validation import check_text
@@ -109,6 +110,10 @@ class Scenario:
     wind_feedforward: bool = False
     #: The estimator's ``[estimation]``
     estimation: EstimatorTuning = field(default_factory=EstimatorTuning)
+    #: A path to follow (``[path]``), and how
+    path: PathSpec | None = None
+    #: The controller's RK4 steps per interval (a long dt on a fast craft needs more than 1)
+    substeps: int = 1
 
     # --- the model and the controller ---------------------------------------------------
     def state_space(self, vessel: Vessel, environment: bool = False) -> StateSpace:
@@ -153,7 +158,8 @@ class Scenario:
               for k in ("xs_min", "xs_max") if k in b}  # fmt: skip
         return NMPCSettings(N=self.N, dt=self.dt, Q=Q, R=R, P=P, S=S, u_min=u_lo, u_max=u_hi,
                             du_max=du, xs_min=xs.get("xs_min"), xs_max=xs.get("xs_max"),
-                            solver=solver, solver_options=dict(self.solver_options))  # fmt: skip
+                            solver=solver, solver_options=dict(self.solver_options),
+                            substeps=self.substeps)  # fmt: skip
 
     # --- states ---------------------------------------------------------------------------
     def initial_state(self, ss: StateSpace) -> np.ndarray:
@@ -274,8 +280,11 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         dt = d.get("dt", DEFAULTS.dt)
         if isinstance(dt, bool) or not isinstance(dt, int | float) or not 0 < dt <= 60:
             raise ValueError(f"dt: must be a number in (0, 60] s (got {dt!r})")
-        ref = _table(d, "reference")
+        if "reference" not in d and "path" not in d:
+            raise ValueError("reference: required (or a [path] to follow)")
+        ref = _table(d, "reference") if "reference" in d else {"kind": "setpoint"}
         _checkreference_rows(ref)
+        path = parse_path(d["path"]) if "path" in d else None
         cur = _table(d, "current")
         current = None
         if cur:
@@ -316,7 +325,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
             {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors, estimator,
             float(d.get("input_noise", 0.0)), _int(d, "seed", 1, 0, 10**9),
-            _flag(d, "wind_feedforward", "wind" in d), tuning,
+            _flag(d, "wind_feedforward", "wind" in d), tuning, path,
+            _int(d, "substeps", 1, 1, 100),
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
