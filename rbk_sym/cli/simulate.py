@@ -59,6 +59,8 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     )  # fmt: skip
     m.add_argument("--csv", metavar="FILE", help="write t, eta, nu as CSV")
     m.add_argument("--plot", metavar="FILE.png", help="plot the states (needs matplotlib)")
+    m.add_argument("--path", metavar="SCENARIO", help="with --plot: draw this scenario's [path] "
+                   "(a scenario file or a shipped scenario's name) with the track")  # fmt: skip
     m.add_argument("--json", action="store_true", help="print one JSON object")
     m.add_argument("--excite", action="store_true", help="drive the model from rest by a "
                    "multi-sine tau(t) in every DOF; write a log for identify")  # fmt: skip
@@ -105,12 +107,27 @@ def _initial_state(args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray]:
     return np.r_[eta0, nu0], tau
 
 
+def _waypoints(scenario: str | None, plot: str | None) -> np.ndarray | None:
+    """The waypoints of ``--path``'s scenario (``ValueError`` without ``--plot`` or a path)."""
+    if scenario is None:
+        return None
+    if plot is None:
+        raise ValueError("--path: draws a scenario's path on --plot's figure; give --plot")
+    from rbk_sym.mpc.scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    if sc.path is None:
+        raise ValueError(f"--path: scenario {sc.name!r} has no [path]")
+    return sc.path.path.points
+
+
 def run(args: argparse.Namespace) -> int:
     """Simulate (or, with ``--excite``, write a log); print the summary."""
     from rbk_sym.io.trajectory import summary, write_csv, write_plot
     from rbk_sym.marine.simulate import simulate
 
     outputs = {"csv": args.csv, "plot": args.plot, "log": args.log}
+    waypoints = _waypoints(args.path, args.plot)
     check_distinct(
         {"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None}, outputs
     )
@@ -147,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
         write_csv(args.csv, traj, vessel.sensors, args.seed, inputs)
     if args.plot:
         write_plot(args.plot, craft, traj, f"rbk-sym simulate: {vessel.name}, {args.dofs}, {T:g} s",
-                   vessel.sea, vessel.wind)  # fmt: skip
+                   vessel.sea, vessel.wind, waypoints)  # fmt: skip
     if args.json:
         print(json_dumps(info))
         return 0

@@ -120,11 +120,12 @@ def write_csv(
 
 def write_plot(
     path: str | Path, craft: MarineCraft, traj: Trajectory, title: str,
-    sea: Sea | None = None, wind: Wind | None = None,
+    sea: Sea | None = None, wind: Wind | None = None, waypoints: np.ndarray | None = None,
 ) -> None:  # fmt: skip
     """Track in the horizontal plane, depth, attitude, velocities and energy, as a PNG.
 
-    With a sea or a wind, a third row (:func:`~rbk_sym.io.sea_plot.sea_row`): the spectrum,
+    ``waypoints`` (rows of x, y[, z], m): a path drawn with the track. With a sea or a wind, a
+    third row (:func:`~rbk_sym.io.sea_plot.sea_row`): the spectrum,
     the wave elevation at the CO, the horizontal loads and the yaw moment.
     """
     plt = pyplot()
@@ -138,6 +139,8 @@ def write_plot(
         ax = ax[:2]
     ax[0, 0].plot(eta[:, 1], eta[:, 0])
     ax[0, 0].plot(eta[0, 1], eta[0, 0], "o", label="start")
+    if waypoints is not None:
+        ax[0, 0].plot(waypoints[:, 1], waypoints[:, 0], "k--o", ms=3, lw=0.8, label="path")
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="track in {n}")
     ax[0, 0].axis("equal")
     ax[0, 0].legend()

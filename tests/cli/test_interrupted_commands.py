@@ -118,6 +118,8 @@ def test_a_killed_command_leaves_the_old_output_or_the_new(
     _, err = p.communicate(timeout=120)
     if sig == signal.SIGTERM and p.returncode == -sig:
         pass  # before rbk-sym's handler (no temporaries yet) or after (at interpreter exit)
+    elif sig == signal.SIGTERM and p.returncode == 2 and "refusing to overwrite" in err:
+        pass  # done before the signal: --copy keeps an existing file (the old output, whole)
     elif sig == signal.SIGTERM:
         assert p.returncode in (0, 128 + sig), err
         if p.returncode:

@@ -114,3 +114,15 @@ def test_the_c_path_following_controller_equals_python(tmp_path: Path) -> None:
     assert np.abs((np.array(c["X"]) - X) / np.maximum(1.0, np.abs(X).max(axis=0))).max() < 1e-9
     assert np.abs((np.array(c["U"]) - U) / np.maximum(1.0, np.abs(U).max(axis=0))).max() < 1e-9
     assert c["status_counts"] == {"SUCCESS": steps} and X[-1, -1] > 200.0  # s: 150 s on
+
+
+def test_simulate_draws_a_scenarios_path(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    png = tmp_path / "track.png"
+    argv = ["simulate", "--vessel", "otter", "--dofs", "3dof", "--T", "5"]
+    assert main([*argv, "--path", "path_following", "--plot", str(png)]) == 0
+    assert png.stat().st_size > 10_000
+    capsys.readouterr()
+    assert main([*argv, "--path", "path_following"]) == 2
+    assert "--path: draws a scenario's path on --plot's figure" in capsys.readouterr().err
+    assert main([*argv, "--path", "otter", "--plot", str(png)]) == 2
+    assert "--path: scenario 'otter' has no [path]" in capsys.readouterr().err
