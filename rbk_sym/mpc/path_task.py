@@ -196,9 +196,12 @@ class PathTask:
 
     def controller_settings(self, base: NMPCSettings) -> NMPCSettings:
         """The settings of :meth:`controller_model` from the scenario's ``base``."""
-        if self.follow == "nmpc":  # positions, heading, pitch, speed: the path's, not Q's
-            guided = [i for i, n in enumerate(self.ss.state_names) if n in _GUIDED]
-            base = replace(base, Q=_without(base.Q, guided), P=_without(base.P, guided))
+        # the path-following NMPC: positions, heading, pitch and speed are the path's, not Q's;
+        # an LOS law: the positions (it steers them by the heading, pitch and speed it sets)
+        names = _GUIDED if self.follow == "nmpc" else ("x", "y", "z")
+        guided = [i for i, n in enumerate(self.ss.state_names) if n in names]
+        base = replace(base, Q=_without(base.Q, guided), P=_without(base.P, guided))
+        if self.follow == "nmpc":
             return path_settings(self.ss, base, self.spec.path, self.spec.cost)
         return base
 

@@ -44,9 +44,12 @@ def test_the_otter_follows_simotters_path_better_than_alos(capsys: pytest.Captur
     assert p["along_track_speed_rms"] < 0.6
 
 
-def test_remus100_completes_the_3d_lawn_mower(capsys: pytest.CaptureFixture[str]) -> None:
-    d = _json(capsys, "--vessel", "remus100", "--scenario", "path_3d")
-    assert d["reached"] and d["path"]["completed"]
+@pytest.mark.parametrize("follow", ["nmpc", "alos"])
+def test_remus100_completes_the_3d_lawn_mower(follow: str, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """In 6 DOF: the path-following NMPC, and MSS's ALOS3D feeding the NMPC's heading, pitch
+    and speed (the positions' weights dropped: the law steers them)."""
+    d = _json(capsys, "--vessel", "remus100", "--scenario", "path_3d", "--guidance", follow)
+    assert d["reached"] and d["path"]["completed"] and d["path"]["follow"] == follow
     assert d["path"]["cross_track_rms_m"] < 1.0 and d["path"]["cross_track_max_m"] < 3.0
 
 
