@@ -298,7 +298,7 @@ def scenario_controller(
     o = Ocp.build(ss_c, st)
     refs = scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps)
     if ss_c is not ss:
-        refs = np.c_[refs * 0.0, np.zeros(refs.shape[0])]  # the path's cost is in the stages
+        refs = np.zeros((refs.shape[0], ss_c.nx))  # the path's cost is in the stages
     setup = ClosedLoopSetup(
         scenario.name, scenario.steps, scenario.plant_substeps, x0, refs,
         np.asarray(scenario.params(None), dtype=float), sensors if est_files else (),

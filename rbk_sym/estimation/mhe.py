@@ -135,7 +135,7 @@ class ModelMHE:
         for i in range(steps):
             self._add_node(self.t + T / steps if i < steps - 1 else float(t), uu)
         if not steps:
-            self.ekf.predict(self.t, uu)  # the inputs change, no time passes
+            self.ekf.predict(self.ekf.t, uu)  # the inputs change; the EKF's time stays
             self.window.U[:, self._k] = uu
         self._dirty = self.full
 
