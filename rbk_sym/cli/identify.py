@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.cli import identify_oe
 from rbk_sym.cli.common import progress_stream
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
@@ -24,7 +25,8 @@ from rbk_sym.validation import check_text
 
 def add_arguments(i: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym identify``."""
-    i.add_argument("--data", metavar="FILE.csv", required=True, help="the log")
+    i.add_argument("--data", metavar="FILE.csv", help="a log of the body velocities and forces "
+                   "(the regressor fit; --log: the output-error fit of sensor logs)")  # fmt: skip
     i.add_argument(
         "--vessel",
         metavar="FILE|NAME",
@@ -50,6 +52,7 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument("--out", metavar="FITTED.toml", help="write the estimate as a vessel file")
     i.add_argument("--name", help="vessel name in --out (default: <prior or log name>_identified)")
     i.add_argument("--json", action="store_true", help="print one JSON object")
+    identify_oe.add_arguments(i)
 
 
 #: A move of the estimate, when the noise on nu is doubled, above which it is warned of
@@ -68,6 +71,17 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.vessel import load_vessel, parse_vessel
     from rbk_sym.io.writer import vessel_toml
 
+    if args.log:
+        if args.data is not None:
+            raise ValueError("--data, --log: one fit at a time (the regressor's or the output "
+                             "error's)")  # fmt: skip
+        return identify_oe.run(args)
+    if args.data is None:
+        raise ValueError("--data: give the log to fit (or --log for sensor logs)")
+    oe_only = [f for f, v in (("--free", args.free), ("--validate", args.validate),
+                              ("--out-vessel", args.out_vessel), ("--plot", args.plot)) if v]  # fmt: skip
+    if oe_only:
+        raise ValueError(f"{oe_only[0]}: with --log only")
     if args.half_width is not None and args.half_width < MIN_HALF_WIDTH:
         raise ValueError(
             f"half_width: must be >= {MIN_HALF_WIDTH} (got {args.half_width}): a narrower "

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rbk_sym.cli import manoeuvre
 from rbk_sym.cli.common import (
     actuator_inputs,
     finite,
@@ -43,9 +44,8 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
                    help="a current of SPEED m/s going DIRECTION_DEG (from north towards east) "
                    "in {n}, in place of the vessel file's (its [current] form is kept)")  # fmt: skip
     m.add_argument("--T", type=positive, metavar="SECONDS", help="duration (20; 120 with --excite)")
-    m.add_argument(
-        "--dt", type=positive, default=0.05, metavar="SECONDS", help="output step (0.05)"
-    )
+    m.add_argument("--dt", type=positive, metavar="SECONDS",
+                   help="output step (0.05; 0.01 with --manoeuvre)")  # fmt: skip
     m.add_argument(
         "--attitude",
         choices=("quaternion", "euler"),
@@ -79,6 +79,7 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     m.add_argument("--amplitude", type=positive, default=1.0, metavar="SCALE",
                    help="with --excite: scale of the multi-sine (default 1: forces of M_ii x "
                    "0.3 m/s^2 per translation and M_ii x 0.1 rad/s^2 per rotation)")  # fmt: skip
+    manoeuvre.add_arguments(m)
     flag_names(m, x0="--eta0/--nu0")
 
 
@@ -126,6 +127,16 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.trajectory import summary, write_csv, write_plot
     from rbk_sym.marine.simulate import simulate
 
+    if args.manoeuvre is not None:
+        if args.excite or args.csv or args.plot or args.u is not None or args.u_file is not None:
+            raise ValueError("--manoeuvre: sails with the vessel's actuators and writes --out "
+                             "DIR/log.csv; leave out --excite, --csv, --plot, --u and --u-file")  # fmt: skip
+        return manoeuvre.run(args, load_vessel(args.vessel))
+    extra = [f for f, v in (("--sensors", args.sensors), ("--out", args.out)) if v is not None]
+    if extra:
+        raise ValueError(f"{extra[0]}: needs --manoeuvre")
+    if args.dt is None:
+        args.dt = 0.05
     outputs = {"csv": args.csv, "plot": args.plot, "log": args.log}
     waypoints = _waypoints(args.path, args.plot)
     check_distinct(

@@ -118,6 +118,15 @@ class MarineCraft:
         """True when ``M_A`` has a nonzero entry."""
         return bool(np.any(self.M_A != 0))
 
+    def hydro(self, b: Backend, what: str, online: Online | None = None) -> Expr:
+        """``M_A``, ``D`` or ``d_quad``: the online expression, or the file's as a constant."""
+        given = None if online is None else online.given(what)
+        return given if given is not None else b.const(getattr(self, what))
+
+    def _symbolic_M(self, online: Online | None) -> bool:
+        """True when ``M`` is an expression (an online rigid body or added mass): solve it."""
+        return online is not None and (online.rigid is not None or online.given("M_A") is not None)
+
     # --- the terms of the model, in any backend --------------------------------------
     def rigid(self, b: Backend, online: Online | None = None) -> tuple[Expr, Expr, Expr]:
         """``(m, r_bg, I_g)``: the online ones, or the vessel file's as constants."""
@@ -166,7 +175,7 @@ class MarineCraft:
         rhs = b.as_vector(tau(nu, nu_r) if callable(tau) else tau, 6)
         if self.coriolis:
             rhs = rhs - coriolis(m, r, I_g, nu_r)
-        rhs = _hydrodynamic(self, b, nu, nu_r, rhs)
+        rhs = _hydrodynamic(self, b, nu, nu_r, rhs, online)
         if self.restoring is not None:
             rhs = rhs - self.restoring_force(b, pos, R, online)
         return rhs, nu_c
@@ -176,15 +185,17 @@ class MarineCraft:
 
         Numeric when the rigid body is the file's; a linear solve with an online body.
         """
+        if self._symbolic_M(online):
+            if online is not None and online.given("M_A") is None and not self.has_added_mass:
+                return M_RB_inv_apply(*self.rigid(b, online), x)
+            return b.solve(self.M_sym(b, online), x)
         if not self.has_added_mass:
             return M_RB_inv_apply(*self.rigid(b, online), x)
-        if online is not None and online.rigid is not None:
-            return b.solve(self.M_sym(b, online), x)
         return b.const(np.linalg.inv(self.M())) @ x
 
     def M_sym(self, b: Backend, online: Online | None = None) -> Expr:
         """``M = M_RB + M_A`` as an expression (the online rigid body's, or the file's)."""
-        return M_RB(*self.rigid(b, online)) + b.const(self.M_A)
+        return M_RB(*self.rigid(b, online)) + self.hydro(b, "M_A", online)
 
     def nudot(
         self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Tau, online: Online | None = None
@@ -237,7 +248,7 @@ class MarineCraft:
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6, online)
         ncd = nu_c_dot(b, nu6, nu_c, self.current_form)
         rhs_red = b.vector([rhs[k] for k in iv])
-        if online is not None and online.rigid is not None:
+        if self._symbolic_M(online):
             M = self.M_sym(b, online)
             nud_r = b.solve(b.matrix([[M[i, j] for j in iv] for i in iv]), rhs_red)
         else:
@@ -312,9 +323,9 @@ def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: str = "exact") -> Expr:
     return b.vcat([-S(w) @ b.segment(nu_c, 0, 3), b.vector([0, 0, 0])])
 
 
-def C_A_of(craft: MarineCraft, b: Backend, nu_r: Expr) -> Expr:
+def C_A_of(craft: MarineCraft, b: Backend, nu_r: Expr, online: Online | None = None) -> Expr:
     """``C_A(nu_r)`` of the craft, with the entries its file takes as zero (``coriolis_zero``)."""
-    CA = C_A(b.const(craft.M_A), nu_r)
+    CA = C_A(craft.hydro(b, "M_A", online), nu_r)
     if not craft.c_a_zero:
         return CA
     return b.matrix([[0 if (i, j) in craft.c_a_zero else CA[i, j] for j in range(6)]
@@ -326,23 +337,32 @@ def damping_of(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr) -> Expr:
     return -_damp(craft, b, nu, nu_r, b.vector([0] * 6))
 
 
-def _damp(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Expr:
+def _damp(
+    craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr, online: Online | None = None
+) -> Expr:
     """``rhs - D(nu_r) nu_r`` (with the fade of ``D_11``)."""
-    if np.any(craft.D != 0) or np.any(craft.d_quad != 0):
-        rhs = rhs - damping(b.const(craft.D), b.const(craft.d_quad), nu_r)
+    free = online is not None and online.hydro is not None
+    if free or np.any(craft.D != 0) or np.any(craft.d_quad != 0):
+        D = craft.hydro(b, "D", online)
+        rhs = rhs - damping(D, craft.hydro(b, "d_quad", online), nu_r)
     if craft.damping_fade is not None:  # D_11 u_r times the fade: give (1 - fade) of it back
         fade = craft.damping_fade.factor(b, nu)
-        rhs = rhs + b.vector([(1 - fade) * craft.D[0, 0] * nu_r[0], 0, 0, 0, 0, 0])
+        D11 = craft.hydro(b, "D", online)[0, 0]
+        rhs = rhs + b.vector([(1 - fade) * D11 * nu_r[0], 0, 0, 0, 0, 0])
     return rhs
 
 
-def _hydrodynamic(craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr) -> Expr:
+def _hydrodynamic(
+    craft: MarineCraft, b: Backend, nu: Expr, nu_r: Expr, rhs: Expr, online: Online | None = None
+) -> Expr:
     """``rhs - C_A(nu_r) nu_r - D(nu_r) nu_r`` plus the cross-flow drag and the lift and drag."""
-    if craft.has_added_mass and craft.coriolis and craft.added_mass_coriolis:
-        rhs = rhs - C_A_of(craft, b, nu_r) @ nu_r
-    rhs = _damp(craft, b, nu, nu_r, rhs)
+    free_MA = online is not None and online.given("M_A") is not None
+    if (craft.has_added_mass or free_MA) and craft.coriolis and craft.added_mass_coriolis:
+        rhs = rhs - C_A_of(craft, b, nu_r, online) @ nu_r
+    rhs = _damp(craft, b, nu, nu_r, rhs, online)
     if craft.crossflow is not None:
-        rhs = rhs + craft.crossflow.force(b, nu_r)
+        cd = None if online is None else online.given("cd")
+        rhs = rhs + craft.crossflow.force(b, nu_r, cd)
     if craft.lift_drag is not None:
         rhs = rhs + craft.lift_drag.force(b, nu_r)
     if craft.coefficients is not None:

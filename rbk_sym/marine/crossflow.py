@@ -54,13 +54,14 @@ class CrossFlow:
     #: ``"strips"``: MSS's sum over ``strips + 1`` stations; ``"exact"``: the integrals
     integral: Literal["strips", "exact"] = "strips"
 
-    def force(self, b: Backend, nu_r: Expr) -> Expr:
-        """``[0, Y, Z, 0, M, N]`` at the relative velocity ``nu_r``."""
+    def force(self, b: Backend, nu_r: Expr, cd: Expr | None = None) -> Expr:
+        """``[0, Y, Z, 0, M, N]`` at the relative velocity ``nu_r`` (``cd``: in place of ``cd``)."""
         nu_r = b.as_vector(nu_r, 6)
         v, w, q, r = nu_r[1], nu_r[2], nu_r[4], nu_r[5]
         L, n = self.length, self.strips
         dx = L / n
-        k: Expr = 0.5 * self.rho * self.draft * self.cd * (1.0 if self.integral == "exact" else dx)
+        c: Expr = self.cd if cd is None else cd
+        k: Expr = 0.5 * self.rho * self.draft * c * (1.0 if self.integral == "exact" else dx)
         if self.diameter is not None:
             k = k * cylinder_cd(b, b.norm(v * v + w * w), L, self.diameter)
         if self.integral == "exact":

@@ -43,6 +43,13 @@ class Online:
     rigid: tuple[Expr, Expr, Expr] | None = None
     #: Environmental loads (6 DOF in {b}) added to ``tau``
     tau_env: Expr | None = None
+    #: ``M_A`` (6x6), ``D`` (6x6), the quadratic damping (6) and the cross-flow ``C_d`` as
+    #: expressions in place of the file's (the coefficients ``rbk-sym identify`` fits)
+    hydro: dict[str, Expr] | None = None
+
+    def given(self, what: str) -> Expr | None:
+        """The expression of hydrodynamic term ``what`` (``M_A``, ``D``, ``d_quad``, ``cd``)."""
+        return None if self.hydro is None else self.hydro.get(what)
 
 
 class CraftModel(Protocol):

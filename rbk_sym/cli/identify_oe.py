@@ -1,0 +1,133 @@
+"""``rbk-sym identify --log``: the output-error fit of sea-trial logs (the options and the run).
+
+See :mod:`rbk_sym.identify.output_error`. Prints the estimates with their standard deviations,
+the identifiability and the held-out validation; ``--out-vessel`` writes the fitted vessel file
+(the start's file with the fitted values, through the one writer); ``--plot`` draws the
+held-out part measured against both models' simulations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from rbk_sym.cli.common import positive, progress_stream
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import check_distinct, check_output_file
+
+__all__ = ["add_arguments", "run"]
+
+
+def add_arguments(i: argparse.ArgumentParser) -> None:
+    """The options of the output-error fit."""
+    i.add_argument("--log", action="append", metavar="LOG.csv",
+                   help="a sea-trial log (simulate --manoeuvre writes them); repeatable: one "
+                   "fit of them all, each with its own initial state, biases and current")  # fmt: skip
+    i.add_argument("--free", action="append", metavar="KEY[,KEY...]",
+                   help="with --log: the vessel-file values to fit, e.g. "
+                   "damping.linear_diagonal[1] (0-based), added_mass.diagonal[5]")  # fmt: skip
+    i.add_argument("--sensors", metavar="FILE|default", help="with --log: the sensors that "
+                   "made the log ([[sensors]] of a TOML file; default: the vessel's, else "
+                   "the default set)")  # fmt: skip
+    i.add_argument("--dofs", choices=("3dof", "4dof", "6dof"), default="3dof",
+                   help="with --log: the model fitted (3dof)")  # fmt: skip
+    i.add_argument("--prior-weight", type=float, default=1.0, metavar="W",
+                   help="with --log: the prior w (value / start - 1) per key (1; 0: none)")  # fmt: skip
+    i.add_argument("--validate", metavar="LOG.csv", help="with --log: a held-out log (default: "
+                   "the last --holdout of the last --log)")  # fmt: skip
+    i.add_argument("--holdout", type=float, default=0.3, metavar="FRACTION",
+                   help="with --log: the held-out end of the last log (0.3)")  # fmt: skip
+    i.add_argument("--unexcited", choices=("fix", "refuse"), default="fix",
+                   help="with --log: keys the logs do not excite: held at the start (fix) or "
+                   "refused")  # fmt: skip
+    i.add_argument("--interval", type=positive, default=1.0, metavar="SECONDS",
+                   help="with --log: the shooting intervals (1 s)")  # fmt: skip
+    i.add_argument("--out-vessel", metavar="FILE.toml", help="with --log: the fitted vessel")
+    i.add_argument("--plot", metavar="FILE.png", help="with --log: held-out, measured and "
+                   "simulated")  # fmt: skip
+
+
+def _keys(free: list[str] | None) -> list[str]:
+    if not free:
+        raise ValueError("--free: give the keys to fit (e.g. --free damping.linear_diagonal[1])")
+    return [k.strip() for f in free for k in f.split(",") if k.strip()]
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read the logs, fit, report; write the vessel and the plot when asked."""
+    from rbk_sym.cli.manoeuvre import load_sensors
+    from rbk_sym.identify.output_error import OESettings, identify_output_error
+    from rbk_sym.io.atomic import write_files_atomically
+    from rbk_sym.io.trial_log import read_trial_log
+    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.io.writer import vessel_file
+    from rbk_sym.progress import Progress
+
+    if args.vessel is None:
+        raise ValueError("--vessel: --log needs the start vessel (a file or a shipped name)")
+    if not 0 < args.holdout < 1:
+        raise ValueError(f"--holdout: must be in (0, 1) (got {args.holdout!r})")
+    if not args.prior_weight >= 0:
+        raise ValueError(f"--prior-weight: must be >= 0 (got {args.prior_weight!r})")
+    outs = {"out_vessel": args.out_vessel, "plot": args.plot}
+    for param, path in outs.items():
+        if path is not None:
+            check_output_file(path, param, ".png" if param == "plot" else ".toml")
+    logs_in = {f"log[{i}]": p for i, p in enumerate(args.log)}
+    check_distinct({**logs_in, "validate": args.validate,
+                    "vessel": args.vessel if Path(args.vessel).exists() else None}, outs)  # fmt: skip
+    keys = _keys(args.free)
+    vessel = load_vessel(args.vessel)
+    spec = args.sensors or (None if vessel.sensors else "default")
+    sensors = load_sensors(spec, vessel)
+    if vessel.actuators is None:
+        raise ValueError(f"--vessel: {vessel.name!r} has no [[actuators]]; the log's inputs "
+                         "drive them")  # fmt: skip
+    from rbk_sym.marine.state_space import state_names
+
+    names, inputs = state_names("euler", args.dofs), vessel.actuators.input_names
+    logs = [read_trial_log(p, sensors, inputs, names) for p in args.log]
+    val = read_trial_log(args.validate, sensors, inputs, names) if args.validate else None
+    settings = OESettings(args.interval, args.prior_weight, args.holdout, args.unexcited)
+    with Progress(progress_stream(args)) as bar:
+        res = identify_output_error(vessel, keys, logs, sensors, args.dofs, settings, val,
+                                    bar.update)  # fmt: skip
+    _warn(res)
+    if args.out_vessel:
+        p = Path(args.out_vessel)
+        write_files_atomically(p.parent, {p.name: vessel_file(res.vessel)})
+    if args.plot:
+        from rbk_sym.io.identify_plot import held_out_plot
+
+        held_out_plot(args.plot, res, sensors, f"rbk-sym identify: {vessel.name}")
+    if args.json:
+        print(json_dumps(res.to_json()))
+        return 0
+    print(_text(res, vessel.name))
+    for what, path in (("vessel", args.out_vessel), ("plot", args.plot)):
+        if path:
+            print(f"wrote {what}: {path}")
+    return 0
+
+
+def _warn(res: Any) -> None:
+    held = [k for k, ok in res.identifiable.items() if not ok]
+    if held:
+        print("rbk-sym identify: warning: the logs do not excite " + ", ".join(
+            f"{k} (Cramer-Rao std {res.crlb_relative_std[k]:.3g} of its value)" for k in held)
+            + "; held at the start's values", file=sys.stderr)  # fmt: skip
+
+
+def _text(res: Any, name: str) -> str:
+    lines = [f"vessel {name}: output-error fit of {res.samples} samples, "
+             f"{res.iterations} Gauss-Newton iterations", "",
+             f"{'key':34} {'estimate':>14} {'std':>11} {'identifiable':>13}"]  # fmt: skip
+    for k, v in res.estimates.items():
+        lines.append(f"{k:34} {v:14.6g} {res.std[k]:11.3g} {str(res.identifiable[k]):>13}")
+    v = res.validation
+    lines += ["", f"held-out validation ({v['samples']} samples): start -> fitted"]
+    for k, s in v["start"].items():
+        lines.append(f"  {k:22} {s:10.4g} -> {v['fitted'][k]:10.4g}")
+    return "\n".join(lines)

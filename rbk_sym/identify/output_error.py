@@ -1,0 +1,271 @@
+"""``rbk-sym identify --log``: a craft's coefficients fitted to sea-trial logs (output error).
+
+The model of the start vessel with the chosen keys free (:mod:`rbk_sym.identify.free_keys`),
+its sensors' biases and a constant current as nuisance parameters, is fitted to every sample
+of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in three steps:
+
+1. the start model's own fit (nodes, biases and current; the keys held): its initial states
+   and nuisances for the validation, and the point where identifiability is judged;
+2. identifiability: the Cramer-Rao standard deviation of each key (relative to its start
+   value, the data alone, every other unknown marginalized) at that point; a key above
+   ``crlb_max`` is not excited by these logs: held at the start value (``unexcited = "fix"``)
+   or refused, with the manoeuvre that would excite it;
+3. the fit of the excited keys with the prior ``w (value / start - 1)`` (``w`` the user's).
+
+Validation on held-out data: a second log, or the last ``holdout`` of the last one, simulated
+open loop by each model from its estimated initial state with its own nuisances; the errors
+of the sensors it has (antenna position, heading, depth, DVL velocity) against the samples.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.identify.free_keys import free_keys, with_values
+from rbk_sym.identify.oe_fit import Fit, Problem, covariance, solve
+from rbk_sym.identify.oe_init import initial_nodes
+from rbk_sym.identify.oe_model import DOF_WORDS, OEModel, oe_model
+from rbk_sym.identify.oe_shooting import Intervals
+from rbk_sym.io.sensor_log import SensorLog
+from rbk_sym.marine.sensors import Sensor
+from rbk_sym.marine.vessel import Vessel
+
+__all__ = ["OEResult", "OESettings", "identify_output_error"]
+
+#: The held-out part's first intervals, where each model's initial state is fitted
+HELD_OUT_START = 10
+#: The manoeuvre that excites each DOF (0-based u..r)
+EXCITES = ("speed_steps", "turning", "zigzag --plane vertical", "turning in 6dof at speed",
+           "zigzag --plane vertical", "zigzag")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class OESettings:
+    """Interval (s), prior weight, held-out fraction, what to do with unexcited keys."""
+
+    interval: float = 1.0
+    prior_weight: float = 1.0
+    holdout: float = 0.3
+    unexcited: str = "fix"
+    crlb_max: float = 0.1
+
+
+@dataclass(frozen=True)
+class OEResult:
+    """The fitted values (file units), their std and correlation, and the checks."""
+
+    estimates: dict[str, float]
+    std: dict[str, float]
+    correlation: list[list[float]]
+    identifiable: dict[str, bool]
+    crlb_relative_std: dict[str, float]
+    validation: dict[str, Any]
+    nuisance: dict[str, float]
+    vessel: Vessel
+    samples: int
+    iterations: int
+    held_out: dict[str, np.ndarray]
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON of ``identify --log --json``."""
+        return {"estimates": self.estimates, "std": self.std, "correlation": self.correlation,
+                "identifiable": self.identifiable, "crlb_relative_std": self.crlb_relative_std,
+                "validation": self.validation, "nuisance": self.nuisance,
+                "samples": self.samples, "iterations": self.iterations}  # fmt: skip
+
+
+@dataclass
+class _Segment:
+    log: SensorLog
+    lo: int
+    hi: int
+    #: Its log's number: the logs' biases and currents are their own
+    group: int = 0
+
+
+def _layout(model: OEModel, groups: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(Q0, qidx of each group)``: the keys, then each log's nuisances."""
+    nk, nn = len(model.keys), model.nq - len(model.keys)
+    Q0 = np.r_[model.q0[:nk], np.tile(model.q0[nk:], groups)]
+    rows = np.array([np.r_[np.arange(nk), nk + g * nn + np.arange(nn)] for g in range(groups)])
+    return Q0, rows
+
+
+def _problem(model: OEModel, segs: list[_Segment], K: int, dt: float, free: np.ndarray,
+             Q0: np.ndarray, prior: np.ndarray) -> tuple[Problem, np.ndarray]:  # fmt: skip
+    """The fit's problem over the segments, and the nodes' first guesses."""
+    U, Ym, mask, links, firsts, s_init, qidx = [], [], [], [], [], [], []
+    _, rows = _layout(model, 1 + max(sg.group for sg in segs))
+    j = 0
+    for seg in segs:
+        n = (seg.hi - seg.lo) // K
+        sl = slice(seg.lo, seg.lo + n * K)
+        lg = seg.log
+        U.append(lg.u[sl])
+        Ym.append(np.column_stack([lg.samples[c][sl] for c in model.y_columns]))
+        mask.append(np.column_stack([lg.present[c][sl] for c in model.y_columns]))
+        s_init.append(initial_nodes(model.state_names, model.sensors, lg.t, lg.samples,
+                                    lg.present, seg.lo + K * np.arange(n)))  # fmt: skip
+        qidx.append(np.repeat(rows[seg.group][None], n, axis=0))
+        firsts.append(j)
+        links += [(j + i, j + i + 1) for i in range(n - 1)]
+        j += n
+    iv = Intervals(model, K, dt, np.vstack(U))
+    ny = len(model.y_std)
+    Ym_all = np.nan_to_num(np.vstack(Ym)).reshape(iv.n, K, ny)
+    p = Problem(iv, Ym_all, np.vstack(mask).reshape(iv.n, K, ny), 1.0 / model.y_std,
+                model.y_angle, np.array(links, dtype=int).reshape(-1, 2), np.array(firsts),
+                free, Q0, prior, np.vstack(qidx))  # fmt: skip
+    return p, np.vstack(s_init)
+
+
+def _errors(model: OEModel, Y: np.ndarray, Ym: np.ndarray, mask: np.ndarray) -> dict[str, float]:
+    """The simulation's errors against the samples, by what the sensors measure."""
+    out: dict[str, float] = {}
+    cols = list(model.y_columns)
+    for s in model.sensors:
+        i = [cols.index(c) for c in s.columns]
+        m = mask[..., i[0]]
+        if not m.any():
+            continue
+        e = Y[..., i][m] - Ym[..., i][m]
+        if s.kind == "gnss":
+            out["position_rms_m"] = float(math.sqrt(np.mean(np.sum(e**2, axis=1))))
+        elif s.kind == "compass":
+            e = np.mod(e + math.pi, 2 * math.pi) - math.pi
+            out["heading_rms_deg"] = math.degrees(float(math.sqrt(np.mean(e**2))))
+        elif s.kind == "depth":
+            out["depth_rms_m"] = float(math.sqrt(np.mean(e**2)))
+        elif s.kind == "dvl":
+            out["velocity_rms_m_s"] = float(math.sqrt(np.mean(np.sum(e**2, axis=1))))
+    return out
+
+
+def _identifiable(model: OEModel, p: Problem, s_init: np.ndarray, settings: OESettings,
+                  ) -> tuple[np.ndarray, dict[str, float]]:  # fmt: skip
+    """Each key's relative Cramer-Rao std on the logs' inputs at the start, and if excited.
+
+    The start model is run open loop through each log's inputs from its first guessed node
+    (the nodes joined); the bound is the KKT inverse's block there, without the prior.
+    """
+    nk = len(model.keys)
+    s = s_init.copy()
+    q = p.local(p.q0)
+    for j in range(p.iv.n):  # one pass per log: each interval from the last one's end
+        if j not in set(p.firsts.tolist()):
+            s[j] = p.iv.x_end[j - 1]
+        p.iv.evaluate_one(j, s[j], q[j])
+    cov = covariance(p, s, p.q0, s, with_prior=False)
+    crlb = np.sqrt(np.maximum(np.diag(cov)[:nk], 0.0))
+    rel = {k.key: float(c) for k, c in zip(model.keys, crlb, strict=True)}
+    ok = np.array([math.isfinite(c) and c <= settings.crlb_max for c in crlb])
+    bad = [k for k, good in zip(model.keys, ok, strict=True) if not good]
+    if bad and settings.unexcited == "refuse":
+        k = bad[0]
+        dof = next((d for d in k.dofs), 5)
+        raise ValueError(
+            f"free: {k.key}: the logs do not excite it (Cramer-Rao std {rel[k.key]:.3g} of its "
+            f"value, more than {settings.crlb_max:g}); log a {EXCITES[dof]} manoeuvre "
+            f"({DOF_WORDS[dof]}), or let it be held at the start's value"
+        )
+    return ok, rel
+
+
+def identify_output_error(
+    vessel: Vessel, keys: list[str], logs: list[SensorLog], sensors: tuple[Sensor, ...],
+    dofs: str, settings: OESettings = OESettings(), validation: SensorLog | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> OEResult:  # fmt: skip
+    """Fit ``keys`` of ``vessel`` to ``logs`` (see the module's docstring)."""
+    model = oe_model(vessel, free_keys(vessel, keys), sensors, dofs)
+    dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in (*logs, *([validation] or []))
+           if lg is not None}  # fmt: skip
+    if len(dts) != 1:
+        raise ValueError(f"log: the logs' time steps differ ({sorted(dts)} s); give logs of one rate")
+    dt = dts.pop()
+    K = max(1, round(settings.interval / dt))
+    segs = [_Segment(lg, 0, len(lg.t)) for lg in logs]
+    if validation is None:
+        last = segs[-1]
+        cut = K * int((1 - settings.holdout) * len(last.log.t) // K)
+        if cut < K or len(last.log.t) - cut < K:
+            raise ValueError(f"log: too short to hold out {settings.holdout:.0%} "
+                             f"(intervals of {K} samples)")  # fmt: skip
+        held = _Segment(last.log, cut, len(last.log.t))
+        segs[-1] = _Segment(last.log, 0, cut)
+    else:
+        held = _Segment(validation, 0, len(validation.t))
+    nk = len(model.keys)
+    for i, sg in enumerate(segs):
+        sg.group = i
+    held.group = 0
+    Q0, _ = _layout(model, len(segs))
+    prior = np.r_[np.full(nk, settings.prior_weight), np.zeros(len(Q0) - nk)]
+    free = np.r_[np.ones(nk, bool), np.ones(len(Q0) - nk, bool)]
+    p, s_init = _problem(model, segs, K, dt, free, Q0, prior)
+    say = progress or (lambda _m: None)
+    say(f"identify: {p.iv.n} intervals of {K} samples, {len(Q0)} parameters; identifiability")
+    ok, crlb = _identifiable(model, p, s_init, settings)
+    say("identify: the fit of " + (", ".join(k.key for k, g in zip(model.keys, ok, strict=True)
+                                             if g) or "no key"))  # fmt: skip
+    p1 = replace(p, free=np.r_[ok, free[nk:]])
+    fit = solve(p1, s_init, Q0, progress)
+    return _result(model, vessel, p1, fit, ok, crlb, held, segs, K, dt)
+
+
+def _held_out(model: OEModel, held: _Segment, K: int, dt: float, q_fit: np.ndarray,
+              ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:  # fmt: skip
+    """Each model's simulated outputs on the held-out part, its samples and mask.
+
+    Both models run open loop from the initial state and with the nuisances the fitted model
+    (keys ``q_fit``) finds on the part's first :data:`HELD_OUT_START` intervals.
+    """
+    nk = len(model.keys)
+    q = np.r_[q_fit, model.q0[nk:]]
+    one = replace(held, group=0)
+    hp, _ = _problem(model, [one], K, dt, np.zeros(model.nq, bool), q, np.zeros(model.nq))
+    first = replace(one, hi=held.lo + min(HELD_OUT_START, hp.iv.n) * K)
+    free = np.r_[np.zeros(nk, bool), np.ones(model.nq - nk, bool)]
+    fp, f_init = _problem(model, [first], K, dt, free, q, np.zeros(model.nq))
+    f = solve(fp, f_init, q, strict=False)
+    start = np.r_[model.q0[:nk], f.q[nk:]]
+    return ({"start": hp.iv.simulate(f.s[0], start), "fitted": hp.iv.simulate(f.s[0], f.q)},
+            hp.Ym, hp.mask)  # fmt: skip
+
+
+def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarray,
+            crlb: dict[str, float], held: _Segment, segs: list[_Segment], K: int,
+            dt: float) -> OEResult:  # fmt: skip
+    nk = len(model.keys)
+    val: dict[str, Any] = {"samples": held.hi - held.lo}
+    sims, Ym, mask = _held_out(model, held, K, dt, fit.q[:nk])
+    for name, Y in sims.items():
+        val[name] = _errors(model, Y, Ym, mask)
+    val["ratio"] = {k: v / val["start"][k] for k, v in val["fitted"].items()
+                    if val["start"].get(k)}  # fmt: skip
+    values = model.values(fit.q)
+    fi = np.flatnonzero(p1.free[:nk])
+    sd = np.zeros(nk)
+    sd[fi] = np.sqrt(np.maximum(np.diag(fit.cov)[: len(fi)], 0.0)) * model.key_scale[fi]
+    C = fit.cov[: len(fi), : len(fi)]
+    d = np.sqrt(np.maximum(np.diag(C), 1e-300))
+    corr = np.eye(nk)
+    corr[np.ix_(fi, fi)] = C / np.outer(d, d)
+    fitted = with_values(vessel, {k.path: values[k.key] for k in model.keys})
+    nn = model.nq - nk
+    nuisance = {(f"log{g + 1}." if len(segs) > 1 else "") + n: float(fit.q[nk + g * nn + i])
+                for g in range(len(segs)) for i, n in enumerate(model.q_names[nk:])}  # fmt: skip
+    held_arrays = {"t": held.log.t[held.lo : held.lo + sims["fitted"].shape[0] * K],
+                   "measured": Ym.reshape(-1, Ym.shape[-1]),
+                   "mask": mask.reshape(-1, mask.shape[-1]),
+                   **{n: y.reshape(-1, y.shape[-1]) for n, y in sims.items()}}  # fmt: skip
+    return OEResult(
+        values, {k.key: float(sd[i]) for i, k in enumerate(model.keys)}, corr.tolist(),
+        {k.key: bool(g) for k, g in zip(model.keys, ok, strict=True)}, crlb, val, nuisance,
+        fitted, int(sum((s.hi - s.lo) // K * K for s in segs)), fit.iterations, held_arrays,
+    )

@@ -1,0 +1,44 @@
+"""The held-out validation of ``identify --log`` as a PNG: measured against both models."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rbk_sym.io.plotting import pyplot, save_png
+from rbk_sym.marine.sensors import Sensor
+
+__all__ = ["held_out_plot"]
+
+
+def held_out_plot(path: str | Path, res: Any, sensors: tuple[Sensor, ...], title: str) -> None:
+    """One panel per measured sensor row (GNSS as the track): measured, start, fitted."""
+    plt = pyplot()
+    h = res.held_out
+    cols = [c for s in sensors for c in s.columns]
+    rows = [(s, [cols.index(c) for c in s.columns]) for s in sensors
+            if s.kind in ("gnss", "compass", "depth", "dvl")]  # fmt: skip
+    fig, ax = plt.subplots(1, len(rows), figsize=(4.6 * len(rows), 4), constrained_layout=True)
+    ax = np.atleast_1d(ax)
+    t = h["t"]
+    for a, (s, idx) in zip(ax, rows, strict=True):
+        m = h["mask"][:, idx[0]]
+        if s.kind == "gnss":
+            a.plot(h["measured"][m, idx[1]], h["measured"][m, idx[0]], "k.", ms=2, label="measured")
+            for name, style in (("start", "C1--"), ("fitted", "C0-")):
+                a.plot(h[name][:, idx[1]], h[name][:, idx[0]], style, lw=1, label=name)
+            a.set(xlabel="east (m)", ylabel="north (m)", title="GNSS track")
+            a.axis("equal")
+        else:
+            j = idx[-1] if s.kind == "dvl" else idx[0]
+            k = np.degrees if s.kind == "compass" else (lambda v: v)
+            unwrap = np.unwrap if s.kind == "compass" else (lambda v: v)
+            a.plot(t[m], k(unwrap(h["measured"][m, j])), "k.", ms=2, label="measured")
+            for name, style in (("start", "C1--"), ("fitted", "C0-")):
+                a.plot(t, k(unwrap(h[name][:, j])), style, lw=1, label=name)
+            a.set(xlabel="t (s)", title=cols[j])
+        a.legend(fontsize=8)
+    fig.suptitle(title + ": held-out data")
+    save_png(fig, path)

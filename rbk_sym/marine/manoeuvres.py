@@ -1,0 +1,183 @@
+"""Standard manoeuvres (ITTC 7.5-04-02-01): a vessel's own actuators sail them, closed loop.
+
+Every manoeuvre starts from rest with an approach of ``approach`` seconds straight ahead at the
+throttle, then (``angle`` in degrees, the "rudder" of the manoeuvre):
+
+- ``zigzag``: rudder ``+angle``; each time the heading (with ``plane = "vertical"``, the pitch)
+  passes ``angle`` from its value at the start, the rudder goes to the other side (10/10, 20/20);
+- ``turning``: rudder ``angle`` held until the heading has turned 540 deg (or the time ends);
+- ``spiral``: Dieudonne's: the rudder stepped ``angle, angle/2, angle/4, 0, -angle/4, ...,
+  -angle`` and back, each held ``hold`` seconds;
+- ``pullout``: rudder ``angle`` for ``hold`` seconds, then amidships for ``hold``;
+- ``speed_steps``: rudder amidships, the throttle stepped 0.3, 0.6, 0.9, 0.6, 0.3 of its
+  largest, each held ``hold`` seconds.
+
+The rudder is the vessel's vertical fin (its stern plane, the horizontal fin, in the vertical
+plane) at ``angle`` deg, clipped to its limit; a craft steered by thrust alone gets the yaw
+moment ``angle / 35`` of its thrusters' at the throttle (``angle / 35`` of full rudder),
+allocated with the surge force (:meth:`rbk_sym.marine.actuators.Actuators.allocate`). The
+throttle is a fraction of the largest forward thrust (a screw's: of its largest shaft speed).
+Positive rudder turns to starboard (pitches the bow up). States in Euler angles of the chosen
+DOFs; the step is ``dt`` (RK4 in substeps of at most 0.02 s, the input held over a step).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.backend import NUMPY
+from rbk_sym.marine.vessel import Vessel
+
+__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Sailed", "sail"]
+
+MANOEUVRES = ("zigzag", "turning", "spiral", "pullout", "speed_steps")
+#: The rudder angle (deg) a thrust-steered craft's full yaw moment stands for
+FULL_RUDDER_DEG = 35.0
+SPEED_STEPS = (0.3, 0.6, 0.9, 0.6, 0.3)
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """One manoeuvre and its settings (s, deg; throttle a fraction of the largest)."""
+
+    kind: str
+    angle: float = 10.0
+    throttle: float = 0.7
+    approach: float = 20.0
+    hold: float = 30.0
+    T: float | None = None
+    plane: str = "horizontal"
+
+    def duration(self) -> float:
+        """Its length (s): ``T``, else what the manoeuvre needs."""
+        if self.T is not None:
+            return self.T
+        n = {"zigzag": 4.0, "turning": 8.0, "spiral": 13.0, "pullout": 2.0, "speed_steps": 5.0}
+        return self.approach + n[self.kind] * self.hold
+
+
+class Helm:
+    """The inputs of ``vessel``'s actuators for a rudder (deg) and a throttle (fraction)."""
+
+    def __init__(self, vessel: Vessel, plane: str = "horizontal") -> None:
+        act = vessel.actuators
+        if act is None:
+            raise ValueError(f"vessel {vessel.name!r}: has no [[actuators]] to sail a manoeuvre")
+        self.act, self.plane = act, plane
+        want = "vertical" if plane == "horizontal" else "horizontal"
+        fins = [i for i, a in enumerate(act.items) if a.kind == "fin"]
+        self.fin = next((i for i in fins if getattr(act.items[i].law, "plane", "") == want), None)
+        if plane == "vertical" and self.fin is None:
+            raise ValueError(f"--plane vertical: vessel {vessel.name!r} has no stern plane "
+                             "(a horizontal fin)")  # fmt: skip
+        self._cache: dict[tuple[float, float], np.ndarray] = {}
+        self._sign = self._rudder_sign() if self.fin is not None else 1.0
+
+    def _index(self, i: int) -> int:
+        return sum(a.n_inputs for a in self.act.items[:i])
+
+    def _rudder_sign(self) -> float:
+        """+1 or -1: the sign that makes a positive rudder turn to starboard (pitch up)."""
+        u = self._throttled(0.5)
+        nu = np.array([1.0, 0, 0, 0, 0, 0])
+        d = 5 if self.plane == "horizontal" else 4
+        j = self._index(self.fin)  # type: ignore[arg-type]
+        up = u.copy()
+        up[j] = 0.1
+        t1 = np.asarray(self.act.tau(NUMPY, up, nu, nu), float).ravel()[d]
+        t0 = np.asarray(self.act.tau(NUMPY, u, nu, nu), float).ravel()[d]
+        return 1.0 if t1 > t0 else -1.0
+
+    def _throttled(self, throttle: float) -> np.ndarray:
+        u = np.zeros(self.act.n_u)
+        for i, a in enumerate(self.act.items):
+            if a.kind in ("screw", "propeller") or (a.kind == "azimuth" and a.angle == 0):
+                u[self._index(i)] = throttle * a.thrust_max
+        return u
+
+    def inputs(self, rudder_deg: float, throttle: float) -> np.ndarray:
+        """The actuators' inputs (their units) for the rudder and the throttle."""
+        key = (rudder_deg, throttle)
+        if key in self._cache:
+            return self._cache[key]
+        if self.fin is not None:
+            u = self._throttled(throttle)
+            a = self.act.items[self.fin]
+            u[self._index(self.fin)] = float(np.clip(
+                self._sign * math.radians(rudder_deg), a.thrust_min, a.thrust_max))  # fmt: skip
+        else:
+            u = self._allocated(rudder_deg, throttle)
+        self._cache[key] = u
+        return u
+
+    def _allocated(self, rudder_deg: float, throttle: float) -> np.ndarray:
+        fwd = [a for a in self.act.items if a.kind != "tunnel"]
+        X = throttle * sum(a.thrust_max for a in fwd)
+        arm = max(abs(float(a.position[1])) for a in self.act.items)
+        N = rudder_deg / FULL_RUDDER_DEG * X * max(arm, 1e-3)
+        u, _ = self.act.allocate(np.array([X, 0.0, 0.0, 0.0, 0.0, N]))
+        return u
+
+
+@dataclass
+class Sailed:
+    """A sailed manoeuvre: times, states, inputs (a row per time) and events (s, what)."""
+
+    t: np.ndarray
+    X: np.ndarray
+    U: np.ndarray
+    Xdot: np.ndarray
+    state_names: tuple[str, ...]
+    rudder: np.ndarray
+    start: float
+    events: list[tuple[float, str]] = field(default_factory=list)
+
+
+def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
+    from rbk_sym.identify.oe_shooting import substeps
+
+    ss = vessel.model.state_space("SX", "euler", dofs, actuators=vessel.actuators)
+    x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
+    m = substeps(dt)
+    h, xk = dt / m, x
+    for _ in range(m):
+        k1 = ss.f(xk, u)
+        k2 = ss.f(xk + h / 2 * k1, u)
+        k3 = ss.f(xk + h / 2 * k2, u)
+        k4 = ss.f(xk + h * k3, u)
+        xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("sail", [x, u], [xk, ss.f(x, u)]), ss.state_names
+
+
+def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
+         progress: Callable[[str], None] | None = None) -> Sailed:  # fmt: skip
+    """Sail manoeuvre ``m`` with ``vessel`` (``ValueError`` for a bad setting)."""
+    from rbk_sym.marine.manoeuvre_plan import Plan
+
+    helm = Helm(vessel, m.plane)
+    F, names = _stepper(vessel, dofs, dt)
+    n = int(round(m.duration() / dt))
+    angle_state = names.index("psi" if m.plane == "horizontal" else "theta")
+    X, U, Xd, rud = np.zeros((n + 1, len(names))), np.zeros((n + 1, helm.act.n_u)), \
+        np.zeros((n + 1, len(names))), np.zeros(n + 1)  # fmt: skip
+    plan = Plan(m)
+    for k in range(n + 1):
+        t = k * dt
+        rud[k], thr = plan.command(t, float(X[k, angle_state]))
+        U[k] = helm.inputs(rud[k], thr)
+        xn, xd = F(X[k], U[k])
+        Xd[k] = np.asarray(xd).ravel()
+        if k < n:
+            X[k + 1] = np.asarray(xn).ravel()
+            if not np.all(np.isfinite(X[k + 1])):
+                from rbk_sym.errors import NumericalError
+
+                raise NumericalError(f"manoeuvre {m.kind}: the state is not finite at t = {t:g} s")
+        if progress is not None and k % max(1, n // 10) == 0:
+            progress(f"manoeuvre {m.kind}: {t:.0f} of {n * dt:.0f} s")
+    return Sailed(np.arange(n + 1) * dt, X, U, Xd, names, rud, m.approach, plan.events)
