@@ -9,8 +9,17 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import sys
+import tempfile
 from pathlib import Path
+
+#: The sea trial's free keys and the truth's factors on the shipped Otter's values
+SEA_TRIAL_KEYS = ("damping.linear_diagonal[0]", "damping.linear_diagonal[1]",
+                  "damping.linear_diagonal[5]", "damping.quadratic_diagonal[5]",
+                  "added_mass.diagonal[1]", "added_mass.diagonal[5]")  # fmt: skip
+SEA_TRIAL_FACTORS = (1.2, 0.8, 1.3, 0.75, 1.25, 0.85)
 
 #: Each figure and the ``rbk-sym`` command that draws it (``--plot`` is added).
 FIGURES: dict[str, list[str]] = {
@@ -24,6 +33,9 @@ FIGURES: dict[str, list[str]] = {
                                   "--estimator", "mhe"],
     "nmpc_dp_wave_filter.png": ["nmpc", "--vessel", "supply", "--scenario", "dp_wave_filter"],
     "nmpc_path_following.png": ["nmpc", "--vessel", "otter", "--scenario", "path_following"],
+    # a sea trial (its logs made first, by _sea_trial): the fit of the shipped Otter to them
+    "identify_otter.png": ["identify", "--vessel", "otter", "--log", "{work}/zigzag/log.csv",
+                           "--log", "{work}/turning/log.csv", "--free", ",".join(SEA_TRIAL_KEYS)],
 }  # fmt: skip
 
 
@@ -36,10 +48,35 @@ def render(out: Path, names: list[str] | None = None) -> list[Path]:
     for name in names or list(FIGURES):
         path = out / name
         print(f"docs/figures.py: {name} ...", file=sys.stderr)
-        if main([*FIGURES[name], "--plot", str(path)]) != 0:
+        with tempfile.TemporaryDirectory(prefix="rbk-figures-") as work:
+            if "{work}" in " ".join(FIGURES[name]):
+                _sea_trial(Path(work))
+            argv = [a.replace("{work}", work) for a in FIGURES[name]]
+            rc = main([*argv, "--plot", str(path)])
+        if rc != 0:
             raise SystemExit(f"docs/figures.py: rbk-sym {' '.join(FIGURES[name])} failed")
         written.append(path)
     return written
+
+
+def _sea_trial(work: Path) -> None:
+    """The logs of a zig-zag 20/20 and a turning circle of an Otter off the shipped one."""
+    from rbk_sym.cli import main
+    from rbk_sym.identify.free_keys import free_keys, with_values
+    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.io.writer import vessel_file
+
+    start = load_vessel("otter")
+    fk = free_keys(start, list(SEA_TRIAL_KEYS))
+    moved = {k.path: k.value * f for k, f in zip(fk, SEA_TRIAL_FACTORS, strict=True)}
+    (work / "truth.toml").write_text(vessel_file(with_values(start, moved)))
+    for kind, T, seed in (("zigzag", "150", "0"), ("turning", "100", "1")):
+        argv = ["simulate", "--vessel", str(work / "truth.toml"), "--dofs", "3dof",
+                "--manoeuvre", kind, "--angle", "20", "--T", T, "--sensors", "default",
+                "--seed", seed, "--out", str(work / kind), "--json"]  # fmt: skip
+        with contextlib.redirect_stdout(io.StringIO()):
+            if main(argv) != 0:
+                raise SystemExit(f"docs/figures.py: rbk-sym {' '.join(argv)} failed")
 
 
 if __name__ == "__main__":

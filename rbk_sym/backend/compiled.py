@@ -66,6 +66,17 @@ class CompiledFunction:
         self._lib = ctypes.CDLL(str(lib))
         self._fn = getattr(self._lib, f.name())
         self._fn.restype = ctypes.c_int
+        self._bind(f, inputs, outputs)
+
+    def clone(self, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> CompiledFunction:
+        """The same compiled code on other buffers and work arrays (for another thread)."""
+        other = object.__new__(CompiledFunction)
+        other._dir, other._lib, other._fn = self._dir, self._lib, self._fn
+        other._bind(self._f, inputs, outputs)
+        return other
+
+    def _bind(self, f: ca.Function, inputs: list[np.ndarray], outputs: list[np.ndarray]) -> None:
+        self._f = f
         self._keep = (inputs, outputs)
         self._arg = (ctypes.c_void_p * max(f.sz_arg(), 1))(*[b.ctypes.data for b in inputs])
         self._res = (ctypes.c_void_p * max(f.sz_res(), 1))(*[b.ctypes.data for b in outputs])

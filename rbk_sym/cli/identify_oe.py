@@ -125,7 +125,7 @@ def _text(res: Any, name: str) -> str:
              f"{res.iterations} Gauss-Newton iterations", "",
              f"{'key':34} {'estimate':>14} {'std':>11} {'identifiable':>13}"]  # fmt: skip
     for k, v in res.estimates.items():
-        lines.append(f"{k:34} {v:14.6g} {res.std[k]:11.3g} {str(res.identifiable[k]):>13}")
+        lines.append(f"{k:34} {v:14.6g} {res.std[k]:11.3g} {res.identifiable[k]!s:>13}")
     v = res.validation
     lines += ["", f"held-out validation ({v['samples']} samples): start -> fitted"]
     for k, s in v["start"].items():

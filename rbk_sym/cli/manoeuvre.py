@@ -3,7 +3,7 @@
 The vessel's own actuators sail it (:mod:`rbk_sym.marine.manoeuvres`); ``--out DIR`` gets
 ``DIR/log.csv``: ``t``, the inputs, the sensors' samples (``--sensors FILE`` with
 ``[[sensors]]`` tables, or ``default``: :func:`rbk_sym.io.trial_log.default_sensors`) and the
-true state. The manoeuvre's figures (:mod:`rbk_sym.marine.manoeuvre_plan`) go to stdout.
+true state. The manoeuvre's figures (:mod:`rbk_sym.marine.manoeuvre_figures`) go to stdout.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     from rbk_sym.cli.common import progress_stream
     from rbk_sym.io.paths import check_output_dir
     from rbk_sym.io.trial_log import trial_log_text, write_trial_log
-    from rbk_sym.marine.manoeuvre_plan import figures
+    from rbk_sym.marine.manoeuvre_figures import figures
     from rbk_sym.marine.manoeuvres import Manoeuvre, sail
     from rbk_sym.marine.sensors import sample
     from rbk_sym.progress import Progress
@@ -98,7 +98,7 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     with Progress(progress_stream(args)) as bar:
         s = sail(vessel, m, args.dofs, dt, bar.update)
     smp = sample(sensors, s.state_names, s.t, s.X, s.Xdot, seed=args.seed + 1)
-    inputs = {n: s.U[:, j] for j, n in enumerate(vessel.actuators.input_names)}  # type: ignore[union-attr]
+    inputs = {n: s.U[:, j] for j, n in enumerate(vessel.actuators.input_names)}
     truth = {n: s.X[:, j] for j, n in enumerate(s.state_names)}
     text = trial_log_text(s.t, inputs, smp, truth)
     out.mkdir(parents=True, exist_ok=True)

@@ -83,7 +83,7 @@ def _get(data: dict[str, Any], path: tuple[str | int, ...], key: str) -> float:
         elif not isinstance(v, list) or p >= len(v):
             n = len(v) if isinstance(v, list) else 0
             raise ValueError(f"free: {key}: index {p} is out of range (the array has {n})")
-        v = v[p]  # type: ignore[index]
+        v = v[p]
     if isinstance(v, bool) or not isinstance(v, int | float):
         raise ValueError(f"free: {key}: names {type(v).__name__}, not a number")
     return float(v)

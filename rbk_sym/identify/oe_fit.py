@@ -85,7 +85,8 @@ def _cost(p: Problem, s: np.ndarray, q: np.ndarray, s_init: np.ndarray) -> tuple
     return 0.5 * (float(np.sum(r * r)) + float(prior)), float(np.abs(c).sum())
 
 
-def _kkt(p: Problem, s: np.ndarray, q: np.ndarray, s_init: np.ndarray, with_prior: bool = True):
+def _kkt(p: Problem, s: np.ndarray, q: np.ndarray, s_init: np.ndarray,
+         with_prior: bool = True) -> tuple[sp.csc_matrix, np.ndarray, int, int]:  # fmt: skip
     """The Gauss-Newton KKT matrix (CSC), its right-hand side, and the sizes."""
     iv, nx = p.iv, p.iv.model.nx
     n, K, nz, ny = iv.dY.shape[0], iv.K, iv.dY.shape[2], iv.dY.shape[3]
@@ -216,7 +217,9 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
         if done:
             break
     else:
-        raise NumericalError(f"identify: no convergence in {MAX_ITERATIONS} Gauss-Newton iterations")
+        raise NumericalError(
+            f"identify: no convergence in {MAX_ITERATIONS} Gauss-Newton iterations"
+        )
     cov = covariance(p, s, q, s_init)
     e = _residuals(p)
     n = np.maximum(p.mask.sum(axis=(0, 1)), 1)

@@ -18,7 +18,8 @@ __all__ = ["initial_nodes"]
 
 
 def _series(sensors: tuple[Sensor, ...], kind: str, t: np.ndarray,
-            samples: dict[str, np.ndarray], present: dict[str, np.ndarray]):  # type: ignore[no-untyped-def]  # fmt: skip
+            samples: dict[str, np.ndarray], present: dict[str, np.ndarray],
+            ) -> tuple[Sensor, np.ndarray] | None:  # fmt: skip
     """``(sensor, values at every t (n x size))`` of the first sensor of ``kind``, or None."""
     s = next((x for x in sensors if x.kind == kind), None)
     if s is None:

@@ -93,8 +93,10 @@ def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, .
     scale = np.array([k.value if k.value != 0 else 1.0 for k in keys])
     bias_names = [f"{s.name}.bias_{c}" for s in sensors if s.kind in BIASED for c in s.components]
     q_names = (*(k.key for k in keys), *bias_names, "current_north", "current_east")
-    x, u, q = ca.SX.sym("x", len(names)), ca.SX.sym("u", vessel.actuators.n_u), ca.SX.sym(
-        "q", len(q_names)
+    x, u, q = (
+        ca.SX.sym("x", len(names)),
+        ca.SX.sym("u", vessel.actuators.n_u),
+        ca.SX.sym("q", len(q_names)),
     )
     b = backend_for(x)
     base = {"M_A": b.const(craft.M_A), "D": b.const(craft.D), "d_quad": b.const(craft.d_quad),

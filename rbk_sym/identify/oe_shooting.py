@@ -10,24 +10,17 @@ slices of the run's arrays.
 
 from __future__ import annotations
 
-import math
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend.compiled import bind
+from rbk_sym.backend.compiled import CompiledFunction, bind
 from rbk_sym.identify.oe_model import OEModel
+from rbk_sym.marine.manoeuvres import substeps
 
 __all__ = ["Intervals", "rk4_step", "substeps"]
-
-#: Largest RK4 substep (s)
-DT_MAX = 0.02
-
-
-def substeps(dt: float) -> int:
-    """RK4 substeps of a sample of ``dt`` seconds: at most :data:`DT_MAX` each."""
-    return max(1, math.ceil(dt / DT_MAX - 1e-9))
 
 
 def rk4_step(f: ca.Function, x: ca.SX, u: ca.SX, q: ca.SX, dt: float) -> ca.SX:
@@ -62,7 +55,7 @@ def _interval_function(model: OEModel, K: int, dt: float) -> ca.Function:
 
 
 #: The compiled interval of each (model, K, dt): the model kept alive with it
-_KERNELS: dict[tuple[int, int, float, bool], tuple[OEModel, Any, list[np.ndarray], list[np.ndarray]]] = {}
+_KERNELS: dict[tuple[int, int, float, bool], tuple[OEModel, list[Any]]] = {}
 
 
 class Intervals:
@@ -85,11 +78,21 @@ class Intervals:
         self.dY = np.zeros((n, K, nz, ny))
         key = (id(model), K, dt, compile)
         if key not in _KERNELS:  # compiled once per model and interval (the compiler's seconds)
-            ins = [np.zeros(nx), np.zeros((K, self.U.shape[2])), np.zeros(model.nq)]
-            outs = [np.zeros(nx), np.zeros((nz, nx)), np.zeros((K, ny)), np.zeros((K, nz, ny))]
+
+            def buffers() -> tuple[list[np.ndarray], list[np.ndarray]]:
+                return ([np.zeros(nx), np.zeros((K, self.U.shape[2])), np.zeros(model.nq)],
+                        [np.zeros(nx), np.zeros((nz, nx)), np.zeros((K, ny)),
+                         np.zeros((K, nz, ny))])  # fmt: skip
+
+            ins, outs = buffers()
             f = bind(_interval_function(model, K, dt), ins, outs, compile=compile)
-            _KERNELS[key] = (model, f, ins, outs)
-        _, self._f, self._ins, self._outs = _KERNELS[key]
+            kernels = [(f, ins, outs)]
+            if isinstance(f, CompiledFunction):  # a second thread's: ctypes lets go of the GIL
+                ins2, outs2 = buffers()
+                kernels.append((f.clone(ins2, outs2), ins2, outs2))
+            _KERNELS[key] = (model, kernels)
+        self._kernels = _KERNELS[key][1]
+        self._f, self._ins, self._outs = self._kernels[0]
         self._s, self._q = self._ins[0], self._ins[2]
 
     def evaluate_one(self, j: int, s: np.ndarray, q: np.ndarray) -> None:
@@ -102,12 +105,20 @@ class Intervals:
 
     def evaluate(self, s: np.ndarray, q: np.ndarray) -> None:
         """Run every interval ``j`` from ``s[j]`` with ``q[j]`` (fills the arrays)."""
-        for j in range(self.n):
-            self._q[:] = q[j]
-            self._s[:] = s[j]
-            self._ins[1][:] = self.U[j]
-            self._f()
-            self.x_end[j], self.S_end[j], self.Y[j], self.dY[j] = self._outs
+        parts = np.array_split(np.arange(self.n), len(self._kernels))
+
+        def run(kernel: tuple[Any, list[np.ndarray], list[np.ndarray]], js: np.ndarray) -> None:
+            f, ins, outs = kernel
+            for j in js:
+                ins[0][:], ins[1][:], ins[2][:] = s[j], self.U[j], q[j]
+                f()
+                self.x_end[j], self.S_end[j], self.Y[j], self.dY[j] = outs
+
+        if len(parts) == 1 or self.n < 8:
+            run(self._kernels[0], np.arange(self.n))
+            return
+        with ThreadPoolExecutor(len(parts)) as pool:
+            list(pool.map(run, self._kernels, parts))
 
     def simulate(self, s0: np.ndarray, q: np.ndarray) -> np.ndarray:
         """The outputs (n x K x ny) of one run from ``s0`` through every interval in turn."""

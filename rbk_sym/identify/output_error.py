@@ -186,7 +186,9 @@ def identify_output_error(
     dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in (*logs, *([validation] or []))
            if lg is not None}  # fmt: skip
     if len(dts) != 1:
-        raise ValueError(f"log: the logs' time steps differ ({sorted(dts)} s); give logs of one rate")
+        raise ValueError(
+            f"log: the logs' time steps differ ({sorted(dts)} s); give logs of one rate"
+        )
     dt = dts.pop()
     K = max(1, round(settings.interval / dt))
     segs = [_Segment(lg, 0, len(lg.t)) for lg in logs]
@@ -265,7 +267,15 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
                    "mask": mask.reshape(-1, mask.shape[-1]),
                    **{n: y.reshape(-1, y.shape[-1]) for n, y in sims.items()}}  # fmt: skip
     return OEResult(
-        values, {k.key: float(sd[i]) for i, k in enumerate(model.keys)}, corr.tolist(),
-        {k.key: bool(g) for k, g in zip(model.keys, ok, strict=True)}, crlb, val, nuisance,
-        fitted, int(sum((s.hi - s.lo) // K * K for s in segs)), fit.iterations, held_arrays,
+        values,
+        {k.key: float(sd[i]) for i, k in enumerate(model.keys)},
+        corr.tolist(),
+        {k.key: bool(g) for k, g in zip(model.keys, ok, strict=True)},
+        crlb,
+        val,
+        nuisance,
+        fitted,
+        int(sum((s.hi - s.lo) // K * K for s in segs)),
+        fit.iterations,
+        held_arrays,
     )

@@ -35,9 +35,13 @@ def held_out_plot(path: str | Path, res: Any, sensors: tuple[Sensor, ...], title
             j = idx[-1] if s.kind == "dvl" else idx[0]
             k = np.degrees if s.kind == "compass" else (lambda v: v)
             unwrap = np.unwrap if s.kind == "compass" else (lambda v: v)
-            a.plot(t[m], k(unwrap(h["measured"][m, j])), "k.", ms=2, label="measured")
+            meas = k(unwrap(h["measured"][m, j]))
+            a.plot(t[m], meas, "k.", ms=2, label="measured")
             for name, style in (("start", "C1--"), ("fitted", "C0-")):
-                a.plot(t, k(unwrap(h[name][:, j])), style, lw=1, label=name)
+                y = k(unwrap(h[name][:, j]))
+                if s.kind == "compass":  # the same turn count as the samples at the start
+                    y = y - 360.0 * np.round((y[np.argmax(m)] - meas[0]) / 360.0)
+                a.plot(t, y, style, lw=1, label=name)
             a.set(xlabel="t (s)", title=cols[j])
         a.legend(fontsize=8)
     fig.suptitle(title + ": held-out data")

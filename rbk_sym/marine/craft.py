@@ -118,14 +118,6 @@ class MarineCraft:
         """True when ``M_A`` has a nonzero entry."""
         return bool(np.any(self.M_A != 0))
 
-    def hydro(self, b: Backend, what: str, online: Online | None = None) -> Expr:
-        """``M_A``, ``D`` or ``d_quad``: the online expression, or the file's as a constant."""
-        given = None if online is None else online.given(what)
-        return given if given is not None else b.const(getattr(self, what))
-
-    def _symbolic_M(self, online: Online | None) -> bool:
-        """True when ``M`` is an expression (an online rigid body or added mass): solve it."""
-        return online is not None and (online.rigid is not None or online.given("M_A") is not None)
 
     # --- the terms of the model, in any backend --------------------------------------
     def rigid(self, b: Backend, online: Online | None = None) -> tuple[Expr, Expr, Expr]:
@@ -185,7 +177,7 @@ class MarineCraft:
 
         Numeric when the rigid body is the file's; a linear solve with an online body.
         """
-        if self._symbolic_M(online):
+        if _symbolic_M(online):
             if online is not None and online.given("M_A") is None and not self.has_added_mass:
                 return M_RB_inv_apply(*self.rigid(b, online), x)
             return b.solve(self.M_sym(b, online), x)
@@ -195,7 +187,7 @@ class MarineCraft:
 
     def M_sym(self, b: Backend, online: Online | None = None) -> Expr:
         """``M = M_RB + M_A`` as an expression (the online rigid body's, or the file's)."""
-        return M_RB(*self.rigid(b, online)) + self.hydro(b, "M_A", online)
+        return M_RB(*self.rigid(b, online)) + _term(self, b, "M_A", online)
 
     def nudot(
         self, b: Backend, pos: Expr, R: Expr, nu: Expr, tau: Tau, online: Online | None = None
@@ -248,7 +240,7 @@ class MarineCraft:
         rhs, nu_c = self.forces(b, pos, R, nu6, tau6, online)
         ncd = nu_c_dot(b, nu6, nu_c, self.current_form)
         rhs_red = b.vector([rhs[k] for k in iv])
-        if self._symbolic_M(online):
+        if _symbolic_M(online):
             M = self.M_sym(b, online)
             nud_r = b.solve(b.matrix([[M[i, j] for j in iv] for i in iv]), rhs_red)
         else:
@@ -288,6 +280,17 @@ class MarineCraft:
         return 0.0
 
 
+def _term(craft: MarineCraft, b: Backend, what: str, online: Online | None = None) -> Expr:
+    """``M_A``, ``D`` or ``d_quad``: the online expression, or the file's as a constant."""
+    given = None if online is None else online.given(what)
+    return given if given is not None else b.const(getattr(craft, what))
+
+
+def _symbolic_M(online: Online | None) -> bool:
+    """True when ``M`` is an expression (an online rigid body or added mass): solve it."""
+    return online is not None and (online.rigid is not None or online.given("M_A") is not None)
+
+
 def kinematic_J(
     craft: MarineCraft, b: Backend, eta: Expr, R: Expr, attitude: Attitude = "euler"
 ) -> Expr:
@@ -325,7 +328,7 @@ def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: str = "exact") -> Expr:
 
 def C_A_of(craft: MarineCraft, b: Backend, nu_r: Expr, online: Online | None = None) -> Expr:
     """``C_A(nu_r)`` of the craft, with the entries its file takes as zero (``coriolis_zero``)."""
-    CA = C_A(craft.hydro(b, "M_A", online), nu_r)
+    CA = C_A(_term(craft, b, "M_A", online), nu_r)
     if not craft.c_a_zero:
         return CA
     return b.matrix([[0 if (i, j) in craft.c_a_zero else CA[i, j] for j in range(6)]
@@ -343,11 +346,11 @@ def _damp(
     """``rhs - D(nu_r) nu_r`` (with the fade of ``D_11``)."""
     free = online is not None and online.hydro is not None
     if free or np.any(craft.D != 0) or np.any(craft.d_quad != 0):
-        D = craft.hydro(b, "D", online)
-        rhs = rhs - damping(D, craft.hydro(b, "d_quad", online), nu_r)
+        D = _term(craft, b, "D", online)
+        rhs = rhs - damping(D, _term(craft, b, "d_quad", online), nu_r)
     if craft.damping_fade is not None:  # D_11 u_r times the fade: give (1 - fade) of it back
         fade = craft.damping_fade.factor(b, nu)
-        D11 = craft.hydro(b, "D", online)[0, 0]
+        D11 = _term(craft, b, "D", online)[0, 0]
         rhs = rhs + b.vector([(1 - fade) * D11 * nu_r[0], 0, 0, 0, 0, 0])
     return rhs
 

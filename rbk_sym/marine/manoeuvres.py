@@ -33,9 +33,11 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Sailed", "sail"]
+__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Plan", "Sailed", "sail", "substeps"]
 
 MANOEUVRES = ("zigzag", "turning", "spiral", "pullout", "speed_steps")
+#: Largest RK4 substep (s) of a manoeuvre's step, and of the fit's (:mod:`rbk_sym.identify`)
+DT_MAX = 0.02
 #: The rudder angle (deg) a thrust-steered craft's full yaw moment stands for
 FULL_RUDDER_DEG = 35.0
 SPEED_STEPS = (0.3, 0.6, 0.9, 0.6, 0.3)
@@ -124,6 +126,45 @@ class Helm:
         return u
 
 
+SPIRAL = (1.0, 0.5, 0.25, 0.0, -0.25, -0.5, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0)
+
+
+class Plan:
+    """The commands of manoeuvre ``m``: :meth:`command` at each time, in order."""
+
+    def __init__(self, m: Manoeuvre) -> None:
+        self.m = m
+        self.side = 1.0
+        self.ref: float | None = None
+        self.events: list[tuple[float, str]] = []
+
+    def command(self, t: float, angle: float) -> tuple[float, float]:
+        """``(rudder_deg, throttle)`` at time ``t`` (s) with the heading or pitch ``angle``."""
+        m = self.m
+        if t < m.approach:
+            return 0.0, (SPEED_STEPS[0] if m.kind == "speed_steps" else m.throttle)
+        if self.ref is None:
+            self.ref = angle
+            self.events.append((t, "start"))
+        k = int((t - m.approach) // m.hold)
+        if m.kind == "zigzag":
+            d = math.degrees(angle - self.ref)
+            if self.side * d >= m.angle:
+                self.side = -self.side
+                self.events.append((t, "switch"))
+            return self.side * m.angle, m.throttle
+        if m.kind == "turning":
+            return m.angle, m.throttle
+        if m.kind == "spiral":
+            return m.angle * SPIRAL[min(k, len(SPIRAL) - 1)], m.throttle
+        if m.kind == "pullout":
+            return (m.angle if k == 0 else 0.0), m.throttle
+        if m.kind == "speed_steps":
+            return 0.0, SPEED_STEPS[min(k, len(SPEED_STEPS) - 1)]
+        raise ValueError(f"manoeuvre: must be one of zigzag, turning, spiral, pullout, "
+                         f"speed_steps (got {m.kind!r})")  # fmt: skip
+
+
 @dataclass
 class Sailed:
     """A sailed manoeuvre: times, states, inputs (a row per time) and events (s, what)."""
@@ -138,9 +179,12 @@ class Sailed:
     events: list[tuple[float, str]] = field(default_factory=list)
 
 
-def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
-    from rbk_sym.identify.oe_shooting import substeps
+def substeps(dt: float) -> int:
+    """RK4 substeps of a step of ``dt`` seconds: at most :data:`DT_MAX` each."""
+    return max(1, math.ceil(dt / DT_MAX - 1e-9))
 
+
+def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
     ss = vessel.model.state_space("SX", "euler", dofs, actuators=vessel.actuators)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
     m = substeps(dt)
@@ -157,11 +201,9 @@ def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[s
 def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
          progress: Callable[[str], None] | None = None) -> Sailed:  # fmt: skip
     """Sail manoeuvre ``m`` with ``vessel`` (``ValueError`` for a bad setting)."""
-    from rbk_sym.marine.manoeuvre_plan import Plan
-
     helm = Helm(vessel, m.plane)
     F, names = _stepper(vessel, dofs, dt)
-    n = int(round(m.duration() / dt))
+    n = round(m.duration() / dt)
     angle_state = names.index("psi" if m.plane == "horizontal" else "theta")
     X, U, Xd, rud = np.zeros((n + 1, len(names))), np.zeros((n + 1, helm.act.n_u)), \
         np.zeros((n + 1, len(names))), np.zeros(n + 1)  # fmt: skip

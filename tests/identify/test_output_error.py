@@ -88,8 +88,10 @@ def test_noise_free_logs_recover_the_truth(otter_logs) -> None:  # type: ignore[
 def test_remus100_sway_yaw_heave_pitch_damping() -> None:
     start, truth, true = _truth("remus100", REMUS_KEYS, REMUS_FACTORS)
     sensors = default_sensors(start)  # DVL, depth, compass, IMU: no GNSS under water
-    logs = [_log(truth, Manoeuvre("zigzag", 20, T=80), "6dof", sensors, 1),
-            _log(truth, Manoeuvre("zigzag", 10, T=80, plane="vertical"), "6dof", sensors, 2)]
+    logs = [
+        _log(truth, Manoeuvre("zigzag", 20, T=80), "6dof", sensors, 1),
+        _log(truth, Manoeuvre("zigzag", 10, T=80, plane="vertical"), "6dof", sensors, 2),
+    ]
     held = _log(truth, Manoeuvre("zigzag", 20, T=150, plane="vertical"), "6dof", sensors, 5)
     res = identify_output_error(start, REMUS_KEYS, logs, sensors, "6dof", validation=held)
     err = _rel(res, true)

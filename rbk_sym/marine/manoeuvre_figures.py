@@ -1,6 +1,5 @@
-"""A manoeuvre's commands in time (:mod:`rbk_sym.marine.manoeuvres`) and its sea-trial figures.
+"""A sailed manoeuvre's sea-trial figures (:mod:`rbk_sym.marine.manoeuvres`).
 
-:class:`Plan` gives the rudder (deg) and throttle at each time from the heading (or pitch);
 :func:`figures` reads what a sea-trial report gives off a sailed track (ITTC 7.5-04-02-01):
 
 - zig-zag: the first and second overshoot angles (deg), the initial turning time (s, from
@@ -22,47 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.marine.manoeuvres import SPEED_STEPS, Manoeuvre, Sailed
+from rbk_sym.marine.manoeuvres import SPEED_STEPS, SPIRAL, Manoeuvre, Sailed
 
-__all__ = ["Plan", "figures"]
-
-_SPIRAL = (1.0, 0.5, 0.25, 0.0, -0.25, -0.5, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0)
-
-
-class Plan:
-    """The commands of manoeuvre ``m``: :meth:`command` at each time, in order."""
-
-    def __init__(self, m: Manoeuvre) -> None:
-        self.m = m
-        self.side = 1.0
-        self.ref: float | None = None
-        self.events: list[tuple[float, str]] = []
-
-    def command(self, t: float, angle: float) -> tuple[float, float]:
-        """``(rudder_deg, throttle)`` at time ``t`` (s) with the heading or pitch ``angle``."""
-        m = self.m
-        if t < m.approach:
-            return 0.0, (SPEED_STEPS[0] if m.kind == "speed_steps" else m.throttle)
-        if self.ref is None:
-            self.ref = angle
-            self.events.append((t, "start"))
-        k = int((t - m.approach) // m.hold)
-        if m.kind == "zigzag":
-            d = math.degrees(angle - self.ref)
-            if self.side * d >= m.angle:
-                self.side = -self.side
-                self.events.append((t, "switch"))
-            return self.side * m.angle, m.throttle
-        if m.kind == "turning":
-            return m.angle, m.throttle
-        if m.kind == "spiral":
-            return m.angle * _SPIRAL[min(k, len(_SPIRAL) - 1)], m.throttle
-        if m.kind == "pullout":
-            return (m.angle if k == 0 else 0.0), m.throttle
-        if m.kind == "speed_steps":
-            return 0.0, SPEED_STEPS[min(k, len(SPEED_STEPS) - 1)]
-        raise ValueError(f"manoeuvre: must be one of zigzag, turning, spiral, pullout, "
-                         f"speed_steps (got {m.kind!r})")  # fmt: skip
+__all__ = ["figures"]
 
 
 def _col(s: Sailed, name: str) -> np.ndarray:
@@ -130,7 +91,7 @@ def figures(s: Sailed, m: Manoeuvre) -> dict[str, Any]:
         out.update(_turning(s, m))
     elif m.kind == "spiral":
         out["steady_yaw_rate_deg_s"] = [
-            [m.angle * a, _steady(s, r, k, m)] for k, a in enumerate(_SPIRAL)
+            [m.angle * a, _steady(s, r, k, m)] for k, a in enumerate(SPIRAL)
         ]
     elif m.kind == "pullout":
         out["yaw_rate_before_deg_s"] = _steady(s, r, 0, m)
