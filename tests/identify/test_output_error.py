@@ -110,7 +110,7 @@ def test_an_unexcited_key_is_named_with_the_manoeuvre_that_excites_it(capsys,
     base = ["identify", "--vessel", "remus100", "--dofs", "6dof", "--log", str(p), "--free",
             "damping.linear_diagonal[2],damping.linear_diagonal[5]"]  # fmt: skip
     assert main([*base, "--unexcited", "refuse"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
+    err = [e for e in capsys.readouterr().err.splitlines() if "error" in e]  # progress aside
     assert len(err) == 1 and "do not excite" in err[0], err
     assert "damping.linear_diagonal[2]" in err[0] and "zigzag --plane vertical" in err[0]
     assert main([*base, "--json"]) == 0  # "fix": held at the start's value, and said so
