@@ -8,8 +8,9 @@ once, the least any CSV-based estimate must do.
 
 The sea-trial log is the Otter's zig-zag 20/20 for 1000 s at 100 Hz (``simulate --manoeuvre``,
 the default sensors), from a truth whose sway and yaw damping and added mass are 15-30 % off the
-shipped file's, fitted whole, with a 100 s turning circle held out (``--validate``); the fit
-starts from the shipped Otter. Its baseline, in this process: one
+shipped file's, fitted whole, with a 100 s turning circle held out (``--validate``; it turns
+from the start: the Otter is unstable on a straight course, so an open-loop run of one turns
+away on the least error in its initial state); the fit starts from the shipped Otter. Its baseline, in this process: one
 open-loop simulation of the log (the same compiled intervals, ``Intervals.simulate``), what
 a single evaluation of the model over the log costs.
 
@@ -87,8 +88,8 @@ def _output_error(work: Path, samples: int) -> None:
     )  # fmt: skip
     subprocess.run(
         [*RBK, "simulate", "--vessel", str(work / "truth.toml"), "--dofs", "3dof",
-         "--manoeuvre", "turning", "--angle", "20", "--T", "100", "--sensors", "default",
-         "--seed", "1", "--out", str(work / "held")],
+         "--manoeuvre", "turning", "--angle", "20", "--T", "100", "--approach", "0",
+         "--sensors", "default", "--seed", "1", "--out", str(work / "held")],
         check=True, capture_output=True,
     )  # fmt: skip
     wall, rss, out = _child(["identify", "--vessel", "otter", "--log", str(work / "trial/log.csv"),

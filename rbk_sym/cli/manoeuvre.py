@@ -35,6 +35,9 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
                    help="with --manoeuvre: each step's length (30 s)")  # fmt: skip
     m.add_argument("--approach", type=finite, default=20.0, metavar="SECONDS",
                    help="with --manoeuvre: straight ahead first (20 s)")  # fmt: skip
+    m.add_argument("--u0", type=finite, default=0.0, metavar="M/S",
+                   help="with --manoeuvre: the surge speed at the start (0; a model whose "
+                   "thrust needs way on, as npsauv's, needs one)")  # fmt: skip
     m.add_argument("--plane", choices=("horizontal", "vertical"), default="horizontal",
                    help="with --manoeuvre zigzag: on heading, or on pitch by the stern plane")  # fmt: skip
     m.add_argument("--sensors", metavar="FILE|default",
@@ -93,7 +96,7 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     out = check_output_dir(args.out, "out")
     sensors = load_sensors(args.sensors, vessel)
     m = Manoeuvre(args.manoeuvre, args.angle, args.throttle, args.approach, args.hold, args.T,
-                  args.plane)  # fmt: skip
+                  args.plane, args.u0)  # fmt: skip
     dt = 0.01 if args.dt is None else args.dt
     with Progress(progress_stream(args)) as bar:
         s = sail(vessel, m, args.dofs, dt, bar.update)

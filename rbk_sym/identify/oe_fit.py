@@ -6,7 +6,7 @@ every sample's residual over its sensor's noise (a compass's wrapped to [-pi, pi
 prior ``w (q_k - q0_k)`` on each free key (``w``: the user's weight; a key's ``q`` is relative)
 and a weak one on each log's first node; the nodes are joined by ``x_end(s_j, q) = s_{j+1}``
 within each log. Each iteration solves the Gauss-Newton KKT system (sparse LU) and backtracks
-on the merit ``cost + rho |c|_1``. The free entries' covariance is the KKT inverse's block at
+by a filter (:func:`_acceptable`). The free entries' covariance is the KKT inverse's block at
 the solution (the Cramer-Rao bound of the linearized problem).
 """
 
@@ -162,17 +162,36 @@ def covariance(p: Problem, s: np.ndarray, q: np.ndarray, s_init: np.ndarray,
     return 0.5 * (C + C.T)
 
 
+#: The filter's margin
+_GAMMA = 1e-5
+
+
+def _acceptable(cost: float, viol: float, cost0: float, viol0: float,
+                kept: list[tuple[float, float]], feasible: float) -> bool:  # fmt: skip
+    """A filter line search's test (Fletcher and Leyffer's, simplified).
+
+    The trial point lowers the cost or the continuity violation against the current point and
+    every point in the filter; at a feasible point, the cost alone must not rise.
+    """
+    if viol0 <= feasible and viol <= feasible:
+        return cost <= cost0 + 1e-8 * abs(cost0)
+    return all(viol <= (1 - _GAMMA) * v or cost <= c - _GAMMA * v
+               for c, v in [(cost0, viol0), *kept])  # fmt: skip
+
+
 def solve(p: Problem, s: np.ndarray, q: np.ndarray,
           progress: Callable[[str], None] | None = None, tol: float = 1e-10,
           strict: bool = True) -> Fit:  # fmt: skip
     """Gauss-Newton from ``(s, q)`` to the fit (``NumericalError`` if it does not converge).
 
-    ``strict`` False: where no step lowers the merit, the best point so far is the answer.
+    ``strict`` False: where the filter takes no step, the best point so far is the answer.
     """
     s_init, s, q = s.copy(), s.copy(), q.copy()
     cost, viol = _cost(p, s, q, s_init)
     nx = p.iv.model.nx
     stalls = 0  # iterations in a row that changed the cost by rounding only
+    kept: list[tuple[float, float]] = []  # the filter: (cost, violation) pairs to stay off
+    feasible = 1e-10 * (1 + float(np.abs(s).sum()))  # a violation that is rounding
     last_change = math.inf
     for it in range(1, MAX_ITERATIONS + 1):
         M, rhs, ns, nf = _kkt(p, s, q, s_init)
@@ -180,19 +199,18 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
         if not np.all(np.isfinite(step)):
             raise NumericalError("identify: the Gauss-Newton step is not finite")
         ds, dq = step[:ns].reshape(-1, nx), step[ns : ns + nf]
-        rho = 2.0 * float(np.abs(step[ns + nf :]).max(initial=0.0)) + 1.0
-        alpha, old = 1.0, cost + rho * viol
+        alpha = 1.0
         while True:
             qn = q.copy()
             qn[p.free] += alpha * dq
             new_cost, new_viol = _cost(p, s + alpha * ds, qn, s_init)
             tiny = float(np.abs(alpha * dq).max(initial=0.0)) < tol  # rounding decides
-            if math.isfinite(new_cost) and (new_cost + rho * new_viol <= old + 1e-12 * abs(old)
-                                            or tiny):  # fmt: skip
+            ok = _acceptable(new_cost, new_viol, cost, viol, kept, feasible)
+            if math.isfinite(new_cost) and (ok or tiny):
                 break
             alpha /= 2
-            converged = last_change < 1e-8 and viol < 1e-6 * (1 + float(np.abs(s).max()))
-            if alpha < 1e-4 and (converged or not strict):
+            converged = last_change < 1e-8 and viol <= feasible  # rounding decides the rest
+            if converged or (alpha < 1e-4 and not strict):
                 alpha, new_cost, new_viol = 0.0, cost, viol  # converged to rounding: keep it
                 break
             if alpha < 1e-4:
@@ -203,12 +221,15 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
         if alpha == 0.0:
             break
         last_change = abs(cost - new_cost) / max(cost, 1.0)
+        if viol > feasible:
+            kept.append((cost, viol))
         s, q = s + alpha * ds, qn
-        small = float(np.abs(alpha * dq).max(initial=0.0))
+        small = max(float(np.abs(alpha * dq).max(initial=0.0)),
+                    float(np.abs(alpha * ds).max()) / (1 + float(np.abs(s).max())))  # fmt: skip
         flat = abs(cost - new_cost) <= 1e-11 * max(cost, 1.0) and new_viol < 1e-9 * (
             1 + float(np.abs(s).max())
         )
-        done = small < tol or (flat and stalls >= 1)
+        done = (small < tol and new_viol <= 100 * feasible) or (flat and stalls >= 1)
         stalls = stalls + 1 if flat else 0
         cost, viol = new_cost, new_viol
         if progress is not None:

@@ -13,8 +13,10 @@ of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in three step
 3. the fit of the excited keys with the prior ``w (value / start - 1)`` (``w`` the user's).
 
 Validation on held-out data: a second log, or the last ``holdout`` of the last one, simulated
-open loop by each model from its estimated initial state with its own nuisances; the errors
-of the sensors it has (antenna position, heading, depth, DVL velocity) against the samples.
+open loop by each model from the state the fitted model estimates on the part's first 10 s
+(:func:`_held_out`); the errors of the sensors it has (antenna position, heading, depth, DVL
+velocity) against the samples. A craft unstable on a straight course (MSS's Otter is) turns
+away from any error in that state: hold out a part that starts in a manoeuvre.
 """
 
 from __future__ import annotations
@@ -220,24 +222,34 @@ def identify_output_error(
     return _result(model, vessel, p1, fit, ok, crlb, held, segs, K, dt)
 
 
-def _held_out(model: OEModel, held: _Segment, K: int, dt: float, q_fit: np.ndarray,
-              ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:  # fmt: skip
-    """Each model's simulated outputs on the held-out part, its samples and mask.
+def _held_out(
+    model: OEModel, held: _Segment, K: int, dt: float, q_fit: np.ndarray, own_log: bool
+) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, int]:
+    """Each model's simulated outputs on the held-out part, its samples, mask and first row.
 
-    Both models run open loop from the initial state and with the nuisances the fitted model
-    (keys ``q_fit``) finds on the part's first :data:`HELD_OUT_START` intervals.
+    The fitted model (``q_fit``: the keys and the last log's nuisances) estimates the state
+    on the part's first :data:`HELD_OUT_START` intervals (at most a third of them): with the
+    last log's nuisances where the part is the end of that log, else with its own sensor
+    biases (a log of its own) in the last log's current. Both models run open loop from that
+    window's end, where the estimate has seen the whole window, to the part's end.
     """
     nk = len(model.keys)
-    q = np.r_[q_fit, model.q0[nk:]]
     one = replace(held, group=0)
-    hp, _ = _problem(model, [one], K, dt, np.zeros(model.nq, bool), q, np.zeros(model.nq))
-    first = replace(one, hi=held.lo + min(HELD_OUT_START, hp.iv.n) * K)
-    free = np.r_[np.zeros(nk, bool), np.ones(model.nq - nk, bool)]
-    fp, f_init = _problem(model, [first], K, dt, free, q, np.zeros(model.nq))
-    f = solve(fp, f_init, q, strict=False)
+    n = (held.hi - held.lo) // K
+    m = max(1, min(HELD_OUT_START, n // 3))
+    free = np.zeros(model.nq, bool)
+    if own_log:
+        free[nk:-2] = True  # the biases; not the current
+    first = replace(one, hi=held.lo + m * K)
+    fp, f_init = _problem(model, [first], K, dt, free, q_fit, np.zeros(model.nq))
+    f = solve(fp, f_init, q_fit, strict=False)
+    fp.iv.evaluate(f.s, fp.local(f.q))
+    x0 = fp.iv.x_end[-1].copy()
+    rest = replace(one, lo=held.lo + m * K)
+    hp, _ = _problem(model, [rest], K, dt, np.zeros(model.nq, bool), f.q, np.zeros(model.nq))
     start = np.r_[model.q0[:nk], f.q[nk:]]
-    return ({"start": hp.iv.simulate(f.s[0], start), "fitted": hp.iv.simulate(f.s[0], f.q)},
-            hp.Ym, hp.mask)  # fmt: skip
+    return ({"start": hp.iv.simulate(x0, start), "fitted": hp.iv.simulate(x0, f.q)},
+            hp.Ym, hp.mask, rest.lo)  # fmt: skip
 
 
 def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarray,
@@ -245,7 +257,11 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
             dt: float) -> OEResult:  # fmt: skip
     nk = len(model.keys)
     val: dict[str, Any] = {"samples": held.hi - held.lo}
-    sims, Ym, mask = _held_out(model, held, K, dt, fit.q[:nk])
+    nn = model.nq - nk
+    last = fit.q[nk + (len(segs) - 1) * nn : nk + len(segs) * nn]
+    own = held.log is not segs[-1].log
+    sims, Ym, mask, lo = _held_out(model, held, K, dt, np.r_[fit.q[:nk], last], own)
+    val["simulated_from_s"] = float(held.log.t[lo] - held.log.t[held.lo])
     for name, Y in sims.items():
         val[name] = _errors(model, Y, Ym, mask)
     val["ratio"] = {k: v / val["start"][k] for k, v in val["fitted"].items()
@@ -259,10 +275,9 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
     corr = np.eye(nk)
     corr[np.ix_(fi, fi)] = C / np.outer(d, d)
     fitted = with_values(vessel, {k.path: values[k.key] for k in model.keys})
-    nn = model.nq - nk
     nuisance = {(f"log{g + 1}." if len(segs) > 1 else "") + n: float(fit.q[nk + g * nn + i])
                 for g in range(len(segs)) for i, n in enumerate(model.q_names[nk:])}  # fmt: skip
-    held_arrays = {"t": held.log.t[held.lo : held.lo + sims["fitted"].shape[0] * K],
+    held_arrays = {"t": held.log.t[lo : lo + sims["fitted"].shape[0] * K],
                    "measured": Ym.reshape(-1, Ym.shape[-1]),
                    "mask": mask.reshape(-1, mask.shape[-1]),
                    **{n: y.reshape(-1, y.shape[-1]) for n, y in sims.items()}}  # fmt: skip

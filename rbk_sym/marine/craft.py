@@ -118,7 +118,6 @@ class MarineCraft:
         """True when ``M_A`` has a nonzero entry."""
         return bool(np.any(self.M_A != 0))
 
-
     # --- the terms of the model, in any backend --------------------------------------
     def rigid(self, b: Backend, online: Online | None = None) -> tuple[Expr, Expr, Expr]:
         """``(m, r_bg, I_g)``: the online ones, or the vessel file's as constants."""

@@ -1,7 +1,8 @@
 """Standard manoeuvres (ITTC 7.5-04-02-01): a vessel's own actuators sail them, closed loop.
 
-Every manoeuvre starts from rest with an approach of ``approach`` seconds straight ahead at the
-throttle, then (``angle`` in degrees, the "rudder" of the manoeuvre):
+Every manoeuvre starts from rest (or at the surge speed ``u0``) with an approach of
+``approach`` seconds straight ahead at the throttle, then (``angle`` in degrees, the "rudder"
+of the manoeuvre):
 
 - ``zigzag``: rudder ``+angle``; each time the heading (with ``plane = "vertical"``, the pitch)
   passes ``angle`` from its value at the start, the rudder goes to the other side (10/10, 20/20);
@@ -54,6 +55,8 @@ class Manoeuvre:
     hold: float = 30.0
     T: float | None = None
     plane: str = "horizontal"
+    #: The surge speed at the start (m/s): a model whose thrust needs way on (MSS npsauv.m)
+    u0: float = 0.0
 
     def duration(self) -> float:
         """Its length (s): ``T``, else what the manoeuvre needs."""
@@ -73,7 +76,10 @@ class Helm:
         self.act, self.plane = act, plane
         want = "vertical" if plane == "horizontal" else "horizontal"
         fins = [i for i, a in enumerate(act.items) if a.kind == "fin"]
-        self.fin = next((i for i in fins if getattr(act.items[i].law, "plane", "") == want), None)
+        named = "rudder" if plane == "horizontal" else "stern_plane"  # a coefficient model's
+        self.fin = next((i for i in fins if getattr(act.items[i].law, "plane", "") == want
+                         or (act.joint is not None and act.items[i].name == named)),
+                        None)  # fmt: skip
         if plane == "vertical" and self.fin is None:
             raise ValueError(f"--plane vertical: vessel {vessel.name!r} has no stern plane "
                              "(a horizontal fin)")  # fmt: skip
@@ -208,6 +214,7 @@ def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
     X, U, Xd, rud = np.zeros((n + 1, len(names))), np.zeros((n + 1, helm.act.n_u)), \
         np.zeros((n + 1, len(names))), np.zeros(n + 1)  # fmt: skip
     plan = Plan(m)
+    X[0, names.index("u")] = m.u0
     for k in range(n + 1):
         t = k * dt
         rud[k], thr = plan.command(t, float(X[k, angle_state]))

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rbk_sym.cli import main
 from rbk_sym.identify.free_keys import free_keys, with_values
@@ -30,6 +32,7 @@ OTTER_FACTORS = [1.2, 0.8, 1.3, 0.75, 1.25, 0.85]
 REMUS_KEYS = ["damping.linear_diagonal[1]", "damping.linear_diagonal[5]",
               "damping.linear_diagonal[2]", "damping.linear_diagonal[4]"]  # fmt: skip
 REMUS_FACTORS = [1.2, 0.8, 1.3, 0.75]
+OTTER = load_vessel("otter")
 
 
 def _truth(name: str, keys: list[str], factors: list[float]):  # type: ignore[no-untyped-def]
@@ -207,3 +210,15 @@ def test_a_bad_free_key_exits_2(otter_logs, capsys, tmp_path: Path, key: str, wo
     rc = main(["identify", "--vessel", "otter", "--log", str(p), "--free", key])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and words in err[0], err
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(alphabet="abcdgilmnr_.[]0123456789xyzAGT ", max_size=40))
+def test_any_key_is_taken_or_refused_naming_it(key: str) -> None:
+    """A free key is a vessel-file value, or a ValueError that starts with ``free:``."""
+    try:
+        (k,) = free_keys(OTTER, [key])
+    except ValueError as e:
+        assert str(e).startswith("free:"), e
+    else:
+        assert k.key == key and (k.slopes or k.hoerner_draft is not None)
