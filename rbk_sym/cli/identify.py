@@ -75,6 +75,11 @@ def run(args: argparse.Namespace) -> int:
         if args.data is not None:
             raise ValueError("--data, --log: one fit at a time (the regressor's or the output "
                              "error's)")  # fmt: skip
+        regressor = [f for f, v in (("--out", args.out), ("--half-width", args.half_width),
+                                    ("--constraint", args.constraint), ("--name", args.name)) if v]  # fmt: skip
+        if regressor:
+            raise ValueError(f"{regressor[0]}: the regressor fit's (--data); with --log, the "
+                             "fitted vessel is --out-vessel")  # fmt: skip
         return identify_oe.run(args)
     if args.data is None:
         raise ValueError("--data: give the log to fit (or --log for sensor logs)")

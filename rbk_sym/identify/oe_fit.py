@@ -179,6 +179,12 @@ def _acceptable(cost: float, viol: float, cost0: float, viol0: float,
                for c, v in [(cost0, viol0), *kept])  # fmt: skip
 
 
+def _size(dq: np.ndarray, ds: np.ndarray, s: np.ndarray) -> float:
+    """A step's size: its largest move of ``q`` or of a node (relative to the nodes' size)."""
+    return max(float(np.abs(dq).max(initial=0.0)),
+               float(np.abs(ds).max(initial=0.0)) / (1 + float(np.abs(s).max())))  # fmt: skip
+
+
 def solve(p: Problem, s: np.ndarray, q: np.ndarray,
           progress: Callable[[str], None] | None = None, tol: float = 1e-10,
           strict: bool = True) -> Fit:  # fmt: skip
@@ -204,7 +210,7 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
             qn = q.copy()
             qn[p.free] += alpha * dq
             new_cost, new_viol = _cost(p, s + alpha * ds, qn, s_init)
-            tiny = float(np.abs(alpha * dq).max(initial=0.0)) < tol  # rounding decides
+            tiny = _size(alpha * dq, alpha * ds, s) < tol  # rounding decides
             ok = _acceptable(new_cost, new_viol, cost, viol, kept, feasible)
             if math.isfinite(new_cost) and (ok or tiny):
                 break
@@ -224,8 +230,7 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
         if viol > feasible:
             kept.append((cost, viol))
         s, q = s + alpha * ds, qn
-        small = max(float(np.abs(alpha * dq).max(initial=0.0)),
-                    float(np.abs(alpha * ds).max()) / (1 + float(np.abs(s).max())))  # fmt: skip
+        small = _size(alpha * dq, alpha * ds, s)
         flat = abs(cost - new_cost) <= 1e-11 * max(cost, 1.0) and new_viol < 1e-9 * (
             1 + float(np.abs(s).max())
         )

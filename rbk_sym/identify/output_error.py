@@ -2,15 +2,16 @@
 
 The model of the start vessel with the chosen keys free (:mod:`rbk_sym.identify.free_keys`),
 its sensors' biases and a constant current as nuisance parameters, is fitted to every sample
-of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in three steps:
+of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in two steps:
 
-1. the start model's own fit (nodes, biases and current; the keys held): its initial states
-   and nuisances for the validation, and the point where identifiability is judged;
-2. identifiability: the Cramer-Rao standard deviation of each key (relative to its start
-   value, the data alone, every other unknown marginalized) at that point; a key above
-   ``crlb_max`` is not excited by these logs: held at the start value (``unexcited = "fix"``)
-   or refused, with the manoeuvre that would excite it;
-3. the fit of the excited keys with the prior ``w (value / start - 1)`` (``w`` the user's).
+1. identifiability, before fitting: the Cramer-Rao standard deviation of each key (relative
+   to its start value, absolute where that is 0; the data alone, every other unknown
+   marginalized) of the start model run open loop through the logs' inputs
+   (:func:`_identifiable`); a key above ``crlb_max`` is not excited by these logs: held at the
+   start value (``unexcited = "fix"``) or refused, naming the manoeuvre that would excite it;
+2. the fit of the excited keys and the nuisances, from nodes guessed by the sensors alone
+   (:mod:`rbk_sym.identify.oe_init`), with the prior ``w (value / start - 1)`` (``w`` the
+   user's).
 
 Validation on held-out data: a second log, or the last ``holdout`` of the last one, simulated
 open loop by each model from the state the fitted model estimates on the part's first 10 s
@@ -158,8 +159,9 @@ def _identifiable(model: OEModel, p: Problem, s_init: np.ndarray, settings: OESe
     nk = len(model.keys)
     s = s_init.copy()
     q = p.local(p.q0)
+    firsts = set(p.firsts.tolist())
     for j in range(p.iv.n):  # one pass per log: each interval from the last one's end
-        if j not in set(p.firsts.tolist()):
+        if j not in firsts:
             s[j] = p.iv.x_end[j - 1]
         p.iv.evaluate_one(j, s[j], q[j])
     cov = covariance(p, s, p.q0, s, with_prior=False)
@@ -185,8 +187,8 @@ def identify_output_error(
 ) -> OEResult:  # fmt: skip
     """Fit ``keys`` of ``vessel`` to ``logs`` (see the module's docstring)."""
     model = oe_model(vessel, free_keys(vessel, keys), sensors, dofs)
-    dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in (*logs, *([validation] or []))
-           if lg is not None}  # fmt: skip
+    every = [*logs, *([validation] if validation is not None else [])]
+    dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in every}
     if len(dts) != 1:
         raise ValueError(
             f"log: the logs' time steps differ ({sorted(dts)} s); give logs of one rate"
@@ -207,7 +209,6 @@ def identify_output_error(
     nk = len(model.keys)
     for i, sg in enumerate(segs):
         sg.group = i
-    held.group = 0
     Q0, _ = _layout(model, len(segs))
     prior = np.r_[np.full(nk, settings.prior_weight), np.zeros(len(Q0) - nk)]
     free = np.r_[np.ones(nk, bool), np.ones(len(Q0) - nk, bool)]
