@@ -85,6 +85,8 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
         raise ValueError("--manoeuvre: give --out DIR (the log is written there)")
     if args.plane == "vertical" and args.manoeuvre != "zigzag":
         raise ValueError("--plane vertical: the zig-zag's only")
+    if args.plane == "vertical" and args.dofs != "6dof":
+        raise ValueError(f"--plane vertical: the {args.dofs} model has no pitch; give --dofs 6dof")
     if not args.throttle <= 1:
         raise ValueError(f"--throttle: must be in (0, 1] (got {args.throttle!r})")
     if not 0 <= args.approach:

@@ -18,22 +18,9 @@ import numpy as np
 
 from rbk_sym.backend.compiled import CompiledFunction, bind
 from rbk_sym.identify.oe_model import OEModel
-from rbk_sym.marine.manoeuvres import substeps
+from rbk_sym.marine.manoeuvres import rk4_step
 
-__all__ = ["Intervals", "rk4_step", "substeps"]
-
-
-def rk4_step(f: ca.Function, x: ca.SX, u: ca.SX, q: ca.SX, dt: float) -> ca.SX:
-    """``x`` after ``dt`` seconds of ``x_dot = f(x, u, q)``: RK4 in :func:`substeps` steps."""
-    m = substeps(dt)
-    h = dt / m
-    for _ in range(m):
-        k1 = f(x, u, q)
-        k2 = f(x + h / 2 * k1, u, q)
-        k3 = f(x + h / 2 * k2, u, q)
-        k4 = f(x + h * k3, u, q)
-        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return x
+__all__ = ["Intervals"]
 
 
 def _interval_function(model: OEModel, K: int, dt: float) -> ca.Function:

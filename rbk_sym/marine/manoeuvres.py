@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -34,7 +35,7 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Plan", "Sailed", "sail", "substeps"]
+__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Plan", "Sailed", "rk4_step", "sail", "substeps"]
 
 MANOEUVRES = ("zigzag", "turning", "spiral", "pullout", "speed_steps")
 #: Largest RK4 substep (s) of a manoeuvre's step, and of the fit's (:mod:`rbk_sym.identify`)
@@ -190,17 +191,26 @@ def substeps(dt: float) -> int:
     return max(1, math.ceil(dt / DT_MAX - 1e-9))
 
 
+def rk4_step(f: Callable[..., Any], x: Any, u: Any, q: Any, dt: float) -> Any:
+    """``x`` after ``dt`` seconds of ``x_dot = f(x, u, q)``: classic RK4, input held.
+
+    In :func:`substeps` steps; CasADi expressions (the manoeuvres' and the fit's one RK4).
+    """
+    m = substeps(dt)
+    h = dt / m
+    for _ in range(m):
+        k1 = f(x, u, q)
+        k2 = f(x + h / 2 * k1, u, q)
+        k3 = f(x + h / 2 * k2, u, q)
+        k4 = f(x + h * k3, u, q)
+        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return x
+
+
 def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
     ss = vessel.model.state_space("SX", "euler", dofs, actuators=vessel.actuators)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
-    m = substeps(dt)
-    h, xk = dt / m, x
-    for _ in range(m):
-        k1 = ss.f(xk, u)
-        k2 = ss.f(xk + h / 2 * k1, u)
-        k3 = ss.f(xk + h / 2 * k2, u)
-        k4 = ss.f(xk + h * k3, u)
-        xk = xk + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    xk = rk4_step(lambda x_, u_, _q: ss.f(x_, u_), x, u, None, dt)
     return ca.Function("sail", [x, u], [xk, ss.f(x, u)]), ss.state_names
 
 
@@ -210,9 +220,12 @@ def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
     helm = Helm(vessel, m.plane)
     F, names = _stepper(vessel, dofs, dt)
     n = round(m.duration() / dt)
-    angle_state = names.index("psi" if m.plane == "horizontal" else "theta")
-    X, U, Xd, rud = np.zeros((n + 1, len(names))), np.zeros((n + 1, helm.act.n_u)), \
-        np.zeros((n + 1, len(names))), np.zeros(n + 1)  # fmt: skip
+    angle = "psi" if m.plane == "horizontal" else "theta"
+    if angle not in names:
+        raise ValueError(f"--plane {m.plane}: the {dofs} model has no {angle}; give --dofs 6dof")
+    angle_state = names.index(angle)
+    X, Xd = np.zeros((n + 1, len(names))), np.zeros((n + 1, len(names)))
+    U, rud = np.zeros((n + 1, helm.act.n_u)), np.zeros(n + 1)
     plan = Plan(m)
     X[0, names.index("u")] = m.u0
     for k in range(n + 1):
