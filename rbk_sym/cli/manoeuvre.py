@@ -91,6 +91,9 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
         raise ValueError(f"--throttle: must be in (0, 1] (got {args.throttle!r})")
     if not 0 <= args.approach:
         raise ValueError(f"--approach: must be >= 0 s (got {args.approach!r})")
+    if args.T is not None and not args.T > args.approach:
+        raise ValueError(f"--T: must be longer than --approach ({args.approach:g} s): the "
+                         f"manoeuvre starts after it (got {args.T:g})")  # fmt: skip
     if not 0 < abs(args.angle) <= 90:
         raise ValueError(f"--angle: must be in (0, 90] deg in size (got {args.angle!r})")
     if vessel.actuators is None:

@@ -85,6 +85,8 @@ def figures(s: Sailed, m: Manoeuvre) -> dict[str, Any]:
     U = np.hypot(_col(s, "u"), _col(s, "v"))
     i0 = max(int(np.searchsorted(s.t, s.start)) - 1, 0)
     out: dict[str, Any] = {"approach_speed_m_s": float(U[i0])}
+    if s.start >= s.t[-1]:  # the run ended in the approach: no manoeuvre to read
+        return out
     if m.kind == "zigzag":
         out.update(_zigzag(s, m))
     elif m.kind == "turning":
@@ -98,4 +100,10 @@ def figures(s: Sailed, m: Manoeuvre) -> dict[str, Any]:
         out["yaw_rate_after_deg_s"] = _steady(s, r, 1, m)
     elif m.kind == "speed_steps":
         out["steady_speed_m_s"] = [[th, _steady(s, U, k, m)] for k, th in enumerate(SPEED_STEPS)]
+    # a step the run's length did not reach has no steady value: left out
+    for key, v in list(out.items()):
+        if isinstance(v, list):
+            out[key] = [e for e in v if math.isfinite(e[1])]
+        elif isinstance(v, float) and not math.isfinite(v):
+            del out[key]
     return out
