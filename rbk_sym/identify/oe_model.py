@@ -19,7 +19,7 @@ import numpy as np
 from rbk_sym.backend import backend_for
 from rbk_sym.identify.free_keys import FreeKey
 from rbk_sym.marine.sensors import BIASED, Sensor, measurement
-from rbk_sym.marine.state_space import Online, actuated_tau, state_names
+from rbk_sym.marine.state_space import Online, model_xdot, state_names
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import DOF_SETS, NU_NAMES
 
@@ -99,22 +99,15 @@ def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, .
         ca.SX.sym("q", len(q_names)),
     )
     b = backend_for(x)
-    base = {"M_A": b.const(craft.M_A), "D": b.const(craft.D), "d_quad": b.const(craft.d_quad),
-            "cd": craft.crossflow.cd if craft.crossflow is not None else 0.0}  # fmt: skip
-    terms = dict(base)
+    terms = {"M_A": b.const(craft.M_A), "D": b.const(craft.D), "d_quad": b.const(craft.d_quad),
+             "cd": craft.crossflow.cd if craft.crossflow is not None else 0.0}  # fmt: skip
     for i, k in enumerate(keys):
         k.move(b, scale[i] * q[i], terms)
     moved = {n for k in keys for n in (*k.slopes, *(["cd"] if k.hoerner_draft else []))}
     nb = len(keys) + len(bias_names)
     online = Online(v_c_ned=ca.vertcat(q[nb], q[nb + 1], 0),
                     hydro={n: terms[n] for n in moved})  # fmt: skip
-    tau = actuated_tau(vessel.actuators, u, b)
-    if dofs == "6dof":
-        xdot = craft.xdot(x, tau, "euler", online)
-    else:
-        if not callable(tau):
-            tau = b.vector([tau[j] for j in DOF_SETS[dofs][1]])
-        xdot = craft.xdot_reduced(x, tau, dofs, online)
+    xdot = model_xdot(craft, x, u, dofs, "euler", vessel.actuators, online)
     ys, std, angle, cols = [], [], [], []
     j = len(keys)
     for s in sensors:

@@ -109,12 +109,8 @@ class Intervals:
 
     def simulate(self, s0: np.ndarray, q: np.ndarray) -> np.ndarray:
         """The outputs (n x K x ny) of one run from ``s0`` through every interval in turn."""
-        self._q[:] = q
         x = np.asarray(s0, dtype=float).copy()
         for j in range(self.n):
-            self._s[:] = x
-            self._ins[1][:] = self.U[j]
-            self._f()
-            x = self._outs[0].copy()
-            self.x_end[j], self.Y[j] = x, self._outs[2]
+            self.evaluate_one(j, x, q)
+            x = self.x_end[j].copy()
         return self.Y.copy()

@@ -176,12 +176,11 @@ class MarineCraft:
 
         Numeric when the rigid body is the file's; a linear solve with an online body.
         """
-        if _symbolic_M(online):
-            if online is not None and online.given("M_A") is None and not self.has_added_mass:
-                return M_RB_inv_apply(*self.rigid(b, online), x)
-            return b.solve(self.M_sym(b, online), x)
-        if not self.has_added_mass:
+        free_M_A = online is not None and online.given("M_A") is not None
+        if not self.has_added_mass and not free_M_A:
             return M_RB_inv_apply(*self.rigid(b, online), x)
+        if _symbolic_M(online):
+            return b.solve(self.M_sym(b, online), x)
         return b.const(np.linalg.inv(self.M())) @ x
 
     def M_sym(self, b: Backend, online: Online | None = None) -> Expr:

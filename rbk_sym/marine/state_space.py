@@ -22,6 +22,7 @@ __all__ = [
     "build_state_space",
     "current_ned",
     "embed_reduced",
+    "model_xdot",
     "state_names",
 ]
 
@@ -165,20 +166,8 @@ def build_state_space(
     theta, online, values = _online(craft, sym, params)
     n_dof = 6 if dofs == "6dof" else len(DOF_SETS[dofs][1])
     u = sym("u", actuators.n_u if actuators is not None else n_dof)
-    b = backend_for(u)
-    tau: Any = u
-    if actuators is not None:
-        tau = actuated_tau(actuators, u, b)
-        if not callable(tau) and dofs != "6dof":
-            tau = b.vector([tau[k] for k in DOF_SETS[dofs][1]])
-    if online is not None and online.tau_env is not None:
-        tau = _plus_env(tau, online.tau_env, dofs, b)
-    if dofs == "6dof":
-        x = sym("x", 12 if attitude == "euler" else 13)
-        f = craft.xdot(x, tau, attitude, online)
-    else:
-        x = sym("x", 2 * n_dof)
-        f = craft.xdot_reduced(x, tau, dofs, online)
+    x = sym("x", (12 if attitude == "euler" else 13) if dofs == "6dof" else 2 * n_dof)
+    f = model_xdot(craft, x, u, dofs, attitude, actuators, online)
     ins, names = (
         [x, u, *([theta] if params else [])],
         ["x", "tau", *(["theta"] if params else [])],
@@ -194,6 +183,27 @@ def build_state_space(
     )
     pnames = tuple(f"{g}.{e}" for g in params for e in PARAMS[g])
     return StateSpace(F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators)
+
+
+def model_xdot(
+    craft: CraftModel, x: Any, u: Any, dofs: str, attitude: str = "euler",
+    actuators: Actuators | None = None, online: Online | None = None,
+) -> Any:  # fmt: skip
+    """``x_dot`` of the state ``x`` (of ``dofs``) under the inputs ``u``.
+
+    ``u`` is ``tau`` or the actuators' inputs; ``online`` in place of the file's values.
+    """
+    b = backend_for(u)
+    tau: Any = u
+    if actuators is not None:
+        tau = actuated_tau(actuators, u, b)
+        if not callable(tau) and dofs != "6dof":
+            tau = b.vector([tau[k] for k in DOF_SETS[dofs][1]])
+    if online is not None and online.tau_env is not None:
+        tau = _plus_env(tau, online.tau_env, dofs, b)
+    if dofs == "6dof":
+        return craft.xdot(x, tau, attitude, online)
+    return craft.xdot_reduced(x, tau, dofs, online)
 
 
 def _plus_env(tau: Any, env: Any, dofs: str, b: Any) -> Any:
