@@ -170,7 +170,7 @@ def controller_files(
     pre = preamble(what, command, notes=(_NOTE,)).rstrip("\n")
     files = {
         f"{P}.h": render("rbk_sym.codegen", "mpc.h.in", preamble=pre, **v),
-        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v),
+        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **_qp_parts(v)),
         **_model_files(ocp, P, command),
     }
     files.update(estimator or {})
@@ -182,6 +182,16 @@ def controller_files(
     if setup is not None:
         files["closed_loop.c"] = _closed_loop(ocp, P, command, setup)
     return files
+
+
+def _qp_parts(v: dict[str, str]) -> dict[str, str]:
+    """The QP solver's parts of the controller's C: its includes, its solve, its memory."""
+    includes = "\n".join(f'#include "hpipm_d_ocp_qp{x}.h"' for x in ("", "_dim", "_ipm", "_sol"))
+    return {
+        "qp_includes": includes,
+        "qp_solve": render("rbk_sym.codegen", "mpc_qp_hpipm_solve.c.in", **v).rstrip("\n"),
+        "qp_memory": render("rbk_sym.codegen", "mpc_qp_hpipm_memory.c.in", **v).rstrip("\n"),
+    }
 
 
 def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:

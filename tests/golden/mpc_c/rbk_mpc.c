@@ -140,56 +140,14 @@ static void first_rows(const double *M, int m, int n, double *out) {
         for (i = 0; i < m; i++) out[i + m * j] = M[i + NG * j];
 }
 
-/* One Gauss-Newton QP about the plan w, solved: d->w_new = w + increment. */
-static int qp_iteration(rbk_mpc_solver *s, const double *w, const double *z0) {
-    rbk_mpc_stage_data *d = s->work[0];
+/* HPIPM's OCP-QP interior-point solve of the stage data: the increments d->dz, d->dv. */
+static int solve_qp(rbk_mpc_solver *s, rbk_mpc_stage_data *d, int *iter) {
     struct d_ocp_qp *qp = s->work[2];
     struct d_ocp_qp_sol *sol = s->work[3];
     struct d_ocp_qp_ipm_arg *arg = s->work[4];
     struct d_ocp_qp_ipm_ws *ws = s->work[5];
-    double t0 = now_us(), t1, t2, C0[NG1 * NZ], D0[NG1 * NV];
-    int k, i, status = 0, iter = 0;
-    for (k = 0; k < N; k++) {
-        const double *zk = w + k * STEP, *vk = zk + NZ;
-        stage_dynamics(zk, vk, s->theta, d->b[k], d->A[k], d->B[k]);
-        for (i = 0; i < NZ; i++) d->b[k][i] -= w[(k + 1) * STEP + i];
-    }
-    t1 = now_us();
-    for (k = 0; k < N; k++) {
-        const double *zk = w + k * STEP, *vk = zk + NZ;
-        rbk_mpc_qp_cost(zk, vk, s->ref + k * NX, s->u_ref, d->Q[k], d->S[k], d->R[k],
-                     d->q[k], d->r[k], d->h, d->C[k], d->D[k]);
-        for (i = 0; i < NG; i++) {
-            d->lg[k][i] = h_lo[i] - d->h[i];
-            d->ug[k][i] = h_hi[i] - d->h[i];
-        }
-        for (i = 0; i < NIV; i++) {
-            d->lbu[k][i] = lbv[iv[i]] - vk[iv[i]];
-            d->ubu[k][i] = ubv[iv[i]] - vk[iv[i]];
-        }
-        if (k > 0)
-            for (i = 0; i < NIX; i++) {
-                d->lbx[k][i] = lbz[ix[i]] - zk[ix[i]];
-                d->ubx[k][i] = ubz[ix[i]] - zk[ix[i]];
-            }
-    }
-    for (i = 0; i < NZ; i++) d->lbx[0][i] = d->ubx[0][i] = z0[i] - w[i];
-    {
-        const double *zN = w + N * STEP;
-        double e[NZ];
-        for (i = 0; i < NZ; i++) e[i] = zN[i] - (i < NX ? s->ref[N * NX + i] : 0.0);
-        memcpy(d->Q[N], H_N, sizeof H_N);
-        for (i = 0; i < NZ; i++) {
-            int j;
-            double acc = 0.0;
-            for (j = 0; j < NZ; j++) acc += H_N[i + NZ * j] * e[j];
-            d->q[N][i] = acc;
-        }
-        for (i = 0; i < NIX; i++) {
-            d->lbx[N][i] = lbz[ix[i]] - zN[ix[i]];
-            d->ubx[N][i] = ubz[ix[i]] - zN[ix[i]];
-        }
-    }
+    double C0[NG1 * NZ], D0[NG1 * NV];
+    int k, i, status = 0;
     for (k = 0; k < N; k++) {
         d_ocp_qp_set_A(k, d->A[k], qp);
         d_ocp_qp_set_B(k, d->B[k], qp);
@@ -232,17 +190,69 @@ static int qp_iteration(rbk_mpc_solver *s, const double *w, const double *z0) {
             d_ocp_qp_set_lg(k, d->lg[k], qp);
             d_ocp_qp_set_ug(k, d->ug[k], qp);
         }
-    t2 = now_us();
     d_ocp_qp_ipm_solve(qp, sol, arg, ws);
     d_ocp_qp_ipm_get_status(ws, &status);
-    d_ocp_qp_ipm_get_iter(ws, &iter);
+    d_ocp_qp_ipm_get_iter(ws, iter);
     for (k = 0; k < N; k++) {
         d_ocp_qp_sol_get_x(k, sol, d->dz[k]);
         d_ocp_qp_sol_get_u(k, sol, d->dv[k]);
+    }
+    d_ocp_qp_sol_get_x(N, sol, d->dz[N]);
+    return status;
+}
+
+/* One Gauss-Newton QP about the plan w, solved: d->w_new = w + increment. */
+static int qp_iteration(rbk_mpc_solver *s, const double *w, const double *z0) {
+    rbk_mpc_stage_data *d = s->work[0];
+    double t0 = now_us(), t1, t2;
+    int k, i, status = 0, iter = 0;
+    for (k = 0; k < N; k++) {
+        const double *zk = w + k * STEP, *vk = zk + NZ;
+        stage_dynamics(zk, vk, s->theta, d->b[k], d->A[k], d->B[k]);
+        for (i = 0; i < NZ; i++) d->b[k][i] -= w[(k + 1) * STEP + i];
+    }
+    t1 = now_us();
+    for (k = 0; k < N; k++) {
+        const double *zk = w + k * STEP, *vk = zk + NZ;
+        rbk_mpc_qp_cost(zk, vk, s->ref + k * NX, s->u_ref, d->Q[k], d->S[k], d->R[k],
+                     d->q[k], d->r[k], d->h, d->C[k], d->D[k]);
+        for (i = 0; i < NG; i++) {
+            d->lg[k][i] = h_lo[i] - d->h[i];
+            d->ug[k][i] = h_hi[i] - d->h[i];
+        }
+        for (i = 0; i < NIV; i++) {
+            d->lbu[k][i] = lbv[iv[i]] - vk[iv[i]];
+            d->ubu[k][i] = ubv[iv[i]] - vk[iv[i]];
+        }
+        if (k > 0)
+            for (i = 0; i < NIX; i++) {
+                d->lbx[k][i] = lbz[ix[i]] - zk[ix[i]];
+                d->ubx[k][i] = ubz[ix[i]] - zk[ix[i]];
+            }
+    }
+    for (i = 0; i < NZ; i++) d->lbx[0][i] = d->ubx[0][i] = z0[i] - w[i];
+    {
+        const double *zN = w + N * STEP;
+        double e[NZ];
+        for (i = 0; i < NZ; i++) e[i] = zN[i] - (i < NX ? s->ref[N * NX + i] : 0.0);
+        memcpy(d->Q[N], H_N, sizeof H_N);
+        for (i = 0; i < NZ; i++) {
+            int j;
+            double acc = 0.0;
+            for (j = 0; j < NZ; j++) acc += H_N[i + NZ * j] * e[j];
+            d->q[N][i] = acc;
+        }
+        for (i = 0; i < NIX; i++) {
+            d->lbx[N][i] = lbz[ix[i]] - zN[ix[i]];
+            d->ubx[N][i] = ubz[ix[i]] - zN[ix[i]];
+        }
+    }
+    t2 = now_us();
+    status = solve_qp(s, d, &iter);
+    for (k = 0; k < N; k++) {
         for (i = 0; i < NZ; i++) d->w_new[k * STEP + i] = w[k * STEP + i] + d->dz[k][i];
         for (i = 0; i < NV; i++) d->w_new[k * STEP + NZ + i] = w[k * STEP + NZ + i] + d->dv[k][i];
     }
-    d_ocp_qp_sol_get_x(N, sol, d->dz[N]);
     for (i = 0; i < NZ; i++) d->w_new[N * STEP + i] = w[N * STEP + i] + d->dz[N][i];
     s->info.lin_us += t1 - t0;
     s->info.prep_us += t2 - t1;
@@ -341,7 +351,8 @@ size_t rbk_mpc_work_size(void) {
     return layout_size(&dim, &arg);
 }
 
-int rbk_mpc_init(rbk_mpc_solver *s, void *work, size_t work_size) {
+/* Lay out the stage data and HPIPM's objects in the work memory (of rbk_mpc_work_size()). */
+static void qp_create(rbk_mpc_solver *s, void *work) {
     rbk_mpc_stage_data *d;
     struct d_ocp_qp_dim *dim;
     struct d_ocp_qp *qp;
@@ -349,12 +360,6 @@ int rbk_mpc_init(rbk_mpc_solver *s, void *work, size_t work_size) {
     struct d_ocp_qp_ipm_arg *arg;
     struct d_ocp_qp_ipm_ws *ws;
     char *p;
-    size_t need;
-    int i;
-    if (s == NULL || work == NULL) return RBK_MPC_ERR_NULL;
-    need = rbk_mpc_work_size();
-    if (need == 0 || work_size < need) return RBK_MPC_ERR_MEMORY;
-    memset(s, 0, sizeof *s);
     p = align64(work);
     d = (rbk_mpc_stage_data *)(void *)p;
     p += up64(sizeof *d);
@@ -386,6 +391,17 @@ int rbk_mpc_init(rbk_mpc_solver *s, void *work, size_t work_size) {
     s->work[3] = sol;
     s->work[4] = arg;
     s->work[5] = ws;
+}
+int rbk_mpc_init(rbk_mpc_solver *s, void *work, size_t work_size) {
+    rbk_mpc_stage_data *d;
+    size_t need;
+    int i;
+    if (s == NULL || work == NULL) return RBK_MPC_ERR_NULL;
+    need = rbk_mpc_work_size();
+    if (need == 0 || work_size < need) return RBK_MPC_ERR_MEMORY;
+    memset(s, 0, sizeof *s);
+    qp_create(s, work); /* the stage data and the QP solver's memory, in s->work */
+    d = s->work[0];
     for (i = 0; i < NZ; i++) d->idx_z0[i] = i;
     for (i = 0; i < NIX; i++) d->idx_x[i] = ix[i];
     for (i = 0; i < NIV; i++) d->idx_u[i] = iv[i];
