@@ -157,26 +157,34 @@ def _controller_values(o: Ocp, P: str) -> dict[str, object]:
 
 def controller_files(
     ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None,
-    estimator: dict[str, str] | None = None,
+    estimator: dict[str, str] | None = None, qp: str = "hpipm",
 ) -> dict[str, str]:  # fmt: skip
     """The files of the C controller of ``ocp`` (an RTI problem), by name.
 
     Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here. ``estimator``:
     the EKF's files (:func:`rbk_sym.codegen.est_c.estimator_files`), built into the library.
     """
+    if qp not in QP_SOLVERS:
+        raise ValueError(f"qp: must be one of {', '.join(QP_SOLVERS)} (got {qp!r})")
     P = prefix
     v = _controller_values(ocp, P)
-    what = f"RTI controller {P}: one Gauss-Newton QP per step (HPIPM), static memory."
+    if qp == "riccati":
+        v = _riccati_values(v)
+    name = "HPIPM" if qp == "hpipm" else "its Riccati interior-point solver"
+    what = f"RTI controller {P}: one Gauss-Newton QP per step ({name}), static memory."
     pre = preamble(what, command, notes=(_NOTE,)).rstrip("\n")
     files = {
         f"{P}.h": render("rbk_sym.codegen", "mpc.h.in", preamble=pre, **v),
-        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **_qp_parts(v)),
+        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **_qp_parts(v, qp)),
         **_model_files(ocp, P, command),
     }
+    if qp == "riccati":
+        files.update(_ipm_files(v, command))
     files.update(estimator or {})
+    sources = (f" {P}_ipm.c" if qp == "riccati" else "") + (f" {P}_est.c" if estimator else "")
     files["CMakeLists.txt"] = render(
-        "rbk_sym.codegen", "mpc_cmake.txt.in", P=P,
-        est_sources=f" {P}_est.c" if estimator else "",
+        "rbk_sym.codegen", f"mpc_cmake{'_riccati' if qp == 'riccati' else ''}.txt.in", P=P,
+        est_sources=sources,
         preamble=preamble(f"Builds the controller {P} (a library) and closed_loop.", command, style="hash").rstrip("\n"),
     )  # fmt: skip
     if setup is not None:
@@ -184,14 +192,45 @@ def controller_files(
     return files
 
 
-def _qp_parts(v: dict[str, str]) -> dict[str, str]:
+#: The QP solvers of the C controller: HPIPM (the casadi wheel's), or ``riccati``: the
+#: interior-point solver generated here at the OCP's sizes (``P_ipm.h``, ``P_ipm.c``)
+QP_SOLVERS = ("hpipm", "riccati")
+
+
+def _qp_parts(v: dict[str, object], qp: str) -> dict[str, str]:
     """The QP solver's parts of the controller's C: its includes, its solve, its memory."""
-    includes = "\n".join(f'#include "hpipm_d_ocp_qp{x}.h"' for x in ("", "_dim", "_ipm", "_sol"))
+    if qp == "hpipm":
+        inc = "\n".join(f'#include "hpipm_d_ocp_qp{x}.h"' for x in ("", "_dim", "_ipm", "_sol"))
+    else:
+        inc = f'#include "{v["P"]}_ipm.h"\n#define NGR {v["ngr"]}  /* the most rows of a stage */'
     return {
-        "qp_includes": includes,
-        "qp_solve": render("rbk_sym.codegen", "mpc_qp_hpipm_solve.c.in", **v).rstrip("\n"),
-        "qp_memory": render("rbk_sym.codegen", "mpc_qp_hpipm_memory.c.in", **v).rstrip("\n"),
+        "qp_includes": inc,
+        "qp_solve": render("rbk_sym.codegen", f"mpc_qp_{qp}_solve.c.in", **v).rstrip("\n"),
+        "qp_memory": render("rbk_sym.codegen", f"mpc_qp_{qp}_memory.c.in", **v).rstrip("\n"),
     }
+
+
+def _riccati_values(v: dict[str, object]) -> dict[str, object]:
+    """``v`` for the Riccati solver: its rows and the bytes of its memory past the stage data."""
+    N, nz, nv = int(v["N"]), int(v["nz"]), int(v["nv"])  # type: ignore[call-overload]
+    ngr = int(v["niv"]) + int(v["nix"]) + max(int(v["ng"]), int(v["n_rate"]))  # type: ignore[call-overload]
+    ngr = max(ngr, 1)
+    rows = 8 * ((N + 1) * ngr * (nv + nz) + 2 * (N + 1) * ngr + N * nv + (N + 1) * nz) + 4 * (N + 1)
+    n = nz + nv
+    work = 8 * (N * nv + (N + 1) * nz + 9 * (N + 1) * ngr + (N + 1) * n * n + (N + 1) * n
+                + (N + 1) * nz * nz + 2 * N * nv * nz + N * nv * nv + (N + 1) * nz + N * nv
+                + N * nv + (N + 1) * nz)  # fmt: skip
+    return {**v, "ngr": ngr, "hpipm_bytes_margin": _up64(rows + 8) + _up64(work) + 128}
+
+
+def _ipm_files(v: dict[str, object], command: str) -> dict[str, str]:
+    """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in double."""
+    P = str(v["P"])
+    vals = {"P": P, "PU": P.upper(), "real": "double", "N": v["N"], "NX": v["nz"],
+            "NU": v["nv"], "NG": v["ngr"]}  # fmt: skip
+    pre = preamble(f"The OCP-QP solver of the controller {P}.", command).rstrip("\n")
+    return {f"{P}_ipm.h": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.h.in", **vals),
+            f"{P}_ipm.c": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.c.in", **vals)}  # fmt: skip
 
 
 def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
@@ -269,7 +308,12 @@ def check_controller_prefix(prefix: str) -> str:
 
 
 def scenario_controller(
-    vessel: Vessel, scenario: Scenario, prefix: str, command: str, estimator: str = "none"
+    vessel: Vessel,
+    scenario: Scenario,
+    prefix: str,
+    command: str,
+    estimator: str = "none",
+    qp: str = "hpipm",
 ) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
 
@@ -314,4 +358,4 @@ def scenario_controller(
         np.asarray(scenario.params(None), dtype=float), sensors if est_files else (),
         scenario.seed, scenario.input_noise if est_files else 0.0,
     )  # fmt: skip
-    return o, controller_files(o, prefix, command, setup, est_files)
+    return o, controller_files(o, prefix, command, setup, est_files, qp)

@@ -31,6 +31,9 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--estimator", choices=("none", "ekf"),
                    help="ekf: add <prefix>_est.h/.c, the model's EKF on the scenario's (or the "
                    "vessel's) sensors (default: the scenario's estimator)")  # fmt: skip
+    g.add_argument("--qp", choices=("hpipm", "riccati"), default="hpipm",
+                   help="the QP solver: HPIPM (the casadi wheel's, default) or riccati: an "
+                   "interior-point solver generated at the OCP's sizes, C99 and libm only")  # fmt: skip
     out_dir_options(g, "mpc_c")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(g, out_dir="--out")
@@ -38,7 +41,8 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def _command(args: argparse.Namespace, prefix: str) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
-    opts = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator}
+    opts = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator,
+            "--qp": args.qp if args.qp != "hpipm" else None}  # fmt: skip
     opts["--prefix"] = prefix if prefix != DEFAULT_PREFIX else None
     return regenerate_command("mpc-c", opts, "DIR")
 
@@ -59,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
           file=sys.stderr)  # fmt: skip
     estimator = args.estimator or (scenario.estimator or "none")
-    o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix), estimator)
+    o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix), estimator,
+                                   args.qp)  # fmt: skip
     written = write_tree(args.out, files, force=args.force)
     sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
     fig = {

@@ -74,7 +74,9 @@ def _hpipm(d: dict) -> tuple[np.ndarray, np.ndarray]:
     nx, nu = [NX] * (N + 1), [NU] * N + [0]
     ng = [NGEN] * N + [0]
     idxbx = [list(range(NX))] + [list(IX)] * N
-    s = HpipmOcpQp(nx, nu, ng, idxbx, [list(range(NU))] * N + [[]], tol=1e-9, iter_max=200, mode="robust")
+    s = HpipmOcpQp(
+        nx, nu, ng, idxbx, [list(range(NU))] * N + [[]], tol=1e-9, iter_max=200, mode="robust"
+    )
     f = s.data
     for k in range(N + 1):
         f["Q"][k][:] = d["Q"][k].ravel(order="F")
@@ -130,7 +132,9 @@ def _ours(lib: ctypes.CDLL, d: dict, max_iter: int = 60, tol: float = 1e-10):  #
         lo += [-v for v in lim]
         hi += lim
         ng.append(len(rows_))
-    flat = lambda xs: np.ascontiguousarray(np.concatenate([np.asarray(x).ravel(order="F") for x in xs]))  # noqa: E731
+    flat = lambda xs: np.ascontiguousarray(
+        np.concatenate([np.asarray(x).ravel(order="F") for x in xs])
+    )  # noqa: E731
     args = [flat(d[k]) for k in ("A", "B", "b", "Q", "S", "R", "q", "r")]
     args += [flat(G), np.array(lo, dtype=float), np.array(hi, dtype=float)]
     u, x = np.zeros(N * NU), np.zeros((N + 1) * NX)
