@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import ctypes
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -132,9 +131,10 @@ def _ours(lib: ctypes.CDLL, d: dict, max_iter: int = 60, tol: float = 1e-10):  #
         lo += [-v for v in lim]
         hi += lim
         ng.append(len(rows_))
-    flat = lambda xs: np.ascontiguousarray(
-        np.concatenate([np.asarray(x).ravel(order="F") for x in xs])
-    )  # noqa: E731
+
+    def flat(xs):
+        return np.ascontiguousarray(np.concatenate([np.asarray(x).ravel(order="F") for x in xs]))
+
     args = [flat(d[k]) for k in ("A", "B", "b", "Q", "S", "R", "q", "r")]
     args += [flat(G), np.array(lo, dtype=float), np.array(hi, dtype=float)]
     u, x = np.zeros(N * NU), np.zeros((N + 1) * NX)
@@ -189,7 +189,7 @@ def test_the_unconstrained_qp_is_the_riccati_solution_in_one_step(ipm) -> None: 
     """With no row active, one Newton step from any plan is the LQ's exact minimizer."""
     d = _random_qp(np.random.default_rng(11))
     d["ulim"] = d["xlim"] = d["glim"] = 1e21  # beyond RBK_IPM_INF: rows without bounds
-    _, u, x, iters = _ours(ipm, d, max_iter=1)
+    _, u, _x, iters = _ours(ipm, d, max_iter=1)
     assert iters == 1 and np.abs(u - _dense_lq(d)).max() < 1e-9
 
 
