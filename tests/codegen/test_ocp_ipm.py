@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ctypes
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,10 +18,10 @@ NGEN = 1  # general rows per stage < N
 
 DRIVER = r"""
 #include "t_ipm.h"
-int solve_flat(const double *A, const double *B, const double *b, const double *Q,
-               const double *S, const double *R, const double *q, const double *r,
-               const double *G, const double *lo, const double *hi, const int *ng,
-               const double *x0, int max_iter, double tol, double *u, double *x, int *iters) {
+int solve_flat(const t_real *A, const t_real *B, const t_real *b, const t_real *Q,
+               const t_real *S, const t_real *R, const t_real *q, const t_real *r,
+               const t_real *G, const t_real *lo, const t_real *hi, const int *ng,
+               const t_real *x0, int max_iter, t_real tol, t_real *u, t_real *x, int *iters) {
     static t_ipm_work w;
     t_ipm_qp qp;
     t_ipm_info info;
@@ -99,11 +100,9 @@ def _hpipm(d: dict) -> tuple[np.ndarray, np.ndarray]:
     return sol.u, sol.x, sol.status
 
 
-@pytest.fixture(scope="module")
-def ipm(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
-    d = tmp_path_factory.mktemp("ipm")
+def _compiled(d: Path, real: str) -> ctypes.CDLL:
     ng_max = NU + len(IX) + NGEN
-    vals = {"P": "t", "PU": "T", "real": "double", "N": N, "NX": NX, "NU": NU, "NG": ng_max}
+    vals = {"P": "t", "PU": "T", "real": real, "N": N, "NX": NX, "NU": NU, "NG": ng_max}
     (d / "t_ipm.h").write_text(render("rbk_sym.codegen", "ocp_ipm.h.in", **vals))
     (d / "t_ipm.c").write_text(render("rbk_sym.codegen", "ocp_ipm.c.in", **vals))
     (d / "driver.c").write_text(DRIVER)
@@ -114,7 +113,23 @@ def ipm(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-de
     return ctypes.CDLL(str(lib))
 
 
-def _ours(lib: ctypes.CDLL, d: dict, max_iter: int = 60, tol: float = 1e-10):  # type: ignore[no-untyped-def]
+@pytest.fixture(scope="module")
+def ipm(tmp_path_factory: pytest.TempPathFactory) -> ctypes.CDLL:
+    return _compiled(tmp_path_factory.mktemp("ipm"), "double")
+
+
+@pytest.fixture(scope="module")
+def ipm_float(tmp_path_factory: pytest.TempPathFactory) -> ctypes.CDLL:
+    return _compiled(tmp_path_factory.mktemp("ipm_float"), "float")
+
+
+def _ours(
+    lib: ctypes.CDLL,
+    d: dict,
+    max_iter: int = 60,
+    tol: float = 1e-10,  # type: ignore[no-untyped-def]
+    dtype: type = np.float64,
+):
     G, lo, hi, ng = [], [], [], []
     for k in range(N + 1):
         rows_ = []
@@ -132,20 +147,24 @@ def _ours(lib: ctypes.CDLL, d: dict, max_iter: int = 60, tol: float = 1e-10):  #
         hi += lim
         ng.append(len(rows_))
 
-    def flat(xs):
-        return np.ascontiguousarray(np.concatenate([np.asarray(x).ravel(order="F") for x in xs]))
+    def flat(xs: list) -> np.ndarray:  # type: ignore[type-arg]
+        return np.ascontiguousarray(
+            np.concatenate([np.asarray(x).ravel(order="F") for x in xs]), dtype=dtype
+        )
 
     args = [flat(d[k]) for k in ("A", "B", "b", "Q", "S", "R", "q", "r")]
-    args += [flat(G), np.array(lo, dtype=float), np.array(hi, dtype=float)]
-    u, x = np.zeros(N * NU), np.zeros((N + 1) * NX)
+    args += [flat(G), np.array(lo, dtype=dtype), np.array(hi, dtype=dtype)]
+    x0 = np.asarray(d["x0"], dtype=dtype)
+    u, x = np.zeros(N * NU, dtype=dtype), np.zeros((N + 1) * NX, dtype=dtype)
     iters = ctypes.c_int(0)
-    P = ctypes.POINTER(ctypes.c_double)
+    c_real = ctypes.c_double if dtype == np.float64 else ctypes.c_float
+    P = ctypes.POINTER(c_real)
     ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
     ngs = np.array(ng, dtype=np.int32)
     status = lib.solve_flat(*[ptr(a) for a in args], ngs.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
-                            ptr(d["x0"]), max_iter, ctypes.c_double(tol), ptr(u), ptr(x),
+                            ptr(x0), max_iter, c_real(tol), ptr(u), ptr(x),
                             ctypes.byref(iters))  # fmt: skip
-    return status, u.reshape(N, NU), x.reshape(N + 1, NX), iters.value
+    return status, u.reshape(N, NU).astype(float), x.reshape(N + 1, NX).astype(float), iters.value
 
 
 def _cost(d: dict, u: np.ndarray, x: np.ndarray) -> float:
@@ -221,3 +240,18 @@ def _dense_lq(d: dict) -> np.ndarray:
             e[r] = -d["b"][0] - d["A"][0] @ d["x0"]
     K = np.block([[H, E.T], [E, np.zeros((N * NX, N * NX))]])
     return np.linalg.solve(K, np.r_[-g, e])[: N * NU].reshape(N, NU)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_in_float_it_is_within_float_precision_of_hpipm(ipm_float, seed: int) -> None:  # type: ignore[no-untyped-def]
+    """Single precision: the same minimizer to float's precision (the QP is O(1) scaled)."""
+    d = _random_qp(np.random.default_rng(seed))
+    u_ref, x_ref, hpipm_status = _hpipm(d)
+    status, u, x, iters = _ours(ipm_float, d, tol=1e-5, dtype=np.float32)
+    if hpipm_status != "SUCCESS" and _violation(d, u_ref, x_ref) > 1e-6:  # no feasible plan
+        assert status != 0 and np.all(np.isfinite(u))
+        return
+    assert status == 0 and iters < 30, (status, iters)
+    assert _violation(d, u, x) < 1e-4
+    assert abs(_cost(d, u, x) - _cost(d, u_ref, x_ref)) < 1e-4 * (1 + abs(_cost(d, u_ref, x_ref)))
+    assert np.abs(u - u_ref).max() < 2e-3
