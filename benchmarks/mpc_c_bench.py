@@ -1,9 +1,11 @@
 """The C controller of ``rbk-sym mpc-c`` on the 6-DOF benchmark, side by side with acados.
 
     python benchmarks/mpc_c_bench.py [--steps 50] [--repeats 7] [--acados-venv DIR] [--all-vessels]
+                                     [--vessel NAME]
 
-Builds the controller (gcc -O2) twice: against the casadi wheel's HPIPM (generic BLASFEO, the
-default) and, with ``--acados-venv`` (a venv with ``comma-deps-acados``, see
+Builds the controller (gcc -O2): against the casadi wheel's HPIPM (generic BLASFEO, the
+default), on its own Riccati interior point (``--qp riccati``) in double and in float (with a
+budget of 3 iterations a step too), and, with ``--acados-venv`` (a venv with ``comma-deps-acados``, see
 ``benchmarks/acados_bench.py``), against the HPIPM and AVX2 BLASFEO that acados itself uses.
 The closed loops (50 steps from rest, plant RK4 with 10 substeps) are interleaved with acados'
 (``acados_bench.py --serve``: SQP_RTI, Gauss-Newton, ERK, partial-condensing HPIPM, SPEED_ABS)
@@ -28,23 +30,29 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from rbk_sym.codegen.mpc_c import scenario_controller  # noqa: E402
+from rbk_sym.codegen.mpc_c import CBuild, scenario_controller  # noqa: E402
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel  # noqa: E402
 from rbk_sym.mpc.closed_loop import run_scenario  # noqa: E402
 from rbk_sym.mpc.scenario import default_scenario  # noqa: E402
 
 
-def build(vessel: str, out: Path, include: list[str], lib: str) -> Path:
-    """The controller of ``vessel``'s scenario and closed_loop in ``out``, built against ``lib``."""
+def build(vessel: str, out: Path, include: list[str], lib: str, how: CBuild | None = None) -> Path:
+    """The controller of ``vessel``'s scenario and closed_loop in ``out``, built against ``lib``
+    (HPIPM), or on its own QP solver (``how.qp == "riccati"``: no library)."""
+    how = how or CBuild()
     v = load_vessel(vessel)
-    _, files = scenario_controller(v, default_scenario(v), "rbk_mpc", "rbk-sym mpc-c --out DIR")
+    _, files = scenario_controller(v, default_scenario(v), "rbk_mpc", "rbk-sym mpc-c --out DIR",
+                                   build=how)  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
         (out / name).write_text(text)
     exe = out / "closed_loop"
+    srcs = ["rbk_mpc.c", "rbk_mpc_model.c", "closed_loop.c"] + (
+        ["rbk_mpc_ipm.c"] if how.qp == "riccati" else []
+    )
+    libs = [f"-L{lib}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{lib}"] if how.qp == "hpipm" else []
     cmd = ["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{out}",
-           *[f"-I{d}" for d in include], *[str(out / f) for f in ("rbk_mpc.c", "rbk_mpc_model.c", "closed_loop.c")],
-           "-o", str(exe), f"-L{lib}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{lib}", "-lm"]  # fmt: skip
+           *[f"-I{d}" for d in include], *[str(out / f) for f in srcs], "-o", str(exe), *libs, "-lm"]  # fmt: skip
     subprocess.run(cmd, check=True)
     return exe
 
@@ -110,15 +118,18 @@ def main() -> int:
         action="store_true",
         help="also every shipped vessel's scenario, C against Python",
     )
+    ap.add_argument("--vessel", default="nmpc_benchmark", help="the vessel whose scenario runs")
     args = ap.parse_args()
     ca_dir = Path(ca.__file__).parent
     builds: dict[str, tuple[Path, str]] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        print("building the C controller (casadi wheel's HPIPM) ...", file=sys.stderr)
+        print("building the C controllers (casadi wheel's HPIPM, riccati) ...", file=sys.stderr)
         builds["C, casadi wheel's HPIPM (generic BLASFEO)"] = (
-            build("nmpc_benchmark", Path(tmp) / "generic", [str(ca_dir / "include")], str(ca_dir)),
+            build(args.vessel, Path(tmp) / "generic", [str(ca_dir / "include")], str(ca_dir)),
             str(ca_dir),
         )
+        for i, (label, how) in enumerate(RICCATI.items()):
+            builds[label] = (build(args.vessel, Path(tmp) / f"riccati{i}", [], "", how), "")
         server = None
         if args.acados_venv:
             site = acados_dir(args.acados_venv)
@@ -133,7 +144,7 @@ def main() -> int:
         runs: dict[str, list[dict]] = {k: [] for k in builds}
         ac_runs: list[dict] = []
         py_runs: list[dict] = []
-        v = load_vessel("nmpc_benchmark")
+        v = load_vessel(args.vessel)
         sc = default_scenario(v)
         for i in range(args.repeats):
             print(f"repeat {i + 1}/{args.repeats} ...", file=sys.stderr)
@@ -155,7 +166,7 @@ def main() -> int:
     )
 
     print(
-        f"6-DOF benchmark, {args.steps} steps, medians of {args.repeats} interleaved runs (microseconds);"
+        f"{args.vessel}, {args.steps} steps, medians of {args.repeats} interleaved runs (microseconds);"
     )
     print("worst = the slowest step after the first / the median, each step's fastest of the runs")
     print(
@@ -184,6 +195,13 @@ def main() -> int:
             print(f"{name} / acados time_tot (median): {med(rs, 'step_us', 'median') / am:.2f}")
     c0 = next(iter(runs.values()))
     print(f"C generic / Python RTI (median): {med(c0, 'step_us', 'median') / pm:.2f}")
+    for label in RICCATI:
+        print(f"{label} / C casadi wheel's HPIPM (median): "
+              f"{med(runs[label], 'step_us', 'median') / med(c0, 'step_us', 'median'):.2f}")  # fmt: skip
+    ric = run_c(builds[next(iter(RICCATI))][0], args.steps, "", "--trajectory")
+    rel_r = float((np.abs(np.array(ric["X"]) - np.array(traj["X"])) /
+                   np.maximum(1.0, np.abs(py.X).max(axis=0))).max())  # fmt: skip
+    print(f"riccati (double) vs HPIPM closed loop in C: max relative state difference {rel_r:.1e}")
     print(f"C vs Python closed loop: max relative state difference {rel:.1e}, statuses equal: "
           f"{traj['statuses'] == list(py.statuses)}")  # fmt: skip
     print(
@@ -194,6 +212,14 @@ def main() -> int:
     if args.all_vessels:
         every_vessel(ca_dir)
     return 0
+
+
+#: The controller on its own QP solver: double, float, float with a budget of 3 iterations
+RICCATI = {
+    "C, riccati (double)": CBuild(qp="riccati"),
+    "C, riccati (float)": CBuild(qp="riccati", real="float"),
+    "C, riccati (float, budget 3)": CBuild(qp="riccati", real="float", max_qp_iterations=3),
+}
 
 
 def every_vessel(ca_dir: Path) -> None:

@@ -14,33 +14,39 @@ The files, for a prefix ``P``:
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import resources
 
-import casadi as ca
 import numpy as np
 
 from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
-from rbk_sym.codegen.printer import c_doubles, float_literal
-from rbk_sym.codegen.routines import sx_routines
-from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.codegen.mpc_c_model import NOTE, c_ints, model_files
+from rbk_sym.codegen.mpc_c_qp import QP_SOLVERS, REALS, ipm_files, qp_parts, riccati_values, up64
+from rbk_sym.codegen.mpc_memory import ControllerRam
+from rbk_sym.codegen.mpc_memory import controller_ram as ram_of
+from rbk_sym.codegen.mpc_target import TARGETS, cmake_values, target_files
+from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
 from rbk_sym.estimation.ekf import ModelEKF
-from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sensors import BIASED, Sensor
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.ocp import Ocp
-from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost, terminal
+from rbk_sym.mpc.rti_qp import terminal
 from rbk_sym.mpc.scenario import Scenario
 from rbk_sym.mpc.solvers import hpipm_options
 
-__all__ = ["ClosedLoopSetup", "check_controller_prefix", "controller_files", "scenario_controller"]
-
-_NOTE = "Dense matrices are column-major (CasADi's and HPIPM's convention): M[i + rows*j]."
+__all__ = [
+    "CBuild",
+    "ClosedLoopSetup",
+    "check_controller_prefix",
+    "check_memory_budget",
+    "controller_files",
+    "controller_ram",
+    "scenario_controller",
+]
 
 
 @dataclass(frozen=True)
@@ -59,67 +65,7 @@ class ClosedLoopSetup:
     input_noise: float = 0.0
 
 
-def _ints(a: Sequence[int] | np.ndarray) -> str:
-    return ", ".join(str(int(v)) for v in a) or "0"
-
-
-def _up64(n: int) -> int:
-    return (n + 63) // 64 * 64
-
-
-def _model_files(o: Ocp, P: str, command: str) -> dict[str, str]:
-    ss = o.model.ss
-    # the catalogue's target mpc_c: f and f_jac (its Jacobians' nonzeros only)
-    r_f, r_j = sx_routines("mpc_c", Model(ss=ss), lambda q: f"{P}_{q.name}")
-    Jx, Ju = r_j.exprs[1], r_j.exprs[2]
-    cost = stage_cost(o)
-    k_f, k_j = r_f.kernel(), r_j.kernel()
-    k_c = sx_kernel(cost, ["z", "v", "r", "u_ref"], list(COST_OUT))
-    PU = P.upper()
-    xs, us = ", ".join(ss.state_names), ", ".join(ss.input_names)
-    doc = f"The model of {P}.c: x = [{xs}], u = [{us}]."
-    sig_x = "const double *x, const double *u, const double *theta"
-    cost_args = ", ".join(f"double *{n}" for n in COST_OUT)
-    h = "\n".join([
-        preamble(doc, command, notes=(_NOTE,)).rstrip("\n"),
-        f"#ifndef {PU}_MODEL_H", f"#define {PU}_MODEL_H", "",
-        f"#define {PU}_NNZ_JX {Jx.nnz()} /* nonzeros of d f/d x */",
-        f"#define {PU}_NNZ_JU {Ju.nnz()} /* nonzeros of d f/d u */",
-        f"/* Row and column of each nonzero of d f/d x and d f/d u, in the order {P}_f_jac writes them. */",
-        f"extern const int {P}_jx_row[{max(1, Jx.nnz())}], {P}_jx_col[{max(1, Jx.nnz())}];",
-        f"extern const int {P}_ju_row[{max(1, Ju.nnz())}], {P}_ju_col[{max(1, Ju.nnz())}];",
-        f"/* x_dot = f(x, u, theta) ({k_f.flops} flops). */",
-        f"void {P}_f({sig_x}, double *f);",
-        f"/* f and the nonzeros of its Jacobians ({k_j.flops} flops). */",
-        f"void {P}_f_jac({sig_x}, double *f, double *jx, double *ju);",
-        f"/* A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v) ({k_c.flops} flops). */",
-        f"void {P}_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, {cost_args});",
-        "", "#endif", "",
-    ])  # fmt: skip
-
-    def body(k: tuple[str, ...]) -> str:
-        return "\n".join("    " + ln for ln in k)
-
-    def pattern(sp: ca.Sparsity) -> tuple[str, str]:
-        return _ints(sp.row()), _ints(sp.get_col())
-
-    (jr, jc), (ur, uc) = pattern(Jx.sparsity()), pattern(Ju.sparsity())
-    c = "\n".join([
-        preamble(doc, command, notes=(_NOTE,)).rstrip("\n"),
-        f'#include "{P}_model.h"', "", "#include <math.h>", "",
-        f"const int {P}_jx_row[{max(1, Jx.nnz())}] = {{{jr}}};",
-        f"const int {P}_jx_col[{max(1, Jx.nnz())}] = {{{jc}}};",
-        f"const int {P}_ju_row[{max(1, Ju.nnz())}] = {{{ur}}};",
-        f"const int {P}_ju_col[{max(1, Ju.nnz())}] = {{{uc}}};", "",
-        f"void {P}_f({sig_x}, double *f) {{", body(k_f.lines), "}", "",
-        f"void {P}_f_jac({sig_x}, double *f, double *jx, double *ju) {{", body(k_j.lines), "}", "",
-        f"void {P}_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, {cost_args}) {{",
-        body(k_c.lines), "}", "",
-    ])  # fmt: skip
-    return {f"{P}_model.h": h, f"{P}_model.c": c}
-
-
-def _controller_values(o: Ocp, P: str) -> dict[str, object]:
+def _controller_values(o: Ocp, P: str, build: CBuild) -> dict[str, object]:
     """The template values of ``P.h`` and ``P.c``."""
     s = o.settings
     if s.solver != "rti" or s.rti_qp != "hpipm":
@@ -133,104 +79,132 @@ def _controller_values(o: Ocp, P: str) -> dict[str, object]:
     opts = hpipm_options(dict(s.solver_options))
     nbz, nbv = [len(i) for i in d.stage_idxbz], [len(i) for i in d.stage_idxbv]
     mem = memory_bytes(d.stage_nz, d.stage_nv, d.stage_ng, nbz, nbv, **opts)
-    hpipm_bytes = sum(_up64(a) + _up64(b) for a, b in mem.values())
-    scratch = 2 * (64 + _up64(mem["dim"][1]) + _up64(mem["arg"][1]))
+    hpipm_bytes = sum(up64(a) + up64(b) for a, b in mem.values())
+    scratch = 2 * (64 + up64(mem["dim"][1]) + up64(mem["arg"][1]))
     ss = o.model.ss
     return {
         "P": P, "PU": P.upper(), "nx": o.dims.nx, "nu": o.dims.n_u, "n_p": o.dims.n_p, "n_p1": max(1, o.dims.n_p),
         "N": o.dims.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": o.dims.ng, "ng1": max(1, o.dims.ng),
         "nw": o.dims.nw, "nix": ix.size, "niv": iv.size, "hpipm_bytes": hpipm_bytes,
-        "hpipm_bytes_margin": _up64(hpipm_bytes * 5 // 4),
+        "hpipm_bytes_margin": up64(hpipm_bytes * 5 // 4),
         "state_names": ", ".join(ss.state_names), "input_names": ", ".join(ss.input_names),
         "param_names": ", ".join(ss.param_names) or "none",
         "heading": -1 if o.model.heading is None else o.model.heading, "rate": int(o.dims.rate),
         "n_rate": o.dims.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
         "lbz": c_doubles(lbw[:nz]), "ubz": c_doubles(ubw[:nz]),
         "lbv": c_doubles(lbw[nz : nz + nv]), "ubv": c_doubles(ubw[nz : nz + nv]),
-        "ix": _ints(ix), "iv": _ints(iv), "u_lo": c_doubles(o.constraints.u_lo), "u_hi": c_doubles(o.constraints.u_hi),
+        "ix": c_ints(ix), "iv": c_ints(iv), "u_lo": c_doubles(o.constraints.u_lo), "u_hi": c_doubles(o.constraints.u_hi),
         "h_lo": c_doubles(o.constraints.h_lo), "h_hi": c_doubles(o.constraints.h_hi),
         "theta0": c_doubles(o.model.theta0), "H_N": c_doubles(terminal(o)[0]),
-        "mode": MODES[opts["mode"]], "iter_max": opts["iter_max"], "tol": float_literal(float(opts["tol"])),
+        "mode": MODES[opts["mode"]], "iter_cold": opts["iter_max"],
+        "iter_max": build.max_qp_iterations or opts["iter_max"],
+        "tol": float_literal(float(opts["tol"])), "tol_value": float(opts["tol"]), "real": build.real,
         "scratch_doubles": scratch // 8 + 8,
     }  # fmt: skip
 
 
+@dataclass(frozen=True)
+class CBuild:
+    """How the controller is emitted: ``rbk-sym mpc-c --qp --real --target --max-qp-iterations``."""
+
+    qp: str = "hpipm"
+    real: str = "double"
+    target: str = "host"
+    #: the interior-point iterations a step may take (None: the solver options' iter_max)
+    max_qp_iterations: int | None = None
+    #: bytes of RAM the controller may take (solver, work, a step's stack): refused beyond
+    memory_budget: int | None = None
+
+    def check(self, estimator: bool) -> None:
+        """``ValueError`` naming the option and the rule a combination breaks."""
+        if self.qp not in QP_SOLVERS:
+            raise ValueError(f"qp: must be one of {', '.join(QP_SOLVERS)} (got {self.qp!r})")
+        if self.real not in REALS:
+            raise ValueError(f"real: must be one of {', '.join(REALS)} (got {self.real!r})")
+        if self.target != "host" and self.target not in TARGETS:
+            raise ValueError(
+                f"target: must be host or one of {', '.join(TARGETS)} (got {self.target!r})"
+            )
+        if self.qp == "hpipm" and (self.real != "double" or self.target != "host"):
+            raise ValueError("--qp hpipm: the casadi wheel's HPIPM is double precision on the host "
+                             "only; use --qp riccati for --real float or a --target")  # fmt: skip
+        if estimator and (self.real != "double" or self.target != "host"):
+            raise ValueError("--estimator ekf: emitted in double for --target host only")
+        m = self.max_qp_iterations
+        if m is not None and not 1 <= m <= 1000:
+            raise ValueError(f"max-qp-iterations: must be from 1 to 1000 (got {m})")
+        if self.memory_budget is not None and self.memory_budget < 1:
+            raise ValueError(
+                f"memory-budget: must be a number of bytes >= 1 (got {self.memory_budget})"
+            )
+
+    @property
+    def pointer(self) -> int:
+        """The target's pointer size (bytes): 4 on a Cortex-M, 8 on a 64-bit host."""
+        return 8 if self.target == "host" else 4
+
+
+def controller_ram(ocp: Ocp, prefix: str, build: CBuild = CBuild()) -> ControllerRam:
+    """The RAM the controller of ``ocp`` takes on ``build``'s target (:mod:`.mpc_memory`)."""
+    v = _controller_values(ocp, prefix, build)
+    if build.qp == "riccati":
+        v = riccati_values(v, build.real)
+    return ram_of(v, build.real, build.pointer)
+
+
+def check_memory_budget(ram: ControllerRam, build: CBuild) -> None:
+    """``ValueError`` naming what does not fit when ``ram`` exceeds ``build``'s budget."""
+    budget = build.memory_budget
+    if budget is not None and ram.total > budget:
+        hints = [h for h, ok in (("--qp riccati", build.qp == "hpipm"),
+                                 ("--real float", build.real == "double")) if ok]  # fmt: skip
+        raise ValueError(
+            f"memory-budget: the controller needs {ram.total} bytes of RAM (solver {ram.solver}, "
+            f"work {ram.work}, a step's stack at most {ram.stack}), more than {budget}; "
+            f"try {', '.join([*hints, 'a shorter horizon'])}"
+        )
+
+
 def controller_files(
     ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None,
-    estimator: dict[str, str] | None = None, qp: str = "hpipm",
+    estimator: dict[str, str] | None = None, build: CBuild = CBuild(),
 ) -> dict[str, str]:  # fmt: skip
     """The files of the C controller of ``ocp`` (an RTI problem), by name.
 
     Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here. ``estimator``:
     the EKF's files (:func:`rbk_sym.codegen.est_c.estimator_files`), built into the library.
+    ``build``: the QP solver, the arithmetic and the target (:class:`CBuild`).
     """
-    if qp not in QP_SOLVERS:
-        raise ValueError(f"qp: must be one of {', '.join(QP_SOLVERS)} (got {qp!r})")
-    P = prefix
-    v = _controller_values(ocp, P)
+    build.check(bool(estimator))
+    P, qp, real = prefix, build.qp, build.real
+    v = _controller_values(ocp, P, build)
     if qp == "riccati":
-        v = _riccati_values(v)
+        v = riccati_values(v, real)
+    check_memory_budget(ram_of(v, real, build.pointer), build)
+    parts = qp_parts(v, qp)
     name = "HPIPM" if qp == "hpipm" else "its Riccati interior-point solver"
-    what = f"RTI controller {P}: one Gauss-Newton QP per step ({name}), static memory."
-    pre = preamble(what, command, notes=(_NOTE,)).rstrip("\n")
+    what = f"RTI controller {P}: one Gauss-Newton QP per step ({name}), static memory, {real}."
+    pre = preamble(what, command, notes=(NOTE,)).rstrip("\n")
     files = {
-        f"{P}.h": render("rbk_sym.codegen", "mpc.h.in", preamble=pre, **v),
-        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **_qp_parts(v, qp)),
-        **_model_files(ocp, P, command),
+        f"{P}.h": render("rbk_sym.codegen", "mpc.h.in", preamble=pre, **v, **parts),
+        f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **parts),
+        **model_files(ocp, P, command, real),
     }
     if qp == "riccati":
-        files.update(_ipm_files(v, command))
+        files.update(ipm_files(v, command, real))
+    if real == "float":  # literals too, or C computes x * 0.5 in double
+        files = {n: single_precision(text) for n, text in files.items()}
     files.update(estimator or {})
     sources = (f" {P}_ipm.c" if qp == "riccati" else "") + (f" {P}_est.c" if estimator else "")
     files["CMakeLists.txt"] = render(
         "rbk_sym.codegen", f"mpc_cmake{'_riccati' if qp == 'riccati' else ''}.txt.in", P=P,
-        est_sources=sources,
+        est_sources=sources, **cmake_values(build.target, P),
         preamble=preamble(f"Builds the controller {P} (a library) and closed_loop.", command, style="hash").rstrip("\n"),
     )  # fmt: skip
+    files.update(target_files(build.target, command))
     if setup is not None:
         files["closed_loop.c"] = _closed_loop(ocp, P, command, setup)
     return files
-
-
-#: The QP solvers of the C controller: HPIPM (the casadi wheel's), or ``riccati``: the
-#: interior-point solver generated here at the OCP's sizes (``P_ipm.h``, ``P_ipm.c``)
-QP_SOLVERS = ("hpipm", "riccati")
-
-
-def _qp_parts(v: dict[str, object], qp: str) -> dict[str, str]:
-    """The QP solver's parts of the controller's C: its includes, its solve, its memory."""
-    if qp == "hpipm":
-        inc = "\n".join(f'#include "hpipm_d_ocp_qp{x}.h"' for x in ("", "_dim", "_ipm", "_sol"))
-    else:
-        inc = f'#include "{v["P"]}_ipm.h"\n#define NGR {v["ngr"]}  /* the most rows of a stage */'
-    return {
-        "qp_includes": inc,
-        "qp_solve": render("rbk_sym.codegen", f"mpc_qp_{qp}_solve.c.in", **v).rstrip("\n"),
-        "qp_memory": render("rbk_sym.codegen", f"mpc_qp_{qp}_memory.c.in", **v).rstrip("\n"),
-    }
-
-
-def _riccati_values(v: dict[str, object]) -> dict[str, object]:
-    """``v`` for the Riccati solver: its rows and the bytes of its memory past the stage data."""
-    N, nz, nv = int(v["N"]), int(v["nz"]), int(v["nv"])  # type: ignore[call-overload]
-    ngr = int(v["niv"]) + int(v["nix"]) + max(int(v["ng"]), int(v["n_rate"]))  # type: ignore[call-overload]
-    ngr = max(ngr, 1)
-    rows = 8 * ((N + 1) * ngr * (nv + nz) + 2 * (N + 1) * ngr + N * nv + (N + 1) * nz) + 4 * (N + 1)
-    n = nz + nv
-    work = 8 * (N * nv + (N + 1) * nz + 9 * (N + 1) * ngr + (N + 1) * n * n + (N + 1) * n
-                + (N + 1) * nz * nz + 2 * N * nv * nz + N * nv * nv + (N + 1) * nz + N * nv
-                + N * nv + (N + 1) * nz)  # fmt: skip
-    return {**v, "ngr": ngr, "hpipm_bytes_margin": _up64(rows + 8) + _up64(work) + 128}
-
-
-def _ipm_files(v: dict[str, object], command: str) -> dict[str, str]:
-    """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in double."""
-    P = str(v["P"])
-    vals = {"P": P, "PU": P.upper(), "real": "double", "N": v["N"], "NX": v["nz"],
-            "NU": v["nv"], "NG": v["ngr"]}  # fmt: skip
-    pre = preamble(f"The OCP-QP solver of the controller {P}.", command).rstrip("\n")
-    return {f"{P}_ipm.h": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.h.in", **vals),
-            f"{P}_ipm.c": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.c.in", **vals)}  # fmt: skip
 
 
 def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
@@ -244,14 +218,14 @@ def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
         f"#define NS {len(ss)}", f"#define MMAX {max(s.size for s in ss)}",
         f"#define SEED {int(setup.seed)}ULL", f"#define INPUT_NOISE {float_literal(setup.input_noise)}",
         f"#define IX {ix}", f"#define IY {iy}", f"#define N_VEL {len(vel)}",
-        f"static const int VEL[{max(1, len(vel))}] = {{{_ints(vel)}}};",
+        f"static const int VEL[{max(1, len(vel))}] = {{{c_ints(vel)}}};",
         f"static const double RATE[NS] = {{{c_doubles([s.rate for s in ss])}}};",
         f"static const double NOISE_STD[NS] = {{{c_doubles([s.noise_std for s in ss])}}};",
         f"static const double BIAS_STD[NS] = {{{c_doubles([s.bias_std for s in ss])}}};",
         f"static const double BIAS_WALK[NS] = {{{c_doubles([s.bias_walk for s in ss])}}};",
-        f"static const int BIASED[NS] = {{{_ints([s.kind in BIASED for s in ss])}}};",
-        f"static const int COMPASS_KIND[NS] = {{{_ints([s.kind == 'compass' for s in ss])}}};",
-        f"static const int DROP_AT[NS + 1] = {{{_ints(at)}}}; /* sensor k's: DROPS[DROP_AT[k]..] */",
+        f"static const int BIASED[NS] = {{{c_ints([s.kind in BIASED for s in ss])}}};",
+        f"static const int COMPASS_KIND[NS] = {{{c_ints([s.kind == 'compass' for s in ss])}}};",
+        f"static const int DROP_AT[NS + 1] = {{{c_ints(at)}}}; /* sensor k's: DROPS[DROP_AT[k]..] */",
         f"static const double DROPS[{max(2, 2 * len(drops))}] = "
         f"{{{c_doubles([v for w in drops for v in w] or [0.0, 0.0])}}}; /* [start, end) s */",
         "static const char *const SENSOR_NAMES[NS] = {"
@@ -265,7 +239,7 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
     )
     return render(
         "rbk_sym.codegen", "mpc_closed_loop.c.in", P=P, PU=P.upper(),
-        preamble=preamble(what, command, notes=(_NOTE,)).rstrip("\n"),
+        preamble=preamble(what, command, notes=(NOTE,)).rstrip("\n"),
         steps=setup.steps, substeps=setup.plant_substeps, n_ref=setup.references.shape[0],
         x0=c_doubles(setup.x0), theta=c_doubles(setup.theta if o.dims.n_p else [0.0]),
         references=c_doubles(setup.references.T), Q=c_doubles(o.cost.Q), R=c_doubles(o.cost.R),
@@ -313,7 +287,7 @@ def scenario_controller(
     prefix: str,
     command: str,
     estimator: str = "none",
-    qp: str = "hpipm",
+    build: CBuild = CBuild(),
 ) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
 
@@ -358,4 +332,4 @@ def scenario_controller(
         np.asarray(scenario.params(None), dtype=float), sensors if est_files else (),
         scenario.seed, scenario.input_noise if est_files else 0.0,
     )  # fmt: skip
-    return o, controller_files(o, prefix, command, setup, est_files, qp)
+    return o, controller_files(o, prefix, command, setup, est_files, build)

@@ -23,6 +23,7 @@ __all__ = [
     "count_flops",
     "float_literal",
     "make_kernel",
+    "single_precision",
 ]
 
 
@@ -174,3 +175,56 @@ def c_doubles(a: Sequence[float] | np.ndarray) -> str:
         float_literal(v) if math.isfinite(v) else ("HUGE_VAL" if v > 0 else "-HUGE_VAL")
         for v in vals
     )
+
+
+#: libm's double functions that have a float twin (``sinf``)
+_LIBM = (
+    "sqrt",
+    "sin",
+    "cos",
+    "tan",
+    "exp",
+    "log",
+    "fabs",
+    "tanh",
+    "atan",
+    "asin",
+    "acos",
+    "floor",
+    "ceil",
+    "pow",
+    "atan2",
+    "fmin",
+    "fmax",
+    "copysign",
+    "hypot",
+    "fmod",
+)
+#: A C token: a string or character literal, a comment, a number (groups 1, 2), a libm call (3)
+_TOKEN = re.compile(
+    r'"(?:[^"\\\n]|\\.)*"|\'(?:[^\'\\\n]|\\.)*\'|/\*.*?\*/|//[^\n]*'
+    r"|(?<![\w.])((?:\d+\.\d*|\.\d+)(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+)([fFlL]?)(?![\w.])"
+    r"|\b(" + "|".join(_LIBM) + r")(?=\s*\()",
+    re.S,
+)
+_FLT_MAX = 3.4028234663852886e38
+
+
+def single_precision(c_text: str) -> str:
+    """``c_text`` in float: its double literals and libm calls made float ones.
+
+    ``0.5`` -> ``0.5f``, ``sin`` -> ``sinf``: so that float arithmetic stays in float on a single-precision FPU (C promotes ``x * 0.5``
+    and ``sin(x)`` to double). Strings, character literals and comments are left as they
+    are; a literal beyond float's range raises ``ValueError`` naming it.
+    """
+
+    def one(m: re.Match[str]) -> str:
+        if m.group(3):
+            return m.group(3) + "f"
+        if m.group(1) is None or m.group(2):
+            return m.group(0)
+        if abs(float(m.group(1))) > _FLT_MAX:
+            raise ValueError(f"{m.group(1)}: beyond the range of float (--real float)")
+        return m.group(1) + "f"
+
+    return _TOKEN.sub(one, c_text)

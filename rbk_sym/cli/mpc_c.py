@@ -34,6 +34,21 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--qp", choices=("hpipm", "riccati"), default="hpipm",
                    help="the QP solver: HPIPM (the casadi wheel's, default) or riccati: an "
                    "interior-point solver generated at the OCP's sizes, C99 and libm only")  # fmt: skip
+    g.add_argument(
+        "--real",
+        choices=("double", "float"),
+        default="double",
+        help="the arithmetic of every kernel (float: with --qp riccati)",
+    )
+    g.add_argument("--target", choices=("host", "cortex-m4", "cortex-m7"), default="host",
+                   help="cortex-m4|cortex-m7: closed_loop for QEMU's mps2-an386|mps2-an500 "
+                   "(toolchain file, linker script, startup; cmake --build B --target run)")  # fmt: skip
+    g.add_argument("--max-qp-iterations", type=int, metavar="K",
+                   help="the interior-point iterations a step may take; past them the step "
+                   "applies the last plan's next input, clipped (status QP_MAX_ITER)")  # fmt: skip
+    g.add_argument("--memory-budget", type=int, metavar="BYTES",
+                   help="refuse (exit 2) a controller whose RAM (its state, work memory and a "
+                   "step's stack, on the --target) would exceed BYTES")  # fmt: skip
     out_dir_options(g, "mpc_c")
     g.add_argument("--json", action="store_true", help="print one JSON object")
     flag_names(g, out_dir="--out")
@@ -42,14 +57,22 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 def _command(args: argparse.Namespace, prefix: str) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
     opts = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator,
-            "--qp": args.qp if args.qp != "hpipm" else None}  # fmt: skip
+            "--qp": args.qp if args.qp != "hpipm" else None,
+            "--real": args.real if args.real != "double" else None,
+            "--target": args.target if args.target != "host" else None,
+            "--max-qp-iterations": None if args.max_qp_iterations is None else str(args.max_qp_iterations)}  # fmt: skip
     opts["--prefix"] = prefix if prefix != DEFAULT_PREFIX else None
     return regenerate_command("mpc-c", opts, "DIR")
 
 
 def run(args: argparse.Namespace) -> int:
     """Build the controller, write the tree, print what was written."""
-    from rbk_sym.codegen.mpc_c import check_controller_prefix, scenario_controller
+    from rbk_sym.codegen.mpc_c import (
+        CBuild,
+        check_controller_prefix,
+        controller_ram,
+        scenario_controller,
+    )
     from rbk_sym.codegen.project import validate_prefix
     from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
@@ -60,16 +83,21 @@ def run(args: argparse.Namespace) -> int:
     )
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
+    estimator = args.estimator or (scenario.estimator or "none")
+    build = CBuild(args.qp, args.real, args.target, args.max_qp_iterations, args.memory_budget)
+    build.check(estimator == "ekf")
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
           file=sys.stderr)  # fmt: skip
-    estimator = args.estimator or (scenario.estimator or "none")
     o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix), estimator,
-                                   args.qp)  # fmt: skip
+                                   build)  # fmt: skip
     written = write_tree(args.out, files, force=args.force)
     sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
+    ram = controller_ram(o, prefix, build)
     fig = {
         "out": str(args.out), "prefix": prefix, "vessel": vessel.name, "scenario": scenario.name,
-        "nx": o.dims.nx, "nu": o.dims.n_u, "N": o.dims.N, "files": sizes, "c_bytes": sum(sizes.values()),
+        "nx": o.dims.nx, "nu": o.dims.n_u, "N": o.dims.N, "qp": build.qp, "real": build.real,
+        "target": build.target, "files": sizes, "c_bytes": sum(sizes.values()),
+        "ram_bytes": {"solver": ram.solver, "work": ram.work, "stack_bound": ram.stack, "total": ram.total},
     }  # fmt: skip
     if args.json:
         print(json_dumps(fig))
@@ -79,6 +107,12 @@ def run(args: argparse.Namespace) -> int:
           f"{fig['c_bytes']} bytes")  # fmt: skip
     for name, n in sizes.items():
         print(f"  {name:28} {n:7d} bytes")
-    print(f"build: cmake -S {args.out} -B {args.out}/build && cmake --build {args.out}/build "
-          f"&& {args.out}/build/closed_loop")  # fmt: skip
+    print(f"RAM of the controller on {build.target}: {ram.total} bytes (solver {ram.solver}, "
+          f"work {ram.work}, a step's stack at most {ram.stack})")  # fmt: skip
+    if build.target == "host":
+        print(f"build: cmake -S {args.out} -B {args.out}/build && cmake --build {args.out}/build "
+              f"&& {args.out}/build/closed_loop")  # fmt: skip
+    else:
+        print(f"build and run in QEMU: cmake -S {args.out} -B {args.out}/build && "
+              f"cmake --build {args.out}/build --target run")  # fmt: skip
     return 0

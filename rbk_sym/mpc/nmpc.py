@@ -151,10 +151,15 @@ class NMPC:
             return self._fallback(w, info), info
         self._w = self._shift(w_new)
         self.last_plan = w_new
+        # A QP whose iterations ran out commands the plan the step started from (the last plan,
+        # shifted: it met the rate bounds); its unfinished iterate is the next warm start. As
+        # the C controller (rbk-sym mpc-c --max-qp-iterations) does.
+        budget = info.status == "MAX_ITER" and not cold and o.settings.solver == "rti"
         # Interior-point solvers stop within their tolerance of a bound: never command past it.
         u0 = np.clip(
-            w_new[o.dims.nz : o.dims.nz + o.dims.n_u], o.constraints.u_lo, o.constraints.u_hi
-        )
+            (w if budget else w_new)[o.dims.nz : o.dims.nz + o.dims.n_u],
+            o.constraints.u_lo, o.constraints.u_hi,
+        )  # fmt: skip
         return u0, info
 
     def _fallback(self, w: np.ndarray, info: SolveInfo) -> np.ndarray:

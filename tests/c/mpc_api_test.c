@@ -1,5 +1,5 @@
-/* The C API of a controller generated with the prefix rbk_mpc (rbk-sym mpc-c): every error
- * code, a non-finite input, a non-finite plan, recovery. Prints "ok" and exits 0, or names
+/* The C API of a controller generated with the prefix rbk_mpc (rbk-sym mpc-c, any --qp and
+ * --real): every error code, NaN and 1e300 inputs, recovery. Prints "ok" and exits 0, or names
  * the first check that failed and exits 1. */
 #include "rbk_mpc.h"
 
@@ -22,7 +22,9 @@ static int failures = 0;
 
 static union { double align; unsigned char bytes[RBK_MPC_WORK_SIZE]; } work;
 
-static int finite_within(const double *u, const double *lo, const double *hi) {
+typedef rbk_mpc_real real; /* float or double: rbk-sym mpc-c --real */
+
+static int finite_within(const real *u, const real *lo, const real *hi) {
     int i;
     for (i = 0; i < NU; i++)
         if (!isfinite(u[i]) || u[i] < lo[i] || u[i] > hi[i]) return 0;
@@ -32,8 +34,9 @@ static int finite_within(const double *u, const double *lo, const double *hi) {
 int main(void) {
     rbk_mpc_solver s, fresh;
     rbk_mpc_info info;
-    double x0[NX] = {0}, r[NX] = {0}, u[NU], u_lo[NU], u_hi[NU], X[NX * (N + 1)], U[NU * N];
-    double refs[NX * (N + 1)];
+    real x0[NX] = {0}, r[NX] = {0}, u[NU], u_lo[NU], u_hi[NU], X[NX * (N + 1)], U[NU * N];
+    real refs[NX * (N + 1)];
+    volatile double huge = 1e300; /* in float: infinite */
     int i, rc;
     for (i = 0; i < NU; i++) {
         u_lo[i] = -1e30;
@@ -80,7 +83,7 @@ int main(void) {
     EXPECT(rbk_mpc_get_u0(&s, u, NU) == RBK_MPC_OK && finite_within(u, u_lo, u_hi));
     EXPECT(rbk_mpc_get_info(&s, &info) == RBK_MPC_OK && info.n_qp >= 1 && info.qp_iter >= 1);
     EXPECT(info.total_us >= info.lin_us + info.prep_us + info.qp_us - 1.0);
-    EXPECT(rbk_mpc_get_plan(&s, X, NX * (N + 1), U, NU * N) == RBK_MPC_OK && fabs(X[0]) < 1e-9);
+    EXPECT(rbk_mpc_get_plan(&s, X, NX * (N + 1), U, NU * N) == RBK_MPC_OK && fabs((double)X[0]) < 1e-6);
     rc = rbk_mpc_step(&s); /* warm: one QP */
     EXPECT(rbk_mpc_get_info(&s, &info) == RBK_MPC_OK && info.n_qp == 1 && rc == info.status);
     /* a non-finite state: a status and a finite command, then a cold restart */
@@ -93,13 +96,25 @@ int main(void) {
     rc = rbk_mpc_step(&s);
     EXPECT(rc == RBK_MPC_OK || rc == RBK_MPC_QP_MAX_ITER);
     EXPECT(rbk_mpc_get_info(&s, &info) == RBK_MPC_OK && info.n_qp > 1); /* cold again */
-    /* a reference no QP can follow: never a NaN command */
-    for (i = 0; i < NX * (N + 1); i++) refs[i] = 1e300;
+    /* a reference of 1e300: an error status and a finite command */
+    for (i = 0; i < NX * (N + 1); i++) refs[i] = (real)huge;
+    rbk_mpc_set_reference_all(&s, refs, NX * (N + 1));
+    EXPECT(rbk_mpc_step(&s) == RBK_MPC_NONFINITE_INPUT); /* beyond 1e15 */
+    EXPECT(rbk_mpc_get_u0(&s, u, NU) == RBK_MPC_OK && finite_within(u, u_lo, u_hi));
+    /* a reference of 1e14 no QP can follow: whatever the status, never a NaN command */
+    for (i = 0; i < NX * (N + 1); i++) refs[i] = (real)1e14;
     rbk_mpc_set_reference_all(&s, refs, NX * (N + 1));
     rc = rbk_mpc_step(&s);
-    EXPECT(rc == RBK_MPC_NONFINITE_PLAN || rc == RBK_MPC_QP_FAILED || rc == RBK_MPC_QP_MAX_ITER);
+    EXPECT(rc >= RBK_MPC_OK && rc <= RBK_MPC_NONFINITE_PLAN);
     EXPECT(rbk_mpc_get_u0(&s, u, NU) == RBK_MPC_OK && finite_within(u, u_lo, u_hi));
     rbk_mpc_set_reference_all(&s, r, NX);
+    /* a state of 1e300: the same */
+    x0[0] = (real)huge;
+    rbk_mpc_set_x0(&s, x0, NX);
+    EXPECT(rbk_mpc_step(&s) == RBK_MPC_NONFINITE_INPUT);
+    EXPECT(rbk_mpc_get_u0(&s, u, NU) == RBK_MPC_OK && finite_within(u, u_lo, u_hi));
+    x0[0] = 0.0;
+    rbk_mpc_set_x0(&s, x0, NX);
     EXPECT(rbk_mpc_reset(&s) == RBK_MPC_OK);
     rc = rbk_mpc_step(&s);
     EXPECT(rc == RBK_MPC_OK || rc == RBK_MPC_QP_MAX_ITER);

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rbk_sym.codegen.mpc_c import scenario_controller
+from rbk_sym.codegen.mpc_c import CBuild, scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario
@@ -25,7 +25,7 @@ pytestmark = pytest.mark.needs_cc
 def _build(vessel: str, out: Path, *flags: str) -> Path:
     v = load_vessel(vessel)
     _, files = scenario_controller(v, default_scenario(v), "rbk_mpc", "rbk-sym mpc-c --out DIR",
-                                   qp="riccati")  # fmt: skip
+                                   build=CBuild(qp="riccati"))  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
     for name, text in files.items():
         (out / name).write_text(text)

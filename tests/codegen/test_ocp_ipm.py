@@ -44,7 +44,7 @@ int solve_flat(const t_real *A, const t_real *B, const t_real *b, const t_real *
         ob += ng[k];
     }
     qp.x0 = x0;
-    k = t_ipm_solve(&qp, ng, max_iter, tol, u, x, &w, &info);
+    k = t_ipm_solve(&qp, ng, max_iter, tol, 0, u, x, &w, &info);
     *iters = info.iterations;
     return k;
 }
@@ -244,10 +244,10 @@ def _dense_lq(d: dict) -> np.ndarray:
 
 @pytest.mark.parametrize("seed", range(12))
 def test_in_float_it_is_within_float_precision_of_hpipm(ipm_float, seed: int) -> None:  # type: ignore[no-untyped-def]
-    """Single precision: the same minimizer to float's precision (the QP is O(1) scaled)."""
+    """Single precision: as feasible, the cost as low to 1e-4, and infeasibility reported."""
     d = _random_qp(np.random.default_rng(seed))
     u_ref, x_ref, hpipm_status = _hpipm(d)
-    status, u, x, iters = _ours(ipm_float, d, tol=1e-5, dtype=np.float32)
+    status, u, x, iters = _ours(ipm_float, d, tol=1e-8, dtype=np.float32)  # as mpc-c passes
     if hpipm_status != "SUCCESS" and _violation(d, u_ref, x_ref) > 1e-6:  # no feasible plan
         assert status != 0 and np.all(np.isfinite(u))
         return

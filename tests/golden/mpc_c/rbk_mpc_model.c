@@ -13,7 +13,7 @@ const int rbk_mpc_jx_col[65] = {3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 5, 5, 6, 6, 6, 
 const int rbk_mpc_ju_row[18] = {6, 8, 10, 7, 9, 11, 6, 8, 10, 7, 9, 11, 6, 8, 10, 7, 9, 11};
 const int rbk_mpc_ju_col[18] = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5};
 
-void rbk_mpc_f(const double *x, const double *u, const double *theta, double *f) {
+void rbk_mpc_f(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f) {
     (void)theta;
     const double a0 = x[5];
     const double a1 = cos(a0);
@@ -247,7 +247,7 @@ void rbk_mpc_f(const double *x, const double *u, const double *theta, double *f)
     f[11] = a257;
 }
 
-void rbk_mpc_f_jac(const double *x, const double *u, const double *theta, double *f, double *jx, double *ju) {
+void rbk_mpc_f_jac(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f, rbk_mpc_real *jx, rbk_mpc_real *ju) {
     (void)theta;
     const double a0 = x[5];
     const double a1 = cos(a0);
@@ -972,7 +972,7 @@ void rbk_mpc_f_jac(const double *x, const double *u, const double *theta, double
     ju[17] = 0.00014445329691175355;
 }
 
-void rbk_mpc_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, double *Hzz, double *Hvz, double *Hvv, double *gz, double *gv, double *h, double *C, double *D) {
+void rbk_mpc_qp_cost(const rbk_mpc_real *z, const rbk_mpc_real *v, const rbk_mpc_real *r, const rbk_mpc_real *u_ref, rbk_mpc_real *Hzz, rbk_mpc_real *Hvz, rbk_mpc_real *Hvv, rbk_mpc_real *gz, rbk_mpc_real *gv, rbk_mpc_real *h, rbk_mpc_real *C, rbk_mpc_real *D) {
     (void)h;
     (void)C;
     (void)D;

@@ -7,16 +7,21 @@
 #ifndef RBK_MPC_MODEL_H
 #define RBK_MPC_MODEL_H
 
+#ifndef RBK_MPC_REAL_DEFINED
+#define RBK_MPC_REAL_DEFINED
+typedef double rbk_mpc_real; /* rbk-sym mpc-c --real */
+#endif
+
 #define RBK_MPC_NNZ_JX 65 /* nonzeros of d f/d x */
 #define RBK_MPC_NNZ_JU 18 /* nonzeros of d f/d u */
 /* Row and column of each nonzero of d f/d x and d f/d u, in the order rbk_mpc_f_jac writes them. */
 extern const int rbk_mpc_jx_row[65], rbk_mpc_jx_col[65];
 extern const int rbk_mpc_ju_row[18], rbk_mpc_ju_col[18];
 /* x_dot = f(x, u, theta) (193 flops). */
-void rbk_mpc_f(const double *x, const double *u, const double *theta, double *f);
+void rbk_mpc_f(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f);
 /* f and the nonzeros of its Jacobians (592 flops). */
-void rbk_mpc_f_jac(const double *x, const double *u, const double *theta, double *f, double *jx, double *ju);
+void rbk_mpc_f_jac(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f, rbk_mpc_real *jx, rbk_mpc_real *ju);
 /* A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v) (36 flops). */
-void rbk_mpc_qp_cost(const double *z, const double *v, const double *r, const double *u_ref, double *Hzz, double *Hvz, double *Hvv, double *gz, double *gv, double *h, double *C, double *D);
+void rbk_mpc_qp_cost(const rbk_mpc_real *z, const rbk_mpc_real *v, const rbk_mpc_real *r, const rbk_mpc_real *u_ref, rbk_mpc_real *Hzz, rbk_mpc_real *Hvz, rbk_mpc_real *Hvv, rbk_mpc_real *gz, rbk_mpc_real *gv, rbk_mpc_real *h, rbk_mpc_real *C, rbk_mpc_real *D);
 
 #endif
