@@ -157,6 +157,7 @@ def main() -> int:
             server.communicate("stop\n")
         first = next(iter(builds.values()))
         traj = run_c(first[0], args.steps, first[1], "--trajectory")
+        ric = run_c(builds[next(iter(RICCATI))][0], args.steps, "", "--trajectory")
         sizes = {
             f.name: f.stat().st_size for f in first[0].parent.iterdir() if f.suffix in (".c", ".h")
         }
@@ -198,7 +199,6 @@ def main() -> int:
     for label in RICCATI:
         print(f"{label} / C casadi wheel's HPIPM (median): "
               f"{med(runs[label], 'step_us', 'median') / med(c0, 'step_us', 'median'):.2f}")  # fmt: skip
-    ric = run_c(builds[next(iter(RICCATI))][0], args.steps, "", "--trajectory")
     rel_r = float((np.abs(np.array(ric["X"]) - np.array(traj["X"])) /
                    np.maximum(1.0, np.abs(py.X).max(axis=0))).max())  # fmt: skip
     print(f"riccati (double) vs HPIPM closed loop in C: max relative state difference {rel_r:.1e}")

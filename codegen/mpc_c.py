@@ -22,10 +22,11 @@ import numpy as np
 from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
 from rbk_sym.codegen.mpc_c_model import NOTE, c_ints, model_files
-from rbk_sym.codegen.mpc_c_qp import QP_SOLVERS, REALS, ipm_files, qp_parts, riccati_values, up64
+from rbk_sym.codegen.mpc_c_qp import ipm_files, qp_parts, riccati_values, up64
+from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
 from rbk_sym.codegen.mpc_memory import ControllerRam
 from rbk_sym.codegen.mpc_memory import controller_ram as ram_of
-from rbk_sym.codegen.mpc_target import TARGETS, cmake_values, target_files
+from rbk_sym.codegen.mpc_target import cmake_values, target_files
 from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
 from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.io.preamble import preamble

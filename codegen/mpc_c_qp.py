@@ -7,16 +7,13 @@
 
 from __future__ import annotations
 
+from rbk_sym.codegen.mpc_choices import REALS
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 
-__all__ = ["QP_SOLVERS", "REALS", "ipm_files", "qp_parts", "riccati_values", "up64"]
+__all__ = ["RICCATI_TOL", "ipm_files", "qp_parts", "riccati_values", "up64"]
 
-#: The QP solvers of the C controller
-QP_SOLVERS = ("hpipm", "riccati")
-#: The controller's arithmetic, and the bytes of one number
-REALS = {"double": 8, "float": 4}
 #: The riccati solver's least tolerance (on mu and the rows' relative residuals): at 1e-6 its
 #: closed loops equal HPIPM's (at 1e-10) to 1e-7 of each state's scale on the Otter and the
 #: 6-DOF benchmark (tests/codegen/test_mpc_c_riccati.py); a float build stops at 1e-6 anyway.

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rbk_sym.codegen.mpc_c_qp import REALS, up64
+from rbk_sym.codegen.mpc_c_qp import up64
+from rbk_sym.codegen.mpc_choices import REALS
 
 __all__ = ["ControllerRam", "controller_ram"]
 

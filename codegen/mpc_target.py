@@ -11,36 +11,19 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from rbk_sym.codegen.mpc_choices import TARGETS
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 
-__all__ = ["TARGETS", "Target", "build_and_run", "cmake_values", "qemu_command", "target_files"]
+__all__ = ["build_and_run", "cmake_values", "qemu_command", "target_files"]
 
 #: QEMU's -icount shift: one instruction is 64 ns of virtual time, 1.6 ticks of SysTick at 25 MHz
 ICOUNT_SHIFT = 6
 #: closed_loop's stack and newlib's heap on the board (bytes; the report gives what is used)
 STACK_SIZE, HEAP_SIZE = 32768, 8192
-
-
-@dataclass(frozen=True)
-class Target:
-    """A Cortex-M board of QEMU's: the CPU and FPU for gcc, the board's machine name."""
-
-    cpu: str
-    fpu: str
-    board: str
-    sysclk_hz: int = 25_000_000
-
-
-#: ``--target``'s boards (``host``: the machine that builds, no files added)
-TARGETS = {
-    "cortex-m4": Target("cortex-m4", "fpv4-sp-d16", "mps2-an386"),
-    "cortex-m7": Target("cortex-m7", "fpv5-sp-d16", "mps2-an500"),
-}
 
 
 def qemu_command(target: str, kernel: str = "closed_loop.elf") -> list[str]:

@@ -44,7 +44,7 @@ def test_the_readme_writes_only_under_an_ignored_scratch_directory() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.needs_cc(tools=("cmake",))
+@pytest.mark.needs_cc(tools=("cmake", "arm-none-eabi-gcc", "qemu-system-arm"))
 @pytest.mark.needs_octave
 def test_every_readme_command_runs_as_written(tmp_path: Path) -> None:
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}

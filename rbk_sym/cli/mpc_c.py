@@ -2,8 +2,10 @@
 
 Write the RTI controller of a scenario (the defaults of `rbk-sym nmpc`: the 6-DOF benchmark) as
 C99: RK4 with forward sensitivities of the emitted model, the Gauss-Newton QP stage by stage and
-HPIPM's OCP-QP solver, static or caller-provided memory, a C API, a CMakeLists.txt and an
-example closed_loop that runs the scenario with the plant in C.
+HPIPM's OCP-QP solver (or, --qp riccati, an interior point generated at the OCP's sizes), static
+or caller-provided memory, a C API, a CMakeLists.txt and an example closed_loop that runs the
+scenario with the plant in C; --real float and --target cortex-m4|cortex-m7 build it for a
+microcontroller, run in QEMU (cmake --build B --target run).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import argparse
 import sys
 
 from rbk_sym.cli.common import flag_names, out_dir_options, vessel_option
+from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import regenerate_command
 from rbk_sym.io.vessel import load_vessel
@@ -31,16 +34,16 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--estimator", choices=("none", "ekf"),
                    help="ekf: add <prefix>_est.h/.c, the model's EKF on the scenario's (or the "
                    "vessel's) sensors (default: the scenario's estimator)")  # fmt: skip
-    g.add_argument("--qp", choices=("hpipm", "riccati"), default="hpipm",
+    g.add_argument("--qp", choices=QP_SOLVERS, default="hpipm",
                    help="the QP solver: HPIPM (the casadi wheel's, default) or riccati: an "
                    "interior-point solver generated at the OCP's sizes, C99 and libm only")  # fmt: skip
     g.add_argument(
         "--real",
-        choices=("double", "float"),
+        choices=tuple(REALS),
         default="double",
         help="the arithmetic of every kernel (float: with --qp riccati)",
     )
-    g.add_argument("--target", choices=("host", "cortex-m4", "cortex-m7"), default="host",
+    g.add_argument("--target", choices=("host", *TARGETS), default="host",
                    help="cortex-m4|cortex-m7: closed_loop for QEMU's mps2-an386|mps2-an500 "
                    "(toolchain file, linker script, startup; cmake --build B --target run)")  # fmt: skip
     g.add_argument("--max-qp-iterations", type=int, metavar="K",
