@@ -208,6 +208,7 @@ _TOKEN = re.compile(
     re.S,
 )
 _FLT_MAX = 3.4028234663852886e38
+_FLT_TRUE_MIN = 1.401298464324817e-45  # the least float above 0
 
 
 def single_precision(c_text: str) -> str:
@@ -215,7 +216,8 @@ def single_precision(c_text: str) -> str:
 
     ``0.5`` -> ``0.5f``, ``sin`` -> ``sinf``: so that float arithmetic stays in float on a single-precision FPU (C promotes ``x * 0.5``
     and ``sin(x)`` to double). Strings, character literals and comments are left as they
-    are; a literal beyond float's range raises ``ValueError`` naming it.
+    are; a literal beyond float's range raises ``ValueError`` naming it, one below its least
+    number becomes ``0.0f`` (as C would round it, without the warning).
     """
 
     def one(m: re.Match[str]) -> str:
@@ -223,8 +225,9 @@ def single_precision(c_text: str) -> str:
             return m.group(3) + "f"
         if m.group(1) is None or m.group(2):
             return m.group(0)
-        if abs(float(m.group(1))) > _FLT_MAX:
+        v = abs(float(m.group(1)))
+        if v > _FLT_MAX:
             raise ValueError(f"{m.group(1)}: beyond the range of float (--real float)")
-        return m.group(1) + "f"
+        return "0.0f" if 0 < v < _FLT_TRUE_MIN / 2 else m.group(1) + "f"  # float's 0, said so
 
     return _TOKEN.sub(one, c_text)

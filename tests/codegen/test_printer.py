@@ -13,7 +13,7 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rbk_sym.codegen.printer import RbkPrinter
+from rbk_sym.codegen.printer import RbkPrinter, single_precision
 
 a, b, c = sp.symbols("a b c")
 VALUES = {"a": 1.3, "b": 0.7, "c": -1.9}
@@ -41,3 +41,28 @@ def test_products_of_powers_print_to_their_value(exponents: list[int], k: sp.Exp
     want = float(expr.subs({sp.Symbol(n): v for n, v in VALUES.items()}))
     got = _c_value(RbkPrinter().doprint(expr))
     assert math.isclose(got, want, rel_tol=1e-13, abs_tol=1e-300), (expr, got, want)
+
+
+def test_single_precision_makes_literals_and_libm_float_and_leaves_text() -> None:
+    src = 'y = 0.5 * sin(x) + fmax(1e-9, fabs (x)) + sinh(2) + 3 + 0x5e1; /* sin(1.5) */ "%.17g";'
+    assert single_precision(src) == (
+        'y = 0.5f * sinf(x) + fmaxf(1e-9f, fabsf (x)) + sinh(2) + 3 + 0x5e1; /* sin(1.5) */ "%.17g";'
+    )
+    assert single_precision("a = 2.0f + 1.5L;") == "a = 2.0f + 1.5L;"  # suffixed: as written
+
+
+def test_single_precision_refuses_a_literal_beyond_float() -> None:
+    import pytest
+
+    with pytest.raises(ValueError, match="1e39: beyond the range of float"):
+        single_precision("x = 1e39;")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(min_value=-3e38, max_value=3e38, allow_nan=False))
+def test_single_precision_keeps_every_value(v: float) -> None:
+    from rbk_sym.codegen.printer import float_literal
+
+    out = single_precision(f"x = {float_literal(v)};")
+    kept = float(out[4:-2])
+    assert out.endswith("f;") and (kept == v or (kept == 0 and abs(v) < 1e-45))
