@@ -40,6 +40,7 @@ typedef rbk_mpc_real real;
 #define N_RATE 0      /* rate rows (the first rows of h), the only rows on stage 0 */
 #define SUBSTEPS 1
 #define WARMUP 20
+#define WARMUP_TOL (sizeof(real) == sizeof(float) ? 1e-5 : 1e-9) /* the first plan's convergence, relative */
 #define QP_ITER_COLD 50 /* a QP's iterations from a cold start (the first plan's) */
 #define QP_ITER_WARM 50 /* and after: the step's budget (rbk-sym mpc-c --max-qp-iterations) */
 #define NIX RBK_MPC_NIX
@@ -502,7 +503,7 @@ int rbk_mpc_step(rbk_mpc_solver *s) {
             diff = fmax(diff, fabs(d->w_new[i] - s->plan[i]));
             size = fmax(size, fabs(d->w_new[i]));
         }
-        if (diff <= 1e-9 * size) break;
+        if (diff <= WARMUP_TOL * size) break;
     }
     w = d->w_new;
     if (!all_finite(w, NW)) {
