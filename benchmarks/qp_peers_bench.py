@@ -104,11 +104,21 @@ def otter_lti() -> dict[str, np.ndarray]:
 def ours(p: dict[str, np.ndarray], steps: int, reps: int, real: str, tmp: Path) -> dict:
     """The Riccati interior point (the template mpc-c emits) in a closed loop on the LTI plant."""
     sys.path.insert(0, str(ROOT))
+    from rbk_sym.codegen.mpc_c_model import real_typedef
     from rbk_sym.codegen.printer import single_precision
     from rbk_sym.io.templates import render
 
     N, nx, nu = int(p["N"]), p["A"].shape[0], p["B"].shape[1]
-    vals = {"P": "q", "PU": "Q", "real": real, "N": N, "NX": nx, "NU": nu, "NG": nu}
+    vals = {
+        "P": "q",
+        "PU": "Q",
+        "real": real,
+        "N": N,
+        "NX": nx,
+        "NU": nu,
+        "NG": nu,
+        "real_typedef": real_typedef("q", real),
+    }
     fix = single_precision if real == "float" else (lambda s: s)
     (tmp / "q_ipm.h").write_text(fix(render("rbk_sym.codegen", "ocp_ipm.h.in", **vals)))
     (tmp / "q_ipm.c").write_text(fix(render("rbk_sym.codegen", "ocp_ipm.c.in", **vals)))

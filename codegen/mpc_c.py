@@ -21,7 +21,7 @@ import numpy as np
 
 from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
-from rbk_sym.codegen.mpc_c_model import NOTE, c_ints, model_files
+from rbk_sym.codegen.mpc_c_model import NOTE, c_ints, model_files, real_typedef
 from rbk_sym.codegen.mpc_c_qp import ipm_files, qp_parts, riccati_values, up64
 from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
 from rbk_sym.codegen.mpc_memory import ControllerRam
@@ -100,6 +100,7 @@ def _controller_values(o: Ocp, P: str, build: CBuild) -> dict[str, object]:
         "mode": MODES[opts["mode"]], "iter_cold": opts["iter_max"],
         "iter_max": build.max_qp_iterations or opts["iter_max"],
         "tol": float_literal(float(opts["tol"])), "tol_value": float(opts["tol"]), "real": build.real,
+        "real_typedef": real_typedef(P, build.real),
         "scratch_doubles": scratch // 8 + 8,
     }  # fmt: skip
 

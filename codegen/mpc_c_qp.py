@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+from rbk_sym.codegen.mpc_c_model import real_typedef
 from rbk_sym.codegen.mpc_choices import REALS
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.io.preamble import preamble
@@ -76,7 +77,7 @@ def ipm_files(v: dict[str, object], command: str, real: str) -> dict[str, str]:
     """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in ``real``."""
     P = str(v["P"])
     vals = {"P": P, "PU": P.upper(), "real": real, "N": v["N"], "NX": v["nz"], "NU": v["nv"],
-            "NG": v["ngr"]}  # fmt: skip
+            "NG": v["ngr"], "real_typedef": real_typedef(P, real)}  # fmt: skip
     pre = preamble(f"The OCP-QP solver of the controller {P}.", command).rstrip("\n")
     return {f"{P}_ipm.h": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.h.in", **vals),
             f"{P}_ipm.c": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.c.in", **vals)}  # fmt: skip

@@ -41,9 +41,9 @@ def cmake_values(target: str, P: str) -> dict[str, str]:
     t = TARGETS[target]
     toolchain = (
         "if(NOT CMAKE_TOOLCHAIN_FILE) # rbk-sym mpc-c --target: the board's compiler\n"
-        f"  set(CMAKE_TOOLCHAIN_FILE $${{CMAKE_CURRENT_SOURCE_DIR}}/toolchain-{target}.cmake)\n"
+        f"  set(CMAKE_TOOLCHAIN_FILE ${{CMAKE_CURRENT_SOURCE_DIR}}/toolchain-{target}.cmake)\n"
         "endif()\n"
-    ).replace("$$", "$")
+    )
     qemu = " ".join(qemu_command(target)[:-2])
     section = render("rbk_sym.codegen", "mpc_cmake_target.txt.in", P=P, PU=P.upper(),
                      board=t.board, qemu=qemu)  # fmt: skip

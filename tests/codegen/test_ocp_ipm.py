@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from rbk_sym.backend.hpipm import HpipmOcpQp
+from rbk_sym.codegen.mpc_c_model import real_typedef
 from rbk_sym.io.templates import render
 
 N, NX, NU = 12, 4, 2
@@ -102,7 +103,16 @@ def _hpipm(d: dict) -> tuple[np.ndarray, np.ndarray]:
 
 def _compiled(d: Path, real: str) -> ctypes.CDLL:
     ng_max = NU + len(IX) + NGEN
-    vals = {"P": "t", "PU": "T", "real": real, "N": N, "NX": NX, "NU": NU, "NG": ng_max}
+    vals = {
+        "P": "t",
+        "PU": "T",
+        "real": real,
+        "N": N,
+        "NX": NX,
+        "NU": NU,
+        "NG": ng_max,
+        "real_typedef": real_typedef("t", real),
+    }
     (d / "t_ipm.h").write_text(render("rbk_sym.codegen", "ocp_ipm.h.in", **vals))
     (d / "t_ipm.c").write_text(render("rbk_sym.codegen", "ocp_ipm.c.in", **vals))
     (d / "driver.c").write_text(DRIVER)

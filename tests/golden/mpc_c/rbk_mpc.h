@@ -9,10 +9,9 @@
 
 #include <stddef.h>
 
-/* The arithmetic of the controller: double (rbk-sym mpc-c --real). */
 #ifndef RBK_MPC_REAL_DEFINED
 #define RBK_MPC_REAL_DEFINED
-typedef double rbk_mpc_real;
+typedef double rbk_mpc_real; /* rbk-sym mpc-c --real */
 #endif
 
 #ifdef __cplusplus
