@@ -101,7 +101,7 @@ def _command(vessel: Vessel, prefix: str, U: float, dt: float) -> str:
     default = vessel.shipped == DEFAULT_VESSEL.removesuffix(".toml")
     name = None if default else (vessel.shipped or vessel.source)
     opts = {"--vessel": name, "--prefix": prefix, "--U": _number(U), "--dt": _number(dt)}
-    return regenerate_command("generate", opts)
+    return regenerate_command("generate", opts, "DIR")
 
 
 def _c_array(name: str, a: np.ndarray) -> str:

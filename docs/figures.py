@@ -60,20 +60,19 @@ def render(out: Path, names: list[str] | None = None) -> list[Path]:
 
 
 def _sea_trial(work: Path) -> None:
-    """The logs of a zig-zag 20/20 and a turning circle of an Otter off the shipped one."""
-    from rbk_sym.cli import main
-    from rbk_sym.identify.free_keys import free_keys, with_values
-    from rbk_sym.io.vessel import load_vessel
-    from rbk_sym.io.writer import vessel_file
+    """The README's sea trial: a zig-zag 20/20 and a turning circle (6 DOF, the default).
 
-    start = load_vessel("otter")
-    fk = free_keys(start, list(SEA_TRIAL_KEYS))
-    moved = {k.path: k.value * f for k, f in zip(fk, SEA_TRIAL_FACTORS, strict=True)}
-    (work / "truth.toml").write_text(vessel_file(with_values(start, moved)))
+    The Otter sailing them is off the shipped one (``vessels --copy --scale``).
+    """
+    from rbk_sym.cli import main
+
+    scale = ",".join(f"{k}={f}" for k, f in zip(SEA_TRIAL_KEYS, SEA_TRIAL_FACTORS, strict=True))
+    runs = [["vessels", "--copy", "otter", str(work / "otter_true.toml"), "--scale", scale]]
     for kind, T, seed in (("zigzag", "150", "0"), ("turning", "100", "1")):
-        argv = ["simulate", "--vessel", str(work / "truth.toml"), "--dofs", "3dof",
-                "--manoeuvre", kind, "--angle", "20", "--T", T, "--sensors", "default",
-                "--seed", seed, "--out", str(work / kind), "--json"]  # fmt: skip
+        runs.append(["simulate", "--vessel", str(work / "otter_true.toml"), "--manoeuvre", kind,
+                     "--angle", "20", "--T", T, "--sensors", "default", "--seed", seed,
+                     "--out", str(work / kind), "--json"])  # fmt: skip
+    for argv in runs:
         with contextlib.redirect_stdout(io.StringIO()):
             if main(argv) != 0:
                 raise SystemExit(f"docs/figures.py: rbk-sym {' '.join(argv)} failed")

@@ -12,11 +12,18 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["NumericalError", "require_finite"]
+__all__ = ["InputWarning", "NumericalError", "require_finite"]
 
 
 class NumericalError(RuntimeError):
     """A valid run that failed numerically; the message names what failed."""
+
+
+class InputWarning(UserWarning):
+    """Valid input that is likely not what the user meant; the message names the field.
+
+    The CLI prints each one once, as one line (``rbk-sym CMD: warning: ...``), and goes on.
+    """
 
 
 def require_finite(value: Any, what: str) -> None:

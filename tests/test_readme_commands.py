@@ -61,3 +61,44 @@ def test_every_readme_command_runs_as_written(tmp_path: Path) -> None:
     )
     assert all((ours / f).read_bytes() == (ROOT / "generated" / f).read_bytes() for f in files)
     assert not list(tmp_path.rglob("*.rbk-sym.lock"))  # no lock is left behind
+
+
+def readme_outputs() -> list[list[tuple[str, list[str]]]]:
+    """The README's output blocks (```` ```text ````): per block, its ``$`` commands, each with
+    the lines it prints there (``...`` elides lines)."""
+    text = (ROOT / "README.md").read_text()
+    out = []
+    for block in re.findall(r"```text\n(.*?)```", text, re.S):
+        runs: list[tuple[str, list[str]]] = []
+        for line in block.splitlines():
+            if line.startswith("$ "):
+                runs.append((line[2:], []))
+            else:
+                assert runs, f"an output block starts with its command ($ ...): {block[:60]!r}"
+                runs[-1][1].append(line.rstrip())
+        out.append(runs)
+    return out
+
+
+def test_the_readme_has_output_blocks() -> None:
+    blocks = readme_outputs()
+    assert len(blocks) >= 2 and all(cmd.startswith("rbk-sym ") for b in blocks for cmd, _ in b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("k", range(len(readme_outputs())))
+def test_every_readme_output_block_is_what_its_commands_print(k: int, tmp_path: Path) -> None:
+    """Each block's commands run in a fresh directory, in order; the lines it quotes (``...``
+    for lines left out) are the command's output there, in order and exactly."""
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    for cmd, want in readme_outputs()[k]:
+        r = subprocess.run(cmd, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
+                           check=False)  # fmt: skip
+        assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
+        got = [ln.rstrip() for ln in r.stdout.splitlines()]
+        at = 0
+        for line in want:
+            if line == "...":
+                continue
+            assert line in got[at:], f"{cmd}: the README quotes {line!r}; it prints:\n{r.stdout}"
+            at = got.index(line, at) + 1

@@ -3,7 +3,7 @@
 Exit status: 0 success, 1 a check failed or the run failed numerically, 2 bad input (one line
 on stderr naming the option or field).
 
-One module per subcommand (also ``identify`` and ``vessels``), each with ``add_arguments`` and
+One module per subcommand (also ``identify``, ``vessels`` and ``scenarios``), each with ``add_arguments`` and
 ``run``; its docstring (````rbk-sym NAME``: help.`` and a description) is its ``--help``.
 """
 
@@ -28,6 +28,7 @@ from rbk_sym.cli import (
     mex,
     mpc_c,
     nmpc,
+    scenarios,
     show,
     simulate,
     verify,
@@ -41,14 +42,14 @@ from rbk_sym.cli.common import (
     record_flags,
     subcommand,
 )
-from rbk_sym.errors import NumericalError
+from rbk_sym.errors import InputWarning, NumericalError
 from rbk_sym.temporaries import Interrupted, raise_on_signals, sweep
 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
 SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, fmu, mex, identify,
-               import_hydro, vessels)  # fmt: skip
+               import_hydro, vessels, scenarios)  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -85,10 +86,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     raise_on_signals()  # SIGTERM and SIGHUP unwind too, so temporaries are removed
     sweep()  # and those a killed run left
+    shown: set[str] = set()
+
+    def warn(message: warnings.WarningMessage | Warning | str, category: type, *_: object,
+             **__: object) -> None:  # fmt: skip
+        text = str(message)
+        if text not in shown:
+            shown.add(text)
+            print(f"rbk-sym {args.command}: warning: {text}", file=sys.stderr)
+
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             # finiteness is checked where it matters; warnings would precede the one line
             warnings.simplefilter("ignore", RuntimeWarning)
+            warnings.simplefilter("always", InputWarning)
+            warnings.showwarning = warn
             return int(args.func(args))
     except ValueError as e:
         err(cli_message(_one_line(e), flags))

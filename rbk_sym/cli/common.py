@@ -8,9 +8,11 @@ rewrites the message to name the flag the user typed.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from types import ModuleType
 from typing import Any, NoReturn, TextIO
 
@@ -101,9 +103,15 @@ def six(
     p.add_argument(flag, nargs=6, type=finite, default=list(default), metavar=names, help=help)
 
 
-def out_dir_options(p: argparse.ArgumentParser, default: str) -> None:
-    """``--out DIR`` (default ``default``) and ``--force`` of the commands that write a tree."""
-    p.add_argument("--out", metavar="DIR", default=default, help=f"default: {default}/")
+def out_dir_options(p: argparse.ArgumentParser, default: str | None) -> None:
+    """``--out DIR`` and ``--force`` of the commands that write a tree.
+
+    ``default`` is ``--out``'s default; None makes it required.
+    """
+    if default is None:
+        p.add_argument("--out", metavar="DIR", required=True, help="the tree's directory")
+    else:
+        p.add_argument("--out", metavar="DIR", default=default, help=f"default: {default}/")
     p.add_argument(
         "--force", action="store_true",
         help="write into a non-empty directory that no rbk-sym run wrote (its files are kept)",
@@ -195,8 +203,9 @@ def record_flags(p: argparse.ArgumentParser) -> None:
 
 
 def progress_stream(args: argparse.Namespace) -> TextIO | None:
-    """Where progress goes: stderr, or nowhere when stdout carries JSON."""
-    return None if getattr(args, "json", False) else sys.stderr
+    """Where progress goes: stderr, in every mode (``--json`` keeps stdout for the result)."""
+    del args  # one rule for every command and mode
+    return sys.stderr
 
 
 def cli_message(message: str, flags: dict[str, Any]) -> str:
@@ -205,3 +214,40 @@ def cli_message(message: str, flags: dict[str, Any]) -> str:
     if sep and head in flags:
         return f"{flags[head]}:{rest}"
     return message
+
+
+#: A copy's name (``vessels --copy``, ``scenarios --copy``): one of its own for its C prefix and
+#: FMU identifier
+COPY_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,63}")
+
+
+def copy_destination(
+    dest: str, new: str | None, shipped: tuple[str, ...], name: str
+) -> tuple[Path, str]:
+    """The new file ``dest`` of a copy of shipped ``name``, and the copy's name.
+
+    The name is ``new``, or ``dest``'s stem. ``ValueError`` for a directory, an existing file
+    or a name not its own.
+    """
+    path = Path(dest)
+    if dest.endswith(("/", os.sep)) or path.is_dir():
+        raise ValueError(f"copy: {dest} is a directory; give the copy's file name (FILE.toml)")
+    if path.exists() or path.is_symlink():
+        raise ValueError(f"copy: {dest} exists; refusing to overwrite it")
+    from rbk_sym.io.paths import check_output_file
+
+    check_output_file(path, "copy")  # its directory exists, or is made inside the working one
+    new = new if new is not None else path.stem
+    if not COPY_NAME.fullmatch(new):
+        raise ValueError(f"--name: {new!r}: must be a letter, then up to 63 letters, digits, - "
+                         "or _ (give --name when FILE's stem is not one)")  # fmt: skip
+    if new in shipped and new != name:
+        raise ValueError(f"--name: {new!r} is the name of another shipped file")
+    return path, new
+
+
+def renamed(text: str, old: str, new: str) -> str:
+    """A shipped file's text with its top-level ``name = "old"`` line naming ``new``."""
+    line = f'name = "{old}"'
+    assert text.count(f"\n{line}\n") == 1, old  # the shipped files name themselves once
+    return text.replace(f"\n{line}\n", f'\nname = "{new}"\n', 1)

@@ -29,7 +29,12 @@ def add_arguments(e: argparse.ArgumentParser) -> None:
     e.add_argument("--log", metavar="FILE.csv", required=True,
                    help="t, the inputs, the sensors' columns (empty: no sample); optionally "
                    "the true state")  # fmt: skip
-    e.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof")
+    e.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)),
+                   help="the model estimated with (default: the one the log's record names, "
+                   "LOG.json beside LOG.csv as simulate --manoeuvre writes it; else 6dof)")  # fmt: skip
+    e.add_argument("--sensors", metavar="FILE|default", help="the sensors that made the log "
+                   "([[sensors]] of a TOML file, or default: simulate --manoeuvre's default "
+                   "set; default: the vessel's)")  # fmt: skip
     e.add_argument("--x0", nargs="+", type=float, metavar="X",
                    help="the initial estimate, the model's states in order (default: the "
                    "first GNSS/compass/depth samples, at rest)")  # fmt: skip
@@ -37,11 +42,12 @@ def add_arguments(e: argparse.ArgumentParser) -> None:
         "--estimator",
         choices=("ekf", "mhe"),
         default="ekf",
-        help="the model's EKF, or its moving-horizon estimator (RTI on HPIPM)",
+        help="the model's EKF (default), or its moving-horizon estimator (RTI on HPIPM)",
     )
     e.add_argument(
-        "--horizon", type=int, default=20, help="the MHE's window, in rows of the log (2 to 200)"
-    )
+        "--horizon", type=int, default=20,
+        help="the MHE's window, in rows of the log (2 to 200; default 20)",
+    )  # fmt: skip
     e.add_argument("--out", metavar="FILE.csv", help="write t, the estimates, std_<state>")
     e.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -66,42 +72,41 @@ def _start(
 
 def run(args: argparse.Namespace) -> int:
     """Estimate; print the final estimate and the errors (or one JSON object)."""
+    from rbk_sym.cli.manoeuvre import load_sensors
     from rbk_sym.estimation.run import estimate_log, state_errors
     from rbk_sym.io.sensor_log import log_header, read_sensor_log
+    from rbk_sym.io.trial_log import logs_model
 
     if args.out is not None:
         check_output_file(args.out, "out")
-        check_distinct({"log": args.log}, {"out": args.out})
+        given = {"log": args.log, "vessel": args.vessel,
+                 "sensors": None if args.sensors == "default" else args.sensors}  # fmt: skip
+        check_distinct({k: v for k, v in given.items() if v and Path(v).exists()},
+                       {"out": args.out})  # fmt: skip
     vessel = load_vessel(args.vessel)
-    if not vessel.sensors:
-        raise ValueError(f"vessel {vessel.name!r}: has no [[sensors]] section to estimate from")
+    sensors = load_sensors(args.sensors, vessel)
+    dofs, small = logs_model([args.log], args.dofs, "6dof")
+    for w in small:
+        print(f"rbk-sym estimate: warning: {w}", file=sys.stderr)
     acts = vessel.actuators
     header = log_header(args.log)
-    tau_names = tuple(TAU_NAMES[i] for i in DOF_SETS[args.dofs][1])
+    tau_names = tuple(TAU_NAMES[i] for i in DOF_SETS[dofs][1])
     inputs: tuple[str, ...] = tau_names
     if acts is not None and all(n in header for n in acts.input_names):
         inputs = acts.input_names  # the actuators' commands, when the log has them
     elif not all(n in header for n in tau_names) and acts is not None:
         inputs = acts.input_names  # neither: say the actuators' are missing
-    ss = vessel.model.state_space(
-        "SX", dofs=args.dofs, actuators=acts if inputs != tau_names else None
-    )
-    log = read_sensor_log(args.log, vessel.sensors, inputs, ss.state_names)
+    ss = vessel.model.state_space("SX", dofs=dofs, actuators=acts if inputs != tau_names else None)
+    log = read_sensor_log(args.log, sensors, inputs, ss.state_names)
     if args.x0 is not None and len(args.x0) != ss.nx:
         raise ValueError(f"--x0: must be {ss.nx} numbers ({', '.join(ss.state_names)})")
-    x0 = (
-        np.array(args.x0)
-        if args.x0 is not None
-        else _start(ss.state_names, log.samples, vessel.sensors)
-    )
+    x0 = np.array(args.x0) if args.x0 is not None else _start(ss.state_names, log.samples, sensors)
     if not np.all(np.isfinite(x0)):
         raise ValueError("--x0: must be finite")
-    print(
-        f"rbk-sym estimate: {len(log.t)} rows, {len(vessel.sensors)} sensors ...", file=sys.stderr
-    )
+    print(f"rbk-sym estimate: {len(log.t)} rows, {len(sensors)} sensors ...", file=sys.stderr)
     if not 2 <= args.horizon <= 200:
         raise ValueError(f"--horizon: must be from 2 to 200 rows (got {args.horizon})")
-    est = estimate_log(ss, vessel.sensors, log.t, log.u, log.samples, x0, present=log.present,
+    est = estimate_log(ss, sensors, log.t, log.u, log.samples, x0, present=log.present,
                        estimator=args.estimator, horizon=args.horizon)  # fmt: skip
     if args.out:
         from rbk_sym.io.atomic import write_files_atomically

@@ -19,7 +19,8 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--prefix", metavar="NAME", help="C prefix (default: rbk_<vessel name>)")
     g.add_argument("--U", type=finite, default=1.0, metavar="SPEED", help="m/s (default 1)")
     g.add_argument("--dt", type=positive, default=0.1, metavar="SECONDS", help="ZOH step (0.1)")
-    out_dir_options(g, "generated")
+    # required: a default of generated/ would overwrite the checkout's committed tree
+    out_dir_options(g, None)
     flag_names(g, out_dir="--out")
 
 

@@ -34,7 +34,10 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
         "(subtracted for --model rigid, their structure for --model full) and the "
         "values kept for parameters the data do not excite",
     )
-    i.add_argument("--model", choices=("rigid", "full"), default="rigid")
+    i.add_argument("--model", choices=("rigid", "full"), default="rigid",
+                   help="with --data: rigid (default: the ten inertial parameters, the vessel's "
+                   "hydrodynamic terms subtracted) or full (its added mass, damping and "
+                   "restoring fitted too)")  # fmt: skip
     i.add_argument(
         "--constraint",
         choices=("triangle", "positive"),

@@ -31,8 +31,10 @@ def add_arguments(i: argparse.ArgumentParser) -> None:
     i.add_argument("--sensors", metavar="FILE|default", help="with --log: the sensors that "
                    "made the log ([[sensors]] of a TOML file; default: the vessel's, else "
                    "the default set)")  # fmt: skip
-    i.add_argument("--dofs", choices=("3dof", "4dof", "6dof"), default="3dof",
-                   help="with --log: the model fitted (3dof)")  # fmt: skip
+    i.add_argument("--dofs", choices=("3dof", "4dof", "6dof"),
+                   help="with --log: the model fitted (default: the one the logs' records name, "
+                   "LOG.json beside LOG.csv as simulate --manoeuvre writes it; else 3dof); a "
+                   "model smaller than the logs' is warned of")  # fmt: skip
     i.add_argument("--prior-weight", type=float, default=1.0, metavar="W",
                    help="with --log: the prior w (value / start - 1) per key (1; 0: none)")  # fmt: skip
     i.add_argument("--validate", metavar="LOG.csv", help="with --log: a held-out log (default: "
@@ -85,14 +87,19 @@ def run(args: argparse.Namespace) -> int:
     if vessel.actuators is None:
         raise ValueError(f"--vessel: {vessel.name!r} has no [[actuators]]; the log's inputs "
                          "drive them")  # fmt: skip
+    from rbk_sym.io.trial_log import logs_model
     from rbk_sym.marine.state_space import state_names
 
-    names, inputs = state_names("euler", args.dofs), vessel.actuators.input_names
+    dofs, small = logs_model([*args.log, *([args.validate] if args.validate else [])], args.dofs,
+                             "3dof")  # fmt: skip
+    for w in small:
+        print(f"rbk-sym identify: warning: {w}", file=sys.stderr)
+    names, inputs = state_names("euler", dofs), vessel.actuators.input_names
     logs = [read_trial_log(p, sensors, inputs, names) for p in args.log]
     val = read_trial_log(args.validate, sensors, inputs, names) if args.validate else None
     settings = OESettings(args.interval, args.prior_weight, args.holdout, args.unexcited)
     with Progress(progress_stream(args)) as bar:
-        res = identify_output_error(vessel, keys, logs, sensors, args.dofs, settings, val,
+        res = identify_output_error(vessel, keys, logs, sensors, dofs, settings, val,
                                     bar.update)  # fmt: skip
     _warn(res)
     if args.out_vessel:
@@ -113,6 +120,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _warn(res: Any) -> None:
+    if not res.adequate:
+        bad = {c: w for c, w in res.whiteness.items() if not w["white"]}
+        worst = max(bad, key=lambda c: bad[c]["Q"])
+        print(f"rbk-sym identify: warning: the residuals are correlated in {', '.join(bad)} "
+              f"(Ljung-Box Q = {bad[worst]['Q']:.4g} in {worst}, above {bad[worst]['critical']:.4g}"
+              f"; rms {bad[worst]['rms']:.3g} of the sensor's noise): the model is not the "
+              "log's (too few DOFs? a force left out?), so std understates the error; "
+              "std_inflated corrects for the correlation, not for the model's bias",
+              file=sys.stderr)  # fmt: skip
     held = [k for k, ok in res.identifiable.items() if not ok]
     if held:
         print("rbk-sym identify: warning: the logs do not excite " + ", ".join(
@@ -123,9 +139,11 @@ def _warn(res: Any) -> None:
 def _text(res: Any, name: str) -> str:
     lines = [f"vessel {name}: output-error fit of {res.samples} samples, "
              f"{res.iterations} Gauss-Newton iterations", "",
-             f"{'key':34} {'estimate':>14} {'std':>11} {'identifiable':>13}"]  # fmt: skip
+             f"{'key':34} {'estimate':>14} {'std':>11} {'std_inflated':>13} {'identifiable':>13}"]  # fmt: skip
     for k, v in res.estimates.items():
-        lines.append(f"{k:34} {v:14.6g} {res.std[k]:11.3g} {res.identifiable[k]!s:>13}")
+        lines.append(f"{k:34} {v:14.6g} {res.std[k]:11.3g} {res.std_inflated[k]:13.3g} "
+                     f"{res.identifiable[k]!s:>13}")  # fmt: skip
+    lines.append(f"residuals white (the model may be the log's): {res.adequate}")
     v = res.validation
     lines += ["", f"held-out validation ({v['samples']} samples): start -> fitted"]
     for k, s in v["start"].items():

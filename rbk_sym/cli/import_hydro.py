@@ -2,7 +2,7 @@
 
 Read MSS's vessel structure (MAT v5, as in MSS's HYDRO/vessels_shipx and HYDRO/vessels_wamit:
 main particulars, headings, speeds, force and motion RAOs, mean drift) and write it as
-DIR/NAME.npz (rbk-sym hydro format 1; see rbk_sym.io.hydro), which needs no MATLAB or scipy
+DIR/NAME.npz (rbk-sym hydro format 2; see rbk_sym.io.hydro), which needs no MATLAB or scipy
 to read. Shipped already: supply, s175, tanker.
 """
 
@@ -34,7 +34,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"name: must be 1 to 64 letters, digits, - or _ (got {name!r})")
     check_output_dir(args.out, "out")
     out = Path(args.out) / f"{name}.npz"
-    check_output_file(out, "out")
+    if out.parent.is_dir():  # else the directory is made, empty
+        check_output_file(out, "out")
     check_distinct({"mat": args.mat}, {"out": str(out)})
     print(f"rbk-sym import-hydro: reading {args.mat} ...", file=sys.stderr)
     h = read_mss_mat(args.mat)

@@ -109,12 +109,12 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     inputs = {n: s.U[:, j] for j, n in enumerate(vessel.actuators.input_names)}
     truth = {n: s.X[:, j] for j, n in enumerate(s.state_names)}
     text = trial_log_text(s.t, inputs, smp, truth)
-    out.mkdir(parents=True, exist_ok=True)
-    write_trial_log(out / "log.csv", text)
     info = {"vessel": vessel.name, "manoeuvre": m.kind, "angle_deg": m.angle,
             "plane": m.plane, "dofs": args.dofs, "samples": len(s.t), "dt": dt,
-            "sensors": [x.name for x in sensors], "log": str(out / "log.csv"),
+            "sensors": [x.name for x in sensors], "seed": args.seed, "log": str(out / "log.csv"),
             "figures": figures(s, m)}  # fmt: skip
+    out.mkdir(parents=True, exist_ok=True)
+    write_trial_log(out / "log.csv", text, info)  # and log.json, its record
     if args.json:
         print(json_dumps(info))
         return 0

@@ -1,9 +1,11 @@
 """``rbk-sym mex``: write C MEX functions (MATLAB and GNU Octave) of the vessel, M_RB, C_RB, m2c and rbody.
 
-Write C MEX sources for MATLAB and GNU Octave: <prefix>_nudot(nu, tau[, eta]), <prefix>_xdot(x,
-u), [A, B, tau0] = <prefix>_linss(U), <prefix>_M_RB(p), <prefix>_C_RB(p, nu), and in mss/ MSS's
-m2c(M, nu) and rbody(m, R44, R55, R66, nu2, r_bg); a build.m that compiles them in either (mex /
-mkoctfile --mex) and their help texts.
+Write C MEX sources for MATLAB and GNU Octave: <prefix>_M_RB(p), <prefix>_C_RB_lagrangian(p,
+nu), <prefix>_nudot(nu, tau[, eta]), <prefix>_xdot(x, tau), with actuators <prefix>_xdot_u(x, u),
+[A, B, u0] = <prefix>_linss(U), with [waves] [tau_wave1, tau_drift, zeta] =
+<prefix>_wave_loads(t, eta, nu[, sea]), with [wind] tau_wind = <prefix>_wind_loads(t, eta, nu[,
+wind]), and in mss/ MSS's m2c(M, nu), m2c3(M, nu) and [MRB, CRB] = rbody(m, R44, R55, R66, nu2,
+r_bg); a build.m that compiles them in either (mex / mkoctfile --mex) and their help texts.
 """
 
 from __future__ import annotations

@@ -86,6 +86,13 @@ def run(args: argparse.Namespace) -> int:
     )
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
+    weather = [s for s, v in (("[waves]", scenario.sea), ("[wind]", scenario.wind)) if v]
+    if weather:  # closed_loop.c's plant is the calm model: its cost would not be the sea's
+        raise ValueError(
+            f"--scenario: {scenario.name}'s {' and '.join(weather)} act on the plant, and the C "
+            "closed loop's plant is calm; run it with rbk-sym nmpc (the controller's C is the "
+            "same: give a scenario without them)"
+        )
     estimator = args.estimator or (scenario.estimator or "none")
     build = CBuild(args.qp, args.real, args.target, args.max_qp_iterations, args.memory_budget)
     build.check(estimator == "ekf")

@@ -49,7 +49,9 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
     vessel_option(n, "nmpc_benchmark")
     hint = "scenario file or shipped scenario name (default: the vessel's own)"
     n.add_argument("--scenario", metavar="FILE.toml", help=hint)
-    n.add_argument("--solver", choices=SOLVERS, default="rti")
+    n.add_argument("--solver", choices=SOLVERS, default="rti",
+                   help="rti (default: one SQP step a sample, HPIPM's QP), or the full NLP "
+                   "each step by ipopt or fatrop")  # fmt: skip
     n.add_argument("--estimator", choices=ESTIMATORS,
                    help="what the controller sees: none (the true state), ekf or mhe (the "
                    "model's EKF or moving-horizon estimator on the scenario's sensors); "
@@ -106,7 +108,9 @@ def run(args: argparse.Namespace) -> int:
     units = {"position": "m", "heading_deg": "deg", "speed": "m/s", "depth": "m"}
     fin = ", ".join(f"{k.removesuffix('_deg')} {v:.4g} {units[k]}"
                     for k, v in fig["final_errors"].items())  # fmt: skip
-    print(f"final errors (what the scenario references): {fin or 'none'}; "
+    what = ("against the law's references" if fig["path"]["follow"] != "nmpc" else "none: the "
+            "path is the reference") if fig["path"] is not None else "what the scenario references"  # fmt: skip
+    print(f"final errors ({what}): {fin or 'none'}; "
           f"reached: {'yes' if fig['reached'] else 'no'}")  # fmt: skip
     if fig["position_footprint_95"] is not None:
         print(f"position footprint (95th percentile over the second half): "

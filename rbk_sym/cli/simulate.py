@@ -1,13 +1,17 @@
-"""``rbk-sym simulate``: integrate the marine-craft model under a constant tau (CasADi CVODES).
+"""``rbk-sym simulate``: integrate the marine-craft model under forces or actuator inputs, held or from a file.
 
-Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES (rtol 1e-10, atol 1e-12); print
-a summary, optionally write a CSV and a plot.
+Integrate M nu_dot + C nu + D nu + g = tau with CasADi's CVODES (rtol 1e-10, atol 1e-12) or
+classic RK4, under a constant --tau or --u, a --u-file of inputs over time, a multi-sine
+excitation (--excite) or a standard manoeuvre (--manoeuvre), in the vessel's sea, wind and
+current; print a summary, optionally write a CSV, a sensor log and a plot.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +31,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_distinct, check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel
+from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
 
@@ -40,9 +45,11 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
     m.add_argument("--u-file", metavar="FILE.csv", help="time-varying inputs: header t, then "
                    "X,Y,Z,K,M,N or the actuators' input names; each row held until the next "
                    "(rows at the --dt grid's times; --u-kind applies)")  # fmt: skip
-    m.add_argument("--current", nargs=2, type=finite, metavar=("SPEED", "DIRECTION_DEG"),
+    m.add_argument("--current", nargs="+", type=finite, metavar="SPEED DIRECTION_DEG [W_C]",
                    help="a current of SPEED m/s going DIRECTION_DEG (from north towards east) "
-                   "in {n}, in place of the vessel file's (its [current] form is kept)")  # fmt: skip
+                   "in {n}, and W_C m/s vertical (default 0: down in {n}, or under the file's "
+                   'form = "planar_yaw" MSS\'s w_c along body z), in place of the vessel '
+                   "file's (its [current] form is kept)")  # fmt: skip
     m.add_argument("--T", type=positive, metavar="SECONDS", help="duration (20; 120 with --excite)")
     m.add_argument("--dt", type=positive, metavar="SECONDS",
                    help="output step (0.05; 0.01 with --manoeuvre)")  # fmt: skip
@@ -52,7 +59,9 @@ def add_arguments(m: argparse.ArgumentParser) -> None:
         default="quaternion",
         help="6-DOF attitude states (default quaternion: no singularity)",
     )
-    m.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof")
+    m.add_argument("--dofs", choices=tuple(reversed(DOF_SETS)), default="6dof",
+                   help="the model: 6dof (default), or the 4-DOF (surge, sway, roll, yaw) or "
+                   "3-DOF (surge, sway, yaw) model derived from it")  # fmt: skip
     m.add_argument(
         "--integrator", choices=("cvodes", "rk"), default="cvodes",
         help="cvodes (adaptive, default) or rk: classic RK4, one step of --dt per sample",
@@ -149,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
         check_distinct({"u_file": args.u_file}, outputs)
     vessel = load_vessel(args.vessel)
     if args.current is not None:
-        vessel = _with_current(vessel, *args.current)
+        vessel = _with_current(vessel, args.current)
     craft = vessel.model
     if args.excite:
         if args.u is not None or args.u_file is not None:
@@ -160,11 +169,15 @@ def run(args: argparse.Namespace) -> int:
     T = 20.0 if args.T is None else args.T
     x0, tau = _initial_state(args)
     tau, by_actuators = _inputs(args, vessel, tau, T)
-    traj = simulate(
-        craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
-        integrator=args.integrator, progress=progress_stream(args),
-        actuators=vessel.actuators if by_actuators else None, sea=vessel.sea, wind=vessel.wind,
-    )  # fmt: skip
+    try:
+        traj = simulate(
+            craft, x0, tau, T, args.dt, attitude=args.attitude, dofs=args.dofs,
+            integrator=args.integrator, progress=progress_stream(args),
+            actuators=vessel.actuators if by_actuators else None, sea=vessel.sea, wind=vessel.wind,
+        )  # fmt: skip
+    except NumericalError as e:
+        raise NumericalError(f"{e}{_hint(craft, args.integrator)}") from None
+    _above_surface(vessel, traj)
     info = summary(craft, traj, tau)
     if args.csv:
         inputs = (
@@ -199,16 +212,55 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _with_current(vessel: Vessel, speed: float, direction_deg: float) -> Vessel:
-    """``vessel`` in the current ``speed`` m/s going ``direction_deg`` in {n} (its form kept)."""
+def _hint(craft: MarineCraft, integrator: str) -> str:
+    """What to try when ``integrator`` fails on ``craft``: a term that jumps stalls CVODES."""
+    cf = craft.crossflow
+    if integrator != "cvodes" or cf is None or cf.diameter is None:
+        return ""
+    from rbk_sym.marine.curves import NU_WATER, RE_CRITICAL
+
+    return (f"; the cylinder's cross-flow drag coefficient jumps at Re = {RE_CRITICAL:g} (a "
+            f"cross-flow speed of {RE_CRITICAL * NU_WATER / cf.length:.3g} m/s), which stalls "
+            "CVODES: --integrator rk (one RK4 step per --dt) runs through it, as MSS does")  # fmt: skip
+
+
+def _above_surface(vessel: Vessel, traj: Any) -> None:
+    """Warn when a submerged craft's CO rises above the surface (z < 0).
+
+    No free surface is modelled, so the motion there (buoyancy, added mass, lift) is not
+    physical.
+    """
+    from rbk_sym.marine.restoring import Submerged
+
+    names = traj.model.state_names
+    if not isinstance(vessel.model.restoring, Submerged) or "z" not in names:
+        return
+    z = traj.X[:, names.index("z")]
+    k = int(np.argmin(z))
+    if z[k] < 0:
+        print(f"rbk-sym simulate: warning: {vessel.name} is {-z[k]:.3g} m above the surface at "
+              f"t = {traj.t[k]:.4g} s (z < 0): a submerged model has no free surface, so its "
+              "motion there is not physical (start deeper: --eta0 0 0 DEPTH 0 0 0)",
+              file=sys.stderr)  # fmt: skip
+
+
+def _with_current(vessel: Vessel, values: list[float]) -> Vessel:
+    """``vessel`` in ``--current SPEED DIRECTION_DEG [W_C]`` (its form kept)."""
     from dataclasses import replace
 
     from rbk_sym.backend import NUMPY
     from rbk_sym.marine.state_space import current_ned
 
+    if len(values) not in (2, 3):
+        raise ValueError(f"--current: takes SPEED DIRECTION_DEG [W_C] (got {len(values)} numbers)")
+    speed, direction_deg, w_c = (*values, 0.0)[:3]
     if speed < 0:
         raise ValueError(f"--current: SPEED must be >= 0 m/s (got {speed!r})")
-    v_c = np.asarray(current_ned(NUMPY, speed, np.radians(direction_deg)), dtype=float).ravel()
+    if w_c != 0 and vessel.model.current_form == "planar":
+        raise ValueError(
+            f'--current: W_C must be 0 under the vessel\'s [current] form = "planar" (got {w_c!r})'
+        )
+    v_c = np.asarray(current_ned(NUMPY, speed, np.radians(direction_deg), w_c), dtype=float).ravel()
     return replace(vessel, craft=replace(vessel.model, v_c_ned=v_c))
 
 

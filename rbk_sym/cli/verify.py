@@ -23,7 +23,12 @@ def add_arguments(v: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym verify``."""
     vessel_option(v, "the fully symbolic body; a vessel verifies at its numbers")
     v.add_argument("--out", metavar="DIR", default="verification", help="default: verification/")
-    v.add_argument("--samples", type=int, default=1000, help="random samples per numeric check")
+    v.add_argument(
+        "--samples",
+        type=int,
+        default=1000,
+        help=f"random samples per numeric check (default 1000, at most {MAX_SAMPLES})",
+    )
     v.add_argument(
         "--reproducible",
         action="store_true",

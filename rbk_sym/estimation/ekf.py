@@ -1,14 +1,15 @@
 """A continuous-discrete extended Kalman filter generated from the vessel's own model.
 
-The state is the model's ``x`` (a state space of :mod:`rbk_sym.marine.state_space`: Euler
-angles in 6 DOF, or a reduced 3- or 4-DOF model; not the quaternion form, whose unit norm an
-additive update would not keep), then a bias ``[b_p, b_q, b_r]`` for each gyro
-(``gyro_bias=True``). Between samples ``x`` follows ``x_dot = f(x, u, theta)`` by classic RK4
+The state is the model's ``x`` (a state space of :mod:`rbk_sym.marine.state_space`: Euler angles
+in 6 DOF, or a reduced 3- or 4-DOF model; not the quaternion form, whose unit norm an additive
+update would not keep), then a bias ``[b_p, b_q, b_r]`` for each gyro (``gyro_bias=True``) and
+``[b_fx, b_fy, b_fz]`` for each accelerometer (``accelerometer_bias=True``), constant but for
+their process noise. Between samples ``x`` follows ``x_dot = f(x, u, theta)`` by classic RK4
 over steps of at most ``dt_max``, the covariance by the RK4 map's own Jacobian (CasADi, exact
-for that map): ``P <- Phi P Phi^T + Q dt``. Each sensor updates when it has a sample (its
-``h`` of :func:`rbk_sym.marine.sensors.measurement`, Jacobian by CasADi, ``R = noise_std^2
-I``, Joseph form); a compass's innovation is wrapped to [-pi, pi), so a heading wrong by
-180 deg turns the short way. A sample with a NaN or an infinite entry is not used and counted
+for that map): ``P <- Phi P Phi^T + Q dt``. Each sensor updates when it has a sample (its ``h``
+of :func:`rbk_sym.marine.sensors.measurement`, Jacobian by CasADi, ``R = noise_std^2 I``, Joseph
+form); a compass's innovation is wrapped to [-pi, pi), so a heading wrong by 180 deg turns the
+short way. A sample with a NaN or an infinite entry is not used and counted
 (:attr:`ModelEKF.rejected`); a step that would leave ``x`` or ``P`` non-finite raises.
 """
 
@@ -39,9 +40,12 @@ class EKFSettings:
 
     ``q``: process noise spectral density (unit^2 / s) of each state's derivative (the
     model's error: accelerations for velocities), by the filter's state name (a bias
-    ``gyro_br``, a wave state ``wave_x_dot`` too); ``q_bias``: of each gyro bias
-    ((rad/s)^2 / s); ``p0``: the initial standard deviation of each state (by name, as
-    ``q``); ``p0_bias`` of the biases; ``dt_max`` (s) the longest RK4 step of the prediction.
+    ``gyro_br`` or ``accelerometer_bfx``, a wave state ``wave_x_dot`` too); ``q_bias``: of each
+    bias (its unit^2 / s; at least the sensor's ``bias_walk^2``); ``p0``: the initial standard
+    deviation of each state (by name, as ``q``); ``p0_bias`` of the biases (at least the
+    sensor's ``bias_std``); ``dt_max`` (s) the longest RK4 step of the prediction.
+    ``gyro_bias``, ``accelerometer_bias``: whether those sensors' biases are states (a biased
+    sensor whose bias is not estimated pulls the estimate by its bias).
 
     ``wave_filter``: by position or angle (``x``, ``y``, ``psi``, ...), the peak frequency
     ``omega0`` (rad/s) and damping ``zeta`` of a 2nd-order wave model, ``xi_ddot + 2 zeta
@@ -60,6 +64,7 @@ class EKFSettings:
     p0_bias: float = 0.01
     dt_max: float = 0.05
     gyro_bias: bool = True
+    accelerometer_bias: bool = True
     wave_filter: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     q_wave: float = 0.1
     p0_wave: float = 0.5
@@ -83,8 +88,9 @@ class ModelEKF:
         self.ss, self.sensors = ss, tuple(sensors)
         self.settings = s = settings or EKFSettings()
         self.theta = np.zeros(ss.n_p) if theta is None else np.asarray(theta, dtype=float)
-        gyros = [x for x in self.sensors if x.kind == "gyro"] if s.gyro_bias else []
-        self._bias_at = {g.name: ss.nx + 3 * i for i, g in enumerate(gyros)}
+        biased = {"gyro": s.gyro_bias, "accelerometer": s.accelerometer_bias}
+        biased_sensors = [x for x in self.sensors if biased.get(x.kind, False)]
+        self._bias_at = {g.name: ss.nx + 3 * i for i, g in enumerate(biased_sensors)}
         names = ss.state_names
         for d, (w0, zeta) in s.wave_filter.items():
             if d not in names or d not in _POSITIONS + _ANGLES:
@@ -96,10 +102,10 @@ class ModelEKF:
                 raise ValueError(
                     f"wave_filter.{d}: omega0 > 0 and zeta >= 0 (got {w0!r}, {zeta!r})"
                 )
-        nb = ss.nx + 3 * len(gyros)
+        nb = ss.nx + 3 * len(biased_sensors)
         self._wave_at = {d: nb + 2 * i for i, d in enumerate(s.wave_filter)}
         self.n = nb + 2 * len(s.wave_filter)
-        biases = tuple(f"{g.name}_b{c}" for g in gyros for c in "pqr")
+        biases = tuple(f"{g.name}_b{c}" for g in biased_sensors for c in g.components)
         waves = tuple(f"wave_{d}{k}" for d in s.wave_filter for k in ("", "_dot"))
         self.state_names = (*names, *biases, *waves)
         for key, given in (("q", s.q), ("p0", s.p0)):
@@ -108,12 +114,14 @@ class ModelEKF:
                     raise ValueError(
                         f"{key}.{d}: not a state of the filter ({', '.join(self.state_names)})"
                     )
-        p0_default = [s.p0_default] * len(names) + [s.p0_bias] * len(biases)
+        p0_default = [s.p0_default] * len(names)
+        p0_default += [max(s.p0_bias, g.bias_std) for g in biased_sensors for _ in range(3)]
         self.P0 = np.diag(np.square([s.p0.get(n, d) for n, d in
                                      zip(self.state_names, p0_default + [s.p0_wave] * len(waves),
                                          strict=True)]))  # fmt: skip
         q_default = [s.q_default_position if n in _POSITIONS + _ANGLES else s.q_default_velocity
-                     for n in names] + [s.q_bias] * len(biases)  # fmt: skip
+                     for n in names]  # fmt: skip
+        q_default += [max(s.q_bias, g.bias_walk**2) for g in biased_sensors for _ in range(3)]
         q_default += [0.0, s.q_wave] * len(s.wave_filter)
         self.Qc = np.diag([s.q.get(n, d) for n, d in zip(self.state_names, q_default, strict=True)])
         self._build()

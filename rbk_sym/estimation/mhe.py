@@ -1,11 +1,11 @@
 """A moving-horizon estimator on the model's EKF pieces, solved by RTI on HPIPM.
 
-The window holds ``N + 1`` nodes (the times of :meth:`ModelMHE.predict`) and the ``N``
-intervals between them. Its unknowns are the augmented states ``z_0..z_N`` of
-:class:`~rbk_sym.estimation.ekf.ModelEKF` (the model's ``x``, gyro biases, wave states) and a
-process noise ``w_k`` on each interval, entering as ``z_{k+1} = Phi(z_k, u_k, h_k) + G w_k``
-(``Phi`` the EKF's RK4 map over the interval, ``G`` the states with process noise). The cost
-(Rao, Rawlings and Mayne 2003)::
+The window holds ``N + 1`` nodes (the times of :meth:`ModelMHE.predict`) and the ``N`` intervals
+between them. Its unknowns are the augmented states ``z_0..z_N`` of
+:class:`~rbk_sym.estimation.ekf.ModelEKF` (the model's ``x``, gyro and accelerometer biases,
+wave states) and a process noise ``w_k`` on each interval, entering as ``z_{k+1} = Phi(z_k, u_k,
+h_k) + G w_k`` (``Phi`` the EKF's RK4 map over the interval, ``G`` the states with process
+noise). The cost (Rao, Rawlings and Mayne 2003)::
 
     |z_0 - zbar_0|^2_{Pbar^-1} + sum_k |w_k|^2_{(Q_c h_k)^-1}
         + sum_k sum_s n_ks |ybar_ks - h_s(z_k)|^2_{R_s^-1}

@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import copy
 import re
+import warnings
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from rbk_sym.backend import Backend, Expr
+from rbk_sym.errors import InputWarning
 from rbk_sym.marine.curves import HOERNER, interp1
 from rbk_sym.marine.vessel import Vessel
 
@@ -143,7 +145,9 @@ def _one(vessel: Vessel, key: str) -> FreeKey:
     v0 = _get(vessel.data, path, key)
     h = _STEP * (abs(v0) if v0 != 0 else 1.0)
     try:
-        v1, v2 = with_values(vessel, {path: v0 + h}), with_values(vessel, {path: v0 + 2 * h})
+        with warnings.catch_warnings():  # probes of what the key moves, not vessels of the user's
+            warnings.simplefilter("ignore", InputWarning)
+            v1, v2 = with_values(vessel, {path: v0 + h}), with_values(vessel, {path: v0 + 2 * h})
     except ValueError as e:
         raise ValueError(f"free: {key}: cannot be moved from {v0!r} ({e})") from None
     other = _others(vessel, v1)

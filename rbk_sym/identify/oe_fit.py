@@ -66,6 +66,8 @@ class Fit:
     iterations: int
     #: Each output row's residual rms (its unit), over its samples
     residual_rms: np.ndarray
+    #: The residuals in each output's std (rows in time order x outputs), NaN where no sample
+    residuals: np.ndarray
 
 
 def _residuals(p: Problem) -> np.ndarray:
@@ -250,4 +252,5 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
     e = _residuals(p)
     n = np.maximum(p.mask.sum(axis=(0, 1)), 1)
     rms = np.sqrt((e * e).sum(axis=(0, 1)) / n)
-    return Fit(s, q, cov, cost, it, rms)
+    scaled = np.where(p.mask, e * p.w, np.nan).reshape(-1, e.shape[-1])
+    return Fit(s, q, cov, cost, it, rms, scaled)

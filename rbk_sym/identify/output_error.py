@@ -13,6 +13,10 @@ of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in two steps:
    (:mod:`rbk_sym.identify.oe_init`), with the prior ``w (value / start - 1)`` (``w`` the
    user's).
 
+Adequacy, after fitting: the residuals of each output, in its sensor's std, are tested for
+whiteness (:mod:`rbk_sym.identify.whiteness`): correlated residuals say the model is not the
+log's (too few DOFs, a force left out), and that ``std`` understates the error.
+
 Validation on held-out data: a second log, or the last ``holdout`` of the last one, simulated
 open loop by each model from the state the fitted model estimates on the part's first 10 s
 (:func:`_held_out`); the errors of the sensors it has (antenna position, heading, depth, DVL
@@ -24,7 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -34,6 +38,7 @@ from rbk_sym.identify.oe_fit import Fit, Problem, covariance, solve
 from rbk_sym.identify.oe_init import initial_nodes
 from rbk_sym.identify.oe_model import DOF_WORDS, OEModel, oe_model
 from rbk_sym.identify.oe_shooting import Intervals
+from rbk_sym.identify.whiteness import variance_factor, whiteness
 from rbk_sym.io.sensor_log import SensorLog
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
@@ -73,13 +78,29 @@ class OEResult:
     samples: int
     iterations: int
     held_out: dict[str, np.ndarray]
+    #: The residuals' whiteness by output column (:func:`~rbk_sym.identify.whiteness.whiteness`)
+    whiteness: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: ``std`` scaled by the residuals' variance factor (equal to ``std`` for white residuals)
+    std_inflated: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def adequate(self) -> bool:
+        """Whether every output's residuals are white.
+
+        True: the model may be the log's, and ``std`` then holds. False: ``std`` understates
+        the error (``std_inflated`` corrects for the residuals' correlation, not for a model
+        error's bias).
+        """
+        return all(w["white"] for w in self.whiteness.values())
 
     def to_json(self) -> dict[str, Any]:
         """The JSON of ``identify --log --json``."""
-        return {"estimates": self.estimates, "std": self.std, "correlation": self.correlation,
-                "identifiable": self.identifiable, "crlb_relative_std": self.crlb_relative_std,
-                "validation": self.validation, "nuisance": self.nuisance,
-                "samples": self.samples, "iterations": self.iterations}  # fmt: skip
+        return {"estimates": self.estimates, "std": self.std, "std_inflated": self.std_inflated,
+                "correlation": self.correlation, "identifiable": self.identifiable,
+                "crlb_relative_std": self.crlb_relative_std, "adequate": self.adequate,
+                "whiteness": self.whiteness, "validation": self.validation,
+                "nuisance": self.nuisance, "samples": self.samples,
+                "iterations": self.iterations}  # fmt: skip
 
 
 @dataclass
@@ -282,6 +303,8 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
                    "measured": Ym.reshape(-1, Ym.shape[-1]),
                    "mask": mask.reshape(-1, mask.shape[-1]),
                    **{n: y.reshape(-1, y.shape[-1]) for n, y in sims.items()}}  # fmt: skip
+    white = whiteness(fit.residuals, model.y_columns)
+    inflate = math.sqrt(variance_factor(white))
     return OEResult(
         values,
         {k.key: float(sd[i]) for i, k in enumerate(model.keys)},
@@ -294,4 +317,6 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
         int(sum((s.hi - s.lo) // K * K for s in segs)),
         fit.iterations,
         held_arrays,
+        white,
+        {k.key: float(sd[i] * inflate) for i, k in enumerate(model.keys)},
     )

@@ -165,5 +165,9 @@ def budget_text(vessel_name: str, budget: dict[str, Any], given: bool) -> str:
     t = budget["total"]
     lines.append(_row("total", "", t["mass"], 1.0, t["r_bg"], t["inertia_cg"]))
     I_g = np.asarray(t["inertia_cg"], dtype=float)
+    lines.append(
+        "Ixx, Iyy, Izz at CG (kg m^2): each part's moment of inertia about the combined "
+        "CG (its own plus the parallel-axis term); they add up to the total's"
+    )
     lines.append(f"I_g about the CG (kg m^2): {np.array2string(I_g, precision=6, separator=', ')}")
     return "\n".join(lines)

@@ -4,7 +4,8 @@
 MSS ships them in ``HYDRO/vessels_shipx`` and ``HYDRO/vessels_wamit``; read by scipy's
 ``loadmat``) into ``DIR/<name>.npz``, which needs neither MATLAB nor scipy to read:
 
-- ``format``: ``"rbk-sym hydro 1"`` (the version of this layout);
+- ``format``: ``"rbk-sym hydro 2"`` (the version of this layout; format 1 held MSS's yaw drift
+  of ShipX data in heave, and is refused with a word to import the MAT file again);
 - ``meta``: JSON text: ``name``, ``source``, ``main`` (MSS ``vessel.main``, SI units);
 - ``headings`` (rad), ``velocities`` (m/s);
 - ``forceRAO_w``, ``forceRAO_amp``, ``forceRAO_phase``; ``motionRAO_*``; ``driftfrc_w``,
@@ -30,7 +31,7 @@ from rbk_sym.marine.hydro import RAO, HydroData
 
 __all__ = ["FORMAT", "SHIPPED_HYDRO", "load_hydro", "read_mss_mat", "write_hydro"]
 
-FORMAT = "rbk-sym hydro 1"
+FORMAT = "rbk-sym hydro 2"
 SHIPPED_HYDRO = ("supply", "s175", "tanker")
 _TABLES = ("forceRAO", "motionRAO", "driftfrc")
 
@@ -44,14 +45,31 @@ def _plain(x: Any) -> Any:
     return float(v[0]) if v.size == 1 else v.tolist()
 
 
+def _drift_dofs(src: str, cells: np.ndarray) -> np.ndarray:
+    """MSS's mean-drift cells ``amp{1..3}`` (surge, sway, yaw) as a ``[DOF, ...]`` table of 6.
+
+    Both of MSS's readers keep X, Y, N in the first three cells: ``read_veres_WD.m`` ("dof =
+    1,2,6", six cells of which the last three stay zero) and ``wamit2vessel.m`` (``amp{3} = Mz``);
+    ``plotWD.m`` plots ``amp{3}`` as yaw. Heave, roll and pitch drift are zero.
+    """
+    if cells.shape[0] == 6 and np.any(cells[3:] != 0):
+        raise ValueError(
+            f"{src}: vessel.driftfrc.amp{{4..6}}: must be zero (MSS keeps surge, sway, yaw drift "
+            "in amp{1..3})"
+        )
+    full = np.zeros((6, *cells.shape[1:]))
+    full[[0, 1, 5]] = cells[:3]
+    return full
+
+
 def _table(src: str, s: Any, name: str) -> RAO | None:
     if s is None:
         return None
     fields = s._fieldnames
     w = np.asarray(s.w, dtype=float).ravel()
     amp_cells = np.asarray(s.amp).ravel()
-    horizontal = name == "driftfrc" and amp_cells.size == 3  # WAMIT's mean drift: X, Y, N
-    if amp_cells.size != 6 and not horizontal:
+    drift = name == "driftfrc"
+    if amp_cells.size != 6 and not (drift and amp_cells.size == 3):
         raise ValueError(f"{src}: vessel.{name}.amp: must be 6 tables, one a DOF")
 
     def stack(cells: np.ndarray) -> np.ndarray:
@@ -63,10 +81,8 @@ def _table(src: str, s: Any, name: str) -> RAO | None:
         return np.stack(out)
 
     amp = stack(amp_cells)
-    if horizontal:  # heave, roll and pitch drift zero
-        full = np.zeros((6, *amp.shape[1:]))
-        full[[0, 1, 5]] = amp
-        amp = full
+    if drift:
+        amp = _drift_dofs(src, amp)
     phase = stack(np.asarray(s.phase).ravel()) if "phase" in fields else None
     if not (np.all(np.isfinite(amp)) and (phase is None or np.all(np.isfinite(phase)))):
         raise ValueError(f"{src}: vessel.{name}: holds non-finite values")
@@ -149,6 +165,11 @@ def load_hydro(path: str | Path) -> HydroData:
             d = {k: z[k] for k in z.files}
     except (ValueError, OSError) as e:
         raise ValueError(f"{name}: not an rbk-sym hydro file ({e})") from None
+    if str(d.get("format", "")) == "rbk-sym hydro 1":
+        raise ValueError(
+            f"{name}: format: 'rbk-sym hydro 1' put ShipX's yaw drift in heave; import the MAT "
+            "file again (rbk-sym import-hydro)"
+        )
     if str(d.get("format", "")) != FORMAT:
         raise ValueError(f"{name}: format: must be {FORMAT!r} (rbk-sym import-hydro writes it)")
     meta = json.loads(str(d["meta"]))

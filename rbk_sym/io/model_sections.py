@@ -28,8 +28,9 @@ In ``[damping]``: ``fade_surge_rate`` (s/m) and ``fade_speed`` (``"horizontal"``
 ``C_A(nu_r)`` taken as zero (MSS ``remus100.m``'s Munk moments).
 
 ``[current]``: ``velocity_ned = [vx, vy, vz]`` (m/s, constant in {n}); ``form`` ``"exact"``
-(``R^T v_c``, default), ``"planar"`` (the heading only, MSS ``otter.m``) or ``"planar_yaw"``
-(also its derivative from the yaw rate only, MSS ``remus100.m``).
+(``R^T v_c``, default), ``"planar"`` (the heading only, MSS ``otter.m``; ``vz`` must be 0) or
+``"planar_yaw"`` (also its derivative from the yaw rate only, and ``vz`` MSS's ``w_c`` along body
+z, unrotated: ``nu_c = [u_c, v_c, w_c, 0, 0, 0]``, MSS ``remus100.m`` and ``npsauv.m``).
 
 ``[model]``::
 

@@ -77,13 +77,20 @@ def _existing_ancestor(p: Path) -> Path:
 def _check_creatable(param: str, p: Path) -> None:
     """The directory that will hold ``p`` exists, or can be made, in a writable directory.
 
-    For a directory too that is its parent: a tree is staged beside it and swapped in.
+    For a directory too that is its parent: a tree is staged beside it and swapped in. Missing
+    directories are made only inside the working directory (``scratch/out`` from a checkout);
+    elsewhere (``/nonexistent/x.fmu``) they must exist, so a typo never makes a tree of its own.
     """
     if p.is_symlink() and not p.exists():
         raise ValueError(f"{param}: {p} is a dangling symbolic link")
-    base = _existing_ancestor(p.absolute().parent)
+    parent = p.absolute().parent
+    base = _existing_ancestor(parent)
     if not base.is_dir():
         raise ValueError(f"{param}: {base} exists and is not a directory")
+    cwd = Path.cwd().absolute()
+    if base != parent and not (base == cwd or cwd in base.parents):
+        raise ValueError(f"{param}: {parent} does not exist; rbk-sym makes missing directories "
+                         "only inside the working directory: create it first")  # fmt: skip
     if not os.access(base, os.W_OK | os.X_OK):
         raise ValueError(f"{param}: {base} is not writable")
     try:  # what access() cannot tell: /proc, a read-only mount, a full quota

@@ -21,6 +21,9 @@ from rbk_sym.rigid.composite import SHAPES
 __all__ = ["CURRENT_FORMS", "SCENARIO", "SCHEMA", "Key", "Section", "markdown"]
 
 CURRENT_FORMS = ("exact", "planar", "planar_yaw")
+#: The keys of a scenario's ``[path] lawn_mower`` table (rbk_sym.guidance.paths.lawn_mower)
+LAWN_MOWER_KEYS = ("origin", "heading_deg", "length", "spacing", "lanes", "depth", "depth_step",
+                   "turn_points")  # fmt: skip
 REQUIRED = "required"
 
 
@@ -150,7 +153,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("payload_position", _V3, "m", "none", "its position in {b}", ("surface", "linear")),
     ), "kind"),
     Section("current", "an irrotational current constant in {n}", (
-        K("velocity_ned", _V3, "m/s", REQUIRED, "v_c in {n}"),
+        K("velocity_ned", _V3, "m/s", REQUIRED, "v_c in {n} (planar_yaw: its third entry is MSS's w_c along body z)"),
         K("form", "string", "", '"exact"', f"one of {', '.join(CURRENT_FORMS)} (planar: MSS otter.m, planar_yaw: remus100.m)"),
     )),
     Section("waves", "a sea state on the vessel's force RAOs (MSS waveForceRAO.m)", (
@@ -303,7 +306,7 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
     )),
     Section("path", "a path to follow (the legs between waypoints)", (
         K("points", "array of [x, y] or [x, y, z]", "m", "", "waypoints in {n} (z down); or lawn_mower"),
-        K("lawn_mower", "table", "m, deg", "", "origin = [x, y], heading_deg, length, spacing, lanes, depth, depth_step"),
+        K("lawn_mower", "table", "m, deg", "", "origin = [x, y], " + ", ".join(LAWN_MOWER_KEYS[1:])),
         K("intermediate", "integer", "", "1", "MSS's addIntermediateWaypoints multiplier (2-D)"),
         K("R_switch", "number", "m", "5", "waypoint switch radius, under the shortest leg"),
         K("speed", "number", "m/s", "1", "speed along the path"),
@@ -322,6 +325,7 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("bounds", "table", "SI", "none", "the MHE's bounds, [lower, upper] by state (u, gyro_br, ...)"),
         K("wave_filter", "table", "rad/s, 1", "none", "[omega0, zeta] of a 2nd-order wave model by position or angle (x, y, psi): wave filtering"),
         K("gyro_bias", "bool", "", "true", "each gyro's bias is a state"),
+        K("accelerometer_bias", "bool", "", "true", "each accelerometer's bias is a state"),
         K("q", "table", "SI^2/s", "1e-2 (velocities), 1e-6 (positions)", "process noise density by state"),
     )),
     Section("tolerance", "when the end counts as reached", (

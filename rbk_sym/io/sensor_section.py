@@ -92,7 +92,8 @@ class EstimatorTuning:
 
     ``horizon``: the MHE's window (intervals of the scenario's ``dt``); ``bounds``: the MHE's
     bounds ``(lower, upper)``; ``wave_filter``: ``(omega0 rad/s, zeta)`` of a 2nd-order wave
-    model per position or angle; ``gyro_bias``: each gyro's bias estimated; ``q``: process noise
+    model per position or angle; ``gyro_bias``, ``accelerometer_bias``: each such sensor's bias
+    estimated; ``q``: process noise
     densities. The names are checked against the estimator's states when it is built.
     """
 
@@ -101,6 +102,7 @@ class EstimatorTuning:
     wave_filter: dict[str, tuple[float, float]] = field(default_factory=dict)
     gyro_bias: bool = True
     q: dict[str, float] = field(default_factory=dict)
+    accelerometer_bias: bool = True
 
 
 def _pairs(t: dict[str, Any], key: str) -> dict[str, tuple[float, float]]:
@@ -118,15 +120,16 @@ def _tuning(d: dict[str, Any]) -> EstimatorTuning:
     h = t.get("horizon", 20)
     if isinstance(h, bool) or not isinstance(h, int) or not 2 <= h <= 200:
         raise ValueError(f"estimation.horizon: must be an integer from 2 to 200 (got {h!r})")
-    gb = t.get("gyro_bias", True)
-    if not isinstance(gb, bool):
-        raise ValueError(f"estimation.gyro_bias: must be true or false (got {gb!r})")
+    gb, ab = (t.get(k, True) for k in ("gyro_bias", "accelerometer_bias"))
+    for k, v in (("gyro_bias", gb), ("accelerometer_bias", ab)):
+        if not isinstance(v, bool):
+            raise ValueError(f"estimation.{k}: must be true or false (got {v!r})")
     q = check_table(t.get("q", {}), "estimation.q")
     qs = {str(k): _number(q, k, "estimation.q", 0.0) for k in q}
     for k, v in qs.items():
         if not 0 <= v < float("inf"):
             raise ValueError(f"estimation.q.{k}: must be a finite number >= 0 (got {v!r})")
-    return EstimatorTuning(h, _pairs(t, "bounds"), _pairs(t, "wave_filter"), gb, qs)
+    return EstimatorTuning(h, _pairs(t, "bounds"), _pairs(t, "wave_filter"), gb, qs, ab)
 
 
 def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str, EstimatorTuning]:

@@ -1,10 +1,13 @@
 """Sea-trial logs: what ``simulate --manoeuvre`` writes and ``identify --log`` reads.
 
-The columns of :mod:`rbk_sym.io.sensor_log` (``t``, the actuators' inputs by name, each
-sensor's ``<name>_<component>``, empty where it has no sample) and the true state by name
-(for tests). An output-error fit needs more of a log than an estimator does: a uniform time
-step (a jump is a dropout), every sample finite, and no sensor silent for longer than
-:data:`MAX_SILENT_PERIODS` of its periods; each is refused naming the row and the column.
+The columns of :mod:`rbk_sym.io.sensor_log` (``t``, the actuators' inputs by name, each sensor's
+``<name>_<component>``, empty where it has no sample) and the true state by name (for tests).
+Beside ``LOG.csv``, ``LOG.json`` (:func:`log_record`) records what made it: the vessel, the
+manoeuvre and its figures, the sensors, the seed and ``dofs``, the model that sailed it, which
+``identify --log`` and ``estimate`` take unless told. An output-error fit needs more of a log
+than an estimator does: a uniform time step (a jump is a dropout), every sample finite, and no
+sensor silent for longer than :data:`MAX_SILENT_PERIODS` of its periods; each is refused naming
+the row and the column.
 
 The default sensors (``--sensors default``), SI: a GNSS antenna at 5 Hz with 2 cm noise on
 a lever arm of ``[0.5, 0, -1]`` m; a compass at 10 Hz with 0.1 deg; an IMU at 100 Hz at the CO
@@ -15,18 +18,32 @@ with 1 cm/s and a depth sensor at 5 Hz with 2 cm in its place.
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from rbk_sym.io.atomic import write_files_atomically
+from rbk_sym.io.jsonout import dumps as json_dumps
+from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.sensor_log import SensorLog, read_sensor_log
 from rbk_sym.marine.restoring import Submerged
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.names import DOF_SETS
+from rbk_sym.validation import shown
 
-__all__ = ["MAX_SILENT_PERIODS", "default_sensors", "read_trial_log", "trial_log_text"]
+__all__ = [
+    "MAX_SILENT_PERIODS",
+    "default_sensors",
+    "log_record",
+    "logs_model",
+    "read_trial_log",
+    "record_path",
+    "trial_log_text",
+]
 
 #: The longest a sensor may go without a sample, in its periods, before it is a dropout
 MAX_SILENT_PERIODS = 3.0
@@ -53,9 +70,65 @@ def trial_log_text(t: np.ndarray, inputs: dict[str, np.ndarray], samples: dict[s
     return "\n".join(lines) + "\n"
 
 
-def write_trial_log(path: Path, text: str) -> None:
-    """Write the log whole (atomically: never half a file)."""
-    write_files_atomically(path.parent, {path.name: text})
+def write_trial_log(path: Path, text: str, record: dict[str, Any] | None = None) -> None:
+    """Write the log whole, and its record (:func:`record_path`) beside it.
+
+    Atomically: never half a file, never a log without its record.
+    """
+    files = {path.name: text}
+    if record is not None:
+        files[record_path(path).name] = json_dumps(record) + "\n"
+    write_files_atomically(path.parent, files)
+
+
+def record_path(log: str | Path) -> Path:
+    """Where the record of ``log`` is: ``LOG.json`` beside ``LOG.csv``."""
+    return Path(log).with_suffix(".json")
+
+
+def log_record(log: str | Path) -> dict[str, Any] | None:
+    """The record beside ``log`` (None without one; ``ValueError`` naming a malformed one)."""
+    p = record_path(log)
+    if not p.exists():
+        return None
+    text = read_input_text(p, "log record", 1 << 20)
+    try:
+        rec = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{p}: not valid JSON ({e.msg} at line {e.lineno})") from None
+    if not isinstance(rec, dict):
+        raise ValueError(f"{p}: must be a JSON object (the record simulate --manoeuvre writes)")
+    return rec
+
+
+def logs_model(paths: list[str], given: str | None, default: str) -> tuple[str, list[str]]:
+    """The DOFs to model ``paths`` with, and the warnings to give.
+
+    ``given`` (a ``--dofs``), else the model the logs' records name (``dofs``, all alike), else
+    ``default``.
+
+    A warning names each log recorded by a model with more DOFs than the one chosen: the
+    smaller model's values absorb the motion it lacks.
+    """
+    recorded: dict[str, str] = {}
+    for p in paths:
+        rec = log_record(p)
+        if rec is None or "dofs" not in rec:
+            continue
+        if rec["dofs"] not in DOF_SETS:
+            raise ValueError(f"{record_path(p)}: dofs: must be one of {', '.join(DOF_SETS)} "
+                             f"(got {shown(str(rec['dofs']))})")  # fmt: skip
+        recorded[p] = rec["dofs"]
+    models = sorted(set(recorded.values()))
+    if given is None and len(models) > 1:
+        raise ValueError(f"--log: the logs were made by different models ({', '.join(models)}); "
+                         "give --dofs")  # fmt: skip
+    dofs = given or (models[0] if models else default)
+    size = {d: len(DOF_SETS[d][1]) for d in DOF_SETS}
+    warnings = [f"{p} was made by the {m} model; the {dofs} model lacks "
+                f"{size[m] - size[dofs]} of its DOFs, whose motion the fit's values absorb"
+                for p, m in recorded.items() if size[m] > size[dofs]]  # fmt: skip
+    return dofs, warnings
 
 
 def read_trial_log(path: str | Path, sensors: tuple[Sensor, ...], input_names: tuple[str, ...],

@@ -43,6 +43,7 @@ file and the field.
 from __future__ import annotations
 
 import tomllib
+import warnings
 from dataclasses import replace
 from importlib import resources
 from pathlib import Path
@@ -50,6 +51,7 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.errors import InputWarning
 from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import body_from_components, parse_components
@@ -268,6 +270,38 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     return MarineCraft(body, **kw)
 
 
+#: Weight and buoyancy (or displacement and mass) that differ by more than this are warned of:
+#: MSS takes g from the latitude (9.78 to 9.83 m/s^2), a half-percent spread
+BALANCE_TOLERANCE = 0.01
+
+
+def _balance(data: dict[str, Any], body: RigidBody) -> list[str]:
+    """Where ``[restoring]`` no longer matches the rigid body's mass (a payload raised in a copy).
+
+    Submerged: ``weight`` against ``m g``; surface: ``rho * displaced_volume`` (its displacement)
+    against ``m``. Each as a sentence naming the field.
+    """
+    r = data.get("restoring", {})
+    m = float(body.m)
+    out = []
+    if r.get("kind") == "submerged":
+        g, W = GRAVITY, float(r["weight"])
+        if abs(W - m * g) > BALANCE_TOLERANCE * m * g:
+            out.append(
+                f"restoring.weight: {W:.6g} N, where the rigid body's m g is {m * g:.6g} N "
+                f"(m = {m:.6g} kg): W = m g unless the body is not all of the weight"
+            )
+    elif r.get("kind") == "surface":
+        disp = float(r.get("rho", 1025.0)) * float(r["displaced_volume"])
+        if abs(disp - m) > BALANCE_TOLERANCE * m:
+            out.append(
+                f"restoring.displaced_volume: rho nabla is {disp:.6g} kg, where the rigid body's "
+                f"mass is {m:.6g} kg: a floating vessel displaces its own mass, so weight and "
+                "buoyancy now differ (set displaced_volume = m / rho)"
+            )
+    return out
+
+
 def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     """Parse and validate a vessel from TOML text; errors are prefixed with ``source``."""
     try:
@@ -292,6 +326,8 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
+    for w in _balance(data, body):
+        warnings.warn(InputWarning(f"{source}: {w}"), stacklevel=2)
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
     return Vessel(

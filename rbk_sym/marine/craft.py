@@ -19,9 +19,9 @@ reproduces it (:func:`kinematic_J`).
 
 Online parameters (:data:`PARAMS`) replace the vessel file's numbers by symbols, so one
 compiled model serves many values: ``current = [V_c, beta_c]`` (m/s; rad, the direction the
-current goes in {n}: ``v_c^n = V_c [cos beta_c, sin beta_c, 0]``) and ``rigid_body = p``
-(``[m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]``, a payload; the weight of a submerged body
-scales with ``m``).
+current goes in {n}: ``v_c^n = [V_c cos beta_c, V_c sin beta_c, v_z]``, ``v_z`` the file's) and
+``rigid_body = p`` (``[m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]``, a payload; the weight of a
+submerged body scales with ``m``).
 """
 
 from __future__ import annotations
@@ -136,7 +136,9 @@ class MarineCraft:
         if self.current_form != "exact":  # cos psi, sin psi from R = Rz(psi) Ry(theta) Rx(phi)
             h = (R[0, 0] ** 2 + R[1, 0] ** 2) ** 0.5
             c, s = R[0, 0] / h, R[1, 0] / h
-            return b.vector([c * v[0] + s * v[1], -s * v[0] + c * v[1], 0, 0, 0, 0])
+            # planar_yaw: MSS remus100.m's and npsauv.m's w_c, along body z as given (unrotated)
+            w_c = v[2] if self.current_form == "planar_yaw" else 0
+            return b.vector([c * v[0] + s * v[1], -s * v[0] + c * v[1], w_c, 0, 0, 0])
         vc = R.T @ v
         return b.vcat([vc, b.vector([0, 0, 0])])
 

@@ -6,7 +6,8 @@ sea, relative to the bow), speeds ``velocities`` (m/s), and per DOF the 1st-orde
 RAOs (``forceRAO``: amplitude per unit wave amplitude, N/m or N m/m, and phase, rad), the motion
 RAOs (``motionRAO``) and the mean drift forces per unit wave amplitude squared (``driftfrc``,
 N/m^2 or N m/m^2). Tables are indexed ``[DOF, frequency, heading, speed]``, DOFs in the order
-of ``tau = [X, Y, Z, K, M, N]``; WAMIT's drift tables (X, Y, N) have zero heave, roll, pitch.
+of ``tau = [X, Y, Z, K, M, N]``; the drift tables of ShipX and WAMIT (X, Y, N) have zero heave,
+roll and pitch.
 """
 
 from __future__ import annotations

@@ -76,11 +76,13 @@ class CraftLinearModel:
         }  # fmt: skip
 
     def to_control(self) -> Any:
-        """A python-control ``StateSpace`` (when python-control is installed)."""
+        """A python-control ``StateSpace``; ``ImportError`` naming the package without it."""
         try:
             import control
-        except ImportError:  # optional: say how to get it
-            raise ValueError("python-control: not installed (pip install control)") from None
+        except ImportError as e:  # optional: say how to get it
+            raise ImportError(
+                "to_control: needs python-control (pip install control)", name="control"
+            ) from e
         return control.ss(self.A, self.B, np.eye(len(self.A)), np.zeros(self.B.shape))
 
 

@@ -9,6 +9,7 @@ available for comparison, and for models with discontinuous coefficients.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TextIO
@@ -99,6 +100,10 @@ def _integrator_reason(e: RuntimeError) -> str:
     return lines[-1][:200] if lines else "no reason given"
 
 
+#: Input steps past which the integrator is not started again at each (see integrate_on_grid)
+MAX_RESTARTS = 2000
+
+
 def integrate_on_grid(
     dae: dict[str, ca.SX],
     grid: np.ndarray,
@@ -115,15 +120,23 @@ def integrate_on_grid(
 
     Integrated in chunks (progress after each); ``check(x, t)`` sees each output sample. With
     ``u`` (a row per interval of ``grid``), ``dae["u"]`` is held at row ``k`` over interval
-    ``k`` (CasADi's piecewise-constant controls). A failure of the integrator, or a
-    non-finite state, is a :class:`NumericalError` naming the interval.
+    ``k`` (CasADi's piecewise-constant controls), and the integrator starts again at each
+    time where ``u`` steps (at most :data:`MAX_RESTARTS` of them; an input that changes at
+    more steps is a sampled signal, integrated across): a variable-step method would otherwise
+    take the step for stiffness. A failure of the integrator, or a non-finite state, is a
+    :class:`NumericalError` naming the interval.
     """
     n = len(grid) - 1
     chunk = max(1, n // 20)
+    cuts = set(range(0, n, chunk))
+    if u is not None and n > 1:
+        steps = np.flatnonzero(np.any(u[1:] != u[:-1], axis=1)) + 1
+        if steps.size <= MAX_RESTARTS:
+            cuts |= set(steps.tolist())
+    bounds = [*sorted(cuts), n]
     X, xk = [np.asarray(x0, dtype=float)], np.asarray(x0, dtype=float)
     with Progress(progress) as bar:
-        for start in range(0, n, chunk):
-            stop = min(n, start + chunk)
+        for start, stop in itertools.pairwise(bounds):
             F = ca.integrator("F", integrator, dae, grid[start], grid[start + 1 : stop + 1], opts)
             where = f"between t = {grid[start]:.6g} and {grid[stop]:.6g} s"
             if u is not None:

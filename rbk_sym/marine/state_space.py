@@ -215,9 +215,13 @@ def _plus_env(tau: Any, env: Any, dofs: str, b: Any) -> Any:
     return tau + b.vector([env[k] for k in DOF_SETS[dofs][1]])
 
 
-def current_ned(b: Any, V: Any, beta: Any) -> Any:
-    """``v_c^n = V [cos beta, sin beta, 0]`` (m/s in {n}): speed ``V``, going ``beta`` (rad)."""
-    return b.vector([V * b.cos(beta), V * b.sin(beta), 0])
+def current_ned(b: Any, V: Any, beta: Any, vertical: Any = 0) -> Any:
+    """``v_c^n = [V cos beta, V sin beta, vertical]`` (m/s): speed ``V`` going ``beta`` (rad).
+
+    ``vertical`` is the third entry of ``[current] velocity_ned``: the current down in {n}, or
+    under ``form = "planar_yaw"`` MSS's ``w_c`` along body z (see ``MarineCraft.nu_c``).
+    """
+    return b.vector([V * b.cos(beta), V * b.sin(beta), vertical])
 
 
 def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, Any, np.ndarray]:
@@ -234,8 +238,8 @@ def _online(craft: CraftModel, sym: Any, params: tuple[str, ...]) -> tuple[Any, 
     j = 0
     for g in params:
         if g == "current":
-            kw["v_c_ned"] = current_ned(backend_for(theta), theta[j], theta[j + 1])
-            vc = np.asarray(craft.v_c_ned, dtype=float)
+            vc = np.asarray(craft.v_c_ned, dtype=float)  # the file's vertical current is kept
+            kw["v_c_ned"] = current_ned(backend_for(theta), theta[j], theta[j + 1], float(vc[2]))
             values += [float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))]
         elif g == "environment":
             kw["tau_env"] = theta[j : j + 6]

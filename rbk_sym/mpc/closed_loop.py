@@ -304,13 +304,14 @@ def run_scenario(
     plant = _plant(scenario, vessel, ss, dt / sub, sea, wind)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed).spawn(2)[1])
     Rall = scenario.step_references(ss, dt, N, steps)
-    X, U, T, It, St, Ok = [x], [], [], [], [], []
+    X, U, T, It, St, Ok, seen_refs = [x], [], [], [], [], [], []
     u_prev = np.zeros(o.dims.n_u)
     bar = Progress(progress)
     for k in range(steps):
         seen = est.seen(x)
         th_c = theta if known is None else np.r_[theta, np.asarray(known(dt * k, seen)).ravel()]
         R_k = task.references(seen, Rall[k : k + N + 1])
+        seen_refs.append(R_k[0, : ss.nx])
         u_c, info = ctrl.solve(task.seen(seen), R_k, u_prev=u_prev, params=th_c)
         u = task.plant_input(u_c)
         u_plant = u * (1 + scenario.input_noise * rng.normal(size=u.size))  # 0: u itself
@@ -332,17 +333,34 @@ def run_scenario(
         bar.update(f"{ctrl.settings.solver}: step {k + 1}/{steps}, {info.solve_ms:.2f} ms")
     bar.done()
     Xa, nu, nx = np.array(X), ss.n_u, ss.nx  # the craft's (a path's s and v_s: the controller's)
-    ref = Rall[: steps + 1].copy()
-    if o.model.heading is not None:  # the reference the controller saw: nearest the heading
-        h = o.model.heading
-        ref[:, h] = Xa[:, h] + ssa(ref[:, h] - Xa[:, h])
-    Q, R, P = o.cost.Q[:nx, :nx], o.cost.R[:nu, :nu], o.cost.P[:nx, :nx]
+    ref, referenced = _references(task, scenario, ss, o, Rall[: steps + 1], seen_refs, Xa)
+    Q, R = o.cost.Q[:nx, :nx], o.cost.R[:nu, :nu]
     return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
                       np.array(T), np.array(It), ref, o.constraints.u_lo[:nu],
                       o.constraints.u_hi[:nu], Q, R, tuple(St), tuple(Ok), ss.state_names,
-                      ss.input_names, scenario.tolerance, scenario.referenced(ss, Q, P), sea, wind,
+                      ss.input_names, scenario.tolerance, referenced, sea, wind,
                       est.kind, est.X_hat(), est.rejected(), task.figures(dt),
                       task.points)  # fmt: skip
+
+
+def _references(task: Any, scenario: Scenario, ss: StateSpace, o: Any, R: np.ndarray,
+                seen: list[np.ndarray], X: np.ndarray) -> tuple[np.ndarray, tuple[str, ...]]:  # fmt: skip
+    """The reference of each step the run reports, and the states it references.
+
+    The scenario's (``R``), or on a path the references the controller was given (an LOS
+    law's), step by step; the heading's taken nearest the heading, as the controller saw it.
+    """
+    nx = ss.nx
+    referenced = task.referenced()
+    if referenced is None:
+        ref = R.copy()
+        referenced = scenario.referenced(ss, o.cost.Q[:nx, :nx], o.cost.P[:nx, :nx])
+    else:
+        ref = np.array([*seen, seen[-1]])
+    if o.model.heading is not None:
+        h = o.model.heading
+        ref[:, h] = X[:, h] + ssa(ref[:, h] - X[:, h])
+    return ref, referenced
 
 
 def _diverged(k: int, steps: int, solver: str, status: str) -> NumericalError:

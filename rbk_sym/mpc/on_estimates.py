@@ -27,7 +27,8 @@ def estimator(
 ) -> ModelEKF | ModelMHE:
     """The scenario's estimator (``ekf`` or ``mhe``) of ``ss``, tuned by its ``[estimation]``."""
     tu = scenario.estimation
-    ekf = EKFSettings(q=tu.q, gyro_bias=tu.gyro_bias, wave_filter=tu.wave_filter)
+    ekf = EKFSettings(q=tu.q, gyro_bias=tu.gyro_bias, wave_filter=tu.wave_filter,
+                      accelerometer_bias=tu.accelerometer_bias)  # fmt: skip
     th = theta if ss.n_p else None
     try:
         if scenario.estimator == "mhe":

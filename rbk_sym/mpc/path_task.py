@@ -33,6 +33,7 @@ import numpy as np
 from rbk_sym.guidance.los import LAWS, LOSGuidance, LOSSettings
 from rbk_sym.guidance.mss import addIntermediateWaypoints
 from rbk_sym.guidance.paths import WaypointPath, lawn_mower
+from rbk_sym.io.schema import LAWN_MOWER_KEYS
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.mpc.path_following import PathCost, augmented_state_space, path_settings
 from rbk_sym.mpc.settings import NMPCSettings
@@ -45,16 +46,6 @@ FOLLOW = ("nmpc", *LAWS)
 _LOS_KEYS = ("Delta_h", "Delta_v", "gamma_h", "gamma_v", "kappa", "M_theta_deg")
 _KEYS = ("points", "lawn_mower", "intermediate", "R_switch", "speed", "follow", "w_path",
          "w_speed", *_LOS_KEYS)  # fmt: skip
-_MOWER = (
-    "origin",
-    "heading_deg",
-    "length",
-    "spacing",
-    "lanes",
-    "depth",
-    "depth_step",
-    "turn_points",
-)
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,7 +69,7 @@ def _points(t: dict[str, Any]) -> np.ndarray:
     if ("points" in t) == ("lawn_mower" in t):
         raise ValueError("path: give points or lawn_mower (one of them)")
     if "lawn_mower" in t:
-        m = check_table(t["lawn_mower"], "path.lawn_mower", _MOWER)
+        m = check_table(t["lawn_mower"], "path.lawn_mower", LAWN_MOWER_KEYS)
         lanes = m.get("lanes", 2)
         if isinstance(lanes, bool) or not isinstance(lanes, int) or not 1 <= lanes <= 1000:
             raise ValueError(
@@ -214,6 +205,17 @@ class PathTask:
         self.leg, self.s = e.leg, e.progress
         return np.r_[x, self.s] if self.follow == "nmpc" else x
 
+    def referenced(self) -> tuple[str, ...] | None:
+        """The states whose references the run reports and plots.
+
+        The LOS law's heading and speed (and pitch on a 3-D path); none for the path-following
+        NMPC, whose reference is the path itself (its measures: :meth:`figures`).
+        """
+        if self.guidance is None:
+            return ()
+        sets = ("psi", "u", "theta") if self.spec.path.dim == 3 else ("psi", "u")
+        return tuple(n for n in self.ss.state_names if n in sets)
+
     def references(self, x: np.ndarray, R: np.ndarray) -> np.ndarray:
         """The horizon's references ``R`` (rows), the LOS law's heading, pitch and speed set."""
         if self.guidance is None:
@@ -280,6 +282,10 @@ class SetpointTask:
     def seen(self, x: np.ndarray) -> np.ndarray:
         """``x`` itself."""
         return x
+
+    def referenced(self) -> tuple[str, ...] | None:
+        """None: the scenario's own (:meth:`Scenario.referenced`)."""
+        return None
 
     def references(self, x: np.ndarray, R: np.ndarray) -> np.ndarray:
         """The scenario's references ``R``."""

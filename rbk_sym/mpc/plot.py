@@ -114,11 +114,18 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
 
 
 def _input_groups(names: tuple[str, ...]) -> list[tuple[str, str, list[int]]]:
-    """Inputs by unit: forces (N), moments (N m), thrusts (N), azimuth angles (deg)."""
+    """Inputs by unit.
+
+    Forces (N), moments (N m), thrusts (N), azimuth angles (deg), fin angles (deg), shaft
+    speeds (rev/s).
+    """
     forces = [i for i, k in enumerate(names) if k in ("X", "Y", "Z")]
     moments = [i for i, k in enumerate(names) if k in ("K", "M", "N")]
     thrusts = [i for i, k in enumerate(names) if k.endswith(".thrust")]
     angles = [i for i, k in enumerate(names) if k.endswith(".alpha")]
+    fins = [i for i, k in enumerate(names) if k.endswith(".delta")]
+    shafts = [i for i, k in enumerate(names) if k.endswith(".n")]
     out = [("forces", "N", forces), ("moments", "N m", moments), ("thrusts", "N", thrusts),
-           ("azimuth angles", "deg", angles)]  # fmt: skip
+           ("azimuth angles", "deg", angles), ("fin angles", "deg", fins),
+           ("shaft speeds", "rev/s", shafts)]  # fmt: skip
     return [g for g in out if g[2]]

@@ -7,7 +7,9 @@ Methods, independent of each other:
 - ``casadi-numeric``: the same claim is built as a CasADi SX graph and evaluated at many random
   physically valid bodies and velocities; ``detail`` gives the worst relative error.
 
-``seed_example`` compares the model with the chapter's MATLAB numbers and is numeric only.
+``seed_example`` compares the model with the chapter's MATLAB numbers and is numeric only; it
+runs for the symbolic body and the chapter's example, not for another vessel (whose numbers the
+seed does not give).
 """
 
 from __future__ import annotations
@@ -231,6 +233,14 @@ def _seed_point() -> np.ndarray:
     return _pack({"p": b.to_p(), "nu": SEED_NU, "U": SEED_U})[:, None]
 
 
+def _is_seed_body(body: RigidBody) -> bool:
+    """Whether ``body`` is the chapter's example (the body the seed's MATLAB outputs are of)."""
+    from rbk_sym.verify.seed_data import SEED_VESSEL
+
+    seed = RigidBody.from_radii(**SEED_VESSEL, triangle=False)  # type: ignore[arg-type]
+    return bool(np.allclose(np.asarray(body.to_p(), dtype=float), seed.to_p(), rtol=1e-12, atol=0))
+
+
 # --- the run ------------------------------------------------------------------------------
 def run_verification(
     vessel: Vessel | None = None,
@@ -253,7 +263,9 @@ def run_verification(
     cctx, z = _casadi_ctx(model)
     Z = _samples(body, samples)
     results = []
-    checks = [c for c in (*CHECKS, SEED_CHECK) if only is None or c.id in only]
+    # the seed's MATLAB outputs are of the chapter's example body: a check of another vessel
+    seed = [SEED_CHECK] if body is None or _is_seed_body(body) else []
+    checks = [c for c in (*CHECKS, *seed) if only is None or c.id in only]
     for i, chk in enumerate(checks, 1):
         if progress:
             print(f"[{i}/{len(checks)}] {chk.id} ...", file=progress, end="", flush=True)

@@ -115,3 +115,15 @@ def test_simulate_bad_options() -> None:
             check=False,
         )
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, (argv, r.stderr)
+
+
+def test_every_option_of_every_subcommand_says_what_it_is() -> None:
+    """No option without a help text (``--help`` shows each one's meaning and default)."""
+    import argparse
+
+    from rbk_sym.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    bare = [f"{name} {a.option_strings[0]}" for name, p in sub.choices.items() for a in p._actions
+            if a.option_strings and a.help in (None, "") and a.dest != "help"]  # fmt: skip
+    assert bare == []

@@ -129,7 +129,10 @@ def test_bad_samples_in_the_log_are_counted_and_bad_logs_exit_2(otter: Path, tmp
     plain = tmp_path / "plain.toml"
     plain.write_text(resources.files("rbk_sym").joinpath("vessels", "otter.toml").read_text())
     assert main(["estimate", "--vessel", str(plain), "--log", str(log)]) == 2
-    assert "has no [[sensors]] section" in capsys.readouterr().err
+    assert (
+        "--sensors: vessel 'otter' has no [[sensors]]; give --sensors default or a file"
+        in capsys.readouterr().err
+    )
 
 
 @pytest.mark.parametrize(
@@ -150,3 +153,31 @@ def test_a_bad_sensor_is_one_line(old: str, new: str, says: str, tmp_path: Path,
     assert main(["simulate", "--vessel", str(v), "--T", "1", "--csv", str(out)]) == 2
     err = capsys.readouterr().err.strip()
     assert says in err and "\n" not in err and not out.exists(), err
+
+
+def test_the_readme_zig_zag_log_is_estimated_with_the_default_sensors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """``simulate --manoeuvre --sensors default`` then ``estimate --sensors default`` on the
+    shipped Otter: the log's record gives the model (3 DOF here), the accelerometer's bias is
+    estimated, and the position stays within 0.05 m rms."""
+    argv = ["simulate", "--vessel", "otter", "--dofs", "3dof", "--manoeuvre", "zigzag", "--angle",
+            "20", "--T", "150", "--sensors", "default", "--out", str(tmp_path / "zz"), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    capsys.readouterr()
+    log = str(tmp_path / "zz" / "log.csv")
+    assert main(["estimate", "--vessel", "otter", "--log", log, "--json"]) == 2
+    assert "--sensors default or a file" in capsys.readouterr().err
+    assert main(["estimate", "--vessel", "otter", "--sensors", "default", "--log", log, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["states"][:6] == ["x", "y", "psi", "u", "v", "r"]  # the log's 3-DOF model
+    assert "acc_bfx" in d["states"] and d["errors"]["position_error_rms_m"] < 0.05
+    out = tmp_path / "zz" / "log.json"  # an output that is an input (here the log's record)
+    assert main(["estimate", "--vessel", "otter", "--sensors", "default", "--log", log,
+                 "--out", log]) == 2  # fmt: skip
+    assert "is also log; refusing to overwrite it" in capsys.readouterr().err and out.exists()
+    v = tmp_path / "v.toml"
+    assert main(["vessels", "--copy", "otter", str(v)]) == 0
+    text = v.read_text()
+    assert main(["estimate", "--vessel", str(v), "--sensors", "default", "--log", log,
+                 "--out", str(v)]) == 2  # fmt: skip
+    assert "is also vessel; refusing to overwrite it" in capsys.readouterr().err
+    assert v.read_text() == text

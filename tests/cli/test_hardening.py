@@ -331,6 +331,8 @@ def test_an_empty_value_of_any_option_is_refused_and_named(command: str, option:
         argv += ["--log", "log.csv"]
     if command == "import-hydro":  # its FILE.mat and --out are required
         argv += ["x.mat", *(["--out", "o"] if option != "--out" else [])]
+    if command == "generate" and option != "--out":  # its --out is required
+        argv += ["--out", "o"]
     before = sorted(tmp_path.iterdir())
     code, out, err = _run(capsys, *argv)
     assert code == 2 and option in _one_line_error(err) and out == "", err
@@ -419,7 +421,8 @@ def test_regenerate_lines_reproduce_the_files(
             if "Regenerate with:" in ln
         )
         again = cmd.split("Regenerate with: rbk-sym ", 1)[1].split()
-        assert main([*again, "--out", "b"]) == 0
+        assert again[-2:] == ["--out", "DIR"]
+        assert main([*again[:-1], "b"]) == 0
         for p in Path("a").rglob("*"):
             if p.is_file():
                 assert p.read_bytes() == (Path("b") / p.relative_to("a")).read_bytes(), p

@@ -79,5 +79,37 @@ def test_a_name_that_is_not_a_plain_file_name_is_refused(tmp_path: Path, capsys:
 def test_a_file_that_is_not_ours_is_refused_by_the_reader(tmp_path: Path) -> None:
     p = tmp_path / "x.npz"
     np.savez(p, format=np.array("something else"))
-    with pytest.raises(ValueError, match="format: must be 'rbk-sym hydro 1'"):
+    with pytest.raises(ValueError, match="format: must be 'rbk-sym hydro 2'"):
+        load_hydro(p)
+
+
+def _drift(cells: list[float]) -> dict[str, object]:
+    amp = np.empty((1, len(cells)), dtype=object)
+    for d, c in enumerate(cells):
+        amp[0, d] = np.full((5, 4, 1), c)
+    return {"driftfrc": {"w": np.linspace(0.2, 2, 5)[None, :], "amp": amp}}
+
+
+@pytest.mark.parametrize(
+    "cells", [[1.0, 2.0, 3.0, 0.0, 0.0, 0.0], [1.0, 2.0, 3.0]], ids=["shipx", "wamit"]
+)
+def test_mss_drift_cells_are_surge_sway_and_yaw(cells: list[float], tmp_path: Path) -> None:
+    """ShipX's six cells (the last three zero) and WAMIT's three: amp{3} is the yaw moment."""
+    mat = _mat(tmp_path, **_drift(cells))
+    assert main(["import-hydro", str(mat), "--out", str(tmp_path / "h")]) == 0
+    d = load_hydro(tmp_path / "h" / "toy.npz").driftfrc
+    assert d is not None
+    assert [float(d.amp[i].max()) for i in range(6)] == [1.0, 2.0, 0.0, 0.0, 0.0, 3.0]
+
+
+def test_drift_in_cells_mss_leaves_empty_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    mat = _mat(tmp_path, **_drift([1.0, 2.0, 3.0, 4.0, 0.0, 0.0]))
+    assert main(["import-hydro", str(mat), "--out", str(tmp_path / "h")]) == 2
+    assert "vessel.driftfrc.amp{4..6}: must be zero" in capsys.readouterr().err
+
+
+def test_a_format_1_file_is_refused_with_a_word_to_import_again(tmp_path: Path) -> None:
+    p = tmp_path / "old.npz"
+    np.savez(p, format=np.array("rbk-sym hydro 1"))
+    with pytest.raises(ValueError, match="yaw drift in heave; import the MAT file again"):
         load_hydro(p)

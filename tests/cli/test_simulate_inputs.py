@@ -97,3 +97,16 @@ def test_bad_inputs_are_one_line_and_exit_2(
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err and "Traceback" not in err, err
     assert f.read_text() == text  # the input is never touched
+
+
+def test_a_stepped_u_file_restarts_the_integrator_at_each_step(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:  # fmt: skip
+    """Rows at 0, 10 and 20 s (each held until the next): CVODES starts again at each step, and
+    ends where classic RK4 at 5 ms does."""
+    p = tmp_path / "steps.csv"
+    p.write_text("t,port.thrust,starboard.thrust\n0,50,50\n10,100,20\n20,20,100\n")
+    base = ["simulate", "--vessel", "otter", "--u-file", str(p), "--T", "30"]
+    cvodes = _run(base, capsys)
+    rk = _run([*base, "--integrator", "rk", "--dt", "0.005"], capsys)
+    np.testing.assert_allclose(cvodes["eta"], rk["eta"], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(cvodes["nu"], rk["nu"], rtol=0, atol=1e-7)
+    assert abs(cvodes["eta"][5]) > 1  # it turned

@@ -212,7 +212,7 @@ def test_out_of_range_parameters_are_an_fmi_error_not_a_crash(name: str, value: 
         )
 
 
-def test_bad_arguments_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_bad_arguments_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
     assert main(["fmu", "--vessel", "nosuch", "--out", str(tmp_path / "x.fmu")]) == 2
     assert "--vessel: nosuch" in capsys.readouterr().err
     (tmp_path / "adir").mkdir()
@@ -220,7 +220,13 @@ def test_bad_arguments_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("rbk-sym fmu: error: --out"), err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["adir"]
-    assert main(["fmu", "--out", str(tmp_path / "new" / "x.fmu")]) == 0  # its folder is made
+    # a missing folder is made only inside the working directory (/nonexistent/x.fmu is refused)
+    assert main(["fmu", "--out", str(tmp_path / "new" / "x.fmu")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "new does not exist; rbk-sym makes missing directories only" in err[0]
+    assert not (tmp_path / "new").exists()
+    monkeypatch.chdir(tmp_path)
+    assert main(["fmu", "--out", "new/x.fmu"]) == 0 and (tmp_path / "new" / "x.fmu").is_file()
 
 
 def _toolbox(tool: str, *args: str, cwd: Path) -> str:

@@ -237,3 +237,27 @@ def test_octave_calls_the_sea_s_and_the_wind_s_mex_functions(tmp_path: Path) -> 
     assert r["errors"] == ["rbk:rbk_supply_wave_loads:t", "rbk:rbk_supply_wind_loads:wind",
                            "rbk:rbk_supply_wave_loads:eta", "rbk:rbk_supply_wave_loads:sea",
                            "rbk:rbk_supply_wind_loads:nu"]  # fmt: skip
+
+
+def test_the_help_names_every_mex_function_as_it_is_called(capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """``mex --help`` lists each function of the catalogue's ``mex`` target with its arguments
+    (the Otter's: actuators too), and the sea's and wind's."""
+    from rbk_sym.cli import main
+    from rbk_sym.codegen.mex import mex_functions
+    from rbk_sym.io.vessel import load_vessel
+
+    with pytest.raises(SystemExit):
+        main(["mex", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for f in mex_functions(load_vessel("otter"), "<prefix>"):
+        ins = [a.name for a in f.ins]
+        req, opt = ins[: len(ins) - f.optional], ins[len(ins) - f.optional :]
+        call = f"{f.name}({', '.join(req)}" + "".join(f"[, {a}]" for a in opt) + ")"
+        outs = [a.name for a in f.outs]
+        assert call in text, call
+        if len(outs) > 1:
+            assert f"[{', '.join(outs)}] = {call}" in text, call
+    assert (
+        "<prefix>_wave_loads(t, eta, nu[, sea])" in text
+        and "<prefix>_wind_loads(t, eta, nu[, wind])" in text
+    )

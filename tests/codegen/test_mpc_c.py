@@ -294,3 +294,13 @@ def test_an_operation_without_a_c_form_is_named() -> None:
     x = ca.SX.sym("x")
     with pytest.raises(ValueError, match="operation"):
         sx_kernel(ca.Function("g", [x], [ca.erf(x)]), ["x"], ["y"])
+
+
+@pytest.mark.parametrize("scenario", ["dp_seastate", "dp_wave_filter"])
+def test_a_scenario_whose_plant_is_at_sea_is_refused(scenario: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """closed_loop.c's plant is calm: a sea scenario's C cost would not be Python's."""
+    out = tmp_path / "c"
+    assert main(["mpc-c", "--vessel", "supply", "--scenario", scenario, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "the C closed loop's plant is calm" in err[0]
+    assert not out.exists()

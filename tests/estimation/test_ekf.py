@@ -209,3 +209,32 @@ def test_the_wave_filter_keeps_the_wave_motion_out_of_the_low_frequency_estimate
     assert np.corrcoef(xi, wave["x"][late])[0, 1] > 0.85  # the wave state took the oscillation
     with pytest.raises(ValueError, match=r"wave_filter\.u: must be a position or an angle"):
         ModelEKF(SS, sensors, np.zeros(SS.nx), EKFSettings(wave_filter={"u": (0.8, 0.1)}))
+
+
+def test_the_default_sensors_accelerometer_bias_is_estimated_on_the_readme_zig_zag() -> None:
+    """The README's zig-zag 20/20 (Otter, 3-DOF, 150 s) with the default sensors, whose
+    accelerometer has a constant bias of 0.05 m/s^2 std: the filter estimates it as it does the
+    gyro's, so the position stays within 0.05 m rms (several times that with the bias left out;
+    0.019 m with no accelerometer), and the bias estimate meets the drawn one."""
+    from rbk_sym.estimation.run import estimate_log, state_errors
+    from rbk_sym.io.trial_log import default_sensors
+    from rbk_sym.marine.manoeuvres import Manoeuvre, sail
+    from rbk_sym.marine.sensors import SensorStream, sample
+
+    sensors = default_sensors(OTTER)
+    s = sail(OTTER, Manoeuvre("zigzag", 20, T=150), "3dof")
+    smp = sample(sensors, s.state_names, s.t, s.X, s.Xdot, seed=2)
+    acc = next(i for i, x in enumerate(sensors) if x.kind == "accelerometer")
+    drawn = SensorStream(sensors, s.state_names, 2).bias[acc]
+    assert drawn is not None and np.abs(drawn).max() > 0.02
+    ss = OTTER.model.state_space("SX", dofs="3dof", actuators=OTTER.actuators)
+    est = estimate_log(ss, sensors, s.t, s.U, smp, s.X[0])
+    rms = state_errors(est.X, s.X, ss.state_names)["position_error_rms_m"]
+    assert rms < 0.05
+    names = [f"{sensors[acc].name}_b{c}" for c in ("fx", "fy", "fz")]
+    got = est.X[-1, [est.names.index(n) for n in names]]
+    np.testing.assert_allclose(got[:2], drawn[:2], atol=0.01)
+    without = estimate_log(
+        ss, sensors, s.t, s.U, smp, s.X[0], EKFSettings(accelerometer_bias=False)
+    )
+    assert state_errors(without.X, s.X, ss.state_names)["position_error_rms_m"] > 5 * rms

@@ -222,3 +222,56 @@ def test_any_key_is_taken_or_refused_naming_it(key: str) -> None:
         assert str(e).startswith("free:"), e
     else:
         assert k.key == key and (k.slopes or k.hoerner_draft is not None)
+
+
+@pytest.fixture(scope="module")
+def six_dof_logs(tmp_path_factory):  # type: ignore[no-untyped-def]
+    """The README's path: a perturbed Otter made by ``vessels --copy --scale``, sailing the
+    default (6-DOF) zig-zag and turning circle with the default sensors."""
+    d = tmp_path_factory.mktemp("six_dof")
+    scales = ",".join(f"{k}={f}" for k, f in zip(OTTER_KEYS, OTTER_FACTORS, strict=True))
+    assert main(["vessels", "--copy", "otter", str(d / "otter_true.toml"), "--scale", scales]) == 0
+    for m, T, seed in (("zigzag", "150", "0"), ("turning", "100", "1")):
+        assert main(["simulate", "--vessel", str(d / "otter_true.toml"), "--manoeuvre", m,
+                     "--angle", "20", "--T", T, "--sensors", "default", "--seed", seed,
+                     "--out", str(d / m)]) == 0  # fmt: skip
+    record = json.loads((d / "zigzag" / "log.json").read_text())
+    assert record["dofs"] == "6dof" and record["vessel"] == "otter_true"
+    _, _, true = _truth("otter", OTTER_KEYS, OTTER_FACTORS)
+    return [str(d / m / "log.csv") for m in ("zigzag", "turning")], true
+
+
+@pytest.mark.slow
+def test_the_default_manoeuvres_and_fit_recover_a_perturbed_otter(six_dof_logs, capsys) -> None:  # type: ignore[no-untyped-def]
+    """The defaults agree: the fit takes the logs' 6-DOF model, recovers the six coefficients
+    (damping within 5 %, added mass within 10 %), its residuals are white and its std covers
+    the error."""
+    logs, true = six_dof_logs
+    argv = ["identify", "--vessel", "otter", "--log", logs[0], "--log", logs[1], "--free",
+            ",".join(OTTER_KEYS), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    cap = capsys.readouterr()
+    js = json.loads(cap.out)
+    assert "warning" not in cap.err and js["adequate"] is True
+    for k, v in true.items():
+        assert abs(js["estimates"][k] / v - 1) < (0.10 if k.startswith("added_mass") else 0.05), k
+        assert abs(js["estimates"][k] - v) < 3 * js["std"][k], k
+    assert all(w["white"] for w in js["whiteness"].values())
+
+
+@pytest.mark.slow
+def test_a_fit_in_a_model_smaller_than_the_logs_warns(six_dof_logs, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``--dofs 3dof`` on 6-DOF logs: the fit is off by more than its std says, and says so
+    twice: the logs' model is larger, and the residuals are correlated (not adequate)."""
+    logs, true = six_dof_logs
+    argv = ["identify", "--vessel", "otter", "--dofs", "3dof", "--log", logs[0], "--log",
+            logs[1], "--free", ",".join(OTTER_KEYS), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    cap = capsys.readouterr()
+    js = json.loads(cap.out)
+    assert "was made by the 6dof model; the 3dof model lacks 3 of its DOFs" in cap.err
+    assert "the residuals are correlated" in cap.err and js["adequate"] is False
+    k = "damping.linear_diagonal[1]"
+    assert abs(js["estimates"][k] - true[k]) > 10 * js["std"][k]  # the stated std does not cover
+    assert js["std_inflated"][k] > 5 * js["std"][k]
+    assert not js["whiteness"]["gnss_x"]["white"]

@@ -260,3 +260,47 @@ def test_npsauv_m_s_rigid_body_terms_differ_from_the_chapter_s_in_heave_and_pitc
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     assert np.abs(d[[0, 1, 3, 5]]).max() < 1e-9 * np.abs(a).max()
     assert abs(d[2]) > 100 and abs(d[4]) > 10  # N and N m
+
+
+@pytest.mark.parametrize("name", ["remus100", "npsauv"])
+def test_the_auvs_vertical_current_is_mss_w_c(name: str) -> None:
+    """remus100.m and npsauv.m in a 3-D current (auv_vertical_current.json, w_c up to 0.25 m/s):
+    under ``form = "planar_yaw"`` the third entry of ``velocity_ned`` is MSS's ``w_c`` along body
+    z, unrotated. nu_dot to 1e-9 of each component's range, eta_dot to 1e-12."""
+    import casadi as ca
+
+    from rbk_sym.backend import backend_for
+    from rbk_sym.marine.state_space import current_ned, model_xdot
+
+    ref = json.loads((FIXTURES / "auv_vertical_current.json").read_text())[name]
+    v = load_vessel(name)
+    assert v.model.current_form == "planar_yaw"
+    x, u, c = ca.SX.sym("x", 12), ca.SX.sym("u", v.actuators.n_u), ca.SX.sym("c", 3)
+    online = Online(v_c_ned=current_ned(backend_for(c), c[0], c[1], c[2]))
+    f = ca.Function(
+        "f", [x, u, c], [model_xdot(v.model, x, u, "6dof", "euler", v.actuators, online)]
+    )
+    X = np.asarray(ref["xdot"])
+    scale = np.abs(X[:, :6]).max(axis=0)
+    worst = 0.0
+    for k, xk in enumerate(np.asarray(ref["x"])):
+        ui = ref["ui"][k] if name == "remus100" else xk[12:17]
+        ours = np.asarray(f(np.r_[xk[6:12], xk[:6]], np.r_[ui[:-1], ui[-1] / 60],
+                            [ref["V_c"][k], ref["beta_c"][k], ref["w_c"][k]])).ravel()  # fmt: skip
+        worst = max(worst, float(np.max(np.abs(ours[6:] - X[k, :6]) / scale)))
+        np.testing.assert_allclose(ours[:6], X[k, 6:12], rtol=0, atol=1e-12)
+    assert max(abs(w) for w in ref["w_c"]) > 0.2
+    assert worst < 1e-9, worst
+
+
+def test_simulate_takes_the_auvs_w_c(capsys: pytest.CaptureFixture[str]) -> None:
+    """``simulate --current SPEED DIRECTION_DEG W_C``: REMUS 100 sinks relative to the water
+    with a w_c of 0.1 m/s as with the vessel file's velocity_ned[2]."""
+    base = ["simulate", "--vessel", "remus100", "--T", "2", "--json", "--u", "0", "0", "20"]
+    assert main([*base, "--current", "0.3", "30", "0.1"]) == 0
+    with_w = json.loads(capsys.readouterr().out)
+    assert main([*base, "--current", "0.3", "30"]) == 0
+    without = json.loads(capsys.readouterr().out)
+    assert with_w["nu"][2] - without["nu"][2] > 0.01
+    assert main([*base, "--current", "0.3"]) == 2
+    assert "--current: takes SPEED DIRECTION_DEG [W_C] (got 1 numbers)" in capsys.readouterr().err

@@ -141,3 +141,33 @@ def test_the_sea_in_the_model_is_wave_force_rao() -> None:
         assert abs(float(got[2]) - zeta) < 1e-12
         drift = mean_drift(h, sea.S, sea.Omega, sea.dOmega, sea.beta_wave - pi)
         np.testing.assert_allclose(np.asarray(got[1]).ravel(), drift, rtol=1e-12, atol=1e-9)
+
+
+DRIFT = Path(__file__).parents[1] / "fixtures" / "mss" / "drift_tables.mat"
+
+
+@pytest.mark.parametrize("v", [1, 2, 3], ids=list(SHIPPED_HYDRO))
+def test_the_drift_tables_hold_surge_sway_and_yaw_as_mss_does(v: int) -> None:
+    """MSS keeps X, Y, N drift in ``driftfrc.amp{1..3}`` (ShipX in 6 cells, WAMIT in 3): the
+    shipped tables hold them in X, Y, N, with zero heave, roll and pitch (make_drift_fixtures.sh,
+    Octave's read of MSS's own files)."""
+    F = sio.loadmat(str(DRIFT))
+    h = load_hydro(SHIPPED_HYDRO[v - 1])
+    assert h.driftfrc is not None
+    for cell, dof in ((1, 0), (2, 1), (3, 5)):
+        want = F[f"v{v}_amp{cell}"]
+        assert np.abs(want).max() > 0
+        np.testing.assert_array_equal(h.driftfrc.amp[dof, :, :, 0], want)
+    assert np.all(h.driftfrc.amp[2:5] == 0)
+
+
+def test_a_beam_sea_gives_the_supply_vessel_yaw_drift_and_no_heave_drift() -> None:
+    """A JONSWAP sea of Hs = 4 m from 60 deg: the mean drift has a yaw moment, and no heave."""
+    from rbk_sym.marine.waves import waveSpectrum
+
+    h = load_hydro("supply")
+    Omega = np.linspace(0.3, 2.0, 100)
+    S = np.asarray(waveSpectrum(7, [4.0, 0.7, 3.3], Omega)).ravel()
+    tau = mean_drift(h, S, Omega, float(Omega[1] - Omega[0]), math.radians(60))
+    assert tau[2] == 0 and tau[3] == 0 and tau[4] == 0
+    assert abs(tau[5]) > 1e4 and abs(tau[1]) > 1e3

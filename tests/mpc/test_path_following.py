@@ -40,6 +40,11 @@ def test_the_otter_follows_simotters_path_better_than_alos(capsys: pytest.Captur
         assert d["reached"] and d["path"]["completed"] and d["status_counts"] == {"SUCCESS": 2200}
     p, a = nmpc["path"], alos["path"]
     assert (p["follow"], a["follow"]) == ("nmpc", "alos")
+    # the path's own measures: no final error against a reference the run never had; with
+    # ALOS, the heading and speed against the law's references (a fraction of a degree)
+    assert nmpc["final_errors"] == {}
+    assert set(alos["final_errors"]) == {"heading_deg", "speed"}
+    assert alos["final_errors"]["heading_deg"] < 1 and alos["final_errors"]["speed"] < 0.05
     assert p["cross_track_rms_m"] <= 0.5 * a["cross_track_rms_m"], (p, a)
     assert p["along_track_speed_rms"] < 0.6
 
@@ -129,3 +134,19 @@ def test_simulate_draws_a_scenarios_path(tmp_path: Path, capsys: pytest.CaptureF
     assert "--path: draws a scenario's path on --plot's figure" in capsys.readouterr().err
     assert main([*argv, "--path", "otter", "--plot", str(png)]) == 2
     assert "--path: scenario 'otter' has no [path]" in capsys.readouterr().err
+
+
+def test_every_shipped_actuator_input_has_a_panel_in_the_plot() -> None:
+    """Fins (deg) and shaft speeds (rev/s) too: REMUS 100's and the NPS AUV's inputs."""
+    from rbk_sym.io.vessel import SHIPPED_VESSELS
+    from rbk_sym.mpc.plot import _input_groups
+
+    for name in SHIPPED_VESSELS:
+        acts = load_vessel(name).actuators
+        if acts is None:
+            continue
+        groups = _input_groups(acts.input_names)
+        assert len(groups) <= 2, name  # the plot has two input panels
+        assert sorted(i for _, _, idx in groups for i in idx) == list(range(len(acts.input_names)))
+    units = [u for _, u, _ in _input_groups(load_vessel("remus100").actuators.input_names)]
+    assert units == ["deg", "rev/s"]
