@@ -4,7 +4,9 @@ The filter of :class:`rbk_sym.estimation.ekf.ModelEKF`, the same numbers: its RK
 that step's Jacobian, each sensor's ``h`` and Jacobian are the filter's own CasADi SX,
 printed by :mod:`rbk_sym.codegen.sx_kernel`; the covariance algebra (``Phi P Phi^T + Q h``,
 the gain by a Cholesky factor of the innovation covariance, the Joseph form) is
-``templates/est.c.in``. A sample with a NaN or an inf is refused and counted, never used.
+``templates/est.c.in``. A sample with a NaN or an inf, or beyond its sensor's physical range
+(:data:`rbk_sym.marine.sensors.SENSOR_RANGES`), is refused and counted, never used; a null
+pointer is ``<P>_EST_ERR_NULL``.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
         "q_c": c_doubles(ekf.Qc.diagonal()), "p_0": c_doubles(ekf.P0.diagonal()),
         "r_var": c_doubles([max(s.noise_std, 1e-12) ** 2 for s in sensors]),
         "compass": ", ".join("1" if s.kind == "compass" else "0" for s in sensors),
+        "ranges": c_doubles([s.range for s in sensors]),
         "sizes": ", ".join(str(s.size) for s in sensors),
         "step_body": _body(ekf._step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),
         "h_functions": "\n".join(h_funcs), "h_switch": "\n".join(cases),

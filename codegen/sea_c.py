@@ -26,6 +26,7 @@ import numpy as np
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
+from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
@@ -42,6 +43,39 @@ def _array(name: str, a: np.ndarray) -> str:
 def _segments(re: np.ndarray, im: np.ndarray) -> np.ndarray:
     """[segment][frequency][24]: ``re``, ``im`` [heading][frequency][DOF] at both ends."""
     return np.concatenate([re[:-1], re[1:], -im[:-1], -im[1:]], axis=2)
+
+
+#: The arguments' ranges in C: a time within 30 years, an angle within 1e6 rad (as the logs'
+#: ranges), a speed within 1e3 m/s; Hs and the wind's speed within the vessel file's ranges
+_T_MAX, _ANGLE_MAX, _SPEED_MAX = 1e9, 1e6, 1e3
+
+
+def _hs_max() -> float:
+    return next(k for k in SCHEMA["waves"].keys if k.name == "Hs").bounds()[1]
+
+
+def _wind_max() -> float:
+    return next(k for k in SCHEMA["wind"].keys if k.name == "speed").bounds()[1]
+
+
+#: The wave loads' argument checks (NULL first: the outputs are zeroed before a refusal)
+_WAVE_GUARD = f"""    (void)nu;
+    if (tau_wave1 == NULL || tau_drift == NULL || zeta == NULL) return 1;
+    for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
+    *zeta = 0.0;
+    if (eta == NULL || sea == NULL || !(fabs(t) <= {_T_MAX!r}) || !(fabs(eta[5]) <= {_ANGLE_MAX!r}) ||
+        !(sea[0] >= 0.0 && sea[0] <= {_hs_max()!r}) || !(fabs(sea[1]) <= {_ANGLE_MAX!r}))
+        return 1;"""
+#: Their last check: a load that is not finite is an error, never a result
+_WAVE_TAIL = """    for (i = 0; i < 6; i++)
+        if (!isfinite(tau_wave1[i]) || !isfinite(tau_drift[i])) break;
+    if (i < 6 || !isfinite(*zeta)) {
+        for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
+        *zeta = 0.0;
+        return 1;
+    }
+    return 0;
+}"""
 
 
 def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
@@ -65,7 +99,9 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
             f" * elevation zeta (m) at the CO at time t (s): MSS waveForceRAO.m's sea of {nf}\n"
             f" * frequencies and {nd} directions. sea = [Hs (m), beta_wave (rad, where the waves\n"
             f" * go in {{n}})]: the components scale by Hs / {P.upper()}_WAVES_HS, the drift by its\n"
-            " * square. Returns 1 (loads 0) if t, psi or sea is not finite or Hs < 0. */\n"
+            f" * square. Returns 1 (loads and zeta 0) for a NULL pointer, an argument out of its\n"
+            f" * range (|t| <= {_T_MAX:g} s, |psi| and |beta_wave| <= {_ANGLE_MAX:g} rad, 0 <= Hs <=\n"
+            f" * {_hs_max():g} m; NaN never is) or a load that is not finite. */\n"
             f"int {P}_wave_loads(double t, const double eta[6], const double nu[6], "
             "const double sea[2],\n"
             "    double tau_wave1[6], double tau_drift[6], double *zeta);\n")  # fmt: skip
@@ -86,11 +122,7 @@ int {P}_wave_loads(double t, const double eta[6], const double nu[6], const doub
                    double tau_wave1[6], double tau_drift[6], double *zeta) {{
     int i, j, k, d, m;
     double s, b, gain;
-    for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
-    *zeta = 0.0;
-    (void)nu;
-    if (!isfinite(t) || !isfinite(eta[5]) || !isfinite(sea[0]) || !isfinite(sea[1]) || sea[0] < 0.0)
-        return 1;
+{_WAVE_GUARD}
     gain = sea[0] / HS;
     for (k = 0; k < ND; k++) {{
         /* the sums at the two ends of the heading segment, blended once: linear in the heading */
@@ -117,8 +149,7 @@ int {P}_wave_loads(double t, const double eta[6], const double nu[6], const doub
     m = segment(b, &s);
     for (i = 0; i < 6; i++)
         tau_drift[i] = gain * gain * (DRIFT[m * 6 + i] + s * (DRIFT[(m + 1) * 6 + i] - DRIFT[m * 6 + i]));
-    return 0;
-}}
+{_WAVE_TAIL}
 """
     return decl, code
 
@@ -136,22 +167,32 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
             f"#define {P.upper()}_WIND_DIRECTION {float_literal(wind.direction)}\n\n"
             f"/* Blendermann's (1994) loads tau_wind = [X, Y, 0, K, 0, N] ({{b}}) at time t (s) of the\n"
             f" * wind relative to the vessel: wind = [mean speed (m/s), direction (rad, where it\n"
-            f" * comes from in {{n}})]{gusts}. Returns 1 (loads 0) if an argument it reads\n"
-            " * is not finite or the speed < 0. */\n"
+            f" * comes from in {{n}})]{gusts}. Returns 1 (loads 0) for a NULL pointer, an argument\n"
+            f" * out of its range (|t| <= {_T_MAX:g} s, |psi| and the direction <= {_ANGLE_MAX:g} rad,\n"
+            f" * |u| and |v| <= {_SPEED_MAX:g} m/s, 0 <= the speed <= {_wind_max():g} m/s; NaN never\n"
+            " * is) or a load that is not finite. */\n"
             f"int {P}_wind_loads(double t, const double eta[6], const double nu[6], "
             "const double wind[2],\n    double tau_wind[6]);\n")  # fmt: skip
     body = "\n".join(f"    {ln}" for ln in kernel.lines)
     code = f"""int {P}_wind_loads(double t, const double eta[6], const double nu[6], const double wind[2],
                    double tau_wind[6]) {{
     int d;
-    if (!isfinite(t) || !isfinite(eta[5]) || !isfinite(nu[0]) || !isfinite(nu[1]) ||
-        !isfinite(wind[0]) || !isfinite(wind[1]) || wind[0] < 0.0) {{
-        for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
+    if (tau_wind == NULL) return 1;
+    for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
+    if (eta == NULL || nu == NULL || wind == NULL || !(fabs(t) <= {_T_MAX!r}) ||
+        !(fabs(eta[5]) <= {_ANGLE_MAX!r}) || !(fabs(nu[0]) <= {_SPEED_MAX!r}) ||
+        !(fabs(nu[1]) <= {_SPEED_MAX!r}) || !(wind[0] >= 0.0 && wind[0] <= {_wind_max()!r}) ||
+        !(fabs(wind[1]) <= {_ANGLE_MAX!r}))
         return 1;
-    }}
     {{
         const double t_now[1] = {{t}};
 {body}
+    }}
+    for (d = 0; d < 6; d++)
+        if (!isfinite(tau_wind[d])) break;
+    if (d < 6) {{
+        for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
+        return 1;
     }}
     return 0;
 }}

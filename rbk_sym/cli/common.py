@@ -11,7 +11,7 @@ import argparse
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any, NoReturn, TextIO
@@ -251,3 +251,22 @@ def renamed(text: str, old: str, new: str) -> str:
     line = f'name = "{old}"'
     assert text.count(f"\n{line}\n") == 1, old  # the shipped files name themselves once
     return text.replace(f"\n{line}\n", f'\nname = "{new}"\n', 1)
+
+
+def check_outputs(
+    inputs: Mapping[str, str | Path | None], outputs: Mapping[str, str | Path | None]
+) -> None:
+    """No output is a file the run reads (nor another output), before any work.
+
+    ``inputs`` by what they are (``vessel``, ``waves.hydro``, ``log[0]``, ...): those that are
+    files; a shipped name is none.
+    """
+    from rbk_sym.io.paths import check_distinct
+
+    check_distinct({k: v for k, v in inputs.items() if v and Path(v).is_file()}, outputs)
+
+
+def scenario_files(arg: str | None, scenario: Any) -> dict[str, str | Path | None]:
+    """The files a scenario was read from: its file (``arg``) and its [waves] hydro data."""
+    sea = getattr(scenario, "sea", None)
+    return {"scenario": arg, "scenario waves.hydro": sea.hydro.path if sea is not None else None}

@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import vessel_option
+from rbk_sym.cli.common import check_outputs, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.paths import check_output_file
+from rbk_sym.io.vessel import load_vessel, vessel_files
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.names import DOF_SETS, TAU_NAMES
 
@@ -57,11 +57,13 @@ def _start(
 ) -> np.ndarray:
     """The default initial estimate: at rest where the first samples put it.
 
-    GNSS x, y; compass psi; depth z (lever arms left out: the filter's first updates take them).
+    GNSS x, y; compass psi; depth z (lever arms left out: the filter's first updates take them),
+    each from its first usable sample (finite, within the sensor's physical range).
     """
     x0 = np.zeros(len(names))
-    first = {c: v[np.flatnonzero(np.isfinite(v))[0]] for c, v in log_samples.items()
-             if np.any(np.isfinite(v))}  # fmt: skip
+    limit = {c: s.range for s in sensors for c in s.columns}
+    ok = {c: np.isfinite(v) & (np.abs(v) <= limit.get(c, np.inf)) for c, v in log_samples.items()}
+    first = {c: v[np.flatnonzero(ok[c])[0]] for c, v in log_samples.items() if np.any(ok[c])}
     for s in sensors:
         for comp, col in zip(s.components, s.columns, strict=True):
             target = {"gnss": comp, "compass": "psi", "depth": "z"}.get(s.kind)
@@ -75,15 +77,15 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.cli.manoeuvre import load_sensors
     from rbk_sym.estimation.run import estimate_log, state_errors
     from rbk_sym.io.sensor_log import log_header, read_sensor_log
-    from rbk_sym.io.trial_log import logs_model
+    from rbk_sym.io.trial_log import logs_model, record_path
 
+    files_in = {"log": args.log, "log's record": str(record_path(args.log)), "vessel": args.vessel,
+              "sensors": None if args.sensors == "default" else args.sensors}  # fmt: skip
     if args.out is not None:
         check_output_file(args.out, "out")
-        given = {"log": args.log, "vessel": args.vessel,
-                 "sensors": None if args.sensors == "default" else args.sensors}  # fmt: skip
-        check_distinct({k: v for k, v in given.items() if v and Path(v).exists()},
-                       {"out": args.out})  # fmt: skip
+        check_outputs(files_in, {"out": args.out})
     vessel = load_vessel(args.vessel)
+    check_outputs({**files_in, **vessel_files(vessel)}, {"out": args.out})
     sensors = load_sensors(args.sensors, vessel)
     dofs, small = logs_model([args.log], args.dofs, "6dof")
     for w in small:

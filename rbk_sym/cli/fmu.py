@@ -17,12 +17,12 @@ import subprocess
 import sys
 from pathlib import Path
 
-from rbk_sym.cli.common import vessel_option
+from rbk_sym.cli.common import check_outputs, vessel_option
 from rbk_sym.io.atomic import atomic_file
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.preamble import regenerate_command
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import load_vessel, vessel_files
 from rbk_sym.temporaries import temporary_directory
 
 CFLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
@@ -81,8 +81,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out is not None:  # a trailing / names the directory the default name goes in
         out = Path(args.out) / out.name if args.out.endswith(("/", os.sep)) else Path(args.out)
     check_output_file(out, "out")
-    check_distinct({"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None},
-                   {"out": str(out)})  # fmt: skip
+    check_outputs(vessel_files(vessel), {"out": str(out)})
     print(f"rbk-sym fmu: building {ident} from {vessel.name} ...", file=sys.stderr)
     fmi_flag = args.fmi if args.fmi != "2" else None  # the default is not repeated
     command = regenerate_command("fmu", {"--vessel": args.vessel, "--fmi": fmi_flag}, "FILE.fmu")

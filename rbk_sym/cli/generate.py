@@ -10,7 +10,7 @@ import argparse
 import sys
 
 from rbk_sym.cli.common import finite, flag_names, out_dir_options, positive, vessel_option
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import load_vessel, vessel_files
 
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
@@ -41,6 +41,7 @@ def run(args: argparse.Namespace) -> int:
         validate_prefix(args.prefix)
     check_tree(args.out, force=args.force, inputs={"vessel": args.vessel})
     vessel = load_vessel(args.vessel)
+    check_tree(args.out, force=args.force, inputs=vessel_files(vessel))  # and its hydro data
     prefix = validate_prefix(args.prefix or default_prefix(vessel.name))
     linear_model(vessel, args.U, args.dt)  # U and dt checked before the work
     example_run(vessel, args.U)

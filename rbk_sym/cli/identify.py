@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.cli import identify_oe
-from rbk_sym.cli.common import progress_stream
+from rbk_sym.cli.common import check_outputs, progress_stream
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.paths import check_output_file
 from rbk_sym.names import NU_NAMES, TAU_NAMES
 from rbk_sym.validation import check_text
 
@@ -64,6 +64,14 @@ NOISE_BIAS_MAX = 0.05
 SMOOTHING_BIAS_MAX = 0.02
 
 
+def _regressor_only(args: argparse.Namespace) -> None:
+    """Refuse the output-error fit's options with ``--data``."""
+    oe_only = [f for f, v in (("--free", args.free), ("--validate", args.validate),
+                              ("--out-vessel", args.out_vessel), ("--plot", args.plot)) if v]  # fmt: skip
+    if oe_only:
+        raise ValueError(f"{oe_only[0]}: with --log only")
+
+
 def run(args: argparse.Namespace) -> int:
     """Fit, report, and write the estimate as a vessel file when asked."""
     from rbk_sym.identify.estimate import identify
@@ -71,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.identify.smoothing_bias import MIN_HALF_WIDTH, SG_ORDER
     from rbk_sym.io.atomic import write_files_atomically
     from rbk_sym.io.logs import read_log
-    from rbk_sym.io.vessel import load_vessel, parse_vessel
+    from rbk_sym.io.vessel import load_vessel, parse_vessel, vessel_files
     from rbk_sym.io.writer import vessel_toml
 
     if args.log:
@@ -86,10 +94,7 @@ def run(args: argparse.Namespace) -> int:
         return identify_oe.run(args)
     if args.data is None:
         raise ValueError("--data: give the log to fit (or --log for sensor logs)")
-    oe_only = [f for f, v in (("--free", args.free), ("--validate", args.validate),
-                              ("--out-vessel", args.out_vessel), ("--plot", args.plot)) if v]  # fmt: skip
-    if oe_only:
-        raise ValueError(f"{oe_only[0]}: with --log only")
+    _regressor_only(args)
     if args.half_width is not None and args.half_width < MIN_HALF_WIDTH:
         raise ValueError(
             f"half_width: must be >= {MIN_HALF_WIDTH} (got {args.half_width}): a narrower "
@@ -99,8 +104,10 @@ def run(args: argparse.Namespace) -> int:
         check_text(args.name, "name")
     if args.out is not None:
         check_output_file(args.out, "out")
-    check_distinct({"data": args.data, "vessel": args.vessel}, {"out": args.out})
+    check_outputs({"data": args.data, "vessel": args.vessel}, {"out": args.out})
     prior = load_vessel(args.vessel) if args.vessel else None
+    if prior is not None:
+        check_outputs({"data": args.data, **vessel_files(prior)}, {"out": args.out})
     log = read_log(args.data)
     constraint = args.constraint or (
         "positive" if prior is not None and not prior.triangle else "triangle"

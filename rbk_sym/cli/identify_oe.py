@@ -13,9 +13,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from rbk_sym.cli.common import positive, progress_stream
+from rbk_sym.cli.common import check_outputs, positive, progress_stream
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
+from rbk_sym.io.paths import check_output_file
 
 __all__ = ["add_arguments", "run"]
 
@@ -62,8 +62,8 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.cli.manoeuvre import load_sensors
     from rbk_sym.identify.output_error import OESettings, identify_output_error
     from rbk_sym.io.atomic import write_files_atomically
-    from rbk_sym.io.trial_log import read_trial_log
-    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.io.trial_log import read_trial_log, record_path
+    from rbk_sym.io.vessel import load_vessel, vessel_files
     from rbk_sym.io.writer import vessel_file
     from rbk_sym.progress import Progress
 
@@ -78,10 +78,15 @@ def run(args: argparse.Namespace) -> int:
         if path is not None:
             check_output_file(path, param, ".png" if param == "plot" else ".toml")
     logs_in = {f"log[{i}]": p for i, p in enumerate(args.log)}
-    check_distinct({**logs_in, "validate": args.validate,
-                    "vessel": args.vessel if Path(args.vessel).exists() else None}, outs)  # fmt: skip
+    logs_in |= {f"log[{i}]'s record": str(record_path(p)) for i, p in enumerate(args.log)}
+    if args.validate:
+        logs_in |= {"validate": args.validate, "validate's record": str(record_path(args.validate))}
+    files_in = {**logs_in, "vessel": args.vessel,
+              "sensors": None if args.sensors in (None, "default") else args.sensors}  # fmt: skip
+    check_outputs(files_in, outs)
     keys = _keys(args.free)
     vessel = load_vessel(args.vessel)
+    check_outputs({**files_in, **vessel_files(vessel)}, outs)
     spec = args.sensors or (None if vessel.sensors else "default")
     sensors = load_sensors(spec, vessel)
     if vessel.actuators is None:

@@ -73,9 +73,10 @@ def load_sensors(spec: str | None, vessel: Vessel, flag: str = "--sensors") -> t
 
 def run(args: argparse.Namespace, vessel: Vessel) -> int:
     """Sail, sample the sensors, write the log; print the figures."""
-    from rbk_sym.cli.common import progress_stream
+    from rbk_sym.cli.common import check_outputs, progress_stream
     from rbk_sym.io.paths import check_output_dir
-    from rbk_sym.io.trial_log import trial_log_text, write_trial_log
+    from rbk_sym.io.trial_log import record_path, trial_log_text, write_trial_log
+    from rbk_sym.io.vessel import vessel_files
     from rbk_sym.marine.manoeuvre_figures import figures
     from rbk_sym.marine.manoeuvres import Manoeuvre, sail
     from rbk_sym.marine.sensors import sample
@@ -99,6 +100,12 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     if vessel.actuators is None:
         raise ValueError(f"--manoeuvre: vessel {vessel.name!r} has no [[actuators]] to sail it")
     out = check_output_dir(args.out, "out")
+    log = out / "log.csv"
+    files_in = {
+        **vessel_files(vessel),
+        "sensors": None if args.sensors == "default" else args.sensors,
+    }
+    check_outputs(files_in, {"out": log, "out's record": record_path(log)})
     sensors = load_sensors(args.sensors, vessel)
     m = Manoeuvre(args.manoeuvre, args.angle, args.throttle, args.approach, args.hold, args.T,
                   args.plane, args.u0)  # fmt: skip
@@ -114,7 +121,7 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
             "sensors": [x.name for x in sensors], "seed": args.seed, "log": str(out / "log.csv"),
             "figures": figures(s, m)}  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
-    write_trial_log(out / "log.csv", text, info)  # and log.json, its record
+    write_trial_log(log, text, info)  # and log.json, its record
     if args.json:
         print(json_dumps(info))
         return 0

@@ -16,7 +16,7 @@ import sys
 from rbk_sym.cli.common import flag_names, out_dir_options, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import regenerate_command
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import load_vessel, vessel_files
 
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
@@ -36,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_tree(args.out, force=args.force, inputs={"vessel": args.vessel})
     vessel = load_vessel(args.vessel)
+    check_tree(args.out, force=args.force, inputs=vessel_files(vessel))  # and its hydro data
     default = default_prefix(vessel.name)
     prefix = check_mex_prefix(vessel, validate_prefix(args.prefix or default))
     print(f"rbk-sym mex: writing the MEX sources of {vessel.name} ...", file=sys.stderr)

@@ -13,11 +13,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rbk_sym.cli.common import flag_names, out_dir_options, vessel_option
+from rbk_sym.cli.common import flag_names, out_dir_options, scenario_files, vessel_option
 from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import regenerate_command
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import load_vessel, vessel_files
 
 DEFAULT_PREFIX = "rbk_mpc"
 
@@ -86,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
     )
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
+    files_in = {**vessel_files(vessel), **scenario_files(args.scenario, scenario)}
+    check_tree(args.out, force=args.force, inputs=files_in)  # and their hydro data
     weather = [s for s, v in (("[waves]", scenario.sea), ("[wind]", scenario.wind)) if v]
     if weather:  # closed_loop.c's plant is the calm model: its cost would not be the sea's
         raise ValueError(

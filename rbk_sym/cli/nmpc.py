@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Any
 
-from rbk_sym.cli.common import progress_stream, vessel_option
+from rbk_sym.cli.common import check_outputs, progress_stream, scenario_files, vessel_option
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.paths import check_output_file
+from rbk_sym.io.vessel import load_vessel, vessel_files
 
 #: The figures ``--json`` prints, in order.
 JSON_KEYS = (
@@ -75,13 +74,12 @@ def run(args: argparse.Namespace) -> int:
     if args.steps is not None and not 1 <= args.steps <= MAX_STEPS:  # before any work
         raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {args.steps})")
     if args.plot is not None:
-        given = {"vessel": args.vessel, "scenario": args.scenario}
-        check_distinct(
-            {k: v for k, v in given.items() if v and Path(v).exists()}, {"plot": args.plot}
-        )
+        check_outputs({"vessel": args.vessel, "scenario": args.scenario}, {"plot": args.plot})
         check_output_file(args.plot, "plot", ".png")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
+    check_outputs({**vessel_files(vessel), **scenario_files(args.scenario, scenario)},
+                  {"plot": args.plot})  # fmt: skip
     print(f"rbk-sym nmpc: building the {args.solver} controller ...", file=sys.stderr)
     loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args),
                         estimator=args.estimator, guidance=args.guidance)  # fmt: skip

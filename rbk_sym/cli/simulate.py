@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,6 +17,7 @@ import numpy as np
 from rbk_sym.cli import manoeuvre
 from rbk_sym.cli.common import (
     actuator_inputs,
+    check_outputs,
     finite,
     flag_names,
     inputs_option,
@@ -29,8 +29,8 @@ from rbk_sym.cli.common import (
 )
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
-from rbk_sym.io.paths import check_distinct, check_output_file
-from rbk_sym.io.vessel import Vessel, load_vessel
+from rbk_sym.io.paths import check_output_file
+from rbk_sym.io.vessel import Vessel, load_vessel, vessel_files
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
 
@@ -141,22 +141,16 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError("--manoeuvre: sails with the vessel's actuators and writes --out "
                              "DIR/log.csv; leave out --excite, --csv, --plot, --u and --u-file")  # fmt: skip
         return manoeuvre.run(args, load_vessel(args.vessel))
-    extra = [f for f, v in (("--sensors", args.sensors), ("--out", args.out)) if v is not None]
-    if extra:
-        raise ValueError(f"{extra[0]}: needs --manoeuvre")
-    if args.dt is None:
-        args.dt = 0.05
+    _manoeuvre_only(args)
     outputs = {"csv": args.csv, "plot": args.plot, "log": args.log}
     waypoints = _waypoints(args.path, args.plot)
-    check_distinct(
-        {"vessel": args.vessel if args.vessel and Path(args.vessel).exists() else None}, outputs
-    )
+    files_in = {"vessel": args.vessel, "u_file": args.u_file, "path": args.path}
+    check_outputs(files_in, outputs)
     for param, path in outputs.items():
         if path is not None:
             check_output_file(path, param, ".png" if param == "plot" else None)
-    if args.u_file is not None:
-        check_distinct({"u_file": args.u_file}, outputs)
     vessel = load_vessel(args.vessel)
+    check_outputs({**files_in, **vessel_files(vessel)}, outputs)  # and its hydro data
     if args.current is not None:
         vessel = _with_current(vessel, args.current)
     craft = vessel.model
@@ -167,6 +161,8 @@ def run(args: argparse.Namespace) -> int:
     if args.log or args.noise:
         raise ValueError("--log and --noise: need --excite")
     T = 20.0 if args.T is None else args.T
+    if args.csv:
+        _check_sensor_rates(vessel, args.dt)
     x0, tau = _initial_state(args)
     tau, by_actuators = _inputs(args, vessel, tau, T)
     try:
@@ -212,6 +208,25 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _manoeuvre_only(args: argparse.Namespace) -> None:
+    """Refuse the options of ``--manoeuvre`` without it; ``--dt``'s default (0.05 s) else."""
+    extra = [f for f, v in (("--sensors", args.sensors), ("--out", args.out)) if v is not None]
+    if extra:
+        raise ValueError(f"{extra[0]}: needs --manoeuvre")
+    if args.dt is None:
+        args.dt = 0.05
+
+
+def _check_sensor_rates(vessel: Vessel, dt: float) -> None:
+    """The log's sensors sample at its rows: none may be faster than the rows come."""
+    for s in vessel.sensors:
+        if s.rate * dt > 1 + 1e-9:
+            raise ValueError(
+                f"--dt: {dt:g} s rows give sensors.{s.name} ({s.rate:g} Hz) a sample every row "
+                f"only, {1 / dt:g} Hz; give --dt {1 / s.rate:g} or less, or lower its rate"
+            )
+
+
 def _hint(craft: MarineCraft, integrator: str) -> str:
     """What to try when ``integrator`` fails on ``craft``: a term that jumps stalls CVODES."""
     cf = craft.crossflow
@@ -254,8 +269,13 @@ def _with_current(vessel: Vessel, values: list[float]) -> Vessel:
     if len(values) not in (2, 3):
         raise ValueError(f"--current: takes SPEED DIRECTION_DEG [W_C] (got {len(values)} numbers)")
     speed, direction_deg, w_c = (*values, 0.0)[:3]
-    if speed < 0:
-        raise ValueError(f"--current: SPEED must be >= 0 m/s (got {speed!r})")
+    from rbk_sym.io.ranges import check_value
+    from rbk_sym.io.schema import SCENARIO, SCHEMA
+
+    # one rule for a value wherever it is read: the scenario's [current] and the vessel's
+    check_value(SCENARIO["current"], "speed", speed, "--current: SPEED")
+    check_value(SCENARIO["current"], "direction_deg", direction_deg, "--current: DIRECTION_DEG")
+    check_value(SCHEMA["current"], "velocity_ned", w_c, "--current: W_C")
     if w_c != 0 and vessel.model.current_form == "planar":
         raise ValueError(
             f'--current: W_C must be 0 under the vessel\'s [current] form = "planar" (got {w_c!r})'

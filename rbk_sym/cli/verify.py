@@ -8,10 +8,11 @@ bad input.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
-from rbk_sym.cli.common import flag_names, vessel_option
+from rbk_sym.cli.common import check_outputs, flag_names, vessel_option
 from rbk_sym.io.paths import check_output_dir
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import load_vessel, vessel_files
 
 __all__ = ["MAX_SAMPLES", "add_arguments", "run"]
 
@@ -46,6 +47,9 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"samples: must be from 1 to {MAX_SAMPLES} (got {args.samples})")
     check_output_dir(args.out, "out_dir")
     vessel = load_vessel(args.vessel) if args.vessel else None
+    if vessel is not None:
+        report = ("verification.md", "verification.json")
+        check_outputs(vessel_files(vessel), {f"out_dir ({n})": Path(args.out) / n for n in report})
     rep = run_verification(vessel, samples=args.samples, timings=not args.reproducible)
     written = write_files_atomically(args.out, report_files(rep))
     print(report_text(rep))

@@ -206,12 +206,16 @@ class ModelEKF:
         self._check("prediction")
 
     def update(self, name: str, y: np.ndarray) -> bool:
-        """Take sensor ``name``'s sample ``y``; False (and counted) if it is not finite."""
+        """Take sensor ``name``'s sample ``y``; False (and counted) if it is not usable.
+
+        Not usable: not finite, or beyond the sensor's physical range
+        (:data:`~rbk_sym.marine.sensors.SENSOR_RANGES`).
+        """
         sensor = next((s for s in self.sensors if s.name == name), None)
         if sensor is None:
             raise ValueError(f"sensor: no sensor named {name!r}")
         y = np.asarray(y, dtype=float).ravel()
-        if y.size != sensor.size or not np.all(np.isfinite(y)):
+        if not sensor.usable(y):
             self.rejected[name] += 1
             return False
         hz, H = self._h[name](self.x, self._u, self.theta)

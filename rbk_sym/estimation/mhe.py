@@ -155,12 +155,16 @@ class ModelMHE:
         self._P_last = None
 
     def update(self, name: str, y: np.ndarray) -> bool:
-        """Sensor ``name``'s sample ``y`` at the newest node; False (counted) if not finite."""
+        """Sensor ``name``'s sample ``y`` at the newest node; False (counted) if not usable.
+
+        Not usable: not finite, or beyond the sensor's physical range (``Sensor.usable``).
+        """
         if name not in self.window.rows:
             raise ValueError(f"sensor: no sensor named {name!r}")
         rows, k = self.window.rows[name], self._k
         y = np.asarray(y, dtype=float).ravel()
-        if y.size != rows.stop - rows.start or not np.all(np.isfinite(y)):
+        sensor = next(s for s in self.sensors if s.name == name)
+        if not sensor.usable(y):
             self.rejected[name] += 1
             return False
         c = self.window.ycnt[rows.start, k]

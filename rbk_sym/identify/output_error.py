@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from rbk_sym.errors import NumericalError
 from rbk_sym.identify.free_keys import free_keys, with_values
 from rbk_sym.identify.oe_fit import Fit, Problem, covariance, solve
 from rbk_sym.identify.oe_init import initial_nodes
@@ -208,13 +209,19 @@ def identify_output_error(
 ) -> OEResult:  # fmt: skip
     """Fit ``keys`` of ``vessel`` to ``logs`` (see the module's docstring)."""
     model = oe_model(vessel, free_keys(vessel, keys), sensors, dofs)
-    every = [*logs, *([validation] if validation is not None else [])]
-    dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in every}
+    dts = {round(float(np.median(np.diff(lg.t))), 9) for lg in logs}
     if len(dts) != 1:
         raise ValueError(
             f"log: the logs' time steps differ ({sorted(dts)} s); give logs of one rate"
         )
     dt = dts.pop()
+    if validation is not None and round(float(np.median(np.diff(validation.t))), 9) != dt:
+        raise ValueError(f"validate: its time step is not the logs' ({dt:g} s); give a held-out "
+                         "log of their rate")  # fmt: skip
+    shortest = min(float(lg.t[-1] - lg.t[0]) for lg in logs)
+    if not dt <= settings.interval <= shortest / 2:
+        raise ValueError(f"interval: must be from the logs' step {dt:g} s to half the shortest "
+                         f"log, {shortest / 2:g} s (got {settings.interval:g})")  # fmt: skip
     K = max(1, round(settings.interval / dt))
     segs = [_Segment(lg, 0, len(lg.t)) for lg in logs]
     if validation is None:
@@ -242,6 +249,30 @@ def identify_output_error(
     p1 = replace(p, free=np.r_[ok, free[nk:]])
     fit = solve(p1, s_init, Q0, progress)
     return _result(model, vessel, p1, fit, ok, crlb, held, segs, K, dt)
+
+
+def _check_physical(model: OEModel, values: dict[str, float]) -> None:
+    """``NumericalError`` for a fitted value outside its vessel-file range (negative damping).
+
+    The fit is the data's, not the user's file's: the message names the key and the likely
+    cause, not the start vessel.
+    """
+    from rbk_sym.io.schema import SCHEMA
+
+    for k in model.keys:
+        sec = SCHEMA.get(str(k.path[0]))
+        key = next((x for x in sec.keys if x.name == k.path[1]), None) if sec else None
+        if key is None or not key.range:
+            continue
+        lo, hi, lo_open, hi_open = key.bounds()
+        v = values[k.key]
+        if not ((lo < v if lo_open else lo <= v) and (v < hi if hi_open else v <= hi)):
+            start = "0, a term the start vessel leaves out" if k.value == 0 else f"{k.value:g}"
+            raise NumericalError(
+                f"identify: {k.key} fitted to {v:.6g}, outside its range {key.range} {key.unit} "
+                f"(start {start}): the logs pull it past what is physical, so the model lacks "
+                "what it absorbs or the manoeuvres do not fix it; hold it (leave it out of --free)"
+            )
 
 
 def _held_out(
@@ -296,6 +327,7 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
     d = np.sqrt(np.maximum(np.diag(C), 1e-300))
     corr = np.eye(nk)
     corr[np.ix_(fi, fi)] = C / np.outer(d, d)
+    _check_physical(model, values)
     fitted = with_values(vessel, {k.path: values[k.key] for k in model.keys})
     nuisance = {(f"log{g + 1}." if len(segs) > 1 else "") + n: float(fit.q[nk + g * nn + i])
                 for g in range(len(segs)) for i, n in enumerate(model.q_names[nk:])}  # fmt: skip

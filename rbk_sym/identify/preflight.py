@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from rbk_sym.identify.physical import CONSTRAINTS
+from rbk_sym.io.log_times import STEP_RANGE, check_times
 from rbk_sym.io.logs import LogData
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.regressor import Structure
@@ -47,8 +48,6 @@ def structures(
     return st, known, constraint
 
 
-#: Sample steps a log of vessel motion can have, in seconds.
-STEP_RANGE = (1e-6, 1e4)
 #: The longest step, in median steps, that the Savitzky-Golay derivative spans (jitter, a
 #: dropped sample or two); a longer one is a gap in the log.
 GAP = 10.0
@@ -56,20 +55,9 @@ GAP = 10.0
 
 def check_log(log: LogData) -> None:
     """``ValueError`` for a log that cannot identify anything, with the reason."""
+    check_times(log.source, log.t)  # the rules of every log reader
     dts = np.diff(log.t)
     med = float(np.median(dts))
-    lo, hi = STEP_RANGE
-    if not lo <= med <= hi:
-        raise ValueError(
-            f"{log.source}: column t: the median step is {med:.3g} s; a log of vessel motion "
-            f"needs time in seconds with steps from {lo:g} to {hi:g} s"
-        )
-    t_max = float(np.abs(log.t).max())
-    if float(dts.min()) < 1e-9 * t_max:
-        raise ValueError(
-            f"{log.source}: column t: steps of {dts.min():.3g} s at times near {t_max:.3g} s "
-            "lose precision in double; give the time from the start of the log"
-        )
     if log.nu_dot is None and float(dts.max()) > GAP * med:  # differentiated across it
         k = int(np.argmax(dts))
         raise ValueError(

@@ -37,7 +37,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from rbk_sym.io.hydro import load_hydro
+from rbk_sym.io.hydro import SHIPPED_HYDRO, load_hydro
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.wind import GUST_SPECTRA, gust_components
@@ -68,7 +68,9 @@ def parse_waves(t: Any, source: str) -> Sea:
     if not isinstance(hydro_name, str) or not hydro_name:
         raise ValueError("waves.hydro: must be a shipped name or an .npz file")
     here = Path(source).parent if not source.startswith("<") else Path.cwd()
-    path = here / hydro_name if hydro_name.endswith(".npz") else hydro_name
+    # a shipped name, else a file beside the vessel file (a .mat is named, to be converted)
+    shipped = hydro_name in SHIPPED_HYDRO and not (here / hydro_name).exists()
+    path = hydro_name if shipped else here / hydro_name
     try:
         hydro = load_hydro(path)
     except ValueError as e:

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.io.atomic import atomic_file
+from rbk_sym.io.hydro_checks import check_axes, check_hydro, check_table_arrays
 from rbk_sym.io.paths import check_input_file
 from rbk_sym.marine.hydro import RAO, HydroData
 
@@ -36,13 +37,31 @@ SHIPPED_HYDRO = ("supply", "s175", "tanker")
 _TABLES = ("forceRAO", "motionRAO", "driftfrc")
 
 
-def _plain(x: Any) -> Any:
-    """A MAT value as JSON-able Python: numbers, lists, strings."""
+def _plain(src: str, field: str, x: Any) -> Any:
+    """A MAT value as JSON-able Python: a name, a number or numbers (``ValueError`` else)."""
     a = np.asarray(x)
     if a.dtype.kind in "US":
         return str(a.ravel()[0]) if a.size else ""
+    if a.dtype.kind not in "fiub" or a.size == 0:
+        raise ValueError(f"{src}: vessel.main.{field}: must be a number, numbers or a name")
     v = a.astype(float).ravel()
     return float(v[0]) if v.size == 1 else v.tolist()
+
+
+def _struct(src: str, field: str, x: Any) -> Any:
+    """The one MAT struct at ``field`` (``ValueError`` naming it otherwise)."""
+    a = np.asarray(x)
+    if a.dtype != object or a.size != 1 or not hasattr(a.ravel()[0], "_fieldnames"):
+        raise ValueError(f"{src}: {field}: must be a struct (MSS's), not {_kind(a)}")
+    return a.ravel()[0]
+
+
+def _kind(a: np.ndarray) -> str:
+    if a.dtype.kind in "US":
+        return "text"
+    if a.dtype == object:
+        return f"{a.size} cells" if a.size != 1 else "a cell"
+    return "a number" if a.size == 1 else f"{a.size} numbers"
 
 
 def _drift_dofs(src: str, cells: np.ndarray) -> np.ndarray:
@@ -62,35 +81,42 @@ def _drift_dofs(src: str, cells: np.ndarray) -> np.ndarray:
     return full
 
 
-def _table(src: str, s: Any, name: str) -> RAO | None:
-    if s is None:
-        return None
-    fields = s._fieldnames
-    w = np.asarray(s.w, dtype=float).ravel()
-    amp_cells = np.asarray(s.amp).ravel()
+def _cells(src: str, field: str, x: Any, sizes: tuple[int, ...]) -> np.ndarray:
+    """MSS's cell array of tables at ``field`` stacked ``[cell, w, heading, speed]``."""
+    a = np.asarray(x)
+    if a.dtype != object or a.size not in sizes:
+        raise ValueError(f"{src}: {field}: must be {' or '.join(map(str, sizes))} tables, one a "
+                         f"DOF (got {_kind(a)})")  # fmt: skip
+    out = []
+    for k, c in enumerate(a.ravel()):
+        t = np.asarray(c)
+        if t.dtype.kind not in "fiuc" or t.ndim > 3 or t.size == 0:
+            raise ValueError(f"{src}: {field}{{{k + 1}}}: must be a table of numbers")
+        if np.iscomplexobj(t):
+            raise ValueError(f"{src}: {field}{{{k + 1}}}: must be real (got complex numbers)")
+        t = t.astype(float)
+        out.append(t.reshape(*t.shape, *([1] * (3 - t.ndim))))  # [w, heading, speed]
+    if len({t.shape for t in out}) != 1:
+        raise ValueError(f"{src}: {field}: its tables differ in shape")
+    return np.stack(out)
+
+
+def _table(src: str, x: Any, name: str, n_headings: int, n_speeds: int) -> RAO:
+    s = _struct(src, f"vessel.{name}", x)
+    fields = set(s._fieldnames)
+    for need in ("w", "amp"):
+        if need not in fields:
+            raise ValueError(f"{src}: vessel.{name}.{need}: missing")
     drift = name == "driftfrc"
-    if amp_cells.size != 6 and not (drift and amp_cells.size == 3):
-        raise ValueError(f"{src}: vessel.{name}.amp: must be 6 tables, one a DOF")
-
-    def stack(cells: np.ndarray) -> np.ndarray:
-        out = []
-        for c in cells:
-            a = np.asarray(c, dtype=float)
-            a = a.reshape(*a.shape, *([1] * (3 - a.ndim)))  # [w, heading, speed]
-            out.append(a)
-        return np.stack(out)
-
-    amp = stack(amp_cells)
+    amp = _cells(src, f"vessel.{name}.amp", s.amp, (6, 3) if drift else (6,))
     if drift:
         amp = _drift_dofs(src, amp)
-    phase = stack(np.asarray(s.phase).ravel()) if "phase" in fields else None
-    if not (np.all(np.isfinite(amp)) and (phase is None or np.all(np.isfinite(phase)))):
-        raise ValueError(f"{src}: vessel.{name}: holds non-finite values")
-    return RAO(w, amp, phase)
+    phase = _cells(src, f"vessel.{name}.phase", s.phase, (6,)) if "phase" in fields else None
+    return check_table_arrays(src, f"vessel.{name}", s.w, amp, phase, n_headings, n_speeds)
 
 
 def read_mss_mat(path: str | Path) -> HydroData:
-    """MSS's ``vessel`` structure from a MAT file (``ValueError`` naming what is missing)."""
+    """MSS's ``vessel`` structure from a MAT file (``ValueError`` naming the file and field)."""
     try:
         import scipy.io as sio
     except ImportError:  # an optional dependency: say how to get it
@@ -99,36 +125,45 @@ def read_mss_mat(path: str | Path) -> HydroData:
     src = str(path)
     try:
         d = sio.loadmat(str(p), squeeze_me=False, struct_as_record=False)
-    except (ValueError, NotImplementedError, OSError, sio.matlab.MatReadError) as e:  # not MAT v5
-        raise ValueError(f"{src}: not a MAT v5 file scipy can read ({e})") from None
+    except Exception as e:  # truncated, bit-flipped (zlib), not MAT v5: scipy's own
+        detail = str(e).splitlines()[0] if str(e) else "no detail"
+        raise ValueError(
+            f"{src}: not a MAT v5 file scipy can read ({e.__class__.__name__}: {detail})"
+        ) from None
     if "vessel" not in d:
         raise ValueError(f"{src}: holds no variable 'vessel' (MSS's structure)")
-    v = d["vessel"][0, 0]
-    names = set(getattr(v, "_fieldnames", ()))
+    v = _struct(src, "vessel", d["vessel"])
+    names = set(v._fieldnames)
     for need in ("main", "headings", "velocities", "forceRAO"):
         if need not in names:
             raise ValueError(f"{src}: vessel.{need}: missing")
-    main_s = v.main[0, 0]
-    main = {f: _plain(getattr(main_s, f)) for f in main_s._fieldnames}
-    tables = {t: _table(src, getattr(v, t)[0, 0], t) if t in names else None for t in _TABLES}
+    main_s = _struct(src, "vessel.main", v.main)
+    main = {f: _plain(src, f, getattr(main_s, f)) for f in main_s._fieldnames}
+    headings = np.asarray(v.headings)
+    velocities = np.asarray(v.velocities)
+    for field, a in (("headings", headings), ("velocities", velocities)):
+        if a.dtype.kind not in "fiu":
+            raise ValueError(f"{src}: vessel.{field}: must be numbers (got {_kind(a)})")
+    check_axes(src, headings, velocities, "vessel.")
+    nh, ns = headings.size, velocities.size
+    tables = {t: _table(src, getattr(v, t), t, nh, ns) if t in names else None for t in _TABLES}
     assert tables["forceRAO"] is not None
     arrays = {
         f: np.asarray(getattr(v, f), dtype=float)
         for f in sorted(names - {"main", "headings", "velocities", "roll", *_TABLES})
         if np.asarray(getattr(v, f)).dtype.kind in "fiu"
     }
-    name = Path(src).stem
-    return HydroData(
-        name=name,
+    return check_hydro(HydroData(
+        name=Path(src).stem,
         main=main,
-        headings=np.asarray(v.headings, dtype=float).ravel(),
-        velocities=np.asarray(v.velocities, dtype=float).ravel(),
+        headings=headings.astype(float).ravel(),
+        velocities=velocities.astype(float).ravel(),
         forceRAO=tables["forceRAO"],
         motionRAO=tables["motionRAO"],
         driftfrc=tables["driftfrc"],
         source=f"MSS {Path(src).name}",
         arrays=arrays,
-    )
+    ), src, "vessel.")  # fmt: skip
 
 
 def write_hydro(h: HydroData, path: str | Path) -> Path:
@@ -154,39 +189,67 @@ def write_hydro(h: HydroData, path: str | Path) -> Path:
 
 
 def load_hydro(path: str | Path) -> HydroData:
-    """A hydro NPZ file, or a shipped one by name (:data:`SHIPPED_HYDRO`)."""
+    """A hydro NPZ file, or a shipped one by name (:data:`SHIPPED_HYDRO`), checked.
+
+    :func:`~rbk_sym.io.hydro_checks.check_hydro` checks what the file holds.
+    """
     name = str(path)
-    if name in SHIPPED_HYDRO and not Path(name).exists():
+    shipped = name in SHIPPED_HYDRO and not Path(name).exists()
+    if shipped:
         p = Path(str(resources.files("rbk_sym").joinpath("hydro", f"{name}.npz")))
     else:
+        if name.lower().endswith(".mat"):
+            raise ValueError(f"{name}: MSS's MAT file: convert it first (rbk-sym import-hydro "
+                             f"{name} --out DIR), then name DIR/{Path(name).stem}.npz")  # fmt: skip
         p = check_input_file(path, "hydro")
     try:
         with np.load(p, allow_pickle=False) as z:
             d = {k: z[k] for k in z.files}
-    except (ValueError, OSError) as e:
-        raise ValueError(f"{name}: not an rbk-sym hydro file ({e})") from None
-    if str(d.get("format", "")) == "rbk-sym hydro 1":
+    except ValueError as e:
+        what = "holds Python objects" if "pickle" in str(e) else str(e).splitlines()[0]
+        raise ValueError(
+            f"{name}: not an rbk-sym hydro file (an .npz of import-hydro; {what})"
+        ) from None
+    except Exception:  # not a zip, a truncated one: numpy's and zipfile's own
+        raise ValueError(f"{name}: not an rbk-sym hydro file (an .npz of import-hydro)") from None
+    fmt = str(d.get("format", ""))
+    if fmt == "rbk-sym hydro 1":
         raise ValueError(
             f"{name}: format: 'rbk-sym hydro 1' put ShipX's yaw drift in heave; import the MAT "
             "file again (rbk-sym import-hydro)"
         )
-    if str(d.get("format", "")) != FORMAT:
+    if fmt != FORMAT:
         raise ValueError(f"{name}: format: must be {FORMAT!r} (rbk-sym import-hydro writes it)")
-    meta = json.loads(str(d["meta"]))
+    for need in ("meta", "headings", "velocities", "forceRAO_w", "forceRAO_amp"):
+        if need not in d:
+            raise ValueError(f"{name}: {need}: missing")
+    try:
+        meta = json.loads(str(d["meta"]))
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{name}: meta: not valid JSON ({e.msg})") from None
+    if not (isinstance(meta, dict) and isinstance(meta.get("main"), dict)
+            and isinstance(meta.get("name", ""), str)):  # fmt: skip
+        raise ValueError(f"{name}: meta: must be an object with name and main")
+    check_axes(name, d["headings"], d["velocities"])
+    nh, ns = np.asarray(d["headings"]).size, np.asarray(d["velocities"]).size
     tables = {
-        t: RAO(d[f"{t}_w"], d[f"{t}_amp"], d.get(f"{t}_phase")) if f"{t}_amp" in d else None
+        t: check_table_arrays(name, t, d[f"{t}_w"], d[f"{t}_amp"], d.get(f"{t}_phase"), nh, ns)
+        if f"{t}_amp" in d else None
         for t in _TABLES
-    }
-    if tables["forceRAO"] is None:
-        raise ValueError(f"{name}: forceRAO_amp: missing")
-    return HydroData(
-        name=meta["name"],
+    }  # fmt: skip
+    for t in _TABLES:
+        if (f"{t}_amp" in d) != (f"{t}_w" in d):
+            raise ValueError(f"{name}: {t}_w, {t}_amp: one without the other")
+    assert tables["forceRAO"] is not None
+    return check_hydro(HydroData(
+        name=str(meta.get("name", Path(name).stem)),
         main=meta["main"],
-        headings=d["headings"],
-        velocities=d["velocities"],
+        headings=np.asarray(d["headings"], dtype=float),
+        velocities=np.asarray(d["velocities"], dtype=float),
         forceRAO=tables["forceRAO"],
         motionRAO=tables["motionRAO"],
         driftfrc=tables["driftfrc"],
-        source=meta.get("source", ""),
+        source=str(meta.get("source", "")),
         arrays={k.removeprefix("array_"): a for k, a in d.items() if k.startswith("array_")},
-    )
+        path="" if shipped else str(p),
+    ), name)  # fmt: skip

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from rbk_sym.io.paths import check_input_file
+
 __all__ = ["InputFile", "held_inputs", "read_input_file"]
 
 
@@ -33,10 +35,11 @@ def read_input_file(path: str | Path, choices: Sequence[tuple[str, ...]], what: 
 
     ``ValueError`` naming ``what`` (the option), the line and the rule.
     """
+    p = check_input_file(path, what.lstrip("-").replace("-", "_"))  # a regular file, not /dev/zero
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
+        with open(p, newline="", encoding="utf-8") as fh:
             rows = list(csv.reader(fh))
-    except (OSError, UnicodeDecodeError) as e:
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
         raise ValueError(f"{what}: cannot read {path}: {e.__class__.__name__}") from None
     rows = [r for r in rows if r and any(c.strip() for c in r)]
     if not rows:

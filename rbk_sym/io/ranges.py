@@ -16,7 +16,7 @@ from typing import Any
 from rbk_sym.io.schema import Key, Section
 from rbk_sym.validation import shown
 
-__all__ = ["check_ranges"]
+__all__ = ["check_ranges", "check_value"]
 
 
 def _tables(data: Any, path: str) -> Iterator[tuple[str, dict[str, Any]]]:
@@ -81,3 +81,13 @@ def check_ranges(data: dict[str, Any], schema: dict[str, Section]) -> None:
             for k in ranged:
                 if k.name in table:
                     _check(table[k.name], f"{where}{k.name}", k)
+
+
+def check_value(section: Section, key: str, value: Any, where: str) -> None:
+    """``value`` of a command-line option checked by the rule of ``section``'s ``key``.
+
+    One rule for a value wherever it is read: ``simulate --current`` takes the scenario
+    file's ``[current]`` ranges. ``where`` names the option in the message.
+    """
+    k = next(k for k in section.keys if k.name == key)
+    _check(value, where, k)

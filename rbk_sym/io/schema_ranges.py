@@ -33,8 +33,9 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
     "waves": {"Hs": "(0, 30]", "w0": "[0.1, 5]", "gamma": "[1, 7]", "direction_deg": _DEG,
               "frequencies": "[1, 1000]", "directions": "[1, 100]", "seed": "[0, 1e9]",
               "speed": "[-30, 30]"},
-    "wind": {"speed": "[0, 80]", "direction_deg": _DEG, "vessel_type": "[1, 17]", "AFw": _AREA,
-             "ALw": _AREA, "sH": _POS, "sL": _POS, "Loa": _LENGTH,
+    # projected areas: the largest ship's lateral area is some 4e4 m^2
+    "wind": {"speed": "[0, 80]", "direction_deg": _DEG, "vessel_type": "[1, 17]",
+             "AFw": "[1e-6, 1e5]", "ALw": "[1e-6, 1e5]", "sH": _POS, "sL": _POS, "Loa": _LENGTH,
              "gust_frequencies": "[1, 1000]", "gust_seed": "[0, 1e9]", "height": "[1, 200]"},
     "crossflow_drag": {"length": _LENGTH, "draft": _LENGTH, "cd": "[0, 10]", "beam": _LENGTH,
                        "strips": "[1, 10000]", "rho": _RHO, "diameter": _LENGTH},
@@ -65,7 +66,8 @@ SCENARIO_RANGES: dict[str, dict[str, str]] = {
     "bounds": {k: "[-1e9, 1e9]" for k in ("u_min", "u_max", "xs_min", "xs_max")}
     | {"du_max": "(0, 1e10]"},
     "current": {"speed": "[0, 10]", "direction_deg": _DEG},
-    "estimation": {"horizon": "[2, 200]", "q": "[0, 1e9]"},
+    "estimation": {"horizon": "[2, 200]", "q": "[0, 1e9]", "wave_filter": "[0, 100]",
+                   "bounds": "[-1e12, 1e12]"},
     "path": {"points": "[-1e7, 1e7]", "lawn_mower": "[-1e7, 1e7]", "intermediate": "[1, 100]",
              "R_switch": "[0, 1e5]", "speed": "(0, 100]", "w_path": "(0, 1e9]",
              "w_speed": "(0, 1e9]", "Delta_h": "(0, 1e5]", "Delta_v": "(0, 1e5]",

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rbk_sym.io.log_times import check_times
 from rbk_sym.io.paths import check_input_file
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.validation import shown
@@ -124,6 +125,7 @@ def read_sensor_log(
             present[c].append(bool(r[col[c]].strip()))
         if has_truth:
             truth.append([_cell(r[col[c]], src, row, c, False) for c in state_names])
+    check_times(src, np.array(t))
     return SensorLog(np.array(t), np.array(u).reshape(len(t), len(input_names)),
                      {c: np.array(v) for c, v in samples.items()},
                      {c: np.array(v, dtype=bool) for c, v in present.items()},

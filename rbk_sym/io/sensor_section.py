@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rbk_sym.io.schema import SCENARIO, SCHEMA
-from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, Sensor
+from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, SENSOR_LIMITS, Sensor
 from rbk_sym.validation import check_table, check_unique_name, check_vector
 
 __all__ = ["ESTIMATORS", "EstimatorTuning", "parse_estimation", "parse_sensors"]
@@ -72,6 +72,12 @@ def _sensor(t: Any, i: int, seen: set[str]) -> Sensor:
     rate = _number(t, "rate", where, 0.0)
     if not rate > 0:
         raise ValueError(f"{where}.rate: must be > 0 Hz (got {t['rate']!r})")
+    unit = SENSOR_KINDS[kind][1]
+    for key, most in SENSOR_LIMITS[kind].items():
+        v = max(abs(float(x)) for x in r) if key == "lever_arm" else _number(t, key, where, 0.0)
+        if v > most:
+            u = "m" if key == "lever_arm" else f"{unit}/sqrt(s)" if key == "bias_walk" else unit
+            raise ValueError(f"{where}.{key}: at most {most:g} {u} for a {kind} (got {v:g})")
     return Sensor(kind, name, rate, _number(t, "noise_std", where, 0.0),
                   (float(r[0]), float(r[1]), float(r[2])), _number(t, "bias_std", where, 0.0),
                   _number(t, "bias_walk", where, 0.0),
@@ -145,4 +151,8 @@ def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str, Estima
         raise ValueError(f"estimator: {estimator} needs the plant's [[sensors]]")
     if "estimation" in d and estimator == "none":
         raise ValueError("estimation: tunes an estimator, and the scenario names none (estimator)")
-    return sensors, "" if estimator == "none" else estimator, _tuning(d)
+    tuning = _tuning(d)  # its keys and types first
+    if estimator == "ekf" and "horizon" in d.get("estimation", {}):
+        raise ValueError('estimation.horizon: the MHE\'s window (estimator = "mhe"); the EKF has '
+                         "none")  # fmt: skip
+    return sensors, "" if estimator == "none" else estimator, tuning

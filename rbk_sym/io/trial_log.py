@@ -153,6 +153,11 @@ def read_trial_log(path: str | Path, sensors: tuple[Sensor, ...], input_names: t
             if nonfinite.size:
                 raise ValueError(f"{src}: row {int(nonfinite[0]) + 2}, column {c}: not a finite "
                                  f"sample ({v[nonfinite[0]]!r})")  # fmt: skip
+            beyond = np.flatnonzero(here & (np.abs(v) > s.range))
+            if beyond.size:
+                raise ValueError(f"{src}: row {int(beyond[0]) + 2}, column {c}: "
+                                 f"{v[beyond[0]]:.6g} is beyond a {s.kind}'s physical range "
+                                 f"({s.range:g}); a fault, not a sample")  # fmt: skip
             idx = np.flatnonzero(here)
             if idx.size == 0:
                 raise ValueError(f"{src}: column {c}: no samples")

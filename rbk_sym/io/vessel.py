@@ -61,6 +61,7 @@ from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.sensor_section import parse_sensors
+from rbk_sym.io.vessel_checks import balance, environment_fit
 from rbk_sym.marine.coefficients import parse_coefficients
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.restoring import GRAVITY, G_surface, Submerged, Surface
@@ -85,6 +86,7 @@ __all__ = [
     "load_vessel",
     "parse_vessel",
     "shipped_file",
+    "vessel_files",
 ]
 
 #: Package-data name of the built-in default vessel (the chapter's example).
@@ -270,38 +272,6 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     return MarineCraft(body, **kw)
 
 
-#: Weight and buoyancy (or displacement and mass) that differ by more than this are warned of:
-#: MSS takes g from the latitude (9.78 to 9.83 m/s^2), a half-percent spread
-BALANCE_TOLERANCE = 0.01
-
-
-def _balance(data: dict[str, Any], body: RigidBody) -> list[str]:
-    """Where ``[restoring]`` no longer matches the rigid body's mass (a payload raised in a copy).
-
-    Submerged: ``weight`` against ``m g``; surface: ``rho * displaced_volume`` (its displacement)
-    against ``m``. Each as a sentence naming the field.
-    """
-    r = data.get("restoring", {})
-    m = float(body.m)
-    out = []
-    if r.get("kind") == "submerged":
-        g, W = GRAVITY, float(r["weight"])
-        if abs(W - m * g) > BALANCE_TOLERANCE * m * g:
-            out.append(
-                f"restoring.weight: {W:.6g} N, where the rigid body's m g is {m * g:.6g} N "
-                f"(m = {m:.6g} kg): W = m g unless the body is not all of the weight"
-            )
-    elif r.get("kind") == "surface":
-        disp = float(r.get("rho", 1025.0)) * float(r["displaced_volume"])
-        if abs(disp - m) > BALANCE_TOLERANCE * m:
-            out.append(
-                f"restoring.displaced_volume: rho nabla is {disp:.6g} kg, where the rigid body's "
-                f"mass is {m:.6g} kg: a floating vessel displaces its own mass, so weight and "
-                "buoyancy now differ (set displaced_volume = m / rho)"
-            )
-    return out
-
-
 def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     """Parse and validate a vessel from TOML text; errors are prefixed with ``source``."""
     try:
@@ -326,7 +296,11 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
-    for w in _balance(data, body):
+    try:
+        fit = environment_fit(float(body.m), sea, wind)
+    except ValueError as e:
+        raise ValueError(f"{source}: {e}") from None
+    for w in [*balance(data, body), *fit]:
         warnings.warn(InputWarning(f"{source}: {w}"), stacklevel=2)
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
@@ -369,6 +343,19 @@ def load_vessel(path: str | Path | None = None) -> Vessel:
 #: Largest vessel file read (a vessel file is a few kB).
 MAX_VESSEL_BYTES = 1 << 20
 _SHIPPED_HINT = f"shipped: {', '.join(SHIPPED_VESSELS)}; `rbk-sym vessels` lists them"
+
+
+def vessel_files(vessel: Vessel) -> dict[str, str]:
+    """The files ``vessel`` was read from, by what they are: its file and its hydro data.
+
+    Shipped vessels and shipped hydro data are left out (no user file can be either).
+    """
+    out = {}
+    if vessel.source and Path(vessel.source).is_file():
+        out["vessel"] = vessel.source
+    if vessel.sea is not None and vessel.sea.hydro.path:
+        out["waves.hydro"] = vessel.sea.hydro.path
+    return out
 
 
 def shipped_file(name: str) -> Path:

@@ -49,6 +49,8 @@ class HydroData:
     source: str = ""
     #: Any other arrays of the structure (MRB, A, B, C, Bv, freqs), kept as read.
     arrays: dict[str, np.ndarray] = field(default_factory=dict)
+    #: The file it was read from ("" for shipped data or data built in code)
+    path: str = ""
 
     @property
     def g(self) -> float:

@@ -32,7 +32,8 @@ import numpy as np
 
 from rbk_sym.marine.kinematics import Rquat, Rzyx, ssa
 
-__all__ = ["SENSOR_KINDS", "Sensor", "SensorStream", "measurement", "sample"]
+__all__ = ["SENSOR_KINDS", "SENSOR_LIMITS", "SENSOR_RANGES", "Sensor", "SensorStream",
+           "measurement", "sample"]  # fmt: skip
 
 #: Each kind's components (the CSV columns are ``<name>_<component>``) and unit
 SENSOR_KINDS: dict[str, tuple[tuple[str, ...], str]] = {
@@ -43,6 +44,28 @@ SENSOR_KINDS: dict[str, tuple[tuple[str, ...], str]] = {
     "dvl": (("u", "v", "w"), "m/s"),
     "depth": (("z",), "m"),
 }
+#: Each kind's physical range: the largest size of a sample's entry a real sensor gives (its
+#: unit). A sample beyond it is a fault (a garbled message, a 1e308), rejected and counted by
+#: every estimator, in Python and in C: GNSS positions within 1e7 m of the origin of {n}; a
+#: heading within 2 pi; a gyro's 35 rad/s (2000 deg/s, a MEMS gyro's largest range); an
+#: accelerometer's 160 m/s^2 (16 g); a DVL's 20 m/s; a depth of 12 km.
+SENSOR_RANGES: dict[str, float] = {
+    "gnss": 1e7, "compass": 2 * math.pi, "gyro": 35.0, "accelerometer": 160.0, "dvl": 20.0,
+    "depth": 1.2e4,
+}  # fmt: skip
+
+#: Each kind's largest ``noise_std``, ``bias_std`` and ``bias_walk`` (its unit; unit / sqrt(s))
+#: and lever arm (m): a sensor worse than these is no sensor of a vessel (a GNSS of 1e6 m noise,
+#: a gyro bias of 1e3 rad/s, a 10 km lever arm)
+SENSOR_LIMITS: dict[str, dict[str, float]] = {
+    "gnss": {"noise_std": 100.0, "lever_arm": 300.0},
+    "compass": {"noise_std": 1.0},
+    "gyro": {"noise_std": 1.0, "bias_std": 0.5, "bias_walk": 0.1},
+    "accelerometer": {"noise_std": 10.0, "bias_std": 2.0, "bias_walk": 0.5, "lever_arm": 300.0},
+    "dvl": {"noise_std": 1.0, "lever_arm": 300.0},
+    "depth": {"noise_std": 10.0, "lever_arm": 300.0},
+}
+
 #: The kinds with a bias
 BIASED = ("gyro", "accelerometer")
 #: The kinds that read the accelerations
@@ -86,6 +109,16 @@ class Sensor:
     def out(self, t: float) -> bool:
         """Whether time ``t`` (s) is in a dropout window."""
         return any(a <= t < b for a, b in self.dropouts)
+
+    @property
+    def range(self) -> float:
+        """The largest size of a sample's entry this kind gives (:data:`SENSOR_RANGES`)."""
+        return SENSOR_RANGES[self.kind]
+
+    def usable(self, y: np.ndarray) -> bool:
+        """Whether sample ``y`` is finite, of its size and within :attr:`range` (else a fault)."""
+        return bool(y.size == self.size and np.all(np.isfinite(y))
+                    and np.all(np.abs(y) <= self.range))  # fmt: skip
 
 
 def _attitude(at: dict[str, Any]) -> tuple[Any, Any]:

@@ -186,6 +186,11 @@ def simulate(
     if not (np.isfinite(dt) and 0 < dt <= T):
         raise ValueError(f"dt: must be > 0 and <= T (got {dt!r})")
     env = sea is not None or wind is not None
+    if sea is not None and dofs in ("6dof", "4dof") and craft.restoring is None:
+        raise ValueError(
+            f"dofs: the sea's heave, roll and pitch loads act on a {dofs} model without "
+            "[restoring] (no hydrostatics hold them): give --dofs 3dof, or add [restoring]"
+        )
     ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators,  # type: ignore[arg-type]
                            params=("environment",) if env else ())  # fmt: skip
     x0 = np.asarray(x0, dtype=float)

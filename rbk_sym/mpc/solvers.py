@@ -61,9 +61,10 @@ class NlpSolver:
         opts: dict[str, Any]
         # expand: the MX graph of the stages as one SX graph, whose exact Hessian evaluates
         # in a fraction of the MX one's time (the NPS AUV II's default scenario: half)
+        # show_eval_warnings off: a NaN of a diverging step is the status's, reported once
         if s.solver == "ipopt":
             opts = {"ipopt": {"print_level": 0, "tol": 1e-10, "sb": "yes"}, "print_time": False,
-                    "expand": True}  # fmt: skip
+                    "expand": True, "show_eval_warnings": False}  # fmt: skip
         else:
             opts = {
                 "expand": True,
@@ -71,6 +72,7 @@ class NlpSolver:
                 "equality": ocp.nlp.equality,
                 "fatrop": {"print_level": 0, "tol": 1e-10},
                 "print_time": False,
+                "show_eval_warnings": False,
             }
         for k, v in s.solver_options.items():
             opts[k] = (

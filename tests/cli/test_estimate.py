@@ -166,7 +166,9 @@ def test_the_readme_zig_zag_log_is_estimated_with_the_default_sensors(tmp_path: 
     log = str(tmp_path / "zz" / "log.csv")
     assert main(["estimate", "--vessel", "otter", "--log", log, "--json"]) == 2
     assert "--sensors default or a file" in capsys.readouterr().err
-    assert main(["estimate", "--vessel", "otter", "--sensors", "default", "--log", log, "--json"]) == 0
+    assert (
+        main(["estimate", "--vessel", "otter", "--sensors", "default", "--log", log, "--json"]) == 0
+    )
     d = json.loads(capsys.readouterr().out)
     assert d["states"][:6] == ["x", "y", "psi", "u", "v", "r"]  # the log's 3-DOF model
     assert "acc_bfx" in d["states"] and d["errors"]["position_error_rms_m"] < 0.05

@@ -288,6 +288,11 @@ def _log_variant(tmp_path: Path, name: str, change: object) -> Path:
 
 def _gap(h: list[str], rows: list[list[str]]) -> None:
     for r in rows[200:]:
+        r[0] = repr(float(r[0]) + 100.0)
+
+
+def _jump(h: list[str], rows: list[list[str]]) -> None:
+    for r in rows[200:]:
         r[0] = repr(float(r[0]) + 1e6)
 
 
@@ -307,14 +312,15 @@ def _long_header(h: list[str], rows: list[list[str]]) -> None:
 @pytest.mark.parametrize(
     ("change", "says"),
     [
-        (_gap, "column t: a step of 1e+06 s after t = 9.95 s, more than 10 times the median"),
+        (_gap, "column t: a step of 100 s after t = 9.95 s, more than 10 times the median"),
+        (_jump, "row 202, column t: a step of 1e+06 s after t = 9.95 s, longer than 10000 s"),
         (_zero_forces, "columns X Y Z K M N: zero over the whole log"),
         (_huge_force, "row 7, column X: 1e+300 is beyond 1e+12 N in magnitude"),
         (_long_header, "the header row: field larger than field limit (131072)"),
         (lambda h, rows: b"\0" * 200_000, "the first line holds NUL bytes"),
         (lambda h, rows: b"t,u\0v\n1,2\n", "the first line holds NUL bytes"),
     ],
-    ids=["gap", "zero forces", "1e300 N", "long header", "NUL, no newline", "NUL"],
+    ids=["gap", "jump", "zero forces", "1e300 N", "long header", "NUL, no newline", "NUL"],
 )
 def test_a_log_that_cannot_identify_says_why(
     change: object, says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]

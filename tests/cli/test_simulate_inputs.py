@@ -84,7 +84,7 @@ def test_a_file_of_inputs_is_held_from_each_row_to_the_next(
         ("t,X,Y,Z,K,M,N\n0,1,0,0,0,0,0\n", ["--u-kind", "shaft"], "--u-kind shaft: a file of forces"),
         ("t,port.thrust,starboard.thrust\n0,1,2\n", ["--u", "1", "2"], "--u, --u-file: give"),
         ("t,port.thrust,starboard.thrust\n0,1,2\n", ["--tau", "1", *["0"] * 5], "--u-file, --tau: give"),
-        ("t,port.thrust,starboard.thrust\n0,1,2\n", ["--current", "-1", "0"], "--current: SPEED must be >= 0"),
+        ("t,port.thrust,starboard.thrust\n0,1,2\n", ["--current", "-1", "0"], "--current: SPEED: must be a number in [0, 10] m/s"),
     ],
 )  # fmt: skip
 def test_bad_inputs_are_one_line_and_exit_2(

@@ -103,7 +103,7 @@ def test_the_c_loads_equal_python(tmp_path: Path, vessel) -> None:  # type: igno
 def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
     exe = _build(tmp_path, vessel, ["-O1", "-g", "-fsanitize=address,undefined",
                                     "-fno-sanitize-recover=all"])  # fmt: skip
-    nan, huge = float("nan"), 1e300
+    nan, huge = float("nan"), 1e308
     ok = [2.5, 1.0, 10.0, 3.0]
     rows = np.array([[nan, 0, 0, 0, *ok], [0, nan, 1, 0, *ok], [1, 0, nan, 0, *ok],
                      [1, 0, 0, nan, *ok], [1, 0, 0, 0, nan, 1, 10, 3], [1, 0, 0, 0, 2.5, nan, 10, 3],
@@ -118,6 +118,47 @@ def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, v
     assert list(out[:9, 0]) == [1, 1, 0, 0, 1, 1, 0, 0, 1]
     assert list(out[:9, 1]) == [1, 1, 1, 1, 0, 0, 1, 1, 1]
     assert np.all(out[out[:, 0] == 1, 2:14] == 0) and np.all(np.isfinite(out[-1]))
+    # beyond their ranges (1e308 in each): refused, never status 0 with a non-finite load
+    assert list(out[9:15, 0]) == [1, 1, 0, 0, 1, 1] and list(out[9:15, 1]) == [1, 1, 1, 1, 1, 1]
+    assert np.all(np.isfinite(out)) and list(out[-1, :2]) == [0, 0]
+
+
+NULL_DRIVER = r"""
+#include <stdio.h>
+#include "rbk_s_sea.h"
+int main(void) {
+    double eta[6] = {0}, nu[6] = {0}, sea[2] = {2.5, 1.0}, wind[2] = {10.0, 3.0};
+    double w1[6], dr[6], wi[6], z;
+    int bad = 0;
+    bad |= rbk_s_wave_loads(1.0, NULL, nu, sea, w1, dr, &z) != 1;
+    bad |= rbk_s_wave_loads(1.0, eta, nu, NULL, w1, dr, &z) != 1;
+    bad |= rbk_s_wave_loads(1.0, eta, nu, sea, NULL, dr, &z) != 1;
+    bad |= rbk_s_wave_loads(1.0, eta, nu, sea, w1, NULL, &z) != 1;
+    bad |= rbk_s_wave_loads(1.0, eta, nu, sea, w1, dr, NULL) != 1;
+    bad |= rbk_s_wind_loads(1.0, NULL, nu, wind, wi) != 1;
+    bad |= rbk_s_wind_loads(1.0, eta, NULL, wind, wi) != 1;
+    bad |= rbk_s_wind_loads(1.0, eta, nu, NULL, wi) != 1;
+    bad |= rbk_s_wind_loads(1.0, eta, nu, wind, NULL) != 1;
+    bad |= rbk_s_wave_loads(1.0, eta, NULL, sea, w1, dr, &z) != 0;  /* nu is not read */
+    bad |= rbk_s_wind_loads(1.0, eta, nu, wind, wi) != 0;
+    printf("%d\n", bad);
+    return bad;
+}
+"""
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="the sanitizers need gcc")
+def test_null_pointers_are_refused_under_the_sanitizers(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
+    _build(tmp_path, vessel, ["-O1"])
+    (tmp_path / "null.c").write_text(NULL_DRIVER)
+    exe = tmp_path / "null"
+    r = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-O1", "-g",
+                        "-fsanitize=address,undefined", "-fno-sanitize-recover=all", f"-I{tmp_path}",
+                        str(tmp_path / "null.c"), str(tmp_path / "rbk_s_sea.c"), "-o", str(exe),
+                        "-lm"], capture_output=True, text=True, check=False)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    run = subprocess.run([str(exe)], capture_output=True, text=True, check=False)
+    assert run.returncode == 0 and run.stdout.strip() == "0" and "runtime error" not in run.stderr
 
 
 def test_generate_builds_the_sea_into_the_library(vessel) -> None:  # type: ignore[no-untyped-def]

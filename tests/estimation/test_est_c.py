@@ -3,7 +3,9 @@
 Compiled with ``-std=c99 -Wall -Wextra -Wpedantic -Werror`` (and ASan/UBSan, and valgrind): a
 driver replays predictions and sensor samples, the Otter's (3 DOF, GNSS with a lever arm,
 compass, gyro with bias); after every step the estimate and its covariance equal Python's to
-1e-10 (relative to each entry's scale); NaN and inf samples are refused and counted.
+1e-10 (relative to each entry's scale); NaN, inf and samples beyond the sensor's physical
+range (1e308, a GNSS fix 1e300 m away) are refused and counted in both, and a null pointer is
+``ERR_NULL`` under the sanitizers.
 """
 
 from __future__ import annotations
@@ -85,7 +87,8 @@ def _script(
             if rng.random() < 0.6:
                 y = rng.normal(0.0, 1.0, s.size) + (X0[:2] if s.kind == "gnss" else 0.0)
                 if bad and rng.random() < 0.2:
-                    y[rng.integers(s.size)] = rng.choice([math.nan, math.inf, -math.inf])
+                    y[rng.integers(s.size)] = rng.choice([math.nan, math.inf, -math.inf, 1e308,
+                                                          -1e300, 3 * s.range])  # fmt: skip
                 out.append(("u", j, y))
     return out
 
@@ -181,3 +184,59 @@ def test_mpc_c_emits_the_estimator_with_the_controller(tmp_path: Path, capsys: p
             "--out", str(bare), "--json"]  # fmt: skip
     assert main(argv) == 0
     assert not any("_est." in f for f in json.loads(capsys.readouterr().out)["files"])
+
+
+NULL_DRIVER = r"""
+#include <stdio.h>
+#include "rbk_e_est.h"
+int main(void) {
+    static rbk_e_est e;
+    double x0[RBK_E_EST_NX] = {0}, u[RBK_E_EST_NU] = {0}, y[3] = {0}, z[RBK_E_EST_N] = {0};
+    int bad = 0;
+    bad |= rbk_e_est_init(NULL, x0, 0.0, NULL) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_init(&e, NULL, 0.0, NULL) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_init(&e, x0, 0.0, NULL) != RBK_E_EST_OK;
+    bad |= rbk_e_est_predict(NULL, 1.0, u) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_predict(&e, 1.0, NULL) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_update(NULL, 0, y) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_update(&e, 0, NULL) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_measure(NULL, 0, z, u, y) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_measure(&e, 0, NULL, u, y) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_measure(&e, 0, z, NULL, y) != RBK_E_EST_ERR_NULL;
+    bad |= rbk_e_est_measure(&e, 0, z, u, NULL) != RBK_E_EST_ERR_NULL;
+    y[0] = 1e308;  /* a GNSS fix beyond any vessel's reach: refused, counted, x kept */
+    bad |= rbk_e_est_update(&e, 0, y) != RBK_E_EST_REFUSED || e.rejected[0] != 1 || e.x[0] != 0.0;
+    bad |= rbk_e_est_range[0] != 1e7;
+    printf("%d\n", bad);
+    return bad;
+}
+"""
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="the sanitizers need gcc")
+def test_null_pointers_are_an_error_code_under_the_sanitizers(tmp_path: Path) -> None:
+    ekf = ModelEKF(SS, SENSORS, X0, SETTINGS)
+    for name, text in estimator_files(ekf, "rbk_e", "cmd").items():
+        (tmp_path / name).write_text(text)
+    (tmp_path / "null.c").write_text(NULL_DRIVER)
+    exe = tmp_path / "null"
+    r = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-O1", "-g",
+                        "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+                        f"-I{tmp_path}", str(tmp_path / "null.c"), str(tmp_path / "rbk_e_est.c"),
+                        "-o", str(exe), "-lm"], capture_output=True, text=True, check=False)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    run = subprocess.run([str(exe)], capture_output=True, text=True, check=False)
+    assert run.returncode == 0 and run.stdout.strip() == "0", run.stdout + run.stderr
+    assert "runtime error" not in run.stderr
+
+
+def test_python_rejects_samples_beyond_the_physical_range_as_c_does() -> None:
+    ekf = ModelEKF(SS, SENSORS, X0, SETTINGS)
+    x = ekf.x.copy()
+    for bad in (np.array([1e308, 0.0]), np.array([2e7, 0.0])):
+        assert not ekf.update("gnss", bad)
+    assert not ekf.update("compass", np.array([1e6]))
+    assert not ekf.update("gyro", np.array([0.0, 0.0, 1e3]))
+    assert ekf.rejected == {"gnss": 2, "compass": 1, "gyro": 1}
+    assert np.array_equal(ekf.x, x)
+    assert ekf.update("compass", np.array([3.0]))

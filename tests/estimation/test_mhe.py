@@ -144,9 +144,10 @@ bad = st.sampled_from([math.nan, math.inf, -math.inf, 1e308])
 def test_bad_and_missing_samples_never_reach_the_estimate(
     spoil: list[tuple[str, int, float]], gaps: list[float]
 ) -> None:
-    """NaN and inf entries are rejected and counted; a wild finite sample (1e308) either
-    leaves a finite estimate or stops with NumericalError, never a non-finite estimate; gaps
-    of any length (nodes without samples) keep the estimate finite."""
+    """NaN, inf and entries beyond the sensor's physical range (1e308) are rejected and
+    counted; the estimate and its std stay finite (or a finite sample stops the run with
+    NumericalError, never a non-finite estimate); gaps of any length (nodes without samples)
+    keep the estimate finite."""
     MHE.reset(np.zeros(SS.nx))
     t, rejected = 0.0, 0
     try:
@@ -156,8 +157,9 @@ def test_bad_and_missing_samples_never_reach_the_estimate(
             s = next(x for x in SENSORS if x.name == name)
             y = np.zeros(s.size)
             y[min(j, s.size - 1)] = v
-            rejected += not math.isfinite(v)
-            assert MHE.update(name, y) == math.isfinite(v)
+            usable = math.isfinite(v) and abs(v) <= s.range  # 1e308: beyond any sensor's range
+            rejected += not usable
+            assert MHE.update(name, y) == usable
             assert np.all(np.isfinite(MHE.x)) and np.all(np.isfinite(MHE.std))
     except NumericalError:
         assert any(math.isfinite(v) for _, _, v in spoil)
