@@ -3,8 +3,10 @@
 Exit status: 0 success, 1 a check failed or the run failed numerically, 2 bad input (one line
 on stderr naming the option or field).
 
-One module per subcommand (also ``identify``, ``vessels`` and ``scenarios``), each with ``add_arguments`` and
-``run``; its docstring (````rbk-sym NAME``: help.`` and a description) is its ``--help``.
+One module per subcommand (also ``identify``, ``vessels`` and ``scenarios``), each with
+``add_arguments`` and ``run``; its docstring (````rbk-sym NAME``: help.`` and a description) is
+its ``--help``. Valid input that is likely not meant (:class:`~rbk_sym.errors.InputWarning`) is
+one ``warning:`` line on stderr, once per message.
 """
 
 from __future__ import annotations

@@ -9,7 +9,8 @@ over steps of at most ``dt_max``, the covariance by the RK4 map's own Jacobian (
 for that map): ``P <- Phi P Phi^T + Q dt``. Each sensor updates when it has a sample (its ``h``
 of :func:`rbk_sym.marine.sensors.measurement`, Jacobian by CasADi, ``R = noise_std^2 I``, Joseph
 form); a compass's innovation is wrapped to [-pi, pi), so a heading wrong by 180 deg turns the
-short way. A sample with a NaN or an infinite entry is not used and counted
+short way. A sample with a NaN or an infinite entry, or one beyond its sensor's physical range
+(:data:`~rbk_sym.marine.sensors.SENSOR_RANGES`), is not used and counted
 (:attr:`ModelEKF.rejected`); a step that would leave ``x`` or ``P`` non-finite raises.
 """
 

@@ -4,10 +4,12 @@ What ``rbk-sym simulate --csv`` writes for a vessel with ``[[sensors]]``.
 
 CSV with a header row, any column order, unknown columns ignored:
 
-- required: ``t`` (s, strictly increasing, finite); the model's inputs by name (the actuators'
+- required: ``t`` (s, strictly increasing, finite, and by the rules of every log reader,
+  :func:`~rbk_sym.io.log_times.check_times`); the model's inputs by name (the actuators'
   ``<name>.thrust`` ..., or ``X Y Z K M N`` of its DOFs), finite;
-- each sensor's columns ``<name>_<component>``: an empty cell where it has no sample; ``nan``
-  or ``inf`` is a bad sample, rejected and counted by the estimator;
+- each sensor's columns ``<name>_<component>``: an empty cell where it has no sample; ``nan``,
+  ``inf`` or a value beyond the sensor's physical range is a bad sample, rejected and counted
+  by the estimator;
 - optional: the true state by the model's names (``x``, ``psi``, ``u`` ...), for the errors.
 """
 
