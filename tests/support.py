@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -91,3 +92,19 @@ def sanitizer_runtimes() -> list[str]:
     if not all(Path(p).is_absolute() for p in libs):
         pytest.skip("no sanitizer runtimes for this gcc")
     return libs
+
+
+def module_or_skip(name: str) -> Any:
+    """The optional package ``name`` imported, or this test module skipped without it.
+
+    As the ``needs_*`` markers do: under ``CI=true`` a missing package is an error (the import
+    fails the module's collection), never a skip.
+    """
+    import importlib
+    import os
+
+    import pytest
+
+    if os.environ.get("CI") == "true":
+        return importlib.import_module(name)
+    return pytest.importorskip(name, reason=f"needs the Python package {name.split('.')[0]}")

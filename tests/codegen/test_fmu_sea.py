@@ -18,16 +18,17 @@ import zipfile
 from pathlib import Path
 
 import casadi as ca
-import fmpy
 import numpy as np
 import pytest
-from fmpy.validation import validate_fmu
-from support import sanitizer_runtimes, supply_at_sea
+from support import module_or_skip, sanitizer_runtimes, supply_at_sea
 
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import load_vessel
 
 pytestmark = [pytest.mark.needs_cc, pytest.mark.needs_fmpy]
+# without FMPy the module skips (its collection fails under CI=true), as the marker does
+fmpy = module_or_skip("fmpy")
+validate_fmu = module_or_skip("fmpy.validation").validate_fmu
 STATES = [f"eta.{n}" for n in ("x", "y", "z", "phi", "theta", "psi")] + [
     f"nu.{n}" for n in ("u", "v", "w", "p", "q", "r")
 ]

@@ -99,7 +99,6 @@ def test_the_c_loads_equal_python(tmp_path: Path, vessel) -> None:  # type: igno
     np.testing.assert_array_less(np.abs(got - want) / scale, 1e-12)
 
 
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="the sanitizers need gcc")
 def test_nan_and_huge_arguments_run_clean_under_the_sanitizers(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
     exe = _build(tmp_path, vessel, ["-O1", "-g", "-fsanitize=address,undefined",
                                     "-fno-sanitize-recover=all"])  # fmt: skip
@@ -147,7 +146,6 @@ int main(void) {
 """
 
 
-@pytest.mark.skipif(shutil.which("gcc") is None, reason="the sanitizers need gcc")
 def test_null_pointers_are_refused_under_the_sanitizers(tmp_path: Path, vessel) -> None:  # type: ignore[no-untyped-def]
     _build(tmp_path, vessel, ["-O1"])
     (tmp_path / "null.c").write_text(NULL_DRIVER)
