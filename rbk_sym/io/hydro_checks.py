@@ -117,8 +117,8 @@ def check_hydro(h: HydroData, src: str, root: str = "") -> HydroData:
     headings, speeds = check_axes(src, h.headings, h.velocities, root)
     for k, v in h.main.items():
         vals = v if isinstance(v, list) else [v]
-        if not all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-                   for x in vals):  # fmt: skip
+        if not vals or not all(isinstance(x, int | float) and not isinstance(x, bool)
+                               and math.isfinite(x) for x in vals):  # fmt: skip
             if isinstance(v, str):
                 continue  # a name
             raise ValueError(f"{src}: {root}main.{k}: must be a finite number (got {v!r})")

@@ -70,9 +70,10 @@ def environment_fit(mass: float, sea: Sea | None, wind: Wind | None, where: str 
     out = []
     if sea is not None:
         main = sea.hydro.main
-        rho, nabla = main.get("rho", 1025.0), main.get("nabla", 0.0)
-        m_h = main.get("m") or float(rho) * float(nabla)  # type: ignore[arg-type]
-        if isinstance(m_h, int | float) and m_h > 0:
+        rho, nabla, m = (main.get(k) for k in ("rho", "nabla", "m"))
+        num = lambda x: float(x) if isinstance(x, int | float) else None  # noqa: E731
+        m_h = num(m) or (num(rho) or 1025.0) * (num(nabla) or 0.0)
+        if m_h > 0:
             r = max(m_h / mass, mass / m_h)
             say = (
                 f"{where}waves.hydro: {sea.hydro.name}'s data are of a {m_h:.3g} kg vessel "

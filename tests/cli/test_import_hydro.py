@@ -218,6 +218,7 @@ def _npz(tmp_path: Path, **change: object) -> Path:
      ({"forceRAO_amp": np.full((6, 5, 4, 1), np.inf)}, "forceRAO.amp: holds non-finite values"),
      ({"headings": np.deg2rad(np.arange(0, 100, 10))}, "forceRAO.amp: must be [6, 5 frequencies, 10 headings"),
      ({"velocities": np.array([-1.0])}, "velocities: must be at least 0 m/s"),
+     ({"meta": np.array('{"name": "toy", "main": {"g": []}}')}, "main.g: must be a finite number"),
      ({"forceRAO_phase": np.zeros((6, 5, 4, 2))}, "forceRAO.phase: must have amp's shape")],
 )  # fmt: skip
 def test_every_reader_of_the_npz_checks_it(change: dict[str, object], says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
