@@ -270,3 +270,15 @@ def scenario_files(arg: str | None, scenario: Any) -> dict[str, str | Path | Non
     """The files a scenario was read from: its file (``arg``) and its [waves] hydro data."""
     sea = getattr(scenario, "sea", None)
     return {"scenario": arg, "scenario waves.hydro": sea.hydro.path if sea is not None else None}
+
+
+def warn_free_dofs(vessel: Any, dofs: str) -> None:
+    """The warning of :func:`~rbk_sym.io.vessel_checks.free_dofs`, if any (one line)."""
+    import warnings
+
+    from rbk_sym.errors import InputWarning
+    from rbk_sym.io.vessel_checks import free_dofs
+
+    w = free_dofs(vessel, dofs)
+    if w:
+        warnings.warn(InputWarning(w), stacklevel=2)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import check_outputs, vessel_option
+from rbk_sym.cli.common import check_outputs, vessel_option, warn_free_dofs
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.vessel import load_vessel, vessel_files
@@ -88,6 +88,7 @@ def run(args: argparse.Namespace) -> int:
     check_outputs({**files_in, **vessel_files(vessel)}, {"out": args.out})
     sensors = load_sensors(args.sensors, vessel)
     dofs, small = logs_model([args.log], args.dofs, "6dof")
+    warn_free_dofs(vessel, dofs)
     for w in small:
         print(f"rbk-sym estimate: warning: {w}", file=sys.stderr)
     acts = vessel.actuators

@@ -73,7 +73,7 @@ def load_sensors(spec: str | None, vessel: Vessel, flag: str = "--sensors") -> t
 
 def run(args: argparse.Namespace, vessel: Vessel) -> int:
     """Sail, sample the sensors, write the log; print the figures."""
-    from rbk_sym.cli.common import check_outputs, progress_stream
+    from rbk_sym.cli.common import check_outputs, progress_stream, warn_free_dofs
     from rbk_sym.io.paths import check_output_dir
     from rbk_sym.io.trial_log import record_path, trial_log_text, write_trial_log
     from rbk_sym.io.vessel import vessel_files
@@ -110,6 +110,7 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     m = Manoeuvre(args.manoeuvre, args.angle, args.throttle, args.approach, args.hold, args.T,
                   args.plane, args.u0)  # fmt: skip
     dt = 0.01 if args.dt is None else args.dt
+    warn_free_dofs(vessel, args.dofs)
     with Progress(progress_stream(args)) as bar:
         s = sail(vessel, m, args.dofs, dt, bar.update)
     smp = sample(sensors, s.state_names, s.t, s.X, s.Xdot, seed=args.seed + 1)

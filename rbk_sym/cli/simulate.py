@@ -26,6 +26,7 @@ from rbk_sym.cli.common import (
     progress_stream,
     six,
     vessel_option,
+    warn_free_dofs,
 )
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.jsonout import dumps as json_dumps
@@ -161,6 +162,7 @@ def run(args: argparse.Namespace) -> int:
     if args.log or args.noise:
         raise ValueError("--log and --noise: need --excite")
     T = 20.0 if args.T is None else args.T
+    warn_free_dofs(vessel, args.dofs)
     if args.csv:
         _check_sensor_rates(vessel, args.dt)
     x0, tau = _initial_state(args)

@@ -18,7 +18,7 @@ from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = ["BALANCE_TOLERANCE", "FIT_REFUSE", "FIT_WARN", "LOA_REFUSE", "LOA_WARN", "balance",
-           "environment_fit"]  # fmt: skip
+           "environment_fit", "free_dofs"]  # fmt: skip
 
 #: Weight and buoyancy (or displacement and mass) that differ by more than this are warned of:
 #: MSS takes g from the latitude (9.78 to 9.83 m/s^2), a half-percent spread
@@ -96,3 +96,20 @@ def environment_fit(mass: float, sea: Sea | None, wind: Wind | None, where: str 
         if not LOA_WARN[0] <= q <= LOA_WARN[1]:
             out.append(f"{say}: check the areas and lengths of [wind]")
     return out
+
+
+def free_dofs(vessel: Any, dofs: str) -> str | None:
+    """A warning when a marine craft without ``[restoring]`` runs with heave, roll or pitch.
+
+    MSS's supply model is 3-DOF: in 4 or 6 DOF nothing holds those DOFs (no hydrostatics), so
+    they drift on the least force and an estimator cannot see them. None for a bare rigid body
+    (the chapter's example is 6-DOF by design) and for a 3-DOF run.
+    """
+    craft = vessel.craft
+    if dofs == "3dof" or craft is None or craft.restoring is not None:
+        return None
+    return (
+        f"vessel {vessel.name}: has no [restoring], so in {dofs} its heave, roll and pitch "
+        "have no hydrostatics; give --dofs 3dof (MSS's supply model is such a 3-DOF model), or "
+        "add [restoring]"
+    )

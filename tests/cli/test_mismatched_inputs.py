@@ -60,3 +60,17 @@ def test_a_6_dof_sea_without_hydrostatics_is_refused(tmp_path: Path, capsys: pyt
     assert (
         main(["simulate", "--vessel", str(tmp_path / "s.toml"), "--T", "5", "--dofs", "3dof"]) == 0
     )
+
+
+def test_a_craft_without_hydrostatics_in_6_dof_is_warned_of(capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """MSS's supply model is 3-DOF: sailed in 6 DOF its heave, roll and pitch are held by
+    nothing (an estimator cannot see them either). A bare rigid body is 6-DOF by design."""
+    for argv, warned in ((["--vessel", "supply"], True), (["--vessel", "supply", "--dofs", "3dof"], False),
+                         (["--vessel", "example"], False), (["--vessel", "otter"], False)):  # fmt: skip
+        assert main(["simulate", *argv, "--T", "1", "--integrator", "rk", "--dt", "0.1"]) == 0
+        err = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
+        assert len(err) == int(warned), (argv, err)
+        if warned:
+            assert (
+                "vessel supply: has no [restoring], so in 6dof its heave, roll and pitch" in err[0]
+            )
