@@ -79,8 +79,10 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.io.sensor_log import log_header, read_sensor_log
     from rbk_sym.io.trial_log import logs_model, record_path
 
-    files_in = {"log": args.log, "log's record": str(record_path(args.log)), "vessel": args.vessel,
-              "sensors": None if args.sensors == "default" else args.sensors}  # fmt: skip
+    if not 2 <= args.horizon <= 200:  # before any work
+        raise ValueError(f"--horizon: must be from 2 to 200 rows (got {args.horizon})")
+    files_in = {"log": args.log, "log's record": str(record_path(args.log)),
+                "vessel": args.vessel, "sensors": None if args.sensors == "default" else args.sensors}  # fmt: skip
     if args.out is not None:
         check_output_file(args.out, "out")
         check_outputs(files_in, {"out": args.out})
@@ -107,8 +109,6 @@ def run(args: argparse.Namespace) -> int:
     if not np.all(np.isfinite(x0)):
         raise ValueError("--x0: must be finite")
     print(f"rbk-sym estimate: {len(log.t)} rows, {len(sensors)} sensors ...", file=sys.stderr)
-    if not 2 <= args.horizon <= 200:
-        raise ValueError(f"--horizon: must be from 2 to 200 rows (got {args.horizon})")
     est = estimate_log(ss, sensors, log.t, log.u, log.samples, x0, present=log.present,
                        estimator=args.estimator, horizon=args.horizon)  # fmt: skip
     if args.out:
