@@ -51,11 +51,11 @@ _T_MAX, _ANGLE_MAX, _SPEED_MAX = 1e9, 1e6, 1e3
 
 
 def _hs_max() -> float:
-    return next(k for k in SCHEMA["waves"].keys if k.name == "Hs").bounds()[1]
+    return SCHEMA["waves"].key("Hs").bounds()[1]
 
 
 def _wind_max() -> float:
-    return next(k for k in SCHEMA["wind"].keys if k.name == "speed").bounds()[1]
+    return SCHEMA["wind"].key("speed").bounds()[1]
 
 
 #: The wave loads' argument checks (NULL first: the outputs are zeroed before a refusal)

@@ -261,12 +261,9 @@ def _check_physical(model: OEModel, values: dict[str, float]) -> None:
 
     for k in model.keys:
         sec = SCHEMA.get(str(k.path[0]))
-        key = next((x for x in sec.keys if x.name == k.path[1]), None) if sec else None
-        if key is None or not key.range:
-            continue
-        lo, hi, lo_open, hi_open = key.bounds()
+        key = sec.key(str(k.path[1])) if sec and str(k.path[1]) in sec.allowed() else None
         v = values[k.key]
-        if not ((lo < v if lo_open else lo <= v) and (v < hi if hi_open else v <= hi)):
+        if key is not None and key.range and not key.holds(v):
             start = "0, a term the start vessel leaves out" if k.value == 0 else f"{k.value:g}"
             raise NumericalError(
                 f"identify: {k.key} fitted to {v:.6g}, outside its range {key.range} {key.unit} "

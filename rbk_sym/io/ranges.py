@@ -61,13 +61,11 @@ def _check(v: Any, where: str, k: Key) -> None:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         got = f"the string {v!r}" if isinstance(v, str) else f"a {type(v).__name__}"
         raise ValueError(f"{where}: must be {_rule(k)} (got {got})")
-    lo, hi, lo_open, hi_open = k.bounds()
     try:
         x = float(v)
     except OverflowError:  # an integer beyond double precision
         x = math.inf if v > 0 else -math.inf
-    inside = (lo < x if lo_open else lo <= x) and (x < hi if hi_open else x <= hi)
-    if not inside:  # NaN is never inside
+    if not k.holds(x):
         raise ValueError(f"{where}: must be {_rule(k)} (got {v!r})")
 
 
@@ -89,5 +87,4 @@ def check_value(section: Section, key: str, value: Any, where: str) -> None:
     One rule for a value wherever it is read: ``simulate --current`` takes the scenario
     file's ``[current]`` ranges. ``where`` names the option in the message.
     """
-    k = next(k for k in section.keys if k.name == key)
-    _check(value, where, k)
+    _check(value, where, section.key(key))

@@ -49,6 +49,11 @@ class Key:
         lo, hi = (float(x) for x in r[1:-1].split(","))
         return lo, hi, r[0] == "(", r[-1] == ")"
 
+    def holds(self, x: float) -> bool:
+        """Whether the number ``x`` lies in :attr:`range` (NaN never does)."""
+        lo, hi, lo_open, hi_open = self.bounds()
+        return (lo < x if lo_open else lo <= x) and (x < hi if hi_open else x <= hi)
+
 
 @dataclass(frozen=True)
 class Section:
