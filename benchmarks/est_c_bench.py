@@ -69,9 +69,9 @@ def main() -> None:
     a = ap.parse_args()
     otter = load_vessel("otter")
     ss = otter.model.state_space("SX", dofs="3dof", actuators=otter.actuators)
-    sensors = (Sensor("gnss", "gnss", 5.0, 0.5, (0.5, 0.0, -0.5)),
-               Sensor("compass", "compass", 10.0, 0.02),
-               Sensor("gyro", "gyro", 20.0, 0.002, bias_std=0.01, bias_walk=1e-4))  # fmt: skip
+    sensors = (Sensor(kind="gnss", name="gnss", rate=5.0, noise_std=0.5, r=(0.5, 0.0, -0.5)),
+               Sensor(kind="compass", name="compass", rate=10.0, noise_std=0.02),
+               Sensor(kind="gyro", name="gyro", rate=20.0, noise_std=0.002, bias_std=0.01, bias_walk=1e-4))  # fmt: skip
     ekf = ModelEKF(ss, sensors, np.zeros(ss.nx))
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)

@@ -112,8 +112,8 @@ def _output_error(work: Path, samples: int) -> None:
 def _one_simulation(start, log: Path) -> float:  # type: ignore[no-untyped-def]
     """Seconds of one run of the fit's compiled intervals through the whole log."""
     from rbk_sym.identify.free_keys import free_keys
-    from rbk_sym.identify.oe_model import oe_model
-    from rbk_sym.identify.oe_shooting import Intervals
+    from rbk_sym.identify.output_error.model import oe_model
+    from rbk_sym.identify.output_error.shooting import Intervals
     from rbk_sym.io.trial_log import default_sensors, read_trial_log
 
     sensors = default_sensors(start)

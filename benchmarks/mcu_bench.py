@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from rbk_sym.cli import main as cli  # noqa: E402
-from rbk_sym.codegen.mpc_target import build_and_run  # noqa: E402
+from rbk_sym.codegen.mpc.target import build_and_run  # noqa: E402
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel  # noqa: E402
 from rbk_sym.mpc.closed_loop import run_scenario  # noqa: E402
 from rbk_sym.mpc.scenario import default_scenario  # noqa: E402

@@ -37,9 +37,9 @@ from rbk_sym.marine.sensors import Sensor  # noqa: E402
 
 N, DT = 20, 0.1
 SENSORS = (
-    Sensor("gnss", "gnss", 10.0, 0.5, (0.5, 0.0, -0.5)),
-    Sensor("compass", "compass", 10.0, 0.01),
-    Sensor("gyro", "gyro", 10.0, 0.002, bias_std=0.01, bias_walk=1e-4),
+    Sensor(kind="gnss", name="gnss", rate=10.0, noise_std=0.5, r=(0.5, 0.0, -0.5)),
+    Sensor(kind="compass", name="compass", rate=10.0, noise_std=0.01),
+    Sensor(kind="gyro", name="gyro", rate=10.0, noise_std=0.002, bias_std=0.01, bias_walk=1e-4),
 )
 
 

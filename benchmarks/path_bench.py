@@ -89,7 +89,7 @@ def same_size_setpoint(tmp: Path, steps: int) -> dict[str, float]:
     in it, the path's cost left out: heading 90 deg, 1.4 m/s, ``v_s`` pulled to 1.4 m/s)."""
     from dataclasses import replace
 
-    from rbk_sym.codegen.mpc_c import ClosedLoopSetup, controller_files
+    from rbk_sym.codegen.mpc.controller import ClosedLoopSetup, controller_files
     from rbk_sym.mpc.ocp import Ocp
     from rbk_sym.mpc.path_task import PathTask
 
@@ -102,8 +102,8 @@ def same_size_setpoint(tmp: Path, steps: int) -> dict[str, float]:
     o = Ocp.build(task.controller_model(), replace(st, Q=Q, P=10 * Q, stage_cost=None))
     ref = np.zeros(ss.nx + 1)
     ref[ss.state_names.index("psi")], ref[ss.state_names.index("u")] = np.pi / 2, 1.4
-    setup = ClosedLoopSetup("same_size", steps, sc.plant_substeps, np.r_[sc.initial_state(ss), 0.0],
-                            np.tile(ref, (steps + o.dims.N + 1, 1)), sc.params())  # fmt: skip
+    setup = ClosedLoopSetup(name="same_size", steps=steps, plant_substeps=sc.plant_substeps, x0=np.r_[sc.initial_state(ss), 0.0],
+                            references=np.tile(ref, (steps + o.dims.N + 1, 1)), theta=sc.params())  # fmt: skip
     out = tmp / "same_size"
     out.mkdir()
     for name, text in controller_files(o, "rbk_mpc", "path_bench", setup).items():

@@ -104,7 +104,7 @@ def otter_lti() -> dict[str, np.ndarray]:
 def ours(p: dict[str, np.ndarray], steps: int, reps: int, real: str, tmp: Path) -> dict:
     """The Riccati interior point (the template mpc-c emits) in a closed loop on the LTI plant."""
     sys.path.insert(0, str(ROOT))
-    from rbk_sym.codegen.mpc_c_model import real_typedef
+    from rbk_sym.codegen.mpc.model import real_typedef
     from rbk_sym.codegen.printer import single_precision
     from rbk_sym.io.templates import render
 

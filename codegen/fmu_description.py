@@ -55,7 +55,7 @@ Parameter = tuple[str, str, str, float, float, float]
 Output = tuple[str, str, str]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Variable:
     """One real variable of the FMU, in both versions' terms."""
 
@@ -110,21 +110,21 @@ def variables(
     """The variables in value-reference order (see the module's docstring)."""
     states = [(f"eta.{n}", u, DESCRIPTIONS[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
     states += [(f"nu.{n}", u, DESCRIPTIONS[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
-    out = [Variable(i, n, "output", "continuous", d, u, "calculated")
+    out = [Variable(vr=i, name=n, causality="output", variability="continuous", description=d, unit=u, initial="calculated")
            for i, (n, u, d) in enumerate(states)]  # fmt: skip
-    out += [Variable(VR_DER + i, f"der({n})", "local", "continuous", f"time derivative of {n}",
-                     _DER_UNIT[u], "calculated", derivative_of=i)
+    out += [Variable(vr=VR_DER + i, name=f"der({n})", causality="local", variability="continuous", description=f"time derivative of {n}",
+                     unit=_DER_UNIT[u], initial="calculated", derivative_of=i)
             for i, (n, u, _) in enumerate(states)]  # fmt: skip
-    out += [Variable(VR_NUDOT + i, f"nu_dot.{n}", "output", "continuous",
-                     f"acceleration d{n}/dt in {{b}}", _DER_UNIT[u], "calculated")
+    out += [Variable(vr=VR_NUDOT + i, name=f"nu_dot.{n}", causality="output", variability="continuous",
+                     description=f"acceleration d{n}/dt in {{b}}", unit=_DER_UNIT[u], initial="calculated")
             for i, (n, u) in enumerate(zip(NU_NAMES, NU_UNITS, strict=True))]  # fmt: skip
-    out += [Variable(VR_U + i, n, "input", "continuous", d, u, start=0.0, lo=lo, hi=hi)
+    out += [Variable(vr=VR_U + i, name=n, causality="input", variability="continuous", description=d, unit=u, start=0.0, lo=lo, hi=hi)
             for i, (n, u, d, lo, hi) in enumerate(inputs)]  # fmt: skip
     vr = VR_U + len(inputs)
-    out += [Variable(vr + i, n, "parameter", "fixed", d, u, "exact", start, lo, hi)
+    out += [Variable(vr=vr + i, name=n, causality="parameter", variability="fixed", description=d, unit=u, initial="exact", start=start, lo=lo, hi=hi)
             for i, (n, u, d, lo, hi, start) in enumerate(params)]  # fmt: skip
     vr += len(params)
-    out += [Variable(vr + i, n, "output", "continuous", d, u, "calculated")
+    out += [Variable(vr=vr + i, name=n, causality="output", variability="continuous", description=d, unit=u, initial="calculated")
             for i, (n, u, d) in enumerate(outputs)]  # fmt: skip
     return out
 

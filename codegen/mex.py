@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass
+from typing import Literal
 
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
@@ -193,8 +194,11 @@ def _build_m(funcs: list[str], P: str, command: str, sea: bool) -> str:
                   generated_by=generated_by(command))  # fmt: skip
 
 
+#: The sea's and the wind's MEX functions
+SeaMex = Literal["wave_loads", "wind_loads"]
+
 #: The sea's MEX functions: name, its C's state argument, the outputs (name, rows, what)
-_SEA_MEX = {
+_SEA_MEX: dict[SeaMex, tuple[str, str, tuple[tuple[str, int, str], ...], str, tuple[str, ...]]] = {
     "wave_loads": ("sea", "[Hs (m), beta_wave (rad, where the waves go in {n})]",
                    (("tau_wave1", 6, "1st-order wave loads in {b}, N and N m"),
                     ("tau_drift", 6, "2nd-order mean drift loads in {b}, N and N m"),
@@ -207,7 +211,7 @@ _SEA_MEX = {
 }  # fmt: skip
 
 
-def _sea_gateway(kind: str, P: str, command: str) -> tuple[str, str]:
+def _sea_gateway(kind: SeaMex, P: str, command: str) -> tuple[str, str]:
     """The MEX gateway and help of ``<P>_<kind>`` (``kind`` a key of :data:`_SEA_MEX`)."""
     state, what, outs, rule, macros = _SEA_MEX[kind]
     fn = f"{P}_{kind}"
@@ -273,7 +277,10 @@ def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     sea = sea_files(vessel, P, command)
     for rel, text in sea.items():
         files[rel.rpartition("/")[2]] = text
-    for kind, present in (("wave_loads", vessel.sea), ("wind_loads", vessel.wind)):
+    present_loads: tuple[tuple[SeaMex, object], ...] = (
+        ("wave_loads", vessel.sea), ("wind_loads", vessel.wind),
+    )  # fmt: skip
+    for kind, present in present_loads:
         if present is not None:
             files[f"{P}_{kind}.c"], files[f"{P}_{kind}.m"] = _sea_gateway(kind, P, command)
             built.append(f"{P}_{kind}")

@@ -10,6 +10,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import sympy as sp
@@ -17,6 +18,7 @@ from sympy.printing.c import C99CodePrinter
 
 __all__ = [
     "EXACT_INT",
+    "CType",
     "Kernel",
     "RbkPrinter",
     "c_doubles",
@@ -25,6 +27,9 @@ __all__ = [
     "make_kernel",
     "single_precision",
 ]
+
+#: The C type of a kernel's numbers: the arithmetic, or the C library's ``casadi_real`` typedef
+CType = Literal["double", "float", "casadi_real"]
 
 
 #: Integers up to this magnitude are exact as C ``int``/``long`` literals and as doubles.
@@ -128,7 +133,7 @@ def count_flops(c_lines: Sequence[str]) -> int:
 def make_kernel(
     outputs: Sequence[tuple[str, sp.Matrix]],
     inputs: Sequence[tuple[str, sp.Matrix]],
-    real: str = "double",
+    real: CType = "double",
 ) -> Kernel:
     """CSE over all outputs; inputs are read into ``const <real>`` locals named after the symbols."""
     printer = RbkPrinter()

@@ -22,9 +22,10 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from rbk_sym.codegen.printer import Kernel, make_kernel
+from rbk_sym.codegen.printer import CType, Kernel, make_kernel
 from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.functions import ARGS, Arg, Model, Quantity, select
+from rbk_sym.functions.quantity import Target
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = [
@@ -38,7 +39,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class Routine:
     """A C function: its arrays, the symbols of each input, its outputs (SymPy or CasADi SX).
 
@@ -66,7 +67,7 @@ class Routine:
         return ca.Function(self.name, list(self.in_syms), [ca.SX(e) for e in self.exprs],
                            [a.name for a in self.inputs], [a.name for a in self.outputs])  # fmt: skip
 
-    def kernel(self, out_prefix: str = "", dense: bool = False, real: str = "double") -> Kernel:
+    def kernel(self, out_prefix: str = "", dense: bool = False, real: CType = "double") -> Kernel:
         """C statements: inputs read from ``<input>[i]``, outputs written to ``<out_prefix><output>[i]``.
 
         ``dense``: every output in full, also those the routine would write sparse; ``real``:
@@ -77,7 +78,7 @@ class Routine:
             self._kernels[key] = self._print(out_prefix, dense, real)
         return self._kernels[key]
 
-    def _print(self, out_prefix: str, dense: bool, real: str) -> Kernel:
+    def _print(self, out_prefix: str, dense: bool, real: CType) -> Kernel:
         outs = [f"{out_prefix}{a.name}" for a in self.outputs]
         if self.is_sx:
             sparse = [] if dense else [f"{out_prefix}{n}" for n in self.sparse]
@@ -138,7 +139,14 @@ def parametric_routines() -> tuple[Routine, ...]:
         if q.parametric:
             ins, syms = (P, *ins), (p, *syms)
         out.append(
-            Routine(f"rbk_{q.name}", q.doc, ins, q.output_args(), syms, _outputs(q, model, s))
+            Routine(
+                name=f"rbk_{q.name}",
+                doc=q.doc,
+                inputs=ins,
+                outputs=q.output_args(),
+                in_syms=syms,
+                exprs=_outputs(q, model, s),
+            )
         )
     return tuple(out)
 
@@ -183,7 +191,16 @@ def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
             exprs = tuple(ca.cse(list(built)))
         folded = "U" in q.inputs and q.scope != "body"
         doc = q.doc_for(model) + (f" U = {U_value:g} m/s, folded in." if folded else "")
-        out.append(Routine(f"{prefix}_{q.name}", doc, ins, q.output_args(model), syms, exprs))
+        out.append(
+            Routine(
+                name=f"{prefix}_{q.name}",
+                doc=doc,
+                inputs=ins,
+                outputs=q.output_args(model),
+                in_syms=syms,
+                exprs=exprs,
+            )
+        )
     return out
 
 
@@ -217,8 +234,8 @@ def jacobian_routine(r: Routine) -> Routine:
             else:
                 exprs.append(_vec(sp.Matrix(e)).jacobian(_vec(sp.Matrix(x))))
     doc = f"Jacobian of {r.name} for casadi.external: d outputs / d inputs."
-    return Routine(f"jac_{r.name}", doc, r.inputs + outs_in, tuple(args),
-                   r.in_syms + out_syms, tuple(exprs))  # fmt: skip
+    return Routine(name=f"jac_{r.name}", doc=doc, inputs=r.inputs + outs_in, outputs=tuple(args),
+                   in_syms=r.in_syms + out_syms, exprs=tuple(exprs))  # fmt: skip
 
 
 def library_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
@@ -234,7 +251,7 @@ def _sx_build(q: Quantity, model: Model) -> tuple[tuple[ca.SX, ...], tuple[ca.SX
     return tuple(syms.values()), tuple(ca.SX(e) for e in q.build(model, syms))
 
 
-def sx_routines(target: str, model: Model, name: Any) -> list[Routine]:
+def sx_routines(target: Target, model: Model, name: Any) -> list[Routine]:
     """The entries ``target`` selects as CasADi SX routines, named ``name(quantity)``.
 
     Rigid-body entries are parametric in ``p`` (the first input); the craft's and the state
@@ -250,6 +267,6 @@ def sx_routines(target: str, model: Model, name: Any) -> list[Routine]:
             ins, in_syms = (P, *ins), (p, *in_syms)
         else:
             in_syms, exprs = _sx_build(q, model)
-        out.append(Routine(name(q), q.doc, ins, q.output_args(model), in_syms, exprs,
-                           q.optional, q.sparse))  # fmt: skip
+        out.append(Routine(name=name(q), doc=q.doc, inputs=ins, outputs=q.output_args(model), in_syms=in_syms, exprs=exprs,
+                           optional=q.optional, sparse=q.sparse))  # fmt: skip
     return out

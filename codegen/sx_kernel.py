@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import casadi as ca
 
-from rbk_sym.codegen.printer import Kernel, count_flops, float_literal
+from rbk_sym.codegen.printer import CType, Kernel, count_flops, float_literal
 
 __all__ = ["sx_kernel"]
 
@@ -47,7 +47,7 @@ def sx_kernel(
     in_names: Sequence[str],
     out_names: Sequence[str],
     sparse: Sequence[str] = (),
-    real: str = "double",
+    real: CType = "double",
 ) -> Kernel:
     """C statements evaluating the SX function ``f``: inputs ``in_names[i][nz]``, outputs dense.
 

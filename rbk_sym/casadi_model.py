@@ -9,12 +9,13 @@ from __future__ import annotations
 import casadi as ca
 
 from rbk_sym.functions import Model, select
+from rbk_sym.names import SymbolicKind
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = ["functions"]
 
 
-def functions(kind: str = "SX") -> dict[str, ca.Function]:
+def functions(kind: SymbolicKind = "SX") -> dict[str, ca.Function]:
     """One ``casadi.Function`` per entry of target ``casadi``, all of one symbolic body."""
     body, p = RigidBody.symbolic(kind)
     model = Model(body)

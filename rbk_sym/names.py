@@ -9,6 +9,8 @@ CO (m), inertia about the **CG** (kg m^2) with the book's sign convention.
 
 from __future__ import annotations
 
+from typing import Literal
+
 __all__ = [
     "CHAPTER_NU",
     "CHAPTER_U",
@@ -24,6 +26,10 @@ __all__ = [
     "QUAT_NAMES",
     "TAU_NAMES",
     "TAU_UNITS",
+    "Attitude",
+    "Dofs",
+    "Real",
+    "SymbolicKind",
 ]
 
 #: Pose in {n}: position (m) and zyx Euler angles (rad).
@@ -56,8 +62,17 @@ P_SYMBOLS: tuple[str, ...] = (
 )  # fmt: skip
 P_UNITS: tuple[str, ...] = ("kg", "m", "m", "m", *(("kg m^2",) * 6))
 
+#: The model's degrees of freedom: all six, surge-sway-roll-yaw, or the horizontal plane
+Dofs = Literal["6dof", "4dof", "3dof"]
+#: How the state holds the attitude: zyx Euler angles, or a unit quaternion
+Attitude = Literal["euler", "quaternion"]
+#: The CasADi symbol class a model is built in
+SymbolicKind = Literal["SX", "MX"]
+#: The arithmetic of emitted C
+Real = Literal["double", "float"]
+
 #: Reduced models: (eta indices in ``ETA_NAMES``, nu indices in ``NU_NAMES``).
-DOF_SETS: dict[str, tuple[tuple[int, ...], tuple[int, ...]]] = {
+DOF_SETS: dict[Dofs, tuple[tuple[int, ...], tuple[int, ...]]] = {
     "6dof": ((0, 1, 2, 3, 4, 5), (0, 1, 2, 3, 4, 5)),
     "4dof": ((0, 1, 3, 5), (0, 1, 3, 5)),
     "3dof": ((0, 1, 5), (0, 1, 5)),

@@ -66,3 +66,123 @@ def test_codegen_installs_under_the_package_name(tmp_path: Path) -> None:
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                        cwd=tmp_path)  # fmt: skip
     assert r.stdout.split() == ["True", "True"], r.stdout
+
+
+def test_no_symbolic_link_is_tracked() -> None:
+    """A Windows checkout turns a tracked link into a text file: none is tracked (mode 120000)."""
+    r = subprocess.run(["git", "ls-files", "-s"], cwd=ROOT, capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip("not a Git checkout")
+    links = [line.split("\t")[1] for line in r.stdout.splitlines() if line.startswith("120000")]
+    assert links == []
+
+
+def test_the_installed_packages_are_the_package_folders() -> None:
+    """``pyproject.toml`` lists every folder of ``rbk_sym/`` and ``codegen/`` once (package-dir)."""
+    import tomllib
+
+    setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    assert setuptools["package-dir"] == {"rbk_sym.codegen": "codegen"}
+    folders = {"rbk_sym": ROOT / "rbk_sym", "rbk_sym.codegen": ROOT / "codegen"}
+    found = set(folders)
+    for name, top in folders.items():
+        for d in top.rglob("*"):
+            if d.is_dir() and d.name != "__pycache__" and not d.name.endswith(".egg-info"):
+                found.add(".".join([name, *d.relative_to(top).parts]))
+    assert sorted(setuptools["packages"]) == sorted(found)
+
+
+#: Dataclasses whose instances are rows of a table written one a line (the schema's keys, the
+#: catalogue's quantities): positional fields keep the tables readable.
+TABLE_ROWS = {"Key", "Quantity"}
+MOST_POSITIONAL_FIELDS = 6
+
+
+def _dataclasses() -> dict[str, tuple[str, int, bool]]:
+    """Each dataclass of the package: its module, field count and whether it is keyword-only."""
+    found = {}
+    for path in SOURCES:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.ClassDef):
+                continue
+            decorators = [
+                ast.unparse(d) for d in node.decorator_list if "dataclass" in ast.unparse(d)
+            ]
+            if decorators:
+                fields = [s for s in node.body if isinstance(s, ast.AnnAssign)
+                          and "ClassVar" not in ast.unparse(s.annotation)]  # fmt: skip
+                found[f"{_rel(path)}:{node.name}"] = (
+                    node.name,
+                    len(fields),
+                    "kw_only=True" in decorators[0],
+                )
+    return found
+
+
+def test_large_dataclasses_are_keyword_only() -> None:
+    """A dataclass of more than a few fields is built by name (``kw_only``), as ``Ocp`` is."""
+    positional = [k for k, (name, n, kw) in _dataclasses().items()
+                  if n > MOST_POSITIONAL_FIELDS and not kw and name not in TABLE_ROWS]  # fmt: skip
+    assert positional == []
+
+
+def test_no_class_is_constructed_with_ten_positional_arguments() -> None:
+    """No call of a class of the package passes 10 or more arguments by position."""
+    classes = {name for name, _, _ in _dataclasses().values()}
+    for path in SOURCES:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ClassDef):
+                classes.add(node.name)
+    calls = []
+    for path in [
+        *SOURCES,
+        *sorted((ROOT / "tests").rglob("*.py")),
+        *sorted((ROOT / "benchmarks").rglob("*.py")),
+    ]:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call) and len(node.args) >= 10:
+                f = node.func
+                name = (
+                    f.id
+                    if isinstance(f, ast.Name)
+                    else f.attr
+                    if isinstance(f, ast.Attribute)
+                    else ""
+                )
+                if name in classes or name == "cls":
+                    calls.append(f"{_rel(path)}:{node.lineno} {name}")
+    assert calls == []
+
+
+#: Names that always take one of a closed set (a ``Literal`` alias or an enum, never ``str``).
+CLOSED_SETS = {
+    "dofs", "attitude", "real", "qp", "solver", "rti_qp", "estimator", "integrator",
+    "current_form", "kinematics", "unexcited", "mode", "gusts", "spectrum", "kind", "target",
+}  # fmt: skip
+#: ``"path:name"``: where one of those names is free text, and why.
+OPEN_NAMES = {"rbk_sym/validation.py:kind": "what the allowed keys belong to, quoted in errors"}
+
+
+def test_no_closed_set_is_annotated_str() -> None:
+    """A parameter or field of a closed set is typed by its set, so mypy checks every value."""
+    loose = []
+    for path in SOURCES:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                a = node.args
+                named = [(x.arg, x.annotation) for x in [*a.posonlyargs, *a.args, *a.kwonlyargs]]
+            elif isinstance(node, ast.ClassDef):
+                named = [(s.target.id, s.annotation) for s in node.body
+                         if isinstance(s, ast.AnnAssign) and isinstance(s.target, ast.Name)]  # fmt: skip
+            else:
+                continue
+            for name, ann in named:
+                if (
+                    name in CLOSED_SETS
+                    and ann is not None
+                    and ast.unparse(ann) in ("str", "str | None")
+                ):
+                    key = f"{_rel(path)}:{name}"
+                    if key not in OPEN_NAMES:
+                        loose.append(f"{key} (line {ann.lineno})")
+    assert loose == []

@@ -16,7 +16,7 @@ from rbk_sym.casadi_model import functions
 from rbk_sym.cli.show import show_data
 from rbk_sym.codegen.fmu import fmu_files
 from rbk_sym.codegen.mex import mex_files
-from rbk_sym.codegen.mpc_c import scenario_controller
+from rbk_sym.codegen.mpc.controller import scenario_controller
 from rbk_sym.functions import QUANTITIES, TARGETS, Model, markdown_table, select
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel
 from rbk_sym.mpc.scenario import default_scenario

@@ -22,14 +22,16 @@ import ctypes
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import casadi as ca
 import numpy as np
 
-__all__ = ["MODES", "HpipmOcpQp", "OcpQpSolution", "hpipm_library", "memory_bytes"]
+__all__ = ["MODES", "HpipmOcpQp", "Mode", "OcpQpSolution", "hpipm_library", "memory_bytes"]
 
 #: HPIPM's modes (``enum hpipm_mode``).
-MODES = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
+Mode = Literal["speed_abs", "speed", "balance", "robust"]
+MODES: dict[Mode, int] = {"speed_abs": 0, "speed": 1, "balance": 2, "robust": 3}
 _STATUS = {0: "SUCCESS", 1: "MAX_ITER", 2: "MIN_STEP", 3: "NAN_SOL", 4: "INCONS_EQ"}
 _P = ctypes.c_void_p
 _LIB: ctypes.CDLL | None = None
@@ -73,7 +75,7 @@ def _make_dim(
     return dim
 
 
-def _make_arg(dim: int, mode: str, iter_max: int, tol: float, alloc: Callable[[int], int]) -> int:
+def _make_arg(dim: int, mode: Mode, iter_max: int, tol: float, alloc: Callable[[int], int]) -> int:
     """HPIPM's interior-point arguments (mode, iterations, tolerances) for ``dim``."""
     lib = hpipm_library()
     arg = alloc(lib.d_ocp_qp_ipm_arg_strsize())
@@ -89,7 +91,7 @@ def _make_arg(dim: int, mode: str, iter_max: int, tol: float, alloc: Callable[[i
 
 def memory_bytes(
     nx: Sequence[int], nu: Sequence[int], ng: Sequence[int], nbx: Sequence[int],
-    nbu: Sequence[int], *, mode: str = "speed", iter_max: int = 50, tol: float = 1e-8,
+    nbu: Sequence[int], *, mode: Mode = "speed", iter_max: int = 50, tol: float = 1e-8,
 ) -> dict[str, tuple[int, int]]:  # fmt: skip
     """``(struct bytes, memory bytes)`` of HPIPM's five objects for these stage sizes.
 
@@ -147,7 +149,7 @@ class HpipmOcpQp:
         idxbx: Sequence[Sequence[int]],
         idxbu: Sequence[Sequence[int]],
         *,
-        mode: str = "speed",
+        mode: Mode = "speed",
         iter_max: int = 50,
         tol: float = 1e-8,
     ) -> None:
@@ -178,7 +180,7 @@ class HpipmOcpQp:
         self._qp = self._create("d_ocp_qp", lib.d_ocp_qp_memsize(_P(self._dim)))
         self._sol = self._create("d_ocp_qp_sol", lib.d_ocp_qp_sol_memsize(_P(self._dim)))
 
-    def _create_solver(self, mode: str, iter_max: int, tol: float) -> None:
+    def _create_solver(self, mode: Mode, iter_max: int, tol: float) -> None:
         """The interior-point arguments (mode, iterations, tolerances) and workspace."""
         lib = hpipm_library()
         self._arg = _make_arg(self._dim, mode, iter_max, tol, self._alloc)

@@ -65,6 +65,14 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: The optional dependencies, and the extra that installs each (pyproject.toml)
+OPTIONAL_PACKAGES = {
+    "scipy": "rbk-sym[hydro]",
+    "matplotlib": "rbk-sym[plot]",
+    "fmpy": "rbk-sym[fmu]",
+}
+
+
 def _one_line(e: BaseException) -> str:
     """The first line of an exception's message (CasADi's span many)."""
     text = str(e).strip() or e.__class__.__name__
@@ -114,6 +122,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         with contextlib.suppress(OSError, ValueError):  # no flush error at exit either
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FAILED
+    except ImportError as e:  # an optional dependency this command needs
+        top = (e.name or "").split(".")[0]
+        if not top:
+            err(_one_line(e))
+            return EXIT_USAGE
+        extra = OPTIONAL_PACKAGES.get(top)
+        err(f"needs the Python package {top} (pip install {f'{extra!r}' if extra else top})")
+        return EXIT_USAGE
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""
         err(f"{where}{e.strerror or _one_line(e)}")

@@ -14,9 +14,11 @@ import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import Any, NoReturn, TextIO
+from typing import Any, Literal, NoReturn, TextIO
 
 import numpy as np
+
+from rbk_sym.names import Dofs
 
 __all__ = [
     "EXIT_FAILED",
@@ -132,7 +134,9 @@ def inputs_option(p: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
-def actuator_inputs(vessel: Any, u: Any, kind: str, command: str) -> np.ndarray:
+def actuator_inputs(
+    vessel: Any, u: Any, kind: Literal["input", "shaft"], command: str
+) -> np.ndarray:
     """``--u`` (or rows of ``--u-file``) as the model's inputs; ``ValueError`` naming the option.
 
     Inputs beyond the actuators' limits are saturated at them, as the FMU does, and said so.
@@ -272,7 +276,7 @@ def scenario_files(arg: str | None, scenario: Any) -> dict[str, str | Path | Non
     return {"scenario": arg, "scenario waves.hydro": sea.hydro.path if sea is not None else None}
 
 
-def warn_free_dofs(vessel: Any, dofs: str) -> None:
+def warn_free_dofs(vessel: Any, dofs: Dofs) -> None:
     """The warning of :func:`~rbk_sym.io.vessel_checks.free_dofs`, if any (one line)."""
     import warnings
 

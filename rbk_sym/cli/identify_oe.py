@@ -111,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
         p = Path(args.out_vessel)
         write_files_atomically(p.parent, {p.name: vessel_file(res.vessel)})
     if args.plot:
-        from rbk_sym.io.identify_plot import held_out_plot
+        from rbk_sym.plots.identify import held_out_plot
 
         held_out_plot(args.plot, res, sensors, f"rbk-sym identify: {vessel.name}")
     if args.json:

@@ -107,8 +107,8 @@ def run(args: argparse.Namespace, vessel: Vessel) -> int:
     }
     check_outputs(files_in, {"out": log, "out's record": record_path(log)})
     sensors = load_sensors(args.sensors, vessel)
-    m = Manoeuvre(args.manoeuvre, args.angle, args.throttle, args.approach, args.hold, args.T,
-                  args.plane, args.u0)  # fmt: skip
+    m = Manoeuvre(kind=args.manoeuvre, angle=args.angle, throttle=args.throttle, approach=args.approach, hold=args.hold, T=args.T,
+                  plane=args.plane, u0=args.u0)  # fmt: skip
     dt = 0.01 if args.dt is None else args.dt
     warn_free_dofs(vessel, args.dofs)
     with Progress(progress_stream(args)) as bar:

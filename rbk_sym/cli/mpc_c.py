@@ -14,7 +14,7 @@ import argparse
 import sys
 
 from rbk_sym.cli.common import flag_names, out_dir_options, scenario_files, vessel_option
-from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
+from rbk_sym.codegen.mpc.choices import QP_SOLVERS, REALS, TARGETS
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import regenerate_command
 from rbk_sym.io.vessel import load_vessel, vessel_files
@@ -70,7 +70,7 @@ def _command(args: argparse.Namespace, prefix: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Build the controller, write the tree, print what was written."""
-    from rbk_sym.codegen.mpc_c import (
+    from rbk_sym.codegen.mpc.controller import (
         CBuild,
         check_controller_prefix,
         controller_ram,

@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
                         estimator=args.estimator, guidance=args.guidance)  # fmt: skip
     fig = loop.figures()
     if args.plot:
-        from rbk_sym.mpc.plot import plot_closed_loop
+        from rbk_sym.plots.closed_loop import plot_closed_loop
 
         title = f"rbk-sym nmpc: {vessel.name}, scenario {scenario.name}, {args.solver}"
         plot_closed_loop(args.plot, loop, title)

@@ -33,7 +33,8 @@ from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.paths import check_output_file
 from rbk_sym.io.vessel import Vessel, load_vessel, vessel_files
 from rbk_sym.marine.craft import MarineCraft
-from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES
+from rbk_sym.marine.simulate import Integrator
+from rbk_sym.names import CHAPTER_NU, DOF_SETS, ETA_NAMES, NU_NAMES, TAU_NAMES, Dofs
 
 
 def add_arguments(m: argparse.ArgumentParser) -> None:
@@ -134,8 +135,9 @@ def _waypoints(scenario: str | None, plot: str | None) -> np.ndarray | None:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate (or, with ``--excite``, write a log); print the summary."""
-    from rbk_sym.io.trajectory import summary, write_csv, write_plot
+    from rbk_sym.io.trajectory import summary, write_csv
     from rbk_sym.marine.simulate import simulate
+    from rbk_sym.plots.trajectory import write_plot
 
     if args.manoeuvre is not None:
         if args.excite or args.csv or args.plot or args.u is not None or args.u_file is not None:
@@ -229,7 +231,7 @@ def _check_sensor_rates(vessel: Vessel, dt: float) -> None:
             )
 
 
-def _hint(craft: MarineCraft, integrator: str) -> str:
+def _hint(craft: MarineCraft, integrator: Integrator) -> str:
     """What to try when ``integrator`` fails on ``craft``: a term that jumps stalls CVODES."""
     cf = craft.crossflow
     if integrator != "cvodes" or cf is None or cf.diameter is None:
@@ -316,7 +318,7 @@ def _inputs(
 
 
 def _input_columns(
-    vessel: Vessel, dofs: str, u: np.ndarray, by_actuators: bool, n: int
+    vessel: Vessel, dofs: Dofs, u: np.ndarray, by_actuators: bool, n: int
 ) -> dict[str, np.ndarray]:
     """The inputs at each output time, by name: what ``rbk-sym estimate`` reads.
 

@@ -35,7 +35,7 @@ _POSITIONS = ("x", "y", "z")
 _ANGLES = ("phi", "theta", "psi")
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class EKFSettings:
     """The filter's tuning, by state name (SI units; defaults for any state not named).
 

@@ -136,7 +136,7 @@ def expm_taylor(A: ArrayLike) -> np.ndarray:
     return E
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class INSNoise:
     """MSS ``ins_mekf``'s ``Rd`` structure: the aiding measurements' covariances and flags.
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -32,7 +33,7 @@ def estimate_log(
     ss: StateSpace, sensors: tuple[Sensor, ...], t: np.ndarray, u: np.ndarray,
     samples: dict[str, np.ndarray], x0: np.ndarray, settings: EKFSettings | None = None,
     theta: np.ndarray | None = None, present: dict[str, np.ndarray] | None = None,
-    estimator: str = "ekf", horizon: int = 20,
+    estimator: Literal["ekf", "mhe"] = "ekf", horizon: int = 20,
 ) -> Estimate:  # fmt: skip
     """Run the model's EKF or MHE over a log.
 

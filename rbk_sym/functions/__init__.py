@@ -34,7 +34,7 @@ from rbk_sym.functions.builders import (
     xdot_u_of,
     zeros_or,
 )
-from rbk_sym.functions.quantity import ARGS, TARGETS, Arg, Model, Quantity, mat_arg, vec_arg
+from rbk_sym.functions.quantity import ARGS, TARGETS, Arg, Model, Quantity, Target, mat_arg, vec_arg
 from rbk_sym.marine.craft import C_A_of, damping_of
 from rbk_sym.marine.linearize import trim_linear_model
 from rbk_sym.rigid.mss import m2c, rbody
@@ -164,7 +164,7 @@ QUANTITIES: tuple[Quantity, ...] = (
 )  # fmt: skip
 
 
-def select(target: str, model: Model | None = None) -> tuple[Quantity, ...]:
+def select(target: Target, model: Model | None = None) -> tuple[Quantity, ...]:
     """The entries ``target`` exports (for ``model``, those it has), in catalogue order."""
     if target not in TARGETS:
         raise KeyError(f"{target!r}: not a target ({', '.join(TARGETS)})")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 from rbk_sym.backend import Expr
 from rbk_sym.marine.actuators import Actuators
@@ -11,10 +12,11 @@ from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.rigid.body import RigidBody
 
-__all__ = ["ARGS", "TARGETS", "Arg", "Build", "Model", "Quantity", "mat_arg", "vec_arg"]
+__all__ = ["ARGS", "TARGETS", "Arg", "Build", "Model", "Quantity", "Target", "mat_arg", "vec_arg"]
 
 #: The targets, each selecting its entries of the catalogue.
-TARGETS = ("c", "c_vessel", "mex", "fmu", "mpc_c", "show", "casadi")
+Target = Literal["c", "c_vessel", "mex", "fmu", "mpc_c", "show", "casadi"]
+TARGETS: tuple[Target, ...] = get_args(Target)
 
 
 @dataclass(frozen=True)

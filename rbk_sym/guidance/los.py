@@ -22,7 +22,7 @@ __all__ = ["LAWS", "LOSGuidance", "LOSSettings"]
 LAWS = ("los", "ilos", "alos")
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class LOSSettings:
     """A law and its parameters (MSS's names; m, rad, 1/s).
 

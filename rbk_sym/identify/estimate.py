@@ -61,7 +61,7 @@ SV_REL = 1e-6
 NULL_SHARE = 0.01
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Estimate:
     """The result of :func:`identify`; ``theta`` in the order of ``names``."""
 

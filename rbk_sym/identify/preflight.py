@@ -18,7 +18,9 @@ from rbk_sym.marine.regressor import Structure
 __all__ = ["GAP", "RIGID", "STEP_RANGE", "check_log", "structures"]
 
 #: The rigid body alone: the ten inertial parameters.
-RIGID = Structure("none", "none", False, "none")
+RIGID = Structure(
+    added_mass="none", linear_damping="none", quadratic_damping=False, restoring="none"
+)
 
 
 def structures(

@@ -133,6 +133,8 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
         return _flow_actuator(t, name, kind, pos, where)
     lo, hi, k_pos, k_neg = _thrust_limits(t, where)
     rate = _positive(t, "thrust_rate", where, np.inf) if "thrust_rate" in t else np.inf
+    thruster = dict(name=name, kind=kind, position=pos, thrust_min=lo, thrust_max=hi, k_pos=k_pos,
+                    k_neg=k_neg, thrust_rate=rate)  # fmt: skip
     if kind == "azimuth":
         if "angle_deg" in t:
             raise ValueError(f"{where}.angle_deg: an azimuth's angle is an input (give alpha_*)")
@@ -143,12 +145,12 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
         a_rate = (
             np.radians(_positive(t, "alpha_rate_deg", where)) if "alpha_rate_deg" in t else np.inf
         )
-        return Actuator(name, kind, pos, 0.0, lo, hi, k_pos, k_neg, rate, a_lo, a_hi, a_rate)
+        return Actuator(**thruster, angle=0.0, alpha_min=a_lo, alpha_max=a_hi, alpha_rate=a_rate)
     for k in ("alpha_min_deg", "alpha_max_deg", "alpha_rate_deg"):
         if k in t:
             raise ValueError(f"{where}.{k}: only for an azimuth thruster")
     angle = np.radians(_number(t, "angle_deg", where, 90.0 if kind == "tunnel" else 0.0))
-    return Actuator(name, kind, pos, float(angle), lo, hi, k_pos, k_neg, rate)
+    return Actuator(**thruster, angle=float(angle))
 
 
 def _flow_actuator(
@@ -180,16 +182,30 @@ def _flow_actuator(
             if not 0 <= f < 1:
                 raise ValueError(f"{where}.{k}: must be in [0, 1) (got {f!r})")
         law = Screw(
-            _positive(t, "diameter", where), (float(kt[0]), float(kt[1])),
-            (float(kq[0]), float(kq[1])), _positive(t, "j_max", where), frac["wake_fraction"],
-            frac["thrust_deduction"], _number(t, "torque_scale", where, 1.0), rho,
-        )  # fmt: skip
+            diameter=_positive(t, "diameter", where),
+            kt=(float(kt[0]), float(kt[1])),
+            kq=(float(kq[0]), float(kq[1])),
+            j_max=_positive(t, "j_max", where),
+            wake_fraction=frac["wake_fraction"],
+            thrust_deduction=frac["thrust_deduction"],
+            torque_scale=_number(t, "torque_scale", where, 1.0),
+            rho=rho,
+        )
         hi = _positive(t, "n_max", where)
         lo = _number(t, "n_min", where, -hi)
         if lo >= hi:
             raise ValueError(f"{where}.n_min: must be below n_max (got {lo} >= {hi})")
         rate = _positive(t, "n_rate", where) if "n_rate" in t else np.inf
-    return Actuator(name, kind, pos, 0.0, lo, hi, thrust_rate=rate, law=law)
+    return Actuator(
+        name=name,
+        kind=kind,
+        position=pos,
+        angle=0.0,
+        thrust_min=lo,
+        thrust_max=hi,
+        thrust_rate=rate,
+        law=law,
+    )
 
 
 def parse_actuators(section: Any) -> Actuators:

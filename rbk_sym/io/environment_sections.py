@@ -35,17 +35,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, cast, get_args
 
 from rbk_sym.io.hydro import SHIPPED_HYDRO, load_hydro
 from rbk_sym.io.schema import SCHEMA
-from rbk_sym.marine.sea import Sea, Wind
-from rbk_sym.marine.wind import GUST_SPECTRA, gust_components
+from rbk_sym.marine.sea import Sea, WaveSpectrum, Wind
+from rbk_sym.marine.wind import GUST_SPECTRA, GustSpectrum, gust_components
 from rbk_sym.validation import check_table
 
 __all__ = ["parse_waves", "parse_wind"]
 
-SPECTRA = ("Modified PM", "JONSWAP", "Torsethaugen")
+SPECTRA: tuple[WaveSpectrum, ...] = get_args(WaveSpectrum)
 
 
 def _int(t: dict[str, Any], key: str, where: str, default: int) -> int:
@@ -117,6 +117,16 @@ def parse_wind(t: Any) -> Wind:
         comps = tuple(tuple(map(float, a)) for a in (f, A, ph))
     AFw, ALw, sH, sL, Loa = (float(t[k]) for k in ("AFw", "ALw", "sH", "sL", "Loa"))
     return Wind(
-        speed, math.radians(float(t["direction_deg"])), _int(t, "vessel_type", "wind", 0),
-        AFw, ALw, sH, sL, Loa, comps[0], comps[1], comps[2], str(gusts),
-    )  # fmt: skip
+        speed=speed,
+        direction=math.radians(float(t["direction_deg"])),
+        vessel_no=_int(t, "vessel_type", "wind", 0),
+        AFw=AFw,
+        ALw=ALw,
+        sH=sH,
+        sL=sL,
+        Loa=Loa,
+        gust_f=comps[0],
+        gust_A=comps[1],
+        gust_phase=comps[2],
+        gusts=cast(GustSpectrum, gusts),  # "" or checked above
+    )

@@ -105,14 +105,14 @@ def parse_crossflow(t: Any) -> CrossFlow:
     if not isinstance(hp, bool):
         raise ValueError("crossflow_drag.heave_pitch: must be true or false")
     return CrossFlow(
-        vals["length"],
-        vals["draft"],
-        vals["cd"],
-        rho,
-        strips,
-        hp,
-        diameter,
-        integral,
+        length=vals["length"],
+        draft=vals["draft"],
+        cd=vals["cd"],
+        rho=rho,
+        strips=strips,
+        heave_pitch=hp,
+        diameter=diameter,
+        integral=integral,
     )
 
 
@@ -155,10 +155,16 @@ def coefficient_inputs(co: Coefficients, given: Actuators | None) -> Actuators:
         raise ValueError("actuators: not with [coefficients] (its form defines the inputs)")
     d, n = float(np.radians(co.delta_max_deg)), co.n_max
     items = tuple(
-        Actuator(name.split(".")[0], "screw" if name.endswith(".n") else "fin", np.zeros(3), 0.0,
-                 -n if name.endswith(".n") else -d, n if name.endswith(".n") else d)
+        Actuator(
+            name=name.split(".")[0],
+            kind="screw" if name.endswith(".n") else "fin",
+            position=np.zeros(3),
+            angle=0.0,
+            thrust_min=-n if name.endswith(".n") else -d,
+            thrust_max=n if name.endswith(".n") else d,
+        )
         for name in INPUTS
-    )  # fmt: skip
+    )
     return Actuators(items, joint=co)
 
 

@@ -10,17 +10,19 @@ which keys each variant takes; ``default`` is ``"required"`` for a key that must
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import get_args
 
 from rbk_sym.io.schema_ranges import SCENARIO_RANGES, VESSEL_RANGES
 from rbk_sym.marine.actuators import KINDS
 from rbk_sym.marine.coefficients import NAMES as COEFFICIENT_NAMES
+from rbk_sym.marine.craft import CurrentForm
 from rbk_sym.marine.hull import FADE_SPEEDS
 from rbk_sym.marine.trim import KINEMATICS
 from rbk_sym.rigid.composite import SHAPES
 
 __all__ = ["CURRENT_FORMS", "SCENARIO", "SCHEMA", "Key", "Section", "markdown"]
 
-CURRENT_FORMS = ("exact", "planar", "planar_yaw")
+CURRENT_FORMS: tuple[CurrentForm, ...] = get_args(CurrentForm)
 #: The keys of a scenario's ``[path] lawn_mower`` table (rbk_sym.guidance.paths.lawn_mower)
 LAWN_MOWER_KEYS = ("origin", "heading_deg", "length", "spacing", "lanes", "depth", "depth_step",
                    "turn_points")  # fmt: skip

@@ -21,16 +21,18 @@ One table per sensor::
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 from rbk_sym.io.schema import SCENARIO, SCHEMA
 from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, SENSOR_LIMITS, Sensor
 from rbk_sym.validation import check_table, check_unique_name, check_vector
 
-__all__ = ["ESTIMATORS", "EstimatorTuning", "parse_estimation", "parse_sensors"]
+__all__ = ["ESTIMATORS", "Estimator", "EstimatorTuning", "parse_estimation", "parse_sensors"]
 
 #: The estimators a closed loop may see the plant through ("none": the true state)
-ESTIMATORS = ("none", "ekf", "mhe")
+#: The estimators a scenario's controller may see its sensors through ("none": the true state)
+Estimator = Literal["none", "ekf", "mhe"]
+ESTIMATORS: tuple[Estimator, ...] = get_args(Estimator)
 
 _SCHEMA = SCHEMA["sensors"]
 
@@ -78,10 +80,16 @@ def _sensor(t: Any, i: int, seen: set[str]) -> Sensor:
         if v > most:
             u = "m" if key == "lever_arm" else f"{unit}/sqrt(s)" if key == "bias_walk" else unit
             raise ValueError(f"{where}.{key}: at most {most:g} {u} for a {kind} (got {v:g})")
-    return Sensor(kind, name, rate, _number(t, "noise_std", where, 0.0),
-                  (float(r[0]), float(r[1]), float(r[2])), _number(t, "bias_std", where, 0.0),
-                  _number(t, "bias_walk", where, 0.0),
-                  _dropouts(t.get("dropouts", []), where))  # fmt: skip
+    return Sensor(
+        kind=kind,
+        name=name,
+        rate=rate,
+        noise_std=_number(t, "noise_std", where, 0.0),
+        r=(float(r[0]), float(r[1]), float(r[2])),
+        bias_std=_number(t, "bias_std", where, 0.0),
+        bias_walk=_number(t, "bias_walk", where, 0.0),
+        dropouts=_dropouts(t.get("dropouts", []), where),
+    )
 
 
 def parse_sensors(v: Any) -> tuple[Sensor, ...]:
@@ -138,7 +146,9 @@ def _tuning(d: dict[str, Any]) -> EstimatorTuning:
     return EstimatorTuning(h, _pairs(t, "bounds"), _pairs(t, "wave_filter"), gb, qs, ab)
 
 
-def parse_estimation(d: dict[str, Any]) -> tuple[tuple[Sensor, ...], str, EstimatorTuning]:
+def parse_estimation(
+    d: dict[str, Any],
+) -> tuple[tuple[Sensor, ...], Literal["", "ekf", "mhe"], EstimatorTuning]:
     """A scenario's ``[[sensors]]``, ``estimator`` ("" for none) and ``[estimation]``.
 
     An estimator needs sensors; ``[estimation]`` needs an estimator.

@@ -21,7 +21,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -32,7 +32,7 @@ from rbk_sym.io.sensor_log import SensorLog, read_sensor_log
 from rbk_sym.marine.restoring import Submerged
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
-from rbk_sym.names import DOF_SETS
+from rbk_sym.names import DOF_SETS, Dofs
 from rbk_sym.validation import shown
 
 __all__ = [
@@ -51,13 +51,23 @@ MAX_SILENT_PERIODS = 3.0
 
 def default_sensors(vessel: Vessel) -> tuple[Sensor, ...]:
     """The default sensors of ``vessel`` (see the module's docstring)."""
-    imu = (Sensor("gyro", "gyro", 100.0, 1e-3, bias_std=2e-3),
-           Sensor("accelerometer", "acc", 100.0, 0.02, bias_std=0.05))  # fmt: skip
-    heading = Sensor("compass", "compass", 10.0, math.radians(0.1))
+    imu = (
+        Sensor(kind="gyro", name="gyro", rate=100.0, noise_std=1e-3, bias_std=2e-3),
+        Sensor(kind="accelerometer", name="acc", rate=100.0, noise_std=0.02, bias_std=0.05),
+    )
+    heading = Sensor(kind="compass", name="compass", rate=10.0, noise_std=math.radians(0.1))
     if isinstance(vessel.model.restoring, Submerged):
-        return (Sensor("dvl", "dvl", 5.0, 0.01), Sensor("depth", "depth", 5.0, 0.02),
-                heading, *imu)  # fmt: skip
-    return (Sensor("gnss", "gnss", 5.0, 0.02, (0.5, 0.0, -1.0)), heading, *imu)
+        return (
+            Sensor(kind="dvl", name="dvl", rate=5.0, noise_std=0.01),
+            Sensor(kind="depth", name="depth", rate=5.0, noise_std=0.02),
+            heading,
+            *imu,
+        )
+    return (
+        Sensor(kind="gnss", name="gnss", rate=5.0, noise_std=0.02, r=(0.5, 0.0, -1.0)),
+        heading,
+        *imu,
+    )
 
 
 def trial_log_text(t: np.ndarray, inputs: dict[str, np.ndarray], samples: dict[str, np.ndarray],
@@ -101,7 +111,7 @@ def log_record(log: str | Path) -> dict[str, Any] | None:
     return rec
 
 
-def logs_model(paths: list[str], given: str | None, default: str) -> tuple[str, list[str]]:
+def logs_model(paths: list[str], given: Dofs | None, default: Dofs) -> tuple[Dofs, list[str]]:
     """The DOFs to model ``paths`` with, and the warnings to give.
 
     ``given`` (a ``--dofs``), else the model the logs' records name (``dofs``, all alike), else
@@ -110,7 +120,7 @@ def logs_model(paths: list[str], given: str | None, default: str) -> tuple[str, 
     A warning names each log recorded by a model with more DOFs than the one chosen: the
     smaller model's values absorb the motion it lacks.
     """
-    recorded: dict[str, str] = {}
+    recorded: dict[str, Dofs] = {}
     for p in paths:
         rec = log_record(p)
         if rec is None or "dofs" not in rec:
@@ -118,7 +128,7 @@ def logs_model(paths: list[str], given: str | None, default: str) -> tuple[str, 
         if rec["dofs"] not in DOF_SETS:
             raise ValueError(f"{record_path(p)}: dofs: must be one of {', '.join(DOF_SETS)} "
                              f"(got {shown(str(rec['dofs']))})")  # fmt: skip
-        recorded[p] = rec["dofs"]
+        recorded[p] = cast(Dofs, rec["dofs"])  # checked above
     models = sorted(set(recorded.values()))
     if given is None and len(models) > 1:
         raise ValueError(f"--log: the logs were made by different models ({', '.join(models)}); "

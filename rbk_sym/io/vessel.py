@@ -269,7 +269,7 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if "model" in data:
         kw.update(ms.parse_model(data["model"]))
         check_kinematics(kw["kinematics"], kw.get("restoring"))
-    return MarineCraft(body, **kw)
+    return MarineCraft(body=body, **kw)
 
 
 def parse_vessel(text: str, source: str = "<string>") -> Vessel:
@@ -285,7 +285,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         description = check_text(data.get("description", ""), "description", empty=True)
         body, parts = _parse_rigid_body(data["rigid_body"])
         craft = _parse_craft(data, body)
-        check_derived(craft if craft is not None else MarineCraft(body))
+        check_derived(craft if craft is not None else MarineCraft(body=body))
         actuators = parse_actuators(data["actuators"]) if "actuators" in data else None
         if craft is not None and craft.coefficients is not None:
             actuators = ms.coefficient_inputs(craft.coefficients, actuators)
@@ -305,12 +305,12 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
     rb = data["rigid_body"]
     triangle = bool(rb.get("enforce_triangle_inequality", True))
     return Vessel(
-        name,
-        body,
-        source,
-        description,
-        craft,
-        triangle,
+        name=name,
+        body=body,
+        source=source,
+        description=description,
+        craft=craft,
+        triangle=triangle,
         actuators=actuators,
         components=parts,
         data=data,

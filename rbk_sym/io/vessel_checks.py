@@ -15,6 +15,7 @@ from typing import Any
 
 from rbk_sym.marine.restoring import GRAVITY
 from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.names import Dofs
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = ["BALANCE_TOLERANCE", "FIT_REFUSE", "FIT_WARN", "LOA_REFUSE", "LOA_WARN", "balance",
@@ -98,7 +99,7 @@ def environment_fit(mass: float, sea: Sea | None, wind: Wind | None, where: str 
     return out
 
 
-def free_dofs(vessel: Any, dofs: str) -> str | None:
+def free_dofs(vessel: Any, dofs: Dofs) -> str | None:
     """A warning when a marine craft without ``[restoring]`` runs with heave, roll or pitch.
 
     MSS's supply model is 3-DOF: in 4 or 6 DOF nothing holds those DOFs (no hydrostatics), so

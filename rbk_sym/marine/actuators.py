@@ -42,7 +42,7 @@ Kind = Literal["propeller", "tunnel", "azimuth", "fin", "screw"]
 _FIRST_INPUT = {"fin": "delta", "screw": "n"}
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Actuator:
     """One thruster: where it is, how it pushes and its limits (SI; angles in rad)."""
 

@@ -64,7 +64,7 @@ _MOTION = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Coefficients:
     """The derivatives by name (nondimensional), the length ``L`` (m) and the density."""
 
@@ -228,7 +228,7 @@ def parse_coefficients(t: Any) -> Coefficients:
     c = {k: vals[k] for k in NAMES}
     extra: dict[str, Any] = {k: vals[k] for k in named[2:] if k in vals}
     extra["rigid_body"] = rigid
-    return Coefficients(vals["length"], vals["rho"], c, **extra)
+    return Coefficients(length=vals["length"], rho=vals["rho"], c=c, **extra)
 
 
 def _rigid_npsauv(b: Backend, nu_r: Expr, M_RB: np.ndarray) -> Expr:

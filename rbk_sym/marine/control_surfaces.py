@@ -52,7 +52,7 @@ class Fin:
                         [k * delta * delta, 0, lift])  # fmt: skip
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Screw:
     """A propeller's open-water fit (diameter m, density kg/m^3)."""
 

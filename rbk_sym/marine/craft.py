@@ -47,8 +47,8 @@ from rbk_sym.marine.state_space import (
     build_state_space,
     embed_reduced,
 )
-from rbk_sym.marine.trim import KINEMATICS, J_trim_shifted, check_kinematics
-from rbk_sym.names import DOF_SETS
+from rbk_sym.marine.trim import KINEMATICS, J_trim_shifted, Kinematics, check_kinematics
+from rbk_sym.names import DOF_SETS, Attitude, Dofs, SymbolicKind
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.coriolis import coriolis
 from rbk_sym.rigid.mass import M_RB, M_RB_inv_apply
@@ -58,7 +58,9 @@ __all__ = [
     "DOF_SETS",
     "KINEMATICS",
     "PARAMS",
+    "Attitude",
     "C_A_of",
+    "CurrentForm",
     "MarineCraft",
     "Online",
     "StateSpace",
@@ -70,7 +72,8 @@ __all__ = [
 ]
 
 
-Attitude = Literal["euler", "quaternion"]
+#: The current's form in {b} (see :attr:`MarineCraft.current_form`)
+CurrentForm = Literal["exact", "planar", "planar_yaw"]
 #: ``tau``, or the function ``tau(nu, nu_r)`` of actuators that act through the flow
 Tau = Expr | Callable[[Expr, Expr], Expr]
 
@@ -79,7 +82,7 @@ def _zeros6() -> np.ndarray:
     return np.zeros((6, 6))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class MarineCraft:
     """A rigid body with added mass, damping, restoring forces and a current (numeric data)."""
 
@@ -94,7 +97,7 @@ class MarineCraft:
     coriolis: bool = True
     #: ``"exact"``: the current in {b} is ``R^T v_c^n``; ``"planar"``: ``Rz(psi)^T [v_N, v_E, 0]``,
     #: MSS ``otter.m``'s ``V cos(beta - psi), V sin(beta - psi)`` (the same at level attitude)
-    current_form: str = "exact"
+    current_form: CurrentForm = "exact"
     #: Hull lift and drag (:mod:`rbk_sym.marine.hull`)
     lift_drag: LiftDrag | None = None
     #: The fade of ``D_11`` with speed (:mod:`rbk_sym.marine.hull`)
@@ -106,7 +109,7 @@ class MarineCraft:
     #: A derivative (coefficient) model's forces of the motion (:mod:`rbk_sym.marine.coefficients`)
     coefficients: Coefficients | None = None
     #: One of :data:`KINEMATICS`, see :func:`kinematic_J`
-    kinematics: str = "exact"
+    kinematics: Kinematics = "exact"
 
     # --- constant matrices ------------------------------------------------------------
     def M(self) -> np.ndarray:
@@ -215,7 +218,7 @@ class MarineCraft:
         J = kinematic_J(self, b, eta, R, attitude)
         return b.vcat([J @ nu, self.nudot(b, b.segment(x, 0, 3), R, nu, tau, online)])
 
-    def xdot_reduced(self, x: Expr, tau: Tau, dofs: str, online: Online | None = None) -> Expr:
+    def xdot_reduced(self, x: Expr, tau: Tau, dofs: Dofs, online: Online | None = None) -> Expr:
         """3-DOF or 4-DOF model derived from the 6-DOF one (Euler angles).
 
         The removed states are held at zero by constraint forces: ``eta`` and ``nu`` are
@@ -251,9 +254,9 @@ class MarineCraft:
 
     def state_space(
         self,
-        kind: str = "SX",
+        kind: SymbolicKind = "SX",
         attitude: Attitude = "euler",
-        dofs: str = "6dof",
+        dofs: Dofs = "6dof",
         params: tuple[str, ...] = (),
         actuators: Actuators | None = None,
     ) -> StateSpace:
@@ -313,7 +316,7 @@ def _eta_small(b: Backend, pos: Expr, R: Expr) -> Expr:
     return b.vector([p[0], p[1], p[2], phi, theta, psi])
 
 
-def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: str = "exact") -> Expr:
+def nu_c_dot(b: Backend, nu: Expr, nu_c: Expr, form: CurrentForm = "exact") -> Expr:
     """``d/dt [R^T v_c^n; 0] = [-S(nu2) R^T v_c^n; 0]`` for a current constant in {n}.
 
     ``form = "planar_yaw"``: ``[r v_c, -r u_c, 0, 0, 0, 0]``, the yaw rate's part only, as MSS

@@ -39,7 +39,7 @@ from rbk_sym.marine.curves import cylinder_cd
 __all__ = ["CrossFlow"]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class CrossFlow:
     """Strip-theory cross-flow drag of a hull (lengths m, density kg/m^3)."""
 

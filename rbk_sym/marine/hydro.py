@@ -35,7 +35,7 @@ class RAO:
             raise ValueError("RAO: phase must have the shape of amp")
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class HydroData:
     """MSS's ``vessel`` structure: particulars (``main``), headings, speeds and the tables."""
 

@@ -30,13 +30,13 @@ from rbk_sym.backend import Expr, backend_for
 from rbk_sym.marine.craft import MarineCraft, kinematic_J, nu_c_dot
 from rbk_sym.marine.kinematics import Rzyx
 from rbk_sym.marine.state_space import state_names
-from rbk_sym.names import DOF_SETS, TAU_NAMES
+from rbk_sym.names import DOF_SETS, TAU_NAMES, Dofs
 from rbk_sym.rigid.linear import zoh
 
 __all__ = ["CraftLinearModel", "linearize", "trim_linear_model"]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class CraftLinearModel:
     """The linearized craft about its trim: ``x_dot = A dx + B du`` and ``M, N, G, K, J0``.
 
@@ -45,7 +45,7 @@ class CraftLinearModel:
     """
 
     U: float
-    dofs: str
+    dofs: Dofs
     states: tuple[str, ...]
     inputs: tuple[str, ...]
     x0: np.ndarray
@@ -126,7 +126,7 @@ def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
     }  # fmt: skip
 
 
-def linearize(craft: MarineCraft, U: float, dofs: str = "6dof") -> CraftLinearModel:
+def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearModel:
     """The craft's linear model about ``eta = 0``, ``nu = (U, 0, 0, 0, 0, 0)`` (m/s).
 
     ``dofs``: ``"6dof"`` (12 states), ``"4dof"`` (surge, sway, roll, yaw) or ``"3dof"``
@@ -158,6 +158,17 @@ def linearize(craft: MarineCraft, U: float, dofs: str = "6dof") -> CraftLinearMo
     N = -sub(s["d_nu"], iv, iv) - M @ sub(s["c_nu"], iv, iv)
     G = -sub(s["d_eta"], iv, ie) - M @ sub(s["c_eta"], iv, ie)
     return CraftLinearModel(
-        float(U), dofs, state_names("euler", dofs), tuple(TAU_NAMES[i] for i in iv), x0, u0,
-        A, B, M, N, G, sub(s["K"], ie, ie), sub(s["J0"], ie, iv),
-    )  # fmt: skip
+        U=float(U),
+        dofs=dofs,
+        states=state_names("euler", dofs),
+        inputs=tuple(TAU_NAMES[i] for i in iv),
+        x0=x0,
+        u0=u0,
+        A=A,
+        B=B,
+        M=M,
+        N=N,
+        G=G,
+        K=sub(s["K"], ie, ie),
+        J0=sub(s["J0"], ie, iv),
+    )

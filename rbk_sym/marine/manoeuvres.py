@@ -27,17 +27,30 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import NUMPY
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.names import Dofs
 
-__all__ = ["MANOEUVRES", "Helm", "Manoeuvre", "Plan", "Sailed", "rk4_step", "sail", "substeps"]
+__all__ = [
+    "MANOEUVRES",
+    "Helm",
+    "Manoeuvre",
+    "ManoeuvreKind",
+    "Plan",
+    "Sailed",
+    "rk4_step",
+    "sail",
+    "substeps",
+]
 
-MANOEUVRES = ("zigzag", "turning", "spiral", "pullout", "speed_steps")
+#: The standard manoeuvres (IMO MSC.137(76), ITTC)
+ManoeuvreKind = Literal["zigzag", "turning", "spiral", "pullout", "speed_steps"]
+MANOEUVRES: tuple[ManoeuvreKind, ...] = get_args(ManoeuvreKind)
 #: Largest RK4 substep (s) of a manoeuvre's step, and of the fit's (:mod:`rbk_sym.identify`)
 DT_MAX = 0.02
 #: The rudder angle (deg) a thrust-steered craft's full yaw moment stands for
@@ -45,11 +58,11 @@ FULL_RUDDER_DEG = 35.0
 SPEED_STEPS = (0.3, 0.6, 0.9, 0.6, 0.3)
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Manoeuvre:
     """One manoeuvre and its settings (s, deg; throttle a fraction of the largest)."""
 
-    kind: str
+    kind: ManoeuvreKind
     angle: float = 10.0
     throttle: float = 0.7
     approach: float = 20.0
@@ -172,7 +185,7 @@ class Plan:
                          f"speed_steps (got {m.kind!r})")  # fmt: skip
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Sailed:
     """A sailed manoeuvre: times, states, inputs (a row per time) and events (s, what)."""
 
@@ -207,14 +220,14 @@ def rk4_step(f: Callable[..., Any], x: Any, u: Any, q: Any, dt: float) -> Any:
     return x
 
 
-def _stepper(vessel: Vessel, dofs: str, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
+def _stepper(vessel: Vessel, dofs: Dofs, dt: float) -> tuple[ca.Function, tuple[str, ...]]:
     ss = vessel.model.state_space("SX", "euler", dofs, actuators=vessel.actuators)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
     xk = rk4_step(lambda x_, u_, _q: ss.f(x_, u_), x, u, None, dt)
     return ca.Function("sail", [x, u], [xk, ss.f(x, u)]), ss.state_names
 
 
-def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
+def sail(vessel: Vessel, m: Manoeuvre, dofs: Dofs = "3dof", dt: float = 0.01,
          progress: Callable[[str], None] | None = None) -> Sailed:  # fmt: skip
     """Sail manoeuvre ``m`` with ``vessel`` (``ValueError`` for a bad setting)."""
     helm = Helm(vessel, m.plane)
@@ -242,4 +255,13 @@ def sail(vessel: Vessel, m: Manoeuvre, dofs: str = "3dof", dt: float = 0.01,
                 raise NumericalError(f"manoeuvre {m.kind}: the state is not finite at t = {t:g} s")
         if progress is not None and k % max(1, n // 10) == 0:
             progress(f"manoeuvre {m.kind}: {t:.0f} of {n * dt:.0f} s")
-    return Sailed(np.arange(n + 1) * dt, X, U, Xd, names, rud, m.approach, plan.events)
+    return Sailed(
+        t=np.arange(n + 1) * dt,
+        X=X,
+        U=U,
+        Xdot=Xd,
+        state_names=names,
+        rudder=rud,
+        start=m.approach,
+        events=plan.events,
+    )

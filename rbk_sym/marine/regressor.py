@@ -44,7 +44,7 @@ _SYM_IJ = tuple((i, j) for i in range(6) for j in range(i, 6))
 _FULL_IJ = tuple((i, j) for i in range(6) for j in range(6))
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Structure:
     """Which hydrodynamic parameters the extended regressor carries, after the ten of ``pi``.
 
@@ -161,14 +161,14 @@ class Structure:
         restoring = {Submerged: "submerged", Surface: "surface"}.get(type(rs), "none")
         payload = rs.payload if isinstance(rs, Surface) else None
         return cls(
-            kind(craft.M_A, "symmetric"),
-            kind(craft.D, "full"),
-            bool(np.any(craft.d_quad)),
-            restoring,
-            craft.crossflow,
-            None if payload is None else tuple(float(x) for x in payload[1]),  # type: ignore[arg-type]
-            craft.coriolis,
-            rs.g if isinstance(rs, Surface) else GRAVITY,
+            added_mass=kind(craft.M_A, "symmetric"),
+            linear_damping=kind(craft.D, "full"),
+            quadratic_damping=bool(np.any(craft.d_quad)),
+            restoring=restoring,
+            crossflow=craft.crossflow,
+            payload_position=None if payload is None else tuple(float(x) for x in payload[1]),  # type: ignore[arg-type]
+            coriolis=craft.coriolis,
+            payload_g=rs.g if isinstance(rs, Surface) else GRAVITY,
         )
 
 
@@ -338,7 +338,7 @@ def craft_from_theta(
         restoring = Surface(np.asarray(G, dtype=float), payload, st.payload_g)
     v_c = prior.v_c_ned if prior is not None else np.zeros(3)
     return MarineCraft(
-        body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
+        body=body, M_A=M_A, D=D, d_quad=np.asarray(d_quad, dtype=float), restoring=restoring,
         v_c_ned=v_c, crossflow=crossflow, coriolis=st.coriolis,
         current_form=prior.current_form if prior is not None else "exact",
         kinematics=prior.kinematics if prior is not None else "exact",

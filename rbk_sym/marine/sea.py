@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
@@ -25,9 +25,9 @@ from rbk_sym.marine.hydro import HydroData
 from rbk_sym.marine.kinematics import Rquat, euler_from_R
 from rbk_sym.marine.wave_loads import WaveForceState, drift_by_heading, initial_state, mss_phases
 from rbk_sym.marine.waves import waveDirectionalSpectrum
-from rbk_sym.marine.wind import RHO_AIR, blendermann_coefficients
+from rbk_sym.marine.wind import RHO_AIR, GustSpectrum, blendermann_coefficients
 
-__all__ = ["Sea", "Wind", "environment_loads"]
+__all__ = ["LOAD_COLUMNS", "Sea", "WaveSpectrum", "Wind", "environment_loads", "loads_along"]
 
 
 def _wrap(a: Any) -> Any:
@@ -35,7 +35,11 @@ def _wrap(a: Any) -> Any:
     return a - 2 * math.pi * ca.floor(a / (2 * math.pi))
 
 
-@dataclass(frozen=True)
+#: The wave spectra a sea is drawn from (MSS waveDirectionalSpectrum's names)
+WaveSpectrum = Literal["Modified PM", "JONSWAP", "Torsethaugen"]
+
+
+@dataclass(kw_only=True, frozen=True)
 class Sea:
     """Waves from ``beta_wave`` (rad in {n}, MSS's: 0 following sea at psi = 0) on a vessel.
 
@@ -61,12 +65,12 @@ class Sea:
     #: generated simulator's ``Hs`` scales them by ``Hs / Hs`` (the drift by its square).
     Hs: float = 1.0
     #: The spectrum's name and parameters (``[Hs, w0]``, JONSWAP's ``[Hs, w0, gamma]``)
-    spectrum: str = ""
+    spectrum: WaveSpectrum | Literal[""] = ""
     parameters: tuple[float, ...] = ()
 
     @classmethod
     def from_spectrum(
-        cls, hydro: HydroData, spectrum: str, parameters: list[float], beta_wave: float, *,
+        cls, hydro: HydroData, spectrum: WaveSpectrum, parameters: list[float], beta_wave: float, *,
         frequencies: int = 100, directions: int = 1, omega_max: float | None = None,
         seed: int = 1, drift: bool = True, U: float = 0.0,
     ) -> Sea:  # fmt: skip
@@ -80,9 +84,12 @@ class Sea:
         _, Omega, Amp, S, _, mu = waveDirectionalSpectrum(
             spectrum, parameters, frequencies, w_max, directions > 1, max(directions, 2), rng
         )
-        return cls(hydro, Omega.ravel(), mu.ravel(), Amp, mss_phases(frequencies, mu.size),
-                   float(beta_wave), S.ravel(), w_max / frequencies, drift, float(U),
-                   float(parameters[0]), spectrum, tuple(map(float, parameters)))  # fmt: skip
+        return cls(
+            hydro=hydro, Omega=Omega.ravel(), mu=mu.ravel(), Amp=Amp,
+            phases=mss_phases(frequencies, mu.size), beta_wave=float(beta_wave), S=S.ravel(),
+            dOmega=w_max / frequencies, drift=drift, U=float(U), Hs=float(parameters[0]),
+            spectrum=spectrum, parameters=tuple(map(float, parameters)),
+        )  # fmt: skip
 
     @cached_property
     def rao_state(self) -> WaveForceState:
@@ -147,7 +154,7 @@ class Sea:
         return tau, tau_drift, zeta
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Wind:
     """A mean wind of ``speed`` (m/s) from ``direction`` (rad in {n}, where it comes from).
 
@@ -169,7 +176,7 @@ class Wind:
     gust_A: tuple[float, ...] = ()
     gust_phase: tuple[float, ...] = ()
     #: The gusts' spectrum (``Harris`` or ``NORSOK``), for the record; "" without gusts.
-    gusts: str = ""
+    gusts: GustSpectrum | Literal[""] = ""
 
     def gust(self, t: Any) -> Any:
         """The gust speed ``V_g(t)`` (m/s, SX or float) added to the mean wind."""
@@ -233,3 +240,22 @@ def environment_loads(
     zero = ca.SX.zeros(6)
     w1, drift, zeta = sea.loads(t, psi, sea.U) if sea is not None else (zero, zero, ca.SX(0))
     return [w1, drift, wind.loads(t, psi, u, v) if wind is not None else zero, zeta]
+
+
+#: The loads by key and their CSV prefix
+LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
+
+
+def loads_along(
+    state_names: tuple[str, ...], t: np.ndarray, X: np.ndarray, sea: Sea | None, wind: Wind | None
+) -> dict[str, np.ndarray]:
+    """The loads (``tau_wave1``, ``tau_drift``, ``tau_wind``: n x 6) and ``zeta`` (n) along a run.
+
+    At each time ``t[k]`` and state ``X[k]`` (the states named ``state_names``).
+    """
+    tt, x = ca.SX.sym("t"), ca.SX.sym("x", len(state_names))
+    F = ca.Function("loads", [tt, x], environment_loads(state_names, tt, x, sea, wind))
+    out = F.map(len(t))(np.asarray(t, dtype=float).reshape(1, -1), np.asarray(X, dtype=float).T)
+    loads = {k: np.asarray(o).T for (k, _), o in zip(LOAD_COLUMNS, out[:3], strict=True)}
+    loads["zeta"] = np.asarray(out[3]).ravel()
+    return loads

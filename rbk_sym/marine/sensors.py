@@ -25,18 +25,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.marine.kinematics import Rquat, Rzyx, ssa
 
-__all__ = ["SENSOR_KINDS", "SENSOR_LIMITS", "SENSOR_RANGES", "Sensor", "SensorStream",
-           "measurement", "sample"]  # fmt: skip
+__all__ = [
+    "SENSOR_KINDS",
+    "SENSOR_LIMITS",
+    "SENSOR_RANGES",
+    "Sensor",
+    "SensorKind",
+    "SensorStream",
+    "measurement",
+    "sample",
+]  # fmt: skip
 
+#: The kinds of sensor
+SensorKind = Literal["gnss", "compass", "gyro", "accelerometer", "dvl", "depth"]
 #: Each kind's components (the CSV columns are ``<name>_<component>``) and unit
-SENSOR_KINDS: dict[str, tuple[tuple[str, ...], str]] = {
+SENSOR_KINDS: dict[SensorKind, tuple[tuple[str, ...], str]] = {
     "gnss": (("x", "y"), "m"),
     "compass": (("psi",), "rad"),
     "gyro": (("p", "q", "r"), "rad/s"),
@@ -72,7 +82,7 @@ BIASED = ("gyro", "accelerometer")
 NEEDS_XDOT = ("accelerometer",)
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Sensor:
     """One sensor of ``kind`` (:data:`SENSOR_KINDS`).
 
@@ -82,7 +92,7 @@ class Sensor:
     no samples in the ``dropouts`` windows ``[start, end)`` (s).
     """
 
-    kind: str
+    kind: SensorKind
     name: str
     rate: float
     noise_std: float

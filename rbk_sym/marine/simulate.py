@@ -12,7 +12,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, TextIO
+from typing import Any, Literal, TextIO
 
 import casadi as ca
 import numpy as np
@@ -22,6 +22,7 @@ from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, Rzyx
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
+from rbk_sym.names import Attitude, Dofs
 from rbk_sym.progress import Progress
 
 __all__ = [
@@ -33,6 +34,9 @@ __all__ = [
     "rk4_step",
     "simulate",
 ]
+
+#: CasADi's integrators a run may take: SUNDIALS' CVODES (BDF, adaptive) or fixed-step RK4
+Integrator = Literal["cvodes", "rk"]
 
 
 def rk4_step(f: Callable[[Any, Any], Any], x: Any, h: Any, t: Any = 0.0) -> Any:
@@ -51,7 +55,7 @@ class Trajectory:
     t: np.ndarray
     X: np.ndarray
     model: StateSpace
-    integrator: str
+    integrator: Integrator
     #: With a sea or a wind: ``tau_wave1``, ``tau_drift``, ``tau_wind`` (rows of 6, N and
     #: N m in {b}) and ``zeta`` (the wave elevation at the CO, m) at each sample.
     loads: dict[str, np.ndarray] | None = None
@@ -109,7 +113,7 @@ def integrate_on_grid(
     grid: np.ndarray,
     x0: np.ndarray,
     opts: dict[str, Any],
-    integrator: str = "cvodes",
+    integrator: Integrator = "cvodes",
     progress: TextIO | None = None,
     label: str = "integrating",
     check: Callable[[np.ndarray, float], None] | None = None,
@@ -164,9 +168,9 @@ def simulate(
     T: float,
     dt: float,
     *,
-    attitude: str = "euler",
-    dofs: str = "6dof",
-    integrator: str = "cvodes",
+    attitude: Attitude = "euler",
+    dofs: Dofs = "6dof",
+    integrator: Integrator = "cvodes",
     rtol: float = 1e-10,
     atol: float = 1e-12,
     progress: TextIO | None = None,
@@ -191,7 +195,7 @@ def simulate(
             f"dofs: the sea's heave, roll and pitch loads act on a {dofs} model without "
             "[restoring] (no hydrostatics hold them): give --dofs 3dof, or add [restoring]"
         )
-    ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators,  # type: ignore[arg-type]
+    ss = craft.state_space("SX", attitude=attitude, dofs=dofs, actuators=actuators,
                            params=("environment",) if env else ())  # fmt: skip
     x0 = np.asarray(x0, dtype=float)
     tau = np.asarray(tau, dtype=float)

@@ -10,7 +10,16 @@ import numpy as np
 
 from rbk_sym.backend import Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
-from rbk_sym.names import DOF_SETS, ETA_NAMES, NU_NAMES, QUAT_NAMES, TAU_NAMES
+from rbk_sym.names import (
+    DOF_SETS,
+    ETA_NAMES,
+    NU_NAMES,
+    QUAT_NAMES,
+    TAU_NAMES,
+    Attitude,
+    Dofs,
+    SymbolicKind,
+)
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = [
@@ -70,12 +79,12 @@ class CraftModel(Protocol):
         """``x_dot = f(x, tau)`` in 6 DOF."""
         ...
 
-    def xdot_reduced(self, x: Expr, tau: Any, dofs: str, online: Online | None = ...) -> Expr:
+    def xdot_reduced(self, x: Expr, tau: Any, dofs: Dofs, online: Online | None = ...) -> Expr:
         """``x_dot`` of a reduced DOF set."""
         ...
 
 
-def embed_reduced(X: np.ndarray, dofs: str) -> tuple[np.ndarray, np.ndarray]:
+def embed_reduced(X: np.ndarray, dofs: Dofs) -> tuple[np.ndarray, np.ndarray]:
     """6-DOF ``eta`` and ``nu`` (rows, or one vector) of states of a reduced model; others 0."""
     ie, iv = DOF_SETS[dofs]
     X = np.asarray(X, dtype=float)
@@ -86,7 +95,7 @@ def embed_reduced(X: np.ndarray, dofs: str) -> tuple[np.ndarray, np.ndarray]:
     return eta, nu
 
 
-def state_names(attitude: str = "euler", dofs: str = "6dof") -> tuple[str, ...]:
+def state_names(attitude: Attitude = "euler", dofs: Dofs = "6dof") -> tuple[str, ...]:
     """The state names of the model: Euler, quaternion, or a reduced DOF set."""
     if dofs != "6dof":
         ie, iv = DOF_SETS[dofs]
@@ -96,7 +105,7 @@ def state_names(attitude: str = "euler", dofs: str = "6dof") -> tuple[str, ...]:
     return ETA_NAMES + NU_NAMES
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class StateSpace:
     """``f(x, u[, theta]) -> xdot`` and ``jac -> (df/dx, df/du)`` as CasADi Functions.
 
@@ -106,8 +115,8 @@ class StateSpace:
 
     f: ca.Function
     jac: ca.Function
-    attitude: str
-    dofs: str
+    attitude: Attitude
+    dofs: Dofs
     state_names: tuple[str, ...]
     input_names: tuple[str, ...] = ()
     param_names: tuple[str, ...] = ()
@@ -147,9 +156,9 @@ def actuated_tau(actuators: Actuators, u: Expr, b: Any) -> Any:
 
 def build_state_space(
     craft: CraftModel,
-    kind: str = "SX",
-    attitude: str = "euler",
-    dofs: str = "6dof",
+    kind: SymbolicKind = "SX",
+    attitude: Attitude = "euler",
+    dofs: Dofs = "6dof",
     params: tuple[str, ...] = (),
     actuators: Actuators | None = None,
 ) -> StateSpace:
@@ -182,11 +191,21 @@ def build_state_space(
         else tuple(TAU_NAMES[k] for k in (range(6) if dofs == "6dof" else DOF_SETS[dofs][1]))
     )
     pnames = tuple(f"{g}.{e}" for g in params for e in PARAMS[g])
-    return StateSpace(F, Jf, att, dofs, state_names(att, dofs), inputs, pnames, values, actuators)
+    return StateSpace(
+        f=F,
+        jac=Jf,
+        attitude=att,
+        dofs=dofs,
+        state_names=state_names(att, dofs),
+        input_names=inputs,
+        param_names=pnames,
+        param_values=values,
+        actuators=actuators,
+    )
 
 
 def model_xdot(
-    craft: CraftModel, x: Any, u: Any, dofs: str, attitude: str = "euler",
+    craft: CraftModel, x: Any, u: Any, dofs: Dofs, attitude: Attitude = "euler",
     actuators: Actuators | None = None, online: Online | None = None,
 ) -> Any:  # fmt: skip
     """``x_dot`` of the state ``x`` (of ``dofs``) under the inputs ``u``.
@@ -206,7 +225,7 @@ def model_xdot(
     return craft.xdot_reduced(x, tau, dofs, online)
 
 
-def _plus_env(tau: Any, env: Any, dofs: str, b: Any) -> Any:
+def _plus_env(tau: Any, env: Any, dofs: Dofs, b: Any) -> Any:
     """``tau`` plus the environmental loads, in the model's DOFs (callable ``tau`` too)."""
     if callable(tau):  # a 6-DOF tau of the velocities (fins, screws)
         return lambda *a: tau(*a) + env

@@ -8,6 +8,8 @@
 
 from __future__ import annotations
 
+from typing import Literal, get_args
+
 import numpy as np
 
 from rbk_sym.backend import Backend, Expr
@@ -17,10 +19,12 @@ from rbk_sym.marine.restoring import Submerged, Surface
 __all__ = ["KINEMATICS", "J_trim_shifted", "check_kinematics"]
 
 #: ``"exact"``: ``eta_dot = J(eta) nu``; ``"trim_shifted"``: ``J(eta - eta_0) nu``, MSS ``otter.m``
-KINEMATICS = ("exact", "trim_shifted")
+#: How eta_dot is formed: J(eta) nu, or MSS otter.m's J(eta - eta_0) nu
+Kinematics = Literal["exact", "trim_shifted"]
+KINEMATICS: tuple[Kinematics, ...] = get_args(Kinematics)
 
 
-def check_kinematics(kinematics: str, rs: Submerged | Surface | None) -> None:
+def check_kinematics(kinematics: Kinematics, rs: Submerged | Surface | None) -> None:
     """``ValueError`` naming ``model.kinematics`` unless it can be used with ``rs``.
 
     It must be one of :data:`KINEMATICS`; ``trim_shifted`` needs a surface payload and heave,

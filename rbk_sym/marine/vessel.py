@@ -19,7 +19,7 @@ from rbk_sym.rigid.composite import Component
 __all__ = ["Vessel"]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class Vessel:
     """A named vessel: its rigid body and where it was read from."""
 
@@ -48,4 +48,4 @@ class Vessel:
     @property
     def model(self) -> MarineCraft:
         """The marine-craft model (the bare rigid body when the file has no other section)."""
-        return self.craft if self.craft is not None else MarineCraft(self.body)
+        return self.craft if self.craft is not None else MarineCraft(body=self.body)

@@ -9,7 +9,7 @@ MSS's names, arguments and return values (``LIBRARY/environment/``): :func:`ishe
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -260,12 +260,14 @@ def norsok_spectrum(f: Any, U0: float, z: float = 10.0) -> Any:
 
 
 #: The gust spectra of a ``[wind]`` section by name.
-GUST_SPECTRA = ("Harris", "NORSOK")
+#: The gust spectra (Harris; NORSOK N-003)
+GustSpectrum = Literal["Harris", "NORSOK"]
+GUST_SPECTRA: tuple[GustSpectrum, ...] = get_args(GustSpectrum)
 
 
 def gust_components(
-    spectrum: str, V: float, *, frequencies: int = 100, f_min: float = 1e-3, f_max: float = 1.0,
-    z: float = 10.0, seed: int = 1,
+    spectrum: GustSpectrum, V: float, *, frequencies: int = 100, f_min: float = 1e-3,
+    f_max: float = 1.0, z: float = 10.0, seed: int = 1,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
     """``(f, A, phase)``: the gusts ``V_g(t) = sum_k A_k cos(2 pi f_k t + phase_k)`` (m/s).
 

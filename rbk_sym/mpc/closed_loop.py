@@ -13,12 +13,13 @@ from __future__ import annotations
 import warnings
 from collections import Counter
 from dataclasses import dataclass
-from typing import Any, TextIO
+from typing import Any, Literal, TextIO
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.errors import InputWarning, NumericalError
+from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.io.vessel_checks import environment_fit
 from rbk_sym.marine.craft import MarineCraft, StateSpace
@@ -30,7 +31,7 @@ from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.on_estimates import Estimation
 from rbk_sym.mpc.path_task import controller_task
 from rbk_sym.mpc.scenario import Scenario, load_scenario
-from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
+from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings, Solver
 from rbk_sym.progress import Progress
 
 __all__ = ["BENCHMARK", "ClosedLoop", "benchmark_settings", "run_closed_loop", "run_scenario"]
@@ -47,7 +48,7 @@ BENCHMARK: dict[str, Any] = {
 }
 
 
-def benchmark_settings(solver: str = "rti", **kw: Any) -> NMPCSettings:
+def benchmark_settings(solver: Solver = "rti", **kw: Any) -> NMPCSettings:
     """The benchmark's horizon, weights and bounds for ``solver``."""
     base: dict[str, Any] = {
         "N": DEFAULTS.N, "dt": DEFAULTS.dt, "Q": Q_DIAG, "R": DEFAULTS.R(6),
@@ -66,7 +67,7 @@ MEASURES: dict[str, tuple[tuple[str, ...], float]] = {
 }  # fmt: skip
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ClosedLoop:
     """What a closed-loop run did, step by step, and its figures.
 
@@ -75,7 +76,7 @@ class ClosedLoop:
     steers (``None``: every state), the only ones whose errors are reported and plotted.
     """
 
-    solver: str
+    solver: Solver
     t: np.ndarray
     X: np.ndarray
     U: np.ndarray
@@ -98,7 +99,7 @@ class ClosedLoop:
     wind: Wind | None = None
     #: With an estimator: its name, the estimates the controller saw (rows as ``X``) and the
     #: sensors' samples it rejected
-    estimator: str = ""
+    estimator: Literal["", "ekf", "mhe"] = ""
     X_hat: np.ndarray | None = None
     rejected: dict[str, int] | None = None
     #: With a ``[path]``: how well it was followed (:meth:`PathTask.figures`), its waypoints
@@ -268,14 +269,14 @@ def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> Non
 def run_scenario(
     vessel: Vessel,
     scenario: Scenario,
-    solver: str = "rti",
+    solver: Solver = "rti",
     steps: int | None = None,
     progress: TextIO | None = None,
     *,
     current: tuple[float, float] | None = None,
     controller: NMPC | None = None,
     settings: NMPCSettings | None = None,
-    estimator: str | None = None,
+    estimator: Estimator | None = None,
     guidance: str | None = None,
 ) -> ClosedLoop:
     """Run ``scenario`` on ``vessel`` with ``solver`` (``steps`` overrides the scenario's).
@@ -339,12 +340,12 @@ def run_scenario(
     Xa, nu, nx = np.array(X), ss.n_u, ss.nx  # the craft's (a path's s and v_s: the controller's)
     ref, referenced = _references(task, scenario, ss, o, Rall[: steps + 1], seen_refs, Xa)
     Q, R = o.cost.Q[:nx, :nx], o.cost.R[:nu, :nu]
-    return ClosedLoop(ctrl.settings.solver, dt * np.arange(steps + 1), Xa, np.array(U),
-                      np.array(T), np.array(It), ref, o.constraints.u_lo[:nu],
-                      o.constraints.u_hi[:nu], Q, R, tuple(St), tuple(Ok), ss.state_names,
-                      ss.input_names, scenario.tolerance, referenced, sea, wind,
-                      est.kind, est.X_hat(), est.rejected(), task.figures(dt),
-                      task.points)  # fmt: skip
+    return ClosedLoop(solver=ctrl.settings.solver, t=dt * np.arange(steps + 1), X=Xa, U=np.array(U),
+                      solve_ms=np.array(T), iterations=np.array(It), reference=ref, u_min=o.constraints.u_lo[:nu],
+                      u_max=o.constraints.u_hi[:nu], Q=Q, R=R, statuses=tuple(St), successes=tuple(Ok), state_names=ss.state_names,
+                      input_names=ss.input_names, tolerance=scenario.tolerance, referenced=referenced, sea=sea, wind=wind,
+                      estimator=est.kind, X_hat=est.X_hat(), rejected=est.rejected(), path=task.figures(dt),
+                      path_points=task.points)  # fmt: skip
 
 
 def _references(task: Any, scenario: Scenario, ss: StateSpace, o: Any, R: np.ndarray,
@@ -367,7 +368,7 @@ def _references(task: Any, scenario: Scenario, ss: StateSpace, o: Any, R: np.nda
     return ref, referenced
 
 
-def _diverged(k: int, steps: int, solver: str, status: str) -> NumericalError:
+def _diverged(k: int, steps: int, solver: Solver, status: str) -> NumericalError:
     """The error of a plant state gone non-finite at step ``k``."""
     return NumericalError(
         f"the closed loop diverged at step {k + 1} of {steps}: the plant state is not finite "
@@ -377,7 +378,7 @@ def _diverged(k: int, steps: int, solver: str, status: str) -> NumericalError:
 
 def run_closed_loop(
     craft: MarineCraft | None = None,
-    solver: str = "rti",
+    solver: Solver = "rti",
     steps: int = BENCHMARK["steps"],
     settings: NMPCSettings | None = None,
     progress: TextIO | None = None,

@@ -2,7 +2,7 @@
 
 ``acados_model`` returns the CasADi symbols and expressions an ``AcadosModel`` takes
 (``x``, ``u``, ``xdot``, ``f_expl_expr``, ``f_impl_expr``, ``name``), without importing acados.
-The controller as standalone C is ``rbk-sym mpc-c`` (:mod:`rbk_sym.codegen.mpc_c`).
+The controller as standalone C is ``rbk-sym mpc-c`` (:mod:`rbk_sym.codegen.mpc.controller`).
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from rbk_sym.marine.craft import MarineCraft
+from rbk_sym.names import Attitude, Dofs
 
 __all__ = ["AcadosModelExport", "acados_model"]
 
@@ -29,12 +30,12 @@ class AcadosModelExport:
 
 
 def acados_model(
-    craft: MarineCraft, name: str = "rbk_vessel", attitude: str = "euler", dofs: str = "6dof"
+    craft: MarineCraft, name: str = "rbk_vessel", attitude: Attitude = "euler", dofs: Dofs = "6dof"
 ) -> AcadosModelExport:
     """The vessel's ``x_dot = f(x, tau)`` as explicit and implicit acados dynamics."""
     if not name.isidentifier():
         raise ValueError(f"name: must be a valid identifier (got {name!r})")
-    ss = craft.state_space("SX", attitude=attitude, dofs=dofs)  # type: ignore[arg-type]
+    ss = craft.state_space("SX", attitude=attitude, dofs=dofs)
     x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
     xdot = ca.SX.sym("xdot", ss.nx)
     f = ss.f(x, u)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
@@ -54,7 +54,7 @@ class LinearMPC:
         R: Any = (DEFAULTS.R_scale,) * 3,
         u_min: Any = None,
         u_max: Any = None,
-        solver: str = "osqp",
+        solver: Literal["osqp", "qpoases", "qrqp"] = "osqp",
     ) -> None:
         if not (isinstance(N, int) and N >= 1):
             raise ValueError(f"N: must be an integer >= 1 (got {N!r})")

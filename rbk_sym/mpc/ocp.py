@@ -21,7 +21,7 @@ structure fatrop and HPIPM detect.
 :class:`Ocp` is composed as acados composes its OCP: ``settings`` (:mod:`rbk_sym.mpc.settings`,
 with the one table of defaults), ``dims``, ``model``, ``cost``, ``constraints`` and ``nlp``
 (:mod:`rbk_sym.mpc.ocp_parts`). Solvers (:mod:`rbk_sym.mpc.solvers`), exports
-(:mod:`rbk_sym.mpc.export`) and the C controller (``rbk_sym.codegen.mpc_c``) read only these.
+(:mod:`rbk_sym.mpc.export`) and the C controller (``rbk_sym.codegen.mpc.controller``) read only these.
 """
 
 from __future__ import annotations

@@ -122,8 +122,8 @@ def build(ss: StateSpace, s: NMPCSettings) -> dict[str, Any]:
     ubw = np.concatenate([np.r_[ubz, v_hi]] * s.N + [ubz])
     idxbz = np.flatnonzero(np.isfinite(lbz) | np.isfinite(ubz))
     idxbv = np.flatnonzero(np.isfinite(v_lo) | np.isfinite(v_hi))
-    dims = OcpDims(s.N, nx, nu, n_s, nz, n_p, int(rate_rows.size), int(h_lo.size),
-                   tuple(int(i) for i in idxbz), tuple(int(i) for i in idxbv))  # fmt: skip
+    dims = OcpDims(N=s.N, nx=nx, n_u=nu, n_s=n_s, nz=nz, n_p=n_p, n_rate=int(rate_rows.size), ng=int(h_lo.size),
+                   idxbz=tuple(int(i) for i in idxbz), idxbv=tuple(int(i) for i in idxbv))  # fmt: skip
     nlp = _nlp(dims, Fz, res, h, W, l1, P, h_lo, h_hi)
     theta0 = np.asarray(ss.param_values, dtype=float).reshape(-1)
     return {
@@ -132,7 +132,17 @@ def build(ss: StateSpace, s: NMPCSettings) -> dict[str, Any]:
         "model": OcpModel(ss, F, Fz, theta0),
         "cost": OcpCost(Q, R, P, W, l1, res),
         "constraints": OcpConstraints(
-            u_lo, u_hi, x_lo, x_hi, du, rate_rows, h_lo, h_hi, h, lbw, ubw
+            u_lo=u_lo,
+            u_hi=u_hi,
+            x_lo=x_lo,
+            x_hi=x_hi,
+            du=du,
+            rate_rows=rate_rows,
+            h_lo=h_lo,
+            h_hi=h_hi,
+            h=h,
+            lbw=lbw,
+            ubw=ubw,
         ),
         "nlp": nlp,
     }

@@ -19,7 +19,7 @@ from rbk_sym.marine.state_space import StateSpace
 __all__ = ["OcpConstraints", "OcpCost", "OcpDims", "OcpModel", "OcpNlp"]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class OcpDims:
     """Sizes of the OCP and its stages.
 
@@ -127,7 +127,7 @@ class OcpCost:
     res: ca.Function
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class OcpConstraints:
     """Bounds (finite: an open side is :data:`~rbk_sym.mpc.bounds.OPEN` away) and rows.
 

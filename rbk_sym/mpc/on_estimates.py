@@ -16,6 +16,7 @@ import numpy as np
 
 from rbk_sym.estimation.ekf import EKFSettings, ModelEKF
 from rbk_sym.estimation.mhe import MHESettings, ModelMHE
+from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.mpc.scenario import Scenario
 
@@ -50,7 +51,7 @@ class Estimation:
     """What the controller sees of the plant: the true state, or an estimator's on the sensors."""
 
     def __init__(self, scenario: Scenario, ss: StateSpace, x0: np.ndarray, theta: np.ndarray,
-                 kind: str | None) -> None:  # fmt: skip
+                 kind: Estimator | None) -> None:  # fmt: skip
         self.kind = scenario.estimator if kind is None else ("" if kind == "none" else kind)
         if self.kind and not scenario.sensors:
             raise ValueError(f"estimator: {self.kind} needs the scenario's [[sensors]]")

@@ -117,7 +117,7 @@ def parse_path(t: Any) -> PathSpec:
         path = WaypointPath(P, _num(t, "R_switch", 5.0))
         cost = PathCost(_num(t, "speed", 1.0), _num(t, "w_path", 1.0), _num(t, "w_speed", 10.0))
         cost.validate()
-        los = LOSSettings(t.get("follow", "alos") if t.get("follow") in LAWS else "alos",
+        los = LOSSettings(law=t.get("follow", "alos") if t.get("follow") in LAWS else "alos",
                           **{k: _num(t, k, getattr(LOSSettings, k)) for k in _LOS_KEYS})  # fmt: skip
         los.validate()
     except ValueError as e:

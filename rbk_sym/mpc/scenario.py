@@ -45,7 +45,7 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -60,7 +60,8 @@ from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.path_task import PathSpec, parse_path
 from rbk_sym.mpc.scenario_tables import by_name, reference_rows
-from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings
+from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings, Solver
+from rbk_sym.names import Dofs
 from rbk_sym.validation import check_text
 
 __all__ = ["ESTIMATORS", "SHIPPED_SCENARIOS", "Scenario", "default_scenario", "load_scenario",
@@ -77,13 +78,13 @@ _TOP = SCENARIO[""].allowed()
 _TOL = tuple(k.name for k in SCENARIO["tolerance"].keys)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(kw_only=True, frozen=True, eq=False)
 class Scenario:
     """A parsed scenario (see the module's format); tables keep their raw, checked values."""
 
     name: str
     description: str
-    dofs: str
+    dofs: Dofs
     inputs: str
     N: int
     dt: float
@@ -101,7 +102,7 @@ class Scenario:
     wind: Wind | None = field(default=None, repr=False)
     #: The plant's sensors and the estimator the controller sees them through ("" none)
     sensors: tuple[Sensor, ...] = ()
-    estimator: str = ""
+    estimator: Literal["", "ekf", "mhe"] = ""
     #: Relative noise on the plant's inputs (a standard deviation, drawn each step) and the
     #: seed of it and of the sensors
     input_noise: float = 0.0
@@ -136,7 +137,7 @@ class Scenario:
         c = current if current is not None else self.current
         return np.zeros(0) if c is None else np.array([c[0], c[1]], dtype=float)
 
-    def settings(self, ss: StateSpace, solver: str) -> NMPCSettings:
+    def settings(self, ss: StateSpace, solver: Solver) -> NMPCSettings:
         """The NMPC settings: weights and bounds by name, defaults from the actuators."""
         nx_names, u_names = ss.state_names, ss.input_names
         w, b = self.weights, self.bounds
@@ -320,13 +321,13 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         wind = parse_wind(d["wind"]) if "wind" in d else None
         sensors, estimator, tuning = parse_estimation(d)
         return Scenario(
-            name, str(d.get("description", "")), dofs, inputs, _int(d, "N", DEFAULTS.N, 1, 500),
-            float(dt), _int(d, "steps", 100, 1, 100_000), _int(d, "plant_substeps", 10, 1, 1000),
-            _table(d, "x0"), ref, _table(d, "weights"), _table(d, "bounds"), current,
-            {k: float(v) for k, v in tol.items()}, opts, sea, wind, sensors, estimator,
-            float(d.get("input_noise", 0.0)), _int(d, "seed", 1, 0, 10**9),
-            _flag(d, "wind_feedforward", "wind" in d), tuning, path,
-            _int(d, "substeps", 1, 1, 100),
+            name=name, description=str(d.get("description", "")), dofs=dofs, inputs=inputs, N=_int(d, "N", DEFAULTS.N, 1, 500),
+            dt=float(dt), steps=_int(d, "steps", 100, 1, 100_000), plant_substeps=_int(d, "plant_substeps", 10, 1, 1000),
+            x0=_table(d, "x0"), reference=ref, weights=_table(d, "weights"), bounds=_table(d, "bounds"), current=current,
+            tolerance={k: float(v) for k, v in tol.items()}, solver_options=opts, sea=sea, wind=wind, sensors=sensors, estimator=estimator,
+            input_noise=float(d.get("input_noise", 0.0)), seed=_int(d, "seed", 1, 0, 10**9),
+            wind_feedforward=_flag(d, "wind_feedforward", "wind" in d), estimation=tuning, path=path,
+            substeps=_int(d, "substeps", 1, 1, 100),
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

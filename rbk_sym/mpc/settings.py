@@ -9,18 +9,31 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 import casadi as ca
 import numpy as np
 
-__all__ = ["DEFAULTS", "RTI_QPS", "SOLVERS", "Defaults", "NMPCSettings", "PathConstraint"]
+__all__ = [
+    "DEFAULTS",
+    "RTI_QPS",
+    "SOLVERS",
+    "Defaults",
+    "NMPCSettings",
+    "PathConstraint",
+    "RtiQp",
+    "Solver",
+]
 
-SOLVERS = ("ipopt", "fatrop", "rti")
-RTI_QPS = ("hpipm", "conic")
+#: The NMPC's solvers: full NLP solves (IPOPT, FATROP) or one SQP step a sample (RTI)
+Solver = Literal["ipopt", "fatrop", "rti"]
+SOLVERS: tuple[Solver, ...] = get_args(Solver)
+#: RTI's QP solvers: HPIPM on its buffers, or CasADi's conic interface
+RtiQp = Literal["hpipm", "conic"]
+RTI_QPS: tuple[RtiQp, ...] = get_args(RtiQp)
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Defaults:
     """The defaults of an OCP: horizon, weights, slack penalties, RTI's warm-up."""
 
@@ -65,7 +78,7 @@ class PathConstraint:
     name: str = "path"
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class NMPCSettings:
     """Horizon, weights and bounds (built by keyword). Vectors may be diagonals; ``None``: unbounded.
 
@@ -91,12 +104,12 @@ class NMPCSettings:
     #: ``e(x, u)``, CasADi symbols to a residual: ``e' e`` is added to every stage's cost.
     stage_cost: Callable[[ca.SX, ca.SX], ca.SX] | None = None
     substeps: int = DEFAULTS.substeps  # RK4 steps per interval
-    solver: str = "rti"
+    solver: Solver = "rti"
     solver_options: dict[str, Any] = field(default_factory=dict)
     jit: bool = True
     #: RTI's QP: ``"hpipm"`` (HPIPM's OCP-QP API called directly, stage-wise data) or
     #: ``"conic"`` (the same HPIPM through CasADi's ``conic`` interface, sparse data)
-    rti_qp: str = "hpipm"
+    rti_qp: RtiQp = "hpipm"
     #: RTI on a cold start (the first solve, or after a reset): up to this many Gauss-Newton
     #: iterations on the first plan, as a converged warm start; later solves take one each.
     rti_warmup: int = DEFAULTS.rti_warmup

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
@@ -96,7 +96,7 @@ class RigidBody:
         return cls(pv[0], b.segment(pv, 1, 4), I_g_from_components(*(pv[i] for i in range(4, 10))))
 
     @classmethod
-    def symbolic(cls, kind: str = "sympy") -> tuple[RigidBody, Expr]:
+    def symbolic(cls, kind: Literal["sympy", "SX", "MX"] = "sympy") -> tuple[RigidBody, Expr]:
         """A fully symbolic body and its ``p``: ``kind`` is ``"sympy"``, ``"SX"`` or ``"MX"``.
 
         SymPy symbols carry the book's names (``m, x_g, ..., I_yz``), real, with ``m, I_x, I_y,

@@ -261,8 +261,12 @@ def _jac_at(x: Ctx, f: Callable[[Expr], Expr]) -> Expr:
 
 #: The two structures the extended-regressor claims check: (a) symmetric M_A, full D,
 #: quadratic damping, submerged restoring; (b) diagonal M_A and D, surface springs.
-_ST_A = Structure("symmetric", "full", True, "submerged")
-_ST_B = Structure("diagonal", "diagonal", True, "surface")
+_ST_A = Structure(
+    added_mass="symmetric", linear_damping="full", quadratic_damping=True, restoring="submerged"
+)
+_ST_B = Structure(
+    added_mass="diagonal", linear_damping="diagonal", quadratic_damping=True, restoring="surface"
+)
 #: Free coefficients of those claims: (a) uses W, B and r_bb (5) for its restoring forces.
 N_THETA_H = max(sum(_ST_A.sizes[:3]) + 5, _ST_B.n_hydro)
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from rbk_sym.backend import Backend, Expr
 from rbk_sym.marine.regressor import regressor_full
@@ -32,7 +32,7 @@ from rbk_sym.rigid.skew import H, S
 __all__ = ["Check", "Claim", "Ctx", "Model", "eq"]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Model:
     """The formulas a verification run checks; defaults are the package's own."""
 
@@ -58,7 +58,7 @@ class Model:
     regressor_full: Callable[..., Expr] = regressor_full
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Ctx:
     """The symbols of one backend that claims are built from.
 
@@ -98,7 +98,7 @@ class Claim:
     """
 
     label: str
-    kind: str
+    kind: Literal["equal", "differ", "congruent"]
     lhs: Expr
     rhs: Expr
     extra: dict[str, Any] = field(default_factory=dict)

@@ -32,7 +32,7 @@ from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.random_bodies import random_body, random_nu
 from rbk_sym.verify.checks import CHECKS, N_THETA_H
 from rbk_sym.verify.claims import Check, Claim, Ctx, Model
-from rbk_sym.verify.report import NUMERIC_RTOL, CheckResult, MethodResult, Report
+from rbk_sym.verify.report import NUMERIC_RTOL, CheckResult, Method, MethodResult, Report
 from rbk_sym.verify.seed_data import SEED_CRB_LIN, SEED_CRB_M2C, SEED_CRB_RBODY, SEED_MRB, SEED_NU
 
 __all__ = ["NUMERIC_RTOL", "run_verification"]
@@ -58,7 +58,19 @@ def _sympy_ctx(model: Model, body: RigidBody | None) -> Ctx:
     v_c = sp.Matrix(sy("u_c v_c w_c", real=True))
     eta = sp.Matrix(sy("x y z phi theta psi", real=True))
     theta_h = sp.Matrix(sy(f"h_0:{N_THETA_H}", real=True))
-    return Ctx(backend_for(nu), body, nu, nud, a, c, U, v_c, model, eta, theta_h)
+    return Ctx(
+        b=backend_for(nu),
+        body=body,
+        nu=nu,
+        nu_dot=nud,
+        a=a,
+        c=c,
+        U=U,
+        v_c=v_c,
+        model=model,
+        eta=eta,
+        theta_h=theta_h,
+    )
 
 
 _SIZES = {
@@ -78,17 +90,17 @@ def _casadi_ctx(model: Model) -> tuple[Ctx, ca.SX]:
     z = {k: ca.SX.sym(k, n) for k, n in _SIZES.items()}
     body = RigidBody.from_p(z["p"])
     ctx = Ctx(
-        backend_for(z["p"]),
-        body,
-        z["nu"],
-        z["nu_dot"],
-        z["a"],
-        z["c"],
-        z["U"],
-        z["v_c"],
-        model,
-        z["eta"],
-        z["theta_h"],
+        b=backend_for(z["p"]),
+        body=body,
+        nu=z["nu"],
+        nu_dot=z["nu_dot"],
+        a=z["a"],
+        c=z["c"],
+        U=z["U"],
+        v_c=z["v_c"],
+        model=model,
+        eta=z["eta"],
+        theta_h=z["theta_h"],
     )
     return ctx, ca.vertcat(*z.values())
 
@@ -269,7 +281,9 @@ def run_verification(
     for i, chk in enumerate(checks, 1):
         if progress:
             print(f"[{i}/{len(checks)}] {chk.id} ...", file=progress, end="", flush=True)
-        res = CheckResult(chk.id, chk.title, chk.reference, chk.statement, [])
+        res = CheckResult(
+            id=chk.id, title=chk.title, reference=chk.reference, statement=chk.statement, claims=[]
+        )
         if not chk.numeric_only:
             sym = functools.partial(_sympy_all, chk, sctx, body is not None, res.exhibits)
             res.methods.append(_timed("sympy-exact", sym, timings))
@@ -320,7 +334,7 @@ def _sympy_all(chk: Check, ctx: Ctx, vessel: bool, exhibits: dict[str, str]) -> 
     return ok, "; ".join([head, *summary])
 
 
-def _timed(method: str, fn: Callable[[], tuple[bool, str]], timings: bool) -> MethodResult:
+def _timed(method: Method, fn: Callable[[], tuple[bool, str]], timings: bool) -> MethodResult:
     t0 = time.perf_counter()
     try:
         ok, detail = fn()

@@ -7,7 +7,7 @@ The Markdown and JSON are what ``rbk-sym verify`` and ``rbk-sym generate`` write
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.preamble import preamble
@@ -26,18 +26,21 @@ __all__ = [
 #: Tolerance of the numeric method: relative to the magnitude of the compared quantities.
 NUMERIC_RTOL = 1e-9
 
+#: How a check is proved: exactly by SymPy, or numerically by CasADi at random points
+Method = Literal["sympy-exact", "casadi-numeric"]
+
 
 @dataclass
 class MethodResult:
     """One method's result for one check."""
 
-    method: str
+    method: Method
     passed: bool
     detail: str
     seconds: float | None
 
 
-@dataclass
+@dataclass(kw_only=True)
 class CheckResult:
     """A check's results, by method, and what it exhibits."""
 

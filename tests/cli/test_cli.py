@@ -127,3 +127,35 @@ def test_every_option_of_every_subcommand_says_what_it_is() -> None:
     bare = [f"{name} {a.option_strings[0]}" for name, p in sub.choices.items() for a in p._actions
             if a.option_strings and a.help in (None, "") and a.dest != "help"]  # fmt: skip
     assert bare == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "package"),
+    [
+        (
+            [
+                "identify",
+                "--vessel",
+                "otter",
+                "--log",
+                "LOG",
+                "--free",
+                "damping.linear_diagonal[0]",
+            ],
+            "scipy",
+        ),
+        (["simulate", "--vessel", "otter", "--T", "1", "--plot", "x.png"], "matplotlib"),
+    ],
+)
+def test_a_missing_optional_package_is_one_line_naming_its_extra(
+    argv: list[str], package: str, tmp_path: Path
+) -> None:
+    """Without scipy or matplotlib, a command that needs it says so in one line and exits 2."""
+    code = (f"import sys; sys.modules[{package!r}] = None; from rbk_sym.cli import main; "
+            f"sys.exit(main({[a.replace('LOG', str(tmp_path / 'log.csv')) for a in argv]!r}))")  # fmt: skip
+    (tmp_path / "log.csv").write_text("t,x\n0,0\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr, r.stderr
+    last = r.stderr.strip().splitlines()[-1]  # after any progress lines
+    assert last.startswith(f"rbk-sym {argv[0]}: ") and package in last and "pip install" in last

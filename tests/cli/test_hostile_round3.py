@@ -18,7 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from rbk_sym.cli import main
-from rbk_sym.codegen.mpc_c import check_controller_prefix
+from rbk_sym.codegen.mpc.controller import check_controller_prefix
 from rbk_sym.io.vessel import load_vessel, parse_vessel
 from rbk_sym.io.writer import vessel_toml
 from rbk_sym.mpc.scenario import parse_scenario

@@ -19,7 +19,7 @@ import pytest
 from golden import compare_or_update_directory
 
 from rbk_sym.cli import main
-from rbk_sym.codegen.mpc_c import scenario_controller
+from rbk_sym.codegen.mpc.controller import scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario, parse_scenario

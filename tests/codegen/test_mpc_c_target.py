@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from rbk_sym.cli import main
-from rbk_sym.codegen.mpc_target import build_and_run
+from rbk_sym.codegen.mpc.target import build_and_run
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from rbk_sym.backend.hpipm import HpipmOcpQp
-from rbk_sym.codegen.mpc_c_model import real_typedef
+from rbk_sym.codegen.mpc.model import real_typedef
 from rbk_sym.io.templates import render
 
 N, NX, NU = 12, 4, 2

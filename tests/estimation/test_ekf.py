@@ -18,9 +18,11 @@ from rbk_sym.marine.sensors import Sensor, measurement
 OTTER = load_vessel("otter")
 SS = OTTER.model.state_space("SX", dofs="3dof", actuators=OTTER.actuators)
 U = np.array([60.0, 40.0])  # N: a turn to starboard
-GNSS = Sensor("gnss", "gnss", 5.0, 0.5, (0.5, 0.0, -0.5), dropouts=((30.0, 60.0),))
-COMPASS = Sensor("compass", "compass", 10.0, 0.02)
-GYRO = Sensor("gyro", "gyro", 20.0, 0.002, bias_std=0.01, bias_walk=1e-4)
+GNSS = Sensor(
+    kind="gnss", name="gnss", rate=5.0, noise_std=0.5, r=(0.5, 0.0, -0.5), dropouts=((30.0, 60.0),)
+)
+COMPASS = Sensor(kind="compass", name="compass", rate=10.0, noise_std=0.02)
+GYRO = Sensor(kind="gyro", name="gyro", rate=20.0, noise_std=0.002, bias_std=0.01, bias_walk=1e-4)
 SENSORS = (GNSS, COMPASS, GYRO)
 
 
@@ -222,7 +224,7 @@ def test_the_default_sensors_accelerometer_bias_is_estimated_on_the_readme_zig_z
     from rbk_sym.marine.sensors import SensorStream, sample
 
     sensors = default_sensors(OTTER)
-    s = sail(OTTER, Manoeuvre("zigzag", 20, T=150), "3dof")
+    s = sail(OTTER, Manoeuvre(kind="zigzag", angle=20, T=150), "3dof")
     smp = sample(sensors, s.state_names, s.t, s.X, s.Xdot, seed=2)
     acc = next(i for i, x in enumerate(sensors) if x.kind == "accelerometer")
     drawn = SensorStream(sensors, s.state_names, 2).bias[acc]

@@ -26,8 +26,8 @@ from rbk_sym.marine.sensors import Sensor
 pytestmark = pytest.mark.needs_cc
 OTTER = load_vessel("otter")
 SS = OTTER.model.state_space("SX", dofs="3dof", actuators=OTTER.actuators)
-SENSORS = (Sensor("gnss", "gnss", 5.0, 0.5, (0.5, 0.0, -0.5)), Sensor("compass", "compass", 10.0, 0.02),
-           Sensor("gyro", "gyro", 20.0, 0.002, bias_std=0.01, bias_walk=1e-4))  # fmt: skip
+SENSORS = (Sensor(kind="gnss", name="gnss", rate=5.0, noise_std=0.5, r=(0.5, 0.0, -0.5)), Sensor(kind="compass", name="compass", rate=10.0, noise_std=0.02),
+           Sensor(kind="gyro", name="gyro", rate=20.0, noise_std=0.002, bias_std=0.01, bias_walk=1e-4))  # fmt: skip
 SETTINGS = EKFSettings(p0={"psi": math.pi, "x": 5.0, "y": 5.0})
 X0 = np.array([1.0, -2.0, 3.0, 0.2, 0.0, 0.0])
 DRIVER = r"""

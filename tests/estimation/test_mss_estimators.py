@@ -84,7 +84,7 @@ def test_ins_mekf_equals_mss_at_every_step(case: str) -> None:
     ps = case == "c"
     if ps:
         Qd = np.block([[Qd, np.zeros((12, 1))], [np.zeros((1, 12)), 0.01 * np.ones((1, 1))]])
-    Rd = INSNoise(0.25 * np.eye(3), 0.0025 * np.eye(3), 1e-4 * np.eye(3), 1e-3 * np.eye(3), 1e-2,
+    Rd = INSNoise(position=0.25 * np.eye(3), velocity=0.0025 * np.eye(3), magnetometer=1e-4 * np.eye(3), gravityRefVector=1e-3 * np.eye(3), pseduoMeasSeaLevel=1e-2,
                   applicationFlag=case == "b", pseudoFlag=ps)  # fmt: skip
     x = np.r_[0, 0, 0, 2, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, *([0] if ps else [])].astype(float)
     P = np.eye(16 if ps else 15)

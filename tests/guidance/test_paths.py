@@ -68,7 +68,7 @@ def test_bad_paths(points: list, R: float, says: str) -> None:  # type: ignore[t
 
 @pytest.mark.parametrize("law", ["alos", "ilos"])
 def test_LOSGuidance_is_mss_step_for_step(law: str) -> None:
-    g = LOSGuidance(PATH, LOSSettings(law, Delta_h=DH), H)
+    g = LOSGuidance(PATH, LOSSettings(law=law, Delta_h=DH), H)
     state = None
     for p in F["ALOSpsi_pos"][:600]:
         got = g.step(p[0], p[1])
@@ -79,4 +79,4 @@ def test_LOSGuidance_is_mss_step_for_step(law: str) -> None:
             k = state.k
         assert (got.psi, got.cross, got.leg) == (psi, ye, k - 1)
     with pytest.raises(ValueError, match="law: must be one of los, ilos, alos"):
-        LOSGuidance(PATH, LOSSettings("pid"), H)
+        LOSGuidance(PATH, LOSSettings(law="pid"), H)

@@ -44,7 +44,7 @@ def _noisy(log: LogData, level: float, seed: int) -> LogData:
 
 def _damped(body: RigidBody) -> MarineCraft:
     """A random body with linear damping (time constants of 5 s), so the log stays bounded."""
-    return MarineCraft(body, D=0.2 * np.diag(np.diag(np.asarray(body.M_RB(), dtype=float))))
+    return MarineCraft(body=body, D=0.2 * np.diag(np.diag(np.asarray(body.M_RB(), dtype=float))))
 
 
 # --- the filter -----------------------------------------------------------------------------

@@ -56,8 +56,8 @@ def _rel(res, true: dict[str, float]) -> dict[str, float]:  # type: ignore[no-un
 def otter_logs():  # type: ignore[no-untyped-def]
     start, truth, true = _truth("otter", OTTER_KEYS, OTTER_FACTORS)
     sensors = default_sensors(start)
-    logs = [_log(truth, Manoeuvre("zigzag", 20, T=150), "3dof", sensors, 1),
-            _log(truth, Manoeuvre("turning", 20, T=100), "3dof", sensors, 2)]  # fmt: skip
+    logs = [_log(truth, Manoeuvre(kind="zigzag", angle=20, T=150), "3dof", sensors, 1),
+            _log(truth, Manoeuvre(kind="turning", angle=20, T=100), "3dof", sensors, 2)]  # fmt: skip
     return start, truth, true, sensors, logs
 
 
@@ -81,8 +81,8 @@ def test_otter_from_a_zigzag_and_a_turning_circle(otter_logs) -> None:  # type: 
 def test_noise_free_logs_recover_the_truth(otter_logs) -> None:  # type: ignore[no-untyped-def]
     start, truth, true, sensors, _ = otter_logs
     clean = tuple(replace(s, noise_std=0.0) for s in sensors)  # the biases stay: nuisances
-    logs = [_log(truth, Manoeuvre("zigzag", 20, T=80), "3dof", clean, 3),
-            _log(truth, Manoeuvre("turning", 20, T=60), "3dof", clean, 4)]  # fmt: skip
+    logs = [_log(truth, Manoeuvre(kind="zigzag", angle=20, T=80), "3dof", clean, 3),
+            _log(truth, Manoeuvre(kind="turning", angle=20, T=60), "3dof", clean, 4)]  # fmt: skip
     res = identify_output_error(start, OTTER_KEYS, logs, sensors, "3dof",
                                 OESettings(prior_weight=0.0))  # fmt: skip
     assert max(_rel(res, true).values()) < 1e-6
@@ -92,10 +92,12 @@ def test_remus100_sway_yaw_heave_pitch_damping() -> None:
     start, truth, true = _truth("remus100", REMUS_KEYS, REMUS_FACTORS)
     sensors = default_sensors(start)  # DVL, depth, compass, IMU: no GNSS under water
     logs = [
-        _log(truth, Manoeuvre("zigzag", 20, T=80), "6dof", sensors, 1),
-        _log(truth, Manoeuvre("zigzag", 10, T=80, plane="vertical"), "6dof", sensors, 2),
+        _log(truth, Manoeuvre(kind="zigzag", angle=20, T=80), "6dof", sensors, 1),
+        _log(truth, Manoeuvre(kind="zigzag", angle=10, T=80, plane="vertical"), "6dof", sensors, 2),
     ]
-    held = _log(truth, Manoeuvre("zigzag", 20, T=150, plane="vertical"), "6dof", sensors, 5)
+    held = _log(
+        truth, Manoeuvre(kind="zigzag", angle=20, T=150, plane="vertical"), "6dof", sensors, 5
+    )
     res = identify_output_error(start, REMUS_KEYS, logs, sensors, "6dof", validation=held)
     err = _rel(res, true)
     assert max(err.values()) < 0.05, err
@@ -107,7 +109,7 @@ def test_an_unexcited_key_is_named_with_the_manoeuvre_that_excites_it(capsys,
                                                                       tmp_path: Path) -> None:  # fmt: skip
     """REMUS 100's heave damping from a horizontal zig-zag: it hardly moves in heave."""
     start = load_vessel("remus100")
-    log = _log(start, Manoeuvre("zigzag", 20, T=60), "6dof", default_sensors(start), 7)
+    log = _log(start, Manoeuvre(kind="zigzag", angle=20, T=60), "6dof", default_sensors(start), 7)
     p = tmp_path / "zz.csv"
     p.write_text(_csv(log, start))
     base = ["identify", "--vessel", "remus100", "--dofs", "6dof", "--log", str(p), "--free",

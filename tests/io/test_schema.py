@@ -76,7 +76,7 @@ def test_a_vessel_built_in_code_is_written_as_its_model_not_as_a_file() -> None:
 
     v = load_vessel()
     with pytest.raises(ValueError, match="not read from a file"):
-        vessel_file(Vessel(v.name, v.body, "<code>"))
+        vessel_file(Vessel(name=v.name, body=v.body, source="<code>"))
 
 
 def test_the_readme_reference_is_the_schema() -> None:

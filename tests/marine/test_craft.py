@@ -38,7 +38,7 @@ def test_free_motion_conserves_energy_and_momentum(rng: np.random.Generator) -> 
     drifts = []
     for _ in range(6):
         body = random_body(rng)
-        craft = MarineCraft(body, M_A=_added_mass(rng, body))
+        craft = MarineCraft(body=body, M_A=_added_mass(rng, body))
         tr = simulate(
             craft, _quat_state(rng), np.zeros(6), 200.0, 0.5, attitude="quaternion", **TIGHT
         )
@@ -56,7 +56,7 @@ def test_free_motion_conserves_energy_and_momentum(rng: np.random.Generator) -> 
 @pytest.mark.parametrize("name", [n for n in SHIPPED_VESSELS if n != "supply"])
 def test_shipped_vessels_free_motion(name: str, rng: np.random.Generator) -> None:
     v = load_vessel(name).model
-    craft = MarineCraft(v.body, M_A=v.M_A)  # no damping, no restoring, no current
+    craft = MarineCraft(body=v.body, M_A=v.M_A)  # no damping, no restoring, no current
     tr = simulate(
         craft, _quat_state(rng, 1.0), np.zeros(6), 100.0, 0.5, attitude="quaternion", **TIGHT
     )
@@ -67,7 +67,7 @@ def test_shipped_vessels_free_motion(name: str, rng: np.random.Generator) -> Non
 def test_damping_never_increases_energy(rng: np.random.Generator) -> None:
     for name in ("otter", "remus100"):
         v = load_vessel(name).model
-        craft = MarineCraft(v.body, M_A=v.M_A, D=v.D, d_quad=v.d_quad)
+        craft = MarineCraft(body=v.body, M_A=v.M_A, D=v.D, d_quad=v.d_quad)
         tr = simulate(
             craft, _quat_state(rng, 1.0), np.zeros(6), 60.0, 0.2, attitude="quaternion", **TIGHT
         )
@@ -82,7 +82,7 @@ def test_restoring_without_damping_conserves_total_energy(rng: np.random.Generat
         body = random_body(rng)
         W = body.m * 9.81
         rs = Submerged(W, 1.02 * W, body.r_bg - np.array([0.0, 0.0, 0.3]) * rng.uniform(0.5, 2))
-        craft = MarineCraft(body, M_A=_added_mass(rng, body), restoring=rs)
+        craft = MarineCraft(body=body, M_A=_added_mass(rng, body), restoring=rs)
         tr = simulate(
             craft, _quat_state(rng, 1.0), np.zeros(6), 100.0, 0.5, attitude="quaternion", **TIGHT
         )
@@ -91,7 +91,7 @@ def test_restoring_without_damping_conserves_total_energy(rng: np.random.Generat
         scale = float(np.abs(T).max() + np.abs(V - V[0]).max())
         assert float(np.abs(E - E[0]).max()) / scale < 1e-8
     v = load_vessel("remus100").model
-    craft = MarineCraft(v.body, M_A=v.M_A, restoring=v.restoring)
+    craft = MarineCraft(body=v.body, M_A=v.M_A, restoring=v.restoring)
     tr = simulate(
         craft, _quat_state(rng, 0.5), np.zeros(6), 100.0, 0.5, attitude="quaternion", **TIGHT
     )
@@ -235,7 +235,7 @@ def test_three_dof_coriolis_is_the_restricted_6dof(rng: np.random.Generator) -> 
     idx = [0, 1, 5]
     for _ in range(20):
         body = random_body(rng)
-        craft = MarineCraft(body, M_A=_added_mass(rng, body))
+        craft = MarineCraft(body=body, M_A=_added_mass(rng, body))
         nu = np.zeros(6)
         nu[idx] = rng.normal(size=3)
         M3 = craft.M()[np.ix_(idx, idx)]
@@ -252,7 +252,9 @@ def test_three_dof_coriolis_is_the_restricted_6dof(rng: np.random.Generator) -> 
 def test_current_enters_through_nu_r(rng: np.random.Generator) -> None:
     v = load_vessel("otter").model
     vc = np.array([0.4, -0.3, 0.0])
-    cur = MarineCraft(v.body, v.M_A, v.D, v.d_quad, v.restoring, vc)
+    cur = MarineCraft(
+        body=v.body, M_A=v.M_A, D=v.D, d_quad=v.d_quad, restoring=v.restoring, v_c_ned=vc
+    )
     ang = np.array([0.05, -0.02, 0.7])
     R = np.asarray(Rzyx(*ang))
     nu_c = np.r_[R.T @ vc, 0, 0, 0]

@@ -96,7 +96,9 @@ def test_bad_sections_name_the_field(section: str, message: str) -> None:
 def test_the_exact_integral_is_the_limit_of_the_strip_sum(heave_pitch: bool, rng: np.random.Generator) -> None:  # fmt: skip
     """Against numpy's trapezoid rule on 200001 points of the same integrands, with and
     without a sign change of the cross-flow along the hull."""
-    ex = CrossFlow(2.0, 0.2, 1.1, 1000.0, integral="exact", heave_pitch=heave_pitch)
+    ex = CrossFlow(
+        length=2.0, draft=0.2, cd=1.1, rho=1000.0, integral="exact", heave_pitch=heave_pitch
+    )
     xs = np.linspace(-1.0, 1.0, 200001)
     k = 0.5 * 1000.0 * 0.2 * 1.1
     for j in range(60):
@@ -117,7 +119,7 @@ def test_the_exact_integral_has_finite_jacobians_everywhere() -> None:
 
     from rbk_sym.backend import backend_for
 
-    ex = CrossFlow(2.0, 0.2, 1.1, integral="exact")
+    ex = CrossFlow(length=2.0, draft=0.2, cd=1.1, integral="exact")
     x = ca.SX.sym("x", 6)
     J = ca.Function("J", [x], [ca.jacobian(ex.force(backend_for(x), x), x)])
     for nu in (

@@ -110,7 +110,16 @@ def test_remus100_s_fins_turn_and_pitch_it_as_mss_says() -> None:
 
 
 def test_the_screw_by_hand_forward_and_astern() -> None:
-    s = Screw(0.14, (0.4566, 0.1798), (0.07, 0.0312), 0.6632, 0.056, 0.1, 0.1, 1026.0)
+    s = Screw(
+        diameter=0.14,
+        kt=(0.4566, 0.1798),
+        kq=(0.07, 0.0312),
+        j_max=0.6632,
+        wake_fraction=0.056,
+        thrust_deduction=0.1,
+        torque_scale=0.1,
+        rho=1026.0,
+    )
     n, U = 20.0, 1.5
     Va = 0.944 * U
     T = 1026.0 * 0.14**4 * (0.4566 * n * n + (0.1798 - 0.4566) / 0.6632 * Va / 0.14 * n)

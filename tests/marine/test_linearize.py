@@ -63,7 +63,7 @@ def test_a_diagonal_vessel_by_hand() -> None:
         np.array([7.0, 0, 0, 0, 0, 0]),
     )
     body = RigidBody.from_inertia(m, [0, 0, 0], np.diag(Ig).tolist())
-    craft = MarineCraft(body, M_A=np.diag(a), D=np.diag(d), d_quad=dq)
+    craft = MarineCraft(body=body, M_A=np.diag(a), D=np.diag(d), d_quad=dq)
     U = 2.0
     L = linearize(craft, U)
     np.testing.assert_allclose(L.M, np.diag([m, m, m, *Ig]) + np.diag(a), rtol=1e-15)

@@ -43,7 +43,7 @@ def test_each_manoeuvre_writes_a_log_identify_reads_and_its_figures(kind: str, t
 def test_a_zigzag_switches_at_the_angle_and_overshoots_it() -> None:
     """Hand check of the figures on the sailed track: the heading passes the angle by the
     overshoot before it turns back."""
-    m = Manoeuvre("zigzag", 10.0, T=80)
+    m = Manoeuvre(kind="zigzag", angle=10.0, T=80)
     s = sail(load_vessel("otter"), m, "3dof")
     f = figures(s, m)
     psi = np.degrees(s.X[:, 2] - s.X[np.searchsorted(s.t, s.start), 2])
@@ -54,7 +54,7 @@ def test_a_zigzag_switches_at_the_angle_and_overshoots_it() -> None:
 
 
 def test_remus_sails_a_vertical_zigzag_on_its_stern_plane() -> None:
-    m = Manoeuvre("zigzag", 10.0, T=60, plane="vertical")
+    m = Manoeuvre(kind="zigzag", angle=10.0, T=60, plane="vertical")
     s = sail(load_vessel("remus100"), m, "6dof")
     theta = np.degrees(s.X[:, 4])
     assert figures(s, m)["switches"] >= 2 and np.abs(theta).max() > 10

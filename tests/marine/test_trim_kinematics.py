@@ -93,4 +93,4 @@ def test_an_unknown_kinematics_or_one_without_a_trim_is_refused() -> None:
     with pytest.raises(ValueError, match="kinematics: must be exact or trim_shifted"):
         replace(craft, kinematics="shifted").xdot(x, np.zeros(6))
     with pytest.raises(ValueError, match=r"trim_shifted.* needs a surface"):
-        MarineCraft(craft.body, kinematics="trim_shifted").xdot(x, np.zeros(6))
+        MarineCraft(body=craft.body, kinematics="trim_shifted").xdot(x, np.zeros(6))

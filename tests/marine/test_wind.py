@@ -15,8 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rbk_sym.marine.sea import Wind
 from rbk_sym.marine.wind import (
     BLENDERMANN_VESSELS,
+    GustSpectrum,
     blendermann94,
     gust_components,
     harris_spectrum,
@@ -107,13 +109,18 @@ def test_norsok_spectrum_integrates_to_its_closed_form_variance(U0: float, z: fl
     assert norsok_spectrum(0.0, U0, z) == pytest.approx(320 * (U0 / 10) ** 2 * (z / 10) ** 0.45)
 
 
+def _supply_wind(speed: float, gust: tuple[np.ndarray, ...], spectrum: GustSpectrum) -> Wind:
+    """Blendermann's vessel 11 with the supply vessel's areas, and gusts of ``spectrum``."""
+    f, A, ph = gust
+    return Wind(speed=speed, direction=0.0, vessel_no=11, AFw=160.7, ALw=434.8, sH=5.1, sL=1.48,
+                Loa=55.0, gust_f=tuple(f), gust_A=tuple(A), gust_phase=tuple(ph), gusts=spectrum)  # fmt: skip
+
+
 @pytest.mark.parametrize("spectrum", ["Harris", "NORSOK"])
-def test_gusts_have_the_variance_of_their_spectrum_band(spectrum: str) -> None:
+def test_gusts_have_the_variance_of_their_spectrum_band(spectrum: GustSpectrum) -> None:
     """sum A^2 / 2 is the band's integral of S (to the bins' midpoint error); a long record of
     the realization has that variance and zero mean; a seed draws the same gusts."""
     from scipy.integrate import quad
-
-    from rbk_sym.marine.sea import Wind
 
     S = (
         (lambda f: harris_spectrum(f, 12.0))
@@ -123,7 +130,7 @@ def test_gusts_have_the_variance_of_their_spectrum_band(spectrum: str) -> None:
     f, A, ph = gust_components(spectrum, 12.0, frequencies=200)
     band = quad(S, 1e-3, 1.0, limit=500)[0]
     assert np.sum(A**2) / 2 == pytest.approx(band, rel=1e-3)
-    w = Wind(12.0, 0.0, 11, 160.7, 434.8, 5.1, 1.48, 55.0, tuple(f), tuple(A), tuple(ph), spectrum)
+    w = _supply_wind(12.0, (f, A, ph), spectrum)
     t = np.arange(0.0, 200000.0, 0.5)
     g = w.gust(t)
     assert abs(np.mean(g)) < 0.05 * math.sqrt(band)
@@ -137,10 +144,8 @@ def test_the_model_s_wind_adds_the_gusts_to_the_mean_speed() -> None:
     """Wind.loads in a head wind at rest: X = q CX AFw with q of (V + V_g(t))^2."""
     import casadi as ca
 
-    from rbk_sym.marine.sea import Wind
-
     f, A, ph = gust_components("NORSOK", 15.0, frequencies=50)
-    w = Wind(15.0, 0.0, 11, 160.7, 434.8, 5.1, 1.48, 55.0, tuple(f), tuple(A), tuple(ph), "NORSOK")
+    w = _supply_wind(15.0, (f, A, ph), "NORSOK")
     t = ca.SX.sym("t")
     X = ca.Function("X", [t], [w.loads(t, 0.0, 0.0, 0.0)[0]])
     for tk in (0.0, 17.3, 400.0):

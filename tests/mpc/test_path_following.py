@@ -139,7 +139,7 @@ def test_simulate_draws_a_scenarios_path(tmp_path: Path, capsys: pytest.CaptureF
 def test_every_shipped_actuator_input_has_a_panel_in_the_plot() -> None:
     """Fins (deg) and shaft speeds (rev/s) too: REMUS 100's and the NPS AUV's inputs."""
     from rbk_sym.io.vessel import SHIPPED_VESSELS
-    from rbk_sym.mpc.plot import _input_groups
+    from rbk_sym.plots.closed_loop import _input_groups
 
     for name in SHIPPED_VESSELS:
         acts = load_vessel(name).actuators

@@ -10,9 +10,9 @@ import pytest
 
 from rbk_sym.cli import main
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel
-from rbk_sym.mpc import plot as mpc_plot
 from rbk_sym.mpc.closed_loop import ClosedLoop, run_scenario
 from rbk_sym.mpc.scenario import default_scenario, parse_scenario
+from rbk_sym.plots import closed_loop as mpc_plot
 
 #: What each tolerance key measures.
 MEASURES = {"position": ("x", "y"), "heading_deg": ("psi",), "speed": ("u",), "depth": ("z",)}
@@ -28,10 +28,10 @@ def _loop(name: str) -> ClosedLoop:
     P = np.diag(s.P) if np.ndim(s.P) == 1 else np.asarray(s.P)
     nx, nu = ss.nx, ss.n_u
     X = np.ones((2, nx))  # an error in every state
-    return ClosedLoop("rti", np.array([0.0, 0.1]), X, np.zeros((1, nu)), np.zeros(1),
-                      np.zeros(1), np.zeros((2, nx)), -np.ones(nu), np.ones(nu), Q, np.eye(nu),
-                      ("ok",), (True,), ss.state_names, ss.input_names, sc.tolerance,
-                      sc.referenced(ss, Q, P))  # fmt: skip
+    return ClosedLoop(solver="rti", t=np.array([0.0, 0.1]), X=X, U=np.zeros((1, nu)), solve_ms=np.zeros(1),
+                      iterations=np.zeros(1), reference=np.zeros((2, nx)), u_min=-np.ones(nu), u_max=np.ones(nu), Q=Q, R=np.eye(nu),
+                      statuses=("ok",), successes=(True,), state_names=ss.state_names, input_names=ss.input_names, tolerance=sc.tolerance,
+                      referenced=sc.referenced(ss, Q, P))  # fmt: skip
 
 
 @pytest.mark.parametrize("name", SHIPPED_VESSELS)

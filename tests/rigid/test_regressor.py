@@ -146,12 +146,20 @@ def test_extended_regressor_equals_the_simulated_model(name: str, rng: np.random
 
 
 def test_structure_names_and_bad_structures() -> None:
-    st = Structure("symmetric", "full", True, "submerged")
+    st = Structure(
+        added_mass="symmetric", linear_damping="full", quadratic_damping=True, restoring="submerged"
+    )
     assert st.n_params == 10 + 21 + 36 + 6 + 4 and st.names()[:10] == PI_NAMES
     assert st.names()[10] == "M_A11" and st.names()[-1] == "Wz_g-Bz_b"
     with pytest.raises(ValueError, match="added_mass"):
-        Structure("dense")
+        Structure(added_mass="dense")
     with pytest.raises(ValueError, match="restoring"):
         theta_from_craft(
-            load_vessel("otter").model, Structure("diagonal", "diagonal", True, "none")
+            load_vessel("otter").model,
+            Structure(
+                added_mass="diagonal",
+                linear_damping="diagonal",
+                quadratic_damping=True,
+                restoring="none",
+            ),
         )

@@ -28,7 +28,12 @@ def test_the_second_process_gives_the_report_of_a_direct_run(
 
 def _failed() -> Report:
     bad = CheckResult(
-        "skew", "S(a)", "(3.8)", "S = -S^T", [], [MethodResult("sympy-exact", False, "x", None)]
+        id="skew",
+        title="S(a)",
+        reference="(3.8)",
+        statement="S = -S^T",
+        claims=[],
+        methods=[MethodResult("sympy-exact", False, "x", None)],
     )
     return Report({"kind": "symbolic"}, [bad], None)
 

@@ -118,7 +118,12 @@ def _regressor_without_C_A() -> Model:
 
     def Yf(st, nu, nu_dot, eta=None):  # type: ignore[no-untyped-def]
         b = backend_for(nu, nu_dot)
-        st0 = Structure("none", st.linear_damping, st.quadratic_damping, st.restoring)
+        st0 = Structure(
+            added_mass="none",
+            linear_damping=st.linear_damping,
+            quadratic_damping=st.quadratic_damping,
+            restoring=st.restoring,
+        )
         Y0 = regressor_full(st0, nu, nu_dot, eta)
         nA = st.sizes[0]
         M_cols = b.hcat([

@@ -14,7 +14,7 @@ import subprocess
 from pathlib import Path
 from typing import Any
 
-from rbk_sym.codegen.mpc_choices import TARGETS
+from rbk_sym.codegen.mpc.choices import TARGETS, TargetName
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
 
@@ -26,7 +26,7 @@ ICOUNT_SHIFT = 6
 STACK_SIZE, HEAP_SIZE = 32768, 8192
 
 
-def qemu_command(target: str, kernel: str = "closed_loop.elf") -> list[str]:
+def qemu_command(target: TargetName, kernel: str = "closed_loop.elf") -> list[str]:
     """QEMU's command line that runs ``kernel`` on the target's board, counting instructions."""
     t = TARGETS[target]
     return ["qemu-system-arm", "-M", t.board, "-nographic", "-monitor", "none", "-serial", "none",
@@ -34,7 +34,7 @@ def qemu_command(target: str, kernel: str = "closed_loop.elf") -> list[str]:
             "-kernel", kernel]  # fmt: skip
 
 
-def cmake_values(target: str, P: str) -> dict[str, str]:
+def cmake_values(target: TargetName, P: str) -> dict[str, str]:
     """The CMakeLists' parts for ``target``: its default toolchain, startup and run target."""
     if target == "host":
         return {"toolchain": "", "startup": "", "target_section": ""}
@@ -50,7 +50,7 @@ def cmake_values(target: str, P: str) -> dict[str, str]:
     return {"toolchain": toolchain, "startup": " startup.c", "target_section": section}
 
 
-def target_files(target: str, command: str) -> dict[str, str]:
+def target_files(target: TargetName, command: str) -> dict[str, str]:
     """The files ``target`` adds to the controller's: toolchain, linker script, startup."""
     if target == "host":
         return {}

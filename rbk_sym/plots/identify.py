@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.io.plotting import pyplot, save_png
 from rbk_sym.marine.sensors import Sensor
+from rbk_sym.plots.common import pyplot, save_png
 
 __all__ = ["held_out_plot"]
 

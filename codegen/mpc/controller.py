@@ -21,15 +21,16 @@ import numpy as np
 
 from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
-from rbk_sym.codegen.mpc_c_model import NOTE, c_ints, model_files, real_typedef
-from rbk_sym.codegen.mpc_c_qp import ipm_files, qp_parts, riccati_values, up64
-from rbk_sym.codegen.mpc_choices import QP_SOLVERS, REALS, TARGETS
-from rbk_sym.codegen.mpc_memory import ControllerRam
-from rbk_sym.codegen.mpc_memory import controller_ram as ram_of
-from rbk_sym.codegen.mpc_target import cmake_values, target_files
+from rbk_sym.codegen.mpc.choices import QP_SOLVERS, REALS, TARGETS, QpSolver, TargetName
+from rbk_sym.codegen.mpc.memory import ControllerRam
+from rbk_sym.codegen.mpc.memory import controller_ram as ram_of
+from rbk_sym.codegen.mpc.model import NOTE, c_ints, model_files, real_typedef
+from rbk_sym.codegen.mpc.qp import ipm_files, qp_parts, riccati_values, up64
+from rbk_sym.codegen.mpc.target import cmake_values, target_files
 from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
 from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.io.preamble import preamble
+from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sensors import BIASED, Sensor
 from rbk_sym.marine.vessel import Vessel
@@ -38,6 +39,7 @@ from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import terminal
 from rbk_sym.mpc.scenario import Scenario
 from rbk_sym.mpc.solvers import hpipm_options
+from rbk_sym.names import Real
 
 __all__ = [
     "CBuild",
@@ -50,7 +52,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class ClosedLoopSetup:
     """What ``closed_loop.c`` runs: a scenario's initial state, references and plant."""
 
@@ -109,9 +111,9 @@ def _controller_values(o: Ocp, P: str, build: CBuild) -> dict[str, object]:
 class CBuild:
     """How the controller is emitted: ``rbk-sym mpc-c --qp --real --target --max-qp-iterations``."""
 
-    qp: str = "hpipm"
-    real: str = "double"
-    target: str = "host"
+    qp: QpSolver = "hpipm"
+    real: Real = "double"
+    target: TargetName = "host"
     #: the interior-point iterations a step may take (None: the solver options' iter_max)
     max_qp_iterations: int | None = None
     #: bytes of RAM the controller may take (solver, work, a step's stack): refused beyond
@@ -147,7 +149,7 @@ class CBuild:
 
 
 def controller_ram(ocp: Ocp, prefix: str, build: CBuild = CBuild()) -> ControllerRam:
-    """The RAM the controller of ``ocp`` takes on ``build``'s target (:mod:`.mpc_memory`)."""
+    """The RAM the controller of ``ocp`` takes on ``build``'s target (:mod:`.memory`)."""
     v = _controller_values(ocp, prefix, build)
     if build.qp == "riccati":
         v = riccati_values(v, build.real)
@@ -288,7 +290,7 @@ def scenario_controller(
     scenario: Scenario,
     prefix: str,
     command: str,
-    estimator: str = "none",
+    estimator: Estimator = "none",
     build: CBuild = CBuild(),
 ) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
@@ -330,8 +332,8 @@ def scenario_controller(
     if ss_c is not ss:
         refs = np.zeros((refs.shape[0], ss_c.nx))  # the path's cost is in the stages
     setup = ClosedLoopSetup(
-        scenario.name, scenario.steps, scenario.plant_substeps, x0, refs,
-        np.asarray(scenario.params(None), dtype=float), sensors if est_files else (),
-        scenario.seed, scenario.input_noise if est_files else 0.0,
+        name=scenario.name, steps=scenario.steps, plant_substeps=scenario.plant_substeps, x0=x0, references=refs,
+        theta=np.asarray(scenario.params(None), dtype=float), sensors=sensors if est_files else (),
+        seed=scenario.seed, input_noise=scenario.input_noise if est_files else 0.0,
     )  # fmt: skip
     return o, controller_files(o, prefix, command, setup, est_files, build)

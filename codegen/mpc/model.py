@@ -17,6 +17,7 @@ from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost
+from rbk_sym.names import Real
 
 __all__ = ["NOTE", "c_ints", "model_files", "real_typedef"]
 
@@ -28,14 +29,14 @@ def c_ints(a: Sequence[int] | np.ndarray) -> str:
     return ", ".join(str(int(v)) for v in a) or "0"
 
 
-def real_typedef(P: str, real: str) -> str:
+def real_typedef(P: str, real: Real) -> str:
     """``typedef <real> P_real;``, guarded: each header of the controller may declare it."""
     PU = P.upper()
     return "\n".join([f"#ifndef {PU}_REAL_DEFINED", f"#define {PU}_REAL_DEFINED",
                       f"typedef {real} {P}_real; /* rbk-sym mpc-c --real */", "#endif"])  # fmt: skip
 
 
-def model_files(o: Ocp, P: str, command: str, real: str = "double") -> dict[str, str]:
+def model_files(o: Ocp, P: str, command: str, real: Real = "double") -> dict[str, str]:
     """``P_model.h`` and ``P_model.c`` in ``real`` arithmetic.
 
     ``f``, ``f_jac`` (the nonzeros of its Jacobians) and ``qp_cost`` (a stage's Gauss-Newton

@@ -3,7 +3,7 @@
 Works for every model (3-, 4- or 6-DOF, tau or actuator inputs): states are found by name.
 Angles in degrees, the heading unwrapped (a turn through +-180 deg is drawn as one curve).
 Station keeping draws the 95% position footprint; at sea a third row shows the spectrum, the
-wave elevation and the loads the plant met (:func:`~rbk_sym.io.sea_plot.sea_row`).
+wave elevation and the loads the plant met (:func:`~rbk_sym.plots.sea.sea_row`).
 """
 
 from __future__ import annotations
@@ -13,11 +13,12 @@ from typing import Any
 
 import numpy as np
 
-from rbk_sym.io.plotting import finish, pyplot
-from rbk_sym.io.sea_plot import loads_along, sea_row
 from rbk_sym.marine.kinematics import ssa
+from rbk_sym.marine.sea import loads_along
 from rbk_sym.mpc.closed_loop import ClosedLoop
 from rbk_sym.names import ETA_NAMES, NU_NAMES
+from rbk_sym.plots.common import finish, pyplot
+from rbk_sym.plots.sea import sea_row
 
 __all__ = ["plot_closed_loop"]
 

@@ -6,13 +6,17 @@ Light on purpose: the command line reads them before it loads the generator.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, get_args
 
-__all__ = ["QP_SOLVERS", "REALS", "TARGETS", "Target"]
+from rbk_sym.names import Real
+
+__all__ = ["QP_SOLVERS", "REALS", "TARGETS", "QpSolver", "Target", "TargetName"]
 
 #: The QP solvers of the C controller: HPIPM (the casadi wheel's), or its own interior point
-QP_SOLVERS = ("hpipm", "riccati")
+QpSolver = Literal["hpipm", "riccati"]
+QP_SOLVERS: tuple[QpSolver, ...] = get_args(QpSolver)
 #: The controller's arithmetic, and the bytes of one number
-REALS = {"double": 8, "float": 4}
+REALS: dict[Real, int] = {"double": 8, "float": 4}
 
 
 @dataclass(frozen=True)
@@ -26,7 +30,9 @@ class Target:
 
 
 #: ``--target``'s boards (``host``, the default, is the machine that builds: no files added)
-TARGETS = {
+#: ``--target``: the host, or a board of :data:`TARGETS`
+TargetName = Literal["host", "cortex-m4", "cortex-m7"]
+TARGETS: dict[TargetName, Target] = {
     "cortex-m4": Target("cortex-m4", "fpv4-sp-d16", "mps2-an386"),
     "cortex-m7": Target("cortex-m7", "fpv5-sp-d16", "mps2-an500"),
 }

@@ -7,11 +7,12 @@
 
 from __future__ import annotations
 
-from rbk_sym.codegen.mpc_c_model import real_typedef
-from rbk_sym.codegen.mpc_choices import REALS
+from rbk_sym.codegen.mpc.choices import REALS, QpSolver
+from rbk_sym.codegen.mpc.model import real_typedef
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
+from rbk_sym.names import Real
 
 __all__ = ["RICCATI_TOL", "ipm_files", "qp_parts", "riccati_values", "up64"]
 
@@ -26,7 +27,7 @@ def up64(n: int) -> int:
     return (n + 63) // 64 * 64
 
 
-def qp_parts(v: dict[str, object], qp: str) -> dict[str, str]:
+def qp_parts(v: dict[str, object], qp: QpSolver) -> dict[str, str]:
     """The QP solver's parts of the controller's C: its includes, its solve, its memory."""
     if qp == "hpipm":
         inc = "\n".join(f'#include "hpipm_d_ocp_qp{x}.h"' for x in ("", "_dim", "_ipm", "_sol"))
@@ -50,7 +51,7 @@ def qp_parts(v: dict[str, object], qp: str) -> dict[str, str]:
     }
 
 
-def riccati_values(v: dict[str, object], real: str) -> dict[str, object]:
+def riccati_values(v: dict[str, object], real: Real) -> dict[str, object]:
     """``v`` for the Riccati solver: its rows and the bytes of its memory past the stage data.
 
     The bytes are those of ``P_qp_rows`` and ``P_ipm_work`` (``real`` numbers, ``int`` counts).
@@ -73,7 +74,7 @@ def riccati_values(v: dict[str, object], real: str) -> dict[str, object]:
     }
 
 
-def ipm_files(v: dict[str, object], command: str, real: str) -> dict[str, str]:
+def ipm_files(v: dict[str, object], command: str, real: Real) -> dict[str, str]:
     """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in ``real``."""
     P = str(v["P"])
     vals = {"P": P, "PU": P.upper(), "real": real, "N": v["N"], "NX": v["nz"], "NU": v["nv"],

@@ -1,7 +1,8 @@
 """The output-error fit: constrained Gauss-Newton by multiple shooting on the whole log.
 
-Unknowns: each interval's start node ``s_j`` (:mod:`rbk_sym.identify.oe_shooting`) and the free
-entries of ``q`` (:mod:`rbk_sym.identify.oe_model`). The cost is half the sum of squares of
+Unknowns: each interval's start node ``s_j`` (:mod:`rbk_sym.identify.output_error.shooting`)
+and the free entries of ``q`` (:mod:`rbk_sym.identify.output_error.model`). The cost is half
+the sum of squares of
 every sample's residual over its sensor's noise (a compass's wrapped to [-pi, pi)), plus a
 prior ``w (q_k - q0_k)`` on each free key (``w``: the user's weight; a key's ``q`` is relative)
 and a weak one on each log's first node; the nodes are joined by ``x_end(s_j, q) = s_{j+1}``
@@ -21,7 +22,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from rbk_sym.errors import NumericalError
-from rbk_sym.identify.oe_shooting import Intervals
+from rbk_sym.identify.output_error.shooting import Intervals
 
 __all__ = ["Fit", "Problem", "solve"]
 
@@ -30,7 +31,7 @@ NODE_PRIOR = 1e-3
 MAX_ITERATIONS = 60
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Problem:
     """What one fit sees: intervals, their samples, links, the free ``q`` and the priors."""
 
@@ -55,7 +56,7 @@ class Problem:
         return Q[self.qidx]
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class Fit:
     """The solution: nodes, ``q``, the free entries' covariance, cost and iterations."""
 
@@ -253,4 +254,4 @@ def solve(p: Problem, s: np.ndarray, q: np.ndarray,
     n = np.maximum(p.mask.sum(axis=(0, 1)), 1)
     rms = np.sqrt((e * e).sum(axis=(0, 1)) / n)
     scaled = np.where(p.mask, e * p.w, np.nan).reshape(-1, e.shape[-1])
-    return Fit(s, q, cov, cost, it, rms, scaled)
+    return Fit(s=s, q=q, cov=cov, cost=cost, iterations=it, residual_rms=rms, residuals=scaled)

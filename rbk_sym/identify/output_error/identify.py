@@ -2,7 +2,7 @@
 
 The model of the start vessel with the chosen keys free (:mod:`rbk_sym.identify.free_keys`),
 its sensors' biases and a constant current as nuisance parameters, is fitted to every sample
-of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in two steps:
+of the logs by multiple shooting (:mod:`rbk_sym.identify.output_error.fit`), in two steps:
 
 1. identifiability, before fitting: the Cramer-Rao standard deviation of each key (relative
    to its start value, absolute where that is 0; the data alone, every other unknown
@@ -10,8 +10,8 @@ of the logs by multiple shooting (:mod:`rbk_sym.identify.oe_fit`), in two steps:
    (:func:`_identifiable`); a key above ``crlb_max`` is not excited by these logs: held at the
    start value (``unexcited = "fix"``) or refused, naming the manoeuvre that would excite it;
 2. the fit of the excited keys and the nuisances, from nodes guessed by the sensors alone
-   (:mod:`rbk_sym.identify.oe_init`), with the prior ``w (value / start - 1)`` (``w`` the
-   user's).
+   (:mod:`rbk_sym.identify.output_error.initial`), with the prior ``w (value / start - 1)``
+   (``w`` the user's).
 
 Adequacy, after fitting: the residuals of each output, in its sensor's std, are tested for
 whiteness (:mod:`rbk_sym.identify.whiteness`): correlated residuals say the model is not the
@@ -29,20 +29,21 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from rbk_sym.errors import NumericalError
 from rbk_sym.identify.free_keys import free_keys, with_values
-from rbk_sym.identify.oe_fit import Fit, Problem, covariance, solve
-from rbk_sym.identify.oe_init import initial_nodes
-from rbk_sym.identify.oe_model import DOF_WORDS, OEModel, oe_model
-from rbk_sym.identify.oe_shooting import Intervals
+from rbk_sym.identify.output_error.fit import Fit, Problem, covariance, solve
+from rbk_sym.identify.output_error.initial import initial_nodes
+from rbk_sym.identify.output_error.model import DOF_WORDS, OEModel, oe_model
+from rbk_sym.identify.output_error.shooting import Intervals
 from rbk_sym.identify.whiteness import variance_factor, whiteness
 from rbk_sym.io.sensor_log import SensorLog
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.names import Dofs
 
 __all__ = ["OEResult", "OESettings", "identify_output_error"]
 
@@ -60,11 +61,11 @@ class OESettings:
     interval: float = 1.0
     prior_weight: float = 1.0
     holdout: float = 0.3
-    unexcited: str = "fix"
+    unexcited: Literal["fix", "refuse"] = "fix"
     crlb_max: float = 0.1
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class OEResult:
     """The fitted values (file units), their std and correlation, and the checks."""
 
@@ -143,9 +144,19 @@ def _problem(model: OEModel, segs: list[_Segment], K: int, dt: float, free: np.n
     iv = Intervals(model, K, dt, np.vstack(U))
     ny = len(model.y_std)
     Ym_all = np.nan_to_num(np.vstack(Ym)).reshape(iv.n, K, ny)
-    p = Problem(iv, Ym_all, np.vstack(mask).reshape(iv.n, K, ny), 1.0 / model.y_std,
-                model.y_angle, np.array(links, dtype=int).reshape(-1, 2), np.array(firsts),
-                free, Q0, prior, np.vstack(qidx))  # fmt: skip
+    p = Problem(
+        iv=iv,
+        Ym=Ym_all,
+        mask=np.vstack(mask).reshape(iv.n, K, ny),
+        w=1.0 / model.y_std,
+        angle=model.y_angle,
+        links=np.array(links, dtype=int).reshape(-1, 2),
+        firsts=np.array(firsts),
+        free=free,
+        q0=Q0,
+        prior=prior,
+        qidx=np.vstack(qidx),
+    )
     return p, np.vstack(s_init)
 
 
@@ -204,7 +215,7 @@ def _identifiable(model: OEModel, p: Problem, s_init: np.ndarray, settings: OESe
 
 def identify_output_error(
     vessel: Vessel, keys: list[str], logs: list[SensorLog], sensors: tuple[Sensor, ...],
-    dofs: str, settings: OESettings = OESettings(), validation: SensorLog | None = None,
+    dofs: Dofs, settings: OESettings = OESettings(), validation: SensorLog | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> OEResult:  # fmt: skip
     """Fit ``keys`` of ``vessel`` to ``logs`` (see the module's docstring)."""
@@ -335,17 +346,17 @@ def _result(model: OEModel, vessel: Vessel, p1: Problem, fit: Fit, ok: np.ndarra
     white = whiteness(fit.residuals, model.y_columns)
     inflate = math.sqrt(variance_factor(white))
     return OEResult(
-        values,
-        {k.key: float(sd[i]) for i, k in enumerate(model.keys)},
-        corr.tolist(),
-        {k.key: bool(g) for k, g in zip(model.keys, ok, strict=True)},
-        crlb,
-        val,
-        nuisance,
-        fitted,
-        int(sum((s.hi - s.lo) // K * K for s in segs)),
-        fit.iterations,
-        held_arrays,
-        white,
-        {k.key: float(sd[i] * inflate) for i, k in enumerate(model.keys)},
+        estimates=values,
+        std={k.key: float(sd[i]) for i, k in enumerate(model.keys)},
+        correlation=corr.tolist(),
+        identifiable={k.key: bool(g) for k, g in zip(model.keys, ok, strict=True)},
+        crlb_relative_std=crlb,
+        validation=val,
+        nuisance=nuisance,
+        vessel=fitted,
+        samples=int(sum((s.hi - s.lo) // K * K for s in segs)),
+        iterations=fit.iterations,
+        held_out=held_arrays,
+        whiteness=white,
+        std_inflated={k.key: float(sd[i] * inflate) for i, k in enumerate(model.keys)},
     )

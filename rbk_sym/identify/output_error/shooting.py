@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend.compiled import CompiledFunction, bind
-from rbk_sym.identify.oe_model import OEModel
+from rbk_sym.identify.output_error.model import OEModel
 from rbk_sym.marine.manoeuvres import rk4_step
 
 __all__ = ["Intervals"]

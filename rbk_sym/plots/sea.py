@@ -11,30 +11,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
-from rbk_sym.marine.sea import Sea, Wind, environment_loads
+from rbk_sym.marine.sea import LOAD_COLUMNS, Sea, Wind
 
-__all__ = ["LOAD_COLUMNS", "loads_along", "sea_row"]
-
-#: The loads by key and their CSV prefix
-LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
-
-
-def loads_along(
-    state_names: tuple[str, ...], t: np.ndarray, X: np.ndarray, sea: Sea | None, wind: Wind | None
-) -> dict[str, np.ndarray]:
-    """The loads (``tau_wave1``, ``tau_drift``, ``tau_wind``: n x 6) and ``zeta`` (n) along a run.
-
-    At each time ``t[k]`` and state ``X[k]`` (the states named ``state_names``).
-    """
-    tt, x = ca.SX.sym("t"), ca.SX.sym("x", len(state_names))
-    F = ca.Function("loads", [tt, x], environment_loads(state_names, tt, x, sea, wind))
-    out = F.map(len(t))(np.asarray(t, dtype=float).reshape(1, -1), np.asarray(X, dtype=float).T)
-    loads = {k: np.asarray(o).T for (k, _), o in zip(LOAD_COLUMNS, out[:3], strict=True)}
-    loads["zeta"] = np.asarray(out[3]).ravel()
-    return loads
+__all__ = ["sea_row"]
 
 
 def _first_panel(a: Any, t: np.ndarray, sea: Sea | None, wind: Wind | None) -> None:

@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from rbk_sym.marine.sensors import Sensor
+from rbk_sym.marine.sensors import Sensor, SensorKind
 
 __all__ = ["initial_nodes"]
 
 
-def _series(sensors: tuple[Sensor, ...], kind: str, t: np.ndarray,
+def _series(sensors: tuple[Sensor, ...], kind: SensorKind, t: np.ndarray,
             samples: dict[str, np.ndarray], present: dict[str, np.ndarray],
             ) -> tuple[Sensor, np.ndarray] | None:  # fmt: skip
     """``(sensor, values at every t (n x size))`` of the first sensor of ``kind``, or None."""

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rbk_sym.codegen.mpc_c_qp import up64
-from rbk_sym.codegen.mpc_choices import REALS
+from rbk_sym.codegen.mpc.choices import REALS
+from rbk_sym.codegen.mpc.qp import up64
+from rbk_sym.names import Real
 
 __all__ = ["ControllerRam", "controller_ram"]
 
@@ -39,7 +40,7 @@ def _align(n: int, a: int) -> int:
     return (n + a - 1) // a * a
 
 
-def controller_ram(v: dict[str, object], real: str, pointer: int = 4) -> ControllerRam:
+def controller_ram(v: dict[str, object], real: Real, pointer: int = 4) -> ControllerRam:
     """The RAM of the controller of template values ``v`` (``mpc_c``'s), in ``real``.
 
     ``pointer``: the target's pointer size (4 on a Cortex-M, 8 on a 64-bit host).

@@ -21,7 +21,7 @@ from rbk_sym.identify.free_keys import FreeKey
 from rbk_sym.marine.sensors import BIASED, Sensor, measurement
 from rbk_sym.marine.state_space import Online, model_xdot, state_names
 from rbk_sym.marine.vessel import Vessel
-from rbk_sym.names import DOF_SETS, NU_NAMES
+from rbk_sym.names import DOF_SETS, NU_NAMES, Dofs
 
 __all__ = ["OEModel", "oe_model"]
 
@@ -29,7 +29,7 @@ __all__ = ["OEModel", "oe_model"]
 DOF_WORDS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
-@dataclass(frozen=True)
+@dataclass(kw_only=True, frozen=True)
 class OEModel:
     """The fit's model: its Functions, the layout of ``q`` and the sensors' rows."""
 
@@ -37,7 +37,7 @@ class OEModel:
     h: ca.Function
     keys: tuple[FreeKey, ...]
     sensors: tuple[Sensor, ...]
-    dofs: str
+    dofs: Dofs
     state_names: tuple[str, ...]
     input_names: tuple[str, ...]
     #: ``q``'s entries: the keys, ``<sensor>.bias_<component>``, ``current_north``/``_east``
@@ -68,7 +68,7 @@ class OEModel:
                 enumerate(zip(self.keys, self.key_scale, strict=True))}  # fmt: skip
 
 
-def _check_dofs(keys: tuple[FreeKey, ...], dofs: str) -> None:
+def _check_dofs(keys: tuple[FreeKey, ...], dofs: Dofs) -> None:
     kept = DOF_SETS[dofs][1]
     for k in keys:
         if k.hoerner_draft is not None or "cd" in k.slopes:
@@ -82,7 +82,7 @@ def _check_dofs(keys: tuple[FreeKey, ...], dofs: str) -> None:
 
 
 def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, ...],
-             dofs: str) -> OEModel:  # fmt: skip
+             dofs: Dofs) -> OEModel:  # fmt: skip
     """The fit's model of ``vessel`` with ``keys`` free, seen by ``sensors``, in ``dofs``."""
     if vessel.actuators is None:
         raise ValueError(f"vessel {vessel.name!r}: has no [[actuators]]; the log's inputs "
@@ -122,5 +122,18 @@ def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, .
     f = ca.Function("oe_f", [x, u, q], [xdot], ["x", "u", "q"], ["xdot"])
     h = ca.Function("oe_h", [x, u, q], [ca.vertcat(*ys)], ["x", "u", "q"], ["y"])
     q0 = np.r_[np.where([k.value != 0 for k in keys], 1.0, 0.0), np.zeros(len(bias_names) + 2)]
-    return OEModel(f, h, keys, sensors, dofs, names, vessel.actuators.input_names, q_names, q0,
-                   scale, np.array(std), np.array(angle, dtype=bool), tuple(cols))  # fmt: skip
+    return OEModel(
+        f=f,
+        h=h,
+        keys=keys,
+        sensors=sensors,
+        dofs=dofs,
+        state_names=names,
+        input_names=vessel.actuators.input_names,
+        q_names=q_names,
+        q0=q0,
+        key_scale=scale,
+        y_std=np.array(std),
+        y_angle=np.array(angle, dtype=bool),
+        y_columns=tuple(cols),
+    )
