@@ -37,7 +37,7 @@ from rbk_sym.codegen.fmu_description import (
 )
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.routines import sx_routines
-from rbk_sym.codegen.sea_c import sea_files
+from rbk_sym.codegen.sea_c import hs_max, sea_files, wind_max
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
@@ -115,7 +115,7 @@ def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
     outputs: list[Output] = []
     if vessel.sea is not None:
         params += [("waves.Hs", "m", "significant wave height: the vessel file's sea scaled by "
-                    "Hs over its Hs", 0.0, 30.0, vessel.sea.Hs),
+                    "Hs over its Hs", 0.0, hs_max(), vessel.sea.Hs),
                    ("waves.direction", "rad", "where the waves go in {n} (MSS beta_wave)",
                     -np.inf, np.inf, vessel.sea.beta_wave)]  # fmt: skip
         outputs += [*_loads("tau_wave1", "1st-order wave load"),
@@ -123,7 +123,7 @@ def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
                     ("zeta", "m", "wave elevation at the CO")]  # fmt: skip
     if vessel.wind is not None:
         params += [("wind.speed", "m/s", "mean wind speed (the vessel file's gusts added)", 0.0,
-                    80.0, vessel.wind.speed),
+                    wind_max(), vessel.wind.speed),
                    ("wind.direction", "rad", "where the wind comes from in {n}", -np.inf, np.inf,
                     vessel.wind.direction)]  # fmt: skip
         outputs += _loads("tau_wind", "wind load")

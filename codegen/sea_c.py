@@ -31,7 +31,7 @@ from rbk_sym.io.templates import render
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["sea_files"]
+__all__ = ["hs_max", "sea_files", "wind_max"]
 
 
 def _array(name: str, a: np.ndarray) -> str:
@@ -50,11 +50,13 @@ def _segments(re: np.ndarray, im: np.ndarray) -> np.ndarray:
 _T_MAX, _ANGLE_MAX, _SPEED_MAX = 1e9, 1e6, 1e3
 
 
-def _hs_max() -> float:
+def hs_max() -> float:
+    """The largest ``Hs`` (m) a sea-state argument takes: the vessel file's range."""
     return SCHEMA["waves"].key("Hs").bounds()[1]
 
 
-def _wind_max() -> float:
+def wind_max() -> float:
+    """The largest mean wind speed (m/s) a wind argument takes: the vessel file's range."""
     return SCHEMA["wind"].key("speed").bounds()[1]
 
 
@@ -64,7 +66,7 @@ _WAVE_GUARD = f"""    (void)nu;
     for (d = 0; d < 6; d++) tau_wave1[d] = tau_drift[d] = 0.0;
     *zeta = 0.0;
     if (eta == NULL || sea == NULL || !(fabs(t) <= {_T_MAX!r}) || !(fabs(eta[5]) <= {_ANGLE_MAX!r}) ||
-        !(sea[0] >= 0.0 && sea[0] <= {_hs_max()!r}) || !(fabs(sea[1]) <= {_ANGLE_MAX!r}))
+        !(sea[0] >= 0.0 && sea[0] <= {hs_max()!r}) || !(fabs(sea[1]) <= {_ANGLE_MAX!r}))
         return 1;"""
 #: Their last check: a load that is not finite is an error, never a result
 _WAVE_TAIL = """    for (i = 0; i < 6; i++)
@@ -101,7 +103,7 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
             f" * go in {{n}})]: the components scale by Hs / {P.upper()}_WAVES_HS, the drift by its\n"
             f" * square. Returns 1 (loads and zeta 0) for a NULL pointer, an argument out of its\n"
             f" * range (|t| <= {_T_MAX:g} s, |psi| and |beta_wave| <= {_ANGLE_MAX:g} rad, 0 <= Hs <=\n"
-            f" * {_hs_max():g} m; NaN never is) or a load that is not finite. */\n"
+            f" * {hs_max():g} m; NaN never is) or a load that is not finite. */\n"
             f"int {P}_wave_loads(double t, const double eta[6], const double nu[6], "
             "const double sea[2],\n"
             "    double tau_wave1[6], double tau_drift[6], double *zeta);\n")  # fmt: skip
@@ -169,7 +171,7 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
             f" * wind relative to the vessel: wind = [mean speed (m/s), direction (rad, where it\n"
             f" * comes from in {{n}})]{gusts}. Returns 1 (loads 0) for a NULL pointer, an argument\n"
             f" * out of its range (|t| <= {_T_MAX:g} s, |psi| and the direction <= {_ANGLE_MAX:g} rad,\n"
-            f" * |u| and |v| <= {_SPEED_MAX:g} m/s, 0 <= the speed <= {_wind_max():g} m/s; NaN never\n"
+            f" * |u| and |v| <= {_SPEED_MAX:g} m/s, 0 <= the speed <= {wind_max():g} m/s; NaN never\n"
             " * is) or a load that is not finite. */\n"
             f"int {P}_wind_loads(double t, const double eta[6], const double nu[6], "
             "const double wind[2],\n    double tau_wind[6]);\n")  # fmt: skip
@@ -181,7 +183,7 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
     for (d = 0; d < 6; d++) tau_wind[d] = 0.0;
     if (eta == NULL || nu == NULL || wind == NULL || !(fabs(t) <= {_T_MAX!r}) ||
         !(fabs(eta[5]) <= {_ANGLE_MAX!r}) || !(fabs(nu[0]) <= {_SPEED_MAX!r}) ||
-        !(fabs(nu[1]) <= {_SPEED_MAX!r}) || !(wind[0] >= 0.0 && wind[0] <= {_wind_max()!r}) ||
+        !(fabs(nu[1]) <= {_SPEED_MAX!r}) || !(wind[0] >= 0.0 && wind[0] <= {wind_max()!r}) ||
         !(fabs(wind[1]) <= {_ANGLE_MAX!r}))
         return 1;
     {{

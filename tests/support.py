@@ -108,3 +108,62 @@ def module_or_skip(name: str) -> Any:
     if os.environ.get("CI") == "true":
         return importlib.import_module(name)
     return pytest.importorskip(name, reason=f"needs the Python package {name.split('.')[0]}")
+
+
+def run_cli(capsys: Any, *argv: str) -> tuple[int, str, str]:
+    """``rbk-sym argv`` in this process: its exit status, stdout and stderr."""
+    from rbk_sym.cli import main
+
+    try:
+        code = main(list(argv))
+    except SystemExit as e:  # argparse's own usage errors
+        code = int(e.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(err: str) -> str:
+    """The one error line of ``err`` (progress lines aside): no traceback, no warning."""
+    lines = [ln for ln in err.replace("\r", "\n").splitlines() if ln.strip()]
+    errors = [ln for ln in lines if ": error: " in ln]
+    assert len(errors) == 1 and "Traceback" not in err and "Warning" not in err, err
+    return errors[0]
+
+
+def strict_json(text: str) -> Any:
+    """``text`` as RFC 8259 JSON: NaN and Infinity are not JSON."""
+    import json
+
+    def refuse(c: str) -> None:
+        raise ValueError(f"not JSON: {c}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def refused(argv: list[str], says: str, capsys: Any) -> None:
+    """``rbk-sym argv`` exits 2 with one line that says ``says``."""
+    from rbk_sym.cli import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and "\n" not in err and "Traceback" not in err, err
+
+
+def unsolved_loop(name: str) -> Any:
+    """A one-step closed loop of the vessel's default scenario, without solving (errors only)."""
+    from rbk_sym.io.vessel import load_vessel
+    from rbk_sym.mpc.closed_loop import ClosedLoop
+    from rbk_sym.mpc.scenario import default_scenario
+
+    vessel = load_vessel(name)
+    sc = default_scenario(vessel)
+    ss = sc.state_space(vessel)
+    s = sc.settings(ss, "rti")
+    Q = np.diag(s.Q) if np.ndim(s.Q) == 1 else np.asarray(s.Q)
+    P = np.diag(s.P) if np.ndim(s.P) == 1 else np.asarray(s.P)
+    nx, nu = ss.nx, ss.n_u
+    X = np.ones((2, nx))  # an error in every state
+    return ClosedLoop(solver="rti", t=np.array([0.0, 0.1]), X=X, U=np.zeros((1, nu)), solve_ms=np.zeros(1),
+                      iterations=np.zeros(1), reference=np.zeros((2, nx)), u_min=-np.ones(nu), u_max=np.ones(nu), Q=Q, R=np.eye(nu),
+                      statuses=("ok",), successes=(True,), state_names=ss.state_names, input_names=ss.input_names, tolerance=sc.tolerance,
+                      referenced=sc.referenced(ss, Q, P))  # fmt: skip

@@ -1,41 +1,57 @@
-"""Every shell command of the README runs as written and writes only under ``scratch/``.
+"""Every command of the README runs as written, prints what the README quotes, draws the figure
+it shows, and writes only under ``scratch/``.
 
-The commands run in a fresh directory, in order (later ones read what earlier ones wrote), with
-this interpreter's ``rbk-sym`` first on PATH; ``scratch/`` is ignored by git, so run from a
-checkout they leave ``git status`` clean.
+Each ``sh`` block runs in a fresh directory, its commands in order (later ones read what earlier
+ones wrote), with this interpreter's ``rbk-sym`` first on PATH (:mod:`readme`, in ``docs/``);
+``scratch/`` is ignored by git, so run from a checkout they leave ``git status`` clean. A
+``text`` block quoting the commands of an ``sh`` block is checked on that block's run; a figure
+``docs/NAME.png`` is the plot a command writes to ``scratch/NAME.png``.
 """
 
 from __future__ import annotations
 
-import os
+import importlib.util
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from support import ROOT
 
-#: The setup of the first line (a venv, the install) and the test command are CI's own steps.
-SETUP = ("python3 -m venv", ". .venv/bin/activate", "pip install", "python -m pytest")
+_spec = importlib.util.spec_from_file_location("readme", ROOT / "docs" / "readme.py")
+assert _spec and _spec.loader
+readme = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(readme)
+
+#: RMS difference (0-255 grey levels) allowed for font rendering across machines.
+FIGURE_TOL = 2.0
+BLOCKS = readme.sh_blocks()
+OUTPUTS = readme.output_blocks()
 
 
-def readme_commands() -> list[str]:
-    """The README's ``sh`` commands, setup steps left out; not the synopses (``[--flag ...]``)."""
-    text = (ROOT / "README.md").read_text()
+def _quoted_in(block: list[str]) -> list[int]:
+    """The output blocks whose commands all run, in order, in the ``sh`` block ``block``."""
     out = []
-    for block in re.findall(r"```sh\n(.*?)```", text, re.S):
-        for line in block.splitlines():
-            if not line.strip() or line.startswith((" ", "#")) or re.search(r"\[--\w", line):
-                continue
-            for part in line.split("  #")[0].split("&&"):
-                if part.strip() and not part.strip().startswith(SETUP):
-                    out.append(part.strip())
+    for j, runs in enumerate(OUTPUTS):
+        cmds = [c for c, _ in runs]
+        at = [block.index(c) for c in cmds if c in block]
+        if len(at) == len(cmds) and at == sorted(at):
+            out.append(j)
     return out
 
 
+def _check_quote(cmd: str, stdout: str, want: list[str]) -> None:
+    """The lines the README quotes after ``$ cmd`` (``...`` for lines left out), in order."""
+    got = [ln.rstrip() for ln in stdout.splitlines()]
+    at = 0
+    for line in want:
+        if line == "...":
+            continue
+        assert line in got[at:], f"{cmd}: the README quotes {line!r}; it prints:\n{stdout}"
+        at = got.index(line, at) + 1
+
+
 def test_the_readme_writes_only_under_an_ignored_scratch_directory() -> None:
-    cmds = readme_commands()
+    cmds = [c for b in BLOCKS for c in b]
     assert len(cmds) >= 12
     for cmd in cmds:
         for opt in re.findall(r"--(?:out|plot|log|csv) (\S+)", cmd):
@@ -43,62 +59,64 @@ def test_the_readme_writes_only_under_an_ignored_scratch_directory() -> None:
     assert "/scratch/" in (ROOT / ".gitignore").read_text().splitlines()
 
 
-@pytest.mark.slow
-@pytest.mark.needs_cc(tools=("cmake", "arm-none-eabi-gcc", "qemu-system-arm"))
-@pytest.mark.needs_octave
-def test_every_readme_command_runs_as_written(tmp_path: Path) -> None:
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    for cmd in readme_commands():
-        r = subprocess.run(cmd, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
-                           check=False)  # fmt: skip
-        assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
-        assert "Traceback" not in r.stderr, cmd
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["scratch"]
-    ours = tmp_path / "scratch" / "generated"  # the first line: what generated/ holds
-    files = sorted(p.relative_to(ours) for p in ours.rglob("*") if p.is_file())
-    assert files == sorted(
-        p.relative_to(ROOT / "generated") for p in (ROOT / "generated").rglob("*") if p.is_file()
-    )
-    assert all((ours / f).read_bytes() == (ROOT / "generated" / f).read_bytes() for f in files)
-    assert not list(tmp_path.rglob("*.rbk-sym.lock"))  # no lock is left behind
-
-
-def readme_outputs() -> list[list[tuple[str, list[str]]]]:
-    """The README's output blocks (```` ```text ````): per block, its ``$`` commands, each with
-    the lines it prints there (``...`` elides lines)."""
-    text = (ROOT / "README.md").read_text()
-    out = []
-    for block in re.findall(r"```text\n(.*?)```", text, re.S):
-        runs: list[tuple[str, list[str]]] = []
-        for line in block.splitlines():
-            if line.startswith("$ "):
-                runs.append((line[2:], []))
-            else:
-                assert runs, f"an output block starts with its command ($ ...): {block[:60]!r}"
-                runs[-1][1].append(line.rstrip())
-        out.append(runs)
-    return out
+def test_every_figure_in_docs_is_drawn_by_one_readme_command() -> None:
+    assert {p.name for p in (ROOT / "docs").glob("*.png")} == set(readme.figures())
 
 
 def test_the_readme_has_output_blocks() -> None:
-    blocks = readme_outputs()
-    assert len(blocks) >= 2 and all(cmd.startswith("rbk-sym ") for b in blocks for cmd, _ in b)
+    assert len(OUTPUTS) >= 2 and all(cmd.startswith("rbk-sym ") for b in OUTPUTS for cmd, _ in b)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("k", range(len(readme_outputs())))
-def test_every_readme_output_block_is_what_its_commands_print(k: int, tmp_path: Path) -> None:
-    """Each block's commands run in a fresh directory, in order; the lines it quotes (``...``
-    for lines left out) are the command's output there, in order and exactly."""
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    for cmd, want in readme_outputs()[k]:
-        r = subprocess.run(cmd, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
-                           check=False)  # fmt: skip
+@pytest.mark.needs_cc(tools=("cmake", "arm-none-eabi-gcc", "qemu-system-arm"))
+@pytest.mark.needs_octave
+@pytest.mark.parametrize("k", range(len(BLOCKS)))
+def test_every_readme_command_runs_as_written(k: int, tmp_path: Path) -> None:
+    """The block's commands run in order in a fresh directory, write only ``scratch/`` and
+    leave no lock; the output blocks it holds print what they quote; its figures are docs/'s;
+    the first block, ``rbk-sym generate``, writes what ``generated/`` holds."""
+    quotes = {OUTPUTS[j][i][0]: OUTPUTS[j][i][1] for j in _quoted_in(BLOCKS[k])
+              for i in range(len(OUTPUTS[j]))}  # fmt: skip
+    for cmd in BLOCKS[k]:
+        r = readme.run(cmd, tmp_path)
         assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
-        got = [ln.rstrip() for ln in r.stdout.splitlines()]
-        at = 0
-        for line in want:
-            if line == "...":
-                continue
-            assert line in got[at:], f"{cmd}: the README quotes {line!r}; it prints:\n{r.stdout}"
-            at = got.index(line, at) + 1
+        assert "Traceback" not in r.stderr, cmd
+        if cmd in quotes:
+            _check_quote(cmd, r.stdout, quotes[cmd])
+    assert sorted(p.name for p in tmp_path.iterdir()) in (["scratch"], []), k
+    assert not list(tmp_path.rglob("*.rbk-sym.lock"))
+    drawn = [n for n, b in readme.figures().items() if b == k]
+    if drawn:
+        from matplotlib.testing.compare import compare_images
+
+        for name in drawn:
+            diff = compare_images(str(ROOT / "docs" / name), str(tmp_path / "scratch" / name),
+                                  tol=FIGURE_TOL, in_decorator=True)  # fmt: skip
+            assert diff is None, (
+                f"docs/{name} is stale (rms {diff['rms']:.1f}): python docs/figures.py {name}"
+            )
+    if k == 0:
+        assert BLOCKS[0] == ["rbk-sym generate --out scratch/generated"]
+        ours, theirs = tmp_path / "scratch" / "generated", ROOT / "generated"
+        files = sorted(p.relative_to(ours) for p in ours.rglob("*") if p.is_file())
+        assert files == sorted(p.relative_to(theirs) for p in theirs.rglob("*") if p.is_file())
+        assert all((ours / f).read_bytes() == (theirs / f).read_bytes() for f in files)
+
+
+ALONE = [j for j in range(len(OUTPUTS)) if not any(j in _quoted_in(b) for b in BLOCKS)]
+
+
+@pytest.mark.parametrize("j", ALONE)
+def test_every_other_output_block_is_what_its_commands_print(j: int, tmp_path: Path) -> None:
+    """An output block of commands no ``sh`` block runs: its commands run in a fresh directory,
+    in order, and print what it quotes."""
+    for cmd, want in OUTPUTS[j]:
+        r = readme.run(cmd, tmp_path)
+        assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
+        _check_quote(cmd, r.stdout, want)
+
+
+def test_every_output_block_is_checked() -> None:
+    """Each output block is checked once: on the run of its ``sh`` block, or alone."""
+    on_runs = [j for b in BLOCKS for j in _quoted_in(b)]
+    assert sorted(on_runs + ALONE) == list(range(len(OUTPUTS)))

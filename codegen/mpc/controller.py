@@ -19,13 +19,12 @@ from importlib import resources
 
 import numpy as np
 
-from rbk_sym.backend.hpipm import MODES, memory_bytes
 from rbk_sym.codegen.c_file import comment_safe
 from rbk_sym.codegen.mpc.choices import QP_SOLVERS, REALS, TARGETS, QpSolver, TargetName
 from rbk_sym.codegen.mpc.memory import ControllerRam
 from rbk_sym.codegen.mpc.memory import controller_ram as ram_of
 from rbk_sym.codegen.mpc.model import NOTE, c_ints, model_files, real_typedef
-from rbk_sym.codegen.mpc.qp import ipm_files, qp_parts, riccati_values, up64
+from rbk_sym.codegen.mpc.qp import HpipmQp, RiccatiQp, Sizes, ipm_files, qp_parts, riccati_qp, up64
 from rbk_sym.codegen.mpc.target import cmake_values, target_files
 from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
 from rbk_sym.estimation.ekf import ModelEKF
@@ -68,42 +67,62 @@ class ClosedLoopSetup:
     input_noise: float = 0.0
 
 
-def _controller_values(o: Ocp, P: str, build: CBuild) -> dict[str, object]:
-    """The template values of ``P.h`` and ``P.c``."""
+def _sizes(o: Ocp) -> Sizes:
+    d = o.dims
+    return Sizes(N=d.N, nx=d.nx, nu=d.n_u, n_p=d.n_p, nz=d.nz, nv=d.nv, nw=d.nw, ng=d.ng,
+                 nix=len(d.idxbz), niv=len(d.idxbv), n_rate=d.n_rate)  # fmt: skip
+
+
+def _qp(o: Ocp, build: CBuild) -> HpipmQp | RiccatiQp:
+    """The QP solver's settings and memory (HPIPM is loaded only when it is the solver)."""
     s = o.settings
     if s.solver != "rti" or s.rti_qp != "hpipm":
         raise ValueError(
             "solver: the C controller is RTI with HPIPM (solver='rti', rti_qp='hpipm')"
         )
-    d = o.dims
-    nz, nv = d.nz, d.nv
-    lbw, ubw = closed(o.constraints.lbw, o.constraints.ubw)
-    ix, iv = np.array(d.idxbz, dtype=int), np.array(d.idxbv, dtype=int)
     opts = hpipm_options(dict(s.solver_options))
+    cold = int(opts["iter_max"])
+    most = build.max_qp_iterations or cold
+    if build.qp == "riccati":
+        return riccati_qp(
+            _sizes(o), build.real, iter_cold=cold, iter_max=most, tol=float(opts["tol"])
+        )
+    from rbk_sym.backend.hpipm import MODES, memory_bytes
+
+    d = o.dims
     nbz, nbv = [len(i) for i in d.stage_idxbz], [len(i) for i in d.stage_idxbv]
     mem = memory_bytes(d.stage_nz, d.stage_nv, d.stage_ng, nbz, nbv, **opts)
-    hpipm_bytes = sum(up64(a) + up64(b) for a, b in mem.values())
-    scratch = 2 * (64 + up64(mem["dim"][1]) + up64(mem["arg"][1]))
+    return HpipmQp(
+        hpipm_bytes=sum(up64(a) + up64(b) for a, b in mem.values()), mode=MODES[opts["mode"]],
+        tol=float(opts["tol"]), scratch_doubles=2 * (64 + up64(mem["dim"][1]) + up64(mem["arg"][1])) // 8 + 8,
+        iter_cold=cold, iter_max=most,
+    )  # fmt: skip
+
+
+def _controller_values(
+    o: Ocp, P: str, build: CBuild, z: Sizes, qp: HpipmQp | RiccatiQp
+) -> dict[str, object]:
+    """The template values of ``P.h`` and ``P.c``: the sizes, the bounds and weights as C."""
+    s = o.settings
+    lbw, ubw = closed(o.constraints.lbw, o.constraints.ubw)
+    ix, iv = np.array(o.dims.idxbz, dtype=int), np.array(o.dims.idxbv, dtype=int)
+    nz, nv = z.nz, z.nv
     ss = o.model.ss
     return {
-        "P": P, "PU": P.upper(), "nx": o.dims.nx, "nu": o.dims.n_u, "n_p": o.dims.n_p, "n_p1": max(1, o.dims.n_p),
-        "N": o.dims.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": o.dims.ng, "ng1": max(1, o.dims.ng),
-        "nw": o.dims.nw, "nix": ix.size, "niv": iv.size, "hpipm_bytes": hpipm_bytes,
-        "hpipm_bytes_margin": up64(hpipm_bytes * 5 // 4),
+        "P": P, "PU": P.upper(), "nx": z.nx, "nu": z.nu, "n_p": z.n_p, "n_p1": z.n_p1,
+        "N": z.N, "dt": float_literal(s.dt), "nz": nz, "nv": nv, "ng": z.ng, "ng1": z.ng1,
+        "nw": z.nw, "nix": z.nix, "niv": z.niv, "work_bytes": qp.work_bytes,
         "state_names": ", ".join(ss.state_names), "input_names": ", ".join(ss.input_names),
         "param_names": ", ".join(ss.param_names) or "none",
         "heading": -1 if o.model.heading is None else o.model.heading, "rate": int(o.dims.rate),
-        "n_rate": o.dims.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
+        "n_rate": z.n_rate, "substeps": s.substeps, "warmup": s.rti_warmup,
         "lbz": c_doubles(lbw[:nz]), "ubz": c_doubles(ubw[:nz]),
         "lbv": c_doubles(lbw[nz : nz + nv]), "ubv": c_doubles(ubw[nz : nz + nv]),
         "ix": c_ints(ix), "iv": c_ints(iv), "u_lo": c_doubles(o.constraints.u_lo), "u_hi": c_doubles(o.constraints.u_hi),
         "h_lo": c_doubles(o.constraints.h_lo), "h_hi": c_doubles(o.constraints.h_hi),
         "theta0": c_doubles(o.model.theta0), "H_N": c_doubles(terminal(o)[0]),
-        "mode": MODES[opts["mode"]], "iter_cold": opts["iter_max"],
-        "iter_max": build.max_qp_iterations or opts["iter_max"],
-        "tol": float_literal(float(opts["tol"])), "tol_value": float(opts["tol"]), "real": build.real,
+        "iter_cold": qp.iter_cold, "iter_max": qp.iter_max,
         "real_typedef": real_typedef(P, build.real),
-        "scratch_doubles": scratch // 8 + 8,
     }  # fmt: skip
 
 
@@ -150,10 +169,7 @@ class CBuild:
 
 def controller_ram(ocp: Ocp, prefix: str, build: CBuild = CBuild()) -> ControllerRam:
     """The RAM the controller of ``ocp`` takes on ``build``'s target (:mod:`.memory`)."""
-    v = _controller_values(ocp, prefix, build)
-    if build.qp == "riccati":
-        v = riccati_values(v, build.real)
-    return ram_of(v, build.real, build.pointer)
+    return ram_of(_sizes(ocp), _qp(ocp, build), build.real, build.pointer)
 
 
 def check_memory_budget(ram: ControllerRam, build: CBuild) -> None:
@@ -181,11 +197,10 @@ def controller_files(
     """
     build.check(bool(estimator))
     P, qp, real = prefix, build.qp, build.real
-    v = _controller_values(ocp, P, build)
-    if qp == "riccati":
-        v = riccati_values(v, real)
-    check_memory_budget(ram_of(v, real, build.pointer), build)
-    parts = qp_parts(v, qp)
+    z, solver = _sizes(ocp), _qp(ocp, build)
+    check_memory_budget(ram_of(z, solver, real, build.pointer), build)
+    v = _controller_values(ocp, P, build, z, solver)
+    parts = qp_parts(P, solver)
     name = "HPIPM" if qp == "hpipm" else "its Riccati interior-point solver"
     what = f"RTI controller {P}: one Gauss-Newton QP per step ({name}), static memory, {real}."
     pre = preamble(what, command, notes=(NOTE,)).rstrip("\n")
@@ -194,8 +209,8 @@ def controller_files(
         f"{P}.c": render("rbk_sym.codegen", "mpc.c.in", preamble=pre, **v, **parts),
         **model_files(ocp, P, command, real),
     }
-    if qp == "riccati":
-        files.update(ipm_files(v, command, real))
+    if isinstance(solver, RiccatiQp):
+        files.update(ipm_files(P, z, solver, command, real))
     if real == "float":  # literals too, or C computes x * 0.5 in double
         files = {n: single_precision(text) for n, text in files.items()}
     files.update(estimator or {})

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rbk_sym.codegen.mpc.choices import REALS
-from rbk_sym.codegen.mpc.qp import up64
+from rbk_sym.codegen.mpc.qp import HpipmQp, RiccatiQp, Sizes, up64
 from rbk_sym.names import Real
 
 __all__ = ["ControllerRam", "controller_ram"]
@@ -40,28 +40,29 @@ def _align(n: int, a: int) -> int:
     return (n + a - 1) // a * a
 
 
-def controller_ram(v: dict[str, object], real: Real, pointer: int = 4) -> ControllerRam:
-    """The RAM of the controller of template values ``v`` (``mpc_c``'s), in ``real``.
+def controller_ram(
+    d: Sizes, qp: HpipmQp | RiccatiQp, real: Real, pointer: int = 4
+) -> ControllerRam:
+    """The RAM of the controller of sizes ``d`` and QP solver ``qp``, in ``real``.
 
     ``pointer``: the target's pointer size (4 on a Cortex-M, 8 on a 64-bit host).
     """
     b = REALS[real]
-    n = {k: int(v[k]) for k in ("N", "nx", "nu", "nz", "nv", "nw", "n_p1", "ng1", "nix", "niv")}  # type: ignore[call-overload]
-    N, nx, nu, nz, nv, nw, ng1 = (n[k] for k in ("N", "nx", "nu", "nz", "nv", "nw", "ng1"))
+    N, nx, nu, nz, nv, nw, ng1 = d.N, d.nx, d.nu, d.nz, d.nv, d.nw, d.ng1
     info = _align(4 * 4 + 4 * 8, 8)  # P_info: 4 ints, 4 doubles
-    reals = 2 * nw + nx + 2 * nu + n["n_p1"] + (N + 1) * nx + nu
+    reals = 2 * nw + nx + 2 * nu + d.n_p1 + (N + 1) * nx + nu
     solver = _align(_align(2 * 4 + b * reals, 8) + info + 6 * pointer, 8)
     stage_reals = (
         N * nz * nz + N * nz * nv + N * nz + (N + 1) * nz * nz + N * nv * nz + N * nv * nv
         + (N + 1) * nz + N * nv + 2 * (N + 1) * nz + 2 * N * nv + N * ng1 * nz + N * ng1 * nv
         + 2 * N * ng1 + ng1 + (N + 1) * nz + N * nv + nw
     )  # fmt: skip
-    stage = _align(b * stage_reals + 4 * (nz + max(1, n["nix"]) + max(1, n["niv"])), max(b, 4))
-    work = 64 + up64(stage) + int(v["hpipm_bytes_margin"])  # type: ignore[call-overload]
+    stage = _align(b * stage_reals + 4 * (nz + max(1, d.nix) + max(1, d.niv)), max(b, 4))
+    work = 64 + up64(stage) + qp.work_bytes
     ns = nx + nu
     rk4 = 6 * nx + 6 * nx * ns + nx * nx + nx * nu  # rk4_sens (its Jacobians dense at most)
     dynamics = nx * nx + nx * nu + 2 * nz  # stage_dynamics, the step's z0, the terminal error
-    ngr = int(v.get("ngr", ng1))  # type: ignore[call-overload]
+    ngr = qp.ngr or ng1
     ipm = (
         N * nz + 2 * (ngr + 1) + nz * nz + nv * nz + nv * nv + nz + nv
     )  # db, W, gp, factorize, backsolve

@@ -61,3 +61,17 @@ def test_it_is_clean_under_sanitizers(tmp_path: Path) -> None:
                  "-fno-sanitize-recover=all")  # fmt: skip
     r = subprocess.run([str(exe), "30"], capture_output=True, text=True, check=False)
     assert r.returncode == 0 and "runtime error" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize(("qp", "loaded"), [("riccati", False), ("hpipm", True)])
+def test_hpipm_is_loaded_only_for_the_hpipm_controller(
+    qp: str, loaded: bool, tmp_path: Path
+) -> None:
+    """``--qp riccati`` needs nothing of HPIPM: its library is never loaded (Linux's maps)."""
+    import sys
+
+    code = ("import sys; from rbk_sym.cli import main; "
+            f"rc = main(['mpc-c', '--vessel', 'otter', '--qp', {qp!r}, '--out', 'out']); "
+            "maps = open('/proc/self/maps').read(); print(rc, 'libhpipm' in maps)")  # fmt: skip
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert r.stdout.split()[-2:] == ["0", str(loaded)], r.stdout + r.stderr

@@ -7,6 +7,7 @@ from a heading wrong by 180 deg too; its bounds hold; bad samples never reach th
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -21,7 +22,12 @@ from rbk_sym.estimation.mhe import MHESettings, ModelMHE
 from rbk_sym.marine.kinematics import ssa
 
 GYRO = SENSORS[2]
-MHE = ModelMHE(SS, SENSORS, np.zeros(SS.nx), MHESettings(N=10, dt=0.1))
+
+
+@functools.cache
+def _mhe() -> ModelMHE:
+    """One window of 10 (its C compiled once a run, when a test first needs it)."""
+    return ModelMHE(SS, SENSORS, np.zeros(SS.nx), MHESettings(N=10, dt=0.1))
 
 
 def _cost(m: ModelMHE, z0: np.ndarray, W: np.ndarray) -> float:
@@ -148,20 +154,21 @@ def test_bad_and_missing_samples_never_reach_the_estimate(
     counted; the estimate and its std stay finite (or a finite sample stops the run with
     NumericalError, never a non-finite estimate); gaps of any length (nodes without samples)
     keep the estimate finite."""
-    MHE.reset(np.zeros(SS.nx))
+    mhe = _mhe()
+    mhe.reset(np.zeros(SS.nx))
     t, rejected = 0.0, 0
     try:
         for (name, j, v), gap in zip(spoil, gaps * (len(spoil) // len(gaps) + 1), strict=False):
             t += gap
-            MHE.predict(t, U)
+            mhe.predict(t, U)
             s = next(x for x in SENSORS if x.name == name)
             y = np.zeros(s.size)
             y[min(j, s.size - 1)] = v
             usable = math.isfinite(v) and abs(v) <= s.range  # 1e308: beyond any sensor's range
             rejected += not usable
-            assert MHE.update(name, y) == usable
-            assert np.all(np.isfinite(MHE.x)) and np.all(np.isfinite(MHE.std))
+            assert mhe.update(name, y) == usable
+            assert np.all(np.isfinite(mhe.x)) and np.all(np.isfinite(mhe.std))
     except NumericalError:
         assert any(math.isfinite(v) for _, _, v in spoil)
         return
-    assert sum(MHE.rejected.values()) == rejected
+    assert sum(mhe.rejected.values()) == rejected

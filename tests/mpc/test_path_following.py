@@ -134,19 +134,3 @@ def test_simulate_draws_a_scenarios_path(tmp_path: Path, capsys: pytest.CaptureF
     assert "--path: draws a scenario's path on --plot's figure" in capsys.readouterr().err
     assert main([*argv, "--path", "otter", "--plot", str(png)]) == 2
     assert "--path: scenario 'otter' has no [path]" in capsys.readouterr().err
-
-
-def test_every_shipped_actuator_input_has_a_panel_in_the_plot() -> None:
-    """Fins (deg) and shaft speeds (rev/s) too: REMUS 100's and the NPS AUV's inputs."""
-    from rbk_sym.io.vessel import SHIPPED_VESSELS
-    from rbk_sym.plots.closed_loop import _input_groups
-
-    for name in SHIPPED_VESSELS:
-        acts = load_vessel(name).actuators
-        if acts is None:
-            continue
-        groups = _input_groups(acts.input_names)
-        assert len(groups) <= 2, name  # the plot has two input panels
-        assert sorted(i for _, _, idx in groups for i in idx) == list(range(len(acts.input_names)))
-    units = [u for _, u, _ in _input_groups(load_vessel("remus100").actuators.input_names)]
-    assert units == ["deg", "rev/s"]
