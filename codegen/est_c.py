@@ -50,7 +50,7 @@ def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
                                     for k, s in enumerate(sensors)),
         "q_c": c_doubles(ekf.Qc.diagonal()), "p_0": c_doubles(ekf.P0.diagonal()),
         "r_var": c_doubles([max(s.noise_std, 1e-12) ** 2 for s in sensors]),
-        "compass": ", ".join("1" if s.kind == "compass" else "0" for s in sensors),
+        "compass": ", ".join("1" if s.spec.angular else "0" for s in sensors),
         "ranges": c_doubles([s.range for s in sensors]),
         "sizes": ", ".join(str(s.size) for s in sensors),
         "step_body": _body(ekf._step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),

@@ -9,9 +9,11 @@ the test, except under ``CI=true``, where it fails: CI never passes with an expo
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import shutil
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -46,6 +48,7 @@ PROBES["needs_fmpy"] = (_module("fmpy"), "FMPy (modules=(...): more Python packa
 
 
 def pytest_configure(config: pytest.Config) -> None:
+    _register_durations(config)
     config.addinivalue_line("markers", "slow: takes seconds; left out of the everyday lane")
     for name, (_, doc) in PROBES.items():
         config.addinivalue_line(
@@ -53,21 +56,50 @@ def pytest_configure(config: pytest.Config) -> None:
         )
 
 
+#: Each test's last measured call time (s, those of 0.5 s or more), by node id: the order the
+#: workers take the tests in. ``pytest --store-durations`` writes it again.
+DURATIONS = Path(__file__).with_name("durations.json")
+
+
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """The modules with slow tests first, and in each module its slow tests first.
+    """The modules that take longest first, and in each module its longest tests first.
 
     pytest-xdist hands tests out in this order, so the long ones start early and the workers
-    finish together; a module's tests stay together (its fixtures are made once a worker).
+    finish together; a module's tests stay together (its fixtures are made once a worker). The
+    times are the last ones measured (:data:`DURATIONS`); a test without one counts as slow
+    when it is marked so.
     """
+    known = json.loads(DURATIONS.read_text()) if DURATIONS.exists() else {}
+
+    def seconds(it: pytest.Item) -> float:
+        return known.get(it.nodeid, 1.0 if it.get_closest_marker("slow") else 0.0)
+
     module = {id(it): it.module.__name__ if it.module else "" for it in items}
-    slow_modules = {module[id(it)] for it in items if it.get_closest_marker("slow")}
-    first = {m: i for i, m in reversed(list(enumerate(module[id(it)] for it in items)))}
+    weight: dict[str, float] = {}
+    for it in items:
+        weight[module[id(it)]] = weight.get(module[id(it)], 0.0) + seconds(it)
+    items.sort(key=lambda it: (-weight[module[id(it)]], module[id(it)], -seconds(it)))
 
-    def key(it: pytest.Item) -> tuple[int, int, int]:
-        m = module[id(it)]
-        return (m not in slow_modules, first[m], it.get_closest_marker("slow") is None)
 
-    items.sort(key=key)
+def _register_durations(config: pytest.Config) -> None:
+    """Register the recorder of ``--store-durations`` (on the process that gets the reports)."""
+    if config.getoption("--store-durations") and not hasattr(config, "workerinput"):
+        config.pluginmanager.register(_Durations(), "rbk-durations")
+
+
+class _Durations:
+    """Collects each test's call time and writes :data:`DURATIONS` at the end of the run."""
+
+    def __init__(self) -> None:
+        self.seen: dict[str, float] = {}
+
+    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
+        if report.when == "call" and report.passed:
+            self.seen[report.nodeid] = report.duration
+
+    def pytest_sessionfinish(self) -> None:
+        kept = {k: round(v, 1) for k, v in sorted(self.seen.items()) if v >= 0.5}
+        DURATIONS.write_text(json.dumps(kept, indent=0, sort_keys=True) + "\n")
 
 
 @pytest.hookimpl(tryfirst=True)
@@ -89,6 +121,11 @@ def rng() -> np.random.Generator:
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--store-durations",
+        action="store_true",
+        help="write each test's call time to tests/durations.json (the order tests run in)",
+    )
     parser.addoption(
         "--update-goldens",
         action="store_true",

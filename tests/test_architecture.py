@@ -186,3 +186,37 @@ def test_no_closed_set_is_annotated_str() -> None:
                     if key not in OPEN_NAMES:
                         loose.append(f"{key} (line {ann.lineno})")
     assert loose == []
+
+
+def _mentions_kind(node: ast.AST) -> bool:
+    return any((isinstance(n, ast.Attribute) and n.attr == "kind") or (isinstance(n, ast.Name) and n.id == "kind")
+               for n in ast.walk(node))  # fmt: skip
+
+
+def test_no_module_but_the_sensor_kinds_branches_on_a_kind_s_name() -> None:
+    """A kind is compared with a sensor kind's name, or looks one up in a table keyed by them,
+    only in rbk_sym/marine/sensor_kinds.py: elsewhere its attributes (``biased``, ``angular``,
+    ``positions``, ...) decide."""
+    from rbk_sym.marine.sensor_kinds import KINDS
+
+    names, found = set(KINDS), []
+    for path in SOURCES:
+        if path.name == "sensor_kinds.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Compare) and _mentions_kind(node):
+                table: ast.AST | None = node
+            elif (
+                isinstance(node, ast.Subscript)
+                and isinstance(node.value, ast.Dict)
+                and _mentions_kind(node.slice)
+            ):
+                table = node.value
+            elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                  and isinstance(node.func.value, ast.Dict) and any(_mentions_kind(a) for a in node.args)):  # fmt: skip
+                table = node.func.value
+            else:
+                continue
+            found += [f"{_rel(path)}:{c.lineno} {c.value!r}" for c in ast.walk(table)
+                      if isinstance(c, ast.Constant) and c.value in names]  # fmt: skip
+    assert found == []

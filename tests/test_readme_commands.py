@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 
 import pytest
+from readme_claims import CLAIMS
 from support import ROOT
 
 _spec = importlib.util.spec_from_file_location("readme", ROOT / "docs" / "readme.py")
@@ -74,15 +75,21 @@ def test_the_readme_has_output_blocks() -> None:
 def test_every_readme_command_runs_as_written(k: int, tmp_path: Path) -> None:
     """The block's commands run in order in a fresh directory, write only ``scratch/`` and
     leave no lock; the output blocks it holds print what they quote; its figures are docs/'s;
-    the first block, ``rbk-sym generate``, writes what ``generated/`` holds."""
+    the first block, ``rbk-sym generate``, writes what ``generated/`` holds; what the README
+    claims of the block's output holds (tests/readme_claims.py)."""
     quotes = {OUTPUTS[j][i][0]: OUTPUTS[j][i][1] for j in _quoted_in(BLOCKS[k])
               for i in range(len(OUTPUTS[j]))}  # fmt: skip
+    stdout = {}
     for cmd in BLOCKS[k]:
         r = readme.run(cmd, tmp_path)
         assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
         assert "Traceback" not in r.stderr, cmd
         if cmd in quotes:
             _check_quote(cmd, r.stdout, quotes[cmd])
+        stdout[cmd] = r.stdout
+    for cmds, claim in CLAIMS:
+        if set(cmds) <= set(BLOCKS[k]):
+            claim(stdout)
     assert sorted(p.name for p in tmp_path.iterdir()) in (["scratch"], []), k
     assert not list(tmp_path.rglob("*.rbk-sym.lock"))
     drawn = [n for n, b in readme.figures().items() if b == k]
@@ -114,6 +121,12 @@ def test_every_other_output_block_is_what_its_commands_print(j: int, tmp_path: P
         r = readme.run(cmd, tmp_path)
         assert r.returncode == 0, f"{cmd}\n{r.stderr[-2000:]}"
         _check_quote(cmd, r.stdout, want)
+
+
+def test_every_claim_reads_commands_of_one_block() -> None:
+    """Each claim of tests/readme_claims.py is checked: its commands run in one ``sh`` block."""
+    for cmds, claim in CLAIMS:
+        assert any(set(cmds) <= set(b) for b in BLOCKS), claim.__name__
 
 
 def test_every_output_block_is_checked() -> None:

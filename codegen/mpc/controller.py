@@ -31,7 +31,7 @@ from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.io.templates import render
-from rbk_sym.marine.sensors import BIASED, Sensor
+from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.ocp import Ocp
@@ -242,8 +242,8 @@ def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
         f"static const double NOISE_STD[NS] = {{{c_doubles([s.noise_std for s in ss])}}};",
         f"static const double BIAS_STD[NS] = {{{c_doubles([s.bias_std for s in ss])}}};",
         f"static const double BIAS_WALK[NS] = {{{c_doubles([s.bias_walk for s in ss])}}};",
-        f"static const int BIASED[NS] = {{{c_ints([s.kind in BIASED for s in ss])}}};",
-        f"static const int COMPASS_KIND[NS] = {{{c_ints([s.kind == 'compass' for s in ss])}}};",
+        f"static const int BIASED[NS] = {{{c_ints([s.spec.biased for s in ss])}}};",
+        f"static const int COMPASS_KIND[NS] = {{{c_ints([s.spec.angular for s in ss])}}};",
         f"static const int DROP_AT[NS + 1] = {{{c_ints(at)}}}; /* sensor k's: DROPS[DROP_AT[k]..] */",
         f"static const double DROPS[{max(2, 2 * len(drops))}] = "
         f"{{{c_doubles([v for w in drops for v in w] or [0.0, 0.0])}}}; /* [start, end) s */",

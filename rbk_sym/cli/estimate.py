@@ -65,8 +65,7 @@ def _start(
     ok = {c: np.isfinite(v) & (np.abs(v) <= limit.get(c, np.inf)) for c, v in log_samples.items()}
     first = {c: v[np.flatnonzero(ok[c])[0]] for c, v in log_samples.items() if np.any(ok[c])}
     for s in sensors:
-        for comp, col in zip(s.components, s.columns, strict=True):
-            target = {"gnss": comp, "compass": "psi", "depth": "z"}.get(s.kind)
+        for target, col in zip(s.spec.positions, s.columns, strict=False):
             if target in names and col in first:
                 x0[names.index(target)] = first[col]
     return x0

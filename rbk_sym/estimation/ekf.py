@@ -25,7 +25,7 @@ import numpy as np
 
 from rbk_sym.errors import NumericalError
 from rbk_sym.marine.kinematics import ssa
-from rbk_sym.marine.sensors import NEEDS_XDOT, Sensor, measurement
+from rbk_sym.marine.sensors import Sensor, measurement
 from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.marine.state_space import StateSpace
 
@@ -89,8 +89,8 @@ class ModelEKF:
         self.ss, self.sensors = ss, tuple(sensors)
         self.settings = s = settings or EKFSettings()
         self.theta = np.zeros(ss.n_p) if theta is None else np.asarray(theta, dtype=float)
-        biased = {"gyro": s.gyro_bias, "accelerometer": s.accelerometer_bias}
-        biased_sensors = [x for x in self.sensors if biased.get(x.kind, False)]
+        # which kinds' biases are states: the settings' <kind>_bias
+        biased_sensors = [x for x in self.sensors if x.spec.biased and getattr(s, f"{x.kind}_bias")]
         self._bias_at = {g.name: ss.nx + 3 * i for i, g in enumerate(biased_sensors)}
         names = ss.state_names
         for d, (w0, zeta) in s.wave_filter.items():
@@ -160,7 +160,7 @@ class ModelEKF:
         self._step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
         self._h = {}
         for sensor in self.sensors:
-            y = measurement(sensor, ss.state_names, x, f(x) if sensor.kind in NEEDS_XDOT else None)
+            y = measurement(sensor, ss.state_names, x, f(x) if sensor.spec.needs_xdot else None)
             if sensor.name in self._bias_at:
                 i = self._bias_at[sensor.name]
                 y = y + z[i : i + 3]
@@ -174,7 +174,7 @@ class ModelEKF:
 
         GNSS its x, y; a compass its psi; a depth sensor its z (the others none).
         """
-        comps = {"gnss": ("x", "y"), "compass": ("psi",), "depth": ("z",)}.get(sensor.kind, ())
+        comps = sensor.spec.positions
         return ca.vertcat(*[z[self._wave_at[c]] if c in self._wave_at else ca.SX(0) for c in comps]
                           or [ca.SX.zeros(sensor.size)])  # fmt: skip
 
@@ -221,7 +221,7 @@ class ModelEKF:
             return False
         hz, H = self._h[name](self.x, self._u, self.theta)
         e = y - np.asarray(hz).ravel()
-        if sensor.kind == "compass":
+        if sensor.spec.angular:
             e = ssa(e)
         H = np.asarray(H)
         R = np.eye(sensor.size) * max(sensor.noise_std, 1e-12) ** 2

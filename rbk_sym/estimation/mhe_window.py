@@ -126,7 +126,7 @@ class Window:
         self._B = B.ravel()
         self._rdiag = (np.arange(N)[:, None] * nw * nw + np.arange(nw) * (nw + 1)).ravel()
         for sensor in self.ekf.sensors:
-            self.compass[self.rows[sensor.name]] = sensor.kind == "compass"
+            self.compass[self.rows[sensor.name]] = sensor.spec.angular
             self._sigma2[self.rows[sensor.name]] = max(sensor.noise_std, 1e-12) ** 2
 
     def open_node(self, k: int, t: float, u: np.ndarray) -> None:

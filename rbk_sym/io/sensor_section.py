@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal, get_args
 
 from rbk_sym.io.schema import SCENARIO, SCHEMA
-from rbk_sym.marine.sensors import BIASED, SENSOR_KINDS, SENSOR_LIMITS, Sensor
+from rbk_sym.marine.sensors import KINDS, Sensor
 from rbk_sym.validation import check_table, check_unique_name, check_vector
 
 __all__ = ["ESTIMATORS", "Estimator", "EstimatorTuning", "parse_estimation", "parse_sensors"]
@@ -60,22 +60,23 @@ def _sensor(t: Any, i: int, seen: set[str]) -> Sensor:
     where = f"sensors[{i}]"
     t = check_table(t, where, _SCHEMA.allowed(), required=_SCHEMA.required(), header="[[sensors]]")
     kind = t["kind"]
-    if kind not in SENSOR_KINDS:
-        raise ValueError(f"{where}.kind: must be one of {', '.join(SENSOR_KINDS)} (got {kind!r})")
+    if kind not in KINDS:
+        raise ValueError(f"{where}.kind: must be one of {', '.join(KINDS)} (got {kind!r})")
+    spec = KINDS[kind]
     name = check_unique_name(t.get("name", kind), f"{where}.name", seen,
                              "names log columns and C identifiers")  # fmt: skip
     where = f"sensors.{name}"
     for key in ("bias_std", "bias_walk"):
-        if key in t and kind not in BIASED:
+        if key in t and not spec.biased:
             raise ValueError(f"{where}.{key}: a gyro's or an accelerometer's only")
-    if "lever_arm" in t and kind in ("compass", "gyro"):
+    if "lever_arm" in t and "lever_arm" not in spec.limits:
         raise ValueError(f"{where}.lever_arm: a {kind} reads the same anywhere on a rigid body")
     r = check_vector(t.get("lever_arm", [0.0, 0.0, 0.0]), 3, f"{where}.lever_arm")
     rate = _number(t, "rate", where, 0.0)
     if not rate > 0:
         raise ValueError(f"{where}.rate: must be > 0 Hz (got {t['rate']!r})")
-    unit = SENSOR_KINDS[kind][1]
-    for key, most in SENSOR_LIMITS[kind].items():
+    unit = spec.unit
+    for key, most in spec.limits.items():
         v = max(abs(float(x)) for x in r) if key == "lever_arm" else _number(t, key, where, 0.0)
         if v > most:
             u = "m" if key == "lever_arm" else f"{unit}/sqrt(s)" if key == "bias_walk" else unit

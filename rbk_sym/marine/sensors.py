@@ -25,14 +25,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.marine.kinematics import Rquat, Rzyx, ssa
+from rbk_sym.marine.sensor_kinds import KINDS, Kind, Measured, SensorKind
 
 __all__ = [
+    "BIASED",
+    "KINDS",
+    "NEEDS_XDOT",
     "SENSOR_KINDS",
     "SENSOR_LIMITS",
     "SENSOR_RANGES",
@@ -43,43 +47,19 @@ __all__ = [
     "sample",
 ]  # fmt: skip
 
-#: The kinds of sensor
-SensorKind = Literal["gnss", "compass", "gyro", "accelerometer", "dvl", "depth"]
 #: Each kind's components (the CSV columns are ``<name>_<component>``) and unit
 SENSOR_KINDS: dict[SensorKind, tuple[tuple[str, ...], str]] = {
-    "gnss": (("x", "y"), "m"),
-    "compass": (("psi",), "rad"),
-    "gyro": (("p", "q", "r"), "rad/s"),
-    "accelerometer": (("fx", "fy", "fz"), "m/s^2"),
-    "dvl": (("u", "v", "w"), "m/s"),
-    "depth": (("z",), "m"),
+    n: (k.components, k.unit) for n, k in KINDS.items()
 }
-#: Each kind's physical range: the largest size of a sample's entry a real sensor gives (its
-#: unit). A sample beyond it is a fault (a garbled message, a 1e308), rejected and counted by
-#: every estimator, in Python and in C: GNSS positions within 1e7 m of the origin of {n}; a
-#: heading within 2 pi; a gyro's 35 rad/s (2000 deg/s, a MEMS gyro's largest range); an
-#: accelerometer's 160 m/s^2 (16 g); a DVL's 20 m/s; a depth of 12 km.
-SENSOR_RANGES: dict[str, float] = {
-    "gnss": 1e7, "compass": 2 * math.pi, "gyro": 35.0, "accelerometer": 160.0, "dvl": 20.0,
-    "depth": 1.2e4,
-}  # fmt: skip
-
-#: Each kind's largest ``noise_std``, ``bias_std`` and ``bias_walk`` (its unit; unit / sqrt(s))
-#: and lever arm (m): a sensor worse than these is no sensor of a vessel (a GNSS of 1e6 m noise,
-#: a gyro bias of 1e3 rad/s, a 10 km lever arm)
-SENSOR_LIMITS: dict[str, dict[str, float]] = {
-    "gnss": {"noise_std": 100.0, "lever_arm": 300.0},
-    "compass": {"noise_std": 1.0},
-    "gyro": {"noise_std": 1.0, "bias_std": 0.5, "bias_walk": 0.1},
-    "accelerometer": {"noise_std": 10.0, "bias_std": 2.0, "bias_walk": 0.5, "lever_arm": 300.0},
-    "dvl": {"noise_std": 1.0, "lever_arm": 300.0},
-    "depth": {"noise_std": 10.0, "lever_arm": 300.0},
-}
-
+#: Each kind's physical range (:attr:`Kind.range`), in Python and in C
+SENSOR_RANGES: dict[SensorKind, float] = {n: k.range for n, k in KINDS.items()}
+#: Each kind's largest ``noise_std``, ``bias_std``, ``bias_walk`` and lever arm
+#: (:attr:`Kind.limits`): a sensor worse than these is no sensor of a vessel
+SENSOR_LIMITS: dict[SensorKind, dict[str, float]] = {n: k.limits for n, k in KINDS.items()}
 #: The kinds with a bias
-BIASED = ("gyro", "accelerometer")
+BIASED: tuple[SensorKind, ...] = tuple(n for n, k in KINDS.items() if k.biased)
 #: The kinds that read the accelerations
-NEEDS_XDOT = ("accelerometer",)
+NEEDS_XDOT: tuple[SensorKind, ...] = tuple(n for n, k in KINDS.items() if k.needs_xdot)
 
 
 @dataclass(kw_only=True, frozen=True)
@@ -102,9 +82,14 @@ class Sensor:
     dropouts: tuple[tuple[float, float], ...] = ()
 
     @property
+    def spec(self) -> type[Kind]:
+        """Its kind (:data:`~rbk_sym.marine.sensor_kinds.KINDS`): h(x), unit, ranges, limits."""
+        return KINDS[self.kind]
+
+    @property
     def components(self) -> tuple[str, ...]:
         """What it measures, in order."""
-        return SENSOR_KINDS[self.kind][0]
+        return self.spec.components
 
     @property
     def columns(self) -> tuple[str, ...]:
@@ -123,7 +108,7 @@ class Sensor:
     @property
     def range(self) -> float:
         """The largest size of a sample's entry this kind gives (:data:`SENSOR_RANGES`)."""
-        return SENSOR_RANGES[self.kind]
+        return self.spec.range
 
     def usable(self, y: np.ndarray) -> bool:
         """Whether sample ``y`` is finite, of its size and within :attr:`range` (else a fault)."""
@@ -147,32 +132,15 @@ def measurement(
 
     ``xdot`` (the state's derivative) is needed by an accelerometer only; ``g`` (m/s^2).
     """
+    kind = KINDS.get(sensor.kind)
+    if kind is None:
+        raise ValueError(f"sensors.{sensor.name}.kind: must be one of {', '.join(KINDS)}")
+    if kind.needs_xdot and xdot is None:
+        raise ValueError(f"sensors.{sensor.name}: an {sensor.kind} needs x_dot")
     at = {n: x[i] for i, n in enumerate(state_names)}
     R, psi = _attitude(at)
-    r = ca.DM(sensor.r)
-    v = ca.vertcat(*(at.get(n, 0) for n in ("u", "v", "w")))
-    w = ca.vertcat(*(at.get(n, 0) for n in ("p", "q", "r")))
-    k = sensor.kind
-    if k == "gnss":
-        p = ca.vertcat(at["x"], at["y"], at.get("z", 0))
-        return (p + R @ r)[:2]
-    if k == "compass":
-        return psi
-    if k == "gyro":
-        return w
-    if k == "dvl":
-        return v + ca.cross(w, r)
-    if k == "depth":
-        return at.get("z", 0) + (R @ r)[2]
-    if k == "accelerometer":
-        if xdot is None:
-            raise ValueError(f"sensors.{sensor.name}: an accelerometer needs x_dot")
-        d = {n: xdot[i] for i, n in enumerate(state_names)}
-        v_dot = ca.vertcat(*(d.get(n, 0) for n in ("u", "v", "w")))
-        w_dot = ca.vertcat(*(d.get(n, 0) for n in ("p", "q", "r")))
-        gravity = R.T @ ca.DM([0.0, 0.0, g])
-        return v_dot + ca.cross(w, v) + ca.cross(w_dot, r) + ca.cross(w, ca.cross(w, r)) - gravity
-    raise ValueError(f"sensors.{sensor.name}.kind: must be one of {', '.join(SENSOR_KINDS)}")
+    d = None if xdot is None else {n: xdot[i] for i, n in enumerate(state_names)}
+    return kind.h(Measured(at, R, psi, ca.DM(sensor.r), d, g))
 
 
 class SensorStream:
@@ -194,8 +162,8 @@ class SensorStream:
         xs, xds = ca.SX.sym("x", len(state_names)), ca.SX.sym("xd", len(state_names))
         self.h = [ca.Function("h", [xs, xds], [measurement(s, state_names, xs, xds, g)])
                   for s in self.sensors]  # fmt: skip
-        self.needs_xdot = any(s.kind in NEEDS_XDOT for s in self.sensors)
-        self.bias = [rng.normal(0.0, s.bias_std, s.size) if s.kind in BIASED else None
+        self.needs_xdot = any(s.spec.needs_xdot for s in self.sensors)
+        self.bias = [rng.normal(0.0, s.bias_std, s.size) if s.spec.biased else None
                      for s, rng in zip(self.sensors, self.rngs, strict=True)]  # fmt: skip
         self._period: list[float | None] = [None] * len(self.sensors)
         self._last: list[float | None] = [None] * len(self.sensors)
@@ -219,7 +187,7 @@ class SensorStream:
             d = np.zeros_like(x) if xdot is None else xdot
             y = np.asarray(h(x, d)).ravel() + (0.0 if b is None else b)
             y = y + rng.normal(0.0, s.noise_std, s.size)
-            if s.kind == "compass":
+            if s.spec.angular:
                 y = ssa(y)
             out[s.name] = y
         return out

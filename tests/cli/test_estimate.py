@@ -155,6 +155,7 @@ def test_a_bad_sensor_is_one_line(old: str, new: str, says: str, tmp_path: Path,
     assert says in err and "\n" not in err and not out.exists(), err
 
 
+@pytest.mark.slow
 def test_the_readme_zig_zag_log_is_estimated_with_the_default_sensors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     """``simulate --manoeuvre --sensors default`` then ``estimate --sensors default`` on the
     shipped Otter: the log's record gives the model (3 DOF here), the accelerometer's bias is

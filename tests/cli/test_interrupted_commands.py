@@ -26,10 +26,10 @@ pytestmark = pytest.mark.slow
 
 #: command line (OUT is the output), kind of output, seconds the run takes here (about).
 COMMANDS = {
-    "generate": (["generate", "--out", "OUT"], "tree", 10.0),
+    "generate": (["generate", "--out", "OUT"], "tree", 7.0),
     "mex": (["mex", "--out", "OUT"], "tree", 1.0),
     "mpc-c": (["mpc-c", "--out", "OUT"], "tree", 1.0),
-    "verify": (["verify", "--out", "OUT"], "files", 7.0),
+    "verify": (["verify", "--out", "OUT"], "files", 5.0),
     "fmu": (["fmu", "--out", "OUT"], "fmu", 1.5),
     "simulate --csv": (["simulate", "--csv", "OUT"], "csv", 1.1),
     "simulate --plot": (["simulate", "--plot", "OUT"], "png", 2.7),

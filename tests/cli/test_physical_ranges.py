@@ -105,6 +105,7 @@ def test_a_log_whose_time_jumps_by_1e6_s_is_refused_as_identify_refuses_it(tmp_p
     assert f"{log}: row 102, column t: a step of 1e+06 s" in err and "split the log there" in err
 
 
+@pytest.mark.slow
 def test_compass_samples_of_1e6_rad_are_rejected_and_counted(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     """Wrapped, 1e6 rad would be a heading off by up to 180 deg; beyond 2 pi it is a fault."""
     v = tmp_path / "v.toml"

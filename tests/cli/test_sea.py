@@ -68,6 +68,7 @@ def test_a_bad_sea_or_wind_is_one_line(section: str, old: str, new: str, says: s
         parse_vessel(SUPPLY + section.replace(old, new), str(v))
 
 
+@pytest.mark.slow
 def test_the_supply_vessel_keeps_station_at_sea(capsys: pytest.CaptureFixture[str]) -> None:
     """dp_seastate: JONSWAP Hs = 2.5 m, Tp = 9 s from 30 deg off the bow, 10 m/s wind and
     0.5 m/s current; the controller knows only the current. It reaches and keeps the position."""
@@ -87,6 +88,7 @@ def test_the_supply_vessel_keeps_station_at_sea(capsys: pytest.CaptureFixture[st
     assert sum(used.values()) > sum(d0["mean_abs_input"].values())
 
 
+@pytest.mark.slow
 def test_a_known_wind_fed_forward_tightens_the_footprint(tmp_path: Path) -> None:
     """wind_feedforward: the controller's model takes the wind's loads at the state it sees
     (an anemometer); on dp_seastate the footprint shrinks (1.06 to 0.91 m here)."""
@@ -106,6 +108,7 @@ def test_a_known_wind_fed_forward_tightens_the_footprint(tmp_path: Path) -> None
         parse_scenario(calm[: calm.index("[wind]")], "s.toml")
 
 
+@pytest.mark.slow
 def test_the_plot_gets_a_row_of_the_sea(tmp_path: Path) -> None:
     import struct
 

@@ -85,6 +85,7 @@ def example():  # type: ignore[no-untyped-def]
     return load_vessel("example")
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])  # fmt: skip
 @given(name=NAMES)
 def test_a_vessel_name_reaches_no_code_in_any_target(name: str, example) -> None:  # type: ignore[no-untyped-def]

@@ -56,6 +56,7 @@ def test_the_closed_loop_equals_hpipm(tmp_path: Path, vessel: str, steps: int) -
     assert set(c["status_counts"]) == {"SUCCESS"}
 
 
+@pytest.mark.slow
 def test_it_is_clean_under_sanitizers(tmp_path: Path) -> None:
     exe = _build("otter", tmp_path, "-O1", "-g", "-fsanitize=address,undefined",
                  "-fno-sanitize-recover=all")  # fmt: skip

@@ -48,6 +48,7 @@ def _run(exe: Path, *args: str) -> dict:  # type: ignore[type-arg]
     return json.loads(r.stdout)
 
 
+@pytest.mark.slow
 def test_with_exact_sensors_it_equals_python_at_every_step(tmp_path: Path) -> None:
     text = re.sub(r"noise_std = [0-9.e-]+", "noise_std = 0.0", GNSS_DROPOUT)
     text = text.replace("input_noise = 0.01", "input_noise = 0.0").replace(
@@ -79,6 +80,7 @@ def test_on_the_shipped_noise_it_rides_out_the_outage(tmp_path: Path) -> None:
     assert abs(fs["psi"] - np.pi / 2) < np.radians(3.0) and abs(fs["u"] - 1.5) < 0.05
 
 
+@pytest.mark.slow
 def test_it_is_clean_under_sanitizers(tmp_path: Path) -> None:
     exe = _build("gnss_dropout", tmp_path / "c", "-O1", "-g", "-fsanitize=address,undefined",
                  "-fno-sanitize-recover=all")  # fmt: skip

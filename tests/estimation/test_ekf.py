@@ -213,6 +213,7 @@ def test_the_wave_filter_keeps_the_wave_motion_out_of_the_low_frequency_estimate
         ModelEKF(SS, sensors, np.zeros(SS.nx), EKFSettings(wave_filter={"u": (0.8, 0.1)}))
 
 
+@pytest.mark.slow
 def test_the_default_sensors_accelerometer_bias_is_estimated_on_the_readme_zig_zag() -> None:
     """The README's zig-zag 20/20 (Otter, 3-DOF, 150 s) with the default sensors, whose
     accelerometer has a constant bias of 0.05 m/s^2 std: the filter estimates it as it does the

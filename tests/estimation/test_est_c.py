@@ -130,6 +130,7 @@ def test_the_c_filter_equals_python_at_every_step(tmp_path: Path) -> None:
     assert got[-1, 1 + n + n * n :].sum() > 0  # some were counted
 
 
+@pytest.mark.slow
 def test_the_c_filter_runs_clean_under_sanitizers_and_valgrind(tmp_path: Path) -> None:
     script = _script(np.random.default_rng(4), bad=True)[:300]
     script += [("p", 1e300, np.zeros(2)), ("p", math.nan, np.zeros(2)), ("u", 7, np.zeros(3)),
@@ -212,6 +213,7 @@ int main(void) {
 """
 
 
+@pytest.mark.slow
 def test_null_pointers_are_an_error_code_under_the_sanitizers(tmp_path: Path) -> None:
     ekf = ModelEKF(SS, SENSORS, X0, SETTINGS)
     for name, text in estimator_files(ekf, "rbk_e", "cmd").items():

@@ -58,6 +58,7 @@ def _cost(m: ModelMHE, z0: np.ndarray, W: np.ndarray) -> float:
     return float(J)
 
 
+@pytest.mark.slow
 def test_the_window_is_the_minimum_of_the_stated_cost() -> None:
     """Gauss-Newton to convergence on a full window (after a shift, so the arrival cost is
     the recursion's): the gradient of the cost written out above, by central differences in
@@ -81,6 +82,7 @@ def test_the_window_is_the_minimum_of_the_stated_cost() -> None:
     assert np.abs(np.array(g) / scale).max() < 1e-3, np.abs(g).max()
 
 
+@pytest.mark.slow
 def test_it_tracks_like_the_ekf_through_a_gnss_outage() -> None:
     """60 s, GNSS out from 30 to 60 s (RTI, one QP a step): the position rms within 20 % of
     the EKF's on the same samples, under 3 m all through the outage; the bias found."""
@@ -111,6 +113,7 @@ def test_from_a_heading_wrong_by_180_deg_it_converges() -> None:
     assert np.hypot(E[:, 0], E[:, 1])[t >= 20].max() < 1.0
 
 
+@pytest.mark.slow
 def test_the_bounds_hold() -> None:
     """The yaw gyro's bias bounded to +-4e-3 rad/s while the truth's is larger: every
     estimate within the bound; unbounded, the estimate goes past it."""
@@ -143,6 +146,7 @@ def test_bad_settings_name_the_field(kw: dict, says: str) -> None:  # type: igno
 bad = st.sampled_from([math.nan, math.inf, -math.inf, 1e308])
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.tuples(st.sampled_from(["gnss", "compass", "gyro"]), st.integers(0, 2), bad),
                 min_size=1, max_size=30),

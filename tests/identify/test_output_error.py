@@ -61,6 +61,7 @@ def otter_logs():  # type: ignore[no-untyped-def]
     return start, truth, true, sensors, logs
 
 
+@pytest.mark.slow
 def test_otter_from_a_zigzag_and_a_turning_circle(otter_logs) -> None:  # type: ignore[no-untyped-def]
     start, _, true, sensors, logs = otter_logs
     res = identify_output_error(start, OTTER_KEYS, logs, sensors, "3dof")
@@ -78,6 +79,7 @@ def test_otter_from_a_zigzag_and_a_turning_circle(otter_logs) -> None:  # type: 
     assert np.allclose(np.diag(corr), 1) and np.all(np.abs(corr) <= 1 + 1e-9)
 
 
+@pytest.mark.slow
 def test_noise_free_logs_recover_the_truth(otter_logs) -> None:  # type: ignore[no-untyped-def]
     start, truth, true, sensors, _ = otter_logs
     clean = tuple(replace(s, noise_std=0.0) for s in sensors)  # the biases stay: nuisances
@@ -88,6 +90,7 @@ def test_noise_free_logs_recover_the_truth(otter_logs) -> None:  # type: ignore[
     assert max(_rel(res, true).values()) < 1e-6
 
 
+@pytest.mark.slow
 def test_remus100_sway_yaw_heave_pitch_damping() -> None:
     start, truth, true = _truth("remus100", REMUS_KEYS, REMUS_FACTORS)
     sensors = default_sensors(start)  # DVL, depth, compass, IMU: no GNSS under water
@@ -105,6 +108,7 @@ def test_remus100_sway_yaw_heave_pitch_damping() -> None:
     assert v["fitted"]["depth_rms_m"] <= 0.5 * v["start"]["depth_rms_m"], v
 
 
+@pytest.mark.slow
 def test_an_unexcited_key_is_named_with_the_manoeuvre_that_excites_it(capsys,
                                                                       tmp_path: Path) -> None:  # fmt: skip
     """REMUS 100's heave damping from a horizontal zig-zag: it hardly moves in heave."""
@@ -134,6 +138,7 @@ def _csv(log: SensorLog, vessel) -> str:  # type: ignore[no-untyped-def]
     return trial_log_text(log.t, inputs, log.samples, {})
 
 
+@pytest.mark.slow
 def test_the_cli_fits_writes_a_vessel_verify_passes_and_a_plot(otter_logs, capsys,
                                                                tmp_path: Path) -> None:  # fmt: skip
     start, _, true, _, logs = otter_logs

@@ -135,6 +135,7 @@ def _user_files(out: Path) -> None:
     os.symlink("/nonexistent/target", out / "link")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("situation", ["new", "existing", "foreign", "no exchange"])
 def test_a_tree_is_old_or_new_at_every_instant(
     tmp_path: Path, situation: str, monkeypatch: pytest.MonkeyPatch

@@ -24,6 +24,7 @@ FIGURES = {
 }  # fmt: skip
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", MANOEUVRES)
 def test_each_manoeuvre_writes_a_log_identify_reads_and_its_figures(kind: str, tmp_path: Path,
                                                                     capsys) -> None:  # fmt: skip

@@ -67,6 +67,7 @@ def long_crested() -> dict[str, np.ndarray]:
     return sio.loadmat(str(LONG))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("v", "k"), CASES, ids=[f"{SHIPPED_HYDRO[v - 1]}-{k}" for v, k in CASES])
 def test_600_s_at_10_hz_equal_mss(v: int, k: int, long_crested: dict[str, np.ndarray]) -> None:
     """Every DOF to 1e-9 of its range over 6001 samples, and the elevation."""

@@ -116,6 +116,7 @@ def _supply_wind(speed: float, gust: tuple[np.ndarray, ...], spectrum: GustSpect
                 Loa=55.0, gust_f=tuple(f), gust_A=tuple(A), gust_phase=tuple(ph), gusts=spectrum)  # fmt: skip
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spectrum", ["Harris", "NORSOK"])
 def test_gusts_have_the_variance_of_their_spectrum_band(spectrum: GustSpectrum) -> None:
     """sum A^2 / 2 is the band's integral of S (to the bins' midpoint error); a long record of

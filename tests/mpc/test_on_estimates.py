@@ -22,6 +22,7 @@ from rbk_sym.mpc.scenario import load_scenario, parse_scenario
 GNSS_DROPOUT = (ROOT / "rbk_sym" / "scenarios" / "gnss_dropout.toml").read_text()
 
 
+@pytest.mark.slow
 def test_gnss_dropout_reaches_on_estimates(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -35,6 +36,7 @@ def test_gnss_dropout_reaches_on_estimates(capsys: pytest.CaptureFixture[str]) -
     }
 
 
+@pytest.mark.slow
 def test_gnss_dropout_reaches_on_the_mhe(capsys: pytest.CaptureFixture[str]) -> None:
     """The same scenario seen through the moving-horizon estimator (RTI on HPIPM, 20 steps)."""
     assert main(["nmpc", "--vessel", "otter", "--scenario", "gnss_dropout", "--estimator", "mhe",
@@ -45,6 +47,7 @@ def test_gnss_dropout_reaches_on_the_mhe(capsys: pytest.CaptureFixture[str]) -> 
     assert e["position_error_max_m"] < 3.0 and e["heading_error_max_deg"] < 3.0
 
 
+@pytest.mark.slow
 def test_the_outage_is_ridden_out_and_the_estimate_is_what_the_controller_saw() -> None:
     """Shortened to 100 s: the error in the outage (60 to 90 s) stays under 3 m and the
     estimate differs from the truth (the controller did not see the true state)."""

@@ -33,28 +33,13 @@ def _json(capsys: pytest.CaptureFixture[str], *argv: str) -> dict:  # type: igno
     return json.loads(capsys.readouterr().out)
 
 
-def test_the_otter_follows_simotters_path_better_than_alos(capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    nmpc = _json(capsys, "--vessel", "otter", "--scenario", "path_following")
-    alos = _json(capsys, "--vessel", "otter", "--scenario", "path_following", "--guidance", "alos")
-    for d in (nmpc, alos):
-        assert d["reached"] and d["path"]["completed"] and d["status_counts"] == {"SUCCESS": 2200}
-    p, a = nmpc["path"], alos["path"]
-    assert (p["follow"], a["follow"]) == ("nmpc", "alos")
-    # the path's own measures: no final error against a reference the run never had; with
-    # ALOS, the heading and speed against the law's references (a fraction of a degree)
-    assert nmpc["final_errors"] == {}
-    assert set(alos["final_errors"]) == {"heading_deg", "speed"}
-    assert alos["final_errors"]["heading_deg"] < 1 and alos["final_errors"]["speed"] < 0.05
-    assert p["cross_track_rms_m"] <= 0.5 * a["cross_track_rms_m"], (p, a)
-    assert p["along_track_speed_rms"] < 0.6
-
-
-@pytest.mark.parametrize("follow", ["nmpc", "alos"])
-def test_remus100_completes_the_3d_lawn_mower(follow: str, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    """In 6 DOF: the path-following NMPC, and MSS's ALOS3D feeding the NMPC's heading, pitch
-    and speed (the positions' weights dropped: the law steers them)."""
-    d = _json(capsys, "--vessel", "remus100", "--scenario", "path_3d", "--guidance", follow)
-    assert d["reached"] and d["path"]["completed"] and d["path"]["follow"] == follow
+@pytest.mark.slow
+def test_remus100_completes_the_3d_lawn_mower_on_alos3d(capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """In 6 DOF, MSS's ALOS3D feeding the NMPC's heading, pitch and speed (the positions'
+    weights dropped: the law steers them). The path-following NMPC's runs, the Otter's and this
+    one's, are the README's commands: tests/readme_claims.py checks them on the README's run."""
+    d = _json(capsys, "--vessel", "remus100", "--scenario", "path_3d", "--guidance", "alos")
+    assert d["reached"] and d["path"]["completed"] and d["path"]["follow"] == "alos"
     assert d["path"]["cross_track_rms_m"] < 1.0 and d["path"]["cross_track_max_m"] < 3.0
 
 
@@ -84,6 +69,7 @@ def test_guidance_needs_a_path(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--guidance: scenario 'otter' has no [path]" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 @pytest.mark.needs_cc
 def test_the_c_path_following_controller_equals_python(tmp_path: Path) -> None:
     """``mpc-c`` of ``path_following``: closed_loop.c's plant is the controller's model (s

@@ -32,6 +32,7 @@ def test_final_errors_are_those_the_default_scenario_references(name: str) -> No
         assert run.final_errors()["depth"] == 1.0
 
 
+@pytest.mark.slow
 def test_a_surface_vessel_without_a_position_reference_reports_none(
     capsys: pytest.CaptureFixture[str],
 ) -> None:

@@ -13,6 +13,7 @@ from rbk_sym.verify import background, report_files
 from rbk_sym.verify.report import CheckResult, MethodResult, Report
 
 
+@pytest.mark.slow
 def test_the_second_process_gives_the_report_of_a_direct_run(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -3,7 +3,6 @@
 - :mod:`.identify`: the run (identifiability, the fit, adequacy, held-out validation);
 - :mod:`.model`: the model with the chosen keys free, biases and current as nuisances;
 - :mod:`.shooting`: the logs cut into multiple-shooting intervals;
-- :mod:`.initial`: the intervals' start nodes guessed from the sensors alone;
 - :mod:`.fit`: the Gauss-Newton fit and the estimates' covariance.
 """
 

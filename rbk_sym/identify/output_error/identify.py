@@ -10,7 +10,7 @@ of the logs by multiple shooting (:mod:`rbk_sym.identify.output_error.fit`), in 
    (:func:`_identifiable`); a key above ``crlb_max`` is not excited by these logs: held at the
    start value (``unexcited = "fix"``) or refused, naming the manoeuvre that would excite it;
 2. the fit of the excited keys and the nuisances, from nodes guessed by the sensors alone
-   (:mod:`rbk_sym.identify.output_error.initial`), with the prior ``w (value / start - 1)``
+   (:func:`rbk_sym.marine.sensor_kinds.guess_states`), with the prior ``w (value / start - 1)``
    (``w`` the user's).
 
 Adequacy, after fitting: the residuals of each output, in its sensor's std, are tested for
@@ -36,11 +36,11 @@ import numpy as np
 from rbk_sym.errors import NumericalError
 from rbk_sym.identify.free_keys import free_keys, with_values
 from rbk_sym.identify.output_error.fit import Fit, Problem, covariance, solve
-from rbk_sym.identify.output_error.initial import initial_nodes
 from rbk_sym.identify.output_error.model import DOF_WORDS, OEModel, oe_model
 from rbk_sym.identify.output_error.shooting import Intervals
 from rbk_sym.identify.whiteness import variance_factor, whiteness
 from rbk_sym.io.sensor_log import SensorLog
+from rbk_sym.marine.sensor_kinds import guess_states
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import Dofs
@@ -135,7 +135,7 @@ def _problem(model: OEModel, segs: list[_Segment], K: int, dt: float, free: np.n
         U.append(lg.u[sl])
         Ym.append(np.column_stack([lg.samples[c][sl] for c in model.y_columns]))
         mask.append(np.column_stack([lg.present[c][sl] for c in model.y_columns]))
-        s_init.append(initial_nodes(model.state_names, model.sensors, lg.t, lg.samples,
+        s_init.append(guess_states(model.state_names, model.sensors, lg.t, lg.samples,
                                     lg.present, seg.lo + K * np.arange(n)))  # fmt: skip
         qidx.append(np.repeat(rows[seg.group][None], n, axis=0))
         firsts.append(j)
@@ -170,15 +170,13 @@ def _errors(model: OEModel, Y: np.ndarray, Ym: np.ndarray, mask: np.ndarray) -> 
         if not m.any():
             continue
         e = Y[..., i][m] - Ym[..., i][m]
-        if s.kind == "gnss":
-            out["position_rms_m"] = float(math.sqrt(np.mean(np.sum(e**2, axis=1))))
-        elif s.kind == "compass":
+        figure = s.spec.held_out
+        if figure is None:
+            continue
+        if s.spec.angular:
             e = np.mod(e + math.pi, 2 * math.pi) - math.pi
-            out["heading_rms_deg"] = math.degrees(float(math.sqrt(np.mean(e**2))))
-        elif s.kind == "depth":
-            out["depth_rms_m"] = float(math.sqrt(np.mean(e**2)))
-        elif s.kind == "dvl":
-            out["velocity_rms_m_s"] = float(math.sqrt(np.mean(np.sum(e**2, axis=1))))
+        rms = float(math.sqrt(np.mean(np.sum(e**2, axis=1))))  # of the vector's length
+        out[figure] = math.degrees(rms) if s.spec.angular else rms
     return out
 
 

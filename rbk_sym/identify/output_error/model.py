@@ -18,7 +18,7 @@ import numpy as np
 
 from rbk_sym.backend import backend_for
 from rbk_sym.identify.free_keys import FreeKey
-from rbk_sym.marine.sensors import BIASED, Sensor, measurement
+from rbk_sym.marine.sensors import Sensor, measurement
 from rbk_sym.marine.state_space import Online, model_xdot, state_names
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import DOF_SETS, NU_NAMES, Dofs
@@ -91,7 +91,7 @@ def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, .
     craft = vessel.model
     names = state_names("euler", dofs)
     scale = np.array([k.value if k.value != 0 else 1.0 for k in keys])
-    bias_names = [f"{s.name}.bias_{c}" for s in sensors if s.kind in BIASED for c in s.components]
+    bias_names = [f"{s.name}.bias_{c}" for s in sensors if s.spec.biased for c in s.components]
     q_names = (*(k.key for k in keys), *bias_names, "current_north", "current_east")
     x, u, q = (
         ca.SX.sym("x", len(names)),
@@ -112,12 +112,12 @@ def oe_model(vessel: Vessel, keys: tuple[FreeKey, ...], sensors: tuple[Sensor, .
     j = len(keys)
     for s in sensors:
         y = measurement(s, names, x, xdot)
-        if s.kind in BIASED:
+        if s.spec.biased:
             y = y + q[j : j + s.size]
             j += s.size
         ys.append(y)
         std += [s.noise_std] * s.size
-        angle += [s.kind == "compass"] * s.size
+        angle += [s.spec.angular] * s.size
         cols += list(s.columns)
     f = ca.Function("oe_f", [x, u, q], [xdot], ["x", "u", "q"], ["xdot"])
     h = ca.Function("oe_h", [x, u, q], [ca.vertcat(*ys)], ["x", "u", "q"], ["y"])
