@@ -35,7 +35,7 @@ def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
     h_funcs, cases = [], []
     for k, s in enumerate(sensors):
         name = f"h_{k}"
-        body = _body(ekf._h[s.name], ["z", "u", "theta"], ["y", "H"])
+        body = _body(ekf.h[s.name], ["z", "u", "theta"], ["y", "H"])
         h_funcs.append(f"/* {s.kind} {s.name} */\nstatic void {name}(const double *z, const double *u, "
                        f"const double *theta, double *y, double *H) {{\n{body}\n}}\n")  # fmt: skip
         cases.append(f"    case {k}: {name}(z, u, theta, y, H); break;")
@@ -53,7 +53,7 @@ def estimator_files(ekf: ModelEKF, P: str, command: str) -> dict[str, str]:
         "compass": ", ".join("1" if s.spec.angular else "0" for s in sensors),
         "ranges": c_doubles([s.range for s in sensors]),
         "sizes": ", ".join(str(s.size) for s in sensors),
-        "step_body": _body(ekf._step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),
+        "step_body": _body(ekf.step, ["z", "u", "theta", "h"], ["z_next", "Phi"]),
         "h_functions": "\n".join(h_funcs), "h_switch": "\n".join(cases),
     }  # fmt: skip
     what = f"The EKF {P}_est of the vessel model: {len(sensors)} sensors, static memory."

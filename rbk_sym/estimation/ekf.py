@@ -76,7 +76,16 @@ class ModelEKF:
 
     ``theta``: the model's online parameters (``ss.param_names``), held. :meth:`predict`
     runs the model to a time, :meth:`update` takes one sensor's sample.
+
+    The estimator's model, public for what builds on it (the MHE, the emitted C): the state
+    ``z = [x; biases; wave states]`` (:attr:`state_names`); :attr:`step`, a CasADi Function
+    ``(z, u, theta, h) -> (z_next, Phi)``, RK4 over ``h`` seconds and its Jacobian
+    ``d z_next / d z``; :attr:`h`, by sensor name, ``(z, u, theta) -> (y, H)``, the sample
+    without noise (with its bias and the wave motion it sees) and ``d y / d z``.
     """
+
+    step: ca.Function
+    h: dict[str, ca.Function]
 
     def __init__(
         self, ss: StateSpace, sensors: tuple[Sensor, ...], x0: np.ndarray,
@@ -157,15 +166,15 @@ class ModelEKF:
             return ca.vertcat(*out)
 
         z_next = rk4_step(lambda zz, _t: F(zz), z, h)
-        self._step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
-        self._h = {}
+        self.step = ca.Function("step", [z, u, th, h], [z_next, ca.jacobian(z_next, z)])
+        self.h = {}
         for sensor in self.sensors:
             y = measurement(sensor, ss.state_names, x, f(x) if sensor.spec.needs_xdot else None)
             if sensor.name in self._bias_at:
                 i = self._bias_at[sensor.name]
                 y = y + z[i : i + 3]
             y = y + self._wave_seen(sensor, z)
-            self._h[sensor.name] = ca.Function(f"h_{sensor.name}", [z, u, th],
+            self.h[sensor.name] = ca.Function(f"h_{sensor.name}", [z, u, th],
                                                [y, ca.jacobian(y, z)])  # fmt: skip
         self._u = np.zeros(ss.n_u)
 
@@ -199,7 +208,7 @@ class ModelEKF:
         steps = max(1, math.ceil(T / self.settings.dt_max - 1e-9)) if T > 0 else 0
         for _ in range(steps):
             h = T / steps
-            zn, Phi = self._step(self.x, self._u, self.theta, h)
+            zn, Phi = self.step(self.x, self._u, self.theta, h)
             self.x = np.asarray(zn).ravel()
             Phi = np.asarray(Phi)
             self.P = Phi @ self.P @ Phi.T + self.Qc * h
@@ -219,7 +228,7 @@ class ModelEKF:
         if not sensor.usable(y):
             self.rejected[name] += 1
             return False
-        hz, H = self._h[name](self.x, self._u, self.theta)
+        hz, H = self.h[name](self.x, self._u, self.theta)
         e = y - np.asarray(hz).ravel()
         if sensor.spec.angular:
             e = ssa(e)

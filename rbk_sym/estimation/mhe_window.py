@@ -37,9 +37,9 @@ def window_functions(ekf: ModelEKF, N: int, dt: float) -> tuple[ca.Function, ca.
     th, u_in = ca.SX.sym("theta", ss.n_p), ca.SX.sym("u_in", ss.n_u)
     zk = z
     for _ in range(m):
-        zk = ekf._step(zk, u, th, h / m)[0]
+        zk = ekf.step(zk, u, th, h / m)[0]
     phi = ca.Function("phi", [z, u, th, h], [zk, ca.jacobian(zk, z)])
-    y = ca.vertcat(*[f(z, u, th)[0] for f in ekf._h.values()])
+    y = ca.vertcat(*[f(z, u, th)[0] for f in ekf.h.values()])
     hy = ca.Function("h_all", [z, u, th], [y, ca.jacobian(y, z)])
     Zs, Us = ca.MX.sym("Z", n, N + 1), ca.MX.sym("U", ss.n_u, N + 1)
     ths, hs = ca.MX.sym("theta", ss.n_p), ca.MX.sym("h", 1, N)

@@ -34,7 +34,7 @@ def _truth(T: float, dt: float, rng: np.random.Generator, ekf: ModelEKF,
     t, Z = np.arange(0.0, T + dt / 2, dt), [z]
     L = np.linalg.cholesky(ekf.Qc * dt + 1e-300 * np.eye(ekf.n)) if noise else None
     for _ in t[1:]:
-        z = np.asarray(ekf._step(z, U, ekf.theta, dt)[0]).ravel()
+        z = np.asarray(ekf.step(z, U, ekf.theta, dt)[0]).ravel()
         if L is not None:
             z = z + L @ rng.normal(size=ekf.n)
         Z.append(z)

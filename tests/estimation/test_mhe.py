@@ -44,7 +44,7 @@ def _cost(m: ModelMHE, z0: np.ndarray, W: np.ndarray) -> float:
             if c:
                 e = (
                     m.window.ysum[r, k] / c
-                    - np.asarray(m.ekf._h[s.name](z, m.window.U[:, k], m.theta)[0]).ravel()
+                    - np.asarray(m.ekf.h[s.name](z, m.window.U[:, k], m.theta)[0]).ravel()
                 )
                 e = ssa(e) if s.kind == "compass" else e
                 J += 0.5 * c * (e @ e) / s.noise_std**2
@@ -52,7 +52,7 @@ def _cost(m: ModelMHE, z0: np.ndarray, W: np.ndarray) -> float:
             J += 0.5 * np.sum(W[:, k] ** 2 / (qd * h[k]))
             zn = z
             for _ in range(2):  # the window's map: RK4 in substeps of at most dt_max
-                zn = np.asarray(m.ekf._step(zn, m.window.U[:, k + 1], m.theta, h[k] / 2)[0]).ravel()
+                zn = np.asarray(m.ekf.step(zn, m.window.U[:, k + 1], m.theta, h[k] / 2)[0]).ravel()
             zn[m.window.noisy] += W[:, k]
             z = zn
     return float(J)
