@@ -98,7 +98,10 @@ class _Durations:
             self.seen[report.nodeid] = report.duration
 
     def pytest_sessionfinish(self) -> None:
-        kept = {k: round(v, 1) for k, v in sorted(self.seen.items()) if v >= 0.5}
+        """The times of this run over the file's (a run of some tests keeps the others')."""
+        old = json.loads(DURATIONS.read_text()) if DURATIONS.exists() else {}
+        new = {**old, **{k: round(v, 1) for k, v in self.seen.items()}}
+        kept = {k: v for k, v in new.items() if v >= 0.5}
         DURATIONS.write_text(json.dumps(kept, indent=0, sort_keys=True) + "\n")
 
 
