@@ -117,21 +117,8 @@ def _core(funcs: list[MexFunction], P: str, command: str) -> dict[str, str]:
                         c_name=lambda r: names[r.name])  # fmt: skip
 
 
-_CHECK = """static const double *arg(const mxArray *a, mwSize n, mwSize rows, const char *fn, const char *name) {
-    char id[96];
-    if (!mxIsDouble(a) || mxIsComplex(a) || mxIsSparse(a)) {
-        snprintf(id, sizeof id, "rbk:%s:%s", fn, name);
-        mexErrMsgIdAndTxt(id, "%s must be a real, full double array.", name);
-    }
-    if (mxGetNumberOfElements(a) != n || (rows > 1 && n > rows && (mxGetM(a) != rows || mxGetN(a) != n / rows))) {
-        snprintf(id, sizeof id, "rbk:%s:%s", fn, name);
-        if (rows > 1 && n > rows)
-            mexErrMsgIdAndTxt(id, "%s must be %dx%d (got %dx%d).", name, (int)rows, (int)(n / rows), (int)mxGetM(a), (int)mxGetN(a));
-        mexErrMsgIdAndTxt(id, "%s must have %d elements (got %d).", name, (int)n, (int)mxGetNumberOfElements(a));
-    }
-    return mxGetPr(a);
-}
-"""
+#: The argument check every gateway holds: a real, full, double array of the size it takes
+_CHECK = render("rbk_sym.codegen", "mex_arg.c.in")
 
 
 def _gateway(f: MexFunction, P: str, command: str) -> str:
@@ -217,40 +204,16 @@ def _sea_gateway(kind: SeaMex, P: str, command: str) -> tuple[str, str]:
     fn = f"{P}_{kind}"
     n = len(outs)
     call_outs = ", ".join(f"out_{o}" if rows > 1 else f"&out_{o}" for o, rows, _ in outs)
-    lines = [preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
-             "#include <stdio.h>", "#include <string.h>", '#include "mex.h"',
-             f'#include "{P}_sea.h"', "", _CHECK,
-             "void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {",
-             f"    static const double file_{state}[2] = {{{P.upper()}_{macros[0]}, {P.upper()}_{macros[1]}}};",
-             *[f"    double out_{o}[{rows}];" if rows > 1 else f"    double out_{o};"
-               for o, rows, _ in outs],
-             "    const double *t, *eta, *nu, *st;",
-             "    int j;",
-             "    if (nrhs < 3 || nrhs > 4)",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargin", "expected 3 to 4 inputs (got %d).", nrhs);',
-             f"    if (nlhs > {n})",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargout", "at most {n} output{"s" if n > 1 else ""} (got %d).", nlhs);',
-             f'    t = arg(prhs[0], 1, 1, "{fn}", "t");',
-             f'    eta = arg(prhs[1], 6, 6, "{fn}", "eta");',
-             f'    nu = arg(prhs[2], 6, 6, "{fn}", "nu");',
-             f'    st = nrhs > 3 ? arg(prhs[3], 2, 2, "{fn}", "{state}") : file_{state};',
-             "    if (!mxIsFinite(t[0]))",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:t", "t must be finite.");',
-             "    for (j = 0; j < 6; j++) {",
-             "        if (!mxIsFinite(eta[j]))",
-             f'            mexErrMsgIdAndTxt("rbk:{fn}:eta", "eta must be finite.");',
-             "        if (!mxIsFinite(nu[j]))",
-             f'            mexErrMsgIdAndTxt("rbk:{fn}:nu", "nu must be finite.");',
-             "    }",
-             f"    if ({fn}(t[0], eta, nu, st, {call_outs}) != 0)",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:{state}", "{rule}.");',
-             "    for (j = 0; j < (nlhs > 1 ? nlhs : 1); j++) {",
-             f"        static const mwSize rows[{n}] = {{{', '.join(str(r) for _, r, _ in outs)}}};",
-             f"        const double *src[{n}];",
-             *[f"        src[{j}] = {'' if rows > 1 else '&'}out_{o};" for j, (o, rows, _) in enumerate(outs)],
-             "        plhs[j] = mxCreateDoubleMatrix(rows[j], 1, mxREAL);",
-             "        memcpy(mxGetPr(plhs[j]), src[j], rows[j] * sizeof(double));",
-             "    }", "}", ""]  # fmt: skip
+    gateway = render(
+        "rbk_sym.codegen", "mex_sea.c.in", check=_CHECK, P=P, PU=P.upper(), fn=fn, n=n,
+        preamble=preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
+        state=state, macro0=macros[0], macro1=macros[1], rule=rule, call_outs=call_outs,
+        plural="s" if n > 1 else "", rows=", ".join(str(r) for _, r, _ in outs),
+        out_decls="\n".join(f"    double out_{o}[{rows}];" if rows > 1 else f"    double out_{o};"
+                             for o, rows, _ in outs),
+        sources="\n".join(f"        src[{j}] = {'' if rows > 1 else '&'}out_{o};"
+                           for j, (o, rows, _) in enumerate(outs)),
+    )  # fmt: skip
     names = ", ".join(o.upper() for o, _, _ in outs)
     head = f"[{names}]" if n > 1 else names
     text = [f"%{head} = {fn.upper()}(T, ETA, NU, {state.upper()}) (the vessel file's {'sea' if state == 'sea' else 'wind'}):",
@@ -259,7 +222,7 @@ def _sea_gateway(kind: SeaMex, P: str, command: str) -> tuple[str, str]:
             *[f"%   out {o.upper()} ({rows}x1): {d}" for o, rows, d in outs],
             "%", "%   Arguments are checked (size, real, full double); errors have the",
             f"%   identifier rbk:{fn}:<argument>. {generated_by(command)}", ""]  # fmt: skip
-    return "\n".join(lines), "\n".join(text)
+    return gateway, "\n".join(text)
 
 
 def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
