@@ -37,9 +37,11 @@ from rbk_sym.codegen.fmu_description import (
 )
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.routines import sx_routines
-from rbk_sym.codegen.sea_c import hs_max, sea_files, wind_max
+from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Model
+from rbk_sym.functions.environment import ENVIRONMENT_LOADS, LoadOutput
 from rbk_sym.io.preamble import preamble
+from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import DESCRIPTIONS, TAU_NAMES, TAU_UNITS
@@ -104,29 +106,30 @@ def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
     return kernel_files(f"{ident}_model", doc, command, routines, dense=True)
 
 
-def _loads(prefix: str, what: str) -> list[Output]:
-    return [(f"{prefix}.{n}", u.replace(" ", "."), f"{what}, {n} in {{b}}")
+def _outputs(o: LoadOutput) -> list[Output]:
+    if o.rows == 1:
+        return [(o.name, o.unit, o.what)]
+    return [(f"{o.name}.{n}", u.replace(" ", "."), f"{o.what}, {n} in {{b}}")
             for n, u in zip(TAU_NAMES, TAU_UNITS, strict=True)]  # fmt: skip
 
 
 def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
-    """The sea's and the wind's parameters and outputs (none without them)."""
+    """The sea's and the wind's parameters and outputs (none without them).
+
+    From :data:`~rbk_sym.functions.environment.ENVIRONMENT_LOADS`; an upper bound the table
+    leaves open is the vessel file's range for that key.
+    """
     params: list[Parameter] = []
     outputs: list[Output] = []
-    if vessel.sea is not None:
-        params += [("waves.Hs", "m", "significant wave height: the vessel file's sea scaled by "
-                    "Hs over its Hs", 0.0, hs_max(), vessel.sea.Hs),
-                   ("waves.direction", "rad", "where the waves go in {n} (MSS beta_wave)",
-                    -np.inf, np.inf, vessel.sea.beta_wave)]  # fmt: skip
-        outputs += [*_loads("tau_wave1", "1st-order wave load"),
-                    *_loads("tau_drift", "2nd-order mean drift load"),
-                    ("zeta", "m", "wave elevation at the CO")]  # fmt: skip
-    if vessel.wind is not None:
-        params += [("wind.speed", "m/s", "mean wind speed (the vessel file's gusts added)", 0.0,
-                    wind_max(), vessel.wind.speed),
-                   ("wind.direction", "rad", "where the wind comes from in {n}", -np.inf, np.inf,
-                    vessel.wind.direction)]  # fmt: skip
-        outputs += _loads("tau_wind", "wind load")
+    for load in ENVIRONMENT_LOADS:
+        part = load.of(vessel)
+        if part is None:
+            continue
+        for e in load.state:
+            section, key = e.key.split(".")
+            hi = e.hi if e.hi is not None else SCHEMA[section].key(key).bounds()[1]
+            params.append((e.key, e.unit, e.doc, e.lo, hi, e.value(part)))
+        outputs += [x for o in load.outputs for x in _outputs(o)]
     return params, outputs
 
 

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass
-from typing import Literal
 
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Arg, Model, Quantity, select
+from rbk_sym.functions.environment import ENVIRONMENT_LOADS, EnvironmentLoad
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
@@ -181,27 +181,12 @@ def _build_m(funcs: list[str], P: str, command: str, sea: bool) -> str:
                   generated_by=generated_by(command))  # fmt: skip
 
 
-#: The sea's and the wind's MEX functions
-SeaMex = Literal["wave_loads", "wind_loads"]
-
-#: The sea's MEX functions: name, its C's state argument, the outputs (name, rows, what)
-_SEA_MEX: dict[SeaMex, tuple[str, str, tuple[tuple[str, int, str], ...], str, tuple[str, ...]]] = {
-    "wave_loads": ("sea", "[Hs (m), beta_wave (rad, where the waves go in {n})]",
-                   (("tau_wave1", 6, "1st-order wave loads in {b}, N and N m"),
-                    ("tau_drift", 6, "2nd-order mean drift loads in {b}, N and N m"),
-                    ("zeta", 1, "wave elevation at the CO, m")),
-                   "sea must be finite and Hs >= 0", ("WAVES_HS", "WAVES_DIRECTION")),
-    "wind_loads": ("wind", "[mean speed (m/s), direction (rad, where it comes from in {n})]",
-                   (("tau_wind", 6, "Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
-                   "wind must be finite and its speed >= 0",
-                   ("WIND_SPEED", "WIND_DIRECTION")),
-}  # fmt: skip
-
-
-def _sea_gateway(kind: SeaMex, P: str, command: str) -> tuple[str, str]:
-    """The MEX gateway and help of ``<P>_<kind>`` (``kind`` a key of :data:`_SEA_MEX`)."""
-    state, what, outs, rule, macros = _SEA_MEX[kind]
-    fn = f"{P}_{kind}"
+def _sea_gateway(load: EnvironmentLoad, P: str, command: str) -> tuple[str, str]:
+    """The MEX gateway and help of ``<P>_<load.name>`` (:data:`ENVIRONMENT_LOADS`)."""
+    state, what, rule = load.part, load.state_doc, load.rule
+    outs = [(o.name, o.rows, o.doc) for o in load.outputs]
+    macros = [e.macro for e in load.state]
+    fn = f"{P}_{load.name}"
     n = len(outs)
     call_outs = ", ".join(f"out_{o}" if rows > 1 else f"&out_{o}" for o, rows, _ in outs)
     gateway = render(
@@ -240,12 +225,10 @@ def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     sea = sea_files(vessel, P, command)
     for rel, text in sea.items():
         files[rel.rpartition("/")[2]] = text
-    present_loads: tuple[tuple[SeaMex, object], ...] = (
-        ("wave_loads", vessel.sea), ("wind_loads", vessel.wind),
-    )  # fmt: skip
-    for kind, present in present_loads:
-        if present is not None:
-            files[f"{P}_{kind}.c"], files[f"{P}_{kind}.m"] = _sea_gateway(kind, P, command)
+    for load in ENVIRONMENT_LOADS:
+        if load.of(vessel) is not None:
+            kind = load.name
+            files[f"{P}_{kind}.c"], files[f"{P}_{kind}.m"] = _sea_gateway(load, P, command)
             built.append(f"{P}_{kind}")
     files["build.m"] = _build_m(built, P, command, bool(sea))
     return files

@@ -1,0 +1,89 @@
+"""The vessel file's sea and wind loads as every target exports them: one list.
+
+Each load is ``<prefix>_<name>(t, eta, nu, <state>[2], outputs...)`` in C (``generate``'s
+``<prefix>_sea.h``), a MEX function of the same name, FMU parameters (its state) and outputs,
+and ``show``'s keys; its formula is :meth:`rbk_sym.marine.sea.Sea.loads` or
+:meth:`~rbk_sym.marine.sea.Wind.loads`. Loads in {b}: N and N m; ``eta`` in {n} (m, rad),
+``nu`` in {b} (m/s, rad/s), ``t`` in s.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+__all__ = ["ENVIRONMENT_LOADS", "EnvironmentLoad", "LoadOutput", "StateEntry"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class StateEntry:
+    """One entry of a load's state argument: an FMU parameter, a C macro of the file's value."""
+
+    #: the vessel file's ``<section>.<key>``, which names the FMU parameter too
+    key: str
+    unit: str
+    doc: str
+    #: ``<PREFIX>_<macro>``: the vessel file's value in C
+    macro: str
+    lo: float
+    #: None: the vessel file's range (the schema's, for ``key``)
+    hi: float | None
+    #: the vessel file's value, from its ``Sea`` or ``Wind``
+    value: Callable[[Any], float]
+
+
+@dataclass(frozen=True, kw_only=True)
+class LoadOutput:
+    """One output: ``rows`` entries (6: ``[X, Y, Z, K, M, N]``), what it is, in a target's words."""
+
+    name: str
+    rows: int
+    #: the FMU's words (``<what>, <X..N> in {b}``; one entry: ``<what>``)
+    what: str
+    #: the MEX help's line
+    doc: str
+    unit: str = ""
+
+
+@dataclass(frozen=True, kw_only=True)
+class EnvironmentLoad:
+    """A load of the sea or of the wind: its name, state argument, outputs and refusal rule."""
+
+    name: Literal["wave_loads", "wind_loads"]
+    #: the vessel's attribute (``Vessel.sea`` or ``Vessel.wind``) and the C argument's name
+    part: Literal["sea", "wind"]
+    state_doc: str
+    state: tuple[StateEntry, StateEntry]
+    outputs: tuple[LoadOutput, ...]
+    #: what the C refuses (the MEX error's text)
+    rule: str
+
+    def of(self, vessel: Any) -> Any:
+        """The vessel's ``Sea`` or ``Wind``, or None."""
+        return getattr(vessel, "sea" if self.part == "sea" else "wind")
+
+
+ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
+    EnvironmentLoad(
+        name="wave_loads", part="sea", state_doc="[Hs (m), beta_wave (rad, where the waves go in {n})]",
+        state=(StateEntry(key="waves.Hs", unit="m", doc="significant wave height: the vessel file's sea scaled by Hs over its Hs",
+                          macro="WAVES_HS", lo=0.0, hi=None, value=lambda s: s.Hs),
+               StateEntry(key="waves.direction", unit="rad", doc="where the waves go in {n} (MSS beta_wave)",
+                          macro="WAVES_DIRECTION", lo=-math.inf, hi=math.inf, value=lambda s: s.beta_wave)),
+        outputs=(LoadOutput(name="tau_wave1", rows=6, what="1st-order wave load", doc="1st-order wave loads in {b}, N and N m"),
+                 LoadOutput(name="tau_drift", rows=6, what="2nd-order mean drift load", doc="2nd-order mean drift loads in {b}, N and N m"),
+                 LoadOutput(name="zeta", rows=1, what="wave elevation at the CO", doc="wave elevation at the CO, m", unit="m")),
+        rule="sea must be finite and Hs >= 0",
+    ),
+    EnvironmentLoad(
+        name="wind_loads", part="wind", state_doc="[mean speed (m/s), direction (rad, where it comes from in {n})]",
+        state=(StateEntry(key="wind.speed", unit="m/s", doc="mean wind speed (the vessel file's gusts added)",
+                          macro="WIND_SPEED", lo=0.0, hi=None, value=lambda w: w.speed),
+               StateEntry(key="wind.direction", unit="rad", doc="where the wind comes from in {n}",
+                          macro="WIND_DIRECTION", lo=-math.inf, hi=math.inf, value=lambda w: w.direction)),
+        outputs=(LoadOutput(name="tau_wind", rows=6, what="wind load", doc="Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
+        rule="wind must be finite and its speed >= 0",
+    ),
+)  # fmt: skip
