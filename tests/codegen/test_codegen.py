@@ -397,7 +397,7 @@ def test_existing_directory_keeps_foreign_files(fresh: Path, tmp_path: Path) -> 
 @pytest.mark.slow
 def test_names_cannot_inject_code() -> None:
     """A comment closer, quotes and a backslash-n in the name change only comments; a real
-    line break is refused when the file is read (tests/cli/test_hostile_round3.py)."""
+    line break is refused when the file is read (tests/io/test_names.py)."""
     evil = 'x */ int evil; /* "quoted" \\n and %} --> # newline'
     text = (
         f"name = {json.dumps(evil)}\n[rigid_body]\nmass = 1000.0\nr_bg = [10.0, 0.0, 1.0]\n"

@@ -1,7 +1,7 @@
 """Names that try to leave their comment or string, in every target that writes a name.
 
 A vessel, component or scenario name may hold any printable character (control and format
-characters are refused: tests/cli/test_hostile_round3.py). Hypothesis draws such names, with
+characters are refused: tests/io/test_names.py). Hypothesis draws such names, with
 each language's comment openers and closers, quotes and escapes, and renders every target
 with them: the C library (``generate``), the MEX sources and m-files, the FMU's C and
 ``modelDescription.xml``, the CMake file, the controller's C (``mpc-c``), ``--json`` and the
