@@ -45,6 +45,7 @@ __all__ = [
     "pending",
     "raise_on_signals",
     "remove",
+    "signals_arrived",
     "sweep",
     "temporary_dir",
     "temporary_directory",
@@ -315,8 +316,19 @@ class Interrupted(KeyboardInterrupt):
         self.signum = signum
 
 
+#: The signals that arrived, in order: CasADi turns an exception raised inside its evaluation
+#: into a failure of its own ("rhs failed: KeyboardInterrupt"), which must not be reported as one
+_ARRIVED: list[int] = []
+
+
 def _raise(signum: int, frame: FrameType | None) -> None:
+    _ARRIVED.append(signum)
     raise Interrupted(signum)
+
+
+def signals_arrived() -> tuple[int, ...]:
+    """The SIGTERMs and SIGHUPs this process received, in order (their exceptions may be lost)."""
+    return tuple(_ARRIVED)
 
 
 def raise_on_signals() -> None:

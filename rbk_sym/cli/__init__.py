@@ -45,7 +45,7 @@ from rbk_sym.cli.common import (
     subcommand,
 )
 from rbk_sym.errors import InputWarning, NumericalError
-from rbk_sym.temporaries import Interrupted, raise_on_signals, sweep
+from rbk_sym.temporaries import Interrupted, raise_on_signals, signals_arrived, sweep
 
 __all__ = ["build_parser", "main"]
 
@@ -63,6 +63,22 @@ def build_parser() -> argparse.ArgumentParser:
         command.add_arguments(parser)
         record_flags(parser)
     return p
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The subcommand; a failure after a signal arrived is that signal.
+
+    CasADi turns an exception raised inside its evaluation into a failure of the integrator or
+    solver it interrupted: the signal, not that failure, ended the run.
+    """
+    before = len(signals_arrived())
+    try:
+        return int(args.func(args))
+    except Exception:
+        arrived = signals_arrived()
+        if len(arrived) > before:
+            raise Interrupted(arrived[-1]) from None
+        raise
 
 
 #: The optional dependencies, and the extra that installs each (pyproject.toml)
@@ -111,7 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.simplefilter("ignore", RuntimeWarning)
             warnings.simplefilter("always", InputWarning)
             warnings.showwarning = warn
-            return int(args.func(args))
+            return _run(args)
     except ValueError as e:
         err(cli_message(_one_line(e), flags))
         return EXIT_USAGE

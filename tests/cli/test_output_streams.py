@@ -35,3 +35,35 @@ def test_broken_pipe_is_not_a_traceback(
     monkeypatch.setattr("os.dup2", lambda *a: None)
     assert main(["show", "--json"]) == 1
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_signal_casadi_swallows_is_still_the_interruption(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """CasADi turns the exception a SIGTERM raises inside its evaluation into a failure of its
+    own ("rhs failed: KeyboardInterrupt"): the run is reported interrupted (143), not failed."""
+    import os
+    import signal
+    import time
+
+    from rbk_sym.cli import simulate
+    from rbk_sym.temporaries import Interrupted
+
+    def interrupted_inside_casadi(args: Any) -> int:
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(1.0)  # the handler runs here and raises
+        except Interrupted:
+            raise RuntimeError(
+                ".../casadi/core/integrator.cpp: rhs failed: KeyboardInterrupt"
+            ) from None
+        return 0
+
+    old = signal.getsignal(signal.SIGTERM)
+    monkeypatch.setattr(simulate, "run", interrupted_inside_casadi)
+    try:
+        code, _, err = run_cli(capsys, "simulate")
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    assert code == 128 + signal.SIGTERM, err
+    assert err.strip().splitlines()[-1] == "rbk-sym simulate: interrupted (SIGTERM)"
