@@ -37,11 +37,10 @@ from rbk_sym.codegen.fmu_description import (
 )
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.routines import sx_routines
-from rbk_sym.codegen.sea_c import sea_files
+from rbk_sym.codegen.sea_c import sea_files, state_bounds
 from rbk_sym.functions import Model
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS, LoadOutput
 from rbk_sym.io.preamble import preamble
-from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import DESCRIPTIONS, TAU_NAMES, TAU_UNITS
@@ -125,10 +124,7 @@ def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
         part = load.of(vessel)
         if part is None:
             continue
-        for e in load.state:
-            section, key = e.key.split(".")
-            hi = e.hi if e.hi is not None else SCHEMA[section].key(key).bounds()[1]
-            params.append((e.key, e.unit, e.doc, e.lo, hi, e.value(part)))
+        params += [(e.key, e.unit, e.doc, *state_bounds(e), e.value(part)) for e in load.state]
         outputs += [x for o in load.outputs for x in _outputs(o)]
     return params, outputs
 

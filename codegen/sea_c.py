@@ -25,13 +25,14 @@ import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.functions.environment import ENVIRONMENT_LOADS, StateEntry
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.vessel import Vessel
 
-__all__ = ["hs_max", "sea_files", "wind_max"]
+__all__ = ["sea_files", "state_bounds"]
 
 
 def _array(name: str, a: np.ndarray) -> str:
@@ -50,14 +51,19 @@ def _segments(re: np.ndarray, im: np.ndarray) -> np.ndarray:
 _T_MAX, _ANGLE_MAX, _SPEED_MAX = 1e9, 1e6, 1e3
 
 
-def hs_max() -> float:
-    """The largest ``Hs`` (m) a sea-state argument takes: the vessel file's range."""
-    return SCHEMA["waves"].key("Hs").bounds()[1]
+def state_bounds(e: StateEntry) -> tuple[float, float]:
+    """The range of a load's state entry (:data:`ENVIRONMENT_LOADS`), in C and in the FMU.
+
+    An upper bound the table leaves open is the vessel file's, its ``<section>.<key>``'s.
+    """
+    section, key = e.key.split(".")
+    return e.lo, e.hi if e.hi is not None else SCHEMA[section].key(key).bounds()[1]
 
 
-def wind_max() -> float:
-    """The largest mean wind speed (m/s) a wind argument takes: the vessel file's range."""
-    return SCHEMA["wind"].key("speed").bounds()[1]
+def _most(key: str) -> float:
+    """The upper bound of the state entry ``key`` (``waves.Hs``, ``wind.speed``)."""
+    entries = [e for load in ENVIRONMENT_LOADS for e in load.state if e.key == key]
+    return state_bounds(entries[0])[1]
 
 
 def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
@@ -76,11 +82,11 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
     decl = render("rbk_sym.codegen", "sea_waves.h.in", P=P, PU=P.upper(), nf=nf, nd=nd,
                   direction_deg=f"{math.degrees(sea.beta_wave):g}", hs_g=f"{sea.Hs:g}",
                   hs=float_literal(sea.Hs), direction=float_literal(sea.beta_wave),
-                  t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}", hs_max=f"{hs_max():g}")  # fmt: skip
+                  t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}", hs_max=f"{_most('waves.Hs'):g}")  # fmt: skip
     code = render("rbk_sym.codegen", "sea_waves.c.in", nf=nf, nd=nd, nh=nh, P=P,
                   hs=float_literal(sea.Hs), g=float_literal(sea.hydro.g),
                   u_encounter=float_literal(sea.U), arrays=arrays, t_max=repr(_T_MAX),
-                  angle_max=repr(_ANGLE_MAX), hs_max=repr(hs_max()))  # fmt: skip
+                  angle_max=repr(_ANGLE_MAX), hs_max=repr(_most("waves.Hs")))  # fmt: skip
     return decl, code
 
 
@@ -95,11 +101,11 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
                   speed_g=f"{wind.speed:g}", direction_deg=f"{math.degrees(wind.direction):g}",
                   speed=float_literal(wind.speed), direction=float_literal(wind.direction),
                   gusts=gusts, t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}",
-                  speed_max=f"{_SPEED_MAX:g}", wind_max=f"{wind_max():g}")  # fmt: skip
+                  speed_max=f"{_SPEED_MAX:g}", wind_max=f"{_most('wind.speed'):g}")  # fmt: skip
     body = "\n".join(f"    {ln}" for ln in kernel.lines)
     code = render("rbk_sym.codegen", "sea_wind.c.in", P=P, t_max=repr(_T_MAX),
                   angle_max=repr(_ANGLE_MAX), speed_max=repr(_SPEED_MAX),
-                  wind_max=repr(wind_max()), body=body)  # fmt: skip
+                  wind_max=repr(_most("wind.speed")), body=body)  # fmt: skip
     return decl, code
 
 

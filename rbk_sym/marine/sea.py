@@ -27,7 +27,15 @@ from rbk_sym.marine.wave_loads import WaveForceState, drift_by_heading, initial_
 from rbk_sym.marine.waves import waveDirectionalSpectrum
 from rbk_sym.marine.wind import RHO_AIR, GustSpectrum, blendermann_coefficients
 
-__all__ = ["LOAD_COLUMNS", "Sea", "WaveSpectrum", "Wind", "environment_loads", "loads_along"]
+__all__ = [
+    "LOAD_COLUMNS",
+    "Sea",
+    "WaveSpectrum",
+    "Wind",
+    "environment_loads",
+    "loads_along",
+    "loads_function",
+]
 
 
 def _wrap(a: Any) -> Any:
@@ -246,15 +254,20 @@ def environment_loads(
 LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
 
 
-def loads_along(
-    state_names: tuple[str, ...], t: np.ndarray, X: np.ndarray, sea: Sea | None, wind: Wind | None
-) -> dict[str, np.ndarray]:
+def loads_function(state_names: tuple[str, ...], sea: Sea | None, wind: Wind | None) -> ca.Function:
+    """``(t, x) -> [tau_wave1, tau_drift, tau_wind, zeta]``: :func:`environment_loads`.
+
+    Of a state named ``state_names``; built once for a run's model and for its record.
+    """
+    t, x = ca.SX.sym("t"), ca.SX.sym("x", len(state_names))
+    return ca.Function("loads", [t, x], environment_loads(state_names, t, x, sea, wind))
+
+
+def loads_along(F: ca.Function, t: np.ndarray, X: np.ndarray) -> dict[str, np.ndarray]:
     """The loads (``tau_wave1``, ``tau_drift``, ``tau_wind``: n x 6) and ``zeta`` (n) along a run.
 
-    At each time ``t[k]`` and state ``X[k]`` (the states named ``state_names``).
+    ``F`` is :func:`loads_function`'s, evaluated at each time ``t[k]`` and state ``X[k]``.
     """
-    tt, x = ca.SX.sym("t"), ca.SX.sym("x", len(state_names))
-    F = ca.Function("loads", [tt, x], environment_loads(state_names, tt, x, sea, wind))
     out = F.map(len(t))(np.asarray(t, dtype=float).reshape(1, -1), np.asarray(X, dtype=float).T)
     loads = {k: np.asarray(o).T for (k, _), o in zip(LOAD_COLUMNS, out[:3], strict=True)}
     loads["zeta"] = np.asarray(out[3]).ravel()

@@ -34,10 +34,7 @@ from rbk_sym.marine.kinematics import Rquat, Rzyx, ssa
 from rbk_sym.marine.sensor_kinds import KINDS, Kind, Measured, SensorKind
 
 __all__ = [
-    "BIASED",
     "KINDS",
-    "NEEDS_XDOT",
-    "SENSOR_KINDS",
     "SENSOR_LIMITS",
     "SENSOR_RANGES",
     "Sensor",
@@ -47,24 +44,16 @@ __all__ = [
     "sample",
 ]  # fmt: skip
 
-#: Each kind's components (the CSV columns are ``<name>_<component>``) and unit
-SENSOR_KINDS: dict[SensorKind, tuple[tuple[str, ...], str]] = {
-    n: (k.components, k.unit) for n, k in KINDS.items()
-}
 #: Each kind's physical range (:attr:`Kind.range`), in Python and in C
 SENSOR_RANGES: dict[SensorKind, float] = {n: k.range for n, k in KINDS.items()}
 #: Each kind's largest ``noise_std``, ``bias_std``, ``bias_walk`` and lever arm
 #: (:attr:`Kind.limits`): a sensor worse than these is no sensor of a vessel
 SENSOR_LIMITS: dict[SensorKind, dict[str, float]] = {n: k.limits for n, k in KINDS.items()}
-#: The kinds with a bias
-BIASED: tuple[SensorKind, ...] = tuple(n for n, k in KINDS.items() if k.biased)
-#: The kinds that read the accelerations
-NEEDS_XDOT: tuple[SensorKind, ...] = tuple(n for n, k in KINDS.items() if k.needs_xdot)
 
 
 @dataclass(kw_only=True, frozen=True)
 class Sensor:
-    """One sensor of ``kind`` (:data:`SENSOR_KINDS`).
+    """One sensor of ``kind`` (:data:`~rbk_sym.marine.sensor_kinds.KINDS`).
 
     Its ``rate`` (Hz), white noise of standard deviation ``noise_std`` (its unit) a sample,
     lever arm ``r`` (m in {b}); a gyro's or an accelerometer's bias starts N(0,

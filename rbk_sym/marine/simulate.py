@@ -21,7 +21,7 @@ from rbk_sym.errors import NumericalError
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft, StateSpace, embed_reduced
 from rbk_sym.marine.kinematics import Rquat, Rzyx
-from rbk_sym.marine.sea import Sea, Wind, environment_loads
+from rbk_sym.marine.sea import Sea, Wind, loads_along, loads_function
 from rbk_sym.names import Attitude, Dofs
 from rbk_sym.progress import Progress
 
@@ -223,9 +223,9 @@ def simulate(
         dae = {"x": x, "u": u, "ode": ss.f(x, u)}
     else:
         t = ca.SX.sym("t")
-        parts = environment_loads(ss.state_names, t, x, sea, wind)
+        loads = loads_function(ss.state_names, sea, wind)
+        parts = loads(t, x)
         dae = {"t": t, "x": x, "u": u, "ode": ss.f(x, u, parts[0] + parts[1] + parts[2])}
-        loads = ca.Function("loads", [t, x], parts)
     if integrator == "cvodes":
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000, **QUIET}
     elif integrator == "rk":
@@ -238,9 +238,7 @@ def simulate(
     X = integrate_on_grid(dae, grid, x0, opts, integrator, progress, "simulating", check, held)
     if loads is None:
         return Trajectory(grid, X, ss, integrator)
-    vals = [np.asarray(v) for v in loads.map(len(grid))(grid[None, :], X.T)]
-    names = ("tau_wave1", "tau_drift", "tau_wind", "zeta")
-    return Trajectory(grid, X, ss, integrator, {n: v.T for n, v in zip(names, vals, strict=True)})
+    return Trajectory(grid, X, ss, integrator, loads_along(loads, grid, X))
 
 
 def _pos_R(traj: Trajectory, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

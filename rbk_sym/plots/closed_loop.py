@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.marine.kinematics import ssa
-from rbk_sym.marine.sea import loads_along
+from rbk_sym.marine.sea import loads_along, loads_function
 from rbk_sym.mpc.closed_loop import ClosedLoop
 from rbk_sym.names import ETA_NAMES, NU_NAMES
 from rbk_sym.plots.common import finish, pyplot
@@ -56,7 +56,14 @@ def plot_closed_loop(path: str | Path, run: ClosedLoop, title: str) -> None:
     fig, ax = plt.subplots(3 if at_sea else 2, 3, figsize=(13, 10.5 if at_sea else 7),
                            constrained_layout=True)  # fmt: skip
     if at_sea:
-        sea_row(fig, ax[2], t, loads_along(n, t, X, run.sea, run.wind), run.sea, run.wind)
+        sea_row(
+            fig,
+            ax[2],
+            t,
+            loads_along(loads_function(n, run.sea, run.wind), t, X),
+            run.sea,
+            run.wind,
+        )
         ax = ax[:2]
     _positions(ax[0, 0], run)
     ax[0, 0].set(xlabel="y, east (m)", ylabel="x, north (m)", title="position in {n}")
