@@ -8,7 +8,10 @@ at those frequencies, by heading, are static arrays; each call interpolates the 
 
 which is ``|H_i| A cos(w_e t + arg H_i + eps)`` of ``waveForceRAO.m`` without its square root
 and arctangent: one ``sin`` and one ``cos`` a component (the sums at the two tabulated
-headings are blended once a direction, which is the same linear interpolation). The sea state
+headings are blended once a direction, which is the same linear interpolation). The
+component's C is :func:`~rbk_sym.marine.sea.wave_component` printed from its SX, the formula
+:meth:`~rbk_sym.marine.sea.Sea.loads` evaluates; the loop over the tables and the heading
+lookup are ``templates/sea_waves.c.in``. The sea state
 ``[Hs, beta_wave]`` and the mean wind ``[speed, direction]`` are arguments, the vessel file's
 as macros. The wind is :meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX
 (:mod:`rbk_sym.codegen.sx_kernel`).
@@ -29,7 +32,7 @@ from rbk_sym.functions.environment import ENVIRONMENT_LOADS, StateEntry
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.templates import render
-from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.sea import Sea, Wind, encounter_doppler, wave_component
 from rbk_sym.marine.vessel import Vessel
 
 __all__ = ["sea_files", "state_bounds"]
@@ -66,6 +69,26 @@ def _most(key: str) -> float:
     return state_bounds(entries[0])[1]
 
 
+def _indented(lines: tuple[str, ...], depth: int) -> str:
+    return "\n".join(" " * depth + ln for ln in lines)
+
+
+def _component_kernels(sea: Sea) -> dict[str, str]:
+    """The C of :func:`encounter_doppler` and :func:`wave_component`, printed from their SX.
+
+    The loop of ``sea_waves.c.in`` runs them over the tables: the sea's speed and g folded in.
+    """
+    b, t, w, A, ph, dop = (ca.SX.sym(n) for n in ("beta", "t", "w", "A", "phase", "doppler"))
+    doppler = ca.Function("doppler", [b], [encounter_doppler(b, sea.U, sea.hydro.g)])
+    component = ca.Function("component", [t, w, A, ph, dop], [wave_component(t, w, A, ph, dop)])
+    return {
+        "doppler": _indented(sx_kernel(doppler, ["beta"], ["doppler"]).lines, 12),
+        "component": _indented(
+            sx_kernel(component, ["t_now", "w", "A", "phase", "doppler"], ["cs_j"]).lines, 12
+        ),
+    }
+
+
 def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
     st = sea.rao_state
     h = np.asarray(sea.hydro.headings, dtype=float)
@@ -84,9 +107,9 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
                   hs=float_literal(sea.Hs), direction=float_literal(sea.beta_wave),
                   t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}", hs_max=f"{_most('waves.Hs'):g}")  # fmt: skip
     code = render("rbk_sym.codegen", "sea_waves.c.in", nf=nf, nd=nd, nh=nh, P=P,
-                  hs=float_literal(sea.Hs), g=float_literal(sea.hydro.g),
-                  u_encounter=float_literal(sea.U), arrays=arrays, t_max=repr(_T_MAX),
-                  angle_max=repr(_ANGLE_MAX), hs_max=repr(_most("waves.Hs")))  # fmt: skip
+                  hs=float_literal(sea.Hs), arrays=arrays, t_max=repr(_T_MAX),
+                  angle_max=repr(_ANGLE_MAX), hs_max=repr(_most("waves.Hs")),
+                  **_component_kernels(sea))  # fmt: skip
     return decl, code
 
 
@@ -102,7 +125,7 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
                   speed=float_literal(wind.speed), direction=float_literal(wind.direction),
                   gusts=gusts, t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}",
                   speed_max=f"{_SPEED_MAX:g}", wind_max=f"{_most('wind.speed'):g}")  # fmt: skip
-    body = "\n".join(f"    {ln}" for ln in kernel.lines)
+    body = _indented(kernel.lines, 4)
     code = render("rbk_sym.codegen", "sea_wind.c.in", P=P, t_max=repr(_T_MAX),
                   angle_max=repr(_ANGLE_MAX), speed_max=repr(_SPEED_MAX),
                   wind_max=repr(_most("wind.speed")), body=body)  # fmt: skip

@@ -32,15 +32,39 @@ __all__ = [
     "Sea",
     "WaveSpectrum",
     "Wind",
+    "encounter_doppler",
     "environment_loads",
     "loads_along",
     "loads_function",
+    "wave_component",
 ]
 
 
 def _wrap(a: Any) -> Any:
     """``mod(a, 2 pi)`` in [0, 2 pi), as MATLAB's ``mod``, for any heading."""
     return a - 2 * math.pi * ca.floor(a / (2 * math.pi))
+
+
+def encounter_doppler(beta: Any, U: Any, g: float) -> Any:
+    """``U cos(beta) / g`` (s/m): the encounter frequency is ``w_e = |w - w^2 U cos(beta) / g|``.
+
+    ``beta`` (rad) the waves' heading relative to the vessel, ``U`` (m/s) its speed
+    (waveForceRAO.m's). Computed once a direction: :func:`wave_component` takes it.
+    """
+    return U * ca.cos(beta) / g
+
+
+def wave_component(t: Any, w: Any, A: Any, phase: Any, doppler: Any) -> Any:
+    """``[A cos(x); A sin(x)]`` with ``x = |w - w^2 doppler| t + phase``: a component at encounter.
+
+    ``w`` (rad/s), ``A`` (m) and ``phase`` (rad) of each component (vectors, or scalars),
+    ``doppler`` of :func:`encounter_doppler`, ``t`` in s. The 1st-order load of a DOF is
+    ``sum A (Re H cos(x) - Im H sin(x))``, which is waveForceRAO.m's ``|H| A cos(x + arg H)``
+    without its square root and arctangent. :meth:`Sea.loads` and the generated C
+    (``<prefix>_wave_loads``, printed from this SX) evaluate this one formula.
+    """
+    x = ca.fabs(w - w**2 * doppler) * t + phase
+    return ca.vertcat(A * ca.cos(x), A * ca.sin(x))
 
 
 #: The wave spectra a sea is drawn from (MSS waveDirectionalSpectrum's names)
@@ -142,20 +166,18 @@ class Sea:
         beta_wave = self.beta_wave if beta_wave is None else beta_wave
         rao, drift = self._tables
         nf, nd = self.Omega.size, self.mu.size
-        g = self.hydro.g
         tau = ca.SX.zeros(6)
         zeta = ca.SX(0)
-        W = self.Omega
+        W = ca.DM(self.Omega)
         for k in range(nd):
             beta = _wrap(beta_wave - psi + self.mu[k])
-            w_e = ca.fabs(W - (W**2 / g) * U * ca.cos(beta))
-            arg = w_e * t + self.phases[:, k]
-            A = gain * self.Amp[:, k]
-            zeta += ca.dot(A, ca.cos(arg))
+            cs = wave_component(t, W, gain * ca.DM(self.Amp[:, k]), ca.DM(self.phases[:, k]),
+                                encounter_doppler(beta, U, self.hydro.g))  # fmt: skip
+            c, s = cs[:nf], cs[nf:]
+            zeta += ca.sum1(c)
             H = ca.reshape(rao(beta), nf, 12)  # frequency x (6 Re, 6 Im)
             for d in range(6):
-                re, im = H[:, d], H[:, 6 + d]
-                tau[d] += ca.dot(ca.sqrt(re**2 + im**2) * A, ca.cos(arg + ca.atan2(im, re)))
+                tau[d] += ca.dot(c, H[:, d]) - ca.dot(s, H[:, 6 + d])
         tau_drift = ca.SX.zeros(6)
         if drift is not None:
             tau_drift = gain**2 * drift(_wrap(beta_wave - psi))
