@@ -19,8 +19,9 @@ from dataclasses import dataclass
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
 from rbk_sym.codegen.sea_c import sea_files
-from rbk_sym.functions import Arg, Model, Quantity, select
+from rbk_sym.functions import ARGS, Arg, Model, Quantity, select
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS, EnvironmentLoad
+from rbk_sym.functions.quantity import vec_arg
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
@@ -60,16 +61,40 @@ class MexFunction:
         return self.routine.optional
 
 
-def _help_text(r: Routine, vessel: str) -> str:
+@dataclass(frozen=True, kw_only=True)
+class _Gateway:
+    """What one MEX gateway checks, calls and returns: a routine's core or a load's C."""
+
+    name: str
+    doc: str
+    #: the C header the gateway includes
+    header: str
+    ins: tuple[Arg, ...]
+    outs: tuple[Arg, ...]
+    #: trailing inputs that may be left out, and what stands in for them (a C array, its
+    #: length and its initializer)
+    optional: int = 0
+    default: tuple[str, int, str] = ("zeros", 0, "{0.0}")
+    #: what a left-out input is, in the help
+    default_doc: str = "zeros"
+    #: inputs whose entries must be finite
+    finite: tuple[str, ...] = ()
+    #: the call, its C statements (the inputs ``in_<name>``, the outputs ``out_<name>``)
+    call: str = ""
+    #: statements before the inputs are read (m2c's 3-DOF case)
+    special: tuple[str, ...] = ()
+
+
+def _help_text(g: _Gateway, vessel: str) -> str:
     """The m-file help: the call, the equation, then each argument with its units."""
-    outs = ", ".join(a.name.upper() for a in r.outputs)
-    call = f"{r.name.upper()}({', '.join(a.name.upper() for a in r.inputs)})"
-    head = f"[{outs}] = {call}" if len(r.outputs) > 1 else f"{outs} = {call}"
-    lines = [f"{head} (vessel {vessel}):", *textwrap.wrap(r.doc, 76)]
-    for a, kind in [(a, "in ") for a in r.inputs] + [(a, "out") for a in r.outputs]:
+    outs = ", ".join(a.name.upper() for a in g.outs)
+    call = f"{g.name.upper()}({', '.join(a.name.upper() for a in g.ins)})"
+    head = f"[{outs}] = {call}" if len(g.outs) > 1 else f"{outs} = {call}"
+    lines = [f"{head} (vessel {vessel}):", *textwrap.wrap(g.doc, 76)]
+    for a, kind in [(a, "in ") for a in g.ins] + [(a, "out") for a in g.outs]:
         lines.append(f"  {kind} {a.name.upper()} ({a.rows}x{a.cols}): {a.doc}")
-    if r.optional:
-        lines.append(f"The last {r.optional} input(s) may be left out (zeros).")
+    if g.optional:
+        lines.append(f"The last {g.optional} input(s) may be left out ({g.default_doc}).")
     return "\n".join(lines)
 
 
@@ -87,7 +112,9 @@ def mex_functions(vessel: Vessel, P: str) -> list[MexFunction]:
     out = []
     for r, q in zip(sx_routines("mex", model, name), select("mex", model), strict=True):
         folder = "mss" if q.scope == "mss" else ""
-        out.append(MexFunction(r, _help_text(r, comment_safe(vessel.name)), folder))
+        out.append(
+            MexFunction(r, _help_text(_routine_gateway(r, P), comment_safe(vessel.name)), folder)
+        )
     return out
 
 
@@ -105,13 +132,14 @@ def check_mex_prefix(vessel: Vessel, P: str) -> str:
     return P
 
 
-def _core_name(f: MexFunction, P: str) -> str:
-    return f"{f.name}_core" if f.name.startswith(P) else f"{P}_{f.name}_core"
+def _core_name(name: str, P: str) -> str:
+    """The plain C function behind the MEX function ``name`` (MSS's names get the prefix)."""
+    return f"{name}_core" if name.startswith(P) else f"{P}_{name}_core"
 
 
 def _core(funcs: list[MexFunction], P: str, command: str) -> dict[str, str]:
     doc = f"The functions of the {P} MEX files as plain C99 (column-major arrays)."
-    names = {f.routine.name: _core_name(f, P) for f in funcs}
+    names = {f.routine.name: _core_name(f.name, P) for f in funcs}
     routines = [f.routine for f in funcs]
     return kernel_files(f"{P}_core", doc, command, routines, out_prefix="out_",
                         c_name=lambda r: names[r.name])  # fmt: skip
@@ -121,53 +149,80 @@ def _core(funcs: list[MexFunction], P: str, command: str) -> dict[str, str]:
 _CHECK = render("rbk_sym.codegen", "mex_arg.c.in")
 
 
-def _gateway(f: MexFunction, P: str, command: str) -> str:
-    """The MEX gateway of ``f`` (m2c dispatches to its 3-DOF kernel by the size of nu)."""
-    n_in, n_opt = len(f.ins), f.optional
-    lines = [preamble(f"MEX gateway of {f.name} (MATLAB and GNU Octave).", command).rstrip("\n"),
+def _routine_gateway(r: Routine, P: str) -> _Gateway:
+    """The gateway of a catalogue routine: its core, the zeros for what is left out."""
+    core = _core_name(r.name, P)
+    args = [f"in_{a.name}" for a in r.inputs] + [f"out_{a.name}" for a in r.outputs]
+    special = ()
+    if r.name == "m2c":  # MSS's m2c takes nu = [u v r] too: its 3-DOF kernel
+        special = ('    if (nrhs == 2 && mxGetNumberOfElements(prhs[1]) == 3) {',
+                   '        const double *M = arg(prhs[0], 9, 3, "m2c", "M"), *nu = arg(prhs[1], 3, 3, "m2c", "nu");',
+                   "        plhs[0] = mxCreateDoubleMatrix(3, 3, mxREAL);",
+                   f"        {P}_m2c3_core(M, nu, mxGetPr(plhs[0]));", "        return;", "    }")  # fmt: skip
+    return _Gateway(name=r.name, doc=r.doc, header=f"{P}_core.h", ins=r.inputs, outs=r.outputs,
+                    optional=r.optional, default=("zeros", max((a.size for a in r.inputs), default=0), "{0.0}"),
+                    call=f"{core}({', '.join(args)});",
+                    special=special)  # fmt: skip
+
+
+def _load_gateway(load: EnvironmentLoad, P: str) -> _Gateway:
+    """The gateway of ``<P>_<load.name>`` (:data:`ENVIRONMENT_LOADS`): its state defaults to the file's."""
+    fn, st = f"{P}_{load.name}", load.part
+    state = vec_arg(st, f"{load.state_doc}; left out, the vessel file's", 2)
+    ins = (vec_arg("t", "time: s", 1), ARGS["eta"], ARGS["nu"], state)
+    outs = tuple(vec_arg(o.name, o.doc, o.rows) for o in load.outputs)
+    args = ", ".join(["in_t[0]", "in_eta", "in_nu", f"in_{st}", *(f"out_{o.name}" for o in outs)])
+    call = (f"if ({fn}({args}) != 0)\n"
+            f'        mexErrMsgIdAndTxt("rbk:{fn}:{st}", "{load.rule}.");')  # fmt: skip
+    default = "{" + ", ".join(f"{P.upper()}_{e.macro}" for e in load.state) + "}"
+    return _Gateway(name=fn, doc=f"The {load.section} of the vessel file: its loads at time T, ETA and NU.",
+                    header=f"{P}_sea.h", ins=ins, outs=outs, optional=1, default=(f"file_{st}", 2, default),
+                    default_doc="the vessel file's", finite=("t", "eta", "nu"), call=call)  # fmt: skip
+
+
+def _gateway(g: _Gateway, command: str) -> str:
+    """The MEX gateway ``g``: arguments checked, the call made, the outputs asked for returned."""
+    n_in, n_opt, fn = len(g.ins), g.optional, g.name
+    lines = [preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
              "#include <stdio.h>", "#include <string.h>", '#include "mex.h"',
-             f'#include "{P}_core.h"', "", _CHECK,
+             f'#include "{g.header}"', "", _CHECK,
              "void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {",
-             *([f"    static const double zeros[{max(a.size for a in f.ins)}] = {{0.0}};"] if n_opt else []),
+             *([f"    static const double {g.default[0]}[{g.default[1]}] = {g.default[2]};"] if n_opt else []),
              "    int j, n_out = nlhs > 1 ? nlhs : 1;",
              f"    if (nrhs < {n_in - n_opt} || nrhs > {n_in})",
-             f'        mexErrMsgIdAndTxt("rbk:{f.name}:nargin", "expected {n_in - n_opt}'
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargin", "expected {n_in - n_opt}'
              + (f" to {n_in}" if n_opt else "") + ' inputs (got %d).", nrhs);',
-             f"    if (nlhs > {len(f.outs)})",
-             f'        mexErrMsgIdAndTxt("rbk:{f.name}:nargout", "at most {len(f.outs)} output{"s" if len(f.outs) > 1 else ""} (got %d).", nlhs);']  # fmt: skip
-    if f.name == "m2c":
-        lines += ['    if (nrhs == 2 && mxGetNumberOfElements(prhs[1]) == 3) {',
-                  '        const double *M = arg(prhs[0], 9, 3, "m2c", "M"), *nu = arg(prhs[1], 3, 3, "m2c", "nu");',
-                  "        plhs[0] = mxCreateDoubleMatrix(3, 3, mxREAL);",
-                  f"        {P}_m2c3_core(M, nu, mxGetPr(plhs[0]));", "        return;", "    }"]  # fmt: skip
-    args = []
-    for i, a in enumerate(f.ins):
-        take = f'arg(prhs[{i}], {a.size}, {a.rows}, "{f.name}", "{a.name}")'
+             f"    if (nlhs > {len(g.outs)})",
+             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargout", "at most {len(g.outs)} output{"s" if len(g.outs) > 1 else ""} (got %d).", nlhs);',
+             *g.special]  # fmt: skip
+    for i, a in enumerate(g.ins):
+        take = f'arg(prhs[{i}], {a.size}, {a.rows}, "{fn}", "{a.name}")'
         if i >= n_in - n_opt:
-            take = f"nrhs > {i} ? {take} : zeros"
+            take = f"nrhs > {i} ? {take} : {g.default[0]}"
         lines.append(f"    const double *in_{a.name} = {take};")
-        args.append(f"in_{a.name}")
-    for a in f.outs:  # computed here, then the outputs asked for (at least one) are made
+    for a in (a for a in g.ins if a.name in g.finite):  # NaN and Inf refused by name
+        check = f'if (!mxIsFinite(in_{a.name}[j])) mexErrMsgIdAndTxt("rbk:{fn}:{a.name}", "{a.name} must be finite.");'
+        lines.append(f"    for (j = 0; j < {a.size}; j++) {check}")
+    for a in g.outs:  # computed here, then the outputs asked for (at least one) are made
         lines.append(f"    double out_{a.name}[{a.size}];")
-    lines.append(f"    {_core_name(f, P)}({', '.join(args + [f'out_{a.name}' for a in f.outs])});")
-    lines.append(f"    for (j = 0; j < n_out && j < {len(f.outs)}; j++) {{")
-    rows = ", ".join(str(a.rows) for a in f.outs)
-    cols = ", ".join(str(a.cols) for a in f.outs)
-    ptrs = ", ".join(f"out_{a.name}" for a in f.outs)
-    lines += [f"        static const mwSize rows[{len(f.outs)}] = {{{rows}}}, cols[{len(f.outs)}] = {{{cols}}};",
-              f"        const double *src[{len(f.outs)}];",
-              *[f"        src[{j}] = {p};" for j, p in enumerate(ptrs.split(", "))],
+    lines.append(f"    {g.call}")
+    lines.append(f"    for (j = 0; j < n_out && j < {len(g.outs)}; j++) {{")
+    rows = ", ".join(str(a.rows) for a in g.outs)
+    cols = ", ".join(str(a.cols) for a in g.outs)
+    lines += [f"        static const mwSize rows[{len(g.outs)}] = {{{rows}}}, cols[{len(g.outs)}] = {{{cols}}};",
+              f"        const double *src[{len(g.outs)}];",
+              *[f"        src[{j}] = out_{a.name};" for j, a in enumerate(g.outs)],
               "        plhs[j] = mxCreateDoubleMatrix(rows[j], cols[j], mxREAL);",
               "        memcpy(mxGetPr(plhs[j]), src[j], rows[j] * cols[j] * sizeof(double));",
               "    }", "}", ""]  # fmt: skip
     return "\n".join(lines)
 
 
-def _help(f: MexFunction, command: str) -> str:
-    head = f.help.split("\n")
+def _help(name: str, help_text: str, command: str) -> str:
+    head = help_text.split("\n")
     return "\n".join([f"%{head[0]}", *(f"%   {ln}" for ln in head[1:]),
                       "%", "%   Arguments are checked (size, real, full double); errors have the",
-                      f"%   identifier rbk:{f.name}:<argument>. {generated_by(command)}", ""])  # fmt: skip
+                      f"%   identifier rbk:{name}:<argument>. {generated_by(command)}", ""])  # fmt: skip
 
 
 def _build_m(funcs: list[str], P: str, command: str, sea: bool) -> str:
@@ -181,35 +236,6 @@ def _build_m(funcs: list[str], P: str, command: str, sea: bool) -> str:
                   generated_by=generated_by(command))  # fmt: skip
 
 
-def _sea_gateway(load: EnvironmentLoad, P: str, command: str) -> tuple[str, str]:
-    """The MEX gateway and help of ``<P>_<load.name>`` (:data:`ENVIRONMENT_LOADS`)."""
-    state, what, rule = load.part, load.state_doc, load.rule
-    outs = [(o.name, o.rows, o.doc) for o in load.outputs]
-    macros = [e.macro for e in load.state]
-    fn = f"{P}_{load.name}"
-    n = len(outs)
-    call_outs = ", ".join(f"out_{o}" if rows > 1 else f"&out_{o}" for o, rows, _ in outs)
-    gateway = render(
-        "rbk_sym.codegen", "mex_sea.c.in", check=_CHECK, P=P, PU=P.upper(), fn=fn, n=n,
-        preamble=preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
-        state=state, macro0=macros[0], macro1=macros[1], rule=rule, call_outs=call_outs,
-        plural="s" if n > 1 else "", rows=", ".join(str(r) for _, r, _ in outs),
-        out_decls="\n".join(f"    double out_{o}[{rows}];" if rows > 1 else f"    double out_{o};"
-                             for o, rows, _ in outs),
-        sources="\n".join(f"        src[{j}] = {'' if rows > 1 else '&'}out_{o};"
-                           for j, (o, rows, _) in enumerate(outs)),
-    )  # fmt: skip
-    names = ", ".join(o.upper() for o, _, _ in outs)
-    head = f"[{names}]" if n > 1 else names
-    text = [f"%{head} = {fn.upper()}(T, ETA, NU, {state.upper()}) (the vessel file's {'sea' if state == 'sea' else 'wind'}):",
-            "%   at time T (s), position and Euler angles ETA (6x1) and velocity NU (6x1, {b}).",
-            f"%   {state.upper()} (2x1): {what}; left out, the vessel file's.",
-            *[f"%   out {o.upper()} ({rows}x1): {d}" for o, rows, d in outs],
-            "%", "%   Arguments are checked (size, real, full double); errors have the",
-            f"%   identifier rbk:{fn}:<argument>. {generated_by(command)}", ""]  # fmt: skip
-    return gateway, "\n".join(text)
-
-
 def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     """The files of ``rbk-sym mex``, by their path under the output folder."""
     funcs = mex_functions(vessel, P)
@@ -219,16 +245,17 @@ def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
         if f.name == "m2c3":
             continue
         base = f"{f.folder}/{f.name}" if f.folder else f.name
-        files[f"{base}.c"] = _gateway(f, P, command)
-        files[f"{base}.m"] = _help(f, command)
+        files[f"{base}.c"] = _gateway(_routine_gateway(f.routine, P), command)
+        files[f"{base}.m"] = _help(f.name, f.help, command)
         built.append(base)
     sea = sea_files(vessel, P, command)
     for rel, text in sea.items():
         files[rel.rpartition("/")[2]] = text
     for load in ENVIRONMENT_LOADS:
         if load.of(vessel) is not None:
-            kind = load.name
-            files[f"{P}_{kind}.c"], files[f"{P}_{kind}.m"] = _sea_gateway(load, P, command)
-            built.append(f"{P}_{kind}")
+            g = _load_gateway(load, P)
+            files[f"{g.name}.c"] = _gateway(g, command)
+            files[f"{g.name}.m"] = _help(g.name, _help_text(g, comment_safe(vessel.name)), command)
+            built.append(g.name)
     files["build.m"] = _build_m(built, P, command, bool(sea))
     return files

@@ -114,9 +114,10 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
 
 
 def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
-    """The wind's C: :meth:`rbk_sym.marine.sea.Wind.loads` printed from its SX."""
+    """The wind's C: its load's formula (:meth:`rbk_sym.marine.sea.Wind.loads`) printed from its SX."""
     t, eta, nu, w = ca.SX.sym("t"), ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("wind", 2)
-    f = ca.Function("wind", [t, eta, nu, w], [wind.loads(t, eta[5], nu[0], nu[1], w[0], w[1])])
+    (load,) = (e for e in ENVIRONMENT_LOADS if e.part == "wind")
+    f = ca.Function("wind", [t, eta, nu, w], list(load.formula(wind, t, eta, nu, w)))
     kernel = sx_kernel(f, ["t_now", "eta", "nu", "wind"], ["tau_wind"])
     gusts = (f" plus {wind.gusts}'s gusts\n * ({len(wind.gust_f)} components drawn at the file's "
              "speed, scaled by the speed over it)" if wind.gusts else "")  # fmt: skip

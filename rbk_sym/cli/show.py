@@ -14,6 +14,7 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli.common import actuator_inputs, finite, inputs_option, six, vessel_option
 from rbk_sym.functions import Model, select
+from rbk_sym.functions.environment import ENVIRONMENT_LOADS
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.kinematics import Rzyx
@@ -81,62 +82,29 @@ def environment_data(
 ) -> dict[str, Any]:
     """The vessel file's sea and wind and their loads (N, N m in {b}) at time ``t`` (s) and the state.
 
-    Empty without ``[waves]`` or ``[wind]``. The loads are :func:`~rbk_sym.marine.sea.environment_loads`'s
-    (the simulation's); ``Hs_components`` is ``4 sqrt(sum A^2 / 2)`` of the drawn components.
+    One entry a load of :data:`~rbk_sym.functions.environment.ENVIRONMENT_LOADS` the vessel
+    has, under its section (``waves``, ``wind``): the part's record and the load's outputs,
+    its formula evaluated at the vessel file's state. Empty without ``[waves]`` or ``[wind]``.
     """
-    import math
-
-    import casadi as ca
-
-    from rbk_sym.marine.sea import environment_loads
-    from rbk_sym.names import ETA_NAMES
-
-    sea, wind = vessel.sea, vessel.wind
-    if sea is None and wind is None:
-        return {}
-    names = (*ETA_NAMES, *NU_NAMES)
-    w1, drift, wi, zeta = (np.asarray(ca.DM(a), dtype=float).ravel() for a in environment_loads(
-        names, float(t), ca.DM(np.r_[eta, nu]), sea, wind))  # fmt: skip
-    out: dict[str, Any] = {"t": float(t)}
-    if sea is not None:
-        out["waves"] = {
-            "hydro": sea.hydro.name, "spectrum": sea.spectrum, "parameters": list(sea.parameters),
-            "direction_deg": math.degrees(sea.beta_wave), "frequencies": int(sea.Omega.size),
-            "directions": int(sea.mu.size), "speed": sea.U,
-            "Hs_components": 4 * math.sqrt(float(np.sum(sea.Amp**2)) / 2),
-            "tau_wave1": _clean(w1), "tau_drift": _clean(drift), "zeta": float(zeta[0]),
-        }  # fmt: skip
-    if wind is not None:
-        gusts = np.asarray(wind.gust_A, dtype=float)
-        out["wind"] = {
-            "speed": wind.speed, "direction_deg": math.degrees(wind.direction),
-            "vessel_type": wind.vessel_no, "gusts": wind.gusts or None,
-            "gust_std": math.sqrt(float(np.sum(gusts**2)) / 2),
-            "speed_now": wind.speed + float(wind.gust(np.array([float(t)]))[0]),
-            "tau_wind": _clean(wi),
-        }  # fmt: skip
-    return out
+    out: dict[str, Any] = {}
+    for load in ENVIRONMENT_LOADS:
+        part = load.of(vessel)
+        if part is not None:
+            out[load.section] = {**part.record(t), **load.evaluate(vessel, t, eta, nu)}
+    return {"t": float(t), **out} if out else {}
 
 
-def environment_text(env: dict[str, Any]) -> list[str]:
+def environment_text(env: dict[str, Any], vessel: Vessel) -> list[str]:
     """The lines of :func:`environment_data` (none without a sea or a wind)."""
     if not env:
         return []
     out = [f"% The sea and the wind at t = {env['t']:g} s (loads in {{b}}, N and N m)"]
-    if "waves" in env:
-        w = env["waves"]
-        par = ", ".join(f"{x:g}" for x in w["parameters"])
-        out += [f"waves: {w['spectrum']} [{par}] on {w['hydro']}'s RAOs, going "
-                f"{w['direction_deg']:g} deg, {w['frequencies']} x {w['directions']} components "
-                f"(their Hs {w['Hs_components']:.3g} m), encounter speed {w['speed']:g} m/s",
-                format_matrix("tau_wave1", w["tau_wave1"]), format_matrix("tau_drift", w["tau_drift"]),
-                f"zeta = {w['zeta']:.6g} m"]  # fmt: skip
-    if "wind" in env:
-        w = env["wind"]
-        gust = f", {w['gusts']} gusts (std {w['gust_std']:.3g} m/s)" if w["gusts"] else ""
-        out += [f"wind: {w['speed']:g} m/s from {w['direction_deg']:g} deg{gust}, now "
-                f"{w['speed_now']:.4g} m/s; Blendermann type {w['vessel_type']}",
-                format_matrix("tau_wind", w["tau_wind"])]  # fmt: skip
+    for load in ENVIRONMENT_LOADS:
+        if load.section in env:
+            r = env[load.section]
+            out.append(load.of(vessel).record_text(r))
+            out += [format_matrix(o.name, r[o.name]) if o.rows > 1 else f"{o.name} = {r[o.name]:.6g} {o.unit}"
+                    for o in load.outputs]  # fmt: skip
     return [*out, ""]
 
 
@@ -158,8 +126,8 @@ def format_matrix(name: str, a: Any) -> str:
     return "\n".join(lines)
 
 
-def show_text(data: dict[str, Any]) -> str:
-    """The human-readable form of :func:`show_data`."""
+def show_text(data: dict[str, Any], vessel: Vessel) -> str:
+    """The human-readable form of :func:`show_data` (and ``environment``) for ``vessel``."""
     nu = " ".join(f"{x:g}" for x in data["nu"])
     eta = " ".join(f"{x:g}" for x in data["eta"])
     tau = " ".join(f"{x:g}" for x in data["tau"])
@@ -170,7 +138,7 @@ def show_text(data: dict[str, Any]) -> str:
     ]
     for q in select("show"):
         out += [f"% {q.title}", format_matrix(q.name, data[q.name]), ""]
-    out += environment_text(data.get("environment", {}))
+    out += environment_text(data.get("environment", {}), vessel)
     return "\n".join(out)
 
 
@@ -230,5 +198,5 @@ def run(args: argparse.Namespace) -> int:
             f"nu, U, eta, tau: {bad[0]} is not finite at these values (too large for double "
             "precision for this vessel)"
         )
-    print(json_dumps(data) if args.json else show_text(data))
+    print(json_dumps(data) if args.json else show_text(data, vessel))
     return 0

@@ -2,17 +2,21 @@
 
 Each load is ``<prefix>_<name>(t, eta, nu, <state>[2], outputs...)`` in C (``generate``'s
 ``<prefix>_sea.h``), a MEX function of the same name, FMU parameters (its state) and outputs,
-and ``show``'s keys; its formula is :meth:`rbk_sym.marine.sea.Sea.loads` or
-:meth:`~rbk_sym.marine.sea.Wind.loads`. Loads in {b}: N and N m; ``eta`` in {n} (m, rad),
+and ``show``'s keys; its :attr:`EnvironmentLoad.formula` is :meth:`rbk_sym.marine.sea.Sea.loads` or
+:meth:`~rbk_sym.marine.sea.Wind.loads`, which the C (``codegen/sea_c.py``) prints and ``show``
+evaluates. Loads in {b}: N and N m; ``eta`` in {n} (m, rad),
 ``nu`` in {b} (m/s, rad/s), ``t`` in s.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
+
+import casadi as ca
+import numpy as np
 
 __all__ = ["ENVIRONMENT_LOADS", "EnvironmentLoad", "LoadOutput", "StateEntry"]
 
@@ -59,10 +63,29 @@ class EnvironmentLoad:
     outputs: tuple[LoadOutput, ...]
     #: what the C refuses (the MEX error's text)
     rule: str
+    #: ``(part, t, eta, nu, state) -> outputs`` in order: the load of the ``Sea`` or ``Wind``
+    #: ``part`` at time ``t`` (s), ``eta``, ``nu`` and its state argument (CasADi SX or DM)
+    formula: Callable[[Any, Any, Any, Any, Any], tuple[Any, ...]]
+
+    @property
+    def section(self) -> str:
+        """The vessel file's section of the load (``waves``, ``wind``): ``show``'s key too."""
+        return self.state[0].key.split(".")[0]
 
     def of(self, vessel: Any) -> Any:
         """The vessel's ``Sea`` or ``Wind``, or None."""
         return getattr(vessel, "sea" if self.part == "sea" else "wind")
+
+    def evaluate(
+        self, vessel: Any, t: float, eta: Sequence[float], nu: Sequence[float]
+    ) -> dict[str, Any]:
+        """The outputs at the vessel file's state: 6-vectors as lists, one entry as a float."""
+        part = self.of(vessel)
+        state = ca.DM([e.value(part) for e in self.state])
+        out = self.formula(part, float(t), ca.DM(list(eta)), ca.DM(list(nu)), state)
+        vals = [np.asarray(ca.DM(v), dtype=float).ravel() + 0.0 for v in out]
+        return {o.name: (v.tolist() if o.rows > 1 else float(v[0]))
+                for o, v in zip(self.outputs, vals, strict=True)}  # fmt: skip
 
 
 ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
@@ -76,6 +99,7 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
                  LoadOutput(name="tau_drift", rows=6, what="2nd-order mean drift load", doc="2nd-order mean drift loads in {b}, N and N m"),
                  LoadOutput(name="zeta", rows=1, what="wave elevation at the CO", doc="wave elevation at the CO, m", unit="m")),
         rule="sea must be finite and Hs >= 0",
+        formula=lambda sea, t, eta, nu, st: sea.loads(t, eta[5], sea.U, st[0], st[1]),
     ),
     EnvironmentLoad(
         name="wind_loads", part="wind", state_doc="[mean speed (m/s), direction (rad, where it comes from in {n})]",
@@ -85,5 +109,6 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
                           macro="WIND_DIRECTION", lo=-math.inf, hi=math.inf, value=lambda w: w.direction)),
         outputs=(LoadOutput(name="tau_wind", rows=6, what="wind load", doc="Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
         rule="wind must be finite and its speed >= 0",
+        formula=lambda wind, t, eta, nu, st: (wind.loads(t, eta[5], nu[0], nu[1], st[0], st[1]),),
     ),
 )  # fmt: skip

@@ -100,6 +100,26 @@ class Sea:
     spectrum: WaveSpectrum | Literal[""] = ""
     parameters: tuple[float, ...] = ()
 
+    def record(self, t: float) -> dict[str, Any]:
+        """What the sea is, for ``show``; ``Hs_components`` is ``4 sqrt(sum A^2 / 2)``."""
+        del t  # the sea's record does not change in time
+        return {
+            "hydro": self.hydro.name, "spectrum": self.spectrum,
+            "parameters": list(self.parameters),
+            "direction_deg": math.degrees(self.beta_wave), "frequencies": int(self.Omega.size),
+            "directions": int(self.mu.size), "speed": self.U,
+            "Hs_components": 4 * math.sqrt(float(np.sum(self.Amp**2)) / 2),
+        }  # fmt: skip
+
+    @staticmethod
+    def record_text(r: dict[str, Any]) -> str:
+        """:meth:`record`'s line."""
+        par = ", ".join(f"{x:g}" for x in r["parameters"])
+        return (f"waves: {r['spectrum']} [{par}] on {r['hydro']}'s RAOs, going "
+                f"{r['direction_deg']:g} deg, {r['frequencies']} x {r['directions']} components "
+                f"(their Hs {r['Hs_components']:.3g} m), "
+                f"encounter speed {r['speed']:g} m/s")  # fmt: skip
+
     @classmethod
     def from_spectrum(
         cls, hydro: HydroData, spectrum: WaveSpectrum, parameters: list[float], beta_wave: float, *,
@@ -207,6 +227,23 @@ class Wind:
     gust_phase: tuple[float, ...] = ()
     #: The gusts' spectrum (``Harris`` or ``NORSOK``), for the record; "" without gusts.
     gusts: GustSpectrum | Literal[""] = ""
+
+    def record(self, t: float) -> dict[str, Any]:
+        """What the wind is, for ``show``: its gusts' deviation and its speed at ``t`` (s)."""
+        gusts = np.asarray(self.gust_A, dtype=float)
+        return {
+            "speed": self.speed, "direction_deg": math.degrees(self.direction),
+            "vessel_type": self.vessel_no, "gusts": self.gusts or None,
+            "gust_std": math.sqrt(float(np.sum(gusts**2)) / 2),
+            "speed_now": self.speed + float(self.gust(np.array([float(t)]))[0]),
+        }  # fmt: skip
+
+    @staticmethod
+    def record_text(r: dict[str, Any]) -> str:
+        """:meth:`record`'s line."""
+        gust = f", {r['gusts']} gusts (std {r['gust_std']:.3g} m/s)" if r["gusts"] else ""
+        return (f"wind: {r['speed']:g} m/s from {r['direction_deg']:g} deg{gust}, now "
+                f"{r['speed_now']:.4g} m/s; Blendermann type {r['vessel_type']}")  # fmt: skip
 
     def gust(self, t: Any) -> Any:
         """The gust speed ``V_g(t)`` (m/s, SX or float) added to the mean wind."""

@@ -40,8 +40,13 @@ def test_mex_writes_a_gateway_of_each_load(at_sea) -> None:  # type: ignore[no-u
     files = mex_files(at_sea, "rbk_s", "cmd")
     for load in ENVIRONMENT_LOADS:
         gateway, help_text = files[f"rbk_s_{load.name}.c"], files[f"rbk_s_{load.name}.m"]
-        assert f"rbk_s_{load.name}(t[0], eta, nu, st, " in gateway and load.rule in gateway
+        outs = ", ".join(f"out_{o.name}" for o in load.outputs)
+        call = f"rbk_s_{load.name}(in_t[0], in_eta, in_nu, in_{load.part}, {outs}) != 0"
+        assert call in gateway and load.rule in gateway
         assert all(f"out {o.name.upper()} ({o.rows}x1): {o.doc}" in help_text for o in load.outputs)
+        # one writer: the loads' gateways read their inputs as the catalogue's do
+        ins = ("t", "eta", "nu", load.part)
+        assert all(f"const double *in_{n} = " in gateway for n in ins)
 
 
 def test_the_fmu_parameters_and_outputs_are_the_table_s(at_sea) -> None:  # type: ignore[no-untyped-def]
