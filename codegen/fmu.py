@@ -38,7 +38,7 @@ from rbk_sym.codegen.fmu_description import (
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.codegen.sea_c import sea_files, state_bounds
-from rbk_sym.functions import Model
+from rbk_sym.functions import Model, Quantity, select
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS, LoadOutput
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
@@ -94,10 +94,10 @@ def _c_doubles(v: list[float]) -> str:
 def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
     """``<ident>_model.h``/``.c``: the catalogue's target ``fmu`` (``f`` and ``f_jac``, dense)."""
     acts = vessel.actuators
-    env = vessel.sea is not None or vessel.wind is not None
+    env = bool(_loads(vessel))
     params = ("current", "environment") if env else ("current",)
     ss = vessel.model.state_space("SX", params=params, actuators=acts)
-    model = Model(vessel.body, vessel.model, acts, ss)
+    model = Model.of(vessel, ss)
     routines = sx_routines("fmu", model, lambda q: f"{ident}_{q.name}")
     theta = "current speed m/s, direction rad" + (", tau_env (6, {b})" if env else "")
     doc = (f"The model of the {ident} FMU: x_dot = f(x, u, theta), x = [eta; nu] (Euler), "
@@ -112,41 +112,58 @@ def _outputs(o: LoadOutput) -> list[Output]:
             for n, u in zip(TAU_NAMES, TAU_UNITS, strict=True)]  # fmt: skip
 
 
+def _loads(vessel: Vessel) -> list[Quantity]:
+    """The catalogue's environment entries the FMU of ``vessel`` has (target ``fmu``)."""
+    return [q for q in select("fmu", Model.of(vessel)) if q.scope == "environment"]
+
+
 def _environment(vessel: Vessel) -> tuple[list[Parameter], list[Output]]:
     """The sea's and the wind's parameters and outputs (none without them).
 
-    From :data:`~rbk_sym.functions.environment.ENVIRONMENT_LOADS`; an upper bound the table
-    leaves open is the vessel file's range for that key.
+    Each environment entry's state (:data:`~rbk_sym.functions.environment.ENVIRONMENT_LOADS`)
+    and outputs; an upper bound the table leaves open is the vessel file's range for that key.
     """
     params: list[Parameter] = []
     outputs: list[Output] = []
-    for load in ENVIRONMENT_LOADS:
+    for q in _loads(vessel):
+        load = q.load
+        assert load is not None
         part = load.of(vessel)
-        if part is None:
-            continue
         params += [(e.key, e.unit, e.doc, *state_bounds(e), e.value(part)) for e in load.state]
         outputs += [x for o in load.outputs for x in _outputs(o)]
     return params, outputs
 
 
 def _environment_c(vessel: Vessel, ident: str, params: list[Parameter]) -> dict[str, str]:
-    """The core's C for the sea and the wind: ``env_*`` of ``templates/fmu_core.h.in``."""
-    if vessel.sea is None and vessel.wind is None:
+    """The core's C for the sea and the wind: ``env_*`` of ``templates/fmu_core.h.in``.
+
+    Each environment entry called with its state from the parameters, its outputs one after
+    the other; the 6-entry ones (loads in {b}) summed into the model's ``tau_env``.
+    """
+    loads = [q.load for q in _loads(vessel) if q.load is not None]
+    if not loads:
         return {"env_include": "", "env_core": "", "env_get": "", "env_theta": "(void)t;",
                 "env_what": "no sea, no wind"}  # fmt: skip
     at = {p[0]: i for i, p in enumerate(params)}
     calls, terms, k = [], [], 0
-    if vessel.sea is not None:
-        calls.append(f"    sea[0] = c->p[{at['waves.Hs']}];\n    sea[1] = c->p[{at['waves.direction']}];\n"
-                     f"    (void){ident}_wave_loads(t, x, x + 6, sea, out, out + 6, out + 12);")  # fmt: skip
-        terms += ["e[i]", "e[6 + i]"]
-        k = 13
-    if vessel.wind is not None:
-        calls.append(f"    wind[0] = c->p[{at['wind.speed']}];\n    wind[1] = c->p[{at['wind.direction']}];\n"
-                     f"    (void){ident}_wind_loads(t, x, x + 6, wind, out + {k});")  # fmt: skip
-        terms.append(f"e[{k} + i]")
-    decl = "    double sea[2], wind[2];\n    (void)sea;\n    (void)wind;\n"
-    core = f"""/* The outputs after the parameters at time t and state x: {"tau_wave1, tau_drift, zeta" if vessel.sea else ""}{", " if vessel.sea and vessel.wind else ""}{"tau_wind" if vessel.wind else ""}
+    for load in loads:
+        st = load.part
+        sets = "\n".join(f"    {st}[{i}] = c->p[{at[e.key]}];" for i, e in enumerate(load.state))
+        outs = []
+        for o in load.outputs:
+            outs.append(f"out + {k}" if k else "out")
+            if o.rows == 6:
+                terms.append(f"e[{k} + i]" if k else "e[i]")
+            k += o.rows
+        calls.append(
+            f"{sets}\n    (void){ident}_{load.name}(t, x, x + 6, {st}, {', '.join(outs)});"
+        )
+    parts = [e.part for e in ENVIRONMENT_LOADS]
+    decl = f"    double {', '.join(f'{p}[2]' for p in parts)};\n" + "".join(
+        f"    (void){p};\n" for p in parts
+    )
+    what = ", ".join(o.name for load in loads for o in load.outputs)
+    core = f"""/* The outputs after the parameters at time t and state x: {what}
  * (the sea's loads are zero at a non-finite time or heading: the derivatives say so). */
 static void core_env(const Core *c, double t, const double *x, double out[NENV]) {{
 {decl}{chr(10).join(calls)}

@@ -14,14 +14,12 @@ gateways of :mod:`rbk_sym.codegen.sea_c`'s C (``<prefix>_sea.c``).
 from __future__ import annotations
 
 import textwrap
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.routines import Routine, sx_routines
 from rbk_sym.codegen.sea_c import sea_files
-from rbk_sym.functions import ARGS, Arg, Model, Quantity, select
-from rbk_sym.functions.environment import ENVIRONMENT_LOADS, EnvironmentLoad
-from rbk_sym.functions.quantity import vec_arg
+from rbk_sym.functions import Arg, Model, Quantity, select
 from rbk_sym.io.preamble import generated_by, preamble
 from rbk_sym.io.templates import render
 from rbk_sym.marine.vessel import Vessel
@@ -104,13 +102,14 @@ def mex_functions(vessel: Vessel, P: str) -> list[MexFunction]:
     The vessel's and the rigid body's carry the prefix (the rigid body's are parametric in
     ``p``); MSS's keep MSS's names and go to ``mss/``.
     """
-    model = Model(vessel.body, vessel.model, vessel.actuators)
+    model = Model.of(vessel)
 
     def name(q: Quantity) -> str:
         return q.name if q.scope == "mss" else f"{P}_{q.name}"
 
     out = []
-    for r, q in zip(sx_routines("mex", model, name), select("mex", model), strict=True):
+    entries = [q for q in select("mex", model) if q.scope != "environment"]  # those: sea_c's C
+    for r, q in zip(sx_routines("mex", model, name), entries, strict=True):
         folder = "mss" if q.scope == "mss" else ""
         out.append(
             MexFunction(r, _help_text(_routine_gateway(r, P), comment_safe(vessel.name)), folder)
@@ -120,7 +119,7 @@ def mex_functions(vessel: Vessel, P: str) -> list[MexFunction]:
 
 def check_mex_prefix(vessel: Vessel, P: str) -> str:
     """``P``, once every MEX function name it makes fits MATLAB's :data:`NAMELENGTHMAX`."""
-    model = Model(vessel.body, vessel.model, vessel.actuators)
+    model = Model.of(vessel)
     longest = max((q.name for q in select("mex", model) if q.scope != "mss"), key=len)
     name = f"{P}_{longest}"
     if len(name) > NAMELENGTHMAX:
@@ -153,7 +152,7 @@ def _routine_gateway(r: Routine, P: str) -> _Gateway:
     """The gateway of a catalogue routine: its core, the zeros for what is left out."""
     core = _core_name(r.name, P)
     args = [f"in_{a.name}" for a in r.inputs] + [f"out_{a.name}" for a in r.outputs]
-    special = ()
+    special: tuple[str, ...] = ()
     if r.name == "m2c":  # MSS's m2c takes nu = [u v r] too: its 3-DOF kernel
         special = ('    if (nrhs == 2 && mxGetNumberOfElements(prhs[1]) == 3) {',
                    '        const double *M = arg(prhs[0], 9, 3, "m2c", "M"), *nu = arg(prhs[1], 3, 3, "m2c", "nu");',
@@ -165,17 +164,19 @@ def _routine_gateway(r: Routine, P: str) -> _Gateway:
                     special=special)  # fmt: skip
 
 
-def _load_gateway(load: EnvironmentLoad, P: str) -> _Gateway:
-    """The gateway of ``<P>_<load.name>`` (:data:`ENVIRONMENT_LOADS`): its state defaults to the file's."""
-    fn, st = f"{P}_{load.name}", load.part
-    state = vec_arg(st, f"{load.state_doc}; left out, the vessel file's", 2)
-    ins = (vec_arg("t", "time: s", 1), ARGS["eta"], ARGS["nu"], state)
-    outs = tuple(vec_arg(o.name, o.doc, o.rows) for o in load.outputs)
+def _load_gateway(q: Quantity, P: str) -> _Gateway:
+    """The gateway of an environment entry ``<P>_<name>``: its state defaults to the file's."""
+    load = q.load
+    assert load is not None
+    fn, st = f"{P}_{q.name}", load.part
+    ins = tuple(replace(a, doc=f"{a.doc}; left out, the vessel file's") if a.name == st else a
+                for a in q.input_args())  # fmt: skip
+    outs = q.output_args()
     args = ", ".join(["in_t[0]", "in_eta", "in_nu", f"in_{st}", *(f"out_{o.name}" for o in outs)])
     call = (f"if ({fn}({args}) != 0)\n"
             f'        mexErrMsgIdAndTxt("rbk:{fn}:{st}", "{load.rule}.");')  # fmt: skip
     default = "{" + ", ".join(f"{P.upper()}_{e.macro}" for e in load.state) + "}"
-    return _Gateway(name=fn, doc=f"The {load.section} of the vessel file: its loads at time T, ETA and NU.",
+    return _Gateway(name=fn, doc=q.doc,
                     header=f"{P}_sea.h", ins=ins, outs=outs, optional=1, default=(f"file_{st}", 2, default),
                     default_doc="the vessel file's", finite=("t", "eta", "nu"), call=call)  # fmt: skip
 
@@ -251,9 +252,9 @@ def mex_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
     sea = sea_files(vessel, P, command)
     for rel, text in sea.items():
         files[rel.rpartition("/")[2]] = text
-    for load in ENVIRONMENT_LOADS:
-        if load.of(vessel) is not None:
-            g = _load_gateway(load, P)
+    for q in select("mex", Model.of(vessel)):
+        if q.scope == "environment":
+            g = _load_gateway(q, P)
             files[f"{g.name}.c"] = _gateway(g, command)
             files[f"{g.name}.m"] = _help(g.name, _help_text(g, comment_safe(vessel.name)), command)
             built.append(g.name)

@@ -258,7 +258,7 @@ def generate_files(
     par = parametric_routines()
     say(f"the library of {name}, {prefix}_*")
     lin = linearize(vessel.model, U)
-    ves = library_routines(prefix, Model(vessel.body, vessel.model, vessel.actuators), U)
+    ves = library_routines(prefix, Model.of(vessel), U)
     files: dict[str, str] = {}
     files["include/rbk.h"] = render_header(
         "RBK_H",

@@ -15,7 +15,7 @@ Matrices are column-major in C.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import casadi as ca
@@ -132,7 +132,7 @@ def parametric_routines() -> tuple[Routine, ...]:
     The same for every vessel, so built (and printed) once per process.
     """
     body, p = RigidBody.symbolic("sympy")
-    model, s = Model(body), _sympy_inputs()
+    model, s = Model(body=body), _sympy_inputs()
     out = []
     for q in select("c"):
         ins, syms = q.input_args(), tuple(SYMBOLS[a] for a in q.inputs)
@@ -179,11 +179,13 @@ def vessel_routines(prefix: str, model: Model, U_value: float) -> list[Routine]:
     s["U"] = sp.Rational(repr(float(U_value)))
     out = []
     for q in select("c_vessel", model):
+        if q.scope == "environment":  # the sea's and the wind's: codegen/sea_c, <prefix>_sea.c
+            continue
         ins = tuple(a for a in q.input_args(model) if a.name != "U")
         syms: tuple[Any, ...] = ()
         if q.scope == "body":
             syms = tuple(SYMBOLS[a.name] for a in ins)
-            exprs = tuple(_fold(e) for e in _outputs(q, Model(exact), s))
+            exprs = tuple(_fold(e) for e in _outputs(q, Model(body=exact), s))
         elif q.inputs == ("U",):
             exprs = _at_U(q, model, U_value)
         else:
@@ -255,18 +257,22 @@ def sx_routines(target: Target, model: Model, name: Any) -> list[Routine]:
     """The entries ``target`` selects as CasADi SX routines, named ``name(quantity)``.
 
     Rigid-body entries are parametric in ``p`` (the first input); the craft's and the state
-    space's have the model's numbers folded in.
+    space's have the model's numbers folded in. A family (:attr:`Quantity.each`) gives a
+    routine per member, ``name(quantity)`` then ``_<k>``.
     """
     out = []
     for q in select(target, model):
-        ins = q.input_args(model)
-        if q.scope == "body":
-            p = ca.SX.sym("p", 10)
-            in_syms, exprs = _sx_build(q, Model(RigidBody.from_p(p), model.craft,
-                                                model.actuators, model.ss))  # fmt: skip
-            ins, in_syms = (P, *ins), (p, *in_syms)
-        else:
-            in_syms, exprs = _sx_build(q, model)
-        out.append(Routine(name=name(q), doc=q.doc, inputs=ins, outputs=q.output_args(model), in_syms=in_syms, exprs=exprs,
-                           optional=q.optional, sparse=q.sparse))  # fmt: skip
+        if q.scope == "environment":  # the sea's and the wind's: codegen/sea_c, <prefix>_sea.c
+            continue
+        for member, m in q.members(model):
+            ins = q.input_args(m)
+            if q.scope == "body":
+                p = ca.SX.sym("p", 10)
+                in_syms, exprs = _sx_build(q, replace(m, body=RigidBody.from_p(p)))
+                ins, in_syms = (P, *ins), (p, *in_syms)
+            else:
+                in_syms, exprs = _sx_build(q, m)
+            out.append(Routine(name=name(q) + member[len(q.name):], doc=q.doc, inputs=ins,
+                               outputs=q.output_args(m), in_syms=in_syms, exprs=exprs,
+                               optional=q.optional, sparse=q.sparse))  # fmt: skip
     return out

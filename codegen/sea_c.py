@@ -22,12 +22,15 @@ Written by ``rbk-sym generate`` for a vessel with
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.sx_kernel import sx_kernel
+from rbk_sym.functions import Model, Quantity, select
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS, StateEntry
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.schema import SCHEMA
@@ -89,7 +92,8 @@ def _component_kernels(sea: Sea) -> dict[str, str]:
     }
 
 
-def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
+def _wave_body(q: Quantity, sea: Sea, P: str) -> tuple[str, str]:
+    """A kernel over constant tables (body ``tables``): the sea's components and RAOs."""
     st = sea.rao_state
     h = np.asarray(sea.hydro.headings, dtype=float)
     nf, nd, nh = sea.Omega.size, sea.mu.size, h.size
@@ -113,11 +117,13 @@ def _wave_body(sea: Sea, P: str) -> tuple[str, str]:
     return decl, code
 
 
-def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
-    """The wind's C: its load's formula (:meth:`rbk_sym.marine.sea.Wind.loads`) printed from its SX."""
+def _wind_body(q: Quantity, wind: Wind, P: str) -> tuple[str, str]:
+    """An SX kernel (body ``expr``): the entry's outputs (:meth:`~rbk_sym.marine.sea.Wind.loads`)."""
     t, eta, nu, w = ca.SX.sym("t"), ca.SX.sym("eta", 6), ca.SX.sym("nu", 6), ca.SX.sym("wind", 2)
-    (load,) = (e for e in ENVIRONMENT_LOADS if e.part == "wind")
-    f = ca.Function("wind", [t, eta, nu, w], list(load.formula(wind, t, eta, nu, w)))
+    model = Model(wind=wind)
+    f = ca.Function(
+        "wind", [t, eta, nu, w], list(q.build(model, {"t": t, "eta": eta, "nu": nu, "wind": w}))
+    )
     kernel = sx_kernel(f, ["t_now", "eta", "nu", "wind"], ["tau_wind"])
     gusts = (f" plus {wind.gusts}'s gusts\n * ({len(wind.gust_f)} components drawn at the file's "
              "speed, scaled by the speed over it)" if wind.gusts else "")  # fmt: skip
@@ -133,13 +139,21 @@ def _wind_body(wind: Wind, P: str) -> tuple[str, str]:
     return decl, code
 
 
+#: The C of an environment entry, by the kind of its body
+_BODIES: dict[str, Callable[[Quantity, Any, str], tuple[str, str]]] = {
+    "tables": _wave_body,
+    "expr": _wind_body,
+}
+
+
 def sea_files(vessel: Vessel, P: str, command: str) -> dict[str, str]:
-    """``include/<P>_sea.h`` and ``src/<P>_sea.c``, or nothing without a sea or a wind."""
-    parts = []
-    if vessel.sea is not None:
-        parts.append(_wave_body(vessel.sea, P))
-    if vessel.wind is not None:
-        parts.append(_wind_body(vessel.wind, P))
+    """``include/<P>_sea.h`` and ``src/<P>_sea.c``, or nothing without a sea or a wind.
+
+    One function a catalogue entry of scope ``environment`` the vessel has (target ``c_vessel``).
+    """
+    model = Model.of(vessel)
+    parts = [_BODIES[q.body](q, q.load.of(model), P) for q in select("c_vessel", model)
+             if q.scope == "environment" and q.load is not None]  # fmt: skip
     if not parts:
         return {}
     what = f"The sea and the wind of vessel {P}: loads for a simulator or a disturbance model."

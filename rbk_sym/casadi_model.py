@@ -18,7 +18,7 @@ __all__ = ["functions"]
 def functions(kind: SymbolicKind = "SX") -> dict[str, ca.Function]:
     """One ``casadi.Function`` per entry of target ``casadi``, all of one symbolic body."""
     body, p = RigidBody.symbolic(kind)
-    model = Model(body)
+    model = Model(body=body)
     sym = getattr(ca, kind).sym
     out = {}
     for q in select("casadi"):

@@ -139,3 +139,52 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 @pytest.fixture
 def update_goldens(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-goldens"))
+
+
+class Exports:
+    """Each shipped vessel's emitted files, made once a test process (a session fixture).
+
+    ``generate(name)``, ``mex(name)`` and ``fmu(name)`` are :func:`generate_files`,
+    :func:`mex_files` and :func:`fmu_files` of the vessel ``name`` (``"at_sea"``: the supply
+    vessel with :data:`support.AT_SEA`), with prefix ``rbk_v``; treat what they return as
+    read-only.
+    """
+
+    def __init__(self, tmp: Path) -> None:
+        self._tmp = tmp
+        self._made: dict[tuple[str, str], dict[str, str]] = {}
+
+    def vessel(self, name: str):  # type: ignore[no-untyped-def]
+        from support import supply_at_sea
+
+        from rbk_sym.io.vessel import load_vessel
+
+        if name == "at_sea":
+            return load_vessel(str(supply_at_sea(self._tmp / "at_sea.toml")))
+        return load_vessel(name)
+
+    def _get(self, kind: str, name: str, make: Callable[..., dict[str, str]]) -> dict[str, str]:
+        if (kind, name) not in self._made:
+            self._made[kind, name] = make(self.vessel(name))
+        return self._made[kind, name]
+
+    def generate(self, name: str) -> dict[str, str]:
+        from rbk_sym.codegen.project import generate_files
+
+        return self._get("generate", name, lambda v: generate_files(v, "rbk_v", 1.0, 0.1)[0])
+
+    def mex(self, name: str) -> dict[str, str]:
+        from rbk_sym.codegen.mex import mex_files
+
+        return self._get("mex", name, lambda v: mex_files(v, "rbk_v", "rbk-sym mex --out DIR"))
+
+    def fmu(self, name: str) -> dict[str, str]:
+        from rbk_sym.codegen.fmu import fmu_files
+
+        return self._get("fmu", name, lambda v: fmu_files(v, "rbk_v", "rbk-sym fmu", "2"))
+
+
+@pytest.fixture(scope="session")
+def exports(tmp_path_factory: pytest.TempPathFactory) -> Exports:
+    """The shipped vessels' generated C, MEX files and FMU sources, each made once."""
+    return Exports(tmp_path_factory.mktemp("exports"))

@@ -12,11 +12,10 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.routines import sx_routines
-from rbk_sym.codegen.sx_kernel import sx_kernel
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
 from rbk_sym.mpc.ocp import Ocp
-from rbk_sym.mpc.rti_qp import COST_OUT, stage_cost
+from rbk_sym.mpc.rti_qp import stage_cost
 from rbk_sym.names import Real
 
 __all__ = ["NOTE", "c_ints", "model_files", "real_typedef"]
@@ -43,18 +42,18 @@ def model_files(o: Ocp, P: str, command: str, real: Real = "double") -> dict[str
     blocks and rows).
     """
     ss = o.model.ss
-    # the catalogue's target mpc_c: f and f_jac (its Jacobians' nonzeros only)
-    r_f, r_j = sx_routines("mpc_c", Model(ss=ss), lambda q: f"{P}_{q.name}")
+    # the catalogue's target mpc_c: f, f_jac (its Jacobians' nonzeros only) and qp_cost
+    r_f, r_j, r_c = sx_routines(
+        "mpc_c", Model(ss=ss, stage_cost=stage_cost(o)), lambda q: f"{P}_{q.name}"
+    )
     Jx, Ju = r_j.exprs[1], r_j.exprs[2]
-    cost = stage_cost(o)
-    k_f, k_j = r_f.kernel(real=real), r_j.kernel(real=real)
-    k_c = sx_kernel(cost, ["z", "v", "r", "u_ref"], list(COST_OUT), real=real)
+    k_f, k_j, k_c = (r.kernel(real=real) for r in (r_f, r_j, r_c))
     PU, R = P.upper(), f"{P}_real"
     xs, us = ", ".join(ss.state_names), ", ".join(ss.input_names)
     doc = f"The model of {P}.c: x = [{xs}], u = [{us}]."
     sig_x = f"const {R} *x, const {R} *u, const {R} *theta"
-    cost_args = ", ".join(f"{R} *{n}" for n in COST_OUT)
-    sig_c = f"const {R} *z, const {R} *v, const {R} *r, const {R} *u_ref, {cost_args}"
+    cost_args = ", ".join(f"{R} *{a.name}" for a in r_c.outputs)
+    sig_c = ", ".join([*(f"const {R} *{a.name}" for a in r_c.inputs), cost_args])
     h = "\n".join([
         preamble(doc, command, notes=(NOTE,)).rstrip("\n"),
         f"#ifndef {PU}_MODEL_H", f"#define {PU}_MODEL_H", "", real_typedef(P, real), "",

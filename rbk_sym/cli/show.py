@@ -14,7 +14,7 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli.common import actuator_inputs, finite, inputs_option, six, vessel_option
 from rbk_sym.functions import Model, select
-from rbk_sym.functions.environment import ENVIRONMENT_LOADS
+from rbk_sym.functions.environment import EnvironmentLoad
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.kinematics import Rzyx
@@ -47,7 +47,6 @@ def show_data(
     The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``;
     ``tau`` is given, or (``u``, the inputs of the vessel's actuators) the actuators' force.
     """
-    b = vessel.body
     craft = vessel.model
     nu_a = np.asarray(nu, dtype=float)
     eta_a = np.asarray(eta, dtype=float)
@@ -64,7 +63,7 @@ def show_data(
         extra["u"] = dict(zip(acts.input_names, map(float, u), strict=True))
     tau_a = np.asarray(tau, dtype=float).reshape(6)
     inputs = {"nu": nu_a, "U": float(U), "tau": tau_a, "eta": eta_a, "x": np.r_[eta_a, nu_a]}
-    model = Model(b, craft, vessel.actuators)
+    model = Model.of(vessel)
     return {
         **extra,
         "vessel": vessel.name,
@@ -73,8 +72,16 @@ def show_data(
         "eta": _clean(eta_a),
         "tau": _clean(tau_a),
         "nu_r": _clean(nu_r),
-        **{q.name: _clean(q.build(model, inputs)[0]) for q in select("show", model)},
+        **{
+            q.name: _clean(q.build(model, inputs)[0])
+            for q in select("show", model)
+            if q.scope != "environment"
+        },  # those: environment_data
     }
+
+
+def _loads(vessel: Vessel) -> list[EnvironmentLoad]:
+    return [q.load for q in select("show", Model.of(vessel)) if q.load is not None]
 
 
 def environment_data(
@@ -82,15 +89,13 @@ def environment_data(
 ) -> dict[str, Any]:
     """The vessel file's sea and wind and their loads (N, N m in {b}) at time ``t`` (s) and the state.
 
-    One entry a load of :data:`~rbk_sym.functions.environment.ENVIRONMENT_LOADS` the vessel
-    has, under its section (``waves``, ``wind``): the part's record and the load's outputs,
-    its formula evaluated at the vessel file's state. Empty without ``[waves]`` or ``[wind]``.
+    One entry a catalogue entry of scope ``environment`` the vessel has (target ``show``),
+    under its section (``waves``, ``wind``): the part's record and the entry's outputs at the
+    vessel file's state. Empty without ``[waves]`` or ``[wind]``.
     """
     out: dict[str, Any] = {}
-    for load in ENVIRONMENT_LOADS:
-        part = load.of(vessel)
-        if part is not None:
-            out[load.section] = {**part.record(t), **load.evaluate(vessel, t, eta, nu)}
+    for load in _loads(vessel):
+        out[load.section] = {**load.of(vessel).record(t), **load.evaluate(vessel, t, eta, nu)}
     return {"t": float(t), **out} if out else {}
 
 
@@ -99,7 +104,7 @@ def environment_text(env: dict[str, Any], vessel: Vessel) -> list[str]:
     if not env:
         return []
     out = [f"% The sea and the wind at t = {env['t']:g} s (loads in {{b}}, N and N m)"]
-    for load in ENVIRONMENT_LOADS:
+    for load in _loads(vessel):
         if load.section in env:
             r = env[load.section]
             out.append(load.of(vessel).record_text(r))

@@ -19,7 +19,12 @@ from __future__ import annotations
 from rbk_sym.backend import backend_for
 from rbk_sym.functions.builders import (
     body_of,
+    cost_outputs,
     craft_of,
+    est_h_of,
+    est_h_outputs,
+    est_step_of,
+    est_step_outputs,
     f_jac_of,
     f_of,
     has_regressor,
@@ -30,11 +35,23 @@ from rbk_sym.functions.builders import (
     regressor_full_of,
     regressor_outputs,
     ss_outputs,
+    stage_cost_of,
     xdot_jac_of,
     xdot_u_of,
     zeros_or,
 )
-from rbk_sym.functions.quantity import ARGS, TARGETS, Arg, Model, Quantity, Target, mat_arg, vec_arg
+from rbk_sym.functions.environment import ENVIRONMENT_LOADS, EnvironmentLoad
+from rbk_sym.functions.quantity import (
+    ARGS,
+    TARGETS,
+    Arg,
+    EstimatorModel,
+    Model,
+    Quantity,
+    Target,
+    mat_arg,
+    vec_arg,
+)
 from rbk_sym.marine.craft import C_A_of, damping_of
 from rbk_sym.marine.linearize import trim_linear_model
 from rbk_sym.rigid.mss import m2c, rbody
@@ -46,6 +63,7 @@ __all__ = [
     "TARGETS",
     "TARGET_DOCS",
     "Arg",
+    "EstimatorModel",
     "Model",
     "Quantity",
     "markdown_table",
@@ -58,6 +76,16 @@ def _T(*names: str) -> frozenset[str]:
     unknown = set(names) - set(TARGETS)
     assert not unknown, unknown
     return frozenset(names)
+
+
+def _load_entry(load: EnvironmentLoad) -> Quantity:
+    """An environment load as a catalogue entry: its C is ``<prefix>_sea.c`` (codegen/sea_c)."""
+    return Quantity(
+        load.name, load.doc, "environment", _T("c_vessel", "mex", "fmu", "show"),
+        ("t", "eta", "nu", load.part), tuple(vec_arg(o.name, o.doc, o.rows) for o in load.outputs),
+        lambda m, s: tuple(load.formula(load.of(m), s["t"], s["eta"], s["nu"], s[load.part])),
+        title=load.doc, when=lambda m: load.of(m) is not None, body=load.body, load=load,
+    )  # fmt: skip
 
 
 C_UNITS = "C_RB: kg/s, kg m/s, kg m^2/s"
@@ -147,12 +175,23 @@ QUANTITIES: tuple[Quantity, ...] = (
     Q("regressor_full", "Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta).",
       "craft", _T("c_vessel"), ("nu", "nu_dot", "eta"), regressor_outputs, regressor_full_of, when=has_regressor, polynomial=True,
       detail=regressor_detail),
+    # --- the vessel file's sea and wind (functions/environment.py) -----------------------
+    *(_load_entry(load) for load in ENVIRONMENT_LOADS),
     # --- a target's state-space model f(x, u, theta) ------------------------------------
     Q("f", "x_dot = f(x, u, theta): the state-space model with its inputs and online parameters.", "state_space",
-      _T("fmu", "mpc_c"), ("xs", "u", "theta"), ss_outputs(("f",)), lambda m, s: (f_of(m, s),)),
+      _T("fmu", "mpc_c", "acados"), ("xs", "u", "theta"), ss_outputs(("f",)), lambda m, s: (f_of(m, s),)),
     Q("f_jac", "f and its Jacobians d f/d x and d f/d u.", "state_space", _T("fmu", "mpc_c"),
       ("xs", "u", "theta"), ss_outputs(("f", "jx", "ju")), f_jac_of, sparse=("jx", "ju"),
       derivative=True),
+    # --- the controller's QP and the estimator's model ----------------------------------
+    Q("qp_cost", "A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v): RTI's QP (rbk_sym.mpc.rti_qp.stage_cost).",
+      "ocp", _T("mpc_c"), ("z", "v", "r", "u_ref"), cost_outputs, stage_cost_of, when=lambda m: m.stage_cost is not None),
+    Q("est_step", "The estimator's RK4 step over h and its Jacobian Phi = d z_next/d z (z: the model's state, biases, wave states).",
+      "estimator", _T("est_c"), ("z_est", "u", "theta", "h"), est_step_outputs, est_step_of,
+      when=lambda m: m.estimator is not None),
+    Q("est_h", "A sensor's sample without noise (its bias and the wave motion it sees) and its Jacobian H = d y/d z, one per sensor.",
+      "estimator", _T("est_c"), ("z_est", "u", "theta"), est_h_outputs, est_h_of,
+      when=lambda m: m.estimator is not None, each=lambda m: tuple(m.estimator.h) if m.estimator else ()),
     # --- MSS's own signatures (MEX mss/) --------------------------------------------------
     Q("m2c", "MSS m2c: the Coriolis-centripetal matrix of the inertia M (Theorem 3.2), 6-DOF; 3-DOF with nu = [u v r].",
       "mss", _T("mex"), ("M", "nu"), (mat_arg("C", "C(nu)"),), lambda m, s: (m2c(backend_for(s["M"]).as_matrix(s["M"], 6, 6), s["nu"]),)),
@@ -186,6 +225,8 @@ TARGET_DOCS = {
     "mex": "MEX files: `<prefix>_<name>` (MSS's own names in `mss/`)",
     "fmu": "the FMU's model: `<id>_<name>`",
     "mpc_c": "the C controller's model: `<prefix>_<name>`",
+    "est_c": "the estimator's C (`mpc-c --estimator ekf`): static `h_<k>` and the step",
+    "acados": "`rbk_sym.mpc.export.acados_model` (the fields of an `AcadosModel`)",
     "show": "`rbk-sym show` (text and `--json` keys)",
     "casadi": "`rbk_sym.casadi_model.functions()`",
 }

@@ -147,3 +147,58 @@ def regressor_full_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
 def zeros_or(force: Any, b: Any, nu_r: Expr) -> Expr:
     """The force model's force at ``nu_r``, or zeros without one."""
     return force.force(b, nu_r) if force is not None else b.vector([0] * 6)
+
+
+def stage_cost_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The controller's QP stage at ``(z, v, r, u_ref)`` (the model's ``stage_cost``)."""
+    assert m.stage_cost is not None
+    return tuple(m.stage_cost(s["z"], s["v"], s["r"], s["u_ref"]))
+
+
+def cost_outputs(m: Model) -> tuple[Arg, ...]:
+    """The stage cost's outputs, named and sized as its Function's."""
+    f = m.stage_cost
+    assert f is not None
+    return tuple(Arg(f.name_out(i), f.size1_out(i), f.size2_out(i), _COST_DOCS[f.name_out(i)])
+                 for i in range(f.n_out()))  # fmt: skip
+
+
+_COST_DOCS = {
+    "Hzz": "Gauss-Newton Hessian block d2/dz2, 2 Jz' W Jz (column-major)",
+    "Hvz": "Hessian block d2/dv dz, 2 Jv' W Jz (column-major)",
+    "Hvv": "Hessian block d2/dv2, 2 Jv' W Jv (column-major)",
+    "gz": "gradient in z, 2 Jz' W y",
+    "gv": "gradient in v, 2 Jv' W y + l1",
+    "h": "the constraint rows' values",
+    "C": "d h/d z (column-major)",
+    "D": "d h/d v (column-major)",
+}
+
+
+def est_step_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The estimator's step ``(z_next, Phi)`` over ``h`` seconds."""
+    assert m.estimator is not None
+    return tuple(m.estimator.step(s["z_est"], s["u"], s["theta"], s["h"]))
+
+
+def est_step_outputs(m: Model) -> tuple[Arg, ...]:
+    """``z_next`` (n) and ``Phi`` (n x n)."""
+    assert m.estimator is not None
+    n = m.estimator.n
+    return (vec_arg("z_next", "the state after the step", n),
+            mat_arg("Phi", "d z_next/d z", n, n))  # fmt: skip
+
+
+def est_h_of(m: Model, s: dict[str, Expr]) -> tuple[Expr, ...]:
+    """The sample of the model's ``sensor`` without noise, ``(y, H)``."""
+    assert m.estimator is not None
+    return tuple(m.estimator.h[m.sensor](s["z_est"], s["u"], s["theta"]))
+
+
+def est_h_outputs(m: Model) -> tuple[Arg, ...]:
+    """``y`` (the sensor's size) and ``H = d y/d z``."""
+    assert m.estimator is not None
+    h = m.estimator.h[m.sensor]
+    rows, n = h.size1_out(0), m.estimator.n
+    return (vec_arg("y", f"{m.sensor}'s sample without noise", rows),
+            mat_arg("H", "d y/d z", rows, n))  # fmt: skip

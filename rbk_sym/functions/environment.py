@@ -56,6 +56,11 @@ class EnvironmentLoad:
     """A load of the sea or of the wind: its name, state argument, outputs and refusal rule."""
 
     name: Literal["wave_loads", "wind_loads"]
+    #: the catalogue's doc line
+    doc: str
+    #: how its C is printed: ``tables``, a kernel over constant tables (the sea's components
+    #: and RAOs, the element formula's SX inside a template's loop); ``expr``, its SX
+    body: Literal["expr", "tables"]
     #: the vessel's attribute (``Vessel.sea`` or ``Vessel.wind``) and the C argument's name
     part: Literal["sea", "wind"]
     state_doc: str
@@ -73,7 +78,7 @@ class EnvironmentLoad:
         return self.state[0].key.split(".")[0]
 
     def of(self, vessel: Any) -> Any:
-        """The vessel's ``Sea`` or ``Wind``, or None."""
+        """The ``Sea`` or ``Wind`` of a vessel (or of a catalogue ``Model``), or None."""
         return getattr(vessel, "sea" if self.part == "sea" else "wind")
 
     def evaluate(
@@ -90,7 +95,9 @@ class EnvironmentLoad:
 
 ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
     EnvironmentLoad(
-        name="wave_loads", part="sea", state_doc="[Hs (m), beta_wave (rad, where the waves go in {n})]",
+        name="wave_loads", body="tables",
+        doc="The sea's 1st-order wave loads (MSS waveForceRAO), mean drift and elevation at t, eta, nu; its state [Hs, beta_wave].",
+        part="sea", state_doc="[Hs (m), beta_wave (rad, where the waves go in {n})]",
         state=(StateEntry(key="waves.Hs", unit="m", doc="significant wave height: the vessel file's sea scaled by Hs over its Hs",
                           macro="WAVES_HS", lo=0.0, hi=None, value=lambda s: s.Hs),
                StateEntry(key="waves.direction", unit="rad", doc="where the waves go in {n} (MSS beta_wave)",
@@ -102,7 +109,9 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
         formula=lambda sea, t, eta, nu, st: sea.loads(t, eta[5], sea.U, st[0], st[1]),
     ),
     EnvironmentLoad(
-        name="wind_loads", part="wind", state_doc="[mean speed (m/s), direction (rad, where it comes from in {n})]",
+        name="wind_loads", body="expr",
+        doc="Blendermann's wind loads (MSS blendermann94, the file's gusts) at t, eta, nu; its state [speed, direction].",
+        part="wind", state_doc="[mean speed (m/s), direction (rad, where it comes from in {n})]",
         state=(StateEntry(key="wind.speed", unit="m/s", doc="mean wind speed (the vessel file's gusts added)",
                           macro="WIND_SPEED", lo=0.0, hi=None, value=lambda w: w.speed),
                StateEntry(key="wind.direction", unit="rad", doc="where the wind comes from in {n}",

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Literal, get_args
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any, Literal, Protocol, get_args
+
+import casadi as ca
 
 from rbk_sym.backend import Expr
 from rbk_sym.marine.actuators import Actuators
@@ -12,10 +14,26 @@ from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.state_space import StateSpace
 from rbk_sym.rigid.body import RigidBody
 
-__all__ = ["ARGS", "TARGETS", "Arg", "Build", "Model", "Quantity", "Target", "mat_arg", "vec_arg"]
+if TYPE_CHECKING:
+    from rbk_sym.functions.environment import EnvironmentLoad
+    from rbk_sym.marine.sea import Sea, Wind
+
+__all__ = [
+    "ARGS",
+    "TARGETS",
+    "Arg",
+    "Build",
+    "EstimatorModel",
+    "Model",
+    "Quantity",
+    "Scope",
+    "Target",
+    "mat_arg",
+    "vec_arg",
+]
 
 #: The targets, each selecting its entries of the catalogue.
-Target = Literal["c", "c_vessel", "mex", "fmu", "mpc_c", "show", "casadi"]
+Target = Literal["c", "c_vessel", "mex", "fmu", "mpc_c", "est_c", "acados", "show", "casadi"]
 TARGETS: tuple[Target, ...] = get_args(Target)
 
 
@@ -64,22 +82,84 @@ ARGS: dict[str, Arg] = {
     "R66": vec_arg("R66", "radius of gyration about z at the CG: m", 1),
     "nu2": vec_arg("nu2", "[p, q, r]: rad/s", 3),
     "r_bg": vec_arg("r_bg", "CG relative to the CO in {b}: m", 3),
+    "t": vec_arg("t", "time: s", 1),
 }  # fmt: skip
 
 
-@dataclass(frozen=True, eq=False)
+class EstimatorModel(Protocol):
+    """The estimator's model a catalogue entry reads (:class:`rbk_sym.estimation.ekf.ModelEKF`).
+
+    ``z`` (``n`` states, :attr:`state_names`) is the model's state, then the sensors' biases
+    and the wave states; ``step`` is ``(z, u, theta, h) -> (z_next, Phi)`` over ``h`` seconds
+    with ``Phi = d z_next / d z``; ``h[name]`` is ``(z, u, theta) -> (y, H)`` of each sensor.
+    """
+
+    @property
+    def ss(self) -> StateSpace:
+        """The model's state space (its inputs ``u`` and parameters ``theta``)."""
+        ...
+
+    @property
+    def n(self) -> int:
+        """The estimator's states."""
+        ...
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """``z``'s names, in order."""
+        ...
+
+    @property
+    def step(self) -> ca.Function:
+        """``(z, u, theta, h) -> (z_next, Phi)``."""
+        ...
+
+    @property
+    def h(self) -> Mapping[str, ca.Function]:
+        """``(z, u, theta) -> (y, H)`` of each sensor, by its name."""
+        ...
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Model:
-    """What a builder reads: the rigid body, and the craft, its actuators or a state space."""
+    """What a builder reads: the rigid body, and the craft, its actuators or a state space.
+
+    ``stage_cost``: the controller's QP stage, ``(z, v, r, u_ref) -> COST_OUT``
+    (:func:`rbk_sym.mpc.rti_qp.stage_cost`); ``estimator``: the estimator's model, and
+    ``sensor`` the one of its sensors an entry of each sensor is built for.
+    """
 
     body: RigidBody | None = None
     craft: MarineCraft | None = None
     actuators: Actuators | None = None
     ss: StateSpace | None = None
+    stage_cost: ca.Function | None = None
+    estimator: EstimatorModel | None = None
+    sensor: str = ""
+    #: the vessel file's sea and wind (``[waves]``, ``[wind]``)
+    sea: Sea | None = None
+    wind: Wind | None = None
+
+    @classmethod
+    def of(cls, vessel: Any, ss: StateSpace | None = None) -> Model:
+        """A vessel's (``rbk_sym.io.vessel.Vessel``): its body, craft, actuators, sea and wind."""
+        return cls(body=vessel.body, craft=vessel.model, actuators=vessel.actuators, ss=ss,
+                   sea=vessel.sea, wind=vessel.wind)  # fmt: skip
 
     def arg(self, name: str) -> Arg:
         """The input ``name`` with its size for this model."""
         if name in ARGS:
             return ARGS[name]
+        if self.stage_cost is not None and name in self.stage_cost.name_in():
+            i = self.stage_cost.index_in(name)
+            return vec_arg(name, _COST_INPUTS[name], self.stage_cost.size1_in(i))
+        est = self.estimator
+        if est is not None and name == "z_est":
+            return vec_arg("z", f"[{', '.join(est.state_names)}]", est.n)
+        if est is not None and name in ("u", "theta"):
+            return Model(ss=est.ss).arg(name)
+        if est is not None and name == "h":
+            return vec_arg("h", "the step: s", 1)
         ss = self.ss
         if name == "u" and ss is not None:
             return vec_arg("u", f"[{', '.join(ss.input_names)}]", ss.n_u)
@@ -90,6 +170,22 @@ class Model:
         if name == "xs" and ss is not None:
             return vec_arg("x", f"[{', '.join(ss.state_names)}]", ss.nx)
         raise KeyError(f"{name!r}: no such input for this model")
+
+
+#: What the stage cost's inputs are (:func:`rbk_sym.mpc.rti_qp.stage_cost`).
+_COST_INPUTS = {
+    "z": "a stage's state with the previous input (the QP's linearization point)",
+    "v": "a stage's input increment variables",
+    "r": "the stage's reference of the model's state",
+    "u_ref": "the input reference",
+}
+
+
+#: ``body``: the rigid body, parametric in ``p``; ``craft``: the whole vessel; ``environment``:
+#: the loads of the vessel file's sea and wind (:mod:`rbk_sym.functions.environment`); ``state_space``:
+#: a target's ``f(x, u, theta)``; ``ocp``: the controller's QP; ``estimator``: the estimator's
+#: model; ``mss``: MSS's own signatures.
+Scope = Literal["body", "craft", "environment", "state_space", "ocp", "estimator", "mss"]
 
 
 #: ``build(model, inputs)``: the outputs, from the model and the inputs by name (any backend).
@@ -111,7 +207,7 @@ class Quantity:
 
     name: str
     doc: str
-    scope: str
+    scope: Scope
     targets: frozenset[str]
     inputs: tuple[str, ...]
     outputs: tuple[Arg, ...] | Callable[[Model], tuple[Arg, ...]]
@@ -128,6 +224,21 @@ class Quantity:
     sparse: tuple[str, ...] = ()
     #: what the doc adds for a model (the regressor's structure)
     detail: Callable[[Model], str] | None = None
+    #: a family: one routine ``<name>_<k>`` per entry ``k`` of ``each(model)``, built on the
+    #: model with ``sensor`` set to that entry's name (the estimator's sensors)
+    each: Callable[[Model], tuple[str, ...]] | None = None
+    #: how the C is printed: ``expr`` from the outputs' expressions (SymPy or SX),
+    #: ``tables`` a kernel over constant tables (:mod:`rbk_sym.codegen.sea_c`)
+    body: Literal["expr", "tables"] = "expr"
+    #: an environment load's C names, state entries and rule (scope ``environment``)
+    load: EnvironmentLoad | None = None
+
+    def members(self, model: Model) -> tuple[tuple[str, Model], ...]:
+        """``(name, model)`` of each routine this entry makes: itself, or one per member."""
+        if self.each is None:
+            return ((self.name, model),)
+        return tuple((f"{self.name}_{k}", replace(model, sensor=m))
+                     for k, m in enumerate(self.each(model)))  # fmt: skip
 
     def doc_for(self, model: Model | None) -> str:
         """The doc line, with what it says of ``model``."""
@@ -137,6 +248,9 @@ class Quantity:
 
     def input_args(self, model: Model | None = None) -> tuple[Arg, ...]:
         """The inputs (besides ``p``), as :class:`Arg` sized for ``model``."""
+        if self.load is not None:  # an environment load's state argument is its own
+            state = vec_arg(self.load.part, self.load.state_doc, 2)
+            return tuple(state if a == self.load.part else ARGS[a] for a in self.inputs)
         if model is None:
             return tuple(ARGS[a] for a in self.inputs)
         return tuple(model.arg(a) for a in self.inputs)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from rbk_sym.functions import Model, select
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.names import Attitude, Dofs
 
@@ -32,11 +33,16 @@ class AcadosModelExport:
 def acados_model(
     craft: MarineCraft, name: str = "rbk_vessel", attitude: Attitude = "euler", dofs: Dofs = "6dof"
 ) -> AcadosModelExport:
-    """The vessel's ``x_dot = f(x, tau)`` as explicit and implicit acados dynamics."""
+    """The vessel's ``x_dot = f(x, tau)`` as explicit and implicit acados dynamics.
+
+    ``f`` is the catalogue's entry of target ``acados`` (:func:`rbk_sym.functions.select`).
+    """
     if not name.isidentifier():
         raise ValueError(f"name: must be a valid identifier (got {name!r})")
     ss = craft.state_space("SX", attitude=attitude, dofs=dofs)
-    x, u = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u)
+    x, u, theta = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("theta", ss.n_p)
     xdot = ca.SX.sym("xdot", ss.nx)
-    f = ss.f(x, u)
+    model = Model(ss=ss)
+    (q,) = select("acados", model)  # the catalogue's f(x, u, theta)
+    (f,) = q.build(model, {"xs": x, "u": u, "theta": theta})
     return AcadosModelExport(name, x, u, xdot, f, xdot - f)

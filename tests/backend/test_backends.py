@@ -33,7 +33,8 @@ def _sympy_functions() -> dict[str, Callable[..., list[np.ndarray]]]:
     s = {"nu": _nu_s, "nu_dot": _nud_s, "tau": _tau_s, "U": _U_s}
     args = [list(p), list(_nu_s), list(_nud_s), list(_tau_s), _U_s]
     return {
-        q.name: sp.lambdify(args, list(q.build(Model(body), s)), "numpy") for q in select("casadi")
+        q.name: sp.lambdify(args, list(q.build(Model(body=body), s)), "numpy")
+        for q in select("casadi")
     }
 
 
@@ -80,7 +81,7 @@ def test_every_catalogue_entry_agrees_on_four_backends(
         ]
         mx = mx_f[q.name](p, *ins)
         mx = [np.array(v) for v in (mx if len(q.output_args()) > 1 else [mx])]
-        ref = sx if q.derivative else [np.asarray(v) for v in q.build(Model(body), vals)]
+        ref = sx if q.derivative else [np.asarray(v) for v in q.build(Model(body=body), vals)]
         sym = sym_f[q.name](
             list(p), *(list(vals[a]) if a != "U" else vals[a] for a in ("nu", "nu_dot", "tau", "U"))
         )

@@ -14,8 +14,6 @@ from pathlib import Path
 
 import pytest
 
-from rbk_sym import load_vessel
-from rbk_sym.codegen.project import generate_files
 from rbk_sym.codegen.tree import MANIFEST, write_tree
 
 
@@ -24,15 +22,13 @@ def _tree(d: Path) -> dict[str, bytes]:
 
 
 @pytest.fixture(scope="module")
-def two_vessels() -> tuple[dict[str, str], dict[str, str]]:
+def two_vessels(exports) -> tuple[dict[str, str], dict[str, str]]:  # type: ignore[no-untyped-def]
     """The generated files of two vessels under one prefix (the same file names, other texts).
 
     Two cheap vessels: what is tested is the tree's handling, not the model (the Otter's C is
     tested in tests/codegen).
     """
-    a, _ = generate_files(load_vessel("example"), "rbk_v", 1.0, 0.1)
-    b, _ = generate_files(load_vessel("nmpc_benchmark"), "rbk_v", 1.0, 0.1)
-    return a, b
+    return exports.generate("example"), exports.generate("nmpc_benchmark")
 
 
 def _as_tree(files: dict[str, str]) -> dict[str, bytes]:
@@ -119,7 +115,7 @@ def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str
 
 
 @pytest.mark.slow
-def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
+def test_two_generate_commands_into_one_directory(tmp_path: Path, exports) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "gen"
     cmd = [sys.executable, "-m", "rbk_sym", "generate", "--prefix", "rbk_v", "--out", str(out)]
     pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True}
@@ -128,7 +124,7 @@ def test_two_generate_commands_into_one_directory(tmp_path: Path) -> None:
     results = [(p.wait(), p.communicate()[1]) for p in procs]
     for code, err in results:
         assert code == 0 or (code == 2 and "another rbk-sym run" in err), err
-    runs = [generate_files(load_vessel(v), "rbk_v", 1.0, 0.1)[0] for v in vessels]
+    runs = [exports.generate(v) for v in vessels]
     got = {
         k: v
         for k, v in _tree(out).items()

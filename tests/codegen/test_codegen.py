@@ -481,19 +481,19 @@ def test_state_space_xdot_matches_casadi(lib: Path, rng: np.random.Generator) ->
 
 @pytest.mark.needs_cc
 @pytest.mark.slow
-def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) -> None:
+def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator, exports) -> None:  # type: ignore[no-untyped-def]
     """The Otter: added mass, damping with |nu_r|, surface restoring; warning-free and exact."""
-    files, _ = generate_files(load_vessel("otter"), "rbk_otter", 1.0, 0.1)
+    files = exports.generate("otter")
     out = tmp_path / "otter"
     for rel, text in files.items():
         (out / rel).parent.mkdir(parents=True, exist_ok=True)
         (out / rel).write_text(text)
     lib = tmp_path / "libotter.so"
     subprocess.run(
-        [GCC, *STRICT, "-O2", "-fPIC", "-shared", f"-I{out / 'include'}", str(out / "src" / "rbk_otter.c"), "-o", str(lib), "-lm"],
+        [GCC, *STRICT, "-O2", "-fPIC", "-shared", f"-I{out / 'include'}", str(out / "src" / "rbk_v.c"), "-o", str(lib), "-lm"],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
-    _xdot_check(lib, "rbk_otter", "otter", rng, 300)
+    _xdot_check(lib, "rbk_v", "otter", rng, 300)
     craft = load_vessel("otter").model
     st = Structure.of_craft(craft)
     theta = theta_from_craft(craft, st)
@@ -501,14 +501,14 @@ def test_state_space_of_a_full_vessel(tmp_path: Path, rng: np.random.Generator) 
     for _ in range(300):
         nu, nud = random_nu(rng, 2.0), random_nu(rng, 2.0)
         eta = np.r_[rng.normal(size=3), rng.uniform(-1.0, 1.0, 3)]
-        Y = _c(L, "rbk_otter_regressor_full", nu, nud, eta, outs=(6 * st.n_params,))[0]
+        Y = _c(L, "rbk_v_regressor_full", nu, nud, eta, outs=(6 * st.n_params,))[0]
         rhs, _ = craft.forces(NUMPY, eta[:3], np.asarray(Rzyx(*eta[3:])), nu, np.zeros(6))
         _close(
             Y.reshape(6, st.n_params, order="F") @ theta,
             craft.M() @ nud - rhs,
             "otter regressor_full",
         )
-    ext = ca.external("rbk_otter_xdot", str(lib))
+    ext = ca.external("rbk_v_xdot", str(lib))
     x, tau = np.r_[0, 0, 0, 0.1, -0.05, 0.3, 1.0, 0.1, 0, 0, 0, 0.05], np.r_[50, 0, 0, 0, 0, 5.0]
     _close(np.array(ext(x, tau)).ravel(), load_vessel("otter").model.xdot(x, tau), "external xdot")
 
@@ -532,23 +532,25 @@ def test_craft_linss_equals_the_python_model(lib: Path, fresh: Path) -> None:
 
 @pytest.mark.needs_cc
 @pytest.mark.slow
-def test_a_non_smooth_vessel_s_c_equals_its_model(tmp_path: Path, rng: np.random.Generator) -> None:
+def test_a_non_smooth_vessel_s_c_equals_its_model(
+    tmp_path: Path, rng: np.random.Generator, exports
+) -> None:  # type: ignore[no-untyped-def]
     """REMUS 100 (drag table, lift, fade, |.|): its emitted xdot and Jacobians, compiled with
     -Werror and sanitizers, equal the CasADi SX model on both sides of every branch."""
     v = load_vessel("remus100")
-    files, _ = generate_files(v, "rbk_remus100", 1.0, 0.1)
+    files = exports.generate("remus100")
     for rel, text in files.items():
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / rel).write_text(text)
     so = tmp_path / "libremus.so"
     subprocess.run(
         [GCC, *STRICT, "-O1", "-fPIC", "-shared", "-fsanitize=undefined", "-fno-sanitize-recover",
-         f"-I{tmp_path / 'include'}", str(tmp_path / "src" / "rbk_remus100.c"), "-o", str(so), "-lm"],
+         f"-I{tmp_path / 'include'}", str(tmp_path / "src" / "rbk_v.c"), "-o", str(so), "-lm"],
         check=True, capture_output=True, text=True,
     )  # fmt: skip
-    assert "rbk_remus100_regressor_full" not in files["include/rbk_remus100.h"]
-    f = ca.external("rbk_remus100_xdot", str(so))
-    J = ca.external("rbk_remus100_xdot_jac", str(so))
+    assert "rbk_v_regressor_full" not in files["include/rbk_v.h"]
+    f = ca.external("rbk_v_xdot", str(so))
+    J = ca.external("rbk_v_xdot_jac", str(so))
     ss = v.model.state_space("SX")
     for k in range(200):
         # forward and astern, cross-flow below and above the critical Reynolds number, at rest

@@ -7,7 +7,6 @@ vessel without a sea or a wind exports none of them.
 
 from __future__ import annotations
 
-import math
 import re
 from pathlib import Path
 
@@ -18,9 +17,7 @@ from rbk_sym.codegen.fmu import fmu_files
 from rbk_sym.codegen.mex import mex_files
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS
-from rbk_sym.io.schema import SCHEMA
 from rbk_sym.io.vessel import load_vessel
-from rbk_sym.names import TAU_NAMES
 
 
 @pytest.fixture(scope="module")
@@ -47,24 +44,6 @@ def test_mex_writes_a_gateway_of_each_load(at_sea) -> None:  # type: ignore[no-u
         # one writer: the loads' gateways read their inputs as the catalogue's do
         ins = ("t", "eta", "nu", load.part)
         assert all(f"const double *in_{n} = " in gateway for n in ins)
-
-
-def test_the_fmu_parameters_and_outputs_are_the_table_s(at_sea) -> None:  # type: ignore[no-untyped-def]
-    xml = fmu_files(at_sea, "rbk_s", "cmd", "2")["modelDescription.xml"]
-    for load in ENVIRONMENT_LOADS:
-        for e in load.state:
-            section, key = e.key.split(".")
-            hi = e.hi if e.hi is not None else SCHEMA[section].key(key).bounds()[1]
-            m = re.search(rf'<ScalarVariable name="{re.escape(e.key)}"[^>]*>\s*<Real([^>]*)/>', xml)
-            assert m, e.key
-            bounds = dict(re.findall(r'(min|max)="([^"]+)"', m.group(1)))
-            assert (
-                float(bounds.get("min", "-inf")) == e.lo and float(bounds.get("max", "inf")) == hi
-            )
-            assert math.isfinite(hi) or "max" not in bounds
-        for o in load.outputs:
-            names = [o.name] if o.rows == 1 else [f"{o.name}.{n}" for n in TAU_NAMES]
-            assert all(f'name="{n}"' in xml for n in names), o.name
 
 
 def test_a_vessel_without_sea_or_wind_exports_none(tmp_path: Path) -> None:
