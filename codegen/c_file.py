@@ -16,25 +16,12 @@ from collections.abc import Callable, Sequence
 
 from rbk_sym.codegen.routines import Routine
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
+from rbk_sym.io.templates import render
 
 __all__ = ["comment_safe", "kernel_files", "render_header", "render_source"]
 
-_PRELUDE = """#ifndef casadi_real
-#define casadi_real double
-#endif
-#ifndef casadi_int
-#define casadi_int long long int
-#endif
-#ifndef CASADI_SYMBOL_EXPORT
-#if defined(_WIN32) || defined(__WIN32__) || defined(__CYGWIN__)
-#define CASADI_SYMBOL_EXPORT __declspec(dllexport)
-#elif defined(__GNUC__)
-#define CASADI_SYMBOL_EXPORT __attribute__((visibility("default")))
-#else
-#define CASADI_SYMBOL_EXPORT
-#endif
-#endif
-"""
+#: CasADi's types and export macro, unless the includer has them
+_PRELUDE = render("rbk_sym.codegen", "casadi_prelude.h.in")
 
 
 def comment_safe(text: str) -> str:
@@ -57,117 +44,56 @@ def _eval_sig(r: Routine) -> str:
 
 
 def render_header(guard: str, what: str, command: str, routines: Sequence[Routine]) -> str:
-    """The C header of ``routines``: declarations with each array's size, units and layout."""
+    """The C header of ``routines``: declarations with each array's size, units and layout.
+
+    Each routine's are ``templates/casadi_abi.h.in``: its ``_eval`` and CasADi's ABI.
+    """
     out = [_banner(what, command), f"#ifndef {guard}", f"#define {guard}", "", _PRELUDE]
     out += ["#ifdef __cplusplus", 'extern "C" {', "#endif", ""]
     for r in routines:
-        out.append(f"/* {r.name}: {r.doc}")
-        for a in r.inputs:
-            out.append(f" *   in  {a.name}[{a.size}]: {a.doc}")
-        for a in r.outputs:
-            out.append(f" *   out {a.name}[{a.size}]: {a.doc}")
-        out.append(" * Returns 0. Reentrant; inputs may alias outputs. */")
-        out.append(f"{_eval_sig(r)};")
-        out.append(
-            f"CASADI_SYMBOL_EXPORT int {r.name}(const casadi_real** arg, casadi_real** res, "
-            "casadi_int* iw, casadi_real* w, int mem);"
-        )
-        for decl in _abi_decls(r.name):
-            out.append(decl + ";")
-        out.append("")
+        args = [f" *   in  {a.name}[{a.size}]: {a.doc}" for a in r.inputs]
+        args += [f" *   out {a.name}[{a.size}]: {a.doc}" for a in r.outputs]
+        out.append(render("rbk_sym.codegen", "casadi_abi.h.in", n=r.name, doc=r.doc,
+                          args="\n".join(args), eval_sig=_eval_sig(r)).rstrip("\n") + "\n")  # fmt: skip
     out += ["#ifdef __cplusplus", "}", "#endif", "", f"#endif /* {guard} */", ""]
     return "\n".join(out)
 
 
-def _abi_decls(n: str) -> list[str]:
-    e = "CASADI_SYMBOL_EXPORT "
-    return [
-        f"{e}int {n}_alloc_mem(void)",
-        f"{e}int {n}_init_mem(int mem)",
-        f"{e}void {n}_free_mem(int mem)",
-        f"{e}int {n}_checkout(void)",
-        f"{e}void {n}_release(int mem)",
-        f"{e}void {n}_incref(void)",
-        f"{e}void {n}_decref(void)",
-        f"{e}casadi_int {n}_n_in(void)",
-        f"{e}casadi_int {n}_n_out(void)",
-        f"{e}casadi_real {n}_default_in(casadi_int i)",
-        f"{e}const char* {n}_name_in(casadi_int i)",
-        f"{e}const char* {n}_name_out(casadi_int i)",
-        f"{e}const casadi_int* {n}_sparsity_in(casadi_int i)",
-        f"{e}const casadi_int* {n}_sparsity_out(casadi_int i)",
-        f"{e}int {n}_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w)",
-    ]
-
-
-def _switch(items: Sequence[str], fmt: str, default: str) -> list[str]:
+def _switch(items: Sequence[str], fmt: str, default: str) -> str:
     lines = ["  switch (i) {"]
     lines += [f"    case {k}: return {fmt.format(x)};" for k, x in enumerate(items)]
     lines += [f"    default: return {default};", "  }"]
-    return lines
+    return "\n".join(lines)
 
 
-def _routine_source(r: Routine) -> tuple[list[str], int]:
+def _routine_source(r: Routine) -> tuple[str, int]:
+    """A routine's ``_eval`` and its CasADi ABI (``templates/casadi_abi.c.in``), its flops."""
     k = r.kernel(real="casadi_real")
     n = r.name
-    out = [f"/* {n}: {r.doc} ({k.flops} flops) */", f"{_eval_sig(r)} {{"]
-    out += [f"  {ln}" for ln in k.lines]
-    out += ["  return 0;", "}", ""]
     # Sparsity patterns: CasADi's compact dense form {nrow, ncol, 1}.
-    for kind, args in (("in", r.inputs), ("out", r.outputs)):
-        for j, a in enumerate(args):
-            out.append(f"static const casadi_int {n}_s{kind}{j}[3] = {{{a.rows}, {a.cols}, 1}};")
+    sparsity = [f"static const casadi_int {n}_s{kind}{j}[3] = {{{a.rows}, {a.cols}, 1}};"
+                for kind, args in (("in", r.inputs), ("out", r.outputs))
+                for j, a in enumerate(args)]  # fmt: skip
     if r.inputs:  # what a null input pointer reads, as CasADi does
-        zero = max(a.size for a in r.inputs)
-        out.append(f"static const casadi_real {n}_zero[{zero}] = {{0}};")
-    out.append("")
+        sparsity.append(
+            f"static const casadi_real {n}_zero[{max(a.size for a in r.inputs)}] = {{0}};"
+        )
     call = ", ".join(
         [f"arg[{j}] ? arg[{j}] : {n}_zero" for j in range(len(r.inputs))]
         + [f"res[{j}] ? res[{j}] : o{j}" for j in range(len(r.outputs))]
     )
-    out += [
-        f"CASADI_SYMBOL_EXPORT int {n}(const casadi_real** arg, casadi_real** res, "
-        "casadi_int* iw, casadi_real* w, int mem) {",
-    ]
-    out += [f"  casadi_real o{j}[{a.size}];" for j, a in enumerate(r.outputs)]
-    if not r.inputs:
-        out.append("  (void)arg;")
-    out += ["  (void)iw;", "  (void)w;", "  (void)mem;", f"  return {n}_eval({call});", "}", ""]
-    out += [
-        f"CASADI_SYMBOL_EXPORT int {n}_alloc_mem(void) {{ return 0; }}",
-        f"CASADI_SYMBOL_EXPORT int {n}_init_mem(int mem) {{ (void)mem; return 0; }}",
-        f"CASADI_SYMBOL_EXPORT void {n}_free_mem(int mem) {{ (void)mem; }}",
-        f"CASADI_SYMBOL_EXPORT int {n}_checkout(void) {{ return 0; }}",
-        f"CASADI_SYMBOL_EXPORT void {n}_release(int mem) {{ (void)mem; }}",
-        f"CASADI_SYMBOL_EXPORT void {n}_incref(void) {{}}",
-        f"CASADI_SYMBOL_EXPORT void {n}_decref(void) {{}}",
-        f"CASADI_SYMBOL_EXPORT casadi_int {n}_n_in(void) {{ return {len(r.inputs)}; }}",
-        f"CASADI_SYMBOL_EXPORT casadi_int {n}_n_out(void) {{ return {len(r.outputs)}; }}",
-        f"CASADI_SYMBOL_EXPORT casadi_real {n}_default_in(casadi_int i) {{ (void)i; return 0; }}",
-        "",
-        f"CASADI_SYMBOL_EXPORT const char* {n}_name_in(casadi_int i) {{",
-        *_switch([a.name for a in r.inputs], '"{}"', "0"),
-        "}",
-        f"CASADI_SYMBOL_EXPORT const char* {n}_name_out(casadi_int i) {{",
-        *_switch([a.name for a in r.outputs], '"{}"', "0"),
-        "}",
-        f"CASADI_SYMBOL_EXPORT const casadi_int* {n}_sparsity_in(casadi_int i) {{",
-        *_switch([f"{n}_sin{j}" for j in range(len(r.inputs))], "{}", "0"),
-        "}",
-        f"CASADI_SYMBOL_EXPORT const casadi_int* {n}_sparsity_out(casadi_int i) {{",
-        *_switch([f"{n}_sout{j}" for j in range(len(r.outputs))], "{}", "0"),
-        "}",
-        f"CASADI_SYMBOL_EXPORT int {n}_work(casadi_int* sz_arg, casadi_int* sz_res, "
-        "casadi_int* sz_iw, casadi_int* sz_w) {",
-        f"  if (sz_arg) *sz_arg = {len(r.inputs)};",
-        f"  if (sz_res) *sz_res = {len(r.outputs)};",
-        "  if (sz_iw) *sz_iw = 0;",
-        "  if (sz_w) *sz_w = 0;",
-        "  return 0;",
-        "}",
-        "",
-    ]
-    return out, k.flops
+    text = render(
+        "rbk_sym.codegen", "casadi_abi.c.in", n=n, doc=r.doc, flops=k.flops,
+        eval_sig=_eval_sig(r), body="\n".join(f"  {ln}" for ln in k.lines),
+        sparsity="\n".join(sparsity), call=call, n_in=len(r.inputs), n_out=len(r.outputs),
+        out_decls="\n".join(f"  casadi_real o{j}[{a.size}];" for j, a in enumerate(r.outputs)),
+        void_arg="" if r.inputs else "  (void)arg;\n",
+        names_in=_switch([a.name for a in r.inputs], '"{}"', "0"),
+        names_out=_switch([a.name for a in r.outputs], '"{}"', "0"),
+        sparsity_in=_switch([f"{n}_sin{j}" for j in range(len(r.inputs))], "{}", "0"),
+        sparsity_out=_switch([f"{n}_sout{j}" for j in range(len(r.outputs))], "{}", "0"),
+    )  # fmt: skip
+    return text, k.flops
 
 
 def render_source(
@@ -177,8 +103,8 @@ def render_source(
     body: list[str] = []
     flops: dict[str, int] = {}
     for r in routines:
-        lines, f = _routine_source(r)
-        body += lines
+        text, f = _routine_source(r)
+        body.append(text)
         flops[r.name] = f
     text = "\n".join(body)
     libm = any(f"{fn}(" in text for fn in ("sin", "cos", "fabs", "sqrt"))
@@ -214,8 +140,9 @@ def kernel_files(
         decl.append(f"void {name(r)}({sig});")
         body = "\n".join("    " + ln for ln in k.lines)
         defs.append(f"void {name(r)}({sig}) {{\n{body}\n}}\n")
-    guard = f"{base.upper()}_H"
     pre = preamble(doc, command, notes=(COLUMN_MAJOR,)).rstrip("\n")
-    h = "\n".join([pre, f"#ifndef {guard}", f"#define {guard}", "", *decl, "", "#endif", ""])
-    c = "\n".join([pre, f'#include "{base}.h"', "", "#include <math.h>", "", *defs])
+    h = render("rbk_sym.codegen", "kernels.h.in", preamble=pre, guard=f"{base.upper()}_H",
+               declarations="\n".join(decl))  # fmt: skip
+    c = render("rbk_sym.codegen", "kernels.c.in", preamble=pre, base=base,
+               definitions="\n".join(defs))  # fmt: skip
     return {f"{base}.h": h, f"{base}.c": c}

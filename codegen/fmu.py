@@ -163,20 +163,8 @@ def _environment_c(vessel: Vessel, ident: str, params: list[Parameter]) -> dict[
         f"    (void){p};\n" for p in parts
     )
     what = ", ".join(o.name for load in loads for o in load.outputs)
-    core = f"""/* The outputs after the parameters at time t and state x: {what}
- * (the sea's loads are zero at a non-finite time or heading: the derivatives say so). */
-static void core_env(const Core *c, double t, const double *x, double out[NENV]) {{
-{decl}{chr(10).join(calls)}
-}}
-
-static double core_env_output(const Core *c, unsigned k) {{
-    double out[NENV];
-    core_env(c, c->t, c->x, out);
-    return out[k];
-}}
-"""
-    theta = ("{\n        double e[NENV];\n        int i;\n        core_env(c, t, x, e);\n"
-             f"        for (i = 0; i < 6; i++) th[2 + i] = {' + '.join(terms)};\n    }}")  # fmt: skip
+    core = render("rbk_sym.codegen", "fmu_env.c.in", what=what, decl=decl, calls="\n".join(calls))
+    theta = render("rbk_sym.codegen", "fmu_env_theta.c.in", terms=" + ".join(terms)).rstrip("\n")
     return {"env_include": f'#include "{ident}_sea.h"\n', "env_core": core,
             "env_get": "    else if (r < NVR) *v = core_env_output(c, r - VR_ENV);\n",
             "env_theta": theta, "env_what": "the sea's and the wind's loads"}  # fmt: skip

@@ -154,10 +154,7 @@ def _routine_gateway(r: Routine, P: str) -> _Gateway:
     args = [f"in_{a.name}" for a in r.inputs] + [f"out_{a.name}" for a in r.outputs]
     special: tuple[str, ...] = ()
     if r.name == "m2c":  # MSS's m2c takes nu = [u v r] too: its 3-DOF kernel
-        special = ('    if (nrhs == 2 && mxGetNumberOfElements(prhs[1]) == 3) {',
-                   '        const double *M = arg(prhs[0], 9, 3, "m2c", "M"), *nu = arg(prhs[1], 3, 3, "m2c", "nu");',
-                   "        plhs[0] = mxCreateDoubleMatrix(3, 3, mxREAL);",
-                   f"        {P}_m2c3_core(M, nu, mxGetPr(plhs[0]));", "        return;", "    }")  # fmt: skip
+        special = tuple(render("rbk_sym.codegen", "mex_m2c3.c.in", P=P).splitlines())
     return _Gateway(name=r.name, doc=r.doc, header=f"{P}_core.h", ins=r.inputs, outs=r.outputs,
                     optional=r.optional, default=("zeros", max((a.size for a in r.inputs), default=0), "{0.0}"),
                     call=f"{core}({', '.join(args)});",
@@ -181,42 +178,39 @@ def _load_gateway(q: Quantity, P: str) -> _Gateway:
                     default_doc="the vessel file's", finite=("t", "eta", "nu"), call=call)  # fmt: skip
 
 
+def _lines(lines: list[str] | tuple[str, ...]) -> str:
+    """Lines, each ended: a placeholder that may be empty (``templates/mex_gateway.c.in``)."""
+    return "".join(f"{ln}\n" for ln in lines)
+
+
 def _gateway(g: _Gateway, command: str) -> str:
-    """The MEX gateway ``g``: arguments checked, the call made, the outputs asked for returned."""
+    """The MEX gateway ``g``: arguments checked, the call made, the outputs asked for returned.
+
+    Its C is ``templates/mex_gateway.c.in``.
+    """
     n_in, n_opt, fn = len(g.ins), g.optional, g.name
-    lines = [preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
-             "#include <stdio.h>", "#include <string.h>", '#include "mex.h"',
-             f'#include "{g.header}"', "", _CHECK,
-             "void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[]) {",
-             *([f"    static const double {g.default[0]}[{g.default[1]}] = {g.default[2]};"] if n_opt else []),
-             "    int j, n_out = nlhs > 1 ? nlhs : 1;",
-             f"    if (nrhs < {n_in - n_opt} || nrhs > {n_in})",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargin", "expected {n_in - n_opt}'
-             + (f" to {n_in}" if n_opt else "") + ' inputs (got %d).", nrhs);',
-             f"    if (nlhs > {len(g.outs)})",
-             f'        mexErrMsgIdAndTxt("rbk:{fn}:nargout", "at most {len(g.outs)} output{"s" if len(g.outs) > 1 else ""} (got %d).", nlhs);',
-             *g.special]  # fmt: skip
+    name, size, init = g.default
+    inputs = []
     for i, a in enumerate(g.ins):
         take = f'arg(prhs[{i}], {a.size}, {a.rows}, "{fn}", "{a.name}")'
         if i >= n_in - n_opt:
-            take = f"nrhs > {i} ? {take} : {g.default[0]}"
-        lines.append(f"    const double *in_{a.name} = {take};")
-    for a in (a for a in g.ins if a.name in g.finite):  # NaN and Inf refused by name
-        check = f'if (!mxIsFinite(in_{a.name}[j])) mexErrMsgIdAndTxt("rbk:{fn}:{a.name}", "{a.name} must be finite.");'
-        lines.append(f"    for (j = 0; j < {a.size}; j++) {check}")
-    for a in g.outs:  # computed here, then the outputs asked for (at least one) are made
-        lines.append(f"    double out_{a.name}[{a.size}];")
-    lines.append(f"    {g.call}")
-    lines.append(f"    for (j = 0; j < n_out && j < {len(g.outs)}; j++) {{")
-    rows = ", ".join(str(a.rows) for a in g.outs)
-    cols = ", ".join(str(a.cols) for a in g.outs)
-    lines += [f"        static const mwSize rows[{len(g.outs)}] = {{{rows}}}, cols[{len(g.outs)}] = {{{cols}}};",
-              f"        const double *src[{len(g.outs)}];",
-              *[f"        src[{j}] = out_{a.name};" for j, a in enumerate(g.outs)],
-              "        plhs[j] = mxCreateDoubleMatrix(rows[j], cols[j], mxREAL);",
-              "        memcpy(mxGetPr(plhs[j]), src[j], rows[j] * cols[j] * sizeof(double));",
-              "    }", "}", ""]  # fmt: skip
-    return "\n".join(lines)
+            take = f"nrhs > {i} ? {take} : {name}"
+        inputs.append(f"    const double *in_{a.name} = {take};")
+    finite = [f'    for (j = 0; j < {a.size}; j++) if (!mxIsFinite(in_{a.name}[j])) '
+              f'mexErrMsgIdAndTxt("rbk:{fn}:{a.name}", "{a.name} must be finite.");'
+              for a in g.ins if a.name in g.finite]  # fmt: skip
+    return render(
+        "rbk_sym.codegen", "mex_gateway.c.in", fn=fn, header=g.header, check=_CHECK,
+        preamble=preamble(f"MEX gateway of {fn} (MATLAB and GNU Octave).", command).rstrip("\n"),
+        defaults=_lines([f"    static const double {name}[{size}] = {init};"] if n_opt else []),
+        n_min=n_in - n_opt, n_in=n_in, up_to=f" to {n_in}" if n_opt else "",
+        n_out=len(g.outs), plural="s" if len(g.outs) > 1 else "", special=_lines(g.special),
+        inputs=_lines(inputs), finite=_lines(finite), call=g.call,
+        # computed here, then the outputs asked for (at least one) are made
+        out_decls="\n".join(f"    double out_{a.name}[{a.size}];" for a in g.outs),
+        rows=", ".join(str(a.rows) for a in g.outs), cols=", ".join(str(a.cols) for a in g.outs),
+        sources="\n".join(f"        src[{j}] = out_{a.name};" for j, a in enumerate(g.outs)),
+    )  # fmt: skip
 
 
 def _help(name: str, help_text: str, command: str) -> str:

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.routines import sx_routines
 from rbk_sym.functions import Model
 from rbk_sym.io.preamble import preamble
+from rbk_sym.io.templates import render
 from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import stage_cost
 from rbk_sym.names import Real
@@ -54,39 +54,17 @@ def model_files(o: Ocp, P: str, command: str, real: Real = "double") -> dict[str
     sig_x = f"const {R} *x, const {R} *u, const {R} *theta"
     cost_args = ", ".join(f"{R} *{a.name}" for a in r_c.outputs)
     sig_c = ", ".join([*(f"const {R} *{a.name}" for a in r_c.inputs), cost_args])
-    h = "\n".join([
-        preamble(doc, command, notes=(NOTE,)).rstrip("\n"),
-        f"#ifndef {PU}_MODEL_H", f"#define {PU}_MODEL_H", "", real_typedef(P, real), "",
-        f"#define {PU}_NNZ_JX {Jx.nnz()} /* nonzeros of d f/d x */",
-        f"#define {PU}_NNZ_JU {Ju.nnz()} /* nonzeros of d f/d u */",
-        f"/* Row and column of each nonzero of d f/d x and d f/d u, in the order {P}_f_jac writes them. */",
-        f"extern const int {P}_jx_row[{max(1, Jx.nnz())}], {P}_jx_col[{max(1, Jx.nnz())}];",
-        f"extern const int {P}_ju_row[{max(1, Ju.nnz())}], {P}_ju_col[{max(1, Ju.nnz())}];",
-        f"/* x_dot = f(x, u, theta) ({k_f.flops} flops). */",
-        f"void {P}_f({sig_x}, {R} *f);",
-        f"/* f and the nonzeros of its Jacobians ({k_j.flops} flops). */",
-        f"void {P}_f_jac({sig_x}, {R} *f, {R} *jx, {R} *ju);",
-        f"/* A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v) ({k_c.flops} flops). */",
-        f"void {P}_qp_cost({sig_c});",
-        "", "#endif", "",
-    ])  # fmt: skip
+    pre = preamble(doc, command, notes=(NOTE,)).rstrip("\n")
 
     def body(k: tuple[str, ...]) -> str:
         return "\n".join("    " + ln for ln in k)
 
-    def pattern(sp: ca.Sparsity) -> tuple[str, str]:
-        return c_ints(sp.row()), c_ints(sp.get_col())
-
-    (jr, jc), (ur, uc) = pattern(Jx.sparsity()), pattern(Ju.sparsity())
-    c = "\n".join([
-        preamble(doc, command, notes=(NOTE,)).rstrip("\n"),
-        f'#include "{P}_model.h"', "", "#include <math.h>", "",
-        f"const int {P}_jx_row[{max(1, Jx.nnz())}] = {{{jr}}};",
-        f"const int {P}_jx_col[{max(1, Jx.nnz())}] = {{{jc}}};",
-        f"const int {P}_ju_row[{max(1, Ju.nnz())}] = {{{ur}}};",
-        f"const int {P}_ju_col[{max(1, Ju.nnz())}] = {{{uc}}};", "",
-        f"void {P}_f({sig_x}, {R} *f) {{", body(k_f.lines), "}", "",
-        f"void {P}_f_jac({sig_x}, {R} *f, {R} *jx, {R} *ju) {{", body(k_j.lines), "}", "",
-        f"void {P}_qp_cost({sig_c}) {{", body(k_c.lines), "}", "",
-    ])  # fmt: skip
+    jr, jc = c_ints(Jx.sparsity().row()), c_ints(Jx.sparsity().get_col())
+    ur, uc = c_ints(Ju.sparsity().row()), c_ints(Ju.sparsity().get_col())
+    values = dict(preamble=pre, P=P, PU=PU, R=R, sig_x=sig_x, sig_c=sig_c,
+                  n_jx=max(1, Jx.nnz()), n_ju=max(1, Ju.nnz()), nnz_jx=Jx.nnz(), nnz_ju=Ju.nnz(),
+                  flops_f=k_f.flops, flops_j=k_j.flops, flops_c=k_c.flops)  # fmt: skip
+    h = render("rbk_sym.codegen", "mpc_model.h.in", real_typedef=real_typedef(P, real), **values)
+    c = render("rbk_sym.codegen", "mpc_model.c.in", jx_row=jr, jx_col=jc, ju_row=ur, ju_col=uc,
+               body_f=body(k_f.lines), body_j=body(k_j.lines), body_c=body(k_c.lines), **values)  # fmt: skip
     return {f"{P}_model.h": h, f"{P}_model.c": c}
