@@ -30,7 +30,7 @@ import numpy as np
 
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.codegen.sx_kernel import sx_kernel
-from rbk_sym.functions import Model, Quantity, select
+from rbk_sym.functions import ARGS, Model, Quantity, select
 from rbk_sym.functions.environment import ENVIRONMENT_LOADS, StateEntry
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.schema import SCHEMA
@@ -52,9 +52,8 @@ def _segments(re: np.ndarray, im: np.ndarray) -> np.ndarray:
     return np.concatenate([re[:-1], re[1:], -im[:-1], -im[1:]], axis=2)
 
 
-#: The arguments' ranges in C: a time within 30 years, an angle within 1e6 rad (as the logs'
-#: ranges), a speed within 1e3 m/s; Hs and the wind's speed within the vessel file's ranges
-_T_MAX, _ANGLE_MAX, _SPEED_MAX = 1e9, 1e6, 1e3
+#: The arguments' ranges in C: the contract's (the catalogue's arguments, :data:`ARGS`)
+_T_MAX, _ANGLE_MAX, _SPEED_MAX = ARGS["t"].bounds[0], ARGS["eta"].bounds[5], ARGS["nu"].bounds[0]
 
 
 def state_bounds(e: StateEntry) -> tuple[float, float]:
@@ -67,7 +66,7 @@ def state_bounds(e: StateEntry) -> tuple[float, float]:
 
 
 def _most(key: str) -> float:
-    """The upper bound of the state entry ``key`` (``waves.Hs``, ``wind.speed``)."""
+    """The upper bound of the state entry ``key`` (``waves.Hs``, ``wind.direction``)."""
     entries = [e for load in ENVIRONMENT_LOADS for e in load.state if e.key == key]
     return state_bounds(entries[0])[1]
 
@@ -109,10 +108,12 @@ def _wave_body(q: Quantity, sea: Sea, P: str) -> tuple[str, str]:
     decl = render("rbk_sym.codegen", "sea_waves.h.in", P=P, PU=P.upper(), nf=nf, nd=nd,
                   direction_deg=f"{math.degrees(sea.beta_wave):g}", hs_g=f"{sea.Hs:g}",
                   hs=float_literal(sea.Hs), direction=float_literal(sea.beta_wave),
-                  t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}", hs_max=f"{_most('waves.Hs'):g}")  # fmt: skip
+                  t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}", hs_max=f"{_most('waves.Hs'):g}",
+                  direction_max=f"{_most('waves.direction'):g}")  # fmt: skip
     code = render("rbk_sym.codegen", "sea_waves.c.in", nf=nf, nd=nd, nh=nh, P=P,
                   hs=float_literal(sea.Hs), arrays=arrays, t_max=repr(_T_MAX),
                   angle_max=repr(_ANGLE_MAX), hs_max=repr(_most("waves.Hs")),
+                  direction_max=repr(_most("waves.direction")),
                   **_component_kernels(sea))  # fmt: skip
     return decl, code
 
@@ -131,11 +132,13 @@ def _wind_body(q: Quantity, wind: Wind, P: str) -> tuple[str, str]:
                   speed_g=f"{wind.speed:g}", direction_deg=f"{math.degrees(wind.direction):g}",
                   speed=float_literal(wind.speed), direction=float_literal(wind.direction),
                   gusts=gusts, t_max=f"{_T_MAX:g}", angle_max=f"{_ANGLE_MAX:g}",
-                  speed_max=f"{_SPEED_MAX:g}", wind_max=f"{_most('wind.speed'):g}")  # fmt: skip
+                  speed_max=f"{_SPEED_MAX:g}", wind_max=f"{_most('wind.speed'):g}",
+                  direction_max=f"{_most('wind.direction'):g}")  # fmt: skip
     body = _indented(kernel.lines, 4)
     code = render("rbk_sym.codegen", "sea_wind.c.in", P=P, t_max=repr(_T_MAX),
                   angle_max=repr(_ANGLE_MAX), speed_max=repr(_SPEED_MAX),
-                  wind_max=repr(_most("wind.speed")), body=body)  # fmt: skip
+                  wind_max=repr(_most("wind.speed")), direction_max=repr(_most("wind.direction")),
+                  body=body)  # fmt: skip
     return decl, code
 
 

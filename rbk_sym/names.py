@@ -16,16 +16,21 @@ __all__ = [
     "CHAPTER_U",
     "DESCRIPTIONS",
     "DOF_SETS",
+    "ETA_BOUNDS",
     "ETA_NAMES",
     "ETA_UNITS",
+    "NU_BOUNDS",
+    "NU_DOT_BOUNDS",
     "NU_NAMES",
     "NU_UNITS",
     "P_NAMES",
     "P_SYMBOLS",
     "P_UNITS",
     "QUAT_NAMES",
+    "TAU_BOUNDS",
     "TAU_NAMES",
     "TAU_UNITS",
+    "T_BOUND",
     "Attitude",
     "Dofs",
     "Real",
@@ -41,6 +46,15 @@ NU_UNITS: tuple[str, ...] = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
 #: Generalized force in {b}: forces (N), then moments (N m).
 TAU_NAMES: tuple[str, ...] = ("X", "Y", "Z", "K", "M", "N")
 TAU_UNITS: tuple[str, ...] = ("N", "N", "N", "N m", "N m", "N m")
+#: |value| bounds of eta, nu and tau, of time ``t`` (s) and of the accelerations ``nu_dot``:
+#: far beyond any craft (a ship's thrust is ~1e7 N), near enough to stay within double
+#: precision. The logs a fit reads and the emitted C's arguments are checked against them.
+ETA_BOUNDS: tuple[float, ...] = (1e7, 1e7, 1e7, 1e6, 1e6, 1e6)
+NU_BOUNDS: tuple[float, ...] = (1e3,) * 6
+TAU_BOUNDS: tuple[float, ...] = (1e12, 1e12, 1e12, 1e14, 1e14, 1e14)
+NU_DOT_BOUNDS: tuple[float, ...] = (1e4,) * 6
+#: A time within 30 years
+T_BOUND = 1e9
 #: Pose with a unit quaternion ``q = [eta_q, eps1, eps2, eps3]`` (Section 2.2.2).
 QUAT_NAMES: tuple[str, ...] = ("x", "y", "z", "eta_q", "eps1", "eps2", "eps3")
 

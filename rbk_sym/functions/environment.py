@@ -10,13 +10,14 @@ evaluates. Loads in {b}: N and N m; ``eta`` in {n} (m, rad),
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import casadi as ca
 import numpy as np
+
+from rbk_sym.names import ETA_BOUNDS
 
 __all__ = ["ENVIRONMENT_LOADS", "EnvironmentLoad", "LoadOutput", "StateEntry"]
 
@@ -93,6 +94,9 @@ class EnvironmentLoad:
                 for o, v in zip(self.outputs, vals, strict=True)}  # fmt: skip
 
 
+#: A direction's bound (rad): an angle's in the contract (:data:`rbk_sym.names.ETA_BOUNDS`)
+_ANGLE = ETA_BOUNDS[5]
+
 ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
     EnvironmentLoad(
         name="wave_loads", body="tables",
@@ -101,7 +105,7 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
         state=(StateEntry(key="waves.Hs", unit="m", doc="significant wave height: the vessel file's sea scaled by Hs over its Hs",
                           macro="WAVES_HS", lo=0.0, hi=None, value=lambda s: s.Hs),
                StateEntry(key="waves.direction", unit="rad", doc="where the waves go in {n} (MSS beta_wave)",
-                          macro="WAVES_DIRECTION", lo=-math.inf, hi=math.inf, value=lambda s: s.beta_wave)),
+                          macro="WAVES_DIRECTION", lo=-_ANGLE, hi=_ANGLE, value=lambda s: s.beta_wave)),
         outputs=(LoadOutput(name="tau_wave1", rows=6, what="1st-order wave load", doc="1st-order wave loads in {b}, N and N m"),
                  LoadOutput(name="tau_drift", rows=6, what="2nd-order mean drift load", doc="2nd-order mean drift loads in {b}, N and N m"),
                  LoadOutput(name="zeta", rows=1, what="wave elevation at the CO", doc="wave elevation at the CO, m", unit="m")),
@@ -115,7 +119,7 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
         state=(StateEntry(key="wind.speed", unit="m/s", doc="mean wind speed (the vessel file's gusts added)",
                           macro="WIND_SPEED", lo=0.0, hi=None, value=lambda w: w.speed),
                StateEntry(key="wind.direction", unit="rad", doc="where the wind comes from in {n}",
-                          macro="WIND_DIRECTION", lo=-math.inf, hi=math.inf, value=lambda w: w.direction)),
+                          macro="WIND_DIRECTION", lo=-_ANGLE, hi=_ANGLE, value=lambda w: w.direction)),
         outputs=(LoadOutput(name="tau_wind", rows=6, what="wind load", doc="Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
         rule="wind must be finite and its speed >= 0",
         formula=lambda wind, t, eta, nu, st: (wind.loads(t, eta[5], nu[0], nu[1], st[0], st[1]),),

@@ -12,6 +12,16 @@ from rbk_sym.backend import Expr
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
 from rbk_sym.marine.state_space import StateSpace
+from rbk_sym.names import (
+    ETA_BOUNDS,
+    ETA_UNITS,
+    NU_BOUNDS,
+    NU_DOT_BOUNDS,
+    NU_UNITS,
+    T_BOUND,
+    TAU_BOUNDS,
+    TAU_UNITS,
+)
 from rbk_sym.rigid.body import RigidBody
 
 if TYPE_CHECKING:
@@ -39,12 +49,18 @@ TARGETS: tuple[Target, ...] = get_args(Target)
 
 @dataclass(frozen=True)
 class Arg:
-    """One input or output array: ``rows x cols`` (column-major in C), with its doc line."""
+    """One input or output array: ``rows x cols`` (column-major in C), with its doc line.
+
+    ``units`` and ``bounds``, when given, are each entry's unit and ``|value|`` bound (the
+    contract's, :mod:`rbk_sym.names`): the emitted C refuses an argument beyond them.
+    """
 
     name: str
     rows: int
     cols: int
     doc: str
+    units: tuple[str, ...] = ()
+    bounds: tuple[float, ...] = ()
 
     @property
     def size(self) -> int:
@@ -52,9 +68,11 @@ class Arg:
         return self.rows * self.cols
 
 
-def vec_arg(name: str, doc: str, n: int = 6) -> Arg:
-    """A column of ``n`` entries."""
-    return Arg(name, n, 1, doc)
+def vec_arg(
+    name: str, doc: str, n: int = 6, units: tuple[str, ...] = (), bounds: tuple[float, ...] = ()
+) -> Arg:
+    """A column of ``n`` entries (with each one's unit and ``|value|`` bound, if given)."""
+    return Arg(name, n, 1, doc, units, bounds)
 
 
 def mat_arg(name: str, doc: str, n: int = 6, m: int = 6) -> Arg:
@@ -67,11 +85,13 @@ _X = "x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s,
 #: size from the model: :meth:`Model.arg`).
 ARGS: dict[str, Arg] = {
     "p": vec_arg("p", "[m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]: kg, m, kg m^2, inertia about the CG", 10),
-    "nu": vec_arg("nu", "[u, v, w, p, q, r] in {b}: m/s, rad/s"),
-    "nu_dot": vec_arg("nu_dot", "d nu/dt in {b}: m/s^2, rad/s^2"),
-    "tau": vec_arg("tau", "[X, Y, Z, K, M, N] in {b}: N, N m"),
+    "nu": vec_arg("nu", "[u, v, w, p, q, r] in {b}: m/s, rad/s", 6, NU_UNITS, NU_BOUNDS),
+    "nu_dot": vec_arg("nu_dot", "d nu/dt in {b}: m/s^2, rad/s^2", 6,
+                      tuple(u.replace("/s", "/s^2") for u in NU_UNITS), NU_DOT_BOUNDS),
+    "tau": vec_arg("tau", "[X, Y, Z, K, M, N] in {b}: N, N m", 6, TAU_UNITS, TAU_BOUNDS),
     "U": vec_arg("U", "forward speed of nu_0 = [U, 0, 0, 0, 0, 0]: m/s", 1),
-    "eta": vec_arg("eta", "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)"),
+    "eta": vec_arg("eta", "[x, y, z, phi, theta, psi] in {n}: m, rad (zyx Euler)", 6, ETA_UNITS,
+                   ETA_BOUNDS),
     "x": vec_arg("x", _X, 12),
     "M": mat_arg("M", "a 6x6 inertia matrix (MSS m2c)"),
     "M3": mat_arg("M", "a 3x3 inertia matrix of surge, sway, yaw (MSS m2c)", 3, 3),
@@ -82,7 +102,7 @@ ARGS: dict[str, Arg] = {
     "R66": vec_arg("R66", "radius of gyration about z at the CG: m", 1),
     "nu2": vec_arg("nu2", "[p, q, r]: rad/s", 3),
     "r_bg": vec_arg("r_bg", "CG relative to the CO in {b}: m", 3),
-    "t": vec_arg("t", "time: s", 1),
+    "t": vec_arg("t", "time: s", 1, ("s",), (T_BOUND,)),
 }  # fmt: skip
 
 

@@ -24,7 +24,18 @@ from pathlib import Path
 import numpy as np
 
 from rbk_sym.io.paths import check_input_file
-from rbk_sym.names import ETA_NAMES, NU_NAMES, TAU_NAMES
+from rbk_sym.names import (
+    ETA_BOUNDS,
+    ETA_NAMES,
+    ETA_UNITS,
+    NU_BOUNDS,
+    NU_DOT_BOUNDS,
+    NU_NAMES,
+    NU_UNITS,
+    TAU_BOUNDS,
+    TAU_NAMES,
+    TAU_UNITS,
+)
 from rbk_sym.validation import shown
 
 __all__ = [
@@ -46,17 +57,16 @@ DOT_COLUMNS = tuple(f"{c}_dot" for c in NU_COLUMNS)
 _MIN_ROWS = 20
 #: The longest header line read (characters): a longer first line is not a header.
 MAX_HEADER_BYTES = 1 << 24
-#: |value| bounds of a log of vessel motion, by column, with the unit: far beyond any craft
-#: (a ship's thrust is ~1e7 N), near enough that the regression stays within double precision.
+#: |value| bounds of a log of vessel motion, by column, with the unit: the contract's
+#: (:data:`rbk_sym.names.ETA_BOUNDS` and the others), so the regression stays finite.
 LOG_RANGES: dict[str, tuple[float, str]] = {
-    **{c: (1e7, "m") for c in ETA_COLUMNS[:3]},
-    **{c: (1e6, "rad") for c in ETA_COLUMNS[3:]},
-    **{c: (1e3, "m/s") for c in NU_COLUMNS[:3]},
-    **{c: (1e3, "rad/s") for c in NU_COLUMNS[3:]},
-    **{c: (1e12, "N") for c in TAU_COLUMNS[:3]},
-    **{c: (1e14, "N m") for c in TAU_COLUMNS[3:]},
-    **{c: (1e4, "m/s^2") for c in DOT_COLUMNS[:3]},
-    **{c: (1e4, "rad/s^2") for c in DOT_COLUMNS[3:]},
+    **{c: (b, u) for c, b, u in zip(ETA_COLUMNS, ETA_BOUNDS, ETA_UNITS, strict=True)},
+    **{c: (b, u) for c, b, u in zip(NU_COLUMNS, NU_BOUNDS, NU_UNITS, strict=True)},
+    **{c: (b, u) for c, b, u in zip(TAU_COLUMNS, TAU_BOUNDS, TAU_UNITS, strict=True)},
+    **{
+        c: (b, u.replace("/s", "/s^2"))
+        for c, b, u in zip(DOT_COLUMNS, NU_DOT_BOUNDS, NU_UNITS, strict=True)
+    },
 }
 
 

@@ -162,7 +162,9 @@ def test_the_sea_state_and_wind_are_parameters(sea_fmu: Path) -> None:
     assert np.std(res2["zeta"]) > 0.5 and np.abs(res2["eta.y"]).max() > 0.01
 
 
-@pytest.mark.parametrize(("name", "value"), [("waves.Hs", -1.0), ("wind.speed", 100.0), ("waves.direction", float("nan"))])  # fmt: skip
+# a direction beyond the contract's angle (1e6 rad): the C would refuse it and give no loads
+@pytest.mark.parametrize(("name", "value"), [("waves.Hs", -1.0), ("wind.speed", 100.0), ("waves.direction", float("nan")),
+                                             ("waves.direction", 2e6), ("wind.direction", -2e6)])  # fmt: skip
 def test_out_of_range_sea_parameters_are_an_fmi_error(name: str, value: float, sea_fmu: Path) -> None:  # fmt: skip
     with pytest.raises(Exception, match=r"fmi2SetReal|fmi3SetFloat64|failed with status 3"):
         fmpy.simulate_fmu(str(sea_fmu), fmi_type="CoSimulation", stop_time=1.0,

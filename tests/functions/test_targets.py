@@ -166,3 +166,26 @@ def test_target_casadi_exports_its_selection() -> None:
     from rbk_sym.casadi_model import functions
 
     assert list(functions("SX")) == [q.name for q in select("casadi")]
+
+
+def test_the_loads_c_refuses_arguments_beyond_the_catalogue_s_bounds(exports) -> None:  # type: ignore[no-untyped-def]
+    """``<prefix>_sea.c`` checks t, psi, u, v and each state entry against the catalogue's
+    arguments (:data:`ARGS`' bounds, the state entries' ranges), the logs' reader too."""
+    from rbk_sym.functions import ARGS
+    from rbk_sym.io.logs import LOG_RANGES
+
+    src = exports.generate("at_sea")["src/rbk_v_sea.c"]
+    t, psi, u = ARGS["t"].bounds[0], ARGS["eta"].bounds[5], ARGS["nu"].bounds[0]
+    for check in (f"fabs(t) <= {t!r}", f"fabs(eta[5]) <= {psi!r}", f"fabs(nu[0]) <= {u!r}"):
+        assert check in src, check
+    for q in _env(select("c_vessel", Model.of(exports.vessel("at_sea")))):
+        assert q.load is not None
+        for i, e in enumerate(q.load.state):
+            lo, hi = state_bounds(e)
+            want = (
+                f"{q.load.part}[{i}] <= {hi!r}"
+                if lo == 0
+                else f"fabs({q.load.part}[{i}]) <= {hi!r}"
+            )
+            assert want in src and (lo == 0 or lo == -hi), want
+    assert LOG_RANGES["psi"][0] == psi and LOG_RANGES["u"][0] == u
