@@ -17,6 +17,7 @@ from typing import Any, Literal
 import casadi as ca
 import numpy as np
 
+from rbk_sym.marine.sea import SEA_OUTPUTS, WIND_OUTPUTS
 from rbk_sym.names import ETA_BOUNDS
 
 __all__ = ["ENVIRONMENT_LOADS", "EnvironmentLoad", "LoadOutput", "StateEntry"]
@@ -94,6 +95,15 @@ class EnvironmentLoad:
                 for o, v in zip(self.outputs, vals, strict=True)}  # fmt: skip
 
 
+#: What each output of the loads' formulas (:data:`~rbk_sym.marine.sea.SEA_OUTPUTS`,
+#: :data:`~rbk_sym.marine.sea.WIND_OUTPUTS`) is, in the targets' words
+_LOAD_OUTPUTS: dict[str, dict[str, Any]] = {
+    "tau_wave1": {"rows": 6, "what": "1st-order wave load", "doc": "1st-order wave loads in {b}, N and N m"},
+    "tau_drift": {"rows": 6, "what": "2nd-order mean drift load", "doc": "2nd-order mean drift loads in {b}, N and N m"},
+    "zeta": {"rows": 1, "what": "wave elevation at the CO", "doc": "wave elevation at the CO, m", "unit": "m"},
+    "tau_wind": {"rows": 6, "what": "wind load", "doc": "Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"},
+}  # fmt: skip
+
 #: A direction's bound (rad): an angle's in the contract (:data:`rbk_sym.names.ETA_BOUNDS`)
 _ANGLE = ETA_BOUNDS[5]
 
@@ -106,9 +116,7 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
                           macro="WAVES_HS", lo=0.0, hi=None, value=lambda s: s.Hs),
                StateEntry(key="waves.direction", unit="rad", doc="where the waves go in {n} (MSS beta_wave)",
                           macro="WAVES_DIRECTION", lo=-_ANGLE, hi=_ANGLE, value=lambda s: s.beta_wave)),
-        outputs=(LoadOutput(name="tau_wave1", rows=6, what="1st-order wave load", doc="1st-order wave loads in {b}, N and N m"),
-                 LoadOutput(name="tau_drift", rows=6, what="2nd-order mean drift load", doc="2nd-order mean drift loads in {b}, N and N m"),
-                 LoadOutput(name="zeta", rows=1, what="wave elevation at the CO", doc="wave elevation at the CO, m", unit="m")),
+        outputs=tuple(LoadOutput(name=n, **_LOAD_OUTPUTS[n]) for n in SEA_OUTPUTS),
         rule="sea must be finite and Hs >= 0",
         formula=lambda sea, t, eta, nu, st: sea.loads(t, eta[5], sea.U, st[0], st[1]),
     ),
@@ -120,7 +128,7 @@ ENVIRONMENT_LOADS: tuple[EnvironmentLoad, ...] = (
                           macro="WIND_SPEED", lo=0.0, hi=None, value=lambda w: w.speed),
                StateEntry(key="wind.direction", unit="rad", doc="where the wind comes from in {n}",
                           macro="WIND_DIRECTION", lo=-_ANGLE, hi=_ANGLE, value=lambda w: w.direction)),
-        outputs=(LoadOutput(name="tau_wind", rows=6, what="wind load", doc="Blendermann's wind loads [X Y 0 K 0 N] in {b}, N and N m"),),
+        outputs=tuple(LoadOutput(name=n, **_LOAD_OUTPUTS[n]) for n in WIND_OUTPUTS),
         rule="wind must be finite and its speed >= 0",
         formula=lambda wind, t, eta, nu, st: (wind.loads(t, eta[5], nu[0], nu[1], st[0], st[1]),),
     ),

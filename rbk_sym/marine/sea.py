@@ -29,6 +29,8 @@ from rbk_sym.marine.wind import RHO_AIR, GustSpectrum, blendermann_coefficients
 
 __all__ = [
     "LOAD_COLUMNS",
+    "SEA_OUTPUTS",
+    "WIND_OUTPUTS",
     "Sea",
     "WaveSpectrum",
     "Wind",
@@ -38,6 +40,12 @@ __all__ = [
     "loads_function",
     "wave_component",
 ]
+
+
+#: What :meth:`Sea.loads` and :meth:`Wind.loads` return, in order (the catalogue's outputs:
+#: :mod:`rbk_sym.functions.environment`)
+SEA_OUTPUTS: tuple[str, str, str] = ("tau_wave1", "tau_drift", "zeta")
+WIND_OUTPUTS: tuple[str] = ("tau_wind",)
 
 
 def _wrap(a: Any) -> Any:
@@ -309,8 +317,9 @@ def environment_loads(
     return [w1, drift, wind.loads(t, psi, u, v) if wind is not None else zero, zeta]
 
 
-#: The loads by key and their CSV prefix
-LOAD_COLUMNS = (("tau_wave1", "wave1"), ("tau_drift", "drift"), ("tau_wind", "wind"))
+#: The loads (6 entries in {b}) by key and their CSV prefix: the 6-entry outputs of
+#: :meth:`Sea.loads` and :meth:`Wind.loads`, in :func:`environment_loads`' order
+LOAD_COLUMNS = tuple((n, n.removeprefix("tau_")) for n in (*SEA_OUTPUTS[:2], *WIND_OUTPUTS))
 
 
 def loads_function(state_names: tuple[str, ...], sea: Sea | None, wind: Wind | None) -> ca.Function:
