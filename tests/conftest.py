@@ -12,6 +12,7 @@ import importlib.util
 import json
 import os
 import shutil
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -49,11 +50,26 @@ PROBES["needs_fmpy"] = (_module("fmpy"), "FMPy (modules=(...): more Python packa
 
 def pytest_configure(config: pytest.Config) -> None:
     _register_durations(config)
+    _share_compiled(config)
     config.addinivalue_line("markers", "slow: takes seconds; left out of the everyday lane")
     for name, (_, doc) in PROBES.items():
         config.addinivalue_line(
             "markers", f"{name}: {doc}; skipped without it, an error under CI=true"
         )
+
+
+def _share_compiled(config: pytest.Config) -> None:
+    """One folder of compiled functions for the run (``RBK_SYM_COMPILE_CACHE``), made by the
+    controller before its workers start (they inherit it) and removed as the run ends."""
+    from rbk_sym.backend.compiled import CACHE_ENV
+
+    if hasattr(config, "workerinput") or CACHE_ENV in os.environ:
+        return
+    d = tempfile.mkdtemp(prefix="rbk-sym-tests-compiled-")
+    os.environ[CACHE_ENV] = d
+    config.add_cleanup(
+        lambda: (shutil.rmtree(d, ignore_errors=True), os.environ.pop(CACHE_ENV, None))
+    )
 
 
 #: Each test's last measured call time (s, those of 0.5 s or more), by node id: the order the

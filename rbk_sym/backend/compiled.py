@@ -5,11 +5,17 @@ microseconds for the RTI linearization's 5000 numbers). Here the Function's C
 (``CodeGenerator``) is compiled once with the system C compiler and called through its
 external-function ABI with pointers into numpy arrays that the caller keeps: inputs are read
 from, and outputs written into, those arrays in CasADi's column-major layout.
+
+A library is compiled once a process for each C source (the same Function built again is
+loaded, not compiled again); with ``RBK_SYM_COMPILE_CACHE`` set to a folder, libraries are
+kept there by the hash of the compiler, its flags and the source, for later runs (the test
+suite's workers share one). Without it nothing is written outside the run's temporaries.
 """
 
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import os
 import shutil
 import subprocess
@@ -20,7 +26,13 @@ import numpy as np
 
 from rbk_sym.temporaries import temporary_dir
 
-__all__ = ["CompiledFunction", "bind", "have_compiler"]
+__all__ = ["CACHE_ENV", "CompiledFunction", "bind", "have_compiler"]
+
+#: The environment variable naming a folder of compiled libraries kept between runs
+CACHE_ENV = "RBK_SYM_COMPILE_CACHE"
+_FLAGS = ("-O2", "-fPIC", "-shared")
+#: The libraries this process loaded, by the hash of their compiler, flags and source
+_LOADED: dict[str, ctypes.CDLL] = {}
 
 
 def have_compiler() -> bool:
@@ -56,14 +68,7 @@ class CompiledFunction:
         )
         g.add(f)
         src = Path(g.generate(str(self._dir) + "/"))
-        lib = self._dir / f"lib{name}.so"
-        subprocess.run(
-            [cc, "-O2", "-fPIC", "-shared", str(src), "-o", str(lib), "-lm"],
-            check=True,
-            capture_output=True,
-            env={**os.environ, "TMPDIR": str(self._dir)},  # its temporaries go with ours
-        )
-        self._lib = ctypes.CDLL(str(lib))
+        self._lib = _library(cc, src, self._dir / f"lib{name}.so")
         self._fn = getattr(self._lib, f.name())
         self._fn.restype = ctypes.c_int
         self._bind(f, inputs, outputs)
@@ -94,6 +99,34 @@ class CompiledFunction:
         """Evaluate: read the input buffers, write the output buffers."""
         if self._fn(*self._args) != 0:
             raise RuntimeError("the compiled function reported an error")
+
+
+def _library(cc: str, src: Path, lib: Path) -> ctypes.CDLL:
+    """``src`` compiled to ``lib`` and loaded: once a process, once a cache (``CACHE_ENV``)."""
+    key = hashlib.sha256("\0".join([cc, *_FLAGS, ""]).encode() + src.read_bytes()).hexdigest()
+    if key in _LOADED:
+        return _LOADED[key]
+    cache = os.environ.get(CACHE_ENV)
+    kept = Path(cache) / f"{key[:32]}.so" if cache else None
+    if kept is not None and kept.is_file():
+        lib = kept
+    else:
+        subprocess.run(
+            [cc, *_FLAGS, str(src), "-o", str(lib), "-lm"],
+            check=True,
+            capture_output=True,
+            env={**os.environ, "TMPDIR": str(lib.parent)},  # its temporaries go with ours
+        )
+        if kept is not None:  # published whole: a name that is there is a complete library
+            try:
+                kept.parent.mkdir(parents=True, exist_ok=True)
+                part = kept.with_name(f".{kept.name}.{os.getpid()}")
+                shutil.copyfile(lib, part)
+                os.replace(part, kept)
+            except OSError:
+                pass  # the cache is an optimization: a read-only or full disk does not fail the run
+    _LOADED[key] = ctypes.CDLL(str(lib))
+    return _LOADED[key]
 
 
 class _Evaluated:
