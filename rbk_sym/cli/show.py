@@ -14,7 +14,6 @@ import numpy as np
 from rbk_sym.backend import NUMPY
 from rbk_sym.cli.common import actuator_inputs, finite, inputs_option, six, vessel_option
 from rbk_sym.functions import Model, select
-from rbk_sym.functions.environment import EnvironmentLoad
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import Vessel, load_vessel
 from rbk_sym.marine.kinematics import Rzyx
@@ -41,11 +40,15 @@ def show_data(
     eta: Sequence[float] = (0.0,) * 6,
     tau: Sequence[float] = (0.0,) * 6,
     u: Sequence[float] | None = None,
+    t: float = 0.0,
 ) -> dict[str, Any]:
-    """Every quantity ``show`` prints, as plain lists (matrices as lists of rows).
+    """Every quantity ``show`` prints (target ``show``), as plain lists (matrices as rows).
 
     The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``;
     ``tau`` is given, or (``u``, the inputs of the vessel's actuators) the actuators' force.
+    The entries of scope ``environment`` (the vessel file's sea and wind) go under
+    ``environment``, at time ``t`` (s), by section (``waves``, ``wind``): the part's record and
+    the entry's outputs at the vessel file's state (loads in {b}, N and N m).
     """
     craft = vessel.model
     nu_a = np.asarray(nu, dtype=float)
@@ -64,6 +67,9 @@ def show_data(
     tau_a = np.asarray(tau, dtype=float).reshape(6)
     inputs = {"nu": nu_a, "U": float(U), "tau": tau_a, "eta": eta_a, "x": np.r_[eta_a, nu_a]}
     model = Model.of(vessel)
+    sel = select("show", model)
+    env = {q.load.section: {**q.load.of(vessel).record(t), **q.load.evaluate(vessel, t, eta, nu)}
+           for q in sel if q.load is not None}  # fmt: skip
     return {
         **extra,
         "vessel": vessel.name,
@@ -72,39 +78,17 @@ def show_data(
         "eta": _clean(eta_a),
         "tau": _clean(tau_a),
         "nu_r": _clean(nu_r),
-        **{
-            q.name: _clean(q.build(model, inputs)[0])
-            for q in select("show", model)
-            if q.scope != "environment"
-        },  # those: environment_data
+        **{q.name: _clean(q.build(model, inputs)[0]) for q in sel if q.load is None},
+        **({"environment": {"t": float(t), **env}} if env else {}),
     }
 
 
-def _loads(vessel: Vessel) -> list[EnvironmentLoad]:
-    return [q.load for q in select("show", Model.of(vessel)) if q.load is not None]
-
-
-def environment_data(
-    vessel: Vessel, t: float, eta: Sequence[float], nu: Sequence[float]
-) -> dict[str, Any]:
-    """The vessel file's sea and wind and their loads (N, N m in {b}) at time ``t`` (s) and the state.
-
-    One entry a catalogue entry of scope ``environment`` the vessel has (target ``show``),
-    under its section (``waves``, ``wind``): the part's record and the entry's outputs at the
-    vessel file's state. Empty without ``[waves]`` or ``[wind]``.
-    """
-    out: dict[str, Any] = {}
-    for load in _loads(vessel):
-        out[load.section] = {**load.of(vessel).record(t), **load.evaluate(vessel, t, eta, nu)}
-    return {"t": float(t), **out} if out else {}
-
-
 def environment_text(env: dict[str, Any], vessel: Vessel) -> list[str]:
-    """The lines of :func:`environment_data` (none without a sea or a wind)."""
+    """The lines of :func:`show_data`'s ``environment`` (none without a sea or a wind)."""
     if not env:
         return []
     out = [f"% The sea and the wind at t = {env['t']:g} s (loads in {{b}}, N and N m)"]
-    for load in _loads(vessel):
+    for load in (q.load for q in select("show", Model.of(vessel)) if q.load is not None):
         if load.section in env:
             r = env[load.section]
             out.append(load.of(vessel).record_text(r))
@@ -192,10 +176,7 @@ def run(args: argparse.Namespace) -> int:
     if args.u is not None and any(args.tau):
         raise ValueError("--u, --tau: give the actuators' inputs or the force, not both")
     u = None if args.u is None else actuator_inputs(vessel, args.u, args.u_kind, "show").tolist()
-    data = show_data(vessel, args.nu, args.U, args.eta, args.tau, u)
-    env = environment_data(vessel, args.t, args.eta, args.nu)
-    if env:
-        data["environment"] = env
+    data = show_data(vessel, args.nu, args.U, args.eta, args.tau, u, args.t)
     bad = [k for k, v in data.items()
            if not isinstance(v, str | dict) and not np.all(np.isfinite(v))]  # fmt: skip
     if bad:

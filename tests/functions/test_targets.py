@@ -146,16 +146,15 @@ def test_target_acados_exports_its_selection() -> None:
 
 @pytest.mark.parametrize("name", VESSELS)
 def test_target_show_exports_its_selection(exports, name: str) -> None:  # type: ignore[no-untyped-def]
-    from rbk_sym.cli.show import environment_data, show_data
+    from rbk_sym.cli.show import show_data
 
     v = exports.vessel(name)
     model = Model.of(v)
     sel = select("show", model)
-    data = show_data(v, [1.0, 0.1, 0, 0, 0, 0.05], 1.0)
-    assert set(data) - {"vessel", "nu", "U", "eta", "tau", "nu_r"} == {
-        q.name for q in _not_env(sel)
-    }
-    env = environment_data(v, 1.0, [0.0] * 6, [1.0, 0, 0, 0, 0, 0])
+    data = show_data(v, [1.0, 0.1, 0, 0, 0, 0.05], 1.0, t=1.0)
+    env = data.pop("environment", {})
+    shown = set(data) - {"vessel", "nu", "U", "eta", "tau", "nu_r"}
+    assert shown == {q.name for q in _not_env(sel)}
     loads = [q.load for q in _env(sel) if q.load is not None]
     assert sorted(set(env) - {"t"}) == sorted(load.section for load in loads)
     for load in loads:
