@@ -52,7 +52,8 @@ class Arg:
     """One input or output array: ``rows x cols`` (column-major in C), with its doc line.
 
     ``units`` and ``bounds``, when given, are each entry's unit and ``|value|`` bound (the
-    contract's, :mod:`rbk_sym.names`): the emitted C refuses an argument beyond them.
+    contract's, :mod:`rbk_sym.names`): the loads' C (``<prefix>_sea.c``) refuses an argument
+    beyond them, as the logs' reader refuses such a sample.
     """
 
     name: str
