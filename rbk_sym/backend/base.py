@@ -13,7 +13,7 @@ Expr = Any
 __all__ = ["ELEMENTARY", "Backend", "Expr", "elementary_of"]
 
 #: The elementary functions of a scalar the library uses (kinematics, damping), by C's names.
-ELEMENTARY = ("sin", "cos", "fabs", "atan2", "asin", "sqrt", "exp", "fmin", "fmax")
+ELEMENTARY = ("sin", "cos", "fabs", "atan2", "asin", "sqrt", "exp", "tanh", "fmin", "fmax")
 
 
 def elementary_of(module: Any, **named: Callable[..., Expr]) -> dict[str, Callable[..., Expr]]:
@@ -120,6 +120,10 @@ class Backend:
     def exp(self, x: Expr) -> Expr:
         """``exp(x)`` of a scalar."""
         return self.elementary["exp"](x)
+
+    def tanh(self, x: Expr) -> Expr:
+        """``tanh(x)`` of a scalar."""
+        return self.elementary["tanh"](x)
 
     def fmin(self, x: Expr, y: Expr) -> Expr:
         """``min(x, y)`` of two scalars."""

@@ -133,7 +133,7 @@ def _others(a: Vessel, b: Vessel) -> list[str]:
         out.append("the actuators")
     if repr(_without_cd(ca_.crossflow)) != repr(_without_cd(cb.crossflow)):
         out.append("the cross-flow drag's form")
-    for f in ("lift_drag", "damping_fade", "coefficients", "v_c_ned"):
+    for f in ("lift_drag", "damping_fade", "surge_blend", "coefficients", "v_c_ned"):
         if repr(getattr(ca_, f)) != repr(getattr(cb, f)):
             out.append(f)
     return out

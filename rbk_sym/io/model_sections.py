@@ -22,8 +22,10 @@
     oswald = 0.3          # optional (default 0.3): Oswald's efficiency
     rho = 1026.0          # optional, kg/m^3
 
-In ``[damping]``: ``fade_surge_rate`` (s/m) and ``fade_speed`` (``"horizontal"``, default, or
-``"mss_remus100"``), :class:`~rbk_sym.marine.hull.DampingFade`. In ``[added_mass]``:
+In ``[damping]``: ``surge_blend`` (``[Xu, Xuu]``, MSS forceSurgeDamping.m) and
+``surge_crossover`` (m/s), :class:`~rbk_sym.marine.hull.SurgeBlend`; ``fade_surge_rate``
+(s/m) and ``fade_speed`` (``"horizontal"``, default, or ``"mss_remus100"``),
+:class:`~rbk_sym.marine.hull.DampingFade`. In ``[added_mass]``:
 ``coriolis_zero = [[5, 3], [3, 5]]``, entries (1-based, as the book's ``C_A`` entries) of
 ``C_A(nu_r)`` taken as zero (MSS ``remus100.m``'s Munk moments).
 
@@ -56,7 +58,7 @@ from rbk_sym.marine.actuators import Actuator, Actuators
 from rbk_sym.marine.coefficients import INPUTS, Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
 from rbk_sym.marine.curves import hoerner
-from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag
+from rbk_sym.marine.hull import FADE_SPEEDS, DampingFade, LiftDrag, SurgeBlend
 from rbk_sym.marine.trim import KINEMATICS
 from rbk_sym.validation import check_mass, check_table, check_vector
 
@@ -72,6 +74,7 @@ __all__ = [
     "parse_lift_drag",
     "parse_model",
     "parse_payload",
+    "parse_surge_blend",
 ]
 
 
@@ -139,6 +142,21 @@ def parse_fade(t: dict[str, Any]) -> DampingFade | None:
     if speed not in FADE_SPEEDS:
         raise ValueError(f"damping.fade_speed: must be one of {', '.join(FADE_SPEEDS)}")
     return DampingFade(rate, speed)
+
+
+def parse_surge_blend(t: dict[str, Any], D: np.ndarray) -> SurgeBlend | None:
+    """``surge_blend`` and ``surge_crossover`` of ``[damping]``, or None (``D_11`` must be 0)."""
+    if "surge_blend" not in t:
+        if "surge_crossover" in t:
+            raise ValueError("damping.surge_crossover: only with surge_blend")
+        return None
+    Xu, Xuu = check_vector(t["surge_blend"], 2, "damping.surge_blend")  # <= 0: the schema's range
+    if D[0, 0] != 0:
+        raise ValueError(
+            "damping.surge_blend: the blend is the surge damping; linear[0][0] must be 0"
+        )
+    u_cross = check_mass(t.get("surge_crossover", 2.0), "damping.surge_crossover")
+    return SurgeBlend(float(Xu), float(Xuu), float(u_cross))
 
 
 def parse_c_a(t: dict[str, Any]) -> dict[str, Any]:

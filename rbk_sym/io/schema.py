@@ -142,6 +142,8 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("quadratic_diagonal", _V6, "kg/m, kg m^2", "0", "|nu| nu coefficients, >= 0"),
         K("fade_surge_rate", "number", "s/m", "none", "the fade of D_11 with speed (MSS remus100.m)"),
         K("fade_speed", "string", "", '"horizontal"', f"one of {', '.join(FADE_SPEEDS)}"),
+        K("surge_blend", "array of 2 numbers", "kg/s, kg/m", "none", "[Xu, Xuu] of MSS forceSurgeDamping.m: X = sigma Xu u_r + (1 - sigma) Xuu abs(u_r) u_r, sigma = 1 - tanh(u_r / surge_crossover); D_11 = 0"),
+        K("surge_crossover", "number", "m/s", "2", "the blend's crossover speed (with surge_blend)"),
     )),
     Section("restoring", "g(eta): a submerged body, a floating one, or a linear spring", (
         K("kind", "string", "", REQUIRED, "submerged, surface or linear"),

@@ -252,6 +252,7 @@ def _parse_craft(data: dict[str, Any], body: RigidBody) -> MarineCraft | None:
     if (t := _table(data, "damping")) is not None:
         kw["D"], kw["d_quad"] = _parse_damping(t)
         kw["damping_fade"] = ms.parse_fade(t)
+        kw["surge_blend"] = ms.parse_surge_blend(t, kw["D"])
     if (t := _table(data, "restoring")) is not None:
         kw["restoring"] = _parse_restoring(t)
     if (t := _table(data, "current")) is not None:

@@ -36,7 +36,7 @@ from rbk_sym.backend import Backend, Expr, backend_for
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.coefficients import Coefficients
 from rbk_sym.marine.crossflow import CrossFlow
-from rbk_sym.marine.hull import DampingFade, LiftDrag
+from rbk_sym.marine.hull import DampingFade, LiftDrag, SurgeBlend
 from rbk_sym.marine.hydrodynamics import C_A, damping
 from rbk_sym.marine.kinematics import J_euler, J_quat, Rquat, Rzyx, euler_from_R
 from rbk_sym.marine.restoring import Submerged, Surface, g_submerged, potential_submerged
@@ -102,6 +102,8 @@ class MarineCraft:
     lift_drag: LiftDrag | None = None
     #: The fade of ``D_11`` with speed (:mod:`rbk_sym.marine.hull`)
     damping_fade: DampingFade | None = None
+    #: Surge damping blended from linear to quadratic (:class:`~rbk_sym.marine.hull.SurgeBlend`)
+    surge_blend: SurgeBlend | None = None
     #: Entries ``(i, j)`` (0-based) of ``C_A`` taken as zero (MSS ``remus100.m``'s Munk moments)
     c_a_zero: tuple[tuple[int, int], ...] = ()
     #: False: no ``C_A(nu_r) nu_r`` (a derivative model holds the Munk moments itself)
@@ -355,6 +357,8 @@ def _damp(
         fade = craft.damping_fade.factor(b, nu)
         D11 = _term(craft, b, "D", online)[0, 0]
         rhs = rhs + b.vector([(1 - fade) * D11 * nu_r[0], 0, 0, 0, 0, 0])
+    if craft.surge_blend is not None:  # MSS forceSurgeDamping.m: its X is the force itself
+        rhs = rhs + craft.surge_blend.force(b, nu_r)
     return rhs
 
 

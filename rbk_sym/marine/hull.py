@@ -25,7 +25,7 @@ import numpy as np
 
 from rbk_sym.backend import Backend, Expr
 
-__all__ = ["FADE_SPEEDS", "DampingFade", "LiftDrag"]
+__all__ = ["FADE_SPEEDS", "DampingFade", "LiftDrag", "SurgeBlend"]
 
 #: The speed ``U`` of the fade: ``horizontal`` ``sqrt(u^2 + v^2)``; ``mss_remus100``
 #: ``sqrt(u + v^2)``, MSS ``remus100.m``'s expression as written (``nu(1)^1``, real for
@@ -56,6 +56,29 @@ class LiftDrag:
         F_D, F_L = q * CD, q * CL
         ca, sa = b.cos(alpha), b.sin(alpha)
         return b.vector([-ca * F_D + sa * F_L, 0, -sa * F_D - ca * F_L, 0, 0, 0])
+
+
+@dataclass(frozen=True)
+class SurgeBlend:
+    """Surge damping blended from linear to quadratic with speed (MSS forceSurgeDamping.m).
+
+    ``X = sigma Xu u_r + (1 - sigma) Xuu |u_r| u_r`` (N) with ``sigma = 1 - tanh(u_r / u_cross)``:
+    linear at low speed, quadratic at high speed, not counted twice (the craft's ``D_11`` is
+    zero). ``Xu`` (kg/s) and ``Xuu`` (kg/m) are MSS's (negative: damping), ``u_cross`` (m/s)
+    its crossover speed. As MSS, ``sigma`` exceeds 1 going astern.
+    """
+
+    Xu: float
+    Xuu: float
+    u_cross: float = 2.0
+
+    def force(self, b: Backend, nu_r: Expr) -> Expr:
+        """``[X, 0, 0, 0, 0, 0]`` (N) at the relative velocity ``nu_r`` ({b})."""
+        u = nu_r[0]
+        sigma = 1 - b.tanh(u / self.u_cross)
+        return b.vector(
+            [sigma * self.Xu * u + (1 - sigma) * self.Xuu * b.fabs(u) * u, 0, 0, 0, 0, 0]
+        )
 
 
 @dataclass(frozen=True)

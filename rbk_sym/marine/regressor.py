@@ -145,6 +145,7 @@ class Structure:
         beyond = {
             "hull_lift_drag": craft.lift_drag is not None,
             "damping.fade_surge_rate": craft.damping_fade is not None,
+            "damping.surge_blend": craft.surge_blend is not None,
             "added_mass.coriolis_zero": bool(craft.c_a_zero),
             "coefficients": craft.coefficients is not None,
         }

@@ -170,3 +170,38 @@ def test_u_and_tau_together_or_without_actuators_exit_2(capsys: pytest.CaptureFi
     assert "no [[actuators]]" in capsys.readouterr().err
     assert main(["show", "--vessel", "remus100", "--u", "0", "0"]) == 2
     assert "must be 3 numbers" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("surge_blend = [-55362.002362844476, -18131.219429920726]", "surge_blend = [55362.0, -18131.2]"), r"damping.surge_blend\[0\]: must be a number in \[-1e18, 0\] kg/s, kg/m \(got 55362.0\)"),
+        (("surge_blend = [-55362.002362844476, -18131.219429920726]", "surge_blend = [-55362.0]"), r"damping.surge_blend"),
+        (("linear = [[0.0, ", "linear = [[1000.0, "), r"damping.surge_blend: the blend is the surge damping; linear\[0\]\[0\] must be 0"),
+        (("surge_blend = [-55362.002362844476, -18131.219429920726]", "surge_crossover = 2.0"), r"damping.surge_crossover: only with surge_blend"),
+        (("surge_blend = [-55362.002362844476, -18131.219429920726]", "surge_blend = [-55362.0, -18131.2]\nsurge_crossover = 0.0"), r"damping.surge_crossover: must be a number in \(0, 100\]"),
+    ],
+)  # fmt: skip
+def test_a_bad_surge_blend_exits_2_naming_the_field(edit: tuple[str, str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    text = (Path(__file__).resolve().parents[1] / "fixtures" / "mss" / "osv.toml").read_text()
+    assert text.count(edit[0]) == 1
+    f = tmp_path / "bad.toml"
+    f.write_text(text.replace(*edit, 1))
+    assert main(["show", "--vessel", str(f)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and re.search(message, err[0]), err
+
+
+def test_the_surge_blend_by_hand() -> None:
+    """MSS forceSurgeDamping.m: linear at rest, quadratic at speed, sigma = 1 - tanh(u / 2)."""
+    from rbk_sym.marine.hull import SurgeBlend
+
+    s = SurgeBlend(-55362.0, -18131.2)
+    for u in (-1.0, 0.0, 0.3, 2.0, 7.7):
+        sigma = 1 - np.tanh(u / 2)
+        want = sigma * -55362.0 * u + (1 - sigma) * -18131.2 * abs(u) * u
+        got = float(np.asarray(s.force(NUMPY, np.array([u, 0, 0, 0, 0, 0])))[0])
+        assert got == pytest.approx(want, rel=1e-15, abs=1e-12)
+    assert float(np.asarray(s.force(NUMPY, np.r_[7.7, 0, 0, 0, 0, 0]))[0]) == pytest.approx(
+        -1.07e6, rel=0.02
+    )

@@ -304,3 +304,40 @@ def test_simulate_takes_the_auvs_w_c(capsys: pytest.CaptureFixture[str]) -> None
     assert with_w["nu"][2] - without["nu"][2] > 0.01
     assert main([*base, "--current", "0.3"]) == 2
     assert "--current: takes SPEED DIRECTION_DEG [W_C] (got 1 numbers)" in capsys.readouterr().err
+
+
+def _osv():  # type: ignore[no-untyped-def]
+    return json.loads((FIXTURES / "osv_xdot.json").read_text()), load_vessel(
+        str(FIXTURES / "osv.toml")
+    )
+
+
+def _osv_shaft(ui: list[float]) -> np.ndarray:
+    """osv.m's ``ui = [n1..n4 (rpm), alpha1, alpha2]`` in the vessel's input order, n in rad/s."""
+    n = np.asarray(ui[:4]) * 2 * np.pi / 60
+    return np.array([n[0], n[1], n[2], ui[4], n[3], ui[5]])
+
+
+def test_the_osv_is_osv_m_at_200_random_states() -> None:
+    """osv.m's x_dot at random states and inputs (no current): the surge blend of
+    forceSurgeDamping.m, cross-flow drag, linear restoring, C_RB and C_A, the four thrusters
+    given as shaft speeds (``--u-kind shaft``). nu_dot to 1e-9 of each component's range,
+    eta_dot to 1e-12; the thrusters' force is thrConfig.m's T(alpha) K u to 1e-9."""
+    ref, v = _osv()
+    acts = v.actuators
+    assert acts.input_names == ("bow_tunnel_1.thrust", "bow_tunnel_2.thrust", "stern_azimuth_1.thrust",
+                                "stern_azimuth_1.alpha", "stern_azimuth_2.thrust", "stern_azimuth_2.alpha")  # fmt: skip
+    ss = v.model.state_space("SX", actuators=acts)
+    X = np.asarray(ref["xdot"])
+    scale = np.abs(X[:, :6]).max(axis=0)
+    worst = worst_tau = 0.0
+    for x, ui, xdot, tau in zip(ref["x"], ref["ui"], X, ref["tau_thr"], strict=True):
+        x = np.asarray(x)
+        u = acts.inputs_from_shaft(_osv_shaft(ui))
+        ours = np.asarray(ss.f(np.r_[x[6:], x[:6]], u)).ravel()
+        worst = max(worst, float(np.max(np.abs(ours[6:] - xdot[:6]) / scale)))
+        np.testing.assert_allclose(ours[:6], xdot[6:], rtol=0, atol=1e-12)
+        t6 = np.asarray(acts.tau(NUMPY, u, x[:6], x[:6])).ravel()
+        worst_tau = max(worst_tau, float(np.max(np.abs(t6[[0, 1, 5]] - tau)) / 1.4e6))
+        assert np.abs(t6[[2, 3, 4]]).max() == 0
+    assert worst < 1e-9 and worst_tau < 1e-12, (worst, worst_tau)
