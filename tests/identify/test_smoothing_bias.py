@@ -24,7 +24,7 @@ WARN = 0.02
 #: of it (the supply vessel's is 4 times its estimate, the Otter's a sixth of it)
 FACTOR = 5.0
 #: The regressor holds no term for these vessels' force models: identify refuses them.
-REFUSED = {"npsauv": "coefficients", "remus100": "hull_lift_drag"}
+REFUSED = {"npsauv": "coefficients", "remus100": "hull_lift_drag", "osv": "damping.surge_blend"}
 IDENTIFIED = [v for v in SHIPPED_VESSELS if v not in REFUSED]
 
 

@@ -183,7 +183,7 @@ def test_u_and_tau_together_or_without_actuators_exit_2(capsys: pytest.CaptureFi
     ],
 )  # fmt: skip
 def test_a_bad_surge_blend_exits_2_naming_the_field(edit: tuple[str, str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    text = (Path(__file__).resolve().parents[1] / "fixtures" / "mss" / "osv.toml").read_text()
+    text = resources.files("rbk_sym").joinpath("vessels", "osv.toml").read_text()
     assert text.count(edit[0]) == 1
     f = tmp_path / "bad.toml"
     f.write_text(text.replace(*edit, 1))

@@ -307,9 +307,7 @@ def test_simulate_takes_the_auvs_w_c(capsys: pytest.CaptureFixture[str]) -> None
 
 
 def _osv():  # type: ignore[no-untyped-def]
-    return json.loads((FIXTURES / "osv_xdot.json").read_text()), load_vessel(
-        str(FIXTURES / "osv.toml")
-    )
+    return json.loads((FIXTURES / "osv_xdot.json").read_text()), load_vessel("osv")
 
 
 def _osv_shaft(ui: list[float]) -> np.ndarray:
