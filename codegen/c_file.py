@@ -18,7 +18,7 @@ from rbk_sym.codegen.routines import Routine
 from rbk_sym.io.preamble import COLUMN_MAJOR, preamble
 from rbk_sym.io.templates import render
 
-__all__ = ["comment_safe", "kernel_files", "render_header", "render_source"]
+__all__ = ["banner", "comment_safe", "kernel_files", "render_header", "render_source"]
 
 #: CasADi's types and export macro, unless the includer has them
 _PRELUDE = render("rbk_sym.codegen", "casadi_prelude.h.in")
@@ -33,7 +33,8 @@ def comment_safe(text: str) -> str:
     return t.replace("*/", "_/").replace("/*", "/_")[:120]
 
 
-def _banner(what: str, command: str) -> str:
+def banner(what: str, command: str) -> str:
+    """The first comment of a file of the C library: ``what``, the command, the storage note."""
     return preamble(what, command, notes=(COLUMN_MAJOR,))
 
 
@@ -48,7 +49,7 @@ def render_header(guard: str, what: str, command: str, routines: Sequence[Routin
 
     Each routine's are ``templates/casadi_abi.h.in``: its ``_eval`` and CasADi's ABI.
     """
-    out = [_banner(what, command), f"#ifndef {guard}", f"#define {guard}", "", _PRELUDE]
+    out = [banner(what, command), f"#ifndef {guard}", f"#define {guard}", "", _PRELUDE]
     out += ["#ifdef __cplusplus", 'extern "C" {', "#endif", ""]
     for r in routines:
         args = [f" *   in  {a.name}[{a.size}]: {a.doc}" for a in r.inputs]
@@ -108,7 +109,7 @@ def render_source(
         flops[r.name] = f
     text = "\n".join(body)
     libm = any(f"{fn}(" in text for fn in ("sin", "cos", "fabs", "sqrt"))
-    head = [_banner(what, command)] + (["#include <math.h>", ""] if libm else [])
+    head = [banner(what, command)] + (["#include <math.h>", ""] if libm else [])
     return "\n".join([*head, f'#include "{header}"', "", text]), flops
 
 

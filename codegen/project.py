@@ -17,7 +17,8 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.codegen.c_file import comment_safe, render_header, render_source
-from rbk_sym.codegen.routines import library_routines, parametric_routines
+from rbk_sym.codegen.parametric import parametric_library
+from rbk_sym.codegen.routines import library_routines
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.functions import Model
 from rbk_sym.io.jsonout import dumps as json_dumps
@@ -255,20 +256,12 @@ def generate_files(
     cmd = _command(vessel, prefix, U, dt)
     name = comment_safe(vessel.name)
     say("the parametric library rbk_*")
-    par = parametric_routines()
+    files: dict[str, str] = {}
+    files["include/rbk.h"], files["src/rbk.c"], flops = parametric_library(cmd)
     say(f"the library of {name}, {prefix}_*")
     lin = linearize(vessel.model, U)
     ves = library_routines(prefix, Model.of(vessel), U)
-    files: dict[str, str] = {}
-    files["include/rbk.h"] = render_header(
-        "RBK_H",
-        "Rigid-body kinetics, parametric in p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz].",
-        cmd,
-        par,
-    )
     say("printing C")
-    src, flops = render_source("rbk.h", "Rigid-body kinetics, parametric in p.", cmd, par)
-    files["src/rbk.c"] = src
     what = f"Rigid-body kinetics specialized to vessel {name} (constants folded in)."
     files[f"include/{prefix}.h"] = render_header(f"{prefix.upper()}_H", what, cmd, ves)
     src, f2 = render_source(f"{prefix}.h", what, cmd, ves)
