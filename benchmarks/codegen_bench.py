@@ -5,8 +5,9 @@ codegen of the naive matrix form (and SymForce's, when a SymForce Python is give
     python benchmarks/codegen_bench.py --times [--repeat N]
 
 ``--times``: the wall time of ``rbk-sym generate`` for every shipped vessel and of the CMake
-configure of ``rbk-sym mpc-c``'s output, each in a fresh process as a user runs them (goals:
-10 s and 5 s), against ``python -c "import rbk_sym.cli"`` in the same run as the baseline.
+configure of ``rbk-sym mpc-c``'s output, each in a fresh process as a user runs them, against
+``python -c "import rbk_sym.cli"`` in the same run as the baseline, and ``generate`` against
+``show`` of the same vessel (goal: at most 4 times).
 
 The chapter's example vessel (products of inertia zero). Functions compared:
 
@@ -216,20 +217,26 @@ def _wall(cmd: list[str], repeat: int, cwd: Path | None = None) -> float:
 
 
 def generation_times(repeat: int) -> int:
-    """Print the time of ``generate`` per shipped vessel and of the mpc-c configure."""
+    """Print the time of ``generate`` per shipped vessel (and its ratio to ``show`` of the
+    same vessel, goal at most 4) and of the mpc-c configure."""
     from rbk_sym.io.vessel import SHIPPED_VESSELS
 
     rbk = [sys.executable, "-m", "rbk_sym"]
     base = _wall([sys.executable, "-c", "import rbk_sym.cli"], repeat)
     print(f"baseline: python -c 'import rbk_sym.cli' {base:.2f} s (best of {repeat})")
-    print(f"{'command':44} {'wall s':>7} {'goal s':>6} {'x baseline':>10}")
+    print(
+        f"{'command':44} {'wall s':>7} {'x baseline':>10} {'show s':>7} {'x show':>7} (goal <= 4)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         for i, name in enumerate(SHIPPED_VESSELS):
             print(f"generate --vessel {name} ...", file=sys.stderr)
             out = work / f"g{i}"
             t = _wall([*rbk, "generate", "--vessel", name, "--force", "--out", str(out)], repeat)
-            print(f"{'generate --vessel ' + name:44} {t:7.2f} {10:6d} {t / base:10.1f}")
+            show = _wall([*rbk, "show", "--vessel", name], repeat)
+            print(
+                f"{'generate --vessel ' + name:44} {t:7.2f} {t / base:10.1f} {show:7.2f} {t / show:7.2f}"
+            )
         if shutil.which("cmake") is None:
             print("cmake configure of mpc-c: no cmake on PATH, not measured")
             return 0
@@ -240,9 +247,7 @@ def generation_times(repeat: int) -> int:
         for k in range(repeat):  # a fresh build directory each time: a first configure
             t = _wall(["cmake", "-S", str(mpc), "-B", str(work / f"build{k}")], 1)
             best = min(best, t)
-        print(
-            f"{'cmake configure of mpc-c (fresh build dir)':44} {best:7.2f} {5:6d} {best / base:10.1f}"
-        )
+        print(f"{'cmake configure of mpc-c (fresh build dir)':44} {best:7.2f} {best / base:10.1f}")
     return 0
 
 

@@ -2,9 +2,9 @@
 
 Its SymPy derivation and CSE take seconds and give the same text for every vessel and run
 (only the first comment's regenerate command differs), so the text after that comment is
-kept in ``parametric.json`` beside this module, with the fingerprint of what it is derived
-from (the sources of the model layers and the code generator, SymPy's and CasADi's versions).
-``generate`` takes the kept text while the fingerprint holds and derives it otherwise; a test
+kept in ``parametric.json`` beside this module, with the hash of the sources it is derived
+from and SymPy's and CasADi's versions. ``generate`` takes the kept text while both hold and
+derives it otherwise; a test
 holds the kept text to a fresh derivation. After a change that moves the fingerprint:
 
     python -m rbk_sym.codegen.parametric
@@ -21,7 +21,7 @@ from pathlib import Path
 from rbk_sym.codegen.c_file import banner, render_header, render_source
 from rbk_sym.codegen.routines import parametric_routines
 
-__all__ = ["STORE", "derive", "fingerprint", "parametric_library"]
+__all__ = ["STORE", "derive", "fingerprint", "parametric_library", "versions"]
 
 #: The kept library, beside this module
 STORE = Path(__file__).with_name("parametric.json")
@@ -40,11 +40,8 @@ _SOURCES = (
 
 
 def fingerprint() -> str:
-    """The hash of the sources and templates the library comes from, and of the versions.
-
-    SymPy's and CasADi's versions count: their printers and simplifications shape the text.
-    """
-    h = hashlib.sha256(f"sympy {version('sympy')} casadi {version('casadi')}\n".encode())
+    """The hash of the sources and templates the library comes from."""
+    h = hashlib.sha256()
     files = []
     for pkg, names in _SOURCES:
         base = resources.files(pkg)
@@ -63,6 +60,11 @@ def fingerprint() -> str:
     return h.hexdigest()
 
 
+def versions() -> dict[str, str]:
+    """SymPy's and CasADi's versions: their printers and simplifications shape the text."""
+    return {p: version(p) for p in ("sympy", "casadi")}
+
+
 def derive(command: str) -> tuple[str, str, dict[str, int]]:
     """``rbk.h``, ``rbk.c`` and each function's flops, derived and printed now."""
     par = parametric_routines()
@@ -76,7 +78,7 @@ def parametric_library(command: str) -> tuple[str, str, dict[str, int]]:
     The kept text when its fingerprint is today's, else :func:`derive`'s.
     """
     kept = json.loads(STORE.read_text()) if STORE.is_file() else None
-    if kept is None or kept["fingerprint"] != fingerprint():
+    if kept is None or kept["fingerprint"] != fingerprint() or kept["versions"] != versions():
         return derive(command)
     return (banner(_WHAT_H, command) + kept["header"], banner(_WHAT_C, command) + kept["source"],
             {k: int(v) for k, v in kept["flops"].items()})  # fmt: skip
@@ -88,8 +90,8 @@ def main() -> None:
     head, src, flops = derive(command)
     bh, bc = banner(_WHAT_H, command), banner(_WHAT_C, command)
     assert head.startswith(bh) and src.startswith(bc)
-    kept = {"fingerprint": fingerprint(), "header": head[len(bh):], "source": src[len(bc):],
-            "flops": flops}  # fmt: skip
+    kept = {"fingerprint": fingerprint(), "versions": versions(), "header": head[len(bh):],
+            "source": src[len(bc):], "flops": flops}  # fmt: skip
     STORE.write_text(json.dumps(kept, indent=1, sort_keys=True) + "\n")
     print(f"wrote {STORE}")
 

@@ -12,6 +12,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 from rbk_sym.verify.engine import run_verification
+from rbk_sym.verify.kept import kept_report
 from rbk_sym.verify.report import Report
 
 __all__ = ["verifying"]
@@ -45,10 +46,13 @@ def _keep(get: Callable[[], Report]) -> Callable[[], Report]:
 def verifying() -> Iterator[Callable[[], Report]]:
     """Start the symbolic body's verification (``timings=False``); yield a wait for its report.
 
-    With one core the verification runs when the report is asked for; if the caller fails,
+    The kept report of this code (:func:`~rbk_sym.verify.kept.kept_report`) when it holds;
+    with one core the verification runs when the report is asked for; if the caller fails,
     the second process is stopped. A process proves its model once and keeps the report. A fresh interpreter
     (``spawn``) is used, never ``fork``, which is unsafe in a process with threads.
     """
+    if not _proven and (kept := kept_report()) is not None:
+        _proven.append(kept)  # the report of this very code, proven before
     if _proven or _cores() < 2:
         yield _keep(_symbolic_report)
         return

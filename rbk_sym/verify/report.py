@@ -72,6 +72,18 @@ class Report:
         """True when every check passed."""
         return all(c.passed for c in self.checks)
 
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> Report:
+        """The report :meth:`to_json` gave (its ``passed`` entries follow from the methods)."""
+        checks = [
+            CheckResult(id=c["id"], title=c["title"], reference=c["reference"],
+                        statement=c["statement"], claims=list(c["claims"]),
+                        methods=[MethodResult(**m) for m in c["methods"]],
+                        exhibits=dict(c["exhibits"]))
+            for c in d["checks"]
+        ]  # fmt: skip
+        return cls(body=d["body"], checks=checks, seconds=d["seconds"])
+
     def to_json(self) -> dict[str, Any]:
         """The report as plain JSON types."""
         return {
