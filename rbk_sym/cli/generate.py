@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     )
     from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.verify import report_files
-    from rbk_sym.verify.background import verifying
+    from rbk_sym.verify.background import proven, verifying
 
     if args.prefix is not None:
         validate_prefix(args.prefix)
@@ -50,9 +50,12 @@ def run(args: argparse.Namespace) -> int:
         print(f"rbk-sym generate: {phase} ...", file=sys.stderr, flush=True)
 
     with verifying() as report:
-        say("verifying the model (in a second process)")
+        kept = proven()
+        say("verifying the model: the report kept for this code" if kept
+            else "verifying the model (in a second process)")  # fmt: skip
         files, flops = generate_files(vessel, prefix, args.U, args.dt, progress=say)
-        say("waiting for the verification")
+        if not kept:
+            say("waiting for the verification")
         rep = report()
     if not rep.passed:
         print("rbk-sym generate: the model failed its own verification; nothing written",

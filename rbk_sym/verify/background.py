@@ -15,7 +15,7 @@ from rbk_sym.verify.engine import run_verification
 from rbk_sym.verify.kept import kept_report
 from rbk_sym.verify.report import Report
 
-__all__ = ["verifying"]
+__all__ = ["proven", "verifying"]
 
 
 def _cores() -> int:
@@ -40,6 +40,11 @@ def _keep(get: Callable[[], Report]) -> Callable[[], Report]:
         return _proven[0]
 
     return report
+
+
+def proven() -> bool:
+    """True when this process has the report already (kept for its code, or proven before)."""
+    return bool(_proven)
 
 
 @contextmanager
