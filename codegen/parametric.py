@@ -3,8 +3,8 @@
 Its SymPy derivation and CSE take seconds and give the same text for every vessel and run
 (only the first comment's regenerate command differs), so the text after that comment is
 kept in ``parametric.json`` beside this module, with the hash of the sources it is derived
-from and SymPy's and CasADi's versions. ``generate`` takes the kept text while both hold and
-derives it otherwise; a test
+from and the libraries' versions (as :mod:`rbk_sym.verify.kept` keeps the verification
+report). ``generate`` takes the kept text while both hold and derives it otherwise; a test
 holds the kept text to a fresh derivation. After a change that moves the fingerprint:
 
     python -m rbk_sym.codegen.parametric
@@ -12,57 +12,41 @@ holds the kept text to a fresh derivation. After a change that moves the fingerp
 
 from __future__ import annotations
 
-import hashlib
 import json
+import pkgutil
 from importlib import resources
-from importlib.metadata import version
 from pathlib import Path
 
+from rbk_sym import rigid as rigid_pkg
 from rbk_sym.codegen.c_file import banner, render_header, render_source
 from rbk_sym.codegen.routines import parametric_routines
+from rbk_sym.verify.kept import fingerprint as kept_fingerprint
+from rbk_sym.verify.kept import versions
 
-__all__ = ["STORE", "derive", "fingerprint", "parametric_library", "versions"]
+__all__ = ["STORE", "derive", "fingerprint", "parametric_library"]
 
 #: The kept library, beside this module
 STORE = Path(__file__).with_name("parametric.json")
 _WHAT_H = "Rigid-body kinetics, parametric in p = [m, xg, yg, zg, Ix, Iy, Iz, Ixy, Ixz, Iyz]."
 _WHAT_C = "Rigid-body kinetics, parametric in p."
 #: The modules the library is derived and printed from (a change elsewhere that moves it is
-#: caught by the test that holds the kept text to a fresh derivation), and its templates
-_SOURCES = (
-    ("rbk_sym", ("names.py",)),
-    ("rbk_sym.io", ("preamble.py",)),
-    ("rbk_sym.rigid", None),
-    ("rbk_sym.backend", ("__init__.py", "base.py", "sympy_backend.py")),
-    ("rbk_sym.functions", ("__init__.py", "quantity.py", "builders.py")),
-    ("rbk_sym.codegen", ("c_file.py", "printer.py", "routines.py", "parametric.py")),
-)
+#: caught by the test that holds the kept text to a fresh derivation)
+_MODULES = (
+    "rbk_sym.names", "rbk_sym.io.preamble", "rbk_sym.backend", "rbk_sym.backend.base",
+    "rbk_sym.backend.sympy_backend", "rbk_sym.functions", "rbk_sym.functions.quantity",
+    "rbk_sym.functions.builders", "rbk_sym.codegen.c_file", "rbk_sym.codegen.printer",
+    "rbk_sym.codegen.routines", "rbk_sym.codegen.parametric",
+)  # fmt: skip
 
 
-def fingerprint() -> str:
-    """The hash of the sources and templates the library comes from."""
-    h = hashlib.sha256()
-    files = []
-    for pkg, names in _SOURCES:
-        base = resources.files(pkg)
-        chosen = [
-            f
-            for f in base.iterdir()
-            if f.name.endswith(".py") and (names is None or f.name in names)
-        ]
-        files += sorted(chosen, key=lambda f: f.name)
+def fingerprint() -> str | None:
+    """The hash of the modules (the rigid body's all) and templates the library comes from."""
+    rigid = [f"rbk_sym.rigid.{m.name}" for m in pkgutil.iter_modules(rigid_pkg.__path__)]
     tpl = resources.files("rbk_sym.codegen.templates")
-    files += sorted(
+    templates = sorted(
         (f for f in tpl.iterdir() if f.name.startswith("casadi_")), key=lambda f: f.name
     )
-    for f in files:
-        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
-    return h.hexdigest()
-
-
-def versions() -> dict[str, str]:
-    """SymPy's and CasADi's versions: their printers and simplifications shape the text."""
-    return {p: version(p) for p in ("sympy", "casadi")}
+    return kept_fingerprint([*_MODULES, "rbk_sym.rigid", *rigid], templates)
 
 
 def derive(command: str) -> tuple[str, str, dict[str, int]]:

@@ -169,15 +169,18 @@ class Exports:
     def __init__(self, tmp: Path) -> None:
         self._tmp = tmp
         self._made: dict[tuple[str, str], dict[str, str]] = {}
+        self._vessels: dict[str, object] = {}
 
     def vessel(self, name: str):  # type: ignore[no-untyped-def]
+        """The vessel ``name``, loaded once."""
         from support import supply_at_sea
 
         from rbk_sym.io.vessel import load_vessel
 
-        if name == "at_sea":
-            return load_vessel(str(supply_at_sea(self._tmp / "at_sea.toml")))
-        return load_vessel(name)
+        if name not in self._vessels:
+            path = str(supply_at_sea(self._tmp / "at_sea.toml")) if name == "at_sea" else name
+            self._vessels[name] = load_vessel(path)
+        return self._vessels[name]
 
     def _get(self, kind: str, name: str, make: Callable[..., dict[str, str]]) -> dict[str, str]:
         if (kind, name) not in self._made:

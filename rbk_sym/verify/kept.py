@@ -17,7 +17,9 @@ import importlib.util
 import json
 import subprocess
 import sys
+from collections.abc import Sequence
 from importlib.metadata import version
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from rbk_sym.verify.report import Report
@@ -33,14 +35,16 @@ def versions() -> dict[str, str]:
     return {p: version(p) for p in ("sympy", "casadi", "numpy")}
 
 
-def fingerprint(modules: list[str]) -> str | None:
-    """The hash of ``modules``' sources (None if one is not found)."""
+def fingerprint(modules: list[str], files: Sequence[Traversable] = ()) -> str | None:
+    """The hash of ``modules``' sources and of ``files`` (None if a module is not found)."""
     h = hashlib.sha256()
     for name in sorted(modules):
         spec = importlib.util.find_spec(name)
         if spec is None or spec.origin is None or not Path(spec.origin).is_file():
             return None
         h.update(name.encode() + b"\0" + Path(spec.origin).read_bytes() + b"\0")
+    for f in files:
+        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()
 
 

@@ -139,6 +139,17 @@ def test_remus100_s_model_and_jacobians_are_finite_at_rest() -> None:
     assert np.allclose(np.asarray(ss.f(np.zeros(12), np.zeros(3))), 0)
 
 
+def _refused(vessel: str, edit: tuple[str, str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> str:  # fmt: skip
+    """The shipped ``vessel``'s file with ``edit``: ``show`` exits 2 with one line matching ``message``."""
+    text = resources.files("rbk_sym").joinpath("vessels", f"{vessel}.toml").read_text()
+    f = tmp_path / "bad.toml"
+    f.write_text(text.replace(*edit, 1))
+    assert main(["show", "--vessel", str(f)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and re.search(message, err[0]), err
+    return text
+
+
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
@@ -154,13 +165,7 @@ def test_remus100_s_model_and_jacobians_are_finite_at_rest() -> None:
     ],
 )  # fmt: skip
 def test_a_bad_force_model_exits_2_naming_the_field(edit: tuple[str, str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    text = resources.files("rbk_sym").joinpath("vessels", "remus100.toml").read_text()
-    assert text.count(edit[0]) >= 1
-    f = tmp_path / "bad.toml"
-    f.write_text(text.replace(*edit, 1))
-    assert main(["show", "--vessel", str(f)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and re.search(message, err[0]), err
+    assert _refused("remus100", edit, message, tmp_path, capsys).count(edit[0]) >= 1
 
 
 def test_u_and_tau_together_or_without_actuators_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
@@ -183,13 +188,7 @@ def test_u_and_tau_together_or_without_actuators_exit_2(capsys: pytest.CaptureFi
     ],
 )  # fmt: skip
 def test_a_bad_surge_blend_exits_2_naming_the_field(edit: tuple[str, str], message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    text = resources.files("rbk_sym").joinpath("vessels", "osv.toml").read_text()
-    assert text.count(edit[0]) == 1
-    f = tmp_path / "bad.toml"
-    f.write_text(text.replace(*edit, 1))
-    assert main(["show", "--vessel", str(f)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and re.search(message, err[0]), err
+    assert _refused("osv", edit, message, tmp_path, capsys).count(edit[0]) == 1
 
 
 def test_the_surge_blend_by_hand() -> None:
