@@ -46,6 +46,8 @@ _EXPORTS: dict[str, tuple[str, ...]] = {
     "rbk_sym.marine.regressor": ("Structure", "regressor_full"),
     "rbk_sym.marine.simulate": ("simulate",),
     "rbk_sym.marine.linearize": ("linearize", "CraftLinearModel"),
+    "rbk_sym.marine.allocation": ("Allocator", "Allocation", "AllocationWeights"),
+    "rbk_sym.marine.envelope": ("envelope", "Envelope"),
     "rbk_sym.functions": ("QUANTITIES",),
     "rbk_sym.casadi_model": ("casadi_functions",),
     "rbk_sym.marine.vessel": ("Vessel",),
@@ -96,7 +98,9 @@ if TYPE_CHECKING:
     )
     from rbk_sym.identify.estimate import identify
     from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
+    from rbk_sym.marine.allocation import Allocation, AllocationWeights, Allocator
     from rbk_sym.marine.craft import MarineCraft, StateSpace
+    from rbk_sym.marine.envelope import Envelope, envelope
     from rbk_sym.marine.linearize import CraftLinearModel, linearize
     from rbk_sym.marine.regressor import Structure, regressor_full
     from rbk_sym.marine.simulate import simulate
@@ -148,6 +152,9 @@ __all__ = [
     "SHIPPED_VESSELS",
     "ALOSpsi",
     "ALOSpsiHermite",
+    "Allocation",
+    "AllocationWeights",
+    "Allocator",
     "C_RB_block_form",
     "C_RB_co",
     "C_RB_lagrangian",
@@ -158,6 +165,7 @@ __all__ = [
     "CraftLinearModel",
     "EKFSettings",
     "EKF_5states",
+    "Envelope",
     "H",
     "H_inv",
     "Hmtrx",
@@ -192,6 +200,7 @@ __all__ = [
     "casadi_functions",
     "coriolis",
     "derive_sname",
+    "envelope",
     "hermiteSpline",
     "identify",
     "ins_mekf",

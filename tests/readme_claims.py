@@ -13,6 +13,7 @@ from collections.abc import Callable
 OTTER_PATH = "rbk-sym nmpc --vessel otter --scenario path_following --json --plot scratch/nmpc_path_following.png"
 OTTER_ALOS = "rbk-sym nmpc --vessel otter --scenario path_following --guidance alos --json"
 REMUS_PATH = "rbk-sym nmpc --vessel remus100 --scenario path_3d --json"
+DP_OSV = "rbk-sym nmpc --vessel osv --scenario dp_osv --plot scratch/nmpc_dp_osv.png"
 
 
 def _otter_follows_simotters_path_better_than_alos(out: dict[str, str]) -> None:
@@ -38,8 +39,21 @@ def _remus100_completes_the_3d_lawn_mower(out: dict[str, str]) -> None:
     assert d["path"]["cross_track_rms_m"] < 1.0 and d["path"]["cross_track_max_m"] < 3.0
 
 
+def _osv_holds_station_through_the_tunnel_s_failure(out: dict[str, str]) -> None:
+    """The footprints the README quotes (1.71 m before, 2.11 m after) and no force lost."""
+    import re
+
+    m = re.search(r"before ([0-9.]+) m, after ([0-9.]+) m \(largest ([0-9.]+) m\); largest force "
+                  r"not given: X (\S+), Y (\S+), N (\S+)", out[DP_OSV])  # fmt: skip
+    assert m, out[DP_OSV]
+    before, after, _, *res = (float(g.rstrip(",")) for g in m.groups())
+    assert abs(before - 1.71) < 0.02 and abs(after - 2.11) < 0.02, (before, after)
+    assert max(res) < 1.0
+
+
 #: (the commands a claim reads, the claim)
 CLAIMS: tuple[tuple[tuple[str, ...], Callable[[dict[str, str]], None]], ...] = (
     ((OTTER_PATH, OTTER_ALOS), _otter_follows_simotters_path_better_than_alos),
     ((REMUS_PATH,), _remus100_completes_the_3d_lawn_mower),
+    ((DP_OSV,), _osv_holds_station_through_the_tunnel_s_failure),
 )

@@ -65,6 +65,9 @@ class ClosedLoopSetup:
     sensors: tuple[Sensor, ...] = ()
     seed: int = 1
     input_noise: float = 0.0
+    #: With the thrust allocation: each thruster's failing (1) and when (s)
+    failed: tuple[int, ...] | None = None
+    fail_at: float = 0.0
 
 
 def _sizes(o: Ocp) -> Sizes:
@@ -188,14 +191,18 @@ def check_memory_budget(ram: ControllerRam, build: CBuild) -> None:
 def controller_files(
     ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None,
     estimator: dict[str, str] | None = None, build: CBuild = CBuild(),
+    allocator: dict[str, str] | None = None,
 ) -> dict[str, str]:  # fmt: skip
     """The files of the C controller of ``ocp`` (an RTI problem), by name.
 
     Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here. ``estimator``:
     the EKF's files (:func:`rbk_sym.codegen.est_c.estimator_files`), built into the library.
-    ``build``: the QP solver, the arithmetic and the target (:class:`CBuild`).
+    ``build``: the QP solver, the arithmetic and the target (:class:`CBuild`). ``allocator``:
+    the thrust allocation's files (:func:`rbk_sym.codegen.alloc_c.alloc_files`), built in too.
     """
     build.check(bool(estimator))
+    if allocator and (build.real != "double" or build.target != "host"):
+        raise ValueError("--allocation: emitted in double for --target host only")
     P, qp, real = prefix, build.qp, build.real
     z, solver = _sizes(ocp), _qp(ocp, build)
     check_memory_budget(ram_of(z, solver, real, build.pointer), build)
@@ -214,7 +221,9 @@ def controller_files(
     if real == "float":  # literals too, or C computes x * 0.5 in double
         files = {n: single_precision(text) for n, text in files.items()}
     files.update(estimator or {})
+    files.update(allocator or {})
     sources = (f" {P}_ipm.c" if qp == "riccati" else "") + (f" {P}_est.c" if estimator else "")
+    sources += f" {P}_alloc.c" if allocator else ""
     files["CMakeLists.txt"] = render(
         "rbk_sym.codegen", f"mpc_cmake{'_riccati' if qp == 'riccati' else ''}.txt.in", P=P,
         est_sources=sources, **cmake_values(build.target, P),
@@ -253,6 +262,7 @@ def _sensor_tables(names: tuple[str, ...], setup: ClosedLoopSetup) -> str:
 
 
 def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
+    names = o.model.ss.state_names
     what = (
         f"The scenario {comment_safe(setup.name)} in closed loop with {P}: prints one JSON object."
     )
@@ -264,7 +274,10 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
         references=c_doubles(setup.references.T), Q=c_doubles(o.cost.Q), R=c_doubles(o.cost.R),
         state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
         heading=-1 if o.model.heading is None else o.model.heading,
-        with_est=int(bool(setup.sensors)),
+        with_est=int(bool(setup.sensors)), with_alloc=int(setup.failed is not None),
+        failed=c_ints(setup.failed or (0,)), fail_at=float_literal(setup.fail_at),
+        n_thrusters=len(setup.failed or (0,)), ix=names.index("x") if "x" in names else -1,
+        iy=names.index("y") if "y" in names else -1,
         estimator_section=render(
             "rbk_sym.codegen", "closed_loop_est.c.in", P=P, PU=P.upper(),
             sensor_tables=_sensor_tables(o.model.ss.state_names, setup),
@@ -307,13 +320,16 @@ def scenario_controller(
     command: str,
     estimator: Estimator = "none",
     build: CBuild = CBuild(),
+    allocation: bool = False,
 ) -> tuple[Ocp, dict[str, str]]:
     """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
 
     The example runs what :func:`rbk_sym.mpc.closed_loop.run_scenario` runs: the same initial
     state, references, parameters (the scenario's current) and plant substeps. ``estimator
     = "ekf"`` adds ``<prefix>_est.h``/``.c``: the model's EKF on the scenario's sensors (or the
-    vessel's), as ``run_scenario`` runs it.
+    vessel's), as ``run_scenario`` runs it. With the scenario's ``[allocation]`` (or
+    ``allocation``: none failing) the thrust allocation ``<prefix>_alloc.h``/``.c``
+    (:mod:`rbk_sym.codegen.alloc_c`) drives the vessel's thrusters for the controller's tau.
     """
     ss = scenario.state_space(vessel)
     est_files = None
@@ -346,9 +362,34 @@ def scenario_controller(
     refs = scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps)
     if ss_c is not ss:
         refs = np.zeros((refs.shape[0], ss_c.nx))  # the path's cost is in the stages
+    failed: tuple[int, ...] | None = None
+    fail_at, alloc = 0.0, dict[str, str]()
+    if scenario.allocation is not None or allocation:
+        failed, fail_at, alloc = _allocation(vessel, scenario, prefix, command)
     setup = ClosedLoopSetup(
         name=scenario.name, steps=scenario.steps, plant_substeps=scenario.plant_substeps, x0=x0, references=refs,
         theta=np.asarray(scenario.params(None), dtype=float), sensors=sensors if est_files else (),
         seed=scenario.seed, input_noise=scenario.input_noise if est_files else 0.0,
+        failed=failed, fail_at=fail_at,
     )  # fmt: skip
-    return o, controller_files(o, prefix, command, setup, est_files, build)
+    return o, controller_files(o, prefix, command, setup, est_files, build, alloc or None)
+
+
+def _allocation(
+    vessel: Vessel, scenario: Scenario, P: str, command: str
+) -> tuple[tuple[int, ...], float, dict[str, str]]:
+    """The failing mask, its time and the allocator's two files (in the tree's top)."""
+    from rbk_sym.codegen.alloc_c import alloc_files
+    from rbk_sym.marine.allocation import Allocator
+    from rbk_sym.mpc.allocation_loop import AllocationSpec
+
+    if (scenario.inputs, scenario.dofs) != ("tau", "3dof"):
+        raise ValueError('--allocation: the scenario must have inputs = "tau" and dofs = "3dof"')
+    if vessel.actuators is None:
+        raise ValueError(f"--allocation: vessel {vessel.name!r} has no [[actuators]] section")
+    spec = scenario.allocation or AllocationSpec()
+    A = Allocator(vessel.actuators, "3dof")
+    mask = A.failed_mask(spec.failed)
+    files = alloc_files(A, vessel.name, P, command, bench=False)
+    return (tuple(int(f) for f in mask), spec.fail_at,
+            {f"{P}_alloc.h": files[f"include/{P}_alloc.h"], f"{P}_alloc.c": files[f"src/{P}_alloc.c"]})  # fmt: skip

@@ -22,6 +22,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from rbk_sym.cli import (
+    alloc_c,
+    allocate,
     estimate,
     fmu,
     generate,
@@ -50,8 +52,8 @@ from rbk_sym.temporaries import Interrupted, raise_on_signals, signals_arrived, 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, fmu, mex, identify,
-               import_hydro, vessels, scenarios)  # fmt: skip
+SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, allocate, alloc_c, fmu,
+               mex, identify, import_hydro, vessels, scenarios)  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:

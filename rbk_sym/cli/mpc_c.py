@@ -46,6 +46,10 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     g.add_argument("--target", choices=("host", *TARGETS), default="host",
                    help="cortex-m4|cortex-m7: closed_loop for QEMU's mps2-an386|mps2-an500 "
                    "(toolchain file, linker script, startup; cmake --build B --target run)")  # fmt: skip
+    g.add_argument("--allocation", action="store_true",
+                   help="closed_loop drives the vessel's thrusters through <prefix>_alloc.h/.c, "
+                   "the thrust allocation of the controller's tau (inputs = tau, 3dof; the "
+                   "scenario's [allocation] adds it without this flag)")  # fmt: skip
     g.add_argument("--max-qp-iterations", type=int, metavar="K",
                    help="the interior-point iterations a step may take; past them the step "
                    "applies the last plan's next input, clipped (status QP_MAX_ITER)")  # fmt: skip
@@ -59,11 +63,12 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
 
 def _command(args: argparse.Namespace, prefix: str) -> str:
     """The command that writes these files again (into its ``--out DIR``)."""
-    opts = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator,
+    opts: dict[str, str | bool | None] = {"--vessel": args.vessel, "--scenario": args.scenario, "--estimator": args.estimator,
             "--qp": args.qp if args.qp != "hpipm" else None,
             "--real": args.real if args.real != "double" else None,
             "--target": args.target if args.target != "host" else None,
-            "--max-qp-iterations": None if args.max_qp_iterations is None else str(args.max_qp_iterations)}  # fmt: skip
+            "--max-qp-iterations": None if args.max_qp_iterations is None else str(args.max_qp_iterations),
+            "--allocation": bool(args.allocation)}  # fmt: skip
     opts["--prefix"] = prefix if prefix != DEFAULT_PREFIX else None
     return regenerate_command("mpc-c", opts, "DIR")
 
@@ -101,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",
           file=sys.stderr)  # fmt: skip
     o, files = scenario_controller(vessel, scenario, prefix, _command(args, prefix), estimator,
-                                   build)  # fmt: skip
+                                   build, args.allocation)  # fmt: skip
     written = write_tree(args.out, files, force=args.force)
     sizes = {name: len(text.encode()) for name, text in sorted(files.items())}
     ram = controller_ram(o, prefix, build)

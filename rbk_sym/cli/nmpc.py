@@ -36,6 +36,7 @@ JSON_KEYS = (
     "mean_abs_input",
     "estimator",
     "path",
+    "allocation",
 )
 
 
@@ -115,6 +116,17 @@ def run(args: argparse.Namespace) -> int:
               f"{fig['position_footprint_95']:.3g} m")  # fmt: skip
     used = ", ".join(f"{k} {v:.4g}" for k, v in fig["mean_abs_input"].items())
     print(f"mean |input|: {used}")
+    a = fig["allocation"]
+    if a is not None:
+
+        def m(v: float | None) -> str:
+            return "-" if v is None else f"{v:.3g} m"
+
+        res = ", ".join(f"{k} {v:.3g}" for k, v in a["max_residual"].items())
+        print(f"thrust allocation, {', '.join(a['failed']) or 'none'} failing at {a['fail_at']:g} s: "
+              f"position footprint (95th percentile) before {m(a['footprint_before_m'])}, after "
+              f"{m(a['footprint_after_m'])} (largest {m(a['max_position_error_after_m'])}); "
+              f"largest force not given: {res}")  # fmt: skip
     e = fig["estimator"]
     if e is not None:
         errs = ", ".join(f"{k} {v:.3g}" for k, v in e.items() if isinstance(v, float))

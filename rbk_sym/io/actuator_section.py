@@ -115,6 +115,21 @@ def _thrust_limits(t: dict[str, Any], where: str) -> tuple[float, float, float, 
     return lo, hi, k_pos, k_neg
 
 
+def _forbidden(t: dict[str, Any], where: str) -> tuple[tuple[float, float], ...]:
+    """``forbidden_deg``: sectors ``[a, b]`` (deg, ``a < b``, less than a turn) in rad."""
+    raw = t.get("forbidden_deg", [])
+    if not isinstance(raw, list):
+        raise ValueError(f"{where}.forbidden_deg: must be an array of [from, to] pairs (deg)")
+    out = []
+    for k, pair in enumerate(raw):
+        a, b = check_vector(pair, 2, f"{where}.forbidden_deg[{k}]")
+        if not (-360.0 <= a < b <= 360.0 and b - a < 360.0):
+            raise ValueError(f"{where}.forbidden_deg[{k}]: must be [from, to], from < to, within "
+                             f"[-360, 360] and less than a turn apart (got {[a, b]})")  # fmt: skip
+        out.append((float(np.radians(a)), float(np.radians(b))))
+    return tuple(out)
+
+
 def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     where = f"actuators[{i}]"
     t = check_table(t, where, header="[[actuators]]")
@@ -145,8 +160,9 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
         a_rate = (
             np.radians(_positive(t, "alpha_rate_deg", where)) if "alpha_rate_deg" in t else np.inf
         )
-        return Actuator(**thruster, angle=0.0, alpha_min=a_lo, alpha_max=a_hi, alpha_rate=a_rate)
-    for k in ("alpha_min_deg", "alpha_max_deg", "alpha_rate_deg"):
+        return Actuator(**thruster, angle=0.0, alpha_min=a_lo, alpha_max=a_hi, alpha_rate=a_rate,
+                        forbidden=_forbidden(t, where))  # fmt: skip
+    for k in ("alpha_min_deg", "alpha_max_deg", "alpha_rate_deg", "forbidden_deg"):
         if k in t:
             raise ValueError(f"{where}.{k}: only for an azimuth thruster")
     angle = np.radians(_number(t, "angle_deg", where, 90.0 if kind == "tunnel" else 0.0))

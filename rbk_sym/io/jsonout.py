@@ -10,7 +10,10 @@ from rbk_sym.errors import require_finite
 __all__ = ["dumps"]
 
 
-def dumps(obj: Any, what: str = "") -> str:
-    """``obj`` as indented JSON; ``NumericalError`` naming the first non-finite number."""
+def dumps(obj: Any, what: str = "", indent: int | None = 2) -> str:
+    """``obj`` as JSON, ``indent`` None: on one line.
+
+    ``NumericalError`` naming the first non-finite number.
+    """
     require_finite(obj, what)
-    return json.dumps(obj, indent=2, allow_nan=False)
+    return json.dumps(obj, indent=indent, allow_nan=False)

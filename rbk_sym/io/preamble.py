@@ -28,17 +28,20 @@ _COMMENT_SAFE = re.compile(r"[A-Za-z0-9 _.,:;=+()\[\]<>/~'@%-]*")
 
 
 def regenerate_command(
-    command: str, options: Mapping[str, str | None], out: str | None = None
+    command: str, options: Mapping[str, str | bool | None], out: str | None = None
 ) -> str:
     """``rbk-sym <command> --flag value ... [--out <out>]``: what a generated file says to run.
 
     The one builder of every file's "Regenerate with" line. Values are shell-quoted; one that
     could not stand inside a comment of every generated language is written ``<the file>``.
-    Options without a value are left out.
+    Options without a value are left out; ``True`` is a flag without one.
     """
     parts = [f"rbk-sym {command}"]
     for flag, value in options.items():
-        if value is None or value == "":
+        if value is True:
+            parts.append(flag)
+            continue
+        if value is None or value == "" or value is False:
             continue
         q = shlex.quote(str(value))
         safe = _COMMENT_SAFE.fullmatch(q) and not any(t in q for t in ("*/", "/*", "--"))

@@ -248,6 +248,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("alpha_min_deg", "number", "deg", "", "angle limit (azimuth only)", _ACT),
         K("alpha_max_deg", "number", "deg", "", "angle limit (azimuth only)", _ACT),
         K("alpha_rate_deg", "number", "deg/s", "none", "angle rate limit (azimuth only)", _ACT),
+        K("forbidden_deg", "array of [from, to]", "deg", "[]", "sectors of the angle the allocation keeps out of (azimuth only)", _ACT),
         K("plane", "string", "", REQUIRED, "vertical (a rudder) or horizontal", _FIN),
         K("area", "number", "m^2", REQUIRED, "fin area", _FIN),
         K("cl_delta", "number", "1/rad", REQUIRED, "lift coefficient per rad", _FIN),
@@ -295,7 +296,10 @@ SCENARIO: dict[str, Section] = {s.name: s for s in (
         K("wind_feedforward", "bool", "", "false", "the controller takes the wind's loads at the state it sees as a known parameter (an anemometer)"),
         K("waves", "table", "", "none", "a sea state the plant sees (as the vessel file's [waves])"),
         K("wind", "table", "", "none", "a mean wind the plant sees (as the vessel file's [wind])"),
+        K("allocation", "table", "", "none", "the controller's tau (3dof) allocated over the vessel's thrusters, some failing"),
     )),
+    Section("allocation", "thrust allocation after the controller (inputs = tau, 3dof)", (
+        K("failed", "list of names", "", "[]", "thrusters that fail (the controller is not told)"), K("fail_at", "number", "s", "0", "when they fail"))),
     Section("weights", "the cost's weights", (
         K("Q", "table or number", "", "0", "state weight by name"),
         K("R", "table or number", "", "1e-6", "input weight"),
@@ -362,8 +366,8 @@ def _with_ranges(schema: dict[str, Section], ranges: dict[str, dict[str, str]]) 
 
 _with_ranges(SCHEMA, VESSEL_RANGES)
 _with_ranges(SCENARIO, SCENARIO_RANGES)
-SCENARIO["waves"], SCENARIO["wind"] = SCHEMA["waves"], SCHEMA["wind"]  # one definition
-SCENARIO["sensors"] = SCHEMA["sensors"]
+for _k in ("waves", "wind", "sensors"):  # one definition
+    SCENARIO[_k] = SCHEMA[_k]
 
 
 def markdown(schema: dict[str, Section] | None = None) -> str:
@@ -390,8 +394,6 @@ def markdown(schema: dict[str, Section] | None = None) -> str:
             row = f"| `{k.name}` | {k.type} | {k.unit} | {k.range} | {k.default} | {k.doc} |"
             out.append(row + (f" {', '.join(k.variants) or 'all'} |" if s.variant_key else ""))
         if derivs:
-            out.append(
-                f"| `{derivs[0].name}` ... `{derivs[-1].name}` | number | | {derivs[0].range} | required | the {len(derivs)} derivatives of npsauv.m |"
-            )
+            out.append(f"| `{derivs[0].name}` ... `{derivs[-1].name}` | number | | {derivs[0].range} | required | the {len(derivs)} derivatives of npsauv.m |")  # fmt: skip
         out.append("")
     return "\n".join(out).rstrip("\n")

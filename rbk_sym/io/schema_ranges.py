@@ -51,7 +51,8 @@ VESSEL_RANGES: dict[str, dict[str, str]] = {
     "actuators": {"position": _POS, "angle_deg": _DEG, "thrust_min": _FORCE, "thrust_max": _FORCE,
                   "k_pos": "[0, 1e9]", "k_neg": "[0, 1e9]", "n_max": "(0, 1e5]",
                   "n_min": "[-1e5, 1e5]", "thrust_rate": "(0, 1e10]", "alpha_min_deg": _DEG,
-                  "alpha_max_deg": _DEG, "alpha_rate_deg": "(0, 3600]", "area": _AREA,
+                  "alpha_max_deg": _DEG, "alpha_rate_deg": "(0, 3600]", "forbidden_deg": _DEG,
+                  "area": _AREA,
                   "cl_delta": "(0, 100]", "delta_max_deg": "(0, 90]",
                   "delta_rate_deg": "(0, 3600]", "diameter": _LENGTH, "kt": "[-10, 10]",
                   "kq": "[-10, 10]", "j_max": "(0, 10]", "wake_fraction": "[0, 1)",
@@ -67,6 +68,7 @@ SCENARIO_RANGES: dict[str, dict[str, str]] = {
     "bounds": {k: "[-1e9, 1e9]" for k in ("u_min", "u_max", "xs_min", "xs_max")}
     | {"du_max": "(0, 1e10]"},
     "current": {"speed": "[0, 10]", "direction_deg": _DEG},
+    "allocation": {"fail_at": "[0, 1e7)"},
     "estimation": {"horizon": "[2, 200]", "q": "[0, 1e9]", "wave_filter": "[0, 100]",
                    "bounds": "[-1e12, 1e12]"},
     "path": {"points": "[-1e7, 1e7]", "lawn_mower": "[-1e7, 1e7]", "intermediate": "[1, 100]",

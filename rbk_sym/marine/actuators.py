@@ -63,6 +63,9 @@ class Actuator:
     alpha_max: float = np.pi
     #: Angle rate limit (rad/s) of an azimuth; inf for none.
     alpha_rate: float = np.inf
+    #: Sectors ``(a, b)`` (rad, ``a < b``) of an azimuth's angle it must not point in (its
+    #: jet would hit the hull or another thruster); the allocation keeps out of them.
+    forbidden: tuple[tuple[float, float], ...] = ()
     #: The force law of a fin or a screw
     law: Fin | Screw | None = None
 

@@ -26,6 +26,7 @@ from rbk_sym.marine.craft import MarineCraft, StateSpace
 from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
 from rbk_sym.marine.simulate import rk4_step
+from rbk_sym.mpc.allocation_loop import AllocationLoop
 from rbk_sym.mpc.nmpc import NMPC
 from rbk_sym.mpc.ocp_build import rk4_stage
 from rbk_sym.mpc.on_estimates import Estimation
@@ -105,6 +106,8 @@ class ClosedLoop:
     #: With a ``[path]``: how well it was followed (:meth:`PathTask.figures`), its waypoints
     path: dict[str, Any] | None = None
     path_points: np.ndarray | None = None
+    #: With an ``[allocation]``: its figures (U: the force the thrusters gave)
+    allocation: dict[str, Any] | None = None
 
     @property
     def failed_steps(self) -> list[int]:
@@ -180,6 +183,7 @@ class ClosedLoop:
             "position_footprint_95": self.footprint(),
             "estimator": self.estimation_errors(),
             "path": self.path,
+            "allocation": self.allocation,
             "mean_abs_input": dict(zip(self.input_names, map(float, np.abs(self.U).mean(axis=0)),
                                        strict=True)),
         }  # fmt: skip
@@ -202,8 +206,7 @@ class ClosedLoop:
     def footprint(self) -> float | None:
         """The 95th percentile of the horizontal position error (m) over the run's second half.
 
-        Station keeping's figure: the radius the vessel stays within once it has settled; None
-        when the run does not steer x and y.
+        Station keeping's figure (the radius it stays within once settled); None without x, y.
         """
         if not (self.is_referenced("x") and self.is_referenced("y")):
             return None
@@ -267,24 +270,18 @@ def _check_tolerance(scenario: Scenario, ss: StateSpace, s: NMPCSettings) -> Non
 
 
 def run_scenario(
-    vessel: Vessel,
-    scenario: Scenario,
-    solver: Solver = "rti",
-    steps: int | None = None,
-    progress: TextIO | None = None,
-    *,
-    current: tuple[float, float] | None = None,
-    controller: NMPC | None = None,
-    settings: NMPCSettings | None = None,
-    estimator: Estimator | None = None,
-    guidance: str | None = None,
-) -> ClosedLoop:
+    vessel: Vessel, scenario: Scenario, solver: Solver = "rti", steps: int | None = None,
+    progress: TextIO | None = None, *, current: tuple[float, float] | None = None,
+    controller: NMPC | None = None, settings: NMPCSettings | None = None,
+    estimator: Estimator | None = None, guidance: str | None = None,
+) -> ClosedLoop:  # fmt: skip
     """Run ``scenario`` on ``vessel`` with ``solver`` (``steps`` overrides the scenario's).
 
     ``current`` (m/s, rad) replaces the scenario's; ``controller`` reuses an NMPC built for it.
     ``estimator`` (none, ekf, mhe) replaces the scenario's: the controller sees the model's EKF
     or MHE (:mod:`rbk_sym.mpc.on_estimates`) on its sensors. A ``[path]``: by the path-following
     NMPC, or an LOS law (``guidance``) feeding it (:class:`~rbk_sym.mpc.path_task.PathTask`).
+    An ``[allocation]``: the thrusters give the controller's tau (:class:`AllocationLoop`).
     """
     steps = scenario.steps if steps is None else steps
     if not 1 <= steps <= MAX_STEPS:
@@ -311,6 +308,7 @@ def run_scenario(
     Rall = scenario.step_references(ss, dt, N, steps)
     X, U, T, It, St, Ok, seen_refs = [x], [], [], [], [], [], []
     u_prev = np.zeros(o.dims.n_u)
+    alloc = AllocationLoop(scenario.allocation, vessel, dt) if scenario.allocation else None
     bar = Progress(progress)
     for k in range(steps):
         seen = est.seen(x)
@@ -319,6 +317,7 @@ def run_scenario(
         seen_refs.append(R_k[0, : ss.nx])
         u_c, info = ctrl.solve(task.seen(seen), R_k, u_prev=u_prev, params=th_c)
         u = task.plant_input(u_c)
+        u = u if alloc is None else alloc.force(dt * k, u)  # the force the thrusters give
         u_plant = u * (1 + scenario.input_noise * rng.normal(size=u.size))  # 0: u itself
         for i in range(sub):
             x = np.asarray(plant(x, u_plant, theta, dt * (k + i / sub))).ravel()
@@ -340,12 +339,13 @@ def run_scenario(
     Xa, nu, nx = np.array(X), ss.n_u, ss.nx  # the craft's (a path's s and v_s: the controller's)
     ref, referenced = _references(task, scenario, ss, o, Rall[: steps + 1], seen_refs, Xa)
     Q, R = o.cost.Q[:nx, :nx], o.cost.R[:nu, :nu]
-    return ClosedLoop(solver=ctrl.settings.solver, t=dt * np.arange(steps + 1), X=Xa, U=np.array(U),
+    run = ClosedLoop(solver=ctrl.settings.solver, t=dt * np.arange(steps + 1), X=Xa, U=np.array(U),
                       solve_ms=np.array(T), iterations=np.array(It), reference=ref, u_min=o.constraints.u_lo[:nu],
                       u_max=o.constraints.u_hi[:nu], Q=Q, R=R, statuses=tuple(St), successes=tuple(Ok), state_names=ss.state_names,
                       input_names=ss.input_names, tolerance=scenario.tolerance, referenced=referenced, sea=sea, wind=wind,
                       estimator=est.kind, X_hat=est.X_hat(), rejected=est.rejected(), path=task.figures(dt),
                       path_points=task.points)  # fmt: skip
+    return run if alloc is None else alloc.attach(run)
 
 
 def _references(task: Any, scenario: Scenario, ss: StateSpace, o: Any, R: np.ndarray,

@@ -58,6 +58,7 @@ from rbk_sym.marine.craft import StateSpace
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.marine.vessel import Vessel
+from rbk_sym.mpc.allocation_loop import AllocationSpec, parse_allocation
 from rbk_sym.mpc.path_task import PathSpec, parse_path
 from rbk_sym.mpc.scenario_tables import by_name, reference_rows
 from rbk_sym.mpc.settings import DEFAULTS, NMPCSettings, Solver
@@ -115,6 +116,8 @@ class Scenario:
     path: PathSpec | None = None
     #: The controller's RK4 steps per interval (a long dt on a fast craft needs more than 1)
     substeps: int = 1
+    #: ``[allocation]``: the controller's tau allocated over the vessel's thrusters
+    allocation: AllocationSpec | None = None
 
     # --- the model and the controller ---------------------------------------------------
     def state_space(self, vessel: Vessel, environment: bool = False) -> StateSpace:
@@ -320,6 +323,9 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         sea = parse_waves(d["waves"], source) if "waves" in d else None
         wind = parse_wind(d["wind"]) if "wind" in d else None
         sensors, estimator, tuning = parse_estimation(d)
+        allocation = parse_allocation(d["allocation"]) if "allocation" in d else None
+        if allocation is not None and (inputs, dofs) != ("tau", "3dof"):
+            raise ValueError('allocation: needs inputs = "tau" and dofs = "3dof" (X, Y, N)')
         return Scenario(
             name=name, description=str(d.get("description", "")), dofs=dofs, inputs=inputs, N=_int(d, "N", DEFAULTS.N, 1, 500),
             dt=float(dt), steps=_int(d, "steps", 100, 1, 100_000), plant_substeps=_int(d, "plant_substeps", 10, 1, 1000),
@@ -327,7 +333,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
             tolerance={k: float(v) for k, v in tol.items()}, solver_options=opts, sea=sea, wind=wind, sensors=sensors, estimator=estimator,
             input_noise=float(d.get("input_noise", 0.0)), seed=_int(d, "seed", 1, 0, 10**9),
             wind_feedforward=_flag(d, "wind_feedforward", "wind" in d), estimation=tuning, path=path,
-            substeps=_int(d, "substeps", 1, 1, 100),
+            substeps=_int(d, "substeps", 1, 1, 100), allocation=allocation,
         )  # fmt: skip
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None

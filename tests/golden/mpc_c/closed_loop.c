@@ -9,13 +9,26 @@
  * iterations and status. With WITH_ESTIMATOR, the controller sees the EKF (rbk_mpc_est.h) on
  * the scenario's sensors, sampled from the plant at its substeps (their noise, biases and
  * dropouts drawn here, seeded: a run repeats; not numpy's draws), and the plant's inputs carry
- * the scenario's relative noise; the report adds the estimator's errors. */
+ * the scenario's relative noise; the report adds the estimator's errors. With WITH_ALLOC, the
+ * controller's tau [X, Y, N] is allocated over the vessel's thrusters (rbk_mpc_alloc.h, from the
+ * last step's solution), some failing at FAIL_AT (the controller is not told), and the plant
+ * gets the force they give; the report adds the footprints before and after the failure. */
 #define _POSIX_C_SOURCE 199309L
 #include "rbk_mpc.h"
 #include "rbk_mpc_model.h"
 #define WITH_ESTIMATOR 0
 #if WITH_ESTIMATOR
 #include "rbk_mpc_est.h"
+#endif
+#define WITH_ALLOC 0
+#if WITH_ALLOC
+#include "rbk_mpc_alloc.h"
+static const int FAILED[1] = {0}; /* 1: fails at FAIL_AT */
+static const double FAIL_AT = 0.0;            /* s */
+#define AIX 0
+#define AIY 1
+static rbk_mpc_alloc_state alloc;
+static double residual_max[3];
 #endif
 
 #include <math.h>
@@ -149,6 +162,48 @@ static void add_cost(int k, const real *x, const real *u) {
         for (j = 0; j < NU; j++) J_run += (double)u[i] * R[i + NU * j] * (double)u[j];
 }
 
+#if WITH_ALLOC && !defined(RBK_TARGET)
+/* numpy's percentile (linear) of v[0..n) */
+static double percentile95(double *v, int n) {
+    double at = 0.95 * (n - 1);
+    int lo = (int)floor(at);
+    qsort(v, (size_t)n, sizeof(double), by_value);
+    return lo + 1 < n ? v[lo] + (at - lo) * (v[lo + 1] - v[lo]) : v[lo];
+}
+
+/* , "allocation": {...}: the footprints (95th percentile of the position error) before the
+ * failure (the second half of the time before it) and after it, as run_scenario's */
+static void alloc_report(int steps) {
+    static double before[STEPS + 1], after[STEPS + 1];
+    int nb = 0, na = 0, k;
+    double worst = 0.0;
+    for (k = 0; k <= steps; k++) {
+        double t = RBK_MPC_DT * k, ex = X[k][AIX] - (double)references[k * NX + AIX],
+               ey = X[k][AIY] - (double)references[k * NX + AIY], e = sqrt(ex * ex + ey * ey);
+        if (t >= FAIL_AT / 2 && t < FAIL_AT) before[nb++] = e;
+        if (t >= FAIL_AT) {
+            after[na++] = e;
+            if (e > worst) worst = e;
+        }
+    }
+    printf(", \"allocation\": {\"fail_at\": ");
+    number(FAIL_AT);
+    printf(", \"footprint_before_m\": ");
+    if (nb) number(percentile95(before, nb)); else printf("null");
+    printf(", \"footprint_after_m\": ");
+    if (na) number(percentile95(after, na)); else printf("null");
+    printf(", \"max_position_error_after_m\": ");
+    if (na) number(worst); else printf("null");
+    printf(", \"max_residual\": {\"X\": ");
+    number(residual_max[0]);
+    printf(", \"Y\": ");
+    number(residual_max[1]);
+    printf(", \"N\": ");
+    number(residual_max[2]);
+    printf("}}");
+}
+#endif
+
 static void report(int steps, int trajectory) {
     int counts[7] = {0}, k, i, first = 1;
     for (k = 0; k < steps; k++) counts[status_of[k]]++;
@@ -194,6 +249,9 @@ static void report(int steps, int trajectory) {
     estimator_report(steps);
     if (trajectory) rows("X_hat", X_hat[0], steps + 1, NX);
 #endif
+#if WITH_ALLOC && !defined(RBK_TARGET)
+    alloc_report(steps);
+#endif
     if (trajectory) {
         rows("X", X[0], steps + 1, NX);
         rows("U", U[0], steps, NU);
@@ -229,6 +287,9 @@ int main(int argc, char **argv) {
     }
     memcpy(x, x_init, sizeof x);
     for (i = 0; i < NX; i++) X[0][i] = x_last[i] = x[i];
+#if WITH_ALLOC
+    rbk_mpc_alloc_init(&alloc);
+#endif
     memcpy(seen, x, sizeof x);
     if (RBK_MPC_NP > 0) rbk_mpc_set_params(&solver, theta, RBK_MPC_NP);
 #if WITH_ESTIMATOR
@@ -269,6 +330,22 @@ int main(int argc, char **argv) {
 #endif
         qp_iter[k] = info.qp_iter;
         memcpy(u_plant, u0, sizeof u0);
+#if WITH_ALLOC
+        {
+            rbk_mpc_alloc_result ar;
+            double demand[3];
+            if (RBK_MPC_DT * k >= FAIL_AT) rbk_mpc_alloc_set_failed(&alloc, FAILED);
+            for (i = 0; i < 3; i++) demand[i] = (double)u0[i];
+            if (rbk_mpc_alloc_solve(&alloc, demand, k ? RBK_MPC_DT : 0.0, &ar) != RBK_MPC_ALLOC_OK) {
+                fprintf(stderr, "closed_loop: error: the allocation failed at step %d\n", k + 1);
+                return 1;
+            }
+            for (i = 0; i < 3; i++) {
+                u_plant[i] = (real)ar.tau[i];
+                if (fabs(ar.residual[i]) > residual_max[i]) residual_max[i] = fabs(ar.residual[i]);
+            }
+        }
+#endif
 #if WITH_ESTIMATOR
         for (i = 0; i < NU; i++) u_plant[i] *= 1.0 + INPUT_NOISE * gauss(NS);
 #endif
