@@ -132,7 +132,9 @@ def active_set(
         return _step(L, g, T, tau, rs, x, null_space(C[w].T if w else np.zeros((n, 0))))
 
     def none(p: np.ndarray) -> bool:
-        return float(np.max(np.abs(p), initial=0.0)) <= STEP_TOL * (1.0 + float(np.max(np.abs(x))))
+        return float(np.max(np.abs(p), initial=0.0)) <= STEP_TOL * (
+            1.0 + float(np.max(np.abs(x), initial=0.0))
+        )
 
     for it in range(1, QP_ITERATIONS + 1):
         p = step(work)

@@ -107,6 +107,15 @@ def test_a_failed_thruster_gives_nothing_and_the_rest_take_its_share() -> None:
         A.allocate(tau, failed=("nope",))
 
 
+@pytest.mark.parametrize("name", ["osv", "supply"])
+def test_every_thruster_failed_gives_nothing_and_says_so(name: str) -> None:
+    A = Allocator(load_vessel(name).actuators)
+    r = A.allocate([1e5, 0.0, 1e6], failed=A.layout.names)
+    assert np.all(r.z[: A.layout.n] == 0.0) and r.residual == pytest.approx([1e5, 0.0, 1e6])
+    r = A.allocate([1e5, 0.0, 1e6], failed=A.layout.names, previous=r, dt=1.0)
+    assert np.all(r.z[: A.layout.n] == 0.0) and np.all(np.isfinite(r.u))
+
+
 @pytest.mark.parametrize("bad", [[np.nan, 0, 0], [0, 0], [np.inf, 0, 0, 0, 0, 0]])
 def test_a_bad_demand_is_refused(bad: list[float]) -> None:
     with pytest.raises(ValueError, match="tau: must be 3 finite numbers"):
