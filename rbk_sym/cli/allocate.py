@@ -53,8 +53,26 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     flag_names(g, tau_file="--tau-file", yaw_moment="--yaw-moment")
 
 
+def _shaft_speeds(A: Allocator, r: Allocation) -> dict[str, float] | None:
+    """Each thruster's shaft speed for its thrust: ``f = k n|n|``, in the unit k is given for.
+
+    None unless every thruster has ``k_pos`` and ``k_neg``.
+    """
+    items = A.actuators.items
+    if not all(a.k_pos > 0 and a.k_neg > 0 for a in items):
+        return None
+    out, j = {}, 0
+    for a in items:
+        out[a.name] = a.shaft_speed(float(r.u[j]))
+        j += a.n_inputs
+    return out
+
+
 def allocation_record(A: Allocator, r: Allocation, failed: tuple[str, ...]) -> dict[str, Any]:
-    """One allocation as JSON: ``u`` by the vessel's input names, ``tau`` and ``residual``."""
+    """One allocation as JSON: ``u`` by the vessel's input names, ``tau`` and ``residual``.
+
+    ``shaft_speed``: each thruster's shaft speed for its thrust, where the file gives ``k``.
+    """
     names = [TAU_NAMES[k] for k in DOF_INDEX[A.layout.dofs]]
     W = A.layout.weight
     held = float(np.linalg.norm(W * r.residual)) <= 1e-7 * max(
@@ -64,6 +82,7 @@ def allocation_record(A: Allocator, r: Allocation, failed: tuple[str, ...]) -> d
         "failed": list(failed),
         "demand": dict(zip(names, map(float, r.demand), strict=True)),
         "u": dict(zip(A.actuators.input_names, map(float, r.u), strict=True)),
+        "shaft_speed": _shaft_speeds(A, r),
         "tau": dict(zip(names, map(float, r.tau), strict=True)),
         "residual": dict(zip(names, map(float, r.residual), strict=True)),
         "held": held, "cost": r.cost, "qp_iterations": r.iterations, "qps": r.pieces,

@@ -29,6 +29,11 @@ def test_json_gives_the_inputs_by_name_and_the_force_they_give(
         assert d["tau"][k] + d["residual"][k] == pytest.approx(d["demand"][k], abs=1e-6)
     r = Allocator(acts).allocate([2e5, 1e5, 3e6], failed=("bow_tunnel_1",))
     assert list(d["u"].values()) == pytest.approx(list(r.u), rel=1e-12, abs=1e-9)
+    # the shaft speeds (rad/s, as osv.toml's k) give the thrusts back: k n|n|
+    for a in acts.items:
+        n = d["shaft_speed"][a.name]
+        f = (a.k_pos if n >= 0 else a.k_neg) * n * abs(n)
+        assert f == pytest.approx(d["u"][f"{a.name}.thrust"], rel=1e-12, abs=1e-6)
 
 
 def test_a_demand_out_of_reach_says_so(capsys: pytest.CaptureFixture) -> None:
