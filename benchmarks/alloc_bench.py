@@ -25,12 +25,13 @@ import subprocess
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from rbk_sym.codegen.alloc_c import BENCH_DT, alloc_files, bench_demands
+from rbk_sym.codegen.alloc_c import BENCH_COLD, alloc_files, bench_demands, python_results
 from rbk_sym.io.vessel import load_vessel
-from rbk_sym.marine.allocation import Allocator
+from rbk_sym.marine.allocation import Allocation, Allocator
 from rbk_sym.marine.allocation_problem import Problem
 
 
@@ -49,19 +50,16 @@ def _c(A: Allocator, name: str) -> dict:
 
 
 def _python(A: Allocator) -> dict:
-    cold, steps = bench_demands(A)
-    names = A.layout.names
-    tc, ts = [], []
-    for tau, f in cold:
+    times: list[float] = []
+
+    def timed(*args: Any, **kw: Any) -> Allocation:
         t0 = time.perf_counter()
-        A.allocate(tau, failed=(names[f],) if f >= 0 else ())
-        tc.append(time.perf_counter() - t0)
-    prev = None
-    for tau, f in steps:
-        t0 = time.perf_counter()
-        prev = A.allocate(tau, failed=(names[f],) if f >= 0 else (), previous=prev,
-                          dt=None if prev is None else BENCH_DT)  # fmt: skip
-        ts.append(time.perf_counter() - t0)
+        r = A.allocate(*args, **kw)
+        times.append(time.perf_counter() - t0)
+        return r
+
+    python_results(A, timed)
+    tc, ts = times[:BENCH_COLD], times[BENCH_COLD:]
     return {"median_us": 1e6 * float(np.median(ts)), "max_us": 1e6 * max(ts),
             "cold": {"median_us": 1e6 * float(np.median(tc)), "max_us": 1e6 * max(tc)}}  # fmt: skip
 

@@ -16,6 +16,7 @@ as fractions of the largest, angles in rad).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -27,7 +28,7 @@ from rbk_sym.marine.allocation_layout import DOF_INDEX, PIECE_SPAN, SIDES, ZERO_
 from rbk_sym.marine.allocation_problem import U_FLOOR
 from rbk_sym.marine.allocation_qp import QP_ITERATIONS, STEP_TOL
 
-__all__ = ["BENCH_SEED", "alloc_files", "bench_demands"]
+__all__ = ["BENCH_SEED", "alloc_files", "bench_demands", "python_results"]
 
 BENCH_SEED = 1
 #: Cold demands and steps from the last one in ``bench``; the steps' sample time (s)
@@ -70,15 +71,22 @@ def bench_demands(
     return cold, steps
 
 
-def _python_results(A: Allocator) -> tuple[list[Allocation], list[Allocation]]:
+def python_results(
+    A: Allocator, allocate: Callable[..., Allocation] | None = None
+) -> tuple[list[Allocation], list[Allocation]]:
+    """Python's allocations of :func:`bench_demands`: the cold ones, then the steps.
+
+    Each step from the last; ``allocate`` is ``A.allocate`` or a wrapper of it (a timer).
+    """
+    run = allocate or A.allocate
     cold_d, steps_d = bench_demands(A)
     names = A.layout.names
-    cold = [A.allocate(t, failed=(names[f],) if f >= 0 else ()) for t, f in cold_d]
+    cold = [run(t, failed=(names[f],) if f >= 0 else ()) for t, f in cold_d]
     steps: list[Allocation] = []
     prev = None
     for t, f in steps_d:
-        prev = A.allocate(t, failed=(names[f],) if f >= 0 else (), previous=prev,
-                          dt=None if prev is None else BENCH_DT)  # fmt: skip
+        prev = run(t, failed=(names[f],) if f >= 0 else (), previous=prev,
+                   dt=None if prev is None else BENCH_DT)  # fmt: skip
         steps.append(prev)
     return cold, steps
 
@@ -140,7 +148,7 @@ def alloc_files(
 def _bench(A: Allocator, P: str, pre: str) -> str:
     L = A.layout
     cold_d, steps_d = bench_demands(A)
-    cold, steps = _python_results(A)
+    cold, steps = python_results(A)
     u_scale = []
     for i in range(L.n):
         u_scale.append(float(L.scale[i]))

@@ -74,10 +74,6 @@ def allocation_record(A: Allocator, r: Allocation, failed: tuple[str, ...]) -> d
     ``shaft_speed``: each thruster's shaft speed for its thrust, where the file gives ``k``.
     """
     names = [TAU_NAMES[k] for k in DOF_INDEX[A.layout.dofs]]
-    W = A.layout.weight
-    held = float(np.linalg.norm(W * r.residual)) <= 1e-7 * max(
-        float(np.linalg.norm(W * r.demand)), 1.0
-    )
     return {
         "failed": list(failed),
         "demand": dict(zip(names, map(float, r.demand), strict=True)),
@@ -85,7 +81,7 @@ def allocation_record(A: Allocator, r: Allocation, failed: tuple[str, ...]) -> d
         "shaft_speed": _shaft_speeds(A, r),
         "tau": dict(zip(names, map(float, r.tau), strict=True)),
         "residual": dict(zip(names, map(float, r.residual), strict=True)),
-        "held": held, "cost": r.cost, "qp_iterations": r.iterations, "qps": r.pieces,
+        "held": A.held(r), "cost": r.cost, "qp_iterations": r.iterations, "qps": r.pieces,
     }  # fmt: skip
 
 
@@ -98,7 +94,7 @@ def _failed(A: Allocator, text: str | None) -> tuple[str, ...]:
     return names
 
 
-def _text(A: Allocator, rec: dict[str, Any]) -> str:
+def _text(rec: dict[str, Any]) -> str:
     units = dict(zip(TAU_NAMES, TAU_UNITS, strict=True))
     lines = [
         f"failed: {', '.join(rec['failed']) or 'none'}; held: {'yes' if rec['held'] else 'no'}"
@@ -156,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
             else:
                 print(
                     f"demand {k + 1} of {len(demands)} on {vessel.name} ({args.dofs}): "
-                    + _text(A, rec)
+                    + _text(rec)
                 )
             if len(demands) > 1 and (k + 1) % 50 == 0:
                 bar.update(f"rbk-sym allocate: {k + 1} of {len(demands)} demands")

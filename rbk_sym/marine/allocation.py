@@ -45,7 +45,10 @@ from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.allocation_layout import DOF_INDEX, AllocationDofs, AllocationLayout
 from rbk_sym.marine.allocation_problem import Problem
 
-__all__ = ["Allocation", "AllocationWeights", "Allocator"]
+__all__ = ["HELD", "Allocation", "AllocationWeights", "Allocator"]
+
+#: A demand is held when its weighted residual is at most this fraction of it (or of 1 N)
+HELD = 1e-7
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -102,6 +105,12 @@ class Allocator:
         self.layout = AllocationLayout.of(actuators, dofs, moment_arm)
         self.weights = weights or AllocationWeights()
         self._w = self.weights.vector()
+
+    def held(self, r: Allocation) -> bool:
+        """Whether the allocation ``r`` gives its demand: weighted residual within ``HELD``."""
+        W = self.layout.weight
+        size = float(np.linalg.norm(W * r.demand))
+        return bool(float(np.linalg.norm(W * r.residual)) <= HELD * max(size, 1.0))
 
     def failed_mask(self, failed: Collection[str]) -> np.ndarray:
         """True for each thruster named in ``failed`` (``ValueError`` for an unknown name)."""

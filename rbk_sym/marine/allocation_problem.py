@@ -34,7 +34,7 @@ class Problem:
         prev: np.ndarray | None,
         dt: float | None,
     ) -> None:
-        self.L, self.w, self.tau, self.dead, self.prev, self.dt = L, w, tau, dead, prev, dt
+        self.L, self.w, self.tau, self.prev = L, w, tau, prev
         n, az = L.n, list(L.azimuth)
         self.fixed = [i for i in range(n) if i not in az and not dead[i]]
         self.live = [j for j, i in enumerate(az) if not dead[i]]

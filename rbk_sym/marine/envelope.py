@@ -19,22 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rbk_sym.marine.allocation import Allocator
+from rbk_sym.marine.allocation import HELD, Allocator
 from rbk_sym.marine.allocation_problem import Problem
 from rbk_sym.marine.allocation_qp import active_set
 
 __all__ = ["Envelope", "attainable", "envelope"]
 
-#: A demand is held when its weighted residual is at most this fraction of it (or of 1 N)
-HELD = 1e-7
-
 
 def attainable(A: Allocator, tau: np.ndarray, failed: Collection[str] = ()) -> bool:
     """Whether the thrusters give ``tau`` (the allocation's DOFs) with no residual."""
-    r = A.allocate(tau, failed=failed)
-    W = A.layout.weight
-    size = float(np.linalg.norm(W * r.demand))
-    return bool(float(np.linalg.norm(W * r.residual)) <= HELD * max(size, 1.0))
+    return A.held(A.allocate(tau, failed=failed))
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -64,7 +64,6 @@ class AllocationLoop:
         except ValueError as e:
             raise ValueError(f"allocation.{e}") from None
         self._last: Allocation | None = None
-        self.inputs: list[np.ndarray] = []
         self.residuals: list[np.ndarray] = []
 
     def force(self, t: float, tau: np.ndarray) -> np.ndarray:
@@ -73,7 +72,6 @@ class AllocationLoop:
         r = self.A.allocate(tau, failed=failed, previous=self._last,
                             dt=None if self._last is None else self.dt)  # fmt: skip
         self._last = r
-        self.inputs.append(r.u)
         self.residuals.append(r.residual)
         return r.tau
 
