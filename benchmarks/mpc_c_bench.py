@@ -30,7 +30,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from rbk_sym.codegen.mpc.controller import CBuild, scenario_controller  # noqa: E402
+from rbk_sym.codegen.mpc.controller import CBuild  # noqa: E402
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller  # noqa: E402
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel  # noqa: E402
 from rbk_sym.mpc.closed_loop import run_scenario  # noqa: E402
 from rbk_sym.mpc.scenario import default_scenario  # noqa: E402

@@ -26,7 +26,7 @@ import casadi as ca
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from rbk_sym.codegen.mpc.controller import scenario_controller  # noqa: E402
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from mpc_c_bench import acados_dir  # noqa: E402

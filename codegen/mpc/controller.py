@@ -27,16 +27,12 @@ from rbk_sym.codegen.mpc.model import NOTE, c_ints, model_files, real_typedef
 from rbk_sym.codegen.mpc.qp import HpipmQp, RiccatiQp, Sizes, ipm_files, qp_parts, riccati_qp, up64
 from rbk_sym.codegen.mpc.target import cmake_values, target_files
 from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
-from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.io.preamble import preamble
-from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.io.templates import render
 from rbk_sym.marine.sensors import Sensor
-from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.bounds import closed
 from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import terminal
-from rbk_sym.mpc.scenario import Scenario
 from rbk_sym.mpc.solvers import hpipm_options
 from rbk_sym.names import Real
 
@@ -47,7 +43,6 @@ __all__ = [
     "check_memory_budget",
     "controller_files",
     "controller_ram",
-    "scenario_controller",
 ]
 
 
@@ -68,6 +63,8 @@ class ClosedLoopSetup:
     #: With the thrust allocation: each thruster's failing (1) and when (s)
     failed: tuple[int, ...] | None = None
     fail_at: float = 0.0
+    #: At sea: the plant's section of ``closed_loop.c`` (:func:`.at_sea.sea_setup`)
+    sea_section: str = ""
 
 
 def _sizes(o: Ocp) -> Sizes:
@@ -191,18 +188,22 @@ def check_memory_budget(ram: ControllerRam, build: CBuild) -> None:
 def controller_files(
     ocp: Ocp, prefix: str, command: str, setup: ClosedLoopSetup | None = None,
     estimator: dict[str, str] | None = None, build: CBuild = CBuild(),
-    allocator: dict[str, str] | None = None,
+    library: dict[str, str] | None = None,
 ) -> dict[str, str]:  # fmt: skip
     """The files of the C controller of ``ocp`` (an RTI problem), by name.
 
     Read from the :class:`~rbk_sym.mpc.ocp.Ocp` alone: no solver is built here. ``estimator``:
     the EKF's files (:func:`rbk_sym.codegen.est_c.estimator_files`), built into the library.
-    ``build``: the QP solver, the arithmetic and the target (:class:`CBuild`). ``allocator``:
-    the thrust allocation's files (:func:`rbk_sym.codegen.alloc_c.alloc_files`), built in too.
+    ``build``: the QP solver, the arithmetic and the target (:class:`CBuild`). ``library``:
+    further files whose sources are built in too, in double on the host: the thrust
+    allocation's (:func:`rbk_sym.codegen.alloc_c.alloc_files`), the sea's (:mod:`.at_sea`).
     """
     build.check(bool(estimator))
-    if allocator and (build.real != "double" or build.target != "host"):
-        raise ValueError("--allocation: emitted in double for --target host only")
+    for what, stem in (("--allocation", "_alloc.c"), ("--scenario's sea", "_sea.c")):
+        if f"{prefix}{stem}" in (library or {}) and (
+            build.real != "double" or build.target != "host"
+        ):
+            raise ValueError(f"{what}: emitted in double for --target host only")
     P, qp, real = prefix, build.qp, build.real
     z, solver = _sizes(ocp), _qp(ocp, build)
     check_memory_budget(ram_of(z, solver, real, build.pointer), build)
@@ -221,9 +222,9 @@ def controller_files(
     if real == "float":  # literals too, or C computes x * 0.5 in double
         files = {n: single_precision(text) for n, text in files.items()}
     files.update(estimator or {})
-    files.update(allocator or {})
+    files.update(library or {})
     sources = (f" {P}_ipm.c" if qp == "riccati" else "") + (f" {P}_est.c" if estimator else "")
-    sources += f" {P}_alloc.c" if allocator else ""
+    sources += "".join(f" {n}" for n in sorted(library or {}) if n.endswith(".c"))
     files["CMakeLists.txt"] = render(
         "rbk_sym.codegen", f"mpc_cmake{'_riccati' if qp == 'riccati' else ''}.txt.in", P=P,
         est_sources=sources, **cmake_values(build.target, P),
@@ -275,6 +276,7 @@ def _closed_loop(o: Ocp, P: str, command: str, setup: ClosedLoopSetup) -> str:
         state_names=", ".join(f'"{n}"' for n in o.model.ss.state_names),
         heading=-1 if o.model.heading is None else o.model.heading,
         with_est=int(bool(setup.sensors)), with_alloc=int(setup.failed is not None),
+        with_sea=int(bool(setup.sea_section)), sea_section=setup.sea_section,
         failed=c_ints(setup.failed or (0,)), fail_at=float_literal(setup.fail_at),
         n_thrusters=len(setup.failed or (0,)), ix=names.index("x") if "x" in names else -1,
         iy=names.index("y") if "y" in names else -1,
@@ -303,93 +305,11 @@ def check_controller_prefix(prefix: str) -> str:
     """
     api = re.findall(r"\$\{P\}_(\w+)", resources.files("rbk_sym.codegen")
                      .joinpath("templates", "mpc.h.in").read_text())  # fmt: skip
-    example = (_file_scope_names("mpc_closed_loop.c.in") | _file_scope_names("closed_loop_est.c.in")
-               | {"closed_loop", "main"})  # fmt: skip
+    example = {"closed_loop", "main"}.union(*map(_file_scope_names, (
+        "mpc_closed_loop.c.in", "closed_loop_est.c.in", "closed_loop_sea.c.in")))  # fmt: skip
     ours = {prefix} | {f"{prefix}_{a}" for a in api}
     clash = sorted(ours & example)
     if clash:
         raise ValueError(f"prefix: {prefix!r} makes {clash[0]!r}, a name of the example "
                          "closed_loop.c (or its CMake target); choose another")  # fmt: skip
     return prefix
-
-
-def scenario_controller(
-    vessel: Vessel,
-    scenario: Scenario,
-    prefix: str,
-    command: str,
-    estimator: Estimator = "none",
-    build: CBuild = CBuild(),
-    allocation: bool = False,
-) -> tuple[Ocp, dict[str, str]]:
-    """The RTI controller of ``scenario`` on ``vessel`` and its C files with ``closed_loop.c``.
-
-    The example runs what :func:`rbk_sym.mpc.closed_loop.run_scenario` runs: the same initial
-    state, references, parameters (the scenario's current) and plant substeps. ``estimator
-    = "ekf"`` adds ``<prefix>_est.h``/``.c``: the model's EKF on the scenario's sensors (or the
-    vessel's), as ``run_scenario`` runs it. With the scenario's ``[allocation]`` (or
-    ``allocation``: none failing) the thrust allocation ``<prefix>_alloc.h``/``.c``
-    (:mod:`rbk_sym.codegen.alloc_c`) drives the vessel's thrusters for the controller's tau.
-    """
-    ss = scenario.state_space(vessel)
-    est_files = None
-    sensors = scenario.sensors or vessel.sensors
-    if estimator == "ekf":
-        from dataclasses import replace
-
-        from rbk_sym.codegen.est_c import estimator_files
-        from rbk_sym.mpc.on_estimates import estimator as build_estimator
-
-        if not sensors:
-            raise ValueError("--estimator: ekf needs [[sensors]] in the scenario or the vessel")
-        theta = np.asarray(scenario.params(None), dtype=float)
-        ekf = build_estimator(replace(scenario, estimator="ekf", sensors=sensors), ss,
-                              scenario.initial_state(ss), theta)  # fmt: skip
-        assert isinstance(ekf, ModelEKF)
-        est_files = estimator_files(ekf, prefix, command)
-    x0, ss_c, st = scenario.initial_state(ss), ss, scenario.settings(ss, "rti")
-    if scenario.path is not None:  # the path-following NMPC: its model carries s (from 0)
-        if est_files:
-            raise ValueError("--estimator: ekf with a [path] is not emitted in C (run nmpc)")
-        from rbk_sym.mpc.path_task import PathTask
-
-        task = PathTask(scenario.path, ss, st.dt)
-        if task.follow != "nmpc":
-            raise ValueError(f"path.follow: {task.follow} runs in Python (nmpc --guidance); "
-                             "mpc-c emits the path-following NMPC (follow = \"nmpc\")")  # fmt: skip
-        ss_c, st, x0 = task.controller_model(), task.controller_settings(st), np.r_[x0, 0.0]
-    o = Ocp.build(ss_c, st)
-    refs = scenario.step_references(ss, o.settings.dt, o.dims.N, scenario.steps)
-    if ss_c is not ss:
-        refs = np.zeros((refs.shape[0], ss_c.nx))  # the path's cost is in the stages
-    failed: tuple[int, ...] | None = None
-    fail_at, alloc = 0.0, dict[str, str]()
-    if scenario.allocation is not None or allocation:
-        failed, fail_at, alloc = _allocation(vessel, scenario, prefix, command)
-    setup = ClosedLoopSetup(
-        name=scenario.name, steps=scenario.steps, plant_substeps=scenario.plant_substeps, x0=x0, references=refs,
-        theta=np.asarray(scenario.params(None), dtype=float), sensors=sensors if est_files else (),
-        seed=scenario.seed, input_noise=scenario.input_noise if est_files else 0.0,
-        failed=failed, fail_at=fail_at,
-    )  # fmt: skip
-    return o, controller_files(o, prefix, command, setup, est_files, build, alloc or None)
-
-
-def _allocation(
-    vessel: Vessel, scenario: Scenario, P: str, command: str
-) -> tuple[tuple[int, ...], float, dict[str, str]]:
-    """The failing mask, its time and the allocator's two files (in the tree's top)."""
-    from rbk_sym.codegen.alloc_c import alloc_files
-    from rbk_sym.marine.allocation import Allocator
-    from rbk_sym.mpc.allocation_loop import AllocationSpec
-
-    if (scenario.inputs, scenario.dofs) != ("tau", "3dof"):
-        raise ValueError('--allocation: the scenario must have inputs = "tau" and dofs = "3dof"')
-    if vessel.actuators is None:
-        raise ValueError(f"--allocation: vessel {vessel.name!r} has no [[actuators]] section")
-    spec = scenario.allocation or AllocationSpec()
-    A = Allocator(vessel.actuators, "3dof")
-    mask = A.failed_mask(spec.failed)
-    files = alloc_files(A, vessel.name, P, command, bench=False)
-    return (tuple(int(f) for f in mask), spec.fail_at,
-            {f"{P}_alloc.h": files[f"include/{P}_alloc.h"], f"{P}_alloc.c": files[f"src/{P}_alloc.c"]})  # fmt: skip

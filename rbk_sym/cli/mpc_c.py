@@ -79,8 +79,8 @@ def run(args: argparse.Namespace) -> int:
         CBuild,
         check_controller_prefix,
         controller_ram,
-        scenario_controller,
     )
+    from rbk_sym.codegen.mpc.scenario_c import scenario_controller
     from rbk_sym.codegen.project import validate_prefix
     from rbk_sym.codegen.tree import check_tree, write_tree
     from rbk_sym.mpc.scenario import default_scenario, load_scenario
@@ -93,13 +93,6 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     files_in = {**vessel_files(vessel), **scenario_files(args.scenario, scenario)}
     check_tree(args.out, force=args.force, inputs=files_in)  # and their hydro data
-    weather = [s for s, v in (("[waves]", scenario.sea), ("[wind]", scenario.wind)) if v]
-    if weather:  # closed_loop.c's plant is the calm model: its cost would not be the sea's
-        raise ValueError(
-            f"--scenario: {scenario.name}'s {' and '.join(weather)} act on the plant, and the C "
-            "closed loop's plant is calm; run it with rbk-sym nmpc (the controller's C is the "
-            "same: give a scenario without them)"
-        )
     estimator = args.estimator or (scenario.estimator or "none")
     build = CBuild(args.qp, args.real, args.target, args.max_qp_iterations, args.memory_budget)
     build.check(estimator == "ekf")

@@ -27,7 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import NUMPY, Backend, Expr
@@ -212,69 +211,6 @@ class Actuators:
                 k += 1
             cols.append(np.asarray(self.tau(NUMPY, u), dtype=float).reshape(6))
         return np.array(cols).T
-
-    def allocate(
-        self, tau: np.ndarray, dofs: tuple[int, ...] = (0, 1, 5), weight: np.ndarray | None = None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Static allocation: the inputs whose ``tau`` is nearest ``tau`` in the DOFs ``dofs``.
-
-        Constrained least squares (Fossen 2021, Section 11.2.2) in the extended thrust of
-        each azimuth (its force components ``f cos alpha``, ``f sin alpha``)::
-
-            min ||W (T_e f_e - tau)||^2 + 1e-9 ||f_e||^2   s.t. thrust limits
-
-        Fixed thrusters keep their box; an azimuth's components lie in the square of its
-        largest thrust and its angle is ``atan2``, clipped into its limits (a sector's chord is
-        not modelled). Returns ``(u, residual)``: the inputs (thrusts and angles, as the
-        controllers order them) and ``T u - tau`` in ``dofs``.
-        """
-        self._thrusters_only("allocate")
-        tau = np.asarray(tau, dtype=float).reshape(-1)
-        if tau.shape != (6,) or not np.all(np.isfinite(tau)):
-            raise ValueError("tau: must be 6 finite numbers [X, Y, Z, K, M, N]")
-        dofs = tuple(dofs)
-        W = np.ones(len(dofs)) if weight is None else np.asarray(weight, dtype=float).reshape(-1)
-        if W.shape != (len(dofs),) or np.any(W <= 0):
-            raise ValueError(f"weight: must be {len(dofs)} numbers > 0")
-        cols, lo, hi = [], [], []
-        for a in self.items:
-            r = np.asarray(a.position, dtype=float)
-            dirs = (
-                [(1.0, 0.0), (0.0, 1.0)]
-                if a.kind == "azimuth"
-                else [(np.cos(a.angle), np.sin(a.angle))]
-            )
-            for c, s in dirs:
-                d = np.array([c, s, 0.0])
-                cols.append(np.r_[d, np.cross(r, d)])
-                fmax = max(abs(a.thrust_min), abs(a.thrust_max))
-                lo.append(-fmax if a.kind == "azimuth" else a.thrust_min)
-                hi.append(fmax if a.kind == "azimuth" else a.thrust_max)
-        # in units of each thrust's limit and of the largest force: a QP of order one
-        fs = np.maximum(np.abs(lo), np.abs(hi))
-        ts = max(1.0, float(np.abs(tau[list(dofs)]).max()))
-        Te = np.array(cols).T[list(dofs), :] * fs / ts
-        n = Te.shape[1]
-        H = 2 * (Te.T @ np.diag(W**2) @ Te) + 2e-9 * np.eye(n)
-        g = -2 * Te.T @ np.diag(W**2) @ tau[list(dofs)] / ts
-        opts = {"print_iter": False, "print_header": False, "error_on_fail": False}
-        qp = ca.conic("allocation", "qrqp", {"h": ca.Sparsity.dense(n, n)}, opts)
-        sol = qp(h=H, g=g, lbx=np.array(lo) / fs, ubx=np.array(hi) / fs)
-        fe = np.clip(np.asarray(sol["x"]).ravel(), np.array(lo) / fs, np.array(hi) / fs) * fs
-        u, k = [], 0
-        for a in self.items:
-            if a.kind == "azimuth":
-                fx, fy = fe[k], fe[k + 1]
-                f = float(np.hypot(fx, fy))
-                alpha = float(np.clip(np.arctan2(fy, fx), a.alpha_min, a.alpha_max))
-                u += [min(f, a.thrust_max), alpha]
-                k += 2
-            else:
-                u.append(float(fe[k]))
-                k += 1
-        ua = np.array(u)
-        res = np.asarray(self.tau(NUMPY, ua), dtype=float).reshape(6)[list(dofs)] - tau[list(dofs)]
-        return ua, res
 
     def _thrusters_only(self, what: str) -> None:
         if self.state_dependent:

@@ -16,7 +16,7 @@ of the manoeuvre):
 The rudder is the vessel's vertical fin (its stern plane, the horizontal fin, in the vertical
 plane) at ``angle`` deg, clipped to its limit; a craft steered by thrust alone gets the yaw
 moment ``angle / 35`` of its thrusters' at the throttle (``angle / 35`` of full rudder),
-allocated with the surge force (:meth:`rbk_sym.marine.actuators.Actuators.allocate`). The
+allocated with the surge force (:class:`rbk_sym.marine.allocation.Allocator`). The
 throttle is a fraction of the largest forward thrust (a screw's: of its largest shaft speed).
 Positive rudder turns to starboard (pitches the bow up). States in Euler angles of the chosen
 DOFs; the step is ``dt`` (RK4 in substeps of at most 0.02 s, the input held over a step).
@@ -33,6 +33,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.backend import NUMPY
+from rbk_sym.marine.allocation import Allocator
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.names import Dofs
 
@@ -142,8 +143,7 @@ class Helm:
         X = throttle * sum(a.thrust_max for a in fwd)
         arm = max(abs(float(a.position[1])) for a in self.act.items)
         N = rudder_deg / FULL_RUDDER_DEG * X * max(arm, 1e-3)
-        u, _ = self.act.allocate(np.array([X, 0.0, 0.0, 0.0, 0.0, N]))
-        return u
+        return Allocator(self.act, "3dof").allocate(np.array([X, 0.0, N])).u
 
 
 SPIRAL = (1.0, 0.5, 0.25, 0.0, -0.25, -0.5, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0)

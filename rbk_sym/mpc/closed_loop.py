@@ -300,8 +300,7 @@ def run_scenario(
     ctrl.reset()
     o = ctrl.ocp
     dt, N, sub = o.settings.dt, o.dims.N, scenario.plant_substeps
-    sea = scenario.sea if scenario.sea is not None else vessel.sea
-    wind = scenario.wind if scenario.wind is not None else vessel.wind
+    sea, wind = scenario.weather(vessel)
     known = _wind_feedforward(ss, wind) if ff else None
     plant = _plant(scenario, vessel, ss, dt / sub, sea, wind)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed).spawn(2)[1])

@@ -135,6 +135,11 @@ class Scenario:
         params += ("environment",) if environment else ()
         return vessel.model.state_space("SX", dofs=self.dofs, params=params, actuators=acts)
 
+    def weather(self, vessel: Vessel) -> tuple[Sea | None, Wind | None]:
+        """The sea and the wind the plant meets: the scenario's, else the vessel file's."""
+        sea = self.sea if self.sea is not None else vessel.sea
+        return sea, self.wind if self.wind is not None else vessel.wind
+
     def params(self, current: tuple[float, float] | None = None) -> np.ndarray:
         """The online parameters: ``[V_c, beta_c]`` (m/s, rad), or none."""
         c = current if current is not None else self.current

@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -158,15 +157,6 @@ def test_the_cli_writes_a_cmake_tree_whose_bench_prints_json(tmp_path: Path) -> 
     assert got["max_diff_python"] <= 1e-6 and np.isfinite(got["max_us"])
 
 
-def _calm_dp_osv(tmp: Path) -> Path:
-    """``dp_osv`` without its waves and wind (``mpc-c``'s closed loop has a calm plant)."""
-    text = resources.files("rbk_sym").joinpath("scenarios", "dp_osv.toml").read_text()
-    text = text.split("\n[waves]")[0].replace('name = "dp_osv"', 'name = "dp_osv_calm"')
-    assert "[wind]" not in text and "[allocation]" in text
-    (tmp / "dp_osv_calm.toml").write_text(text)
-    return tmp / "dp_osv_calm.toml"
-
-
 @pytest.mark.needs_cc(tools=("cmake",))
 @pytest.mark.slow
 def test_mpc_c_s_closed_loop_allocates_as_python_s_and_keeps_the_footprints(tmp_path: Path) -> None:
@@ -174,10 +164,12 @@ def test_mpc_c_s_closed_loop_allocates_as_python_s_and_keeps_the_footprints(tmp_
     from rbk_sym.mpc.closed_loop import run_scenario
     from rbk_sym.mpc.scenario import load_scenario
 
-    sc = _calm_dp_osv(tmp_path)
+    """dp_osv at sea (its waves, wind and current on the plant), bow tunnel 1 failing."""
     out, b = tmp_path / "mc", tmp_path / "build"
     assert (
-        main(["mpc-c", "--vessel", "osv", "--scenario", str(sc), "--allocation", "--out", str(out)])
+        main(
+            ["mpc-c", "--vessel", "osv", "--scenario", "dp_osv", "--allocation", "--out", str(out)]
+        )
         == 0
     )
     assert "--allocation --out DIR" in (out / "closed_loop.c").read_text()
@@ -186,7 +178,7 @@ def test_mpc_c_s_closed_loop_allocates_as_python_s_and_keeps_the_footprints(tmp_
         assert r.returncode == 0, r.stdout + r.stderr
     c = strict_json(subprocess.run([str(b / "closed_loop")], capture_output=True, text=True,
                                    check=True).stdout)["allocation"]  # fmt: skip
-    py = run_scenario(load_vessel("osv"), load_scenario(sc), "rti").allocation
+    py = run_scenario(load_vessel("osv"), load_scenario("dp_osv"), "rti").allocation
     assert py is not None
     for k in ("footprint_before_m", "footprint_after_m", "max_position_error_after_m"):
         assert c[k] == pytest.approx(py[k], rel=0.01), k
@@ -198,10 +190,9 @@ def test_mpc_c_refuses_an_allocation_it_cannot_emit(
 ) -> None:
     from support import one_line_error, run_cli
 
-    sc = _calm_dp_osv(tmp_path)
     for argv, says in (
         (["--scenario", "osv", "--allocation"], '--allocation: the scenario must have inputs = "tau" and dofs = "3dof"'),
-        (["--scenario", str(sc), "--qp", "riccati", "--real", "float"], "--allocation: emitted in double"),
+        (["--scenario", "dp_osv", "--qp", "riccati", "--real", "float"], "--allocation: emitted in double"),
     ):  # fmt: skip
         code, out, err = run_cli(
             capsys, "mpc-c", "--vessel", "osv", *argv, "--out", str(tmp_path / "a")

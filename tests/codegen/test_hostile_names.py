@@ -27,7 +27,7 @@ from hypothesis import strategies as st
 from rbk_sym.cli import main
 from rbk_sym.codegen.fmu import fmu_files
 from rbk_sym.codegen.mex import mex_files
-from rbk_sym.codegen.mpc.controller import scenario_controller
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller
 from rbk_sym.codegen.project import generate_files
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.scenario import load_scenario, parse_scenario

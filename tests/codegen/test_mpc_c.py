@@ -19,7 +19,7 @@ import pytest
 from golden import compare_or_update_directory
 
 from rbk_sym.cli import main
-from rbk_sym.codegen.mpc.controller import scenario_controller
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario, parse_scenario
@@ -27,6 +27,12 @@ from rbk_sym.mpc.scenario import default_scenario, parse_scenario
 ROOT = Path(__file__).resolve().parents[2]
 CASADI = Path(ca.__file__).parent
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+SANITIZE = [
+    "-g",
+    "-fsanitize=address,undefined",
+    "-fno-omit-frame-pointer",
+    "-fno-sanitize-recover=all",
+]
 HPIPM = [
     f"-I{CASADI / 'include'}",
     f"-L{CASADI}",
@@ -158,13 +164,7 @@ def test_the_api_reaches_every_error_code_under_sanitizers(benchmark_c: Path) ->
         re.findall(r"RBK_MPC_ERR_\w+", (ROOT / "tests" / "c" / "mpc_api_test.c").read_text())
     )
     assert names and names <= tested
-    san = [
-        "-O1",
-        "-g",
-        "-fsanitize=address,undefined",
-        "-fno-omit-frame-pointer",
-        "-fno-sanitize-recover=all",
-    ]
+    san = ["-O1", *SANITIZE]
     exe = _gcc(
         benchmark_c,
         "api_test",
@@ -296,11 +296,31 @@ def test_an_operation_without_a_c_form_is_named() -> None:
         sx_kernel(ca.Function("g", [x], [ca.erf(x)]), ["x"], ["y"])
 
 
-@pytest.mark.parametrize("scenario", ["dp_seastate", "dp_wave_filter"])
-def test_a_scenario_whose_plant_is_at_sea_is_refused(scenario: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    """closed_loop.c's plant is calm: a sea scenario's C cost would not be Python's."""
+SEASTATE_TOML = (ROOT / "rbk_sym" / "scenarios" / "dp_seastate.toml").read_text()
+
+
+@pytest.mark.parametrize("feedforward", [False, True], ids=["plant_only", "wind_feedforward"])
+@pytest.mark.slow
+def test_the_c_closed_loop_at_sea_equals_python_on_the_supply_vessel(tmp_path: Path, feedforward: bool) -> None:  # fmt: skip
+    """dp_seastate: waves (RAOs and drift), wind and current on the plant at each RK4 stage,
+    and (``wind_feedforward``) the wind's loads at the state seen given to the controller, in
+    C as in Python; under ASan/UBSan."""
+    text = ("wind_feedforward = true\n" if feedforward else "") + SEASTATE_TOML
+    _, files = scenario_controller(load_vessel("supply"), parse_scenario(text), "rbk_mpc", "rbk-sym mpc-c --out DIR")  # fmt: skip
+    out = _write(files, tmp_path)
+    assert "#define WITH_SEA 1" in files["closed_loop.c"]
+    assert f"#define FEEDFORWARD {int(feedforward)}" in files["closed_loop.c"]
+    exe = _gcc(out, "closed_loop", ["rbk_mpc.c", "rbk_mpc_model.c", "rbk_mpc_sea.c", "closed_loop.c"],
+               "-O1", *SANITIZE)  # fmt: skip
+    _compare("supply", text, exe, 60)
+
+
+def test_a_sea_in_single_precision_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     out = tmp_path / "c"
-    assert main(["mpc-c", "--vessel", "supply", "--scenario", scenario, "--out", str(out)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "the C closed loop's plant is calm" in err[0]
+    argv = ["--vessel", "supply", "--scenario", "dp_seastate", "--qp", "riccati", "--real", "float"]
+    assert main(["mpc-c", *argv, "--out", str(out)]) == 2
+    from support import one_line_error
+
+    says = "--scenario's sea: emitted in double for --target host only"
+    assert says in one_line_error(capsys.readouterr().err)
     assert not out.exists()

@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 
 from rbk_sym.cli import main
-from rbk_sym.codegen.mpc.controller import CBuild, controller_ram, scenario_controller
+from rbk_sym.codegen.mpc.controller import CBuild, controller_ram
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario

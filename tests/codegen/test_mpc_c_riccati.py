@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rbk_sym.codegen.mpc.controller import CBuild, scenario_controller
+from rbk_sym.codegen.mpc.controller import CBuild
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
 from rbk_sym.mpc.scenario import default_scenario

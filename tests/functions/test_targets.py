@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from rbk_sym.codegen.est_c import estimator_files
-from rbk_sym.codegen.mpc.controller import scenario_controller
+from rbk_sym.codegen.mpc.scenario_c import scenario_controller
 from rbk_sym.codegen.sea_c import state_bounds
 from rbk_sym.estimation.ekf import ModelEKF
 from rbk_sym.functions import TARGETS, Model, Quantity, select

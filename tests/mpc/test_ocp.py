@@ -206,16 +206,6 @@ def test_the_otters_thrust_limits_are_from_otter_py() -> None:
     assert abs(port.shaft_speed(100.0) - np.sqrt(100.0 / port.k_pos)) < 1e-12
 
 
-def test_static_allocation_reproduces_a_feasible_force_and_saturates_an_infeasible_one() -> None:
-    acts = load_vessel("supply").actuators
-    tau = np.r_[2e5, 1e5, 0, 0, 0, 1e6]
-    u, res = acts.allocate(tau)  # type: ignore[union-attr]
-    assert np.abs(res).max() < 1e-3 * np.abs(tau).max()
-    u, res = acts.allocate(100 * tau)  # type: ignore[union-attr]
-    lo, hi, _ = acts.bounds()  # type: ignore[union-attr]
-    assert np.all(u >= lo - 1e-6) and np.all(u <= hi + 1e-6) and np.abs(res).max() > 1e6
-
-
 AZIMUTH = """
 name = "az"
 [rigid_body]
@@ -244,8 +234,10 @@ def test_an_azimuth_thruster_is_two_inputs_and_allocates_by_angle() -> None:
     assert a.input_names == ("aft.thrust", "aft.alpha", "bow.thrust")  # type: ignore[union-attr]
     rate = a.bounds()[2]  # type: ignore[union-attr]
     assert rate[1] == pytest.approx(np.radians(30.0)) and np.isinf(rate[0])
-    u, res = a.allocate(np.r_[0, 400.0, 0, 0, 0, 0])  # type: ignore[union-attr]
-    assert np.abs(res).max() < 1e-3 and abs(u[1] - np.pi / 2) < 0.3  # pushes sideways
+    from rbk_sym.marine.allocation import Allocator
+
+    r = Allocator(a).allocate(np.r_[0, 400.0, 0])  # type: ignore[arg-type]
+    assert np.abs(r.residual).max() < 1e-3 and abs(r.u[1] - np.pi / 2) < 0.3  # pushes sideways
 
 
 @pytest.mark.parametrize(

@@ -111,18 +111,29 @@ static double wrap_angle(double a) {
     return t - pi;
 }
 
-static void plant(real *x, const real *u) { /* RK4 of the model over dt / SUBSTEPS */
+#define WITH_SEA 0
+#if WITH_SEA
+#else
+static int plant_xdot(const real *x, const real *u, double t, real *xdot) { /* calm: the model */
+    (void)t;
+    rbk_mpc_f(x, u, theta, xdot);
+    return 0;
+}
+#endif
+
+/* RK4 of the plant over dt / SUBSTEPS from time t; nonzero: the sea's loads refused */
+static int plant(real *x, const real *u, double t) {
     const real h = RBK_MPC_DT / SUBSTEPS;
     real k1[NX], k2[NX], k3[NX], k4[NX], xi[NX];
-    int i;
-    rbk_mpc_f(x, u, theta, k1);
+    int i, rc = plant_xdot(x, u, t, k1);
     for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k1[i];
-    rbk_mpc_f(xi, u, theta, k2);
+    rc |= plant_xdot(xi, u, t + h / 2, k2);
     for (i = 0; i < NX; i++) xi[i] = x[i] + h / 2 * k2[i];
-    rbk_mpc_f(xi, u, theta, k3);
+    rc |= plant_xdot(xi, u, t + h / 2, k3);
     for (i = 0; i < NX; i++) xi[i] = x[i] + h * k3[i];
-    rbk_mpc_f(xi, u, theta, k4);
+    rc |= plant_xdot(xi, u, t + h, k4);
     for (i = 0; i < NX; i++) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    return rc;
 }
 
 static void number(double v) {
@@ -306,6 +317,13 @@ int main(int argc, char **argv) {
         rbk_mpc_info info;
         double t0;
         memcpy(xk, x, sizeof x);
+#if WITH_SEA && FEEDFORWARD
+        if (feedforward(RBK_MPC_DT * k, seen) != 0) {
+            fprintf(stderr, "closed_loop: error: the wind's loads refused the state seen at step %d\n", k + 1);
+            report(k, trajectory);
+            return 1;
+        }
+#endif
         rbk_mpc_set_x0(&solver, seen, NX);
         rbk_mpc_set_u_prev(&solver, u_prev, NU);
         rbk_mpc_set_reference_all(&solver, references + k * NX, NX * (RBK_MPC_N + 1));
@@ -350,7 +368,11 @@ int main(int argc, char **argv) {
         for (i = 0; i < NU; i++) u_plant[i] *= 1.0 + INPUT_NOISE * gauss(NS);
 #endif
         for (sub = 0; sub < SUBSTEPS; sub++) {
-            plant(x, u_plant);
+            if (plant(x, u_plant, RBK_MPC_DT * (k + (double)sub / SUBSTEPS)) != 0) {
+                fprintf(stderr, "closed_loop: error: the sea's loads refused the plant's state at step %d\n", k + 1);
+                report(k, trajectory);
+                return 1;
+            }
 #if WITH_ESTIMATOR
             {
                 const double t = RBK_MPC_DT * (k + (double)(sub + 1) / SUBSTEPS);
