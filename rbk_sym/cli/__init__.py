@@ -24,6 +24,7 @@ import numpy as np
 from rbk_sym.cli import (
     alloc_c,
     allocate,
+    dp_capability,
     estimate,
     fmu,
     generate,
@@ -52,8 +53,8 @@ from rbk_sym.temporaries import Interrupted, raise_on_signals, signals_arrived, 
 __all__ = ["build_parser", "main"]
 
 #: The subcommands, in the order ``rbk-sym --help`` lists them.
-SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, allocate, alloc_c, fmu,
-               mex, identify, import_hydro, vessels, scenarios)  # fmt: skip
+SUBCOMMANDS = (show, verify, generate, simulate, estimate, nmpc, mpc_c, allocate, alloc_c,
+               dp_capability, fmu, mex, identify, import_hydro, vessels, scenarios)  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -149,7 +149,7 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
     lo, hi, k_pos, k_neg = _thrust_limits(t, where)
     rate = _positive(t, "thrust_rate", where, np.inf) if "thrust_rate" in t else np.inf
     thruster = dict(name=name, kind=kind, position=pos, thrust_min=lo, thrust_max=hi, k_pos=k_pos,
-                    k_neg=k_neg, thrust_rate=rate)  # fmt: skip
+                    k_neg=k_neg, thrust_rate=rate, group=_group(t, where))  # fmt: skip
     if kind == "azimuth":
         if "angle_deg" in t:
             raise ValueError(f"{where}.angle_deg: an azimuth's angle is an input (give alpha_*)")
@@ -167,6 +167,16 @@ def _actuator(t: Any, i: int, seen: set[str]) -> Actuator:
             raise ValueError(f"{where}.{k}: only for an azimuth thruster")
     angle = np.radians(_number(t, "angle_deg", where, 90.0 if kind == "tunnel" else 0.0))
     return Actuator(**thruster, angle=float(angle))
+
+
+def _group(t: dict[str, Any], where: str) -> str:
+    """``group``: a redundancy group's name ("" when not given: the thruster's own)."""
+    g = t.get("group", "")
+    if not isinstance(g, str) or (g and not g.replace("_", "a").isalnum()) or not g.isascii():
+        raise ValueError(
+            f"{where}.group: must be a name of ASCII letters, digits and _ (got {g!r})"
+        )
+    return g
 
 
 def _flow_actuator(

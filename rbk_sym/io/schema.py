@@ -249,6 +249,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("alpha_max_deg", "number", "deg", "", "angle limit (azimuth only)", _ACT),
         K("alpha_rate_deg", "number", "deg/s", "none", "angle rate limit (azimuth only)", _ACT),
         K("forbidden_deg", "array of [from, to]", "deg", "[]", "sectors of the angle the allocation keeps out of (azimuth only)", _ACT),
+        K("group", "string", "", "its name", "redundancy group: the thrusters a single failure loses together (DP capability)", _ACT),
         K("plane", "string", "", REQUIRED, "vertical (a rudder) or horizontal", _FIN),
         K("area", "number", "m^2", REQUIRED, "fin area", _FIN),
         K("cl_delta", "number", "1/rad", REQUIRED, "lift coefficient per rad", _FIN),

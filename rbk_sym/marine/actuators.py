@@ -65,6 +65,8 @@ class Actuator:
     #: Sectors ``(a, b)`` (rad, ``a < b``) of an azimuth's angle it must not point in (its
     #: jet would hit the hull or another thruster); the allocation keeps out of them.
     forbidden: tuple[tuple[float, float], ...] = ()
+    #: The redundancy group a single failure loses together (DNV-ST-0111); "": its own
+    group: str = ""
     #: The force law of a fin or a screw
     law: Fin | Screw | None = None
 

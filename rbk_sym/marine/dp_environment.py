@@ -1,0 +1,117 @@
+"""The environment's mean forces on a vessel keeping station: DNV-ST-0111 level 2.
+
+Level 2 balances the vessel's thrusters against the mean loads of its own models, each
+evaluated with the vessel at rest at heading 0 and the weather (:mod:`.dp_weather`) from the
+direction ``from`` (rad, 0 from ahead, pi/2 from starboard: where wind, waves and current
+come from, relative to the bow):
+
+- wind: Blendermann's loads of the vessel's wind model (:class:`~rbk_sym.marine.sea.Wind`,
+  its mean speed only: the gusts are level 3's);
+- current: the loads of the vessel's own hydrodynamic model in the current (its damping and
+  cross-flow drag at the relative velocity), ``M nu_dot`` at ``nu = 0`` with no thrust;
+- waves: the mean drift of the vessel's hydrodynamic data (``driftfrc``) in a JONSWAP sea of
+  the weather's Hs and Tp (:func:`~rbk_sym.marine.wave_loads.mean_drift`); none without data.
+
+``tau(weather, from)`` is ``[X, Y, N]`` in {b} (N, N m): the sum the thrusters must oppose,
+times the dynamic allowance (the standard's 1.25, which covers the dynamic loads a static
+balance leaves out).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import cached_property
+
+import casadi as ca
+import numpy as np
+
+from rbk_sym.marine.dp_weather import Weather
+from rbk_sym.marine.hydro import HydroData
+from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.vessel import Vessel
+from rbk_sym.marine.wave_loads import mean_drift
+from rbk_sym.marine.waves import waveSpectrum
+
+__all__ = ["DYNAMIC_ALLOWANCE", "Environment"]
+
+#: The factor on the environment's mean loads at levels 1 and 2 (DNV-ST-0111)
+DYNAMIC_ALLOWANCE = 1.25
+#: JONSWAP's peak enhancement when no sea gives one (the North Sea's)
+GAMMA = 3.3
+_X_Y_N = [0, 1, 5]
+
+
+@dataclass(frozen=True)
+class Environment:
+    """The mean loads of ``vessel``'s wind model, current model and drift data."""
+
+    vessel: Vessel
+    wind: Wind
+    hydro: HydroData | None = None
+    gamma: float = GAMMA
+    dynamic_allowance: float = DYNAMIC_ALLOWANCE
+
+    @classmethod
+    def of(cls, vessel: Vessel, sea: Sea | None, wind: Wind | None, **kw: float) -> Environment:
+        """From the sea's hydrodynamic data and JONSWAP gamma, and the wind's model.
+
+        ``ValueError`` without a wind model (level 2 takes the vessel's own).
+        """
+        if wind is None:
+            raise ValueError("wind: level 2 needs the vessel's wind model (a [wind] section in "
+                             "the vessel file or the --scenario)")  # fmt: skip
+        gamma = GAMMA
+        if sea is not None and sea.spectrum == "JONSWAP" and len(sea.parameters) > 2:
+            gamma = sea.parameters[2]
+        return cls(vessel=vessel, wind=wind, hydro=sea.hydro if sea is not None else None,
+                   gamma=gamma, **kw)  # fmt: skip
+
+    @property
+    def has_drift(self) -> bool:
+        """Whether the waves' mean drift is in the loads (the data's ``driftfrc``)."""
+        return self.hydro is not None and self.hydro.driftfrc is not None
+
+    @cached_property
+    def _wind(self) -> ca.Function:
+        """``(speed, from) -> [X, Y, N]`` of the mean wind on the vessel at rest at psi = 0."""
+        mean = replace(self.wind, gust_f=(), gust_A=(), gust_phase=(), gusts="")
+        V, d = ca.SX.sym("V"), ca.SX.sym("from")
+        tau = mean.loads(0.0, 0.0, 0.0, 0.0, V, d)
+        return ca.Function("wind", [V, d], [tau[_X_Y_N]])
+
+    @cached_property
+    def _current(self) -> ca.Function:
+        """``(V_c, beta_c) -> [X, Y, N]``: ``M nu_dot`` of the model at rest, no thrust."""
+        ss = self.vessel.model.state_space("SX", dofs="3dof", params=("current",))
+        u, p = ca.SX.sym("tau", ss.n_u), ca.SX.sym("current", 2)
+        nu_dot = ss.f(ca.DM.zeros(ss.nx), u, p)[3:6]
+        Minv = ca.jacobian(nu_dot, u)  # constant: nu_dot = M^-1 (h(nu) + tau)
+        h = ca.solve(ca.substitute(Minv, u, ca.DM.zeros(ss.n_u)),
+                     ca.substitute(nu_dot, u, ca.DM.zeros(ss.n_u)))  # fmt: skip
+        return ca.Function("current", [p], [h])
+
+    def drift(self, weather: Weather, going: float) -> np.ndarray:
+        """The mean wave drift [X, Y, N] of the waves going ``going`` (rad in {n}), psi = 0."""
+        if not self.has_drift or weather.Hs <= 0:
+            return np.zeros(3)
+        assert self.hydro is not None
+        w_max = min(3.0, float(self.hydro.forceRAO.w[-1]))
+        n = 200
+        Omega = w_max / n * np.arange(1, n + 1)
+        S = waveSpectrum(7, [weather.Hs, 2 * math.pi / weather.Tp, self.gamma], Omega).ravel()
+        return mean_drift(self.hydro, S, Omega, w_max / n, going)[_X_Y_N]
+
+    def parts(self, weather: Weather, from_rad: float) -> dict[str, np.ndarray]:
+        """The wind's, the current's and the waves' mean loads [X, Y, N], no allowance."""
+        going = from_rad + math.pi  # the current and the waves go where the wind blows to
+        return {
+            "wind": np.asarray(self._wind(weather.wind, from_rad), dtype=float).ravel(),
+            "current": np.asarray(self._current([weather.current, going]), dtype=float).ravel(),
+            "waves": self.drift(weather, going),
+        }
+
+    def tau(self, weather: Weather, from_rad: float) -> np.ndarray:
+        """The environment's load [X, Y, N] (N, N m, {b}) times the dynamic allowance."""
+        parts = self.parts(weather, from_rad)
+        return self.dynamic_allowance * (parts["wind"] + parts["current"] + parts["waves"])
