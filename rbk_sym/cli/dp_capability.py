@@ -10,14 +10,17 @@ a CSV and a polar plot. The environment's models come from the vessel file's ``[
 from __future__ import annotations
 
 import argparse
+import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from rbk_sym.cli.common import flag_names, positive, progress_stream, vessel_option
+from rbk_sym.errors import InputWarning
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel_checks import environment_fit
 from rbk_sym.marine.allocation import Allocator
 from rbk_sym.marine.dp_capability import CapabilityCase, capability, capability_numbers
 from rbk_sym.marine.dp_environment import DYNAMIC_ALLOWANCE, Environment
@@ -125,6 +128,8 @@ def run(args: argparse.Namespace) -> int:
         sea, wind = load_scenario(args.scenario).weather(vessel)
     else:
         sea, wind = vessel.sea, vessel.wind
+    for w in environment_fit(float(vessel.body.m), sea, wind):  # ValueError beyond
+        warnings.warn(InputWarning(w), stacklevel=2)
     env = Environment.of(vessel, sea, wind, dynamic_allowance=args.dynamic_allowance)
     A = Allocator(vessel.actuators, "3dof")
     cases = failure_cases(A, args.failures)

@@ -62,6 +62,7 @@ def test_a_redundancy_group_is_lost_together(tmp_path: Path, capsys: pytest.Capt
         (["--vessel", "osv"], "wind: level 2 needs the vessel's wind model"),
         (["--vessel", "example", "--scenario", "dp_osv"], "has no [[actuators]] section"),
         ([*OSV, "--plot", "x.txt"], "--plot"),
+        (["--vessel", "otter", "--scenario", "dp_seastate"], "its loads are another ship's"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(argv: list[str], says: str, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:  # fmt: skip

@@ -315,6 +315,16 @@ def test_the_c_closed_loop_at_sea_equals_python_on_the_supply_vessel(tmp_path: P
     _compare("supply", text, exe, 60)
 
 
+def test_a_sea_made_for_another_ship_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """As rbk-sym nmpc refuses it: the supply vessel's RAOs on the 80 kg Otter."""
+    from support import one_line_error
+
+    out = tmp_path / "c"
+    assert main(["mpc-c", "--vessel", "otter", "--scenario", "dp_seastate", "--out", str(out)]) == 2
+    assert "its loads are another ship's" in one_line_error(capsys.readouterr().err)
+    assert not out.exists()
+
+
 def test_a_sea_in_single_precision_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
     out = tmp_path / "c"
     argv = ["--vessel", "supply", "--scenario", "dp_seastate", "--qp", "riccati", "--real", "float"]
