@@ -10,7 +10,6 @@ it sees, set before each step.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, replace
 
 import casadi as ca
@@ -19,9 +18,8 @@ import numpy as np
 from rbk_sym.codegen.printer import c_doubles
 from rbk_sym.codegen.sea_c import sea_files
 from rbk_sym.codegen.sx_kernel import sx_kernel
-from rbk_sym.errors import InputWarning
 from rbk_sym.io.templates import render
-from rbk_sym.io.vessel_checks import environment_fit
+from rbk_sym.io.vessel_checks import warn_environment_fit
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.mpc.scenario import Scenario
 
@@ -42,8 +40,9 @@ def sea_setup(vessel: Vessel, scenario: Scenario, P: str, command: str) -> SeaSe
     ``ValueError`` for a model whose heading is not the state ``psi`` (a quaternion's), or a
     scenario's sea or wind made for another ship (as ``run_scenario`` refuses it).
     """
-    for w in environment_fit(float(vessel.body.m), scenario.sea, scenario.wind, "scenario "):
-        warnings.warn(InputWarning(f"{scenario.name}: {w}"), stacklevel=2)  # ValueError beyond
+    warn_environment_fit(
+        float(vessel.body.m), scenario.sea, scenario.wind, "scenario ", scenario.name
+    )
     sea, wind = scenario.weather(vessel)
     if sea is None and wind is None:
         return None

@@ -10,17 +10,15 @@ a CSV and a polar plot. The environment's models come from the vessel file's ``[
 from __future__ import annotations
 
 import argparse
-import warnings
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from rbk_sym.cli.common import flag_names, positive, progress_stream, vessel_option
-from rbk_sym.errors import InputWarning
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
-from rbk_sym.io.vessel_checks import environment_fit
+from rbk_sym.io.vessel_checks import warn_environment_fit
 from rbk_sym.marine.allocation import Allocator
 from rbk_sym.marine.dp_capability import CapabilityCase, capability, capability_numbers
 from rbk_sym.marine.dp_environment import DYNAMIC_ALLOWANCE, Environment
@@ -106,7 +104,7 @@ def _csv(path: Path, cases: list[CapabilityCase]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Find the limiting winds; print them (or JSON), write the CSV and the plot."""
-    from rbk_sym.io.paths import check_output_file
+    from rbk_sym.io.paths import check_output_dir, check_output_file
 
     if args.level != 2:
         raise ValueError(f"--level: {args.level} is not built yet; level 2 (the vessel's own "
@@ -119,17 +117,14 @@ def run(args: argparse.Namespace) -> int:
             f"--headings-deg: must divide 360 and be from 1 to 90 (got {args.headings_deg:g})"
         )
     plot = check_output_file(args.plot, "--plot", ".png") if args.plot else None
-    out = Path(args.out) if args.out else None
-    if out is not None and out.exists() and not out.is_dir():
-        raise ValueError(f"--out: {out} is a file, not a directory")
+    out = check_output_dir(args.out, "--out") if args.out else None
     if args.scenario:
         from rbk_sym.mpc.scenario import load_scenario
 
         sea, wind = load_scenario(args.scenario).weather(vessel)
     else:
         sea, wind = vessel.sea, vessel.wind
-    for w in environment_fit(float(vessel.body.m), sea, wind):  # ValueError beyond
-        warnings.warn(InputWarning(w), stacklevel=2)
+    warn_environment_fit(float(vessel.body.m), sea, wind)
     env = Environment.of(vessel, sea, wind, dynamic_allowance=args.dynamic_allowance)
     A = Allocator(vessel.actuators, "3dof")
     cases = failure_cases(A, args.failures)

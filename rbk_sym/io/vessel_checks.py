@@ -11,15 +11,17 @@ mismatch is beyond its documented factor.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
+from rbk_sym.errors import InputWarning
 from rbk_sym.marine.restoring import GRAVITY
 from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.names import Dofs
 from rbk_sym.rigid.body import RigidBody
 
 __all__ = ["BALANCE_TOLERANCE", "FIT_REFUSE", "FIT_WARN", "LOA_REFUSE", "LOA_WARN", "balance",
-           "environment_fit", "free_dofs"]  # fmt: skip
+           "environment_fit", "free_dofs", "warn_environment_fit"]  # fmt: skip
 
 #: Weight and buoyancy (or displacement and mass) that differ by more than this are warned of:
 #: MSS takes g from the latitude (9.78 to 9.83 m/s^2), a half-percent spread
@@ -97,6 +99,17 @@ def environment_fit(mass: float, sea: Sea | None, wind: Wind | None, where: str 
         if not LOA_WARN[0] <= q <= LOA_WARN[1]:
             out.append(f"{say}: check the areas and lengths of [wind]")
     return out
+
+
+def warn_environment_fit(
+    mass: float, sea: Sea | None, wind: Wind | None, where: str = "", label: str = ""
+) -> None:
+    """:func:`environment_fit`'s warnings as :class:`InputWarning` (``label: `` first, if any).
+
+    ``ValueError`` beyond its refusal factors, as :func:`environment_fit`.
+    """
+    for w in environment_fit(mass, sea, wind, where):
+        warnings.warn(InputWarning(f"{label}: {w}" if label else w), stacklevel=3)
 
 
 def free_dofs(vessel: Any, dofs: Dofs) -> str | None:

@@ -28,7 +28,7 @@ import numpy as np
 
 from rbk_sym.marine.dp_weather import Weather
 from rbk_sym.marine.hydro import HydroData
-from rbk_sym.marine.sea import Sea, Wind
+from rbk_sym.marine.sea import Sea, Wind, omega_max_of
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.marine.wave_loads import mean_drift
 from rbk_sym.marine.waves import waveSpectrum
@@ -96,7 +96,7 @@ class Environment:
         if not self.has_drift or weather.Hs <= 0:
             return np.zeros(3)
         assert self.hydro is not None
-        w_max = min(3.0, float(self.hydro.forceRAO.w[-1]))
+        w_max = omega_max_of(self.hydro)
         n = 200
         Omega = w_max / n * np.arange(1, n + 1)
         S = waveSpectrum(7, [weather.Hs, 2 * math.pi / weather.Tp, self.gamma], Omega).ravel()

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Literal, get_args
 
 import casadi as ca
@@ -143,7 +144,12 @@ class Helm:
         X = throttle * sum(a.thrust_max for a in fwd)
         arm = max(abs(float(a.position[1])) for a in self.act.items)
         N = rudder_deg / FULL_RUDDER_DEG * X * max(arm, 1e-3)
-        return Allocator(self.act, "3dof").allocate(np.array([X, 0.0, N])).u
+        return self._allocator.allocate(np.array([X, 0.0, N])).u
+
+    @cached_property
+    def _allocator(self) -> Allocator:
+        """X and N over the thrusters (a craft steered by thrust alone)."""
+        return Allocator(self.act, "3dof")
 
 
 SPIRAL = (1.0, 0.5, 0.25, 0.0, -0.25, -0.5, -1.0, -0.5, -0.25, 0.0, 0.25, 0.5, 1.0)

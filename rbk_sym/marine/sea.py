@@ -38,6 +38,7 @@ __all__ = [
     "environment_loads",
     "loads_along",
     "loads_function",
+    "omega_max_of",
     "wave_component",
 ]
 
@@ -77,6 +78,11 @@ def wave_component(t: Any, w: Any, A: Any, phase: Any, doppler: Any) -> Any:
 
 #: The wave spectra a sea is drawn from (MSS waveDirectionalSpectrum's names)
 WaveSpectrum = Literal["Modified PM", "JONSWAP", "Torsethaugen"]
+
+
+def omega_max_of(hydro: HydroData) -> float:
+    """A sea's highest frequency (rad/s): the RAOs' last, at most 3 rad/s (MSS's example)."""
+    return min(3.0, float(hydro.forceRAO.w[-1]))
 
 
 @dataclass(kw_only=True, frozen=True)
@@ -139,7 +145,7 @@ class Sea:
         ``directions`` > 1 spreads it (cos^2); ``omega_max`` defaults to the RAOs' last
         frequency, at most 3 rad/s (MSS's example); the phases are ``waveForceRAO.m``'s.
         """
-        w_max = omega_max if omega_max is not None else min(3.0, float(hydro.forceRAO.w[-1]))
+        w_max = omega_max if omega_max is not None else omega_max_of(hydro)
         rng = np.random.default_rng(seed)
         _, Omega, Amp, S, _, mu = waveDirectionalSpectrum(
             spectrum, parameters, frequencies, w_max, directions > 1, max(directions, 2), rng

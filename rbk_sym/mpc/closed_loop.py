@@ -10,7 +10,6 @@ The plant is the controller's own model (with the scenario's current) integrated
 
 from __future__ import annotations
 
-import warnings
 from collections import Counter
 from dataclasses import dataclass
 from typing import Any, Literal, TextIO
@@ -18,10 +17,10 @@ from typing import Any, Literal, TextIO
 import casadi as ca
 import numpy as np
 
-from rbk_sym.errors import InputWarning, NumericalError
+from rbk_sym.errors import NumericalError
 from rbk_sym.io.sensor_section import Estimator
 from rbk_sym.io.vessel import Vessel, load_vessel
-from rbk_sym.io.vessel_checks import environment_fit
+from rbk_sym.io.vessel_checks import warn_environment_fit
 from rbk_sym.marine.craft import MarineCraft, StateSpace
 from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sea import Sea, Wind, environment_loads
@@ -286,8 +285,9 @@ def run_scenario(
     steps = scenario.steps if steps is None else steps
     if not 1 <= steps <= MAX_STEPS:
         raise ValueError(f"steps: must be from 1 to {MAX_STEPS} (got {steps})")
-    for w in environment_fit(float(vessel.body.m), scenario.sea, scenario.wind, "scenario "):
-        warnings.warn(InputWarning(f"{scenario.name}: {w}"), stacklevel=2)  # ValueError beyond
+    warn_environment_fit(
+        float(vessel.body.m), scenario.sea, scenario.wind, "scenario ", scenario.name
+    )
     ss = scenario.state_space(vessel)
     ff = scenario.wind_feedforward  # the controller's model takes tau_env: the wind's loads
     ss_c = scenario.state_space(vessel, environment=ff)
