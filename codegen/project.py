@@ -206,7 +206,7 @@ class ExampleRun:
 
 def example_run(vessel: Vessel, U: float) -> ExampleRun:
     """The generated example's run for ``vessel`` at ``U`` (m/s)."""
-    x0 = (0.0,) * 6 + (float(U),) + (0.0,) * 5
+    x0 = (0.0,) * 6 + (float(U),) + (0.0,) * (5 + vessel.model.n_memory)  # a memory at rest
     act = vessel.actuators
     if act is not None:
         kinds = [a.kind for a in act.items for _ in range(a.n_inputs)]
@@ -234,7 +234,9 @@ def _simulate(vessel: Vessel, prefix: str, U: float, cmd: str) -> str:
         "rbk_sym.codegen", "simulate.c.in", preamble=preamble(what, cmd, notes=(COLUMN_MAJOR,)),
         prefix=prefix, function=run.function, input=run.input, n_input=len(run.values),
         input_values=lit(run.values), input_doc=comment_safe(run.doc), x0=lit(run.x0),
-        U=_number(U), dt=repr(SIM_DT), steps=round(SIM_T / SIM_DT),
+        U=_number(U), dt=repr(SIM_DT), steps=round(SIM_T / SIM_DT), nx=len(run.x0),
+        state_doc="x = [eta; nu] (Euler angles)" if len(run.x0) == 12 else
+        "x = [eta; nu; z] (Euler angles; z the fluid memory's states, at rest)",
     )  # fmt: skip
 
 

@@ -164,7 +164,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_in(casadi_int 
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_nudot_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles).
+/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles), then a fluid memory's states z.
  *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   out xdot[12]: x_dot = [J(eta) nu; nu_dot]
@@ -187,7 +187,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_in(casadi_int i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6).
+/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (n x n) and df/dtau (n x 6), n = 12 + the memory's states.
  *   in  x[12]: x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg
  *   in  tau[6]: [X, Y, Z, K, M, N] in {b}: N, N m
  *   out A[144]: df/dx (12x12, column-major)
@@ -211,7 +211,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_in(casadi_i
 CASADI_SYMBOL_EXPORT const casadi_int* rbk_example_xdot_jac_sparsity_out(casadi_int i);
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw, casadi_int* sz_w);
 
-/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in.
+/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) (a fluid memory at its steady state) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in.
  *   out A[144]: df/dx at the trim (12x12, column-major)
  *   out B[72]: df/dtau at the trim (12x6, column-major)
  *   out u0[6]: the trim force: N, N m

@@ -705,7 +705,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* 
   return 0;
 }
 
-/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles). (121 flops) */
+/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles), then a fluid memory's states z. (121 flops) */
 int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]) {
   const casadi_real a0 = x[5];
   const casadi_real a1 = cos(a0);
@@ -922,7 +922,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* s
   return 0;
 }
 
-/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (12x12) and df/dtau (12x6). (291 flops) */
+/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (n x n) and df/dtau (n x 6), n = 12 + the memory's states. (291 flops) */
 int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]) {
   (void)tau;
   const casadi_real a0 = x[7];
@@ -1512,7 +1512,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in. (0 flops) */
+/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) (a fluid memory at its steady state) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in. (0 flops) */
 int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0[6]) {
   A[0] = 0.0;
   A[1] = 0.0;

@@ -62,6 +62,10 @@ def add_arguments(n: argparse.ArgumentParser) -> None:
         help="how the scenario's [path] is followed: the path-following NMPC, or "
         "MSS's LOS law feeding the NMPC's heading and speed (default: its follow)",
     )
+    n.add_argument("--fluid-memory", choices=("cummins", "zero-frequency"), default="cummins",
+                   help="a vessel with [added_mass] fluid_memory: its Cummins states "
+                   "(default), or zero-frequency: M_A = the memory's A(0) and no states, the "
+                   "manoeuvring model (plant and controller alike)")  # fmt: skip
     n.add_argument("--steps", type=int, help="closed-loop steps (default: the scenario's)")
     n.add_argument("--plot", metavar="FILE.png", help="plot trajectories and inputs with bounds")
     n.add_argument("--json", action="store_true", help="print one JSON object")
@@ -78,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
         check_outputs({"vessel": args.vessel, "scenario": args.scenario}, {"plot": args.plot})
         check_output_file(args.plot, "plot", ".png")
     vessel = load_vessel(args.vessel or "nmpc_benchmark")
-    vessel.model.without_memory("nmpc")
+    if args.fluid_memory == "zero-frequency":
+        vessel = _zero_frequency(vessel)
     scenario = load_scenario(args.scenario) if args.scenario else default_scenario(vessel)
     check_outputs({**vessel_files(vessel), **scenario_files(args.scenario, scenario)},
                   {"plot": args.plot})  # fmt: skip
@@ -159,3 +164,14 @@ def _failures(loop: Any) -> int:
         file=sys.stderr,
     )
     return 1
+
+
+def _zero_frequency(vessel: Any) -> Any:
+    """``vessel`` with its craft's fluid memory at zero frequency (``ValueError`` without one)."""
+    from dataclasses import replace
+
+    from rbk_sym.marine.fluid_memory import zero_frequency
+
+    if vessel.model.fluid_memory is None:
+        raise ValueError(f"--fluid-memory: vessel {vessel.name!r} has no [added_mass] fluid_memory")
+    return replace(vessel, craft=zero_frequency(vessel.model))

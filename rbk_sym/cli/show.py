@@ -46,6 +46,7 @@ def show_data(
 
     The marine-craft terms are evaluated at ``eta`` (Euler angles) and ``nu_r = nu - nu_c``;
     ``tau`` is given, or (``u``, the inputs of the vessel's actuators) the actuators' force.
+    A fluid memory's states are at rest in ``x`` (``z = 0``).
     The entries of scope ``environment`` (the vessel file's sea and wind) go under
     ``environment``, at time ``t`` (s), by section (``waves``, ``wind``): the part's record and
     the entry's outputs at the vessel file's state (loads in {b}, N and N m).
@@ -65,7 +66,9 @@ def show_data(
         tau = acts.tau(NUMPY, np.asarray(u, dtype=float), nu_a, nu_r).tolist()
         extra["u"] = dict(zip(acts.input_names, map(float, u), strict=True))
     tau_a = np.asarray(tau, dtype=float).reshape(6)
-    inputs = {"nu": nu_a, "U": float(U), "tau": tau_a, "eta": eta_a, "x": np.r_[eta_a, nu_a]}
+    # a fluid memory at rest (z = 0): no radiation force from past motion
+    x = np.r_[eta_a, nu_a, np.zeros(craft.n_memory)]
+    inputs = {"nu": nu_a, "U": float(U), "tau": tau_a, "eta": eta_a, "x": x}
     model = Model.of(vessel)
     sel = select("show", model)
     env = {q.load.section: {**q.load.of(vessel).record(t), **q.load.evaluate(vessel, t, eta, nu)}
@@ -125,8 +128,9 @@ def show_text(data: dict[str, Any], vessel: Vessel) -> str:
         f"eta = [{eta}]    tau = [{tau}]",
         "",
     ]
-    for q in select("show"):
-        out += [f"% {q.title}", format_matrix(q.name, data[q.name]), ""]
+    for q in select("show", Model.of(vessel)):
+        if q.load is None:  # the sea's and the wind's: environment_text
+            out += [f"% {q.title}", format_matrix(q.name, data[q.name]), ""]
     out += environment_text(data.get("environment", {}), vessel)
     return "\n".join(out)
 

@@ -19,6 +19,7 @@ __all__ = [
     "f_jac_of",
     "f_of",
     "has_regressor",
+    "no_memory",
     "nu_r_of",
     "nudot_RB_jac_of",
     "pose",
@@ -26,6 +27,7 @@ __all__ = [
     "regressor_full_of",
     "regressor_outputs",
     "ss_outputs",
+    "x_outputs",
     "xdot_jac_of",
     "xdot_u_of",
     "zeros_or",
@@ -53,7 +55,35 @@ def craft_of(m: Model) -> MarineCraft:
     """The model's craft (``ValueError`` without one)."""
     if m.craft is None:
         raise ValueError("a craft quantity needs the vessel's model")
-    return m.craft.without_memory("the catalogue's craft functions (generate, fmu, mex, show)")
+    return m.craft
+
+
+def no_memory(m: Model) -> bool:
+    """Whether the craft has no fluid memory (an entry of ``eta`` and ``nu`` alone needs none)."""
+    return m.craft is None or m.craft.fluid_memory is None
+
+
+def x_outputs(names: tuple[str, ...]) -> Callable[[Model], tuple[Arg, ...]]:
+    """The outputs ``names``, sized n = 12 + the fluid memory's states.
+
+    ``xdot`` (n), ``A = df/dx`` (n x n), ``B = df/dtau`` (n x 6) (``_trim``: at the trim), ``u0``.
+    """
+
+    def outputs(m: Model) -> tuple[Arg, ...]:
+        n = 12 + (m.craft.n_memory if m.craft is not None else 0)
+        all_ = {
+            "xdot": vec_arg(
+                "xdot", "x_dot = [J(eta) nu; nu_dot" + ("; z_dot]" if n > 12 else "]"), n
+            ),
+            "A": mat_arg("A", "df/dx", n, n),
+            "B": mat_arg("B", "df/dtau", n, 6),
+            "A_trim": mat_arg("A", "df/dx at the trim", n, n),
+            "B_trim": mat_arg("B", "df/dtau at the trim", n, 6),
+            "u0": vec_arg("u0", "the trim force: N, N m"),
+        }
+        return tuple(all_[k] for k in names)
+
+    return outputs
 
 
 def nu_r_of(m: Model, s: dict[str, Expr]) -> Expr:

@@ -40,6 +40,7 @@ __all__ = [
     "Target",
     "mat_arg",
     "vec_arg",
+    "x_arg",
 ]
 
 #: The targets, each selecting its entries of the catalogue.
@@ -82,6 +83,18 @@ def mat_arg(name: str, doc: str, n: int = 6, m: int = 6) -> Arg:
 
 
 _X = "x = [x, y, z, phi, theta, psi, u, v, w, p, q, r]: m, rad (zyx Euler), m/s, rad/s; singular at theta = +-90 deg"
+
+
+def x_arg(n_memory: int) -> Arg:
+    """The craft's state ``x``: ``[eta; nu]``, then a fluid memory's ``n_memory`` states."""
+    if not n_memory:
+        return vec_arg("x", _X, 12)
+    doc = _X.replace("r]:", f"r, z_1..z_{n_memory}]:").replace(
+        "rad/s;", "rad/s, then the fluid memory's states (Cummins' radiation, 0 at rest);"
+    )
+    return vec_arg("x", doc, 12 + n_memory)
+
+
 #: The inputs of fixed size, by name (``u``, ``theta`` and a state-space ``x`` take their
 #: size from the model: :meth:`Model.arg`).
 ARGS: dict[str, Arg] = {
@@ -169,6 +182,8 @@ class Model:
 
     def arg(self, name: str) -> Arg:
         """The input ``name`` with its size for this model."""
+        if name == "x" and self.craft is not None and self.craft.fluid_memory is not None:
+            return x_arg(self.craft.n_memory)
         if name in ARGS:
             return ARGS[name]
         if self.stage_cost is not None and name in self.stage_cost.name_in():

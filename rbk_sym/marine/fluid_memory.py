@@ -19,13 +19,13 @@ M, N). The fit from ``A(w)``, ``B(w)`` is :mod:`rbk_sym.marine.fluid_memory_fit`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 __all__ = ["PASSIVITY_TOLERANCE", "Coupling", "FluidMemory", "min_real_part", "radiation",
-           "refuse_memory", "tf2ss"]  # fmt: skip
+           "refuse_memory", "tf2ss", "zero_frequency"]  # fmt: skip
 
 #: ``Re K(jw) >= -this times max |K(jw)|`` is passive (the rounding of the exact test)
 PASSIVITY_TOLERANCE = 1e-9
@@ -170,6 +170,39 @@ class FluidMemory:
             a[k : k + m, k : k + m], b[k : k + m, j], c[i, k : k + m] = ai, bi[:, 0], ci[0]
             k += m
         return a, b, c
+
+    def steady_gain(self) -> np.ndarray:
+        """``S`` (n x 6): the states ``z = S nu_r`` a constant ``nu_r`` holds (``z_dot = 0``).
+
+        ``S = -Ar^-1 Br``; ``Ar`` is invertible, every coupling being stable.
+        """
+        ar, br, _ = self.state_space()
+        return -np.linalg.solve(ar, br) if self.n_states else np.zeros((0, 6))
+
+    def added_mass_at_rest(self) -> np.ndarray:
+        """``A(0)`` of the model: ``A_inf + lim Im K(jw) / w = A_inf - Cr Ar^-2 Br`` (6 x 6, SI).
+
+        The couplings ``(i, j)`` and ``(j, i)`` are fitted apart: the mean of the two is taken
+        (the model's asymmetry is the fit's error, not physics).
+        """
+        a = np.array(self.MA, dtype=float)
+        if self.n_states:
+            ar, br, cr = self.state_space()
+            a -= cr @ np.linalg.solve(ar, np.linalg.solve(ar, br))
+        return 0.5 * (a + a.T)
+
+
+def zero_frequency(craft: Any) -> Any:
+    """``craft`` (a :class:`~rbk_sym.marine.craft.MarineCraft`) without its memory's states.
+
+    ``M_A = A(0)`` of the memory (:meth:`FluidMemory.added_mass_at_rest`) and no radiation
+    damping: the manoeuvring (low-frequency) model the memory tends to as ``w -> 0``, what a DP
+    model without fluid memory takes. ``craft`` itself without a memory.
+    """
+    fm = craft.fluid_memory
+    if fm is None:
+        return craft
+    return replace(craft, M_A=fm.added_mass_at_rest(), fluid_memory=None)
 
 
 def radiation(b: Any, fm: FluidMemory, z: Any, nu_r: Any) -> tuple[Any, Any]:

@@ -26,14 +26,13 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from rbk_sym.backend import Expr, backend_for
+from rbk_sym.backend import NUMPY, Expr, backend_for
 from rbk_sym.marine.craft import MarineCraft, kinematic_J, nu_c_dot
 from rbk_sym.marine.kinematics import Rzyx
-from rbk_sym.marine.state_space import state_names
 from rbk_sym.names import DOF_SETS, TAU_NAMES, Dofs
 from rbk_sym.rigid.linear import zoh
 
-__all__ = ["CraftLinearModel", "linearize", "trim_linear_model"]
+__all__ = ["CraftLinearModel", "linearize", "trim_linear_model", "trim_state"]
 
 
 @dataclass(kw_only=True, frozen=True, eq=False)
@@ -57,6 +56,9 @@ class CraftLinearModel:
     G: np.ndarray
     K: np.ndarray
     J0: np.ndarray
+    #: a fluid memory's ``(Ar, Br, Cr)``: ``z_dot = Ar z + Br nu``, ``mu = Cr z`` added to
+    #: ``M nu_dot + N nu + G eta`` (its states after ``nu`` in ``states``)
+    memory: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def discretize(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """``A_d, B_d``: the exact zero-order hold at step ``dt`` (s)."""
@@ -72,7 +74,11 @@ class CraftLinearModel:
             "A": rows(self.A), "B": rows(self.B), "A_d": rows(Ad), "B_d": rows(Bd),
             "M": rows(self.M), "N": rows(self.N), "G": rows(self.G),
             "model": "x_dot = A (x - x0) + B (tau - u0); eta_dot = K eta + J0 nu, "
-                     "M nu_dot + N nu + G eta = tau (deviations from the trim)",
+                     "M nu_dot + N nu + G eta = tau (deviations from the trim)"
+                     + ("; with the fluid memory z_dot = Ar z + Br nu, M nu_dot + N nu + Cr z "
+                        "+ G eta = tau" if self.memory is not None else ""),
+            **({"Ar": rows(self.memory[0]), "Br": rows(self.memory[1]), "Cr": rows(self.memory[2])}
+               if self.memory is not None else {}),
         }  # fmt: skip
 
     def to_control(self) -> Any:
@@ -89,19 +95,37 @@ class CraftLinearModel:
 def trim_linear_model(craft: MarineCraft, U: Expr) -> tuple[Expr, Expr, Expr]:
     """``(A, B, u0)``: the 6-DOF Euler model about ``eta = 0``, ``nu = (U, 0, 0, 0, 0, 0)``.
 
-    ``x_dot = A (x - x0) + B (tau - u0)``, ``A = df/dx`` (12x12), ``B = df/dtau`` (12x6) at the
-    trim, and ``u0`` (N, N m) the force that holds it (``nu_dot = 0``; ``nu_dot`` is affine in
-    ``tau`` with the gain ``M^-1``, so ``u0 = -M nu_dot(x0, 0)``). ``U`` (m/s) is a symbol or a
-    number of a symbolic backend (SymPy, CasADi): the one trim linearization of the tool.
+    ``x_dot = A (x - x0) + B (tau - u0)``, ``A = df/dx`` (n x n, n = 12 + a fluid memory's
+    states), ``B = df/dtau`` (n x 6) at the trim, and ``u0`` (N, N m) the force that holds it
+    (``nu_dot = 0``; ``nu_dot`` is affine in ``tau`` with the gain ``M^-1``, so
+    ``u0 = -M nu_dot(x0, 0)``). A memory's trim is its steady state (:func:`trim_state`).
+    ``U`` (m/s) is a symbol or a number of a symbolic backend (SymPy, CasADi): the one trim
+    linearization of the tool.
     """
     b = backend_for(U)
-    x, tau = b.symbols("x_trim", 12), b.symbols("tau_trim", 6)
-    x0 = b.vector([0, 0, 0, 0, 0, 0, U, 0, 0, 0, 0, 0])
-    f = craft.without_memory("the trim linearization").xdot(x, tau, "euler")
+    n = 12 + craft.n_memory
+    x, tau = b.symbols("x_trim", n), b.symbols("tau_trim", 6)
+    x0 = trim_state(craft, U)
+    f = craft.xdot(x, tau, "euler")
     nd0 = b.substitute(b.substitute(b.segment(f, 6, 12), x, x0), tau, b.vector([0] * 6))
     u0 = -(b.const(craft.M()) @ nd0)
     at = lambda e: b.substitute(b.substitute(e, x, x0), tau, u0)  # noqa: E731
     return at(b.jacobian(f, x)), at(b.jacobian(f, tau)), u0
+
+
+def trim_state(craft: MarineCraft, U: Expr) -> Expr:
+    """``x0 = [0; (U, 0, 0, 0, 0, 0); z0]``: a fluid memory's ``z0 = S nu_r0`` holds still.
+
+    ``nu_r0 = nu0 - nu_c`` at ``eta = 0`` (:meth:`FluidMemory.steady_gain`); any backend of ``U``.
+    """
+    b = backend_for(U)
+    nu0 = b.vector([U, 0, 0, 0, 0, 0])
+    x0 = b.vcat([b.vector([0] * 6), nu0])
+    fm = craft.fluid_memory
+    if fm is None:
+        return x0
+    nu_c0 = np.asarray(craft.nu_c(NUMPY, np.eye(3)), dtype=float).reshape(6)
+    return b.vcat([x0, b.const(fm.steady_gain()) @ (nu0 - b.const(nu_c0))])
 
 
 def _structured(craft: MarineCraft, x0: np.ndarray) -> dict[str, np.ndarray]:
@@ -130,8 +154,9 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
     """The craft's linear model about ``eta = 0``, ``nu = (U, 0, 0, 0, 0, 0)`` (m/s).
 
     ``dofs``: ``"6dof"`` (12 states), ``"4dof"`` (surge, sway, roll, yaw) or ``"3dof"``
-    (surge, sway, yaw); the current is the vessel's. ``A`` and ``B`` are CasADi's exact
-    Jacobians of the state-space model at the trim.
+    (surge, sway, yaw), then a fluid memory's states (its couplings among those DOFs, at their
+    steady state); the current is the vessel's. ``A`` and ``B`` are CasADi's exact Jacobians
+    of the state-space model at the trim.
     """
     if not np.isfinite(U):
         raise ValueError(f"U: must be finite (got {U!r})")
@@ -143,7 +168,9 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
     Us = ca.SX.sym("U")
     lin = ca.Function("lin", [Us], [*trim_linear_model(craft, Us)])
     A6, B6, u06 = (np.array(v) for v in lin(U))
-    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv]], u06.ravel()[iv]
+    memory = _kept_memory(craft, iv)
+    z0 = memory[0] @ (x06[6:] - np.asarray(craft.nu_c(NUMPY, np.eye(3)), float).ravel())
+    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv], z0], u06.ravel()[iv]
     ss = craft.state_space("SX", dofs=dofs)
     # 6 DOF: the trim linearization; reduced: the reduced model's own Jacobians at its trim
     A, B = (A6, B6) if dofs == "6dof" else (np.array(v) for v in ss.jac(x0, u0))
@@ -160,7 +187,7 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
     return CraftLinearModel(
         U=float(U),
         dofs=dofs,
-        states=state_names("euler", dofs),
+        states=ss.state_names,
         inputs=tuple(TAU_NAMES[i] for i in iv),
         x0=x0,
         u0=u0,
@@ -171,4 +198,19 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
         G=G,
         K=sub(s["K"], ie, ie),
         J0=sub(s["J0"], ie, iv),
+        memory=(memory[1], memory[2], memory[3]) if craft.fluid_memory is not None else None,
     )
+
+
+def _kept_memory(craft: MarineCraft, iv: list[int]) -> tuple[np.ndarray, ...]:
+    """``(S, Ar, Br, Cr)`` of the memory among the DOFs ``iv``; empty without a memory.
+
+    ``Br``'s columns and ``Cr``'s rows are those DOFs'; ``S`` takes all six.
+    """
+    fm = craft.fluid_memory
+    if fm is None:
+        return (np.zeros((0, 6)),) * 4
+    if len(iv) < 6:
+        fm = fm.restricted(tuple(iv))
+    ar, br, cr = fm.state_space()
+    return fm.steady_gain(), ar, br[:, iv], cr[iv, :]

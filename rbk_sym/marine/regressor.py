@@ -148,6 +148,7 @@ class Structure:
             "damping.surge_blend": craft.surge_blend is not None,
             "added_mass.coriolis_zero": bool(craft.c_a_zero),
             "coefficients": craft.coefficients is not None,
+            "added_mass.fluid_memory": craft.fluid_memory is not None,
         }
         for name, present in beyond.items():
             if present:

@@ -268,7 +268,7 @@ def _simulate_reference(vessel: str, run: ExampleRun) -> np.ndarray:
     flag = "--u" if run.input == "u" else "--tau"
     r = subprocess.run(
         [sys.executable, "-m", "rbk_sym", "simulate", "--vessel", vessel, "--attitude", "euler",
-         "--eta0", *map(repr, run.x0[:6]), "--nu0", *map(repr, run.x0[6:]), flag,
+         "--eta0", *map(repr, run.x0[:6]), "--nu0", *map(repr, run.x0[6:12]), flag,
          *map(repr, run.values), "--T", repr(SIM_T), "--json"],
         capture_output=True, text=True, check=True,
     )  # fmt: skip

@@ -8,8 +8,6 @@ of the vessel model; and the places that take 12 states only, refused in one lin
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from support import ROOT, retardation
@@ -76,15 +74,3 @@ def test_a_reduced_model_keeps_the_memory_of_its_dofs() -> None:
     args = ["simulate", "--vessel", str(SEMISUB), "--dofs", "3dof", "--nu0", "1", "0", "0", "0",
             "0", "0", "--T", "5", "--dt", "0.5", "--json"]  # fmt: skip
     assert main(args) == 0
-
-
-def test_targets_without_the_memory_refuse_it(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    for args in (["show", "--vessel", str(SEMISUB)],
-                 ["generate", "--vessel", str(SEMISUB), "--out", str(tmp_path / "g")],
-                 ["nmpc", "--vessel", str(SEMISUB), "--scenario", "dp_osv"],
-                 ["mpc-c", "--vessel", str(SEMISUB), "--scenario", "dp_osv",
-                  "--out", str(tmp_path / "m")]):  # fmt: skip
-        assert main(args) == 2, args
-        err = capsys.readouterr().err.strip().splitlines()[-1]
-        assert "fluid memory" in err or "fluid_memory" in err, err
-    assert not (tmp_path / "g").exists() and not (tmp_path / "m").exists()
