@@ -25,14 +25,12 @@ import numpy as np
 from rbk_sym.codegen.c_file import comment_safe, kernel_files
 from rbk_sym.codegen.fmu_description import (
     NX,
-    VR_DER,
-    VR_NUDOT,
-    VR_U,
     Input,
     Output,
     Parameter,
     model_description,
     parameters,
+    value_references,
     variables,
 )
 from rbk_sym.codegen.printer import float_literal
@@ -100,7 +98,12 @@ def _model_c(vessel: Vessel, ident: str, command: str) -> dict[str, str]:
     model = Model.of(vessel, ss)
     routines = sx_routines("fmu", model, lambda q: f"{ident}_{q.name}")
     theta = "current speed m/s, direction rad" + (", tau_env (6, {b})" if env else "")
-    doc = (f"The model of the {ident} FMU: x_dot = f(x, u, theta), x = [eta; nu] (Euler), "
+    x = (
+        "[eta; nu; z] (Euler; z the fluid memory's)"
+        if vessel.model.fluid_memory
+        else "[eta; nu] (Euler)"
+    )
+    doc = (f"The model of the {ident} FMU: x_dot = f(x, u, theta), x = {x}, "
            f"u = [{', '.join(ss.input_names)}], theta = [{theta}].")  # fmt: skip
     return kernel_files(f"{ident}_model", doc, command, routines, dense=True)
 
@@ -170,6 +173,12 @@ def _environment_c(vessel: Vessel, ident: str, params: list[Parameter]) -> dict[
             "env_theta": theta, "env_what": "the sea's and the wind's loads"}  # fmt: skip
 
 
+def _vr_doc(nx: int) -> str:
+    """The core's comment on the value references of ``nx`` states."""
+    x = "x = [eta; nu]" if nx == NX else "x = [eta; nu; z] (z: the fluid memory's)"
+    return f"0..{nx - 1} the states {x}, {nx}..{2 * nx - 1} their derivatives, {2 * nx}..{2 * nx + 5} nu_dot,"
+
+
 def _param_defines(params: list[Parameter], env: bool) -> str:
     at = {p[0]: i for i, p in enumerate(params)}
     rows = [("P_SPEED", at["current.speed"]), ("P_DIRECTION", at["current.direction"]),
@@ -188,10 +197,14 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
     params = parameters((float(np.hypot(vc[0], vc[1])), float(np.arctan2(vc[1], vc[0]))),
                         env_params)  # fmt: skip
     model = _model_c(vessel, ident, command)
+    memory = vessel.model.fluid_memory.state_names() if vessel.model.fluid_memory else ()
+    nx, vr_der, vr_nudot, vr_u = value_references(len(memory))
     sea = {f"sources/{Path(k).name}": v for k, v in sea_files(vessel, ident, command).items()}
     values = {
-        "id": ident, "ID": ident.upper(), "nu": len(inputs), "nx": NX, "vr_der": VR_DER,
-        "vr_nudot": VR_NUDOT, "vr_u": VR_U,
+        "id": ident, "ID": ident.upper(), "nu": len(inputs), "nx": nx, "vr_der": vr_der,
+        "vr_nudot": vr_nudot, "vr_u": vr_u, "vr_doc": _vr_doc(nx),
+        "memory_start": "" if nx == NX else
+        "    memset(c->x + 12, 0, (NX - 12) * sizeof(double)); /* the fluid memory at rest */\n",
         "u_min": _c_doubles([i[3] for i in inputs]), "u_max": _c_doubles([i[4] for i in inputs]),
         "p_start": _c_doubles([p[5] for p in params]),
         "p_min": _c_doubles([p[3] for p in params]), "p_max": _c_doubles([p[4] for p in params]),
@@ -222,7 +235,7 @@ def fmu_files(vessel: Vessel, ident: str, command: str, fmi: str = "2") -> dict[
             "rbk_sym.codegen", "buildDescription.xml.in", ident=ident,
             source_files="\n".join(f'      <SourceFile name="{f}"/>' for f in sources),
         )  # fmt: skip
-    var = variables(inputs, params, env_outputs)
+    var = variables(inputs, params, env_outputs, memory)
     files["modelDescription.xml"] = model_description(
         fmi, ident, token, vessel.description or vessel.name, var, sources, derivatives=not sea
     )

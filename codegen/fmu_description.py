@@ -32,12 +32,21 @@ __all__ = [
     "Variable",
     "model_description",
     "parameters",
+    "value_references",
     "variables",
 ]
 
 #: The states; the first value references of their derivatives, of nu_dot and of the inputs
-#: (the C core, ``templates/fmu_core.h.in``, is rendered with these)
+#: (the C core, ``templates/fmu_core.h.in``, is rendered with these) of a model without a
+#: fluid memory; with one, :func:`value_references`
 NX, VR_DER, VR_NUDOT, VR_U = 12, 12, 24, 30
+
+
+def value_references(n_memory: int) -> tuple[int, int, int, int]:
+    """``(NX, VR_DER, VR_NUDOT, VR_U)`` with a fluid memory's ``n_memory`` states after ``nu``."""
+    nx = NX + n_memory
+    return nx, nx, 2 * nx, 2 * nx + 6
+
 
 #: Units in modelDescription.xml: name -> SI base-unit exponents
 _UNITS = {
@@ -45,7 +54,7 @@ _UNITS = {
     "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2},
     "N.m": {"kg": 1, "m": 2, "s": -2}, "s": {"s": 1}, "1/s": {"s": -1},
 }  # fmt: skip
-_DER_UNIT = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2"}
+_DER_UNIT = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "": ""}
 
 #: An input: name, unit, description, lower and upper limit
 Input = tuple[str, str, str, float, float]
@@ -105,11 +114,19 @@ def parameters(current: tuple[float, float], environment: list[Parameter]) -> li
 
 
 def variables(
-    inputs: list[Input], params: list[Parameter], outputs: list[Output]
-) -> list[Variable]:
-    """The variables in value-reference order (see the module's docstring)."""
+    inputs: list[Input], params: list[Parameter], outputs: list[Output],
+    memory: tuple[str, ...] = (),
+) -> list[Variable]:  # fmt: skip
+    """The variables in value-reference order (see the module's docstring).
+
+    ``memory``: a fluid memory's state names (``z_K11_1``, ...), states after ``nu`` as
+    ``z.K11_1`` (their units are each coupling's own: none given).
+    """
     states = [(f"eta.{n}", u, DESCRIPTIONS[n]) for n, u in zip(ETA_NAMES, ETA_UNITS, strict=True)]
     states += [(f"nu.{n}", u, DESCRIPTIONS[n]) for n, u in zip(NU_NAMES, NU_UNITS, strict=True)]
+    states += [(f"z.{n.removeprefix('z_')}", "", "fluid memory state (Cummins' radiation, 0 at rest)")
+               for n in memory]  # fmt: skip
+    _, VR_DER, VR_NUDOT, VR_U = value_references(len(memory))
     out = [Variable(vr=i, name=n, causality="output", variability="continuous", description=d, unit=u, initial="calculated")
            for i, (n, u, d) in enumerate(states)]  # fmt: skip
     out += [Variable(vr=VR_DER + i, name=f"der({n})", causality="local", variability="continuous", description=f"time derivative of {n}",

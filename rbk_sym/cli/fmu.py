@@ -76,7 +76,6 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.codegen.project import default_prefix
 
     vessel = load_vessel(args.vessel)
-    vessel.model.without_memory("fmu")
     ident = default_prefix(vessel.name)
     out = default_out(vessel.name)
     if args.out is not None:  # a trailing / names the directory the default name goes in

@@ -36,7 +36,6 @@ def run(args: argparse.Namespace) -> int:
 
     check_tree(args.out, force=args.force, inputs={"vessel": args.vessel})
     vessel = load_vessel(args.vessel)
-    vessel.model.without_memory("mex")
     check_tree(args.out, force=args.force, inputs=vessel_files(vessel))  # and its hydro data
     default = default_prefix(vessel.name)
     prefix = check_mex_prefix(vessel, validate_prefix(args.prefix or default))

@@ -1,4 +1,4 @@
-"""The fluid memory in the targets: the C library, the C controller and the NMPC (Python).
+"""The fluid memory in the targets: the C library, the FMU, the MEX files, the C controller, the NMPC.
 
 The semi-submersible of tests/fixtures/vessels (MSS's WAMIT data, Cummins' 66 states): each
 target's numbers against the Python model's (CasADi SX of :meth:`MarineCraft.xdot`), and the
@@ -201,13 +201,89 @@ def test_zero_frequency_needs_a_memory(capsys: pytest.CaptureFixture[str]) -> No
     assert len(err) == 1 and "--fluid-memory" in err[0] and "fluid_memory" in err[0], err
 
 
-@pytest.mark.parametrize(
-    "argv", [["fmu", "--out", "x.fmu"], ["mex", "--out", "m"], ["dp-capability", "--out", "d"]]
-)
-def test_the_targets_of_12_states_refuse_the_memory(argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
-    """The FMU's value references and the MEX gateways are fixed at [eta; nu]: refused, one line."""
-    out = tmp_path / argv[2]
-    assert main([argv[0], "--vessel", str(SEMISUB), argv[1], str(out)]) == 2
+def test_what_takes_12_states_refuses_the_memory(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """The capability sweep takes ``[eta; nu]``: refused, one line, nothing written."""
+    out = tmp_path / "d"
+    assert main(["dp-capability", "--vessel", str(SEMISUB), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "fluid memory" in err[0], err
     assert not out.exists()
+
+
+def _heave_memory_vessel(tmp_path: Path) -> Path:
+    """The semisub with the K33 coupling alone (8 states): a memory small enough for Octave."""
+    from rbk_sym.io.fluid_memory_files import write_fluid_memory_json
+
+    fm = load_vessel(SEMISUB).model.fluid_memory
+    assert fm is not None
+    write_fluid_memory_json(fm.restricted((2,)), tmp_path / "heaveABC.json")
+    text = SEMISUB.read_text().replace('fluid_memory = "semisub"', 'fluid_memory = "heaveABC.json"')
+    (tmp_path / "heave.toml").write_text(text.replace('name = "semisub"', 'name = "heave"'))
+    return tmp_path / "heave.toml"
+
+
+@pytest.mark.slow
+@pytest.mark.needs_cc
+@pytest.mark.needs_fmpy
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_the_fmu_with_the_memory_equals_simulate(fmi: str, tmp_path: Path) -> None:
+    """60 s of heave and roll decay, the memory's 66 states in the FMU: FMPy's CVode (Model
+    Exchange) and the FMU's RK4 (Co-Simulation) against simulate (CVODES)."""
+    import fmpy
+    from fmpy.validation import validate_fmu
+
+    from rbk_sym.marine.simulate import simulate
+
+    fmu = tmp_path / "semisub.fmu"
+    assert main(["fmu", "--vessel", str(SEMISUB), "--fmi", fmi, "--out", str(fmu)]) == 0
+    assert validate_fmu(str(fmu)) == []
+    md = fmpy.read_model_description(str(fmu))
+    assert (
+        len(md.derivatives) == 78
+        and {v.name: v.valueReference for v in md.modelVariables}["z.K11_1"] == 12
+    )
+    x0 = np.r_[0, 0, 1.0, 0.05, 0, 0, np.zeros(6)]
+    traj = simulate(load_vessel(SEMISUB).model, x0, np.zeros(6), 60.0, 1.0, attitude="euler")
+    start = {"eta0.z": 1.0, "eta0.phi": 0.05}
+    for kind, opts in (("ModelExchange", {"relative_tolerance": 1e-10, "solver": "CVode"}),
+                       ("CoSimulation", {})):  # fmt: skip
+        st = {**start, "rk4_step": 0.005} if kind == "CoSimulation" else start
+        res = fmpy.simulate_fmu(str(fmu), fmi_type=kind, stop_time=60.0, output_interval=1.0,
+                                start_values=st, output=["eta.z", "eta.phi"], **opts)  # fmt: skip
+        assert abs(res["eta.z"][-1] - traj.X[-1, 2]) <= 1e-8, kind
+        assert abs(res["eta.phi"][-1] - traj.X[-1, 3]) <= 1e-9, kind
+
+
+@pytest.mark.slow
+@pytest.mark.needs_cc
+@pytest.mark.needs_octave
+def test_the_mex_files_with_the_memory_equal_the_model(tmp_path: Path) -> None:
+    """xdot, xdot_u and linss of a vessel with a memory, built and called in GNU Octave."""
+    import shutil
+
+    vessel = _heave_memory_vessel(tmp_path)
+    out = tmp_path / "mex"
+    assert main(["mex", "--vessel", str(vessel), "--out", str(out)]) == 0
+    res = tmp_path / "res.json"
+    script = (
+        f"run('{out}/build.m'); addpath('{out}'); x = [0.1 0.2 0.3 0.01 0.02 0.03 0.5 0.1 0.05 "
+        "0.01 0.02 0.03 0.01*(1:8)]'; tau = 1e5*(1:6)'; u = repmat([5e5; 0.3], 6, 1); "
+        "r.d = rbk_heave_xdot(x, tau); r.du = rbk_heave_xdot_u(x, u); [r.A, r.B, r.u0] = "
+        "rbk_heave_linss(0.3); try, rbk_heave_xdot(zeros(12, 1), tau); r.err = ''; catch e, "
+        f"r.err = e.message; end; fid = fopen('{res}', 'w'); fputs(fid, jsonencode(r)); fclose(fid);"
+    )
+    p = subprocess.run([shutil.which("octave") or "octave", "--no-gui", "--quiet", "--norc",
+                        "--eval", script], capture_output=True, text=True, timeout=600, check=False)  # fmt: skip
+    assert res.exists(), p.stderr
+    r = json.loads(res.read_text())
+    v = load_vessel(vessel)
+    x = np.r_[
+        0.1, 0.2, 0.3, 0.01, 0.02, 0.03, 0.5, 0.1, 0.05, 0.01, 0.02, 0.03, 0.01 * np.arange(1, 9)
+    ]
+    ss, ssu = v.model.state_space(), v.model.state_space(actuators=v.actuators)
+    assert _rel(np.ravel(r["d"]), np.ravel(ss.f(x, 1e5 * np.arange(1, 7)))) <= 1e-12
+    assert _rel(np.ravel(r["du"]), np.ravel(ssu.f(x, np.tile([5e5, 0.3], 6)))) <= 1e-12
+    lin = linearize(v.model, 0.3)
+    assert _rel(np.array(r["A"]), lin.A) <= 1e-12 and _rel(np.array(r["B"]), lin.B) <= 1e-12
+    assert _rel(np.ravel(r["u0"]), lin.u0) <= 1e-12
+    assert "x must have 20 elements (got 12)" in r["err"]
