@@ -94,8 +94,6 @@ def run(args: argparse.Namespace) -> int:
     files_in = {**vessel_files(vessel), **scenario_files(args.scenario, scenario)}
     check_tree(args.out, force=args.force, inputs=files_in)  # and their hydro data
     estimator = args.estimator or (scenario.estimator or "none")
-    if estimator == "ekf":
-        vessel.model.without_memory("mpc-c --estimator ekf")
     build = CBuild(args.qp, args.real, args.target, args.max_qp_iterations, args.memory_budget)
     build.check(estimator == "ekf")
     print(f"rbk-sym mpc-c: building the controller of {scenario.name} on {vessel.name} ...",

@@ -44,7 +44,9 @@ class EKFSettings:
     ``gyro_br`` or ``accelerometer_bfx``, a wave state ``wave_x_dot`` too); ``q_bias``: of each
     bias (its unit^2 / s; at least the sensor's ``bias_walk^2``); ``p0``: the initial standard
     deviation of each state (by name, as ``q``); ``p0_bias`` of the biases (at least the
-    sensor's ``bias_std``); ``dt_max`` (s) the longest RK4 step of the prediction.
+    sensor's ``bias_std``); ``dt_max`` (s) the longest RK4 step of the prediction. A fluid
+    memory's states (``z_K11_1``, ...) default to ``q = 0`` and ``p0 = 0``: the model drives
+    them from ``nu``, from rest.
     ``gyro_bias``, ``accelerometer_bias``: whether those sensors' biases are states (a biased
     sensor whose bias is not estimated pulls the estimate by its bias).
 
@@ -124,13 +126,16 @@ class ModelEKF:
                     raise ValueError(
                         f"{key}.{d}: not a state of the filter ({', '.join(self.state_names)})"
                     )
-        p0_default = [s.p0_default] * len(names)
+        # a fluid memory's states follow nu by the model, from rest: no noise of their own
+        memory = [n.startswith("z_K") for n in names]
+        p0_default = [0.0 if z else s.p0_default for z in memory]
         p0_default += [max(s.p0_bias, g.bias_std) for g in biased_sensors for _ in range(3)]
         self.P0 = np.diag(np.square([s.p0.get(n, d) for n, d in
                                      zip(self.state_names, p0_default + [s.p0_wave] * len(waves),
                                          strict=True)]))  # fmt: skip
-        q_default = [s.q_default_position if n in _POSITIONS + _ANGLES else s.q_default_velocity
-                     for n in names]  # fmt: skip
+        q_kind = [s.q_default_position if n in _POSITIONS + _ANGLES else s.q_default_velocity
+                  for n in names]  # fmt: skip
+        q_default = [0.0 if z else q for q, z in zip(q_kind, memory, strict=True)]
         q_default += [max(s.q_bias, g.bias_walk**2) for g in biased_sensors for _ in range(3)]
         q_default += [0.0, s.q_wave] * len(s.wave_filter)
         self.Qc = np.diag([s.q.get(n, d) for n, d in zip(self.state_names, q_default, strict=True)])

@@ -55,9 +55,6 @@ class Estimation:
         self.kind = scenario.estimator if kind is None else ("" if kind == "none" else kind)
         if self.kind and not scenario.sensors:
             raise ValueError(f"estimator: {self.kind} needs the scenario's [[sensors]]")
-        if self.kind and any(n.startswith("z_K") for n in ss.state_names):
-            raise ValueError(f"estimator: {self.kind} not with a fluid memory yet ([added_mass] "
-                             "fluid_memory); the controller sees the true state without one")  # fmt: skip
         if self.kind != scenario.estimator:
             scenario = replace(scenario, estimator=self.kind)
         self.filter: ModelEKF | ModelMHE | None = None

@@ -81,7 +81,7 @@ def lib(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.mark.needs_cc
-def test_the_c_library_s_state_space_is_the_model_s(lib: Path) -> None:
+def test_the_c_library_s_state_space_and_trim_are_the_model_s(lib: Path) -> None:
     v = load_vessel(SEMISUB)
     ss, ssu = v.model.state_space(), v.model.state_space(actuators=v.actuators)
     f, J = ca.external("rbk_ss_xdot", str(lib)), ca.external("rbk_ss_xdot_jac", str(lib))
@@ -97,10 +97,7 @@ def test_the_c_library_s_state_space_is_the_model_s(lib: Path) -> None:
         for a, b in zip(J(x, tau), ss.jac(x, tau), strict=True):
             assert _rel(a, b) <= 1e-12
         assert _rel(fu(x, u), ssu.f(x, u)) <= 1e-12
-
-
-@pytest.mark.needs_cc
-def test_the_c_trim_linearization_is_the_model_s(lib: Path) -> None:
+    # the trim linearization at U = 0 (generate's --U), the memory at rest
     L = ctypes.CDLL(str(lib))
     A, B, u0 = np.zeros(78 * 78), np.zeros(78 * 6), np.zeros(6)
     ptr = [a.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for a in (A, B, u0)]
@@ -287,3 +284,51 @@ def test_the_mex_files_with_the_memory_equal_the_model(tmp_path: Path) -> None:
     assert _rel(np.array(r["A"]), lin.A) <= 1e-12 and _rel(np.array(r["B"]), lin.B) <= 1e-12
     assert _rel(np.ravel(r["u0"]), lin.u0) <= 1e-12
     assert "x must have 20 elements (got 12)" in r["err"]
+
+
+#: Exact sensors (no noise, no bias): nothing random, so C and Python meet at every step
+SENSORS = """
+[[sensors]]
+kind = "gnss"
+rate = 1.0
+noise_std = 0.0
+
+[[sensors]]
+kind = "compass"
+rate = 5.0
+noise_std = 0.0
+
+[[sensors]]
+kind = "gyro"
+rate = 10.0
+noise_std = 0.0
+"""
+
+
+@pytest.mark.slow
+def test_the_ekf_with_the_memory_in_python_and_in_c(tmp_path: Path) -> None:
+    """The controller on the EKF's estimate (24 states: the memory's too), in Python and in the
+    C closed loop (``mpc-c``, its EKF in C): the same states and estimates to 1e-7 of their
+    scale (HPIPM stops at the scenario's 1e-8, in C and in Python with their own rounding)."""
+    import casadi as _ca
+
+    text = CALM.replace("plant_substeps = 10", 'plant_substeps = 10\nestimator = "ekf"') + SENSORS
+    sc = tmp_path / "calm_ekf.toml"
+    sc.write_text(text)
+    py = run_scenario(load_vessel(SEMISUB), parse_scenario(text))
+    assert py.X_hat is not None and py.X_hat.shape == py.X.shape == (41, 24)
+    assert np.abs(py.X_hat[-1, :2] - py.X[-1, :2]).max() < 0.5
+    out = tmp_path / "c"
+    assert main(["mpc-c", "--vessel", str(SEMISUB), "--scenario", str(sc), "--out", str(out)]) == 0
+    cas = Path(_ca.__file__).parent
+    subprocess.run(
+        ["gcc", *STRICT, "-O2", f"-I{out}", f"-I{cas / 'include'}", *sorted(str(p) for p in out.glob("*.c")),
+         "-o", str(out / "cl"), f"-L{cas}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{cas}", "-lm"],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    r = subprocess.run([str(out / "cl"), "--trajectory"], capture_output=True, text=True,
+                       check=True, timeout=300)  # fmt: skip
+    c = json.loads(r.stdout)
+    scale = np.abs(py.X).max(axis=0) + 1.0
+    assert np.abs((np.array(c["X"]) - py.X) / scale).max() < 1e-7
+    assert np.abs((np.array(c["X_hat"]) - py.X_hat) / scale).max() < 1e-7
