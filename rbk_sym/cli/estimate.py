@@ -86,7 +86,6 @@ def run(args: argparse.Namespace) -> int:
         check_output_file(args.out, "out")
         check_outputs(files_in, {"out": args.out})
     vessel = load_vessel(args.vessel)
-    vessel.model.without_memory("estimate")
     check_outputs({**files_in, **vessel_files(vessel)}, {"out": args.out})
     sensors = load_sensors(args.sensors, vessel)
     dofs, small = logs_model([args.log], args.dofs, "6dof")
@@ -102,7 +101,9 @@ def run(args: argparse.Namespace) -> int:
     elif not all(n in header for n in tau_names) and acts is not None:
         inputs = acts.input_names  # neither: say the actuators' are missing
     ss = vessel.model.state_space("SX", dofs=dofs, actuators=acts if inputs != tau_names else None)
-    log = read_sensor_log(args.log, sensors, inputs, ss.state_names)
+    # the log's true state is [eta; nu]: a fluid memory's states (after nu) are the filter's
+    logged = tuple(n for n in ss.state_names if not n.startswith("z_K"))
+    log = read_sensor_log(args.log, sensors, inputs, logged)
     if args.x0 is not None and len(args.x0) != ss.nx:
         raise ValueError(f"--x0: must be {ss.nx} numbers ({', '.join(ss.state_names)})")
     x0 = np.array(args.x0) if args.x0 is not None else _start(ss.state_names, log.samples, sensors)
@@ -124,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
             "final_std": dict(zip(est.names, map(float, est.std[-1]), strict=True)),
             "samples_used": est.used, "samples_rejected": est.rejected}  # fmt: skip
     if log.truth is not None:
-        info["errors"] = state_errors(est.X, log.truth, ss.state_names)
+        info["errors"] = state_errors(est.X, log.truth, logged)
     if args.json:
         print(json_dumps(info))
         return 0

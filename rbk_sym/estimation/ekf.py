@@ -29,10 +29,14 @@ from rbk_sym.marine.sensors import Sensor, measurement
 from rbk_sym.marine.simulate import rk4_step
 from rbk_sym.marine.state_space import StateSpace
 
-__all__ = ["EKFSettings", "ModelEKF"]
+__all__ = ["MEMORY_P0", "MEMORY_Q", "EKFSettings", "ModelEKF"]
 
 _POSITIONS = ("x", "y", "z")
 _ANGLES = ("phi", "theta", "psi")
+
+
+#: A fluid memory's states' default process noise and initial standard deviation (their units)
+MEMORY_Q, MEMORY_P0 = 1e-8, 1e-3
 
 
 @dataclass(kw_only=True, frozen=True)
@@ -45,8 +49,8 @@ class EKFSettings:
     bias (its unit^2 / s; at least the sensor's ``bias_walk^2``); ``p0``: the initial standard
     deviation of each state (by name, as ``q``); ``p0_bias`` of the biases (at least the
     sensor's ``bias_std``); ``dt_max`` (s) the longest RK4 step of the prediction. A fluid
-    memory's states (``z_K11_1``, ...) default to ``q = 0`` and ``p0 = 0``: the model drives
-    them from ``nu``, from rest.
+    memory's states (``z_K11_1``, ...) default to :data:`MEMORY_Q` and :data:`MEMORY_P0`: the
+    model drives them from ``nu``, from rest (kept above zero, so the MHE's weights exist).
     ``gyro_bias``, ``accelerometer_bias``: whether those sensors' biases are states (a biased
     sensor whose bias is not estimated pulls the estimate by its bias).
 
@@ -126,16 +130,16 @@ class ModelEKF:
                     raise ValueError(
                         f"{key}.{d}: not a state of the filter ({', '.join(self.state_names)})"
                     )
-        # a fluid memory's states follow nu by the model, from rest: no noise of their own
+        # a fluid memory's states follow nu by the model, from rest: little noise of their own
         memory = [n.startswith("z_K") for n in names]
-        p0_default = [0.0 if z else s.p0_default for z in memory]
+        p0_default = [MEMORY_P0 if z else s.p0_default for z in memory]
         p0_default += [max(s.p0_bias, g.bias_std) for g in biased_sensors for _ in range(3)]
         self.P0 = np.diag(np.square([s.p0.get(n, d) for n, d in
                                      zip(self.state_names, p0_default + [s.p0_wave] * len(waves),
                                          strict=True)]))  # fmt: skip
         q_kind = [s.q_default_position if n in _POSITIONS + _ANGLES else s.q_default_velocity
                   for n in names]  # fmt: skip
-        q_default = [0.0 if z else q for q, z in zip(q_kind, memory, strict=True)]
+        q_default = [MEMORY_Q if z else q for q, z in zip(q_kind, memory, strict=True)]
         q_default += [max(s.q_bias, g.bias_walk**2) for g in biased_sensors for _ in range(3)]
         q_default += [0.0, s.q_wave] * len(s.wave_filter)
         self.Qc = np.diag([s.q.get(n, d) for n, d in zip(self.state_names, q_default, strict=True)])

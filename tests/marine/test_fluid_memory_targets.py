@@ -332,3 +332,24 @@ def test_the_ekf_with_the_memory_in_python_and_in_c(tmp_path: Path) -> None:
     scale = np.abs(py.X).max(axis=0) + 1.0
     assert np.abs((np.array(c["X"]) - py.X) / scale).max() < 1e-7
     assert np.abs((np.array(c["X_hat"]) - py.X_hat) / scale).max() < 1e-7
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("estimator", ["ekf", "mhe"])
+def test_estimate_on_a_log_of_the_memory_vessel(estimator: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """``estimate`` over 120 s of a simulated log (GNSS 0.5 m, compass, gyro): the filter
+    carries the memory's 18 states (3 DOF), the log's truth is [eta; nu]."""
+    vessel = tmp_path / "semisub.toml"
+    noisy = SENSORS.replace("noise_std = 0.0", "noise_std = 0.01").replace("0.01", "0.5", 1)
+    vessel.write_text(SEMISUB.read_text() + noisy)  # GNSS 0.5 m, compass and gyro 0.01
+    log = tmp_path / "log.csv"
+    assert main(["simulate", "--vessel", str(vessel), "--dofs", "3dof", "--nu0", "0.5", "0.2", "0",
+                 "0", "0", "0.01", "--tau", "1e5", "5e4", "0", "0", "0", "1e6", "--T", "120",
+                 "--dt", "0.1", "--csv", str(log)]) == 0  # fmt: skip
+    capsys.readouterr()
+    assert main(["estimate", "--vessel", str(vessel), "--log", str(log), "--dofs", "3dof",
+                 "--estimator", estimator, "--json"]) == 0  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    assert sum(n.startswith("z_K") for n in d["states"]) == 18
+    e = d["errors"]
+    assert e["position_error_rms_m"] < 0.6 and e["velocity_error_rms"] < 0.2, e
