@@ -77,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     from rbk_sym.estimation.run import estimate_log, state_errors
     from rbk_sym.io.sensor_log import log_header, read_sensor_log
     from rbk_sym.io.trial_log import logs_model, record_path
+    from rbk_sym.marine.fluid_memory import MEMORY_STATE_PREFIX
 
     if not 2 <= args.horizon <= 200:  # before any work
         raise ValueError(f"--horizon: must be from 2 to 200 rows (got {args.horizon})")
@@ -102,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
         inputs = acts.input_names  # neither: say the actuators' are missing
     ss = vessel.model.state_space("SX", dofs=dofs, actuators=acts if inputs != tau_names else None)
     # the log's true state is [eta; nu]: a fluid memory's states (after nu) are the filter's
-    logged = tuple(n for n in ss.state_names if not n.startswith("z_K"))
+    logged = tuple(n for n in ss.state_names if not n.startswith(MEMORY_STATE_PREFIX))
     log = read_sensor_log(args.log, sensors, inputs, logged)
     if args.x0 is not None and len(args.x0) != ss.nx:
         raise ValueError(f"--x0: must be {ss.nx} numbers ({', '.join(ss.state_names)})")

@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from rbk_sym.errors import NumericalError
+from rbk_sym.marine.fluid_memory import MEMORY_STATE_PREFIX
 from rbk_sym.marine.kinematics import ssa
 from rbk_sym.marine.sensors import Sensor, measurement
 from rbk_sym.marine.simulate import rk4_step
@@ -131,7 +132,7 @@ class ModelEKF:
                         f"{key}.{d}: not a state of the filter ({', '.join(self.state_names)})"
                     )
         # a fluid memory's states follow nu by the model, from rest: little noise of their own
-        memory = [n.startswith("z_K") for n in names]
+        memory = [n.startswith(MEMORY_STATE_PREFIX) for n in names]
         p0_default = [MEMORY_P0 if z else s.p0_default for z in memory]
         p0_default += [max(s.p0_bias, g.bias_std) for g in biased_sensors for _ in range(3)]
         self.P0 = np.diag(np.square([s.p0.get(n, d) for n, d in

@@ -24,8 +24,11 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PASSIVITY_TOLERANCE", "Coupling", "FluidMemory", "min_real_part", "radiation",
-           "refuse_memory", "tf2ss", "zero_frequency"]  # fmt: skip
+__all__ = ["MEMORY_STATE_PREFIX", "PASSIVITY_TOLERANCE", "Coupling", "FluidMemory",
+           "min_real_part", "radiation", "refuse_memory", "tf2ss", "zero_frequency"]  # fmt: skip
+
+#: The names of a memory's states start so (``z_K33_1``: K_33's first), and no other state's
+MEMORY_STATE_PREFIX = "z_K"
 
 #: ``Re K(jw) >= -this times max |K(jw)|`` is passive (the rounding of the exact test)
 PASSIVITY_TOLERANCE = 1e-9
@@ -151,8 +154,9 @@ class FluidMemory:
 
     def state_names(self) -> tuple[str, ...]:
         """The states' names in :meth:`state_space`'s order: ``z_K33_1`` is K_33's first."""
-        return tuple(f"z_K{i + 1}{j + 1}_{k + 1}" for (i, j), c in sorted(self.couplings.items())
-                     for k in range(c.order))  # fmt: skip
+        pairs = sorted(self.couplings.items())
+        return tuple(f"{MEMORY_STATE_PREFIX}{i + 1}{j + 1}_{k + 1}"
+                     for (i, j), c in pairs for k in range(c.order))  # fmt: skip
 
     @property
     def n_states(self) -> int:
