@@ -91,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
     loop = run_scenario(vessel, scenario, args.solver, args.steps, progress_stream(args),
                         estimator=args.estimator, guidance=args.guidance)  # fmt: skip
     fig = loop.figures()
+    _warn_iteration_limit(loop)
     if args.plot:
         from rbk_sym.plots.closed_loop import plot_closed_loop
 
@@ -164,6 +165,22 @@ def _failures(loop: Any) -> int:
         file=sys.stderr,
     )
     return 1
+
+
+def _warn_iteration_limit(loop: Any) -> None:
+    """A line on stderr when half the QPs or more stopped at HPIPM's iteration limit.
+
+    Their solution is then not converged: with its absolute tolerance, a heavy vessel's large
+    forces may need ``[solver_options] tol`` raised (or ``iter_max``).
+    """
+    from rbk_sym.mpc.solvers import HPIPM_DEFAULTS
+
+    n = sum(s == "MAX_ITER" for s in loop.statuses)
+    if loop.solver == "rti" and n and 2 * n >= len(loop.statuses):
+        print(f"rbk-sym nmpc: warning: {n} of {len(loop.statuses)} QPs stopped at HPIPM's "
+              f"iteration limit, not converged; raise [solver_options] tol (absolute, default "
+              f"{HPIPM_DEFAULTS['tol']:g}) or iter_max ({HPIPM_DEFAULTS['iter_max']}) for this "
+              "vessel's scale", file=sys.stderr)  # fmt: skip
 
 
 def _zero_frequency(vessel: Any) -> Any:

@@ -353,3 +353,14 @@ def test_estimate_on_a_log_of_the_memory_vessel(estimator: str, tmp_path: Path, 
     assert sum(n.startswith("z_K") for n in d["states"]) == 18
     e = d["errors"]
     assert e["position_error_rms_m"] < 0.6 and e["velocity_error_rms"] < 0.2, e
+
+
+def test_qps_at_their_iteration_limit_are_said(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """HPIPM's default absolute tolerance is not reached at this 52,000 t vessel's forces: every
+    QP stops at 50 iterations, which the run says on stderr; the scenario's 1e-8 is reached."""
+    sc = tmp_path / "calm.toml"
+    for text, warned in ((CALM.replace("[solver_options]\ntol = 1e-8\n", ""), True), (CALM, False)):
+        sc.write_text(text)
+        assert main(["nmpc", "--vessel", str(SEMISUB), "--scenario", str(sc), "--steps", "5"]) == 0
+        err = capsys.readouterr().err
+        assert ("QPs stopped at HPIPM's iteration limit" in err) == warned, err
