@@ -177,8 +177,8 @@ def test_the_c_controller_with_the_memory_equals_python(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_the_dp_run_with_and_without_the_memory(capsys: pytest.CaptureFixture[str]) -> None:
-    """The README's DP scenario: held with the memory, and a measurably different footprint
-    when the memory is replaced by its A(0) (the manoeuvring model)."""
+    """The README's DP scenario over 200 steps: no failed solve, and a closed-loop cost more
+    than 5 % apart when the memory is replaced by its A(0) (the manoeuvring model)."""
     out = {}
     for fm in ("cummins", "zero-frequency"):
         argv = ["nmpc", "--vessel", str(SEMISUB), "--scenario", str(DP), "--steps", "200",
