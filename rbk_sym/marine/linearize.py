@@ -163,15 +163,17 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
     if dofs not in DOF_SETS:
         raise ValueError(f"dofs: must be one of {', '.join(DOF_SETS)} (got {dofs!r})")
     ie, iv = (list(i) for i in DOF_SETS[dofs])
-    x06 = np.r_[np.zeros(6), U, np.zeros(5)]
-    s = _structured(craft, x06)
+    x06 = np.asarray(trim_state(craft, float(U)), dtype=float).ravel()  # [eta; nu; z], 6 DOF
+    s = _structured(craft, x06[:12])
     Us = ca.SX.sym("U")
     lin = ca.Function("lin", [Us], [*trim_linear_model(craft, Us)])
     A6, B6, u06 = (np.array(v) for v in lin(U))
-    memory = _kept_memory(craft, iv)
-    z0 = memory[0] @ (x06[6:] - np.asarray(craft.nu_c(NUMPY, np.eye(3)), float).ravel())
-    x0, u0 = np.r_[x06[:6][ie], x06[6:][iv], z0], u06.ravel()[iv]
     ss = craft.state_space("SX", dofs=dofs)
+    # each coupling's states are its own: the kept couplings' trim is the 6-DOF one's
+    fm = craft.fluid_memory
+    z6 = dict(zip(fm.state_names() if fm is not None else (), x06[12:], strict=True))
+    z0 = [z6[n] for n in ss.state_names[2 * len(iv) :]]
+    x0, u0 = np.r_[x06[:6][ie], x06[6:12][iv], z0], u06.ravel()[iv]
     # 6 DOF: the trim linearization; reduced: the reduced model's own Jacobians at its trim
     A, B = (A6, B6) if dofs == "6dof" else (np.array(v) for v in ss.jac(x0, u0))
     xdot0 = np.array(ss.f(x0, u0)).ravel()
@@ -198,19 +200,21 @@ def linearize(craft: MarineCraft, U: float, dofs: Dofs = "6dof") -> CraftLinearM
         G=G,
         K=sub(s["K"], ie, ie),
         J0=sub(s["J0"], ie, iv),
-        memory=(memory[1], memory[2], memory[3]) if craft.fluid_memory is not None else None,
+        memory=_kept_memory(craft, iv),
     )
 
 
-def _kept_memory(craft: MarineCraft, iv: list[int]) -> tuple[np.ndarray, ...]:
-    """``(S, Ar, Br, Cr)`` of the memory among the DOFs ``iv``; empty without a memory.
+def _kept_memory(
+    craft: MarineCraft, iv: list[int]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(Ar, Br, Cr)`` of the memory among the DOFs ``iv``; None without a memory.
 
-    ``Br``'s columns and ``Cr``'s rows are those DOFs'; ``S`` takes all six.
+    ``Br``'s columns and ``Cr``'s rows are those DOFs'.
     """
     fm = craft.fluid_memory
     if fm is None:
-        return (np.zeros((0, 6)),) * 4
+        return None
     if len(iv) < 6:
         fm = fm.restricted(tuple(iv))
     ar, br, cr = fm.state_space()
-    return fm.steady_gain(), ar, br[:, iv], cr[iv, :]
+    return ar, br[:, iv], cr[iv, :]
