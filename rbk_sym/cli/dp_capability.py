@@ -1,27 +1,42 @@
 """``rbk-sym dp-capability``: the weather a vessel holds from each heading (DNV-ST-0111).
 
-Level 2: the vessel's own wind model, current model and wave-drift data against its thrusters
-and the constrained allocation, intact and with each redundancy group lost in turn
-(``--failures single``); the limiting wind from each heading, the DP capability numbers A B C D,
-a CSV and a polar plot. The environment's models come from the vessel file's ``[wind]`` and
-``[waves]`` (its hydrodynamic data), or a ``--scenario``'s.
+Intact and with each redundancy group lost in turn (``--failures single``): the limiting wind
+from each heading, the DP capability numbers A B C D, a CSV and a polar plot.
+
+- Level 1: the standard's own force formulas from the main dimensions and its thrust from the
+  power (:class:`~rbk_sym.marine.dnv_balance.Level1`), of a vessel file's ``[dp_level1]`` or a
+  DPCAP47 ``.DPV`` file.
+- Level 2: the vessel's own wind model, current model and wave-drift data against its thrusters
+  and the constrained allocation; the models come from the vessel file's ``[wind]`` and
+  ``[waves]`` (its hydrodynamic data), or a ``--scenario``'s.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from rbk_sym.cli.common import flag_names, positive, progress_stream, vessel_option
+from rbk_sym.cli.common import flag_names, positive, progress_stream
+from rbk_sym.io.dpv import load_dpv
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
 from rbk_sym.io.vessel_checks import warn_environment_fit
 from rbk_sym.marine.allocation import Allocator
-from rbk_sym.marine.dp_capability import CapabilityCase, capability, capability_numbers
-from rbk_sym.marine.dp_environment import DYNAMIC_ALLOWANCE, Environment
+from rbk_sym.marine.dnv_balance import Level1
+from rbk_sym.marine.dp_capability import (
+    AllocatorBalance,
+    Balance,
+    CapabilityCase,
+    capability,
+    capability_numbers,
+)
+from rbk_sym.marine.dp_environment import Environment
+from rbk_sym.marine.dp_weather import DYNAMIC_ALLOWANCE
 from rbk_sym.names import TAU_NAMES
 from rbk_sym.progress import Progress
 
@@ -32,12 +47,15 @@ _XYN = [TAU_NAMES[k] for k in (0, 1, 5)]
 
 def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym dp-capability``."""
-    vessel_option(g, "osv")
+    g.add_argument("--vessel", metavar="FILE|NAME|FILE.DPV",
+                   help="vessel TOML file or shipped name (default osv), or at level 1 a "
+                   "DPCAP47 .DPV file")  # fmt: skip
     g.add_argument("--scenario", metavar="NAME|FILE.toml",
                    help="take the wind model and the hydrodynamic data from this scenario's "
                    "[wind] and [waves] (default: the vessel file's)")  # fmt: skip
     g.add_argument("--level", type=int, choices=(1, 2, 3), default=2,
-                   help="DNV-ST-0111's level (2: the vessel's own models; default 2)")  # fmt: skip
+                   help="DNV-ST-0111's level: 1 the standard's formulas from the main "
+                   "dimensions, 2 the vessel's own models (default)")  # fmt: skip
     g.add_argument("--failures", default="single", metavar="none|single|NAME,...",
                    help="intact only, each redundancy group lost in turn (default), or the "
                    "thrusters named lost together")  # fmt: skip
@@ -53,23 +71,21 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     flag_names(g, headings_deg="--headings-deg", dynamic_allowance="--dynamic-allowance")
 
 
-def failure_cases(A: Allocator, text: str) -> list[tuple[str, ...]]:
+def failure_cases(balance: Balance, text: str) -> list[tuple[str, ...]]:
     """Intact, then the cases ``--failures`` names: each redundancy group, or the names given."""
     cases: list[tuple[str, ...]] = [()]
     if text == "none":
         return cases
+    groups = balance.groups()
     if text == "single":
-        groups: dict[str, list[str]] = {}
-        for a in A.actuators.items:
-            groups.setdefault(a.group or a.name, []).append(a.name)
-        return [*cases, *(tuple(g) for g in groups.values())]
+        return [*cases, *groups.values()]
     names = tuple(n.strip() for n in text.split(",") if n.strip())
-    try:
-        A.failed_mask(names)
-    except ValueError as e:
-        raise ValueError(f"--failures: {str(e).split(': ', 1)[1]}") from None
     if not names:
         raise ValueError("--failures: must be none, single or thruster names (got '')")
+    known = [n for g in groups.values() for n in g]
+    for n in names:
+        if n not in known:
+            raise ValueError(f"--failures: no thruster {n!r} (the vessel's: {', '.join(known)})")
     return [*cases, names]
 
 
@@ -102,23 +118,32 @@ def _csv(path: Path, cases: list[CapabilityCase]) -> None:
         tmp.write_text("\n".join(rows) + "\n", encoding="utf-8")
 
 
-def run(args: argparse.Namespace) -> int:
-    """Find the limiting winds; print them (or JSON), write the CSV and the plot."""
-    from rbk_sym.io.paths import check_output_dir, check_output_file
+def _level1(args: argparse.Namespace) -> tuple[Level1, str]:
+    """The level-1 vessel of ``--vessel``: a ``.DPV`` file, or a vessel file's [dp_level1]."""
+    if args.scenario:
+        raise ValueError("--scenario: level 1 takes the standard's weather and formulas, "
+                         "not a scenario's (level 2 takes its models)")  # fmt: skip
+    name = args.vessel or "osv"
+    if name.lower().endswith(".dpv"):
+        level1 = load_dpv(name)
+    else:
+        vessel = load_vessel(name)
+        if vessel.dp_level1 is None:
+            raise ValueError(f"--vessel: {vessel.name} has no [dp_level1] section (level 1's "
+                             "main dimensions and thrusters), nor is it a .DPV file")  # fmt: skip
+        level1 = vessel.dp_level1
+    level1 = replace(level1, dynamic_allowance=args.dynamic_allowance)
+    return level1, "waves: the standard's drift formulas (3.7)"
 
-    if args.level != 2:
-        raise ValueError(f"--level: {args.level} is not built yet; level 2 (the vessel's own "
-                         "models and thrusters) is")  # fmt: skip
+
+def _level2(args: argparse.Namespace) -> tuple[AllocatorBalance, str]:
+    """The vessel's own models against its allocation (``--scenario``'s wind and waves)."""
+    if args.vessel and args.vessel.lower().endswith(".dpv"):
+        raise ValueError("--vessel: a .DPV file holds level 1's data only (use --level 1)")
     vessel = load_vessel(args.vessel or "osv")
     vessel.model.without_memory("dp-capability")
     if vessel.actuators is None:
         raise ValueError(f"--vessel: {vessel.name} has no [[actuators]] section")
-    if not 1 <= args.headings_deg <= 90 or (360 / args.headings_deg) % 1 > 1e-9:
-        raise ValueError(
-            f"--headings-deg: must divide 360 and be from 1 to 90 (got {args.headings_deg:g})"
-        )
-    plot = check_output_file(args.plot, "--plot", ".png") if args.plot else None
-    out = check_output_dir(args.out, "--out") if args.out else None
     if args.scenario:
         from rbk_sym.mpc.scenario import load_scenario
 
@@ -127,33 +152,55 @@ def run(args: argparse.Namespace) -> int:
         sea, wind = vessel.sea, vessel.wind
     warn_environment_fit(float(vessel.body.m), sea, wind)
     env = Environment.of(vessel, sea, wind, dynamic_allowance=args.dynamic_allowance)
-    A = Allocator(vessel.actuators, "3dof")
-    cases = failure_cases(A, args.failures)
+    drift = "the mean drift of " + env.hydro.name if env.has_drift and env.hydro else (
+        "none (no drift data)")  # fmt: skip
+    return AllocatorBalance(Allocator(vessel.actuators, "3dof"), env), f"waves: {drift}"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Find the limiting winds; print them (or JSON), write the CSV and the plot."""
+    from rbk_sym.io.paths import check_output_dir, check_output_file
+
+    if args.level == 3:
+        raise ValueError("--level: 3 (the time-domain simulation) is not built yet; levels 1 "
+                         "and 2 are")  # fmt: skip
+    if not 1 <= args.headings_deg <= 90 or (360 / args.headings_deg) % 1 > 1e-9:
+        raise ValueError(
+            f"--headings-deg: must divide 360 and be from 1 to 90 (got {args.headings_deg:g})"
+        )
+    plot = check_output_file(args.plot, "--plot", ".png") if args.plot else None
+    out = check_output_dir(args.out, "--out") if args.out else None
+    balance: Balance
+    if args.level == 1:
+        balance, drift = _level1(args)
+        for note in balance.notes:
+            print(f"dp-capability: assumed: {note}", file=sys.stderr)
+        name = balance.name
+    else:
+        balance, drift = _level2(args)
+        name = balance.environment.vessel.name
+    cases = failure_cases(balance, args.failures)
     headings = [float(h) for h in np.arange(0.0, 360.0 - 1e-9, args.headings_deg)]
     with Progress(progress_stream(args)) as bar:
-        result = capability(A, env, cases, headings, bar.update)
+        result = capability(balance, cases, headings, bar.update)
     numbers = capability_numbers(result)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         _csv(out / "capability.csv", result)
+    title = f"DNV-ST-0111 level {args.level}"
     if plot is not None:
         from rbk_sym.plots.capability import plot_capability
 
-        plot_capability(plot, result, f"{vessel.name}: DP capability, DNV-ST-0111 level 2")
-    drift = (
-        "the mean drift of " + env.hydro.name
-        if env.has_drift and env.hydro
-        else "none (no drift data)"
-    )
+        plot_capability(plot, result, f"{name}: DP capability, {title}")
     if args.json:
         print(json_dumps({
-            "vessel": vessel.name, "level": args.level, "dynamic_allowance": args.dynamic_allowance,
-            "wave_drift": drift, "numbers": numbers, "cases": _record(result),
+            "vessel": name, "level": args.level, "dynamic_allowance": args.dynamic_allowance,
+            "wave_drift": drift.removeprefix("waves: "), "numbers": numbers,
+            "cases": _record(result),
         }))  # fmt: skip
         return 0
-    print(f"DP capability of {vessel.name}, DNV-ST-0111 level 2 (dynamic allowance "
-          f"{args.dynamic_allowance:g}; waves: {drift}): A {numbers['A']}, B {numbers['B']}, "
-          f"C {numbers['C']}, D {numbers['D']}")  # fmt: skip
+    print(f"DP capability of {name}, {title} (dynamic allowance {args.dynamic_allowance:g}; "
+          f"{drift}): A {numbers['A']}, B {numbers['B']}, C {numbers['C']}, D {numbers['D']}")  # fmt: skip
     for c in result:
         worst = min(c.headings, key=lambda h: h.limiting_wind)
         print(f"  {', '.join(c.failed) or 'intact':32} worst {worst.limiting_wind:6.2f} m/s "

@@ -9,10 +9,12 @@ which keys each variant takes; ``default`` is ``"required"`` for a key that must
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import get_args
 
+from rbk_sym.io.schema_dp import DP_LEVEL1_RANGES, DP_LEVEL1_SECTIONS
 from rbk_sym.io.schema_ranges import SCENARIO_RANGES, VESSEL_RANGES
+from rbk_sym.io.schema_types import REQUIRED, Key, Section
 from rbk_sym.marine.actuators import KINDS
 from rbk_sym.marine.coefficients import NAMES as COEFFICIENT_NAMES
 from rbk_sym.marine.craft import CurrentForm
@@ -25,66 +27,6 @@ __all__ = ["CURRENT_FORMS", "SCENARIO", "SCHEMA", "Key", "Section", "markdown"]
 CURRENT_FORMS: tuple[CurrentForm, ...] = get_args(CurrentForm)
 #: The keys of a scenario's ``[path] lawn_mower`` table (rbk_sym.guidance.paths.lawn_mower)
 LAWN_MOWER_KEYS = ("origin", "heading_deg", "length", "spacing", "lanes", "depth", "depth_step", "turn_points")  # fmt: skip
-REQUIRED = "required"
-
-
-@dataclass(frozen=True)
-class Key:
-    """One key of a table: TOML type, unit, default (or ``"required"``), one line of doc.
-
-    ``variants``: the variants of its section that take it (empty: all).
-    """
-
-    name: str
-    type: str
-    unit: str
-    default: str
-    doc: str
-    variants: tuple[str, ...] = ()
-    #: Every number the value holds lies in this interval ("(0, 1e10]"); "" for non-numbers.
-    range: str = ""
-
-    def bounds(self) -> tuple[float, float, bool, bool]:
-        """``(lo, hi, lo_open, hi_open)`` of :attr:`range`."""
-        r = self.range.strip()
-        lo, hi = (float(x) for x in r[1:-1].split(","))
-        return lo, hi, r[0] == "(", r[-1] == ")"
-
-    def holds(self, x: float) -> bool:
-        """Whether the number ``x`` lies in :attr:`range` (NaN never does)."""
-        lo, hi, lo_open, hi_open = self.bounds()
-        return (lo < x if lo_open else lo <= x) and (x < hi if hi_open else x <= hi)
-
-
-@dataclass(frozen=True)
-class Section:
-    """A table of the vessel file: its keys, and the key that picks a variant (if any)."""
-
-    name: str
-    doc: str
-    keys: tuple[Key, ...]
-    variant_key: str = ""
-
-    def key(self, name: str) -> Key:
-        """The key called ``name``."""
-        for k in self.keys:
-            if k.name == name:
-                return k
-        raise KeyError(f"{self.name}.{name}: not in the schema")
-
-    def allowed(self, variant: str | None = None) -> set[str]:
-        """The keys a table of this section (of ``variant``) may hold."""
-        return {
-            k.name for k in self.keys if variant is None or not k.variants or variant in k.variants
-        }
-
-    def required(self, variant: str | None = None) -> tuple[str, ...]:
-        """The keys it must hold."""
-        return tuple(
-            k.name for k in self.keys if k.default == REQUIRED and k.name in self.allowed(variant)
-        )
-
-
 K = Key
 _V3, _V6, _M6 = "array of 3 numbers", "array of 6 numbers", "6x6 array"
 _ACT, _FIN, _SCREW = ("propeller", "tunnel", "azimuth"), ("fin",), ("screw",)
@@ -105,6 +47,7 @@ SCHEMA: dict[str, Section] = {s.name: s for s in (
         K("waves", "table", "", "none", "a sea state (simulate)"),
         K("wind", "table", "", "none", "a mean wind (simulate)"),
         K("model", "table", "", "none", "model options"),
+        K("dp_level1", "table", "", "none", "DNV-ST-0111 level 1's dimensions and thrusters (dp-capability)"),
     )),
     Section("rigid_body", "the rigid body (inertia about the CG)", (
         K("mass", "number", "kg", REQUIRED, "m (not with components)"),
@@ -365,7 +308,8 @@ def _with_ranges(schema: dict[str, Section], ranges: dict[str, dict[str, str]]) 
         schema[name] = replace(sec, keys=keys)
 
 
-_with_ranges(SCHEMA, VESSEL_RANGES)
+SCHEMA.update({s.name: s for s in DP_LEVEL1_SECTIONS})
+_with_ranges(SCHEMA, {**VESSEL_RANGES, **DP_LEVEL1_RANGES})
 _with_ranges(SCENARIO, SCENARIO_RANGES)
 for _k in ("waves", "wind", "sensors"):  # one definition
     SCENARIO[_k] = SCHEMA[_k]

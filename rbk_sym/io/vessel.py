@@ -57,6 +57,7 @@ from rbk_sym.io import model_sections as ms
 from rbk_sym.io.actuator_section import parse_actuators
 from rbk_sym.io.components_section import body_from_components, parse_components
 from rbk_sym.io.derived import check_derived
+from rbk_sym.io.dp_level1_section import parse_dp_level1
 from rbk_sym.io.environment_sections import parse_waves, parse_wind
 from rbk_sym.io.paths import read_input_text
 from rbk_sym.io.ranges import check_ranges
@@ -319,6 +320,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         sea = parse_waves(data["waves"], source) if "waves" in data else None
         wind = parse_wind(data["wind"]) if "wind" in data else None
         sensors = parse_sensors(data["sensors"]) if "sensors" in data else ()
+        dp = parse_dp_level1(data["dp_level1"], actuators, name) if "dp_level1" in data else None
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"{source}: not valid TOML ({e})") from None
     except ValueError as e:
@@ -344,6 +346,7 @@ def parse_vessel(text: str, source: str = "<string>") -> Vessel:
         sea=sea,
         wind=wind,
         sensors=sensors,
+        dp_level1=dp,
     )
 
 
@@ -367,8 +370,7 @@ def load_vessel(path: str | Path | None = None) -> Vessel:
     return parse_vessel(read_input_text(p, "vessel", MAX_VESSEL_BYTES), str(p))
 
 
-#: Largest vessel file read (a vessel file is a few kB).
-MAX_VESSEL_BYTES = 1 << 20
+MAX_VESSEL_BYTES = 1 << 20  # the largest vessel file read (one is a few kB)
 _SHIPPED_HINT = f"shipped: {', '.join(SHIPPED_VESSELS)}; `rbk-sym vessels` lists them"
 
 

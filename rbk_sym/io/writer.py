@@ -57,6 +57,10 @@ def _table(section: Section, table: dict[str, Any], header: str) -> list[str]:
     return out
 
 
+#: The arrays of tables within a section, written after it
+_NESTED = {"rigid_body": ("components",), "dp_level1": ("thrusters", "generators")}
+
+
 def vessel_file(vessel: Vessel) -> str:
     """The vessel file of a vessel read from one: its tables as read, in the schema's order.
 
@@ -71,11 +75,10 @@ def vessel_file(vessel: Vessel) -> str:
         value = data.get(key.name)
         if isinstance(value, dict):
             out += ["", *_table(SCHEMA[key.name], value, f"[{key.name}]")]
-            for part in value.get("components", []) if key.name == "rigid_body" else []:
-                out += [
-                    "",
-                    *_table(SCHEMA["rigid_body.components"], part, "[[rigid_body.components]]"),
-                ]
+            for sub in _NESTED.get(key.name, ()):
+                for part in value.get(sub, []):
+                    name = f"{key.name}.{sub}"
+                    out += ["", *_table(SCHEMA[name], part, f"[[{name}]]")]
         elif isinstance(value, list) and key.name in ("actuators", "sensors"):
             for item in value:
                 out += ["", *_table(SCHEMA[key.name], item, f"[[{key.name}]]")]

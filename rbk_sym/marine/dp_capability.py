@@ -2,12 +2,14 @@
 
 For each heading of the weather (``from``, deg from the bow, clockwise: 90 from starboard) and
 each failure case (intact, then each redundancy group lost in turn: the worst single failure
-is the worst of them), the limiting wind: the highest wind whose environment
-(:class:`~rbk_sym.marine.dp_environment.Environment`, its weather from Table 2-1 of
-:mod:`~rbk_sym.marine.dp_weather`) the thrusters balance. It is found as the standard counts
+is the worst of them), the limiting wind: the highest wind whose environment (its weather
+from Table 2-1 of :mod:`~rbk_sym.marine.dp_weather`) the thrusters balance (a
+:class:`Balance`: level 1's :class:`~rbk_sym.marine.dnv_balance.Level1`, the standard's
+formulas against an exact MILP; level 2's :class:`AllocatorBalance`, the vessel's own models
+against its constrained allocation). It is found as the standard counts
 it, up from the lowest condition: the steps of Table 2-1 in turn until one is not held, then
 bisection between the last held step and that one (Hs, Tp and current interpolated in the
-wind), to ``WIND_TOLERANCE``. A force is held when the constrained allocation
+wind), to ``WIND_TOLERANCE``. At level 2 a force is held when the constrained allocation
 (:class:`~rbk_sym.marine.allocation.Allocator`, cold: every lobe of every azimuth) gives it
 within :data:`~rbk_sym.marine.allocation.HELD`.
 
@@ -19,17 +21,26 @@ failure.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from rbk_sym.marine.allocation import Allocator
 from rbk_sym.marine.dp_environment import Environment
-from rbk_sym.marine.dp_weather import BEAUFORT, beaufort_number, weather_at
+from rbk_sym.marine.dp_weather import BEAUFORT, Weather, beaufort_number, weather_at
 from rbk_sym.marine.envelope import attainable
 
-__all__ = ["WIND_TOLERANCE", "CapabilityCase", "HeadingLimit", "capability", "capability_numbers"]
+__all__ = [
+    "WIND_TOLERANCE",
+    "AllocatorBalance",
+    "Balance",
+    "CapabilityCase",
+    "HeadingLimit",
+    "capability",
+    "capability_numbers",
+]
 
 #: The bisection's width (m/s): far below the 5 % the check at 1.05 times the wind needs
 WIND_TOLERANCE = 0.01
@@ -82,9 +93,48 @@ def _limit(held: Callable[[float], bool]) -> tuple[float, bool]:
     return lo, False
 
 
+class Balance(Protocol):
+    """What a level balances: the environment's load and whether the thrusters hold it."""
+
+    def tau(self, weather: Weather, from_rad: float) -> np.ndarray:
+        """The environment's load [X, Y, N] (N, N m) with the allowance."""
+        ...
+
+    def holds(self, weather: Weather, from_rad: float, failed: Collection[str] = ()) -> bool:
+        """Whether the thrusters, less ``failed``, give its negative."""
+        ...
+
+    def groups(self) -> dict[str, tuple[str, ...]]:
+        """The thrusters of each redundancy group, lost together."""
+        ...
+
+
+@dataclass(frozen=True)
+class AllocatorBalance:
+    """Level 2: the vessel's own loads against the constrained allocation of its actuators."""
+
+    allocator: Allocator
+    environment: Environment
+
+    def tau(self, weather: Weather, from_rad: float) -> np.ndarray:
+        """The vessel's own models' load (:meth:`Environment.tau`)."""
+        return self.environment.tau(weather, from_rad)
+
+    def holds(self, weather: Weather, from_rad: float, failed: Collection[str] = ()) -> bool:
+        """Held when the allocation (cold: every lobe) gives the load's negative."""
+        return attainable(self.allocator, -self.tau(weather, from_rad), failed)
+
+    def groups(self) -> dict[str, tuple[str, ...]]:
+        """The actuators' ``group`` (one without: its own)."""
+        out: dict[str, list[str]] = {}
+        for a in self.allocator.actuators.items:
+            out.setdefault(a.group or a.name, []).append(a.name)
+        return {g: tuple(n) for g, n in out.items()}
+
+
 def capability(
-    A: Allocator, env: Environment, cases: Sequence[tuple[str, ...]],
-    headings_deg: Sequence[float], progress: Callable[[str], None] | None = None,
+    balance: Balance, cases: Sequence[tuple[str, ...]], headings_deg: Sequence[float],
+    progress: Callable[[str], None] | None = None,
 ) -> list[CapabilityCase]:  # fmt: skip
     """The limiting wind of each failure case (thruster names lost) from each heading."""
     out = []
@@ -95,13 +145,13 @@ def capability(
             rad = math.radians(h)
 
             def held(w: float, rad: float = rad, failed: tuple[str, ...] = failed) -> bool:
-                return attainable(A, -env.tau(weather_at(w), rad), failed)
+                return balance.holds(weather_at(w), rad, failed)
 
             wind, beyond = _limit(held)
             rows.append(HeadingLimit(
                 from_deg=float(h), limiting_wind=wind, beyond_table=beyond,
-                tau_limit=env.tau(weather_at(wind), rad),
-                tau_over=env.tau(weather_at(1.05 * wind), rad),
+                tau_limit=balance.tau(weather_at(wind), rad),
+                tau_over=balance.tau(weather_at(1.05 * wind), rad),
             ))  # fmt: skip
             done += 1
             if progress is not None:

@@ -26,17 +26,15 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from rbk_sym.marine.dp_weather import Weather
+from rbk_sym.marine.dp_weather import DYNAMIC_ALLOWANCE, Weather
 from rbk_sym.marine.hydro import HydroData
 from rbk_sym.marine.sea import Sea, Wind, omega_max_of
 from rbk_sym.marine.vessel import Vessel
 from rbk_sym.marine.wave_loads import mean_drift
 from rbk_sym.marine.waves import waveSpectrum
 
-__all__ = ["DYNAMIC_ALLOWANCE", "Environment"]
+__all__ = ["Environment"]
 
-#: The factor on the environment's mean loads at levels 1 and 2 (DNV-ST-0111)
-DYNAMIC_ALLOWANCE = 1.25
 #: JONSWAP's peak enhancement when no sea gives one (the North Sea's)
 GAMMA = 3.3
 _X_Y_N = [0, 1, 5]

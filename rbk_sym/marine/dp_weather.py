@@ -12,7 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["BEAUFORT", "Weather", "beaufort_number", "weather_at"]
+__all__ = ["BEAUFORT", "DYNAMIC_ALLOWANCE", "Weather", "beaufort_number", "weather_at"]
+
+#: The factor on the environment's mean loads at levels 1 and 2 (3.2.2)
+DYNAMIC_ALLOWANCE = 1.25
 
 #: Table 2-1: (Beaufort number, wind (m/s), Hs (m), Tp (s), current (m/s))
 BEAUFORT: tuple[tuple[int, float, float, float, float], ...] = (

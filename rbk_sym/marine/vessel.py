@@ -7,7 +7,7 @@ Read from a vessel file by :func:`rbk_sym.io.vessel.load_vessel`; written back b
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rbk_sym.marine.actuators import Actuators
 from rbk_sym.marine.craft import MarineCraft
@@ -15,6 +15,9 @@ from rbk_sym.marine.sea import Sea, Wind
 from rbk_sym.marine.sensors import Sensor
 from rbk_sym.rigid.body import RigidBody
 from rbk_sym.rigid.composite import Component
+
+if TYPE_CHECKING:
+    from rbk_sym.marine.dnv_balance import Level1
 
 __all__ = ["Vessel"]
 
@@ -44,6 +47,8 @@ class Vessel:
     wind: Wind | None = field(default=None, repr=False)
     #: The ``[[sensors]]`` of the file: what ``simulate`` logs and an estimator reads.
     sensors: tuple[Sensor, ...] = ()
+    #: The ``[dp_level1]`` of the file: DNV-ST-0111 level 1's view of it (None without)
+    dp_level1: Level1 | None = field(default=None, repr=False)
 
     @property
     def model(self) -> MarineCraft:

@@ -145,6 +145,7 @@ def test_every_option_of_every_subcommand_says_what_it_is() -> None:
             "scipy",
         ),
         (["simulate", "--vessel", "otter", "--T", "1", "--plot", "x.png"], "matplotlib"),
+        (["dp-capability", "--vessel", "osv", "--level", "1"], "scipy"),
     ],
 )
 def test_a_missing_optional_package_is_one_line_naming_its_extra(

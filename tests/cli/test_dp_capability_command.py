@@ -12,6 +12,7 @@ from rbk_sym.io.vessel import load_vessel
 
 OSV = ["--vessel", "osv", "--scenario", "dp_osv"]
 OSV_TOML = (Path(__file__).parents[2] / "rbk_sym" / "vessels" / "osv.toml").read_text()
+DSV = Path(__file__).parents[1] / "fixtures" / "dpcap47" / "EXAMPLE.DPV"
 
 
 def test_json_gives_each_case_s_limits_and_the_numbers(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:  # fmt: skip
@@ -38,8 +39,8 @@ def test_json_gives_each_case_s_limits_and_the_numbers(tmp_path: Path, capsys: p
 def test_a_redundancy_group_is_lost_together(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:  # fmt: skip
     """osv's two bow tunnels in one group: --failures single loses them together."""
     text = OSV_TOML
-    text = text.replace('name = "bow_tunnel_2"\n', 'name = "bow_tunnel_2"\ngroup = "bow"\n')
-    text = text.replace('name = "bow_tunnel_1"\n', 'name = "bow_tunnel_1"\ngroup = "bow"\n')
+    text = text.replace('name = "bow_tunnel_2"\n', 'name = "bow_tunnel_2"\ngroup = "bow"\n', 1)
+    text = text.replace('name = "bow_tunnel_1"\n', 'name = "bow_tunnel_1"\ngroup = "bow"\n', 1)
     (tmp_path / "osv.toml").write_text(text)
     code, out, _ = run_cli(capsys, "dp-capability", "--vessel", str(tmp_path / "osv.toml"),
                            "--scenario", "dp_osv", "--headings-deg", "90", "--json")  # fmt: skip
@@ -56,13 +57,17 @@ def test_a_redundancy_group_is_lost_together(tmp_path: Path, capsys: pytest.Capt
 @pytest.mark.parametrize(
     ("argv", "says"),
     [
-        ([*OSV, "--level", "1"], "--level: 1 is not built yet"),
+        ([*OSV, "--level", "3"], "--level: 3 (the time-domain simulation) is not built yet"),
+        ([*OSV, "--level", "1"], "--scenario: level 1 takes the standard's weather"),
         ([*OSV, "--headings-deg", "7"], "--headings-deg: must divide 360"),
         ([*OSV, "--failures", "no_such"], "--failures: no thruster 'no_such'"),
         (["--vessel", "osv"], "wind: level 2 needs the vessel's wind model"),
         (["--vessel", "example", "--scenario", "dp_osv"], "has no [[actuators]] section"),
         ([*OSV, "--plot", "x.txt"], "--plot"),
         (["--vessel", "otter", "--scenario", "dp_seastate"], "its loads are another ship's"),
+        (["--vessel", "example", "--level", "1"], "--vessel: example has no [dp_level1] section"),
+        (["--vessel", "no_such.DPV", "--level", "1"], "no_such.DPV"),
+        (["--vessel", str(DSV)], "--vessel: a .DPV file holds level 1's data only"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(argv: list[str], says: str, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:  # fmt: skip
@@ -72,6 +77,23 @@ def test_bad_input_is_one_line_and_exit_2(argv: list[str], says: str, tmp_path: 
 
 def test_a_bad_group_name_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     text = OSV_TOML
-    (tmp_path / "v.toml").write_text(text.replace('name = "bow_tunnel_1"\n', 'name = "bow_tunnel_1"\ngroup = "a b"\n'))  # fmt: skip
+    (tmp_path / "v.toml").write_text(text.replace('name = "bow_tunnel_1"\n', 'name = "bow_tunnel_1"\ngroup = "a b"\n', 1))  # fmt: skip
     refused(["dp-capability", "--vessel", str(tmp_path / "v.toml"), "--scenario", "dp_osv"],
             "actuators.bow_tunnel_1.group: must be a name of ASCII letters, digits and _", capsys)  # fmt: skip
+
+
+@pytest.mark.parametrize("vessel", ["osv", "supply", str(DSV)])
+def test_level_1_on_the_shipped_vessels_and_a_dpv_file(vessel: str, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:  # fmt: skip
+    code, out, err = run_cli(capsys, "dp-capability", "--vessel", vessel, "--level", "1",
+                             "--headings-deg", "45", "--json", "--out", str(tmp_path / "cap"))  # fmt: skip
+    assert code == 0
+    d = strict_json(out)
+    assert d["level"] == 1 and d["wave_drift"] == "the standard's drift formulas (3.7)"
+    groups = 4 if vessel == "osv" else 6 if vessel == "supply" else 3
+    assert len(d["cases"]) == 1 + groups and all(len(c["headings"]) == 8 for c in d["cases"])
+    n = d["numbers"]
+    assert n["A"] >= n["C"] >= n["D"] and n["B"] >= n["D"] and n["A"] >= n["B"]
+    if vessel == str(DSV):  # what the file leaves out is said, on stderr
+        assert "assumed: " in err and "skeg" in err
+        assert [c["failed"] for c in d["cases"]][1] == ["BT1", "AZP"]  # group 1 together
+    assert (tmp_path / "cap" / "capability.csv").exists()

@@ -15,6 +15,7 @@ from rbk_sym.io.vessel import load_vessel
 from rbk_sym.marine.allocation import Allocator
 from rbk_sym.marine.dp_capability import (
     WIND_TOLERANCE,
+    AllocatorBalance,
     CapabilityCase,
     HeadingLimit,
     capability,
@@ -63,7 +64,7 @@ def level_2(request: pytest.FixtureRequest) -> tuple[Allocator, Environment, lis
     env = Environment.of(v, sea, wind)
     A = Allocator(v.actuators)  # type: ignore[arg-type]
     cases = [(), (A.layout.names[0],), (A.layout.names[-1],)]
-    return A, env, capability(A, env, cases, [10.0 * k for k in range(36)])
+    return A, env, capability(AllocatorBalance(A, env), cases, [10.0 * k for k in range(36)])
 
 
 @pytest.mark.slow
