@@ -92,6 +92,8 @@ OPTIONAL_PACKAGES = {
     "matplotlib": "rbk-sym[plot]",
     "fmpy": "rbk-sym[fmu]",
     "capytaine": "rbk-sym[bem]",
+    "dask": "rbk-sym[cluster]",
+    "distributed": "rbk-sym[cluster]",
 }
 
 

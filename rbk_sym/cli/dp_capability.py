@@ -22,6 +22,12 @@ from typing import Any
 import numpy as np
 
 from rbk_sym.cli.common import flag_names, positive, progress_stream
+from rbk_sym.cli.dp_level3 import (
+    add_level3_arguments,
+    level3_json,
+    refuse_level3_options,
+    run_level3,
+)
 from rbk_sym.io.dpv import load_dpv
 from rbk_sym.io.jsonout import dumps as json_dumps
 from rbk_sym.io.vessel import load_vessel
@@ -55,7 +61,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
                    "[wind] and [waves] (default: the vessel file's)")  # fmt: skip
     g.add_argument("--level", type=int, choices=(1, 2, 3), default=2,
                    help="DNV-ST-0111's level: 1 the standard's formulas from the main "
-                   "dimensions, 2 the vessel's own models (default)")  # fmt: skip
+                   "dimensions, 2 the vessel's own models (default), 3 the time-domain sweep")  # fmt: skip
     g.add_argument("--failures", default="single", metavar="none|single|NAME,...",
                    help="intact only, each redundancy group lost in turn (default), or the "
                    "thrusters named lost together")  # fmt: skip
@@ -68,6 +74,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
         "--plot", metavar="FILE.png", help="the polar plot (intact solid, worst failure dashed)"
     )
     g.add_argument("--json", action="store_true", help="print one JSON object")
+    add_level3_arguments(g)
     flag_names(g, headings_deg="--headings-deg", dynamic_allowance="--dynamic-allowance")
 
 
@@ -157,13 +164,33 @@ def _level2(args: argparse.Namespace) -> tuple[AllocatorBalance, str]:
     return AllocatorBalance(Allocator(vessel.actuators, "3dof"), env), f"waves: {drift}"
 
 
+def _print_worst(result: list[CapabilityCase], beaufort: bool) -> None:
+    """Each case's worst heading, a line each."""
+    for c in result:
+        worst = min(c.headings, key=lambda h: h.limiting_wind)
+        bf = f"(Beaufort {worst.beaufort}) " if beaufort else ""
+        print(
+            f"  {', '.join(c.failed) or 'intact':32} worst {worst.limiting_wind:6.2f} m/s "
+            f"{bf}from {worst.from_deg:g} deg"
+        )
+
+
+def _print_level3(args: argparse.Namespace, name: str, record: dict[str, Any],
+                  result: list[CapabilityCase]) -> int:  # fmt: skip
+    if args.json:
+        print(level3_json(name, record, result))
+        return 0
+    print(f"DP capability of {name}, DNV-ST-0111 level 3 ({record['duration']:g} s a case, held "
+          f"within {record['footprint_m']:g} m and {record['footprint_deg']:g} deg; "
+          f"{record['cases_run']} cases in {record['cases_csv']})")  # fmt: skip
+    _print_worst(result, beaufort=False)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     """Find the limiting winds; print them (or JSON), write the CSV and the plot."""
     from rbk_sym.io.paths import check_output_dir, check_output_file
 
-    if args.level == 3:
-        raise ValueError("--level: 3 (the time-domain simulation) is not built yet; levels 1 "
-                         "and 2 are")  # fmt: skip
     if not 1 <= args.headings_deg <= 90 or (360 / args.headings_deg) % 1 > 1e-9:
         raise ValueError(
             f"--headings-deg: must divide 360 and be from 1 to 90 (got {args.headings_deg:g})"
@@ -182,16 +209,22 @@ def run(args: argparse.Namespace) -> int:
     cases = failure_cases(balance, args.failures)
     headings = [float(h) for h in np.arange(0.0, 360.0 - 1e-9, args.headings_deg)]
     with Progress(progress_stream(args)) as bar:
-        result = capability(balance, cases, headings, bar.update)
-    numbers = capability_numbers(result)
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        _csv(out / "capability.csv", result)
+        if args.level == 3:
+            result, record = run_level3(args, cases, balance, bar.update)
+        else:
+            refuse_level3_options(args)
+            result = capability(balance, cases, headings, bar.update)
     title = f"DNV-ST-0111 level {args.level}"
     if plot is not None:
         from rbk_sym.plots.capability import plot_capability
 
         plot_capability(plot, result, f"{name}: DP capability, {title}")
+    if args.level == 3:
+        return _print_level3(args, name, record, result)
+    numbers = capability_numbers(result)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        _csv(out / "capability.csv", result)
     if args.json:
         print(json_dumps({
             "vessel": name, "level": args.level, "dynamic_allowance": args.dynamic_allowance,
@@ -201,8 +234,5 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"DP capability of {name}, {title} (dynamic allowance {args.dynamic_allowance:g}; "
           f"{drift}): A {numbers['A']}, B {numbers['B']}, C {numbers['C']}, D {numbers['D']}")  # fmt: skip
-    for c in result:
-        worst = min(c.headings, key=lambda h: h.limiting_wind)
-        print(f"  {', '.join(c.failed) or 'intact':32} worst {worst.limiting_wind:6.2f} m/s "
-              f"(Beaufort {worst.beaufort}) from {worst.from_deg:g} deg")  # fmt: skip
+    _print_worst(result, beaufort=True)
     return 0

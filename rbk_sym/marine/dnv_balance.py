@@ -20,6 +20,7 @@ import sys
 from collections.abc import Collection, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -166,7 +167,7 @@ def _least_residual(
     power: list[tuple[list[int], float]],
 ) -> float:
     """The MILP's optimum (N): see the module's text. Forces scaled to the thrusters' sum."""
-    from scipy.optimize import Bounds, LinearConstraint, milp  # scipy: an optional package
+    from scipy.optimize import LinearConstraint  # scipy: an optional package
 
     scale = max(sum(float(np.abs(np.vstack(p)).max()) for _, p in sets if p), 1.0)
     cols: list[np.ndarray] = []  # each variable's column of the balance (3 rows)
@@ -219,25 +220,32 @@ def _least_residual(
         cons.append(LinearConstraint(np.array(rows), np.array(lo), np.array(hi)))
     cost = np.zeros(n)
     cost[n_f : n_f + 3] = cost[n_f + 3 : n_f + 6] = w
+    tol = HELD * max(float(np.abs(w * demand).sum()), 1.0)
+    return _solve(cost, cons, n, binaries, tol / scale) * scale
+
+
+def _solve(cost: np.ndarray, cons: list[Any], n: int, binaries: list[int], tol: float) -> float:
+    """The optimum: the LP relaxation's, or the MILP's.
+
+    The MILP when the relaxation holds the force (within ``tol``) with a piece only in part.
+    """
+    from scipy.optimize import Bounds, milp
+
     ub = np.full(n, np.inf)
     ub[binaries] = 1.0
+    best = math.inf
     for integral in (False, True):
         kind = np.zeros(n)
         if integral:
             kind[binaries] = 1
         with _quiet_fd1():
-            r = milp(
-                cost,
-                constraints=cons,
-                bounds=Bounds(np.zeros(n), ub),
-                integrality=kind,
-                options={"presolve": False},
-            )
+            r = milp(cost, constraints=cons, bounds=Bounds(np.zeros(n), ub), integrality=kind,
+                     options={"presolve": False})  # fmt: skip
         if r.status != 0 or r.x is None:
             raise RuntimeError(f"level 1 balance: HiGHS did not solve it ({r.message})")
-        best = float(r.fun) * scale
+        best = float(r.fun)
         whole = all(min(r.x[b], 1 - r.x[b]) < 1e-7 for b in binaries)
-        tol = HELD * max(float(np.abs(w * demand).sum()), 1.0)
         if not binaries or best > tol or whole:
-            return best
+            break
+    return best
     return best

@@ -57,8 +57,8 @@ class Environment:
         ``ValueError`` without a wind model (level 2 takes the vessel's own).
         """
         if wind is None:
-            raise ValueError("wind: level 2 needs the vessel's wind model (a [wind] section in "
-                             "the vessel file or the --scenario)")  # fmt: skip
+            raise ValueError("wind: levels 2 and 3 need the vessel's wind model (a [wind] "
+                             "section in the vessel file or the --scenario)")  # fmt: skip
         gamma = GAMMA
         if sea is not None and sea.spectrum == "JONSWAP" and len(sea.parameters) > 2:
             gamma = sea.parameters[2]

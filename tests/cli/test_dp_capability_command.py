@@ -57,11 +57,11 @@ def test_a_redundancy_group_is_lost_together(tmp_path: Path, capsys: pytest.Capt
 @pytest.mark.parametrize(
     ("argv", "says"),
     [
-        ([*OSV, "--level", "3"], "--level: 3 (the time-domain simulation) is not built yet"),
+        ([*OSV, "--level", "3", "--winds", "abc"], "--winds: must be speeds in m/s"),
         ([*OSV, "--level", "1"], "--scenario: level 1 takes the standard's weather"),
         ([*OSV, "--headings-deg", "7"], "--headings-deg: must divide 360"),
         ([*OSV, "--failures", "no_such"], "--failures: no thruster 'no_such'"),
-        (["--vessel", "osv"], "wind: level 2 needs the vessel's wind model"),
+        (["--vessel", "osv"], "wind: levels 2 and 3 need the vessel's wind model"),
         (["--vessel", "example", "--scenario", "dp_osv"], "has no [[actuators]] section"),
         ([*OSV, "--plot", "x.txt"], "--plot"),
         (["--vessel", "otter", "--scenario", "dp_seastate"], "its loads are another ship's"),

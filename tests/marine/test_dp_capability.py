@@ -121,5 +121,5 @@ def test_the_loads_point_the_way_the_weather_goes(level_2) -> None:  # type: ign
 
 
 def test_level_2_needs_a_wind_model() -> None:
-    with pytest.raises(ValueError, match=r"wind: level 2 needs the vessel's wind model"):
+    with pytest.raises(ValueError, match=r"wind: levels 2 and 3 need the vessel's wind model"):
         Environment.of(load_vessel("osv"), None, None)
