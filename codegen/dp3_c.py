@@ -66,7 +66,7 @@ def pid_gains(setup: Level3Setup) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _plant(setup: Level3Setup) -> ca.Function:
     ss = setup.vessel.model.state_space("SX", dofs="3dof", params=("current",))
-    x, tau = ca.SX.sym("x", 6), ca.SX.sym("tau", 3)
+    x, tau = ca.SX.sym("x", ss.nx), ca.SX.sym("tau", 3)
     V, frm, cur, h = ca.SX.sym("V"), ca.SX.sym("wind_from"), ca.SX.sym("current", 2), ca.SX.sym("h")
     calm = replace(setup.wind, gust_f=(), gust_A=(), gust_phase=(), gusts="")
 
@@ -86,6 +86,7 @@ def dp3_sources(setup: Level3Setup, command: str) -> dict[str, str]:
     """The library's sources (file name -> text) for ``setup``'s vessel and allocator."""
     A = setup.allocator
     L = A.layout
+    nx = setup.vessel.model.state_space("SX", dofs="3dof", params=("current",)).nx
     files = {
         Path(k).name: v
         for k, v in alloc_files(A, setup.vessel.name, _P, command, bench=False).items()
@@ -110,6 +111,8 @@ def dp3_sources(setup: Level3Setup, command: str) -> dict[str, str]:
         "dp3_loop.c.in",
         preamble=preamble(what, command).rstrip("\n"),
         P=_P,
+        nx=nx,
+        memory_doc=f"; {nx - 6} memory states" if nx > 6 else "",
         PU=_P.upper(),
         vessel=setup.vessel.name,
         n=L.n,
@@ -188,6 +191,7 @@ class Dp3Library:
         gust = np.ascontiguousarray(inputs.gust.T, dtype=np.float64)
         drift = np.ascontiguousarray(inputs.drift.T, dtype=np.float64)
         failed = np.ascontiguousarray(inputs.failed, dtype=np.int32)
+        x0 = np.ascontiguousarray(inputs.x0, dtype=np.float64)
         out = np.zeros(4)
         p = ctypes.POINTER(ctypes.c_double)
         code = self._run(
@@ -197,6 +201,7 @@ class Dp3Library:
             drift.ctypes.data_as(p),
             len(drift),
             failed.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
+            x0.ctypes.data_as(p),
             out.ctypes.data_as(p),
         )
         if code != 0:

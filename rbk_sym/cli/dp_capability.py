@@ -148,7 +148,8 @@ def _level2(args: argparse.Namespace) -> tuple[AllocatorBalance, str]:
     if args.vessel and args.vessel.lower().endswith(".dpv"):
         raise ValueError("--vessel: a .DPV file holds level 1's data only (use --level 1)")
     vessel = load_vessel(args.vessel or "osv")
-    vessel.model.without_memory("dp-capability")
+    if args.level == 2:  # level 3's closed loop carries the memory's states
+        vessel.model.without_memory("dp-capability --level 2")
     if vessel.actuators is None:
         raise ValueError(f"--vessel: {vessel.name} has no [[actuators]] section")
     if args.scenario:

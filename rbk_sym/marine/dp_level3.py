@@ -3,13 +3,14 @@
 A case is one weather heading (``from``, deg from the bow, clockwise), one mean wind (m/s, its
 Hs, Tp and current from Table 2-1) and one failure (the thrusters lost). Its closed loop
 (:mod:`rbk_sym.codegen.dp3_c`, compiled C) runs the vessel's 3-DOF model at sea for the
-duration: the mean wind with gusts (the wind model's spectrum, NORSOK by default), the
-current, and the waves' mean and slowly varying drift, against a DP controller (PID on the
+duration (a fluid memory's states too, when the vessel file has one, starting at their steady
+state in the current): the mean wind with gusts (the wind model's spectrum, NORSOK by default),
+the current, and the waves' mean and slowly varying drift, against a DP controller (PID on the
 position and heading error in {b}, tuned from the mass matrix) whose demand the vessel's
 constrained allocation (:mod:`rbk_sym.codegen.alloc_c`) spreads over the working thrusters,
-each following its command with a first-order lag within its rate limits. The case is held
-when the position stays within the footprint's radius of the set point and the heading
-within its angle, over the whole duration.
+each following its command with a first-order lag within its rate limits. The case is held when
+the position stays within the footprint's radius of the set point and the heading within its
+angle, over the whole duration.
 
 The slowly varying drift is Newman's approximation, per DOF ``j`` of [X, Y, N]::
 
@@ -97,6 +98,9 @@ class Level3Inputs:
     drift_sign: np.ndarray  # (3,)
     tau_mean: np.ndarray  # (3,): the mean environmental load, for the controller's start
     failed: np.ndarray  # (n_thrusters,) 0/1
+    #: The state the run starts from: at the set point at rest, a fluid memory's states at
+    #: their steady state in the current (nx: 6, or 6 and the memory's)
+    x0: np.ndarray
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -120,16 +124,27 @@ class Level3Setup:
         return ca.Function("w", [V, d], [mean_wind.loads(0.0, 0.0, 0.0, 0.0, V, d)[[0, 1, 5]]])
 
     @cached_property
-    def _current_load(self) -> ca.Function:
-        """``(V_c, going) -> [X, Y, N]``: the model's loads at rest in the current."""
+    def _at_rest(self) -> ca.Function:
+        """``current -> (x0, [X, Y, N])``: the vessel at rest at the set point in the current.
+
+        A fluid memory's states ``z`` at their steady state (``z_dot = J z + c = 0``; none
+        without one), and the model's loads there with no thrust, ``M nu_dot``.
+        """
         ss = self.vessel.model.state_space("SX", dofs="3dof", params=("current",))
         u, p = ca.SX.sym("tau", ss.n_u), ca.SX.sym("current", 2)
-        nu_dot = ss.f(ca.DM.zeros(ss.nx), u, p)[3:6]
-        Minv = ca.jacobian(nu_dot, u)
         zero = ca.DM.zeros(ss.n_u)
-        return ca.Function(
-            "current", [p], [ca.solve(ca.substitute(Minv, u, zero), ca.substitute(nu_dot, u, zero))]
-        )
+        x0: ca.SX = ca.SX.zeros(ss.nx)
+        if ss.nx > 6:
+            z = ca.SX.sym("z", ss.nx - 6)
+            z_dot = ss.f(ca.vertcat(ca.DM.zeros(6), z), zero, p)[6:]
+            J = ca.jacobian(z_dot, z)
+            x0 = ca.vertcat(
+                ca.DM.zeros(6), ca.solve(J, -ca.substitute(z_dot, z, ca.DM.zeros(ss.nx - 6)))
+            )
+        nu_dot = ss.f(x0, u, p)[3:6]
+        Minv = ca.jacobian(nu_dot, u)
+        load = ca.solve(ca.substitute(Minv, u, zero), ca.substitute(nu_dot, u, zero))
+        return ca.Function("at_rest", [p], [x0, load])
 
     def _drift(
         self, Hs: float, Tp: float, going: float, rng: np.random.Generator
@@ -171,7 +186,8 @@ class Level3Setup:
             f = A = ph = np.zeros(GUST_COMPONENTS)
         drift, sign = self._drift(weather.Hs, weather.Tp, going, rng)
         tau = np.asarray(self._wind_load(case.wind, frm), float).ravel()
-        tau += np.asarray(self._current_load([weather.current, going]), float).ravel()
+        x0, current = self._at_rest([weather.current, going])
+        tau += np.asarray(current, float).ravel()
         tau += sign * (drift[2:] ** 2).sum(axis=1)
         mask = self.allocator.failed_mask(case.failed).astype(float)
         return Level3Inputs(
@@ -183,4 +199,5 @@ class Level3Setup:
             drift_sign=sign,
             tau_mean=tau,
             failed=mask,
+            x0=np.asarray(x0, float).ravel(),
         )

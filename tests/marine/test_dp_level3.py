@@ -231,3 +231,29 @@ def test_an_existing_cluster_runs_the_same_cases(
     assert (tmp_path / "there" / "cases.csv").read_text() == (
         tmp_path / "own" / "cases.csv"
     ).read_text()
+
+
+def test_a_fluid_memory_is_carried_from_its_steady_state(tmp_path: Path) -> None:
+    """The semisub's Cummins memory (18 states in 3 DOF) is in the loop: they start at their
+    steady state in the beam current (z_dot = 0 there), which holds her at the set point under
+    the steady load; started at zero instead, the memory's transient moves her."""
+    fixtures = Path(__file__).parents[1] / "fixtures"
+    v = load_vessel(fixtures / "vessels" / "semisub.toml")
+    sea, _ = load_scenario(str(fixtures / "scenarios" / "dp_semisub.toml")).weather(v)
+    wind = _setup(600.0).wind  # dp_semisub has no wind model: dp_osv's
+    setup = Level3Setup(
+        vessel=v, wind=wind, hydro=sea.hydro, allocator=Allocator(v.actuators), duration=600.0
+    )  # type: ignore[arg-type]
+    lib = Dp3Library(dp3_sources(setup, "test"), tmp_path)
+    inp = setup.inputs(Level3Case(60.0, 10.0))
+    ss = v.model.state_space("SX", dofs="3dof", params=("current",))
+    assert inp.x0.shape == (24,) and np.abs(inp.x0[6:]).max() > 0
+    z_dot = np.asarray(ss.f(inp.x0, np.zeros(3), list(inp.current)), float).ravel()[6:]
+    assert np.abs(z_dot).max() < 1e-9 * max(np.abs(inp.x0).max(), 1.0)
+    no_drift = inp.tau_mean - inp.drift_sign * (inp.drift[2:] ** 2).sum(axis=1)
+    steady = replace(inp, gust=inp.gust * np.array([[1.0], [0.0], [1.0]]),
+                     drift=inp.drift * 0.0 + inp.drift * np.array([[1.0], [1.0], [0.0], [0.0], [0.0]]), tau_mean=no_drift)  # fmt: skip
+    held, pos, _, _ = lib.run(steady, 600.0, 5.0, 3.0)
+    assert held and pos < 1e-6
+    _, cold, _, _ = lib.run(replace(steady, x0=np.zeros(24)), 600.0, 5.0, 3.0)
+    assert cold > 100 * max(pos, 1e-9)
