@@ -38,6 +38,7 @@ __all__ = [
     "dp3_sources",
     "pid_gains",
     "run_case",
+    "sources_key",
 ]
 
 #: The plant's step and the controller's period (s)
@@ -133,7 +134,8 @@ def dp3_sources(setup: Level3Setup, command: str) -> dict[str, str]:
     return files
 
 
-def _key(files: dict[str, str]) -> str:
+def sources_key(files: dict[str, str]) -> str:
+    """A short hash of the sources: the build's directory, and what a resumed sweep checks."""
     h = hashlib.sha256()
     for k in sorted(files):
         h.update(k.encode() + b"\0" + files[k].encode() + b"\0")
@@ -147,7 +149,7 @@ class Dp3Library:
         cc = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
         if cc is None:
             raise ValueError("--level 3: needs a C compiler (cc or gcc, or set CC)")
-        d = Path(build_dir).resolve() / _key(sources)
+        d = Path(build_dir).resolve() / sources_key(sources)
         lib = d / "libdp3.so"
         if not lib.exists():
             d.mkdir(parents=True, exist_ok=True)

@@ -134,7 +134,7 @@ def run_level3(
     args: argparse.Namespace, cases: list[tuple[str, ...]], balance: Any, progress: Any
 ) -> tuple[list[CapabilityCase], dict[str, Any]]:
     """The sweep under ``--out``: the capability cases and the JSON's ``level3`` record."""
-    from rbk_sym.codegen.dp3_c import dp3_sources
+    from rbk_sym.codegen.dp3_c import dp3_sources, sources_key
 
     if not args.out:
         raise ValueError("--out: level 3 needs a DIR to keep its cases in")
@@ -161,10 +161,15 @@ def run_level3(
         footprint_m=args.footprint_m,
         footprint_deg=args.footprint_deg,
     )
-    settings = sweep.settings(vessel.name, args.scenario or "")
+    if not 0.01 <= args.wind_tolerance <= 5.0:
+        raise ValueError(
+            f"--wind-tolerance: must be from 0.01 to 5 m/s (got {args.wind_tolerance:g})"
+        )
     sources = dp3_sources(
         setup, "rbk-sym dp-capability --level 3 (it builds this under --out DIR/.build)"
     )
+    # the loop's own hash too: another model, allocation or controller is another sweep
+    settings = {**sweep.settings(vessel.name, args.scenario or ""), "loop": sources_key(sources)}
     build = (
         str(out / ".build")
         if not args.scheduler

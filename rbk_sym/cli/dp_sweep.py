@@ -89,6 +89,8 @@ def _chain(
         return
     while hi - lo > tolerance:
         mid = round(0.5 * (lo + hi), 3)
+        if not lo < mid < hi:  # the winds' millimetre per second: no narrower
+            return
         h = held(mid)
         if h is None:
             yield Level3Case(heading, mid, failed)

@@ -32,7 +32,7 @@ from rbk_sym.marine.actuators import Actuator, Actuators
 from rbk_sym.marine.dnv_balance import Level1
 from rbk_sym.marine.dnv_loads import BOW_ANGLE_DEG, Hull
 from rbk_sym.marine.dnv_thrusters import DnvThruster
-from rbk_sym.validation import check_table, check_text
+from rbk_sym.validation import check_table, check_text, check_vector
 
 __all__ = ["parse_dp_level1"]
 
@@ -139,7 +139,15 @@ def parse_dp_level1(t: Any, actuators: Actuators | None, name: str) -> Level1:
         gen[group] = _float(g, "power_kw", f"dp_level1.generators.{group}", 0.0)
     L, B = _float(t, "lpp", "dp_level1", 0.0), _float(t, "breadth", "dp_level1", 0.0)
     awl = _float(t, "waterplane_area_aft", "dp_level1", 0.0)
+    raw_skegs = t.get("skegs", [])
+    if not isinstance(raw_skegs, list):
+        raise ValueError("dp_level1.skegs: must be an array of [x, y] pairs (m)")
+    skegs: list[tuple[float, float]] = []
+    for k, pair in enumerate(raw_skegs):
+        x, y = check_vector(pair, 2, f"dp_level1.skegs[{k}]")
+        skegs.append((float(x), float(y)))
     hull = Hull(
+        skegs=tuple(skegs),
         name=name, **{k: _float(t, k, "dp_level1", 0.0) for k in _HULL_KEYS},
         bow_angle=math.radians(_float(t, "bow_angle_deg", "dp_level1", BOW_ANGLE_DEG)),
         cwl_aft=awl / (L / 2 * B) if awl > 0 else 1.0,

@@ -16,8 +16,9 @@ Lpp/2, y to starboard, z above the base line), areas in m^2, power in kW, thrust
 the thrust formula; ``fzFrom..fzTo`` a forbidden zone of thrust directions (deg clockwise from
 ahead; equal: none); ``OPTS`` letters: R rudder, C CPP, D ducted, I rounded tunnel inlet, B
 broken inlet, P pod, X contra-rotating; ``Ar``, ``k1``: the rudder's area and profile
-coefficient (1.1). DPCAP47's level-2 and site lines (``cw cc cd site sitecur``) are read past,
-and so is ``skeg`` (3.11.5's thrust loss is not modelled here): each is named in the notes.
+coefficient (1.1). ``skeg=x,y``: the aft-most point of a skeg or gondola (3.11.5).
+DPCAP47's level-2 and site lines (``cw cc cd site sitecur``) are read past, and named in the
+notes.
 """
 
 from __future__ import annotations
@@ -101,6 +102,7 @@ def parse_dpv(text: str, source: str = "<string>") -> Level1:
     thrusters: list[DnvThruster] = []
     gen: dict[str, float] = {}
     notes: list[str] = []
+    skegs: list[tuple[float, float]] = []
     name, bow, awl = "vessel", BOW_ANGLE_DEG, 0.0
     for n, raw in enumerate(text.splitlines(), 1):
         line = raw.split("#", 1)[0].strip()
@@ -128,7 +130,8 @@ def parse_dpv(text: str, source: str = "<string>") -> Level1:
                 raise ValueError(f"{where}: a second thruster called {t.name!r}")
             thrusters.append(t)
         elif key == "skeg":
-            notes.append(f"{where}: skeg: 3.11.5's thrust loss from a skeg is not modelled")
+            x, _, y = value.partition(",")
+            skegs.append((_number(x, f"{where} (skeg's x)"), _number(y, f"{where} (skeg's y)")))
         elif key in _PASSED:
             if not any(x.startswith(f"{key}=") for x in notes):
                 notes.append(f"{key}=: DPCAP47's own level-2 and site data, not read here")
@@ -147,7 +150,7 @@ def parse_dpv(text: str, source: str = "<string>") -> Level1:
         notes.append(f"bowdeg: {BOW_ANGLE_DEG:g} deg unless given")
     cwl = awl / (hull["lpp"] / 2 * hull["breadth"]) if awl > 0 else 1.0
     try:
-        h = Hull(name=name, bow_angle=math.radians(bow), cwl_aft=cwl, **hull)
+        h = Hull(name=name, bow_angle=math.radians(bow), cwl_aft=cwl, skegs=tuple(skegs), **hull)
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
     return Level1(hull=h, thrusters=tuple(thrusters), generated_kw=gen, notes=tuple(notes))

@@ -73,7 +73,7 @@ class Level1:
     def holds(self, weather: Weather, from_rad: float, failed: Collection[str] = ()) -> bool:
         """Whether the working thrusters balance the weather from ``from_rad``."""
         demand = -self.tau(weather, from_rad)
-        return self.residual(demand, weather, from_rad, failed) <= HELD * max(
+        return self.residual(demand, weather, from_rad, failed, exact=False) <= HELD * max(
             float(np.abs(self._weights() * demand).sum()), 1.0
         )
 
@@ -81,11 +81,14 @@ class Level1:
         return np.array([1.0, 1.0, 2.0 / self.hull.lpp])
 
     def residual(
-        self, demand: np.ndarray, weather: Weather, from_rad: float, failed: Collection[str] = ()
-    ) -> float:
+        self, demand: np.ndarray, weather: Weather, from_rad: float,
+        failed: Collection[str] = (), *, exact: bool = True,
+    ) -> float:  # fmt: skip
         """The least weighted residual ``sum w |demand - B f|`` (N) over the thrusters' sets.
 
         The sets in this sea from this direction (ventilation) with ``failed`` dead.
+        ``exact=False``: where the sets' convex hulls leave a residual, that lower bound (it
+        is enough to say the demand is not held).
         """
         names = {t.name for t in self.thrusters}
         for f in failed:
@@ -96,9 +99,10 @@ class Level1:
         sets = []
         for t in working:
             beta = ventilation(self.hull, t, weather, from_rad)
-            sets.append((t, [beta * V for V in pieces(t, list(self.thrusters), alive)]))
+            ps = pieces(t, list(self.thrusters), alive, self.hull.skegs)
+            sets.append((t, [beta * V for V in ps]))
         return _least_residual(sets, np.asarray(demand, float), self._weights(),
-                               self._power_rows(working))  # fmt: skip
+                               self._power_rows(working), exact)  # fmt: skip
 
     def _power_rows(self, working: list[DnvThruster]) -> list[tuple[list[int], float]]:
         """Per limited group: the indices in ``working`` of its thrusters, and its kW for them."""
@@ -165,6 +169,7 @@ def _least_residual(
     demand: np.ndarray,
     w: np.ndarray,
     power: list[tuple[list[int], float]],
+    exact: bool = True,
 ) -> float:
     """The MILP's optimum (N): see the module's text. Forces scaled to the thrusters' sum."""
     from scipy.optimize import LinearConstraint  # scipy: an optional package
@@ -221,13 +226,15 @@ def _least_residual(
     cost = np.zeros(n)
     cost[n_f : n_f + 3] = cost[n_f + 3 : n_f + 6] = w
     tol = HELD * max(float(np.abs(w * demand).sum()), 1.0)
-    return _solve(cost, cons, n, binaries, tol / scale) * scale
+    return _solve(cost, cons, n, binaries, tol / scale, exact) * scale
 
 
-def _solve(cost: np.ndarray, cons: list[Any], n: int, binaries: list[int], tol: float) -> float:
-    """The optimum: the LP relaxation's, or the MILP's.
+def _solve(
+    cost: np.ndarray, cons: list[Any], n: int, binaries: list[int], tol: float, exact: bool
+) -> float:
+    """The optimum: the LP relaxation's where it takes whole pieces, else the MILP's.
 
-    The MILP when the relaxation holds the force (within ``tol``) with a piece only in part.
+    Not ``exact``: the relaxation's also where it leaves more than ``tol`` (a lower bound).
     """
     from scipy.optimize import Bounds, milp
 
@@ -245,7 +252,6 @@ def _solve(cost: np.ndarray, cons: list[Any], n: int, binaries: list[int], tol: 
             raise RuntimeError(f"level 1 balance: HiGHS did not solve it ({r.message})")
         best = float(r.fun)
         whole = all(min(r.x[b], 1 - r.x[b]) < 1e-7 for b in binaries)
-        if not binaries or best > tol or whole:
+        if not binaries or whole or (best > tol and not exact):
             break
-    return best
     return best

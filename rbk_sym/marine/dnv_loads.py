@@ -50,6 +50,8 @@ class Hull:
     #: The bow angle (rad) and the water-plane area coefficient aft of Lpp/2, A_WLaft / (Lpp B / 2)
     bow_angle: float = math.radians(BOW_ANGLE_DEG)
     cwl_aft: float = 1.0
+    #: The aft-most points (x, y; m, y to starboard) of skegs or gondolas (3.11.5)
+    skegs: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         """``ValueError`` naming a dimension no hull has."""

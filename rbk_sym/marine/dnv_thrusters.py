@@ -17,7 +17,10 @@
   (not a tunnel) nearer than 15 D: a forbidden sector of half-width ``arctan(0.1 + D/s)``;
   3.11.4: washing a dead one (not a tunnel) nearer than 8 D (4 D ducted) costs thrust, down to
   ``1 - 1 / (0.02 (s/D)^2 + 0.25 s/D + 1.2)`` at the line between them and none at the
-  half-width ``arctan(k D / s)`` (k 0.6 open, 0.35 ducted), linear in between.
+  half-width ``arctan(k D / s)`` (k 0.6 open, 0.35 ducted), linear in between; 3.11.5:
+  washing a skeg nearer than 15 D (8 D ducted) costs thrust too, over a sector of angles
+  from the skeg's side and its lever, linear in the angle (Tables 3-7 and 3-8; as DPCAP47
+  reads them).
 
 Each thruster's forces form a union of convex pieces, each ``conv({0} u V)`` of its corners
 ``V`` (N, [x, y] in {b}, x forward, y to starboard): a tunnel's segment, a propeller's
@@ -166,6 +169,11 @@ class _Notch:
     half: float
     tip: float
 
+    @property
+    def edges(self) -> tuple[float, float]:
+        """Where the loss begins on either side (deg)."""
+        return (self.centre - self.half, self.centre + self.half)
+
     def factor(self, th: float) -> float:
         """The share of thrust left in direction ``th`` (deg): the chord edge -> tip."""
         dlt = (th - self.centre + 180.0) % 360.0 - 180.0
@@ -206,6 +214,64 @@ def _interactions(t: DnvThruster, others: list[DnvThruster], working: set[str]
     return zones, notches
 
 
+@dataclass(frozen=True)
+class _SkegNotch:
+    """3.11.5's loss washing a skeg (Tables 3-7 and 3-8).
+
+    Full thrust at ``lo`` and ``hi`` (deg), ``tip`` of it at ``centre``, linear in the angle.
+    """
+
+    lo: float
+    centre: float
+    hi: float
+    tip: float
+
+    @property
+    def edges(self) -> tuple[float, float]:
+        """Where the loss begins on either side (deg)."""
+        return (self.lo, self.hi)
+
+    def factor(self, th: float) -> float:
+        """The share of thrust left in direction ``th`` (deg)."""
+        d, one, two = (
+            _wrap(th - self.lo),
+            _wrap(self.centre - self.lo),
+            _wrap(self.hi - self.centre),
+        )
+        if d >= one + two:
+            return 1.0
+        if d <= one:
+            return 1 + (self.tip - 1) * d / max(one, 1e-6)
+        return self.tip + (1 - self.tip) * (d - one) / max(two, 1e-6)
+
+
+def _skeg(t: DnvThruster, xs: float, ys: float) -> _SkegNotch | None:
+    """3.11.5: the loss of azimuth ``t`` washing the skeg whose aft-most point is (xs, ys).
+
+    Worked in the standard's axes (y to port, angles anticlockwise), then turned into {b}'s
+    (``th = 360 - a``). None when the skeg is out of reach (15 D, 8 D ducted) or right ahead.
+    """
+    xt, yt, ys = t.x, -t.y, -ys
+    D = t.d
+    if xs <= xt and abs(ys - yt) < D / 2:
+        return None
+    s = math.hypot(xs - xt, ys - yt) if xs > xt else abs(ys - yt)
+    if s >= (8 if t.is_ducted else 15) * D or abs(ys - yt) < 1e-6:
+        return None
+    aj, at = math.atan(0.6 * D / s), math.atan((xs - xt) / (ys - yt))
+    if yt >= ys:  # a thruster to port of the skeg
+        af = math.pi / 2 - at
+        am = min(max(af + aj, math.pi / 2), math.pi)
+        a1, a2, tip = max(af - aj, 0.0), min(am + 4 * aj, math.pi), 2 * am / math.pi - 1
+    else:
+        af = 3 * math.pi / 2 - at
+        am = max(min(af - aj, 3 * math.pi / 2), math.pi)
+        a1, a2, tip = max(am - 4 * aj, math.pi), min(af + aj, 2 * math.pi), 3 - 2 * am / math.pi
+    deg = math.degrees
+    return _SkegNotch(lo=_wrap(360 - deg(a2)), centre=_wrap(360 - deg(am)),
+                      hi=_wrap(360 - deg(a1)), tip=min(max(tip, 0.0), 1.0))  # fmt: skip
+
+
 def _arcs(zones: list[tuple[float, float]]) -> list[tuple[float, float]]:
     """The allowed arcs (start, span deg) of the circle less the sectors (start, span)."""
     if not zones:
@@ -220,7 +286,9 @@ def _arcs(zones: list[tuple[float, float]]) -> list[tuple[float, float]]:
     return out
 
 
-def _azimuth(R: float, zones: list[tuple[float, float]], notches: list[_Notch]) -> list[np.ndarray]:
+def _azimuth(
+    R: float, zones: list[tuple[float, float]], notches: list[_Notch | _SkegNotch]
+) -> list[np.ndarray]:
     """The convex pieces of an azimuth of thrust ``R`` (N).
 
     Its allowed arcs, cut at each notch's tip and into spans of at most :data:`PIECE_DEG`.
@@ -234,7 +302,7 @@ def _azimuth(R: float, zones: list[tuple[float, float]], notches: list[_Notch]) 
         cuts = {0.0, span} | {
             off for n in notches if 1e-6 < (off := _wrap(n.centre - a0)) < span - 1e-6
         }
-        kinks = [_wrap(n.centre + e - a0) for n in notches for e in (-n.half, n.half)]
+        kinks = [_wrap(e - a0) for n in notches for e in n.edges]
         cs = sorted(cuts)
         for p, q in itertools.pairwise(cs):
             parts = max(1, math.ceil((q - p) / PIECE_DEG - 1e-9))
@@ -253,11 +321,15 @@ def _azimuth(R: float, zones: list[tuple[float, float]], notches: list[_Notch]) 
     return out
 
 
-def pieces(t: DnvThruster, others: list[DnvThruster], working: set[str]) -> list[np.ndarray]:
+def pieces(
+    t: DnvThruster, others: list[DnvThruster], working: set[str],
+    skegs: tuple[tuple[float, float], ...] = (),
+) -> list[np.ndarray]:  # fmt: skip
     """The convex pieces of the forces ``t`` gives: each the corners V of ``conv({0} u V)`` (N).
 
     ``others``: every thruster of the vessel; ``working``: the names of those that work
-    (3.11.3 and 3.11.4 by it).
+    (3.11.3 and 3.11.4 by it); ``skegs``: the aft-most points (x, y m from Lpp/2, y to
+    starboard) of the skegs or gondolas an azimuth may wash (3.11.5).
     """
     if t.type == "tunnel":
         return [np.array([[0.0, t.ahead], [0.0, -t.astern]])]
@@ -268,7 +340,10 @@ def pieces(t: DnvThruster, others: list[DnvThruster], working: set[str]) -> list
         rudder = np.arange(-30.0, 30.0 + 1e-9, 2.5)  # deg
         fan = t.ahead * np.c_[1 - 0.02 * t.c_y * rudder**2, t.c_y * rudder]
         return [fan, back] if t.astern > 0 else [fan]
-    zones, notches = _interactions(t, others, working)
+    zones, wash = _interactions(t, others, working)
+    notches: list[_Notch | _SkegNotch] = [*wash]
+    if t.d > 0:
+        notches += [n for xs, ys in skegs if (n := _skeg(t, xs, ys)) is not None]
     for a, b in t.forbidden:
         zones.append((_wrap(a), _wrap(b - a)))
     return _azimuth(t.ahead, [z for z in zones if z[1] > 0], notches)

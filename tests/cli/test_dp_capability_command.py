@@ -93,7 +93,7 @@ def test_level_1_on_the_shipped_vessels_and_a_dpv_file(vessel: str, tmp_path: Pa
     assert len(d["cases"]) == 1 + groups and all(len(c["headings"]) == 8 for c in d["cases"])
     n = d["numbers"]
     assert n["A"] >= n["C"] >= n["D"] and n["B"] >= n["D"] and n["A"] >= n["B"]
-    if vessel == str(DSV):  # what the file leaves out is said, on stderr
-        assert "assumed: " in err and "skeg" in err
+    if vessel == str(DSV):  # the file gives all level 1 needs: nothing assumed
+        assert "assumed: " not in err
         assert [c["failed"] for c in d["cases"]][1] == ["BT1", "AZP"]  # group 1 together
     assert (tmp_path / "cap" / "capability.csv").exists()

@@ -117,13 +117,40 @@ def test_the_azimuths_keep_out_of_their_zones_and_off_working_thrusters(dsv: Lev
     assert np.vstack(dead)[np.argmin(r)] @ [0, 1] < 0  # thrust to port
 
 
+def test_the_skeg_costs_thrust_where_the_jet_washes_it(dsv: Level1) -> None:
+    """3.11.5 for the DSV's skeg at (-38, 0) and AZS at (-50, 6), D 3.6 m ducted, worked on
+    paper in the standard's axes (y to port): s = 13.42 m (< 8 D), a_j = atan(0.6 D / s) =
+    0.1597, a_t = atan(12 / 6) = 1.1071; to starboard of the skeg a_f = 3 pi / 2 - a_t =
+    3.6053, a_m = 3.4456, a_1 = pi, a_2 = 3.7650, the share left at a_m 3 - 2 a_m / pi = 0.8065:
+    in {b}'s angles, full at 144.28 deg, 0.8065 at 162.58 deg (the jet forward, onto the skeg),
+    full again at 180 deg. AZP is its mirror image."""
+    t = {x.name: x for x in dsv.thrusters}
+    alive = {x.name for x in dsv.thrusters}
+    V = np.vstack(pieces(t["AZS"], list(dsv.thrusters), alive, dsv.hull.skegs))
+    r, d = np.hypot(*V.T) / t["AZS"].ahead, _directions(V)
+    at = np.argmin(np.where((d > 140) & (d < 185), r, 9.0))
+    assert (d[at], r[at]) == pytest.approx((162.58, 0.8065), abs=2e-3)
+    assert r[np.abs(d - 144.28) < 0.5].min() > 0.99 and r[np.abs(d - 180.0) < 0.01].min() > 0.999
+    mirror = np.vstack(pieces(t["AZP"], list(dsv.thrusters), alive, dsv.hull.skegs))
+    assert np.hypot(*mirror.T).min() / t["AZP"].ahead == pytest.approx(r.min(), abs=1e-9)
+    bare = np.vstack(pieces(t["AZS"], list(dsv.thrusters), alive))  # no skeg: no loss there
+    assert (
+        np.hypot(*bare.T)[(_directions(bare) > 140) & (_directions(bare) < 185)].min()
+        / t["AZS"].ahead
+        > 0.999
+    )
+
+
 def _reference(L: Level1, demand: np.ndarray, weather, from_rad: float, failed=()) -> float:  # type: ignore[no-untyped-def]
     """The least weighted residual, one LP (scipy's linprog) per combination of pieces: no
     binaries, each thruster's set one convex piece at a time."""
     working = [t for t in L.thrusters if t.name not in failed]
     alive = {t.name for t in working}
     sets = [
-        [ventilation(L.hull, t, weather, from_rad) * V for V in pieces(t, list(L.thrusters), alive)]
+        [
+            ventilation(L.hull, t, weather, from_rad) * V
+            for V in pieces(t, list(L.thrusters), alive, L.hull.skegs)
+        ]
         for t in working
     ]
     w = np.array([1.0, 1.0, 2.0 / L.hull.lpp])

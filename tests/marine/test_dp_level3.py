@@ -192,6 +192,10 @@ def test_bisection_finds_a_limit_between_a_held_and_a_lost_wind(
             ["--level", "3", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1", "--out", "o"],
             "--workers: not with --scheduler",
         ),
+        (
+            ["--level", "3", "--wind-tolerance", "0.001", "--out", "o"],
+            "--wind-tolerance: must be from 0.01 to 5 m/s",
+        ),
         (["--resume"], "--resume: level 3 only"),
         (["--winds", "5"], "--winds: level 3 only"),
     ],
