@@ -162,7 +162,7 @@ def test_bisection_finds_a_limit_between_a_held_and_a_lost_wind(
 ) -> None:
     argv = (
         "dp-capability --vessel osv --scenario dp_osv --level 3 --headings-deg 90 --failures none "
-        "--duration 600 --workers 2 --wind-tolerance 0.5 --json"
+        "--duration 600 --workers 1 --wind-tolerance 0.5 --json"
     ).split()
     code, out, err = run_cli(capsys, *argv, "--out", str(tmp_path / "b"))
     assert code == 0, err
@@ -215,7 +215,7 @@ def test_bad_level_3_input_is_one_line_and_exit_2(
 def test_an_existing_cluster_runs_the_same_cases(
     tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
-    """--scheduler: a cluster started elsewhere (here a local one, 2 workers) gives the cases
+    """--scheduler: a cluster started elsewhere (here a local one of 1 worker) gives the cases
     of the command's own local cluster, byte for byte."""
     import logging
 
@@ -227,7 +227,7 @@ def test_an_existing_cluster_runs_the_same_cases(
     )
     assert code == 0, err
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, dashboard_address=":0", silence_logs=logging.ERROR
+        n_workers=1, threads_per_worker=1, dashboard_address=":0", silence_logs=logging.ERROR
     ) as c:
         code, _, err = run_cli(capsys, "dp-capability", *argv, "--scheduler", c.scheduler_address,
                                "--out", str(tmp_path / "there"))  # fmt: skip
