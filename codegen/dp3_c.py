@@ -28,6 +28,7 @@ from rbk_sym.codegen.printer import c_doubles
 from rbk_sym.errors import NumericalError
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
+from rbk_sym.marine.dp_environment import rest_load
 from rbk_sym.marine.dp_level3 import Level3Case, Level3Inputs, Level3Result, Level3Setup
 
 __all__ = [
@@ -57,9 +58,8 @@ def pid_gains(setup: Level3Setup) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     NATURAL_PERIOD``: the loop's natural period without damping.
     """
     ss = setup.vessel.model.state_space("SX", dofs="3dof", params=("current",))
-    u = ca.SX.sym("tau", ss.n_u)
-    Minv = ca.jacobian(ss.f(ca.DM.zeros(ss.nx), u, ca.DM.zeros(2))[3:6], u)
-    M = np.diag(np.linalg.inv(np.asarray(ca.evalf(ca.substitute(Minv, u, ca.DM.zeros(ss.n_u))))))
+    Minv, _ = rest_load(ss, ca.DM.zeros(ss.nx), ca.DM.zeros(2))
+    M = np.diag(np.linalg.inv(np.asarray(ca.evalf(Minv))))
     w = 2 * math.pi / NATURAL_PERIOD
     kp = M * w**2
     return kp, 2 * DAMPING * w * M, kp * w / 10

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import os
 import sys
-from collections.abc import Collection, Iterator, Mapping
+from collections.abc import Collection, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
@@ -28,7 +28,7 @@ from rbk_sym.marine.dnv_loads import Hull, level1_loads
 from rbk_sym.marine.dnv_thrusters import DnvThruster, pieces, ventilation
 from rbk_sym.marine.dp_weather import DYNAMIC_ALLOWANCE, Weather
 
-__all__ = ["HELD", "POWER_MARGIN", "Level1"]
+__all__ = ["HELD", "POWER_MARGIN", "Level1", "redundancy_groups"]
 
 #: Held: the least weighted residual at most this fraction of the demand
 HELD = 1e-6
@@ -36,6 +36,14 @@ HELD = 1e-6
 POWER_MARGIN = 0.9
 #: Tangents of u^1.5 on [0, 1]: the power a thruster draws at use u, from below
 _TANGENTS = np.linspace(0.05, 1.0, 20)
+
+
+def redundancy_groups(members: Iterable[tuple[str, str]]) -> dict[str, tuple[str, ...]]:
+    """The names of each group, in order, of ``(name, group)`` pairs; group "": its own name."""
+    out: dict[str, list[str]] = {}
+    for name, group in members:
+        out.setdefault(group or name, []).append(name)
+    return {g: tuple(n) for g, n in out.items()}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -57,10 +65,7 @@ class Level1:
 
     def groups(self) -> dict[str, tuple[str, ...]]:
         """The thrusters of each redundancy group (a thruster without one: its own)."""
-        out: dict[str, list[str]] = {}
-        for t in self.thrusters:
-            out.setdefault(t.group or t.name, []).append(t.name)
-        return {g: tuple(n) for g, n in out.items()}
+        return redundancy_groups((t.name, t.group) for t in self.thrusters)
 
     def parts(self, weather: Weather, from_rad: float) -> dict[str, np.ndarray]:
         """The wind's, the current's and the waves' loads [X, Y, N] (3.5-3.7), no allowance."""

@@ -28,6 +28,7 @@ from typing import Protocol
 import numpy as np
 
 from rbk_sym.marine.allocation import Allocator
+from rbk_sym.marine.dnv_balance import redundancy_groups
 from rbk_sym.marine.dp_environment import Environment
 from rbk_sym.marine.dp_weather import BEAUFORT, Weather, beaufort_number, weather_at
 from rbk_sym.marine.envelope import attainable
@@ -126,10 +127,7 @@ class AllocatorBalance:
 
     def groups(self) -> dict[str, tuple[str, ...]]:
         """The actuators' ``group`` (one without: its own)."""
-        out: dict[str, list[str]] = {}
-        for a in self.allocator.actuators.items:
-            out.setdefault(a.group or a.name, []).append(a.name)
-        return {g: tuple(n) for g, n in out.items()}
+        return redundancy_groups((a.name, a.group) for a in self.allocator.actuators.items)
 
 
 def capability(

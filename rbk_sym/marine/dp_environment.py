@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -33,11 +34,31 @@ from rbk_sym.marine.vessel import Vessel
 from rbk_sym.marine.wave_loads import mean_drift
 from rbk_sym.marine.waves import waveSpectrum
 
-__all__ = ["Environment"]
+__all__ = ["Environment", "mean_wind_load", "rest_load"]
 
 #: JONSWAP's peak enhancement when no sea gives one (the North Sea's)
 GAMMA = 3.3
 _X_Y_N = [0, 1, 5]
+
+
+def mean_wind_load(wind: Wind) -> ca.Function:
+    """``(speed, from) -> [X, Y, N]``: ``wind``'s mean loads on the vessel at rest at psi = 0."""
+    mean = replace(wind, gust_f=(), gust_A=(), gust_phase=(), gusts="")
+    V, d = ca.SX.sym("V"), ca.SX.sym("from")
+    return ca.Function("wind", [V, d], [mean.loads(0.0, 0.0, 0.0, 0.0, V, d)[_X_Y_N]])
+
+
+def rest_load(ss: Any, x: Any, p: Any) -> tuple[ca.SX, ca.SX]:
+    """``(M^-1, h)`` of the 3-DOF model's ``nu_dot = M^-1 (h + tau)`` at the state ``x``.
+
+    ``ss`` its state space (SX, the current its parameters ``p``); ``h`` the loads there with
+    no thrust (N, N m), ``M^-1`` constant.
+    """
+    u = ca.SX.sym("tau", ss.n_u)
+    zero = ca.DM.zeros(ss.n_u)
+    nu_dot = ss.f(x, u, p)[3:6]
+    Minv = ca.substitute(ca.jacobian(nu_dot, u), u, zero)
+    return Minv, ca.solve(Minv, ca.substitute(nu_dot, u, zero))
 
 
 @dataclass(frozen=True)
@@ -73,21 +94,14 @@ class Environment:
     @cached_property
     def _wind(self) -> ca.Function:
         """``(speed, from) -> [X, Y, N]`` of the mean wind on the vessel at rest at psi = 0."""
-        mean = replace(self.wind, gust_f=(), gust_A=(), gust_phase=(), gusts="")
-        V, d = ca.SX.sym("V"), ca.SX.sym("from")
-        tau = mean.loads(0.0, 0.0, 0.0, 0.0, V, d)
-        return ca.Function("wind", [V, d], [tau[_X_Y_N]])
+        return mean_wind_load(self.wind)
 
     @cached_property
     def _current(self) -> ca.Function:
         """``(V_c, beta_c) -> [X, Y, N]``: ``M nu_dot`` of the model at rest, no thrust."""
         ss = self.vessel.model.state_space("SX", dofs="3dof", params=("current",))
-        u, p = ca.SX.sym("tau", ss.n_u), ca.SX.sym("current", 2)
-        nu_dot = ss.f(ca.DM.zeros(ss.nx), u, p)[3:6]
-        Minv = ca.jacobian(nu_dot, u)  # constant: nu_dot = M^-1 (h(nu) + tau)
-        h = ca.solve(ca.substitute(Minv, u, ca.DM.zeros(ss.n_u)),
-                     ca.substitute(nu_dot, u, ca.DM.zeros(ss.n_u)))  # fmt: skip
-        return ca.Function("current", [p], [h])
+        p = ca.SX.sym("current", 2)
+        return ca.Function("current", [p], [rest_load(ss, ca.DM.zeros(ss.nx), p)[1]])
 
     def drift(self, weather: Weather, going: float) -> np.ndarray:
         """The mean wave drift [X, Y, N] of the waves going ``going`` (rad in {n}), psi = 0."""

@@ -29,13 +29,14 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import casadi as ca
 import numpy as np
 
 from rbk_sym.marine.allocation import Allocator
+from rbk_sym.marine.dp_environment import mean_wind_load, rest_load
 from rbk_sym.marine.hydro import HydroData
 from rbk_sym.marine.sea import Wind, omega_max_of
 from rbk_sym.marine.vessel import Vessel
@@ -119,9 +120,7 @@ class Level3Setup:
     @cached_property
     def _wind_load(self) -> ca.Function:
         """``(V, from) -> [X, Y, N]``: the mean wind's loads on the vessel at rest at psi = 0."""
-        mean_wind = replace(self.wind, gust_f=(), gust_A=(), gust_phase=(), gusts="")
-        V, d = ca.SX.sym("V"), ca.SX.sym("d")
-        return ca.Function("w", [V, d], [mean_wind.loads(0.0, 0.0, 0.0, 0.0, V, d)[[0, 1, 5]]])
+        return mean_wind_load(self.wind)
 
     @cached_property
     def _at_rest(self) -> ca.Function:
@@ -131,20 +130,16 @@ class Level3Setup:
         without one), and the model's loads there with no thrust, ``M nu_dot``.
         """
         ss = self.vessel.model.state_space("SX", dofs="3dof", params=("current",))
-        u, p = ca.SX.sym("tau", ss.n_u), ca.SX.sym("current", 2)
-        zero = ca.DM.zeros(ss.n_u)
+        p = ca.SX.sym("current", 2)
         x0: ca.SX = ca.SX.zeros(ss.nx)
         if ss.nx > 6:
             z = ca.SX.sym("z", ss.nx - 6)
-            z_dot = ss.f(ca.vertcat(ca.DM.zeros(6), z), zero, p)[6:]
+            z_dot = ss.f(ca.vertcat(ca.DM.zeros(6), z), ca.DM.zeros(ss.n_u), p)[6:]
             J = ca.jacobian(z_dot, z)
             x0 = ca.vertcat(
                 ca.DM.zeros(6), ca.solve(J, -ca.substitute(z_dot, z, ca.DM.zeros(ss.nx - 6)))
             )
-        nu_dot = ss.f(x0, u, p)[3:6]
-        Minv = ca.jacobian(nu_dot, u)
-        load = ca.solve(ca.substitute(Minv, u, zero), ca.substitute(nu_dot, u, zero))
-        return ca.Function("at_rest", [p], [x0, load])
+        return ca.Function("at_rest", [p], [x0, rest_load(ss, x0, p)[1]])
 
     def _drift(
         self, Hs: float, Tp: float, going: float, rng: np.random.Generator
