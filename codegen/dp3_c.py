@@ -17,6 +17,7 @@ import math
 import os
 import shutil
 import subprocess
+import tempfile
 from dataclasses import replace
 from pathlib import Path
 
@@ -153,15 +154,23 @@ class Dp3Library:
         lib = d / "libdp3.so"
         if not lib.exists():
             d.mkdir(parents=True, exist_ok=True)
-            for name, text in sources.items():
-                (d / name).write_text(text, encoding="utf-8")
-            tmp = d / f".libdp3.{os.getpid()}.so"
-            c = [n for n in sources if n.endswith(".c")]
-            cmd = [cc, "-O2", "-std=c99", "-fPIC", "-shared", "-o", str(tmp), *c, "-lm"]
-            r = subprocess.run(cmd, cwd=d, capture_output=True, text=True, check=False)
-            if r.returncode != 0:
-                raise RuntimeError(f"level 3: the closed loop did not compile: {r.stderr[-800:]}")
-            os.replace(tmp, lib)  # whole, or not there: another process may build it too
+            # each process builds in a directory of its own: workers of one sweep start together
+            work = Path(tempfile.mkdtemp(prefix=".build-", dir=d))
+            try:
+                for name, text in sources.items():
+                    (work / name).write_text(text, encoding="utf-8")
+                c = [n for n in sources if n.endswith(".c")]
+                cmd = [cc, "-O2", "-std=c99", "-fPIC", "-shared", "-o", "libdp3.so", *c, "-lm"]
+                r = subprocess.run(cmd, cwd=work, capture_output=True, text=True, check=False)
+                if r.returncode != 0:
+                    raise RuntimeError(
+                        f"level 3: the closed loop did not compile: {r.stderr[-800:]}"
+                    )
+                for name in sources:  # the sources beside the library, each whole
+                    os.replace(work / name, d / name)
+                os.replace(work / "libdp3.so", lib)
+            finally:
+                shutil.rmtree(work, ignore_errors=True)
         self._lib = ctypes.CDLL(str(lib))
         self._run = self._lib.dp3_run
         self._run.restype = ctypes.c_int

@@ -1,8 +1,8 @@
-"""Every figure in docs/, drawn again by the README command that shows it.
+"""Every figure in docs/, drawn again by the command (of the README or a site page) that shows it.
 
     python docs/figures.py [--out DIR] [NAME.png ...]     # default: all, into docs/ itself
 
-A figure ``docs/NAME.png`` is the plot of the README command with ``--plot scratch/NAME.png``;
+A figure ``docs/NAME.png`` is the plot of the command with ``--plot scratch/NAME.png``;
 its ``sh`` block runs in a fresh directory (:mod:`readme`). ``tests/test_readme_commands.py``
 runs the same blocks and compares each plot with the committed figure
 (``matplotlib.testing.compare``, a small RMS tolerance for font rendering).
@@ -25,7 +25,9 @@ def render(out: Path, names: list[str] | None = None) -> list[Path]:
     where = readme.figures()
     unknown = sorted(set(names or ()) - set(where))
     if unknown:
-        raise SystemExit(f"docs/figures.py: no README command draws {', '.join(unknown)}")
+        raise SystemExit(
+            f"docs/figures.py: no command of the README or docs/ draws {', '.join(unknown)}"
+        )
     blocks = readme.sh_blocks()
     out.mkdir(parents=True, exist_ok=True)
     written = []

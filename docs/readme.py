@@ -1,7 +1,11 @@
-"""The README's commands, read once for the tests and for ``docs/figures.py``.
+"""The commands of the README and of the site's pages, read once for the tests and figures.
+
+The pages are README.md, then every Markdown page under ``docs/`` (:func:`pages`; those the
+site's build writes, the API and command-line references, hold no commands). In each:
 
 - ``sh`` blocks: the commands a user types, run in order in a fresh directory (each block
-  alone: a block reads only what its own commands write, under ``scratch/``);
+  alone: a block reads only what its own commands write, under ``scratch/``), after writing
+  the files the page shows above it (``<!-- file: scratch/NAME -->`` over a code block);
 - ``text`` blocks: ``$ command`` lines, each followed by lines it prints (``...`` elides);
 - figures: a command with ``--plot scratch/NAME.png`` draws ``docs/NAME.png``.
 """
@@ -21,26 +25,74 @@ SETUP = ("python3 -m venv", ". .venv/bin/activate", "pip install", "python -m py
 FIGURE = re.compile(r"--plot scratch/([\w-]+\.png)")
 
 
-def sh_blocks(text: str | None = None) -> list[list[str]]:
-    """The ``sh`` blocks, each its commands (setup steps and synopses ``[--flag ...]`` left out)."""
-    text = (ROOT / "README.md").read_text() if text is None else text
-    out = []
-    for block in re.findall(r"```sh\n(.*?)```", text, re.S):
-        cmds = []
-        for line in block.splitlines():
-            if not line.strip() or line.startswith((" ", "#")) or re.search(r"\[--\w", line):
-                continue
-            for part in line.split("  #")[0].split("&&"):
-                if part.strip() and not part.strip().startswith(SETUP):
-                    cmds.append(part.strip())
-        if cmds:
-            out.append(cmds)
+#: The pages the build writes (docs/.gitignore): rendered from the parsers and ``__all__``
+WRITTEN = ("reference/api", "reference/cli", "_build")
+
+
+def pages() -> list[Path]:
+    """README.md, then the site's Markdown pages in path order."""
+    docs = sorted(p for p in (ROOT / "docs").rglob("*.md")
+                  if not str(p.relative_to(ROOT / "docs")).startswith(WRITTEN))  # fmt: skip
+    return [ROOT / "README.md", *docs]
+
+
+#: An ``sh`` block, or a file a page shows (``<!-- file: PATH -->`` over a code block), which
+#: the page's next ``sh`` block writes before its commands
+_BLOCK = re.compile(r"<!-- file: (\S+) -->\n```\w*\n(.*?)```|```sh\n(.*?)```", re.S)
+
+
+def _blocks(text: str) -> list[list[str]]:
+    """The commands of each ``sh`` block of one page, its files written first."""
+    out, files = [], []
+    for m in _BLOCK.finditer(text):
+        if m[1]:
+            files.append(
+                f"mkdir -p \"$(dirname {m[1]})\" && cat > {m[1]} <<'RBK_EOF'\n{m[2]}RBK_EOF"
+            )
+        elif cmds := _cmds(m[3]):
+            out.append(files + cmds)
+            files = []
+    if files:
+        raise ValueError(f"docs: no sh block follows the file of {files[0].splitlines()[0]!r}")
     return out
+
+
+def block_pages() -> list[str]:
+    """The page of each of :func:`sh_blocks`'s blocks (relative to the repository)."""
+    return [str(p.relative_to(ROOT)) for p in pages() for _ in _blocks(p.read_text())]
+
+
+def sh_blocks(text: str | None = None) -> list[list[str]]:
+    """The ``sh`` blocks, each its commands (setup steps and synopses ``[--flag ...]`` left out).
+
+    Every page's, in :func:`pages`' order, or ``text``'s.
+    """
+    if text is not None:
+        return _blocks(text)
+    return [b for p in pages() for b in _blocks(p.read_text())]
+
+
+def _cmds(block: str) -> list[str]:
+    """A block's commands."""
+    cmds = []
+    for line in block.splitlines():
+        if not line.strip() or line.startswith((" ", "#")) or re.search(r"\[--\w", line):
+            continue
+        for part in line.split("  #")[0].split("&&"):
+            if part.strip() and not part.strip().startswith(SETUP):
+                cmds.append(part.strip())
+    return cmds
+
+
+def output_pages() -> list[str]:
+    """The page of each of :func:`output_blocks`' blocks (relative to the repository)."""
+    return [str(p.relative_to(ROOT)) for p in pages() for _ in output_blocks(p.read_text())]
 
 
 def output_blocks(text: str | None = None) -> list[list[tuple[str, list[str]]]]:
     """The ``text`` blocks: per block, its ``$`` commands, each with the lines quoted after it."""
-    text = (ROOT / "README.md").read_text() if text is None else text
+    if text is None:
+        return [b for p in pages() for b in output_blocks(p.read_text())]
     out = []
     for block in re.findall(r"```text\n(.*?)```", text, re.S):
         runs: list[tuple[str, list[str]]] = []
@@ -48,7 +100,7 @@ def output_blocks(text: str | None = None) -> list[list[tuple[str, list[str]]]]:
             if line.startswith("$ "):
                 runs.append((line[2:], []))
             elif not runs:
-                raise ValueError(f"README: an output block starts with its command: {block[:60]!r}")
+                raise ValueError(f"docs: an output block starts with its command: {block[:60]!r}")
             else:
                 runs[-1][1].append(line.rstrip())
         out.append(runs)
@@ -62,7 +114,7 @@ def figures() -> dict[str, int]:
         for cmd in block:
             for name in FIGURE.findall(cmd):
                 if name in found:
-                    raise ValueError(f"README: scratch/{name} is drawn twice")
+                    raise ValueError(f"docs: scratch/{name} is drawn twice")
                 found[name] = k
     return found
 

@@ -35,14 +35,16 @@ def with_current(name: str, V: float, beta: float, path: Path) -> Path:
     return path
 
 
-def readme_section(marker: str) -> str:
-    """The README's text between ``<!-- marker -->`` and ``<!-- /marker -->`` (rendered there)."""
+def page_section(marker: str) -> str:
+    """The text between ``<!-- marker -->`` and ``<!-- /marker -->`` in README.md or a page of
+    the site (``docs/``), where it is shown."""
     import re
 
-    readme = (ROOT / "README.md").read_text()
-    m = re.search(rf"<!-- {marker} -->\n(.*?)\n<!-- /{marker} -->", readme, re.S)
-    assert m, f"README.md: no <!-- {marker} --> section"
-    return m.group(1)
+    for page in (ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))):
+        m = re.search(rf"<!-- {marker} -->\n(.*?)\n<!-- /{marker} -->", page.read_text(), re.S)
+        if m:
+            return m.group(1)
+    raise AssertionError(f"no <!-- {marker} --> section in README.md or docs/")
 
 
 #: A sea state and a wind for MSS's supply vessel (its hydro data), as a vessel file's sections:

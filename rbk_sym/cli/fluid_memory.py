@@ -4,7 +4,7 @@ Identify, for each coupling of a vessel's frequency-dependent added mass A(w) an
 (a shipped hydro name or an .npz of import-hydro), a stable retardation model K_ij(s), passive
 on the diagonal, of the lowest order whose fit of both A and B reaches R^2 0.99 (Perez and
 Fossen's frequency-domain identification, as MSS's vessel2ss; see rbk_sym.marine.fluid_memory_fit);
-or read MSS's own *ABC.mat. Write DIR/NAMEABC.mat (MSS's vesselABC) and DIR/NAMEABC.json (its
+or read MSS's own NAMEABC.mat. Write DIR/NAMEABC.mat (MSS's vesselABC) and DIR/NAMEABC.json (its
 Ar, Br, Cr, Dr as 6 x 6 nested lists of matrices, MA = A_inf, MRB, G, the fit).
 """
 
@@ -26,7 +26,7 @@ def add_arguments(g: argparse.ArgumentParser) -> None:
     """The options of ``rbk-sym fluid-memory``."""
     g.add_argument("hydro", metavar="HYDRO",
                    help="shipped hydro data (supply, s175, tanker, fpso, semisub, barge), an .npz "
-                   "of import-hydro or bem, or MSS's *ABC.mat to convert")  # fmt: skip
+                   "of import-hydro or bem, or MSS's NAMEABC.mat to convert")  # fmt: skip
     g.add_argument("--out", metavar="DIR", help="directory for NAMEABC.mat and NAMEABC.json")
     g.add_argument("--name", metavar="NAME", help="file names' stem (default: the data's name)")
     g.add_argument("--w-max", type=positive, metavar="RAD_S",

@@ -94,6 +94,7 @@ C_UNITS = "C_RB: kg/s, kg m/s, kg m^2/s"
 FORCE = "[X, Y, Z, K, M, N]: N, N m"
 BODY_ALL = _T("c", "show", "casadi")
 Q = Quantity
+#: The catalogue: every quantity the tool exports, once, in the order of its table.
 QUANTITIES: tuple[Quantity, ...] = (
     # --- the rigid body (Chapter 3), parametric in p -----------------------------------
     Q("M_RB", "Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1).", "body",
@@ -234,7 +235,7 @@ TARGET_DOCS = {
 
 
 def markdown_table() -> str:
-    """The catalogue as the README's Markdown table (a test keeps the README equal to it)."""
+    """The catalogue as the site's Markdown table (``docs/reference/catalogue.md``)."""
     rows = [
         "| name | scope | what | inputs | outputs | targets |",
         "|---|---|---|---|---|---|",
@@ -246,5 +247,6 @@ def markdown_table() -> str:
         except ValueError:  # sized by the model
             outs = "(sized by the model)"
         targets = ", ".join(t for t in TARGETS if t in q.targets)
-        rows.append(f"| `{q.name}` | {q.scope} | {q.doc} | {ins} | {outs} | {targets} |")
+        doc = q.doc.replace("|", "\\|")
+        rows.append(f"| `{q.name}` | {q.scope} | {doc} | {ins} | {outs} | {targets} |")
     return "\n".join(rows)

@@ -45,6 +45,7 @@ __all__ = [
 
 #: The targets, each selecting its entries of the catalogue.
 Target = Literal["c", "c_vessel", "mex", "fmu", "mpc_c", "est_c", "acados", "show", "casadi"]
+#: The targets' names, in the catalogue's order.
 TARGETS: tuple[Target, ...] = get_args(Target)
 
 

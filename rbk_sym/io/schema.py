@@ -315,8 +315,13 @@ for _k in ("waves", "wind", "sensors"):  # one definition
     SCENARIO[_k] = SCHEMA[_k]
 
 
+def _cell(text: object) -> str:
+    """A Markdown table cell: its ``|`` escaped (``|nu| nu`` is text, not three cells)."""
+    return str(text).replace("|", "\\|")
+
+
 def markdown(schema: dict[str, Section] | None = None) -> str:
-    """The README's file reference of ``schema`` (the vessel file's by default): a table a section.
+    """The site's file reference of ``schema`` (the vessel file's by default): a table a section.
 
     The derivatives of a coefficient model are summed up in one row.
     """
@@ -336,7 +341,8 @@ def markdown(schema: dict[str, Section] | None = None) -> str:
         for k in s.keys:
             if k in derivs:
                 continue
-            row = f"| `{k.name}` | {k.type} | {k.unit} | {k.range} | {k.default} | {k.doc} |"
+            cells = (k.type, k.unit, k.range, k.default, k.doc)
+            row = f"| `{k.name}` | " + " | ".join(_cell(c) for c in cells) + " |"
             out.append(row + (f" {', '.join(k.variants) or 'all'} |" if s.variant_key else ""))
         if derivs:
             out.append(f"| `{derivs[0].name}` ... `{derivs[-1].name}` | number | | {derivs[0].range} | required | the {len(derivs)} derivatives of npsauv.m |")  # fmt: skip

@@ -95,7 +95,6 @@ __all__ = [
 #: Package-data name of the built-in default vessel (the chapter's example).
 DEFAULT_VESSEL = "example.toml"
 
-#: The vessels that ship in the package (``load_vessel("otter")`` or a path).
 #: The shipped vessels by name: the ``vessels/*.toml`` of the package.
 SHIPPED_VESSELS: tuple[str, ...] = tuple(
     sorted(

@@ -147,14 +147,14 @@ def test_bad_and_missing_samples_never_reach_the_estimate(
     assert np.all(np.isfinite(ekf.x)) and np.all(np.isfinite(ekf.P))
 
 
-def test_the_readme_example_runs() -> None:
+def test_the_tutorials_example_runs() -> None:
     import re
 
-    from support import readme_section
+    from support import page_section
 
-    code = re.search(r"```python\n(.*?)```", readme_section("estimate-example"), re.S)
+    code = re.search(r"```python\n(.*?)```", page_section("estimate-example"), re.S)
     assert code
-    exec(compile(code.group(1), "README.md", "exec"), {})
+    exec(compile(code.group(1), "docs/tutorials/sensors-estimation.md", "exec"), {})
 
 
 def test_a_quaternion_state_is_refused() -> None:

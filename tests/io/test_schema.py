@@ -1,7 +1,8 @@
-"""The vessel-file schema, declared once: the reader, the writer and the README follow it.
+"""The vessel-file schema, declared once: the reader, the writer and the site follow it.
 
 Every shipped vessel round-trips through the writer (load, write, load: 0.0 difference in
-x_dot and in the actuators' forces at random states), and the README's reference is the schema.
+x_dot and in the actuators' forces at random states), and the site's reference is the schema
+(tests/test_docs_site.py holds the built page to it).
 """
 
 from __future__ import annotations
@@ -10,10 +11,9 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from support import readme_section
 
 from rbk_sym.backend import NUMPY
-from rbk_sym.io.schema import SCHEMA, markdown
+from rbk_sym.io.schema import SCENARIO, SCHEMA, markdown
 from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel, parse_vessel
 from rbk_sym.io.writer import vessel_file
 from rbk_sym.validation import check_text
@@ -79,17 +79,11 @@ def test_a_vessel_built_in_code_is_written_as_its_model_not_as_a_file() -> None:
         vessel_file(Vessel(name=v.name, body=v.body, source="<code>"))
 
 
-def test_the_readme_reference_is_the_schema() -> None:
-    assert readme_section("vessel-file") == markdown(), (
-        "README.md's vessel-file reference is stale: replace it with the output of "
-        "python -c 'from rbk_sym.io.schema import markdown; print(markdown())'"
-    )
+def test_the_reference_escapes_pipes_in_its_cells() -> None:
+    """A ``|`` inside a cell (``|nu| nu``) is escaped, so each row has its cells."""
+    import re
 
-
-def test_the_readme_scenario_reference_is_the_schema() -> None:
-    from rbk_sym.io.schema import SCENARIO
-
-    assert readme_section("scenario-file") == markdown(SCENARIO), (
-        "README.md's scenario reference is stale: replace it with the output of python -c "
-        "'from rbk_sym.io.schema import SCENARIO, markdown; print(markdown(SCENARIO))'"
-    )
+    for schema in (SCHEMA, SCENARIO):
+        for line in markdown(schema).splitlines():
+            if line.startswith("| `"):
+                assert len(re.split(r"(?<!\\)\|", line.strip()[1:-1])) in (6, 7), line

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from support import readme_section
+from support import page_section
 
 from rbk_sym.io.hydro import SHIPPED_HYDRO, load_hydro
 from rbk_sym.marine.wave_loads import mean_drift, waveForceRAO
@@ -116,10 +116,10 @@ def test_a_sea_gives_loads_of_the_right_size() -> None:
     assert 0.1 < np.std(Z) / (1025 * 9.81 * A_wp * np.std(zeta)) < 2.0
 
 
-def test_the_readme_example_runs() -> None:
-    code = re.search(r"```python\n(.*?)```", readme_section("sea-example"), re.S)
+def test_the_tutorials_example_runs() -> None:
+    code = re.search(r"```python\n(.*?)```", page_section("sea-example"), re.S)
     assert code
-    exec(compile(code.group(1), "README.md", "exec"), {})
+    exec(compile(code.group(1), "docs/tutorials/simulation-and-sea.md", "exec"), {})
 
 
 def test_the_sea_in_the_model_is_wave_force_rao() -> None:
