@@ -6,6 +6,7 @@ site's build writes, the API and command-line references, hold no commands). In 
 - ``sh`` blocks: the commands a user types, run in order in a fresh directory (each block
   alone: a block reads only what its own commands write, under ``scratch/``), after writing
   the files the page shows above it (``<!-- file: scratch/NAME -->`` over a code block);
+- ``python`` blocks: examples, each run (``python -``) with the ``sh`` block before it;
 - ``text`` blocks: ``$ command`` lines, each followed by lines it prints (``...`` elides);
 - figures: a command with ``--plot scratch/NAME.png`` draws ``docs/NAME.png``.
 """
@@ -36,25 +37,35 @@ def pages() -> list[Path]:
     return [ROOT / "README.md", *docs]
 
 
-#: An ``sh`` block, or a file a page shows (``<!-- file: PATH -->`` over a code block), which
-#: the page's next ``sh`` block writes before its commands
-_BLOCK = re.compile(r"<!-- file: (\S+) -->\n```\w*\n(.*?)```|```sh\n(.*?)```", re.S)
+#: An ``sh`` block; a file a page shows (``<!-- file: PATH -->`` over a code block), which the
+#: page's next ``sh`` block writes before its commands; or a ``python`` example, which runs
+#: after the page's last ``sh`` block before it (with what that wrote), or first in the next
+_BLOCK = re.compile(
+    r"<!-- file: (\S+) -->\n```\w*\n(.*?)```|```sh\n(.*?)```|```python\n(.*?)```", re.S
+)
+
+
+def _heredoc(cmd: str, text: str) -> str:
+    """``cmd`` reading ``text`` on its standard input, as the shell writes it."""
+    return f"{cmd} <<'RBK_EOF'\n{text}RBK_EOF"
 
 
 def _blocks(text: str) -> list[list[str]]:
-    """The commands of each ``sh`` block of one page, its files written first."""
-    out, files = [], []
+    """The commands of each ``sh`` block of one page: its files and examples with them."""
+    out: list[list[str]] = []
+    pending: list[str] = []
     for m in _BLOCK.finditer(text):
         if m[1]:
-            files.append(
-                f"mkdir -p \"$(dirname {m[1]})\" && cat > {m[1]} <<'RBK_EOF'\n{m[2]}RBK_EOF"
-            )
+            pending.append(_heredoc(f'mkdir -p "$(dirname {m[1]})" && cat > {m[1]}', m[2]))
+        elif m[4] is not None:
+            example = _heredoc("python -", m[4])
+            (out[-1] if out else pending).append(example)
         elif cmds := _cmds(m[3]):
-            out.append(files + cmds)
-            files = []
-    if files:
-        raise ValueError(f"docs: no sh block follows the file of {files[0].splitlines()[0]!r}")
-    return out
+            out.append(pending + cmds)
+            pending = []
+    if any(not c.startswith("python -") for c in pending):
+        raise ValueError(f"docs: no sh block follows the file of {pending[0].splitlines()[0]!r}")
+    return out + ([pending] if pending else [])
 
 
 def block_pages() -> list[str]:

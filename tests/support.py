@@ -35,18 +35,6 @@ def with_current(name: str, V: float, beta: float, path: Path) -> Path:
     return path
 
 
-def page_section(marker: str) -> str:
-    """The text between ``<!-- marker -->`` and ``<!-- /marker -->`` in README.md or a page of
-    the site (``docs/``), where it is shown."""
-    import re
-
-    for page in (ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))):
-        m = re.search(rf"<!-- {marker} -->\n(.*?)\n<!-- /{marker} -->", page.read_text(), re.S)
-        if m:
-            return m.group(1)
-    raise AssertionError(f"no <!-- {marker} --> section in README.md or docs/")
-
-
 #: A sea state and a wind for MSS's supply vessel (its hydro data), as a vessel file's sections:
 #: JONSWAP Hs = 2.5 m, w0 = 0.7 rad/s going 150 deg; Blendermann's offshore supply vessel.
 WAVES = """

@@ -128,7 +128,7 @@ def test_every_readme_command_runs_as_written(k: int, tmp_path: Path) -> None:
                 f"docs/{name} is stale (rms {diff['rms']:.1f}): python docs/figures.py {name}"
             )
     if k == 0:
-        assert BLOCKS[0] == ["rbk-sym generate --out scratch/generated"]
+        assert BLOCKS[0][0] == "rbk-sym generate --out scratch/generated"
         ours, theirs = tmp_path / "scratch" / "generated", ROOT / "generated"
         files = sorted(p.relative_to(ours) for p in ours.rglob("*") if p.is_file())
         assert files == sorted(p.relative_to(theirs) for p in theirs.rglob("*") if p.is_file())

@@ -255,8 +255,15 @@ def _data_doc(_app: Any, what: str, name: str, obj: Any, _options: Any, lines: l
             return
 
 
-def _source_read(_app: Any, _docname: str, source: list[str]) -> None:
-    source[0] = render(source[0])
+def _source_read(app: Any, _docname: str, source: list[str]) -> None:
+    """The page's markers rendered.
+
+    The doctest builder writes no page: it skips the C headers, whose commands take seconds.
+    """
+    text = source[0]
+    if app.builder.name == "doctest":
+        text = text.replace("<!-- rbk:c-api -->", "(the C headers: rendered in the HTML build)")
+    source[0] = render(text)
 
 
 def setup(app: Any) -> dict[str, Any]:

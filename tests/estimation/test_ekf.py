@@ -147,16 +147,6 @@ def test_bad_and_missing_samples_never_reach_the_estimate(
     assert np.all(np.isfinite(ekf.x)) and np.all(np.isfinite(ekf.P))
 
 
-def test_the_tutorials_example_runs() -> None:
-    import re
-
-    from support import page_section
-
-    code = re.search(r"```python\n(.*?)```", page_section("estimate-example"), re.S)
-    assert code
-    exec(compile(code.group(1), "docs/tutorials/sensors-estimation.md", "exec"), {})
-
-
 def test_a_quaternion_state_is_refused() -> None:
     """An additive update would not keep the quaternion's unit norm: Euler or reduced only."""
     ss = OTTER.model.state_space("SX", attitude="quaternion")

@@ -12,12 +12,10 @@ waveForceRAO.m drew in Octave, passed in.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 import pytest
-from support import page_section
 
 from rbk_sym.io.hydro import SHIPPED_HYDRO, load_hydro
 from rbk_sym.marine.wave_loads import mean_drift, waveForceRAO
@@ -114,12 +112,6 @@ def test_a_sea_gives_loads_of_the_right_size() -> None:
     assert np.std(zeta) == pytest.approx(2.5 / 4, rel=0.15)
     A_wp = h.main["Lpp"] * h.main["B"] * 0.8
     assert 0.1 < np.std(Z) / (1025 * 9.81 * A_wp * np.std(zeta)) < 2.0
-
-
-def test_the_tutorials_example_runs() -> None:
-    code = re.search(r"```python\n(.*?)```", page_section("sea-example"), re.S)
-    assert code
-    exec(compile(code.group(1), "docs/tutorials/simulation-and-sea.md", "exec"), {})
 
 
 def test_the_sea_in_the_model_is_wave_force_rao() -> None:
