@@ -193,3 +193,16 @@ def test_the_readme_is_short_and_links_into_the_site() -> None:
     written = [f"docs/{w}" for w in ("reference/api", "reference/cli")]  # by the build
     for link in re.findall(r"\]\((docs/[^)#]+)", readme):
         assert (ROOT / link).exists() and not link.startswith(tuple(written)), link
+
+
+def test_the_readmes_tutorials_are_the_sites_in_its_order() -> None:
+    """The README's table of tutorials lists the pages of the site's toctree, in its order."""
+    readme = (ROOT / "README.md").read_text()
+    table = re.search(r"^\| tutorials \| \|\n(.*?)\n\n", readme, re.S | re.M)
+    assert table, "README.md: no '| tutorials | |' table"
+    linked = re.findall(r"^\| \[[^\]]+\]\(docs/tutorials/([\w-]+)\.md\)", table.group(1), re.M)
+    index = (ROOT / "docs" / "tutorials" / "index.md").read_text()
+    toc = re.search(r"```\{toctree\}\n(.*?)```", index, re.S)
+    assert toc
+    entries = [ln for ln in toc.group(1).splitlines() if ln and not ln.startswith(":")]
+    assert linked == entries
