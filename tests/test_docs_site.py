@@ -8,16 +8,19 @@ html docs scratch/site``, its output redirected to a temporary directory).
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import os
 import re
 import subprocess
 import sys
+import tempfile
 import zlib
 from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
+from filelock import FileLock
 from support import ROOT
 
 for _package in ("sphinx", "myst_parser", "numpydoc", "furo", "sphinxarg"):
@@ -42,12 +45,18 @@ def _readme_command(program: str) -> list[str]:
 
 
 def _build(builder: str, out: Path) -> subprocess.CompletedProcess[str]:
-    """The README's ``sphinx-build`` with ``builder``, into ``out``, from the checkout."""
+    """The README's ``sphinx-build`` with ``builder``, into ``out``, from the checkout.
+
+    One build at a time: each writes the reference's pages and autosummary's stubs into
+    ``docs/``, and two test workers may build at once.
+    """
     argv = _readme_command("sphinx-build")
     assert argv[-2:] == ["docs", "scratch/site"] and "-W" in argv, argv
     argv = [a if a != "html" else builder for a in argv[:-1]] + [str(out)]
     cmd = [sys.executable, "-m", "sphinx", *argv[1:]]
-    return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
+    key = hashlib.sha256(str(ROOT).encode()).hexdigest()[:12]
+    with FileLock(Path(tempfile.gettempdir()) / f"rbk-sym-docs-{key}.lock"):
+        return subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
 
 
 @pytest.fixture(scope="module")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import inspect
+import os
 import re
 import subprocess
 import sys
@@ -34,10 +35,16 @@ MARKER = re.compile(r"^<!-- rbk:([\w-]+) -->$", re.M)
 
 
 def _write(path: Path, text: str) -> None:
-    """``text`` to ``path``, unless it already holds it."""
+    """``text`` to ``path``, unless it already holds it.
+
+    Written whole: a build beside this one reads the old text or the new.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
+    if path.exists() and path.read_text() == text:
+        return
+    tmp = path.with_name(f".{path.name}.{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def _escape(markdown: str) -> str:
