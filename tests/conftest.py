@@ -72,8 +72,8 @@ def _share_compiled(config: pytest.Config) -> None:
     )
 
 
-#: Each test's last measured time, its setup and call (s, those of 0.5 s or more), by node id:
-#: the order the workers take the tests in. ``pytest --store-durations`` writes it again.
+#: Each test's last measured call time (s, those of 0.5 s or more), by node id: the order the
+#: workers take the tests in. ``pytest --store-durations`` writes it again.
 DURATIONS = Path(__file__).with_name("durations.json")
 
 
@@ -104,18 +104,14 @@ def _register_durations(config: pytest.Config) -> None:
 
 
 class _Durations:
-    """Collects each test's setup and call time; writes :data:`DURATIONS` when the run ends."""
+    """Collects each test's call time and writes :data:`DURATIONS` at the end of the run."""
 
     def __init__(self) -> None:
         self.seen: dict[str, float] = {}
-        self.setup: dict[str, float] = {}
 
     def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
-        # the setup counts: a module whose fixtures take long must start early too
-        if report.when == "setup" and report.passed:
-            self.setup[report.nodeid] = report.duration
-        elif report.when == "call" and report.passed:
-            self.seen[report.nodeid] = self.setup.pop(report.nodeid, 0.0) + report.duration
+        if report.when == "call" and report.passed:
+            self.seen[report.nodeid] = report.duration
 
     def pytest_sessionfinish(self) -> None:
         """The times of this run over the file's (a run of some tests keeps the others')."""
@@ -147,7 +143,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption(
         "--store-durations",
         action="store_true",
-        help="write each test's setup and call time to tests/durations.json (the order tests run in)",
+        help="write each test's call time to tests/durations.json (the order tests run in)",
     )
     parser.addoption(
         "--update-goldens",
