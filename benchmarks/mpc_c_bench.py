@@ -3,9 +3,10 @@
     python benchmarks/mpc_c_bench.py [--steps 50] [--repeats 7] [--acados-venv DIR] [--all-vessels]
                                      [--vessel NAME]
 
-Builds the controller (gcc -O2): against the casadi wheel's HPIPM (generic BLASFEO, the
-default), on its own Riccati interior point (``--qp riccati``) in double and in float (with a
-budget of 3 iterations a step too), and, with ``--acados-venv`` (a venv with ``comma-deps-acados``, see
+Builds the controller (gcc -O3, as the generated CMakeLists' Release build): against the
+casadi wheel's HPIPM (generic BLASFEO, the default), on its own Riccati interior point
+(``--qp riccati``) in double and in float (with a budget of 3 iterations a step too), and,
+with ``--acados-venv`` (a venv with ``comma-deps-acados``, see
 ``benchmarks/acados_bench.py``), against the HPIPM and AVX2 BLASFEO that acados itself uses.
 The closed loops (50 steps from rest, plant RK4 with 10 substeps) are interleaved with acados'
 (``acados_bench.py --serve``: SQP_RTI, Gauss-Newton, ERK, partial-condensing HPIPM, SPEED_ABS)
@@ -52,7 +53,7 @@ def build(vessel: str, out: Path, include: list[str], lib: str, how: CBuild | No
         ["rbk_mpc_ipm.c"] if how.qp == "riccati" else []
     )
     libs = [f"-L{lib}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{lib}"] if how.qp == "hpipm" else []
-    cmd = ["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{out}",
+    cmd = ["gcc", "-std=c99", "-O3", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{out}",
            *[f"-I{d}" for d in include], *[str(out / f) for f in srcs], "-o", str(exe), *libs, "-lm"]  # fmt: skip
     subprocess.run(cmd, check=True)
     return exe

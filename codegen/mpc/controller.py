@@ -23,7 +23,7 @@ from rbk_sym.codegen.c_file import comment_safe
 from rbk_sym.codegen.mpc.choices import QP_SOLVERS, REALS, TARGETS, QpSolver, TargetName
 from rbk_sym.codegen.mpc.memory import ControllerRam
 from rbk_sym.codegen.mpc.memory import controller_ram as ram_of
-from rbk_sym.codegen.mpc.model import NOTE, c_ints, model_files, real_typedef
+from rbk_sym.codegen.mpc.model import NOTE, c_ints, model_files, real_typedef, z_columns
 from rbk_sym.codegen.mpc.qp import HpipmQp, RiccatiQp, Sizes, ipm_files, qp_parts, riccati_qp, up64
 from rbk_sym.codegen.mpc.target import cmake_values, target_files
 from rbk_sym.codegen.printer import c_doubles, float_literal, single_precision
@@ -218,7 +218,7 @@ def controller_files(
         **model_files(ocp, P, command, real),
     }
     if isinstance(solver, RiccatiQp):
-        files.update(ipm_files(P, z, solver, command, real))
+        files.update(ipm_files(P, z, solver, command, real, z_columns(ocp)))
     if real == "float":  # literals too, or C computes x * 0.5 in double
         files = {n: single_precision(text) for n, text in files.items()}
     files.update(estimator or {})

@@ -63,9 +63,10 @@ def controller_ram(
     rk4 = 6 * nx + 6 * nx * ns + nx * nx + nx * nu  # rk4_sens (its Jacobians dense at most)
     dynamics = nx * nx + nx * nu + 2 * nz  # stage_dynamics, the step's z0, the terminal error
     ngr = qp.ngr or ng1
+    nzv = nz + nv
     ipm = (
-        N * nz + 2 * (ngr + 1) + nz * nz + nv * nz + nv * nv + nz + nv
-    )  # db, W, gp, factorize, backsolve
+        N * nz + 2 * (ngr + 1) + nz * nzv + nzv * nzv + nz * nv + nz + nz + nv + 2 * max(nz, nv)
+    )  # db, W, gp; factorize's PZ, M, L_xu, a column; backsolve's; mv's and av's sums
     qp_struct = pointer * (13 * (N + 1) + 1) + 4 * 4 + 2 * b  # P_ipm_qp and its info
     stack = b * (rk4 + dynamics + ipm) + qp_struct + STACK_ALLOWANCE
     return ControllerRam(solver, work, _align(stack, 8))

@@ -18,7 +18,7 @@ from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.rti_qp import stage_cost
 from rbk_sym.names import Real
 
-__all__ = ["NOTE", "c_ints", "model_files", "real_typedef"]
+__all__ = ["NOTE", "c_ints", "model_files", "real_typedef", "z_columns"]
 
 NOTE = "Dense matrices are column-major (CasADi's and HPIPM's convention): M[i + rows*j]."
 
@@ -33,6 +33,24 @@ def real_typedef(P: str, real: Real) -> str:
     PU = P.upper()
     return "\n".join([f"#ifndef {PU}_REAL_DEFINED", f"#define {PU}_REAL_DEFINED",
                       f"typedef {real} {P}_real; /* rbk-sym mpc-c --real */", "#endif"])  # fmt: skip
+
+
+def z_columns(o: Ocp) -> list[int]:
+    """The structure of each column of a stage's ``Z = [B A]`` (``B`` first), from ``df/dx``.
+
+    ``r >= 0``: the unit column ``e_r`` (a state ``f`` does not depend on: RK4 carries it
+    unchanged, exactly); ``-2``: zero (the rate states ``u_prev``, which no dynamics read);
+    ``-1``: dense (every input's column).
+    """
+    import casadi as ca
+
+    ss, d = o.model.ss, o.dims
+    x, u, th = ca.SX.sym("x", ss.nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("th", ss.n_p)
+    f = ss.f(x, u, th) if ss.n_p else ss.f(x, u)
+    Jx = ca.jacobian(f, x).sparsity()
+    empty = [Jx.colind()[c + 1] == Jx.colind()[c] for c in range(ss.nx)]
+    a = [c if empty[c] else -1 for c in range(ss.nx)] + [-2] * (d.nz - ss.nx)
+    return [-1] * d.nv + a
 
 
 def model_files(o: Ocp, P: str, command: str, real: Real = "double") -> dict[str, str]:

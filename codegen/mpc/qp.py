@@ -7,11 +7,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 from rbk_sym.codegen.mpc.choices import REALS
-from rbk_sym.codegen.mpc.model import real_typedef
+from rbk_sym.codegen.mpc.model import c_ints, real_typedef
 from rbk_sym.codegen.printer import float_literal
 from rbk_sym.io.preamble import preamble
 from rbk_sym.io.templates import render
@@ -151,19 +152,29 @@ def riccati_qp(d: Sizes, real: Real, iter_cold: int, iter_max: int, tol: float) 
     b = REALS[real]
     N, nz, nv = d.N, d.nz, d.nv
     ngr = max(d.niv + d.nix + max(d.ng, d.n_rate), 1)
-    rows = b * ((N + 1) * ngr * (nv + nz) + 2 * (N + 1) * ngr + N * nv + (N + 1) * nz) + 4 * (N + 1)
+    rows = b * ((N + 1) * ngr * (nv + nz) + 2 * (N + 1) * ngr + N * nv + (N + 1) * nz) + 4 * (
+        N + 1
+    ) * (1 + ngr)
     n = nz + nv
     work = b * (N * nv + (N + 1) * nz + 9 * (N + 1) * ngr + (N + 1) * n * n + (N + 1) * n
-                + (N + 1) * nz * nz + 2 * N * nv * nz + N * nv * nv + (N + 1) * nz + N * nv
+                + (N + 1) * nz * nz + N * nv * nz + N * nv * nv + (N + 1) * nz + N * nv
                 + N * nv + (N + 1) * nz)  # fmt: skip
     return RiccatiQp(ngr=ngr, work_bytes=up64(rows + 8) + up64(work), iter_cold=iter_cold,
                      iter_max=iter_max, tol=max(tol, RICCATI_TOL))  # fmt: skip
 
 
-def ipm_files(P: str, d: Sizes, qp: RiccatiQp, command: str, real: Real) -> dict[str, str]:
-    """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in ``real``."""
+def ipm_files(
+    P: str, d: Sizes, qp: RiccatiQp, command: str, real: Real, z_cols: Sequence[int]
+) -> dict[str, str]:
+    """``P_ipm.h`` and ``P_ipm.c``: the interior-point solver at the OCP's sizes, in ``real``.
+
+    ``z_cols``: the structure of the columns of ``[B A]`` (:func:`~.model.z_columns`), which
+    the Riccati recursion skips the products of.
+    """
+    if len(z_cols) != d.nv + d.nz:
+        raise ValueError(f"z_cols: {len(z_cols)} columns, not nv + nz = {d.nv + d.nz}")
     vals = {"P": P, "PU": P.upper(), "real": real, "N": d.N, "NX": d.nz, "NU": d.nv,
-            "NG": qp.ngr, "real_typedef": real_typedef(P, real)}  # fmt: skip
+            "NG": qp.ngr, "real_typedef": real_typedef(P, real), "zcol": c_ints(z_cols)}  # fmt: skip
     pre = preamble(f"The OCP-QP solver of the controller {P}.", command).rstrip("\n")
     return {f"{P}_ipm.h": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.h.in", **vals),
             f"{P}_ipm.c": pre + "\n" + render("rbk_sym.codegen", "ocp_ipm.c.in", **vals)}  # fmt: skip

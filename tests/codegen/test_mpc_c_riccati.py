@@ -10,13 +10,16 @@ import json
 import subprocess
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
 from rbk_sym.codegen.mpc.controller import CBuild
+from rbk_sym.codegen.mpc.model import z_columns
 from rbk_sym.codegen.mpc.scenario_c import scenario_controller
-from rbk_sym.io.vessel import load_vessel
+from rbk_sym.io.vessel import SHIPPED_VESSELS, load_vessel
 from rbk_sym.mpc.closed_loop import run_scenario
+from rbk_sym.mpc.ocp import Ocp
 from rbk_sym.mpc.scenario import default_scenario
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
@@ -77,3 +80,29 @@ def test_hpipm_is_loaded_only_for_the_hpipm_controller(
             "maps = open('/proc/self/maps').read(); print(rc, 'libhpipm' in maps)")  # fmt: skip
     r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert r.stdout.split()[-2:] == ["0", str(loaded)], r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("vessel", SHIPPED_VESSELS)
+def test_the_unit_columns_are_the_rk4_steps(vessel: str) -> None:
+    """``z_columns``' unit columns are exactly ``e_r`` in one RK4 step's Jacobian at a random
+    state and input, its dense ones are not, and the rate states' columns are zero."""
+    v = load_vessel(vessel)
+    sc = default_scenario(v)
+    ss = sc.state_space(v)
+    o = Ocp.build(ss, sc.settings(ss, "rti"))
+    cols = z_columns(o)
+    nv, nx = o.dims.nv, ss.nx
+    assert cols[:nv] == [-1] * nv and cols[nv + nx :] == [-2] * (o.dims.nz - nx)
+    x, u, th = ca.SX.sym("x", nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("th", ss.n_p)
+    f = ca.Function("f", [x, u, th], [ss.f(x, u, th) if ss.n_p else ss.f(x, u)])
+    h = o.settings.dt
+    k1 = f(x, u, th)
+    k2 = f(x + h / 2 * k1, u, th)
+    k3 = f(x + h / 2 * k2, u, th)
+    k4 = f(x + h * k3, u, th)
+    jac = ca.Function("j", [x, u, th], [ca.jacobian(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), x)])
+    rng = np.random.default_rng(3)
+    A = np.array(jac(0.3 * rng.normal(size=nx), 0.3 * rng.normal(size=ss.n_u), np.zeros(ss.n_p)))
+    for c in range(nx):
+        unit = np.array_equal(A[:, c], np.eye(nx)[c])
+        assert (cols[nv + c] == c) == unit, (c, A[:, c])

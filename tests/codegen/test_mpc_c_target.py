@@ -53,15 +53,16 @@ def test_the_otter_on_a_cortex_m4_matches_the_double_controller(tmp_path: Path, 
 
 
 @pytest.mark.parametrize(
-    "argv",
-    [["--vessel", "otter", "--target", "cortex-m4"], ["--vessel", "nmpc_benchmark", "--target", "cortex-m7"]],
+    "argv, budget",
+    [(["--vessel", "otter", "--target", "cortex-m4"], 2), (["--vessel", "nmpc_benchmark", "--target", "cortex-m7"], 3)],
     ids=["otter-m4", "6dof-m7"],
 )  # fmt: skip
-def test_a_budget_makes_every_step_the_median(argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+def test_a_budget_makes_every_step_the_median(argv: list[str], budget: int, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    """A budget of the median step's iterations makes the worst step after the first one."""
     v = load_vessel(argv[1])
     py = run_scenario(v, default_scenario(v), "rti")
-    _, c = _board(tmp_path, capsys, *argv, "--max-qp-iterations", "3")
+    _, c = _board(tmp_path, capsys, *argv, "--max-qp-iterations", str(budget))
     n = c["instructions_per_step"]
     assert n["max_after_first"] <= 1.2 * n["median"] and n["median"] <= 4.3e6
-    assert c["qp_iterations"]["median"] <= 3
+    assert c["qp_iterations"]["median"] <= budget
     assert abs(c["closed_loop_cost"] - py.closed_loop_cost) <= 5e-3 * py.closed_loop_cost

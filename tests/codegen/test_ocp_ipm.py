@@ -24,10 +24,19 @@ int solve_flat(const t_real *A, const t_real *B, const t_real *b, const t_real *
                const t_real *G, const t_real *lo, const t_real *hi, const int *ng,
                const t_real *x0, int max_iter, t_real tol, t_real *u, t_real *x, int *iters) {
     static t_ipm_work w;
+    static int idx[T_IPM_N + 1][T_IPM_NG];
     t_ipm_qp qp;
     t_ipm_info info;
     int k, og = 0, ob = 0;
     for (k = 0; k <= T_IPM_N; k++) {
+        int row, j, nz = k < T_IPM_N ? T_IPM_NZ : T_IPM_NX;
+        for (row = 0; row < ng[k]; row++) { /* a unit row bounds one variable: its index */
+            int nnz = 0, at = -1;
+            for (j = 0; j < nz; j++)
+                if (G[og + row + ng[k] * j] != 0) { nnz++; at = G[og + row + ng[k] * j] == 1 ? j : -2; }
+            idx[k][row] = nnz == 1 && at >= 0 ? at : -1;
+        }
+        qp.idx[k] = idx[k];
         if (k < T_IPM_N) {
             qp.A[k] = A + k * T_IPM_NX * T_IPM_NX;
             qp.B[k] = B + k * T_IPM_NX * T_IPM_NU;
@@ -52,8 +61,15 @@ int solve_flat(const t_real *A, const t_real *B, const t_real *b, const t_real *
 """
 
 
+#: The structure of [B A]'s columns the solver is generated for (its ZCOL): A's first column
+#: the unit e_0 and its last zero, as the controller's positions and rate states make them.
+ZCOL = [-1] * NU + [0] + [-1] * (NX - 2) + [-2]
+
+
 def _random_qp(rng: np.random.Generator) -> dict:
     A = [np.eye(NX) + 0.1 * rng.normal(size=(NX, NX)) for _ in range(N)]
+    for a in A:
+        a[:, 0], a[:, -1] = np.eye(NX)[0], 0.0
     B = [0.3 * rng.normal(size=(NX, NU)) for _ in range(N)]
     b = [0.05 * rng.normal(size=NX) for _ in range(N)]
     Q, S, R = [], [], []
@@ -112,6 +128,7 @@ def _compiled(d: Path, real: str) -> ctypes.CDLL:
         "NU": NU,
         "NG": ng_max,
         "real_typedef": real_typedef("t", real),
+        "zcol": ", ".join(map(str, ZCOL)),
     }
     (d / "t_ipm.h").write_text(render("rbk_sym.codegen", "ocp_ipm.h.in", **vals))
     (d / "t_ipm.c").write_text(render("rbk_sym.codegen", "ocp_ipm.c.in", **vals))
