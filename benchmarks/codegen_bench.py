@@ -37,6 +37,7 @@ import time
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -51,8 +52,8 @@ from rbk_sym.rigid.regressor import regressor, tau_RB_pi  # noqa: E402
 #: two as counted with this script's counter in an earlier run with --symforce-python (SymForce
 #: 0.12 in a venv of its own); shown in parentheses when SymForce is not measured in this run.
 ROWS = [
-    ("C_RB(nu) nu, parametric", "rbk_coriolis", "cas_coriolis", 72, 126, 144),
-    ("nu_dot, vessel-specialized", "rbk_example_nudot_RB", "cas_nudot_v", 58, 116, 126),
+    ("C_RB(nu) nu, parametric", "rbk_coriolis", "cas_coriolis", 60, 126, 144),
+    ("nu_dot, vessel-specialized", "rbk_example_nudot_RB", "cas_nudot_v", 60, 116, 126),
     (
         "d nu_dot/d nu, vessel-specialized",
         "rbk_example_nudot_RB_jac",
@@ -112,7 +113,7 @@ static fn_t find(const char* name) {
 int main(int argc, char** argv) {
   const char* name = argv[1];
   long calls = atol(argv[2]);
-  int timed = argc > 3;
+  int timed = argc > 3 && argv[3][0] == 't', show = argc > 3 && argv[3][0] == 'p';
   double p[10] = {1000, 10, 0, 1, 1e5, 4e5, 2.5e4, 0, 0, 0};
   double nu[6] = {8, 0.5, 0.1, 0.2, -0.3, 0.2}, tau[6] = {1000, 10, 20, 30, 40, 50};
   double out[72] = {0}, out2[36] = {0}, acc = 0;
@@ -132,10 +133,27 @@ int main(int argc, char** argv) {
     acc += out[1];
   }
   clock_gettime(CLOCK_MONOTONIC, &t1);
+  if (show)
+    for (i = 0; i < 36; ++i) printf("%%.17g\n", out[i]);
   if (timed) printf("%%.3f\n", ((t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec)) / calls);
   return acc == 12345.678 ? 3 : 0;
 }
 """
+
+
+#: The hand-written floors (``benchmarks/c/floor.c``), by the routine of ours each is a floor of
+HAND = {
+    "rbk_coriolis": "hand_coriolis_p",
+    "rbk_example_nudot_RB": "hand_nudot_v",
+    "rbk_example_nudot_RB_jac": "hand_nudot_jac_v",
+}
+FLOOR_C = Path(__file__).with_name("c") / "floor.c"
+
+
+def outputs(exe: Path, name: str) -> np.ndarray:
+    """The first 36 numbers of ``name``'s first output after one call in the harness."""
+    r = subprocess.run([str(exe), name, "1", "p"], capture_output=True, text=True, check=True)
+    return np.array([float(x) for x in r.stdout.split()])
 
 
 def build_harness(work: Path, ours: Path, cas_c: Path, names: list[str]) -> Path:
@@ -148,7 +166,7 @@ def build_harness(work: Path, ours: Path, cas_c: Path, names: list[str]) -> Path
     exe = work / "harness"
     subprocess.run(
         ["gcc", "-std=c99", "-O2", f"-I{ours / 'include'}", str(h), str(ours / "src" / "rbk.c"),
-         str(ours / "src" / "rbk_example.c"), str(cas_c), "-o", str(exe), "-lm"],
+         str(ours / "src" / "rbk_example.c"), str(cas_c), str(FLOOR_C), "-o", str(exe), "-lm"],
         check=True,
     )  # fmt: skip
     return exe
@@ -279,11 +297,12 @@ def main() -> int:
         cas_c = Path(cg.generate(str(work) + "/"))
         cflops = casadi_flops(cas_c, funcs)
         sflops = symforce_flops(args.symforce_python, work) if args.symforce_python else {}
-        names = [r[1] for r in ROWS] + [r[2] for r in ROWS]
+        names = [r[1] for r in ROWS] + [r[2] for r in ROWS] + list(HAND.values())
         exe = build_harness(work, ours, cas_c, names)
         print("timing ...", file=sys.stderr)
         ns = {n: ns_per_call(exe, n, args.calls) for n in names}
         ir = {n: (None if args.no_callgrind else callgrind_per_call(exe, n)) for n in names}
+        outs = {n: outputs(exe, n) for n in [*HAND, *HAND.values()]}
 
     print(
         f"{'function':36} {'floor':>5} {'rbk-sym':>7} {'CasADi':>6} {'SymForce':>8} {'CasADi/rbk':>10}   (flops)"
@@ -318,6 +337,15 @@ def main() -> int:
             else f"{'-':>10} {'-':>10} {'-':>6}"
         )
         print(f"{label:36} {a:10.1f} {b:10.1f} {b / a:6.2f} {irs}")
+    print()
+    for label, mine, *_ in ROWS:
+        if mine in HAND:
+            hand = HAND[mine]
+            same = float(np.abs(outs[mine] - outs[hand]).max() / np.abs(outs[hand]).max())
+            irs = (f"callgrind {ir[mine]:.0f} against {ir[hand]:.0f} instructions a call = "
+                   f"{ir[mine] / ir[hand]:.3f} x (goal <= 1.10)" if ir[mine] and ir[hand] else "")  # fmt: skip
+            print(f"  {label} against its hand-written floor ({FLOOR_C.name}, {hand}): "
+                  f"{ns[mine]:.1f} against {ns[hand]:.1f} ns; {irs}; outputs equal to {same:.1e}")  # fmt: skip
     return 0
 
 

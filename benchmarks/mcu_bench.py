@@ -1,9 +1,9 @@
 """The C controller on QEMU's Cortex-M boards: instructions per step, flash and RAM.
 
-    python benchmarks/mcu_bench.py [--budget 3] [--all-vessels]
+    python benchmarks/mcu_bench.py [--budget 2 3] [--all-vessels]
 
 Generates ``rbk-sym mpc-c --qp riccati --real float --target cortex-m4|cortex-m7`` for the
-Otter and the 6-DOF benchmark (their shipped scenarios), with no budget and with
+Otter and the 6-DOF benchmark (their shipped scenarios), with no budget and with each
 ``--max-qp-iterations BUDGET``, builds each with arm-none-eabi-gcc and runs it in
 ``qemu-system-arm -icount`` (``cmake --build B --target run``). Prints per build: the
 closed-loop cost against the double controller on the host (Python's RTI on HPIPM), the
@@ -51,7 +51,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    ap.add_argument("--budget", type=int, default=3, help="the --max-qp-iterations to compare")
+    ap.add_argument("--budget", type=int, nargs="+", default=[2, 3],
+                    help="the --max-qp-iterations to compare")  # fmt: skip
     ap.add_argument("--all-vessels", action="store_true", help="every shipped vessel on the M7")
     args = ap.parse_args()
     runs = [("otter", "cortex-m4"), ("otter", "cortex-m7"), ("nmpc_benchmark", "cortex-m4"),
@@ -67,7 +68,7 @@ def main() -> int:
             if vessel not in ref:
                 v = load_vessel(vessel)
                 ref[vessel] = run_scenario(v, default_scenario(v), "rti").closed_loop_cost
-            for budget in (None, args.budget):
+            for budget in (None, *args.budget):
                 print(f"{vessel} on {target}, budget {budget} ...", file=sys.stderr)
                 try:
                     fig, c = board_run(vessel, target, budget, Path(tmp))

@@ -86,6 +86,8 @@ def _routine_source(r: Routine) -> tuple[str, int]:
     text = render(
         "rbk_sym.codegen", "casadi_abi.c.in", n=n, doc=r.doc, flops=k.flops,
         eval_sig=_eval_sig(r), body="\n".join(f"  {ln}" for ln in k.lines),
+        params=_eval_sig(r).split("(", 1)[1].rstrip(")"),
+        names=", ".join(a.name for a in [*r.inputs, *r.outputs]),
         sparsity="\n".join(sparsity), call=call, n_in=len(r.inputs), n_out=len(r.outputs),
         out_decls="\n".join(f"  casadi_real o{j}[{a.size}];" for j, a in enumerate(r.outputs)),
         void_arg="" if r.inputs else "  (void)arg;\n",

@@ -7,8 +7,8 @@
 
 #include "rbk.h"
 
-/* rbk_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (27 flops) */
-int rbk_M_RB_eval(const casadi_real p[10], casadi_real M_RB[36]) {
+/* rbk_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (27 flops); inline: the two entry points below take it without a call */
+static inline int rbk_M_RB_kernel(const casadi_real p[10], casadi_real M_RB[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -70,6 +70,8 @@ int rbk_M_RB_eval(const casadi_real p[10], casadi_real M_RB[36]) {
   return 0;
 }
 
+int rbk_M_RB_eval(const casadi_real p[10], casadi_real M_RB[36]) { return rbk_M_RB_kernel(p, M_RB); }
+
 static const casadi_int rbk_M_RB_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_M_RB_sout0[3] = {6, 6, 1};
 static const casadi_real rbk_M_RB_zero[10] = {0};
@@ -79,7 +81,7 @@ CASADI_SYMBOL_EXPORT int rbk_M_RB(const casadi_real** arg, casadi_real** res, ca
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_M_RB_eval(arg[0] ? arg[0] : rbk_M_RB_zero, res[0] ? res[0] : o0);
+  return rbk_M_RB_kernel(arg[0] ? arg[0] : rbk_M_RB_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_M_RB_alloc_mem(void) { return 0; }
@@ -125,8 +127,8 @@ CASADI_SYMBOL_EXPORT int rbk_M_RB_work(casadi_int* sz_arg, casadi_int* sz_res, c
   return 0;
 }
 
-/* rbk_C_RB_rbody: C_RB = H^T C_RB^CG H, as MSS rbody returns it. (73 flops) */
-int rbk_C_RB_rbody_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
+/* rbk_C_RB_rbody: C_RB = H^T C_RB^CG H, as MSS rbody returns it. (73 flops); inline: the two entry points below take it without a call */
+static inline int rbk_C_RB_rbody_kernel(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -197,6 +199,8 @@ int rbk_C_RB_rbody_eval(const casadi_real p[10], const casadi_real nu[6], casadi
   return 0;
 }
 
+int rbk_C_RB_rbody_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) { return rbk_C_RB_rbody_kernel(p, nu, C_RB); }
+
 static const casadi_int rbk_C_RB_rbody_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_C_RB_rbody_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_C_RB_rbody_sout0[3] = {6, 6, 1};
@@ -207,7 +211,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody(const casadi_real** arg, casadi_real** r
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_C_RB_rbody_eval(arg[0] ? arg[0] : rbk_C_RB_rbody_zero, arg[1] ? arg[1] : rbk_C_RB_rbody_zero, res[0] ? res[0] : o0);
+  return rbk_C_RB_rbody_kernel(arg[0] ? arg[0] : rbk_C_RB_rbody_zero, arg[1] ? arg[1] : rbk_C_RB_rbody_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody_alloc_mem(void) { return 0; }
@@ -255,8 +259,8 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_rbody_work(casadi_int* sz_arg, casadi_int* sz_
   return 0;
 }
 
-/* rbk_C_RB_co: C_RB, linear-velocity-independent parametrization (3.63) with I_b. (69 flops) */
-int rbk_C_RB_co_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
+/* rbk_C_RB_co: C_RB, linear-velocity-independent parametrization (3.63) with I_b. (69 flops); inline: the two entry points below take it without a call */
+static inline int rbk_C_RB_co_kernel(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -334,6 +338,8 @@ int rbk_C_RB_co_eval(const casadi_real p[10], const casadi_real nu[6], casadi_re
   return 0;
 }
 
+int rbk_C_RB_co_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) { return rbk_C_RB_co_kernel(p, nu, C_RB); }
+
 static const casadi_int rbk_C_RB_co_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_C_RB_co_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_C_RB_co_sout0[3] = {6, 6, 1};
@@ -344,7 +350,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_co(const casadi_real** arg, casadi_real** res,
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_C_RB_co_eval(arg[0] ? arg[0] : rbk_C_RB_co_zero, arg[1] ? arg[1] : rbk_C_RB_co_zero, res[0] ? res[0] : o0);
+  return rbk_C_RB_co_kernel(arg[0] ? arg[0] : rbk_C_RB_co_zero, arg[1] ? arg[1] : rbk_C_RB_co_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_C_RB_co_alloc_mem(void) { return 0; }
@@ -392,8 +398,8 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_co_work(casadi_int* sz_arg, casadi_int* sz_res
   return 0;
 }
 
-/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it. (74 flops) */
-int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
+/* rbk_C_RB_lagrangian: C_RB from Theorem 3.2 with M_RB, as MSS m2c returns it. (74 flops); inline: the two entry points below take it without a call */
+static inline int rbk_C_RB_lagrangian_kernel(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -470,6 +476,8 @@ int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], c
   return 0;
 }
 
+int rbk_C_RB_lagrangian_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB[36]) { return rbk_C_RB_lagrangian_kernel(p, nu, C_RB); }
+
 static const casadi_int rbk_C_RB_lagrangian_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_C_RB_lagrangian_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_C_RB_lagrangian_sout0[3] = {6, 6, 1};
@@ -480,7 +488,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian(const casadi_real** arg, casadi_rea
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_C_RB_lagrangian_eval(arg[0] ? arg[0] : rbk_C_RB_lagrangian_zero, arg[1] ? arg[1] : rbk_C_RB_lagrangian_zero, res[0] ? res[0] : o0);
+  return rbk_C_RB_lagrangian_kernel(arg[0] ? arg[0] : rbk_C_RB_lagrangian_zero, arg[1] ? arg[1] : rbk_C_RB_lagrangian_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_alloc_mem(void) { return 0; }
@@ -528,8 +536,8 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lagrangian_work(casadi_int* sz_arg, casadi_int
   return 0;
 }
 
-/* rbk_coriolis: C_RB(nu) nu, the same for every parametrization. (79 flops) */
-int rbk_coriolis_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB_nu[6]) {
+/* rbk_coriolis: C_RB(nu) nu, the same for every parametrization. (65 flops); inline: the two entry points below take it without a call */
+static inline int rbk_coriolis_kernel(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB_nu[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -548,22 +556,24 @@ int rbk_coriolis_eval(const casadi_real p[10], const casadi_real nu[6], casadi_r
   const casadi_real nu_5 = nu[5];
   const casadi_real t0 = nu_2 + nu_3*y_g - nu_4*x_g;
   const casadi_real t1 = nu_1 - nu_3*z_g + nu_5*x_g;
-  const casadi_real t2 = nu_0 + nu_4*z_g - nu_5*y_g;
-  const casadi_real t3 = m*t0;
-  const casadi_real t4 = m*t1;
-  const casadi_real t5 = m*x_g;
-  const casadi_real t6 = m*t2;
-  const casadi_real t7 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5 + t0*t5 - t6*z_g;
-  const casadi_real t8 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5 - t1*t5 + t6*y_g;
-  const casadi_real t9 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5 - t3*y_g + t4*z_g;
-  C_RB_nu[0] = m*(nu_4*t0 - nu_5*t1);
-  C_RB_nu[1] = m*(-nu_3*t0 + nu_5*t2);
-  C_RB_nu[2] = m*(nu_3*t1 - nu_4*t2);
-  C_RB_nu[3] = nu_1*t3 - nu_2*t4 - nu_4*t8 + nu_5*t7;
-  C_RB_nu[4] = m*nu_2*t2 - nu_0*t3 + nu_3*t8 - nu_5*t9;
-  C_RB_nu[5] = nu_0*t4 - nu_1*t6 - nu_3*t7 + nu_4*t9;
+  const casadi_real t2 = nu_4*t0 - nu_5*t1;
+  const casadi_real t3 = m*t2;
+  const casadi_real t4 = nu_0 + nu_4*z_g - nu_5*y_g;
+  const casadi_real t5 = m*(nu_3*t0 - nu_5*t4);
+  const casadi_real t6 = m*(nu_3*t1 - nu_4*t4);
+  const casadi_real t7 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5;
+  const casadi_real t8 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5;
+  const casadi_real t9 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5;
+  C_RB_nu[0] = t3;
+  C_RB_nu[1] = -t5;
+  C_RB_nu[2] = t6;
+  C_RB_nu[3] = -nu_4*t8 + nu_5*t7 + t5*z_g + t6*y_g;
+  C_RB_nu[4] = m*t2*z_g + nu_3*t8 - nu_5*t9 - t6*x_g;
+  C_RB_nu[5] = -nu_3*t7 + nu_4*t9 - t3*y_g - t5*x_g;
   return 0;
 }
+
+int rbk_coriolis_eval(const casadi_real p[10], const casadi_real nu[6], casadi_real C_RB_nu[6]) { return rbk_coriolis_kernel(p, nu, C_RB_nu); }
 
 static const casadi_int rbk_coriolis_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_coriolis_sin1[3] = {6, 1, 1};
@@ -575,7 +585,7 @@ CASADI_SYMBOL_EXPORT int rbk_coriolis(const casadi_real** arg, casadi_real** res
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_coriolis_eval(arg[0] ? arg[0] : rbk_coriolis_zero, arg[1] ? arg[1] : rbk_coriolis_zero, res[0] ? res[0] : o0);
+  return rbk_coriolis_kernel(arg[0] ? arg[0] : rbk_coriolis_zero, arg[1] ? arg[1] : rbk_coriolis_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_coriolis_alloc_mem(void) { return 0; }
@@ -623,8 +633,8 @@ CASADI_SYMBOL_EXPORT int rbk_coriolis_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_tau_RB: Inverse dynamics tau_RB = M_RB nu_dot + C_RB(nu) nu. (149 flops) */
-int rbk_tau_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real tau[6]) {
+/* rbk_tau_RB: Inverse dynamics tau_RB = M_RB nu_dot + C_RB(nu) nu. (133 flops); inline: the two entry points below take it without a call */
+static inline int rbk_tau_RB_kernel(const casadi_real p[10], const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real tau[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -649,29 +659,34 @@ int rbk_tau_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casa
   const casadi_real nud_5 = nu_dot[5];
   const casadi_real t0 = nu_2 + nu_3*y_g - nu_4*x_g;
   const casadi_real t1 = nu_1 - nu_3*z_g + nu_5*x_g;
-  const casadi_real t2 = nu_0 + nu_4*z_g - nu_5*y_g;
-  const casadi_real t3 = m*x_g;
-  const casadi_real t4 = I_xy + t3*y_g;
-  const casadi_real t5 = I_xz + t3*z_g;
-  const casadi_real t6 = m*t1;
-  const casadi_real t7 = m*y_g*y_g;
-  const casadi_real t8 = m*z_g*z_g;
-  const casadi_real t9 = m*t2;
-  const casadi_real t10 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5 - t1*t3 + t9*y_g;
-  const casadi_real t11 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5 + t0*t3 - t9*z_g;
-  const casadi_real t12 = m*y_g;
-  const casadi_real t13 = I_yz + t12*z_g;
-  const casadi_real t14 = m*t0;
-  const casadi_real t15 = m*x_g*x_g;
-  const casadi_real t16 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5 - t14*y_g + t6*z_g;
-  tau[0] = m*(nu_4*t0 - nu_5*t1 + nud_0 + nud_4*z_g - nud_5*y_g);
-  tau[1] = m*(-nu_3*t0 + nu_5*t2 + nud_1 - nud_3*z_g + nud_5*x_g);
-  tau[2] = m*(nu_3*t1 - nu_4*t2 + nud_2 + nud_3*y_g - nud_4*x_g);
-  tau[3] = m*nu_1*t0 - m*nud_1*z_g + m*nud_2*y_g - nu_2*t6 - nu_4*t10 + nu_5*t11 + nud_3*(I_x + t7 + t8) - nud_4*t4 - nud_5*t5;
-  tau[4] = m*nu_2*t2 + m*nud_0*z_g - nu_0*t14 + nu_3*t10 - nu_5*t16 - nud_2*t3 - nud_3*t4 + nud_4*(I_y + t15 + t8) - nud_5*t13;
-  tau[5] = m*nu_0*t1 + m*nud_1*x_g - nu_1*t9 - nu_3*t11 + nu_4*t16 - nud_0*t12 - nud_3*t5 - nud_4*t13 + nud_5*(I_z + t15 + t7);
+  const casadi_real t2 = nu_4*t0 - nu_5*t1;
+  const casadi_real t3 = nu_0 + nu_4*z_g - nu_5*y_g;
+  const casadi_real t4 = nu_5*t3;
+  const casadi_real t5 = nu_3*t0;
+  const casadi_real t6 = nu_3*t1 - nu_4*t3;
+  const casadi_real t7 = m*y_g;
+  const casadi_real t8 = m*z_g;
+  const casadi_real t9 = m*x_g;
+  const casadi_real t10 = I_xy + t9*y_g;
+  const casadi_real t11 = I_xz + t9*z_g;
+  const casadi_real t12 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5;
+  const casadi_real t13 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5;
+  const casadi_real t14 = m*y_g*y_g;
+  const casadi_real t15 = m*z_g*z_g;
+  const casadi_real t16 = -t4 + t5;
+  const casadi_real t17 = I_yz + t7*z_g;
+  const casadi_real t18 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5;
+  const casadi_real t19 = m*x_g*x_g;
+  tau[0] = m*(nud_0 + nud_4*z_g - nud_5*y_g + t2);
+  tau[1] = m*(nud_1 - nud_3*z_g + nud_5*x_g + t4 - t5);
+  tau[2] = m*(nud_2 + nud_3*y_g - nud_4*x_g + t6);
+  tau[3] = -nu_4*t13 + nu_5*t12 - nud_1*t8 + nud_2*t7 + nud_3*(I_x + t14 + t15) - nud_4*t10 - nud_5*t11 + t16*t8 + t6*t7;
+  tau[4] = m*nud_0*z_g + m*t2*z_g + nu_3*t13 - nu_5*t18 - nud_2*t9 - nud_3*t10 + nud_4*(I_y + t15 + t19) - nud_5*t17 - t6*t9;
+  tau[5] = m*nud_1*x_g - nu_3*t12 + nu_4*t18 - nud_0*t7 - nud_3*t11 - nud_4*t17 + nud_5*(I_z + t14 + t19) - t16*t9 - t2*t7;
   return 0;
 }
+
+int rbk_tau_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real tau[6]) { return rbk_tau_RB_kernel(p, nu, nu_dot, tau); }
 
 static const casadi_int rbk_tau_RB_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_tau_RB_sin1[3] = {6, 1, 1};
@@ -684,7 +699,7 @@ CASADI_SYMBOL_EXPORT int rbk_tau_RB(const casadi_real** arg, casadi_real** res, 
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_tau_RB_eval(arg[0] ? arg[0] : rbk_tau_RB_zero, arg[1] ? arg[1] : rbk_tau_RB_zero, arg[2] ? arg[2] : rbk_tau_RB_zero, res[0] ? res[0] : o0);
+  return rbk_tau_RB_kernel(arg[0] ? arg[0] : rbk_tau_RB_zero, arg[1] ? arg[1] : rbk_tau_RB_zero, arg[2] ? arg[2] : rbk_tau_RB_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_tau_RB_alloc_mem(void) { return 0; }
@@ -734,8 +749,8 @@ CASADI_SYMBOL_EXPORT int rbk_tau_RB_work(casadi_int* sz_arg, casadi_int* sz_res,
   return 0;
 }
 
-/* rbk_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (157 flops) */
-int rbk_nudot_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
+/* rbk_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (150 flops); inline: the two entry points below take it without a call */
+static inline int rbk_nudot_RB_kernel(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -759,34 +774,43 @@ int rbk_nudot_RB_eval(const casadi_real p[10], const casadi_real nu[6], const ca
   const casadi_real tau_4 = tau[4];
   const casadi_real tau_5 = tau[5];
   const casadi_real t0 = 1.0/m;
-  const casadi_real t1 = m*(nu_1 - nu_3*z_g + nu_5*x_g);
-  const casadi_real t2 = m*(nu_2 + nu_3*y_g - nu_4*x_g);
-  const casadi_real t3 = -nu_4*t2 + nu_5*t1 + tau_0;
-  const casadi_real t4 = I_xy*I_z + I_xz*I_yz;
-  const casadi_real t5 = I_xy*I_yz + I_xz*I_y;
-  const casadi_real t6 = I_y*I_z - I_yz*I_yz;
-  const casadi_real t7 = 1.0/(-I_x*t6 + I_xy*t4 + I_xz*t5);
-  const casadi_real t8 = I_x*I_yz + I_xy*I_xz;
-  const casadi_real t9 = m*(nu_0 + nu_4*z_g - nu_5*y_g);
-  const casadi_real t10 = nu_3*t2 - nu_5*t9 + tau_1;
-  const casadi_real t11 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5 + t2*x_g - t9*z_g;
-  const casadi_real t12 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5 + t1*z_g - t2*y_g;
-  const casadi_real t13 = -nu_0*t1 + nu_1*t9 + nu_3*t11 - nu_4*t12 - t10*x_g + t3*y_g + tau_5;
-  const casadi_real t14 = -nu_3*t1 + nu_4*t9 + tau_2;
-  const casadi_real t15 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5 - t1*x_g + t9*y_g;
-  const casadi_real t16 = -nu_1*t2 + nu_2*t1 + nu_4*t15 - nu_5*t11 + t10*z_g - t14*y_g + tau_3;
-  const casadi_real t17 = nu_0*t2 - nu_2*t9 - nu_3*t15 + nu_5*t12 + t14*x_g - t3*z_g + tau_4;
-  const casadi_real t18 = t7*(t13*t8 + t16*t4 + t17*(I_x*I_z - I_xz*I_xz));
-  const casadi_real t19 = t7*(t13*(I_x*I_y - I_xy*I_xy) + t16*t5 + t17*t8);
-  const casadi_real t20 = t7*(t13*t5 + t16*t6 + t17*t4);
-  nu_dot[0] = t0*t3 + t18*z_g - t19*y_g;
-  nu_dot[1] = t0*t10 + t19*x_g - t20*z_g;
-  nu_dot[2] = t0*t14 - t18*x_g + t20*y_g;
-  nu_dot[3] = -t20;
-  nu_dot[4] = -t18;
-  nu_dot[5] = -t19;
+  const casadi_real t1 = nu_2 + nu_3*y_g - nu_4*x_g;
+  const casadi_real t2 = nu_1 - nu_3*z_g + nu_5*x_g;
+  const casadi_real t3 = m*(nu_4*t1 - nu_5*t2);
+  const casadi_real t4 = t3 - tau_0;
+  const casadi_real t5 = I_xy*I_z + I_xz*I_yz;
+  const casadi_real t6 = I_xy*I_yz + I_xz*I_y;
+  const casadi_real t7 = I_y*I_z - I_yz*I_yz;
+  const casadi_real t8 = 1.0/(-I_x*t7 + I_xy*t5 + I_xz*t6);
+  const casadi_real t9 = I_x*I_yz + I_xy*I_xz;
+  const casadi_real t10 = -I_x*nu_3 + I_xy*nu_4 + I_xz*nu_5;
+  const casadi_real t11 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5;
+  const casadi_real t12 = nu_0 + nu_4*z_g - nu_5*y_g;
+  const casadi_real t13 = m*(nu_3*t2 - nu_4*t12);
+  const casadi_real t14 = t13 - tau_2;
+  const casadi_real t15 = -nu_3*t11 + nu_5*t10 + t13*x_g - t14*x_g - t3*z_g + t4*z_g + tau_4;
+  const casadi_real t16 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5;
+  const casadi_real t17 = nu_3*t1 - nu_5*t12;
+  const casadi_real t18 = m*t17;
+  const casadi_real t19 = -m*t17 - tau_1;
+  const casadi_real t20 = nu_3*t16 - nu_4*t10 + t18*x_g + t19*x_g + t3*y_g - t4*y_g + tau_5;
+  const casadi_real t21 = nu_4*t11 - nu_5*t16 - t13*y_g + t14*y_g - t18*z_g - t19*z_g + tau_3;
+  const casadi_real t22 = t15*t9 + t20*(I_x*I_y - I_xy*I_xy) + t21*t6;
+  const casadi_real t23 = t22*t8;
+  const casadi_real t24 = t15*(I_x*I_z - I_xz*I_xz) + t20*t9 + t21*t5;
+  const casadi_real t25 = t15*t5 + t20*t6 + t21*t7;
+  const casadi_real t26 = t25*t8;
+  const casadi_real t27 = t24*t8;
+  nu_dot[0] = -t0*t4 - t23*y_g + t24*t8*z_g;
+  nu_dot[1] = -t0*t19 + t22*t8*x_g - t26*z_g;
+  nu_dot[2] = -t0*t14 + t25*t8*y_g - t27*x_g;
+  nu_dot[3] = -t26;
+  nu_dot[4] = -t27;
+  nu_dot[5] = -t23;
   return 0;
 }
+
+int rbk_nudot_RB_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) { return rbk_nudot_RB_kernel(p, nu, tau, nu_dot); }
 
 static const casadi_int rbk_nudot_RB_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_nudot_RB_sin1[3] = {6, 1, 1};
@@ -799,7 +823,7 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_RB(const casadi_real** arg, casadi_real** res
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_nudot_RB_eval(arg[0] ? arg[0] : rbk_nudot_RB_zero, arg[1] ? arg[1] : rbk_nudot_RB_zero, arg[2] ? arg[2] : rbk_nudot_RB_zero, res[0] ? res[0] : o0);
+  return rbk_nudot_RB_kernel(arg[0] ? arg[0] : rbk_nudot_RB_zero, arg[1] ? arg[1] : rbk_nudot_RB_zero, arg[2] ? arg[2] : rbk_nudot_RB_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_nudot_RB_alloc_mem(void) { return 0; }
@@ -849,8 +873,8 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_RB_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (417 flops) */
-int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
+/* rbk_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (321 flops); inline: the two entry points below take it without a call */
+static inline int rbk_nudot_RB_jac_kernel(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -868,121 +892,90 @@ int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], cons
   const casadi_real nu_4 = nu[4];
   const casadi_real nu_5 = nu[5];
   (void)tau;
-  const casadi_real t0 = I_xy*I_z + I_xz*I_yz;
-  const casadi_real t1 = I_xy*I_yz + I_xz*I_y;
-  const casadi_real t2 = I_y*I_z - I_yz*I_yz;
-  const casadi_real t3 = -I_x*t2 + I_xy*t0 + I_xz*t1;
-  const casadi_real t4 = 1.0/t3;
-  const casadi_real t5 = m*y_g;
-  const casadi_real t6 = nu_1*t5;
-  const casadi_real t7 = m*z_g;
-  const casadi_real t8 = nu_2*t7;
-  const casadi_real t9 = m*x_g;
-  const casadi_real t10 = I_xy + t9*y_g;
-  const casadi_real t11 = nu_5*t10;
-  const casadi_real t12 = I_xz + t9*z_g;
-  const casadi_real t13 = nu_4*t12;
-  const casadi_real t14 = nu_3*y_g;
-  const casadi_real t15 = nu_2 - nu_4*x_g;
-  const casadi_real t16 = 2*t14 + t15;
-  const casadi_real t17 = nu_5*x_g;
-  const casadi_real t18 = nu_1 + t17;
-  const casadi_real t19 = -2*nu_3*z_g + t18;
-  const casadi_real t20 = -t19;
-  const casadi_real t21 = t11 - t13 - t16*t7 + t20*t5 + t6 + t8;
-  const casadi_real t22 = I_x*I_yz + I_xy*I_xz;
-  const casadi_real t23 = m*y_g*y_g;
-  const casadi_real t24 = m*z_g*z_g;
-  const casadi_real t25 = I_x + t23 + t24;
-  const casadi_real t26 = nu_4*y_g;
-  const casadi_real t27 = nu_5*z_g;
-  const casadi_real t28 = t26 + t27;
-  const casadi_real t29 = t14 + t15;
-  const casadi_real t30 = nu_4*z_g;
-  const casadi_real t31 = nu_0 - nu_5*y_g;
-  const casadi_real t32 = t30 + t31;
-  const casadi_real t33 = I_xy*nu_3 - I_y*nu_4 + I_yz*nu_5 + t29*t9 - t32*t7;
-  const casadi_real t34 = nu_0*t7 + nu_3*t10 + nu_4*t25 - t16*t9 - t28*t5 + t33;
-  const casadi_real t35 = I_x*I_z - I_xz*I_xz;
-  const casadi_real t36 = -nu_3*z_g;
-  const casadi_real t37 = t18 + t36;
-  const casadi_real t38 = I_xz*nu_3 + I_yz*nu_4 - I_z*nu_5 + t32*t5 - t37*t9;
-  const casadi_real t39 = -nu_0*t5 + nu_3*t12 + nu_5*t25 - t20*t9 - t28*t7 + t38;
-  const casadi_real t40 = t0*t21 - t22*t34 + t35*t39;
-  const casadi_real t41 = t4*t40;
-  const casadi_real t42 = I_x*I_y - I_xy*I_xy;
-  const casadi_real t43 = t1*t21 + t22*t39 - t34*t42;
-  const casadi_real t44 = t4*(t0*t39 - t1*t34 + t2*t21);
-  const casadi_real t45 = t4*t43;
-  const casadi_real t46 = nu_0*t9;
-  const casadi_real t47 = I_yz + t5*z_g;
-  const casadi_real t48 = nu_3*t47;
-  const casadi_real t49 = 2*t30 + t31;
-  const casadi_real t50 = nu_2 - 2*nu_4*x_g + t14;
-  const casadi_real t51 = -t50;
-  const casadi_real t52 = -t11 + t46 + t48 - t49*t9 + t51*t7 + t8;
-  const casadi_real t53 = m*x_g*x_g;
-  const casadi_real t54 = I_y + t24 + t53;
-  const casadi_real t55 = nu_3*x_g;
-  const casadi_real t56 = t27 + t55;
-  const casadi_real t57 = nu_1*t9 + nu_4*t47 + nu_5*t54 + t38 - t49*t5 - t56*t7;
-  const casadi_real t58 = I_x*nu_3;
-  const casadi_real t59 = I_xy*nu_4;
-  const casadi_real t60 = I_xz*nu_5;
-  const casadi_real t61 = t29*t5;
-  const casadi_real t62 = t37*t7;
-  const casadi_real t63 = nu_1*t7 - nu_3*t54 - nu_4*t10 + t5*t51 + t56*t9 + t58 - t59 - t60 + t61 - t62;
-  const casadi_real t64 = t1*t57 - t22*t52 + t42*t63;
-  const casadi_real t65 = t4*y_g;
-  const casadi_real t66 = t0*t57 + t22*t63 - t35*t52;
-  const casadi_real t67 = -t4*t64;
-  const casadi_real t68 = -t0*t52 + t1*t63 + t2*t57;
-  const casadi_real t69 = -t68;
-  const casadi_real t70 = nu_1 + 2*t17 + t36;
-  const casadi_real t71 = nu_0 - 2*nu_5*y_g + t30;
-  const casadi_real t72 = -t71;
-  const casadi_real t73 = t13 + t46 - t48 - t5*t70 + t6 + t72*t9;
-  const casadi_real t74 = t26 + t55;
-  const casadi_real t75 = I_z + t23 + t53;
-  const casadi_real t76 = nu_2*t5 + nu_3*t75 + nu_5*t12 - t58 + t59 + t60 - t61 + t62 - t7*t70 - t74*t9;
-  const casadi_real t77 = -nu_2*t9 + nu_4*t75 + nu_5*t47 + t33 - t5*t74 - t7*t72;
-  const casadi_real t78 = t4*(t1*t77 - t22*t76 + t42*t73);
-  const casadi_real t79 = t0*t77 + t22*t73 - t35*t76;
-  const casadi_real t80 = t4*t79;
-  const casadi_real t81 = -t0*t76 + t1*t73 + t2*t77;
-  const casadi_real t82 = t4*t81;
-  const casadi_real t83 = 1.0/m;
-  const casadi_real t84 = t22*y_g - t35*z_g;
-  const casadi_real t85 = t4*z_g;
-  const casadi_real t86 = -t22*z_g + t42*y_g;
-  const casadi_real t87 = t1*y_g;
-  const casadi_real t88 = -t0*z_g;
-  const casadi_real t89 = t87 + t88;
-  const casadi_real t90 = -t89;
-  const casadi_real t91 = -t86;
-  const casadi_real t92 = t4*t90;
-  const casadi_real t93 = -t4*t84;
-  const casadi_real t94 = t4*t91;
-  const casadi_real t95 = -1/t3;
-  const casadi_real t96 = t22*x_g;
-  const casadi_real t97 = t88 + t96;
-  const casadi_real t98 = -t1*z_g + t42*x_g;
-  const casadi_real t99 = t4*x_g;
-  const casadi_real t100 = t1*x_g - t2*z_g;
-  const casadi_real t101 = t100*t4;
-  const casadi_real t102 = t4*t97;
-  const casadi_real t103 = t4*t98;
-  const casadi_real t104 = -t87 + t96;
-  const casadi_real t105 = -t0*y_g + t35*x_g;
-  const casadi_real t106 = -t104;
-  const casadi_real t107 = t0*x_g - t2*y_g;
-  const casadi_real t108 = -t107;
-  const casadi_real t109 = t108*t4;
-  const casadi_real t110 = -t105*t4;
-  const casadi_real t111 = t106*t4;
-  const casadi_real t112 = -t0*t4;
-  const casadi_real t113 = -t1*t4;
-  const casadi_real t114 = -t22*t4;
+  const casadi_real t0 = nu_4*y_g;
+  const casadi_real t1 = nu_5*z_g;
+  const casadi_real t2 = I_xy*I_z + I_xz*I_yz;
+  const casadi_real t3 = I_xy*I_yz + I_xz*I_y;
+  const casadi_real t4 = I_y*I_z - I_yz*I_yz;
+  const casadi_real t5 = -I_x*t4 + I_xy*t2 + I_xz*t3;
+  const casadi_real t6 = 1.0/t5;
+  const casadi_real t7 = I_xy*nu_5;
+  const casadi_real t8 = I_xz*nu_4;
+  const casadi_real t9 = t7 - t8;
+  const casadi_real t10 = I_x*I_yz + I_xy*I_xz;
+  const casadi_real t11 = I_yz*nu_5;
+  const casadi_real t12 = I_xy*nu_3;
+  const casadi_real t13 = -I_y*nu_4;
+  const casadi_real t14 = I_x*nu_4 + t11 + 2*t12 + t13;
+  const casadi_real t15 = I_x*I_z - I_xz*I_xz;
+  const casadi_real t16 = I_yz*nu_4;
+  const casadi_real t17 = I_xz*nu_3;
+  const casadi_real t18 = -I_z*nu_5;
+  const casadi_real t19 = I_x*nu_5 + t16 + 2*t17 + t18;
+  const casadi_real t20 = -t10*t14 + t15*t19 + t2*t9;
+  const casadi_real t21 = t20*t6;
+  const casadi_real t22 = I_x*I_y - I_xy*I_xy;
+  const casadi_real t23 = t10*t19 - t14*t22 + t3*t9;
+  const casadi_real t24 = nu_3*y_g;
+  const casadi_real t25 = t6*(-t14*t3 + t19*t2 + t4*t9);
+  const casadi_real t26 = t23*t6;
+  const casadi_real t27 = nu_5*x_g;
+  const casadi_real t28 = -I_yz*nu_3;
+  const casadi_real t29 = t28 + t7;
+  const casadi_real t30 = I_y*nu_5 + 2*t16 + t17 + t18;
+  const casadi_real t31 = I_xz*nu_5;
+  const casadi_real t32 = -I_x*nu_3;
+  const casadi_real t33 = I_xy*nu_4;
+  const casadi_real t34 = I_y*nu_3 + t31 + t32 + 2*t33;
+  const casadi_real t35 = -t10*t34 + t15*t29 + t2*t30;
+  const casadi_real t36 = -t35*t6;
+  const casadi_real t37 = -t10*t29 + t22*t34 - t3*t30;
+  const casadi_real t38 = nu_3*x_g;
+  const casadi_real t39 = t37*t6;
+  const casadi_real t40 = t2*t29 - t3*t34 + t30*t4;
+  const casadi_real t41 = -t40;
+  const casadi_real t42 = nu_4*z_g;
+  const casadi_real t43 = t6*y_g;
+  const casadi_real t44 = t6*x_g;
+  const casadi_real t45 = t28 + t8;
+  const casadi_real t46 = I_z*nu_4 + 2*t11 + t12 + t13;
+  const casadi_real t47 = I_z*nu_3 + 2*t31 + t32 + t33;
+  const casadi_real t48 = t6*(-t10*t47 + t22*t45 + t3*t46);
+  const casadi_real t49 = t10*t45 - t15*t47 + t2*t46;
+  const casadi_real t50 = t49*t6;
+  const casadi_real t51 = -t2*t47 + t3*t45 + t4*t46;
+  const casadi_real t52 = t51*t6;
+  const casadi_real t53 = 1.0/m;
+  const casadi_real t54 = t10*y_g - t15*z_g;
+  const casadi_real t55 = t6*z_g;
+  const casadi_real t56 = -t10*z_g + t22*y_g;
+  const casadi_real t57 = t3*y_g;
+  const casadi_real t58 = -t2*z_g;
+  const casadi_real t59 = t57 + t58;
+  const casadi_real t60 = -t59;
+  const casadi_real t61 = -t56;
+  const casadi_real t62 = t6*t60;
+  const casadi_real t63 = -t54*t6;
+  const casadi_real t64 = t6*t61;
+  const casadi_real t65 = -1/t5;
+  const casadi_real t66 = t10*x_g;
+  const casadi_real t67 = t58 + t66;
+  const casadi_real t68 = t22*x_g - t3*z_g;
+  const casadi_real t69 = t3*x_g - t4*z_g;
+  const casadi_real t70 = t6*t69;
+  const casadi_real t71 = t6*t67;
+  const casadi_real t72 = t6*t68;
+  const casadi_real t73 = -t57 + t66;
+  const casadi_real t74 = t15*x_g - t2*y_g;
+  const casadi_real t75 = -t73;
+  const casadi_real t76 = t2*x_g - t4*y_g;
+  const casadi_real t77 = -t76;
+  const casadi_real t78 = t6*t77;
+  const casadi_real t79 = -t6*t74;
+  const casadi_real t80 = t6*t75;
+  const casadi_real t81 = -t2*t6;
+  const casadi_real t82 = -t3*t6;
+  const casadi_real t83 = -t10*t6;
   dnudot_dnu[0] = 0;
   dnudot_dnu[1] = -nu_5;
   dnudot_dnu[2] = nu_4;
@@ -1001,62 +994,64 @@ int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], cons
   dnudot_dnu[15] = 0;
   dnudot_dnu[16] = 0;
   dnudot_dnu[17] = 0;
-  dnudot_dnu[18] = -t28 + t4*t43*y_g - t41*z_g;
-  dnudot_dnu[19] = t16 + t44*z_g - t45*x_g;
-  dnudot_dnu[20] = -t19 + t4*t40*x_g - t44*y_g;
-  dnudot_dnu[21] = t44;
-  dnudot_dnu[22] = t41;
-  dnudot_dnu[23] = t45;
-  dnudot_dnu[24] = t4*t66*z_g - t50 - t64*t65;
-  dnudot_dnu[25] = t4*t69*z_g - t56 - t67*x_g;
-  dnudot_dnu[26] = -t4*t66*x_g + t49 + t65*t68;
-  dnudot_dnu[27] = t4*t69;
-  dnudot_dnu[28] = -t4*t66;
-  dnudot_dnu[29] = t67;
-  dnudot_dnu[30] = t70 + t78*y_g - t80*z_g;
-  dnudot_dnu[31] = t4*t81*z_g - t71 - t78*x_g;
-  dnudot_dnu[32] = t4*t79*x_g - t74 - t82*y_g;
-  dnudot_dnu[33] = t82;
-  dnudot_dnu[34] = t80;
-  dnudot_dnu[35] = t78;
-  dnudot_dtau[0] = -t65*t86 + t83 + t84*t85;
-  dnudot_dtau[1] = t4*(t90*z_g - t91*x_g);
-  dnudot_dtau[2] = t4*(-t84*x_g + t89*y_g);
-  dnudot_dtau[3] = t92;
-  dnudot_dtau[4] = t93;
-  dnudot_dtau[5] = t94;
-  dnudot_dtau[6] = t95*(t97*z_g - t98*y_g);
-  dnudot_dtau[7] = t100*t85 + t83 - t98*t99;
-  dnudot_dtau[8] = t95*(t100*y_g - t97*x_g);
-  dnudot_dtau[9] = t101;
-  dnudot_dtau[10] = t102;
-  dnudot_dtau[11] = t103;
-  dnudot_dtau[12] = t4*(-t104*y_g + t105*z_g);
-  dnudot_dtau[13] = t4*(-t106*x_g + t108*z_g);
-  dnudot_dtau[14] = -t105*t99 + t107*t65 + t83;
-  dnudot_dtau[15] = t109;
-  dnudot_dtau[16] = t110;
-  dnudot_dtau[17] = t111;
-  dnudot_dtau[18] = t92;
-  dnudot_dtau[19] = t101;
-  dnudot_dtau[20] = t109;
-  dnudot_dtau[21] = -t2*t4;
-  dnudot_dtau[22] = t112;
-  dnudot_dtau[23] = t113;
-  dnudot_dtau[24] = t93;
-  dnudot_dtau[25] = t102;
-  dnudot_dtau[26] = t110;
-  dnudot_dtau[27] = t112;
-  dnudot_dtau[28] = -t35*t4;
-  dnudot_dtau[29] = t114;
-  dnudot_dtau[30] = t94;
-  dnudot_dtau[31] = t103;
-  dnudot_dtau[32] = t111;
-  dnudot_dtau[33] = t113;
-  dnudot_dtau[34] = t114;
-  dnudot_dtau[35] = -t4*t42;
+  dnudot_dnu[18] = -t0 - t1 - t21*z_g + t23*t6*y_g;
+  dnudot_dnu[19] = nu_2 - nu_4*x_g + 2*t24 + t25*z_g - t26*x_g;
+  dnudot_dnu[20] = -nu_1 + 2*nu_3*z_g + t20*t6*x_g - t25*y_g - t27;
+  dnudot_dnu[21] = t25;
+  dnudot_dnu[22] = t21;
+  dnudot_dnu[23] = t26;
+  dnudot_dnu[24] = -nu_2 + 2*nu_4*x_g - t24 - t36*z_g + t37*t6*y_g;
+  dnudot_dnu[25] = -t1 - t38 - t39*x_g + t41*t6*z_g;
+  dnudot_dnu[26] = nu_0 - nu_5*y_g - t35*t44 + t40*t43 + 2*t42;
+  dnudot_dnu[27] = t41*t6;
+  dnudot_dnu[28] = t36;
+  dnudot_dnu[29] = t39;
+  dnudot_dnu[30] = nu_1 - nu_3*z_g + 2*t27 + t48*y_g - t50*z_g;
+  dnudot_dnu[31] = -nu_0 + 2*nu_5*y_g - t42 - t48*x_g + t51*t6*z_g;
+  dnudot_dnu[32] = -t0 - t38 + t49*t6*x_g - t52*y_g;
+  dnudot_dnu[33] = t52;
+  dnudot_dnu[34] = t50;
+  dnudot_dnu[35] = t48;
+  dnudot_dtau[0] = -t43*t56 + t53 + t54*t55;
+  dnudot_dtau[1] = t6*(t60*z_g - t61*x_g);
+  dnudot_dtau[2] = t6*(-t54*x_g + t59*y_g);
+  dnudot_dtau[3] = t62;
+  dnudot_dtau[4] = t63;
+  dnudot_dtau[5] = t64;
+  dnudot_dtau[6] = t65*(t67*z_g - t68*y_g);
+  dnudot_dtau[7] = -t44*t68 + t53 + t55*t69;
+  dnudot_dtau[8] = t65*(-t67*x_g + t69*y_g);
+  dnudot_dtau[9] = t70;
+  dnudot_dtau[10] = t71;
+  dnudot_dtau[11] = t72;
+  dnudot_dtau[12] = t6*(-t73*y_g + t74*z_g);
+  dnudot_dtau[13] = t6*(-t75*x_g + t77*z_g);
+  dnudot_dtau[14] = t43*t76 - t44*t74 + t53;
+  dnudot_dtau[15] = t78;
+  dnudot_dtau[16] = t79;
+  dnudot_dtau[17] = t80;
+  dnudot_dtau[18] = t62;
+  dnudot_dtau[19] = t70;
+  dnudot_dtau[20] = t78;
+  dnudot_dtau[21] = -t4*t6;
+  dnudot_dtau[22] = t81;
+  dnudot_dtau[23] = t82;
+  dnudot_dtau[24] = t63;
+  dnudot_dtau[25] = t71;
+  dnudot_dtau[26] = t79;
+  dnudot_dtau[27] = t81;
+  dnudot_dtau[28] = -t15*t6;
+  dnudot_dtau[29] = t83;
+  dnudot_dtau[30] = t64;
+  dnudot_dtau[31] = t72;
+  dnudot_dtau[32] = t80;
+  dnudot_dtau[33] = t82;
+  dnudot_dtau[34] = t83;
+  dnudot_dtau[35] = -t22*t6;
   return 0;
 }
+
+int rbk_nudot_RB_jac_eval(const casadi_real p[10], const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) { return rbk_nudot_RB_jac_kernel(p, nu, tau, dnudot_dnu, dnudot_dtau); }
 
 static const casadi_int rbk_nudot_RB_jac_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_nudot_RB_jac_sin1[3] = {6, 1, 1};
@@ -1071,7 +1066,7 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac(const casadi_real** arg, casadi_real**
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_nudot_RB_jac_eval(arg[0] ? arg[0] : rbk_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_nudot_RB_jac_zero, arg[2] ? arg[2] : rbk_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_nudot_RB_jac_kernel(arg[0] ? arg[0] : rbk_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_nudot_RB_jac_zero, arg[2] ? arg[2] : rbk_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_alloc_mem(void) { return 0; }
@@ -1123,8 +1118,8 @@ CASADI_SYMBOL_EXPORT int rbk_nudot_RB_jac_work(casadi_int* sz_arg, casadi_int* s
   return 0;
 }
 
-/* rbk_C_RB_lin: Linearized C*_RB = M_RB L U (3.67). (7 flops) */
-int rbk_C_RB_lin_eval(const casadi_real p[10], const casadi_real U[1], casadi_real C_RB_lin[36]) {
+/* rbk_C_RB_lin: Linearized C*_RB = M_RB L U (3.67). (7 flops); inline: the two entry points below take it without a call */
+static inline int rbk_C_RB_lin_kernel(const casadi_real p[10], const casadi_real U[1], casadi_real C_RB_lin[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -1171,6 +1166,8 @@ int rbk_C_RB_lin_eval(const casadi_real p[10], const casadi_real U[1], casadi_re
   return 0;
 }
 
+int rbk_C_RB_lin_eval(const casadi_real p[10], const casadi_real U[1], casadi_real C_RB_lin[36]) { return rbk_C_RB_lin_kernel(p, U, C_RB_lin); }
+
 static const casadi_int rbk_C_RB_lin_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_C_RB_lin_sin1[3] = {1, 1, 1};
 static const casadi_int rbk_C_RB_lin_sout0[3] = {6, 6, 1};
@@ -1181,7 +1178,7 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lin(const casadi_real** arg, casadi_real** res
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_C_RB_lin_eval(arg[0] ? arg[0] : rbk_C_RB_lin_zero, arg[1] ? arg[1] : rbk_C_RB_lin_zero, res[0] ? res[0] : o0);
+  return rbk_C_RB_lin_kernel(arg[0] ? arg[0] : rbk_C_RB_lin_zero, arg[1] ? arg[1] : rbk_C_RB_lin_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_alloc_mem(void) { return 0; }
@@ -1229,8 +1226,8 @@ CASADI_SYMBOL_EXPORT int rbk_C_RB_lin_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (220 flops) */
-int rbk_linss_RB_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
+/* rbk_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (220 flops); inline: the two entry points below take it without a call */
+static inline int rbk_linss_RB_kernel(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) {
   const casadi_real m = p[0];
   const casadi_real x_g = p[1];
   const casadi_real y_g = p[2];
@@ -1377,6 +1374,8 @@ int rbk_linss_RB_eval(const casadi_real p[10], const casadi_real U[1], casadi_re
   return 0;
 }
 
+int rbk_linss_RB_eval(const casadi_real p[10], const casadi_real U[1], casadi_real A[36], casadi_real B[36]) { return rbk_linss_RB_kernel(p, U, A, B); }
+
 static const casadi_int rbk_linss_RB_sin0[3] = {10, 1, 1};
 static const casadi_int rbk_linss_RB_sin1[3] = {1, 1, 1};
 static const casadi_int rbk_linss_RB_sout0[3] = {6, 6, 1};
@@ -1389,7 +1388,7 @@ CASADI_SYMBOL_EXPORT int rbk_linss_RB(const casadi_real** arg, casadi_real** res
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_linss_RB_eval(arg[0] ? arg[0] : rbk_linss_RB_zero, arg[1] ? arg[1] : rbk_linss_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_linss_RB_kernel(arg[0] ? arg[0] : rbk_linss_RB_zero, arg[1] ? arg[1] : rbk_linss_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_linss_RB_alloc_mem(void) { return 0; }
@@ -1439,8 +1438,8 @@ CASADI_SYMBOL_EXPORT int rbk_linss_RB_work(casadi_int* sz_arg, casadi_int* sz_re
   return 0;
 }
 
-/* rbk_regressor_RB: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention). (50 flops) */
-int rbk_regressor_RB_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) {
+/* rbk_regressor_RB: Regressor Y(nu, nu_dot) with M_RB nu_dot + C_RB(nu) nu = Y pi, pi = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] about the CO (kg, kg m, kg m^2; I_b with the book's sign convention). (50 flops); inline: the two entry points below take it without a call */
+static inline int rbk_regressor_RB_kernel(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -1532,6 +1531,8 @@ int rbk_regressor_RB_eval(const casadi_real nu[6], const casadi_real nu_dot[6], 
   return 0;
 }
 
+int rbk_regressor_RB_eval(const casadi_real nu[6], const casadi_real nu_dot[6], casadi_real Y[60]) { return rbk_regressor_RB_kernel(nu, nu_dot, Y); }
+
 static const casadi_int rbk_regressor_RB_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_regressor_RB_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_regressor_RB_sout0[3] = {6, 10, 1};
@@ -1542,7 +1543,7 @@ CASADI_SYMBOL_EXPORT int rbk_regressor_RB(const casadi_real** arg, casadi_real**
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_regressor_RB_eval(arg[0] ? arg[0] : rbk_regressor_RB_zero, arg[1] ? arg[1] : rbk_regressor_RB_zero, res[0] ? res[0] : o0);
+  return rbk_regressor_RB_kernel(arg[0] ? arg[0] : rbk_regressor_RB_zero, arg[1] ? arg[1] : rbk_regressor_RB_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_regressor_RB_alloc_mem(void) { return 0; }

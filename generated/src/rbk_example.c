@@ -9,8 +9,8 @@
 
 #include "rbk_example.h"
 
-/* rbk_example_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (0 flops) */
-int rbk_example_M_RB_eval(casadi_real M_RB[36]) {
+/* rbk_example_M_RB: Rigid-body inertia matrix about the CO, M_RB = H^T M_RB^CG H (Property 3.1). (0 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_M_RB_kernel(casadi_real M_RB[36]) {
   M_RB[0] = 1000;
   M_RB[1] = 0;
   M_RB[2] = 0;
@@ -50,6 +50,8 @@ int rbk_example_M_RB_eval(casadi_real M_RB[36]) {
   return 0;
 }
 
+int rbk_example_M_RB_eval(casadi_real M_RB[36]) { return rbk_example_M_RB_kernel(M_RB); }
+
 static const casadi_int rbk_example_M_RB_sout0[3] = {6, 6, 1};
 
 CASADI_SYMBOL_EXPORT int rbk_example_M_RB(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -58,7 +60,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_M_RB(const casadi_real** arg, casadi_real**
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_M_RB_eval(res[0] ? res[0] : o0);
+  return rbk_example_M_RB_kernel(res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_M_RB_alloc_mem(void) { return 0; }
@@ -102,8 +104,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_M_RB_work(casadi_int* sz_arg, casadi_int* s
   return 0;
 }
 
-/* rbk_example_coriolis: C_RB(nu) nu, the same for every parametrization. (59 flops) */
-int rbk_example_coriolis_eval(const casadi_real nu[6], casadi_real C_RB_nu[6]) {
+/* rbk_example_coriolis: C_RB(nu) nu, the same for every parametrization. (59 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_coriolis_kernel(const casadi_real nu[6], casadi_real C_RB_nu[6]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -127,6 +129,8 @@ int rbk_example_coriolis_eval(const casadi_real nu[6], casadi_real C_RB_nu[6]) {
   return 0;
 }
 
+int rbk_example_coriolis_eval(const casadi_real nu[6], casadi_real C_RB_nu[6]) { return rbk_example_coriolis_kernel(nu, C_RB_nu); }
+
 static const casadi_int rbk_example_coriolis_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_example_coriolis_sout0[3] = {6, 1, 1};
 static const casadi_real rbk_example_coriolis_zero[6] = {0};
@@ -136,7 +140,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_coriolis(const casadi_real** arg, casadi_re
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_coriolis_eval(arg[0] ? arg[0] : rbk_example_coriolis_zero, res[0] ? res[0] : o0);
+  return rbk_example_coriolis_kernel(arg[0] ? arg[0] : rbk_example_coriolis_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_coriolis_alloc_mem(void) { return 0; }
@@ -182,8 +186,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_coriolis_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (61 flops) */
-int rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
+/* rbk_example_nudot_RB: Forward dynamics nu_dot = M_RB^-1 (tau - C_RB(nu) nu), no 6x6 inverse. (61 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_nudot_RB_kernel(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -211,6 +215,8 @@ int rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6],
   return 0;
 }
 
+int rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real nu_dot[6]) { return rbk_example_nudot_RB_kernel(nu, tau, nu_dot); }
+
 static const casadi_int rbk_example_nudot_RB_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_example_nudot_RB_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_example_nudot_RB_sout0[3] = {6, 1, 1};
@@ -221,7 +227,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB(const casadi_real** arg, casadi_re
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_nudot_RB_eval(arg[0] ? arg[0] : rbk_example_nudot_RB_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_zero, res[0] ? res[0] : o0);
+  return rbk_example_nudot_RB_kernel(arg[0] ? arg[0] : rbk_example_nudot_RB_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_alloc_mem(void) { return 0; }
@@ -269,8 +275,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (33 flops) */
-int rbk_example_nudot_RB_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
+/* rbk_example_nudot_RB_jac: Jacobians of the forward dynamics, d nu_dot/d nu and d nu_dot/d tau. (33 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_nudot_RB_jac_kernel(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -353,6 +359,8 @@ int rbk_example_nudot_RB_jac_eval(const casadi_real nu[6], const casadi_real tau
   return 0;
 }
 
+int rbk_example_nudot_RB_jac_eval(const casadi_real nu[6], const casadi_real tau[6], casadi_real dnudot_dnu[36], casadi_real dnudot_dtau[36]) { return rbk_example_nudot_RB_jac_kernel(nu, tau, dnudot_dnu, dnudot_dtau); }
+
 static const casadi_int rbk_example_nudot_RB_jac_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_example_nudot_RB_jac_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_example_nudot_RB_jac_sout0[3] = {6, 6, 1};
@@ -365,7 +373,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac(const casadi_real** arg, casad
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_nudot_RB_jac_eval(arg[0] ? arg[0] : rbk_example_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_nudot_RB_jac_kernel(arg[0] ? arg[0] : rbk_example_nudot_RB_jac_zero, arg[1] ? arg[1] : rbk_example_nudot_RB_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_alloc_mem(void) { return 0; }
@@ -415,8 +423,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_RB_jac_work(casadi_int* sz_arg, casad
   return 0;
 }
 
-/* rbk_example_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (0 flops) */
-int rbk_example_linss_RB_eval(casadi_real A[36], casadi_real B[36]) {
+/* rbk_example_linss_RB: Linear model about nu_0 = [U, 0, 0, 0, 0, 0]: A = -M_RB^-1 C*_RB, B = M_RB^-1. (0 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_linss_RB_kernel(casadi_real A[36], casadi_real B[36]) {
   A[0] = 0;
   A[1] = 0;
   A[2] = 0;
@@ -492,6 +500,8 @@ int rbk_example_linss_RB_eval(casadi_real A[36], casadi_real B[36]) {
   return 0;
 }
 
+int rbk_example_linss_RB_eval(casadi_real A[36], casadi_real B[36]) { return rbk_example_linss_RB_kernel(A, B); }
+
 static const casadi_int rbk_example_linss_RB_sout0[3] = {6, 6, 1};
 static const casadi_int rbk_example_linss_RB_sout1[3] = {6, 6, 1};
 
@@ -502,7 +512,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_linss_RB(const casadi_real** arg, casadi_re
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_linss_RB_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_linss_RB_kernel(res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_alloc_mem(void) { return 0; }
@@ -548,101 +558,91 @@ CASADI_SYMBOL_EXPORT int rbk_example_linss_RB_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_nudot: Forward dynamics of the whole craft, M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau, with its current. (72 flops) */
-int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real eta[6], casadi_real nu_dot[6]) {
+/* rbk_example_nudot: Forward dynamics of the whole craft, M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau, with its current. (60 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_nudot_kernel(const casadi_real nu[6], const casadi_real tau[6], const casadi_real eta[6], casadi_real nu_dot[6]) {
   (void)eta;
   const casadi_real a0 = tau[0];
-  const casadi_real a1 = nu[4];
+  const casadi_real a2 = nu[4];
   const casadi_real a3 = nu[2];
-  const casadi_real a5 = 10.0 * a1;
+  const casadi_real a5 = 10.0 * a2;
   const casadi_real a6 = a3 - a5;
-  const casadi_real a7 = 1000.0 * a6;
-  const casadi_real a8 = a1 * a7;
-  const casadi_real a9 = nu[5];
-  const casadi_real a10 = nu[1];
-  const casadi_real a11 = 10.0 * a9;
-  const casadi_real a12 = nu[3];
-  const casadi_real a13 = a11 - a12;
-  const casadi_real a14 = a10 + a13;
-  const casadi_real a15 = 1000.0 * a14;
-  const casadi_real a16 = a9 * a15;
-  const casadi_real a17 = a8 - a16;
-  const casadi_real a18 = a0 - a17;
-  const casadi_real a19 = a18 / 1000.0;
-  const casadi_real a21 = tau[4];
-  const casadi_real a22 = nu[0];
-  const casadi_real a23 = a22 + a1;
-  const casadi_real a24 = 1000.0 * a23;
-  const casadi_real a25 = a3 * a24;
-  const casadi_real a26 = a22 * a7;
-  const casadi_real a27 = a25 - a26;
-  const casadi_real a29 = 100000.0 * a12;
-  const casadi_real a30 = a29 - a15;
-  const casadi_real a31 = a9 * a30;
-  const casadi_real a33 = 25000.0 * a9;
-  const casadi_real a35 = 10000.0 * a14;
-  const casadi_real a36 = a33 + a35;
-  const casadi_real a37 = a12 * a36;
-  const casadi_real a38 = a31 - a37;
-  const casadi_real a39 = a27 + a38;
-  const casadi_real a40 = a21 - a39;
-  const casadi_real a42 = tau[2];
-  const casadi_real a43 = a12 * a15;
-  const casadi_real a44 = a1 * a24;
-  const casadi_real a45 = a43 - a44;
-  const casadi_real a46 = a42 - a45;
-  const casadi_real a47 = (-10.0) * a46;
-  const casadi_real a48 = a18 + a47;
-  const casadi_real a49 = a40 - a48;
-  const casadi_real a50 = 2.5e-06 * a49;
-  const casadi_real a51 = a19 - a50;
-  nu_dot[0] = a51;
-  const casadi_real a53 = tau[1];
-  const casadi_real a54 = a9 * a24;
-  const casadi_real a55 = a12 * a7;
-  const casadi_real a56 = a54 - a55;
-  const casadi_real a57 = a53 - a56;
-  const casadi_real a58 = a57 / 1000.0;
-  const casadi_real a60 = tau[3];
-  const casadi_real a61 = a10 * a7;
-  const casadi_real a62 = a3 * a15;
-  const casadi_real a63 = a61 - a62;
-  const casadi_real a64 = a1 * a36;
-  const casadi_real a66 = 400000.0 * a1;
-  const casadi_real a68 = (-10000.0) * a6;
-  const casadi_real a69 = a24 + a68;
-  const casadi_real a70 = a66 + a69;
-  const casadi_real a71 = a9 * a70;
-  const casadi_real a72 = a64 - a71;
-  const casadi_real a73 = a63 + a72;
-  const casadi_real a74 = a60 - a73;
-  const casadi_real a75 = a74 + a57;
-  const casadi_real a76 = 1e-05 * a75;
-  const casadi_real a78 = tau[5];
-  const casadi_real a79 = a22 * a15;
-  const casadi_real a80 = a10 * a24;
-  const casadi_real a81 = a79 - a80;
-  const casadi_real a82 = a12 * a70;
-  const casadi_real a83 = a1 * a30;
-  const casadi_real a84 = a82 - a83;
-  const casadi_real a85 = a81 + a84;
-  const casadi_real a86 = a78 - a85;
-  const casadi_real a87 = 10.0 * a57;
-  const casadi_real a88 = a86 - a87;
-  const casadi_real a89 = (-0.0004) * a88;
-  const casadi_real a90 = a76 + a89;
-  const casadi_real a91 = a58 + a90;
-  nu_dot[1] = a91;
-  const casadi_real a93 = a46 / 1000.0;
-  const casadi_real a95 = 2.5e-05 * a49;
-  const casadi_real a96 = a93 + a95;
-  nu_dot[2] = a96;
-  nu_dot[3] = a76;
-  nu_dot[4] = a50;
-  const casadi_real a101 = 4e-05 * a88;
-  nu_dot[5] = a101;
+  const casadi_real a7 = a2 * a6;
+  const casadi_real a8 = nu[5];
+  const casadi_real a9 = nu[1];
+  const casadi_real a10 = 10.0 * a8;
+  const casadi_real a11 = nu[3];
+  const casadi_real a12 = a10 - a11;
+  const casadi_real a13 = a9 + a12;
+  const casadi_real a14 = a8 * a13;
+  const casadi_real a15 = a7 - a14;
+  const casadi_real a16 = 1000.0 * a15;
+  const casadi_real a17 = a0 - a16;
+  const casadi_real a18 = a17 / 1000.0;
+  const casadi_real a20 = tau[4];
+  const casadi_real a22 = 100000.0 * a11;
+  const casadi_real a23 = a8 * a22;
+  const casadi_real a25 = 25000.0 * a8;
+  const casadi_real a26 = a11 * a25;
+  const casadi_real a27 = a23 - a26;
+  const casadi_real a29 = a11 * a13;
+  const casadi_real a30 = nu[0];
+  const casadi_real a31 = a30 + a2;
+  const casadi_real a32 = a2 * a31;
+  const casadi_real a33 = a29 - a32;
+  const casadi_real a34 = (-10000.0) * a33;
+  const casadi_real a35 = a16 + a34;
+  const casadi_real a36 = a27 + a35;
+  const casadi_real a37 = a20 - a36;
+  const casadi_real a39 = tau[2];
+  const casadi_real a40 = 1000.0 * a33;
+  const casadi_real a41 = a39 - a40;
+  const casadi_real a42 = (-10.0) * a41;
+  const casadi_real a43 = a17 + a42;
+  const casadi_real a44 = a37 - a43;
+  const casadi_real a45 = 2.5e-06 * a44;
+  const casadi_real a46 = a18 - a45;
+  nu_dot[0] = a46;
+  const casadi_real a48 = tau[1];
+  const casadi_real a49 = a8 * a31;
+  const casadi_real a50 = a11 * a6;
+  const casadi_real a51 = a49 - a50;
+  const casadi_real a52 = 1000.0 * a51;
+  const casadi_real a53 = a48 - a52;
+  const casadi_real a54 = a53 / 1000.0;
+  const casadi_real a56 = tau[3];
+  const casadi_real a57 = a2 * a25;
+  const casadi_real a59 = 400000.0 * a2;
+  const casadi_real a60 = a8 * a59;
+  const casadi_real a61 = a57 - a60;
+  const casadi_real a62 = a61 - a52;
+  const casadi_real a63 = a56 - a62;
+  const casadi_real a64 = a63 + a53;
+  const casadi_real a65 = 1e-05 * a64;
+  const casadi_real a67 = tau[5];
+  const casadi_real a68 = a11 * a59;
+  const casadi_real a69 = a2 * a22;
+  const casadi_real a70 = a68 - a69;
+  const casadi_real a72 = 10000.0 * a51;
+  const casadi_real a73 = a70 + a72;
+  const casadi_real a74 = a67 - a73;
+  const casadi_real a75 = 10.0 * a53;
+  const casadi_real a76 = a74 - a75;
+  const casadi_real a77 = (-0.0004) * a76;
+  const casadi_real a78 = a65 + a77;
+  const casadi_real a79 = a54 + a78;
+  nu_dot[1] = a79;
+  const casadi_real a81 = a41 / 1000.0;
+  const casadi_real a83 = 2.5e-05 * a44;
+  const casadi_real a84 = a81 + a83;
+  nu_dot[2] = a84;
+  nu_dot[3] = a65;
+  nu_dot[4] = a45;
+  const casadi_real a89 = 4e-05 * a76;
+  nu_dot[5] = a89;
   return 0;
 }
+
+int rbk_example_nudot_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real eta[6], casadi_real nu_dot[6]) { return rbk_example_nudot_kernel(nu, tau, eta, nu_dot); }
 
 static const casadi_int rbk_example_nudot_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_example_nudot_sin1[3] = {6, 1, 1};
@@ -655,7 +655,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot(const casadi_real** arg, casadi_real*
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_nudot_eval(arg[0] ? arg[0] : rbk_example_nudot_zero, arg[1] ? arg[1] : rbk_example_nudot_zero, arg[2] ? arg[2] : rbk_example_nudot_zero, res[0] ? res[0] : o0);
+  return rbk_example_nudot_kernel(arg[0] ? arg[0] : rbk_example_nudot_zero, arg[1] ? arg[1] : rbk_example_nudot_zero, arg[2] ? arg[2] : rbk_example_nudot_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_nudot_alloc_mem(void) { return 0; }
@@ -705,8 +705,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_nudot_work(casadi_int* sz_arg, casadi_int* 
   return 0;
 }
 
-/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles), then a fluid memory's states z. (121 flops) */
-int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]) {
+/* rbk_example_xdot: State-space model x_dot = f(x, tau) with x = [eta; nu] (Euler angles), then a fluid memory's states z. (109 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_xdot_kernel(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]) {
   const casadi_real a0 = x[5];
   const casadi_real a1 = cos(a0);
   const casadi_real a2 = x[4];
@@ -780,89 +780,79 @@ int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], cas
   const casadi_real a70 = tau[0];
   const casadi_real a73 = 10.0 * a51;
   const casadi_real a74 = a23 - a73;
-  const casadi_real a75 = 1000.0 * a74;
-  const casadi_real a76 = a51 * a75;
-  const casadi_real a77 = 10.0 * a56;
-  const casadi_real a78 = a77 - a49;
-  const casadi_real a79 = a16 + a78;
-  const casadi_real a80 = 1000.0 * a79;
-  const casadi_real a81 = a56 * a80;
-  const casadi_real a82 = a76 - a81;
-  const casadi_real a83 = a70 - a82;
-  const casadi_real a84 = a83 / 1000.0;
-  const casadi_real a86 = tau[4];
-  const casadi_real a87 = a5 + a51;
-  const casadi_real a88 = 1000.0 * a87;
-  const casadi_real a89 = a23 * a88;
-  const casadi_real a90 = a5 * a75;
-  const casadi_real a91 = a89 - a90;
-  const casadi_real a93 = 100000.0 * a49;
-  const casadi_real a94 = a93 - a80;
-  const casadi_real a95 = a56 * a94;
-  const casadi_real a97 = 25000.0 * a56;
-  const casadi_real a99 = 10000.0 * a79;
-  const casadi_real a100 = a97 + a99;
-  const casadi_real a101 = a49 * a100;
-  const casadi_real a102 = a95 - a101;
-  const casadi_real a103 = a91 + a102;
-  const casadi_real a104 = a86 - a103;
-  const casadi_real a106 = tau[2];
-  const casadi_real a107 = a49 * a80;
-  const casadi_real a108 = a51 * a88;
-  const casadi_real a109 = a107 - a108;
-  const casadi_real a110 = a106 - a109;
-  const casadi_real a111 = (-10.0) * a110;
-  const casadi_real a112 = a83 + a111;
-  const casadi_real a113 = a104 - a112;
-  const casadi_real a114 = 2.5e-06 * a113;
-  const casadi_real a115 = a84 - a114;
-  xdot[6] = a115;
-  const casadi_real a117 = tau[1];
-  const casadi_real a118 = a56 * a88;
-  const casadi_real a119 = a49 * a75;
-  const casadi_real a120 = a118 - a119;
-  const casadi_real a121 = a117 - a120;
-  const casadi_real a122 = a121 / 1000.0;
-  const casadi_real a124 = tau[3];
-  const casadi_real a125 = a16 * a75;
-  const casadi_real a126 = a23 * a80;
-  const casadi_real a127 = a125 - a126;
-  const casadi_real a128 = a51 * a100;
-  const casadi_real a130 = 400000.0 * a51;
-  const casadi_real a132 = (-10000.0) * a74;
-  const casadi_real a133 = a88 + a132;
-  const casadi_real a134 = a130 + a133;
-  const casadi_real a135 = a56 * a134;
-  const casadi_real a136 = a128 - a135;
-  const casadi_real a137 = a127 + a136;
-  const casadi_real a138 = a124 - a137;
-  const casadi_real a139 = a138 + a121;
-  const casadi_real a140 = 1e-05 * a139;
-  const casadi_real a142 = tau[5];
-  const casadi_real a143 = a5 * a80;
-  const casadi_real a144 = a16 * a88;
-  const casadi_real a145 = a143 - a144;
-  const casadi_real a146 = a49 * a134;
-  const casadi_real a147 = a51 * a94;
-  const casadi_real a148 = a146 - a147;
-  const casadi_real a149 = a145 + a148;
-  const casadi_real a150 = a142 - a149;
-  const casadi_real a151 = 10.0 * a121;
-  const casadi_real a152 = a150 - a151;
-  const casadi_real a153 = (-0.0004) * a152;
-  const casadi_real a154 = a140 + a153;
-  const casadi_real a155 = a122 + a154;
-  xdot[7] = a155;
-  const casadi_real a157 = a110 / 1000.0;
-  const casadi_real a159 = 2.5e-05 * a113;
-  const casadi_real a160 = a157 + a159;
-  xdot[8] = a160;
-  xdot[9] = a140;
-  xdot[10] = a114;
-  const casadi_real a165 = 4e-05 * a152;
-  xdot[11] = a165;
+  const casadi_real a75 = a51 * a74;
+  const casadi_real a76 = 10.0 * a56;
+  const casadi_real a77 = a76 - a49;
+  const casadi_real a78 = a16 + a77;
+  const casadi_real a79 = a56 * a78;
+  const casadi_real a80 = a75 - a79;
+  const casadi_real a81 = 1000.0 * a80;
+  const casadi_real a82 = a70 - a81;
+  const casadi_real a83 = a82 / 1000.0;
+  const casadi_real a85 = tau[4];
+  const casadi_real a87 = 100000.0 * a49;
+  const casadi_real a88 = a56 * a87;
+  const casadi_real a90 = 25000.0 * a56;
+  const casadi_real a91 = a49 * a90;
+  const casadi_real a92 = a88 - a91;
+  const casadi_real a94 = a49 * a78;
+  const casadi_real a95 = a5 + a51;
+  const casadi_real a96 = a51 * a95;
+  const casadi_real a97 = a94 - a96;
+  const casadi_real a98 = (-10000.0) * a97;
+  const casadi_real a99 = a81 + a98;
+  const casadi_real a100 = a92 + a99;
+  const casadi_real a101 = a85 - a100;
+  const casadi_real a103 = tau[2];
+  const casadi_real a104 = 1000.0 * a97;
+  const casadi_real a105 = a103 - a104;
+  const casadi_real a106 = (-10.0) * a105;
+  const casadi_real a107 = a82 + a106;
+  const casadi_real a108 = a101 - a107;
+  const casadi_real a109 = 2.5e-06 * a108;
+  const casadi_real a110 = a83 - a109;
+  xdot[6] = a110;
+  const casadi_real a112 = tau[1];
+  const casadi_real a113 = a56 * a95;
+  const casadi_real a114 = a49 * a74;
+  const casadi_real a115 = a113 - a114;
+  const casadi_real a116 = 1000.0 * a115;
+  const casadi_real a117 = a112 - a116;
+  const casadi_real a118 = a117 / 1000.0;
+  const casadi_real a120 = tau[3];
+  const casadi_real a121 = a51 * a90;
+  const casadi_real a123 = 400000.0 * a51;
+  const casadi_real a124 = a56 * a123;
+  const casadi_real a125 = a121 - a124;
+  const casadi_real a126 = a125 - a116;
+  const casadi_real a127 = a120 - a126;
+  const casadi_real a128 = a127 + a117;
+  const casadi_real a129 = 1e-05 * a128;
+  const casadi_real a131 = tau[5];
+  const casadi_real a132 = a49 * a123;
+  const casadi_real a133 = a51 * a87;
+  const casadi_real a134 = a132 - a133;
+  const casadi_real a136 = 10000.0 * a115;
+  const casadi_real a137 = a134 + a136;
+  const casadi_real a138 = a131 - a137;
+  const casadi_real a139 = 10.0 * a117;
+  const casadi_real a140 = a138 - a139;
+  const casadi_real a141 = (-0.0004) * a140;
+  const casadi_real a142 = a129 + a141;
+  const casadi_real a143 = a118 + a142;
+  xdot[7] = a143;
+  const casadi_real a145 = a105 / 1000.0;
+  const casadi_real a147 = 2.5e-05 * a108;
+  const casadi_real a148 = a145 + a147;
+  xdot[8] = a148;
+  xdot[9] = a129;
+  xdot[10] = a109;
+  const casadi_real a153 = 4e-05 * a140;
+  xdot[11] = a153;
   return 0;
 }
+
+int rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real xdot[12]) { return rbk_example_xdot_kernel(x, tau, xdot); }
 
 static const casadi_int rbk_example_xdot_sin0[3] = {12, 1, 1};
 static const casadi_int rbk_example_xdot_sin1[3] = {6, 1, 1};
@@ -874,7 +864,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot(const casadi_real** arg, casadi_real**
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_xdot_eval(arg[0] ? arg[0] : rbk_example_xdot_zero, arg[1] ? arg[1] : rbk_example_xdot_zero, res[0] ? res[0] : o0);
+  return rbk_example_xdot_kernel(arg[0] ? arg[0] : rbk_example_xdot_zero, arg[1] ? arg[1] : rbk_example_xdot_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_alloc_mem(void) { return 0; }
@@ -922,8 +912,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_work(casadi_int* sz_arg, casadi_int* s
   return 0;
 }
 
-/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (n x n) and df/dtau (n x 6), n = 12 + the memory's states. (291 flops) */
-int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]) {
+/* rbk_example_xdot_jac: Jacobians of the state-space model, df/dx (n x n) and df/dtau (n x 6), n = 12 + the memory's states. (207 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_xdot_jac_kernel(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]) {
   (void)tau;
   const casadi_real a0 = x[7];
   const casadi_real a1 = x[5];
@@ -1066,236 +1056,149 @@ int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6],
   A[73] = a76;
   const casadi_real a139 = -a4;
   A[74] = a139;
-  const casadi_real a143 = 1000.0 * a14;
-  const casadi_real a145 = 10.0 * a40;
-  const casadi_real a146 = a14 - a145;
-  const casadi_real a147 = 1000.0 * a146;
-  const casadi_real a148 = a143 - a147;
-  const casadi_real a150 = (-10000.0) * a40;
-  const casadi_real a151 = a148 + a150;
-  const casadi_real a152 = 2.5e-06 * a151;
-  A[78] = a152;
-  const casadi_real a156 = 10000.0 * a43;
-  const casadi_real a157 = 10.0 * a43;
-  const casadi_real a158 = x[9];
-  const casadi_real a159 = a157 - a158;
-  const casadi_real a160 = a0 + a159;
-  const casadi_real a161 = 1000.0 * a160;
-  const casadi_real a162 = 1000.0 * a0;
-  const casadi_real a163 = a161 - a162;
-  const casadi_real a164 = 1000.0 * a158;
-  const casadi_real a165 = a163 + a164;
-  const casadi_real a166 = a156 - a165;
-  const casadi_real a167 = (-0.0004) * a166;
-  const casadi_real a168 = a167 - a43;
-  A[79] = a168;
-  const casadi_real a171 = 2.5e-05 * a151;
-  const casadi_real a172 = a40 - a171;
-  A[80] = a172;
+  A[78] = 0.0;
+  const casadi_real a143 = -a43;
+  A[79] = a143;
+  A[80] = a40;
   A[81] = 0.0;
-  const casadi_real a176 = -a152;
-  A[82] = a176;
-  const casadi_real a179 = 4e-05 * a166;
-  A[83] = a179;
-  const casadi_real a181 = a5 * a10;
-  const casadi_real a182 = a181 - a15;
-  A[84] = a182;
-  const casadi_real a184 = a81 * a9;
-  const casadi_real a185 = a28 + a184;
-  A[85] = a185;
+  A[82] = 0.0;
+  A[83] = 0.0;
+  const casadi_real a149 = a5 * a10;
+  const casadi_real a150 = a149 - a15;
+  A[84] = a150;
+  const casadi_real a152 = a81 * a9;
+  const casadi_real a153 = a28 + a152;
+  A[85] = a153;
   A[86] = a36;
-  const casadi_real a189 = (-1000.0) * a43;
-  const casadi_real a190 = 10000.0 * a158;
-  const casadi_real a191 = a189 - a190;
-  const casadi_real a192 = 1000.0 * a43;
-  const casadi_real a193 = (-10000.0) * a158;
-  const casadi_real a194 = a192 - a193;
-  const casadi_real a195 = a191 + a194;
-  const casadi_real a196 = 2.5e-06 * a195;
-  const casadi_real a197 = a43 + a196;
-  A[90] = a197;
-  const casadi_real a200 = a147 - a143;
-  const casadi_real a201 = 10000.0 * a40;
-  const casadi_real a202 = a200 + a201;
-  const casadi_real a203 = 1e-05 * a202;
-  const casadi_real a204 = 1000.0 * a63;
-  const casadi_real a205 = a63 + a40;
-  const casadi_real a206 = 1000.0 * a205;
-  const casadi_real a207 = a204 - a206;
-  const casadi_real a208 = (-1000.0) * a40;
-  const casadi_real a209 = a207 - a208;
-  const casadi_real a210 = (-0.0004) * a209;
-  const casadi_real a211 = a203 + a210;
-  const casadi_real a212 = -a211;
-  A[91] = a212;
-  const casadi_real a214 = 2.5e-05 * a195;
-  const casadi_real a215 = a158 + a214;
-  const casadi_real a216 = -a215;
-  A[92] = a216;
-  const casadi_real a218 = -a203;
-  A[93] = a218;
-  const casadi_real a220 = -a196;
-  A[94] = a220;
-  const casadi_real a222 = 4e-05 * a209;
-  const casadi_real a223 = -a222;
-  A[95] = a223;
-  const casadi_real a225 = a28 * a4;
-  const casadi_real a226 = a11 + a225;
-  A[96] = a226;
-  const casadi_real a228 = a26 * a7;
-  const casadi_real a229 = a228 - a16;
-  A[97] = a229;
+  const casadi_real a158 = x[9];
+  const casadi_real a159 = (-10000.0) * a158;
+  const casadi_real a161 = 1000.0 * a43;
+  const casadi_real a162 = a159 - a161;
+  const casadi_real a163 = a161 - a159;
+  const casadi_real a164 = a162 + a163;
+  const casadi_real a165 = 2.5e-06 * a164;
+  const casadi_real a166 = a43 + a165;
+  A[90] = a166;
+  const casadi_real a169 = 2.5e-05 * a164;
+  const casadi_real a170 = a158 + a169;
+  const casadi_real a171 = -a170;
+  A[92] = a171;
+  const casadi_real a173 = -a165;
+  A[94] = a173;
+  const casadi_real a175 = a28 * a4;
+  const casadi_real a176 = a11 + a175;
+  A[96] = a176;
+  const casadi_real a178 = a26 * a7;
+  const casadi_real a179 = a178 - a16;
+  A[97] = a179;
   A[98] = a34;
-  const casadi_real a232 = 1000.0 * a40;
-  const casadi_real a233 = a206 - a204;
-  const casadi_real a234 = a232 - a233;
-  const casadi_real a235 = 2.5e-06 * a234;
-  const casadi_real a236 = a40 + a235;
-  const casadi_real a237 = -a236;
-  A[102] = a237;
-  const casadi_real a239 = a162 - a161;
-  const casadi_real a240 = (-10000.0) * a43;
-  const casadi_real a241 = a239 - a240;
-  const casadi_real a242 = a164 - a241;
-  const casadi_real a243 = 1e-05 * a242;
-  const casadi_real a244 = a193 + a190;
-  const casadi_real a245 = (-0.0004) * a244;
-  const casadi_real a246 = a243 - a245;
-  const casadi_real a247 = a158 + a246;
-  A[103] = a247;
-  const casadi_real a249 = 2.5e-05 * a234;
-  A[104] = a249;
-  A[105] = a243;
-  A[106] = a235;
-  const casadi_real a253 = 4e-05 * a244;
-  const casadi_real a254 = -a253;
-  A[107] = a254;
+  const casadi_real a182 = -a40;
+  A[102] = a182;
+  A[103] = a158;
+  A[104] = 0.0;
+  A[105] = 0.0;
+  A[106] = 0.0;
+  A[107] = 0.0;
   A[111] = 1.0;
-  const casadi_real a259 = 101000.0 * a43;
-  const casadi_real a261 = 25000.0 * a43;
-  const casadi_real a262 = 10000.0 * a160;
-  const casadi_real a263 = a261 + a262;
-  const casadi_real a264 = a263 + a193;
-  const casadi_real a265 = a259 - a264;
-  const casadi_real a267 = (-1000.0) * a158;
-  const casadi_real a268 = a161 + a267;
-  const casadi_real a269 = (-10.0) * a268;
-  const casadi_real a270 = a189 - a269;
-  const casadi_real a271 = a265 + a270;
-  const casadi_real a272 = 2.5e-06 * a271;
-  const casadi_real a273 = a272 - a43;
-  A[114] = a273;
-  const casadi_real a275 = (-1000.0) * a14;
-  const casadi_real a276 = a150 - a275;
-  const casadi_real a277 = a147 - a276;
-  const casadi_real a278 = 1e-05 * a277;
-  const casadi_real a279 = (-1000.0) * a63;
-  const casadi_real a281 = 400000.0 * a40;
-  const casadi_real a282 = (-10000.0) * a146;
-  const casadi_real a283 = a206 + a282;
-  const casadi_real a284 = a281 + a283;
-  const casadi_real a285 = 101000.0 * a40;
-  const casadi_real a286 = a284 - a285;
-  const casadi_real a287 = a279 + a286;
-  const casadi_real a288 = 10000.0 * a146;
-  const casadi_real a289 = a287 + a288;
-  const casadi_real a290 = (-0.0004) * a289;
-  const casadi_real a291 = a278 - a290;
-  const casadi_real a292 = a146 + a291;
-  A[115] = a292;
-  const casadi_real a295 = 0.001 * a268;
-  const casadi_real a296 = 2.5e-05 * a271;
-  const casadi_real a297 = a295 + a296;
-  const casadi_real a298 = -a297;
-  A[116] = a298;
-  A[117] = a278;
-  const casadi_real a301 = -a272;
-  A[118] = a301;
-  const casadi_real a303 = 4e-05 * a289;
-  const casadi_real a304 = -a303;
-  A[119] = a304;
+  const casadi_real a192 = 100000.0 * a43;
+  const casadi_real a194 = 25000.0 * a43;
+  const casadi_real a195 = a192 - a194;
+  const casadi_real a196 = 2.5e-06 * a195;
+  const casadi_real a197 = a43 - a196;
+  const casadi_real a198 = -a197;
+  A[114] = a198;
+  const casadi_real a201 = 10.0 * a40;
+  const casadi_real a202 = a14 - a201;
+  const casadi_real a205 = 400000.0 * a40;
+  const casadi_real a206 = 100000.0 * a40;
+  const casadi_real a207 = a205 - a206;
+  const casadi_real a208 = (-0.0004) * a207;
+  const casadi_real a209 = a202 - a208;
+  A[115] = a209;
+  const casadi_real a211 = 2.5e-05 * a195;
+  const casadi_real a212 = 10.0 * a43;
+  const casadi_real a213 = a212 - a158;
+  const casadi_real a214 = a0 + a213;
+  const casadi_real a215 = a214 - a158;
+  const casadi_real a216 = a211 + a215;
+  const casadi_real a217 = -a216;
+  A[116] = a217;
+  A[117] = 0.0;
+  const casadi_real a220 = -a196;
+  A[118] = a220;
+  const casadi_real a223 = 4e-05 * a207;
+  const casadi_real a224 = -a223;
+  A[119] = a224;
   A[123] = a90;
   A[124] = a7;
   A[125] = a56;
-  const casadi_real a309 = (-10000.0) * a63;
-  const casadi_real a310 = a143 - a309;
-  const casadi_real a311 = a206 + a232;
-  const casadi_real a312 = (-10.0) * a311;
-  const casadi_real a313 = a147 + a150;
-  const casadi_real a314 = a312 - a313;
-  const casadi_real a315 = a310 + a314;
-  const casadi_real a316 = 2.5e-06 * a315;
-  const casadi_real a317 = 0.001 * a313;
-  const casadi_real a318 = a316 - a317;
-  A[126] = a318;
-  const casadi_real a320 = 10.0 * a194;
-  const casadi_real a322 = 501000.0 * a158;
-  const casadi_real a324 = 100000.0 * a158;
-  const casadi_real a325 = a324 - a161;
-  const casadi_real a326 = a322 - a325;
-  const casadi_real a327 = a326 - a162;
-  const casadi_real a328 = a320 - a327;
-  const casadi_real a329 = (-0.0004) * a328;
-  const casadi_real a330 = (-10000.0) * a0;
-  const casadi_real a331 = 501000.0 * a43;
-  const casadi_real a332 = a263 - a331;
-  const casadi_real a333 = a330 + a332;
-  const casadi_real a334 = a333 + a194;
-  const casadi_real a335 = 1e-05 * a334;
-  const casadi_real a336 = a329 - a335;
-  const casadi_real a337 = 0.001 * a194;
-  const casadi_real a338 = a336 - a337;
-  A[127] = a338;
-  const casadi_real a340 = 0.001 * a311;
-  const casadi_real a341 = 2.5e-05 * a315;
-  const casadi_real a342 = a340 - a341;
-  A[128] = a342;
-  const casadi_real a344 = -a335;
-  A[129] = a344;
-  const casadi_real a346 = -a316;
-  A[130] = a346;
-  const casadi_real a348 = 4e-05 * a328;
-  A[131] = a348;
+  const casadi_real a230 = (-10.0) * a40;
+  const casadi_real a231 = a202 + a230;
+  const casadi_real a232 = 1000.0 * a231;
+  const casadi_real a233 = a63 + a40;
+  const casadi_real a234 = a233 + a40;
+  const casadi_real a235 = (-10000.0) * a234;
+  const casadi_real a236 = a232 - a235;
+  const casadi_real a237 = a235 - a232;
+  const casadi_real a238 = a236 + a237;
+  const casadi_real a239 = 2.5e-06 * a238;
+  const casadi_real a240 = a239 - a231;
+  A[126] = a240;
+  const casadi_real a242 = (-10.0) * a158;
+  const casadi_real a243 = a43 - a242;
+  const casadi_real a245 = 400000.0 * a43;
+  const casadi_real a246 = a194 - a245;
+  const casadi_real a247 = 1e-05 * a246;
+  const casadi_real a248 = 400000.0 * a158;
+  const casadi_real a249 = 100000.0 * a158;
+  const casadi_real a250 = a248 - a249;
+  const casadi_real a251 = (-0.0004) * a250;
+  const casadi_real a252 = a247 + a251;
+  const casadi_real a253 = a243 + a252;
+  const casadi_real a254 = -a253;
+  A[127] = a254;
+  const casadi_real a256 = 2.5e-05 * a238;
+  const casadi_real a257 = a234 - a256;
+  A[128] = a257;
+  const casadi_real a259 = -a247;
+  A[129] = a259;
+  const casadi_real a261 = -a239;
+  A[130] = a261;
+  const casadi_real a263 = 4e-05 * a250;
+  const casadi_real a264 = -a263;
+  A[131] = a264;
   A[135] = a95;
-  const casadi_real a351 = -a10;
-  A[136] = a351;
+  const casadi_real a267 = -a10;
+  A[136] = a267;
   A[137] = a54;
-  const casadi_real a354 = a161 + a156;
-  const casadi_real a355 = 0.001 * a354;
-  const casadi_real a356 = a325 + a240;
-  const casadi_real a358 = 125000.0 * a158;
-  const casadi_real a359 = a356 - a358;
-  const casadi_real a361 = (-100000.0) * a158;
-  const casadi_real a362 = a354 - a361;
-  const casadi_real a363 = a359 + a362;
-  const casadi_real a364 = 2.5e-06 * a363;
-  const casadi_real a365 = a355 + a364;
-  A[138] = a365;
-  const casadi_real a367 = 10000.0 * a205;
-  const casadi_real a368 = 10000.0 * a63;
-  const casadi_real a369 = a368 - a150;
-  const casadi_real a370 = a367 - a369;
-  const casadi_real a371 = (-0.0004) * a370;
-  const casadi_real a372 = 125000.0 * a40;
-  const casadi_real a373 = a372 - a284;
-  const casadi_real a374 = 10000.0 * a14;
-  const casadi_real a375 = a373 - a374;
-  const casadi_real a376 = a375 + a206;
-  const casadi_real a377 = 1e-05 * a376;
-  const casadi_real a378 = a371 - a377;
-  const casadi_real a379 = a378 - a205;
-  A[139] = a379;
-  const casadi_real a381 = 10.0 * a158;
-  const casadi_real a382 = 2.5e-05 * a363;
-  const casadi_real a383 = a381 + a382;
-  const casadi_real a384 = -a383;
-  A[140] = a384;
-  const casadi_real a386 = -a377;
-  A[141] = a386;
-  const casadi_real a388 = -a364;
-  A[142] = a388;
-  const casadi_real a390 = 4e-05 * a370;
-  A[143] = a390;
+  const casadi_real a270 = a214 + a212;
+  const casadi_real a271 = 25000.0 * a158;
+  const casadi_real a272 = a249 - a271;
+  const casadi_real a274 = (-100000.0) * a158;
+  const casadi_real a275 = 1000.0 * a270;
+  const casadi_real a276 = a274 - a275;
+  const casadi_real a277 = a272 + a276;
+  const casadi_real a278 = a275 - a274;
+  const casadi_real a279 = a277 + a278;
+  const casadi_real a280 = 2.5e-06 * a279;
+  const casadi_real a281 = a270 + a280;
+  A[138] = a281;
+  const casadi_real a283 = 25000.0 * a40;
+  const casadi_real a284 = a283 - a205;
+  const casadi_real a285 = 1e-05 * a284;
+  const casadi_real a286 = a233 + a285;
+  const casadi_real a287 = -a286;
+  A[139] = a287;
+  const casadi_real a289 = 10.0 * a158;
+  const casadi_real a290 = 2.5e-05 * a279;
+  const casadi_real a291 = a289 + a290;
+  const casadi_real a292 = -a291;
+  A[140] = a292;
+  const casadi_real a294 = -a285;
+  A[141] = a294;
+  const casadi_real a296 = -a280;
+  A[142] = a296;
+  A[143] = 0.0;
   B[6] = 0.0010025;
   B[8] = (-2.5e-05);
   B[10] = (-2.5e-06);
@@ -1377,6 +1280,9 @@ int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6],
   A[87] = 0.0;
   A[88] = 0.0;
   A[89] = 0.0;
+  A[91] = 0.0;
+  A[93] = 0.0;
+  A[95] = 0.0;
   A[99] = 0.0;
   A[100] = 0.0;
   A[101] = 0.0;
@@ -1450,6 +1356,8 @@ int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6],
   return 0;
 }
 
+int rbk_example_xdot_jac_eval(const casadi_real x[12], const casadi_real tau[6], casadi_real A[144], casadi_real B[72]) { return rbk_example_xdot_jac_kernel(x, tau, A, B); }
+
 static const casadi_int rbk_example_xdot_jac_sin0[3] = {12, 1, 1};
 static const casadi_int rbk_example_xdot_jac_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_example_xdot_jac_sout0[3] = {12, 12, 1};
@@ -1462,7 +1370,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac(const casadi_real** arg, casadi_re
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_xdot_jac_eval(arg[0] ? arg[0] : rbk_example_xdot_jac_zero, arg[1] ? arg[1] : rbk_example_xdot_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return rbk_example_xdot_jac_kernel(arg[0] ? arg[0] : rbk_example_xdot_jac_zero, arg[1] ? arg[1] : rbk_example_xdot_jac_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_alloc_mem(void) { return 0; }
@@ -1512,8 +1420,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_xdot_jac_work(casadi_int* sz_arg, casadi_in
   return 0;
 }
 
-/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) (a fluid memory at its steady state) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in. (0 flops) */
-int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0[6]) {
+/* rbk_example_linss: The whole craft linearized about eta = 0, nu = (U, 0, 0, 0, 0, 0) (a fluid memory at its steady state) with the trim force u0: x_dot = A (x - x0) + B (tau - u0). U = 1 m/s, folded in. (0 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_linss_kernel(casadi_real A[144], casadi_real B[72], casadi_real u0[6]) {
   A[0] = 0.0;
   A[1] = 0.0;
   A[2] = 0.0;
@@ -1739,6 +1647,8 @@ int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0
   return 0;
 }
 
+int rbk_example_linss_eval(casadi_real A[144], casadi_real B[72], casadi_real u0[6]) { return rbk_example_linss_kernel(A, B, u0); }
+
 static const casadi_int rbk_example_linss_sout0[3] = {12, 12, 1};
 static const casadi_int rbk_example_linss_sout1[3] = {12, 6, 1};
 static const casadi_int rbk_example_linss_sout2[3] = {6, 1, 1};
@@ -1751,7 +1661,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_linss(const casadi_real** arg, casadi_real*
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_linss_eval(res[0] ? res[0] : o0, res[1] ? res[1] : o1, res[2] ? res[2] : o2);
+  return rbk_example_linss_kernel(res[0] ? res[0] : o0, res[1] ? res[1] : o1, res[2] ? res[2] : o2);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_linss_alloc_mem(void) { return 0; }
@@ -1799,8 +1709,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_linss_work(casadi_int* sz_arg, casadi_int* 
   return 0;
 }
 
-/* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces). (66 flops) */
-int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]) {
+/* rbk_example_regressor_full: Extended regressor: tau = Y_full theta for the model M nu_dot + C(nu) nu + D(nu) nu + g(eta), structure (added mass none, linear damping none, quadratic no, restoring none), theta = [m, mx_g, my_g, mz_g, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]; eta is not used (no restoring forces). (66 flops); inline: the two entry points below take it without a call */
+static inline int rbk_example_regressor_full_kernel(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]) {
   (void)eta;
   const casadi_real a0 = nu_dot[0];
   const casadi_real a1 = nu[4];
@@ -1943,6 +1853,8 @@ int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real n
   return 0;
 }
 
+int rbk_example_regressor_full_eval(const casadi_real nu[6], const casadi_real nu_dot[6], const casadi_real eta[6], casadi_real Y_full[60]) { return rbk_example_regressor_full_kernel(nu, nu_dot, eta, Y_full); }
+
 static const casadi_int rbk_example_regressor_full_sin0[3] = {6, 1, 1};
 static const casadi_int rbk_example_regressor_full_sin1[3] = {6, 1, 1};
 static const casadi_int rbk_example_regressor_full_sin2[3] = {6, 1, 1};
@@ -1954,7 +1866,7 @@ CASADI_SYMBOL_EXPORT int rbk_example_regressor_full(const casadi_real** arg, cas
   (void)iw;
   (void)w;
   (void)mem;
-  return rbk_example_regressor_full_eval(arg[0] ? arg[0] : rbk_example_regressor_full_zero, arg[1] ? arg[1] : rbk_example_regressor_full_zero, arg[2] ? arg[2] : rbk_example_regressor_full_zero, res[0] ? res[0] : o0);
+  return rbk_example_regressor_full_kernel(arg[0] ? arg[0] : rbk_example_regressor_full_zero, arg[1] ? arg[1] : rbk_example_regressor_full_zero, arg[2] ? arg[2] : rbk_example_regressor_full_zero, res[0] ? res[0] : o0);
 }
 
 CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_alloc_mem(void) { return 0; }
@@ -2004,8 +1916,8 @@ CASADI_SYMBOL_EXPORT int rbk_example_regressor_full_work(casadi_int* sz_arg, cas
   return 0;
 }
 
-/* jac_rbk_example_nudot_RB: Jacobian of rbk_example_nudot_RB for casadi.external: d outputs / d inputs. (33 flops) */
-int jac_rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) {
+/* jac_rbk_example_nudot_RB: Jacobian of rbk_example_nudot_RB for casadi.external: d outputs / d inputs. (33 flops); inline: the two entry points below take it without a call */
+static inline int jac_rbk_example_nudot_RB_kernel(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) {
   const casadi_real nu_0 = nu[0];
   const casadi_real nu_1 = nu[1];
   const casadi_real nu_2 = nu[2];
@@ -2089,6 +2001,8 @@ int jac_rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau
   return 0;
 }
 
+int jac_rbk_example_nudot_RB_eval(const casadi_real nu[6], const casadi_real tau[6], const casadi_real out_nu_dot[6], casadi_real jac_nu_dot_nu[36], casadi_real jac_nu_dot_tau[36]) { return jac_rbk_example_nudot_RB_kernel(nu, tau, out_nu_dot, jac_nu_dot_nu, jac_nu_dot_tau); }
+
 static const casadi_int jac_rbk_example_nudot_RB_sin0[3] = {6, 1, 1};
 static const casadi_int jac_rbk_example_nudot_RB_sin1[3] = {6, 1, 1};
 static const casadi_int jac_rbk_example_nudot_RB_sin2[3] = {6, 1, 1};
@@ -2102,7 +2016,7 @@ CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB(const casadi_real** arg, casad
   (void)iw;
   (void)w;
   (void)mem;
-  return jac_rbk_example_nudot_RB_eval(arg[0] ? arg[0] : jac_rbk_example_nudot_RB_zero, arg[1] ? arg[1] : jac_rbk_example_nudot_RB_zero, arg[2] ? arg[2] : jac_rbk_example_nudot_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return jac_rbk_example_nudot_RB_kernel(arg[0] ? arg[0] : jac_rbk_example_nudot_RB_zero, arg[1] ? arg[1] : jac_rbk_example_nudot_RB_zero, arg[2] ? arg[2] : jac_rbk_example_nudot_RB_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_alloc_mem(void) { return 0; }
@@ -2154,8 +2068,8 @@ CASADI_SYMBOL_EXPORT int jac_rbk_example_nudot_RB_work(casadi_int* sz_arg, casad
   return 0;
 }
 
-/* jac_rbk_example_xdot: Jacobian of rbk_example_xdot for casadi.external: d outputs / d inputs. (291 flops) */
-int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], const casadi_real out_xdot[12], casadi_real jac_xdot_x[144], casadi_real jac_xdot_tau[72]) {
+/* jac_rbk_example_xdot: Jacobian of rbk_example_xdot for casadi.external: d outputs / d inputs. (207 flops); inline: the two entry points below take it without a call */
+static inline int jac_rbk_example_xdot_kernel(const casadi_real x[12], const casadi_real tau[6], const casadi_real out_xdot[12], casadi_real jac_xdot_x[144], casadi_real jac_xdot_tau[72]) {
   (void)tau;
   (void)out_xdot;
   const casadi_real a0 = x[7];
@@ -2299,236 +2213,149 @@ int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6],
   jac_xdot_x[73] = a76;
   const casadi_real a139 = -a4;
   jac_xdot_x[74] = a139;
-  const casadi_real a143 = 1000.0 * a14;
-  const casadi_real a145 = 10.0 * a40;
-  const casadi_real a146 = a14 - a145;
-  const casadi_real a147 = 1000.0 * a146;
-  const casadi_real a148 = a143 - a147;
-  const casadi_real a150 = (-10000.0) * a40;
-  const casadi_real a151 = a148 + a150;
-  const casadi_real a152 = 2.5e-06 * a151;
-  jac_xdot_x[78] = a152;
-  const casadi_real a156 = 10000.0 * a43;
-  const casadi_real a157 = 10.0 * a43;
-  const casadi_real a158 = x[9];
-  const casadi_real a159 = a157 - a158;
-  const casadi_real a160 = a0 + a159;
-  const casadi_real a161 = 1000.0 * a160;
-  const casadi_real a162 = 1000.0 * a0;
-  const casadi_real a163 = a161 - a162;
-  const casadi_real a164 = 1000.0 * a158;
-  const casadi_real a165 = a163 + a164;
-  const casadi_real a166 = a156 - a165;
-  const casadi_real a167 = (-0.0004) * a166;
-  const casadi_real a168 = a167 - a43;
-  jac_xdot_x[79] = a168;
-  const casadi_real a171 = 2.5e-05 * a151;
-  const casadi_real a172 = a40 - a171;
-  jac_xdot_x[80] = a172;
+  jac_xdot_x[78] = 0.0;
+  const casadi_real a143 = -a43;
+  jac_xdot_x[79] = a143;
+  jac_xdot_x[80] = a40;
   jac_xdot_x[81] = 0.0;
-  const casadi_real a176 = -a152;
-  jac_xdot_x[82] = a176;
-  const casadi_real a179 = 4e-05 * a166;
-  jac_xdot_x[83] = a179;
-  const casadi_real a181 = a5 * a10;
-  const casadi_real a182 = a181 - a15;
-  jac_xdot_x[84] = a182;
-  const casadi_real a184 = a81 * a9;
-  const casadi_real a185 = a28 + a184;
-  jac_xdot_x[85] = a185;
+  jac_xdot_x[82] = 0.0;
+  jac_xdot_x[83] = 0.0;
+  const casadi_real a149 = a5 * a10;
+  const casadi_real a150 = a149 - a15;
+  jac_xdot_x[84] = a150;
+  const casadi_real a152 = a81 * a9;
+  const casadi_real a153 = a28 + a152;
+  jac_xdot_x[85] = a153;
   jac_xdot_x[86] = a36;
-  const casadi_real a189 = (-1000.0) * a43;
-  const casadi_real a190 = 10000.0 * a158;
-  const casadi_real a191 = a189 - a190;
-  const casadi_real a192 = 1000.0 * a43;
-  const casadi_real a193 = (-10000.0) * a158;
-  const casadi_real a194 = a192 - a193;
-  const casadi_real a195 = a191 + a194;
-  const casadi_real a196 = 2.5e-06 * a195;
-  const casadi_real a197 = a43 + a196;
-  jac_xdot_x[90] = a197;
-  const casadi_real a200 = a147 - a143;
-  const casadi_real a201 = 10000.0 * a40;
-  const casadi_real a202 = a200 + a201;
-  const casadi_real a203 = 1e-05 * a202;
-  const casadi_real a204 = 1000.0 * a63;
-  const casadi_real a205 = a63 + a40;
-  const casadi_real a206 = 1000.0 * a205;
-  const casadi_real a207 = a204 - a206;
-  const casadi_real a208 = (-1000.0) * a40;
-  const casadi_real a209 = a207 - a208;
-  const casadi_real a210 = (-0.0004) * a209;
-  const casadi_real a211 = a203 + a210;
-  const casadi_real a212 = -a211;
-  jac_xdot_x[91] = a212;
-  const casadi_real a214 = 2.5e-05 * a195;
-  const casadi_real a215 = a158 + a214;
-  const casadi_real a216 = -a215;
-  jac_xdot_x[92] = a216;
-  const casadi_real a218 = -a203;
-  jac_xdot_x[93] = a218;
-  const casadi_real a220 = -a196;
-  jac_xdot_x[94] = a220;
-  const casadi_real a222 = 4e-05 * a209;
-  const casadi_real a223 = -a222;
-  jac_xdot_x[95] = a223;
-  const casadi_real a225 = a28 * a4;
-  const casadi_real a226 = a11 + a225;
-  jac_xdot_x[96] = a226;
-  const casadi_real a228 = a26 * a7;
-  const casadi_real a229 = a228 - a16;
-  jac_xdot_x[97] = a229;
+  const casadi_real a158 = x[9];
+  const casadi_real a159 = (-10000.0) * a158;
+  const casadi_real a161 = 1000.0 * a43;
+  const casadi_real a162 = a159 - a161;
+  const casadi_real a163 = a161 - a159;
+  const casadi_real a164 = a162 + a163;
+  const casadi_real a165 = 2.5e-06 * a164;
+  const casadi_real a166 = a43 + a165;
+  jac_xdot_x[90] = a166;
+  const casadi_real a169 = 2.5e-05 * a164;
+  const casadi_real a170 = a158 + a169;
+  const casadi_real a171 = -a170;
+  jac_xdot_x[92] = a171;
+  const casadi_real a173 = -a165;
+  jac_xdot_x[94] = a173;
+  const casadi_real a175 = a28 * a4;
+  const casadi_real a176 = a11 + a175;
+  jac_xdot_x[96] = a176;
+  const casadi_real a178 = a26 * a7;
+  const casadi_real a179 = a178 - a16;
+  jac_xdot_x[97] = a179;
   jac_xdot_x[98] = a34;
-  const casadi_real a232 = 1000.0 * a40;
-  const casadi_real a233 = a206 - a204;
-  const casadi_real a234 = a232 - a233;
-  const casadi_real a235 = 2.5e-06 * a234;
-  const casadi_real a236 = a40 + a235;
-  const casadi_real a237 = -a236;
-  jac_xdot_x[102] = a237;
-  const casadi_real a239 = a162 - a161;
-  const casadi_real a240 = (-10000.0) * a43;
-  const casadi_real a241 = a239 - a240;
-  const casadi_real a242 = a164 - a241;
-  const casadi_real a243 = 1e-05 * a242;
-  const casadi_real a244 = a193 + a190;
-  const casadi_real a245 = (-0.0004) * a244;
-  const casadi_real a246 = a243 - a245;
-  const casadi_real a247 = a158 + a246;
-  jac_xdot_x[103] = a247;
-  const casadi_real a249 = 2.5e-05 * a234;
-  jac_xdot_x[104] = a249;
-  jac_xdot_x[105] = a243;
-  jac_xdot_x[106] = a235;
-  const casadi_real a253 = 4e-05 * a244;
-  const casadi_real a254 = -a253;
-  jac_xdot_x[107] = a254;
+  const casadi_real a182 = -a40;
+  jac_xdot_x[102] = a182;
+  jac_xdot_x[103] = a158;
+  jac_xdot_x[104] = 0.0;
+  jac_xdot_x[105] = 0.0;
+  jac_xdot_x[106] = 0.0;
+  jac_xdot_x[107] = 0.0;
   jac_xdot_x[111] = 1.0;
-  const casadi_real a259 = 101000.0 * a43;
-  const casadi_real a261 = 25000.0 * a43;
-  const casadi_real a262 = 10000.0 * a160;
-  const casadi_real a263 = a261 + a262;
-  const casadi_real a264 = a263 + a193;
-  const casadi_real a265 = a259 - a264;
-  const casadi_real a267 = (-1000.0) * a158;
-  const casadi_real a268 = a161 + a267;
-  const casadi_real a269 = (-10.0) * a268;
-  const casadi_real a270 = a189 - a269;
-  const casadi_real a271 = a265 + a270;
-  const casadi_real a272 = 2.5e-06 * a271;
-  const casadi_real a273 = a272 - a43;
-  jac_xdot_x[114] = a273;
-  const casadi_real a275 = (-1000.0) * a14;
-  const casadi_real a276 = a150 - a275;
-  const casadi_real a277 = a147 - a276;
-  const casadi_real a278 = 1e-05 * a277;
-  const casadi_real a279 = (-1000.0) * a63;
-  const casadi_real a281 = 400000.0 * a40;
-  const casadi_real a282 = (-10000.0) * a146;
-  const casadi_real a283 = a206 + a282;
-  const casadi_real a284 = a281 + a283;
-  const casadi_real a285 = 101000.0 * a40;
-  const casadi_real a286 = a284 - a285;
-  const casadi_real a287 = a279 + a286;
-  const casadi_real a288 = 10000.0 * a146;
-  const casadi_real a289 = a287 + a288;
-  const casadi_real a290 = (-0.0004) * a289;
-  const casadi_real a291 = a278 - a290;
-  const casadi_real a292 = a146 + a291;
-  jac_xdot_x[115] = a292;
-  const casadi_real a295 = 0.001 * a268;
-  const casadi_real a296 = 2.5e-05 * a271;
-  const casadi_real a297 = a295 + a296;
-  const casadi_real a298 = -a297;
-  jac_xdot_x[116] = a298;
-  jac_xdot_x[117] = a278;
-  const casadi_real a301 = -a272;
-  jac_xdot_x[118] = a301;
-  const casadi_real a303 = 4e-05 * a289;
-  const casadi_real a304 = -a303;
-  jac_xdot_x[119] = a304;
+  const casadi_real a192 = 100000.0 * a43;
+  const casadi_real a194 = 25000.0 * a43;
+  const casadi_real a195 = a192 - a194;
+  const casadi_real a196 = 2.5e-06 * a195;
+  const casadi_real a197 = a43 - a196;
+  const casadi_real a198 = -a197;
+  jac_xdot_x[114] = a198;
+  const casadi_real a201 = 10.0 * a40;
+  const casadi_real a202 = a14 - a201;
+  const casadi_real a205 = 400000.0 * a40;
+  const casadi_real a206 = 100000.0 * a40;
+  const casadi_real a207 = a205 - a206;
+  const casadi_real a208 = (-0.0004) * a207;
+  const casadi_real a209 = a202 - a208;
+  jac_xdot_x[115] = a209;
+  const casadi_real a211 = 2.5e-05 * a195;
+  const casadi_real a212 = 10.0 * a43;
+  const casadi_real a213 = a212 - a158;
+  const casadi_real a214 = a0 + a213;
+  const casadi_real a215 = a214 - a158;
+  const casadi_real a216 = a211 + a215;
+  const casadi_real a217 = -a216;
+  jac_xdot_x[116] = a217;
+  jac_xdot_x[117] = 0.0;
+  const casadi_real a220 = -a196;
+  jac_xdot_x[118] = a220;
+  const casadi_real a223 = 4e-05 * a207;
+  const casadi_real a224 = -a223;
+  jac_xdot_x[119] = a224;
   jac_xdot_x[123] = a90;
   jac_xdot_x[124] = a7;
   jac_xdot_x[125] = a56;
-  const casadi_real a309 = (-10000.0) * a63;
-  const casadi_real a310 = a143 - a309;
-  const casadi_real a311 = a206 + a232;
-  const casadi_real a312 = (-10.0) * a311;
-  const casadi_real a313 = a147 + a150;
-  const casadi_real a314 = a312 - a313;
-  const casadi_real a315 = a310 + a314;
-  const casadi_real a316 = 2.5e-06 * a315;
-  const casadi_real a317 = 0.001 * a313;
-  const casadi_real a318 = a316 - a317;
-  jac_xdot_x[126] = a318;
-  const casadi_real a320 = 10.0 * a194;
-  const casadi_real a322 = 501000.0 * a158;
-  const casadi_real a324 = 100000.0 * a158;
-  const casadi_real a325 = a324 - a161;
-  const casadi_real a326 = a322 - a325;
-  const casadi_real a327 = a326 - a162;
-  const casadi_real a328 = a320 - a327;
-  const casadi_real a329 = (-0.0004) * a328;
-  const casadi_real a330 = (-10000.0) * a0;
-  const casadi_real a331 = 501000.0 * a43;
-  const casadi_real a332 = a263 - a331;
-  const casadi_real a333 = a330 + a332;
-  const casadi_real a334 = a333 + a194;
-  const casadi_real a335 = 1e-05 * a334;
-  const casadi_real a336 = a329 - a335;
-  const casadi_real a337 = 0.001 * a194;
-  const casadi_real a338 = a336 - a337;
-  jac_xdot_x[127] = a338;
-  const casadi_real a340 = 0.001 * a311;
-  const casadi_real a341 = 2.5e-05 * a315;
-  const casadi_real a342 = a340 - a341;
-  jac_xdot_x[128] = a342;
-  const casadi_real a344 = -a335;
-  jac_xdot_x[129] = a344;
-  const casadi_real a346 = -a316;
-  jac_xdot_x[130] = a346;
-  const casadi_real a348 = 4e-05 * a328;
-  jac_xdot_x[131] = a348;
+  const casadi_real a230 = (-10.0) * a40;
+  const casadi_real a231 = a202 + a230;
+  const casadi_real a232 = 1000.0 * a231;
+  const casadi_real a233 = a63 + a40;
+  const casadi_real a234 = a233 + a40;
+  const casadi_real a235 = (-10000.0) * a234;
+  const casadi_real a236 = a232 - a235;
+  const casadi_real a237 = a235 - a232;
+  const casadi_real a238 = a236 + a237;
+  const casadi_real a239 = 2.5e-06 * a238;
+  const casadi_real a240 = a239 - a231;
+  jac_xdot_x[126] = a240;
+  const casadi_real a242 = (-10.0) * a158;
+  const casadi_real a243 = a43 - a242;
+  const casadi_real a245 = 400000.0 * a43;
+  const casadi_real a246 = a194 - a245;
+  const casadi_real a247 = 1e-05 * a246;
+  const casadi_real a248 = 400000.0 * a158;
+  const casadi_real a249 = 100000.0 * a158;
+  const casadi_real a250 = a248 - a249;
+  const casadi_real a251 = (-0.0004) * a250;
+  const casadi_real a252 = a247 + a251;
+  const casadi_real a253 = a243 + a252;
+  const casadi_real a254 = -a253;
+  jac_xdot_x[127] = a254;
+  const casadi_real a256 = 2.5e-05 * a238;
+  const casadi_real a257 = a234 - a256;
+  jac_xdot_x[128] = a257;
+  const casadi_real a259 = -a247;
+  jac_xdot_x[129] = a259;
+  const casadi_real a261 = -a239;
+  jac_xdot_x[130] = a261;
+  const casadi_real a263 = 4e-05 * a250;
+  const casadi_real a264 = -a263;
+  jac_xdot_x[131] = a264;
   jac_xdot_x[135] = a95;
-  const casadi_real a351 = -a10;
-  jac_xdot_x[136] = a351;
+  const casadi_real a267 = -a10;
+  jac_xdot_x[136] = a267;
   jac_xdot_x[137] = a54;
-  const casadi_real a354 = a161 + a156;
-  const casadi_real a355 = 0.001 * a354;
-  const casadi_real a356 = a325 + a240;
-  const casadi_real a358 = 125000.0 * a158;
-  const casadi_real a359 = a356 - a358;
-  const casadi_real a361 = (-100000.0) * a158;
-  const casadi_real a362 = a354 - a361;
-  const casadi_real a363 = a359 + a362;
-  const casadi_real a364 = 2.5e-06 * a363;
-  const casadi_real a365 = a355 + a364;
-  jac_xdot_x[138] = a365;
-  const casadi_real a367 = 10000.0 * a205;
-  const casadi_real a368 = 10000.0 * a63;
-  const casadi_real a369 = a368 - a150;
-  const casadi_real a370 = a367 - a369;
-  const casadi_real a371 = (-0.0004) * a370;
-  const casadi_real a372 = 125000.0 * a40;
-  const casadi_real a373 = a372 - a284;
-  const casadi_real a374 = 10000.0 * a14;
-  const casadi_real a375 = a373 - a374;
-  const casadi_real a376 = a375 + a206;
-  const casadi_real a377 = 1e-05 * a376;
-  const casadi_real a378 = a371 - a377;
-  const casadi_real a379 = a378 - a205;
-  jac_xdot_x[139] = a379;
-  const casadi_real a381 = 10.0 * a158;
-  const casadi_real a382 = 2.5e-05 * a363;
-  const casadi_real a383 = a381 + a382;
-  const casadi_real a384 = -a383;
-  jac_xdot_x[140] = a384;
-  const casadi_real a386 = -a377;
-  jac_xdot_x[141] = a386;
-  const casadi_real a388 = -a364;
-  jac_xdot_x[142] = a388;
-  const casadi_real a390 = 4e-05 * a370;
-  jac_xdot_x[143] = a390;
+  const casadi_real a270 = a214 + a212;
+  const casadi_real a271 = 25000.0 * a158;
+  const casadi_real a272 = a249 - a271;
+  const casadi_real a274 = (-100000.0) * a158;
+  const casadi_real a275 = 1000.0 * a270;
+  const casadi_real a276 = a274 - a275;
+  const casadi_real a277 = a272 + a276;
+  const casadi_real a278 = a275 - a274;
+  const casadi_real a279 = a277 + a278;
+  const casadi_real a280 = 2.5e-06 * a279;
+  const casadi_real a281 = a270 + a280;
+  jac_xdot_x[138] = a281;
+  const casadi_real a283 = 25000.0 * a40;
+  const casadi_real a284 = a283 - a205;
+  const casadi_real a285 = 1e-05 * a284;
+  const casadi_real a286 = a233 + a285;
+  const casadi_real a287 = -a286;
+  jac_xdot_x[139] = a287;
+  const casadi_real a289 = 10.0 * a158;
+  const casadi_real a290 = 2.5e-05 * a279;
+  const casadi_real a291 = a289 + a290;
+  const casadi_real a292 = -a291;
+  jac_xdot_x[140] = a292;
+  const casadi_real a294 = -a285;
+  jac_xdot_x[141] = a294;
+  const casadi_real a296 = -a280;
+  jac_xdot_x[142] = a296;
+  jac_xdot_x[143] = 0.0;
   jac_xdot_tau[6] = 0.0010025;
   jac_xdot_tau[8] = (-2.5e-05);
   jac_xdot_tau[10] = (-2.5e-06);
@@ -2610,6 +2437,9 @@ int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6],
   jac_xdot_x[87] = 0.0;
   jac_xdot_x[88] = 0.0;
   jac_xdot_x[89] = 0.0;
+  jac_xdot_x[91] = 0.0;
+  jac_xdot_x[93] = 0.0;
+  jac_xdot_x[95] = 0.0;
   jac_xdot_x[99] = 0.0;
   jac_xdot_x[100] = 0.0;
   jac_xdot_x[101] = 0.0;
@@ -2683,6 +2513,8 @@ int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6],
   return 0;
 }
 
+int jac_rbk_example_xdot_eval(const casadi_real x[12], const casadi_real tau[6], const casadi_real out_xdot[12], casadi_real jac_xdot_x[144], casadi_real jac_xdot_tau[72]) { return jac_rbk_example_xdot_kernel(x, tau, out_xdot, jac_xdot_x, jac_xdot_tau); }
+
 static const casadi_int jac_rbk_example_xdot_sin0[3] = {12, 1, 1};
 static const casadi_int jac_rbk_example_xdot_sin1[3] = {6, 1, 1};
 static const casadi_int jac_rbk_example_xdot_sin2[3] = {12, 1, 1};
@@ -2696,7 +2528,7 @@ CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot(const casadi_real** arg, casadi_re
   (void)iw;
   (void)w;
   (void)mem;
-  return jac_rbk_example_xdot_eval(arg[0] ? arg[0] : jac_rbk_example_xdot_zero, arg[1] ? arg[1] : jac_rbk_example_xdot_zero, arg[2] ? arg[2] : jac_rbk_example_xdot_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
+  return jac_rbk_example_xdot_kernel(arg[0] ? arg[0] : jac_rbk_example_xdot_zero, arg[1] ? arg[1] : jac_rbk_example_xdot_zero, arg[2] ? arg[2] : jac_rbk_example_xdot_zero, res[0] ? res[0] : o0, res[1] ? res[1] : o1);
 }
 
 CASADI_SYMBOL_EXPORT int jac_rbk_example_xdot_alloc_mem(void) { return 0; }

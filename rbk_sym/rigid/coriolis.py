@@ -120,15 +120,15 @@ def C_RB_lagrangian(m: Expr, r_bg: Expr, I_g: Expr, nu: Expr) -> Expr:
 
 
 def coriolis(m: Expr, r_bg: Expr, I_g: Expr, nu: Expr) -> Expr:
-    """The vector ``C_RB(nu) nu`` from the momenta, no 6x6 matrix formed.
+    """The vector ``C_RB(nu) nu = H^T C_RB^CG H nu`` (Section 3.2), no 6x6 matrix formed.
 
-    ``h1 = m (nu1 + nu2 x r_bg)`` (linear momentum, ``M11 nu1 + M12 nu2``) and
-    ``h2 = I_g nu2 + r_bg x h1`` (angular momentum about the CO, ``M21 nu1 + M22 nu2``) give
-    ``C_RB(nu) nu = [nu2 x h1; nu1 x h1 + nu2 x h2]``, the value every parametrization shares.
+    ``v_g = nu1 + nu2 x r_bg`` (``H nu``, the CG's velocity) gives the CG's terms
+    ``f_g = m nu2 x v_g`` and ``nu2 x (I_g nu2)`` (``C_RB^CG``, Section 3.1); ``H^T`` moves them to
+    the CO: ``C_RB(nu) nu = [f_g; nu2 x (I_g nu2) + r_bg x f_g]``, the value every
+    parametrization shares, in 60 operations for a general body.
     """
     b = backend_for(m, r_bg, I_g, nu)
     nu1, nu2 = split_nu(nu)
     r = b.as_vector(r_bg, 3)
-    h1 = m * (nu1 + S(nu2) @ r)
-    h2 = I_g @ nu2 + S(r) @ h1
-    return b.vcat([S(nu2) @ h1, S(nu1) @ h1 + S(nu2) @ h2])
+    f_g = m * (S(nu2) @ (nu1 + S(nu2) @ r))
+    return b.vcat([f_g, S(nu2) @ (I_g @ nu2) + S(r) @ f_g])

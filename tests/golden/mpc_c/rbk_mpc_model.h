@@ -17,9 +17,9 @@ typedef double rbk_mpc_real; /* rbk-sym mpc-c --real */
 /* Row and column of each nonzero of d f/d x and d f/d u, in the order rbk_mpc_f_jac writes them. */
 extern const int rbk_mpc_jx_row[65], rbk_mpc_jx_col[65];
 extern const int rbk_mpc_ju_row[18], rbk_mpc_ju_col[18];
-/* x_dot = f(x, u, theta) (193 flops). */
+/* x_dot = f(x, u, theta) (181 flops). */
 void rbk_mpc_f(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f);
-/* f and the nonzeros of its Jacobians (592 flops). */
+/* f and the nonzeros of its Jacobians (551 flops). */
 void rbk_mpc_f_jac(const rbk_mpc_real *x, const rbk_mpc_real *u, const rbk_mpc_real *theta, rbk_mpc_real *f, rbk_mpc_real *jx, rbk_mpc_real *ju);
 /* A stage's Gauss-Newton Hessian blocks, gradients and constraint rows about (z, v) (36 flops). */
 void rbk_mpc_qp_cost(const rbk_mpc_real *z, const rbk_mpc_real *v, const rbk_mpc_real *r, const rbk_mpc_real *u_ref, rbk_mpc_real *Hzz, rbk_mpc_real *Hvz, rbk_mpc_real *Hvv, rbk_mpc_real *gz, rbk_mpc_real *gv, rbk_mpc_real *h, rbk_mpc_real *C, rbk_mpc_real *D);
