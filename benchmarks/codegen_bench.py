@@ -1,5 +1,6 @@
 """Flops, ns per call and callgrind instructions per call of rbk-sym's emitted C against CasADi's
-codegen of the naive matrix form (and SymForce's, when a SymForce Python is given), in one run.
+codegen of the naive matrix form (and SymForce's, when a SymForce Python is given), and against
+the hand-written floors of ``benchmarks/c/floor.c`` (their outputs compared too), in one run.
 
     python benchmarks/codegen_bench.py [--calls N] [--symforce-python PATH] [--no-callgrind]
     python benchmarks/codegen_bench.py --times [--repeat N]
