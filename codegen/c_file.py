@@ -38,10 +38,14 @@ def banner(what: str, command: str) -> str:
     return preamble(what, command, notes=(COLUMN_MAJOR,))
 
 
-def _eval_sig(r: Routine) -> str:
+def _params(r: Routine) -> str:
     ins = [f"const casadi_real {a.name}[{a.size}]" for a in r.inputs]
     outs = [f"casadi_real {a.name}[{a.size}]" for a in r.outputs]
-    return f"int {r.name}_eval({', '.join(ins + outs)})"
+    return ", ".join(ins + outs)
+
+
+def _eval_sig(r: Routine) -> str:
+    return f"int {r.name}_eval({_params(r)})"
 
 
 def render_header(guard: str, what: str, command: str, routines: Sequence[Routine]) -> str:
@@ -86,7 +90,7 @@ def _routine_source(r: Routine) -> tuple[str, int]:
     text = render(
         "rbk_sym.codegen", "casadi_abi.c.in", n=n, doc=r.doc, flops=k.flops,
         eval_sig=_eval_sig(r), body="\n".join(f"  {ln}" for ln in k.lines),
-        params=_eval_sig(r).split("(", 1)[1].rstrip(")"),
+        params=_params(r),
         names=", ".join(a.name for a in [*r.inputs, *r.outputs]),
         sparsity="\n".join(sparsity), call=call, n_in=len(r.inputs), n_out=len(r.outputs),
         out_decls="\n".join(f"  casadi_real o{j}[{a.size}];" for j, a in enumerate(r.outputs)),

@@ -84,25 +84,24 @@ def test_hpipm_is_loaded_only_for_the_hpipm_controller(
 
 @pytest.mark.parametrize("vessel", SHIPPED_VESSELS)
 def test_the_unit_columns_are_the_rk4_steps(vessel: str) -> None:
-    """``z_columns``' unit columns are exactly ``e_r`` in one RK4 step's Jacobian at a random
-    state and input, its dense ones are not, and the rate states' columns are zero."""
+    """``z_columns``' unit columns are exactly ``e_r`` in the Jacobian of the OCP's RK4 interval
+    on the shooting state (``Fz``) at a random point, its dense ones are not, and its zero
+    columns (the rate states') are zero."""
     v = load_vessel(vessel)
     sc = default_scenario(v)
     ss = sc.state_space(v)
     o = Ocp.build(ss, sc.settings(ss, "rti"))
     cols = z_columns(o)
-    nv, nx = o.dims.nv, ss.nx
-    assert cols[:nv] == [-1] * nv and cols[nv + nx :] == [-2] * (o.dims.nz - nx)
-    x, u, th = ca.SX.sym("x", nx), ca.SX.sym("u", ss.n_u), ca.SX.sym("th", ss.n_p)
-    f = ca.Function("f", [x, u, th], [ss.f(x, u, th) if ss.n_p else ss.f(x, u)])
-    h = o.settings.dt
-    k1 = f(x, u, th)
-    k2 = f(x + h / 2 * k1, u, th)
-    k3 = f(x + h / 2 * k2, u, th)
-    k4 = f(x + h * k3, u, th)
-    jac = ca.Function("j", [x, u, th], [ca.jacobian(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), x)])
+    nv, nz, nx = o.dims.nv, o.dims.nz, ss.nx
+    assert cols[:nv] == [-1] * nv and cols[nv + nx :] == [-2] * (nz - nx)
+    z, w, th = ca.SX.sym("z", nz), ca.SX.sym("v", nv), ca.SX.sym("th", ss.n_p)
+    Z = ca.Function("Z", [z, w, th], [ca.jacobian(o.model.Fz(z, w, th), ca.vertcat(w, z))])
     rng = np.random.default_rng(3)
-    A = np.array(jac(0.3 * rng.normal(size=nx), 0.3 * rng.normal(size=ss.n_u), np.zeros(ss.n_p)))
-    for c in range(nx):
-        unit = np.array_equal(A[:, c], np.eye(nx)[c])
-        assert (cols[nv + c] == c) == unit, (c, A[:, c])
+    J = np.array(Z(0.3 * rng.normal(size=nz), 0.3 * rng.normal(size=nv), np.zeros(ss.n_p)))
+    for j, kind in enumerate(cols):
+        unit = kind >= 0 and np.array_equal(J[:, j], np.eye(nz)[kind])
+        if kind == -2:
+            assert not J[:, j].any(), (j, J[:, j])
+        elif nv <= j < nv + nx:
+            assert (kind == j - nv) == np.array_equal(J[:, j], np.eye(nz)[j - nv]), (j, J[:, j])
+        assert kind < 0 or unit, (j, J[:, j])
